@@ -1,0 +1,101 @@
+// Stage 2 record: the closed forms of one profile, derived with GiNaC.
+//
+// Every field is a sum of gated terms: a term contributes `value` where `gate` > 0 (a rounding
+// that starts at xi = b contributes only once the contact reaches it, gate = a - b). Fields are in
+// the local frame (contact 0 < xi < a): symbols x (real point), w (complex point), s (flat-punch
+// width). Derivation is pure: no I/O and no floating-point numbers; fields are derived on first use,
+// so a job that needs the pressure never derives the potential.
+#pragma once
+
+#include <ginac/ginac.h>
+
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "punchline/profile.hpp"
+
+namespace punchline {
+
+struct GatedTerm {
+    GiNaC::ex gate;   // the term is active where gate > 0
+    GiNaC::ex value;
+};
+using GatedSum = std::vector<GatedTerm>;
+
+enum class FieldKind {
+    dforce,      // p'(s): density of flat punches on the contact intervals of width s
+    force,       // P(a)
+    pressure,    // p(a, x)
+    edge_left,   // K0(a) = lim sqrt(xi) p at xi -> 0
+    edge_right,  // Ka(a) = lim sqrt(a - xi) p at xi -> a
+    potential,   // phi(a, w)
+    dpotential,  // d phi / dw
+    residual,    // K_left - K_right before regularisation: must vanish for 'edges smooth smooth'
+};
+const char* field_name(FieldKind k);
+
+// A condition on parameter values that makes the profile physical (checked before evaluation).
+struct Constraint {
+    GiNaC::ex value;  // must be > 0 (strict) or >= 0
+    bool strict;
+    std::string message;  // names the parameter, e.g. "hertz(R): R must be > 0"
+};
+
+// One primitive of the gap with its coefficient, as the derivation stage sees it.
+struct Component {
+    enum class Kind { piece, power_hyp, sympower_hyp, flat } kind;
+    GiNaC::ex coeff;     // scalar multiple from the gap expression
+    bool mirrored = false;
+    GiNaC::ex b = 0;     // piece: slope z'(xi) = H(xi - b) q(xi) on the contact
+    GiNaC::lst q;        // piece: coefficients of q in powers of xi
+    GiNaC::ex alpha, C;  // power laws with non-integer exponent (Gamma / 2F1 closed forms)
+    GiNaC::ex F;         // flat punch force
+    std::string origin;  // the primitive as written, for messages and `derive`
+};
+
+class Derivation {
+public:
+    // `values`: parameter values (defaults and --set overrides). Only structural parameters (the
+    // exponent of a power law, which selects the closed form) are fixed from them; all others stay
+    // symbolic. Throws ProfileError for a gap that is not a combination of primitives.
+    Derivation(const Profile& profile, const std::map<std::string, GiNaC::numeric>& values);
+
+    const GatedSum& field(FieldKind k);
+    bool derived(FieldKind k) const { return cache_.count(k) != 0; }
+
+    // d/dv of a field, term by term (for dP/da and the implicit derivative through the unknown).
+    GatedSum partial(FieldKind k, const GiNaC::symbol& v);
+
+    // p'(s) equals J10's Abel inversion when the local gap does not move with a (edge-aligned
+    // profiles); otherwise it is dP/da at a = s, the growth density of the contact.
+    bool abel_dforce() const { return abel_; }
+    // For 'edges smooth smooth': true when K_left - K_right vanishes identically in GiNaC's normal form.
+    bool residual_vanishes_symbolically();
+
+    const Profile& profile() const { return profile_; }
+    const std::vector<Component>& components() const { return components_; }
+    const std::vector<Constraint>& constraints() const { return constraints_; }
+    const std::map<std::string, GiNaC::numeric>& fixed_parameters() const { return fixed_; }
+
+    const GiNaC::symbol& a() const { return profile_.a; }
+    const GiNaC::symbol s{"s"}, x{"x"}, w{"w"};
+    const GiNaC::ex& A() const { return A_; }
+
+private:
+    GatedSum derive(FieldKind k);
+    Profile profile_;
+    GiNaC::ex A_;
+    std::vector<Component> components_;
+    std::vector<Constraint> constraints_;
+    std::map<std::string, GiNaC::numeric> fixed_;
+    std::map<FieldKind, GatedSum> cache_;
+    bool abel_ = false;
+};
+
+// Sum of the values of a GatedSum with every gate taken as open (for printing and symbolic checks).
+GiNaC::ex ungated(const GatedSum& g);
+
+}  // namespace punchline

@@ -1,0 +1,44 @@
+// Errors a user can cause, each mapped by the CLI to its own exit status.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace punchline {
+
+// Where in a profile file something was written (1-based line and column).
+struct SourceLocation {
+    std::string file;
+    int line = 1;
+    int column = 1;
+};
+
+// A bad profile file: the message is printed as "FILE:LINE:COL: message" (exit status 3).
+class ProfileError : public std::runtime_error {
+public:
+    ProfileError(SourceLocation where, const std::string& message)
+        : std::runtime_error(where.file + ":" + std::to_string(where.line) + ":" + std::to_string(where.column) + ": " +
+                             message),
+          where_(std::move(where)), message_(message) {}
+    const SourceLocation& where() const { return where_; }
+    const std::string& message() const { return message_; }
+
+private:
+    SourceLocation where_;
+    std::string message_;
+};
+
+// A bad command line or request, e.g. an unknown --set name (exit status 2).
+class UsageError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+// A profile that is well formed but not a contact solution for the request: negative flat-punch
+// density, a limit condition without a root, a non-physical parameter value (exit status 4).
+class AdmissibilityError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+}  // namespace punchline

@@ -1,0 +1,59 @@
+// The `exact` back end: evaluates a Derivation's closed forms with GiNaC/CLN at any precision.
+// It is the accuracy reference the other back ends are measured against.
+#pragma once
+
+#include <ginac/ginac.h>
+
+#include <map>
+#include <string>
+#include <utility>
+
+#include "punchline/derivation.hpp"
+
+namespace punchline {
+
+// Parameter values by name; "a" (contact length) may be among them.
+using ValueMap = std::map<std::string, GiNaC::numeric>;
+
+class ExactBackend {
+public:
+    // `digits`: significant digits wanted; the work is done with guard digits on top.
+    ExactBackend(Derivation& d, const ValueMap& values, int digits);
+
+    // Fields in the punch's own frame. Those taking a point use values["a"].
+    GiNaC::numeric dforce(const GiNaC::numeric& s);
+    GiNaC::numeric force(const GiNaC::numeric& a);
+    std::pair<GiNaC::numeric, GiNaC::numeric> edge_factors(const GiNaC::numeric& a);
+    GiNaC::numeric pressure(const GiNaC::numeric& x);                            // 0 outside the contact
+    GiNaC::numeric potential(const GiNaC::numeric& x, const GiNaC::numeric& z);  // complex
+    GiNaC::numeric dpotential(const GiNaC::numeric& x, const GiNaC::numeric& z);
+
+    // The `solve` unknown at contact length a (root of K_left = K_right in its interval).
+    GiNaC::numeric unknown(const GiNaC::numeric& a);
+    // Left contact edge x0 in the punch frame at contact length a.
+    GiNaC::numeric frame_x0(const GiNaC::numeric& a);
+
+    // Throws AdmissibilityError if p'(s) < 0 somewhere on (0, a) (sampled at `samples` points),
+    // if a parameter is non-physical, or if 'edges smooth smooth' cannot hold at a.
+    void check_admissible(const GiNaC::numeric& a, int samples = 24);
+
+    const GiNaC::numeric& contact_length() const;
+    int digits() const { return digits_; }
+
+private:
+    GiNaC::exmap at(const GiNaC::numeric& a);
+    bool solvable(const GiNaC::numeric& a);  // the solve interval is not empty at a  // parameter values, a, and the unknown at a
+    GiNaC::numeric sum(const GatedSum& g, const GiNaC::exmap& m, GiNaC::numeric* magnitude = nullptr);
+    GiNaC::numeric evaluate(const GiNaC::ex& e, const GiNaC::exmap& m, const char* what);
+    void check_constraints(const GiNaC::exmap& m);
+    void check_limit_conditions(const GiNaC::exmap& m, const GiNaC::numeric& a);
+    GiNaC::numeric potential_field(FieldKind k, const GiNaC::numeric& x, const GiNaC::numeric& z);
+
+    Derivation& d_;
+    GiNaC::exmap params_;
+    std::optional<GiNaC::numeric> a_;
+    int digits_;
+    std::map<GiNaC::numeric, GiNaC::numeric, std::less<>> roots_;
+};
+
+}  // namespace punchline

@@ -1,0 +1,61 @@
+// Stage 1 record: a parsed profile file. Knows nothing of mechanics.
+#pragma once
+
+#include <ginac/ginac.h>
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "punchline/errors.hpp"
+
+namespace punchline {
+
+enum class Edge { square, smooth };
+
+struct ParamDecl {
+    std::string name;
+    GiNaC::symbol symbol;
+    GiNaC::numeric value;  // default, exact (decimal literals are read as rationals)
+    SourceLocation where;
+};
+
+struct LetDecl {
+    std::string name;
+    GiNaC::ex value;  // in params, a, the unknown and earlier lets (already substituted)
+    SourceLocation where;
+};
+
+// `solve NAME in (LO, HI)`: an unknown fixed by the limit conditions at each contact length.
+struct UnknownDecl {
+    std::string name;
+    GiNaC::symbol symbol;
+    GiNaC::ex lo, hi;
+    SourceLocation where;
+};
+
+struct Profile {
+    std::string file;
+    GiNaC::symbol a{"a"};  // contact length, always symbolic
+    std::vector<ParamDecl> params;
+    std::vector<LetDecl> lets;
+    std::optional<UnknownDecl> unknown;
+    GiNaC::ex gap;  // linear combination of the primitives of primitives.hpp, lets substituted
+    SourceLocation gap_where;
+    GiNaC::ex frame_x0 = 0;  // left contact edge in the punch frame
+    Edge left = Edge::square, right = Edge::smooth;
+
+    const ParamDecl* find_param(const std::string& name) const;
+    GiNaC::ex compliance() const;  // A, declared as a param or a let
+};
+
+// Parses profile text; `file` names it in error messages. Throws ProfileError.
+Profile parse_profile(const std::string& text, const std::string& file);
+Profile load_profile(const std::string& path);
+
+// An exact number from a decimal, scientific or rational literal ("12.4", "-1e-3", "3/7").
+// Returns nullopt if the text is not such a literal.
+std::optional<GiNaC::numeric> parse_exact_number(const std::string& text);
+
+}  // namespace punchline

@@ -1,0 +1,56 @@
+project('punchline', 'cpp',
+  version : '0.1.0',
+  license : 'GPL-2.0-or-later',
+  meson_version : '>=1.0',
+  default_options : ['cpp_std=c++17', 'warning_level=2', 'buildtype=debugoptimized'])
+
+cxx = meson.get_compiler('cpp')
+
+ginac = dependency('ginac')
+cln = dependency('cln')
+gsl = dependency('gsl')
+cli11 = dependency('CLI11')
+flint = cxx.find_library('flint')
+arb = cxx.find_library('flint-arb')
+gmp = dependency('gmp', required : false)
+if not gmp.found()
+  gmp = cxx.find_library('gmp')
+endif
+if not cxx.has_header('doctest/doctest.h')
+  error('doctest not found: run tools/install-deps.sh')
+endif
+
+inc = include_directories('include')
+
+libpunchline_sources = files(
+  'src/special/arb_bridge.cpp',
+  'src/special/hyp2f1.cpp',
+  'src/special/cauchy.cpp',
+  'src/language/primitives.cpp',
+  'src/language/expression_reader.cpp',
+  'src/language/profile_parser.cpp',
+  'src/derive/master_integrals.cpp',
+  'src/derive/closed_forms.cpp',
+  'src/derive/decompose.cpp',
+  'src/derive/derivation.cpp',
+  'src/backend/exact_backend.cpp',
+  'src/output/number_format.cpp',
+)
+
+punchline_deps = [ginac, cln, arb, flint, gmp]
+
+libpunchline = library('punchline', libpunchline_sources,
+  include_directories : inc,
+  dependencies : punchline_deps,
+  install : true)
+
+punchline_dep = declare_dependency(link_with : libpunchline,
+  include_directories : inc,
+  dependencies : [ginac, cln])
+
+punchline_exe = executable('punchline',
+  files('src/cli/main.cpp', 'src/cli/parse_sets.cpp', 'src/cli/derive_command.cpp', 'src/cli/eval_command.cpp'),
+  dependencies : [punchline_dep, cli11],
+  install : true)
+
+subdir('tests')

@@ -1,0 +1,278 @@
+#include "punchline/exact_backend.hpp"
+
+#include <functional>
+#include <sstream>
+
+#include "punchline/errors.hpp"
+
+namespace punchline {
+
+using namespace GiNaC;
+
+namespace {
+
+std::string show(const numeric& v) {
+    std::ostringstream os;
+    const numeric r = v.is_real() ? v : v.real();
+    os << ex(r).evalf();
+    std::string s = os.str();
+    // a short, readable form for messages
+    if (s.size() > 14) {
+        std::ostringstream o2;
+        o2.precision(6);
+        o2 << r.to_double();
+        s = o2.str();
+    }
+    return s;
+}
+
+constexpr int guard_digits = 15;
+
+numeric ipow10(int e) { return numeric(10).power(numeric(e)); }
+
+}  // namespace
+
+ExactBackend::ExactBackend(Derivation& d, const ValueMap& values, int digits) : d_(d), digits_(digits) {
+    Digits = std::max(digits, 17) + guard_digits;
+    for (const ParamDecl& p : d.profile().params) {
+        auto it = values.find(p.name);
+        params_[p.symbol] = it != values.end() ? it->second : p.value;
+    }
+    if (auto it = values.find("a"); it != values.end()) a_ = it->second;
+}
+
+const numeric& ExactBackend::contact_length() const {
+    if (!a_) throw UsageError("this field needs the contact length: --set a=VALUE");
+    return *a_;
+}
+
+numeric ExactBackend::evaluate(const ex& e, const exmap& m, const char* what) {
+    const ex exact = e.subs(m);
+    if (is_a<numeric>(exact)) return ex_to<numeric>(exact);  // rational inputs stay exact (edges compare exactly)
+    const ex v = exact.evalf();
+    if (!is_a<numeric>(v)) {
+        std::ostringstream os;
+        os << "cannot evaluate " << what << ": no value for the symbols in " << v;
+        throw UsageError(os.str());
+    }
+    return ex_to<numeric>(v);
+}
+
+numeric ExactBackend::sum(const GatedSum& g, const exmap& m, numeric* magnitude) {
+    numeric total = 0;
+    if (magnitude) *magnitude = 0;
+    for (const GatedTerm& t : g) {
+        const numeric gate = evaluate(t.gate, m, "a term's support");
+        if (!gate.is_real() || !gate.is_positive()) continue;
+        const numeric v = evaluate(t.value, m, "a field");
+        total += v;
+        if (magnitude) *magnitude += abs(v);
+    }
+    return total;
+}
+
+void ExactBackend::check_constraints(const exmap& m) {
+    for (const Constraint& c : d_.constraints()) {
+        const ex v = c.value.subs(m).evalf();
+        if (!is_a<numeric>(v)) continue;  // depends on something not fixed yet (checked later)
+        const numeric n = ex_to<numeric>(v);
+        const bool ok = n.is_real() && (c.strict ? n.is_positive() : !n.is_negative());
+        if (!ok) throw AdmissibilityError("non-physical parameter: " + c.message + " (it is " + show(n) + ")");
+    }
+}
+
+numeric ExactBackend::frame_x0(const numeric& a) { return evaluate(d_.profile().frame_x0, at(a), "the frame x0"); }
+
+numeric ExactBackend::unknown(const numeric& a) {
+    const UnknownDecl& u = *d_.profile().unknown;
+    if (auto it = roots_.find(a); it != roots_.end()) return it->second;
+    exmap m = params_;
+    m[d_.a()] = a;
+    check_constraints(m);
+    const GatedSum& R = d_.field(FieldKind::residual);
+    numeric lo = evaluate(u.lo, m, "the solve interval"), hi = evaluate(u.hi, m, "the solve interval");
+    auto where = [&] {
+        return "for '" + u.name + "' in (" + show(lo) + ", " + show(hi) + ") at a = " + show(a) + " (" +
+               d_.profile().file + ":" + std::to_string(u.where.line) + ")";
+    };
+    if (!(lo < hi)) throw AdmissibilityError("empty solve interval " + where());
+    auto f = [&](const numeric& v) {
+        exmap mm = m;
+        mm[u.symbol] = v;
+        return sum(R, mm).real();
+    };
+    // Endpoints are often where a rounding just starts; step inside if they are singular.
+    auto safe = [&](numeric& v, const numeric& toward) {
+        try {
+            return f(v);
+        } catch (const std::exception&) {
+            v = v + (toward - v) * ipow10(-static_cast<int>(Digits) / 2);
+            return f(v);
+        }
+    };
+    numeric flo = safe(lo, hi), fhi = safe(hi, lo);
+    if (flo.is_zero()) return roots_[a] = lo;
+    if (fhi.is_zero()) return roots_[a] = hi;
+    if ((flo > 0) == (fhi > 0))
+        throw AdmissibilityError("no root of the limit condition K_left = K_right " + where() +
+                                 ": it is " + show(flo) + " and " + show(fhi) + " at the ends");
+    // Illinois false position with bisection fallback: converges to the working precision.
+    const numeric tol = (hi - lo) * ipow10(-static_cast<int>(Digits) + 3);
+    int side = 0;
+    numeric x = lo;
+    for (int it = 0; it < 400 && hi - lo > tol; ++it) {
+        x = (it % 6 == 5) ? (lo + hi) / 2 : (lo * fhi - hi * flo) / (fhi - flo);
+        if (!(x > lo && x < hi)) x = (lo + hi) / 2;
+        const numeric fx = f(x);
+        if (fx.is_zero()) break;
+        if ((fx > 0) == (fhi > 0)) {
+            hi = x;
+            fhi = fx;
+            if (side == -1) flo /= 2;
+            side = -1;
+        } else {
+            lo = x;
+            flo = fx;
+            if (side == +1) fhi /= 2;
+            side = +1;
+        }
+    }
+    return roots_[a] = x;
+}
+
+bool ExactBackend::solvable(const numeric& a) {
+    const auto& u = d_.profile().unknown;
+    if (!u) return true;
+    exmap m = params_;
+    m[d_.a()] = a;
+    return evaluate(u->lo, m, "the solve interval") < evaluate(u->hi, m, "the solve interval");
+}
+
+exmap ExactBackend::at(const numeric& a) {
+    exmap m = params_;
+    m[d_.a()] = a;
+    check_constraints(m);
+    if (d_.profile().unknown) m[d_.profile().unknown->symbol] = unknown(a);
+    check_constraints(m);
+    return m;
+}
+
+void ExactBackend::check_limit_conditions(const exmap& m, const numeric& a) {
+    const Profile& p = d_.profile();
+    if (!(p.left == Edge::smooth && p.right == Edge::smooth) || p.unknown) return;
+    numeric scale;
+    const numeric r = sum(d_.field(FieldKind::residual), m, &scale);
+    if (abs(r) > scale * ipow10(-static_cast<int>(Digits) + 8) && !r.is_zero())
+        throw AdmissibilityError("'edges smooth smooth' cannot hold at a = " + show(a) +
+                                 ": the edge factors differ (K_left - K_right = " + show(r) +
+                                 "); add a 'solve' unknown that makes them equal");
+}
+
+numeric ExactBackend::dforce(const numeric& s) {
+    if (!s.is_real() || !s.is_positive()) throw UsageError("dforce: s must be > 0");
+    exmap m = at(s);
+    m[d_.s] = s;
+    numeric v = sum(d_.field(FieldKind::dforce), m).real();
+    if (const auto& u = d_.profile().unknown; u && !d_.abel_dforce()) {
+        // implicit derivative through the unknown: du/da = -R_a / R_u at the root
+        auto with_s = [&](FieldKind k, const symbol& by) {
+            GatedSum g = d_.partial(k, by);
+            for (GatedTerm& t : g) {
+                t.gate = t.gate.subs(d_.a() == d_.s);
+                t.value = t.value.subs(d_.a() == d_.s);
+            }
+            return sum(g, m).real();
+        };
+        const numeric Pu = with_s(FieldKind::force, u->symbol);
+        const numeric Ra = with_s(FieldKind::residual, d_.a()), Ru = with_s(FieldKind::residual, u->symbol);
+        v += Pu * (-Ra / Ru);
+    }
+    return v;
+}
+
+numeric ExactBackend::force(const numeric& a) {
+    if (!a.is_real() || !a.is_positive()) throw UsageError("force: a must be > 0");
+    const exmap m = at(a);
+    check_limit_conditions(m, a);
+    return sum(d_.field(FieldKind::force), m).real();
+}
+
+std::pair<numeric, numeric> ExactBackend::edge_factors(const numeric& a) {
+    if (!a.is_real() || !a.is_positive()) throw UsageError("edge: a must be > 0");
+    const exmap m = at(a);
+    check_limit_conditions(m, a);
+    // A factor cancelled by the regularising flat punch (or by the solved unknown) is zero to the
+    // working precision; print it as 0 rather than as rounding noise.
+    auto factor = [&](FieldKind k) {
+        numeric scale;
+        const numeric v = sum(d_.field(k), m, &scale).real();
+        return abs(v) <= scale * ipow10(-static_cast<int>(Digits) + 8) ? numeric(0) : v;
+    };
+    return {factor(FieldKind::edge_left), factor(FieldKind::edge_right)};
+}
+
+numeric ExactBackend::pressure(const numeric& xp) {
+    const numeric& a = contact_length();
+    exmap m = at(a);
+    check_limit_conditions(m, a);
+    numeric xi = xp - evaluate(d_.profile().frame_x0, m, "the frame x0");
+    // a point within rounding error of an edge is that edge (x0 may be a float when an unknown is solved)
+    const numeric edge_tol = a * ipow10(-static_cast<int>(Digits) + 5);
+    if (abs(xi) <= edge_tol) xi = 0;
+    if (abs(xi - a) <= edge_tol) xi = a;
+    if (xi.is_negative() || xi > a) return 0;
+    if (xi.is_zero() || xi == a) {
+        // at an edge: infinite where the edge is square and its factor nonzero, else 0
+        const numeric K = sum(d_.field(xi.is_zero() ? FieldKind::edge_left : FieldKind::edge_right), m).real();
+        if (abs(K) <= ipow10(-static_cast<int>(Digits) + 8) * (1 + abs(K))) return 0;
+        throw pole_error("pressure: square-edge singularity", 1);
+    }
+    const GatedSum& p = d_.field(FieldKind::pressure);
+    auto f = [&](const numeric& v) {
+        m[d_.x] = v;
+        return sum(p, m).real();
+    };
+    try {
+        return f(xi);
+    } catch (const std::exception&) {
+        // A removable singularity of the closed form (e.g. (x - b) log|x - b| where a rounding
+        // starts): the limit from both sides, accepted only if it has converged.
+        const numeric h = a * ipow10(-(digits_ + 6));
+        const numeric v1 = (f(xi + h) + f(xi - h)) / 2, v2 = (f(xi + h / 1000) + f(xi - h / 1000)) / 2;
+        if (abs(v1 - v2) <= ipow10(-(digits_ + 1)) * (abs(v2) + 1)) return v2;
+        throw pole_error("pressure: singular point", 1);
+    }
+}
+
+numeric ExactBackend::potential_field(FieldKind k, const numeric& x, const numeric& z) {
+    if (!z.is_real() || !z.is_negative()) throw UsageError("potential: z must be < 0 (the body is z < 0)");
+    const numeric& a = contact_length();
+    exmap m = at(a);
+    check_limit_conditions(m, a);
+    const numeric wl = x + ex_to<numeric>(I) * z - evaluate(d_.profile().frame_x0, m, "the frame x0");
+    m[d_.w] = wl;
+    return sum(d_.field(k), m);
+}
+
+numeric ExactBackend::potential(const numeric& x, const numeric& z) { return potential_field(FieldKind::potential, x, z); }
+numeric ExactBackend::dpotential(const numeric& x, const numeric& z) { return potential_field(FieldKind::dpotential, x, z); }
+
+void ExactBackend::check_admissible(const numeric& a, int samples) {
+    const exmap m = at(a);
+    check_limit_conditions(m, a);
+    std::vector<std::pair<numeric, numeric>> values;
+    numeric largest = 0;
+    for (int i = 0; i < samples; ++i) {
+        const numeric s = a * numeric(2 * i + 1, 2 * samples);
+        if (!solvable(s)) continue;  // below the first contact length of a 'solve' profile: no growth yet
+        const numeric v = dforce(s);
+        largest = std::max(largest, abs(v));
+        values.emplace_back(s, v);
+    }
+    for (const auto& [s, v] : values)
+        if (v < -largest * ipow10(-digits_))
+            throw AdmissibilityError("p'(s) = " + show(v) + " < 0 at s = " + show(s) + " (a = " + show(a) +
+                                     "): the flat-punch density must be >= 0, the contact assumption fails");
+}
+
+}  // namespace punchline

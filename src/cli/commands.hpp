@@ -1,0 +1,22 @@
+// The punchline subcommands. Each registers its options on the CLI11 app and runs.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "punchline/exact_backend.hpp"
+#include "punchline/profile.hpp"
+
+namespace punchline::cli {
+
+// --set NAME=VALUE, checked against the profile's parameters (and `a`). Throws UsageError.
+ValueMap parse_sets(const Profile& p, const std::vector<std::string>& sets);
+
+// Each returns the process exit status; errors propagate as exceptions mapped in main.
+std::function<int()> add_derive(CLI::App& app);
+std::function<int()> add_eval(CLI::App& app);
+
+}  // namespace punchline::cli

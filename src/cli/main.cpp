@@ -1,0 +1,41 @@
+// punchline: exact solutions of plane elastic contact by superposition of flat punches.
+// Exit status: 0 success, 2 usage error, 3 profile-file error, 4 profile not admissible, 1 internal.
+#include <iostream>
+
+#include "commands.hpp"
+#include "punchline/errors.hpp"
+
+int main(int argc, char** argv) {
+    using namespace punchline;
+    CLI::App app{"punchline: exact plane contact solutions by superposition of flat punches"};
+    app.require_subcommand(1);
+    const auto derive = cli::add_derive(app);
+    const auto eval = cli::add_eval(app);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        app.exit(e);
+        return 2;
+    }
+    try {
+        for (const auto& run : {derive, eval})
+            if (const int rc = run(); rc >= 0) return rc;
+        return 2;
+    } catch (const UsageError& e) {
+        std::cerr << "punchline: " << e.what() << "\n";
+        return 2;
+    } catch (const ProfileError& e) {
+        std::cerr << e.what() << "\n";
+        return 3;
+    } catch (const AdmissibilityError& e) {
+        std::cerr << "punchline: not admissible: " << e.what() << "\n";
+        return 4;
+    } catch (const std::exception& e) {
+        std::cerr << "punchline: internal error: " << e.what() << "\n";
+        return 1;
+    }
+}

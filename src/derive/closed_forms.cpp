@@ -1,0 +1,134 @@
+#include "closed_forms.hpp"
+
+#include "master_integrals.hpp"
+#include "punchline/special.hpp"
+
+namespace punchline::detail {
+
+using namespace GiNaC;
+
+namespace {
+
+using Kind = Component::Kind;
+
+int degree(const Component& c) { return static_cast<int>(c.q.nops()); }
+
+ex q_at(const Component& c, const ex& t) {
+    ex r = 0;  // Horner form: no 0^0 at t = 0
+    for (int k = degree(c); k-- > 0;) r = r * t + c.q.op(k);
+    return r;
+}
+
+// kappa = sqrt(pi) Gamma(alpha + 1/2) / (A Gamma(alpha)):  P = kappa C a^alpha  (A.5, A.6)
+ex power_kappa(const ex& alpha, const ex& A) { return sqrt(Pi) * tgamma(alpha + numeric(1, 2)) / (A * tgamma(alpha)); }
+
+// Symmetric power law on |xc| < l: P = 2 sqrt(pi) Gamma((alpha+1)/2) / (A Gamma(alpha/2)) C l^alpha  (A.11)
+ex sympower_force(const Component& c, const LocalFrame& f) {
+    const ex l = f.a / 2;
+    return 2 * sqrt(Pi) * tgamma((c.alpha + 1) / 2) / (f.A * tgamma(c.alpha / 2)) * c.C * pow(l, c.alpha);
+}
+
+}  // namespace
+
+ex native_gate(const Component& c, const ex& v) { return c.kind == Kind::piece ? v - c.b : ex(1); }
+
+ex native_force(const Component& c, const LocalFrame& f) {
+    switch (c.kind) {
+        case Kind::piece: {
+            ex P = 0;  // (1/A) int_b^a sqrt(x) z'(x) / sqrt(a - x) dx
+            for (int k = 0; k < degree(c); ++k) P += c.q.op(k) * abel_moment(k, c.b, f.a);
+            return P / f.A;
+        }
+        case Kind::power_hyp: return power_kappa(c.alpha, f.A) * c.C * pow(f.a, c.alpha);
+        case Kind::sympower_hyp: return sympower_force(c, f);
+        case Kind::flat: return c.F;
+    }
+    return 0;
+}
+
+ex native_edge_left(const Component& c, const LocalFrame& f) {
+    switch (c.kind) {
+        case Kind::piece: {
+            ex K = 0;  // (sqrt(a)/(pi A)) int_b^a z'(t) / sqrt(t (a - t)) dt
+            for (int k = 0; k < degree(c); ++k) K += c.q.op(k) * edge_moment(k, c.b, f.a);
+            return sqrt(f.a) / (Pi * f.A) * K;
+        }
+        case Kind::power_hyp: {
+            // (1/pi) int_0^a p'(s)/sqrt(s) ds; finite only for alpha > 1/2 (otherwise p ~ xi^(alpha-1))
+            if (!(is_a<numeric>(c.alpha) && ex_to<numeric>(c.alpha) > numeric(1, 2)))
+                throw AdmissibilityError(c.origin + ": the edge factor is unbounded for alpha <= 1/2 (p ~ xi^(alpha-1))");
+            return c.alpha * c.C * pow(f.a, c.alpha - numeric(1, 2)) * tgamma(c.alpha - numeric(1, 2)) /
+                   (sqrt(Pi) * f.A * tgamma(c.alpha));
+        }
+        case Kind::sympower_hyp: return 0;
+        case Kind::flat: return flat_edge(c.F, f);
+    }
+    return 0;
+}
+
+ex native_edge_right(const Component& c, const LocalFrame& f) {
+    return c.kind == Kind::flat ? flat_edge(c.F, f) : ex(0);
+}
+
+ex native_pressure(const Component& c, const LocalFrame& f) {
+    const ex& x = f.x;
+    switch (c.kind) {
+        case Kind::piece:
+            // direct form (THEORY 2): (1/(pi A)) sqrt((a-x)/x) PV int_b^a sqrt(t/(a-t)) z'(t)/(t-x) dt
+            return sqrt((f.a - x) / x) / (Pi * f.A) * cauchy_pv(c.q, c.b, f.a, x);
+        case Kind::power_hyp:  // (A.7)
+            return native_force(c, f) * 2 * c.alpha / (Pi * f.a) * sqrt((f.a - x) / x) *
+                   hyp2f1(1, 1 - c.alpha, numeric(3, 2), (f.a - x) / f.a);
+        case Kind::sympower_hyp: {  // (A.13), centred coordinate xc = x - l
+            const ex l = f.a / 2, u = 1 - pow((x - l) / l, 2);
+            return sympower_force(c, f) * c.alpha / (Pi * l) * sqrt(u) * hyp2f1(1, (2 - c.alpha) / 2, numeric(3, 2), u);
+        }
+        case Kind::flat: return flat_pressure(c.F, f);
+    }
+    return 0;
+}
+
+ex native_potential(const Component& c, const LocalFrame& f) {
+    const ex& w = f.w;
+    switch (c.kind) {
+        case Kind::piece:
+            // (-i/(2 pi A)) (sqrt(w - a)/sqrt(w)) int_b^a sqrt(t/(a-t)) z'(t)/(t-w) dt, principal roots
+            return -I / (2 * Pi * f.A) * sqrt(w - f.a) / sqrt(w) * cauchy(c.q, c.b, f.a, w);
+        case Kind::power_hyp:  // (A.8)
+            return I * native_force(c, f) / (2 * Pi * w) * hyp2f1(c.alpha, numeric(1, 2), c.alpha + 1, f.a / w);
+        case Kind::sympower_hyp: {  // (A.14)
+            const ex l = f.a / 2, wc = w - l;
+            return I * sympower_force(c, f) / (2 * Pi * wc) *
+                   hyp2f1(c.alpha / 2, numeric(1, 2), (c.alpha + 2) / 2, pow(l / wc, 2));
+        }
+        case Kind::flat: return flat_potential(c.F, f);
+    }
+    return 0;
+}
+
+std::optional<ex> native_abel(const Component& c, const LocalFrame& f) {
+    const ex& s = f.s;
+    switch (c.kind) {
+        case Kind::piece: {
+            // p'(s) = (1/A) d/ds int_b^s sqrt(x) z'(x)/sqrt(s - x) dx, integrated by parts:
+            //       = (1/(A s)) int_b^s sqrt(x) (x z')'/sqrt(s - x) dx + (1/A) q(b) b^{3/2}/(s sqrt(s - b))
+            ex p = 0;
+            for (int k = 0; k < degree(c); ++k) p += c.q.op(k) * (k + 1) * abel_moment(k, c.b, s);
+            p = p / (f.A * s);
+            const ex jump = normal(q_at(c, c.b));
+            if (!jump.is_zero()) p += jump * pow(c.b, numeric(3, 2)) / (f.A * s * sqrt(s - c.b));
+            return p;
+        }
+        case Kind::power_hyp:  // (A.5)
+            return power_kappa(c.alpha, f.A) * c.alpha * c.C * pow(s, c.alpha - 1);
+        case Kind::sympower_hyp: return std::nullopt;
+        case Kind::flat: return std::nullopt;
+    }
+    return std::nullopt;
+}
+
+ex flat_pressure(const ex& F, const LocalFrame& f) { return F / (Pi * sqrt(f.x) * sqrt(f.a - f.x)); }
+ex flat_potential(const ex& F, const LocalFrame& f) { return I * F / (2 * Pi * sqrt(f.w) * sqrt(f.w - f.a)); }
+ex flat_edge(const ex& F, const LocalFrame& f) { return F / (Pi * sqrt(f.a)); }
+
+}  // namespace punchline::detail

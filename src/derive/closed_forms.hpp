@@ -1,0 +1,30 @@
+// Closed forms of one component in its native alignment (square edge at xi = 0, smooth at xi = a),
+// before mirroring, regularisation and its coefficient. One function per field.
+#pragma once
+
+#include <optional>
+
+#include "punchline/derivation.hpp"
+
+namespace punchline::detail {
+
+struct LocalFrame {
+    const GiNaC::symbol &a, &s, &x, &w;
+    GiNaC::ex A;
+};
+
+GiNaC::ex native_gate(const Component& c, const GiNaC::ex& v);  // active where > 0
+GiNaC::ex native_force(const Component& c, const LocalFrame& f);
+GiNaC::ex native_edge_left(const Component& c, const LocalFrame& f);  // throws AdmissibilityError if unbounded
+GiNaC::ex native_edge_right(const Component& c, const LocalFrame& f);
+GiNaC::ex native_pressure(const Component& c, const LocalFrame& f);
+GiNaC::ex native_potential(const Component& c, const LocalFrame& f);
+// J10's Abel inversion p'(s) (gate s - b); nullopt where the gap moves with a (no such density).
+std::optional<GiNaC::ex> native_abel(const Component& c, const LocalFrame& f);
+
+// The flat punch with two square edges on (0, a) carrying force F (THEORY section 1).
+GiNaC::ex flat_pressure(const GiNaC::ex& F, const LocalFrame& f);
+GiNaC::ex flat_potential(const GiNaC::ex& F, const LocalFrame& f);
+GiNaC::ex flat_edge(const GiNaC::ex& F, const LocalFrame& f);
+
+}  // namespace punchline::detail

@@ -1,0 +1,174 @@
+#include "decompose.hpp"
+
+#include <sstream>
+
+#include "punchline/primitives.hpp"
+
+namespace punchline::detail {
+
+using namespace GiNaC;
+
+namespace {
+
+std::string text(const ex& e) {
+    std::ostringstream os;
+    os << e;
+    return os.str();
+}
+
+bool has_primitive(const ex& e) {
+    if (is_primitive(e)) return true;
+    for (size_t i = 0; i < e.nops(); ++i)
+        if (has_primitive(e.op(i))) return true;
+    return false;
+}
+
+class Decomposer {
+public:
+    Decomposer(const Profile& p, const std::map<std::string, numeric>& values) : p_(p) {
+        for (const ParamDecl& d : p.params) {
+            auto it = values.find(d.name);
+            param_values_[d.symbol] = it != values.end() ? it->second : d.value;
+            symbol_names_[d.symbol] = d.name;
+        }
+    }
+
+    void add(const ex& gap, const ex& coeff, bool mirrored) {
+        const ex e = expand(gap);
+        if (is_a<GiNaC::add>(e)) {
+            for (size_t i = 0; i < e.nops(); ++i) term(e.op(i), coeff, mirrored);
+        } else {
+            term(e, coeff, mirrored);
+        }
+    }
+
+    Decomposition result() { return std::move(out_); }
+
+private:
+    ProfileError error(const std::string& msg) const { return ProfileError(p_.gap_where, msg); }
+
+    void term(const ex& t, const ex& coeff, bool mirrored) {
+        ex prim;
+        ex c = 1;
+        if (is_primitive(t)) {
+            prim = t;
+        } else if (is_a<mul>(t)) {
+            for (size_t i = 0; i < t.nops(); ++i) {
+                const ex f = t.op(i);
+                if (is_primitive(f) && prim.is_zero()) prim = f;
+                else if (has_primitive(f)) throw error("gap term '" + text(t) + "' is not linear in the primitives");
+                else c *= f;
+            }
+        }
+        if (prim.is_zero()) {
+            if (has_primitive(t)) throw error("gap term '" + text(t) + "' is not linear in the primitives");
+            throw error("gap term '" + text(t) +
+                        "' contains no primitive (use hertz, rounded, power, sympower, flat, mirror)");
+        }
+        primitive(prim, coeff * c, mirrored);
+    }
+
+    // A parameter that selects the closed form (an exponent) must have a number now.
+    numeric structural(const ex& e, const std::string& what) {
+        const ex v = e.subs(param_values_);
+        if (v.has(p_.a) || !is_a<numeric>(v) || !ex_to<numeric>(v).is_real())
+            throw error(what + " must be a number or parameter (it selects the closed form), not '" + text(e) + "'");
+        for (const auto& [sym, val] : param_values_)
+            if (e.has(sym)) out_.fixed[symbol_names_[sym]] = ex_to<numeric>(val);
+        return ex_to<numeric>(v);
+    }
+
+    void positive(const ex& e, const std::string& message, bool strict = true) {
+        out_.constraints.push_back({e, strict, message});
+    }
+
+    Component base(Component::Kind k, const ex& coeff, bool mirrored, const ex& origin) {
+        Component c;
+        c.kind = k;
+        c.coeff = coeff;
+        c.mirrored = mirrored;
+        c.origin = text(origin);
+        return c;
+    }
+
+    void piece(const ex& coeff, bool mirrored, const ex& origin, const ex& b, const ex& slope) {
+        // slope: polynomial in xi for xi > b
+        Component c = base(Component::Kind::piece, coeff, mirrored, origin);
+        c.b = b;
+        const ex poly = expand(slope);
+        const int deg = poly.degree(xi_);
+        for (int k = 0; k <= deg; ++k) c.q.append(poly.coeff(xi_, k));
+        out_.components.push_back(c);
+    }
+
+    void primitive(const ex& f, const ex& coeff, bool mirrored) {
+        const std::string name = text(f);
+        if (is_ex_the_function(f, prim_mirror)) {
+            add(f.op(0), coeff, !mirrored);
+            return;
+        }
+        if (is_ex_the_function(f, prim_flat)) {
+            Component c = base(Component::Kind::flat, coeff, mirrored, f);
+            c.F = f.op(0);
+            out_.components.push_back(c);
+            return;
+        }
+        if (is_ex_the_function(f, prim_hertz)) {
+            const ex R = f.op(0);
+            positive(R, name + ": R must be > 0");
+            piece(coeff, mirrored, f, 0, xi_ / R);
+            return;
+        }
+        if (is_ex_the_function(f, prim_rounded)) {
+            const ex b = f.op(0), R = f.op(1);
+            positive(R, name + ": R must be > 0");
+            positive(b, name + ": the flat length b must be >= 0", false);
+            piece(coeff, mirrored, f, b, (xi_ - b) / R);
+            return;
+        }
+        const bool sym = is_ex_the_function(f, prim_sympower);
+        const ex alpha = f.op(0), C = f.op(1);
+        const numeric al = structural(alpha, name + ": the exponent alpha");
+        if (!al.is_positive()) throw error(name + ": the exponent alpha must be > 0, not " + text(al));
+        if (!sym) {
+            if (al.is_integer()) {
+                piece(coeff, mirrored, f, 0, al * C * pow(xi_, al - 1));
+            } else {
+                Component c = base(Component::Kind::power_hyp, coeff, mirrored, f);
+                c.alpha = al;
+                c.C = C;
+                out_.components.push_back(c);
+            }
+            return;
+        }
+        const ex u = xi_ - p_.a / 2;
+        if (al.is_integer() && al.is_even()) {
+            piece(coeff, mirrored, f, 0, al * C * pow(u, al - 1));
+        } else if (al.is_integer()) {
+            // z' = alpha C sign(u) u^(alpha-1): -alpha C u^(alpha-1) everywhere, twice that added past the centre
+            piece(coeff, mirrored, f, 0, -al * C * pow(u, al - 1));
+            piece(coeff, mirrored, f, p_.a / 2, 2 * al * C * pow(u, al - 1));
+        } else {
+            Component c = base(Component::Kind::sympower_hyp, coeff, mirrored, f);
+            c.alpha = al;
+            c.C = C;
+            out_.components.push_back(c);
+        }
+    }
+
+    const Profile& p_;
+    const symbol xi_{"xi"};
+    exmap param_values_;
+    std::map<ex, std::string, ex_is_less> symbol_names_;
+    Decomposition out_;
+};
+
+}  // namespace
+
+Decomposition decompose_gap(const Profile& p, const std::map<std::string, numeric>& values) {
+    Decomposer d(p, values);
+    d.add(p.gap, 1, false);
+    return d.result();
+}
+
+}  // namespace punchline::detail

@@ -1,0 +1,154 @@
+// Composition of component solutions (THEORY sections 4 and 5): mirroring, the flat punch that
+// imposes the edge conditions, and the fields of the whole profile as sums of gated terms.
+#include "punchline/derivation.hpp"
+
+#include "closed_forms.hpp"
+#include "decompose.hpp"
+#include "punchline/special.hpp"
+
+namespace punchline {
+
+using namespace GiNaC;
+
+const char* field_name(FieldKind k) {
+    switch (k) {
+        case FieldKind::dforce: return "dforce";
+        case FieldKind::force: return "force";
+        case FieldKind::pressure: return "pressure";
+        case FieldKind::edge_left: return "edge_left";
+        case FieldKind::edge_right: return "edge_right";
+        case FieldKind::potential: return "potential";
+        case FieldKind::dpotential: return "dpotential";
+        case FieldKind::residual: return "residual";
+    }
+    return "?";
+}
+
+ex ungated(const GatedSum& g) {
+    ex r = 0;
+    for (const GatedTerm& t : g) r += t.value;
+    return r;
+}
+
+Derivation::Derivation(const Profile& profile, const std::map<std::string, numeric>& values) : profile_(profile) {
+    register_special_functions();
+    A_ = profile_.compliance();
+    detail::Decomposition d = detail::decompose_gap(profile_, values);
+    components_ = std::move(d.components);
+    constraints_ = std::move(d.constraints);
+    constraints_.insert(constraints_.begin(), Constraint{A_, true, "the compliance A must be > 0"});
+    fixed_ = std::move(d.fixed);
+
+    // Abel's p'(s) is the contact's growth density only if the local gap stays put as a grows.
+    bool moves = profile_.unknown.has_value() || profile_.frame_x0.has(a()) ||
+                 !(profile_.left == Edge::square && profile_.right == Edge::smooth);
+    for (const Component& c : components_) {
+        moves = moves || c.mirrored || c.kind == Component::Kind::sympower_hyp || c.kind == Component::Kind::flat ||
+                c.b.has(a()) || c.q.has(a()) || c.coeff.has(a());
+    }
+    abel_ = !moves;
+}
+
+namespace {
+
+// d/dw of a potential. The coefficient lists of cauchy() never depend on w, but GiNaC's chain rule
+// still multiplies their (zero) derivative, an lst of zeros, by an abstract derivative: drop those.
+struct DropZeroListTerms : map_function {
+    ex operator()(const ex& e) override {
+        if (is_a<mul>(e))
+            for (size_t i = 0; i < e.nops(); ++i)
+                if (is_a<lst>(e.op(i))) {
+                    bool zero = true;
+                    for (const ex& c : ex_to<lst>(e.op(i))) zero = zero && c.is_zero();
+                    if (zero) return 0;
+                }
+        return e.map(*this);
+    }
+};
+
+ex d_dw(const ex& e, const symbol& w) {
+    DropZeroListTerms drop;
+    return drop(e.diff(w));
+}
+
+// One component after mirroring, regularisation and its coefficient.
+struct Placed {
+    const Component& c;
+    const detail::LocalFrame& f;
+    Edge left, right;
+
+    ex mirror_x(const ex& e) const { return c.mirrored ? e.subs(f.x == f.a - f.x) : e; }
+    // phi2(a, w) = -phi1(a, a - w)  (A.17-A.27)
+    ex mirror_w(const ex& e) const { return c.mirrored ? -e.subs(f.w == f.a - f.w) : e; }
+
+    ex kleft() const { return c.mirrored ? detail::native_edge_right(c, f) : detail::native_edge_left(c, f); }
+    ex kright() const { return c.mirrored ? detail::native_edge_left(c, f) : detail::native_edge_right(c, f); }
+
+    // Force of the flat punch with two square edges added to impose the edge conditions:
+    // it changes both edge factors by F/(pi sqrt(a)).
+    ex correction() const {
+        const ex scale = -Pi * sqrt(f.a);
+        if (right == Edge::smooth && left == Edge::square) return scale * kright();
+        if (left == Edge::smooth) return scale * kleft();  // smooth-square, and smooth-smooth (see residual)
+        // square-square: the right-smooth solution plus the flat punches written in the gap
+        return c.kind == Component::Kind::flat ? ex(0) : scale * kright();
+    }
+};
+
+}  // namespace
+
+bool Derivation::residual_vanishes_symbolically() {
+    return normal(ungated(field(FieldKind::residual))).is_zero();
+}
+
+const GatedSum& Derivation::field(FieldKind k) {
+    auto it = cache_.find(k);
+    if (it != cache_.end()) return it->second;
+    return cache_.emplace(k, derive(k)).first->second;
+}
+
+GatedSum Derivation::partial(FieldKind k, const symbol& v) {
+    GatedSum out;
+    for (const GatedTerm& t : field(k)) out.push_back({t.gate, t.value.diff(v)});
+    return out;
+}
+
+GatedSum Derivation::derive(FieldKind k) {
+    const detail::LocalFrame f{a(), s, x, w, A_};
+    GatedSum out;
+    if (k == FieldKind::dpotential) {
+        for (const GatedTerm& t : field(FieldKind::potential)) out.push_back({t.gate, d_dw(t.value, w)});
+        return out;
+    }
+    if (k == FieldKind::dforce && !abel_) {
+        // growth density dP/da at a = s (partial in the unknown, if any: the evaluator adds the rest)
+        for (const GatedTerm& t : field(FieldKind::force))
+            out.push_back({t.gate.subs(a() == s), t.value.diff(a()).subs(a() == s)});
+        return out;
+    }
+    for (const Component& c : components_) {
+        const Placed pc{c, f, profile_.left, profile_.right};
+        const ex gate = detail::native_gate(c, a());
+        ex v;
+        switch (k) {
+            case FieldKind::dforce:
+                out.push_back({detail::native_gate(c, s), c.coeff.subs(a() == s) * *detail::native_abel(c, f)});
+                continue;
+            case FieldKind::force: v = detail::native_force(c, f) + pc.correction(); break;
+            case FieldKind::edge_left: v = pc.kleft() + detail::flat_edge(pc.correction(), f); break;
+            case FieldKind::edge_right: v = pc.kright() + detail::flat_edge(pc.correction(), f); break;
+            case FieldKind::residual: v = pc.kleft() - pc.kright(); break;
+            case FieldKind::pressure:
+                v = pc.mirror_x(detail::native_pressure(c, f)) + detail::flat_pressure(pc.correction(), f);
+                break;
+            case FieldKind::potential:
+                v = pc.mirror_w(detail::native_potential(c, f)) + detail::flat_potential(pc.correction(), f);
+                break;
+            case FieldKind::dpotential: break;  // handled above
+        }
+        out.push_back({gate, c.coeff * v});
+    }
+    return out;
+}
+
+}  // namespace punchline

@@ -1,0 +1,297 @@
+// The profile language: one statement per line (see README "Profile files").
+#include <cctype>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "expression_reader.hpp"
+#include "punchline/profile.hpp"
+
+namespace punchline {
+
+using namespace GiNaC;
+
+ex Profile::compliance() const {
+    for (const LetDecl& l : lets)
+        if (l.name == "A") return l.value;
+    return find_param("A")->symbol;
+}
+
+const ParamDecl* Profile::find_param(const std::string& name) const {
+    for (const ParamDecl& p : params)
+        if (p.name == name) return &p;
+    return nullptr;
+}
+
+std::optional<numeric> parse_exact_number(const std::string& raw) {
+    std::string t = raw;
+    bool neg = false;
+    size_t i = 0;
+    if (i < t.size() && (t[i] == '+' || t[i] == '-')) neg = t[i++] == '-';
+    if (const size_t slash = t.find('/'); slash != std::string::npos) {
+        const auto num = parse_exact_number(t.substr(i, slash - i));
+        const auto den = parse_exact_number(t.substr(slash + 1));
+        if (!num || !den || den->is_zero() || !num->is_integer() || !den->is_integer()) return std::nullopt;
+        return neg ? -*num / *den : *num / *den;
+    }
+    std::string digits;
+    long frac = 0;
+    bool seen_dot = false, seen_digit = false;
+    for (; i < t.size() && (std::isdigit(static_cast<unsigned char>(t[i])) || t[i] == '.'); ++i) {
+        if (t[i] == '.') {
+            if (seen_dot) return std::nullopt;
+            seen_dot = true;
+            continue;
+        }
+        seen_digit = true;
+        digits += t[i];
+        if (seen_dot) ++frac;
+    }
+    if (!seen_digit) return std::nullopt;
+    long exponent = 0;
+    if (i < t.size() && (t[i] == 'e' || t[i] == 'E')) {
+        ++i;
+        bool eneg = false;
+        if (i < t.size() && (t[i] == '+' || t[i] == '-')) eneg = t[i++] == '-';
+        if (i >= t.size()) return std::nullopt;
+        std::string e;
+        for (; i < t.size() && std::isdigit(static_cast<unsigned char>(t[i])); ++i) e += t[i];
+        if (e.empty() || e.size() > 6) return std::nullopt;
+        exponent = std::stol(e) * (eneg ? -1 : 1);
+    }
+    if (i != t.size()) return std::nullopt;
+    const size_t nz = digits.find_first_not_of('0');
+    numeric value = nz == std::string::npos ? numeric(0) : numeric(digits.substr(nz).c_str());
+    value *= pow(numeric(10), numeric(exponent - frac));
+    return neg ? -value : value;
+}
+
+namespace {
+
+const std::set<std::string>& reserved() {
+    static const std::set<std::string> r = {
+        "a", "pi", "Pi", "I", "param", "let", "gap", "frame", "edges", "solve", "in",
+        "hertz", "rounded", "power", "sympower", "flat", "mirror", "sqrt", "exp", "log",
+        "sin", "cos", "tan", "asin", "acos", "atan", "sinh", "cosh", "tanh", "abs", "tgamma", "pow"};
+    return r;
+}
+
+// A cursor over one line, tracking the 1-based column for messages.
+class Line {
+public:
+    Line(std::string text, SourceLocation where) : text_(std::move(text)), where_(std::move(where)) {}
+
+    void skip_space() {
+        while (pos_ < text_.size() && std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
+    }
+    bool at_end() {
+        skip_space();
+        return pos_ >= text_.size();
+    }
+    SourceLocation here() const {
+        SourceLocation w = where_;
+        w.column = static_cast<int>(pos_) + 1;
+        return w;
+    }
+    ProfileError error(const std::string& msg) const { return ProfileError(here(), msg); }
+
+    std::string word() {
+        skip_space();
+        const size_t start = pos_;
+        if (pos_ < text_.size() && (std::isalpha(static_cast<unsigned char>(text_[pos_])) || text_[pos_] == '_'))
+            while (pos_ < text_.size() && (std::isalnum(static_cast<unsigned char>(text_[pos_])) || text_[pos_] == '_'))
+                ++pos_;
+        return text_.substr(start, pos_ - start);
+    }
+    std::string name(const char* what) {
+        skip_space();
+        const SourceLocation at = here();
+        const std::string w = word();
+        if (w.empty()) throw ProfileError(at, std::string("expected ") + what);
+        return w;
+    }
+    void expect(char c) {
+        skip_space();
+        if (pos_ >= text_.size() || text_[pos_] != c) throw error(std::string("expected '") + c + "'");
+        ++pos_;
+    }
+    void expect_word(const std::string& w) {
+        skip_space();
+        const SourceLocation at = here();
+        if (word() != w) throw ProfileError(at, "expected '" + w + "'");
+    }
+    // The rest of the line as an expression; returns the text and where it starts.
+    std::pair<std::string, SourceLocation> rest() {
+        skip_space();
+        const SourceLocation at = here();
+        std::string r = text_.substr(pos_);
+        pos_ = text_.size();
+        return {r, at};
+    }
+    // Text up to (not including) the first top-level occurrence of one of `stops`.
+    std::pair<std::string, SourceLocation> until(const std::string& stops) {
+        skip_space();
+        const SourceLocation at = here();
+        int depth = 0;
+        const size_t start = pos_;
+        while (pos_ < text_.size()) {
+            const char c = text_[pos_];
+            if (depth == 0 && stops.find(c) != std::string::npos) break;
+            if (c == '(') ++depth;
+            if (c == ')') --depth;
+            ++pos_;
+        }
+        return {text_.substr(start, pos_ - start), at};
+    }
+
+private:
+    std::string text_;
+    SourceLocation where_;
+    size_t pos_ = 0;
+};
+
+class ProfileParser {
+public:
+    explicit ProfileParser(const std::string& file) {
+        profile_.file = file;
+        scope_.names["a"] = profile_.a;
+        scope_.names["pi"] = Pi;
+        scope_.names["Pi"] = Pi;
+    }
+
+    void statement(Line& line) {
+        const SourceLocation start = line.here();
+        const std::string kw = line.word();
+        if (kw == "param") param(line, start);
+        else if (kw == "let") let(line, start);
+        else if (kw == "gap") gap(line, start);
+        else if (kw == "frame") frame(line);
+        else if (kw == "edges") edges(line);
+        else if (kw == "solve") solve(line, start);
+        else
+            throw ProfileError(start, kw.empty() ? "expected a statement (param, let, gap, frame, edges, solve)"
+                                                 : "unknown statement '" + kw + "'");
+        if (!line.at_end()) throw line.error("unexpected text after the statement");
+    }
+
+    Profile finish(int last_line) {
+        if (!have_gap_) throw ProfileError({profile_.file, last_line, 1}, "missing 'gap = EXPR' statement");
+        if (!scope_.names.count("A"))
+            throw ProfileError({profile_.file, last_line, 1},
+                               "missing the compliance A = 2/E*: 'param A = NUMBER' or 'let A = EXPR'");
+        return std::move(profile_);
+    }
+
+private:
+    std::string new_name(Line& line) {
+        const SourceLocation at = line.here();
+        const std::string n = line.name("a name");
+        if (reserved().count(n)) throw ProfileError(at, "'" + n + "' is reserved and cannot be redefined");
+        if (scope_.names.count(n)) throw ProfileError(at, "'" + n + "' is already defined");
+        return n;
+    }
+
+    ex expression(Line& line, bool primitives = false) {
+        auto [text, at] = line.rest();
+        detail::ExpressionScope s = scope_;
+        s.allow_primitives = primitives;
+        return detail::read_expression(text, at, s);
+    }
+
+    void param(Line& line, const SourceLocation& start) {
+        const std::string n = new_name(line);
+        line.expect('=');
+        auto [text, at] = line.rest();
+        std::string trimmed = text;
+        while (!trimmed.empty() && std::isspace(static_cast<unsigned char>(trimmed.back()))) trimmed.pop_back();
+        const auto value = parse_exact_number(trimmed);
+        if (!value) throw ProfileError(at, "expected a number for param '" + n + "'");
+        ParamDecl p{n, symbol(n), *value, start};
+        scope_.names[n] = p.symbol;
+        profile_.params.push_back(p);
+    }
+
+    void let(Line& line, const SourceLocation& start) {
+        const std::string n = new_name(line);
+        line.expect('=');
+        const ex v = expression(line);
+        scope_.names[n] = v;
+        profile_.lets.push_back({n, v, start});
+    }
+
+    void gap(Line& line, const SourceLocation& start) {
+        if (have_gap_) throw ProfileError(start, "'gap' is given twice");
+        line.expect('=');
+        line.skip_space();
+        profile_.gap_where = line.here();  // decomposition errors point at the expression
+        profile_.gap = expression(line, true);
+        have_gap_ = true;
+    }
+
+    void frame(Line& line) {
+        line.expect_word("x0");
+        line.expect('=');
+        profile_.frame_x0 = expression(line);
+    }
+
+    Edge edge(Line& line) {
+        const SourceLocation at = line.here();
+        const std::string w = line.word();
+        if (w == "square") return Edge::square;
+        if (w == "smooth") return Edge::smooth;
+        throw ProfileError(at, "expected 'square' or 'smooth'");
+    }
+
+    void edges(Line& line) {
+        profile_.left = edge(line);
+        profile_.right = edge(line);
+    }
+
+    void solve(Line& line, const SourceLocation& start) {
+        if (profile_.unknown) throw ProfileError(start, "only one 'solve' unknown is supported");
+        const std::string n = new_name(line);
+        line.expect_word("in");
+        line.expect('(');
+        UnknownDecl u{n, symbol(n), 0, 0, start};
+        auto [lo_text, lo_at] = line.until(",");
+        line.expect(',');
+        auto [hi_text, hi_at] = line.until(")");
+        line.expect(')');
+        u.lo = detail::read_expression(lo_text, lo_at, scope_);
+        u.hi = detail::read_expression(hi_text, hi_at, scope_);
+        scope_.names[n] = u.symbol;
+        profile_.unknown = u;
+    }
+
+    Profile profile_;
+    detail::ExpressionScope scope_;
+    bool have_gap_ = false;
+};
+
+}  // namespace
+
+Profile parse_profile(const std::string& text, const std::string& file) {
+    ProfileParser parser(file);
+    std::istringstream in(text);
+    std::string raw;
+    int number = 0;
+    while (std::getline(in, raw)) {
+        ++number;
+        if (!raw.empty() && raw.back() == '\r') raw.pop_back();
+        const std::string code = raw.substr(0, raw.find('#'));
+        Line line(code, {file, number, 1});
+        if (line.at_end()) continue;
+        parser.statement(line);
+    }
+    return parser.finish(number + 1);
+}
+
+Profile load_profile(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw UsageError("cannot open profile '" + path + "'");
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    return parse_profile(ss.str(), path);
+}
+
+}  // namespace punchline

@@ -1,0 +1,41 @@
+#include "punchline/number_format.hpp"
+
+#include <cln/cln.h>
+
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace punchline {
+
+using namespace GiNaC;
+
+std::string format_number(const numeric& v, int digits) {
+    if (!v.is_real()) throw std::invalid_argument("format_number: complex value");
+    if (v.is_zero()) return "0." + std::string(static_cast<size_t>(digits - 1), '0') + "e+00";
+    // Work on the exact rational value of the (float or rational) number, so rounding is exact.
+    const cln::cl_RA x = cln::rational(cln::the<cln::cl_R>(v.to_cl_N()));
+    const cln::cl_RA ax = cln::abs(x);
+    // decimal exponent e with 10^e <= |x| < 10^(e+1)
+    long e = static_cast<long>(std::floor(std::log10(cln::double_approx(ax))));
+    auto p10 = [](long k) { return cln::expt(cln::cl_RA(10), k); };
+    if (ax < p10(e)) --e;
+    if (ax >= p10(e + 1)) ++e;
+    // mantissa = round(|x| * 10^(digits-1-e)), half away from zero
+    cln::cl_I m = cln::floor1(ax * p10(digits - 1 - e) + cln::cl_RA(1) / 2);
+    if (m >= cln::expt_pos(cln::cl_I(10), digits)) {
+        m = cln::floor1(m / cln::cl_I(10) + cln::cl_RA(1) / 2);
+        ++e;
+    }
+    std::ostringstream ms;
+    ms << m;
+    const std::string d = ms.str();
+    std::string out = cln::minusp(x) ? "-" : "";
+    out += d.substr(0, 1);
+    if (digits > 1) out += "." + d.substr(1);
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "e%c%02ld", e < 0 ? '-' : '+', e < 0 ? -e : e);
+    return out + buf;
+}
+
+}  // namespace punchline

@@ -1,0 +1,15 @@
+test_support = static_library('test_support', files('support/quadrature.cpp', 'support/doctest_main.cpp'),
+  include_directories : [inc, include_directories('.')],
+  dependencies : [punchline_dep, gsl])
+
+unit_tests = {
+  'special' : files('special/test_hyp2f1.cpp', 'special/test_cauchy.cpp'),
+}
+
+foreach name, sources : unit_tests
+  exe = executable('test_' + name, sources,
+    include_directories : include_directories('.'),
+    link_with : test_support,
+    dependencies : [punchline_dep, gsl])
+  test(name, exe, timeout : 600)
+endforeach

@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Installs everything punchline needs to build and test, from Debian packages only.
+# Idempotent: apt-get skips what is already installed.
+set -euo pipefail
+
+packages=(
+  g++ meson ninja-build pkg-config       # toolchain and build system
+  libginac-dev libcln-dev                # symbolic derivation, arbitrary precision
+  libflint-dev libflint-arb-dev          # Arb: complex 2F1 at any precision
+  libgsl-dev                             # quadrature and root finding (tests, numeric checks)
+  libeigen3-dev                          # arrays for grid evaluation
+  doctest-dev                            # unit tests
+  libcli11-dev                           # command-line parsing
+  python3                                # meson itself, CLI tests
+)
+
+if [ "$(id -u)" -eq 0 ]; then sudo=""; else sudo="sudo"; fi
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ "${#missing[@]}" -gt 0 ]; then
+  $sudo apt-get update
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y --no-install-recommends "${missing[@]}"
+fi
