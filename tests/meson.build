@@ -4,11 +4,15 @@ test_support = static_library('test_support', files('support/quadrature.cpp', 's
 
 unit_tests = {
   'special' : files('special/test_hyp2f1.cpp', 'special/test_cauchy.cpp'),
+  'derive_edge_aligned' : files('derive/test_edge_aligned.cpp'),
 }
+
+source_dir_arg = '-DPUNCHLINE_SOURCE_DIR="' + meson.project_source_root() + '"'
 
 foreach name, sources : unit_tests
   exe = executable('test_' + name, sources,
     include_directories : include_directories('.'),
+    cpp_args : [source_dir_arg],
     link_with : test_support,
     dependencies : [punchline_dep, gsl])
   test(name, exe, timeout : 600)

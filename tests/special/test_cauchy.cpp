@@ -35,7 +35,7 @@ lst coeffs(const Case& c) {
 
 // int_b^a sqrt(t/(a-t)) q(t) / (t - zeta)^n dt, weight (a - t)^(-1/2) handled by QAWS
 cd defining(const Case& c, cd zeta, int n) {
-    return test::integrate_weighted([&](double t) { return std::sqrt(t) * qpoly(c, t) / std::pow(cd(t) - zeta, n); },
+    return test::integrate_weighted_complex([&](double t) { return std::sqrt(t) * qpoly(c, t) / std::pow(cd(t) - zeta, n); },
                                     c.b, c.a, 0, -0.5, 1e-13);
 }
 

@@ -16,7 +16,7 @@ double integrate(const Real& f, double lo, double hi, double rel = 1e-13);
 double integrate_weighted(const Real& f, double lo, double hi, double alpha, double beta, double rel = 1e-13);
 // PV int_lo^hi f(t) / (t - c) dt (QAWC)
 double principal_value(const Real& f, double lo, double hi, double c, double rel = 1e-13);
-std::complex<double> integrate_weighted(const Complex& f, double lo, double hi, double alpha, double beta,
+std::complex<double> integrate_weighted_complex(const Complex& f, double lo, double hi, double alpha, double beta,
                                         double rel = 1e-13);
 
 // relative difference, with `floor` guarding against division by ~0
