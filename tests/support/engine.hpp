@@ -15,10 +15,34 @@ struct Engine {
     std::unique_ptr<punchline::Derivation> derivation;
     std::unique_ptr<punchline::ExactBackend> exact;
 
-    Engine(const std::string& text, const punchline::ValueMap& values = {}, int digits = 25)
-        : profile(punchline::parse_profile(text, "test.prof")) {
+    punchline::ValueMap values;
+
+    Engine(const std::string& text, const punchline::ValueMap& values_ = {}, int digits = 25)
+        : profile(punchline::parse_profile(text, "test.prof")), values(values_) {
         derivation = std::make_unique<punchline::Derivation>(profile, values);
         exact = std::make_unique<punchline::ExactBackend>(*derivation, values, digits);
+    }
+
+    // A field's gated sum evaluated directly in the local frame at var = value (no checks, any
+    // point: e.g. a potential in the upper half plane, where the backend refuses to go).
+    std::complex<double> raw(punchline::FieldKind k, const GiNaC::symbol& var, const GiNaC::numeric& value) {
+        GiNaC::exmap m;
+        for (const auto& p : profile.params) {
+            auto it = values.find(p.name);
+            m[p.symbol] = it != values.end() ? it->second : p.value;
+        }
+        m[profile.a] = values.at("a");
+        m[var] = value;
+        std::complex<double> total = 0;
+        for (const auto& t : derivation->field(k)) {
+            const GiNaC::ex g = t.gate.subs(m).evalf();
+            if (!GiNaC::ex_to<GiNaC::numeric>(g).is_positive()) continue;
+            total += c(GiNaC::ex_to<GiNaC::numeric>(t.value.subs(m).evalf()));
+        }
+        return total;
+    }
+    static GiNaC::numeric num(std::complex<double> w) {
+        return GiNaC::numeric(w.real()) + GiNaC::ex_to<GiNaC::numeric>(GiNaC::I) * GiNaC::numeric(w.imag());
     }
 
     double dforce(double s) { return exact->dforce(GiNaC::numeric(s)).to_double(); }
