@@ -173,7 +173,7 @@ ex read_expression(const std::string& text, const SourceLocation& where, const E
                         if (call->arity.max != call->arity.min) want += " or " + std::to_string(call->arity.max);
                         throw fail(static_cast<size_t>(call->column),
                                    "function '" + call->name + "' takes " + want + " argument" +
-                                       (call->arity.max == 1 ? "" : "s") + ", not " + std::to_string(args));
+                                       (call->arity.max == 1 && call->arity.min == 1 ? "" : "s") + ", not " + std::to_string(args));
                     }
                 } else if (expect_operand) {
                     throw fail(i, "expected an operand before ')'");

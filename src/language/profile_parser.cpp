@@ -184,6 +184,7 @@ public:
 
 private:
     std::string new_name(Line& line) {
+        line.skip_space();
         const SourceLocation at = line.here();
         const std::string n = line.name("a name");
         if (reserved().count(n)) throw ProfileError(at, "'" + n + "' is reserved and cannot be redefined");
@@ -235,6 +236,7 @@ private:
     }
 
     Edge edge(Line& line) {
+        line.skip_space();
         const SourceLocation at = line.here();
         const std::string w = line.word();
         if (w == "square") return Edge::square;
