@@ -19,3 +19,6 @@ foreach name, sources : unit_tests
     dependencies : [punchline_dep, gsl])
   test(name, exe, timeout : 600)
 endforeach
+
+python3 = find_program('python3')
+test('cli', python3, args : [files('cli/test_cli.py'), punchline_exe, meson.project_source_root()], timeout : 600)

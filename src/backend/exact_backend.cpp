@@ -11,19 +11,17 @@ using namespace GiNaC;
 
 namespace {
 
+// A short, readable form of a value for messages (the exact value is in the output, not here).
 std::string show(const numeric& v) {
-    std::ostringstream os;
     const numeric r = v.is_real() ? v : v.real();
-    os << ex(r).evalf();
-    std::string s = os.str();
-    // a short, readable form for messages
-    if (s.size() > 14) {
-        std::ostringstream o2;
-        o2.precision(6);
-        o2 << r.to_double();
-        s = o2.str();
+    std::ostringstream os;
+    if (r.is_integer()) {
+        os << r;
+    } else {
+        os.precision(6);
+        os << r.to_double();
     }
-    return s;
+    return os.str();
 }
 
 constexpr int guard_digits = 15;

@@ -1,0 +1,154 @@
+#!/usr/bin/env python3
+"""The punchline command line: the interface checks of the engine-core issue.
+
+Run by meson: test_cli.py PUNCHLINE_EXE SOURCE_DIR. Prints 'N passed, N failed' and exits non-zero
+on any failure.
+"""
+import os
+import re
+import subprocess
+import sys
+import tempfile
+
+exe, src = sys.argv[1], sys.argv[2]
+prof = lambda name: os.path.join(src, "profiles", name)
+passed = failed = 0
+
+
+def run(*args):
+    p = subprocess.run([exe, *args], capture_output=True, text=True, timeout=600)
+    return p.returncode, p.stdout, p.stderr
+
+
+def check(name, cond, detail=""):
+    global passed, failed
+    if cond:
+        passed += 1
+    else:
+        failed += 1
+        print(f"FAIL {name} {detail}")
+
+
+def sig_digits(cell):
+    mant = cell.split("e")[0].lstrip("-").replace(".", "").lstrip("0")
+    return len(mant)
+
+
+def csv(out):
+    rows = [line.split(",") for line in out.strip().splitlines()]
+    return rows[0], rows[1:]
+
+
+# derive prints every quantity
+rc, out, err = run("derive", prof("flat_rounded.prof"))
+check("derive rc", rc == 0, err)
+for title in ["p'(s)", "P(a):", "p(a,x)", "K0(a)", "Ka(a)", "phi(a,w):", "phi'(a,w):", "vanishes identically"]:
+    check("derive shows " + title, title in out)
+
+# the acceptance command of the issue
+rc, out, err = run("eval", prof("flat_rounded.prof"), "--set", "a=12.4", "--field", "pressure",
+                   "--at", "0.5,3,6", "--backend", "exact", "--digits", "40")
+head, rows = csv(out)
+check("pressure rc", rc == 0, err)
+check("pressure header", head == ["x", "pressure"], str(head))
+check("pressure rows", [r[0] for r in rows] == ["0.5", "3", "6"], str(rows))
+check("40 digits", all(sig_digits(r[1]) == 40 for r in rows), str(rows))
+
+# default precision: at least 17 significant digits; the paper's forces
+rc, out, err = run("eval", prof("flat_rounded.prof"), "--field", "force", "--at", "10.8,11.6,12.4")
+head, rows = csv(out)
+check("force header", head == ["a", "force"])
+check("force digits", all(sig_digits(r[1]) >= 17 for r in rows), str(rows))
+want = [9.13305783679221, 26.5074382580304, 49.9061136779996]
+check("paper forces", all(abs(float(r[1]) / w - 1) < 1e-13 for r, w in zip(rows, want)), str(rows))
+
+# --at= with negative numbers, point lists
+rc, out, err = run("eval", prof("flat_rounded.prof"), "--set", "a=12.4", "--field", "pressure", "--at=-1.5,0,0.7")
+head, rows = csv(out)
+check("--at=negative", rc == 0 and [r[0] for r in rows] == ["-1.5", "0", "0.7"], out + err)
+check("symmetric pressure", rc == 0 and rows[0][1][:12] == run("eval", prof("flat_rounded.prof"), "--set", "a=12.4",
+                                                              "--field", "pressure", "--at", "1.5")[1].splitlines()[1].split(",")[1][:12])
+rc, out, err = run("eval", prof("flat_rounded.prof"), "--set", "a=12.4", "--field", "potential", "--at=-0.4:-1.1,2:-0.5")
+head, rows = csv(out)
+check("potential columns", rc == 0 and head == ["x", "z", "re_phi", "im_phi"] and rows[0][:2] == ["-0.4", "-1.1"], out + err)
+rc, out, err = run("eval", prof("rounded.prof"), "--set", "a=2", "--field", "dpotential", "--at=3:-1")
+check("dpotential columns", rc == 0 and csv(out)[0] == ["x", "z", "re_dphi", "im_dphi"], out + err)
+rc, out, err = run("eval", prof("rounded.prof"), "--field", "edge", "--at", "2")
+head, rows = csv(out)
+check("edge", rc == 0 and head == ["a", "k_left", "k_right"] and abs(float(rows[0][1]) / 0.1513192105941069678753 - 1) < 1e-18,
+      out + err)
+rc, out, err = run("eval", prof("rounded.prof"), "--field", "dforce", "--at", "1,1.5")
+head, rows = csv(out)
+check("dforce", rc == 0 and head == ["s", "dforce"] and float(rows[0][1]) == 0.0 and float(rows[1][1]) > 0, out + err)
+rc, out, err = run("eval", prof("rounded.prof"), "--set", "a=2", "--field", "pressure", "--at", "0,0.3")
+rows = csv(out)[1]
+check("square edge is inf", rows[0][1] == "inf" and abs(float(rows[1][1]) / 0.305410547172963 - 1) < 1e-14, out)
+
+# every shipped profile derives and evaluates
+for name in ["hertz_edge.prof", "rounded.prof", "rounded_wedge.prof", "power.prof", "sympower.prof",
+             "flat_rounded.prof", "flat_rounded_asym.prof"]:
+    rc, out, err = run("derive", prof(name))
+    check("derive " + name, rc == 0, err)
+    rc, out, err = run("eval", prof(name), "--set", "a=12", "--field", "pressure", "--at", "0.1")
+    check("eval " + name, rc == 0, err)
+
+# usage errors: exit 2, message, no output
+rc, out, err = run("eval", prof("rounded.prof"), "--set", "R2=3", "--field", "force", "--at", "1")
+check("unknown --set", rc == 2 and out == "" and
+      err.strip() == f"punchline: bad --set 'R2=3': {prof('rounded.prof')} has no parameter 'R2'", err)
+rc, out, err = run("eval", prof("rounded.prof"), "--set", "R", "--field", "force", "--at", "1")
+check("bad --set", rc == 2 and err.strip() == "punchline: bad --set 'R': expected NAME=VALUE", err)
+rc, out, err = run("eval", prof("rounded.prof"), "--set", "R=x", "--field", "force", "--at", "1")
+check("bad --set value", rc == 2 and err.strip() == "punchline: bad --set 'R=x': 'x' is not a number", err)
+rc, out, err = run("eval", prof("rounded.prof"), "--field", "stress", "--at", "1")
+check("unknown field", rc == 2 and "unknown --field 'stress'" in err, err)
+rc, out, err = run("eval", prof("rounded.prof"), "--field", "force")
+check("missing --at", rc == 2, err)
+rc, out, err = run("eval", prof("rounded.prof"), "--field", "pressure", "--at", "1")
+check("pressure needs a", rc == 2 and "--set a=VALUE" in err, err)
+rc, out, err = run("eval", prof("rounded.prof"), "--set", "a=2", "--field", "potential", "--at", "1:0.5")
+check("potential z < 0", rc == 2 and "z must be < 0" in err, err)
+rc, out, err = run("frobnicate")
+check("unknown subcommand", rc == 2, err)
+for sub in ["derive", "eval"]:
+    rc, out, err = run(sub, "--help")
+    check(sub + " --help", rc == 0 and "--set" in out, out + err)
+rc, out, err = run("--help")
+check("--help", rc == 0 and "derive" in out and "eval" in out)
+
+with tempfile.TemporaryDirectory() as tmp:
+    def write(text):
+        path = os.path.join(tmp, "p.prof")
+        with open(path, "w") as f:
+            f.write(text)
+        return path
+
+    # profile errors: exit 3, FILE:LINE:COL
+    p = write("param A = 1\nparam R = 2\ngap = hertz(R) + wobble(R)\n")
+    rc, out, err = run("eval", p, "--field", "force", "--at", "1")
+    check("profile error", rc == 3 and out == "" and err.strip() == f"{p}:3:18: unknown function 'wobble'", err)
+    rc, out, err = run("derive", p)
+    check("profile error in derive", rc == 3 and out == "", err)
+    rc, out, err = run("eval", os.path.join(tmp, "missing.prof"), "--field", "force", "--at", "1")
+    check("missing file", rc == 2 and "cannot open profile" in err, err)
+
+    # not admissible: exit 4, no output
+    p = write("param A = 0.7\nparam R = 3\ngap = mirror(hertz(R))\n")
+    rc, out, err = run("eval", p, "--field", "force", "--at", "1,2")
+    check("negative p'(s)", rc == 4 and out == "" and re.search(r"p'\(s\) = -[0-9.e-]+ < 0 at s = ", err), err)
+    p = write("param A = 0.7\nparam R = -3\ngap = hertz(R)\n")
+    rc, out, err = run("eval", p, "--field", "force", "--at", "1")
+    check("non-physical parameter", rc == 4 and "hertz(R): R must be > 0 (it is -3)" in err, err)
+    p = write("param A = 0.7\nparam R = 3\nedges smooth smooth\ngap = hertz(R)\n")
+    rc, out, err = run("eval", p, "--field", "force", "--at", "1")
+    check("smooth smooth impossible", rc == 4 and "'edges smooth smooth' cannot hold at a = 1" in err, err)
+    rc, out, err = run("eval", prof("flat_rounded_asym.prof"), "--set", "R2=-1", "--field", "force", "--at", "12")
+    check("asym non-physical", rc == 4, err)
+    rc, out, err = run("eval", prof("flat_rounded_asym.prof"), "--field", "force", "--at", "9")
+    check("empty solve interval", rc == 4 and "empty solve interval for 'b1'" in err, err)
+    p = write("param A = 0.7\nparam R = 3\nsolve u in (0.1, 0.2)\nedges smooth smooth\ngap = rounded(u, R) + mirror(rounded(1, R))\n")
+    rc, out, err = run("eval", p, "--field", "force", "--at", "2")
+    check("no root", rc == 4 and "no root of the limit condition K_left = K_right for 'u' in (0.1, 0.2)" in err, err)
+
+print(f"{passed} passed, {failed} failed")
+sys.exit(1 if failed else 0)
