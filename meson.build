@@ -26,6 +26,7 @@ libpunchline_sources = files(
   'src/special/arb_bridge.cpp',
   'src/special/hyp2f1.cpp',
   'src/special/cauchy.cpp',
+  'src/special/gamma.cpp',
   'src/language/primitives.cpp',
   'src/language/expression_reader.cpp',
   'src/language/profile_parser.cpp',

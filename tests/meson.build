@@ -6,7 +6,9 @@ unit_tests = {
   'special' : files('special/test_hyp2f1.cpp', 'special/test_cauchy.cpp'),
   'derive_edge_aligned' : files('derive/test_edge_aligned.cpp'),
   'derive_composition' : files('derive/test_composition.cpp'),
+  'derive_power_appendix' : files('derive/test_power_appendix.cpp'),
   'language' : files('language/test_profile_parser.cpp'),
+  'backend_exact' : files('backend/test_exact_precision.cpp'),
 }
 
 source_dir_arg = '-DPUNCHLINE_SOURCE_DIR="' + meson.project_source_root() + '"'

@@ -4,6 +4,7 @@
 
 #include <ginac/ginac.h>
 
+#include <functional>
 #include <map>
 #include <string>
 #include <utility>
@@ -41,6 +42,11 @@ public:
     int digits() const { return digits_; }
 
 private:
+    GiNaC::numeric converged(const std::function<GiNaC::numeric()>& f);
+    GiNaC::numeric dforce_once(const GiNaC::numeric& s);
+    GiNaC::numeric force_once(const GiNaC::numeric& a);
+    std::pair<GiNaC::numeric, GiNaC::numeric> edge_factors_once(const GiNaC::numeric& a);
+    GiNaC::numeric pressure_once(const GiNaC::numeric& x);
     GiNaC::exmap at(const GiNaC::numeric& a);
     bool solvable(const GiNaC::numeric& a);  // the solve interval is not empty at a  // parameter values, a, and the unknown at a
     GiNaC::numeric sum(const GatedSum& g, const GiNaC::exmap& m, GiNaC::numeric* magnitude = nullptr);
@@ -53,7 +59,7 @@ private:
     GiNaC::exmap params_;
     std::optional<GiNaC::numeric> a_;
     int digits_;
-    std::map<GiNaC::numeric, GiNaC::numeric, std::less<>> roots_;
+    std::map<std::pair<GiNaC::numeric, long>, GiNaC::numeric, std::less<>> roots_;  // by (a, Digits)
 };
 
 }  // namespace punchline

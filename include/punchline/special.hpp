@@ -31,3 +31,14 @@ std::vector<GiNaC::numeric> wallis_tail(int mmax, const GiNaC::numeric& b, const
 void register_special_functions();
 
 }  // namespace punchline
+
+namespace punchline {
+
+// Gamma function of a real or complex number at the current Digits, with Arb (GiNaC's own
+// tgamma evalf covers only a limited precision).
+GiNaC::numeric gamma_arb(const GiNaC::numeric& z);
+
+// evalf() that evaluates tgamma(number) with gamma_arb first.
+GiNaC::ex evalf_special(const GiNaC::ex& e);
+
+}  // namespace punchline

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "punchline/errors.hpp"
+#include "punchline/special.hpp"
 
 namespace punchline {
 
@@ -47,7 +48,7 @@ const numeric& ExactBackend::contact_length() const {
 numeric ExactBackend::evaluate(const ex& e, const exmap& m, const char* what) {
     const ex exact = e.subs(m);
     if (is_a<numeric>(exact)) return ex_to<numeric>(exact);  // rational inputs stay exact (edges compare exactly)
-    const ex v = exact.evalf();
+    const ex v = evalf_special(exact);
     if (!is_a<numeric>(v)) {
         std::ostringstream os;
         os << "cannot evaluate " << what << ": no value for the symbols in " << v;
@@ -71,7 +72,7 @@ numeric ExactBackend::sum(const GatedSum& g, const exmap& m, numeric* magnitude)
 
 void ExactBackend::check_constraints(const exmap& m) {
     for (const Constraint& c : d_.constraints()) {
-        const ex v = c.value.subs(m).evalf();
+        const ex v = evalf_special(c.value.subs(m));
         if (!is_a<numeric>(v)) continue;  // depends on something not fixed yet (checked later)
         const numeric n = ex_to<numeric>(v);
         const bool ok = n.is_real() && (c.strict ? n.is_positive() : !n.is_negative());
@@ -83,7 +84,8 @@ numeric ExactBackend::frame_x0(const numeric& a) { return evaluate(d_.profile().
 
 numeric ExactBackend::unknown(const numeric& a) {
     const UnknownDecl& u = *d_.profile().unknown;
-    if (auto it = roots_.find(a); it != roots_.end()) return it->second;
+    const auto key = std::make_pair(a, static_cast<long>(Digits));
+    if (auto it = roots_.find(key); it != roots_.end()) return it->second;
     exmap m = params_;
     m[d_.a()] = a;
     check_constraints(m);
@@ -109,8 +111,8 @@ numeric ExactBackend::unknown(const numeric& a) {
         }
     };
     numeric flo = safe(lo, hi), fhi = safe(hi, lo);
-    if (flo.is_zero()) return roots_[a] = lo;
-    if (fhi.is_zero()) return roots_[a] = hi;
+    if (flo.is_zero()) return roots_[key] = lo;
+    if (fhi.is_zero()) return roots_[key] = hi;
     if ((flo > 0) == (fhi > 0))
         throw AdmissibilityError("no root of the limit condition K_left = K_right " + where() +
                                  ": it is " + show(flo) + " and " + show(fhi) + " at the ends");
@@ -135,7 +137,7 @@ numeric ExactBackend::unknown(const numeric& a) {
             side = +1;
         }
     }
-    return roots_[a] = x;
+    return roots_[key] = x;
 }
 
 bool ExactBackend::solvable(const numeric& a) {
@@ -166,7 +168,7 @@ void ExactBackend::check_limit_conditions(const exmap& m, const numeric& a) {
                                  "); add a 'solve' unknown that makes them equal");
 }
 
-numeric ExactBackend::dforce(const numeric& s) {
+numeric ExactBackend::dforce_once(const numeric& s) {
     if (!s.is_real() || !s.is_positive()) throw UsageError("dforce: s must be > 0");
     exmap m = at(s);
     m[d_.s] = s;
@@ -188,14 +190,14 @@ numeric ExactBackend::dforce(const numeric& s) {
     return v;
 }
 
-numeric ExactBackend::force(const numeric& a) {
+numeric ExactBackend::force_once(const numeric& a) {
     if (!a.is_real() || !a.is_positive()) throw UsageError("force: a must be > 0");
     const exmap m = at(a);
     check_limit_conditions(m, a);
     return sum(d_.field(FieldKind::force), m).real();
 }
 
-std::pair<numeric, numeric> ExactBackend::edge_factors(const numeric& a) {
+std::pair<numeric, numeric> ExactBackend::edge_factors_once(const numeric& a) {
     if (!a.is_real() || !a.is_positive()) throw UsageError("edge: a must be > 0");
     const exmap m = at(a);
     check_limit_conditions(m, a);
@@ -209,7 +211,7 @@ std::pair<numeric, numeric> ExactBackend::edge_factors(const numeric& a) {
     return {factor(FieldKind::edge_left), factor(FieldKind::edge_right)};
 }
 
-numeric ExactBackend::pressure(const numeric& xp) {
+numeric ExactBackend::pressure_once(const numeric& xp) {
     const numeric& a = contact_length();
     exmap m = at(a);
     check_limit_conditions(m, a);
@@ -252,8 +254,52 @@ numeric ExactBackend::potential_field(FieldKind k, const numeric& x, const numer
     return sum(d_.field(k), m);
 }
 
-numeric ExactBackend::potential(const numeric& x, const numeric& z) { return potential_field(FieldKind::potential, x, z); }
-numeric ExactBackend::dpotential(const numeric& x, const numeric& z) { return potential_field(FieldKind::dpotential, x, z); }
+// The closed forms cancel at some extremes (b -> a: O(1) terms for an O((a-b)^{5/2}) force), so a
+// value is accepted only when raising the working precision by 20, 40, ... digits no longer
+// changes it in the digits that are printed.
+numeric ExactBackend::converged(const std::function<numeric()>& f) {
+    const long base = Digits;
+    numeric previous = f();
+    for (long extra = 20; extra <= 1280; extra *= 2) {
+        Digits = base + extra;
+        numeric next;
+        try {
+            next = f();
+        } catch (...) {
+            Digits = base;
+            throw;
+        }
+        const numeric diff = abs(next - previous);
+        if (diff.is_zero() || diff <= abs(next) * ipow10(-(std::max(digits_, 17) + 2))) {
+            Digits = base;
+            return next;
+        }
+        previous = next;
+    }
+    Digits = base;
+    // No stable digits even at 1280 extra: the value is zero up to cancellation noise.
+    if (abs(previous) <= ipow10(-static_cast<int>(base) - 1000)) return 0;
+    throw std::runtime_error("exact backend: no convergence with increasing precision");
+}
+
+numeric ExactBackend::dforce(const numeric& s) {
+    return converged([&] { return dforce_once(s); });
+}
+numeric ExactBackend::force(const numeric& a) {
+    return converged([&] { return force_once(a); });
+}
+std::pair<numeric, numeric> ExactBackend::edge_factors(const numeric& a) {
+    return {converged([&] { return edge_factors_once(a).first; }), converged([&] { return edge_factors_once(a).second; })};
+}
+numeric ExactBackend::pressure(const numeric& x) {
+    return converged([&] { return pressure_once(x); });
+}
+numeric ExactBackend::potential(const numeric& x, const numeric& z) {
+    return converged([&] { return potential_field(FieldKind::potential, x, z); });
+}
+numeric ExactBackend::dpotential(const numeric& x, const numeric& z) {
+    return converged([&] { return potential_field(FieldKind::dpotential, x, z); });
+}
 
 void ExactBackend::check_admissible(const numeric& a, int samples) {
     const exmap m = at(a);
