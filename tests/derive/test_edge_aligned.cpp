@@ -157,6 +157,11 @@ TEST_CASE("potential and its derivative of edge-aligned profiles against the sup
             CAPTURE(w);
             CHECK(rel_diff(e.phi(w), phi_q(w, 0)) < 1e-10);
             CHECK(rel_diff(e.dphi(w), phi_q(w, 1)) < 1e-9);
+            // the other side of the cut [0, a] (and of each root's cut): the closed form is the one
+            // analytic function of C \ [0, a] there too (mirrored profiles evaluate it there)
+            const cd up = std::conj(w);
+            CHECK(rel_diff(e.raw(punchline::FieldKind::potential, e.derivation->w, test::Engine::num(up)), phi_q(up, 0)) < 1e-10);
+            CHECK(rel_diff(e.raw(punchline::FieldKind::dpotential, e.derivation->w, test::Engine::num(up)), phi_q(up, 1)) < 1e-9);
         }
     }
 }
