@@ -35,6 +35,9 @@ libpunchline_sources = files(
   'src/derive/decompose.cpp',
   'src/derive/derivation.cpp',
   'src/backend/exact_backend.cpp',
+  'src/mechanics/tanh_sinh.cpp',
+  'src/mechanics/stresses.cpp',
+  'src/mechanics/exact_mechanics.cpp',
   'src/output/number_format.cpp',
 )
 

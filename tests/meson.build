@@ -9,6 +9,7 @@ unit_tests = {
   'derive_power_appendix' : files('derive/test_power_appendix.cpp'),
   'language' : files('language/test_profile_parser.cpp'),
   'backend_exact' : files('backend/test_exact_precision.cpp'),
+  'mechanics' : files('mechanics/test_mechanics.cpp'),
 }
 
 source_dir_arg = '-DPUNCHLINE_SOURCE_DIR="' + meson.project_source_root() + '"'

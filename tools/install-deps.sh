@@ -11,6 +11,8 @@ packages=(
   libeigen3-dev                          # arrays for grid evaluation
   doctest-dev                            # unit tests
   libcli11-dev                           # command-line parsing
+  libtomlplusplus-dev                    # scene files (TOML)
+  nlohmann-json3-dev                     # manifests (JSON)
   python3                                # meson itself, CLI tests
 )
 

@@ -34,6 +34,7 @@ enum class FieldKind {
     potential,   // phi(a, w)
     dpotential,  // d phi / dw
     residual,    // K_left - K_right before regularisation: must vanish for 'edges smooth smooth'
+    gap,         // z(x), the profile itself (up to a constant), for displacements and separation
 };
 const char* field_name(FieldKind k);
 

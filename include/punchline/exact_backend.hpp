@@ -8,6 +8,7 @@
 #include <map>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "punchline/derivation.hpp"
 
@@ -26,8 +27,33 @@ public:
     GiNaC::numeric force(const GiNaC::numeric& a);
     std::pair<GiNaC::numeric, GiNaC::numeric> edge_factors(const GiNaC::numeric& a);
     GiNaC::numeric pressure(const GiNaC::numeric& x);                            // 0 outside the contact
-    GiNaC::numeric potential(const GiNaC::numeric& x, const GiNaC::numeric& z);  // complex
+    GiNaC::numeric potential(const GiNaC::numeric& x, const GiNaC::numeric& z);  // complex, z < 0
     GiNaC::numeric dpotential(const GiNaC::numeric& x, const GiNaC::numeric& z);
+
+    // The same at an explicit contact length; potentials at any complex w (punch frame) off the
+    // contact segment, including the upper half plane and the real axis outside the contact.
+    GiNaC::numeric pressure_at(const GiNaC::numeric& a, const GiNaC::numeric& x);
+    GiNaC::numeric potential_at(const GiNaC::numeric& a, const GiNaC::numeric& w);
+    GiNaC::numeric dpotential_at(const GiNaC::numeric& a, const GiNaC::numeric& w);
+    // The profile z(x) at contact length a, in the punch frame, up to a constant (any x).
+    GiNaC::numeric gap_at(const GiNaC::numeric& a, const GiNaC::numeric& x);
+    GiNaC::numeric compliance();
+
+    // f() at the current precision, then with 20, 40, ... more digits until its printed digits
+    // stop changing. Fields are returned this way; compositions of fields use it again.
+    GiNaC::numeric converged(const std::function<GiNaC::numeric()>& f);
+    std::vector<GiNaC::numeric> converged_all(const std::function<std::vector<GiNaC::numeric>()>& f);
+
+    // Unconverged single evaluations at the current precision, for compositions that converge as a whole.
+    GiNaC::numeric potential_once(const GiNaC::numeric& a, const GiNaC::numeric& w) {
+        return potential_field(FieldKind::potential, a, w);
+    }
+    GiNaC::numeric dpotential_once(const GiNaC::numeric& a, const GiNaC::numeric& w) {
+        return potential_field(FieldKind::dpotential, a, w);
+    }
+    GiNaC::numeric pressure_once(const GiNaC::numeric& a, const GiNaC::numeric& x);
+    GiNaC::numeric gap_once(const GiNaC::numeric& a, const GiNaC::numeric& x);
+    GiNaC::numeric force_once(const GiNaC::numeric& a);
 
     // The `solve` unknown at contact length a (root of K_left = K_right in its interval).
     GiNaC::numeric unknown(const GiNaC::numeric& a);
@@ -42,18 +68,15 @@ public:
     int digits() const { return digits_; }
 
 private:
-    GiNaC::numeric converged(const std::function<GiNaC::numeric()>& f);
     GiNaC::numeric dforce_once(const GiNaC::numeric& s);
-    GiNaC::numeric force_once(const GiNaC::numeric& a);
     std::pair<GiNaC::numeric, GiNaC::numeric> edge_factors_once(const GiNaC::numeric& a);
-    GiNaC::numeric pressure_once(const GiNaC::numeric& x);
     GiNaC::exmap at(const GiNaC::numeric& a);
     bool solvable(const GiNaC::numeric& a);  // the solve interval is not empty at a  // parameter values, a, and the unknown at a
     GiNaC::numeric sum(const GatedSum& g, const GiNaC::exmap& m, GiNaC::numeric* magnitude = nullptr);
     GiNaC::numeric evaluate(const GiNaC::ex& e, const GiNaC::exmap& m, const char* what);
     void check_constraints(const GiNaC::exmap& m);
     void check_limit_conditions(const GiNaC::exmap& m, const GiNaC::numeric& a);
-    GiNaC::numeric potential_field(FieldKind k, const GiNaC::numeric& x, const GiNaC::numeric& z);
+    GiNaC::numeric potential_field(FieldKind k, const GiNaC::numeric& a, const GiNaC::numeric& w);
 
     Derivation& d_;
     GiNaC::exmap params_;

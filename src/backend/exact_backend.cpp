@@ -211,8 +211,7 @@ std::pair<numeric, numeric> ExactBackend::edge_factors_once(const numeric& a) {
     return {factor(FieldKind::edge_left), factor(FieldKind::edge_right)};
 }
 
-numeric ExactBackend::pressure_once(const numeric& xp) {
-    const numeric& a = contact_length();
+numeric ExactBackend::pressure_once(const numeric& a, const numeric& xp) {
     exmap m = at(a);
     check_limit_conditions(m, a);
     numeric xi = xp - evaluate(d_.profile().frame_x0, m, "the frame x0");
@@ -244,42 +243,57 @@ numeric ExactBackend::pressure_once(const numeric& xp) {
     }
 }
 
-numeric ExactBackend::potential_field(FieldKind k, const numeric& x, const numeric& z) {
-    if (!z.is_real() || !z.is_negative()) throw UsageError("potential: z must be < 0 (the body is z < 0)");
-    const numeric& a = contact_length();
+numeric ExactBackend::potential_field(FieldKind k, const numeric& a, const numeric& w) {
     exmap m = at(a);
     check_limit_conditions(m, a);
-    const numeric wl = x + ex_to<numeric>(I) * z - evaluate(d_.profile().frame_x0, m, "the frame x0");
+    const numeric wl = w - evaluate(d_.profile().frame_x0, m, "the frame x0");
+    if (wl.imag().is_zero() && !wl.real().is_negative() && wl.real() <= a)
+        throw std::domain_error("potential: the contact segment is a branch cut");
     m[d_.w] = wl;
     return sum(d_.field(k), m);
 }
 
+numeric ExactBackend::gap_once(const numeric& a, const numeric& xp) {
+    exmap m = at(a);
+    m[d_.x] = xp - evaluate(d_.profile().frame_x0, m, "the frame x0");
+    return sum(d_.field(FieldKind::gap), m).real();
+}
+
+numeric ExactBackend::compliance() { return evaluate(d_.A(), params_, "the compliance A"); }
+
 // The closed forms cancel at some extremes (b -> a: O(1) terms for an O((a-b)^{5/2}) force), so a
 // value is accepted only when raising the working precision by 20, 40, ... digits no longer
 // changes it in the digits that are printed.
-numeric ExactBackend::converged(const std::function<numeric()>& f) {
+std::vector<numeric> ExactBackend::converged_all(const std::function<std::vector<numeric>()>& f) {
     const long base = Digits;
-    numeric previous = f();
+    const numeric tol = ipow10(-(std::max(digits_, 17) + 2));
+    struct Restore {
+        long d;
+        ~Restore() { Digits = d; }
+    } restore{base};
+    std::vector<numeric> previous = f();
     for (long extra = 20; extra <= 1280; extra *= 2) {
         Digits = base + extra;
-        numeric next;
-        try {
-            next = f();
-        } catch (...) {
-            Digits = base;
-            throw;
+        const std::vector<numeric> next = f();
+        bool same = true;
+        for (size_t i = 0; i < next.size(); ++i) {
+            const numeric diff = abs(next[i] - previous[i]);
+            same = same && (diff.is_zero() || diff <= abs(next[i]) * tol);
         }
-        const numeric diff = abs(next - previous);
-        if (diff.is_zero() || diff <= abs(next) * ipow10(-(std::max(digits_, 17) + 2))) {
-            Digits = base;
-            return next;
-        }
+        if (same) return next;
         previous = next;
     }
-    Digits = base;
-    // No stable digits even at 1280 extra: the value is zero up to cancellation noise.
-    if (abs(previous) <= ipow10(-static_cast<int>(base) - 1000)) return 0;
-    throw std::runtime_error("exact backend: no convergence with increasing precision");
+    // No stable digits even at 1280 extra: zero up to cancellation noise, or no convergence.
+    for (numeric& v : previous) {
+        if (abs(v) > ipow10(-static_cast<int>(base) - 1000))
+            throw std::runtime_error("exact backend: no convergence with increasing precision");
+        v = 0;
+    }
+    return previous;
+}
+
+numeric ExactBackend::converged(const std::function<numeric()>& f) {
+    return converged_all([&] { return std::vector<numeric>{f()}; })[0];
 }
 
 numeric ExactBackend::dforce(const numeric& s) {
@@ -291,14 +305,26 @@ numeric ExactBackend::force(const numeric& a) {
 std::pair<numeric, numeric> ExactBackend::edge_factors(const numeric& a) {
     return {converged([&] { return edge_factors_once(a).first; }), converged([&] { return edge_factors_once(a).second; })};
 }
-numeric ExactBackend::pressure(const numeric& x) {
-    return converged([&] { return pressure_once(x); });
+numeric ExactBackend::pressure_at(const numeric& a, const numeric& x) {
+    return converged([&] { return pressure_once(a, x); });
+}
+numeric ExactBackend::pressure(const numeric& x) { return pressure_at(contact_length(), x); }
+numeric ExactBackend::gap_at(const numeric& a, const numeric& x) {
+    return converged([&] { return gap_once(a, x); });
+}
+numeric ExactBackend::potential_at(const numeric& a, const numeric& w) {
+    return converged([&] { return potential_field(FieldKind::potential, a, w); });
+}
+numeric ExactBackend::dpotential_at(const numeric& a, const numeric& w) {
+    return converged([&] { return potential_field(FieldKind::dpotential, a, w); });
 }
 numeric ExactBackend::potential(const numeric& x, const numeric& z) {
-    return converged([&] { return potential_field(FieldKind::potential, x, z); });
+    if (!z.is_real() || !z.is_negative()) throw UsageError("potential: z must be < 0 (the body is z < 0)");
+    return potential_at(contact_length(), x + ex_to<numeric>(I) * z);
 }
 numeric ExactBackend::dpotential(const numeric& x, const numeric& z) {
-    return converged([&] { return potential_field(FieldKind::dpotential, x, z); });
+    if (!z.is_real() || !z.is_negative()) throw UsageError("potential: z must be < 0 (the body is z < 0)");
+    return dpotential_at(contact_length(), x + ex_to<numeric>(I) * z);
 }
 
 void ExactBackend::check_admissible(const numeric& a, int samples) {

@@ -127,6 +127,22 @@ std::optional<ex> native_abel(const Component& c, const LocalFrame& f) {
     return std::nullopt;
 }
 
+GatedTerm native_gap(const Component& c, const LocalFrame& f, const ex& xi) {
+    switch (c.kind) {
+        case Kind::piece: {
+            // z = int_b^xi q(t) dt for xi > b
+            ex z = 0;
+            for (int k = 0; k < degree(c); ++k)
+                z += c.q.op(k) * (pow(xi, k + 1) - pow(c.b, k + 1)) / (k + 1);
+            return {xi - c.b, z};
+        }
+        case Kind::power_hyp: return {xi, c.C * pow(xi, c.alpha)};  // (xi < 0 is outside the punch face)
+        case Kind::sympower_hyp: return {1, c.C * pow(abs(xi - f.a / 2), c.alpha)};
+        case Kind::flat: return {1, 0};
+    }
+    return {1, 0};
+}
+
 ex flat_pressure(const ex& F, const LocalFrame& f) { return F / (Pi * sqrt(f.x) * sqrt(f.a - f.x)); }
 ex flat_potential(const ex& F, const LocalFrame& f) { return I * F / (2 * Pi * sqrt(f.w) * sqrt(f.w - f.a)); }
 ex flat_edge(const ex& F, const LocalFrame& f) { return F / (Pi * sqrt(f.a)); }

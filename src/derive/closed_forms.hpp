@@ -22,6 +22,9 @@ GiNaC::ex native_potential(const Component& c, const LocalFrame& f);
 // J10's Abel inversion p'(s) (gate s - b); nullopt where the gap moves with a (no such density).
 std::optional<GiNaC::ex> native_abel(const Component& c, const LocalFrame& f);
 
+// The component's own gap z(xi) at the point xi (any real xi), gated where it is piecewise.
+GatedTerm native_gap(const Component& c, const LocalFrame& f, const GiNaC::ex& xi);
+
 // The flat punch with two square edges on (0, a) carrying force F (THEORY section 1).
 GiNaC::ex flat_pressure(const GiNaC::ex& F, const LocalFrame& f);
 GiNaC::ex flat_potential(const GiNaC::ex& F, const LocalFrame& f);

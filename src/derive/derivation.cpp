@@ -20,6 +20,7 @@ const char* field_name(FieldKind k) {
         case FieldKind::potential: return "potential";
         case FieldKind::dpotential: return "dpotential";
         case FieldKind::residual: return "residual";
+        case FieldKind::gap: return "gap";
     }
     return "?";
 }
@@ -145,6 +146,12 @@ GatedSum Derivation::derive(FieldKind k) {
                 v = pc.mirror_w(detail::native_potential(c, f)) + detail::flat_potential(pc.correction(), f);
                 break;
             case FieldKind::dpotential: break;  // handled above
+            case FieldKind::gap: {
+                const ex xi = c.mirrored ? a() - x : ex(x);
+                out.push_back(detail::native_gap(c, f, xi));
+                out.back().value = c.coeff * out.back().value;
+                continue;
+            }
         }
         out.push_back({gate, c.coeff * v});
     }

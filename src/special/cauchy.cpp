@@ -10,6 +10,7 @@
 // digits; there the asymptotic series -sum_j (sum_k q_k N_{j+k}) / zeta^{j+1} is summed instead.
 #include <cln/cln.h>
 
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -50,18 +51,28 @@ struct Piece {
     numeric b, a;
 };
 
+// The functions are registered with do_not_evalf_params(): exact arguments arrive exact, so that
+// a - zeta is formed before rounding (a quadrature node 1e-60 from the contact edge stays there).
+// Non-numeric arguments (sqrt(2), Pi, ...) are rounded here.
+std::optional<numeric> number(const ex& e) {
+    if (is_a<numeric>(e)) return ex_to<numeric>(e);
+    const ex v = e.evalf();
+    if (is_a<numeric>(v)) return ex_to<numeric>(v);
+    return std::nullopt;
+}
+
 bool numeric_args(const ex& q, const ex& b, const ex& a, const ex& z) {
-    if (!is_a<lst>(q) || !is_a<numeric>(b) || !is_a<numeric>(a) || !is_a<numeric>(z)) return false;
+    if (!is_a<lst>(q) || !number(b) || !number(a) || !number(z)) return false;
     for (const ex& c : ex_to<lst>(q))
-        if (!is_a<numeric>(c)) return false;
+        if (!number(c)) return false;
     return true;
 }
 
 Piece make_piece(const ex& q, const ex& b, const ex& a, const char* who) {
     Piece p;
-    for (const ex& c : ex_to<lst>(q)) p.q.push_back(ex_to<numeric>(c));
-    p.b = ex_to<numeric>(b);
-    p.a = ex_to<numeric>(a);
+    for (const ex& c : ex_to<lst>(q)) p.q.push_back(*number(c));
+    p.b = *number(b);
+    p.a = *number(a);
     if (!p.a.is_real() || !p.b.is_real() || !p.a.is_positive() || p.b.is_negative() || p.b >= p.a)
         throw std::domain_error(std::string(who) + ": needs real 0 <= b < a");
     return p;
@@ -145,8 +156,8 @@ bool far(const Piece& p, const numeric& z) { return abs(z) > 3 * p.a; }
 ex cauchy_evalf(const ex& q, const ex& b, const ex& a, const ex& z) {
     if (!numeric_args(q, b, a, z)) return cauchy(q, b, a, z).hold();
     const Piece p = make_piece(q, b, a, "cauchy");
-    const numeric x = ex_to<numeric>(z);
-    if (far(p, x)) return far_series(p, x, 0);
+    const numeric x = *number(z);
+    if (far(p, x)) return far_series(p, ex_to<numeric>(x.evalf()), 0);
     const std::vector<numeric> N = moments(p, static_cast<int>(p.q.size()));
     const numeric qz = poly(p.q, x);
     numeric r = polynomial_part(p, N, x, false);
@@ -157,8 +168,8 @@ ex cauchy_evalf(const ex& q, const ex& b, const ex& a, const ex& z) {
 ex dcauchy_evalf(const ex& q, const ex& b, const ex& a, const ex& z) {
     if (!numeric_args(q, b, a, z)) return dcauchy(q, b, a, z).hold();
     const Piece p = make_piece(q, b, a, "dcauchy");
-    const numeric x = ex_to<numeric>(z);
-    if (far(p, x)) return far_series(p, x, 1);
+    const numeric x = *number(z);
+    if (far(p, x)) return far_series(p, ex_to<numeric>(x.evalf()), 1);
     const std::vector<numeric> N = moments(p, static_cast<int>(p.q.size()));
     const numeric E = m0_excess(p, x);
     // M_0' = a E / (2 zeta (a - zeta)) + sqrt(b (a - b)) / ((a - zeta)(b - zeta))
@@ -175,7 +186,7 @@ ex dcauchy_evalf(const ex& q, const ex& b, const ex& a, const ex& z) {
 ex cauchy_pv_evalf(const ex& q, const ex& b, const ex& a, const ex& z) {
     if (!numeric_args(q, b, a, z)) return cauchy_pv(q, b, a, z).hold();
     const Piece p = make_piece(q, b, a, "cauchy_pv");
-    const numeric x = ex_to<numeric>(z);
+    const numeric x = *number(z);
     if (!x.is_real() || !x.is_positive() || x >= p.a) throw std::domain_error("cauchy_pv: needs real 0 < x < a");
     const std::vector<numeric> N = moments(p, static_cast<int>(p.q.size()));
     numeric r = polynomial_part(p, N, x, false);
@@ -232,9 +243,11 @@ void cauchy_pv_latex(const ex& q, const ex& b, const ex& a, const ex& z, const p
 }  // namespace
 
 REGISTER_FUNCTION(cauchy, eval_func(cauchy_eval).evalf_func(cauchy_evalf).derivative_func(cauchy_deriv)
-                              .print_func<print_latex>(cauchy_latex))
-REGISTER_FUNCTION(dcauchy, eval_func(dcauchy_eval).evalf_func(dcauchy_evalf).print_func<print_latex>(dcauchy_latex))
-REGISTER_FUNCTION(cauchy_pv, eval_func(cauchy_pv_eval).evalf_func(cauchy_pv_evalf).print_func<print_latex>(cauchy_pv_latex))
+                              .do_not_evalf_params().print_func<print_latex>(cauchy_latex))
+REGISTER_FUNCTION(dcauchy, eval_func(dcauchy_eval).evalf_func(dcauchy_evalf).do_not_evalf_params()
+                               .print_func<print_latex>(dcauchy_latex))
+REGISTER_FUNCTION(cauchy_pv, eval_func(cauchy_pv_eval).evalf_func(cauchy_pv_evalf).do_not_evalf_params()
+                                 .print_func<print_latex>(cauchy_pv_latex))
 
 void register_special_functions() {
     // Touching the serials forces the registration objects of this translation unit to exist.

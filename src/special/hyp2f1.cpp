@@ -12,11 +12,15 @@ using namespace GiNaC;
 
 namespace {
 
+// Registered with do_not_evalf_params(): exact arguments reach Arb exactly (1 - z near z = 1 keeps
+// its digits); others are rounded here.
 bool all_numeric(std::initializer_list<const ex*> xs) {
     for (const ex* x : xs)
-        if (!is_a<numeric>(*x)) return false;
+        if (!is_a<numeric>(*x) && !is_a<numeric>(x->evalf())) return false;
     return true;
 }
+
+numeric as_number(const ex& e) { return is_a<numeric>(e) ? ex_to<numeric>(e) : ex_to<numeric>(e.evalf()); }
 
 ex hyp2f1_eval(const ex& a, const ex& b, const ex& c, const ex& z) {
     if (z.is_zero() || a.is_zero() || b.is_zero()) return 1;
@@ -33,10 +37,10 @@ ex hyp2f1_evalf(const ex& a, const ex& b, const ex& c, const ex& z) {
     long prec = want;
     bool ok = false;
     for (int attempt = 0; attempt < 6 && !ok; ++attempt, prec *= 2) {
-        detail::to_acb(A, ex_to<numeric>(a), prec);
-        detail::to_acb(B, ex_to<numeric>(b), prec);
-        detail::to_acb(C, ex_to<numeric>(c), prec);
-        detail::to_acb(Z, ex_to<numeric>(z), prec);
+        detail::to_acb(A, as_number(a), prec);
+        detail::to_acb(B, as_number(b), prec);
+        detail::to_acb(C, as_number(c), prec);
+        detail::to_acb(Z, as_number(z), prec);
         acb_hypgeom_2f1(R, A, B, C, Z, 0, prec);
         ok = acb_is_finite(R) && acb_rel_accuracy_bits(R) >= want - 60;
     }
@@ -60,7 +64,7 @@ void hyp2f1_print_latex(const ex& a, const ex& b, const ex& c, const ex& z, cons
 
 }  // namespace
 
-REGISTER_FUNCTION(hyp2f1, eval_func(hyp2f1_eval).evalf_func(hyp2f1_evalf).derivative_func(hyp2f1_deriv)
+REGISTER_FUNCTION(hyp2f1, eval_func(hyp2f1_eval).evalf_func(hyp2f1_evalf).derivative_func(hyp2f1_deriv).do_not_evalf_params()
                               .print_func<print_latex>(hyp2f1_print_latex))
 
 }  // namespace punchline

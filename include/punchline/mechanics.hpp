@@ -1,0 +1,60 @@
+// Mechanics on top of a back end's fields (THEORY sections 2, 6, 7): tangential traction by the
+// generalized Coulomb law, surface displacements, interior stresses. Fields in the punch frame.
+#pragma once
+
+#include <ginac/ginac.h>
+
+#include <functional>
+#include <optional>
+
+#include "punchline/exact_backend.hpp"
+
+namespace punchline {
+
+enum class Plane { strain, stress };
+
+// Complex conjugate of a GiNaC number (numeric::conjugate() returns an ex).
+inline GiNaC::numeric conj(const GiNaC::numeric& z) { return z.real() - GiNaC::ex_to<GiNaC::numeric>(GiNaC::I) * z.imag(); }
+
+struct StressState {
+    GiNaC::numeric sigma_x, sigma_z, tau_xz, von_mises;
+};
+
+// THEORY 7, with phibar(w) = conj(phi(conj w)):
+//   c1 = (sx + sz)/2 = phi + conj(phi),   d1 = (sz - sx)/2 + i txz = (conj(w) - w) phi'(w) - phibar(w) - phi(w)
+//   von Mises^2 = c1^2 + 3|d1|^2 (plane stress), (1 - 2 nu)^2 c1^2 + 3|d1|^2 (plane strain)
+StressState stresses_from_potential(const GiNaC::numeric& w, const GiNaC::numeric& phi, const GiNaC::numeric& dphi,
+                                    const GiNaC::numeric& phibar, const GiNaC::numeric& nu, Plane plane);
+
+// Tangential loading after normal loading to contact length a: stick zone of length astar with
+// the alignment of the contact, friction coefficient f.
+struct Tangential {
+    GiNaC::numeric astar, f;
+};
+
+// int_lo^hi f(t) dt by double-exponential (tanh-sinh) quadrature at GiNaC's Digits; it converges
+// exponentially also for integrable end singularities (square edges), which the displacement
+// integrals have. Throws if it does not converge.
+GiNaC::numeric tanh_sinh(const std::function<GiNaC::numeric(const GiNaC::numeric&)>& f, const GiNaC::numeric& lo,
+                         const GiNaC::numeric& hi);
+
+class ExactMechanics {
+public:
+    explicit ExactMechanics(ExactBackend& b) : b_(b) {}
+
+    GiNaC::numeric traction(const GiNaC::numeric& a, const Tangential& t, const GiNaC::numeric& x);  // q(x)
+    GiNaC::numeric tforce(const GiNaC::numeric& a, const Tangential& t);                              // Q
+    // uz(a, x) - uz(a, xref): the gap relation (J7) inside the contact, -2A int Im phi(t - i0) dt outside
+    GiNaC::numeric uz(const GiNaC::numeric& a, const GiNaC::numeric& x, const GiNaC::numeric& xref);
+    // ux(x) - ux(xref) = f [(uz(a,x) - uz(a,xref)) - (uz(a*,x) - uz(a*,xref))]  (same kernel)
+    GiNaC::numeric ux(const GiNaC::numeric& a, const Tangential& t, const GiNaC::numeric& x, const GiNaC::numeric& xref);
+    // at w = x + i z, z < 0; with t the total potential (1 + i f) phi(a) - i f phi(a*) (J22)
+    StressState stress(const GiNaC::numeric& a, const std::optional<Tangential>& t, const GiNaC::numeric& x,
+                       const GiNaC::numeric& z, const GiNaC::numeric& nu, Plane plane);
+
+private:
+    GiNaC::numeric displacement_once(const GiNaC::numeric& a, const GiNaC::numeric& x);  // relative to the left edge
+    ExactBackend& b_;
+};
+
+}  // namespace punchline

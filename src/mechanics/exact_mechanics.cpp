@@ -1,0 +1,83 @@
+#include "punchline/errors.hpp"
+#include "punchline/mechanics.hpp"
+
+namespace punchline {
+
+using namespace GiNaC;
+
+namespace {
+const numeric i_unit = ex_to<numeric>(I);
+
+void check_tangential(const numeric& a, const Tangential& t) {
+    if (!t.astar.is_real() || t.astar.is_negative() || t.astar > a)
+        throw UsageError("the stick length astar must satisfy 0 <= astar <= a");
+    if (!t.f.is_real() || t.f.is_negative()) throw UsageError("the friction coefficient f must be >= 0");
+}
+}  // namespace
+
+numeric ExactMechanics::traction(const numeric& a, const Tangential& t, const numeric& x) {
+    check_tangential(a, t);
+    // q = f (p(a,x) - p(a*,x)); converged as a difference (a* -> a cancels)
+    return b_.converged([&] {
+        const numeric pstar = t.astar.is_zero() ? numeric(0) : b_.pressure_once(t.astar, x);
+        return t.f * (b_.pressure_once(a, x) - pstar);
+    });
+}
+
+numeric ExactMechanics::tforce(const numeric& a, const Tangential& t) {
+    check_tangential(a, t);
+    return b_.converged([&] {
+        const numeric Pstar = t.astar.is_zero() ? numeric(0) : b_.force_once(t.astar);
+        return t.f * (b_.force_once(a) - Pstar);
+    });
+}
+
+numeric ExactMechanics::displacement_once(const numeric& a, const numeric& x) {
+    const numeric xl = b_.frame_x0(a), xr = xl + a;
+    const numeric A = b_.compliance();
+    const numeric zl = b_.gap_once(a, xl);
+    // uz' = -2 A Im phi(x - i0) (J1); outside the contact phi is analytic on the real axis
+    auto slope = [&](const numeric& t) { return -2 * A * b_.potential_once(a, t).imag(); };
+    if (x < xl) return -tanh_sinh(slope, x, xl);
+    if (x <= xr) return -(b_.gap_once(a, x) - zl);  // the gap relation (J7)
+    return -(b_.gap_once(a, xr) - zl) + tanh_sinh(slope, xr, x);
+}
+
+numeric ExactMechanics::uz(const numeric& a, const numeric& x, const numeric& xref) {
+    return b_.converged([&] { return displacement_once(a, x) - displacement_once(a, xref); });
+}
+
+numeric ExactMechanics::ux(const numeric& a, const Tangential& t, const numeric& x, const numeric& xref) {
+    check_tangential(a, t);
+    return b_.converged([&] {
+        const numeric full = displacement_once(a, x) - displacement_once(a, xref);
+        const numeric stick = t.astar.is_zero() ? numeric(0) : displacement_once(t.astar, x) - displacement_once(t.astar, xref);
+        return t.f * (full - stick);
+    });
+}
+
+StressState ExactMechanics::stress(const numeric& a, const std::optional<Tangential>& t, const numeric& x,
+                                   const numeric& z, const numeric& nu, Plane plane) {
+    if (!z.is_real() || !z.is_negative()) throw UsageError("stress: z must be < 0 (the body is z < 0)");
+    if (t) check_tangential(a, *t);
+    const numeric w = x + i_unit * z, wbar = conj(w);
+    const std::vector<numeric> v = b_.converged_all([&] {
+        // the total potential (1 + i f) phi(a) - i f phi(a*) and its derivative (J22)
+        auto total = [&](bool derivative, const numeric& at) {
+            auto one = [&](const numeric& len) {
+                return derivative ? b_.dpotential_once(len, at) : b_.potential_once(len, at);
+            };
+            numeric r = one(a);
+            if (t && !t->f.is_zero()) {
+                r = (1 + i_unit * t->f) * r;
+                if (!t->astar.is_zero()) r -= i_unit * t->f * one(t->astar);
+            }
+            return r;
+        };
+        const StressState s = stresses_from_potential(w, total(false, w), total(true, w), conj(total(false, wbar)), nu, plane);
+        return std::vector<numeric>{s.sigma_x, s.sigma_z, s.tau_xz, s.von_mises};
+    });
+    return {v[0], v[1], v[2], v[3]};
+}
+
+}  // namespace punchline

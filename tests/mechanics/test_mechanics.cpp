@@ -1,0 +1,174 @@
+// Mechanics (THEORY 2, 6, 7): stresses (Flamant, Hertz, surface values), tangential traction and
+// force (quadrature, equilibrium), displacements (gap relation J7, displacement integral J20).
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "punchline/mechanics.hpp"
+#include "support/engine.hpp"
+#include "support/quadrature.hpp"
+
+using namespace GiNaC;
+using punchline::ExactMechanics;
+using punchline::Plane;
+using punchline::Tangential;
+using test::rel_diff;
+
+namespace {
+
+const numeric i_unit = ex_to<numeric>(I);
+
+std::string shipped(const std::string& name) {
+    std::ifstream in(std::string(PUNCHLINE_SOURCE_DIR) + "/profiles/" + name);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+double d(const numeric& v) { return v.to_double(); }
+
+}  // namespace
+
+TEST_CASE("stresses from the potential of a point force are Flamant's") {
+    Digits = 30;
+    const numeric P = 3;
+    for (const auto& [x, z] : {std::pair{numeric(1, 2), numeric(-1)}, {numeric(-2), numeric(-1, 3)}, {numeric(0), numeric(-5)}}) {
+        const numeric w = x + i_unit * z;
+        auto phi = [&](const numeric& v) { return i_unit * P / (2 * ex_to<numeric>(Pi.evalf()) * v); };
+        const numeric dphi = -i_unit * P / (2 * ex_to<numeric>(Pi.evalf()) * w * w);
+        const auto s = punchline::stresses_from_potential(w, phi(w), dphi, punchline::conj(phi(punchline::conj(w))), 0, Plane::stress);
+        const double r2 = d(x * x + z * z), dep = -d(z), X = d(x);
+        const double k = -2 * d(P) / (M_PI * r2 * r2);
+        CHECK(d(s.sigma_x) == doctest::Approx(k * X * X * dep).epsilon(1e-14));
+        CHECK(d(s.sigma_z) == doctest::Approx(k * dep * dep * dep).epsilon(1e-14));
+        CHECK(std::abs(d(s.tau_xz)) == doctest::Approx(std::abs(k * X * dep * dep)).epsilon(1e-14));
+    }
+}
+
+TEST_CASE("surface values: sigma_z = -p and tau_xz = q in the contact, no traction outside") {
+    const numeric a = numeric(124, 10), astar = numeric(116, 10), f = numeric(1, 2), nu = numeric(4999, 10000);
+    test::Engine e(shipped("flat_rounded.prof"), {{"a", a}}, 20);
+    ExactMechanics m(*e.exact);
+    const Tangential t{astar, f};
+    const numeric z = -numeric(1, 1000000000) / 1000000000;
+    for (const numeric x : {numeric(0), numeric(3), numeric(-11, 2), numeric(6)}) {
+        CAPTURE(x);
+        const auto s = m.stress(a, t, x, z, nu, Plane::strain);
+        CHECK(rel_diff(d(s.sigma_z), -d(e.exact->pressure_at(a, x)), 1) < 1e-8);
+        CHECK(rel_diff(d(s.tau_xz), d(m.traction(a, t, x)), 1) < 1e-8);
+    }
+    for (const numeric x : {numeric(-7), numeric(65, 10), numeric(20)}) {
+        const auto s = m.stress(a, t, x, z, nu, Plane::strain);
+        CHECK(std::abs(d(s.sigma_z)) < 1e-8);
+        CHECK(std::abs(d(s.tau_xz)) < 1e-8);
+    }
+}
+
+TEST_CASE("Hertz line contact: maximum principal shear 0.30 p0 at depth 0.786 half-widths") {
+    // sympower(2, 1/(2R)) is the full Hertz cylinder; p0 = p(0), half-width l = a/2
+    const numeric a = 2, l = 1;
+    test::Engine e("param A = 0.7\nparam R = 3\nframe x0 = -a/2\nedges smooth smooth\ngap = sympower(2, 1/(2*R))\n",
+                   {{"a", a}}, 20);
+    ExactMechanics m(*e.exact);
+    const double p0 = d(e.exact->pressure_at(a, 0));
+    CHECK(p0 == doctest::Approx(4 * d(e.exact->force(a)) / (M_PI * 2 * d(l))).epsilon(1e-14));  // p0 = 2P/(pi l)
+    auto tau1 = [&](double depth) {
+        const auto s = m.stress(a, std::nullopt, 0, -numeric(depth), 0, Plane::stress);
+        return std::hypot(d(s.sigma_z - s.sigma_x) / 2, d(s.tau_xz));
+    };
+    double lo = 0.5, hi = 1.1;  // golden section for the maximum on the axis
+    for (int i = 0; i < 40; ++i) {
+        const double m1 = hi - 0.618 * (hi - lo), m2 = lo + 0.618 * (hi - lo);
+        (tau1(m1) < tau1(m2) ? lo : hi) = (tau1(m1) < tau1(m2) ? m1 : m2);
+    }
+    CHECK(lo == doctest::Approx(0.786).epsilon(2e-3));
+    CHECK(tau1(lo) / p0 == doctest::Approx(0.3004).epsilon(1e-3));
+}
+
+TEST_CASE("far from the contact the stresses approach Flamant's") {
+    const numeric a = numeric(124, 10);
+    test::Engine e(shipped("flat_rounded.prof"), {{"a", a}}, 20);
+    ExactMechanics m(*e.exact);
+    const double P = d(e.exact->force(a));
+    for (const double r : {1e3, 1e5}) {
+        const double x = 0.6 * r, dep = 0.8 * r;
+        const auto s = m.stress(a, std::nullopt, numeric(x), -numeric(dep), numeric(4999, 10000), Plane::strain);
+        const double k = -2 * P / (M_PI * r * r * r * r);
+        CHECK(rel_diff(d(s.sigma_z), k * dep * dep * dep) < 10 * d(a) / r * d(a) / r + 1e-12);
+        CHECK(rel_diff(d(s.sigma_x), k * x * x * dep) < 10 * d(a) / r * d(a) / r + 1e-12);
+    }
+}
+
+TEST_CASE("traction and tangential force: growth superposition, equilibrium, a* -> a") {
+    const numeric a = numeric(124, 10), f = numeric(1, 2);
+    test::Engine e(shipped("flat_rounded.prof"), {{"a", a}}, 20);
+    ExactMechanics m(*e.exact);
+    for (const numeric astar : {numeric(0), numeric(108, 10), numeric(116, 10)}) {
+        const Tangential t{astar, f};
+        CAPTURE(astar);
+        // Q = f (P(a) - P(a*)) = int q dx over the contact (equilibrium)
+        const double Q = d(m.tforce(a, t));
+        const double intq = test::integrate([&](double x) { return d(m.traction(a, t, numeric(x))); }, -6.2, 0, 1e-11) +
+                            test::integrate([&](double x) { return d(m.traction(a, t, numeric(x))); }, 0, 6.2, 1e-11);
+        CHECK(rel_diff(Q, intq) < 1e-9);
+        // q(x) = f int_{max(a*, 2|x|)}^{a} p'(s) / (pi sqrt(s^2/4 - x^2)) ds  (centred flat punches)
+        for (const double x : {0.0, 3.0, 5.7, -6.0}) {
+            const double s0 = std::max({d(astar), 2 * std::abs(x), 10.0});
+            const auto g = [&](double s) { return d(f) * e.dforce(s) / (M_PI * std::sqrt(s * s / 4 - x * x)); };
+            const double q = test::integrate(g, s0, d(a), 1e-11);
+            CHECK(rel_diff(d(m.traction(a, t, numeric(x))), q, 1e-6) < 1e-9);
+            // stick zone |q| < f p, slip zone q = f p
+            const double p = d(e.exact->pressure_at(a, numeric(x)));
+            if (std::abs(x) < d(astar) / 2) CHECK(d(m.traction(a, t, numeric(x))) < d(f) * p);
+            else CHECK(d(m.traction(a, t, numeric(x))) == doctest::Approx(d(f) * p).epsilon(1e-14));
+        }
+    }
+    // a* -> a: the difference keeps its digits (converged as a difference)
+    const numeric close = a - numeric(1, 1000000000000LL);
+    const numeric q = m.traction(a, {close, f}, 0);
+    Digits = 60;
+    const numeric want = f * (e.exact->pressure_at(a, 0) - e.exact->pressure_at(close, 0));
+    CHECK(abs(q - want).to_double() < 1e-17 * abs(want).to_double());
+}
+
+TEST_CASE("uz: the gap relation in the contact, the displacement integral J20 outside") {
+    const numeric a = 2;
+    test::Engine e("param A = 0.7\nparam R = 3\nparam b = 1.2\ngap = rounded(b, R)\n", {{"a", a}}, 20);
+    ExactMechanics m(*e.exact);
+    const double A = 0.7, R = 3, b = 1.2;
+    for (const double x : {0.3, 1.5, 1.99}) {
+        const double z = x > b ? (x - b) * (x - b) / (2 * R) : 0;
+        CHECK(d(m.uz(a, numeric(x), 0)) == doctest::Approx(-z).epsilon(1e-15));
+    }
+    // J20: uz(a,x) - uz(a,0) = -(A/pi) int_0^{min(x,a)} p'(s) arccosh((2x - s)/s) ds   (x > 0)
+    //                        = -(A/pi) int_0^a p'(s) arccosh((s - 2x)/s) ds           (x < 0)
+    for (const double x : {2.3, 4.0, 30.0, -0.5, -7.0}) {
+        CAPTURE(x);
+        const auto g = [&](double s) {
+            const double arg = x > 0 ? (2 * x - s) / s : (s - 2 * x) / s;
+            return e.dforce(s) * std::acosh(arg);
+        };
+        const double J20 = -A / M_PI * (test::integrate(g, b, d(a), 1e-12));  // p'(s) = 0 for s < b
+        CHECK(rel_diff(d(m.uz(a, numeric(x), 0)), J20) < 1e-10);
+    }
+}
+
+TEST_CASE("uz of a flat punch (THEORY 1) and ux") {
+    const numeric a = 2, P0 = 3;
+    test::Engine e("param A = 0.7\nparam P0 = 3\nedges square square\ngap = flat(P0)\n", {{"a", a}}, 20);
+    ExactMechanics m(*e.exact);
+    for (const double x : {-3.0, 2.5, 40.0}) {
+        CAPTURE(x);
+        const double want = -0.7 * 3 / M_PI * std::acosh(std::abs(2 * x - 2) / 2);
+        CHECK(rel_diff(d(m.uz(a, numeric(x), 1)), want) < 1e-15);
+    }
+    // ux = f (uz(a) - uz(a*)), with the same datum
+    test::Engine h("param A = 0.7\nparam R = 3\ngap = hertz(R)\n", {{"a", a}}, 20);
+    ExactMechanics mh(*h.exact);
+    const Tangential t{numeric(1), numeric(3, 10)};
+    const numeric x = 5, xref = 9;
+    const numeric want = numeric(3, 10) * (mh.uz(a, x, xref) - mh.uz(numeric(1), x, xref));
+    CHECK(abs(mh.ux(a, t, x, xref) - want).to_double() < 1e-18 * abs(want).to_double());
+}
