@@ -42,7 +42,9 @@ public:
     // f() at the current precision, then with 20, 40, ... more digits until its printed digits
     // stop changing. Fields are returned this way; compositions of fields use it again.
     GiNaC::numeric converged(const std::function<GiNaC::numeric()>& f);
-    std::vector<GiNaC::numeric> converged_all(const std::function<std::vector<GiNaC::numeric>()>& f);
+    // `scale` (filled by f, one entry per value): the size of the terms a value is a difference of.
+    std::vector<GiNaC::numeric> converged_all(const std::function<std::vector<GiNaC::numeric>()>& f,
+                                              const std::vector<GiNaC::numeric>* scale = nullptr);
 
     // Unconverged single evaluations at the current precision, for compositions that converge as a whole.
     GiNaC::numeric potential_once(const GiNaC::numeric& a, const GiNaC::numeric& w) {

@@ -264,7 +264,8 @@ numeric ExactBackend::compliance() { return evaluate(d_.A(), params_, "the compl
 // The closed forms cancel at some extremes (b -> a: O(1) terms for an O((a-b)^{5/2}) force), so a
 // value is accepted only when raising the working precision by 20, 40, ... digits no longer
 // changes it in the digits that are printed.
-std::vector<numeric> ExactBackend::converged_all(const std::function<std::vector<numeric>()>& f) {
+std::vector<numeric> ExactBackend::converged_all(const std::function<std::vector<numeric>()>& f,
+                                                const std::vector<numeric>* scale) {
     const long base = Digits;
     const numeric tol = ipow10(-(std::max(digits_, 17) + 2));
     struct Restore {
@@ -272,7 +273,11 @@ std::vector<numeric> ExactBackend::converged_all(const std::function<std::vector
         ~Restore() { Digits = d; }
     } restore{base};
     std::vector<numeric> previous = f();
-    for (long extra = 20; extra <= 1280; extra *= 2) {
+    // A difference of fields that vanishes exactly (e.g. ux(x) - ux(xref) at mirror-image points)
+    // never converges relatively: with a scale, give up after 80 extra digits and call it zero if
+    // it is below the rounding noise of its terms.
+    const long last = scale ? 80 : 1280;
+    for (long extra = 20; extra <= last; extra *= 2) {
         Digits = base + extra;
         const std::vector<numeric> next = f();
         bool same = true;
@@ -283,11 +288,10 @@ std::vector<numeric> ExactBackend::converged_all(const std::function<std::vector
         if (same) return next;
         previous = next;
     }
-    // No stable digits even at 1280 extra: zero up to cancellation noise, or no convergence.
-    for (numeric& v : previous) {
-        if (abs(v) > ipow10(-static_cast<int>(base) - 1000))
-            throw std::runtime_error("exact backend: no convergence with increasing precision");
-        v = 0;
+    for (size_t i = 0; i < previous.size(); ++i) {
+        const numeric noise = scale ? (*scale)[i] * ipow10(-static_cast<int>(base) + 8) : ipow10(-static_cast<int>(base) - 1000);
+        if (abs(previous[i]) > noise) throw std::runtime_error("exact backend: no convergence with increasing precision");
+        previous[i] = 0;
     }
     return previous;
 }

@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include <functional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -13,7 +14,8 @@
 namespace punchline::cli {
 
 // --set NAME=VALUE, checked against the profile's parameters (and `a`). Throws UsageError.
-ValueMap parse_sets(const Profile& p, const std::vector<std::string>& sets);
+// `extra`: names the command accepts besides the profile's parameters and a.
+ValueMap parse_sets(const Profile& p, const std::vector<std::string>& sets, const std::set<std::string>& extra = {});
 
 // Each returns the process exit status; errors propagate as exceptions mapped in main.
 std::function<int()> add_derive(CLI::App& app);

@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "punchline/mechanics.hpp"
 #include "punchline/number_format.hpp"
 
 namespace punchline::cli {
@@ -12,7 +13,7 @@ using namespace GiNaC;
 namespace {
 
 struct Options {
-    std::string file, field, at, backend = "exact";
+    std::string file, field, at, backend = "exact", plane = "strain";
     std::vector<std::string> sets;
     int digits = 20;
 };
@@ -29,6 +30,9 @@ const std::vector<FieldSpec>& fields() {
         {"dforce", false, "s", "dforce"},          {"force", false, "a", "force"},
         {"pressure", false, "x", "pressure"},      {"edge", false, "a", "k_left,k_right"},
         {"potential", true, "x,z", "re_phi,im_phi"}, {"dpotential", true, "x,z", "re_dphi,im_dphi"},
+        {"traction", false, "x", "traction"},      {"tforce", false, "astar", "tforce"},
+        {"uz", false, "x", "uz"},                  {"ux", false, "x", "ux"},
+        {"stress", true, "x,z", "sigma_x,sigma_z,tau_xz,von_mises"},
     };
     return f;
 }
@@ -84,11 +88,19 @@ int run(const Options& o) {
     const std::vector<Item> items = parse_items(o.at, spec->point);
 
     const Profile p = load_profile(o.file);
-    const ValueMap values = parse_sets(p, o.sets);
+    const ValueMap values = parse_sets(p, o.sets, {"astar", "f", "xref", "nu"});
+    if (o.plane != "strain" && o.plane != "stress") throw UsageError("--plane must be 'strain' or 'stress'");
     Derivation d(p, values);
     ExactBackend backend(d, values, o.digits);
+    ExactMechanics mech(backend);
     const int shown = std::max(o.digits, 17);
     const std::string f = spec->name;
+    auto need = [&](const std::string& name) -> numeric {
+        if (auto it = values.find(name); it != values.end()) return it->second;
+        if (const ParamDecl* q = p.find_param(name)) return q->value;  // e.g. the profile's own nu
+        throw UsageError("--field " + f + " needs " + name + ": --set " + name + "=VALUE");
+    };
+    auto tangential = [&] { return Tangential{need("astar"), need("f")}; };
 
     // Admissibility first, so that no partial output is written.
     if (f == "force" || f == "edge") {
@@ -96,8 +108,15 @@ int run(const Options& o) {
         for (const Item& it : items) amax = std::max(amax, it.values[0]);
         if (!amax.is_positive()) throw UsageError(f + ": a must be > 0");
         backend.check_admissible(amax);
+    } else if (f == "tforce") {
+        backend.check_admissible(backend.contact_length());
+        for (const Item& it : items) {
+            if (it.values[0].is_positive()) backend.check_admissible(it.values[0]);
+        }
     } else if (f != "dforce") {
         backend.check_admissible(backend.contact_length());
+        if (f == "traction" || f == "ux" || (f == "stress" && values.count("astar")))
+            if (need("astar").is_positive()) backend.check_admissible(need("astar"));
     }
 
     std::ostringstream out;
@@ -109,7 +128,23 @@ int run(const Options& o) {
         if (f == "dforce") out << "," << cell([&] { return backend.dforce(v0); }, shown);
         else if (f == "force") out << "," << cell([&] { return backend.force(v0); }, shown);
         else if (f == "pressure") out << "," << cell([&] { return backend.pressure(v0); }, shown);
-        else if (f == "edge") {
+        else if (f == "traction") {
+            const Tangential t = tangential();
+            out << "," << cell([&] { return mech.traction(backend.contact_length(), t, v0); }, shown);
+        } else if (f == "tforce") {
+            out << "," << cell([&] { return mech.tforce(backend.contact_length(), {v0, need("f")}); }, shown);
+        } else if (f == "uz") {
+            out << "," << cell([&] { return mech.uz(backend.contact_length(), v0, need("xref")); }, shown);
+        } else if (f == "ux") {
+            const Tangential t = tangential();
+            out << "," << cell([&] { return mech.ux(backend.contact_length(), t, v0, need("xref")); }, shown);
+        } else if (f == "stress") {
+            std::optional<Tangential> t;
+            if (values.count("astar") || values.count("f")) t = tangential();
+            const StressState st = mech.stress(backend.contact_length(), t, v0, it.values[1], need("nu"),
+                                               o.plane == "stress" ? Plane::stress : Plane::strain);
+            for (const numeric& c : {st.sigma_x, st.sigma_z, st.tau_xz, st.von_mises}) out << "," << format_number(c, shown);
+        } else if (f == "edge") {
             const auto k = backend.edge_factors(v0);
             out << "," << format_number(k.first, shown) << "," << format_number(k.second, shown);
         } else {
@@ -128,8 +163,13 @@ std::function<int()> add_eval(CLI::App& app) {
     auto o = std::make_shared<Options>();
     CLI::App* c = app.add_subcommand("eval", "Evaluate one derived field at a list of points (CSV on stdout)");
     c->add_option("file", o->file, "Profile file (.prof)")->required();
-    c->add_option("--set", o->sets, "Override a parameter: NAME=VALUE (repeatable); a=VALUE sets the contact length");
-    c->add_option("--field", o->field, "dforce | force | pressure | edge | potential | dpotential")->required();
+    c->add_option("--set", o->sets,
+                  "Override a parameter: NAME=VALUE (repeatable); also a (contact length), astar (stick length), "
+                  "f (friction coefficient), xref (displacement datum), nu (Poisson's ratio)");
+    c->add_option("--field", o->field,
+                  "dforce | force | pressure | edge | potential | dpotential | traction | tforce | uz | ux | stress")
+        ->required();
+    c->add_option("--plane", o->plane, "strain (default) or stress, for --field stress");
     c->add_option("--at", o->at,
                   "Comma-separated points: s, a or x (punch frame) values, or x:z pairs for potentials; "
                   "use --at=LIST when the list starts with '-'")

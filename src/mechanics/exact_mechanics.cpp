@@ -44,16 +44,31 @@ numeric ExactMechanics::displacement_once(const numeric& a, const numeric& x) {
 }
 
 numeric ExactMechanics::uz(const numeric& a, const numeric& x, const numeric& xref) {
-    return b_.converged([&] { return displacement_once(a, x) - displacement_once(a, xref); });
+    std::vector<numeric> scale(1);
+    return b_.converged_all(
+        [&] {
+            const numeric u = displacement_once(a, x), r = displacement_once(a, xref);
+            scale[0] = abs(u) + abs(r);
+            return std::vector<numeric>{u - r};
+        },
+        &scale)[0];
 }
 
 numeric ExactMechanics::ux(const numeric& a, const Tangential& t, const numeric& x, const numeric& xref) {
     check_tangential(a, t);
-    return b_.converged([&] {
-        const numeric full = displacement_once(a, x) - displacement_once(a, xref);
-        const numeric stick = t.astar.is_zero() ? numeric(0) : displacement_once(t.astar, x) - displacement_once(t.astar, xref);
-        return t.f * (full - stick);
-    });
+    std::vector<numeric> scale(1);
+    return b_.converged_all(
+        [&] {
+            const numeric u = displacement_once(a, x), r = displacement_once(a, xref);
+            numeric us = 0, rs = 0;
+            if (!t.astar.is_zero()) {
+                us = displacement_once(t.astar, x);
+                rs = displacement_once(t.astar, xref);
+            }
+            scale[0] = t.f * (abs(u) + abs(r) + abs(us) + abs(rs));
+            return std::vector<numeric>{t.f * ((u - r) - (us - rs))};
+        },
+        &scale)[0];
 }
 
 StressState ExactMechanics::stress(const numeric& a, const std::optional<Tangential>& t, const numeric& x,
