@@ -10,6 +10,8 @@ ginac = dependency('ginac')
 cln = dependency('cln')
 gsl = dependency('gsl')
 cli11 = dependency('CLI11')
+tomlpp = dependency('tomlplusplus')
+json = dependency('nlohmann_json')
 flint = cxx.find_library('flint')
 arb = cxx.find_library('flint-arb')
 gmp = dependency('gmp', required : false)
@@ -38,10 +40,13 @@ libpunchline_sources = files(
   'src/mechanics/tanh_sinh.cpp',
   'src/mechanics/stresses.cpp',
   'src/mechanics/exact_mechanics.cpp',
+  'src/mechanics/material.cpp',
   'src/output/number_format.cpp',
+  'src/scene/scene_reader.cpp',
+  'src/scene/scene_runner.cpp',
 )
 
-punchline_deps = [ginac, cln, arb, flint, gmp]
+punchline_deps = [ginac, cln, arb, flint, gmp, tomlpp, json]
 
 libpunchline = library('punchline', libpunchline_sources,
   include_directories : inc,
@@ -53,7 +58,8 @@ punchline_dep = declare_dependency(link_with : libpunchline,
   dependencies : [ginac, cln])
 
 punchline_exe = executable('punchline',
-  files('src/cli/main.cpp', 'src/cli/parse_sets.cpp', 'src/cli/derive_command.cpp', 'src/cli/eval_command.cpp'),
+  files('src/cli/main.cpp', 'src/cli/parse_sets.cpp', 'src/cli/derive_command.cpp', 'src/cli/eval_command.cpp',
+        'src/cli/run_command.cpp'),
   dependencies : [punchline_dep, cli11],
   install : true)
 

@@ -48,6 +48,8 @@ struct Profile {
 
     const ParamDecl* find_param(const std::string& name) const;
     GiNaC::ex compliance() const;  // A, declared as a param or a let
+    // Replaces A by a parameter with this value (a scene's material decides the compliance).
+    void set_compliance(const GiNaC::numeric& A);
 };
 
 // Parses profile text; `file` names it in error messages. Throws ProfileError.

@@ -274,9 +274,9 @@ std::vector<numeric> ExactBackend::converged_all(const std::function<std::vector
     } restore{base};
     std::vector<numeric> previous = f();
     // A difference of fields that vanishes exactly (e.g. ux(x) - ux(xref) at mirror-image points)
-    // never converges relatively: with a scale, give up after 80 extra digits and call it zero if
+    // never converges relatively: with a scale, give up after 40 extra digits and call it zero if
     // it is below the rounding noise of its terms.
-    const long last = scale ? 80 : 1280;
+    const long last = scale ? 40 : 1280;
     for (long extra = 20; extra <= last; extra *= 2) {
         Digits = base + extra;
         const std::vector<numeric> next = f();

@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <filesystem>
 #include <functional>
 #include <set>
 #include <string>
@@ -20,5 +21,6 @@ ValueMap parse_sets(const Profile& p, const std::vector<std::string>& sets, cons
 // Each returns the process exit status; errors propagate as exceptions mapped in main.
 std::function<int()> add_derive(CLI::App& app);
 std::function<int()> add_eval(CLI::App& app);
+std::function<int()> add_run(CLI::App& app);
 
 }  // namespace punchline::cli

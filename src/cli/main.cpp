@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
     const auto derive = cli::add_derive(app);
     const auto eval = cli::add_eval(app);
+    const auto run_scene = cli::add_run(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -22,7 +23,7 @@ int main(int argc, char** argv) {
         return 2;
     }
     try {
-        for (const auto& run : {derive, eval})
+        for (const auto& run : {derive, eval, run_scene})
             if (const int rc = run(); rc >= 0) return rc;
         return 2;
     } catch (const UsageError& e) {

@@ -17,6 +17,20 @@ ex Profile::compliance() const {
     return find_param("A")->symbol;
 }
 
+void Profile::set_compliance(const numeric& value) {
+    for (ParamDecl& p : params)
+        if (p.name == "A") {
+            p.value = value;
+            return;
+        }
+    for (size_t i = 0; i < lets.size(); ++i)
+        if (lets[i].name == "A") {
+            params.push_back({"A", symbol("A"), value, lets[i].where});
+            lets.erase(lets.begin() + static_cast<long>(i));
+            return;
+        }
+}
+
 const ParamDecl* Profile::find_param(const std::string& name) const {
     for (const ParamDecl& p : params)
         if (p.name == name) return &p;

@@ -1,0 +1,71 @@
+// Stage records for scenes: a profile, a material, a load history and the outputs wanted.
+// A scene is planned (which fields, at which steps, on which points) before anything is derived,
+// so that only the fields the outputs need are derived.
+#pragma once
+
+#include <ginac/ginac.h>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "punchline/exact_backend.hpp"
+#include "punchline/material.hpp"
+#include "punchline/profile.hpp"
+
+namespace punchline {
+
+struct LoadStep {
+    enum class Kind { normal, tangential } kind;
+    std::optional<GiNaC::numeric> length;  // contact length a, or stick length a*
+    std::optional<GiNaC::numeric> force;   // P, or Q
+    SourceLocation where;
+};
+
+struct Points {
+    std::vector<GiNaC::numeric> x;  // a line: x; a grid: x by z
+    std::vector<GiNaC::numeric> z;  // empty for lines on the surface
+};
+
+struct OutputRequest {
+    std::string field;       // pressure, traction, uz, ux, stress
+    std::vector<int> steps;  // 1-based, in the order of the history
+    Points points;
+    std::optional<GiNaC::numeric> xref;  // displacement datum
+    SourceLocation where;
+};
+
+struct Scene {
+    std::string file;
+    Profile profile;
+    ValueMap parameters;  // overrides of the profile's parameters
+    MaterialPair material;
+    GiNaC::numeric friction = 0;
+    std::vector<LoadStep> steps;
+    std::vector<OutputRequest> outputs;
+    int digits = 17;
+};
+
+// Reads a TOML scene; the profile path is relative to the scene file. Throws ProfileError
+// (FILE:LINE:COL) for a bad scene or profile, UsageError for a missing file.
+Scene load_scene(const std::string& path);
+
+struct StepState {
+    int number;
+    LoadStep::Kind kind;
+    GiNaC::numeric a, P;
+    std::optional<GiNaC::numeric> astar, Q;
+};
+
+struct RunReport {
+    std::vector<StepState> steps;
+    std::vector<std::string> files;    // written, relative to the output folder
+    std::vector<std::string> derived;  // the fields the derivation stage produced
+    std::vector<std::string> warnings;
+};
+
+// Runs the scene into `out_dir` (created; written to a temporary folder first and renamed, so a
+// failed run leaves nothing behind). Writes one CSV per output and step, and manifest.json.
+RunReport run_scene(const Scene& scene, const std::string& out_dir);
+
+}  // namespace punchline

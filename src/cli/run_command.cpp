@@ -1,0 +1,48 @@
+// `punchline run SCENE [-o DIR]`: a load history and its outputs, into a folder with a manifest.
+#include <iostream>
+
+#include "commands.hpp"
+#include "punchline/scene.hpp"
+
+namespace punchline::cli {
+
+namespace {
+
+struct Options {
+    std::string scene, out;
+};
+
+int run(const Options& o) {
+    const Scene s = load_scene(o.scene);
+    std::string out = o.out;
+    if (out.empty()) {
+        out = o.scene;
+        if (const size_t dot = out.rfind(".scene"); dot != std::string::npos) out = out.substr(0, dot);
+        out = std::filesystem::path(out).filename().string() + ".out";
+    }
+    const RunReport r = run_scene(s, out);
+    for (const std::string& w : r.warnings) std::cerr << "punchline: warning: " << w << "\n";
+    std::cout << "wrote " << r.files.size() << " files to " << out << "/\n";
+    for (const StepState& st : r.steps) {
+        std::cout << "  step " << st.number << (st.kind == LoadStep::Kind::normal ? " normal:     " : " tangential: ")
+                  << "a = " << st.a.to_double() << ", P = " << st.P.to_double();
+        if (st.astar) std::cout << ", a* = " << st.astar->to_double() << ", Q = " << st.Q->to_double();
+        std::cout << "\n";
+    }
+    std::cout << "  derived: ";
+    for (size_t i = 0; i < r.derived.size(); ++i) std::cout << (i ? ", " : "") << r.derived[i];
+    std::cout << "\n";
+    return 0;
+}
+
+}  // namespace
+
+std::function<int()> add_run(CLI::App& app) {
+    auto o = std::make_shared<Options>();
+    CLI::App* c = app.add_subcommand("run", "Run a scene: load history and outputs, written to a folder with manifest.json");
+    c->add_option("scene", o->scene, "Scene file (.scene, TOML)")->required();
+    c->add_option("-o,--output", o->out, "Output folder (default: SCENE_NAME.out in the current folder)");
+    return [o, c]() { return c->parsed() ? run(*o) : -1; };
+}
+
+}  // namespace punchline::cli

@@ -1,0 +1,198 @@
+// Scene files (TOML, read with toml++): see profiles/jaeger2002_fem.scene for the format.
+#include <charconv>
+#include <filesystem>
+#include <toml++/toml.h>
+
+#include "punchline/scene.hpp"
+
+namespace punchline {
+
+using namespace GiNaC;
+
+namespace {
+
+SourceLocation at(const std::string& file, const toml::node& n) {
+    return {file, static_cast<int>(n.source().begin.line), static_cast<int>(n.source().begin.column)};
+}
+
+class Reader {
+public:
+    explicit Reader(std::string file) : file_(std::move(file)) {}
+
+    ProfileError error(const toml::node& n, const std::string& msg) const { return ProfileError(at(file_, n), msg); }
+
+    // TOML numbers are doubles (or integers): the shortest decimal that round-trips, read exactly.
+    numeric number(const toml::node& n, const std::string& what) const {
+        if (auto i = n.value<int64_t>(); i && n.is_integer()) return numeric(static_cast<long>(*i));
+        if (auto d = n.value<double>()) {
+            char buf[64];
+            const auto r = std::to_chars(buf, buf + sizeof buf, *d);
+            return *parse_exact_number(std::string(buf, r.ptr));
+        }
+        throw error(n, what + " must be a number");
+    }
+
+    numeric number(const toml::table& t, const std::string& key, const toml::node& owner) const {
+        const toml::node* n = t.get(key);
+        if (!n) throw error(owner, "missing '" + key + "'");
+        return number(*n, "'" + key + "'");
+    }
+
+    std::optional<numeric> optional_number(const toml::table& t, const std::string& key) const {
+        const toml::node* n = t.get(key);
+        if (!n) return std::nullopt;
+        return number(*n, "'" + key + "'");
+    }
+
+    const toml::table& table(const toml::node& n, const std::string& what) const {
+        if (!n.is_table()) throw error(n, what + " must be a table");
+        return *n.as_table();
+    }
+
+    std::string file_;
+};
+
+Points read_points(const Reader& r, const toml::table& out, const toml::node& owner) {
+    Points p;
+    auto linspace = [&](const toml::node& n, const std::string& what) {
+        const toml::array* a = n.as_array();
+        if (!a || a->size() != 3) throw r.error(n, what + " must be [from, to, count]");
+        const numeric lo = r.number(*a->get(0), what), hi = r.number(*a->get(1), what), cnt = r.number(*a->get(2), what);
+        if (!cnt.is_integer() || cnt < 1 || cnt > 100000) throw r.error(n, what + ": count must be an integer in [1, 100000]");
+        std::vector<numeric> v;
+        const long m = cnt.to_long();
+        for (long i = 0; i < m; ++i) v.push_back(m == 1 ? lo : lo + (hi - lo) * numeric(i, m - 1));
+        return v;
+    };
+    if (const toml::node* line = out.get("line")) {
+        p.x = linspace(*line, "'line'");
+    } else if (const toml::node* grid = out.get("grid")) {
+        const toml::table& g = r.table(*grid, "'grid'");
+        if (!g.get("x") || !g.get("z")) throw r.error(*grid, "'grid' needs x = [from, to, count] and z = [from, to, count]");
+        p.x = linspace(*g.get("x"), "'grid.x'");
+        p.z = linspace(*g.get("z"), "'grid.z'");
+        for (const numeric& z : p.z)
+            if (!z.is_negative()) throw r.error(*grid, "'grid.z' must lie in the body, z < 0");
+    } else if (const toml::node* pts = out.get("x")) {
+        const toml::array* a = pts->as_array();
+        if (!a || a->empty()) throw r.error(*pts, "'x' must be a non-empty list of numbers");
+        for (const toml::node& n : *a) p.x.push_back(r.number(n, "'x'"));
+    } else {
+        throw r.error(owner, "an output needs line = [from, to, count], grid = {x = [...], z = [...]} or x = [...]");
+    }
+    return p;
+}
+
+}  // namespace
+
+Scene load_scene(const std::string& path) {
+    Reader r(path);
+    toml::table doc;
+    try {
+        doc = toml::parse_file(path);
+    } catch (const toml::parse_error& e) {
+        if (!std::filesystem::exists(path)) throw UsageError("cannot open scene '" + path + "'");
+        throw ProfileError({path, static_cast<int>(e.source().begin.line), static_cast<int>(e.source().begin.column)},
+                           std::string(e.description()));
+    }
+    Scene s;
+    s.file = path;
+    const toml::node* prof = doc.get("profile");
+    if (!prof || !prof->is_string()) throw ProfileError({path, 1, 1}, "missing 'profile = \"FILE.prof\"'");
+    const std::filesystem::path ppath = std::filesystem::path(path).parent_path() / **prof->as_string();
+    if (!std::filesystem::exists(ppath)) throw r.error(*prof, "profile file '" + ppath.string() + "' not found");
+    s.profile = load_profile(ppath.string());
+    if (const toml::node* d = doc.get("digits")) {
+        const numeric v = r.number(*d, "'digits'");
+        if (!v.is_integer() || v < 1 || v > 1000) throw r.error(*d, "'digits' must be an integer in [1, 1000]");
+        s.digits = static_cast<int>(v.to_long());
+    }
+    if (const toml::node* params = doc.get("parameters")) {
+        for (const auto& [k, v] : r.table(*params, "'parameters'")) {
+            const std::string name(k.str());
+            if (!s.profile.find_param(name))
+                throw r.error(v, "the profile " + s.profile.file + " has no parameter '" + name + "'");
+            s.parameters[name] = r.number(v, "'" + name + "'");
+        }
+    }
+    const toml::node* mat = doc.get("material");
+    if (!mat) throw ProfileError({path, 1, 1}, "missing [material] (E, nu of the body; rigid_punch or [material.punch])");
+    const toml::table& m = r.table(*mat, "[material]");
+    s.material.body = {r.number(m, "E", *mat), r.number(m, "nu", *mat)};
+    if (const toml::node* pl = m.get("plane")) {
+        const auto v = pl->value<std::string>();
+        if (v != "strain" && v != "stress") throw r.error(*pl, "'plane' must be \"strain\" or \"stress\"");
+        s.material.plane = *v == "strain" ? Plane::strain : Plane::stress;
+    }
+    if (const toml::node* pu = m.get("punch")) {
+        const toml::table& t = r.table(*pu, "[material.punch]");
+        s.material.punch = Elastic{r.number(t, "E", *pu), r.number(t, "nu", *pu)};
+    } else if (const toml::node* rigid = m.get("rigid_punch"); !rigid || !rigid->value<bool>().value_or(false)) {
+        throw r.error(*mat, "say 'rigid_punch = true' or give [material.punch] with E and nu");
+    }
+    try {
+        s.material.validate();
+    } catch (const UsageError& e) {
+        throw r.error(*mat, e.what());
+    }
+    if (auto f = r.optional_number(m, "friction")) {
+        if (f->is_negative()) throw r.error(*m.get("friction"), "'friction' must be >= 0");
+        s.friction = *f;
+    }
+    auto steps = [&](const char* key, LoadStep::Kind kind, const char* length, const char* force) {
+        const toml::node* n = doc.get(key);
+        if (!n) return;
+        const toml::array* arr = n->as_array();
+        if (!arr) throw r.error(*n, std::string("'") + key + "' must be an array of tables [[" + key + "]]");
+        for (const toml::node& e : *arr) {
+            const toml::table& t = r.table(e, std::string("[[") + key + "]]");
+            LoadStep st{kind, r.optional_number(t, length), r.optional_number(t, force), at(path, e)};
+            if (st.length.has_value() == st.force.has_value())
+                throw r.error(e, std::string("give exactly one of '") + length + "' and '" + force + "'");
+            s.steps.push_back(st);
+        }
+    };
+    steps("normal", LoadStep::Kind::normal, "contact", "force");
+    steps("tangential", LoadStep::Kind::tangential, "stick", "force");
+    if (s.steps.empty() || s.steps[0].kind != LoadStep::Kind::normal)
+        throw ProfileError({path, 1, 1}, "the load history needs at least one [[normal]] step");
+    if (const toml::node* outs = doc.get("output")) {
+        const toml::array* arr = outs->as_array();
+        if (!arr) throw r.error(*outs, "'output' must be an array of tables [[output]]");
+        for (const toml::node& e : *arr) {
+            const toml::table& t = r.table(e, "[[output]]");
+            OutputRequest o;
+            o.where = at(path, e);
+            const auto field = t["field"].value<std::string>();
+            static const std::vector<std::string> known = {"pressure", "traction", "uz", "ux", "stress"};
+            if (!field || std::find(known.begin(), known.end(), *field) == known.end())
+                throw r.error(e, "'field' must be one of pressure, traction, uz, ux, stress");
+            o.field = *field;
+            const toml::array* st = t["steps"].as_array();
+            if (!st || st->empty()) throw r.error(e, "'steps' must be a list of step numbers");
+            for (const toml::node& n : *st) {
+                const numeric k = r.number(n, "'steps'");
+                if (!k.is_integer() || k < 1 || k > static_cast<long>(s.steps.size()))
+                    throw r.error(n, "no step " + std::to_string(k.to_double()) + " in the load history (1.." +
+                                         std::to_string(s.steps.size()) + ")");
+                const int num = static_cast<int>(k.to_long());
+                const bool tangential = s.steps[num - 1].kind == LoadStep::Kind::tangential;
+                if ((o.field == "traction" || o.field == "ux") && !tangential)
+                    throw r.error(n, "'" + o.field + "' needs a [[tangential]] step, step " + std::to_string(num) + " is normal");
+                o.steps.push_back(num);
+            }
+            o.points = read_points(r, t, e);
+            if (o.field == "stress" && o.points.z.empty()) throw r.error(e, "'stress' needs grid = {x = [...], z = [...]}");
+            if (o.field != "stress" && !o.points.z.empty()) throw r.error(e, "'" + o.field + "' is a surface field: use line or x");
+            o.xref = r.optional_number(t, "xref");
+            if ((o.field == "uz" || o.field == "ux") && !o.xref) throw r.error(e, "'" + o.field + "' needs 'xref', the datum");
+            s.outputs.push_back(o);
+        }
+    }
+    for (const LoadStep& st : s.steps)
+        if (st.kind == LoadStep::Kind::tangential && !s.friction.is_positive())
+            throw ProfileError(st.where, "a [[tangential]] step needs friction > 0 in [material]");
+    return s;
+}
+
+}  // namespace punchline

@@ -1,0 +1,195 @@
+// Runs a scene: the load history (solving P(a) = P and Q(a*) = Q where forces are given), then the
+// outputs, written atomically with a manifest of what was computed.
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "punchline/mechanics.hpp"
+#include "punchline/number_format.hpp"
+#include "punchline/scene.hpp"
+
+namespace punchline {
+
+using namespace GiNaC;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string decimal(const numeric& v, int digits) { return format_number(v, digits); }
+
+// The length at which an increasing function reaches `target` on (lo, hi): bracket, then bisect
+// to the working precision. `g` may throw AdmissibilityError below the first contact (asymmetric
+// punches); such lengths count as zero force.
+numeric solve_length(const std::function<numeric(const numeric&)>& g, const numeric& target, numeric lo, numeric hi,
+                     bool grow, const std::string& what) {
+    auto value = [&](const numeric& v) {
+        try {
+            return g(v);
+        } catch (const AdmissibilityError&) {
+            return numeric(0);
+        }
+    };
+    if (grow) {
+        int k = 0;
+        while (value(hi) < target) {
+            lo = hi;
+            hi *= 2;
+            if (++k > 200) throw AdmissibilityError(what + ": no contact length reaches the given force");
+        }
+    } else if (value(hi) < target || value(lo) > target) {
+        throw AdmissibilityError(what + ": the given force is out of range for this contact");
+    }
+    const numeric tol = hi * numeric(10).power(numeric(-static_cast<long>(Digits) + 5));
+    for (int i = 0; i < 400 && hi - lo > tol; ++i) {
+        const numeric mid = (lo + hi) / 2;
+        (value(mid) < target ? lo : hi) = mid;
+    }
+    return (lo + hi) / 2;
+}
+
+std::string step_name(int n) { return "step" + std::to_string(n); }
+
+}  // namespace
+
+RunReport run_scene(const Scene& scene, const std::string& out_dir) {
+    RunReport report;
+    Profile profile = scene.profile;
+    const numeric A = scene.material.compliance();
+    profile.set_compliance(A);
+    const numeric beta = scene.material.dundurs_beta();
+    if (!beta.is_zero()) {
+        std::ostringstream w;
+        w << "Dundurs' beta = " << format_number(beta, 3)
+          << " != 0: normal and tangential problems are coupled for this material pair; the generalized Coulomb "
+             "law (q = f (p(a) - p(a*))) is an approximation";
+        report.warnings.push_back(w.str());
+    }
+    Derivation d(profile, scene.parameters);
+    ExactBackend b(d, scene.parameters, scene.digits);
+    ExactMechanics m(b);
+    const int digits = std::max(scene.digits, 17);
+
+    // load history
+    numeric a = 0, P = 0;
+    int number = 0;
+    for (const LoadStep& st : scene.steps) {
+        StepState s{++number, st.kind, 0, 0, std::nullopt, std::nullopt};
+        const std::string where = scene.file + ":" + std::to_string(st.where.line) + ": step " + std::to_string(number);
+        if (st.kind == LoadStep::Kind::normal) {
+            a = st.length ? *st.length
+                          : solve_length([&](const numeric& v) { return b.force(v); }, *st.force, 0, 1, true, where);
+            if (!a.is_positive()) throw AdmissibilityError(where + ": the contact length must be > 0");
+            b.check_admissible(a);
+            P = b.force(a);
+            s.a = a;
+            s.P = P;
+        } else {
+            const Tangential t0{0, scene.friction};
+            numeric astar = st.length ? *st.length
+                                      : solve_length([&](const numeric& v) { return m.tforce(a, {a - v, scene.friction}); },
+                                                     *st.force, 0, a, false, where);
+            if (!st.length) astar = a - astar;  // solved for the slip length a - a*
+            if (astar.is_negative() || astar > a) throw AdmissibilityError(where + ": the stick length must be in [0, a]");
+            if (astar.is_positive()) b.check_admissible(astar);
+            s.a = a;
+            s.P = P;
+            s.astar = astar;
+            s.Q = m.tforce(a, {astar, t0.f});
+        }
+        report.steps.push_back(s);
+    }
+
+    // outputs, into a temporary folder renamed at the end
+    const fs::path final_dir(out_dir);
+    std::random_device rd;
+    const fs::path tmp = final_dir.parent_path() / (final_dir.filename().string() + ".tmp-" + std::to_string(rd()));
+    fs::create_directories(tmp);
+    try {
+        nlohmann::json outputs = nlohmann::json::array();
+        for (const OutputRequest& o : scene.outputs) {
+            for (const int n : o.steps) {
+                const StepState& s = report.steps[n - 1];
+                std::optional<Tangential> t;
+                if (s.astar) t = Tangential{*s.astar, scene.friction};
+                const std::string name = o.field + "_" + step_name(n) + ".csv";
+                std::ostringstream csv;
+                if (o.field == "stress") {
+                    csv << "x,z,sigma_x,sigma_z,tau_xz,von_mises\n";
+                    for (const numeric& z : o.points.z)
+                        for (const numeric& x : o.points.x) {
+                            const StressState st = m.stress(s.a, t, x, z, scene.material.body.nu, scene.material.plane);
+                            csv << decimal(x, digits) << "," << decimal(z, digits);
+                            for (const numeric& c : {st.sigma_x, st.sigma_z, st.tau_xz, st.von_mises})
+                                csv << "," << decimal(c, digits);
+                            csv << "\n";
+                        }
+                } else {
+                    csv << "x," << o.field << "\n";
+                    for (const numeric& x : o.points.x) {
+                        numeric v;
+                        if (o.field == "pressure") v = b.pressure_at(s.a, x);
+                        else if (o.field == "traction") v = m.traction(s.a, *t, x);
+                        else if (o.field == "uz") v = m.uz(s.a, x, *o.xref);
+                        else v = m.ux(s.a, *t, x, *o.xref);
+                        csv << decimal(x, digits) << "," << decimal(v, digits) << "\n";
+                    }
+                }
+                std::ofstream(tmp / name) << csv.str();
+                report.files.push_back(name);
+                nlohmann::json j = {{"file", name}, {"field", o.field}, {"step", n},
+                                    {"points", o.points.z.empty() ? o.points.x.size() : o.points.x.size() * o.points.z.size()}};
+                if (o.xref) j["xref"] = o.xref->to_double();
+                outputs.push_back(j);
+            }
+        }
+        for (int k = 0; k <= static_cast<int>(FieldKind::gap); ++k)
+            if (d.derived(static_cast<FieldKind>(k))) report.derived.push_back(field_name(static_cast<FieldKind>(k)));
+
+        nlohmann::json steps = nlohmann::json::array();
+        for (const StepState& s : report.steps) {
+            nlohmann::json j = {{"step", s.number},
+                                {"kind", s.kind == LoadStep::Kind::normal ? "normal" : "tangential"},
+                                {"a", decimal(s.a, digits)},
+                                {"P", decimal(s.P, digits)}};
+            if (s.astar) {
+                j["astar"] = decimal(*s.astar, digits);
+                j["Q"] = decimal(*s.Q, digits);
+            }
+            steps.push_back(j);
+        }
+        nlohmann::json params = nlohmann::json::object();
+        for (const ParamDecl& p : profile.params) {
+            auto it = scene.parameters.find(p.name);
+            params[p.name] = decimal(it != scene.parameters.end() ? it->second : p.value, digits);
+        }
+        const nlohmann::json manifest = {
+            {"scene", scene.file},
+            {"profile", scene.profile.file},
+            {"backend", "exact"},
+            {"digits", digits},
+            {"parameters", params},
+            {"material",
+             {{"compliance_A", decimal(A, digits)},
+              {"dundurs_beta", decimal(beta, digits)},
+              {"plane", scene.material.plane == Plane::strain ? "strain" : "stress"},
+              {"friction", decimal(scene.friction, digits)}}},
+            {"steps", steps},
+            {"derived_fields", report.derived},
+            {"outputs", outputs},
+            {"warnings", report.warnings},
+        };
+        std::ofstream(tmp / "manifest.json") << manifest.dump(2) << "\n";
+        report.files.push_back("manifest.json");
+        if (fs::exists(final_dir)) fs::remove_all(final_dir);
+        fs::rename(tmp, final_dir);
+    } catch (...) {
+        fs::remove_all(tmp);
+        throw;
+    }
+    return report;
+}
+
+}  // namespace punchline
