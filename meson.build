@@ -41,6 +41,7 @@ libpunchline_sources = files(
   'src/mechanics/stresses.cpp',
   'src/mechanics/exact_mechanics.cpp',
   'src/mechanics/material.cpp',
+  'src/mechanics/admissibility.cpp',
   'src/output/number_format.cpp',
   'src/scene/scene_reader.cpp',
   'src/scene/scene_runner.cpp',
@@ -59,7 +60,7 @@ punchline_dep = declare_dependency(link_with : libpunchline,
 
 punchline_exe = executable('punchline',
   files('src/cli/main.cpp', 'src/cli/parse_sets.cpp', 'src/cli/derive_command.cpp', 'src/cli/eval_command.cpp',
-        'src/cli/run_command.cpp'),
+        'src/cli/run_command.cpp', 'src/cli/check_command.cpp'),
   dependencies : [punchline_dep, cli11],
   install : true)
 

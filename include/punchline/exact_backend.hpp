@@ -66,14 +66,19 @@ public:
     // if a parameter is non-physical, or if 'edges smooth smooth' cannot hold at a.
     void check_admissible(const GiNaC::numeric& a, int samples = 24);
 
+    // Contact lengths in (0, a) where a term of p'(s) switches on: kinks for quadrature over s.
+    std::vector<GiNaC::numeric> dforce_breakpoints(const GiNaC::numeric& a, int samples = 64);
+    bool solvable(const GiNaC::numeric& a);  // the solve interval is not empty at a
+    GiNaC::numeric dforce_at_precision(const GiNaC::numeric& s) { return dforce_once(s); }
+
     const GiNaC::numeric& contact_length() const;
+    Derivation& derivation() { return d_; }
     int digits() const { return digits_; }
 
 private:
     GiNaC::numeric dforce_once(const GiNaC::numeric& s);
     std::pair<GiNaC::numeric, GiNaC::numeric> edge_factors_once(const GiNaC::numeric& a);
-    GiNaC::exmap at(const GiNaC::numeric& a);
-    bool solvable(const GiNaC::numeric& a);  // the solve interval is not empty at a  // parameter values, a, and the unknown at a
+    GiNaC::exmap at(const GiNaC::numeric& a);  // parameter values, a, and the unknown at a
     GiNaC::numeric sum(const GatedSum& g, const GiNaC::exmap& m, GiNaC::numeric* magnitude = nullptr);
     GiNaC::numeric evaluate(const GiNaC::ex& e, const GiNaC::exmap& m, const char* what);
     void check_constraints(const GiNaC::exmap& m);

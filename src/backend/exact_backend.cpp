@@ -1,5 +1,8 @@
 #include "punchline/exact_backend.hpp"
 
+#include <cln/cln.h>
+
+#include <algorithm>
 #include <functional>
 #include <sstream>
 
@@ -137,7 +140,42 @@ numeric ExactBackend::unknown(const numeric& a) {
             side = +1;
         }
     }
-    return roots_[key] = x;
+    // kept as the exact rational value of the float root: the contact edges x0(a), x0(a) + a are
+    // then exact, and points next to them (quadrature nodes) keep their distance to them
+    return roots_[key] = numeric(cln::rational(cln::the<cln::cl_R>(x.to_cl_N())));
+}
+
+std::vector<numeric> ExactBackend::dforce_breakpoints(const numeric& a, int samples) {
+    // where a term of p'(s) switches on (a rounding reached): sign changes of the gates, bisected
+    std::vector<numeric> out;
+    const GatedSum& g = d_.field(FieldKind::dforce);
+    auto gate = [&](size_t k, const numeric& s) {
+        exmap m = at(s);
+        m[d_.s] = s;
+        return evaluate(g[k].gate, m, "a term's support").real();
+    };
+    for (size_t k = 0; k < g.size(); ++k) {
+        numeric prev_s = 0, prev = 0;
+        bool have = false;
+        for (int i = 1; i <= samples; ++i) {
+            const numeric s = a * numeric(i, samples);
+            if (!solvable(s)) continue;
+            const numeric v = gate(k, s);
+            if (have && (prev > 0) != (v > 0)) {
+                numeric lo = prev_s, hi = s;
+                for (int it = 0; it < 60; ++it) {
+                    const numeric mid = (lo + hi) / 2;
+                    ((gate(k, mid) > 0) == (v > 0) ? hi : lo) = mid;
+                }
+                out.push_back((lo + hi) / 2);
+            }
+            prev_s = s;
+            prev = v;
+            have = true;
+        }
+    }
+    std::sort(out.begin(), out.end(), [](const numeric& x, const numeric& y) { return x < y; });
+    return out;
 }
 
 bool ExactBackend::solvable(const numeric& a) {
@@ -347,6 +385,9 @@ void ExactBackend::check_admissible(const numeric& a, int samples) {
         if (v < -largest * ipow10(-digits_))
             throw AdmissibilityError("p'(s) = " + show(v) + " < 0 at s = " + show(s) + " (a = " + show(a) +
                                      "): the flat-punch density must be >= 0, the contact assumption fails");
+    if (const numeric P = force(a); !P.is_positive())
+        throw AdmissibilityError("P(a) = " + show(P) + " at a = " + show(a) +
+                                 ": the punch carries no load at this contact length (no contact of this length)");
 }
 
 }  // namespace punchline

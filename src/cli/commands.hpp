@@ -22,5 +22,6 @@ ValueMap parse_sets(const Profile& p, const std::vector<std::string>& sets, cons
 std::function<int()> add_derive(CLI::App& app);
 std::function<int()> add_eval(CLI::App& app);
 std::function<int()> add_run(CLI::App& app);
+std::function<int()> add_check(CLI::App& app);
 
 }  // namespace punchline::cli

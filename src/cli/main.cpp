@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
     const auto derive = cli::add_derive(app);
     const auto eval = cli::add_eval(app);
     const auto run_scene = cli::add_run(app);
+    const auto check = cli::add_check(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -23,7 +24,7 @@ int main(int argc, char** argv) {
         return 2;
     }
     try {
-        for (const auto& run : {derive, eval, run_scene})
+        for (const auto& run : {derive, eval, run_scene, check})
             if (const int rc = run(); rc >= 0) return rc;
         return 2;
     } catch (const UsageError& e) {

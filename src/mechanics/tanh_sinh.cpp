@@ -12,11 +12,12 @@ namespace {
 numeric exact_diff(const numeric& lo, const numeric& hi) { return hi - lo; }
 }  // namespace
 
-numeric tanh_sinh(const std::function<numeric(const numeric&)>& f, const numeric& lo, const numeric& hi) {
+numeric tanh_sinh(const std::function<numeric(const numeric&)>& f, const numeric& lo, const numeric& hi,
+                  const std::optional<numeric>& tolerance, int levels, bool strict) {
     if (lo == hi) return 0;
     const numeric L = exact_diff(lo, hi);
     const numeric half_pi = ex_to<numeric>((Pi / 2).evalf());
-    const numeric tol = numeric(10).power(numeric(-static_cast<long>(Digits) + 12));
+    const numeric tol = tolerance ? *tolerance : numeric(10).power(numeric(-static_cast<long>(Digits) + 12));
     // Nodes are exact rationals (lo, hi are made exact too): a node 1e-60 from a square contact edge
     // stays distinct from the edge, and the closed forms see t - edge exactly.
     auto exact = [](const numeric& v) { return numeric(cln::rational(cln::the<cln::cl_R>(v.to_cl_N()))); };
@@ -39,13 +40,14 @@ numeric tanh_sinh(const std::function<numeric(const numeric&)>& f, const numeric
     numeric sum = term(0);
     for (numeric u = h; u <= umax; u += h) sum += term(u) + term(-u);
     numeric estimate = L * h * sum;
-    for (int level = 1; level <= 12; ++level) {
+    for (int level = 1; level <= levels; ++level) {
         h /= 2;
         for (numeric u = h; u <= umax; u += 2 * h) sum += term(u) + term(-u);
         const numeric next = L * h * sum;
         if (level >= 3 && abs(next - estimate) <= tol * abs(next)) return next;
         estimate = next;
     }
+    if (!strict) return estimate;
     throw std::runtime_error("tanh-sinh quadrature did not converge");
 }
 

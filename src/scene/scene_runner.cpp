@@ -7,6 +7,7 @@
 #include <random>
 #include <sstream>
 
+#include "punchline/admissibility.hpp"
 #include "punchline/mechanics.hpp"
 #include "punchline/number_format.hpp"
 #include "punchline/scene.hpp"
@@ -82,7 +83,7 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir) {
             a = st.length ? *st.length
                           : solve_length([&](const numeric& v) { return b.force(v); }, *st.force, 0, 1, true, where);
             if (!a.is_positive()) throw AdmissibilityError(where + ": the contact length must be > 0");
-            b.check_admissible(a);
+            check_contact(b, m, a, 16);
             P = b.force(a);
             s.a = a;
             s.P = P;

@@ -10,7 +10,7 @@ import subprocess
 import sys
 import tempfile
 
-exe, src = sys.argv[1], sys.argv[2]
+exe, src = sys.argv[1], os.path.abspath(sys.argv[2])
 prof = lambda name: os.path.join(src, "profiles", name)
 passed = failed = 0
 
@@ -100,8 +100,8 @@ rc, out, err = run("eval", prof("rounded.prof"), "--set", "R", "--field", "force
 check("bad --set", rc == 2 and err.strip() == "punchline: bad --set 'R': expected NAME=VALUE", err)
 rc, out, err = run("eval", prof("rounded.prof"), "--set", "R=x", "--field", "force", "--at", "1")
 check("bad --set value", rc == 2 and err.strip() == "punchline: bad --set 'R=x': 'x' is not a number", err)
-rc, out, err = run("eval", prof("rounded.prof"), "--field", "stress", "--at", "1")
-check("unknown field", rc == 2 and "unknown --field 'stress'" in err, err)
+rc, out, err = run("eval", prof("rounded.prof"), "--field", "strain", "--at", "1")
+check("unknown field", rc == 2 and "unknown --field 'strain'" in err, err)
 rc, out, err = run("eval", prof("rounded.prof"), "--field", "force")
 check("missing --at", rc == 2, err)
 rc, out, err = run("eval", prof("rounded.prof"), "--field", "pressure", "--at", "1")
@@ -149,6 +149,95 @@ with tempfile.TemporaryDirectory() as tmp:
     p = write("param A = 0.7\nparam R = 3\nsolve u in (0.1, 0.2)\nedges smooth smooth\ngap = rounded(u, R) + mirror(rounded(1, R))\n")
     rc, out, err = run("eval", p, "--field", "force", "--at", "2")
     check("no root", rc == 4 and "no root of the limit condition K_left = K_right for 'u' in (0.1, 0.2)" in err, err)
+
+# mechanics fields (issue: friction, displacements, stresses)
+fr = prof("flat_rounded.prof")
+rc, out, err = run("eval", fr, "--set", "a=12.4", "--set", "astar=11.6", "--set", "f=0.5", "--field", "traction",
+                   "--at=-6,0,5.5")
+head, rows = csv(out)
+check("traction", rc == 0 and head == ["x", "traction"] and len(rows) == 3, out + err)
+rc, out, err = run("eval", fr, "--set", "a=12.4", "--set", "f=0.5", "--field", "tforce", "--at", "11.6,0")
+head, rows = csv(out)
+check("tforce", rc == 0 and head == ["astar", "tforce"] and abs(float(rows[1][1]) / (0.5 * 49.9061136779996) - 1) < 1e-13,
+      out + err)
+rc, out, err = run("eval", fr, "--set", "a=12.4", "--set", "xref=50", "--field", "uz", "--at=-10,0,10,50")
+head, rows = csv(out)
+check("uz", rc == 0 and head == ["x", "uz"] and rows[0][1] == rows[2][1] and float(rows[3][1]) == 0.0, out + err)
+rc, out, err = run("eval", fr, "--set", "a=12.4", "--set", "astar=10.8", "--set", "f=0.5", "--field", "stress",
+                   "--at=0:-3,5:-1", "--plane", "strain")
+head, rows = csv(out)
+check("stress", rc == 0 and head == ["x", "z", "sigma_x", "sigma_z", "tau_xz", "von_mises"] and float(rows[0][5]) > 0,
+      out + err)
+rc, out, err = run("eval", fr, "--set", "a=12.4", "--field", "traction", "--at", "0")
+check("traction needs astar", rc == 2 and "needs astar: --set astar=VALUE" in err, err)
+rc, out, err = run("eval", fr, "--set", "a=12.4", "--set", "astar=13", "--set", "f=0.5", "--field", "traction", "--at", "0")
+check("astar > a", rc == 2 and "0 <= astar <= a" in err, err)
+
+# check: admissibility with where it fails
+rc, out, err = run("check", fr, "--at", "10.8,12.4")
+check("check ok", rc == 0 and out.count("admissible") == 2, out + err)
+rc, out, err = run("check", prof("rounded.prof"), "--set", "R=-1", "--at", "2")
+check("check non-physical", rc == 4 and "R must be > 0" in err, err)
+
+# scenes
+with tempfile.TemporaryDirectory() as tmp:
+    def scene(text, name="s.scene"):
+        path = os.path.join(tmp, name)
+        with open(path, "w") as f:
+            f.write(text)
+        return path
+    base = f"""profile = "{fr}"
+[material]
+E = 1000
+nu = 0.4999
+rigid_punch = true
+friction = 0.5
+"""
+    s = scene(base + """[[normal]]
+force = 49.9061136779996
+[[output]]
+field = "pressure"
+steps = [1]
+line = [-7, 7, 15]
+""")
+    out_dir = os.path.join(tmp, "p.out")
+    rc, out, err = run("run", s, "-o", out_dir)
+    check("pressure-only scene", rc == 0, out + err)
+    import json
+    man = json.load(open(os.path.join(out_dir, "manifest.json")))
+    check("P(a) = P solved", abs(float(man["steps"][0]["a"]) - 12.4) < 1e-10, str(man["steps"]))
+    check("pressure-only scene derives no potential",
+          "pressure" in man["derived_fields"] and "potential" not in man["derived_fields"]
+          and "dpotential" not in man["derived_fields"], str(man["derived_fields"]))
+    check("coupling warning", "Dundurs" in err and man["warnings"], err)
+    rows = open(os.path.join(out_dir, "pressure_step1.csv")).read().splitlines()
+    check("scene csv", rows[0] == "x,pressure" and len(rows) == 16, str(rows[:3]))
+
+    s = scene(base + """[[normal]]
+contact = 12.4
+[[tangential]]
+force = 11.699337709984590812
+[[output]]
+field = "traction"
+steps = [2]
+x = [0, 3]
+""")
+    rc, out, err = run("run", s, "-o", os.path.join(tmp, "t.out"))
+    man = json.load(open(os.path.join(tmp, "t.out", "manifest.json"))) if rc == 0 else {}
+    check("Q solved for a*", rc == 0 and abs(float(man["steps"][1]["astar"]) - 11.6) < 1e-9, out + err)
+
+    s = scene(base + "[[normal]]\ncontact = 12.4\n[[output]]\nfield = \"traction\"\nsteps = [1]\nx = [0]\n")
+    rc, out, err = run("run", s, "-o", os.path.join(tmp, "bad.out"))
+    check("traction needs a tangential step", rc == 3 and re.match(r".*s\.scene:\d+:\d+: 'traction' needs a \[\[tangential\]\] step", err.strip()), err)
+    s = scene(base + "[[normal]]\ncontact = 12.4\nfoo = = 3\n")
+    rc, out, err = run("run", s, "-o", os.path.join(tmp, "bad.out"))
+    check("toml syntax error", rc == 3 and re.match(r".*s\.scene:9:\d+: ", err.strip()), err)
+    # a failing step: nothing is left behind
+    s = scene(base.replace("nu = 0.4999", "nu = 0.4999\n") + "[[normal]]\ncontact = 12.4\n[[normal]]\ncontact = 8\n"
+              "[[output]]\nfield = \"pressure\"\nsteps = [1]\nx = [0]\n")
+    rc, out, err = run("run", s, "-o", os.path.join(tmp, "fail.out"))
+    left = [n for n in os.listdir(tmp) if n.startswith("fail.out")]
+    check("failed run leaves nothing", rc == 4 and left == [], err + str(left))
 
 print(f"{passed} passed, {failed} failed")
 sys.exit(1 if failed else 0)

@@ -1,0 +1,21 @@
+// Whether a derived solution is a contact solution at contact length a (THEORY 2, 6):
+// p'(s) >= 0 on (0, a) (contact and Coulomb's inequalities), p >= 0 in the contact, and the
+// separation condition outside it: the deformed surface stays below the punch,
+// (uz(a,x) - uz(a,xL)) + (z(x) - z(xL)) > 0 (zero inside by the gap relation).
+#pragma once
+
+#include <string>
+
+#include "punchline/mechanics.hpp"
+
+namespace punchline {
+
+struct AdmissibilityReport {
+    int dforce_points = 0, pressure_points = 0, separation_points = 0;
+    std::string summary() const;
+};
+
+// Sampled checks; throws AdmissibilityError saying what fails and where.
+AdmissibilityReport check_contact(ExactBackend& b, ExactMechanics& m, const GiNaC::numeric& a, int samples = 32);
+
+}  // namespace punchline
