@@ -16,6 +16,6 @@ struct AdmissibilityReport {
 };
 
 // Sampled checks; throws AdmissibilityError saying what fails and where.
-AdmissibilityReport check_contact(ExactBackend& b, ExactMechanics& m, const GiNaC::numeric& a, int samples = 32);
+AdmissibilityReport check_contact(ExactBackend& b, const GiNaC::numeric& a, int samples = 32);
 
 }  // namespace punchline

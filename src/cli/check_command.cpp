@@ -28,9 +28,8 @@ int run(const Options& o) {
     if (lengths.empty()) throw UsageError("--at needs at least one contact length");
     Derivation d(p, values);
     ExactBackend b(d, values, 17);
-    ExactMechanics m(b);
     for (const auto& a : lengths) {
-        const AdmissibilityReport r = check_contact(b, m, a, o.samples);
+        const AdmissibilityReport r = check_contact(b, a, o.samples);
         std::cout << "a = " << a.to_double() << ": admissible (" << r.summary() << ")\n";
     }
     return 0;

@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "punchline/admissibility.hpp"
 #include "punchline/mechanics.hpp"
 #include "punchline/number_format.hpp"
 
@@ -102,21 +103,14 @@ int run(const Options& o) {
     };
     auto tangential = [&] { return Tangential{need("astar"), need("f")}; };
 
-    // Admissibility first, so that no partial output is written.
+    // Admissibility first (p'(s) >= 0, p >= 0, separation), so that no partial output is written.
     if (f == "force" || f == "edge") {
-        numeric amax = 0;
-        for (const Item& it : items) amax = std::max(amax, it.values[0]);
-        if (!amax.is_positive()) throw UsageError(f + ": a must be > 0");
-        backend.check_admissible(amax);
-    } else if (f == "tforce") {
-        backend.check_admissible(backend.contact_length());
         for (const Item& it : items) {
-            if (it.values[0].is_positive()) backend.check_admissible(it.values[0]);
+            if (!it.values[0].is_positive()) throw UsageError(f + ": a must be > 0");
+            check_contact(backend, it.values[0], 16);
         }
     } else if (f != "dforce") {
-        backend.check_admissible(backend.contact_length());
-        if (f == "traction" || f == "ux" || (f == "stress" && values.count("astar")))
-            if (need("astar").is_positive()) backend.check_admissible(need("astar"));
+        check_contact(backend, backend.contact_length(), 16);
     }
 
     std::ostringstream out;

@@ -15,7 +15,7 @@ std::string AdmissibilityReport::summary() const {
     return os.str();
 }
 
-AdmissibilityReport check_contact(ExactBackend& b, ExactMechanics& m, const numeric& a, int samples) {
+AdmissibilityReport check_contact(ExactBackend& b, const numeric& a, int samples) {
     AdmissibilityReport r;
     b.check_admissible(a, samples);
     r.dforce_points = samples;

@@ -83,7 +83,7 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir) {
             a = st.length ? *st.length
                           : solve_length([&](const numeric& v) { return b.force(v); }, *st.force, 0, 1, true, where);
             if (!a.is_positive()) throw AdmissibilityError(where + ": the contact length must be > 0");
-            check_contact(b, m, a, 16);
+            check_contact(b, a, 16);
             P = b.force(a);
             s.a = a;
             s.P = P;

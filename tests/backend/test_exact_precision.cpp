@@ -33,14 +33,14 @@ std::string rounded(const std::string& b) {
 }  // namespace
 
 TEST_CASE("rounded punch with b -> 0 and b -> a") {
-    for (const std::string b : {"1e-12", "1e-6", "1.999999", "1.999999999999"}) {
+    for (const char* b : {"1e-12", "1e-6", "1.999999", "1.999999999999"}) {
         CAPTURE(b);
         const punchline::ValueMap v = {{"a", numeric(2)}};
         same_digits(rounded(b), v, [](punchline::ExactBackend& e) { return e.force(2); });
         same_digits(rounded(b), v, [](punchline::ExactBackend& e) { return e.edge_factors(2).first; });
-        for (const numeric x : {numeric(1, 1000000000), numeric(1), numeric(2) - numeric(1, 1000000000)})
+        for (const numeric& x : {numeric(1, 1000000000), numeric(1), numeric(2) - numeric(1, 1000000000)})
             same_digits(rounded(b), v, [&](punchline::ExactBackend& e) { return e.pressure(x); });
-        for (const numeric w : {numeric(1) - I1 / 1000000, numeric(3) - I1})
+        for (const numeric& w : {numeric(1) - I1 / 1000000, numeric(3) - I1})
             same_digits(rounded(b), v, [&](punchline::ExactBackend& e) { return e.potential(w.real(), w.imag()); });
     }
 }
@@ -48,16 +48,16 @@ TEST_CASE("rounded punch with b -> 0 and b -> a") {
 TEST_CASE("pressure at and near the start of a rounding (x -> b), and at the edges") {
     const punchline::ValueMap v = {{"a", numeric(2)}};
     const std::string p = rounded("1.2");
-    for (const numeric x : {numeric(6, 5), numeric(6, 5) + numeric(1, 1000000000000), numeric(6, 5) - numeric(1, 10000000000000),
+    for (const numeric& x : {numeric(6, 5), numeric(6, 5) + numeric(1, 1000000000000), numeric(6, 5) - numeric(1, 10000000000000),
                             numeric(1, 1000000000000), numeric(2) - numeric(1, 1000000000000)})
         same_digits(p, v, [&](punchline::ExactBackend& e) { return e.pressure(x); });
 }
 
 TEST_CASE("potential and its derivative in the far field") {
     const punchline::ValueMap v = {{"a", numeric(2)}};
-    for (const std::string p : {rounded("1.2"), std::string("param A = 0.7\nparam C = 1\ngap = power(1.5, C)\n"),
+    for (const std::string& p : {rounded("1.2"), std::string("param A = 0.7\nparam C = 1\ngap = power(1.5, C)\n"),
                                 std::string("param A = 0.7\nparam C = 1\ngap = sympower(3, C) + power(4, C)\n")}) {
-        for (const numeric r : {numeric(1000), numeric(10000000000LL)}) {
+        for (const numeric& r : {numeric(1000), numeric(10000000000LL)}) {
             same_digits(p, v, [&](punchline::ExactBackend& e) { return e.potential(r, -r / 3); });
             same_digits(p, v, [&](punchline::ExactBackend& e) { return e.dpotential(-r, -r); });
         }
@@ -68,7 +68,7 @@ TEST_CASE("the paper's punch at nu -> 1/2 and near first contact (a -> c)") {
     std::ifstream in(std::string(PUNCHLINE_SOURCE_DIR) + "/profiles/flat_rounded.prof");
     std::stringstream s;
     s << in.rdbuf();
-    for (const numeric nu : {numeric(1, 2), numeric(4999, 10000)}) {
+    for (const numeric& nu : {numeric(1, 2), numeric(4999, 10000)}) {
         const punchline::ValueMap v = {{"a", numeric(124, 10)}, {"nu", nu}};
         same_digits(s.str(), v, [](punchline::ExactBackend& e) { return e.pressure(numeric(5)); });
         same_digits(s.str(), v, [](punchline::ExactBackend& e) { return e.pressure(numeric(0)); });

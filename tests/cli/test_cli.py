@@ -136,6 +136,16 @@ with tempfile.TemporaryDirectory() as tmp:
     p = write("param A = 0.7\nparam R = 3\ngap = mirror(hertz(R))\n")
     rc, out, err = run("eval", p, "--field", "force", "--at", "1,2")
     check("negative p'(s)", rc == 4 and out == "" and re.search(r"p'\(s\) = -[0-9.e-]+ < 0 at s = ", err), err)
+    p = write("param A = 0.7\nparam R = 3\nparam P0 = -0.5\nedges square square\ngap = hertz(R) + flat(P0)\n")
+    rc, out, err = run("eval", p, "--set", "a=2", "--field", "pressure", "--at", "1")
+    check("negative pressure", rc == 4 and out == "" and re.search(r"p = -[0-9.e-]+ < 0 at x = [0-9.]+ \(a = 2\)", err), err)
+    p = write("param A = 0.7\nparam C = 0.2\nparam b = 2.05\nparam R = 0.01\ngap = power(1.5, C) - rounded(b, R)\n")
+    rc, out, err = run("eval", p, "--set", "a=2", "--field", "pressure", "--at", "1")
+    check("separation", rc == 4 and out == "" and
+          re.search(r"the surface penetrates the punch at x = [0-9.]+ \(a = 2\): gap -[0-9.e+-]+ <= 0, "
+                    r"the separation condition fails", err), err)
+    rc, out, err = run("check", p, "--at", "2")
+    check("check separation", rc == 4 and "separation condition fails" in err, err)
     p = write("param A = 0.7\nparam R = -3\ngap = hertz(R)\n")
     rc, out, err = run("eval", p, "--field", "force", "--at", "1")
     check("non-physical parameter", rc == 4 and "hertz(R): R must be > 0 (it is -3)" in err, err)

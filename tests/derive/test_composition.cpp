@@ -45,8 +45,8 @@ TEST_CASE("mirror rules: p2(a,x) = p1(a,a-x), phi2(a,w) = -phi1(a,a-w), edge fac
     const punchline::ValueMap at = {{"a", numeric(2)}};
     test::Engine e1(head + "gap = rounded(b, R)", at);
     test::Engine e2(head + "edges smooth square\ngap = mirror(rounded(b, R))", at);
-    for (const double x : {0.1, 0.5, 0.79, 1.3, 1.9}) CHECK(rel_diff(e2.pressure(x), e1.pressure(2 - x)) < 1e-15);
-    for (const cd w : {cd(3, -1), cd(1, -0.5), cd(0.3, -1e-3), cd(-4, -2)}) {
+    for (const double& x : {0.1, 0.5, 0.79, 1.3, 1.9}) CHECK(rel_diff(e2.pressure(x), e1.pressure(2 - x)) < 1e-15);
+    for (const cd& w : {cd(3, -1), cd(1, -0.5), cd(0.3, -1e-3), cd(-4, -2)}) {
         CAPTURE(w);
         // phi1 at 2 - w lies in the upper half plane: the closed form's continuation off [0, a]
         const cd phi1 = e1.raw(punchline::FieldKind::potential, e1.derivation->w, test::Engine::num(cd(2, 0) - w));
@@ -65,7 +65,7 @@ TEST_CASE("a mirrored primitive under 'square smooth': regularised by a flat pun
     test::Engine e("param A = 0.7\nparam R = 3\ngap = mirror(hertz(R))", {{"a", numeric(a)}});
     CHECK_FALSE(e.derivation->abel_dforce());
     const auto slope = [&](double t) { return -(a - t) / R; };
-    for (const double x : {0.05, 0.5, 1.0, 1.7, 1.99}) {
+    for (const double& x : {0.05, 0.5, 1.0, 1.7, 1.99}) {
         CAPTURE(x);
         const double uc = std::sqrt(a - x), U = std::sqrt(a), m = 0.5 * (uc + U);
         const auto g = [&](double u) { return -2 * std::sqrt(a - u * u) * slope(a - u * u) / (uc + u); };
@@ -92,7 +92,7 @@ TEST_CASE("flat_rounded.prof: the paper's forces (THEORY 5) and Ciavarella's clo
     using namespace GiNaC;
     Digits = 50;
     const numeric c = 10, R = 80, nu = numeric(4999, 10000), E = 1000, A = 2 * (1 - nu * nu) / E;
-    for (const numeric a : {numeric(108, 10), numeric(124, 10), numeric(30)}) {
+    for (const numeric& a : {numeric(108, 10), numeric(124, 10), numeric(30)}) {
         test::Engine ea(text, {{"a", a}}, 40);
         const numeric l = a / 2, h = c / 2;
         const ex phi0 = asin(h / l);
@@ -109,7 +109,7 @@ TEST_CASE("flat_rounded.prof: the paper's forces (THEORY 5) and Ciavarella's clo
                       sin(phi0) * log(abs(tan((ph + phi0) / 2) * tan((ph - phi0) / 2)));
             return ex_to<numeric>((l / (Pi * A * R) * br).evalf());
         };
-        for (const numeric x : {numeric(0), numeric(1, 2), numeric(3), numeric(-49, 10), h, -h, h + numeric(1, 1000000),
+        for (const numeric& x : {numeric(0), numeric(1, 2), numeric(3), numeric(-49, 10), h, -h, h + numeric(1, 1000000),
                                 l - numeric(1, 1000), -l + numeric(1, 100000)}) {
             CAPTURE(x);
             const numeric p = ea.exact->pressure(x);
@@ -131,7 +131,7 @@ TEST_CASE("flat_rounded.prof: growth superposition of centred flat punches and t
     const double a = 12.4;
     test::Engine e(shipped("flat_rounded.prof"), {{"a", numeric(a)}});
     CHECK_FALSE(e.derivation->abel_dforce());
-    for (const double x : {0.0, 2.0, 5.0, 5.9, -6.0}) {
+    for (const double& x : {0.0, 2.0, 5.0, 5.9, -6.0}) {
         CAPTURE(x);
         const double s0 = std::max(2 * std::abs(x), 10.0);  // no growth below the flat length c = 10
         const auto f = [&](double s) { return e.dforce(s) / (M_PI * std::sqrt(s / 2 + std::abs(x))) * std::sqrt(2.0); };
@@ -139,7 +139,7 @@ TEST_CASE("flat_rounded.prof: growth superposition of centred flat punches and t
                                               : test::integrate_weighted(f, s0, a, -0.5, 0, 1e-12);
         CHECK(rel_diff(e.pressure(x), p) < 1e-9);
     }
-    for (const cd w : {cd(0, -1), cd(5, -0.01), cd(-7, -0.5), cd(100, -50)}) {
+    for (const cd& w : {cd(0, -1), cd(5, -0.01), cd(-7, -0.5), cd(100, -50)}) {
         CAPTURE(w);
         CHECK(rel_diff(e.phi(w), cauchy_of_pressure(e, -a / 2, a, w)) < 1e-9);
     }
@@ -147,7 +147,7 @@ TEST_CASE("flat_rounded.prof: growth superposition of centred flat punches and t
 
 TEST_CASE("symmetric power law (A.10-A.16) against the direct symmetric forms") {
     const double A = 0.7, C = 0.2, l = 1.0, a = 2 * l;
-    for (const double alpha : {1.0, 2.0, 3.0, 2.5, 0.6}) {
+    for (const double& alpha : {1.0, 2.0, 3.0, 2.5, 0.6}) {
         CAPTURE(alpha);
         std::ostringstream prof;
         prof << "param A = 0.7\nparam C = 0.2\nparam alpha = " << alpha << "\nframe x0 = -a/2\nedges smooth smooth\n"
@@ -160,7 +160,7 @@ TEST_CASE("symmetric power law (A.10-A.16) against the direct symmetric forms") 
         const auto k = e.edges(a);
         CHECK(std::abs(k.first) < 1e-20);
         CHECK(std::abs(k.second) < 1e-20);
-        for (const double x : {0.1, 0.45, 0.8, -0.3, 0.99}) {
+        for (const double& x : {0.1, 0.45, 0.8, -0.3, 0.99}) {
             // (for alpha < 1, z' is infinite at t = 0, which QAWC cannot integrate; there the
             // pressure is checked through the potential below, against A.14)
             if (alpha < 1) break;
@@ -175,13 +175,13 @@ TEST_CASE("symmetric power law (A.10-A.16) against the direct symmetric forms") 
             CHECK(rel_diff(e.pressure(x), std::sqrt(l * l - x * x) / (M_PI * A) * pv) < 1e-9);
         }
         if (alpha == 1.0) {  // wedge: phi = i P/(2 pi l) arcsin(l/w) in the centred frame
-            for (const cd w : {cd(0.3, -0.2), cd(2, -1), cd(-0.7, -0.01)}) {
+            for (const cd& w : {cd(0.3, -0.2), cd(2, -1), cd(-0.7, -0.01)}) {
                 const cd want = cd(0, 1) * P / (2 * M_PI * l) * std::asin(l / w);
                 CHECK(rel_diff(e.phi(w), want) < 1e-10);
                 CHECK(rel_diff(e.dphi(w), -cd(0, 1) * P / (2 * M_PI * w * std::sqrt(w - l) * std::sqrt(w + l))) < 1e-10);
             }
         }
-        for (const cd w : {cd(0.2, -0.3), cd(-0.9, -0.01), cd(4, -2)}) {
+        for (const cd& w : {cd(0.2, -0.3), cd(-0.9, -0.01), cd(4, -2)}) {
             CAPTURE(w);
             CHECK(rel_diff(e.phi(w), cauchy_of_pressure(e, -l, a, w)) < 1e-9);
         }
@@ -192,7 +192,7 @@ TEST_CASE("flat_rounded_asym.prof: the solved unknown cancels both edge singular
     const std::string text = shipped("flat_rounded_asym.prof");
     test::Engine e(text);
     double last = 0;
-    for (const double a : {10.5, 11.0, 12.4, 14.0}) {
+    for (const double& a : {10.5, 11.0, 12.4, 14.0}) {
         CAPTURE(a);
         const auto k = e.edges(a);
         CHECK(k.first == 0);
@@ -215,17 +215,17 @@ TEST_CASE("flat_rounded_asym.prof: the solved unknown cancels both edge singular
     const double a = 12.4;
     test::Engine ea(text, {{"a", numeric(a)}});
     const double x0 = ea.exact->frame_x0(numeric(a)).to_double();
-    for (const double d : {1e-4, 1e-6}) {
+    for (const double& d : {1e-4, 1e-6}) {
         CHECK(ea.pressure(x0 + d) / std::sqrt(d) == doctest::Approx(ea.pressure(x0 + 100 * d) / std::sqrt(100 * d)).epsilon(1e-2));
         CHECK(ea.pressure(x0 + a - d) / std::sqrt(d) ==
               doctest::Approx(ea.pressure(x0 + a - 100 * d) / std::sqrt(100 * d)).epsilon(1e-2));
     }
-    for (const cd w : {cd(0, -1), cd(6, -0.05), cd(-30, -20)}) {
+    for (const cd& w : {cd(0, -1), cd(6, -0.05), cd(-30, -20)}) {
         CAPTURE(w);
         CHECK(rel_diff(ea.phi(w), cauchy_of_pressure(ea, x0, a, w)) < 1e-9);
     }
     // growth: p(a,x) = int p'(s) flat_{contact(s)}(x) ds over the s whose contact covers x
-    for (const double x : {0.0, 4.0, -5.5}) {
+    for (const double& x : {0.0, 4.0, -5.5}) {
         CAPTURE(x);
         auto edges_at = [&](double s) {
             const double xs = e.exact->frame_x0(numeric(s)).to_double();
@@ -251,7 +251,7 @@ TEST_CASE("'square square' adds the written flat punch; impossible 'smooth smoot
     const punchline::ValueMap at = {{"a", numeric(2)}};
     test::Engine plain(head + "gap = hertz(R)", at);
     test::Engine both(head + "edges square square\ngap = hertz(R) + flat(P0)", at);
-    for (const double x : {0.2, 1.0, 1.8})
+    for (const double& x : {0.2, 1.0, 1.8})
         CHECK(rel_diff(both.pressure(x), plain.pressure(x) + 2 / (M_PI * std::sqrt(x * (2 - x)))) < 1e-15);
     CHECK(rel_diff(both.force(2), plain.force(2) + 2) < 1e-15);
     CHECK(both.edges(2).second == doctest::Approx(2 / (M_PI * std::sqrt(2.0))).epsilon(1e-15));

@@ -150,7 +150,7 @@ TEST_CASE("potential and its derivative of edge-aligned profiles against the sup
             }
             return total;
         };
-        for (const cd w : {cd(3 * a, -a), cd(0.5 * a, -0.5 * a), cd(0.4 * a, -1e-3 * a), cd(0.9 * a, -1e-3 * a),
+        for (const cd& w : {cd(3 * a, -a), cd(0.5 * a, -0.5 * a), cd(0.4 * a, -1e-3 * a), cd(0.9 * a, -1e-3 * a),
                            cd(-0.5 * a, -1e-3 * a), cd(1.3 * a, -1e-3 * a), cd(-2 * a, -0.1 * a), cd(50 * a, -30 * a),
                            cd(-3e3 * a, -2e3 * a)}) {
             CAPTURE(std::string(c.name));

@@ -40,7 +40,7 @@ double rel(const numeric& got, const ex& want) {
 
 TEST_CASE("power law: engine (master integrals for integer alpha, 2F1 otherwise) equals A.5-A.9") {
     const numeric I1 = ex_to<numeric>(I);
-    for (const numeric alpha : {numeric(1), numeric(2), numeric(3), numeric(5), numeric(3, 2), numeric(7, 10), numeric(13, 4)}) {
+    for (const numeric& alpha : {numeric(1), numeric(2), numeric(3), numeric(5), numeric(3, 2), numeric(7, 10), numeric(13, 4)}) {
         CAPTURE(alpha);
         const numeric a = numeric(9, 5);
         std::ostringstream prof;
@@ -49,12 +49,12 @@ TEST_CASE("power law: engine (master integrals for integer alpha, 2F1 otherwise)
         Digits = 55;
         const Appendix ref{numeric(7, 10), alpha, numeric(1, 5), a};
         CHECK(rel(e.exact->force(a), ref.P()) < 1e-38);
-        for (const numeric s : {numeric(1, 10), numeric(1)}) CHECK(rel(e.exact->dforce(s), ref.dP(s)) < 1e-38);
-        for (const numeric x : {numeric(1, 1000), numeric(1, 2), numeric(17, 10), a - numeric(1, 100000)}) {
+        for (const numeric& s : {numeric(1, 10), numeric(1)}) CHECK(rel(e.exact->dforce(s), ref.dP(s)) < 1e-38);
+        for (const numeric& x : {numeric(1, 1000), numeric(1, 2), numeric(17, 10), a - numeric(1, 100000)}) {
             CAPTURE(x);
             CHECK(rel(e.exact->pressure(x), ref.p(x)) < 1e-36);
         }
-        for (const numeric w : {numeric(3) - I1, numeric(1, 2) - I1 / 1000, numeric(-2) - I1 / 3, numeric(500) - 200 * I1}) {
+        for (const numeric& w : {numeric(3) - I1, numeric(1, 2) - I1 / 1000, numeric(-2) - I1 / 3, numeric(500) - 200 * I1}) {
             CAPTURE(w);
             CHECK(rel(e.exact->potential(w.real(), w.imag()), ref.phi(w)) < 1e-36);
             CHECK(rel(e.exact->dpotential(w.real(), w.imag()), ref.dphi(w)) < 1e-36);

@@ -53,13 +53,13 @@ TEST_CASE("surface values: sigma_z = -p and tau_xz = q in the contact, no tracti
     ExactMechanics m(*e.exact);
     const Tangential t{astar, f};
     const numeric z = -numeric(1, 1000000000) / 1000000000;
-    for (const numeric x : {numeric(0), numeric(3), numeric(-11, 2), numeric(6)}) {
+    for (const numeric& x : {numeric(0), numeric(3), numeric(-11, 2), numeric(6)}) {
         CAPTURE(x);
         const auto s = m.stress(a, t, x, z, nu, Plane::strain);
         CHECK(rel_diff(d(s.sigma_z), -d(e.exact->pressure_at(a, x)), 1) < 1e-8);
         CHECK(rel_diff(d(s.tau_xz), d(m.traction(a, t, x)), 1) < 1e-8);
     }
-    for (const numeric x : {numeric(-7), numeric(65, 10), numeric(20)}) {
+    for (const numeric& x : {numeric(-7), numeric(65, 10), numeric(20)}) {
         const auto s = m.stress(a, t, x, z, nu, Plane::strain);
         CHECK(std::abs(d(s.sigma_z)) < 1e-8);
         CHECK(std::abs(d(s.tau_xz)) < 1e-8);
@@ -92,7 +92,7 @@ TEST_CASE("far from the contact the stresses approach Flamant's") {
     test::Engine e(shipped("flat_rounded.prof"), {{"a", a}}, 20);
     ExactMechanics m(*e.exact);
     const double P = d(e.exact->force(a));
-    for (const double r : {1e3, 1e5}) {
+    for (const double& r : {1e3, 1e5}) {
         const double x = 0.6 * r, dep = 0.8 * r;
         const auto s = m.stress(a, std::nullopt, numeric(x), -numeric(dep), numeric(4999, 10000), Plane::strain);
         const double k = -2 * P / (M_PI * r * r * r * r);
@@ -105,7 +105,7 @@ TEST_CASE("traction and tangential force: growth superposition, equilibrium, a* 
     const numeric a = numeric(124, 10), f = numeric(1, 2);
     test::Engine e(shipped("flat_rounded.prof"), {{"a", a}}, 20);
     ExactMechanics m(*e.exact);
-    for (const numeric astar : {numeric(0), numeric(108, 10), numeric(116, 10)}) {
+    for (const numeric& astar : {numeric(0), numeric(108, 10), numeric(116, 10)}) {
         const Tangential t{astar, f};
         CAPTURE(astar);
         // Q = f (P(a) - P(a*)) = int q dx over the contact (equilibrium)
@@ -114,7 +114,7 @@ TEST_CASE("traction and tangential force: growth superposition, equilibrium, a* 
                             test::integrate([&](double x) { return d(m.traction(a, t, numeric(x))); }, 0, 6.2, 1e-11);
         CHECK(rel_diff(Q, intq) < 1e-9);
         // q(x) = f int_{max(a*, 2|x|)}^{a} p'(s) / (pi sqrt(s^2/4 - x^2)) ds  (centred flat punches)
-        for (const double x : {0.0, 3.0, 5.7, -6.0}) {
+        for (const double& x : {0.0, 3.0, 5.7, -6.0}) {
             const double s0 = std::max({d(astar), 2 * std::abs(x), 10.0});
             const auto g = [&](double s) { return d(f) * e.dforce(s) / (M_PI * std::sqrt(s * s / 4 - x * x)); };
             const double q = test::integrate(g, s0, d(a), 1e-11);
@@ -138,13 +138,13 @@ TEST_CASE("uz: the gap relation in the contact, the displacement integral J20 ou
     test::Engine e("param A = 0.7\nparam R = 3\nparam b = 1.2\ngap = rounded(b, R)\n", {{"a", a}}, 20);
     ExactMechanics m(*e.exact);
     const double A = 0.7, R = 3, b = 1.2;
-    for (const double x : {0.3, 1.5, 1.99}) {
+    for (const double& x : {0.3, 1.5, 1.99}) {
         const double z = x > b ? (x - b) * (x - b) / (2 * R) : 0;
         CHECK(d(m.uz(a, numeric(x), 0)) == doctest::Approx(-z).epsilon(1e-15));
     }
     // J20: uz(a,x) - uz(a,0) = -(A/pi) int_0^{min(x,a)} p'(s) arccosh((2x - s)/s) ds   (x > 0)
     //                        = -(A/pi) int_0^a p'(s) arccosh((s - 2x)/s) ds           (x < 0)
-    for (const double x : {2.3, 4.0, 30.0, -0.5, -7.0}) {
+    for (const double& x : {2.3, 4.0, 30.0, -0.5, -7.0}) {
         CAPTURE(x);
         const auto g = [&](double s) {
             const double arg = x > 0 ? (2 * x - s) / s : (s - 2 * x) / s;
@@ -159,7 +159,7 @@ TEST_CASE("uz of a flat punch (THEORY 1) and ux") {
     const numeric a = 2, P0 = 3;
     test::Engine e("param A = 0.7\nparam P0 = 3\nedges square square\ngap = flat(P0)\n", {{"a", a}}, 20);
     ExactMechanics m(*e.exact);
-    for (const double x : {-3.0, 2.5, 40.0}) {
+    for (const double& x : {-3.0, 2.5, 40.0}) {
         CAPTURE(x);
         const double want = -0.7 * 3 / M_PI * std::acosh(std::abs(2 * x - 2) / 2);
         CHECK(rel_diff(d(m.uz(a, numeric(x), 1)), want) < 1e-15);

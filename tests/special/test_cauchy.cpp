@@ -71,8 +71,8 @@ TEST_CASE("cauchy far from the contact: asymptotic series, no cancellation") {
     punchline::register_special_functions();
     Digits = 30;
     for (const Case& c : cases) {
-        for (const double r : {3.5, 10.0, 1e3, 1e6}) {
-            for (const double ang : {-2.5, -1.0, 0.3, 3.14159}) {
+        for (const double& r : {3.5, 10.0, 1e3, 1e6}) {
+            for (const double& ang : {-2.5, -1.0, 0.3, 3.14159}) {
                 const cd zeta = std::polar(r * c.a, ang);
                 CAPTURE(zeta);
                 CHECK(test::rel_diff(test::to_complex(cauchy(coeffs(c), c.b, c.a, test::num(zeta))),
@@ -88,7 +88,7 @@ TEST_CASE("near and far forms agree where they meet (|zeta| = 3a)") {
     punchline::register_special_functions();
     Digits = 40;
     const Case c = cases[2];
-    for (const double ang : {-2.0, -0.5, 1.0}) {
+    for (const double& ang : {-2.0, -0.5, 1.0}) {
         const numeric in = test::num(std::polar(3 * c.a * (1 - 1e-9), ang));
         const numeric out = test::num(std::polar(3 * c.a * (1 + 1e-9), ang));
         const numeric d = ex_to<numeric>(cauchy(coeffs(c), c.b, c.a, in).evalf() - cauchy(coeffs(c), c.b, c.a, out).evalf());
@@ -100,7 +100,7 @@ TEST_CASE("cauchy_pv equals the principal value on the segment, and the mean of 
     punchline::register_special_functions();
     Digits = 30;
     for (const Case& c : cases) {
-        for (const double f : {0.05, 0.3, 0.55, 0.8, 0.97, 0.9995}) {
+        for (const double& f : {0.05, 0.3, 0.55, 0.8, 0.97, 0.9995}) {
             const double x = f * c.a;
             if (std::abs(x - c.b) < 1e-9) continue;
             CAPTURE(c.b);
