@@ -51,12 +51,19 @@ public:
     GiNaC::numeric uz(const GiNaC::numeric& a, const GiNaC::numeric& x, const GiNaC::numeric& xref);
     // ux(x) - ux(xref) = f [(uz(a,x) - uz(a,xref)) - (uz(a*,x) - uz(a*,xref))]  (same kernel)
     GiNaC::numeric ux(const GiNaC::numeric& a, const Tangential& t, const GiNaC::numeric& x, const GiNaC::numeric& xref);
+    // The same along a line: one quadrature per gap between neighbouring points (much cheaper
+    // than a point at a time from the contact edge).
+    std::vector<GiNaC::numeric> uz_line(const GiNaC::numeric& a, const std::vector<GiNaC::numeric>& xs,
+                                        const GiNaC::numeric& xref);
+    std::vector<GiNaC::numeric> ux_line(const GiNaC::numeric& a, const Tangential& t,
+                                        const std::vector<GiNaC::numeric>& xs, const GiNaC::numeric& xref);
     // at w = x + i z, z < 0; with t the total potential (1 + i f) phi(a) - i f phi(a*) (J22)
     StressState stress(const GiNaC::numeric& a, const std::optional<Tangential>& t, const GiNaC::numeric& x,
                        const GiNaC::numeric& z, const GiNaC::numeric& nu, Plane plane);
 
 private:
     GiNaC::numeric displacement_once(const GiNaC::numeric& a, const GiNaC::numeric& x);  // relative to the left edge
+    std::vector<GiNaC::numeric> displacement_line_once(const GiNaC::numeric& a, const std::vector<GiNaC::numeric>& xs);
     ExactBackend& b_;
 };
 

@@ -311,6 +311,7 @@ std::vector<numeric> ExactBackend::converged_all(const std::function<std::vector
         ~Restore() { Digits = d; }
     } restore{base};
     std::vector<numeric> previous = f();
+    std::vector<bool> settled(previous.size(), false);
     // A difference of fields that vanishes exactly (e.g. ux(x) - ux(xref) at mirror-image points)
     // never converges relatively: with a scale, give up after 40 extra digits and call it zero if
     // it is below the rounding noise of its terms.
@@ -318,15 +319,17 @@ std::vector<numeric> ExactBackend::converged_all(const std::function<std::vector
     for (long extra = 20; extra <= last; extra *= 2) {
         Digits = base + extra;
         const std::vector<numeric> next = f();
-        bool same = true;
+        bool all = true;
         for (size_t i = 0; i < next.size(); ++i) {
             const numeric diff = abs(next[i] - previous[i]);
-            same = same && (diff.is_zero() || diff <= abs(next[i]) * tol);
+            settled[i] = diff.is_zero() || diff <= abs(next[i]) * tol;
+            all = all && settled[i];
         }
-        if (same) return next;
         previous = next;
+        if (all) return previous;
     }
     for (size_t i = 0; i < previous.size(); ++i) {
+        if (settled[i]) continue;
         const numeric noise = scale ? (*scale)[i] * ipow10(-static_cast<int>(base) + 8) : ipow10(-static_cast<int>(base) - 1000);
         if (abs(previous[i]) > noise) throw std::runtime_error("exact backend: no convergence with increasing precision");
         previous[i] = 0;

@@ -1,3 +1,5 @@
+#include <algorithm>
+
 #include "punchline/errors.hpp"
 #include "punchline/mechanics.hpp"
 
@@ -41,6 +43,76 @@ numeric ExactMechanics::displacement_once(const numeric& a, const numeric& x) {
     if (x < xl) return -tanh_sinh(slope, x, xl);
     if (x <= xr) return -(b_.gap_once(a, x) - zl);  // the gap relation (J7)
     return -(b_.gap_once(a, xr) - zl) + tanh_sinh(slope, xr, x);
+}
+
+std::vector<numeric> ExactMechanics::displacement_line_once(const numeric& a, const std::vector<numeric>& xs) {
+    const numeric xl = b_.frame_x0(a), xr = xl + a;
+    const numeric A = b_.compliance();
+    const numeric zl = b_.gap_once(a, xl);
+    auto slope = [&](const numeric& t) { return -2 * A * b_.potential_once(a, t).imag(); };
+    std::vector<size_t> order(xs.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](size_t i, size_t j) { return xs[i] < xs[j]; });
+    std::vector<numeric> out(xs.size());
+    // right of the contact: march outwards from the right edge
+    numeric at = xr, value = -(b_.gap_once(a, xr) - zl);
+    for (size_t k : order) {
+        if (xs[k] <= xr) continue;
+        value += tanh_sinh(slope, at, xs[k]);
+        at = xs[k];
+        out[k] = value;
+    }
+    // left of the contact: march outwards from the left edge
+    at = xl;
+    value = 0;
+    for (auto it = order.rbegin(); it != order.rend(); ++it) {
+        const size_t k = *it;
+        if (xs[k] >= xl) continue;
+        value -= tanh_sinh(slope, xs[k], at);
+        at = xs[k];
+        out[k] = value;
+    }
+    for (size_t k = 0; k < xs.size(); ++k)
+        if (xs[k] >= xl && xs[k] <= xr) out[k] = -(b_.gap_once(a, xs[k]) - zl);  // the gap relation (J7)
+    return out;
+}
+
+std::vector<numeric> ExactMechanics::uz_line(const numeric& a, const std::vector<numeric>& xs, const numeric& xref) {
+    std::vector<numeric> pts = xs;
+    pts.push_back(xref);
+    std::vector<numeric> scale(xs.size());
+    return b_.converged_all(
+        [&] {
+            const std::vector<numeric> u = displacement_line_once(a, pts);
+            std::vector<numeric> r(xs.size());
+            for (size_t k = 0; k < xs.size(); ++k) {
+                r[k] = u[k] - u.back();
+                scale[k] = abs(u[k]) + abs(u.back());
+            }
+            return r;
+        },
+        &scale);
+}
+
+std::vector<numeric> ExactMechanics::ux_line(const numeric& a, const Tangential& t, const std::vector<numeric>& xs,
+                                             const numeric& xref) {
+    check_tangential(a, t);
+    std::vector<numeric> pts = xs;
+    pts.push_back(xref);
+    std::vector<numeric> scale(xs.size());
+    return b_.converged_all(
+        [&] {
+            const std::vector<numeric> u = displacement_line_once(a, pts);
+            std::vector<numeric> us(pts.size(), numeric(0));
+            if (!t.astar.is_zero()) us = displacement_line_once(t.astar, pts);
+            std::vector<numeric> r(xs.size());
+            for (size_t k = 0; k < xs.size(); ++k) {
+                r[k] = t.f * ((u[k] - u.back()) - (us[k] - us.back()));
+                scale[k] = t.f * (abs(u[k]) + abs(u.back()) + abs(us[k]) + abs(us.back()));
+            }
+            return r;
+        },
+        &scale);
 }
 
 numeric ExactMechanics::uz(const numeric& a, const numeric& x, const numeric& xref) {

@@ -129,14 +129,14 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir) {
                         }
                 } else {
                     csv << "x," << o.field << "\n";
-                    for (const numeric& x : o.points.x) {
-                        numeric v;
-                        if (o.field == "pressure") v = b.pressure_at(s.a, x);
-                        else if (o.field == "traction") v = m.traction(s.a, *t, x);
-                        else if (o.field == "uz") v = m.uz(s.a, x, *o.xref);
-                        else v = m.ux(s.a, *t, x, *o.xref);
-                        csv << decimal(x, digits) << "," << decimal(v, digits) << "\n";
-                    }
+                    std::vector<numeric> values;
+                    if (o.field == "uz") values = m.uz_line(s.a, o.points.x, *o.xref);
+                    else if (o.field == "ux") values = m.ux_line(s.a, *t, o.points.x, *o.xref);
+                    else
+                        for (const numeric& x : o.points.x)
+                            values.push_back(o.field == "pressure" ? b.pressure_at(s.a, x) : m.traction(s.a, *t, x));
+                    for (size_t k = 0; k < values.size(); ++k)
+                        csv << decimal(o.points.x[k], digits) << "," << decimal(values[k], digits) << "\n";
                 }
                 std::ofstream(tmp / name) << csv.str();
                 report.files.push_back(name);

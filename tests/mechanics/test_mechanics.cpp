@@ -172,3 +172,20 @@ TEST_CASE("uz of a flat punch (THEORY 1) and ux") {
     const numeric want = numeric(3, 10) * (mh.uz(a, x, xref) - mh.uz(numeric(1), x, xref));
     CHECK(abs(mh.ux(a, t, x, xref) - want).to_double() < 1e-18 * abs(want).to_double());
 }
+
+TEST_CASE("displacements along a line equal the point-by-point values, zeros by symmetry included") {
+    const numeric a = numeric(124, 10);
+    test::Engine e(shipped("flat_rounded.prof"), {{"a", a}}, 20);
+    ExactMechanics m(*e.exact);
+    const std::vector<numeric> xs = {numeric(-50), numeric(-7), numeric(0), numeric(31, 5), numeric(9), numeric(50)};
+    const Tangential t{numeric(116, 10), numeric(1, 2)};
+    const std::vector<numeric> uz = m.uz_line(a, xs, 50), ux = m.ux_line(a, t, xs, 50);
+    for (size_t k = 0; k < xs.size(); ++k) {
+        CAPTURE(xs[k]);
+        const numeric pu = m.uz(a, xs[k], 50), px = m.ux(a, t, xs[k], 50);
+        CHECK(abs(uz[k] - pu).to_double() <= 1e-19 * abs(pu).to_double());
+        CHECK(abs(ux[k] - px).to_double() <= 1e-19 * abs(px).to_double());
+    }
+    CHECK(uz[0].is_zero());  // -50 mirrors the datum at +50
+    CHECK(ux[0].is_zero());
+}
