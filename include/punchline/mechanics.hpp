@@ -62,8 +62,10 @@ public:
                        const GiNaC::numeric& z, const GiNaC::numeric& nu, Plane plane);
 
 private:
-    GiNaC::numeric displacement_once(const GiNaC::numeric& a, const GiNaC::numeric& x);  // relative to the left edge
+    // u(a, x) relative to the left contact edge, at the current precision
     std::vector<GiNaC::numeric> displacement_line_once(const GiNaC::numeric& a, const std::vector<GiNaC::numeric>& xs);
+    std::vector<GiNaC::numeric> relative_line(const GiNaC::numeric& a, const Tangential& t,
+                                              const std::vector<GiNaC::numeric>& xs, const GiNaC::numeric& xref);
     ExactBackend& b_;
 };
 

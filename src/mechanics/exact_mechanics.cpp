@@ -34,17 +34,6 @@ numeric ExactMechanics::tforce(const numeric& a, const Tangential& t) {
     });
 }
 
-numeric ExactMechanics::displacement_once(const numeric& a, const numeric& x) {
-    const numeric xl = b_.frame_x0(a), xr = xl + a;
-    const numeric A = b_.compliance();
-    const numeric zl = b_.gap_once(a, xl);
-    // uz' = -2 A Im phi(x - i0) (J1); outside the contact phi is analytic on the real axis
-    auto slope = [&](const numeric& t) { return -2 * A * b_.potential_once(a, t).imag(); };
-    if (x < xl) return -tanh_sinh(slope, x, xl);
-    if (x <= xr) return -(b_.gap_once(a, x) - zl);  // the gap relation (J7)
-    return -(b_.gap_once(a, xr) - zl) + tanh_sinh(slope, xr, x);
-}
-
 std::vector<numeric> ExactMechanics::displacement_line_once(const numeric& a, const std::vector<numeric>& xs) {
     const numeric xl = b_.frame_x0(a), xr = xl + a;
     const numeric A = b_.compliance();
@@ -77,26 +66,9 @@ std::vector<numeric> ExactMechanics::displacement_line_once(const numeric& a, co
     return out;
 }
 
-std::vector<numeric> ExactMechanics::uz_line(const numeric& a, const std::vector<numeric>& xs, const numeric& xref) {
-    std::vector<numeric> pts = xs;
-    pts.push_back(xref);
-    std::vector<numeric> scale(xs.size());
-    return b_.converged_all(
-        [&] {
-            const std::vector<numeric> u = displacement_line_once(a, pts);
-            std::vector<numeric> r(xs.size());
-            for (size_t k = 0; k < xs.size(); ++k) {
-                r[k] = u[k] - u.back();
-                scale[k] = abs(u[k]) + abs(u.back());
-            }
-            return r;
-        },
-        &scale);
-}
-
-std::vector<numeric> ExactMechanics::ux_line(const numeric& a, const Tangential& t, const std::vector<numeric>& xs,
-                                             const numeric& xref) {
-    check_tangential(a, t);
+// f [(u(a,x) - u(a,xref)) - (u(a*,x) - u(a*,xref))]; uz is the case f = 1, a* = 0
+std::vector<numeric> ExactMechanics::relative_line(const numeric& a, const Tangential& t, const std::vector<numeric>& xs,
+                                                   const numeric& xref) {
     std::vector<numeric> pts = xs;
     pts.push_back(xref);
     std::vector<numeric> scale(xs.size());
@@ -115,32 +87,20 @@ std::vector<numeric> ExactMechanics::ux_line(const numeric& a, const Tangential&
         &scale);
 }
 
-numeric ExactMechanics::uz(const numeric& a, const numeric& x, const numeric& xref) {
-    std::vector<numeric> scale(1);
-    return b_.converged_all(
-        [&] {
-            const numeric u = displacement_once(a, x), r = displacement_once(a, xref);
-            scale[0] = abs(u) + abs(r);
-            return std::vector<numeric>{u - r};
-        },
-        &scale)[0];
+std::vector<numeric> ExactMechanics::uz_line(const numeric& a, const std::vector<numeric>& xs, const numeric& xref) {
+    return relative_line(a, {0, 1}, xs, xref);
 }
 
-numeric ExactMechanics::ux(const numeric& a, const Tangential& t, const numeric& x, const numeric& xref) {
+std::vector<numeric> ExactMechanics::ux_line(const numeric& a, const Tangential& t, const std::vector<numeric>& xs,
+                                             const numeric& xref) {
     check_tangential(a, t);
-    std::vector<numeric> scale(1);
-    return b_.converged_all(
-        [&] {
-            const numeric u = displacement_once(a, x), r = displacement_once(a, xref);
-            numeric us = 0, rs = 0;
-            if (!t.astar.is_zero()) {
-                us = displacement_once(t.astar, x);
-                rs = displacement_once(t.astar, xref);
-            }
-            scale[0] = t.f * (abs(u) + abs(r) + abs(us) + abs(rs));
-            return std::vector<numeric>{t.f * ((u - r) - (us - rs))};
-        },
-        &scale)[0];
+    return relative_line(a, t, xs, xref);
+}
+
+numeric ExactMechanics::uz(const numeric& a, const numeric& x, const numeric& xref) { return uz_line(a, {x}, xref)[0]; }
+
+numeric ExactMechanics::ux(const numeric& a, const Tangential& t, const numeric& x, const numeric& xref) {
+    return ux_line(a, t, {x}, xref)[0];
 }
 
 StressState ExactMechanics::stress(const numeric& a, const std::optional<Tangential>& t, const numeric& x,
