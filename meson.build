@@ -43,11 +43,16 @@ libpunchline_sources = files(
   'src/mechanics/material.cpp',
   'src/mechanics/admissibility.cpp',
   'src/output/number_format.cpp',
+  'src/codegen/runtime.cpp',
+  'src/codegen/kernel_generator.cpp',
+  'src/codegen/kernel_library.cpp',
+  'src/backend/compiled_backend.cpp',
   'src/scene/scene_reader.cpp',
   'src/scene/scene_runner.cpp',
 )
 
-punchline_deps = [ginac, cln, arb, flint, gmp, tomlpp, json]
+dl = cxx.find_library('dl', required : false)
+punchline_deps = [ginac, cln, arb, flint, gmp, tomlpp, json, dl]
 
 libpunchline = library('punchline', libpunchline_sources,
   include_directories : inc,

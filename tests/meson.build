@@ -10,6 +10,7 @@ unit_tests = {
   'language' : files('language/test_profile_parser.cpp'),
   'backend_exact' : files('backend/test_exact_precision.cpp'),
   'mechanics' : files('mechanics/test_mechanics.cpp'),
+  'codegen' : files('codegen/test_compiled.cpp'),
 }
 
 source_dir_arg = '-DPUNCHLINE_SOURCE_DIR="' + meson.project_source_root() + '"'
@@ -24,4 +25,5 @@ foreach name, sources : unit_tests
 endforeach
 
 python3 = find_program('python3')
-test('cli', python3, args : [files('cli/test_cli.py'), punchline_exe, meson.project_source_root()], timeout : 600)
+test('cli', python3, args : [files('cli/test_cli.py'), punchline_exe, meson.project_source_root()], timeout : 900,
+  env : ['PUNCHLINE_CACHE=' + meson.current_build_dir() / 'kernel-cache'])

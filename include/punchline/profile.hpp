@@ -37,6 +37,7 @@ struct UnknownDecl {
 
 struct Profile {
     std::string file;
+    std::string text;      // the file's text (identifies the profile, e.g. for the kernel cache)
     GiNaC::symbol a{"a"};  // contact length, always symbolic
     std::vector<ParamDecl> params;
     std::vector<LetDecl> lets;

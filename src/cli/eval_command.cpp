@@ -1,9 +1,13 @@
 // `punchline eval FILE --field F --at LIST`: CSV of one field at a list of points.
+#include <cmath>
 #include <iostream>
+#include <map>
+#include <memory>
 #include <sstream>
 
 #include "commands.hpp"
 #include "punchline/admissibility.hpp"
+#include "punchline/compiled_backend.hpp"
 #include "punchline/mechanics.hpp"
 #include "punchline/number_format.hpp"
 
@@ -16,7 +20,7 @@ namespace {
 struct Options {
     std::string file, field, at, backend = "exact", plane = "strain";
     std::vector<std::string> sets;
-    int digits = 20;
+    int digits = 0;  // 0: 20 for exact, 17 for compiled
 };
 
 struct FieldSpec {
@@ -83,18 +87,27 @@ int run(const Options& o) {
     for (const FieldSpec& f : fields())
         if (o.field == f.name) spec = &f;
     if (!spec) throw UsageError("unknown --field '" + o.field + "'");
-    if (o.backend != "exact")
-        throw UsageError("unknown --backend '" + o.backend + "' (available: exact)");
-    if (o.digits < 1 || o.digits > 2000) throw UsageError("--digits must be between 1 and 2000");
+    if (o.backend != "exact" && o.backend != "compiled")
+        throw UsageError("unknown --backend '" + o.backend + "' (available: exact, compiled)");
+    static const std::map<std::string, std::vector<FieldKind>> compiled_fields = {
+        {"dforce", {FieldKind::dforce}},     {"force", {FieldKind::force}},
+        {"edge", {FieldKind::edge_left, FieldKind::edge_right}}, {"pressure", {FieldKind::pressure}},
+        {"potential", {FieldKind::potential}}, {"dpotential", {FieldKind::dpotential}}};
+    const bool compiled = o.backend == "compiled";
+    if (compiled && !compiled_fields.count(o.field))
+        throw UsageError("--field " + o.field + " is not in the compiled backend yet; use --backend exact");
+    if (compiled && o.digits > 17) throw UsageError("the compiled backend computes in double precision: --digits <= 17");
+    const int digits = o.digits ? o.digits : (compiled ? 17 : 20);
+    if (o.digits < 0 || o.digits > 2000) throw UsageError("--digits must be between 1 and 2000");
     const std::vector<Item> items = parse_items(o.at, spec->point);
 
     const Profile p = load_profile(o.file);
     const ValueMap values = parse_sets(p, o.sets, {"astar", "f", "xref", "nu"});
     if (o.plane != "strain" && o.plane != "stress") throw UsageError("--plane must be 'strain' or 'stress'");
     Derivation d(p, values);
-    ExactBackend backend(d, values, o.digits);
+    ExactBackend backend(d, values, digits);
     ExactMechanics mech(backend);
-    const int shown = std::max(o.digits, 17);
+    const int shown = std::max(digits, 17);
     const std::string f = spec->name;
     auto need = [&](const std::string& name) -> numeric {
         if (auto it = values.find(name); it != values.end()) return it->second;
@@ -113,13 +126,34 @@ int run(const Options& o) {
         check_contact(backend, backend.contact_length(), 16);
     }
 
+    std::unique_ptr<CompiledBackend> cb;
+    if (compiled) cb = std::make_unique<CompiledBackend>(d, values, compiled_fields.at(f));
+    auto dbl = [](double v) -> std::string {
+        if (std::isinf(v)) return "inf";
+        if (std::isnan(v)) return "nan";
+        return format_number(numeric(v), 17);
+    };
+
     std::ostringstream out;
     out << spec->inputs << "," << spec->outputs << "\n";
     for (const Item& it : items) {
         out << (spec->point ? it.text.substr(0, it.text.find(':')) + "," + it.text.substr(it.text.find(':') + 1)
                             : it.text);
         const numeric& v0 = it.values[0];
-        if (f == "dforce") out << "," << cell([&] { return backend.dforce(v0); }, shown);
+        if (cb) {
+            const double x = v0.to_double();
+            if (f == "dforce") out << "," << dbl(cb->dforce(x));
+            else if (f == "force") out << "," << dbl(cb->force(x));
+            else if (f == "edge") out << "," << dbl(cb->edge_factors(x).first) << "," << dbl(cb->edge_factors(x).second);
+            else if (f == "pressure") out << "," << dbl(cb->pressure_at(cb->contact_length(), x));
+            else {
+                const double z = it.values[1].to_double();
+                if (!(z < 0)) throw UsageError("potential: z must be < 0 (the body is z < 0)");
+                const std::complex<double> v = f == "potential" ? cb->potential_at(cb->contact_length(), {x, z})
+                                                                : cb->dpotential_at(cb->contact_length(), {x, z});
+                out << "," << dbl(v.real()) << "," << dbl(v.imag());
+            }
+        } else if (f == "dforce") out << "," << cell([&] { return backend.dforce(v0); }, shown);
         else if (f == "force") out << "," << cell([&] { return backend.force(v0); }, shown);
         else if (f == "pressure") out << "," << cell([&] { return backend.pressure(v0); }, shown);
         else if (f == "traction") {
@@ -169,7 +203,8 @@ std::function<int()> add_eval(CLI::App& app) {
                   "use --at=LIST when the list starts with '-'")
         ->required()
         ->allow_extra_args(false);
-    c->add_option("--backend", o->backend, "exact (GiNaC/CLN)");
+    c->add_option("--backend", o->backend,
+                  "exact (GiNaC/CLN, default) or compiled (generated C++ kernels in double precision, cached)");
     c->add_option("--digits", o->digits, "Significant digits (default 20; at least 17 are printed)");
     return [o, c]() { return c->parsed() ? run(*o) : -1; };
 }

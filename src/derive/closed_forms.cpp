@@ -80,7 +80,8 @@ ex native_pressure(const Component& c, const LocalFrame& f) {
             return native_force(c, f) * 2 * c.alpha / (Pi * f.a) * sqrt((f.a - x) / x) *
                    hyp2f1(1, 1 - c.alpha, numeric(3, 2), (f.a - x) / f.a);
         case Kind::sympower_hyp: {  // (A.13), centred coordinate xc = x - l
-            const ex l = f.a / 2, u = 1 - pow((x - l) / l, 2);
+            // u = 1 - xc^2/l^2 written as x (a - x) / l^2: no cancellation at the edges in double
+            const ex l = f.a / 2, u = x * (f.a - x) / pow(l, 2);
             return sympower_force(c, f) * c.alpha / (Pi * l) * sqrt(u) * hyp2f1(1, (2 - c.alpha) / 2, numeric(3, 2), u);
         }
         case Kind::flat: return flat_pressure(c.F, f);

@@ -299,7 +299,9 @@ Profile parse_profile(const std::string& text, const std::string& file) {
         if (line.at_end()) continue;
         parser.statement(line);
     }
-    return parser.finish(number + 1);
+    Profile p = parser.finish(number + 1);
+    p.text = text;
+    return p;
 }
 
 Profile load_profile(const std::string& path) {

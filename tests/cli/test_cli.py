@@ -160,6 +160,19 @@ with tempfile.TemporaryDirectory() as tmp:
     rc, out, err = run("eval", p, "--field", "force", "--at", "2")
     check("no root", rc == 4 and "no root of the limit condition K_left = K_right for 'u' in (0.1, 0.2)" in err, err)
 
+# compiled backend (generated kernels, double precision)
+rc, out, err = run("eval", prof("flat_rounded.prof"), "--set", "a=12.4", "--field", "pressure", "--at", "0.5,3",
+                   "--backend", "compiled")
+head, rows = csv(out)
+check("compiled pressure", rc == 0 and head == ["x", "pressure"] and sig_digits(rows[0][1]) == 17 and
+      abs(float(rows[0][1]) / 2.7916268227473540456 - 1) < 1e-12, out + err)
+rc, out, err = run("eval", prof("flat_rounded_asym.prof"), "--set", "a=12.4", "--field", "pressure", "--at", "0",
+                   "--backend", "compiled")
+check("compiled: no solve yet", rc == 2 and "does not handle profiles with a 'solve' unknown" in err, err)
+rc, out, err = run("eval", prof("flat_rounded.prof"), "--set", "a=12.4", "--field", "pressure", "--at", "0",
+                   "--backend", "compiled", "--digits", "30")
+check("compiled digits", rc == 2 and "--digits <= 17" in err, err)
+
 # mechanics fields (issue: friction, displacements, stresses)
 fr = prof("flat_rounded.prof")
 rc, out, err = run("eval", fr, "--set", "a=12.4", "--set", "astar=11.6", "--set", "f=0.5", "--field", "traction",

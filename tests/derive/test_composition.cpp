@@ -129,7 +129,7 @@ TEST_CASE("flat_rounded.prof: the paper's forces (THEORY 5) and Ciavarella's clo
 TEST_CASE("flat_rounded.prof: growth superposition of centred flat punches and the potential") {
     // p(a,x) = int_{2|x|}^{a} p'(s) ds / (pi sqrt(s^2/4 - x^2)): centred flat punches of width s
     const double a = 12.4;
-    test::Engine e(shipped("flat_rounded.prof"), {{"a", numeric(a)}});
+    test::Engine e(shipped("flat_rounded.prof"), {{"a", test::Engine::q(a)}});
     CHECK_FALSE(e.derivation->abel_dforce());
     for (const double& x : {0.0, 2.0, 5.0, 5.9, -6.0}) {
         CAPTURE(x);
@@ -200,21 +200,21 @@ TEST_CASE("flat_rounded_asym.prof: the solved unknown cancels both edge singular
         const double P = e.force(a);
         CHECK(P > last);
         last = P;
-        const double b1 = e.exact->unknown(numeric(a)).to_double();
+        const double b1 = e.exact->unknown(test::Engine::q(a)).to_double();
         CHECK(b1 > 10);
         CHECK(b1 < a);
     }
     // equal radii: the unknown reproduces the symmetric punch
     test::Engine sym(text, {{"R2", numeric(80)}});
     CHECK(rel_diff(sym.force(12.4), 49.9061136779996) < 1e-12);
-    CHECK(std::abs(sym.exact->unknown(numeric(12.4)).to_double() - (12.4 + 10) / 2) < 1e-15);
+    CHECK(std::abs(sym.exact->unknown(numeric(62, 5)).to_double() - 11.2) < 1e-14);
     // p'(s) (implicit derivative through the unknown) equals dP/da
     const double h = 1e-5;
     CHECK(rel_diff(e.dforce(12.0), (e.force(12.0 + h) - e.force(12.0 - h)) / (2 * h)) < 1e-8);
     // the pressure vanishes like sqrt at both contact edges, and equals the growth superposition
     const double a = 12.4;
-    test::Engine ea(text, {{"a", numeric(a)}});
-    const double x0 = ea.exact->frame_x0(numeric(a)).to_double();
+    test::Engine ea(text, {{"a", test::Engine::q(a)}});
+    const double x0 = ea.exact->frame_x0(test::Engine::q(a)).to_double();
     for (const double& d : {1e-4, 1e-6}) {
         CHECK(ea.pressure(x0 + d) / std::sqrt(d) == doctest::Approx(ea.pressure(x0 + 100 * d) / std::sqrt(100 * d)).epsilon(1e-2));
         CHECK(ea.pressure(x0 + a - d) / std::sqrt(d) ==
@@ -228,7 +228,7 @@ TEST_CASE("flat_rounded_asym.prof: the solved unknown cancels both edge singular
     for (const double& x : {0.0, 4.0, -5.5}) {
         CAPTURE(x);
         auto edges_at = [&](double s) {
-            const double xs = e.exact->frame_x0(numeric(s)).to_double();
+            const double xs = e.exact->frame_x0(test::Engine::q(s)).to_double();
             return std::pair{xs, xs + s};
         };
         // first s whose contact contains x (bisection; contacts are nested)

@@ -2,6 +2,8 @@
 #pragma once
 
 #include <complex>
+#include <cln/cln.h>
+
 #include <memory>
 
 #include "punchline/derivation.hpp"
@@ -45,19 +47,22 @@ struct Engine {
         return GiNaC::numeric(w.real()) + GiNaC::ex_to<GiNaC::numeric>(GiNaC::I) * GiNaC::numeric(w.imag());
     }
 
-    double dforce(double s) { return exact->dforce(GiNaC::numeric(s)).to_double(); }
-    double force(double a) { return exact->force(GiNaC::numeric(a)).to_double(); }
-    double pressure(double x) { return exact->pressure(GiNaC::numeric(x)).to_double(); }
+    // the exact value of a double (GiNaC's numeric(double) is a 53-bit float, which would limit
+    // the precision of everything it touches)
+    static GiNaC::numeric q(double v) { return GiNaC::numeric(cln::rational(cln::cl_DF(v))); }
+    double dforce(double s) { return exact->dforce(q(s)).to_double(); }
+    double force(double a) { return exact->force(q(a)).to_double(); }
+    double pressure(double x) { return exact->pressure(q(x)).to_double(); }
     std::pair<double, double> edges(double a) {
-        const auto k = exact->edge_factors(GiNaC::numeric(a));
+        const auto k = exact->edge_factors(q(a));
         return {k.first.to_double(), k.second.to_double()};
     }
     static std::complex<double> c(const GiNaC::numeric& v) { return {v.real().to_double(), v.imag().to_double()}; }
     std::complex<double> phi(std::complex<double> w) {
-        return c(exact->potential(GiNaC::numeric(w.real()), GiNaC::numeric(w.imag())));
+        return c(exact->potential(q(w.real()), q(w.imag())));
     }
     std::complex<double> dphi(std::complex<double> w) {
-        return c(exact->dpotential(GiNaC::numeric(w.real()), GiNaC::numeric(w.imag())));
+        return c(exact->dpotential(q(w.real()), q(w.imag())));
     }
 };
 

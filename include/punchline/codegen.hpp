@@ -1,0 +1,52 @@
+// Code generation (issue: generated numeric code): C++ kernels from a Derivation's gated sums,
+// with common-subexpression elimination, compiled at run time into a content-hashed cache and
+// loaded with dlopen. Identifiers in the generated code come from the generator only.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "punchline/derivation.hpp"
+
+namespace punchline {
+
+constexpr const char* generator_version = "punchline-kernels-1";
+
+// C++ source defining, with C linkage, for each field asked for:
+//   double pl_force(const double* P, double a)          double pl_dforce(const double* P, double s)
+//   double pl_pressure(const double* P, double a, double x)   (local coordinate, 0 < x < a)
+//   void pl_potential(const double* P, double a, double wr, double wi, double* out)   (local w)
+//   void pl_dpotential(...), double pl_edge_left/right(const double* P, double a),
+//   double pl_frame_x0(const double* P, double a)
+// P holds the profile's parameters in declaration order. Throws std::invalid_argument for an
+// expression with no C++ form (e.g. a derivative GiNaC cannot close).
+std::string generate_kernels(Derivation& d, const std::vector<FieldKind>& fields);
+
+// One compiled kernel library. Compiles `source` unless the cache has it already.
+class KernelLibrary {
+public:
+    // `key`: what determines the kernels (profile text, parameters fixed in the closed forms, the
+    // fields); the generator version, compiler and flags are added here. `generate` is called only
+    // on a cache miss.
+    KernelLibrary(const std::string& key, const std::function<std::string()>& generate);
+    ~KernelLibrary();
+    KernelLibrary(const KernelLibrary&) = delete;
+    KernelLibrary& operator=(const KernelLibrary&) = delete;
+
+    void* symbol(const char* name) const;  // nullptr if absent
+    bool from_cache() const { return from_cache_; }
+    const std::string& path() const { return path_; }
+
+    // $PUNCHLINE_CACHE, else $XDG_CACHE_HOME/punchline, else ~/.cache/punchline
+    static std::string cache_dir();
+    // $PUNCHLINE_CXX, else c++
+    static std::string compiler();
+
+private:
+    void* handle_ = nullptr;
+    bool from_cache_ = false;
+    std::string path_;
+};
+
+}  // namespace punchline

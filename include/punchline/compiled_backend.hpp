@@ -1,0 +1,41 @@
+// The `compiled` back end: generated C++ kernels in double precision (codegen.hpp), same fields
+// and frame rules as the exact back end.
+#pragma once
+
+#include <complex>
+#include <memory>
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include "punchline/codegen.hpp"
+#include "punchline/exact_backend.hpp"
+
+namespace punchline {
+
+class CompiledBackend {
+public:
+    // Generates (or finds in the cache) the kernels for `fields`. Throws UsageError for profiles the
+    // compiled back end does not handle yet (a 'solve' unknown).
+    CompiledBackend(Derivation& d, const ValueMap& values, std::vector<FieldKind> fields);
+
+    double dforce(double s) const;
+    double force(double a) const;
+    std::pair<double, double> edge_factors(double a) const;
+    double pressure_at(double a, double x) const;  // punch frame; 0 outside, inf at a square edge
+    std::complex<double> potential_at(double a, std::complex<double> w) const;
+    std::complex<double> dpotential_at(double a, std::complex<double> w) const;
+    double contact_length() const;
+
+    const KernelLibrary& library() const { return *lib_; }
+
+private:
+    template <class F>
+    F get(const char* name) const;
+    std::vector<double> P_;
+    std::optional<double> a_;
+    std::unique_ptr<KernelLibrary> lib_;
+    double (*frame_)(const double*, double) = nullptr;
+};
+
+}  // namespace punchline

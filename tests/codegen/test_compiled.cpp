@@ -1,0 +1,153 @@
+// Compiled kernels against the exact back end (differential), and the run-time compile cache.
+#include <doctest/doctest.h>
+
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "punchline/compiled_backend.hpp"
+#include "support/engine.hpp"
+
+using namespace GiNaC;
+using punchline::CompiledBackend;
+using punchline::FieldKind;
+using cd = std::complex<double>;
+
+namespace {
+
+const std::vector<FieldKind> all = {FieldKind::force, FieldKind::dforce, FieldKind::pressure, FieldKind::potential,
+                                    FieldKind::dpotential, FieldKind::edge_left, FieldKind::edge_right};
+
+std::string shipped(const std::string& name) {
+    std::ifstream in(std::string(PUNCHLINE_SOURCE_DIR) + "/profiles/" + name);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+struct Cache {
+    std::filesystem::path dir = std::filesystem::temp_directory_path() / ("punchline-test-cache-" + std::to_string(::getpid()));
+    Cache() {
+        std::filesystem::remove_all(dir);
+        setenv("PUNCHLINE_CACHE", dir.c_str(), 1);
+    }
+    ~Cache() { std::filesystem::remove_all(dir); }
+};
+
+}  // namespace
+
+TEST_CASE("compiled kernels equal the exact back end to 1e-12 of each field's scale") {
+    Cache cache;
+    struct Case {
+        std::string profile;
+        double a;
+    };
+    const std::string head = "param A = 0.7\nparam R = 3\nparam b = 1.2\nparam C = 0.2\n";
+    const std::vector<Case> cases = {
+        {head + "gap = hertz(R)", 2.0},
+        {head + "gap = rounded(b, R)", 2.0},
+        {head + "gap = hertz(R) - rounded(b, R)", 3.0},
+        {head + "gap = power(1.5, C)", 2.0},
+        {head + "gap = power(3, C) + mirror(rounded(b, R))/4", 2.0},
+        {head + "frame x0 = -a/2\nedges smooth smooth\ngap = sympower(2.5, C)", 2.0},
+        {head + "frame x0 = -a/2\nedges smooth smooth\ngap = sympower(3, C)", 2.0},
+        {shipped("flat_rounded.prof"), 12.4},
+    };
+    std::mt19937 rng(12345);
+    std::uniform_real_distribution<double> u(0, 1);
+    for (const Case& c : cases) {
+        CAPTURE(c.profile);
+        // both back ends see the same inputs: the double a, exactly (near an edge the pressure is
+        // ill-conditioned in a itself, which is not what this test measures)
+        test::Engine e(c.profile, {{"a", test::Engine::q(c.a)}}, 20);
+        CompiledBackend k(*e.derivation, e.values, all);
+        const double x0 = e.exact->frame_x0(numeric(c.a)).to_double();
+        // pressure: random points and the extremes (edges, where a rounding starts)
+        std::vector<double> xs = {x0 + 1e-9 * c.a, x0 + c.a * (1 - 1e-9), x0 + 0.5 * c.a};
+        for (int i = 0; i < 60; ++i) xs.push_back(x0 + c.a * u(rng));
+        std::vector<std::pair<double, double>> ps;
+        double scale = 0;
+        for (const double x : xs) {
+            const double ex = e.pressure(x);
+            ps.emplace_back(k.pressure_at(c.a, x), ex);
+            scale = std::max(scale, std::abs(ex));
+        }
+        for (size_t i = 0; i < ps.size(); ++i) {
+            CAPTURE(xs[i] - x0);
+            // Bound: 1e-12 of the field's scale; within 1e-6 a of a contact edge 1e-9 (the double
+            // kernels lose digits there: the square-root behaviour of p at a smooth edge, and the
+            // cancelling 1/sqrt terms of a regularised punch; THEORY 3's x -> 0, x -> a warning)
+            const double xi = xs[i] - x0, near = std::min(xi, c.a - xi);
+            CHECK(std::abs(ps[i].first - ps[i].second) <= (near < 1e-6 * c.a ? 1e-9 : 1e-12) * scale);
+        }
+        // potentials: random points below the surface, near it, and far away
+        std::vector<cd> ws = {cd(x0 + 0.3 * c.a, -1e-6 * c.a), cd(x0 - 0.2 * c.a, -1e-3), cd(1e4 * c.a, -3e3 * c.a)};
+        for (int i = 0; i < 40; ++i) ws.push_back(cd(x0 + c.a * (3 * u(rng) - 1), -c.a * 2 * u(rng) - 1e-3));
+        for (const FieldKind f : {FieldKind::potential, FieldKind::dpotential}) {
+            std::vector<std::pair<cd, cd>> vs;
+            double s = 0;
+            for (const cd& w : ws) {
+                const cd want = f == FieldKind::potential ? e.phi(w) : e.dphi(w);
+                vs.emplace_back(f == FieldKind::potential ? k.potential_at(c.a, w) : k.dpotential_at(c.a, w), want);
+                s = std::max(s, std::abs(want));
+            }
+            for (size_t i = 0; i < vs.size(); ++i) {
+                CAPTURE(ws[i]);
+                // far field: relative to the value itself
+                const double ref = std::abs(ws[i]) > 100 * c.a ? std::abs(vs[i].second) : s;
+                CHECK(std::abs(vs[i].first - vs[i].second) <= 1e-12 * ref);
+            }
+        }
+        for (const double a : {0.5 * c.a, c.a}) {
+            CHECK(std::abs(k.force(a) - e.force(a)) <= 1e-12 * std::abs(e.force(c.a)));
+            CHECK(std::abs(k.dforce(a) - e.dforce(a)) <= 1e-12 * std::abs(e.dforce(c.a)) + 1e-300);
+            const auto ke = k.edge_factors(a);
+            const auto ee = e.edges(a);
+            CHECK(std::abs(ke.first - ee.first) <= 1e-12 * (std::abs(ee.first) + std::abs(ee.second) + 1));
+        }
+    }
+}
+
+TEST_CASE("the compile cache: miss, hit, invalidation by a changed profile, a broken compiler") {
+    Cache cache;
+    const std::string prof = "param A = 0.7\nparam R = 3\ngap = hertz(R)\n";
+    test::Engine e(prof, {{"a", numeric(2)}});
+    const CompiledBackend first(*e.derivation, e.values, {FieldKind::force});
+    CHECK_FALSE(first.library().from_cache());
+    CHECK(std::filesystem::exists(first.library().path()));
+    const CompiledBackend second(*e.derivation, e.values, {FieldKind::force});
+    CHECK(second.library().from_cache());
+    CHECK(second.library().path() == first.library().path());
+    // parameter values are kernel inputs, not part of the key
+    test::Engine e2(prof, {{"a", numeric(2)}, {"R", numeric(5)}});
+    const CompiledBackend third(*e2.derivation, e2.values, {FieldKind::force});
+    CHECK(third.library().from_cache());
+    CHECK(third.force(2) == doctest::Approx(e2.force(2)).epsilon(1e-14));
+    // a changed profile is a new library
+    test::Engine e3("param A = 0.7\nparam R = 3\ngap = rounded(1, R)\n", {{"a", numeric(2)}});
+    const CompiledBackend fourth(*e3.derivation, e3.values, {FieldKind::force});
+    CHECK_FALSE(fourth.library().from_cache());
+    CHECK(fourth.library().path() != first.library().path());
+    // no temporaries are left in the cache
+    for (const auto& f : std::filesystem::directory_iterator(cache.dir))
+        CHECK(f.path().extension() == ".so");
+    // a broken compiler is reported with its output
+    setenv("PUNCHLINE_CXX", "/bin/false", 1);
+    test::Engine e4("param A = 0.7\nparam R = 3\ngap = rounded(1.5, R)\n", {{"a", numeric(2)}});
+    CHECK_THROWS_WITH(CompiledBackend(*e4.derivation, e4.values, {FieldKind::force}),
+                      doctest::Contains("compiling the generated kernels failed (/bin/false, exit status 1)"));
+    unsetenv("PUNCHLINE_CXX");
+}
+
+TEST_CASE("generated code uses generator identifiers only") {
+    Cache cache;
+    // a parameter name that would be C++ if pasted: never appears in the source
+    test::Engine e("param A = 0.7\nparam system = 3\ngap = hertz(system)\n", {{"a", numeric(2)}});
+    const std::string src = punchline::generate_kernels(*e.derivation, {FieldKind::pressure});
+    CHECK(src.find("system") == std::string::npos);
+    CHECK(src.find("P1") != std::string::npos);
+}
