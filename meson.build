@@ -10,6 +10,8 @@ ginac = dependency('ginac')
 cln = dependency('cln')
 gsl = dependency('gsl')
 cli11 = dependency('CLI11')
+eigen = dependency('eigen3')
+threads = dependency('threads')
 tomlpp = dependency('tomlplusplus')
 json = dependency('nlohmann_json')
 flint = cxx.find_library('flint')
@@ -47,12 +49,13 @@ libpunchline_sources = files(
   'src/codegen/kernel_generator.cpp',
   'src/codegen/kernel_library.cpp',
   'src/backend/compiled_backend.cpp',
+  'src/backend/grid.cpp',
   'src/scene/scene_reader.cpp',
   'src/scene/scene_runner.cpp',
 )
 
 dl = cxx.find_library('dl', required : false)
-punchline_deps = [ginac, cln, arb, flint, gmp, tomlpp, json, dl]
+punchline_deps = [ginac, cln, arb, flint, gmp, tomlpp, json, dl, eigen, threads]
 
 libpunchline = library('punchline', libpunchline_sources,
   include_directories : inc,
@@ -61,12 +64,16 @@ libpunchline = library('punchline', libpunchline_sources,
 
 punchline_dep = declare_dependency(link_with : libpunchline,
   include_directories : inc,
-  dependencies : [ginac, cln])
+  dependencies : [ginac, cln, eigen])
 
 punchline_exe = executable('punchline',
   files('src/cli/main.cpp', 'src/cli/parse_sets.cpp', 'src/cli/derive_command.cpp', 'src/cli/eval_command.cpp',
-        'src/cli/run_command.cpp', 'src/cli/check_command.cpp'),
-  dependencies : [punchline_dep, cli11],
+        'src/cli/run_command.cpp', 'src/cli/check_command.cpp', 'src/cli/export_command.cpp'),
+  dependencies : [punchline_dep, cli11, json],
   install : true)
+
+benchmark_exe = executable('punchline-benchmark', files('tools/benchmark.cpp'),
+  dependencies : [punchline_dep, threads])
+benchmark('kernels', benchmark_exe, args : [meson.project_source_root() / 'profiles'], timeout : 3600)
 
 subdir('tests')

@@ -10,18 +10,20 @@ unit_tests = {
   'language' : files('language/test_profile_parser.cpp'),
   'backend_exact' : files('backend/test_exact_precision.cpp'),
   'mechanics' : files('mechanics/test_mechanics.cpp'),
-  'codegen' : files('codegen/test_compiled.cpp'),
+  'codegen' : files('codegen/test_compiled.cpp', 'codegen/test_export.cpp'),
 }
 
-source_dir_arg = '-DPUNCHLINE_SOURCE_DIR="' + meson.project_source_root() + '"'
+source_dir_arg = ['-DPUNCHLINE_SOURCE_DIR="' + meson.project_source_root() + '"',
+                  '-DPUNCHLINE_EXE="' + punchline_exe.full_path() + '"']
 
 foreach name, sources : unit_tests
   exe = executable('test_' + name, sources,
     include_directories : include_directories('.'),
-    cpp_args : [source_dir_arg],
+    cpp_args : source_dir_arg,
     link_with : test_support,
-    dependencies : [punchline_dep, gsl])
-  test(name, exe, timeout : 600)
+    dependencies : [punchline_dep, gsl, json])
+  test(name, exe, timeout : 600, depends : punchline_exe,
+    env : ['PUNCHLINE_CACHE=' + meson.current_build_dir() / 'kernel-cache'])
 endforeach
 
 python3 = find_program('python3')

@@ -2,6 +2,7 @@
 // and frame rules as the exact back end.
 #pragma once
 
+#include <array>
 #include <complex>
 #include <memory>
 #include <optional>
@@ -27,6 +28,11 @@ public:
     std::complex<double> dpotential_at(double a, std::complex<double> w) const;
     double contact_length() const;
 
+    // Mechanics on the compiled fields (THEORY 6, 7), as in ExactMechanics.
+    double traction_at(double a, double astar, double f, double x) const;
+    // sigma_x, sigma_z, tau_xz, von Mises at x + i z; f = 0 for no tangential load
+    std::array<double, 4> stress_at(double a, double astar, double f, double x, double z, double nu, bool plane_strain) const;
+
     const KernelLibrary& library() const { return *lib_; }
 
 private:
@@ -35,7 +41,13 @@ private:
     std::vector<double> P_;
     std::optional<double> a_;
     std::unique_ptr<KernelLibrary> lib_;
-    double (*frame_)(const double*, double) = nullptr;
+    // resolved once (dlsym takes a lock: per-call look-ups would serialise the threads)
+    using Scalar = double (*)(const double*, double);
+    using Point = double (*)(const double*, double, double);
+    using Complex = void (*)(const double*, double, double, double, double*);
+    Scalar frame_ = nullptr, force_ = nullptr, dforce_ = nullptr, edge_left_ = nullptr, edge_right_ = nullptr;
+    Point pressure_ = nullptr;
+    Complex potential_ = nullptr, dpotential_ = nullptr;
 };
 
 }  // namespace punchline

@@ -35,8 +35,24 @@ CompiledBackend::CompiledBackend(Derivation& d, const ValueMap& values, std::vec
     for (const auto& [name, v] : d.fixed_parameters()) key += "fixed " + name + "=" + format_number(v, 40) + "\n";
     for (const FieldKind f : fields) key += std::string("field ") + field_name(f) + "\n";
     lib_ = std::make_unique<KernelLibrary>(key, [&] { return generate_kernels(d, fields); });
-    frame_ = get<double (*)(const double*, double)>("pl_frame_x0");
+    frame_ = get<Scalar>("pl_frame_x0");
+    auto maybe = [&](const char* name) { return lib_->symbol(name); };
+    force_ = reinterpret_cast<Scalar>(maybe("pl_force"));
+    dforce_ = reinterpret_cast<Scalar>(maybe("pl_dforce"));
+    edge_left_ = reinterpret_cast<Scalar>(maybe("pl_edge_left"));
+    edge_right_ = reinterpret_cast<Scalar>(maybe("pl_edge_right"));
+    pressure_ = reinterpret_cast<Point>(maybe("pl_pressure"));
+    potential_ = reinterpret_cast<Complex>(maybe("pl_potential"));
+    dpotential_ = reinterpret_cast<Complex>(maybe("pl_dpotential"));
 }
+
+namespace {
+template <class F>
+F need(F f, const char* field) {
+    if (!f) throw UsageError(std::string("the compiled kernels were generated without ") + field);
+    return f;
+}
+}  // namespace
 
 template <class F>
 F CompiledBackend::get(const char* name) const {
@@ -50,12 +66,11 @@ double CompiledBackend::contact_length() const {
     return *a_;
 }
 
-double CompiledBackend::dforce(double s) const { return get<double (*)(const double*, double)>("pl_dforce")(P_.data(), s); }
-double CompiledBackend::force(double a) const { return get<double (*)(const double*, double)>("pl_force")(P_.data(), a); }
+double CompiledBackend::dforce(double s) const { return need(dforce_, "dforce")(P_.data(), s); }
+double CompiledBackend::force(double a) const { return need(force_, "force")(P_.data(), a); }
 
 std::pair<double, double> CompiledBackend::edge_factors(double a) const {
-    return {get<double (*)(const double*, double)>("pl_edge_left")(P_.data(), a),
-            get<double (*)(const double*, double)>("pl_edge_right")(P_.data(), a)};
+    return {need(edge_left_, "edge_left")(P_.data(), a), need(edge_right_, "edge_right")(P_.data(), a)};
 }
 
 double CompiledBackend::pressure_at(double a, double x) const {
@@ -70,21 +85,50 @@ double CompiledBackend::pressure_at(double a, double x) const {
         return std::abs(K) <= 1e-12 * (std::abs(k.first) + std::abs(k.second) + 1e-300) ? 0.0
                                                                                        : std::numeric_limits<double>::infinity();
     }
-    return get<double (*)(const double*, double, double)>("pl_pressure")(P_.data(), a, xi);
+    return need(pressure_, "pressure")(P_.data(), a, xi);
 }
 
 std::complex<double> CompiledBackend::potential_at(double a, std::complex<double> w) const {
     double out[2];
     const std::complex<double> wl = w - frame_(P_.data(), a);
-    get<void (*)(const double*, double, double, double, double*)>("pl_potential")(P_.data(), a, wl.real(), wl.imag(), out);
+    need(potential_, "potential")(P_.data(), a, wl.real(), wl.imag(), out);
     return {out[0], out[1]};
 }
 
 std::complex<double> CompiledBackend::dpotential_at(double a, std::complex<double> w) const {
     double out[2];
     const std::complex<double> wl = w - frame_(P_.data(), a);
-    get<void (*)(const double*, double, double, double, double*)>("pl_dpotential")(P_.data(), a, wl.real(), wl.imag(), out);
+    need(dpotential_, "dpotential")(P_.data(), a, wl.real(), wl.imag(), out);
     return {out[0], out[1]};
+}
+
+}  // namespace punchline
+
+namespace punchline {
+
+double CompiledBackend::traction_at(double a, double astar, double f, double x) const {
+    return f * (pressure_at(a, x) - (astar > 0 ? pressure_at(astar, x) : 0.0));
+}
+
+std::array<double, 4> CompiledBackend::stress_at(double a, double astar, double f, double x, double z, double nu,
+                                                 bool plane_strain) const {
+    using cd = std::complex<double>;
+    const cd w(x, z), wbar(x, -z), i(0, 1);
+    // the total potential (1 + i f) phi(a) - i f phi(a*) (J22) and its derivative
+    auto total = [&](bool derivative, cd at) {
+        auto one = [&](double len) { return derivative ? dpotential_at(len, at) : potential_at(len, at); };
+        cd r = one(a);
+        if (f != 0) {
+            r *= 1.0 + i * f;
+            if (astar > 0) r -= i * f * one(astar);
+        }
+        return r;
+    };
+    const cd phi = total(false, w), dphi = total(true, w), phibar = std::conj(total(false, wbar));
+    const double c1 = 2 * phi.real();
+    const cd d1 = (std::conj(w) - w) * dphi - phibar - phi;
+    const double mean = plane_strain ? (1 - 2 * nu) * c1 : c1;
+    return {c1 - d1.real(), c1 + d1.real(), d1.imag(), std::sqrt(mean * mean + 3 * std::norm(d1))};
 }
 
 }  // namespace punchline

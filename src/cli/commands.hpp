@@ -23,5 +23,6 @@ std::function<int()> add_derive(CLI::App& app);
 std::function<int()> add_eval(CLI::App& app);
 std::function<int()> add_run(CLI::App& app);
 std::function<int()> add_check(CLI::App& app);
+std::function<int()> add_export(CLI::App& app);
 
 }  // namespace punchline::cli

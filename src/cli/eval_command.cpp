@@ -92,7 +92,8 @@ int run(const Options& o) {
     static const std::map<std::string, std::vector<FieldKind>> compiled_fields = {
         {"dforce", {FieldKind::dforce}},     {"force", {FieldKind::force}},
         {"edge", {FieldKind::edge_left, FieldKind::edge_right}}, {"pressure", {FieldKind::pressure}},
-        {"potential", {FieldKind::potential}}, {"dpotential", {FieldKind::dpotential}}};
+        {"potential", {FieldKind::potential}}, {"dpotential", {FieldKind::dpotential}},
+        {"traction", {FieldKind::pressure}}, {"stress", {FieldKind::potential, FieldKind::dpotential}}};
     const bool compiled = o.backend == "compiled";
     if (compiled && !compiled_fields.count(o.field))
         throw UsageError("--field " + o.field + " is not in the compiled backend yet; use --backend exact");
@@ -146,7 +147,21 @@ int run(const Options& o) {
             else if (f == "force") out << "," << dbl(cb->force(x));
             else if (f == "edge") out << "," << dbl(cb->edge_factors(x).first) << "," << dbl(cb->edge_factors(x).second);
             else if (f == "pressure") out << "," << dbl(cb->pressure_at(cb->contact_length(), x));
-            else {
+            else if (f == "traction") {
+                const Tangential t = tangential();
+                out << "," << dbl(cb->traction_at(cb->contact_length(), t.astar.to_double(), t.f.to_double(), x));
+            } else if (f == "stress") {
+                const double z = it.values[1].to_double();
+                if (!(z < 0)) throw UsageError("stress: z must be < 0 (the body is z < 0)");
+                double astar = 0, fr = 0;
+                if (values.count("astar") || values.count("f")) {
+                    const Tangential t = tangential();
+                    astar = t.astar.to_double();
+                    fr = t.f.to_double();
+                }
+                for (const double v : cb->stress_at(cb->contact_length(), astar, fr, x, z, need("nu").to_double(), o.plane != "stress"))
+                    out << "," << dbl(v);
+            } else {
                 const double z = it.values[1].to_double();
                 if (!(z < 0)) throw UsageError("potential: z must be < 0 (the body is z < 0)");
                 const std::complex<double> v = f == "potential" ? cb->potential_at(cb->contact_length(), {x, z})

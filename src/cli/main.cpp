@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
     const auto eval = cli::add_eval(app);
     const auto run_scene = cli::add_run(app);
     const auto check = cli::add_check(app);
+    const auto exporter = cli::add_export(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -24,7 +25,7 @@ int main(int argc, char** argv) {
         return 2;
     }
     try {
-        for (const auto& run : {derive, eval, run_scene, check})
+        for (const auto& run : {derive, eval, run_scene, check, exporter})
             if (const int rc = run(); rc >= 0) return rc;
         return 2;
     } catch (const UsageError& e) {

@@ -173,6 +173,18 @@ rc, out, err = run("eval", prof("flat_rounded.prof"), "--set", "a=12.4", "--fiel
                    "--backend", "compiled", "--digits", "30")
 check("compiled digits", rc == 2 and "--digits <= 17" in err, err)
 
+for field, at, extra in [("traction", "0,3", ["--set", "astar=10.8", "--set", "f=0.5"]),
+                         ("stress", "0:-3,5:-1", ["--set", "astar=10.8", "--set", "f=0.5"])]:
+    args = ["eval", prof("flat_rounded.prof"), "--set", "a=12.4", *extra, "--field", field, "--at", at]
+    rc1, out1, err1 = run(*args)
+    rc2, out2, err2 = run(*args, "--backend", "compiled")
+    ok = rc1 == 0 and rc2 == 0
+    if ok:
+        for r1, r2 in zip(csv(out1)[1], csv(out2)[1]):
+            for v1, v2 in zip(r1[2 if field == "stress" else 1:], r2[2 if field == "stress" else 1:]):
+                ok = ok and abs(float(v1) - float(v2)) <= 1e-12 * max(1.0, abs(float(v1)))
+    check("compiled " + field + " = exact", ok, out1 + err1 + out2 + err2)
+
 # mechanics fields (issue: friction, displacements, stresses)
 fr = prof("flat_rounded.prof")
 rc, out, err = run("eval", fr, "--set", "a=12.4", "--set", "astar=11.6", "--set", "f=0.5", "--field", "traction",

@@ -1,0 +1,17 @@
+// Evaluation of a point function over many points on all cores, with a progress bar when stderr
+// is a terminal (quiet otherwise).
+#pragma once
+
+#include <Eigen/Core>
+
+#include <functional>
+#include <string>
+
+namespace punchline {
+
+// out(i) = f(i) for i in [0, n), split over `threads` workers (0: all hardware threads).
+// f must be thread-safe (compiled kernels are: they are pure functions).
+void parallel_for(Eigen::Index n, const std::function<void(Eigen::Index)>& f, unsigned threads = 0,
+                  const std::string& label = "");
+
+}  // namespace punchline

@@ -1,0 +1,55 @@
+#include "punchline/grid.hpp"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdio>
+#include <exception>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace punchline {
+
+void parallel_for(Eigen::Index n, const std::function<void(Eigen::Index)>& f, unsigned threads, const std::string& label) {
+    if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+    const bool bar = !label.empty() && ::isatty(STDERR_FILENO) && n >= 10000;
+    std::atomic<Eigen::Index> next{0}, done{0};
+    std::exception_ptr failure;
+    std::mutex m;
+    const Eigen::Index chunk = std::max<Eigen::Index>(1, std::min<Eigen::Index>(4096, n / (64 * threads) + 1));
+    auto work = [&] {
+        try {
+            for (Eigen::Index start; (start = next.fetch_add(chunk)) < n;) {
+                const Eigen::Index end = std::min(n, start + chunk);
+                for (Eigen::Index i = start; i < end; ++i) f(i);
+                done += end - start;
+            }
+        } catch (...) {
+            std::lock_guard<std::mutex> lock(m);
+            if (!failure) failure = std::current_exception();
+            next = n;  // stop the others
+        }
+    };
+    std::vector<std::thread> pool;
+    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
+    if (bar) {
+        std::thread progress([&] {
+            while (done < n && !failure) {
+                const int pct = static_cast<int>(100 * done / n);
+                std::fprintf(stderr, "\r%s [%-50s] %3d%%", label.c_str(), std::string(pct / 2, '#').c_str(), pct);
+                std::this_thread::sleep_for(std::chrono::milliseconds(200));
+            }
+            std::fprintf(stderr, "\r%s [%-50s] 100%%\n", label.c_str(), std::string(50, '#').c_str());
+        });
+        work();
+        for (auto& t : pool) t.join();
+        progress.join();
+    } else {
+        work();
+        for (auto& t : pool) t.join();
+    }
+    if (failure) std::rethrow_exception(failure);
+}
+
+}  // namespace punchline

@@ -1,0 +1,129 @@
+// `punchline export FILE --to latex|json [--field F]... [-o OUT]`: the derived closed forms for
+// papers (LaTeX align blocks) and for other programs (JSON with GiNaC's text form).
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "commands.hpp"
+#include "punchline/derivation.hpp"
+
+namespace punchline::cli {
+
+using namespace GiNaC;
+
+namespace {
+
+struct Options {
+    std::string file, to, out;
+    std::vector<std::string> fields, sets;
+};
+
+const std::vector<std::pair<std::string, FieldKind>>& exportable() {
+    static const std::vector<std::pair<std::string, FieldKind>> f = {
+        {"dforce", FieldKind::dforce},         {"force", FieldKind::force},
+        {"pressure", FieldKind::pressure},     {"edge_left", FieldKind::edge_left},
+        {"edge_right", FieldKind::edge_right}, {"potential", FieldKind::potential},
+        {"dpotential", FieldKind::dpotential}};
+    return f;
+}
+
+std::string text(const ex& e) {
+    std::ostringstream os;
+    os << e;
+    return os.str();
+}
+
+std::string latex_of(const ex& e) {
+    std::ostringstream os;
+    os << latex << e;
+    return os.str();
+}
+
+const char* latex_title(FieldKind k) {
+    switch (k) {
+        case FieldKind::dforce: return "p'(s)";
+        case FieldKind::force: return "P(a)";
+        case FieldKind::pressure: return "p(a,x)";
+        case FieldKind::edge_left: return "K_0(a)";
+        case FieldKind::edge_right: return "K_a(a)";
+        case FieldKind::potential: return "\\varphi(a,w)";
+        case FieldKind::dpotential: return "\\varphi'(a,w)";
+        default: return "?";
+    }
+}
+
+int run(const Options& o) {
+    if (o.to != "latex" && o.to != "json") throw UsageError("--to must be latex or json (cpp and python: not yet)");
+    std::vector<std::pair<std::string, FieldKind>> chosen;
+    for (const auto& [name, k] : exportable())
+        if (o.fields.empty() || std::find(o.fields.begin(), o.fields.end(), name) != o.fields.end()) chosen.push_back({name, k});
+    for (const std::string& f : o.fields)
+        if (std::none_of(exportable().begin(), exportable().end(), [&](const auto& e) { return e.first == f; }))
+            throw UsageError("unknown --field '" + f + "' for export");
+    const Profile p = load_profile(o.file);
+    const ValueMap values = parse_sets(p, o.sets);
+    Derivation d(p, values);
+    std::ostringstream out;
+    if (o.to == "json") {
+        nlohmann::json j;
+        j["profile"] = p.file;
+        j["generator"] = "punchline";
+        j["local_frame"] = "0 < x < a; x_punch = x + x0";
+        j["frame_x0"] = text(p.frame_x0);
+        for (const ParamDecl& q : p.params) j["parameters"][q.name] = text(values.count(q.name) ? values.at(q.name) : q.value);
+        for (const auto& [n, v] : d.fixed_parameters()) j["fixed_parameters"][n] = text(v);
+        j["functions"] = {{"cauchy(q,b,a,z)", "int_b^a sqrt(t/(a-t)) q(t)/(t-z) dt, q(t) = sum_k q[k] t^k"},
+                          {"dcauchy(q,b,a,z)", "d/dz cauchy(q,b,a,z)"},
+                          {"cauchy_pv(q,b,a,x)", "principal value of cauchy on 0 < x < a"},
+                          {"hyp2f1(a,b,c,z)", "Gauss hypergeometric function, principal branch"}};
+        for (const auto& [name, k] : chosen) {
+            nlohmann::json terms = nlohmann::json::array();
+            for (const GatedTerm& t : d.field(k)) terms.push_back({{"where_positive", text(t.gate)}, {"value", text(t.value)}});
+            j["fields"][name] = terms;
+        }
+        out << j.dump(2) << "\n";
+    } else {
+        out << "% Closed forms derived by punchline from " << p.file << "\n"
+            << "% Local frame 0 < x < a (x_punch = x + x_0, x_0 = " << text(p.frame_x0) << ").\n"
+            << "% \\mathcal{C}[q; b, a](z) = \\int_b^a \\sqrt{t/(a-t)}\\, q(t)/(t - z)\\, dt with q(t) = \\sum_k q_k t^k.\n"
+            << "% A term marked [g > 0] contributes where g > 0.\n";
+        for (const auto& [name, k] : chosen) {
+            out << "\\begin{align}\n";
+            const GatedSum& g = d.field(k);
+            for (size_t i = 0; i < g.size(); ++i) {
+                out << (i == 0 ? std::string(latex_title(k)) + " &= " : " &\\quad + ");
+                if (!(is_a<numeric>(g[i].gate) && ex_to<numeric>(g[i].gate).is_positive()))
+                    out << "\\left[" << latex_of(g[i].gate) << " > 0\\right] ";
+                out << latex_of(g[i].value) << (i + 1 < g.size() ? " \\nonumber\\\\\n" : "\n");
+            }
+            if (g.empty()) out << latex_title(k) << " &= 0\n";
+            out << "\\end{align}\n";
+        }
+    }
+    if (o.out.empty()) {
+        std::cout << out.str();
+    } else {  // written whole, then renamed: no partial file
+        const std::string tmp = o.out + ".tmp";
+        std::ofstream(tmp) << out.str();
+        std::filesystem::rename(tmp, o.out);
+    }
+    return 0;
+}
+
+}  // namespace
+
+std::function<int()> add_export(CLI::App& app) {
+    auto o = std::make_shared<Options>();
+    CLI::App* c = app.add_subcommand("export", "Export the derived closed forms (LaTeX or JSON)");
+    c->add_option("file", o->file, "Profile file (.prof)")->required();
+    c->add_option("--to", o->to, "latex | json")->required();
+    c->add_option("--field", o->fields, "dforce | force | pressure | edge_left | edge_right | potential | dpotential (repeatable; default all)");
+    c->add_option("--set", o->sets, "Override a parameter: NAME=VALUE (repeatable)");
+    c->add_option("-o,--output", o->out, "Output file (default: standard output)");
+    return [o, c]() { return c->parsed() ? run(*o) : -1; };
+}
+
+}  // namespace punchline::cli

@@ -1,0 +1,83 @@
+// Benchmark (not a test): evaluations per second of the compiled kernels for the pressure on a
+// 1e6-point line and the stress on a 1e6-point grid, on one core and on all cores, next to the
+// exact back end on a small sample. Medians of 3 runs, measured side by side in one process.
+//   punchline-benchmark PROFILES_DIR [points]
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "punchline/compiled_backend.hpp"
+#include "punchline/grid.hpp"
+#include "punchline/mechanics.hpp"
+
+using namespace punchline;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+template <class F>
+double median_seconds(F&& f) {
+    std::vector<double> t;
+    for (int r = 0; r < 3; ++r) {
+        const auto t0 = Clock::now();
+        f();
+        t.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+    }
+    std::sort(t.begin(), t.end());
+    return t[1];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    const std::string dir = argc > 1 ? argv[1] : "profiles";
+    const long n = argc > 2 ? std::stol(argv[2]) : 1000000;
+    const Profile p = load_profile(dir + "/flat_rounded.prof");
+    const ValueMap values = {{"a", GiNaC::numeric(62, 5)}};
+    Derivation d(p, values);
+    CompiledBackend c(d, values, {FieldKind::pressure, FieldKind::potential, FieldKind::dpotential});
+    ExactBackend e(d, values, 17);
+    ExactMechanics m(e);
+    const double a = 12.4, astar = 10.8, f = 0.5, nu = 0.4999;
+    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+
+    Eigen::ArrayXd x = Eigen::ArrayXd::LinSpaced(n, -6.2 + 1e-6, 6.2 - 1e-6), out(n);
+    const long side = static_cast<long>(std::sqrt(double(n)));
+    Eigen::ArrayXd gx = Eigen::ArrayXd::LinSpaced(side, -10, 10), gz = Eigen::ArrayXd::LinSpaced(side, -8, -0.01);
+    Eigen::ArrayXd vm(side * side);
+
+    auto pressure = [&](unsigned threads) {
+        parallel_for(n, [&](Eigen::Index i) { out(i) = c.pressure_at(a, x(i)); }, threads);
+    };
+    auto stress = [&](unsigned threads) {
+        parallel_for(side * side, [&](Eigen::Index i) {
+            vm(i) = c.stress_at(a, astar, f, gx(i % side), gz(i / side), nu, true)[3];
+        }, threads);
+    };
+    const long ne = 200, ns = 40;
+    const double tp1 = median_seconds([&] { pressure(1); }), tpn = median_seconds([&] { pressure(cores); });
+    const double ts1 = median_seconds([&] { stress(1); }), tsn = median_seconds([&] { stress(cores); });
+    const double tpe = median_seconds([&] {
+        for (long i = 0; i < ne; ++i) e.pressure_at(GiNaC::numeric(62, 5), GiNaC::numeric(i + 1, ne + 2) * 12 - 6);
+    });
+    const double tse = median_seconds([&] {
+        for (long i = 0; i < ns; ++i)
+            m.stress(GiNaC::numeric(62, 5), Tangential{GiNaC::numeric(54, 5), GiNaC::numeric(1, 2)},
+                     GiNaC::numeric(i - 20, 2), GiNaC::numeric(-3), GiNaC::numeric(4999, 10000), Plane::strain);
+    });
+    std::printf("flat_rounded.prof, a = 12.4 (stress with a* = 10.8, f = 0.5), %u cores, medians of 3 runs\n", cores);
+    std::printf("%-34s %14s %14s\n", "", "evals/s", "vs exact");
+    std::printf("%-34s %14.3g %14s\n", "pressure, exact (17 digits)", ne / tpe, "1");
+    std::printf("%-34s %14.3g %14.3g\n", "pressure, compiled, 1 core", n / tp1, (n / tp1) / (ne / tpe));
+    std::printf("%-34s %14.3g %14.3g\n", "pressure, compiled, all cores", n / tpn, (n / tpn) / (ne / tpe));
+    std::printf("%-34s %14.3g %14s\n", "stress, exact (17 digits)", ns / tse, "1");
+    std::printf("%-34s %14.3g %14.3g\n", "stress, compiled, 1 core", side * side / ts1, (side * side / ts1) / (ns / tse));
+    std::printf("%-34s %14.3g %14.3g\n", "stress, compiled, all cores", side * side / tsn, (side * side / tsn) / (ns / tse));
+    std::printf("all cores / 1 core: pressure %.2f, stress %.2f\n", tp1 / tpn, ts1 / tsn);
+    return 0;
+}
