@@ -57,7 +57,7 @@ TEST_CASE("exported JSON closed forms parse back and equal the engine") {
     };
     Digits = 40;
     // local x = punch x + a/2 for this profile
-    for (const numeric x : {numeric(1, 2), numeric(3), numeric(-5)}) {
+    for (const numeric& x : {numeric(1, 2), numeric(3), numeric(-5)}) {
         const numeric want = e.exact->pressure_at(a, x), got = eval("pressure", "x", x + a / 2);
         CHECK(abs(got - want).to_double() < 1e-25 * abs(want).to_double());
     }
