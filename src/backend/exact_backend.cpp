@@ -348,7 +348,11 @@ numeric ExactBackend::force(const numeric& a) {
     return converged([&] { return force_once(a); });
 }
 std::pair<numeric, numeric> ExactBackend::edge_factors(const numeric& a) {
-    return {converged([&] { return edge_factors_once(a).first; }), converged([&] { return edge_factors_once(a).second; })};
+    const std::vector<numeric> k = converged_all([&] {
+        const auto f = edge_factors_once(a);
+        return std::vector<numeric>{f.first, f.second};
+    });
+    return {k[0], k[1]};
 }
 numeric ExactBackend::pressure_at(const numeric& a, const numeric& x) {
     return converged([&] { return pressure_once(a, x); });

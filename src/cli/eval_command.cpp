@@ -145,7 +145,10 @@ int run(const Options& o) {
             const double x = v0.to_double();
             if (f == "dforce") out << "," << dbl(cb->dforce(x));
             else if (f == "force") out << "," << dbl(cb->force(x));
-            else if (f == "edge") out << "," << dbl(cb->edge_factors(x).first) << "," << dbl(cb->edge_factors(x).second);
+            else if (f == "edge") {
+                const auto k = cb->edge_factors(x);
+                out << "," << dbl(k.first) << "," << dbl(k.second);
+            }
             else if (f == "pressure") out << "," << dbl(cb->pressure_at(cb->contact_length(), x));
             else if (f == "traction") {
                 const Tangential t = tangential();
