@@ -44,6 +44,9 @@ struct Scene {
     std::vector<LoadStep> steps;
     std::vector<OutputRequest> outputs;
     int digits = 17;
+    // "exact", or "compiled": pressure, traction and stress outputs from generated kernels in
+    // double precision, grids spread over all cores (displacements stay exact)
+    std::string backend = "exact";
 };
 
 // Reads a TOML scene; the profile path is relative to the scene file. Throws ProfileError

@@ -107,6 +107,11 @@ Scene load_scene(const std::string& path) {
         if (!v.is_integer() || v < 1 || v > 1000) throw r.error(*d, "'digits' must be an integer in [1, 1000]");
         s.digits = static_cast<int>(v.to_long());
     }
+    if (const toml::node* be = doc.get("backend")) {
+        const auto v = be->value<std::string>();
+        if (v != "exact" && v != "compiled") throw r.error(*be, "'backend' must be \"exact\" or \"compiled\"");
+        s.backend = *v;
+    }
     if (const toml::node* params = doc.get("parameters")) {
         for (const auto& [k, v] : r.table(*params, "'parameters'")) {
             const std::string name(k.str());

@@ -2,12 +2,16 @@
 // outputs, written atomically with a manifest of what was computed.
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <filesystem>
+#include <memory>
 #include <fstream>
 #include <random>
 #include <sstream>
 
 #include "punchline/admissibility.hpp"
+#include "punchline/compiled_backend.hpp"
+#include "punchline/grid.hpp"
 #include "punchline/mechanics.hpp"
 #include "punchline/number_format.hpp"
 #include "punchline/scene.hpp"
@@ -71,7 +75,15 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir) {
     Derivation d(profile, scene.parameters);
     ExactBackend b(d, scene.parameters, scene.digits);
     ExactMechanics m(b);
-    const int digits = std::max(scene.digits, 17);
+    const bool compiled = scene.backend == "compiled";
+    const int digits = compiled ? 17 : std::max(scene.digits, 17);
+    std::unique_ptr<CompiledBackend> cb;  // built on first use, for the fields it has
+    auto kernels = [&]() -> CompiledBackend& {
+        if (!cb)
+            cb = std::make_unique<CompiledBackend>(
+                d, scene.parameters, std::vector<FieldKind>{FieldKind::pressure, FieldKind::potential, FieldKind::dpotential});
+        return *cb;
+    };
 
     // load history
     numeric a = 0, P = 0;
@@ -117,7 +129,35 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir) {
                 if (s.astar) t = Tangential{*s.astar, scene.friction};
                 const std::string name = o.field + "_" + step_name(n) + ".csv";
                 std::ostringstream csv;
-                if (o.field == "stress") {
+                const bool fast = compiled && o.field != "uz" && o.field != "ux";
+                if (fast && o.field == "stress") {
+                    csv << "x,z,sigma_x,sigma_z,tau_xz,von_mises\n";
+                    const Eigen::Index nx = static_cast<Eigen::Index>(o.points.x.size()), nz = static_cast<Eigen::Index>(o.points.z.size());
+                    Eigen::ArrayXXd v(nx * nz, 4);
+                    const CompiledBackend& k = kernels();
+                    const double a = s.a.to_double(), as = s.astar ? s.astar->to_double() : 0.0,
+                                 f = s.astar ? scene.friction.to_double() : 0.0, nu = scene.material.body.nu.to_double();
+                    parallel_for(nx * nz, [&](Eigen::Index i) {
+                        const auto st = k.stress_at(a, as, f, o.points.x[i % nx].to_double(), o.points.z[i / nx].to_double(), nu,
+                                                    scene.material.plane == Plane::strain);
+                        for (int c = 0; c < 4; ++c) v(i, c) = st[c];
+                    }, 0, name);
+                    for (Eigen::Index i = 0; i < nx * nz; ++i) {
+                        csv << decimal(o.points.x[i % nx], digits) << "," << decimal(o.points.z[i / nx], digits);
+                        for (int c = 0; c < 4; ++c) csv << "," << decimal(numeric(v(i, c)), digits);
+                        csv << "\n";
+                    }
+                } else if (fast) {
+                    csv << "x," << o.field << "\n";
+                    const CompiledBackend& k = kernels();
+                    const double a = s.a.to_double();
+                    for (const numeric& x : o.points.x) {
+                        const double xv = x.to_double();
+                        const double v = o.field == "pressure" ? k.pressure_at(a, xv)
+                                                               : k.traction_at(a, s.astar->to_double(), scene.friction.to_double(), xv);
+                        csv << decimal(x, digits) << "," << (std::isinf(v) ? std::string("inf") : decimal(numeric(v), digits)) << "\n";
+                    }
+                } else if (o.field == "stress") {
                     csv << "x,z,sigma_x,sigma_z,tau_xz,von_mises\n";
                     for (const numeric& z : o.points.z)
                         for (const numeric& x : o.points.x) {
@@ -140,7 +180,7 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir) {
                 }
                 std::ofstream(tmp / name) << csv.str();
                 report.files.push_back(name);
-                nlohmann::json j = {{"file", name}, {"field", o.field}, {"step", n},
+                nlohmann::json j = {{"file", name}, {"field", o.field}, {"step", n}, {"backend", fast ? "compiled" : "exact"},
                                     {"points", o.points.z.empty() ? o.points.x.size() : o.points.x.size() * o.points.z.size()}};
                 if (o.xref) j["xref"] = o.xref->to_double();
                 outputs.push_back(j);
@@ -169,7 +209,7 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir) {
         const nlohmann::json manifest = {
             {"scene", scene.file},
             {"profile", scene.profile.file},
-            {"backend", "exact"},
+            {"backend", scene.backend},
             {"digits", digits},
             {"parameters", params},
             {"material",

@@ -261,6 +261,34 @@ x = [0, 3]
     man = json.load(open(os.path.join(tmp, "t.out", "manifest.json"))) if rc == 0 else {}
     check("Q solved for a*", rc == 0 and abs(float(man["steps"][1]["astar"]) - 11.6) < 1e-9, out + err)
 
+    # the compiled backend in a scene: same numbers as exact to 1e-12, grids spread over the cores
+    grid = """[[normal]]
+contact = 12.4
+[[tangential]]
+stick = 10.8
+[[output]]
+field = "stress"
+steps = [2]
+grid = { x = [-8, 8, 5], z = [-6, -0.5, 4] }
+[[output]]
+field = "traction"
+steps = [2]
+x = [-6, 0, 4]
+"""
+    rc1, o1, e1 = run("run", scene(base + grid, "e.scene"), "-o", os.path.join(tmp, "e.out"))
+    rc2, o2, e2 = run("run", scene('backend = "compiled"\n' + base + grid, "c.scene"), "-o", os.path.join(tmp, "c.out"))
+    ok = rc1 == 0 and rc2 == 0
+    if ok:
+        for f in ["stress_step2.csv", "traction_step2.csv"]:
+            ra = open(os.path.join(tmp, "e.out", f)).read().splitlines()[1:]
+            rb = open(os.path.join(tmp, "c.out", f)).read().splitlines()[1:]
+            for la, lb in zip(ra, rb):
+                for x, y in zip(la.split(","), lb.split(",")):
+                    ok = ok and abs(float(x) - float(y)) <= 1e-12 * max(1.0, abs(float(x)))
+        man = json.load(open(os.path.join(tmp, "c.out", "manifest.json")))
+        ok = ok and man["backend"] == "compiled" and all(o["backend"] == "compiled" for o in man["outputs"])
+    check("scene on the compiled backend", ok, o1 + e1 + o2 + e2)
+
     s = scene(base + "[[normal]]\ncontact = 12.4\n[[output]]\nfield = \"traction\"\nsteps = [1]\nx = [0]\n")
     rc, out, err = run("run", s, "-o", os.path.join(tmp, "bad.out"))
     check("traction needs a tangential step", rc == 3 and re.match(r".*s\.scene:\d+:\d+: 'traction' needs a \[\[tangential\]\] step", err.strip()), err)
