@@ -36,8 +36,6 @@ public:
     const KernelLibrary& library() const { return *lib_; }
 
 private:
-    template <class F>
-    F get(const char* name) const;
     std::vector<double> P_;
     std::optional<double> a_;
     std::unique_ptr<KernelLibrary> lib_;

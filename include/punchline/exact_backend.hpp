@@ -56,6 +56,7 @@ public:
     GiNaC::numeric pressure_once(const GiNaC::numeric& a, const GiNaC::numeric& x);
     GiNaC::numeric gap_once(const GiNaC::numeric& a, const GiNaC::numeric& x);
     GiNaC::numeric force_once(const GiNaC::numeric& a);
+    GiNaC::numeric dforce_once(const GiNaC::numeric& s);
 
     // The `solve` unknown at contact length a (root of K_left = K_right in its interval).
     GiNaC::numeric unknown(const GiNaC::numeric& a);
@@ -69,14 +70,12 @@ public:
     // Contact lengths in (0, a) where a term of p'(s) switches on: kinks for quadrature over s.
     std::vector<GiNaC::numeric> dforce_breakpoints(const GiNaC::numeric& a, int samples = 64);
     bool solvable(const GiNaC::numeric& a);  // the solve interval is not empty at a
-    GiNaC::numeric dforce_at_precision(const GiNaC::numeric& s) { return dforce_once(s); }
 
     const GiNaC::numeric& contact_length() const;
     Derivation& derivation() { return d_; }
     int digits() const { return digits_; }
 
 private:
-    GiNaC::numeric dforce_once(const GiNaC::numeric& s);
     std::pair<GiNaC::numeric, GiNaC::numeric> edge_factors_once(const GiNaC::numeric& a);
     GiNaC::exmap at(const GiNaC::numeric& a);  // parameter values, a, and the unknown at a
     GiNaC::numeric sum(const GatedSum& g, const GiNaC::exmap& m, GiNaC::numeric* magnitude = nullptr);

@@ -11,4 +11,8 @@ namespace punchline {
 // `v` must be real.
 std::string format_number(const GiNaC::numeric& v, int digits);
 
+// A short, readable form for messages: integers exactly, others with 6 significant digits (the
+// real part of a complex value).
+std::string short_number(const GiNaC::numeric& v);
+
 }  // namespace punchline

@@ -35,15 +35,16 @@ CompiledBackend::CompiledBackend(Derivation& d, const ValueMap& values, std::vec
     for (const auto& [name, v] : d.fixed_parameters()) key += "fixed " + name + "=" + format_number(v, 40) + "\n";
     for (const FieldKind f : fields) key += std::string("field ") + field_name(f) + "\n";
     lib_ = std::make_unique<KernelLibrary>(key, [&] { return generate_kernels(d, fields); });
-    frame_ = get<Scalar>("pl_frame_x0");
-    auto maybe = [&](const char* name) { return lib_->symbol(name); };
-    force_ = reinterpret_cast<Scalar>(maybe("pl_force"));
-    dforce_ = reinterpret_cast<Scalar>(maybe("pl_dforce"));
-    edge_left_ = reinterpret_cast<Scalar>(maybe("pl_edge_left"));
-    edge_right_ = reinterpret_cast<Scalar>(maybe("pl_edge_right"));
-    pressure_ = reinterpret_cast<Point>(maybe("pl_pressure"));
-    potential_ = reinterpret_cast<Complex>(maybe("pl_potential"));
-    dpotential_ = reinterpret_cast<Complex>(maybe("pl_dpotential"));
+    // absent symbols stay null: `need` names the missing field when one is used
+    auto sym = [&](const char* name) { return lib_->symbol(name); };
+    frame_ = reinterpret_cast<Scalar>(sym("pl_frame_x0"));
+    force_ = reinterpret_cast<Scalar>(sym("pl_force"));
+    dforce_ = reinterpret_cast<Scalar>(sym("pl_dforce"));
+    edge_left_ = reinterpret_cast<Scalar>(sym("pl_edge_left"));
+    edge_right_ = reinterpret_cast<Scalar>(sym("pl_edge_right"));
+    pressure_ = reinterpret_cast<Point>(sym("pl_pressure"));
+    potential_ = reinterpret_cast<Complex>(sym("pl_potential"));
+    dpotential_ = reinterpret_cast<Complex>(sym("pl_dpotential"));
 }
 
 namespace {
@@ -53,13 +54,6 @@ F need(F f, const char* field) {
     return f;
 }
 }  // namespace
-
-template <class F>
-F CompiledBackend::get(const char* name) const {
-    void* s = lib_->symbol(name);
-    if (!s) throw UsageError(std::string("the compiled kernels have no ") + name);
-    return reinterpret_cast<F>(s);
-}
 
 double CompiledBackend::contact_length() const {
     if (!a_) throw UsageError("this field needs the contact length: --set a=VALUE");
@@ -74,7 +68,7 @@ std::pair<double, double> CompiledBackend::edge_factors(double a) const {
 }
 
 double CompiledBackend::pressure_at(double a, double x) const {
-    double xi = x - frame_(P_.data(), a);
+    double xi = x - need(frame_, "frame_x0")(P_.data(), a);
     const double tol = 64 * std::numeric_limits<double>::epsilon() * a;
     if (std::abs(xi) <= tol) xi = 0;
     if (std::abs(xi - a) <= tol) xi = a;
@@ -90,14 +84,14 @@ double CompiledBackend::pressure_at(double a, double x) const {
 
 std::complex<double> CompiledBackend::potential_at(double a, std::complex<double> w) const {
     double out[2];
-    const std::complex<double> wl = w - frame_(P_.data(), a);
+    const std::complex<double> wl = w - need(frame_, "frame_x0")(P_.data(), a);
     need(potential_, "potential")(P_.data(), a, wl.real(), wl.imag(), out);
     return {out[0], out[1]};
 }
 
 std::complex<double> CompiledBackend::dpotential_at(double a, std::complex<double> w) const {
     double out[2];
-    const std::complex<double> wl = w - frame_(P_.data(), a);
+    const std::complex<double> wl = w - need(frame_, "frame_x0")(P_.data(), a);
     need(dpotential_, "dpotential")(P_.data(), a, wl.real(), wl.imag(), out);
     return {out[0], out[1]};
 }

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "punchline/errors.hpp"
+#include "punchline/number_format.hpp"
 #include "punchline/special.hpp"
 
 namespace punchline {
@@ -15,18 +16,7 @@ using namespace GiNaC;
 
 namespace {
 
-// A short, readable form of a value for messages (the exact value is in the output, not here).
-std::string show(const numeric& v) {
-    const numeric r = v.is_real() ? v : v.real();
-    std::ostringstream os;
-    if (r.is_integer()) {
-        os << r;
-    } else {
-        os.precision(6);
-        os << r.to_double();
-    }
-    return os.str();
-}
+std::string show(const numeric& v) { return short_number(v); }
 
 constexpr int guard_digits = 15;
 

@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "punchline/errors.hpp"
+#include "punchline/number_format.hpp"
 
 namespace punchline {
 
@@ -20,12 +21,7 @@ AdmissibilityReport check_contact(ExactBackend& b, const numeric& a, int samples
     b.check_admissible(a, samples);
     r.dforce_points = samples;
     const numeric xl = b.frame_x0(a);
-    auto show = [](const numeric& v) {
-        std::ostringstream os;
-        os.precision(6);
-        os << v.to_double();
-        return os.str();
-    };
+    const auto show = short_number;
     numeric pmax = 0;
     std::vector<std::pair<numeric, numeric>> ps;
     for (int i = 0; i < samples; ++i) {
@@ -67,7 +63,7 @@ AdmissibilityReport check_contact(ExactBackend& b, const numeric& a, int samples
             total += tanh_sinh(
                 [&](const numeric& s) {
                     if (!b.solvable(s)) return numeric(0);
-                    return b.dforce_at_precision(s) * (g(x, s) - g(xl, s));
+                    return b.dforce_once(s) * (g(x, s) - g(xl, s));
                 },
                 cuts[i], cuts[i + 1], numeric(10).power(-10), 8, false);  // a sign test: ~8 digits suffice
         }

@@ -8,14 +8,10 @@ namespace punchline {
 
 using namespace GiNaC;
 
-namespace {
-numeric exact_diff(const numeric& lo, const numeric& hi) { return hi - lo; }
-}  // namespace
-
 numeric tanh_sinh(const std::function<numeric(const numeric&)>& f, const numeric& lo, const numeric& hi,
                   const std::optional<numeric>& tolerance, int levels, bool strict) {
     if (lo == hi) return 0;
-    const numeric L = exact_diff(lo, hi);
+    const numeric L = hi - lo;
     const numeric half_pi = ex_to<numeric>((Pi / 2).evalf());
     const numeric tol = tolerance ? *tolerance : numeric(10).power(numeric(-static_cast<long>(Digits) + 12));
     // Nodes are exact rationals (lo, hi are made exact too): a node 1e-60 from a square contact edge

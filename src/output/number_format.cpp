@@ -10,6 +10,18 @@ namespace punchline {
 
 using namespace GiNaC;
 
+std::string short_number(const numeric& v) {
+    const numeric r = v.is_real() ? v : v.real();
+    std::ostringstream os;
+    if (r.is_integer()) {
+        os << r;
+    } else {
+        os.precision(6);
+        os << r.to_double();
+    }
+    return os.str();
+}
+
 std::string format_number(const numeric& v, int digits) {
     if (!v.is_real()) throw std::invalid_argument("format_number: complex value");
     if (v.is_zero()) return "0." + std::string(static_cast<size_t>(digits - 1), '0') + "e+00";

@@ -100,17 +100,17 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir) {
             s.a = a;
             s.P = P;
         } else {
-            const Tangential t0{0, scene.friction};
-            numeric astar = st.length ? *st.length
-                                      : solve_length([&](const numeric& v) { return m.tforce(a, {a - v, scene.friction}); },
-                                                     *st.force, 0, a, false, where);
-            if (!st.length) astar = a - astar;  // solved for the slip length a - a*
+            // Q grows with the slip length a - a*: solve for it
+            const numeric astar =
+                st.length ? *st.length
+                          : a - solve_length([&](const numeric& v) { return m.tforce(a, {a - v, scene.friction}); },
+                                             *st.force, 0, a, false, where);
             if (astar.is_negative() || astar > a) throw AdmissibilityError(where + ": the stick length must be in [0, a]");
             if (astar.is_positive()) b.check_admissible(astar);
             s.a = a;
             s.P = P;
             s.astar = astar;
-            s.Q = m.tforce(a, {astar, t0.f});
+            s.Q = m.tforce(a, {astar, scene.friction});
         }
         report.steps.push_back(s);
     }
