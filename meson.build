@@ -46,7 +46,9 @@ libpunchline_sources = files(
   'src/mechanics/admissibility.cpp',
   'src/output/number_format.cpp',
   'src/codegen/runtime.cpp',
+  'src/codegen/expression_printer.cpp',
   'src/codegen/kernel_generator.cpp',
+  'src/codegen/code_export.cpp',
   'src/codegen/kernel_library.cpp',
   'src/backend/compiled_backend.cpp',
   'src/backend/grid.cpp',
@@ -54,11 +56,20 @@ libpunchline_sources = files(
   'src/scene/scene_runner.cpp',
 )
 
+# the runtime's text, pasted into exported code (export --to cpp|python)
+runtime_dir = 'src/codegen/runtime/'
+embedded_runtime = custom_target('embedded_runtime',
+  output : 'embedded_runtime.cpp',
+  input : files('tools/embed_text.py', runtime_dir + 'cauchy_double.hpp', runtime_dir + 'hyp2f1_arb.hpp',
+                runtime_dir + 'cauchy_numpy.py'),
+  command : [find_program('python3'), '@INPUT0@', '@OUTPUT@', 'cauchy_double_text=@INPUT1@',
+             'hyp2f1_arb_text=@INPUT2@', 'cauchy_numpy_text=@INPUT3@'])
+
 dl = cxx.find_library('dl', required : false)
 punchline_deps = [ginac, cln, arb, flint, gmp, tomlpp, json, dl, eigen, threads]
 
-libpunchline = library('punchline', libpunchline_sources,
-  include_directories : inc,
+libpunchline = library('punchline', libpunchline_sources, embedded_runtime,
+  include_directories : [inc, include_directories('src/codegen')],
   dependencies : punchline_deps,
   install : true)
 

@@ -29,3 +29,14 @@ endforeach
 python3 = find_program('python3')
 test('cli', python3, args : [files('cli/test_cli.py'), punchline_exe, meson.project_source_root()], timeout : 900,
   env : ['PUNCHLINE_CACHE=' + meson.current_build_dir() / 'kernel-cache'])
+
+# exported C++ and Python against the engine; the Python module needs NumPy, scipy and mpmath (on
+# Debian: python3-numpy python3-scipy python3-mpmath for the system interpreter)
+pymod = import('python')
+numeric_modules = ['numpy', 'scipy', 'mpmath']
+py_numeric = pymod.find_installation('python3', modules : numeric_modules, required : false)
+if not py_numeric.found()
+  py_numeric = pymod.find_installation('/usr/bin/python3', modules : numeric_modules)
+endif
+test('export_code', py_numeric, args : [files('codegen/test_export_code.py'), punchline_exe, meson.project_source_root()],
+  timeout : 900, env : ['PUNCHLINE_CACHE=' + meson.current_build_dir() / 'kernel-cache'])

@@ -14,6 +14,8 @@ packages=(
   libtomlplusplus-dev                    # scene files (TOML)
   nlohmann-json3-dev                     # manifests (JSON)
   python3                                # meson itself, CLI tests
+  python3-numpy python3-scipy python3-mpmath  # exported Python modules (and their test)
+  texlive-latex-base                     # pdflatex: the exported LaTeX is compiled in the tests
 )
 
 if [ "$(id -u)" -eq 0 ]; then sudo=""; else sudo="sudo"; fi

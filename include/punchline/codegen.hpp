@@ -4,6 +4,7 @@
 #pragma once
 
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -11,7 +12,7 @@
 
 namespace punchline {
 
-constexpr const char* generator_version = "punchline-kernels-1";
+constexpr const char* generator_version = "punchline-kernels-2";
 
 // C++ source defining, with C linkage, for each field asked for:
 //   double pl_force(const double* P, double a)          double pl_dforce(const double* P, double s)
@@ -48,5 +49,14 @@ private:
     bool from_cache_ = false;
     std::string path_;
 };
+
+// Closed-form export as code (`punchline export --to cpp|python`). `values`: the defaults written
+// into the code (profile defaults and --set overrides). Throws UsageError for a profile with a
+// 'solve' unknown or a namespace that is not a plain identifier.
+std::string export_cpp_header(Derivation& d, const std::map<std::string, GiNaC::numeric>& values,
+                              const std::vector<FieldKind>& fields, const std::string& name_space);
+std::string export_python_module(Derivation& d, const std::map<std::string, GiNaC::numeric>& values,
+                                 const std::vector<FieldKind>& fields);
+bool valid_code_namespace(const std::string& name);
 
 }  // namespace punchline

@@ -1,5 +1,6 @@
-// `punchline export FILE --to latex|json [--field F]... [-o OUT]`: the derived closed forms for
-// papers (LaTeX align blocks) and for other programs (JSON with GiNaC's text form).
+// `punchline export FILE --to latex|cpp|python|json [--field F]... [-o OUT]`: the derived closed
+// forms for papers (LaTeX align blocks), as code for other programs (a self-contained C++ header, a
+// NumPy module; src/codegen/code_export.cpp) and as data (JSON with GiNaC's text form).
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
@@ -8,6 +9,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "punchline/codegen.hpp"
 #include "punchline/derivation.hpp"
 
 namespace punchline::cli {
@@ -17,8 +19,9 @@ using namespace GiNaC;
 namespace {
 
 struct Options {
-    std::string file, to, out;
+    std::string file, to, out, name_space = "punchline_export";
     std::vector<std::string> fields, sets;
+    bool standalone = false;
 };
 
 const std::vector<std::pair<std::string, FieldKind>>& exportable() {
@@ -56,7 +59,8 @@ const char* latex_title(FieldKind k) {
 }
 
 int run(const Options& o) {
-    if (o.to != "latex" && o.to != "json") throw UsageError("--to must be latex or json (cpp and python: not yet)");
+    if (o.to != "latex" && o.to != "json" && o.to != "cpp" && o.to != "python")
+        throw UsageError("--to must be latex, cpp, python or json");
     std::vector<std::pair<std::string, FieldKind>> chosen;
     for (const auto& [name, k] : exportable())
         if (o.fields.empty() || std::find(o.fields.begin(), o.fields.end(), name) != o.fields.end()) chosen.push_back({name, k});
@@ -67,7 +71,13 @@ int run(const Options& o) {
     const ValueMap values = parse_sets(p, o.sets);
     Derivation d(p, values);
     std::ostringstream out;
-    if (o.to == "json") {
+    std::vector<FieldKind> kinds;
+    for (const auto& c : chosen) kinds.push_back(c.second);
+    if (o.to == "cpp") {
+        out << export_cpp_header(d, values, kinds, o.name_space);
+    } else if (o.to == "python") {
+        out << export_python_module(d, values, kinds);
+    } else if (o.to == "json") {
         nlohmann::json j;
         j["profile"] = p.file;
         j["generator"] = "punchline";
@@ -86,6 +96,9 @@ int run(const Options& o) {
         }
         out << j.dump(2) << "\n";
     } else {
+        if (o.standalone)
+            out << "\\documentclass{article}\n\\usepackage{amsmath}\n\\allowdisplaybreaks\n"
+                << "\\begin{document}\n";
         out << "% Closed forms derived by punchline from " << p.file << "\n"
             << "% Local frame 0 < x < a (x_punch = x + x_0, x_0 = " << text(p.frame_x0) << ").\n"
             << "% \\mathcal{C}[q; b, a](z) = \\int_b^a \\sqrt{t/(a-t)}\\, q(t)/(t - z)\\, dt with q(t) = \\sum_k q_k t^k.\n"
@@ -102,6 +115,7 @@ int run(const Options& o) {
             if (g.empty()) out << latex_title(k) << " &= 0\n";
             out << "\\end{align}\n";
         }
+        if (o.standalone) out << "\\end{document}\n";
     }
     if (o.out.empty()) {
         std::cout << out.str();
@@ -117,9 +131,11 @@ int run(const Options& o) {
 
 std::function<int()> add_export(CLI::App& app) {
     auto o = std::make_shared<Options>();
-    CLI::App* c = app.add_subcommand("export", "Export the derived closed forms (LaTeX or JSON)");
+    CLI::App* c = app.add_subcommand("export", "Export the derived closed forms (LaTeX, C++ header, Python module or JSON)");
     c->add_option("file", o->file, "Profile file (.prof)")->required();
-    c->add_option("--to", o->to, "latex | json")->required();
+    c->add_option("--to", o->to, "latex | cpp | python | json")->required();
+    c->add_flag("--standalone", o->standalone, "--to latex: a complete document (article, amsmath), not a fragment");
+    c->add_option("--namespace", o->name_space, "C++ namespace of --to cpp (default punchline_export)");
     c->add_option("--field", o->fields, "dforce | force | pressure | edge_left | edge_right | potential | dpotential (repeatable; default all)");
     c->add_option("--set", o->sets, "Override a parameter: NAME=VALUE (repeatable)");
     c->add_option("-o,--output", o->out, "Output file (default: standard output)");

@@ -1,14 +1,12 @@
-// GiNaC expression -> C++ (std::complex<double>) with common-subexpression elimination.
-// GiNaC's own csrc printers have no CSE and no complex branches; this printer maps each node kind
-// explicitly and names every repeated subexpression once.
-#include <cstdio>
-#include <vector>
-#include <map>
+// A Derivation's gated sums as C++ kernel functions (std::complex<double> arithmetic), printed by
+// the shared expression printer in its C++ dialect. The same function text serves the kernels
+// compiled at run time (extern "C", resolved with dlsym) and exported headers (inline).
 #include <sstream>
 #include <stdexcept>
 
+#include "expression_printer.hpp"
+#include "kernel_generator.hpp"
 #include "punchline/codegen.hpp"
-#include "punchline/special.hpp"
 
 namespace punchline {
 
@@ -16,118 +14,8 @@ using namespace GiNaC;
 
 namespace {
 
-bool leaf(const ex& e) { return is_a<numeric>(e) || is_a<symbol>(e) || is_a<constant>(e); }
-
-std::string literal(double v) {
-    char buf[40];
-    std::snprintf(buf, sizeof buf, "%.17g", v);
-    std::string s = buf;
-    if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
-    return s;
-}
-
-class Emitter {
-public:
-    Emitter(std::ostringstream& body, std::map<ex, std::string, ex_is_less> names) : body_(body), names_(std::move(names)) {}
-
-    void count(const ex& e) {
-        if (leaf(e)) return;
-        if (++uses_[e] > 1) return;
-        for (size_t i = 0; i < e.nops(); ++i) count(e.op(i));
-    }
-
-    std::string operator()(const ex& e) {
-        if (auto it = names_.find(e); it != names_.end()) return it->second;
-        if (is_a<numeric>(e)) return number(ex_to<numeric>(e));
-        if (is_a<constant>(e)) {
-            if (e.is_equal(Pi)) return "cplx(3.14159265358979323846)";
-            throw std::invalid_argument("codegen: no C++ form for the constant " + str(e));
-        }
-        if (is_a<symbol>(e)) throw std::invalid_argument("codegen: unbound symbol " + str(e));
-        const std::string code = node(e);
-        if (uses_[e] < 2) return "(" + code + ")";
-        const std::string name = "t" + std::to_string(temps_++);
-        body_ << "    const cplx " << name << " = " << code << ";\n";
-        names_[e] = name;
-        return name;
-    }
-
-private:
-    static std::string str(const ex& e) {
-        std::ostringstream os;
-        os << e;
-        return os.str();
-    }
-
-    std::string number(const numeric& n) {
-        if (n.is_real()) return "cplx(" + literal(n.to_double()) + ")";
-        return "cplx(" + literal(n.real().to_double()) + ", " + literal(n.imag().to_double()) + ")";
-    }
-
-    std::string array(const ex& l) {
-        std::vector<std::string> items;  // first: their temporaries go before the array
-        for (size_t i = 0; i < l.nops(); ++i) items.push_back((*this)(l.op(i)));
-        const std::string name = "q" + std::to_string(temps_++);
-        body_ << "    const double " << name << "[] = {";
-        for (size_t i = 0; i < items.size(); ++i) body_ << (i ? ", " : "") << "std::real(" << items[i] << ")";
-        body_ << "};\n";
-        return name + ", " + std::to_string(l.nops());
-    }
-
-    std::string node(const ex& e) {
-        if (is_a<add>(e) || is_a<mul>(e)) {
-            std::string s;
-            for (size_t i = 0; i < e.nops(); ++i) s += (i ? (is_a<add>(e) ? " + " : " * ") : "") + (*this)(e.op(i));
-            return s;
-        }
-        if (is_a<power>(e)) return power_of(e.op(0), e.op(1));
-        if (is_a<function>(e)) return call(e);
-        throw std::invalid_argument("codegen: no C++ form for " + str(e));
-    }
-
-    std::string power_of(const ex& base, const ex& expo) {
-        const std::string b = (*this)(base);
-        if (is_a<numeric>(expo)) {
-            const numeric n = ex_to<numeric>(expo);
-            if (n.is_integer()) {
-                const long k = n.to_long();
-                return k > 0 ? "ipow(" + b + ", " + std::to_string(k) + ")" : "1.0 / ipow(" + b + ", " + std::to_string(-k) + ")";
-            }
-            if (n.is_rational() && n.denom() == 2) {  // half-integer: principal square root, then a power
-                const long k = n.numer().to_long();
-                const std::string r = "std::sqrt(" + b + ")";
-                return k > 0 ? "ipow(" + r + ", " + std::to_string(k) + ")" : "1.0 / ipow(" + r + ", " + std::to_string(-k) + ")";
-            }
-        }
-        return "std::pow(" + b + ", " + (*this)(expo) + ")";
-    }
-
-    std::string call(const ex& e) {
-        const std::string f = ex_to<function>(e).get_name();
-        auto arg = [&](size_t i) { return (*this)(e.op(i)); };
-        static const std::map<std::string, std::string> elementary = {
-            {"acos", "std::acos"}, {"asin", "std::asin"}, {"atan", "std::atan"}, {"atanh", "std::atanh"},
-            {"log", "std::log"},   {"exp", "std::exp"},   {"sin", "std::sin"},   {"cos", "std::cos"},
-            {"tan", "std::tan"},   {"sinh", "std::sinh"}, {"cosh", "std::cosh"}, {"tanh", "std::tanh"},
-            {"asinh", "std::asinh"}, {"acosh", "std::acosh"}};
-        if (auto it = elementary.find(f); it != elementary.end()) return it->second + "(" + arg(0) + ")";
-        if (f == "abs") return "cplx(std::abs(" + arg(0) + "))";
-        if (f == "tgamma") return "cplx(std::tgamma(std::real(" + arg(0) + ")))";
-        if (f == "hyp2f1") return "rt_hyp2f1(" + arg(0) + ", " + arg(1) + ", " + arg(2) + ", " + arg(3) + ")";
-        if (f == "cauchy" || f == "dcauchy" || f == "cauchy_pv") {
-            const std::string q = array(e.op(0));
-            return "rt_" + f + "(" + q + ", std::real(" + arg(1) + "), std::real(" + arg(2) + "), " + arg(3) + ")";
-        }
-        throw std::invalid_argument("codegen: no C++ form for the function " + f);
-    }
-
-    std::ostringstream& body_;
-    std::map<ex, std::string, ex_is_less> names_;
-    std::map<ex, int, ex_is_less> uses_;
-    int temps_ = 0;
-};
-
-const char* prelude = R"(// Generated by punchline: do not edit. Identifiers come from the generator.
+// The run-time kernels call the runtime compiled into libpunchline through C linkage.
+const char* jit_prelude = R"(// Generated by punchline: do not edit. Identifiers come from the generator.
 #include <cmath>
 #include <complex>
 using cplx = std::complex<double>;
@@ -155,9 +43,7 @@ static inline cplx rt_hyp2f1(cplx a, cplx b, cplx c, cplx z) {
 
 }  // namespace
 
-std::string generate_kernels(Derivation& d, const std::vector<FieldKind>& fields) {
-    std::ostringstream out;
-    out << prelude;
+std::map<ex, std::string, ex_is_less> kernel_symbol_names(Derivation& d) {
     std::map<ex, std::string, ex_is_less> base;
     const Profile& p = d.profile();
     for (size_t i = 0; i < p.params.size(); ++i) base[p.params[i].symbol] = "P" + std::to_string(i);
@@ -165,57 +51,73 @@ std::string generate_kernels(Derivation& d, const std::vector<FieldKind>& fields
     base[d.s] = "S_";
     base[d.x] = "X_";
     base[d.w] = "W_";
-    auto function = [&](const std::string& signature, const std::string& setup, const GatedSum& terms,
-                        const std::string& result) {
-        std::ostringstream body;
-        Emitter em(body, base);
-        for (const GatedTerm& t : terms) {
-            em.count(t.gate);
-            em.count(t.value);
+    return base;
+}
+
+namespace {
+
+// One kernel argument: its C++ type and name, and the local variable of the printed code it feeds
+// (nullptr: always used). An argument whose local the body never reads goes unnamed, so that
+// exported headers compile without warnings under -Wall -Wextra.
+struct Arg {
+    const char* type;
+    const char* name;
+    const char* local;
+};
+
+}  // namespace
+
+std::string kernel_functions(Derivation& d, const std::vector<FieldKind>& fields, const std::string& linkage) {
+    std::ostringstream out;
+    const auto names = kernel_symbol_names(d);
+    const size_t np = d.profile().params.size();
+    auto function = [&](const std::string& ret, const std::string& name, const std::vector<Arg>& args,
+                        const GatedSum& terms, const std::string& result) {
+        const codegen::PrintedSum body = codegen::print_gated_sum(terms, names, codegen::cpp_dialect());
+        std::string setup;
+        for (size_t i = 0; i < np; ++i)
+            if (codegen::uses_identifier(body, "P" + std::to_string(i)))
+                setup += "    const cplx P" + std::to_string(i) + " = P[" + std::to_string(i) + "];\n";
+        std::string signature = ret + " " + name + "(const double*" + (setup.empty() ? "" : " P");
+        std::string last_local;
+        for (const Arg& a : args) {
+            const bool used = !a.local || codegen::uses_identifier(body, a.local);
+            signature += std::string(", ") + a.type + (used ? std::string(" ") + a.name : "");
+            if (!used || !a.local || last_local == a.local) continue;
+            last_local = a.local;
+            setup += std::string("    const cplx ") + a.local +
+                     (std::string(a.local) == "W_" ? "(wr, wi);\n" : std::string(" = ") + a.name + ";\n");
         }
-        // every temporary at function scope (terms share them), then the gated sum
-        std::vector<std::pair<std::string, std::string>> gv;
-        for (const GatedTerm& t : terms) {
-            const std::string g = em(t.gate);
-            gv.emplace_back(g, em(t.value));
-        }
-        body << "    cplx acc = 0.0;\n";
-        for (const auto& [g, v] : gv) body << "    if (std::real(" << g << ") > 0) acc += " << v << ";\n";
-        out << "extern \"C\" " << signature << " {\n";
-        for (size_t i = 0; i < p.params.size(); ++i) out << "    const cplx P" << i << " = P[" << i << "];\n";
-        out << setup << body.str() << result << "}\n\n";
+        out << linkage << " " << signature << ") {\n" << setup << body.statements << "    cplx acc = 0.0;\n";
+        for (const auto& [g, v] : body.terms) out << "    if (std::real(" << g << ") > 0) acc += " << v << ";\n";
+        out << result << "}\n\n";
     };
-    GatedSum frame = {{1, p.frame_x0}};
-    function("double pl_frame_x0(const double* P, double a)", "    const cplx A_ = a;\n", frame, "    return acc.real();\n");
+    const Arg a{"double", "a", "A_"};
+    const std::string real_result = "    return acc.real();\n";
+    function("double", "pl_frame_x0", {a}, {{1, d.profile().frame_x0}}, real_result);
     for (const FieldKind k : fields) {
+        const std::string name = std::string("pl_") + field_name(k);
         switch (k) {
             case FieldKind::force:
-                function("double pl_force(const double* P, double a)", "    const cplx A_ = a;\n", d.field(k),
-                         "    return acc.real();\n");
-                break;
-            case FieldKind::dforce:
-                function("double pl_dforce(const double* P, double s)", "    const cplx S_ = s;\n", d.field(k),
-                         "    return acc.real();\n");
-                break;
             case FieldKind::edge_left:
-            case FieldKind::edge_right:
-                function(std::string("double pl_") + field_name(k) + "(const double* P, double a)",
-                         "    const cplx A_ = a;\n", d.field(k), "    return acc.real();\n");
-                break;
+            case FieldKind::edge_right: function("double", name, {a}, d.field(k), real_result); break;
+            case FieldKind::dforce: function("double", name, {{"double", "s", "S_"}}, d.field(k), real_result); break;
             case FieldKind::pressure:
-                function("double pl_pressure(const double* P, double a, double x)",
-                         "    const cplx A_ = a;\n    const cplx X_ = x;\n", d.field(k), "    return acc.real();\n");
+                function("double", name, {a, {"double", "x", "X_"}}, d.field(k), real_result);
                 break;
             case FieldKind::potential:
             case FieldKind::dpotential:
-                function(std::string("void pl_") + field_name(k) + "(const double* P, double a, double wr, double wi, double* out)",
-                         "    const cplx A_ = a;\n    const cplx W_(wr, wi);\n", d.field(k),
-                         "    out[0] = acc.real();\n    out[1] = acc.imag();\n");
+                function("void", name, {a, {"double", "wr", "W_"}, {"double", "wi", "W_"}, {"double*", "out", nullptr}},
+                         d.field(k), "    out[0] = acc.real();\n    out[1] = acc.imag();\n");
                 break;
             default: throw std::invalid_argument(std::string("codegen: no kernel for the field ") + field_name(k));
         }
     }
     return out.str();
+}
+
+std::string generate_kernels(Derivation& d, const std::vector<FieldKind>& fields) {
+    return jit_prelude + kernel_functions(d, fields, "extern \"C\"");
 }
 
 }  // namespace punchline

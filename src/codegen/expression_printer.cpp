@@ -1,0 +1,237 @@
+#include "expression_printer.hpp"
+
+#include <cctype>
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+#include <stdexcept>
+
+namespace punchline::codegen {
+
+using namespace GiNaC;
+
+std::string double_literal(double v) {
+    char buf[40];
+    for (int digits = 15; digits <= 17; ++digits) {  // shortest of 15..17 digits that round-trips
+        std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+        if (std::strtod(buf, nullptr) == v) break;
+    }
+    std::string s = buf;
+    if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+    return s;
+}
+
+namespace {
+
+bool leaf(const ex& e) { return is_a<numeric>(e) || is_a<symbol>(e) || is_a<constant>(e); }
+
+std::string text(const ex& e) {
+    std::ostringstream os;
+    os << e;
+    return os.str();
+}
+
+class CsePrinter {
+public:
+    CsePrinter(const Dialect& d, std::map<ex, std::string, ex_is_less> names) : d_(d), names_(std::move(names)) {}
+
+    void count(const ex& e) {
+        if (leaf(e)) return;
+        if (++uses_[e] > 1) return;
+        for (size_t i = 0; i < e.nops(); ++i) count(e.op(i));
+    }
+
+    std::string operator()(const ex& e) {
+        if (auto it = names_.find(e); it != names_.end()) return it->second;
+        if (is_a<numeric>(e)) return d_.number(ex_to<numeric>(e));
+        if (is_a<constant>(e)) {
+            if (e.is_equal(Pi)) return d_.pi();
+            throw std::invalid_argument("codegen: no code form for the constant " + text(e));
+        }
+        if (is_a<symbol>(e)) throw std::invalid_argument("codegen: unbound symbol " + text(e));
+        const std::string code = node(e);
+        if (uses_[e] < 2) return "(" + code + ")";
+        const std::string name = "t" + std::to_string(temps_++);
+        statements_ += d_.temporary(name, code);
+        names_[e] = name;
+        return name;
+    }
+
+    std::string statements() const { return statements_; }
+
+private:
+    std::string node(const ex& e) {
+        if (is_a<add>(e) || is_a<mul>(e)) {
+            std::string s;
+            for (size_t i = 0; i < e.nops(); ++i) s += (i ? (is_a<add>(e) ? " + " : " * ") : "") + (*this)(e.op(i));
+            return s;
+        }
+        if (is_a<power>(e)) return power_of(e.op(0), e.op(1));
+        if (is_a<function>(e)) return call(e);
+        throw std::invalid_argument("codegen: no code form for " + text(e));
+    }
+
+    std::string power_of(const ex& base, const ex& expo) {
+        const std::string b = (*this)(base);
+        if (is_a<numeric>(expo)) {
+            const numeric n = ex_to<numeric>(expo);
+            auto signed_power = [&](const std::string& r, long k) {
+                return k > 0 ? d_.int_power(r, k) : d_.reciprocal(d_.int_power(r, -k));
+            };
+            if (n.is_integer()) return signed_power(b, n.to_long());
+            // half-integer: the principal square root, then an integer power
+            if (n.is_rational() && n.denom() == 2) return signed_power(d_.sqrt(b), n.numer().to_long());
+        }
+        return d_.power(b, (*this)(expo));
+    }
+
+    std::string call(const ex& e) {
+        const std::string f = ex_to<function>(e).get_name();
+        auto arg = [&](size_t i) { return (*this)(e.op(i)); };
+        if (f == "abs") return d_.abs(arg(0));
+        if (f == "tgamma") return d_.gamma(d_.real(arg(0)));
+        if (f == "hyp2f1") return d_.hyp2f1(arg(0), arg(1), arg(2), arg(3));
+        if (f == "cauchy" || f == "dcauchy" || f == "cauchy_pv") {
+            std::vector<std::string> items;  // first: their temporaries go before the array
+            for (size_t i = 0; i < e.op(0).nops(); ++i) items.push_back(d_.real((*this)(e.op(0).op(i))));
+            const std::string q = "q" + std::to_string(temps_++);
+            statements_ += d_.real_array(q, items);
+            return d_.cauchy(f, q, items.size(), d_.real(arg(1)), d_.real(arg(2)), arg(3));
+        }
+        if (e.nops() == 1) {
+            const std::string code = d_.elementary(f, arg(0));
+            if (!code.empty()) return code;
+        }
+        throw std::invalid_argument("codegen: no code form for the function " + f);
+    }
+
+    const Dialect& d_;
+    std::map<ex, std::string, ex_is_less> names_;
+    std::map<ex, int, ex_is_less> uses_;
+    std::string statements_;
+    int temps_ = 0;
+};
+
+class Cpp final : public Dialect {
+public:
+    std::string number(const numeric& n) const override {
+        if (n.is_real()) return "cplx(" + double_literal(n.to_double()) + ")";
+        return "cplx(" + double_literal(n.real().to_double()) + ", " + double_literal(n.imag().to_double()) + ")";
+    }
+    std::string pi() const override { return "cplx(3.14159265358979323846)"; }
+    std::string int_power(const std::string& b, long k) const override { return "ipow(" + b + ", " + std::to_string(k) + ")"; }
+    std::string reciprocal(const std::string& v) const override { return "1.0 / " + v; }
+    std::string sqrt(const std::string& b) const override { return "std::sqrt(" + b + ")"; }
+    std::string power(const std::string& b, const std::string& e) const override { return "std::pow(" + b + ", " + e + ")"; }
+    std::string elementary(const std::string& f, const std::string& arg) const override {
+        static const char* known[] = {"acos", "asin", "atan", "atanh", "log", "exp", "sin", "cos",
+                                      "tan", "sinh", "cosh", "tanh", "asinh", "acosh"};
+        for (const char* k : known)
+            if (f == k) return "std::" + f + "(" + arg + ")";
+        return "";
+    }
+    std::string abs(const std::string& a) const override { return "cplx(std::abs(" + a + "))"; }
+    std::string gamma(const std::string& a) const override { return "cplx(std::tgamma(" + a + "))"; }
+    std::string hyp2f1(const std::string& a, const std::string& b, const std::string& c, const std::string& z) const override {
+        return "rt_hyp2f1(" + a + ", " + b + ", " + c + ", " + z + ")";
+    }
+    std::string cauchy(const std::string& f, const std::string& q, size_t n, const std::string& b, const std::string& a,
+                       const std::string& z) const override {
+        return "rt_" + f + "(" + q + ", " + std::to_string(n) + ", " + b + ", " + a + ", " + z + ")";
+    }
+    std::string real(const std::string& v) const override { return "std::real(" + v + ")"; }
+    std::string temporary(const std::string& name, const std::string& code) const override {
+        return "    const cplx " + name + " = " + code + ";\n";
+    }
+    std::string real_array(const std::string& name, const std::vector<std::string>& items) const override {
+        std::string s = "    const double " + name + "[] = {";
+        for (size_t i = 0; i < items.size(); ++i) s += (i ? ", " : "") + items[i];
+        return s + "};\n";
+    }
+};
+
+class Python final : public Dialect {
+public:
+    std::string number(const numeric& n) const override {
+        if (n.is_real()) return double_literal(n.to_double());
+        return "complex(" + double_literal(n.real().to_double()) + ", " + double_literal(n.imag().to_double()) + ")";
+    }
+    std::string pi() const override { return "np.pi"; }
+    std::string int_power(const std::string& b, long k) const override {
+        return k == 1 ? b : b + "**" + std::to_string(k);
+    }
+    std::string reciprocal(const std::string& v) const override { return "1.0 / " + v; }
+    std::string sqrt(const std::string& b) const override { return "np.sqrt(" + b + ")"; }
+    std::string power(const std::string& b, const std::string& e) const override { return "np.power(" + b + ", " + e + ")"; }
+    std::string elementary(const std::string& f, const std::string& arg) const override {
+        static const std::map<std::string, std::string> known = {
+            {"acos", "np.arccos"}, {"asin", "np.arcsin"}, {"atan", "np.arctan"}, {"atanh", "np.arctanh"},
+            {"log", "np.log"},     {"exp", "np.exp"},     {"sin", "np.sin"},     {"cos", "np.cos"},
+            {"tan", "np.tan"},     {"sinh", "np.sinh"},   {"cosh", "np.cosh"},   {"tanh", "np.tanh"},
+            {"asinh", "np.arcsinh"}, {"acosh", "np.arccosh"}};
+        auto it = known.find(f);
+        return it == known.end() ? "" : it->second + "(" + arg + ")";
+    }
+    std::string abs(const std::string& a) const override { return "np.abs(" + a + ")"; }
+    std::string gamma(const std::string& a) const override { return "_sp.gamma(" + a + ")"; }
+    std::string hyp2f1(const std::string& a, const std::string& b, const std::string& c, const std::string& z) const override {
+        return "_rt_hyp2f1(" + a + ", " + b + ", " + c + ", " + z + ")";
+    }
+    std::string cauchy(const std::string& f, const std::string& q, size_t, const std::string& b, const std::string& a,
+                       const std::string& z) const override {
+        return "_rt_" + f + "(" + q + ", " + b + ", " + a + ", " + z + ")";
+    }
+    std::string real(const std::string& v) const override { return "np.real(" + v + ")"; }
+    std::string temporary(const std::string& name, const std::string& code) const override {
+        return "        " + name + " = " + code + "\n";
+    }
+    std::string real_array(const std::string& name, const std::vector<std::string>& items) const override {
+        std::string s = "        " + name + " = (";
+        for (size_t i = 0; i < items.size(); ++i) s += (i ? ", " : "") + items[i];
+        return s + (items.size() == 1 ? ",)\n" : ")\n");
+    }
+};
+
+}  // namespace
+
+const Dialect& cpp_dialect() {
+    static const Cpp d;
+    return d;
+}
+
+const Dialect& python_dialect() {
+    static const Python d;
+    return d;
+}
+
+PrintedSum print_gated_sum(const GatedSum& terms, const std::map<ex, std::string, ex_is_less>& names, const Dialect& dialect) {
+    CsePrinter pr(dialect, names);
+    for (const GatedTerm& t : terms) {
+        pr.count(t.gate);
+        pr.count(t.value);
+    }
+    // every temporary at function scope (terms share them), then the gated sum
+    PrintedSum out;
+    for (const GatedTerm& t : terms) {
+        const std::string g = pr(t.gate);
+        out.terms.emplace_back(g, pr(t.value));
+    }
+    out.statements = pr.statements();
+    return out;
+}
+
+bool uses_identifier(const PrintedSum& s, const std::string& id) {
+    auto in = [&](const std::string& code) {
+        auto word = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; };
+        for (size_t at = code.find(id); at != std::string::npos; at = code.find(id, at + 1))
+            if ((at == 0 || !word(code[at - 1])) && (at + id.size() == code.size() || !word(code[at + id.size()])))
+                return true;
+        return false;
+    };
+    if (in(s.statements)) return true;
+    for (const auto& [g, v] : s.terms)
+        if (in(g) || in(v)) return true;
+    return false;
+}
+
+}  // namespace punchline::codegen

@@ -1,0 +1,62 @@
+// One printer, several target languages (SymEngine's model: one visitor, a dialect per back end).
+// The printer walks GiNaC expressions, names every subexpression used more than once (common-
+// subexpression elimination: GiNaC has none for code output) and asks a Dialect how the target
+// language spells numbers, powers and the engine's functions. Used by the run-time kernels
+// (kernel_generator.cpp) and by `punchline export --to cpp|python` (code_export.cpp).
+#pragma once
+
+#include <ginac/ginac.h>
+
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "punchline/derivation.hpp"
+
+namespace punchline::codegen {
+
+class Dialect {
+public:
+    virtual ~Dialect() = default;
+    virtual std::string number(const GiNaC::numeric& n) const = 0;
+    virtual std::string pi() const = 0;
+    virtual std::string int_power(const std::string& base, long k) const = 0;  // k >= 1
+    virtual std::string reciprocal(const std::string& value) const = 0;
+    virtual std::string sqrt(const std::string& base) const = 0;  // principal branch
+    virtual std::string power(const std::string& base, const std::string& expo) const = 0;
+    // acos, asin, atan, atanh, log, exp, sin, cos, tan, sinh, cosh, tanh, asinh, acosh; "" if none
+    virtual std::string elementary(const std::string& f, const std::string& arg) const = 0;
+    virtual std::string abs(const std::string& arg) const = 0;
+    virtual std::string gamma(const std::string& real_arg) const = 0;
+    virtual std::string hyp2f1(const std::string& a, const std::string& b, const std::string& c,
+                               const std::string& z) const = 0;
+    // cauchy, dcauchy, cauchy_pv with the coefficient array `q` of length n
+    virtual std::string cauchy(const std::string& f, const std::string& q, size_t n, const std::string& b,
+                               const std::string& a, const std::string& z) const = 0;
+    virtual std::string real(const std::string& v) const = 0;
+    virtual std::string temporary(const std::string& name, const std::string& code) const = 0;    // a statement
+    virtual std::string real_array(const std::string& name, const std::vector<std::string>& items) const = 0;
+};
+
+const Dialect& cpp_dialect();     // std::complex<double>, rt_* runtime wrappers
+const Dialect& python_dialect();  // NumPy complex arrays, _rt_* runtime functions
+
+// A gated sum printed: statements defining the temporaries, then per term (gate, value) codes.
+struct PrintedSum {
+    std::string statements;
+    std::vector<std::pair<std::string, std::string>> terms;
+};
+
+// `names`: the code for each free symbol (the generator's own identifiers). Throws
+// std::invalid_argument for a node with no form in the dialect or an unbound symbol.
+PrintedSum print_gated_sum(const GatedSum& terms, const std::map<GiNaC::ex, std::string, GiNaC::ex_is_less>& names,
+                           const Dialect& dialect);
+
+// Whether `id` occurs in the printed code as a whole identifier.
+bool uses_identifier(const PrintedSum& s, const std::string& id);
+
+// A double as the shortest decimal that reads back exactly, always with a '.' or an exponent.
+std::string double_literal(double v);
+
+}  // namespace punchline::codegen

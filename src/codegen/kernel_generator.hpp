@@ -1,0 +1,20 @@
+// Internal to src/codegen: the kernel function text shared by run-time kernels and exported headers.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "punchline/derivation.hpp"
+
+namespace punchline {
+
+// The generator's identifiers for the free symbols: P0.. (parameters in declaration order), A_, S_,
+// X_, W_ (contact length, flat-punch width, real and complex point in the local frame).
+std::map<GiNaC::ex, std::string, GiNaC::ex_is_less> kernel_symbol_names(Derivation& d);
+
+// pl_frame_x0 and one pl_<field> function per field, each declared with `linkage` (extern "C" or
+// inline). Expects `cplx`, `ipow` and the rt_* wrappers to be defined before it.
+std::string kernel_functions(Derivation& d, const std::vector<FieldKind>& fields, const std::string& linkage);
+
+}  // namespace punchline

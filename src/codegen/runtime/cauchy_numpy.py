@@ -1,0 +1,137 @@
+# Runtime of closed forms exported by punchline: the NumPy counterpart of cauchy_double.hpp (the
+# Cauchy integrals of polynomial profile pieces, THEORY 3, with the same branch and cancellation
+# handling) and 2F1: scipy.special for real z <= 1, mpmath elsewhere (scipy's complex 2F1 loses up to
+# all digits near |z| = 1, which is where the potentials of power laws need it). Vectorised over the
+# point z or x; b and a are numbers.
+#   _rt_cauchy(q, b, a, z)    = int_b^a sqrt(t/(a-t)) q(t)/(t - z) dt,  q(t) = sum_k q[k] t^k
+#   _rt_dcauchy(q, b, a, z)   = d/dz of the above
+#   _rt_cauchy_pv(q, b, a, x) = principal value on the contact, 0 < x < a
+import mpmath as _mp
+import numpy as np
+import scipy.special as _sp
+
+
+def _rt_wallis(mmax, b, v):
+    s2 = b / v
+    sn, cs = np.sqrt(s2), np.sqrt(1 - s2)
+    W = [np.arccos(sn)]
+    sp = sn
+    for m in range(1, mmax + 1):
+        W.append((2.0 * m - 1) / (2.0 * m) * W[-1] + sp * cs / (2 * m))
+        sp *= s2
+    return W
+
+
+def _rt_moments(b, a, jmax):
+    W = _rt_wallis(jmax + 1, b, a)
+    return [2 * a ** (j + 1) * W[j + 1] for j in range(jmax + 1)]
+
+
+def _rt_poly(q, z, derivative):
+    r = np.zeros_like(z)
+    for k in range(len(q) - 1, 0 if derivative else -1, -1):
+        r = r * z + q[k] * (k if derivative else 1.0)
+    return r
+
+
+def _rt_polynomial_part(q, N, z, derivative):
+    r = np.zeros_like(z)
+    for k in range(1, len(q)):
+        for j in range(k):
+            e = k - 1 - j
+            if not derivative:
+                r = r + q[k] * z ** e * N[j]
+            elif e > 0:
+                r = r + q[k] * e * z ** (e - 1) * N[j]
+    return r
+
+
+def _rt_m0_excess(b, a, z):
+    # M_0(z) - 2 acos sqrt(b/a), written so that its only cut is [b, a]
+    if b == 0:
+        return np.where(np.abs(z) < a, -np.pi * np.sqrt(z) / np.sqrt(z - a), -np.pi / np.sqrt(1.0 - a / z))
+    S = np.sqrt(z / (a - z))
+    return 2.0 * S * np.arctanh(S / np.sqrt(b / (a - b)))
+
+
+def _rt_far_series(q, b, a, z, order):
+    # |z| > 3a: -sum_j mu_j / z^(j+1) (order 0) or its derivative (order 1)
+    jmax = 200
+    N = _rt_moments(b, a, jmax + len(q))
+    total = np.zeros_like(z)
+    zp = z ** (order + 1)
+    small = 0
+    for j in range(jmax + 1):
+        mu = sum(q[k] * N[j + k] for k in range(len(q)))
+        term = (-mu if order == 0 else (j + 1) * mu) / zp
+        total = total + term
+        if np.all(np.abs(term) <= 1e-18 * np.abs(total)):
+            small += 1
+            if small >= 2:
+                break
+        else:
+            small = 0
+        zp = zp * z
+    return total
+
+
+def _rt_near_far(q, b, a, z, order, near):
+    z = np.asarray(z, dtype=complex)
+    out = np.empty_like(z)
+    far = np.abs(z) > 3 * a
+    if np.any(far):
+        out[far] = _rt_far_series(q, b, a, z[far], order)
+    if not np.all(far):
+        out[~far] = near(z[~far])
+    return out
+
+
+def _rt_cauchy(q, b, a, z):
+    def near(z):
+        qz = _rt_poly(q, z, False)
+        m0 = 2 * np.arccos(np.sqrt(b / a)) + _rt_m0_excess(b, a, z)
+        r = _rt_polynomial_part(q, _rt_moments(b, a, len(q)), z, False)
+        return r + np.where(qz != 0, qz * m0, 0)
+    return _rt_near_far(q, b, a, z, 0, near)
+
+
+def _rt_dcauchy(q, b, a, z):
+    def near(z):
+        E = _rt_m0_excess(b, a, z)
+        r = _rt_polynomial_part(q, _rt_moments(b, a, len(q)), z, True)
+        r = r + _rt_poly(q, z, True) * (2 * np.arccos(np.sqrt(b / a)) + E)
+        dm0 = a * E / (2.0 * z * (a - z))
+        if b != 0:
+            dm0 = dm0 + np.sqrt(b * (a - b)) / ((a - z) * (b - z))
+        qz = _rt_poly(q, z, False)
+        return r + np.where(qz != 0, qz * dm0, 0)
+    return _rt_near_far(q, b, a, z, 1, near)
+
+
+def _rt_cauchy_pv(q, b, a, x):
+    x = np.real(np.asarray(x, dtype=complex))
+    r = _rt_polynomial_part(q, _rt_moments(b, a, len(q)), x, False)
+    qx = _rt_poly(q, x, False)
+    re_m0 = 2 * np.arccos(np.sqrt(b / a)) + np.zeros_like(x)
+    if b != 0:
+        S, rr = np.sqrt(x / (a - x)), np.sqrt(b / (a - b))
+        y = np.where(S < rr, S / rr, rr / S)
+        # x = b to rounding: (x - b) log|x - b| -> 0 when q(b) = 0 (a smooth profile), a true
+        # logarithmic singularity otherwise (a kink of the profile at b)
+        size = sum(np.abs(q[k] * x ** k) for k in range(len(q)))
+        at_b = np.where(np.abs(qx) <= 1e-12 * size, r + qx * re_m0, np.copysign(np.inf, qx))
+        value = np.where(y >= 1, at_b, r + qx * (re_m0 + 2 * S * np.arctanh(np.minimum(y, 1))))
+    else:
+        value = r + qx * re_m0
+    return np.where(qx == 0, r, value) + 0j
+
+
+def _rt_hyp2f1(a, b, c, z):
+    a, b, c = float(np.real(a)), float(np.real(b)), float(np.real(c))
+    z = np.asarray(z, dtype=complex)
+    real = (z.imag == 0) & (z.real <= 1)
+    out = np.where(real, _sp.hyp2f1(a, b, c, z.real) + 0j, 0j)
+    if not np.all(real):
+        with _mp.workdps(30):
+            out[~real] = [complex(_mp.hyp2f1(a, b, c, _mp.mpc(v.real, v.imag))) for v in np.ravel(z[~real])]
+    return out

@@ -1,0 +1,226 @@
+#!/usr/bin/env python3
+"""Exported code against the engine: `punchline export --to cpp` (a header compiled into a small
+driver) and `--to python` (a module imported here) evaluated at the extremes and at random points,
+compared with the exact back end at 20 digits (`punchline eval`); and `--to latex --standalone`
+compiled with pdflatex for every shipped profile.
+
+Run by meson: test_export_code.py PUNCHLINE_EXE SOURCE_DIR. Needs NumPy and scipy (the module's
+own dependencies) and a C++ compiler ($PUNCHLINE_CXX or c++). Prints 'N passed, N failed'.
+
+Bounds (stated as the compiled kernels' test states them, tests/codegen/test_compiled.cpp):
+- C++ header: 1e-12 of the field's scale; 1e-9 within 1e-6 a of a contact edge (the header holds the
+  very kernel text of `--backend compiled`, where the double kernels lose digits at the edges).
+- Python module: the same (its 2F1 comes from scipy for real arguments and from mpmath for complex
+  ones, where scipy's loses digits near |z| = 1).
+"""
+import importlib.util
+import os
+import random
+import shutil
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+
+exe, src = sys.argv[1], os.path.abspath(sys.argv[2])
+cxx = os.environ.get("PUNCHLINE_CXX") or "c++"
+passed = failed = 0
+
+
+def check(name, cond, detail=""):
+    global passed, failed
+    if cond:
+        passed += 1
+    else:
+        failed += 1
+        print(f"FAIL {name} {detail}")
+
+
+def run(*args):
+    p = subprocess.run([exe, *args], capture_output=True, text=True, timeout=900)
+    if p.returncode != 0:
+        raise RuntimeError(f"punchline {' '.join(args)}: {p.stderr}")
+    return p.stdout
+
+
+def exact(prof, field, a, points):
+    """The exact back end at 20 digits: a list of floats (or complex for potentials)."""
+    at = ",".join(points)
+    rows = run("eval", prof, "--field", field, "--set", f"a={a!r}", "--at=" + at, "--digits", "20").split("\n")[1:]
+    cells = [r.split(",") for r in rows if r]
+    if field in ("potential", "dpotential"):
+        return [complex(float(c[2]), float(c[3])) for c in cells]
+    return [float(c[-1]) for c in cells]
+
+
+def exact_scalar(prof, field, values):
+    rows = run("eval", prof, "--field", field, "--at=" + ",".join(repr(v) for v in values), "--digits", "20")
+    return [[float(x) for x in r.split(",")[1:]] for r in rows.split("\n")[1:] if r]
+
+
+DRIVER = r"""
+#include <complex>
+#include <cstdio>
+#include <iostream>
+#include <string>
+#include "profile.hpp"
+// reads: 'pressure a x' | 'potential a x z' | 'dpotential a x z' | 'force a' | 'dforce s' | 'edge a'
+int main() {
+    const double* P = exported::default_parameters.data();
+    std::string f;
+    while (std::cin >> f) {
+        double a, x, z;
+        if (f == "pressure") { std::cin >> a >> x; std::printf("%.17g\n", exported::pressure(P, a, x)); }
+        else if (f == "potential" || f == "dpotential") {
+            std::cin >> a >> x >> z;
+            const std::complex<double> v = f == "potential" ? exported::potential(P, a, {x, z}) : exported::dpotential(P, a, {x, z});
+            std::printf("%.17g %.17g\n", v.real(), v.imag());
+        }
+        else if (f == "force") { std::cin >> a; std::printf("%.17g\n", exported::force(P, a)); }
+        else if (f == "dforce") { std::cin >> a; std::printf("%.17g\n", exported::dforce(P, a)); }
+        else if (f == "edge") { std::cin >> a; std::printf("%.17g %.17g\n", exported::edge_left(P, a), exported::edge_right(P, a)); }
+    }
+}
+"""
+
+
+class CppExport:
+    def __init__(self, prof, tmp):
+        header = os.path.join(tmp, "profile.hpp")
+        run("export", prof, "--to", "cpp", "--namespace", "exported", "-o", header)
+        with open(header) as f:
+            text = f.read()
+        check("header has no profile identifiers", "punchline_export" not in text)
+        driver = os.path.join(tmp, "driver.cpp")
+        with open(driver, "w") as f:
+            f.write(DRIVER)
+        self.exe = os.path.join(tmp, "driver")
+        libs = ["-lflint-arb", "-lflint"] if "acb_hypgeom" in text else []
+        p = subprocess.run([cxx, "-std=c++17", "-O2", "-Wall", "-Wextra", "-pedantic", "-Werror", "-I", tmp, driver,
+                            "-o", self.exe, *libs], capture_output=True, text=True)
+        check("exported header compiles warning-free", p.returncode == 0, p.stderr[:2000])
+
+    def __call__(self, lines):
+        p = subprocess.run([self.exe], input="\n".join(lines) + "\n", capture_output=True, text=True, timeout=300)
+        return [[float(v) for v in r.split()] for r in p.stdout.split("\n") if r]
+
+
+def load_python(prof, tmp):
+    path = os.path.join(tmp, "exported_profile.py")
+    run("export", prof, "--to", "python", "-o", path)
+    spec = importlib.util.spec_from_file_location("exported_profile", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+CASES = [  # profile, a, points where a rounding starts (local frame)
+    ("hertz_edge.prof", 2.0, []),
+    ("rounded.prof", 2.0, [1.2]),
+    ("rounded_wedge.prof", 3.0, [1.2]),
+    ("power.prof", 2.0, []),  # 2F1
+    ("sympower.prof", 2.0, []),  # 2F1
+    ("flat_rounded.prof", 12.4, [6.2 - 5.0, 6.2 + 5.0]),
+]
+
+rng = random.Random(2026)
+for name, a, starts in CASES:
+    prof = os.path.join(src, "profiles", name)
+    with tempfile.TemporaryDirectory() as tmp:
+        cpp = CppExport(prof, tmp)
+        py = load_python(prof, tmp)
+        x0 = py.frame_x0(a)
+        py_bound = 1e-12
+
+        # pressure: the extremes (edges, where a rounding starts) and random points, outside = 0
+        local = [1e-9 * a, 1e-6 * a, 1e-3 * a, 0.5 * a, a * (1 - 1e-3), a * (1 - 1e-6), a * (1 - 1e-9)]
+        local += [s + d for s in starts for d in (-1e-7, 1e-7, -1e-3, 1e-3)]
+        local += [a * rng.random() for _ in range(40)]
+        xs = [x0 + t for t in local]
+        want = exact(prof, "pressure", a, [repr(x) for x in xs])
+        scale = max(abs(v) for v in want)
+        got_cpp = [r[0] for r in cpp([f"pressure {a!r} {x!r}" for x in xs])]
+        got_py = py.pressure(a, np.array(xs))
+        for t, w, c, p in zip(local, want, got_cpp, got_py):
+            near = min(t, a - t) <= 1.001e-6 * a  # 1e-6 a, rounding included
+            check(f"{name} cpp pressure at xi={t!r}", abs(c - w) <= (1e-9 if near else 1e-12) * scale, f"{c} vs {w}")
+            check(f"{name} python pressure at xi={t!r}", abs(p - w) <= (1e-9 if near else py_bound) * scale, f"{p} vs {w}")
+        outside = [x0 - 0.1 * a, x0 + 1.1 * a]
+        check(f"{name} pressure outside", list(py.pressure(a, np.array(outside))) == [0, 0] and
+              [r[0] for r in cpp([f"pressure {a!r} {x!r}" for x in outside])] == [0, 0])
+
+        # potentials below the surface: near the contact segment, beside it, far away
+        ws = [complex(x0 + 0.3 * a, -1e-9 * a), complex(x0 + 0.7 * a, -1e-3 * a), complex(x0 - 0.2 * a, -1e-3),
+              complex(x0 + 1.5 * a, -0.01 * a), complex(x0 + 0.5 * a, -3 * a), complex(1e3 * a, -1e3 * a)]
+        ws += [complex(x0 + a * (3 * rng.random() - 1), -a * 2 * rng.random() - 1e-3) for _ in range(20)]
+        for field in ("potential", "dpotential"):
+            want = exact(prof, field, a, [f"{w.real!r}:{w.imag!r}" for w in ws])
+            scale = max(abs(v) for v in want)
+            got_cpp = [complex(*r) for r in cpp([f"{field} {a!r} {w.real!r} {w.imag!r}" for w in ws])]
+            got_py = getattr(py, field)(a, np.array(ws))
+            for w, e, c, p in zip(ws, want, got_cpp, got_py):
+                ref = abs(e) if abs(w) > 100 * a else scale  # far field: relative to the value
+                check(f"{name} cpp {field} at {w}", abs(c - e) <= 1e-12 * ref, f"{c} vs {e}")
+                check(f"{name} python {field} at {w}", abs(p - e) <= py_bound * ref, f"{p} vs {e}")
+            # both sides of the cut: phi(conj w) = -conj(phi(w)) (a real pressure); the real axis
+            # outside the contact is the limit from below (exact at z = -1e-30 a)
+            up = [w.conjugate() for w in ws[:4]]
+            for w, e, p in zip(up, want[:4], getattr(py, field)(a, np.array(up))):
+                check(f"{name} python {field} above the surface at {w}", abs(p + e.conjugate()) <= py_bound * scale,
+                      f"{p} vs {-e.conjugate()}")
+            for w, e in zip(up, [complex(*r) for r in cpp([f"{field} {a!r} {w.real!r} {w.imag!r}" for w in up])]):
+                check(f"{name} cpp {field} above the surface at {w}",
+                      abs(e + want[up.index(w)].conjugate()) <= 1e-12 * scale)
+            axis = [x0 - 0.5 * a, x0 + 1.7 * a]
+            want_axis = exact(prof, field, a, [f"{x!r}:{-1e-30 * a!r}" for x in axis])
+            got_axis = getattr(py, field)(a, np.array(axis, dtype=complex))
+            got_axis_cpp = [complex(*r) for r in cpp([f"{field} {a!r} {x!r} 0" for x in axis])]
+            for x, e, p, c in zip(axis, want_axis, got_axis, got_axis_cpp):
+                check(f"{name} python {field} on the real axis at {x}", abs(p - e) <= py_bound * scale, f"{p} vs {e}")
+                check(f"{name} cpp {field} on the real axis at {x}", abs(c - e) <= 1e-12 * scale, f"{c} vs {e}")
+
+        # scalars: force, its density, the edge factors at two contact lengths
+        for length in (0.85 * a, a):  # both beyond where each rounding starts
+            (fw,), = exact_scalar(prof, "force", [length])
+            (dw,), = exact_scalar(prof, "dforce", [length])
+            kw = exact_scalar(prof, "edge", [length])[0]
+            (fc,), (dc,) = cpp([f"force {length!r}", f"dforce {length!r}"])
+            kc = cpp([f"edge {length!r}"])[0]
+            ksize = abs(kw[0]) + abs(kw[1]) + 1e-300
+            for tag, got_f, got_d, got_k in (("cpp", fc, dc, kc),
+                                             ("python", py.force(length), py.dforce(length),
+                                              [py.edge_left(length), py.edge_right(length)])):
+                bound = 1e-12 if tag == "cpp" else py_bound
+                check(f"{name} {tag} force({length})", abs(got_f - fw) <= bound * abs(fw), f"{got_f} vs {fw}")
+                check(f"{name} {tag} dforce({length})", abs(got_d - dw) <= bound * abs(dw) + 1e-300, f"{got_d} vs {dw}")
+                check(f"{name} {tag} edges({length})", max(abs(got_k[0] - kw[0]), abs(got_k[1] - kw[1])) <= bound * ksize,
+                      f"{got_k} vs {kw}")
+        # arrays of contact lengths
+        check(f"{name} python force over an array", np.allclose(py.force(np.array([0.5 * a, a])),
+                                                                [py.force(0.5 * a), py.force(a)], rtol=0, atol=0))
+
+# LaTeX: every shipped profile's closed forms compile (pdflatex from texlive-latex-base)
+pdflatex = shutil.which("pdflatex")
+check("pdflatex installed (tools/install-deps.sh)", pdflatex is not None)
+for name in sorted(f for f in os.listdir(os.path.join(src, "profiles")) if f.endswith(".prof")) if pdflatex else []:
+    with tempfile.TemporaryDirectory() as tmp:
+        run("export", os.path.join(src, "profiles", name), "--to", "latex", "--standalone", "-o", os.path.join(tmp, "forms.tex"))
+        p = subprocess.run([pdflatex, "-halt-on-error", "-interaction=nonstopmode", "forms.tex"], cwd=tmp,
+                           capture_output=True, text=True, timeout=300)
+        check(f"{name}: exported LaTeX compiles", p.returncode == 0 and os.path.exists(os.path.join(tmp, "forms.pdf")),
+              p.stdout[-2000:])
+        with open(os.path.join(tmp, "forms.tex")) as f:
+            text = f.read()
+        check(f"{name}: one align block per field", text.count("\\begin{align}") == 7, str(text.count("\\begin{align}")))
+
+# errors: a 'solve' profile and an injected namespace are refused with a message and exit status 2
+p = subprocess.run([exe, "export", os.path.join(src, "profiles", "flat_rounded_asym.prof"), "--to", "python"],
+                   capture_output=True, text=True)
+check("solve profile refused", p.returncode == 2 and "'solve' unknown" in p.stderr, p.stderr)
+p = subprocess.run([exe, "export", os.path.join(src, "profiles", "hertz_edge.prof"), "--to", "cpp",
+                    "--namespace", "x{}; int evil"], capture_output=True, text=True)
+check("namespace refused", p.returncode == 2 and "--namespace" in p.stderr and p.stdout == "", p.stderr)
+
+print(f"{passed} passed, {failed} failed")
+sys.exit(1 if failed else 0)
