@@ -49,6 +49,7 @@ libpunchline_sources = files(
   'src/codegen/expression_printer.cpp',
   'src/codegen/kernel_generator.cpp',
   'src/codegen/code_export.cpp',
+  'src/codegen/builtin_kernels.cpp',
   'src/codegen/kernel_library.cpp',
   'src/backend/compiled_backend.cpp',
   'src/backend/grid.cpp',
@@ -68,8 +69,32 @@ embedded_runtime = custom_target('embedded_runtime',
 dl = cxx.find_library('dl', required : false)
 punchline_deps = [ginac, cln, arb, flint, gmp, tomlpp, json, dl, eigen, threads]
 
-libpunchline = library('punchline', libpunchline_sources, embedded_runtime,
+# Everything but the shipped profiles' built-in kernels: the generator links it to produce them.
+punchline_core = static_library('punchline_core', libpunchline_sources, embedded_runtime,
   include_directories : [inc, include_directories('src/codegen')],
+  dependencies : punchline_deps,
+  pic : true)
+
+generator_exe = executable('punchline-generate', files('tools/generate_kernels.cpp'),
+  include_directories : inc,
+  link_with : punchline_core,
+  dependencies : punchline_deps)
+
+# Built-in kernels of the shipped profiles (every field), generated at build time and compiled
+# into the library; `--backend compiled` finds them by profile text and needs no compiler then.
+# Profiles with a 'solve' unknown are not compiled yet.
+shipped_kernel_profiles = ['hertz_edge', 'rounded', 'rounded_wedge', 'power', 'sympower', 'flat_rounded']
+builtin_kernel_sources = []
+foreach name : shipped_kernel_profiles
+  builtin_kernel_sources += custom_target('kernels_' + name,
+    input : files('profiles' / name + '.prof'),
+    output : 'builtin_kernels_' + name + '.cpp',
+    command : [generator_exe, '@INPUT@', '@OUTPUT@'])
+endforeach
+
+libpunchline = library('punchline', builtin_kernel_sources,
+  include_directories : [inc, include_directories('src/codegen')],
+  link_whole : punchline_core,
   dependencies : punchline_deps,
   install : true)
 

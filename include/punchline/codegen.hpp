@@ -14,6 +14,9 @@ namespace punchline {
 
 constexpr const char* generator_version = "punchline-kernels-2";
 
+// The fields every kernel library can hold (built-in libraries hold all of them).
+extern const std::vector<FieldKind> kernel_fields;
+
 // C++ source defining, with C linkage, for each field asked for:
 //   double pl_force(const double* P, double a)          double pl_dforce(const double* P, double s)
 //   double pl_pressure(const double* P, double a, double x)   (local coordinate, 0 < x < a)
@@ -24,9 +27,28 @@ constexpr const char* generator_version = "punchline-kernels-2";
 // expression with no C++ form (e.g. a derivative GiNaC cannot close).
 std::string generate_kernels(Derivation& d, const std::vector<FieldKind>& fields);
 
-// One compiled kernel library. Compiles `source` unless the cache has it already.
+// What identifies a profile's kernels apart from the fields: the profile text and the parameters
+// fixed in its closed forms (a power law's exponent).
+std::string kernel_profile_key(const Derivation& d);
+
+// Kernels compiled into libpunchline for the shipped profiles: generated at build time by
+// `punchline-generate` (tools/generate_kernels.cpp), each with every field, registered at load.
+struct BuiltinKernels {
+    std::string profile;                   // file name, for messages
+    std::map<std::string, void*> symbols;  // pl_force, pl_pressure, ...
+};
+void register_builtin_kernels(const std::string& profile_key, BuiltinKernels kernels);
+const BuiltinKernels* find_builtin_kernels(const std::string& profile_key);  // nullptr if none
+std::vector<std::string> builtin_kernel_profiles();
+
+// The C++ source of one shipped profile's built-in kernels (every field). Throws like
+// generate_kernels.
+std::string generate_builtin_kernels(Derivation& d, const std::string& profile_name);
+
+// One compiled kernel library: built into libpunchline, or compiled at run time into the cache.
 class KernelLibrary {
 public:
+    explicit KernelLibrary(const BuiltinKernels& builtin) : builtin_(&builtin) {}
     // `key`: what determines the kernels (profile text, parameters fixed in the closed forms, the
     // fields); the generator version, compiler and flags are added here. `generate` is called only
     // on a cache miss.
@@ -37,6 +59,7 @@ public:
 
     void* symbol(const char* name) const;  // nullptr if absent
     bool from_cache() const { return from_cache_; }
+    bool builtin() const { return builtin_ != nullptr; }
     const std::string& path() const { return path_; }
 
     // $PUNCHLINE_CACHE, else $XDG_CACHE_HOME/punchline, else ~/.cache/punchline
@@ -45,6 +68,7 @@ public:
     static std::string compiler();
 
 private:
+    const BuiltinKernels* builtin_ = nullptr;
     void* handle_ = nullptr;
     bool from_cache_ = false;
     std::string path_;

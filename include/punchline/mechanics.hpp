@@ -31,6 +31,8 @@ StressState stresses_from_potential(const GiNaC::numeric& w, const GiNaC::numeri
 struct Tangential {
     GiNaC::numeric astar, f;
 };
+// Throws UsageError unless 0 <= astar <= a and f >= 0 (every back end checks through it).
+void check_tangential(const GiNaC::numeric& a, const Tangential& t);
 
 // int_lo^hi f(t) dt by double-exponential (tanh-sinh) quadrature at GiNaC's Digits; it converges
 // exponentially also for integrable end singularities (square edges), which the displacement

@@ -45,8 +45,9 @@ struct Scene {
     std::vector<OutputRequest> outputs;
     int digits = 17;
     // "exact", or "compiled": pressure, traction and stress outputs from generated kernels in
-    // double precision, grids spread over all cores (displacements stay exact)
-    std::string backend = "exact";
+    // double precision, grids spread over all cores (displacements stay exact). Empty (not
+    // given): compiled where it exists (no 'solve' unknown, digits <= 17), else exact.
+    std::string backend;
 };
 
 // Reads a TOML scene; the profile path is relative to the scene file. Throws ProfileError

@@ -31,10 +31,14 @@ CompiledBackend::CompiledBackend(Derivation& d, const ValueMap& values, std::vec
     }
     if (auto it = values.find("a"); it != values.end()) a_ = it->second.to_double();
     fields = with_dependencies(std::move(fields));
-    std::string key = d.profile().text + "\n";
-    for (const auto& [name, v] : d.fixed_parameters()) key += "fixed " + name + "=" + format_number(v, 40) + "\n";
-    for (const FieldKind f : fields) key += std::string("field ") + field_name(f) + "\n";
-    lib_ = std::make_unique<KernelLibrary>(key, [&] { return generate_kernels(d, fields); });
+    const std::string profile_key = kernel_profile_key(d);
+    if (const BuiltinKernels* b = find_builtin_kernels(profile_key)) {
+        lib_ = std::make_unique<KernelLibrary>(*b);  // a shipped profile: compiled into the library
+    } else {
+        std::string key = profile_key;
+        for (const FieldKind f : fields) key += std::string("field ") + field_name(f) + "\n";
+        lib_ = std::make_unique<KernelLibrary>(key, [&] { return generate_kernels(d, fields); });
+    }
     // absent symbols stay null: `need` names the missing field when one is used
     auto sym = [&](const char* name) { return lib_->symbol(name); };
     frame_ = reinterpret_cast<Scalar>(sym("pl_frame_x0"));

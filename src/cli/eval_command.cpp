@@ -18,7 +18,7 @@ using namespace GiNaC;
 namespace {
 
 struct Options {
-    std::string file, field, at, backend = "exact", plane = "strain";
+    std::string file, field, at, backend, plane = "strain";  // backend "": the compiled one where it exists
     std::vector<std::string> sets;
     int digits = 0;  // 0: 20 for exact, 17 for compiled
 };
@@ -87,22 +87,27 @@ int run(const Options& o) {
     for (const FieldSpec& f : fields())
         if (o.field == f.name) spec = &f;
     if (!spec) throw UsageError("unknown --field '" + o.field + "'");
-    if (o.backend != "exact" && o.backend != "compiled")
+    if (!o.backend.empty() && o.backend != "exact" && o.backend != "compiled")
         throw UsageError("unknown --backend '" + o.backend + "' (available: exact, compiled)");
     static const std::map<std::string, std::vector<FieldKind>> compiled_fields = {
         {"dforce", {FieldKind::dforce}},     {"force", {FieldKind::force}},
         {"edge", {FieldKind::edge_left, FieldKind::edge_right}}, {"pressure", {FieldKind::pressure}},
         {"potential", {FieldKind::potential}}, {"dpotential", {FieldKind::dpotential}},
         {"traction", {FieldKind::pressure}}, {"stress", {FieldKind::potential, FieldKind::dpotential}}};
-    const bool compiled = o.backend == "compiled";
-    if (compiled && !compiled_fields.count(o.field))
+    if (o.backend == "compiled" && !compiled_fields.count(o.field))
         throw UsageError("--field " + o.field + " is not in the compiled backend yet; use --backend exact");
-    if (compiled && o.digits > 17) throw UsageError("the compiled backend computes in double precision: --digits <= 17");
-    const int digits = o.digits ? o.digits : (compiled ? 17 : 20);
+    if (o.backend == "compiled" && o.digits > 17)
+        throw UsageError("the compiled backend computes in double precision: --digits <= 17");
     if (o.digits < 0 || o.digits > 2000) throw UsageError("--digits must be between 1 and 2000");
     const std::vector<Item> items = parse_items(o.at, spec->point);
 
     const Profile p = load_profile(o.file);
+    if (o.backend == "compiled" && p.unknown)
+        throw UsageError("--backend compiled does not handle profiles with a 'solve' unknown yet; use --backend exact");
+    // no --backend: compiled wherever it exists (the field, the profile, at most 17 digits)
+    const bool compiled = o.backend == "compiled" ||
+                          (o.backend.empty() && compiled_fields.count(o.field) && !p.unknown && o.digits <= 17);
+    const int digits = o.digits ? o.digits : (compiled ? 17 : 20);
     const ValueMap values = parse_sets(p, o.sets, {"astar", "f", "xref", "nu"});
     if (o.plane != "strain" && o.plane != "stress") throw UsageError("--plane must be 'strain' or 'stress'");
     Derivation d(p, values);
@@ -115,7 +120,11 @@ int run(const Options& o) {
         if (const ParamDecl* q = p.find_param(name)) return q->value;  // e.g. the profile's own nu
         throw UsageError("--field " + f + " needs " + name + ": --set " + name + "=VALUE");
     };
-    auto tangential = [&] { return Tangential{need("astar"), need("f")}; };
+    auto tangential = [&] {
+        const Tangential t{need("astar"), need("f")};
+        check_tangential(backend.contact_length(), t);
+        return t;
+    };
 
     // Admissibility first (p'(s) >= 0, p >= 0, separation), so that no partial output is written.
     if (f == "force" || f == "edge") {
@@ -222,8 +231,11 @@ std::function<int()> add_eval(CLI::App& app) {
         ->required()
         ->allow_extra_args(false);
     c->add_option("--backend", o->backend,
-                  "exact (GiNaC/CLN, default) or compiled (generated C++ kernels in double precision, cached)");
-    c->add_option("--digits", o->digits, "Significant digits (default 20; at least 17 are printed)");
+                  "compiled (generated C++ kernels in double precision: built in for the shipped profiles, else "
+                  "compiled once into a cache) or exact (GiNaC/CLN at any precision). Default: compiled where it "
+                  "exists (the field and profile, --digits <= 17), else exact");
+    c->add_option("--digits", o->digits,
+                  "Significant digits (exact: default 20, at least 17 are printed; compiled: 17)");
     return [o, c]() { return c->parsed() ? run(*o) : -1; };
 }
 

@@ -101,13 +101,7 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
       << "#include <array>\n#include <complex>\n\n"
       << embedded::cauchy_double_text << "\n";
     if (f21) o << embedded::hyp2f1_arb_text << "\n";
-    o << "namespace " << ns << " {\nnamespace detail {\n\n"
-      << "using cplx = std::complex<double>;\n"
-      << "inline cplx ipow(cplx b, long k) { cplx r = 1.0; for (; k > 0; --k) r *= b; return r; }\n"
-      << "inline cplx rt_cauchy(const double* q, int n, double b, double a, cplx z) { return punchline_runtime::cauchy(q, n, b, a, z); }\n"
-      << "inline cplx rt_dcauchy(const double* q, int n, double b, double a, cplx z) { return punchline_runtime::dcauchy(q, n, b, a, z); }\n"
-      << "inline cplx rt_cauchy_pv(const double* q, int n, double b, double a, cplx x) { return punchline_runtime::cauchy_pv(q, n, b, a, x.real()); }\n";
-    if (f21) o << "inline cplx rt_hyp2f1(cplx a, cplx b, cplx c, cplx z) { return punchline_runtime::hyp2f1(a, b, c, z); }\n";
+    o << "namespace " << ns << " {\nnamespace detail {\n\n" << cpp_runtime_wrappers(f21);
     o << "\n" << kernel_functions(d, fields, "inline") << "}  // namespace detail\n\n";
     o << "inline constexpr std::array<double, " << P.size() << "> default_parameters = {";
     for (size_t i = 0; i < P.size(); ++i) o << (i ? ", " : "") << codegen::double_literal(P[i]);

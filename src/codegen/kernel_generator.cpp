@@ -116,6 +116,21 @@ std::string kernel_functions(Derivation& d, const std::vector<FieldKind>& fields
     return out.str();
 }
 
+std::string cpp_runtime_wrappers(bool hyp2f1) {
+    std::string s =
+        "using cplx = std::complex<double>;\n"
+        "inline cplx ipow(cplx b, long k) { cplx r = 1.0; for (; k > 0; --k) r *= b; return r; }\n"
+        "inline cplx rt_cauchy(const double* q, int n, double b, double a, cplx z) {\n"
+        "    return punchline_runtime::cauchy(q, n, b, a, z);\n}\n"
+        "inline cplx rt_dcauchy(const double* q, int n, double b, double a, cplx z) {\n"
+        "    return punchline_runtime::dcauchy(q, n, b, a, z);\n}\n"
+        "inline cplx rt_cauchy_pv(const double* q, int n, double b, double a, cplx x) {\n"
+        "    return punchline_runtime::cauchy_pv(q, n, b, a, x.real());\n}\n";
+    if (hyp2f1)
+        s += "inline cplx rt_hyp2f1(cplx a, cplx b, cplx c, cplx z) { return punchline_runtime::hyp2f1(a, b, c, z); }\n";
+    return s;
+}
+
 std::string generate_kernels(Derivation& d, const std::vector<FieldKind>& fields) {
     return jit_prelude + kernel_functions(d, fields, "extern \"C\"");
 }

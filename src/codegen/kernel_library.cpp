@@ -89,6 +89,12 @@ KernelLibrary::~KernelLibrary() {
     if (handle_) ::dlclose(handle_);
 }
 
-void* KernelLibrary::symbol(const char* name) const { return ::dlsym(handle_, name); }
+void* KernelLibrary::symbol(const char* name) const {
+    if (builtin_) {
+        auto it = builtin_->symbols.find(name);
+        return it == builtin_->symbols.end() ? nullptr : it->second;
+    }
+    return ::dlsym(handle_, name);
+}
 
 }  // namespace punchline

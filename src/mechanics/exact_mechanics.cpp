@@ -9,13 +9,13 @@ using namespace GiNaC;
 
 namespace {
 const numeric i_unit = ex_to<numeric>(I);
+}  // namespace
 
 void check_tangential(const numeric& a, const Tangential& t) {
     if (!t.astar.is_real() || t.astar.is_negative() || t.astar > a)
         throw UsageError("the stick length astar must satisfy 0 <= astar <= a");
     if (!t.f.is_real() || t.f.is_negative()) throw UsageError("the friction coefficient f must be >= 0");
 }
-}  // namespace
 
 numeric ExactMechanics::traction(const numeric& a, const Tangential& t, const numeric& x) {
     check_tangential(a, t);

@@ -75,13 +75,22 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir) {
     Derivation d(profile, scene.parameters);
     ExactBackend b(d, scene.parameters, scene.digits);
     ExactMechanics m(b);
-    const bool compiled = scene.backend == "compiled";
+    // no 'backend': the compiled one where it exists (no 'solve' unknown, at most 17 digits)
+    const bool compiled =
+        scene.backend == "compiled" || (scene.backend.empty() && !profile.unknown && scene.digits <= 17);
+    if (compiled && profile.unknown)
+        throw UsageError(scene.file + ": backend = \"compiled\" does not handle profiles with a 'solve' unknown yet");
     const int digits = compiled ? 17 : std::max(scene.digits, 17);
     std::unique_ptr<CompiledBackend> cb;  // built on first use, for the fields it has
     auto kernels = [&]() -> CompiledBackend& {
-        if (!cb)
-            cb = std::make_unique<CompiledBackend>(
-                d, scene.parameters, std::vector<FieldKind>{FieldKind::pressure, FieldKind::potential, FieldKind::dpotential});
+        if (!cb) {  // the kernels of the fields the outputs need, no more (nothing else is derived)
+            std::vector<FieldKind> fields;
+            for (const OutputRequest& o : scene.outputs) {
+                if (o.field == "pressure" || o.field == "traction") fields.push_back(FieldKind::pressure);
+                if (o.field == "stress") fields.insert(fields.end(), {FieldKind::potential, FieldKind::dpotential});
+            }
+            cb = std::make_unique<CompiledBackend>(d, scene.parameters, fields);
+        }
         return *cb;
     };
 
@@ -209,7 +218,7 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir) {
         const nlohmann::json manifest = {
             {"scene", scene.file},
             {"profile", scene.profile.file},
-            {"backend", scene.backend},
+            {"backend", compiled ? "compiled" : "exact"},
             {"digits", digits},
             {"parameters", params},
             {"material",

@@ -173,10 +173,42 @@ rc, out, err = run("eval", prof("flat_rounded.prof"), "--set", "a=12.4", "--fiel
                    "--backend", "compiled", "--digits", "30")
 check("compiled digits", rc == 2 and "--digits <= 17" in err, err)
 
+# no --backend: compiled where it exists (17 digits of a double), exact otherwise (20 digits)
+rc, out, err = run("eval", prof("flat_rounded.prof"), "--set", "a=12.4", "--field", "pressure", "--at", "0.5,3")
+head, rows = csv(out)
+check("default backend: compiled for the pressure", rc == 0 and all(sig_digits(r[1]) == 17 for r in rows) and
+      abs(float(rows[0][1]) / 2.7916268227473540456 - 1) < 1e-12, out + err)
+rc, out, err = run("eval", prof("flat_rounded.prof"), "--set", "a=12.4", "--field", "pressure", "--at", "3", "--digits", "25")
+check("default backend: exact beyond 17 digits", rc == 0 and sig_digits(csv(out)[1][0][1]) == 25, out + err)
+rc, out, err = run("eval", prof("hertz_edge.prof"), "--set", "a=2", "--field", "uz", "--at", "1", "--set", "xref=5")
+check("default backend: exact for a field the kernels lack", rc == 0 and sig_digits(csv(out)[1][0][1]) == 20, out + err)
+with tempfile.TemporaryDirectory() as tmp:
+    solve = os.path.join(tmp, "solve.prof")
+    with open(solve, "w") as f:
+        f.write("param A = 0.7\nparam R = 3\nparam c = 1\nsolve u in (c, a)\nframe x0 = c/2 - u\n"
+                "edges smooth smooth\ngap = rounded(u, R) + mirror(rounded(c + a - u, R))\n")
+    rc, out, err = run("eval", solve, "--field", "dforce", "--at", "2")
+    check("default backend: exact for a 'solve' profile", rc == 0 and sig_digits(csv(out)[1][0][1]) == 20, out + err)
+
+# shipped profiles run on kernels built into the library: no compiler, nothing cached; an edited
+# copy of one needs the compiler (which here fails, with its message)
+with tempfile.TemporaryDirectory() as tmp:
+    env = dict(os.environ, PUNCHLINE_CXX="/bin/false", PUNCHLINE_CACHE=os.path.join(tmp, "cache"))
+    args = ["--set", "a=2", "--field", "pressure", "--at", "0.5", "--backend", "compiled"]
+    p = subprocess.run([exe, "eval", prof("power.prof"), *args], capture_output=True, text=True, env=env)
+    check("built-in kernels need no compiler", p.returncode == 0 and not os.path.exists(env["PUNCHLINE_CACHE"]),
+          p.stdout + p.stderr)
+    edited = os.path.join(tmp, "power.prof")
+    with open(prof("power.prof")) as f, open(edited, "w") as g:
+        g.write(f.read() + "# edited\n")
+    p = subprocess.run([exe, "eval", edited, *args], capture_output=True, text=True, env=env)
+    check("an edited profile is compiled at run time", p.returncode != 0 and
+          "compiling the generated kernels failed (/bin/false" in p.stderr and p.stdout == "", p.stdout + p.stderr)
+
 for field, at, extra in [("traction", "0,3", ["--set", "astar=10.8", "--set", "f=0.5"]),
                          ("stress", "0:-3,5:-1", ["--set", "astar=10.8", "--set", "f=0.5"])]:
     args = ["eval", prof("flat_rounded.prof"), "--set", "a=12.4", *extra, "--field", field, "--at", at]
-    rc1, out1, err1 = run(*args)
+    rc1, out1, err1 = run(*args, "--backend", "exact")
     rc2, out2, err2 = run(*args, "--backend", "compiled")
     ok = rc1 == 0 and rc2 == 0
     if ok:
@@ -275,7 +307,7 @@ field = "traction"
 steps = [2]
 x = [-6, 0, 4]
 """
-    rc1, o1, e1 = run("run", scene(base + grid, "e.scene"), "-o", os.path.join(tmp, "e.out"))
+    rc1, o1, e1 = run("run", scene('backend = "exact"\n' + base + grid, "e.scene"), "-o", os.path.join(tmp, "e.out"))
     rc2, o2, e2 = run("run", scene('backend = "compiled"\n' + base + grid, "c.scene"), "-o", os.path.join(tmp, "c.out"))
     ok = rc1 == 0 and rc2 == 0
     if ok:

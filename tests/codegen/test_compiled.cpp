@@ -151,3 +151,36 @@ TEST_CASE("generated code uses generator identifiers only") {
     CHECK(src.find("system") == std::string::npos);
     CHECK(src.find("P1") != std::string::npos);
 }
+
+TEST_CASE("shipped profiles use the kernels built into the library; a changed profile does not") {
+    Cache cache;
+    setenv("PUNCHLINE_CXX", "/bin/false", 1);  // any run-time compile would fail
+    const std::vector<std::pair<std::string, double>> shipped_profiles = {
+        {"hertz_edge.prof", 2.0}, {"rounded.prof", 2.0},  {"rounded_wedge.prof", 3.0},
+        {"power.prof", 2.0},      {"sympower.prof", 2.0}, {"flat_rounded.prof", 12.4}};
+    CHECK(punchline::builtin_kernel_profiles().size() == shipped_profiles.size());
+    for (const auto& [name, a] : shipped_profiles) {
+        CAPTURE(name);
+        test::Engine e(shipped(name), {{"a", test::Engine::q(a)}}, 20);
+        const CompiledBackend k(*e.derivation, e.values, all);
+        CHECK(k.library().builtin());
+        const double x0 = e.exact->frame_x0(test::Engine::q(a)).to_double();
+        const double scale = std::abs(e.pressure(x0 + 0.5 * a));
+        for (const double t : {0.1, 0.5, 0.77})
+            CHECK(std::abs(k.pressure_at(a, x0 + t * a) - e.pressure(x0 + t * a)) <= 1e-12 * scale);
+        const cd w(x0 + 0.3 * a, -0.2 * a);
+        CHECK(std::abs(k.potential_at(a, w) - e.phi(w)) <= 1e-12 * std::abs(e.phi(w)));
+        CHECK(std::abs(k.force(a) - e.force(a)) <= 1e-12 * e.force(a));
+    }
+    CHECK((!std::filesystem::exists(cache.dir) || std::filesystem::is_empty(cache.dir)));  // nothing compiled
+    // an edited profile text needs its own kernels (and here the compiler fails)
+    test::Engine edited(shipped("hertz_edge.prof") + "\n# edited\n", {{"a", numeric(2)}});
+    CHECK_THROWS_WITH(CompiledBackend(*edited.derivation, edited.values, all), doctest::Contains("compiling"));
+    // so does a shipped profile whose compliance a scene's material replaces (a 'let A' becomes a
+    // parameter: the kernels' parameter list changes)
+    punchline::Profile p = punchline::parse_profile(shipped("flat_rounded.prof"), "flat_rounded.prof");
+    p.set_compliance(numeric(1, 500));
+    punchline::Derivation d(p, {});
+    CHECK_THROWS_WITH(CompiledBackend(d, {{"a", numeric(12)}}, all), doctest::Contains("compiling"));
+    unsetenv("PUNCHLINE_CXX");
+}

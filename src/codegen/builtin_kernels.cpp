@@ -1,0 +1,94 @@
+// The registry of kernels compiled into libpunchline (the shipped profiles, generated at build
+// time), and the generator of their sources.
+#include <mutex>
+#include <sstream>
+
+#include "kernel_generator.hpp"
+#include "punchline/codegen.hpp"
+#include "punchline/number_format.hpp"
+
+namespace punchline {
+
+namespace {
+
+// function-local statics: the generated registrars run during static initialisation, in any order
+std::map<std::string, BuiltinKernels>& registry() {
+    static std::map<std::string, BuiltinKernels> r;
+    return r;
+}
+std::mutex& registry_mutex() {
+    static std::mutex m;
+    return m;
+}
+
+// A C string literal of any text: printable ASCII as is, everything else as octal escapes.
+std::string c_literal(const std::string& s) {
+    std::string out = "\"";
+    for (const unsigned char c : s) {
+        if (c == '"' || c == '\\' || c == '?') {
+            out += '\\';
+            out += static_cast<char>(c);
+        } else if (c >= 0x20 && c < 0x7f) {
+            out += static_cast<char>(c);
+        } else {
+            char buf[8];
+            std::snprintf(buf, sizeof buf, "\\%03o", c);
+            out += buf;
+        }
+    }
+    return out + "\"";
+}
+
+}  // namespace
+
+const std::vector<FieldKind> kernel_fields = {FieldKind::force,      FieldKind::dforce,    FieldKind::pressure,
+                                              FieldKind::edge_left,  FieldKind::edge_right, FieldKind::potential,
+                                              FieldKind::dpotential};
+
+std::string kernel_profile_key(const Derivation& d) {
+    // the text alone is not enough: a scene's material turns a 'let A' into a parameter, which
+    // the parameter list shows (printed expressions would not do: GiNaC orders terms by symbol
+    // creation, which differs between processes)
+    std::string key = d.profile().text + "\nparameters";
+    for (const ParamDecl& p : d.profile().params) key += " " + p.name;
+    key += "\n";
+    for (const auto& [name, v] : d.fixed_parameters()) key += "fixed " + name + "=" + format_number(v, 40) + "\n";
+    return key;
+}
+
+void register_builtin_kernels(const std::string& profile_key, BuiltinKernels kernels) {
+    std::lock_guard<std::mutex> lock(registry_mutex());
+    registry()[profile_key] = std::move(kernels);
+}
+
+const BuiltinKernels* find_builtin_kernels(const std::string& profile_key) {
+    std::lock_guard<std::mutex> lock(registry_mutex());
+    auto it = registry().find(profile_key);
+    return it == registry().end() ? nullptr : &it->second;
+}
+
+std::vector<std::string> builtin_kernel_profiles() {
+    std::lock_guard<std::mutex> lock(registry_mutex());
+    std::vector<std::string> names;
+    for (const auto& [key, k] : registry()) names.push_back(k.profile);
+    return names;
+}
+
+std::string generate_builtin_kernels(Derivation& d, const std::string& profile_name) {
+    std::ostringstream o;
+    o << "// Built-in kernels of the shipped profile " << profile_name << ", generated at build time by\n"
+      << "// punchline-generate (" << generator_version << "): do not edit.\n"
+      << "#include \"punchline/codegen.hpp\"\n#include \"runtime/cauchy_double.hpp\"\n#include \"runtime/hyp2f1_arb.hpp\"\n\n"
+      << "namespace {\n\n" << cpp_runtime_wrappers(true) << "\n"
+      << kernel_functions(d, kernel_fields, "static")
+      << "struct Registrar {\n    Registrar() {\n        punchline::BuiltinKernels k;\n"
+      << "        k.profile = " << c_literal(profile_name) << ";\n"
+      << "        k.symbols = {{\"pl_frame_x0\", reinterpret_cast<void*>(&pl_frame_x0)}";
+    for (const FieldKind f : kernel_fields)
+        o << ",\n                     {\"pl_" << field_name(f) << "\", reinterpret_cast<void*>(&pl_" << field_name(f) << ")}";
+    o << "};\n        punchline::register_builtin_kernels(" << c_literal(kernel_profile_key(d)) << ", std::move(k));\n"
+      << "    }\n} registrar;\n\n}  // namespace\n";
+    return o.str();
+}
+
+}  // namespace punchline
