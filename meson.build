@@ -52,6 +52,7 @@ libpunchline_sources = files(
   'src/codegen/builtin_kernels.cpp',
   'src/codegen/kernel_library.cpp',
   'src/backend/compiled_backend.cpp',
+  'src/backend/gauss_legendre.cpp',
   'src/backend/grid.cpp',
   'src/scene/scene_reader.cpp',
   'src/scene/scene_runner.cpp',

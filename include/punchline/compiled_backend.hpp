@@ -23,7 +23,11 @@ public:
     double dforce(double s) const;
     double force(double a) const;
     std::pair<double, double> edge_factors(double a) const;
-    double pressure_at(double a, double x) const;  // punch frame; 0 outside, inf at a square edge
+    // Punch frame; 0 outside, inf at a square edge. Within 1e-3 a of a smooth edge the closed form
+    // cancels (its 1/sqrt terms sum to a sqrt): there the pressure is the superposition of the
+    // flat punches that the contact grew through, p = int p'(s) p_flat(s, x) ds over the last
+    // widths s, which has no cancellation (THEORY 2).
+    double pressure_at(double a, double x) const;
     std::complex<double> potential_at(double a, std::complex<double> w) const;
     std::complex<double> dpotential_at(double a, std::complex<double> w) const;
     double contact_length() const;
@@ -36,7 +40,12 @@ public:
     const KernelLibrary& library() const { return *lib_; }
 
 private:
+    double pressure_by_growth(double a, double xi) const;
     std::vector<double> P_;
+    // the frame x0(a) = alpha + beta a when it is linear in a and the punch keeps its shape (the
+    // growth route needs both)
+    std::optional<double> frame_slope_;
+    bool smooth_left_ = false, smooth_right_ = false;
     std::optional<double> a_;
     std::unique_ptr<KernelLibrary> lib_;
     // resolved once (dlsym takes a lock: per-call look-ups would serialise the threads)

@@ -73,6 +73,11 @@ public:
     // p'(s) equals J10's Abel inversion when the local gap does not move with a (edge-aligned
     // profiles); otherwise it is dP/da at a = s, the growth density of the contact.
     bool abel_dforce() const { return abel_; }
+    // Whether the punch keeps its shape as the contact grows: the slope of the gap in the punch
+    // frame (x = x_punch - x0(a)), piece boundaries included, does not depend on a. Then the
+    // contact grows through nested flat punches, p(a, x) = int p'(s) p_flat(s, x) ds (THEORY 2).
+    // False for a 'solve' profile (the unknown moves with a and is not symbolic in it).
+    bool punch_fixed_in_frame();
     // For 'edges smooth smooth': true when K_left - K_right vanishes identically in GiNaC's normal form.
     bool residual_vanishes_symbolically();
 
@@ -94,6 +99,7 @@ private:
     std::map<std::string, GiNaC::numeric> fixed_;
     std::map<FieldKind, GatedSum> cache_;
     bool abel_ = false;
+    std::optional<bool> fixed_punch_;
 };
 
 // Sum of the values of a GatedSum with every gate taken as open (for printing and symbolic checks).

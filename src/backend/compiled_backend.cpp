@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "gauss_legendre.hpp"
 #include "punchline/errors.hpp"
 #include "punchline/number_format.hpp"
 
@@ -11,10 +12,11 @@ namespace punchline {
 
 namespace {
 std::vector<FieldKind> with_dependencies(std::vector<FieldKind> f) {
-    // the pressure at a contact edge needs the edge factors
+    // the pressure at a contact edge needs the edge factors, and near a smooth one p'(s)
     if (std::find(f.begin(), f.end(), FieldKind::pressure) != f.end()) {
         f.push_back(FieldKind::edge_left);
         f.push_back(FieldKind::edge_right);
+        f.push_back(FieldKind::dforce);
     }
     std::sort(f.begin(), f.end());
     f.erase(std::unique(f.begin(), f.end()), f.end());
@@ -30,6 +32,18 @@ CompiledBackend::CompiledBackend(Derivation& d, const ValueMap& values, std::vec
         P_.push_back((it != values.end() ? it->second : p.value).to_double());
     }
     if (auto it = values.find("a"); it != values.end()) a_ = it->second.to_double();
+    const GiNaC::ex x0 = d.profile().frame_x0;
+    if (GiNaC::diff(x0, d.a(), 2).is_zero() && d.punch_fixed_in_frame()) {
+        GiNaC::exmap m;
+        for (const ParamDecl& p : d.profile().params) {
+            auto it = values.find(p.name);
+            m[p.symbol] = it != values.end() ? it->second : p.value;
+        }
+        const GiNaC::ex beta = GiNaC::diff(x0, d.a()).subs(m).evalf();
+        if (GiNaC::is_a<GiNaC::numeric>(beta)) frame_slope_ = GiNaC::ex_to<GiNaC::numeric>(beta).to_double();
+    }
+    smooth_left_ = d.profile().left == Edge::smooth;
+    smooth_right_ = d.profile().right == Edge::smooth;
     fields = with_dependencies(std::move(fields));
     const std::string profile_key = kernel_profile_key(d);
     if (const BuiltinKernels* b = find_builtin_kernels(profile_key)) {
@@ -83,7 +97,39 @@ double CompiledBackend::pressure_at(double a, double x) const {
         return std::abs(K) <= 1e-12 * (std::abs(k.first) + std::abs(k.second) + 1e-300) ? 0.0
                                                                                        : std::numeric_limits<double>::infinity();
     }
+    if (frame_slope_ && std::min(xi, a - xi) < 1e-3 * a) {
+        const double beta = *frame_slope_;
+        // a smooth edge that moves as the contact grows: the left one if beta < 0, the right one
+        // if beta > -1 (an edge fixed in the punch frame is square or carries the whole history)
+        if ((xi < a - xi && smooth_left_ && beta < 0) || (xi >= a - xi && smooth_right_ && beta > -1))
+            return pressure_by_growth(a, xi);
+    }
     return need(pressure_, "pressure")(P_.data(), a, xi);
+}
+
+double CompiledBackend::pressure_by_growth(double a, double xi) const {
+    // Contact at width s: [x0(s), x0(s) + s], x0(s) = x0(a) - beta (a - s). With tau = a - s the
+    // flat punch of width s sees the point at distances xi + beta tau (left) and
+    // a - xi - (1 + beta) tau (right); the nearer edge closes at tau_max, where its distance is
+    // c (tau_max - tau) exactly (no difference of nearby numbers). tau = tau_max (1 - v^2) removes
+    // the inverse square root: the integrand is smooth in v.
+    const double beta = *frame_slope_;
+    const bool left = xi < a - xi;
+    const double c = left ? -beta : 1 + beta;          // rate at which the nearer edge closes
+    const double tau_max = (left ? xi : a - xi) / c;
+    auto dforce = need(dforce_, "dforce");
+    auto integral = [&](int n) {
+        const QuadratureRule& g = gauss_legendre01(n);
+        double sum = 0;
+        for (size_t i = 0; i < g.nodes.size(); ++i) {
+            const double v = g.nodes[i], tau = tau_max * (1 - v * v);
+            const double other = left ? a - xi - (1 + beta) * tau : xi + beta * tau;  // the far edge
+            // p'(s) / (pi sqrt(near * other)) dtau, near = c tau_max v^2, dtau = 2 tau_max v dv
+            sum += g.weights[i] * dforce(P_.data(), a - tau) * 2 * std::sqrt(tau_max / (c * other));
+        }
+        return sum / 3.14159265358979323846;
+    };
+    return integral(24);
 }
 
 std::complex<double> CompiledBackend::potential_at(double a, std::complex<double> w) const {

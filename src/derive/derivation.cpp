@@ -158,4 +158,29 @@ GatedSum Derivation::derive(FieldKind k) {
     return out;
 }
 
+bool Derivation::punch_fixed_in_frame() {
+    if (fixed_punch_) return *fixed_punch_;
+    bool fixed = !profile_.unknown.has_value();
+    const symbol xp("xp");
+    for (const GatedTerm& t : field(FieldKind::gap)) {
+        if (!fixed) break;
+        // a gate open on the whole contact (x > 0, or a - x > 0) moves with a contact edge only:
+        // the shape on each earlier, nested contact is untouched by it
+        ex g = t.gate;
+        if (g.is_polynomial(x) && g.degree(x) <= 1) {
+            const ex slope = g.diff(x);
+            const bool from_left = g.subs(x == 0).normal().is_zero() && is_a<numeric>(slope) &&
+                                   ex_to<numeric>(slope).is_positive();
+            const bool from_right = g.subs(x == a()).normal().is_zero() && is_a<numeric>(slope) &&
+                                    ex_to<numeric>(slope).is_negative();
+            if (from_left || from_right) g = 1;
+        }
+        const exmap to_punch = {{x, xp - profile_.frame_x0}};  // local x = x_punch - x0(a)
+        const ex gate = g.subs(to_punch), slope = t.value.subs(to_punch).diff(xp);
+        fixed = gate.diff(a()).normal().is_zero() && slope.diff(a()).normal().is_zero();
+    }
+    fixed_punch_ = fixed;
+    return fixed;
+}
+
 }  // namespace punchline

@@ -67,7 +67,11 @@ TEST_CASE("compiled kernels equal the exact back end to 1e-12 of each field's sc
         CompiledBackend k(*e.derivation, e.values, all);
         const double x0 = e.exact->frame_x0(numeric(c.a)).to_double();
         // pressure: random points and the extremes (edges, where a rounding starts)
-        std::vector<double> xs = {x0 + 1e-9 * c.a, x0 + c.a * (1 - 1e-9), x0 + 0.5 * c.a};
+        std::vector<double> xs = {x0 + 0.5 * c.a};
+        for (double d = 1e-2; d > 1e-11; d /= 10) {
+            xs.push_back(x0 + d * c.a);
+            xs.push_back(x0 + c.a * (1 - d));
+        }
         for (int i = 0; i < 60; ++i) xs.push_back(x0 + c.a * u(rng));
         std::vector<std::pair<double, double>> ps;
         double scale = 0;
@@ -78,11 +82,10 @@ TEST_CASE("compiled kernels equal the exact back end to 1e-12 of each field's sc
         }
         for (size_t i = 0; i < ps.size(); ++i) {
             CAPTURE(xs[i] - x0);
-            // Bound: 1e-12 of the field's scale; within 1e-6 a of a contact edge 1e-9 (the double
-            // kernels lose digits there: the square-root behaviour of p at a smooth edge, and the
-            // cancelling 1/sqrt terms of a regularised punch; THEORY 3's x -> 0, x -> a warning)
-            const double xi = xs[i] - x0, near = std::min(xi, c.a - xi);
-            CHECK(std::abs(ps[i].first - ps[i].second) <= (near < 1e-6 * c.a ? 1e-9 : 1e-12) * scale);
+            // Bound: 1e-12 of the field's scale, down to 1e-11 a from either edge (near a smooth
+            // edge the closed form's 1/sqrt terms cancel; there the backend superposes the flat
+            // punches of the contact's growth instead)
+            CHECK(std::abs(ps[i].first - ps[i].second) <= 1e-12 * scale);
         }
         // potentials: random points below the surface, near it, and far away
         std::vector<cd> ws = {cd(x0 + 0.3 * c.a, -1e-6 * c.a), cd(x0 - 0.2 * c.a, -1e-3), cd(1e4 * c.a, -3e3 * c.a)};

@@ -265,3 +265,24 @@ TEST_CASE("'square square' adds the written flat punch; impossible 'smooth smoot
     CHECK_THROWS_WITH_AS(bad.pressure(1), doctest::Contains("'edges smooth smooth' cannot hold at a = 2"),
                          punchline::AdmissibilityError);
 }
+
+TEST_CASE("a punch that keeps its shape as the contact grows, and ones that do not") {
+    const std::string head = "param A = 0.7\nparam R = 3\nparam b = 1.2\nparam C = 0.2\nparam c = 1\n";
+    auto fixed = [&](const std::string& body) {
+        test::Engine e(head + body, {{"a", numeric(2)}});
+        return e.derivation->punch_fixed_in_frame();
+    };
+    CHECK(fixed("gap = hertz(R)"));
+    CHECK(fixed("gap = rounded(b, R)"));
+    CHECK(fixed("frame x0 = -a/2\nedges smooth smooth\ngap = sympower(2.5, C)"));
+    CHECK(fixed("frame x0 = -a/2\nedges smooth smooth\ngap = sympower(3, C)"));  // pieces from b = 0 and a/2
+    CHECK(fixed("let h = (a + c)/2\nframe x0 = -a/2\nedges smooth smooth\ngap = rounded(h, R) + mirror(rounded(h, R))"));
+    // a rounding attached to the moving right edge, a flat length that grows with a, a rounding
+    // whose start is fixed in the local frame while the frame moves
+    CHECK_FALSE(fixed("gap = power(3, C) + mirror(rounded(b, R))/4"));
+    CHECK_FALSE(fixed("gap = rounded(a/2, R)"));
+    CHECK_FALSE(fixed("frame x0 = -a/2\nedges smooth smooth\ngap = rounded(b, R) + mirror(rounded(b, R))"));
+    // the unknown of a 'solve' profile moves with a and is not symbolic in it
+    CHECK_FALSE(fixed("solve u in (c, a)\nframe x0 = c/2 - u\nedges smooth smooth\n"
+                      "gap = rounded(u, R) + mirror(rounded(c + a - u, R))"));
+}
