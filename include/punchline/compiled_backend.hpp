@@ -32,6 +32,9 @@ public:
     std::complex<double> dpotential_at(double a, std::complex<double> w) const;
     double contact_length() const;
 
+    // Potentials at w off the contact segment (punch frame); within 1e-3 a of a smooth edge by
+    // the growth superposition, like the pressure.
+
     // Mechanics on the compiled fields (THEORY 6, 7), as in ExactMechanics.
     double traction_at(double a, double astar, double f, double x) const;
     // sigma_x, sigma_z, tau_xz, von Mises at x + i z; f = 0 for no tangential load
@@ -41,6 +44,10 @@ public:
 
 private:
     double pressure_by_growth(double a, double xi) const;
+    // The potential (or its derivative) within 1e-3 a of a smooth edge, where the closed form
+    // cancels: phi(a1, w) plus the flat punches of the growth from a1 = a - 0.05 a to a.
+    std::optional<std::complex<double>> potential_by_growth(double a, std::complex<double> w, bool derivative) const;
+    std::vector<double> dforce_breaks_;  // where terms of p'(s) switch on
     std::vector<double> P_;
     // the frame x0(a) = alpha + beta a when it is linear in a and the punch keeps its shape (the
     // growth route needs both)

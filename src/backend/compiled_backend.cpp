@@ -42,6 +42,20 @@ CompiledBackend::CompiledBackend(Derivation& d, const ValueMap& values, std::vec
         const GiNaC::ex beta = GiNaC::diff(x0, d.a()).subs(m).evalf();
         if (GiNaC::is_a<GiNaC::numeric>(beta)) frame_slope_ = GiNaC::ex_to<GiNaC::numeric>(beta).to_double();
     }
+    if (frame_slope_) {  // where a term of p'(s) switches on: roots of gates linear in s
+        GiNaC::exmap m;
+        for (const ParamDecl& p : d.profile().params) {
+            auto it = values.find(p.name);
+            m[p.symbol] = it != values.end() ? it->second : p.value;
+        }
+        for (const GatedTerm& t : d.field(FieldKind::dforce)) {
+            const GiNaC::ex g = t.gate.subs(m);
+            if (!g.is_polynomial(d.s) || g.degree(d.s) != 1) continue;
+            const GiNaC::ex root = (-g.coeff(d.s, 0) / g.coeff(d.s, 1)).evalf();
+            if (GiNaC::is_a<GiNaC::numeric>(root) && GiNaC::ex_to<GiNaC::numeric>(root).is_real())
+                dforce_breaks_.push_back(GiNaC::ex_to<GiNaC::numeric>(root).to_double());
+        }
+    }
     smooth_left_ = d.profile().left == Edge::smooth;
     smooth_right_ = d.profile().right == Edge::smooth;
     fields = with_dependencies(std::move(fields));
@@ -133,6 +147,7 @@ double CompiledBackend::pressure_by_growth(double a, double xi) const {
 }
 
 std::complex<double> CompiledBackend::potential_at(double a, std::complex<double> w) const {
+    if (auto v = potential_by_growth(a, w, false)) return *v;
     double out[2];
     const std::complex<double> wl = w - need(frame_, "frame_x0")(P_.data(), a);
     need(potential_, "potential")(P_.data(), a, wl.real(), wl.imag(), out);
@@ -140,10 +155,77 @@ std::complex<double> CompiledBackend::potential_at(double a, std::complex<double
 }
 
 std::complex<double> CompiledBackend::dpotential_at(double a, std::complex<double> w) const {
+    if (auto v = potential_by_growth(a, w, true)) return *v;
     double out[2];
     const std::complex<double> wl = w - need(frame_, "frame_x0")(P_.data(), a);
     need(dpotential_, "dpotential")(P_.data(), a, wl.real(), wl.imag(), out);
     return {out[0], out[1]};
+}
+
+std::optional<std::complex<double>> CompiledBackend::potential_by_growth(double a, std::complex<double> w,
+                                                                         bool derivative) const {
+    using cd = std::complex<double>;
+    if (!frame_slope_) return std::nullopt;
+    const double beta = *frame_slope_, x0 = need(frame_, "frame_x0")(P_.data(), a);
+    // the nearer edge, if it is smooth, moves with the growth, and w is within 1e-3 a of it
+    const cd eps_l = w - x0, eps_r = w - (x0 + a);  // formed once: small and exact to rounding
+    const bool left = std::abs(eps_l) < std::abs(eps_r);
+    const cd eps = left ? eps_l : eps_r;
+    if (std::abs(eps) >= 1e-3 * a || !(left ? smooth_left_ && beta < 0 : smooth_right_ && beta > -1)) return std::nullopt;
+    // phi(a, w) = phi(a1, w) + int_{a1}^{a} p'(s) phi_flat(s, w) ds (the growth from a1 to a): at
+    // a1 = a - tau0 the edges are 1e-2 a away from w and the closed form is accurate; p'(s) must be
+    // smooth on (a1, a), so a1 stays above where a term of p'(s) switches on
+    double tau0 = 0.05 * a;
+    for (const double b : dforce_breaks_)
+        if (b < a) tau0 = std::min(tau0, a - b);
+    if (tau0 < 2e-2 * a) return std::nullopt;
+    const double a1 = a - tau0;
+    cd base;
+    {
+        double out[2];
+        const cd wl = w - need(frame_, "frame_x0")(P_.data(), a1);
+        need(derivative ? dpotential_ : potential_, derivative ? "dpotential" : "potential")(P_.data(), a1, wl.real(),
+                                                                                        wl.imag(), out);
+        base = {out[0], out[1]};
+    }
+    // At tau = a - s: w - l(s) = eps_l + beta tau, w - r(s) = eps_r + (1 + beta) tau. Sums keep
+    // the imaginary part of w as it is (its sign of zero picks the side of a cut on the real axis).
+    auto shifted = [](cd e, double d) { return cd(e.real() + d, e.imag()); };
+    const double kappa = left ? beta : 1 + beta;
+    auto dforce = need(dforce_, "dforce");
+    const double pi = 3.14159265358979323846;
+    auto integrand = [&](double tau) -> cd {
+        const cd nl = shifted(eps_l, beta * tau), nr = shifted(eps_r, (1 + beta) * tau);
+        const cd rl = std::sqrt(nl), rr = std::sqrt(nr);
+        const cd i(0, 1);
+        const cd f = derivative ? -i / (4 * pi) * (1.0 / (nl * rl * rr) + 1.0 / (rl * nr * rr)) : i / (2 * pi * rl * rr);
+        return dforce(P_.data(), a - tau) * f;
+    };
+    // the factor of the nearer edge is singular at tau_s = -eps / kappa, off the real axis by
+    // |Im eps| / kappa: composite Gauss-Legendre on intervals halving towards the nearest real
+    // point tau_c (each is as long as its distance to tau_c, so tau_s lies at least two
+    // half-lengths away and 16 nodes converge to rounding), down to a quarter of the distance to
+    // tau_s, then one interval to tau_c
+    const cd tau_s = -eps / kappa;
+    const double tau_c = std::clamp(tau_s.real(), 0.0, tau0);
+    const double dist = std::max(std::abs(tau_s - tau_c), 1e-300);
+    const QuadratureRule& g = gauss_legendre01(16);
+    auto gl = [&](double lo, double hi) {
+        cd sum = 0;
+        for (size_t k = 0; k < g.nodes.size(); ++k) sum += g.weights[k] * integrand(lo + (hi - lo) * g.nodes[k]);
+        return sum * (hi - lo);
+    };
+    cd total = 0;
+    for (const double side : {-1.0, 1.0}) {
+        double far = side < 0 ? tau_c : tau0 - tau_c;  // the length from tau_c to this end
+        if (far <= 0) continue;
+        for (int level = 0; level < 200 && far > 0; ++level) {
+            const double near = far > dist / 4 ? far / 2 : 0;  // the last interval reaches tau_c
+            total += side < 0 ? gl(tau_c - far, tau_c - near) : gl(tau_c + near, tau_c + far);
+            far = near;
+        }
+    }
+    return base + total;
 }
 
 }  // namespace punchline

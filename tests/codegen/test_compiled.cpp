@@ -89,8 +89,14 @@ TEST_CASE("compiled kernels equal the exact back end to 1e-12 of each field's sc
         }
         // potentials: random points below the surface, near it, and far away
         std::vector<cd> ws = {cd(x0 + 0.3 * c.a, -1e-6 * c.a), cd(x0 - 0.2 * c.a, -1e-3), cd(1e4 * c.a, -3e3 * c.a)};
+        for (double d = 1e-3; d > 1e-10; d /= 10)  // around both contact edges, inside and outside
+            for (const double edge : {x0, x0 + c.a})
+                for (const cd off : {cd(d, -d), cd(-d, -d), cd(0, -d), cd(d, -1e-3 * d), cd(-d, -1e-3 * d)})
+                    ws.push_back(edge + c.a * off);
         for (int i = 0; i < 40; ++i) ws.push_back(cd(x0 + c.a * (3 * u(rng) - 1), -c.a * 2 * u(rng) - 1e-3));
         for (const FieldKind f : {FieldKind::potential, FieldKind::dpotential}) {
+            const std::string field = punchline::field_name(f);
+            CAPTURE(field);
             std::vector<std::pair<cd, cd>> vs;
             double s = 0;
             for (const cd& w : ws) {
