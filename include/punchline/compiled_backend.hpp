@@ -43,11 +43,15 @@ public:
     const KernelLibrary& library() const { return *lib_; }
 
 private:
-    double pressure_by_growth(double a, double xi) const;
+    // dl, dr: distances to the edges; nullopt where p'(s) is not smooth over the growth needed
+    std::optional<double> pressure_by_growth(double a, double dl, double dr) const;
     // The potential (or its derivative) within 1e-3 a of a smooth edge, where the closed form
     // cancels: phi(a1, w) plus the flat punches of the growth from a1 = a - 0.05 a to a.
     std::optional<std::complex<double>> potential_by_growth(double a, std::complex<double> w, bool derivative) const;
     std::vector<double> dforce_breaks_;  // where terms of p'(s) switch on
+    std::optional<double> growth_start_;  // p'(s) = 0 below it (no load before the contact reaches it)
+    // the contact has grown less than 5% beyond the growth's start: every field by growth
+    bool short_growth(double a) const { return frame_slope_ && growth_start_ && a - *growth_start_ < 0.05 * a; }
     std::vector<double> P_;
     // the frame x0(a) = alpha + beta a when it is linear in a and the punch keeps its shape (the
     // growth route needs both)

@@ -56,6 +56,12 @@ CompiledBackend::CompiledBackend(Derivation& d, const ValueMap& values, std::vec
                 dforce_breaks_.push_back(GiNaC::ex_to<GiNaC::numeric>(root).to_double());
         }
     }
+    // p'(s) = 0 below its first switch-on point: the growth starts there (P = 0), unless a flat
+    // punch of its own carries load from the start (square-square profiles)
+    if (!dforce_breaks_.empty() && !(d.profile().left == Edge::square && d.profile().right == Edge::square)) {
+        const double first = *std::min_element(dforce_breaks_.begin(), dforce_breaks_.end());
+        if (first > 0) growth_start_ = first;
+    }
     smooth_left_ = d.profile().left == Edge::smooth;
     smooth_right_ = d.profile().right == Edge::smooth;
     fields = with_dependencies(std::move(fields));
@@ -93,7 +99,16 @@ double CompiledBackend::contact_length() const {
 }
 
 double CompiledBackend::dforce(double s) const { return need(dforce_, "dforce")(P_.data(), s); }
-double CompiledBackend::force(double a) const { return need(force_, "force")(P_.data(), a); }
+double CompiledBackend::force(double a) const {
+    if (short_growth(a) && dforce_) {  // the closed form cancels as (a - b)/a: P = int p'(s) ds
+        const double b = *growth_start_;
+        std::vector<std::pair<double, double>> kinks;
+        for (const double k : dforce_breaks_)
+            if (k >= b && k < a) kinks.push_back({k, 0});
+        return graded_integral_over<double>([&](double s) { return dforce_(P_.data(), s); }, b, a, kinks);
+    }
+    return need(force_, "force")(P_.data(), a);
+}
 
 std::pair<double, double> CompiledBackend::edge_factors(double a) const {
     return {need(edge_left_, "edge_left")(P_.data(), a), need(edge_right_, "edge_right")(P_.data(), a)};
@@ -111,39 +126,54 @@ double CompiledBackend::pressure_at(double a, double x) const {
         return std::abs(K) <= 1e-12 * (std::abs(k.first) + std::abs(k.second) + 1e-300) ? 0.0
                                                                                        : std::numeric_limits<double>::infinity();
     }
-    if (frame_slope_ && std::min(xi, a - xi) < 1e-3 * a) {
+    if (frame_slope_) {
         const double beta = *frame_slope_;
-        // a smooth edge that moves as the contact grows: the left one if beta < 0, the right one
-        // if beta > -1 (an edge fixed in the punch frame is square or carries the whole history)
-        if ((xi < a - xi && smooth_left_ && beta < 0) || (xi >= a - xi && smooth_right_ && beta > -1))
-            return pressure_by_growth(a, xi);
+        // the distances to the edges from punch-frame positions (a - xi would round twice)
+        const double x0 = need(frame_, "frame_x0")(P_.data(), a), dl = x - x0, dr = (x0 + a) - x;
+        // near a smooth edge that moves as the contact grows (the left one if beta < 0, the right
+        // one if beta > -1), or anywhere while the contact has grown little beyond where p'
+        // starts (the closed forms cancel as (a - b)/a there)
+        const bool near = std::min(dl, dr) < 1e-3 * a &&
+                          ((dl < dr && smooth_left_ && beta < 0) || (dl >= dr && smooth_right_ && beta > -1));
+        if (near || short_growth(a))
+            if (const auto p = pressure_by_growth(a, dl, dr)) return *p;
     }
     return need(pressure_, "pressure")(P_.data(), a, xi);
 }
 
-double CompiledBackend::pressure_by_growth(double a, double xi) const {
+std::optional<double> CompiledBackend::pressure_by_growth(double a, double dl, double dr) const {
     // Contact at width s: [x0(s), x0(s) + s], x0(s) = x0(a) - beta (a - s). With tau = a - s the
-    // flat punch of width s sees the point at distances xi + beta tau (left) and
-    // a - xi - (1 + beta) tau (right); the nearer edge closes at tau_max, where its distance is
-    // c (tau_max - tau) exactly (no difference of nearby numbers). tau = tau_max (1 - v^2) removes
-    // the inverse square root: the integrand is smooth in v.
+    // flat punch of width s sees the point at distances dl + beta tau (left) and
+    // dr - (1 + beta) tau (right). The growth is integrated back to tau_end: where the point
+    // leaves the contact (a distance closes: it is then c (tau_end - tau) exactly, no difference
+    // of nearby numbers) or the width below which p' vanishes, whichever comes first.
+    // tau = tau_end (1 - v^2) removes the inverse square root: the integrand is smooth in v.
     const double beta = *frame_slope_;
-    const bool left = xi < a - xi;
-    const double c = left ? -beta : 1 + beta;          // rate at which the nearer edge closes
-    const double tau_max = (left ? xi : a - xi) / c;
+    double tau_end = HUGE_VAL;
+    int closing = 0;  // -1: the left distance closes at tau_end, 1: the right one, 0: neither
+    if (beta < 0 && dl / -beta < tau_end) tau_end = dl / -beta, closing = -1;
+    if (beta > -1 && dr / (1 + beta) < tau_end) tau_end = dr / (1 + beta), closing = 1;
+    if (growth_start_ && a - *growth_start_ < tau_end) tau_end = a - *growth_start_, closing = 0;
+    if (!(tau_end < HUGE_VAL) || tau_end <= 0) return std::nullopt;
     auto dforce = need(dforce_, "dforce");
-    auto integral = [&](int n) {
-        const QuadratureRule& g = gauss_legendre01(n);
-        double sum = 0;
-        for (size_t i = 0; i < g.nodes.size(); ++i) {
-            const double v = g.nodes[i], tau = tau_max * (1 - v * v);
-            const double other = left ? a - xi - (1 + beta) * tau : xi + beta * tau;  // the far edge
-            // p'(s) / (pi sqrt(near * other)) dtau, near = c tau_max v^2, dtau = 2 tau_max v dv
-            sum += g.weights[i] * dforce(P_.data(), a - tau) * 2 * std::sqrt(tau_max / (c * other));
-        }
-        return sum / 3.14159265358979323846;
+    auto integrand = [&](double v) {
+        const double tau = tau_end * (1 - v * v);
+        const double nl = closing == -1 ? -beta * tau_end * v * v : dl + beta * tau;
+        const double nr = closing == 1 ? (1 + beta) * tau_end * v * v : dr - (1 + beta) * tau;
+        // p'(s) / (pi sqrt(nl nr)) dtau, dtau = 2 tau_end v dv
+        return dforce(P_.data(), a - tau) * 2 * tau_end * v / (3.14159265358979323846 * std::sqrt(nl * nr));
     };
-    return integral(24);
+    // where a term of p'(s) switches on among the widths integrated, p' is not smooth: grade there
+    std::vector<std::pair<double, double>> kinks;
+    for (const double b : dforce_breaks_)
+        if (b > a - tau_end && b < a) kinks.push_back({std::sqrt(1 - (a - b) / tau_end), 0});
+    if (kinks.empty()) {
+        const QuadratureRule& g = gauss_legendre01(24);
+        double sum = 0;
+        for (size_t i = 0; i < g.nodes.size(); ++i) sum += g.weights[i] * integrand(g.nodes[i]);
+        return sum;
+    }
+    return graded_integral_over<double>(integrand, 0, 1, kinks);
 }
 
 std::complex<double> CompiledBackend::potential_at(double a, std::complex<double> w) const {
@@ -167,21 +197,20 @@ std::optional<std::complex<double>> CompiledBackend::potential_by_growth(double 
     using cd = std::complex<double>;
     if (!frame_slope_) return std::nullopt;
     const double beta = *frame_slope_, x0 = need(frame_, "frame_x0")(P_.data(), a);
-    // the nearer edge, if it is smooth, moves with the growth, and w is within 1e-3 a of it
+    // w within 1e-3 a of the nearer edge, if that one is smooth and moves with the growth; or any
+    // w while the growth is short
     const cd eps_l = w - x0, eps_r = w - (x0 + a);  // formed once: small and exact to rounding
     const bool left = std::abs(eps_l) < std::abs(eps_r);
     const cd eps = left ? eps_l : eps_r;
-    if (std::abs(eps) >= 1e-3 * a || !(left ? smooth_left_ && beta < 0 : smooth_right_ && beta > -1)) return std::nullopt;
+    const bool shortg = short_growth(a);
+    if (!shortg && (std::abs(eps) >= 1e-3 * a || !(left ? smooth_left_ && beta < 0 : smooth_right_ && beta > -1)))
+        return std::nullopt;
     // phi(a, w) = phi(a1, w) + int_{a1}^{a} p'(s) phi_flat(s, w) ds (the growth from a1 to a): at
-    // a1 = a - tau0 the edges are 1e-2 a away from w and the closed form is accurate; p'(s) must be
-    // smooth on (a1, a), so a1 stays above where a term of p'(s) switches on
-    double tau0 = 0.05 * a;
-    for (const double b : dforce_breaks_)
-        if (b < a) tau0 = std::min(tau0, a - b);
-    if (tau0 < 2e-2 * a) return std::nullopt;
-    const double a1 = a - tau0;
-    cd base;
-    {
+    // a1 = a - tau0 the edges are 1e-2 a away from w and the closed form is accurate (below the
+    // first width where p'(s) switches on it is 0, which it also is)
+    const double tau0 = shortg ? a - *growth_start_ : 0.05 * a, a1 = a - tau0;
+    cd base = 0;  // at the growth's start there is no load
+    if (!shortg) {
         double out[2];
         const cd wl = w - need(frame_, "frame_x0")(P_.data(), a1);
         need(derivative ? dpotential_ : potential_, derivative ? "dpotential" : "potential")(P_.data(), a1, wl.real(),
@@ -191,7 +220,6 @@ std::optional<std::complex<double>> CompiledBackend::potential_by_growth(double 
     // At tau = a - s: w - l(s) = eps_l + beta tau, w - r(s) = eps_r + (1 + beta) tau. Sums keep
     // the imaginary part of w as it is (its sign of zero picks the side of a cut on the real axis).
     auto shifted = [](cd e, double d) { return cd(e.real() + d, e.imag()); };
-    const double kappa = left ? beta : 1 + beta;
     auto dforce = need(dforce_, "dforce");
     const double pi = 3.14159265358979323846;
     auto integrand = [&](double tau) -> cd {
@@ -201,30 +229,18 @@ std::optional<std::complex<double>> CompiledBackend::potential_by_growth(double 
         const cd f = derivative ? -i / (4 * pi) * (1.0 / (nl * rl * rr) + 1.0 / (rl * nr * rr)) : i / (2 * pi * rl * rr);
         return dforce(P_.data(), a - tau) * f;
     };
-    // the factor of the nearer edge is singular at tau_s = -eps / kappa, off the real axis by
-    // |Im eps| / kappa: composite Gauss-Legendre on intervals halving towards the nearest real
-    // point tau_c (each is as long as its distance to tau_c, so tau_s lies at least two
-    // half-lengths away and 16 nodes converge to rounding), down to a quarter of the distance to
-    // tau_s, then one interval to tau_c
-    const cd tau_s = -eps / kappa;
-    const double tau_c = std::clamp(tau_s.real(), 0.0, tau0);
-    const double dist = std::max(std::abs(tau_s - tau_c), 1e-300);
-    const QuadratureRule& g = gauss_legendre01(16);
-    auto gl = [&](double lo, double hi) {
-        cd sum = 0;
-        for (size_t k = 0; k < g.nodes.size(); ++k) sum += g.weights[k] * integrand(lo + (hi - lo) * g.nodes[k]);
-        return sum * (hi - lo);
-    };
-    cd total = 0;
-    for (const double side : {-1.0, 1.0}) {
-        double far = side < 0 ? tau_c : tau0 - tau_c;  // the length from tau_c to this end
-        if (far <= 0) continue;
-        for (int level = 0; level < 200 && far > 0; ++level) {
-            const double near = far > dist / 4 ? far / 2 : 0;  // the last interval reaches tau_c
-            total += side < 0 ? gl(tau_c - far, tau_c - near) : gl(tau_c + near, tau_c + far);
-            far = near;
-        }
+    // the factor of each moving edge is singular at tau_s = -eps / kappa, off the real axis by
+    // |Im eps| / kappa: graded towards its nearest real point from both sides
+    std::vector<std::pair<double, double>> points;
+    for (const auto& [e, kappa] : {std::pair<cd, double>{eps_l, beta}, std::pair<cd, double>{eps_r, 1 + beta}}) {
+        if (kappa == 0) continue;  // an edge fixed in the punch frame: its factor is constant
+        const cd ts = -e / kappa;
+        const double tc = std::clamp(ts.real(), 0.0, tau0);
+        points.push_back({tc, std::max(std::abs(ts - tc), 1e-300)});
     }
+    for (const double b : dforce_breaks_)  // p'(s) is not smooth where a term switches on
+        if (b >= a1 && b < a) points.push_back({a - b, 0});
+    const cd total = graded_integral_over<cd>(integrand, 0, tau0, points);
     return base + total;
 }
 
@@ -233,6 +249,27 @@ std::optional<std::complex<double>> CompiledBackend::potential_by_growth(double 
 namespace punchline {
 
 double CompiledBackend::traction_at(double a, double astar, double f, double x) const {
+    if (astar > 0 && astar < a && frame_slope_ && a - astar < 0.05 * a) {
+        // a* -> a: p(a) - p(a*) cancels; it is the growth from a* to a, integrated directly
+        const double beta = *frame_slope_, x0 = need(frame_, "frame_x0")(P_.data(), a);
+        const double x0s = need(frame_, "frame_x0")(P_.data(), astar);
+        if (x > x0s && x < x0s + astar) {  // in the stick zone (in the slip zone p(a*) = 0)
+            const double span = a - astar, dl = x - x0, dr = (x0 + a) - x;
+            // flat punch of width s = a - tau: distances dl + beta tau, dr - (1 + beta) tau
+            auto integrand = [&](double tau) {
+                return dforce_(P_.data(), a - tau) /
+                       (3.14159265358979323846 * std::sqrt((dl + beta * tau) * (dr - (1 + beta) * tau)));
+            };
+            // the nearer edge of the stick zone: where a distance vanishes beyond tau = span
+            double dist = HUGE_VAL;
+            if (beta < 0) dist = std::min(dist, dl / -beta - span);
+            if (beta > -1) dist = std::min(dist, dr / (1 + beta) - span);
+            std::vector<std::pair<double, double>> points = {{span, std::max(dist, 0.0)}};
+            for (const double b : dforce_breaks_)  // p'(s) is not smooth where a term switches on
+                if (b > astar && b < a) points.push_back({a - b, 0});
+            return f * graded_integral_over<double>(integrand, 0, span, points);
+        }
+    }
     return f * (pressure_at(a, x) - (astar > 0 ? pressure_at(astar, x) : 0.0));
 }
 

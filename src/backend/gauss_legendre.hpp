@@ -1,6 +1,8 @@
 // Gauss-Legendre nodes and weights on [0, 1] (Newton's iteration on P_n; computed once per n).
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <utility>
 #include <vector>
 
@@ -11,5 +13,55 @@ struct QuadratureRule {
 };
 
 const QuadratureRule& gauss_legendre01(int n);
+
+// int f over [from, to] (either order: the sign follows) for an f that is nearly singular at a
+// point `dist` away from `to`: composite 16-point Gauss-Legendre on intervals halving towards
+// `to` (each as long as its distance to `to`, so the singular point lies at least two
+// half-lengths away and the rule converges to rounding), down to a quarter of `dist`, then one
+// interval to `to`.
+template <class T, class F>
+T graded_integral(const F& f, double from, double to, double dist) {
+    const QuadratureRule& g = gauss_legendre01(16);
+    auto gl = [&](double lo, double hi) {  // oriented: lo -> hi
+        T sum = 0;
+        for (size_t k = 0; k < g.nodes.size(); ++k) sum += g.weights[k] * f(lo + (hi - lo) * g.nodes[k]);
+        return sum * (hi - lo);
+    };
+    T total = 0;
+    double len = to - from;  // signed length from `to` back to the current start
+    for (int level = 0; level < 2000 && len != 0; ++level) {
+        const double next = std::abs(len) > dist / 4 ? len / 2 : 0;
+        total += gl(to - len, to - next);
+        len = next;
+    }
+    return total;
+}
+
+// int f over [lo, hi] for an f nearly singular at points (t, dist) (a branch point `dist` off the
+// real axis at t, or dist 0: an integrable singularity of f or of a derivative at t): split at
+// the points and half way between, each piece graded towards its point.
+template <class T, class F>
+T graded_integral_over(const F& f, double lo, double hi, std::vector<std::pair<double, double>> points) {
+    const double floor = 1e-15 * (hi - lo);
+    for (auto& p : points) p = {std::clamp(p.first, lo, hi), std::max(p.second, floor)};
+    points.push_back({lo, HUGE_VAL});
+    points.push_back({hi, HUGE_VAL});
+    std::sort(points.begin(), points.end());
+    std::vector<std::pair<double, double>> merged;  // one entry per point, its smallest distance
+    for (const auto& p : points) {
+        if (!merged.empty() && merged.back().first == p.first) merged.back().second = std::min(merged.back().second, p.second);
+        else merged.push_back(p);
+    }
+    points = std::move(merged);
+    T total = 0;
+    for (size_t i = 0; i + 1 < points.size(); ++i) {
+        const auto [p, dp] = points[i];
+        const auto [q, dq] = points[i + 1];
+        if (!(q > p)) continue;
+        const double m = (p + q) / 2;
+        total += graded_integral<T>(f, m, q, dq) - graded_integral<T>(f, m, p, dp);
+    }
+    return total;
+}
 
 }  // namespace punchline

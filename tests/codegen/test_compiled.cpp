@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "punchline/compiled_backend.hpp"
+#include "punchline/mechanics.hpp"
 #include "support/engine.hpp"
 
 using namespace GiNaC;
@@ -56,6 +57,10 @@ TEST_CASE("compiled kernels equal the exact back end to 1e-12 of each field's sc
         {head + "frame x0 = -a/2\nedges smooth smooth\ngap = sympower(2.5, C)", 2.0},
         {head + "frame x0 = -a/2\nedges smooth smooth\ngap = sympower(3, C)", 2.0},
         {shipped("flat_rounded.prof"), 12.4},
+        // the extremes of where a rounding starts: b -> 0, b -> a (contact just reaching it)
+        {head + "gap = rounded(1e-8, R)", 2.0},
+        {head + "gap = rounded(b, R)", 1.2 * (1 + 1e-3)},
+        {shipped("flat_rounded.prof"), 10 * (1 + 1e-3)},
     };
     std::mt19937 rng(12345);
     std::uniform_real_distribution<double> u(0, 1);
@@ -72,7 +77,7 @@ TEST_CASE("compiled kernels equal the exact back end to 1e-12 of each field's sc
             xs.push_back(x0 + d * c.a);
             xs.push_back(x0 + c.a * (1 - d));
         }
-        for (int i = 0; i < 60; ++i) xs.push_back(x0 + c.a * u(rng));
+        for (int i = 0; i < 400; ++i) xs.push_back(x0 + c.a * u(rng));
         std::vector<std::pair<double, double>> ps;
         double scale = 0;
         for (const double x : xs) {
@@ -93,7 +98,9 @@ TEST_CASE("compiled kernels equal the exact back end to 1e-12 of each field's sc
             for (const double edge : {x0, x0 + c.a})
                 for (const cd off : {cd(d, -d), cd(-d, -d), cd(0, -d), cd(d, -1e-3 * d), cd(-d, -1e-3 * d)})
                     ws.push_back(edge + c.a * off);
-        for (int i = 0; i < 40; ++i) ws.push_back(cd(x0 + c.a * (3 * u(rng) - 1), -c.a * 2 * u(rng) - 1e-3));
+        for (int i = 0; i < 150; ++i) ws.push_back(cd(x0 + c.a * (3 * u(rng) - 1), -c.a * 2 * u(rng) - 1e-3));
+        for (int i = 0; i < 50; ++i)  // close below the surface, log-uniform depth
+            ws.push_back(cd(x0 + c.a * (1.4 * u(rng) - 0.2), -c.a * std::pow(10.0, -9 * u(rng))));
         for (const FieldKind f : {FieldKind::potential, FieldKind::dpotential}) {
             const std::string field = punchline::field_name(f);
             CAPTURE(field);
@@ -192,4 +199,81 @@ TEST_CASE("shipped profiles use the kernels built into the library; a changed pr
     punchline::Derivation d(p, {});
     CHECK_THROWS_WITH(CompiledBackend(d, {{"a", numeric(12)}}, all), doctest::Contains("compiling"));
     unsetenv("PUNCHLINE_CXX");
+}
+
+TEST_CASE("compiled traction as the stick zone closes, a* -> a: 1e-12 of the traction's scale") {
+    Cache cache;
+    const std::string head = "param A = 0.7\nparam R = 3\nparam b = 1.2\nparam C = 0.2\n";
+    const std::vector<std::pair<std::string, double>> cases = {
+        {head + "gap = hertz(R)", 2.0},
+        {head + "frame x0 = -a/2\nedges smooth smooth\ngap = sympower(2.5, C)", 2.0},
+        {shipped("flat_rounded.prof"), 12.4}};
+    for (const auto& [profile, a] : cases) {
+        CAPTURE(profile);
+        test::Engine e(profile, {{"a", test::Engine::q(a)}}, 20);
+        punchline::ExactMechanics m(*e.exact);
+        const CompiledBackend k(*e.derivation, e.values, {FieldKind::pressure});
+        const double x0 = e.exact->frame_x0(test::Engine::q(a)).to_double();
+        for (double gap = 1e-2; gap > 1e-11; gap /= 10) {
+            const double astar = a * (1 - gap), f = 0.4;
+            const double x0s = e.exact->frame_x0(test::Engine::q(astar)).to_double();
+            CAPTURE(gap);
+            // inside the stick zone, next to its edges, in the slip zone
+            std::vector<double> xs = {x0s + 0.5 * astar, x0s + 1e-3 * astar, x0s + astar * (1 - 1e-3),
+                                      x0s + astar * (1 - 0.3 * gap), x0 + a * (1 - 0.5 * gap), x0s + 0.3 * gap * astar};
+            std::vector<std::pair<double, double>> qs;
+            double scale = 0;
+            for (const double x : xs) {
+                const double want = m.traction(test::Engine::q(a), {test::Engine::q(astar), test::Engine::q(f)},
+                                               test::Engine::q(x)).to_double();
+                qs.emplace_back(k.traction_at(a, astar, f, x), want);
+                scale = std::max(scale, std::abs(want));
+            }
+            for (size_t i = 0; i < qs.size(); ++i) {
+                CAPTURE(xs[i]);
+                CHECK(std::abs(qs[i].first - qs[i].second) <= 1e-12 * scale);
+            }
+        }
+    }
+}
+
+TEST_CASE("compiled stresses at the extremes: near the edges, deep, nu -> 1/2, plane stress, a* -> a") {
+    Cache cache;
+    const double a = 12.4;
+    test::Engine e(shipped("flat_rounded.prof"), {{"a", test::Engine::q(a)}}, 20);
+    punchline::ExactMechanics m(*e.exact);
+    const CompiledBackend k(*e.derivation, e.values, {FieldKind::potential, FieldKind::dpotential});
+    const std::vector<cd> points = {{0, -1}, {6.2 - 1e-6, -1e-6}, {-6.2 + 1e-9, -1e-9}, {6.2 + 1e-4, -1e-5},
+                                    {3, -0.01}, {0, -500}, {40, -3}};
+    struct Load {
+        double nu;
+        bool strain;
+        double astar;
+    };
+    for (const auto& [nu, strain, astar] : {Load{0.5, true, 0}, Load{0.5, true, 10.8}, Load{0.5, true, a * (1 - 1e-9)},
+                                            Load{0.4999, true, 10.8}, Load{0.3, false, 10.8}}) {
+        std::vector<std::pair<std::array<double, 4>, std::array<double, 4>>> vs;
+        double scale = 0;
+        for (const cd& w : points) {
+            const auto t = astar > 0 ? std::optional<punchline::Tangential>({test::Engine::q(astar), numeric(1, 2)})
+                                     : std::optional<punchline::Tangential>();
+            const punchline::StressState st =
+                m.stress(test::Engine::q(a), t, test::Engine::q(w.real()), test::Engine::q(w.imag()),
+                         test::Engine::q(nu), strain ? punchline::Plane::strain : punchline::Plane::stress);
+            const std::array<double, 4> want = {st.sigma_x.to_double(), st.sigma_z.to_double(),
+                                                st.tau_xz.to_double(), st.von_mises.to_double()};
+            vs.emplace_back(k.stress_at(a, astar, astar > 0 ? 0.5 : 0, w.real(), w.imag(), nu, strain), want);
+            for (const double v : want) scale = std::max(scale, std::abs(v));
+        }
+        for (size_t i = 0; i < vs.size(); ++i) {
+            CAPTURE(points[i]);
+            CAPTURE(nu);
+            CAPTURE(astar);
+            const bool far = std::abs(points[i]) > 100;  // relative to the local value there
+            for (int c = 0; c < 4; ++c) {
+                const double ref = far ? std::abs(vs[i].second[c]) + std::abs(vs[i].second[3]) : scale;
+                CHECK(std::abs(vs[i].first[c] - vs[i].second[c]) <= 1e-12 * ref);
+            }
+        }
+    }
 }
