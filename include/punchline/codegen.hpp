@@ -12,7 +12,7 @@
 
 namespace punchline {
 
-constexpr const char* generator_version = "punchline-kernels-2";
+constexpr const char* generator_version = "punchline-kernels-3";
 
 // The fields every kernel library can hold (built-in libraries hold all of them).
 extern const std::vector<FieldKind> kernel_fields;
@@ -20,6 +20,7 @@ extern const std::vector<FieldKind> kernel_fields;
 // C++ source defining, with C linkage, for each field asked for:
 //   double pl_force(const double* P, double a)          double pl_dforce(const double* P, double s)
 //   double pl_pressure(const double* P, double a, double x)   (local coordinate, 0 < x < a)
+//   double pl_gap(const double* P, double a, double x)        (the profile, up to a constant)
 //   void pl_potential(const double* P, double a, double wr, double wi, double* out)   (local w)
 //   void pl_dpotential(...), double pl_edge_left/right(const double* P, double a),
 //   double pl_frame_x0(const double* P, double a)

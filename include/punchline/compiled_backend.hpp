@@ -37,12 +37,19 @@ public:
 
     // Mechanics on the compiled fields (THEORY 6, 7), as in ExactMechanics.
     double traction_at(double a, double astar, double f, double x) const;
+    // Surface displacements along a line (THEORY 6, as ExactMechanics::uz_line / ux_line):
+    // f [(u(a,x) - u(a,xref)) - (u(a*,x) - u(a*,xref))] with u the normal displacement of the
+    // normal problem; uz is f = 1, a* = 0. Inside the contact u follows the profile (the gap
+    // relation), outside it is int -2A Im phi(t) dt marched out from each edge.
+    std::vector<double> relative_line(double a, double astar, double f, const std::vector<double>& xs, double xref) const;
     // sigma_x, sigma_z, tau_xz, von Mises at x + i z; f = 0 for no tangential load
     std::array<double, 4> stress_at(double a, double astar, double f, double x, double z, double nu, bool plane_strain) const;
 
     const KernelLibrary& library() const { return *lib_; }
 
 private:
+    std::vector<double> displacement_line(double a, const std::vector<double>& xs) const;
+    double compliance_ = 0;  // A
     // dl, dr: distances to the edges; nullopt where p'(s) is not smooth over the growth needed
     std::optional<double> pressure_by_growth(double a, double dl, double dr) const;
     // The potential (or its derivative) within 1e-3 a of a smooth edge, where the closed form
@@ -64,7 +71,7 @@ private:
     using Point = double (*)(const double*, double, double);
     using Complex = void (*)(const double*, double, double, double, double*);
     Scalar frame_ = nullptr, force_ = nullptr, dforce_ = nullptr, edge_left_ = nullptr, edge_right_ = nullptr;
-    Point pressure_ = nullptr;
+    Point pressure_ = nullptr, gap_ = nullptr;
     Complex potential_ = nullptr, dpotential_ = nullptr;
 };
 

@@ -44,8 +44,8 @@ struct Scene {
     std::vector<LoadStep> steps;
     std::vector<OutputRequest> outputs;
     int digits = 17;
-    // "exact", or "compiled": pressure, traction and stress outputs from generated kernels in
-    // double precision, grids spread over all cores (displacements stay exact). Empty (not
+    // "exact", or "compiled": every output from generated kernels in double precision, grids
+    // spread over all cores (the load history is solved on the exact backend). Empty (not
     // given): compiled where it exists (no 'solve' unknown, digits <= 17), else exact.
     std::string backend;
 };

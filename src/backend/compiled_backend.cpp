@@ -18,6 +18,9 @@ std::vector<FieldKind> with_dependencies(std::vector<FieldKind> f) {
         f.push_back(FieldKind::edge_right);
         f.push_back(FieldKind::dforce);
     }
+    // the potentials near a smooth edge and while the growth is short need p'(s)
+    for (const FieldKind k : {FieldKind::potential, FieldKind::dpotential})
+        if (std::find(f.begin(), f.end(), k) != f.end()) f.push_back(FieldKind::dforce);
     std::sort(f.begin(), f.end());
     f.erase(std::unique(f.begin(), f.end()), f.end());
     return f;
@@ -32,6 +35,15 @@ CompiledBackend::CompiledBackend(Derivation& d, const ValueMap& values, std::vec
         P_.push_back((it != values.end() ? it->second : p.value).to_double());
     }
     if (auto it = values.find("a"); it != values.end()) a_ = it->second.to_double();
+    {
+        GiNaC::exmap m;
+        for (const ParamDecl& p : d.profile().params) {
+            auto it = values.find(p.name);
+            m[p.symbol] = it != values.end() ? it->second : p.value;
+        }
+        const GiNaC::ex A = d.A().subs(m).evalf();
+        if (GiNaC::is_a<GiNaC::numeric>(A)) compliance_ = GiNaC::ex_to<GiNaC::numeric>(A).to_double();
+    }
     const GiNaC::ex x0 = d.profile().frame_x0;
     if (GiNaC::diff(x0, d.a(), 2).is_zero() && d.punch_fixed_in_frame()) {
         GiNaC::exmap m;
@@ -81,6 +93,7 @@ CompiledBackend::CompiledBackend(Derivation& d, const ValueMap& values, std::vec
     edge_left_ = reinterpret_cast<Scalar>(sym("pl_edge_left"));
     edge_right_ = reinterpret_cast<Scalar>(sym("pl_edge_right"));
     pressure_ = reinterpret_cast<Point>(sym("pl_pressure"));
+    gap_ = reinterpret_cast<Point>(sym("pl_gap"));
     potential_ = reinterpret_cast<Complex>(sym("pl_potential"));
     dpotential_ = reinterpret_cast<Complex>(sym("pl_dpotential"));
 }
@@ -222,10 +235,10 @@ std::optional<std::complex<double>> CompiledBackend::potential_by_growth(double 
     auto shifted = [](cd e, double d) { return cd(e.real() + d, e.imag()); };
     auto dforce = need(dforce_, "dforce");
     const double pi = 3.14159265358979323846;
+    const cd i(0, 1);
     auto integrand = [&](double tau) -> cd {
         const cd nl = shifted(eps_l, beta * tau), nr = shifted(eps_r, (1 + beta) * tau);
         const cd rl = std::sqrt(nl), rr = std::sqrt(nr);
-        const cd i(0, 1);
         const cd f = derivative ? -i / (4 * pi) * (1.0 / (nl * rl * rr) + 1.0 / (rl * nr * rr)) : i / (2 * pi * rl * rr);
         return dforce(P_.data(), a - tau) * f;
     };
@@ -240,8 +253,7 @@ std::optional<std::complex<double>> CompiledBackend::potential_by_growth(double 
     }
     for (const double b : dforce_breaks_)  // p'(s) is not smooth where a term switches on
         if (b >= a1 && b < a) points.push_back({a - b, 0});
-    const cd total = graded_integral_over<cd>(integrand, 0, tau0, points);
-    return base + total;
+    return base + graded_integral_over<cd>(integrand, 0, tau0, points);
 }
 
 }  // namespace punchline
@@ -271,6 +283,50 @@ double CompiledBackend::traction_at(double a, double astar, double f, double x) 
         }
     }
     return f * (pressure_at(a, x) - (astar > 0 ? pressure_at(astar, x) : 0.0));
+}
+
+std::vector<double> CompiledBackend::displacement_line(double a, const std::vector<double>& xs) const {
+    // as ExactMechanics::displacement_line_once: u relative to the left contact edge
+    const double xl = need(frame_, "frame_x0")(P_.data(), a), xr = xl + a;
+    auto gap = [&](double x) { return need(gap_, "gap")(P_.data(), a, x - xl); };
+    const double zl = gap(xl);
+    auto slope = [&](double t) { return -2 * compliance_ * potential_at(a, {t, 0.0}).imag(); };
+    std::vector<size_t> order(xs.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](size_t i, size_t j) { return xs[i] < xs[j]; });
+    std::vector<double> out(xs.size());
+    // outside: march outwards from each edge; the slope has a square-root (smooth edge) or
+    // inverse square-root (square edge) singularity at the edge, graded towards
+    double at = xr, value = -(gap(xr) - zl);
+    for (const size_t k : order) {
+        if (xs[k] <= xr) continue;
+        value += graded_integral_over<double>(slope, at, xs[k], {{xr, 0}});
+        at = xs[k];
+        out[k] = value;
+    }
+    at = xl;
+    value = 0;
+    for (auto it = order.rbegin(); it != order.rend(); ++it) {
+        const size_t k = *it;
+        if (xs[k] >= xl) continue;
+        value -= graded_integral_over<double>(slope, xs[k], at, {{xl, 0}});
+        at = xs[k];
+        out[k] = value;
+    }
+    for (size_t k = 0; k < xs.size(); ++k)
+        if (xs[k] >= xl && xs[k] <= xr) out[k] = -(gap(xs[k]) - zl);  // the gap relation (J7)
+    return out;
+}
+
+std::vector<double> CompiledBackend::relative_line(double a, double astar, double f, const std::vector<double>& xs,
+                                                   double xref) const {
+    std::vector<double> pts = xs;
+    pts.push_back(xref);
+    const std::vector<double> u = displacement_line(a, pts);
+    const std::vector<double> us = astar > 0 ? displacement_line(astar, pts) : std::vector<double>(pts.size(), 0.0);
+    std::vector<double> r(xs.size());
+    for (size_t k = 0; k < xs.size(); ++k) r[k] = f * ((u[k] - u.back()) - (us[k] - us.back()));
+    return r;
 }
 
 std::array<double, 4> CompiledBackend::stress_at(double a, double astar, double f, double x, double z, double nu,

@@ -6,11 +6,9 @@
 
 namespace punchline {
 
-const QuadratureRule& gauss_legendre01(int n) {
-    static std::map<int, QuadratureRule> rules;
-    static std::mutex m;
-    std::lock_guard<std::mutex> lock(m);
-    if (auto it = rules.find(n); it != rules.end()) return it->second;
+namespace {
+
+QuadratureRule compute(int n) {
     QuadratureRule r;
     const double pi = 3.14159265358979323846;
     for (int i = 0; i < n; ++i) {
@@ -30,7 +28,21 @@ const QuadratureRule& gauss_legendre01(int n) {
         r.nodes.push_back((1 - x) / 2);
         r.weights.push_back(1 / ((1 - x * x) * dp * dp));  // 2/((1-x^2) P'^2), halved for [0, 1]
     }
-    return rules.emplace(n, std::move(r)).first->second;
+    return r;
+}
+
+}  // namespace
+
+const QuadratureRule& gauss_legendre01(int n) {
+    // the rules the backends use, built once without a lock on the hot path (threads share them)
+    static const QuadratureRule r16 = compute(16), r24 = compute(24);
+    if (n == 16) return r16;
+    if (n == 24) return r24;
+    static std::map<int, QuadratureRule> rules;
+    static std::mutex m;
+    std::lock_guard<std::mutex> lock(m);
+    if (auto it = rules.find(n); it == rules.end()) rules.emplace(n, compute(n));
+    return rules.at(n);
 }
 
 }  // namespace punchline

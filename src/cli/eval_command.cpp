@@ -93,7 +93,8 @@ int run(const Options& o) {
         {"dforce", {FieldKind::dforce}},     {"force", {FieldKind::force}},
         {"edge", {FieldKind::edge_left, FieldKind::edge_right}}, {"pressure", {FieldKind::pressure}},
         {"potential", {FieldKind::potential}}, {"dpotential", {FieldKind::dpotential}},
-        {"traction", {FieldKind::pressure}}, {"stress", {FieldKind::potential, FieldKind::dpotential}}};
+        {"traction", {FieldKind::pressure}}, {"stress", {FieldKind::potential, FieldKind::dpotential}},
+        {"uz", {FieldKind::potential, FieldKind::gap}}, {"ux", {FieldKind::potential, FieldKind::gap}}};
     if (o.backend == "compiled" && !compiled_fields.count(o.field))
         throw UsageError("--field " + o.field + " is not in the compiled backend yet; use --backend exact");
     if (o.backend == "compiled" && o.digits > 17)
@@ -144,6 +145,19 @@ int run(const Options& o) {
         return format_number(numeric(v), 17);
     };
 
+    // displacements are lines (marched out from the edges): all points in one go
+    std::vector<double> line;
+    if (cb && (f == "uz" || f == "ux")) {
+        std::vector<double> xs;
+        for (const Item& it : items) xs.push_back(it.values[0].to_double());
+        const double xref = need("xref").to_double();
+        if (f == "uz") {
+            line = cb->relative_line(cb->contact_length(), 0, 1, xs, xref);
+        } else {
+            const Tangential t = tangential();
+            line = cb->relative_line(cb->contact_length(), t.astar.to_double(), t.f.to_double(), xs, xref);
+        }
+    }
     std::ostringstream out;
     out << spec->inputs << "," << spec->outputs << "\n";
     for (const Item& it : items) {
@@ -159,6 +173,7 @@ int run(const Options& o) {
                 out << "," << dbl(k.first) << "," << dbl(k.second);
             }
             else if (f == "pressure") out << "," << dbl(cb->pressure_at(cb->contact_length(), x));
+            else if (f == "uz" || f == "ux") out << "," << dbl(line[static_cast<size_t>(&it - items.data())]);
             else if (f == "traction") {
                 const Tangential t = tangential();
                 out << "," << dbl(cb->traction_at(cb->contact_length(), t.astar.to_double(), t.f.to_double(), x));

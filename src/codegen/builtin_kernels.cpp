@@ -43,7 +43,7 @@ std::string c_literal(const std::string& s) {
 
 const std::vector<FieldKind> kernel_fields = {FieldKind::force,      FieldKind::dforce,    FieldKind::pressure,
                                               FieldKind::edge_left,  FieldKind::edge_right, FieldKind::potential,
-                                              FieldKind::dpotential};
+                                              FieldKind::dpotential, FieldKind::gap};
 
 std::string kernel_profile_key(const Derivation& d) {
     // the text alone is not enough: a scene's material turns a 'let A' into a parameter, which

@@ -103,6 +103,7 @@ std::string kernel_functions(Derivation& d, const std::vector<FieldKind>& fields
             case FieldKind::edge_right: function("double", name, {a}, d.field(k), real_result); break;
             case FieldKind::dforce: function("double", name, {{"double", "s", "S_"}}, d.field(k), real_result); break;
             case FieldKind::pressure:
+            case FieldKind::gap:
                 function("double", name, {a, {"double", "x", "X_"}}, d.field(k), real_result);
                 break;
             case FieldKind::potential:

@@ -88,6 +88,7 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir) {
             for (const OutputRequest& o : scene.outputs) {
                 if (o.field == "pressure" || o.field == "traction") fields.push_back(FieldKind::pressure);
                 if (o.field == "stress") fields.insert(fields.end(), {FieldKind::potential, FieldKind::dpotential});
+                if (o.field == "uz" || o.field == "ux") fields.insert(fields.end(), {FieldKind::potential, FieldKind::gap});
             }
             cb = std::make_unique<CompiledBackend>(d, scene.parameters, fields);
         }
@@ -138,7 +139,7 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir) {
                 if (s.astar) t = Tangential{*s.astar, scene.friction};
                 const std::string name = o.field + "_" + step_name(n) + ".csv";
                 std::ostringstream csv;
-                const bool fast = compiled && o.field != "uz" && o.field != "ux";
+                const bool fast = compiled;
                 if (fast && o.field == "stress") {
                     csv << "x,z,sigma_x,sigma_z,tau_xz,von_mises\n";
                     const Eigen::Index nx = static_cast<Eigen::Index>(o.points.x.size()), nz = static_cast<Eigen::Index>(o.points.z.size());
@@ -146,9 +147,15 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir) {
                     const CompiledBackend& k = kernels();
                     const double a = s.a.to_double(), as = s.astar ? s.astar->to_double() : 0.0,
                                  f = s.astar ? scene.friction.to_double() : 0.0, nu = scene.material.body.nu.to_double();
+                    // plain doubles for the threads: GiNaC/CLN numbers are reference counted without
+                    // atomics, so even reading them from several threads corrupts them
+                    std::vector<double> gx, gz;
+                    for (const numeric& x : o.points.x) gx.push_back(x.to_double());
+                    for (const numeric& z : o.points.z) gz.push_back(z.to_double());
+                    const bool strain = scene.material.plane == Plane::strain;
                     parallel_for(nx * nz, [&](Eigen::Index i) {
-                        const auto st = k.stress_at(a, as, f, o.points.x[i % nx].to_double(), o.points.z[i / nx].to_double(), nu,
-                                                    scene.material.plane == Plane::strain);
+                        const auto st = k.stress_at(a, as, f, gx[static_cast<size_t>(i % nx)], gz[static_cast<size_t>(i / nx)], nu,
+                                                    strain);
                         for (int c = 0; c < 4; ++c) v(i, c) = st[c];
                     }, 0, name);
                     for (Eigen::Index i = 0; i < nx * nz; ++i) {
@@ -156,6 +163,17 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir) {
                         for (int c = 0; c < 4; ++c) csv << "," << decimal(numeric(v(i, c)), digits);
                         csv << "\n";
                     }
+                } else if (fast && (o.field == "uz" || o.field == "ux")) {
+                    csv << "x," << o.field << "\n";
+                    const CompiledBackend& k = kernels();
+                    std::vector<double> xs;
+                    for (const numeric& x : o.points.x) xs.push_back(x.to_double());
+                    const std::vector<double> v =
+                        o.field == "uz" ? k.relative_line(s.a.to_double(), 0, 1, xs, o.xref->to_double())
+                                        : k.relative_line(s.a.to_double(), s.astar->to_double(), scene.friction.to_double(),
+                                                          xs, o.xref->to_double());
+                    for (size_t i = 0; i < xs.size(); ++i)
+                        csv << decimal(o.points.x[i], digits) << "," << decimal(numeric(v[i]), digits) << "\n";
                 } else if (fast) {
                     csv << "x," << o.field << "\n";
                     const CompiledBackend& k = kernels();

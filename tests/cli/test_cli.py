@@ -180,7 +180,7 @@ check("default backend: compiled for the pressure", rc == 0 and all(sig_digits(r
       abs(float(rows[0][1]) / 2.7916268227473540456 - 1) < 1e-12, out + err)
 rc, out, err = run("eval", prof("flat_rounded.prof"), "--set", "a=12.4", "--field", "pressure", "--at", "3", "--digits", "25")
 check("default backend: exact beyond 17 digits", rc == 0 and sig_digits(csv(out)[1][0][1]) == 25, out + err)
-rc, out, err = run("eval", prof("hertz_edge.prof"), "--set", "a=2", "--field", "uz", "--at", "1", "--set", "xref=5")
+rc, out, err = run("eval", prof("hertz_edge.prof"), "--set", "a=2", "--field", "tforce", "--at", "1", "--set", "f=0.5")
 check("default backend: exact for a field the kernels lack", rc == 0 and sig_digits(csv(out)[1][0][1]) == 20, out + err)
 with tempfile.TemporaryDirectory() as tmp:
     solve = os.path.join(tmp, "solve.prof")
@@ -227,9 +227,19 @@ rc, out, err = run("eval", fr, "--set", "a=12.4", "--set", "f=0.5", "--field", "
 head, rows = csv(out)
 check("tforce", rc == 0 and head == ["astar", "tforce"] and abs(float(rows[1][1]) / (0.5 * 49.9061136779996) - 1) < 1e-13,
       out + err)
-rc, out, err = run("eval", fr, "--set", "a=12.4", "--set", "xref=50", "--field", "uz", "--at=-10,0,10,50")
+rc, out, err = run("eval", fr, "--set", "a=12.4", "--set", "xref=50", "--field", "uz", "--at=-10,0,10,50", "--backend", "exact")
 head, rows = csv(out)
 check("uz", rc == 0 and head == ["x", "uz"] and rows[0][1] == rows[2][1] and float(rows[3][1]) == 0.0, out + err)
+for field, extra in [("uz", []), ("ux", ["--set", "astar=10.8", "--set", "f=0.5"])]:
+    args = ["eval", fr, "--set", "a=12.4", "--set", "xref=50", *extra, "--field", field, "--at=-30,-10,-6.3,0,6.1,10,50"]
+    rc1, out1, err1 = run(*args, "--backend", "exact")
+    rc2, out2, err2 = run(*args)  # the default: compiled
+    ok = rc1 == 0 and rc2 == 0
+    if ok:
+        v1, v2 = [float(r[1]) for r in csv(out1)[1]], [float(r[1]) for r in csv(out2)[1]]
+        ok = max(abs(x - y) for x, y in zip(v1, v2)) <= 1e-12 * max(abs(x) for x in v1) and \
+            all(sig_digits(r[1]) == 17 for r in csv(out2)[1] if float(r[1]) != 0)
+    check(f"compiled {field} equals exact", ok, out1 + err1 + out2 + err2)
 rc, out, err = run("eval", fr, "--set", "a=12.4", "--set", "astar=10.8", "--set", "f=0.5", "--field", "stress",
                    "--at=0:-3,5:-1", "--plane", "strain")
 head, rows = csv(out)

@@ -57,10 +57,11 @@ TEST_CASE("compiled kernels equal the exact back end to 1e-12 of each field's sc
         {head + "frame x0 = -a/2\nedges smooth smooth\ngap = sympower(2.5, C)", 2.0},
         {head + "frame x0 = -a/2\nedges smooth smooth\ngap = sympower(3, C)", 2.0},
         {shipped("flat_rounded.prof"), 12.4},
-        // the extremes of where a rounding starts: b -> 0, b -> a (contact just reaching it)
+        // the extremes of where a rounding starts: b -> 0, b -> a (the contact just past it; the
+        // fields come from the growth there, whose p'(s) kernel itself loses ~1e-16 a / (a - b))
         {head + "gap = rounded(1e-8, R)", 2.0},
         {head + "gap = rounded(b, R)", 1.2 * (1 + 1e-3)},
-        {shipped("flat_rounded.prof"), 10 * (1 + 1e-3)},
+        {shipped("flat_rounded.prof"), 10 * (1 + 1e-2)},
     };
     std::mt19937 rng(12345);
     std::uniform_real_distribution<double> u(0, 1);
@@ -274,6 +275,51 @@ TEST_CASE("compiled stresses at the extremes: near the edges, deep, nu -> 1/2, p
                 const double ref = far ? std::abs(vs[i].second[c]) + std::abs(vs[i].second[3]) : scale;
                 CHECK(std::abs(vs[i].first[c] - vs[i].second[c]) <= 1e-12 * ref);
             }
+        }
+    }
+}
+
+TEST_CASE("compiled surface displacements equal the exact ones: uz and ux along lines") {
+    Cache cache;
+    const std::string head = "param A = 0.7\nparam R = 3\nparam b = 1.2\nparam C = 0.2\n";
+    struct Case {
+        std::string profile;
+        double a, astar;
+    };
+    const std::vector<Case> cases = {{head + "gap = hertz(R)", 2.0, 1.2},
+                                     {head + "gap = rounded(b, R)", 2.0, 1.5},
+                                     {head + "frame x0 = -a/2\nedges smooth smooth\ngap = sympower(2.5, C)", 2.0, 1.0},
+                                     {shipped("flat_rounded.prof"), 12.4, 10.8},
+                                     {shipped("flat_rounded.prof"), 12.4, 12.4 * (1 - 1e-6)}};
+    for (const Case& c : cases) {
+        CAPTURE(c.profile);
+        CAPTURE(c.astar);
+        test::Engine e(c.profile, {{"a", test::Engine::q(c.a)}}, 20);
+        punchline::ExactMechanics m(*e.exact);
+        const CompiledBackend k(*e.derivation, e.values, {FieldKind::potential, FieldKind::gap});
+        const double x0 = e.exact->frame_x0(test::Engine::q(c.a)).to_double();
+        // outside on both sides (near the edges and far), inside, and the datum outside
+        std::vector<double> xs = {x0 - 5 * c.a, x0 - 0.3 * c.a, x0 - 1e-6 * c.a, x0 + 0.2 * c.a, x0 + 0.7 * c.a,
+                                  x0 + c.a * (1 + 1e-6),  x0 + 1.4 * c.a, x0 + 4 * c.a};
+        const double xref = x0 + 3 * c.a;
+        std::vector<numeric> qx;
+        for (const double x : xs) qx.push_back(test::Engine::q(x));
+        const std::vector<numeric> uz = m.uz_line(test::Engine::q(c.a), qx, test::Engine::q(xref));
+        const std::vector<numeric> ux =
+            m.ux_line(test::Engine::q(c.a), {test::Engine::q(c.astar), numeric(1, 2)}, qx, test::Engine::q(xref));
+        const std::vector<double> kz = k.relative_line(c.a, 0, 1, xs, xref);
+        const std::vector<double> kx = k.relative_line(c.a, c.astar, 0.5, xs, xref);
+        double sz = 0, sx = 0;
+        for (size_t i = 0; i < xs.size(); ++i) {
+            sz = std::max(sz, std::abs(uz[i].to_double()));
+            sx = std::max(sx, std::abs(ux[i].to_double()));
+        }
+        for (size_t i = 0; i < xs.size(); ++i) {
+            CAPTURE(xs[i]);
+            CHECK(std::abs(kz[i] - uz[i].to_double()) <= 1e-12 * sz);
+            // ux = f (u(a) - u(a*)): as a* -> a a difference of nearly equal displacements, held to
+            // 1e-12 of the normal displacement's scale (as the exact backend's convergence test)
+            CHECK(std::abs(kx[i] - ux[i].to_double()) <= 1e-12 * std::max(sx, 0.5 * sz));
         }
     }
 }
