@@ -6,7 +6,6 @@
 
 #include "gauss_legendre.hpp"
 #include "punchline/errors.hpp"
-#include "punchline/number_format.hpp"
 
 namespace punchline {
 
@@ -30,49 +29,39 @@ std::vector<FieldKind> with_dependencies(std::vector<FieldKind> f) {
 CompiledBackend::CompiledBackend(Derivation& d, const ValueMap& values, std::vector<FieldKind> fields) {
     if (d.profile().unknown)
         throw UsageError("--backend compiled does not handle profiles with a 'solve' unknown yet; use --backend exact");
+    GiNaC::exmap at_values;  // the parameters' values (defaults and overrides)
     for (const ParamDecl& p : d.profile().params) {
         auto it = values.find(p.name);
-        P_.push_back((it != values.end() ? it->second : p.value).to_double());
+        const GiNaC::numeric v = it != values.end() ? it->second : p.value;
+        at_values[p.symbol] = v;
+        P_.push_back(v.to_double());
     }
+    auto real_value = [&](const GiNaC::ex& e) -> std::optional<double> {
+        const GiNaC::ex v = e.subs(at_values).evalf();
+        if (!GiNaC::is_a<GiNaC::numeric>(v) || !GiNaC::ex_to<GiNaC::numeric>(v).is_real()) return std::nullopt;
+        return GiNaC::ex_to<GiNaC::numeric>(v).to_double();
+    };
     if (auto it = values.find("a"); it != values.end()) a_ = it->second.to_double();
-    {
-        GiNaC::exmap m;
-        for (const ParamDecl& p : d.profile().params) {
-            auto it = values.find(p.name);
-            m[p.symbol] = it != values.end() ? it->second : p.value;
-        }
-        const GiNaC::ex A = d.A().subs(m).evalf();
-        if (GiNaC::is_a<GiNaC::numeric>(A)) compliance_ = GiNaC::ex_to<GiNaC::numeric>(A).to_double();
-    }
+    compliance_ = real_value(d.A()).value_or(0);
     const GiNaC::ex x0 = d.profile().frame_x0;
-    if (GiNaC::diff(x0, d.a(), 2).is_zero() && d.punch_fixed_in_frame()) {
-        GiNaC::exmap m;
-        for (const ParamDecl& p : d.profile().params) {
-            auto it = values.find(p.name);
-            m[p.symbol] = it != values.end() ? it->second : p.value;
-        }
-        const GiNaC::ex beta = GiNaC::diff(x0, d.a()).subs(m).evalf();
-        if (GiNaC::is_a<GiNaC::numeric>(beta)) frame_slope_ = GiNaC::ex_to<GiNaC::numeric>(beta).to_double();
-    }
-    if (frame_slope_) {  // where a term of p'(s) switches on: roots of gates linear in s
-        GiNaC::exmap m;
-        for (const ParamDecl& p : d.profile().params) {
-            auto it = values.find(p.name);
-            m[p.symbol] = it != values.end() ? it->second : p.value;
-        }
+    if (GiNaC::diff(x0, d.a(), 2).is_zero() && d.punch_fixed_in_frame()) frame_slope_ = real_value(GiNaC::diff(x0, d.a()));
+    if (frame_slope_) {
+        // where terms of p'(s) switch on: roots of gates rising linearly in s. If every term has
+        // such a gate, p'(s) = 0 below the first and the growth starts there (P = 0), unless a flat
+        // punch of its own carries load from the start (square-square profiles)
+        bool all_switch_on = true;
         for (const GatedTerm& t : d.field(FieldKind::dforce)) {
-            const GiNaC::ex g = t.gate.subs(m);
-            if (!g.is_polynomial(d.s) || g.degree(d.s) != 1) continue;
-            const GiNaC::ex root = (-g.coeff(d.s, 0) / g.coeff(d.s, 1)).evalf();
-            if (GiNaC::is_a<GiNaC::numeric>(root) && GiNaC::ex_to<GiNaC::numeric>(root).is_real())
-                dforce_breaks_.push_back(GiNaC::ex_to<GiNaC::numeric>(root).to_double());
+            const GiNaC::ex g = t.gate.subs(at_values);
+            const auto rise = g.is_polynomial(d.s) && g.degree(d.s) == 1 ? real_value(g.coeff(d.s, 1)) : std::nullopt;
+            const auto root = rise ? real_value(-g.coeff(d.s, 0) / g.coeff(d.s, 1)) : std::nullopt;
+            if (root && *rise > 0) dforce_breaks_.push_back(*root);
+            else all_switch_on = false;  // e.g. a term on from s = 0
         }
-    }
-    // p'(s) = 0 below its first switch-on point: the growth starts there (P = 0), unless a flat
-    // punch of its own carries load from the start (square-square profiles)
-    if (!dforce_breaks_.empty() && !(d.profile().left == Edge::square && d.profile().right == Edge::square)) {
-        const double first = *std::min_element(dforce_breaks_.begin(), dforce_breaks_.end());
-        if (first > 0) growth_start_ = first;
+        if (all_switch_on && !dforce_breaks_.empty() &&
+            !(d.profile().left == Edge::square && d.profile().right == Edge::square)) {
+            const double first = *std::min_element(dforce_breaks_.begin(), dforce_breaks_.end());
+            if (first > 0) growth_start_ = first;
+        }
     }
     smooth_left_ = d.profile().left == Edge::smooth;
     smooth_right_ = d.profile().right == Edge::smooth;

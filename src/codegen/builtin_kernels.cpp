@@ -1,5 +1,6 @@
 // The registry of kernels compiled into libpunchline (the shipped profiles, generated at build
 // time), and the generator of their sources.
+#include <cstdio>
 #include <mutex>
 #include <sstream>
 
