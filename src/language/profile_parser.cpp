@@ -17,6 +17,25 @@ ex Profile::compliance() const {
     return find_param("A")->symbol;
 }
 
+namespace {
+
+// A symbol that prints in LaTeX as a paper would write it: trailing digits become a subscript
+// (R1 -> R_{1}, alpha2 -> \alpha_{2}); other names as GiNaC prints them (nu -> \nu).
+symbol named_symbol(const std::string& name) {
+    size_t cut = name.size();
+    while (cut > 1 && std::isdigit(static_cast<unsigned char>(name[cut - 1]))) --cut;
+    if (cut == name.size() || cut == 0) return symbol(name);
+    static const char* greek[] = {"alpha", "beta",  "gamma", "delta", "epsilon", "zeta",  "eta",   "theta",
+                                  "iota",  "kappa", "lambda", "mu",   "nu",      "xi",    "pi",    "rho",
+                                  "sigma", "tau",   "upsilon", "phi", "chi",     "psi",   "omega"};
+    std::string base = name.substr(0, cut);
+    for (const char* g : greek)
+        if (base == g) base = "\\" + base;
+    return symbol(name, base + "_{" + name.substr(cut) + "}");
+}
+
+}  // namespace
+
 void Profile::set_compliance(const numeric& value) {
     for (ParamDecl& p : params)
         if (p.name == "A") {
@@ -221,7 +240,7 @@ private:
         while (!trimmed.empty() && std::isspace(static_cast<unsigned char>(trimmed.back()))) trimmed.pop_back();
         const auto value = parse_exact_number(trimmed);
         if (!value) throw ProfileError(at, "expected a number for param '" + n + "'");
-        ParamDecl p{n, symbol(n), *value, start};
+        ParamDecl p{n, named_symbol(n), *value, start};
         scope_.names[n] = p.symbol;
         profile_.params.push_back(p);
     }
@@ -268,7 +287,7 @@ private:
         const std::string n = new_name(line);
         line.expect_word("in");
         line.expect('(');
-        UnknownDecl u{n, symbol(n), 0, 0, start};
+        UnknownDecl u{n, named_symbol(n), 0, 0, start};
         auto [lo_text, lo_at] = line.until(",");
         line.expect(',');
         auto [hi_text, hi_at] = line.until(")");

@@ -213,6 +213,9 @@ for name in sorted(f for f in os.listdir(os.path.join(src, "profiles")) if f.end
         with open(os.path.join(tmp, "forms.tex")) as f:
             text = f.read()
         check(f"{name}: one align block per field", text.count("\\begin{align}") == 7, str(text.count("\\begin{align}")))
+        if name == "flat_rounded_asym.prof":  # trailing digits of a name are a subscript
+            body = text[text.index("\\begin{align}"):]
+            check("LaTeX subscripts", "b_{1}" in body and "R_{2}" in body and "b1" not in body and "R2" not in body)
 
 # errors: a 'solve' profile and an injected namespace are refused with a message and exit status 2
 p = subprocess.run([exe, "export", os.path.join(src, "profiles", "flat_rounded_asym.prof"), "--to", "python"],
