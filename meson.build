@@ -83,8 +83,8 @@ generator_exe = executable('punchline-generate', files('tools/generate_kernels.c
 
 # Built-in kernels of the shipped profiles (every field), generated at build time and compiled
 # into the library; `--backend compiled` finds them by profile text and needs no compiler then.
-# Profiles with a 'solve' unknown are not compiled yet.
-shipped_kernel_profiles = ['hertz_edge', 'rounded', 'rounded_wedge', 'power', 'sympower', 'flat_rounded']
+shipped_kernel_profiles = ['hertz_edge', 'rounded', 'rounded_wedge', 'power', 'sympower', 'flat_rounded',
+                           'flat_rounded_asym']
 builtin_kernel_sources = []
 foreach name : shipped_kernel_profiles
   builtin_kernel_sources += custom_target('kernels_' + name,

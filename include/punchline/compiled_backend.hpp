@@ -4,6 +4,8 @@
 
 #include <array>
 #include <complex>
+#include <map>
+#include <mutex>
 #include <memory>
 #include <optional>
 #include <utility>
@@ -16,8 +18,9 @@ namespace punchline {
 
 class CompiledBackend {
 public:
-    // Generates (or finds in the cache) the kernels for `fields`. Throws UsageError for profiles the
-    // compiled back end does not handle yet (a 'solve' unknown).
+    // Generates (or finds in the cache, or built in) the kernels for `fields`. For a 'solve'
+    // profile the unknown is solved per contact length in double (Illinois false position on
+    // K_left - K_right), and p'(s) takes the implicit derivative through it.
     CompiledBackend(Derivation& d, const ValueMap& values, std::vector<FieldKind> fields);
 
     double dforce(double s) const;
@@ -48,6 +51,21 @@ public:
     const KernelLibrary& library() const { return *lib_; }
 
 private:
+    // The kernels' inputs at contact length a: the parameters, and for a 'solve' profile the
+    // unknown solved at a (cached per a; the cache is shared by threads, under a lock).
+    struct Inputs {
+        std::vector<double> own;  // parameters + unknown (solve profiles)
+        const double* fixed;      // the parameters otherwise
+        const double* get() const { return own.empty() ? fixed : own.data(); }
+    };
+    Inputs at(double a) const;
+    double solve_unknown(double a) const;
+    bool solve_ = false;
+    mutable std::mutex roots_mutex_;
+    mutable std::map<double, double> roots_;
+    using Scalar_ = double (*)(const double*, double);
+    Scalar_ residual_ = nullptr, solve_lo_ = nullptr, solve_hi_ = nullptr, force_du_ = nullptr, residual_da_ = nullptr,
+            residual_du_ = nullptr;
     std::vector<double> displacement_line(double a, const std::vector<double>& xs) const;
     double compliance_ = 0;  // A
     // dl, dr: distances to the edges; nullopt where p'(s) is not smooth over the growth needed

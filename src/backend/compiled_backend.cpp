@@ -27,8 +27,7 @@ std::vector<FieldKind> with_dependencies(std::vector<FieldKind> f) {
 }  // namespace
 
 CompiledBackend::CompiledBackend(Derivation& d, const ValueMap& values, std::vector<FieldKind> fields) {
-    if (d.profile().unknown)
-        throw UsageError("--backend compiled does not handle profiles with a 'solve' unknown yet; use --backend exact");
+    solve_ = d.profile().unknown.has_value();
     GiNaC::exmap at_values;  // the parameters' values (defaults and overrides)
     for (const ParamDecl& p : d.profile().params) {
         auto it = values.find(p.name);
@@ -85,6 +84,14 @@ CompiledBackend::CompiledBackend(Derivation& d, const ValueMap& values, std::vec
     gap_ = reinterpret_cast<Point>(sym("pl_gap"));
     potential_ = reinterpret_cast<Complex>(sym("pl_potential"));
     dpotential_ = reinterpret_cast<Complex>(sym("pl_dpotential"));
+    if (solve_) {
+        residual_ = reinterpret_cast<Scalar>(sym("pl_residual"));
+        solve_lo_ = reinterpret_cast<Scalar>(sym("pl_solve_lo"));
+        solve_hi_ = reinterpret_cast<Scalar>(sym("pl_solve_hi"));
+        force_du_ = reinterpret_cast<Scalar>(sym("pl_force_du"));
+        residual_da_ = reinterpret_cast<Scalar>(sym("pl_residual_da"));
+        residual_du_ = reinterpret_cast<Scalar>(sym("pl_residual_du"));
+    }
 }
 
 namespace {
@@ -100,7 +107,65 @@ double CompiledBackend::contact_length() const {
     return *a_;
 }
 
-double CompiledBackend::dforce(double s) const { return need(dforce_, "dforce")(P_.data(), s); }
+double CompiledBackend::solve_unknown(double a) const {
+    {
+        std::lock_guard<std::mutex> lock(roots_mutex_);
+        if (auto it = roots_.find(a); it != roots_.end()) return it->second;
+    }
+    std::vector<double> in = P_;
+    in.push_back(0);
+    auto f = [&](double u) {
+        in.back() = u;
+        return need(residual_, "the limit condition")(in.data(), a);
+    };
+    in.back() = 0;
+    double lo = need(solve_lo_, "the solve interval")(in.data(), a), hi = need(solve_hi_, "the solve interval")(in.data(), a);
+    if (!(lo < hi)) throw AdmissibilityError("empty solve interval at a = " + std::to_string(a));
+    // the ends are often where a rounding just starts: step inside where the residual is not finite
+    double flo = f(lo), fhi = f(hi);
+    for (int k = 0; k < 8 && !std::isfinite(flo); ++k) flo = f(lo += (hi - lo) * 1e-12 * std::pow(10.0, k));
+    for (int k = 0; k < 8 && !std::isfinite(fhi); ++k) fhi = f(hi -= (hi - lo) * 1e-12 * std::pow(10.0, k));
+    double u = flo == 0 ? lo : hi;
+    if (flo != 0 && fhi != 0) {
+        if ((flo > 0) == (fhi > 0))
+            throw AdmissibilityError("no root of the limit condition K_left = K_right at a = " + std::to_string(a));
+        // Illinois false position with a bisection every sixth step, to the last bit
+        int side = 0;
+        for (int it = 0; it < 300 && hi - lo > 4 * std::numeric_limits<double>::epsilon() * std::abs(hi); ++it) {
+            u = (it % 6 == 5) ? (lo + hi) / 2 : (lo * fhi - hi * flo) / (fhi - flo);
+            if (!(u > lo && u < hi)) u = (lo + hi) / 2;
+            const double fu = f(u);
+            if (fu == 0) break;
+            if ((fu > 0) == (fhi > 0)) {
+                hi = u, fhi = fu;
+                if (side == -1) flo /= 2;
+                side = -1;
+            } else {
+                lo = u, flo = fu;
+                if (side == +1) fhi /= 2;
+                side = +1;
+            }
+        }
+    }
+    std::lock_guard<std::mutex> lock(roots_mutex_);
+    return roots_[a] = u;
+}
+
+CompiledBackend::Inputs CompiledBackend::at(double a) const {
+    if (!solve_) return {{}, P_.data()};
+    Inputs in{P_, nullptr};
+    in.own.push_back(solve_unknown(a));
+    return in;
+}
+
+double CompiledBackend::dforce(double s) const {
+    const Inputs in = at(s);
+    double v = need(dforce_, "dforce")(in.get(), s);
+    if (solve_)  // the implicit derivative through the unknown: du/da = -R_a / R_u
+        v -= need(force_du_, "dP/du")(in.get(), s) * need(residual_da_, "dR/da")(in.get(), s) /
+             need(residual_du_, "dR/du")(in.get(), s);
+    return v;
+}
 double CompiledBackend::force(double a) const {
     if (short_growth(a) && dforce_) {  // the closed form cancels as (a - b)/a: P = int p'(s) ds
         const double b = *growth_start_;
@@ -109,15 +174,17 @@ double CompiledBackend::force(double a) const {
             if (k >= b && k < a) kinks.push_back({k, 0});
         return graded_integral_over<double>([&](double s) { return dforce_(P_.data(), s); }, b, a, kinks);
     }
-    return need(force_, "force")(P_.data(), a);
+    return need(force_, "force")(at(a).get(), a);
 }
 
 std::pair<double, double> CompiledBackend::edge_factors(double a) const {
-    return {need(edge_left_, "edge_left")(P_.data(), a), need(edge_right_, "edge_right")(P_.data(), a)};
+    const Inputs in = at(a);
+    return {need(edge_left_, "edge_left")(in.get(), a), need(edge_right_, "edge_right")(in.get(), a)};
 }
 
 double CompiledBackend::pressure_at(double a, double x) const {
-    double xi = x - need(frame_, "frame_x0")(P_.data(), a);
+    const Inputs in = at(a);
+    double xi = x - need(frame_, "frame_x0")(in.get(), a);
     const double tol = 64 * std::numeric_limits<double>::epsilon() * a;
     if (std::abs(xi) <= tol) xi = 0;
     if (std::abs(xi - a) <= tol) xi = a;
@@ -140,7 +207,7 @@ double CompiledBackend::pressure_at(double a, double x) const {
         if (near || short_growth(a))
             if (const auto p = pressure_by_growth(a, dl, dr)) return *p;
     }
-    return need(pressure_, "pressure")(P_.data(), a, xi);
+    return need(pressure_, "pressure")(in.get(), a, xi);
 }
 
 std::optional<double> CompiledBackend::pressure_by_growth(double a, double dl, double dr) const {
@@ -181,16 +248,18 @@ std::optional<double> CompiledBackend::pressure_by_growth(double a, double dl, d
 std::complex<double> CompiledBackend::potential_at(double a, std::complex<double> w) const {
     if (auto v = potential_by_growth(a, w, false)) return *v;
     double out[2];
-    const std::complex<double> wl = w - need(frame_, "frame_x0")(P_.data(), a);
-    need(potential_, "potential")(P_.data(), a, wl.real(), wl.imag(), out);
+    const Inputs in = at(a);
+    const std::complex<double> wl = w - need(frame_, "frame_x0")(in.get(), a);
+    need(potential_, "potential")(in.get(), a, wl.real(), wl.imag(), out);
     return {out[0], out[1]};
 }
 
 std::complex<double> CompiledBackend::dpotential_at(double a, std::complex<double> w) const {
     if (auto v = potential_by_growth(a, w, true)) return *v;
     double out[2];
-    const std::complex<double> wl = w - need(frame_, "frame_x0")(P_.data(), a);
-    need(dpotential_, "dpotential")(P_.data(), a, wl.real(), wl.imag(), out);
+    const Inputs in = at(a);
+    const std::complex<double> wl = w - need(frame_, "frame_x0")(in.get(), a);
+    need(dpotential_, "dpotential")(in.get(), a, wl.real(), wl.imag(), out);
     return {out[0], out[1]};
 }
 
@@ -276,8 +345,9 @@ double CompiledBackend::traction_at(double a, double astar, double f, double x) 
 
 std::vector<double> CompiledBackend::displacement_line(double a, const std::vector<double>& xs) const {
     // as ExactMechanics::displacement_line_once: u relative to the left contact edge
-    const double xl = need(frame_, "frame_x0")(P_.data(), a), xr = xl + a;
-    auto gap = [&](double x) { return need(gap_, "gap")(P_.data(), a, x - xl); };
+    const Inputs in = at(a);
+    const double xl = need(frame_, "frame_x0")(in.get(), a), xr = xl + a;
+    auto gap = [&](double x) { return need(gap_, "gap")(in.get(), a, x - xl); };
     const double zl = gap(xl);
     auto slope = [&](double t) { return -2 * compliance_ * potential_at(a, {t, 0.0}).imag(); };
     std::vector<size_t> order(xs.size());

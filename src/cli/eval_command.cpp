@@ -103,11 +103,8 @@ int run(const Options& o) {
     const std::vector<Item> items = parse_items(o.at, spec->point);
 
     const Profile p = load_profile(o.file);
-    if (o.backend == "compiled" && p.unknown)
-        throw UsageError("--backend compiled does not handle profiles with a 'solve' unknown yet; use --backend exact");
-    // no --backend: compiled wherever it exists (the field, the profile, at most 17 digits)
-    const bool compiled = o.backend == "compiled" ||
-                          (o.backend.empty() && compiled_fields.count(o.field) && !p.unknown && o.digits <= 17);
+    // no --backend: compiled wherever it exists (the field, at most 17 digits)
+    const bool compiled = o.backend == "compiled" || (o.backend.empty() && compiled_fields.count(o.field) && o.digits <= 17);
     const int digits = o.digits ? o.digits : (compiled ? 17 : 20);
     const ValueMap values = parse_sets(p, o.sets, {"astar", "f", "xref", "nu"});
     if (o.plane != "strain" && o.plane != "stress") throw UsageError("--plane must be 'strain' or 'stress'");

@@ -47,6 +47,8 @@ std::map<ex, std::string, ex_is_less> kernel_symbol_names(Derivation& d) {
     std::map<ex, std::string, ex_is_less> base;
     const Profile& p = d.profile();
     for (size_t i = 0; i < p.params.size(); ++i) base[p.params[i].symbol] = "P" + std::to_string(i);
+    // a 'solve' unknown is one more input, after the parameters: the caller solves it per a
+    if (p.unknown) base[p.unknown->symbol] = "P" + std::to_string(p.params.size());
     base[d.a()] = "A_";
     base[d.s] = "S_";
     base[d.x] = "X_";
@@ -70,7 +72,7 @@ struct Arg {
 std::string kernel_functions(Derivation& d, const std::vector<FieldKind>& fields, const std::string& linkage) {
     std::ostringstream out;
     const auto names = kernel_symbol_names(d);
-    const size_t np = d.profile().params.size();
+    const size_t np = d.profile().params.size() + (d.profile().unknown ? 1 : 0);
     auto function = [&](const std::string& ret, const std::string& name, const std::vector<Arg>& args,
                         const GatedSum& terms, const std::string& result) {
         const codegen::PrintedSum body = codegen::print_gated_sum(terms, names, codegen::cpp_dialect());
@@ -95,6 +97,16 @@ std::string kernel_functions(Derivation& d, const std::vector<FieldKind>& fields
     const Arg a{"double", "a", "A_"};
     const std::string real_result = "    return acc.real();\n";
     function("double", "pl_frame_x0", {a}, {{1, d.profile().frame_x0}}, real_result);
+    if (const auto& u = d.profile().unknown) {
+        // the limit condition R = K_left - K_right = 0 that fixes the unknown at each a, its
+        // interval, and the partial derivatives of the implicit p'(s) = P_a - P_u R_a / R_u
+        function("double", "pl_residual", {a}, d.field(FieldKind::residual), real_result);
+        function("double", "pl_solve_lo", {a}, {{1, u->lo}}, real_result);
+        function("double", "pl_solve_hi", {a}, {{1, u->hi}}, real_result);
+        function("double", "pl_force_du", {a}, d.partial(FieldKind::force, u->symbol), real_result);
+        function("double", "pl_residual_da", {a}, d.partial(FieldKind::residual, d.a()), real_result);
+        function("double", "pl_residual_du", {a}, d.partial(FieldKind::residual, u->symbol), real_result);
+    }
     for (const FieldKind k : fields) {
         const std::string name = std::string("pl_") + field_name(k);
         switch (k) {

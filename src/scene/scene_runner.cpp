@@ -75,11 +75,8 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir) {
     Derivation d(profile, scene.parameters);
     ExactBackend b(d, scene.parameters, scene.digits);
     ExactMechanics m(b);
-    // no 'backend': the compiled one where it exists (no 'solve' unknown, at most 17 digits)
-    const bool compiled =
-        scene.backend == "compiled" || (scene.backend.empty() && !profile.unknown && scene.digits <= 17);
-    if (compiled && profile.unknown)
-        throw UsageError(scene.file + ": backend = \"compiled\" does not handle profiles with a 'solve' unknown yet");
+    // no 'backend': the compiled one where it exists (at most 17 digits)
+    const bool compiled = scene.backend == "compiled" || (scene.backend.empty() && scene.digits <= 17);
     const int digits = compiled ? 17 : std::max(scene.digits, 17);
     std::unique_ptr<CompiledBackend> cb;  // built on first use, for the fields it has
     auto kernels = [&]() -> CompiledBackend& {

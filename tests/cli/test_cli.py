@@ -166,9 +166,6 @@ rc, out, err = run("eval", prof("flat_rounded.prof"), "--set", "a=12.4", "--fiel
 head, rows = csv(out)
 check("compiled pressure", rc == 0 and head == ["x", "pressure"] and sig_digits(rows[0][1]) == 17 and
       abs(float(rows[0][1]) / 2.7916268227473540456 - 1) < 1e-12, out + err)
-rc, out, err = run("eval", prof("flat_rounded_asym.prof"), "--set", "a=12.4", "--field", "pressure", "--at", "0",
-                   "--backend", "compiled")
-check("compiled: no solve yet", rc == 2 and "does not handle profiles with a 'solve' unknown" in err, err)
 rc, out, err = run("eval", prof("flat_rounded.prof"), "--set", "a=12.4", "--field", "pressure", "--at", "0",
                    "--backend", "compiled", "--digits", "30")
 check("compiled digits", rc == 2 and "--digits <= 17" in err, err)
@@ -187,8 +184,19 @@ with tempfile.TemporaryDirectory() as tmp:
     with open(solve, "w") as f:
         f.write("param A = 0.7\nparam R = 3\nparam c = 1\nsolve u in (c, a)\nframe x0 = c/2 - u\n"
                 "edges smooth smooth\ngap = rounded(u, R) + mirror(rounded(c + a - u, R))\n")
-    rc, out, err = run("eval", solve, "--field", "dforce", "--at", "2")
-    check("default backend: exact for a 'solve' profile", rc == 0 and sig_digits(csv(out)[1][0][1]) == 20, out + err)
+    # a 'solve' profile on the compiled backend (the default): the unknown solved in double
+    # (dforce only: each force or pressure call checks admissibility on the exact backend, ~25 s
+    # for this profile; the unit tests compare the compiled fields of a 'solve' profile)
+    for field, at in [("dforce", "1.2,1.5,2")]:
+        args = ["eval", solve, "--set", "a=2", "--field", field, "--at=" + at]
+        rc1, out1, err1 = run(*args)
+        rc2, out2, err2 = run(*args, "--backend", "exact")
+        ok = rc1 == 0 and rc2 == 0
+        if ok:
+            v1, v2 = [float(r[1]) for r in csv(out1)[1]], [float(r[1]) for r in csv(out2)[1]]
+            ok = all(sig_digits(r[1]) == 17 for r in csv(out1)[1]) and \
+                max(abs(x - y) for x, y in zip(v1, v2)) <= 1e-12 * max(abs(y) for y in v2)
+        check(f"'solve' profile, compiled {field} equals exact", ok, out1 + err1 + out2 + err2)
 
 # shipped profiles run on kernels built into the library: no compiler, nothing cached; an edited
 # copy of one needs the compiler (which here fails, with its message)

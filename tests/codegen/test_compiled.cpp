@@ -174,7 +174,7 @@ TEST_CASE("shipped profiles use the kernels built into the library; a changed pr
     setenv("PUNCHLINE_CXX", "/bin/false", 1);  // any run-time compile would fail
     const std::vector<std::pair<std::string, double>> shipped_profiles = {
         {"hertz_edge.prof", 2.0}, {"rounded.prof", 2.0},  {"rounded_wedge.prof", 3.0},
-        {"power.prof", 2.0},      {"sympower.prof", 2.0}, {"flat_rounded.prof", 12.4}};
+        {"power.prof", 2.0},      {"sympower.prof", 2.0}, {"flat_rounded.prof", 12.4}, {"flat_rounded_asym.prof", 12.4}};
     CHECK(punchline::builtin_kernel_profiles().size() == shipped_profiles.size());
     for (const auto& [name, a] : shipped_profiles) {
         CAPTURE(name);
@@ -321,5 +321,47 @@ TEST_CASE("compiled surface displacements equal the exact ones: uz and ux along 
             // 1e-12 of the normal displacement's scale (as the exact backend's convergence test)
             CHECK(std::abs(kx[i] - ux[i].to_double()) <= 1e-12 * std::max(sx, 0.5 * sz));
         }
+    }
+}
+
+TEST_CASE("a 'solve' profile on the compiled backend: the unknown solved in double, p'(s) through it") {
+    Cache cache;
+    setenv("PUNCHLINE_CXX", "/bin/false", 1);  // shipped: built in
+    test::Engine e(shipped("flat_rounded_asym.prof"), {{"a", test::Engine::q(12.4)}}, 20);
+    const CompiledBackend k(*e.derivation, e.values, all);
+    CHECK(k.library().builtin());
+    unsetenv("PUNCHLINE_CXX");
+    for (const double a : {10.5, 12.4}) {
+        CAPTURE(a);
+        CHECK(std::abs(k.force(a) - e.force(a)) <= 1e-12 * e.force(a));
+        CHECK(std::abs(k.dforce(a) - e.dforce(a)) <= 1e-12 * e.dforce(a));
+        const auto ke = k.edge_factors(a);
+        const auto ee = e.edges(a);
+        CHECK(std::abs(ke.first - ee.first) <= 1e-12 * (std::abs(ee.first) + std::abs(ee.second) + 1));
+    }
+    const double a = 12.4, x0 = e.exact->frame_x0(test::Engine::q(a)).to_double();
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> u(0, 1);
+    // no growth route for a 'solve' profile (its punch moves with the unknown): the closed forms'
+    // own bound near the edges, 1e-9 within 1e-6 a, and 1e-12 from 1e-3 a inwards
+    std::vector<double> ts = {1e-6, 1e-3, 0.5, 1 - 1e-3, 1 - 1e-6};
+    for (int i = 0; i < 30; ++i) ts.push_back(1e-3 + (1 - 2e-3) * u(rng));
+    double scale = 0;
+    std::vector<std::pair<double, double>> ps;
+    for (const double t : ts) {
+        const double want = e.pressure(x0 + t * a);
+        ps.emplace_back(k.pressure_at(a, x0 + t * a), want);
+        scale = std::max(scale, std::abs(want));
+    }
+    for (size_t i = 0; i < ts.size(); ++i) {
+        CAPTURE(ts[i]);
+        const bool near = std::min(ts[i], 1 - ts[i]) < 1e-4;
+        CHECK(std::abs(ps[i].first - ps[i].second) <= (near ? 1e-9 : 1e-12) * scale);
+    }
+    std::vector<cd> ws = {cd(x0 + 0.4 * a, -0.3), cd(x0 - 2, -1), cd(x0 + a + 0.5, -0.01), cd(300, -200)};
+    for (const cd& w : ws) {
+        CAPTURE(w);
+        CHECK(std::abs(k.potential_at(a, w) - e.phi(w)) <= 1e-12 * std::abs(e.phi(w)));
+        CHECK(std::abs(k.dpotential_at(a, w) - e.dphi(w)) <= 1e-12 * std::abs(e.dphi(w)));
     }
 }
