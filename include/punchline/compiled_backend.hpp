@@ -72,6 +72,7 @@ private:
     std::optional<double> pressure_by_growth(double a, double dl, double dr) const;
     // The potential (or its derivative) within 1e-3 a of a smooth edge, where the closed form
     // cancels: phi(a1, w) plus the flat punches of the growth from a1 = a - 0.05 a to a.
+    std::complex<double> closed_potential(double a, std::complex<double> w, bool derivative) const;  // the kernel
     std::optional<std::complex<double>> potential_by_growth(double a, std::complex<double> w, bool derivative) const;
     std::vector<double> dforce_breaks_;  // where terms of p'(s) switch on
     std::optional<double> growth_start_;  // p'(s) = 0 below it (no load before the contact reaches it)

@@ -245,22 +245,23 @@ std::optional<double> CompiledBackend::pressure_by_growth(double a, double dl, d
     return graded_integral_over<double>(integrand, 0, 1, kinks);
 }
 
-std::complex<double> CompiledBackend::potential_at(double a, std::complex<double> w) const {
-    if (auto v = potential_by_growth(a, w, false)) return *v;
+std::complex<double> CompiledBackend::closed_potential(double a, std::complex<double> w, bool derivative) const {
     double out[2];
     const Inputs in = at(a);
     const std::complex<double> wl = w - need(frame_, "frame_x0")(in.get(), a);
-    need(potential_, "potential")(in.get(), a, wl.real(), wl.imag(), out);
+    need(derivative ? dpotential_ : potential_, derivative ? "dpotential" : "potential")(in.get(), a, wl.real(),
+                                                                                    wl.imag(), out);
     return {out[0], out[1]};
+}
+
+std::complex<double> CompiledBackend::potential_at(double a, std::complex<double> w) const {
+    if (auto v = potential_by_growth(a, w, false)) return *v;
+    return closed_potential(a, w, false);
 }
 
 std::complex<double> CompiledBackend::dpotential_at(double a, std::complex<double> w) const {
     if (auto v = potential_by_growth(a, w, true)) return *v;
-    double out[2];
-    const Inputs in = at(a);
-    const std::complex<double> wl = w - need(frame_, "frame_x0")(in.get(), a);
-    need(dpotential_, "dpotential")(in.get(), a, wl.real(), wl.imag(), out);
-    return {out[0], out[1]};
+    return closed_potential(a, w, true);
 }
 
 std::optional<std::complex<double>> CompiledBackend::potential_by_growth(double a, std::complex<double> w,
@@ -280,14 +281,7 @@ std::optional<std::complex<double>> CompiledBackend::potential_by_growth(double 
     // a1 = a - tau0 the edges are 1e-2 a away from w and the closed form is accurate (below the
     // first width where p'(s) switches on it is 0, which it also is)
     const double tau0 = shortg ? a - *growth_start_ : 0.05 * a, a1 = a - tau0;
-    cd base = 0;  // at the growth's start there is no load
-    if (!shortg) {
-        double out[2];
-        const cd wl = w - need(frame_, "frame_x0")(P_.data(), a1);
-        need(derivative ? dpotential_ : potential_, derivative ? "dpotential" : "potential")(P_.data(), a1, wl.real(),
-                                                                                        wl.imag(), out);
-        base = {out[0], out[1]};
-    }
+    const cd base = shortg ? cd(0) : closed_potential(a1, w, derivative);  // no load at the growth's start
     // At tau = a - s: w - l(s) = eps_l + beta tau, w - r(s) = eps_r + (1 + beta) tau. Sums keep
     // the imaginary part of w as it is (its sign of zero picks the side of a cut on the real axis).
     auto shifted = [](cd e, double d) { return cd(e.real() + d, e.imag()); };
