@@ -89,6 +89,8 @@ private:
     std::optional<GiNaC::numeric> a_;
     int digits_;
     std::map<std::pair<GiNaC::numeric, long>, GiNaC::numeric, std::less<>> roots_;  // by (a, Digits)
+    // a 'solve' profile's dP/du, dR/da, dR/du at a = s (the implicit part of p'(s)), built once
+    std::vector<GatedSum> implicit_dforce_;
 };
 
 }  // namespace punchline

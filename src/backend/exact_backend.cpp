@@ -203,16 +203,18 @@ numeric ExactBackend::dforce_once(const numeric& s) {
     numeric v = sum(d_.field(FieldKind::dforce), m).real();
     if (const auto& u = d_.profile().unknown; u && !d_.abel_dforce()) {
         // implicit derivative through the unknown: du/da = -R_a / R_u at the root
-        auto with_s = [&](FieldKind k, const symbol& by) {
-            GatedSum g = d_.partial(k, by);
-            for (GatedTerm& t : g) {
-                t.gate = t.gate.subs(d_.a() == d_.s);
-                t.value = t.value.subs(d_.a() == d_.s);
+        if (implicit_dforce_.empty())
+            for (const auto& [k, by] : {std::pair{FieldKind::force, u->symbol}, std::pair{FieldKind::residual, d_.a()},
+                                        std::pair{FieldKind::residual, u->symbol}}) {
+                GatedSum g = d_.partial(k, by);
+                for (GatedTerm& t : g) {
+                    t.gate = t.gate.subs(d_.a() == d_.s);
+                    t.value = t.value.subs(d_.a() == d_.s);
+                }
+                implicit_dforce_.push_back(std::move(g));
             }
-            return sum(g, m).real();
-        };
-        const numeric Pu = with_s(FieldKind::force, u->symbol);
-        const numeric Ra = with_s(FieldKind::residual, d_.a()), Ru = with_s(FieldKind::residual, u->symbol);
+        const numeric Pu = sum(implicit_dforce_[0], m).real();
+        const numeric Ra = sum(implicit_dforce_[1], m).real(), Ru = sum(implicit_dforce_[2], m).real();
         v += Pu * (-Ra / Ru);
     }
     return v;

@@ -1,5 +1,6 @@
 #include "punchline/admissibility.hpp"
 
+#include <map>
 #include <sstream>
 
 #include "punchline/errors.hpp"
@@ -56,14 +57,20 @@ AdmissibilityReport check_contact(ExactBackend& b, const numeric& a, int samples
         // arccosh(u) = log(u + sqrt((u - 1)(u + 1))): CLN's acosh divides by zero for some real u > 1
         return log(u + sqrt((u - 1) * (u + 1)));
     };
+    // p'(s) does not depend on x: the same quadrature nodes serve every x, evaluated once
+    std::map<numeric, numeric, std::less<>> dforce_at;
+    auto dforce = [&](const numeric& s) {
+        if (auto it = dforce_at.find(s); it != dforce_at.end()) return it->second;
+        return dforce_at[s] = b.solvable(s) ? b.dforce_once(s) : numeric(0);
+    };
     auto uz = [&](const numeric& x) {
         numeric total = 0;
         for (size_t i = 0; i + 1 < cuts.size(); ++i) {
             if (!(cuts[i] < cuts[i + 1])) continue;
             total += tanh_sinh(
                 [&](const numeric& s) {
-                    if (!b.solvable(s)) return numeric(0);
-                    return b.dforce_once(s) * (g(x, s) - g(xl, s));
+                    const numeric ps = dforce(s);  // 0 where the solve interval is empty: no frame there
+                    return ps.is_zero() ? ps : ps * (g(x, s) - g(xl, s));
                 },
                 cuts[i], cuts[i + 1], numeric(10).power(-10), 8, false);  // a sign test: ~8 digits suffice
         }
