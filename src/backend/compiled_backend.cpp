@@ -6,6 +6,7 @@
 
 #include "gauss_legendre.hpp"
 #include "punchline/errors.hpp"
+#include "runtime/limit_root.hpp"
 
 namespace punchline {
 
@@ -118,37 +119,14 @@ double CompiledBackend::solve_unknown(double a) const {
         in.back() = u;
         return need(residual_, "the limit condition")(in.data(), a);
     };
-    in.back() = 0;
-    double lo = need(solve_lo_, "the solve interval")(in.data(), a), hi = need(solve_hi_, "the solve interval")(in.data(), a);
-    if (!(lo < hi)) throw AdmissibilityError("empty solve interval at a = " + std::to_string(a));
-    // the ends are often where a rounding just starts: step inside where the residual is not finite
-    double flo = f(lo), fhi = f(hi);
-    for (int k = 0; k < 8 && !std::isfinite(flo); ++k) flo = f(lo += (hi - lo) * 1e-12 * std::pow(10.0, k));
-    for (int k = 0; k < 8 && !std::isfinite(fhi); ++k) fhi = f(hi -= (hi - lo) * 1e-12 * std::pow(10.0, k));
-    double u = flo == 0 ? lo : hi;
-    if (flo != 0 && fhi != 0) {
-        if ((flo > 0) == (fhi > 0))
-            throw AdmissibilityError("no root of the limit condition K_left = K_right at a = " + std::to_string(a));
-        // Illinois false position with a bisection every sixth step, to the last bit
-        int side = 0;
-        for (int it = 0; it < 300 && hi - lo > 4 * std::numeric_limits<double>::epsilon() * std::abs(hi); ++it) {
-            u = (it % 6 == 5) ? (lo + hi) / 2 : (lo * fhi - hi * flo) / (fhi - flo);
-            if (!(u > lo && u < hi)) u = (lo + hi) / 2;
-            const double fu = f(u);
-            if (fu == 0) break;
-            if ((fu > 0) == (fhi > 0)) {
-                hi = u, fhi = fu;
-                if (side == -1) flo /= 2;
-                side = -1;
-            } else {
-                lo = u, flo = fu;
-                if (side == +1) fhi /= 2;
-                side = +1;
-            }
-        }
-    }
+    const double lo = need(solve_lo_, "the solve interval")(in.data(), a), hi = need(solve_hi_, "the solve interval")(in.data(), a);
+    const punchline_runtime::LimitRoot r = punchline_runtime::limit_root(f, lo, hi);
+    if (r.status == punchline_runtime::RootStatus::empty_interval)
+        throw AdmissibilityError("empty solve interval at a = " + std::to_string(a));
+    if (r.status == punchline_runtime::RootStatus::no_sign_change)
+        throw AdmissibilityError("no root of the limit condition K_left = K_right at a = " + std::to_string(a));
     std::lock_guard<std::mutex> lock(roots_mutex_);
-    return roots_[a] = u;
+    return roots_[a] = r.u;
 }
 
 CompiledBackend::Inputs CompiledBackend::at(double a) const {

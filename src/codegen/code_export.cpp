@@ -34,12 +34,6 @@ bool uses_hyp2f1(Derivation& d, const std::vector<FieldKind>& fields) {
     return false;
 }
 
-void check_exportable(Derivation& d) {
-    if (d.profile().unknown)
-        throw UsageError("export --to cpp|python: profiles with a 'solve' unknown are not exported as code yet "
-                         "(--to json and --to latex give their closed forms)");
-}
-
 // The parameter table, as comment lines with `lead` before each: P[i] = name, default or fixed value.
 std::string parameter_comment(Derivation& d, const ValueMap& values, const std::string& lead) {
     std::ostringstream s;
@@ -77,8 +71,8 @@ bool valid_code_namespace(const std::string& name) {
 
 std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::vector<FieldKind>& fields,
                               const std::string& ns) {
-    check_exportable(d);
     if (!valid_code_namespace(ns)) throw UsageError("--namespace '" + ns + "' is not a plain C++ identifier");
+    const bool solve = d.profile().unknown.has_value();
     const bool f21 = uses_hyp2f1(d, fields);
     const std::vector<double> P = defaults(d, values);
     std::ostringstream o;
@@ -91,6 +85,10 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
       << "// " << ns << "::default_parameters holds the defaults.\n//\n"
       << "// Functions (a: contact length; x and w in the punch frame, as `punchline eval` reports them):\n"
       << "//   frame_x0(P, a): left contact edge; the contact is frame_x0 < x < frame_x0 + a\n";
+    if (solve)
+        o << "//   unknown(P, a): the 'solve' unknown " << d.profile().unknown->name
+          << " at contact length a, the root of K_left = K_right in its\n"
+          << "//     interval; every function solves it at its a (std::domain_error where there is no root)\n";
     if (has(fields, FieldKind::force)) o << "//   force(P, a): P(a)\n";
     if (has(fields, FieldKind::dforce)) o << "//   dforce(P, s): p'(s), the density of flat punches of width s\n";
     if (has(fields, FieldKind::edge_left)) o << "//   edge_left(P, a), edge_right(P, a): K0(a), Ka(a)\n";
@@ -98,37 +96,69 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
     if (has(fields, FieldKind::potential)) o << "//   potential(P, a, w): phi(a, w), complex w off the contact segment\n";
     if (has(fields, FieldKind::dpotential)) o << "//   dpotential(P, a, w): phi'(a, w)\n";
     o << "#ifndef PUNCHLINE_EXPORT_" << ns << "\n#define PUNCHLINE_EXPORT_" << ns << "\n\n"
-      << "#include <array>\n#include <complex>\n\n"
+      << "#include <array>\n#include <complex>\n" << (solve ? "#include <stdexcept>\n#include <string>\n" : "") << "\n"
       << embedded::cauchy_double_text << "\n";
     if (f21) o << embedded::hyp2f1_arb_text << "\n";
+    if (solve) o << embedded::limit_root_text << "\n";
     o << "namespace " << ns << " {\nnamespace detail {\n\n" << cpp_runtime_wrappers(f21);
-    o << "\n" << kernel_functions(d, fields, "inline") << "}  // namespace detail\n\n";
-    o << "inline constexpr std::array<double, " << P.size() << "> default_parameters = {";
-    for (size_t i = 0; i < P.size(); ++i) o << (i ? ", " : "") << codegen::double_literal(P[i]);
-    o << "};\n\n"
-      << "inline double frame_x0(const double* P, double a) { return detail::pl_frame_x0(P, a); }\n";
-    if (has(fields, FieldKind::force)) o << "inline double force(const double* P, double a) { return detail::pl_force(P, a); }\n";
-    if (has(fields, FieldKind::dforce)) o << "inline double dforce(const double* P, double s) { return detail::pl_dforce(P, s); }\n";
+    o << "\n" << kernel_functions(d, fields, "inline");
+    const size_t n = P.size();
+    if (solve) {
+        const std::string N = std::to_string(n), N1 = std::to_string(n + 1);
+        o << "// The closed forms' inputs at contact length a: the parameters, then the unknown "
+          << d.profile().unknown->name << " solved at a.\n"
+          << "inline std::array<double, " << N1 << "> inputs(const double* P, double a) {\n"
+          << "    std::array<double, " << N1 << "> q{};\n"
+          << (n ? "    for (int i = 0; i < " + N + "; ++i) q[i] = P[i];\n" : "    (void)P;\n")
+          << "    const double lo = pl_solve_lo(q.data(), a), hi = pl_solve_hi(q.data(), a);\n"
+          << "    const auto r = punchline_runtime::limit_root(\n"
+          << "        [&](double u) { q[" << N << "] = u; return pl_residual(q.data(), a); }, lo, hi);\n"
+          << "    if (r.status == punchline_runtime::RootStatus::empty_interval)\n"
+          << "        throw std::domain_error(\"empty solve interval for the unknown at a = \" + std::to_string(a));\n"
+          << "    if (r.status == punchline_runtime::RootStatus::no_sign_change)\n"
+          << "        throw std::domain_error(\"no root of the limit condition K_left = K_right at a = \" + std::to_string(a));\n"
+          << "    q[" << N << "] = r.u;\n    return q;\n}\n\n";
+    }
+    o << "}  // namespace detail\n\n";
+    o << "inline constexpr std::array<double, " << n << "> default_parameters = {";
+    for (size_t i = 0; i < n; ++i) o << (i ? ", " : "") << codegen::double_literal(P[i]);
+    o << "};\n\n";
+    // a function's body: the kernels' inputs at contact length `a` (for a 'solve' profile the
+    // unknown solved there), then `body` with Q for them
+    auto define = [&](const std::string& signature, const std::string& a, std::string body) {
+        for (size_t at; (at = body.find("Q")) != std::string::npos;) body.replace(at, 1, solve ? "q.data()" : "P");
+        o << "inline " << signature << " {\n"
+          << (solve ? "    const auto q = detail::inputs(P, " + a + ");\n" : "") << body << "}\n";
+    };
+    define("double frame_x0(const double* P, double a)", "a", "    return detail::pl_frame_x0(Q, a);\n");
+    if (solve)
+        o << "inline double unknown(const double* P, double a) { return detail::inputs(P, a)[" << n << "]; }\n";
+    if (has(fields, FieldKind::force)) define("double force(const double* P, double a)", "a", "    return detail::pl_force(Q, a);\n");
+    if (has(fields, FieldKind::dforce))
+        define("double dforce(const double* P, double s)", "s",
+               solve ? "    // the implicit derivative through the unknown: du/da = -R_a / R_u\n"
+                       "    return detail::pl_dforce(Q, s) -\n"
+                       "           detail::pl_force_du(Q, s) * detail::pl_residual_da(Q, s) / detail::pl_residual_du(Q, s);\n"
+                     : "    return detail::pl_dforce(Q, s);\n");
     if (has(fields, FieldKind::edge_left))
-        o << "inline double edge_left(const double* P, double a) { return detail::pl_edge_left(P, a); }\n";
+        define("double edge_left(const double* P, double a)", "a", "    return detail::pl_edge_left(Q, a);\n");
     if (has(fields, FieldKind::edge_right))
-        o << "inline double edge_right(const double* P, double a) { return detail::pl_edge_right(P, a); }\n";
+        define("double edge_right(const double* P, double a)", "a", "    return detail::pl_edge_right(Q, a);\n");
     if (has(fields, FieldKind::pressure))
-        o << "inline double pressure(const double* P, double a, double x) {\n"
-          << "    const double xi = x - detail::pl_frame_x0(P, a);\n"
-          << "    return xi > 0 && xi < a ? detail::pl_pressure(P, a, xi) : 0.0;\n}\n";
+        define("double pressure(const double* P, double a, double x)", "a",
+               "    const double xi = x - detail::pl_frame_x0(Q, a);\n"
+               "    return xi > 0 && xi < a ? detail::pl_pressure(Q, a, xi) : 0.0;\n");
     for (const FieldKind k : {FieldKind::potential, FieldKind::dpotential})
         if (has(fields, k))
-            o << "inline std::complex<double> " << field_name(k) << "(const double* P, double a, std::complex<double> w) {\n"
-              << "    double out[2];\n"
-              << "    detail::pl_" << field_name(k) << "(P, a, w.real() - detail::pl_frame_x0(P, a), w.imag(), out);\n"
-              << "    return {out[0], out[1]};\n}\n";
+            define(std::string("std::complex<double> ") + field_name(k) + "(const double* P, double a, std::complex<double> w)", "a",
+                   std::string("    double out[2];\n    detail::pl_") + field_name(k) + "(Q, a, w.real() - detail::pl_frame_x0(Q, a), w.imag(), out);\n"
+                   "    return {out[0], out[1]};\n");
     o << "\n}  // namespace " << ns << "\n\n#endif  // PUNCHLINE_EXPORT_" << ns << "\n";
     return o.str();
 }
 
 std::string export_python_module(Derivation& d, const ValueMap& values, const std::vector<FieldKind>& fields) {
-    check_exportable(d);
+    const bool solve = d.profile().unknown.has_value();
     const std::vector<double> P = defaults(d, values);
     const auto names = kernel_symbol_names(d);
     std::ostringstream o;
@@ -138,13 +168,18 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
       << parameter_comment(d, values, "    ")
       << "DEFAULT_PARAMETERS holds the defaults.\n\n"
       << "Functions (a, s: numbers or sequences; x, w: numbers or NumPy arrays in the punch frame):\n"
-      << "    frame_x0(a, P): left contact edge; the contact is frame_x0 < x < frame_x0 + a\n"
-      << "    force(a, P), dforce(s, P), edge_left(a, P), edge_right(a, P): real\n"
+      << "    frame_x0(a, P): left contact edge; the contact is frame_x0 < x < frame_x0 + a\n";
+    if (solve)
+        o << "    unknown(a, P): the 'solve' unknown " << d.profile().unknown->name
+          << " at contact length a, the root of K_left = K_right in its\n"
+          << "        interval; every function solves it at its a (ValueError where there is no root)\n";
+    o << "    force(a, P), dforce(s, P), edge_left(a, P), edge_right(a, P): real\n"
       << "    pressure(a, x, P): real, 0 outside the contact\n"
       << "    potential(a, w, P), dpotential(a, w, P): complex, w off the contact segment\n"
       << "(each where exported).\n\"\"\"\n"
-      << embedded::cauchy_numpy_text << "\n\n"
-      << "DEFAULT_PARAMETERS = (";
+      << embedded::cauchy_numpy_text << "\n";
+    if (solve) o << embedded::limit_root_py_text << "\n";
+    o << "\nDEFAULT_PARAMETERS = (";
     for (size_t i = 0; i < P.size(); ++i) o << codegen::double_literal(P[i]) << (P.size() == 1 || i + 1 < P.size() ? ", " : "");
     o << ")\n\n\n"
       << "def _each(a, f):\n"
@@ -152,36 +187,70 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
       << "    if np.ndim(a) == 0:\n"
       << "        return f(float(a))\n"
       << "    return np.array([f(float(v)) for v in np.ravel(a)]).reshape(np.shape(a))\n\n\n";
+    const size_t inputs = d.profile().params.size() + (solve ? 1 : 0);  // P0.., then the unknown
     auto body = [&](const GatedSum& terms, const std::string& setup) {
         const codegen::PrintedSum s = codegen::print_gated_sum(terms, names, codegen::python_dialect());
         std::ostringstream b;
         b << "    with np.errstate(all=\"ignore\"):\n";
-        for (size_t i = 0; i < d.profile().params.size(); ++i)
+        for (size_t i = 0; i < inputs; ++i)
             if (codegen::uses_identifier(s, "P" + std::to_string(i))) b << "        P" << i << " = complex(P[" << i << "])\n";
         b << setup << s.statements << "        acc = 0j\n";
         for (const auto& [g, v] : s.terms) b << "        acc = acc + np.where(np.real(" << g << ") > 0, " << v << ", 0)\n";
         return b.str();
     };
-    o << "def _frame_x0(a, P):\n" << body({{1, d.profile().frame_x0}}, "        A_ = complex(a)\n")
-      << "    return float(np.real(acc))\n\n\n"
-      << "def frame_x0(a, P=DEFAULT_PARAMETERS):\n    return _each(a, lambda v: _frame_x0(v, P))\n\n\n";
+    // a real function of a contact length (or width, `var` = s), of the closed forms' inputs P
+    auto scalar = [&](const std::string& name, const GatedSum& terms, const std::string& var) {
+        o << "def " << name << "(" << var << ", P):\n"
+          << body(terms, var == "s" ? "        S_ = complex(s)\n" : "        A_ = complex(" + var + ")\n")
+          << "    return float(np.real(acc))\n\n\n";
+    };
+    // the closed forms' inputs at contact length `a`: the parameters, and for a 'solve' profile
+    // the unknown solved there
+    auto at = [&](const std::string& a) { return solve ? "_inputs(" + a + ", P)" : std::string("P"); };
+    scalar("_frame_x0", {{1, d.profile().frame_x0}}, "a");
+    if (solve) {
+        const UnknownDecl& u = *d.profile().unknown;
+        scalar("_residual", d.field(FieldKind::residual), "a");
+        scalar("_solve_lo", {{1, u.lo}}, "a");
+        scalar("_solve_hi", {{1, u.hi}}, "a");
+        o << "def _inputs(a, P):\n"
+          << "    # the parameters, then the unknown " << u.name << " at a: the root of K_left - K_right\n"
+          << "    q = [float(v) for v in P] + [0.0]\n"
+          << "    lo, hi = _solve_lo(a, q), _solve_hi(a, q)\n\n"
+          << "    def residual(u):\n        q[-1] = u\n        return _residual(a, q)\n\n"
+          << "    q[-1] = _rt_limit_root(residual, lo, hi, a)\n"
+          << "    return tuple(q)\n\n\n"
+          << "def unknown(a, P=DEFAULT_PARAMETERS):\n    return _each(a, lambda v: _inputs(v, P)[-1])\n\n\n";
+    }
+    o << "def frame_x0(a, P=DEFAULT_PARAMETERS):\n    return _each(a, lambda v: _frame_x0(v, " << at("v") << "))\n\n\n";
     for (const FieldKind k : fields) {
         const std::string n = field_name(k);
         switch (k) {
             case FieldKind::force:
             case FieldKind::edge_left:
             case FieldKind::edge_right:
-            case FieldKind::dforce: {
-                const bool s = k == FieldKind::dforce;
-                o << "def _" << n << "(" << (s ? "s" : "a") << ", P):\n"
-                  << body(d.field(k), s ? "        S_ = complex(s)\n" : "        A_ = complex(a)\n")
-                  << "    return float(np.real(acc))\n\n\n"
-                  << "def " << n << "(" << (s ? "s" : "a") << ", P=DEFAULT_PARAMETERS):\n"
-                  << "    return _each(" << (s ? "s" : "a") << ", lambda v: _" << n << "(v, P))\n\n\n";
+                scalar("_" + n, d.field(k), "a");
+                o << "def " << n << "(a, P=DEFAULT_PARAMETERS):\n"
+                  << "    return _each(a, lambda v: _" << n << "(v, " << at("v") << "))\n\n\n";
                 break;
-            }
+            case FieldKind::dforce:
+                scalar("_dforce", d.field(k), "s");
+                if (solve) {  // the implicit derivative through the unknown: du/da = -R_a / R_u
+                    const symbol& u = d.profile().unknown->symbol;
+                    scalar("_force_du", d.partial(FieldKind::force, u), "a");
+                    scalar("_residual_da", d.partial(FieldKind::residual, d.a()), "a");
+                    scalar("_residual_du", d.partial(FieldKind::residual, u), "a");
+                    o << "def _dforce_total(s, P):\n"
+                      << "    return _dforce(s, P) - _force_du(s, P) * _residual_da(s, P) / _residual_du(s, P)\n\n\n"
+                      << "def dforce(s, P=DEFAULT_PARAMETERS):\n"
+                      << "    return _each(s, lambda v: _dforce_total(v, _inputs(v, P)))\n\n\n";
+                } else {
+                    o << "def dforce(s, P=DEFAULT_PARAMETERS):\n    return _each(s, lambda v: _dforce(v, P))\n\n\n";
+                }
+                break;
             case FieldKind::pressure:
                 o << "def pressure(a, x, P=DEFAULT_PARAMETERS):\n"
+                  << (solve ? "    P = _inputs(a, P)\n" : "")
                   << "    xi = np.asarray(x, dtype=float) - _frame_x0(a, P)\n"
                   << "    inside = (xi > 0) & (xi < a)\n"
                   << body(d.field(k), "        A_ = complex(a)\n        X_ = np.where(inside, xi, a / 2) + 0j\n")
@@ -190,6 +259,7 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
             case FieldKind::potential:
             case FieldKind::dpotential:
                 o << "def " << n << "(a, w, P=DEFAULT_PARAMETERS):\n"
+                  << (solve ? "    P = _inputs(a, P)\n" : "")
                   << body(d.field(k), "        A_ = complex(a)\n        W_ = np.asarray(w, dtype=complex) - _frame_x0(a, P)\n")
                   << "    return acc + np.zeros(np.shape(w))\n\n\n";
                 break;

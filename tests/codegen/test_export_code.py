@@ -66,6 +66,7 @@ DRIVER = r"""
 #include <string>
 #include "profile.hpp"
 // reads: 'pressure a x' | 'potential a x z' | 'dpotential a x z' | 'force a' | 'dforce s' | 'edge a'
+// | 'unknown a' (a 'solve' profile, -DSOLVE)
 int main() {
     const double* P = exported::default_parameters.data();
     std::string f;
@@ -80,6 +81,13 @@ int main() {
         else if (f == "force") { std::cin >> a; std::printf("%.17g\n", exported::force(P, a)); }
         else if (f == "dforce") { std::cin >> a; std::printf("%.17g\n", exported::dforce(P, a)); }
         else if (f == "edge") { std::cin >> a; std::printf("%.17g %.17g\n", exported::edge_left(P, a), exported::edge_right(P, a)); }
+#ifdef SOLVE
+        else if (f == "unknown") {
+            std::cin >> a;
+            try { std::printf("%.17g\n", exported::unknown(P, a)); }
+            catch (const std::domain_error& e) { std::printf("domain_error %s\n", e.what()); }
+        }
+#endif
     }
 }
 """
@@ -97,13 +105,17 @@ class CppExport:
             f.write(DRIVER)
         self.exe = os.path.join(tmp, "driver")
         libs = ["-lflint-arb", "-lflint"] if "acb_hypgeom" in text else []
-        p = subprocess.run([cxx, "-std=c++17", "-O2", "-Wall", "-Wextra", "-pedantic", "-Werror", "-I", tmp, driver,
-                            "-o", self.exe, *libs], capture_output=True, text=True)
+        solve = ["-DSOLVE"] if "inline double unknown(" in text else []
+        p = subprocess.run([cxx, "-std=c++17", "-O2", "-Wall", "-Wextra", "-pedantic", "-Werror", *solve, "-I", tmp,
+                            driver, "-o", self.exe, *libs], capture_output=True, text=True)
         check("exported header compiles warning-free", p.returncode == 0, p.stderr[:2000])
 
-    def __call__(self, lines):
+    def raw(self, lines):
         p = subprocess.run([self.exe], input="\n".join(lines) + "\n", capture_output=True, text=True, timeout=300)
-        return [[float(v) for v in r.split()] for r in p.stdout.split("\n") if r]
+        return [r for r in p.stdout.split("\n") if r]
+
+    def __call__(self, lines):
+        return [[float(v) for v in r.split()] for r in self.raw(lines)]
 
 
 def load_python(prof, tmp):
@@ -115,21 +127,24 @@ def load_python(prof, tmp):
     return module
 
 
-CASES = [  # profile, a, points where a rounding starts (local frame)
-    ("hertz_edge.prof", 2.0, []),
-    ("rounded.prof", 2.0, [1.2]),
-    ("rounded_wedge.prof", 3.0, [1.2]),
-    ("power.prof", 2.0, []),  # 2F1
-    ("sympower.prof", 2.0, []),  # 2F1
-    ("flat_rounded.prof", 12.4, [6.2 - 5.0, 6.2 + 5.0]),
+CASES = [  # profile, a, points where a rounding starts (local frame; from the module's own unknown)
+    ("hertz_edge.prof", 2.0, lambda py: []),
+    ("rounded.prof", 2.0, lambda py: [1.2]),
+    ("rounded_wedge.prof", 3.0, lambda py: [1.2]),
+    ("power.prof", 2.0, lambda py: []),  # 2F1
+    ("sympower.prof", 2.0, lambda py: []),  # 2F1
+    ("flat_rounded.prof", 12.4, lambda py: [6.2 - 5.0, 6.2 + 5.0]),
+    # a 'solve' unknown b1 (the flat c = 10 ends at b1 from the left edge): the root solve exported
+    ("flat_rounded_asym.prof", 12.4, lambda py: [py.unknown(12.4) - 10, py.unknown(12.4)]),
 ]
 
 rng = random.Random(2026)
-for name, a, starts in CASES:
+for name, a, rounding_starts in CASES:
     prof = os.path.join(src, "profiles", name)
     with tempfile.TemporaryDirectory() as tmp:
         cpp = CppExport(prof, tmp)
         py = load_python(prof, tmp)
+        starts = rounding_starts(py)
         x0 = py.frame_x0(a)
         py_bound = 1e-12
 
@@ -187,7 +202,8 @@ for name, a, starts in CASES:
             kw = exact_scalar(prof, "edge", [length])[0]
             (fc,), (dc,) = cpp([f"force {length!r}", f"dforce {length!r}"])
             kc = cpp([f"edge {length!r}"])[0]
-            ksize = abs(kw[0]) + abs(kw[1]) + 1e-300
+            # the scale of an edge factor: P/sqrt(a) (both are 0 where both edges are smooth)
+            ksize = max(abs(kw[0]) + abs(kw[1]), abs(fw) / length ** 0.5)
             for tag, got_f, got_d, got_k in (("cpp", fc, dc, kc),
                                              ("python", py.force(length), py.dforce(length),
                                               [py.edge_left(length), py.edge_right(length)])):
@@ -197,8 +213,24 @@ for name, a, starts in CASES:
                 check(f"{name} {tag} edges({length})", max(abs(got_k[0] - kw[0]), abs(got_k[1] - kw[1])) <= bound * ksize,
                       f"{got_k} vs {kw}")
         # arrays of contact lengths
-        check(f"{name} python force over an array", np.allclose(py.force(np.array([0.5 * a, a])),
-                                                                [py.force(0.5 * a), py.force(a)], rtol=0, atol=0))
+        check(f"{name} python force over an array", np.allclose(py.force(np.array([0.9 * a, a])),
+                                                                [py.force(0.9 * a), py.force(a)], rtol=0, atol=0))
+        if hasattr(py, "unknown"):
+            # both solve the same limit condition to the last bits; no root: a clear error, no value
+            # (not closer to a = c than 1e-3 c: as the roundings start, b1 - c -> 0, the residual's
+            # closed forms lose digits like the p'(s) kernel as b -> a, ~1e-11 in b1 at a = c + 1e-4 c)
+            lengths = [10.01, 10.5, a, 3 * a]
+            got_cpp = [r[0] for r in cpp([f"unknown {v!r}" for v in lengths])]
+            got_py = py.unknown(np.array(lengths))
+            for v, c, p in zip(lengths, got_cpp, got_py):
+                check(f"{name} unknown({v}): C++ and Python agree", abs(c - p) <= 1e-13 * abs(p) and 10 <= p <= v, f"{c} vs {p}")
+            (line,) = cpp.raw(["unknown 5"])
+            check(f"{name} cpp unknown without a root", line.startswith("domain_error empty solve interval"), line)
+            try:
+                py.pressure(5.0, 0.0)
+                check(f"{name} python pressure without a root raises", False)
+            except ValueError as e:
+                check(f"{name} python pressure without a root raises", "empty solve interval" in str(e), str(e))
 
 # LaTeX: every shipped profile's closed forms compile (pdflatex from texlive-latex-base)
 pdflatex = shutil.which("pdflatex")
@@ -217,10 +249,7 @@ for name in sorted(f for f in os.listdir(os.path.join(src, "profiles")) if f.end
             body = text[text.index("\\begin{align}"):]
             check("LaTeX subscripts", "b_{1}" in body and "R_{2}" in body and "b1" not in body and "R2" not in body)
 
-# errors: a 'solve' profile and an injected namespace are refused with a message and exit status 2
-p = subprocess.run([exe, "export", os.path.join(src, "profiles", "flat_rounded_asym.prof"), "--to", "python"],
-                   capture_output=True, text=True)
-check("solve profile refused", p.returncode == 2 and "'solve' unknown" in p.stderr, p.stderr)
+# errors: an injected namespace is refused with a message and exit status 2
 p = subprocess.run([exe, "export", os.path.join(src, "profiles", "hertz_edge.prof"), "--to", "cpp",
                     "--namespace", "x{}; int evil"], capture_output=True, text=True)
 check("namespace refused", p.returncode == 2 and "--namespace" in p.stderr and p.stdout == "", p.stderr)
