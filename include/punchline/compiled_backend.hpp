@@ -51,6 +51,18 @@ public:
     const KernelLibrary& library() const { return *lib_; }
 
 private:
+    // A 'solve' profile just past the contact length where its solve interval opens (the contact
+    // grows from there): its closed forms cancel like ((a - start)/a)^-2 in double, and it has no
+    // growth route (its frame is not linear in a). Within 5% of the start the fields come from the
+    // exact back end at 20 digits instead (~10 ms a value), one evaluation at a time: GiNaC and
+    // CLN are not thread-safe.
+    bool near_solve_start(double a) const { return solve_start_ && a - *solve_start_ < 0.05 * a; }
+    template <class T, class F>
+    T exact(const F& f) const;
+    std::optional<double> solve_start_;
+    Derivation* derivation_ = nullptr;
+    ValueMap values_;
+    mutable std::unique_ptr<ExactBackend> exact_;
     // The kernels' inputs at contact length a: the parameters, and for a 'solve' profile the
     // unknown solved at a (cached per a; the cache is shared by threads, under a lock).
     struct Inputs {

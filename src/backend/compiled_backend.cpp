@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <type_traits>
+
+#include <cln/cln.h>
 
 #include "gauss_legendre.hpp"
 #include "punchline/errors.hpp"
@@ -63,6 +66,15 @@ CompiledBackend::CompiledBackend(Derivation& d, const ValueMap& values, std::vec
             if (first > 0) growth_start_ = first;
         }
     }
+    if (solve_) {
+        // where the solve interval opens: hi(a) = lo(a), when that is linear in a
+        const GiNaC::ex gap = (d.profile().unknown->hi - d.profile().unknown->lo).subs(at_values).expand();
+        if (gap.is_polynomial(d.a()) && gap.degree(d.a()) == 1)
+            if (const auto root = real_value(-gap.coeff(d.a(), 0) / gap.coeff(d.a(), 1)); root && *root > 0)
+                solve_start_ = *root;
+        derivation_ = &d;
+        values_ = values;
+    }
     smooth_left_ = d.profile().left == Edge::smooth;
     smooth_right_ = d.profile().right == Edge::smooth;
     fields = with_dependencies(std::move(fields));
@@ -108,6 +120,20 @@ double CompiledBackend::contact_length() const {
     return *a_;
 }
 
+namespace {
+std::mutex ginac_mutex;  // GiNaC and CLN are not thread-safe: one exact evaluation at a time
+GiNaC::numeric exact_number(double v) { return GiNaC::numeric(cln::rational(cln::cl_DF(v))); }
+}  // namespace
+
+template <class T, class F>
+T CompiledBackend::exact(const F& f) const {
+    std::lock_guard<std::mutex> lock(ginac_mutex);
+    if (!exact_) exact_ = std::make_unique<ExactBackend>(*derivation_, values_, 20);
+    const GiNaC::numeric v = f(*exact_);
+    if constexpr (std::is_same_v<T, double>) return v.to_double();
+    else return {GiNaC::real(v).to_double(), GiNaC::imag(v).to_double()};
+}
+
 double CompiledBackend::solve_unknown(double a) const {
     {
         std::lock_guard<std::mutex> lock(roots_mutex_);
@@ -137,6 +163,7 @@ CompiledBackend::Inputs CompiledBackend::at(double a) const {
 }
 
 double CompiledBackend::dforce(double s) const {
+    if (near_solve_start(s)) return exact<double>([&](ExactBackend& e) { return e.dforce(exact_number(s)); });
     const Inputs in = at(s);
     double v = need(dforce_, "dforce")(in.get(), s);
     if (solve_)  // the implicit derivative through the unknown: du/da = -R_a / R_u
@@ -145,6 +172,7 @@ double CompiledBackend::dforce(double s) const {
     return v;
 }
 double CompiledBackend::force(double a) const {
+    if (near_solve_start(a)) return exact<double>([&](ExactBackend& e) { return e.force(exact_number(a)); });
     if (short_growth(a) && dforce_) {  // the closed form cancels as (a - b)/a: P = int p'(s) ds
         const double b = *growth_start_;
         std::vector<std::pair<double, double>> kinks;
@@ -156,11 +184,17 @@ double CompiledBackend::force(double a) const {
 }
 
 std::pair<double, double> CompiledBackend::edge_factors(double a) const {
+    if (near_solve_start(a)) {
+        const double l = exact<double>([&](ExactBackend& e) { return e.edge_factors(exact_number(a)).first; });
+        return {l, exact<double>([&](ExactBackend& e) { return e.edge_factors(exact_number(a)).second; })};
+    }
     const Inputs in = at(a);
     return {need(edge_left_, "edge_left")(in.get(), a), need(edge_right_, "edge_right")(in.get(), a)};
 }
 
 double CompiledBackend::pressure_at(double a, double x) const {
+    if (near_solve_start(a))
+        return exact<double>([&](ExactBackend& e) { return e.pressure_at(exact_number(a), exact_number(x)); });
     const Inputs in = at(a);
     double xi = x - need(frame_, "frame_x0")(in.get(), a);
     const double tol = 64 * std::numeric_limits<double>::epsilon() * a;
@@ -233,11 +267,19 @@ std::complex<double> CompiledBackend::closed_potential(double a, std::complex<do
 }
 
 std::complex<double> CompiledBackend::potential_at(double a, std::complex<double> w) const {
+    if (near_solve_start(a))
+        return exact<std::complex<double>>([&](ExactBackend& e) {
+            return e.potential_at(exact_number(a), exact_number(w.real()) + GiNaC::I * exact_number(w.imag()));
+        });
     if (auto v = potential_by_growth(a, w, false)) return *v;
     return closed_potential(a, w, false);
 }
 
 std::complex<double> CompiledBackend::dpotential_at(double a, std::complex<double> w) const {
+    if (near_solve_start(a))
+        return exact<std::complex<double>>([&](ExactBackend& e) {
+            return e.dpotential_at(exact_number(a), exact_number(w.real()) + GiNaC::I * exact_number(w.imag()));
+        });
     if (auto v = potential_by_growth(a, w, true)) return *v;
     return closed_potential(a, w, true);
 }

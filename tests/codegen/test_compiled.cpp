@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <cfloat>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -342,9 +343,11 @@ TEST_CASE("a 'solve' profile on the compiled backend: the unknown solved in doub
     const double a = 12.4, x0 = e.exact->frame_x0(test::Engine::q(a)).to_double();
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> u(0, 1);
-    // no growth route for a 'solve' profile (its punch moves with the unknown): the closed forms'
-    // own bound near the edges, 1e-9 within 1e-6 a, and 1e-12 from 1e-3 a inwards
-    std::vector<double> ts = {1e-6, 1e-3, 0.5, 1 - 1e-3, 1 - 1e-6};
+    // Near its edges the closed forms hold 1e-12 of the scale, but where an edge is depends on the
+    // unknown, known in double to a few ulps: at distance d from a smooth edge p ~ sqrt(d), so a
+    // point's pressure is only defined to |dp/dx| delta_x0 = p/(2 d) * 8 eps (|x0| + a) (at 1e-10 a
+    // that is 3e-11 of the scale: the conditioning of the point, for any double evaluation)
+    std::vector<double> ts = {1e-10, 1e-8, 1e-6, 1e-4, 1e-3, 0.5, 1 - 1e-3, 1 - 1e-4, 1 - 1e-6, 1 - 1e-8, 1 - 1e-10};
     for (int i = 0; i < 30; ++i) ts.push_back(1e-3 + (1 - 2e-3) * u(rng));
     double scale = 0;
     std::vector<std::pair<double, double>> ps;
@@ -355,13 +358,59 @@ TEST_CASE("a 'solve' profile on the compiled backend: the unknown solved in doub
     }
     for (size_t i = 0; i < ts.size(); ++i) {
         CAPTURE(ts[i]);
-        const bool near = std::min(ts[i], 1 - ts[i]) < 1e-4;
-        CHECK(std::abs(ps[i].first - ps[i].second) <= (near ? 1e-9 : 1e-12) * scale);
+        const double d = std::min(ts[i], 1 - ts[i]) * a;
+        const double conditioning = ps[i].second / (2 * d) * 8 * DBL_EPSILON * (std::abs(x0) + a);
+        CHECK(std::abs(ps[i].first - ps[i].second) <= 1e-12 * scale + conditioning);
     }
     std::vector<cd> ws = {cd(x0 + 0.4 * a, -0.3), cd(x0 - 2, -1), cd(x0 + a + 0.5, -0.01), cd(300, -200)};
     for (const cd& w : ws) {
         CAPTURE(w);
         CHECK(std::abs(k.potential_at(a, w) - e.phi(w)) <= 1e-12 * std::abs(e.phi(w)));
         CHECK(std::abs(k.dpotential_at(a, w) - e.dphi(w)) <= 1e-12 * std::abs(e.dphi(w)));
+    }
+}
+
+TEST_CASE("a 'solve' profile just past its growth start: the exact fallback within 5%, closed forms beyond") {
+    // flat_rounded_asym: the contact grows from the flat c = 10, where the solve interval (c, a)
+    // opens. Just past it the closed forms cancel like ((a - c)/a)^-2 in double (at a = c + 1e-4 the
+    // force was off by 1e-6, at c + 2.5% c the pressure near an edge by 1.2e-12); within 5% of c the
+    // compiled backend takes the exact backend's values.
+    test::Engine e(shipped("flat_rounded_asym.prof"), {}, 20);
+    const CompiledBackend k(*e.derivation, e.values, all);
+    auto& x = *e.exact;
+    const auto q = test::Engine::q;
+    for (const double a : {10 * (1 + 1e-9), 10 * (1 + 1e-6), 10 * (1 + 1e-3), 10 * (1 + 2.5e-2), 10 * (1 + 4.9e-2),
+                           10 * (1 + 5.5e-2), 10 * (1 + 0.1)}) {
+        CAPTURE(a);
+        const double P = x.force(q(a)).to_double();
+        CHECK(std::abs(k.force(a) - P) <= 1e-12 * P);
+        const double dP = x.dforce(q(a)).to_double();
+        CHECK(std::abs(k.dforce(a) - dP) <= 1e-12 * dP);
+        const auto ke = k.edge_factors(a);
+        const auto ee = x.edge_factors(q(a));
+        const double kscale = P / std::sqrt(a);  // both edges smooth: K = 0 to rounding
+        CHECK(std::abs(ke.first - ee.first.to_double()) <= 1e-12 * kscale);
+        CHECK(std::abs(ke.second - ee.second.to_double()) <= 1e-12 * kscale);
+        const double x0 = x.frame_x0(q(a)).to_double();
+        std::vector<double> ts = {1e-3, 0.02, 0.1, 0.3, 0.5, 0.7, 0.9, 0.98, 1 - 1e-3};
+        std::vector<std::pair<double, double>> ps;
+        double scale = 0;
+        for (const double t : ts) {
+            const double xp = x0 + t * a, want = x.pressure_at(q(a), q(xp)).to_double();
+            ps.emplace_back(k.pressure_at(a, xp), want);
+            scale = std::max(scale, std::abs(want));
+        }
+        for (size_t i = 0; i < ts.size(); ++i) {
+            CAPTURE(ts[i]);
+            CHECK(std::abs(ps[i].first - ps[i].second) <= 1e-12 * scale);
+        }
+        for (const cd w : {cd(x0 + 0.4 * a, -0.3), cd(x0 - 0.5, -0.01), cd(x0 + a + 0.5, -0.01), cd(x0 + 0.5 * a, -20.0)}) {
+            CAPTURE(w);
+            const numeric ww = q(w.real()) + I * q(w.imag());
+            const numeric p = x.potential_at(q(a), ww), dp = x.dpotential_at(q(a), ww);
+            const cd pe(real(p).to_double(), imag(p).to_double()), dpe(real(dp).to_double(), imag(dp).to_double());
+            CHECK(std::abs(k.potential_at(a, w) - pe) <= 1e-12 * std::abs(pe));
+            CHECK(std::abs(k.dpotential_at(a, w) - dpe) <= 1e-12 * std::abs(dpe));
+        }
     }
 }
