@@ -14,6 +14,10 @@
 #include "punchline/codegen.hpp"
 #include "punchline/exact_backend.hpp"
 
+namespace punchline_runtime {
+struct Growth;
+}
+
 namespace punchline {
 
 class CompiledBackend {
@@ -80,21 +84,14 @@ private:
             residual_du_ = nullptr;
     std::vector<double> displacement_line(double a, const std::vector<double>& xs) const;
     double compliance_ = 0;  // A
-    // dl, dr: distances to the edges; nullopt where p'(s) is not smooth over the growth needed
-    std::optional<double> pressure_by_growth(double a, double dl, double dr) const;
     // The potential (or its derivative) within 1e-3 a of a smooth edge, where the closed form
     // cancels: phi(a1, w) plus the flat punches of the growth from a1 = a - 0.05 a to a.
     std::complex<double> closed_potential(double a, std::complex<double> w, bool derivative) const;  // the kernel
     std::optional<std::complex<double>> potential_by_growth(double a, std::complex<double> w, bool derivative) const;
-    std::vector<double> dforce_breaks_;  // where terms of p'(s) switch on
-    std::optional<double> growth_start_;  // p'(s) = 0 below it (no load before the contact reaches it)
-    // the contact has grown less than 5% beyond the growth's start: every field by growth
-    bool short_growth(double a) const { return frame_slope_ && growth_start_ && a - *growth_start_ < 0.05 * a; }
+    // the growth route's data (runtime/growth_double.hpp): when the frame x0(a) = alpha + beta a
+    // is linear in a and the punch keeps its shape (the route needs both)
+    std::shared_ptr<const punchline_runtime::Growth> growth_;
     std::vector<double> P_;
-    // the frame x0(a) = alpha + beta a when it is linear in a and the punch keeps its shape (the
-    // growth route needs both)
-    std::optional<double> frame_slope_;
-    bool smooth_left_ = false, smooth_right_ = false;
     std::optional<double> a_;
     std::unique_ptr<KernelLibrary> lib_;
     // resolved once (dlsym takes a lock: per-call look-ups would serialise the threads)

@@ -78,6 +78,15 @@ public:
     // contact grows through nested flat punches, p(a, x) = int p'(s) p_flat(s, x) ds (THEORY 2).
     // False for a 'solve' profile (the unknown moves with a and is not symbolic in it).
     bool punch_fixed_in_frame();
+    // The growth route's data (THEORY 2), symbolic in the parameters. frame slope: dx0/da when the
+    // punch keeps its shape and x0 is linear in a (the contact [x0(s), x0(s) + s] then moves
+    // linearly as it grows), else nullopt. Switch-on: per term of p'(s), its gate as
+    // rise (s - root) when linear in s (the width where the term switches on), else nullopt.
+    struct GateLine {
+        GiNaC::ex root, rise;
+    };
+    std::optional<GiNaC::ex> growth_frame_slope();
+    std::vector<std::optional<GateLine>> dforce_switch_on();
     // For 'edges smooth smooth': true when K_left - K_right vanishes identically in GiNaC's normal form.
     bool residual_vanishes_symbolically();
 

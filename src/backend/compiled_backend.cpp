@@ -7,8 +7,9 @@
 
 #include <cln/cln.h>
 
-#include "gauss_legendre.hpp"
 #include "punchline/errors.hpp"
+#include "runtime/gauss_legendre.hpp"
+#include "runtime/growth_double.hpp"
 #include "runtime/limit_root.hpp"
 
 namespace punchline {
@@ -46,26 +47,19 @@ CompiledBackend::CompiledBackend(Derivation& d, const ValueMap& values, std::vec
     };
     if (auto it = values.find("a"); it != values.end()) a_ = it->second.to_double();
     compliance_ = real_value(d.A()).value_or(0);
-    const GiNaC::ex x0 = d.profile().frame_x0;
-    if (GiNaC::diff(x0, d.a(), 2).is_zero() && d.punch_fixed_in_frame()) frame_slope_ = real_value(GiNaC::diff(x0, d.a()));
-    if (frame_slope_) {
-        // where terms of p'(s) switch on: roots of gates rising linearly in s. If every term has
-        // such a gate, p'(s) = 0 below the first and the growth starts there (P = 0), unless a flat
-        // punch of its own carries load from the start (square-square profiles)
-        bool all_switch_on = true;
-        for (const GatedTerm& t : d.field(FieldKind::dforce)) {
-            const GiNaC::ex g = t.gate.subs(at_values);
-            const auto rise = g.is_polynomial(d.s) && g.degree(d.s) == 1 ? real_value(g.coeff(d.s, 1)) : std::nullopt;
-            const auto root = rise ? real_value(-g.coeff(d.s, 0) / g.coeff(d.s, 1)) : std::nullopt;
-            if (root && *rise > 0) dforce_breaks_.push_back(*root);
-            else all_switch_on = false;  // e.g. a term on from s = 0
+    if (const auto slope = d.growth_frame_slope())
+        if (const auto beta = real_value(*slope)) {
+            // where terms of p'(s) switch on (roots of gates rising linearly in s)
+            std::vector<std::pair<double, double>> gates;
+            for (const auto& line : d.dforce_switch_on()) {
+                const auto root = line ? real_value(line->root) : std::nullopt;
+                const auto rise = line ? real_value(line->rise) : std::nullopt;
+                gates.push_back({root.value_or(NAN), rise.value_or(NAN)});
+            }
+            growth_ = std::make_shared<const punchline_runtime::Growth>(punchline_runtime::make_growth(
+                *beta, gates, d.profile().left == Edge::square && d.profile().right == Edge::square,
+                d.profile().left == Edge::smooth, d.profile().right == Edge::smooth));
         }
-        if (all_switch_on && !dforce_breaks_.empty() &&
-            !(d.profile().left == Edge::square && d.profile().right == Edge::square)) {
-            const double first = *std::min_element(dforce_breaks_.begin(), dforce_breaks_.end());
-            if (first > 0) growth_start_ = first;
-        }
-    }
     if (solve_) {
         // where the solve interval opens: hi(a) = lo(a), when that is linear in a
         const GiNaC::ex gap = (d.profile().unknown->hi - d.profile().unknown->lo).subs(at_values).expand();
@@ -75,8 +69,6 @@ CompiledBackend::CompiledBackend(Derivation& d, const ValueMap& values, std::vec
         derivation_ = &d;
         values_ = values;
     }
-    smooth_left_ = d.profile().left == Edge::smooth;
-    smooth_right_ = d.profile().right == Edge::smooth;
     fields = with_dependencies(std::move(fields));
     const std::string profile_key = kernel_profile_key(d);
     if (const BuiltinKernels* b = find_builtin_kernels(profile_key)) {
@@ -173,13 +165,8 @@ double CompiledBackend::dforce(double s) const {
 }
 double CompiledBackend::force(double a) const {
     if (near_solve_start(a)) return exact<double>([&](ExactBackend& e) { return e.force(exact_number(a)); });
-    if (short_growth(a) && dforce_) {  // the closed form cancels as (a - b)/a: P = int p'(s) ds
-        const double b = *growth_start_;
-        std::vector<std::pair<double, double>> kinks;
-        for (const double k : dforce_breaks_)
-            if (k >= b && k < a) kinks.push_back({k, 0});
-        return graded_integral_over<double>([&](double s) { return dforce_(P_.data(), s); }, b, a, kinks);
-    }
+    if (growth_ && growth_->short_growth(a) && dforce_)  // the closed form cancels as (a - b)/a: P = int p'(s) ds
+        return punchline_runtime::force_by_growth([&](double s) { return dforce_(P_.data(), s); }, *growth_, a);
     return need(force_, "force")(at(a).get(), a);
 }
 
@@ -207,54 +194,16 @@ double CompiledBackend::pressure_at(double a, double x) const {
         return std::abs(K) <= 1e-12 * (std::abs(k.first) + std::abs(k.second) + 1e-300) ? 0.0
                                                                                        : std::numeric_limits<double>::infinity();
     }
-    if (frame_slope_) {
-        const double beta = *frame_slope_;
+    if (growth_) {
         // the distances to the edges from punch-frame positions (a - xi would round twice)
         const double x0 = need(frame_, "frame_x0")(P_.data(), a), dl = x - x0, dr = (x0 + a) - x;
-        // near a smooth edge that moves as the contact grows (the left one if beta < 0, the right
-        // one if beta > -1), or anywhere while the contact has grown little beyond where p'
-        // starts (the closed forms cancel as (a - b)/a there)
-        const bool near = std::min(dl, dr) < 1e-3 * a &&
-                          ((dl < dr && smooth_left_ && beta < 0) || (dl >= dr && smooth_right_ && beta > -1));
-        if (near || short_growth(a))
-            if (const auto p = pressure_by_growth(a, dl, dr)) return *p;
+        if (growth_->near_moving_edge(a, dl, dr) || growth_->short_growth(a)) {
+            const auto dforce = need(dforce_, "dforce");
+            auto density = [&](double s) { return dforce(P_.data(), s); };
+            if (const auto p = punchline_runtime::pressure_by_growth(density, *growth_, a, dl, dr)) return *p;
+        }
     }
     return need(pressure_, "pressure")(in.get(), a, xi);
-}
-
-std::optional<double> CompiledBackend::pressure_by_growth(double a, double dl, double dr) const {
-    // Contact at width s: [x0(s), x0(s) + s], x0(s) = x0(a) - beta (a - s). With tau = a - s the
-    // flat punch of width s sees the point at distances dl + beta tau (left) and
-    // dr - (1 + beta) tau (right). The growth is integrated back to tau_end: where the point
-    // leaves the contact (a distance closes: it is then c (tau_end - tau) exactly, no difference
-    // of nearby numbers) or the width below which p' vanishes, whichever comes first.
-    // tau = tau_end (1 - v^2) removes the inverse square root: the integrand is smooth in v.
-    const double beta = *frame_slope_;
-    double tau_end = HUGE_VAL;
-    int closing = 0;  // -1: the left distance closes at tau_end, 1: the right one, 0: neither
-    if (beta < 0 && dl / -beta < tau_end) tau_end = dl / -beta, closing = -1;
-    if (beta > -1 && dr / (1 + beta) < tau_end) tau_end = dr / (1 + beta), closing = 1;
-    if (growth_start_ && a - *growth_start_ < tau_end) tau_end = a - *growth_start_, closing = 0;
-    if (!(tau_end < HUGE_VAL) || tau_end <= 0) return std::nullopt;
-    auto dforce = need(dforce_, "dforce");
-    auto integrand = [&](double v) {
-        const double tau = tau_end * (1 - v * v);
-        const double nl = closing == -1 ? -beta * tau_end * v * v : dl + beta * tau;
-        const double nr = closing == 1 ? (1 + beta) * tau_end * v * v : dr - (1 + beta) * tau;
-        // p'(s) / (pi sqrt(nl nr)) dtau, dtau = 2 tau_end v dv
-        return dforce(P_.data(), a - tau) * 2 * tau_end * v / (3.14159265358979323846 * std::sqrt(nl * nr));
-    };
-    // where a term of p'(s) switches on among the widths integrated, p' is not smooth: grade there
-    std::vector<std::pair<double, double>> kinks;
-    for (const double b : dforce_breaks_)
-        if (b > a - tau_end && b < a) kinks.push_back({std::sqrt(1 - (a - b) / tau_end), 0});
-    if (kinks.empty()) {
-        const QuadratureRule& g = gauss_legendre01(24);
-        double sum = 0;
-        for (size_t i = 0; i < g.nodes.size(); ++i) sum += g.weights[i] * integrand(g.nodes[i]);
-        return sum;
-    }
-    return graded_integral_over<double>(integrand, 0, 1, kinks);
 }
 
 std::complex<double> CompiledBackend::closed_potential(double a, std::complex<double> w, bool derivative) const {
@@ -286,46 +235,11 @@ std::complex<double> CompiledBackend::dpotential_at(double a, std::complex<doubl
 
 std::optional<std::complex<double>> CompiledBackend::potential_by_growth(double a, std::complex<double> w,
                                                                          bool derivative) const {
-    using cd = std::complex<double>;
-    if (!frame_slope_) return std::nullopt;
-    const double beta = *frame_slope_, x0 = need(frame_, "frame_x0")(P_.data(), a);
-    // w within 1e-3 a of the nearer edge, if that one is smooth and moves with the growth; or any
-    // w while the growth is short
-    const cd eps_l = w - x0, eps_r = w - (x0 + a);  // formed once: small and exact to rounding
-    const bool left = std::abs(eps_l) < std::abs(eps_r);
-    const cd eps = left ? eps_l : eps_r;
-    const bool shortg = short_growth(a);
-    if (!shortg && (std::abs(eps) >= 1e-3 * a || !(left ? smooth_left_ && beta < 0 : smooth_right_ && beta > -1)))
-        return std::nullopt;
-    // phi(a, w) = phi(a1, w) + int_{a1}^{a} p'(s) phi_flat(s, w) ds (the growth from a1 to a): at
-    // a1 = a - tau0 the edges are 1e-2 a away from w and the closed form is accurate (below the
-    // first width where p'(s) switches on it is 0, which it also is)
-    const double tau0 = shortg ? a - *growth_start_ : 0.05 * a, a1 = a - tau0;
-    const cd base = shortg ? cd(0) : closed_potential(a1, w, derivative);  // no load at the growth's start
-    // At tau = a - s: w - l(s) = eps_l + beta tau, w - r(s) = eps_r + (1 + beta) tau. Sums keep
-    // the imaginary part of w as it is (its sign of zero picks the side of a cut on the real axis).
-    auto shifted = [](cd e, double d) { return cd(e.real() + d, e.imag()); };
-    auto dforce = need(dforce_, "dforce");
-    const double pi = 3.14159265358979323846;
-    const cd i(0, 1);
-    auto integrand = [&](double tau) -> cd {
-        const cd nl = shifted(eps_l, beta * tau), nr = shifted(eps_r, (1 + beta) * tau);
-        const cd rl = std::sqrt(nl), rr = std::sqrt(nr);
-        const cd f = derivative ? -i / (4 * pi) * (1.0 / (nl * rl * rr) + 1.0 / (rl * nr * rr)) : i / (2 * pi * rl * rr);
-        return dforce(P_.data(), a - tau) * f;
-    };
-    // the factor of each moving edge is singular at tau_s = -eps / kappa, off the real axis by
-    // |Im eps| / kappa: graded towards its nearest real point from both sides
-    std::vector<std::pair<double, double>> points;
-    for (const auto& [e, kappa] : {std::pair<cd, double>{eps_l, beta}, std::pair<cd, double>{eps_r, 1 + beta}}) {
-        if (kappa == 0) continue;  // an edge fixed in the punch frame: its factor is constant
-        const cd ts = -e / kappa;
-        const double tc = std::clamp(ts.real(), 0.0, tau0);
-        points.push_back({tc, std::max(std::abs(ts - tc), 1e-300)});
-    }
-    for (const double b : dforce_breaks_)  // p'(s) is not smooth where a term switches on
-        if (b >= a1 && b < a) points.push_back({a - b, 0});
-    return base + graded_integral_over<cd>(integrand, 0, tau0, points);
+    if (!growth_) return std::nullopt;
+    const auto dforce = need(dforce_, "dforce");
+    return punchline_runtime::potential_by_growth([&](double s) { return dforce(P_.data(), s); },
+                                                  [&](double a1, std::complex<double> v) { return closed_potential(a1, v, derivative); },
+                                                  *growth_, a, need(frame_, "frame_x0")(P_.data(), a), w, derivative);
 }
 
 }  // namespace punchline
@@ -333,9 +247,9 @@ std::optional<std::complex<double>> CompiledBackend::potential_by_growth(double 
 namespace punchline {
 
 double CompiledBackend::traction_at(double a, double astar, double f, double x) const {
-    if (astar > 0 && astar < a && frame_slope_ && a - astar < 0.05 * a) {
+    if (astar > 0 && astar < a && growth_ && a - astar < 0.05 * a) {
         // a* -> a: p(a) - p(a*) cancels; it is the growth from a* to a, integrated directly
-        const double beta = *frame_slope_, x0 = need(frame_, "frame_x0")(P_.data(), a);
+        const double beta = growth_->beta, x0 = need(frame_, "frame_x0")(P_.data(), a);
         const double x0s = need(frame_, "frame_x0")(P_.data(), astar);
         if (x > x0s && x < x0s + astar) {  // in the stick zone (in the slip zone p(a*) = 0)
             const double span = a - astar, dl = x - x0, dr = (x0 + a) - x;
@@ -349,9 +263,9 @@ double CompiledBackend::traction_at(double a, double astar, double f, double x) 
             if (beta < 0) dist = std::min(dist, dl / -beta - span);
             if (beta > -1) dist = std::min(dist, dr / (1 + beta) - span);
             std::vector<std::pair<double, double>> points = {{span, std::max(dist, 0.0)}};
-            for (const double b : dforce_breaks_)  // p'(s) is not smooth where a term switches on
+            for (const double b : growth_->breaks)  // p'(s) is not smooth where a term switches on
                 if (b > astar && b < a) points.push_back({a - b, 0});
-            return f * graded_integral_over<double>(integrand, 0, span, points);
+            return f * punchline_runtime::graded_integral_over<double>(integrand, 0, span, points);
         }
     }
     return f * (pressure_at(a, x) - (astar > 0 ? pressure_at(astar, x) : 0.0));
@@ -373,7 +287,7 @@ std::vector<double> CompiledBackend::displacement_line(double a, const std::vect
     double at = xr, value = -(gap(xr) - zl);
     for (const size_t k : order) {
         if (xs[k] <= xr) continue;
-        value += graded_integral_over<double>(slope, at, xs[k], {{xr, 0}});
+        value += punchline_runtime::graded_integral_over<double>(slope, at, xs[k], {{xr, 0}});
         at = xs[k];
         out[k] = value;
     }
@@ -382,7 +296,7 @@ std::vector<double> CompiledBackend::displacement_line(double a, const std::vect
     for (auto it = order.rbegin(); it != order.rend(); ++it) {
         const size_t k = *it;
         if (xs[k] >= xl) continue;
-        value -= graded_integral_over<double>(slope, xs[k], at, {{xl, 0}});
+        value -= punchline_runtime::graded_integral_over<double>(slope, xs[k], at, {{xl, 0}});
         at = xs[k];
         out[k] = value;
     }

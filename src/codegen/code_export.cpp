@@ -100,8 +100,40 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
       << embedded::cauchy_double_text << "\n";
     if (f21) o << embedded::hyp2f1_arb_text << "\n";
     if (solve) o << embedded::limit_root_text << "\n";
+    // the growth superposition where the closed forms cancel (near smooth edges, a short growth),
+    // as the compiled back end takes it: it needs p'(s) among the kernels
+    const std::optional<ex> slope = d.growth_frame_slope();
+    const bool growth = slope && (has(fields, FieldKind::pressure) || has(fields, FieldKind::potential) ||
+                                  has(fields, FieldKind::dpotential) || has(fields, FieldKind::force));
+    std::vector<FieldKind> kernels = fields;
+    if (growth) {
+        o << embedded::gauss_legendre_text << "\n" << embedded::growth_double_text << "\n";
+        if (!has(kernels, FieldKind::dforce)) kernels.push_back(FieldKind::dforce);
+    }
     o << "namespace " << ns << " {\nnamespace detail {\n\n" << cpp_runtime_wrappers(f21);
-    o << "\n" << kernel_functions(d, fields, "inline");
+    o << "\n" << kernel_functions(d, kernels, "inline");
+    if (growth) {
+        // the route's data at the parameters P: frame slope, where each term of p'(s) switches on
+        o << scalar_kernel(d, "pl_growth_beta", *slope, "inline");
+        std::string gates;
+        int k = 0;
+        for (const auto& line : d.dforce_switch_on()) {
+            if (!line) {
+                gates += std::string(gates.empty() ? "" : ", ") + "{NAN, NAN}";
+                continue;
+            }
+            const std::string r = "pl_growth_root" + std::to_string(k), q = "pl_growth_rise" + std::to_string(k);
+            o << scalar_kernel(d, r, line->root, "inline") << scalar_kernel(d, q, line->rise, "inline");
+            gates += std::string(gates.empty() ? "" : ", ") + "{" + r + "(P, 0), " + q + "(P, 0)}";
+            ++k;
+        }
+        auto flag = [](bool b) { return b ? "true" : "false"; };
+        const Profile& pr = d.profile();
+        o << "inline punchline_runtime::Growth growth(const double* P) {\n"
+          << "    return punchline_runtime::make_growth(pl_growth_beta(P, 0), {" << gates << "}, "
+          << flag(pr.left == Edge::square && pr.right == Edge::square) << ", " << flag(pr.left == Edge::smooth) << ", "
+          << flag(pr.right == Edge::smooth) << ");\n}\n\n";
+    }
     const size_t n = P.size();
     if (solve) {
         const std::string N = std::to_string(n), N1 = std::to_string(n + 1);
@@ -133,7 +165,14 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
     define("double frame_x0(const double* P, double a)", "a", "    return detail::pl_frame_x0(Q, a);\n");
     if (solve)
         o << "inline double unknown(const double* P, double a) { return detail::inputs(P, a)[" << n << "]; }\n";
-    if (has(fields, FieldKind::force)) define("double force(const double* P, double a)", "a", "    return detail::pl_force(Q, a);\n");
+    const std::string density = "[&](double s) { return detail::pl_dforce(P, s); }";
+    if (has(fields, FieldKind::force))
+        define("double force(const double* P, double a)", "a",
+               growth ? "    const punchline_runtime::Growth g = detail::growth(P);\n"
+                        "    // a short growth: the closed form cancels as (a - b)/a, P = int p'(s) ds\n"
+                        "    if (g.short_growth(a)) return punchline_runtime::force_by_growth(" + density + ", g, a);\n"
+                        "    return detail::pl_force(P, a);\n"
+                      : "    return detail::pl_force(Q, a);\n");
     if (has(fields, FieldKind::dforce))
         define("double dforce(const double* P, double s)", "s",
                solve ? "    // the implicit derivative through the unknown: du/da = -R_a / R_u\n"
@@ -146,13 +185,31 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
         define("double edge_right(const double* P, double a)", "a", "    return detail::pl_edge_right(Q, a);\n");
     if (has(fields, FieldKind::pressure))
         define("double pressure(const double* P, double a, double x)", "a",
-               "    const double xi = x - detail::pl_frame_x0(Q, a);\n"
-               "    return xi > 0 && xi < a ? detail::pl_pressure(Q, a, xi) : 0.0;\n");
+               growth ? "    const double x0 = detail::pl_frame_x0(P, a), xi = x - x0;\n"
+                        "    if (!(xi > 0 && xi < a)) return 0.0;\n"
+                        "    // near a smooth edge (or in a short growth) the closed form cancels: the growth instead\n"
+                        "    const punchline_runtime::Growth g = detail::growth(P);\n"
+                        "    const double dl = x - x0, dr = (x0 + a) - x;  // from punch-frame positions\n"
+                        "    if (g.near_moving_edge(a, dl, dr) || g.short_growth(a))\n"
+                        "        if (const auto p = punchline_runtime::pressure_by_growth(" + density + ", g, a, dl, dr)) return *p;\n"
+                        "    return detail::pl_pressure(P, a, xi);\n"
+                      : "    const double xi = x - detail::pl_frame_x0(Q, a);\n"
+                        "    return xi > 0 && xi < a ? detail::pl_pressure(Q, a, xi) : 0.0;\n");
     for (const FieldKind k : {FieldKind::potential, FieldKind::dpotential})
         if (has(fields, k))
             define(std::string("std::complex<double> ") + field_name(k) + "(const double* P, double a, std::complex<double> w)", "a",
-                   std::string("    double out[2];\n    detail::pl_") + field_name(k) + "(Q, a, w.real() - detail::pl_frame_x0(Q, a), w.imag(), out);\n"
-                   "    return {out[0], out[1]};\n");
+                   growth ? std::string("    auto closed = [&](double a1, std::complex<double> v) {\n"
+                                        "        double out[2];\n        detail::pl_") + field_name(k) +
+                                "(P, a1, v.real() - detail::pl_frame_x0(P, a1), v.imag(), out);\n"
+                                "        return std::complex<double>(out[0], out[1]);\n    };\n"
+                                "    // near a smooth edge (or in a short growth) the closed form cancels: the growth instead\n"
+                                "    if (const auto v = punchline_runtime::potential_by_growth(" + density +
+                                ", closed, detail::growth(P), a,\n"
+                                "                                                              detail::pl_frame_x0(P, a), w, " +
+                                (k == FieldKind::dpotential ? "true" : "false") + "))\n"
+                                "        return *v;\n    return closed(a, w);\n"
+                          : std::string("    double out[2];\n    detail::pl_") + field_name(k) + "(Q, a, w.real() - detail::pl_frame_x0(Q, a), w.imag(), out);\n"
+                                "    return {out[0], out[1]};\n");
     o << "\n}  // namespace " << ns << "\n\n#endif  // PUNCHLINE_EXPORT_" << ns << "\n";
     return o.str();
 }

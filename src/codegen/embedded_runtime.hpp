@@ -1,6 +1,7 @@
 // The runtime sources as text (generated at build time by tools/embed_text.py), pasted into
-// exported code: cauchy_double.hpp, hyp2f1_arb.hpp (closed forms with 2F1) and limit_root.hpp
-// ('solve' profiles) into C++ headers; cauchy_numpy.py and limit_root.py into Python modules.
+// exported code: cauchy_double.hpp, hyp2f1_arb.hpp (closed forms with 2F1), limit_root.hpp
+// ('solve' profiles), gauss_legendre.hpp and growth_double.hpp (the growth routes) into C++
+// headers; cauchy_numpy.py and limit_root.py into Python modules.
 #pragma once
 
 namespace punchline::embedded {
@@ -9,4 +10,6 @@ extern const char* const hyp2f1_arb_text;
 extern const char* const cauchy_numpy_text;
 extern const char* const limit_root_text;
 extern const char* const limit_root_py_text;
+extern const char* const gauss_legendre_text;
+extern const char* const growth_double_text;
 }  // namespace punchline::embedded

@@ -67,35 +67,50 @@ struct Arg {
     const char* local;
 };
 
+// One kernel function: `terms` printed as the body, `result` its return statement(s).
+void kernel_function(std::ostream& out, Derivation& d, const std::string& linkage, const std::string& ret,
+                     const std::string& name, const std::vector<Arg>& args, const GatedSum& terms,
+                     const std::string& result) {
+    const auto names = kernel_symbol_names(d);
+    const size_t np = d.profile().params.size() + (d.profile().unknown ? 1 : 0);
+    const codegen::PrintedSum body = codegen::print_gated_sum(terms, names, codegen::cpp_dialect());
+    std::string setup;
+    for (size_t i = 0; i < np; ++i)
+        if (codegen::uses_identifier(body, "P" + std::to_string(i)))
+            setup += "    const cplx P" + std::to_string(i) + " = P[" + std::to_string(i) + "];\n";
+    std::string signature = ret + " " + name + "(const double*" + (setup.empty() ? "" : " P");
+    std::string last_local;
+    for (const Arg& a : args) {
+        const bool used = !a.local || codegen::uses_identifier(body, a.local);
+        signature += std::string(", ") + a.type + (used ? std::string(" ") + a.name : "");
+        if (!used || !a.local || last_local == a.local) continue;
+        last_local = a.local;
+        setup += std::string("    const cplx ") + a.local +
+                 (std::string(a.local) == "W_" ? "(wr, wi);\n" : std::string(" = ") + a.name + ";\n");
+    }
+    out << linkage << " " << signature << ") {\n" << setup << body.statements << "    cplx acc = 0.0;\n";
+    for (const auto& [g, v] : body.terms) out << "    if (std::real(" << g << ") > 0) acc += " << v << ";\n";
+    out << result << "}\n\n";
+}
+
+const Arg contact_length{"double", "a", "A_"};
+const char* const real_result = "    return acc.real();\n";
+
 }  // namespace
+
+std::string scalar_kernel(Derivation& d, const std::string& name, const GiNaC::ex& e, const std::string& linkage) {
+    std::ostringstream out;
+    kernel_function(out, d, linkage, "double", name, {contact_length}, {{1, e}}, real_result);
+    return out.str();
+}
 
 std::string kernel_functions(Derivation& d, const std::vector<FieldKind>& fields, const std::string& linkage) {
     std::ostringstream out;
-    const auto names = kernel_symbol_names(d);
-    const size_t np = d.profile().params.size() + (d.profile().unknown ? 1 : 0);
     auto function = [&](const std::string& ret, const std::string& name, const std::vector<Arg>& args,
                         const GatedSum& terms, const std::string& result) {
-        const codegen::PrintedSum body = codegen::print_gated_sum(terms, names, codegen::cpp_dialect());
-        std::string setup;
-        for (size_t i = 0; i < np; ++i)
-            if (codegen::uses_identifier(body, "P" + std::to_string(i)))
-                setup += "    const cplx P" + std::to_string(i) + " = P[" + std::to_string(i) + "];\n";
-        std::string signature = ret + " " + name + "(const double*" + (setup.empty() ? "" : " P");
-        std::string last_local;
-        for (const Arg& a : args) {
-            const bool used = !a.local || codegen::uses_identifier(body, a.local);
-            signature += std::string(", ") + a.type + (used ? std::string(" ") + a.name : "");
-            if (!used || !a.local || last_local == a.local) continue;
-            last_local = a.local;
-            setup += std::string("    const cplx ") + a.local +
-                     (std::string(a.local) == "W_" ? "(wr, wi);\n" : std::string(" = ") + a.name + ";\n");
-        }
-        out << linkage << " " << signature << ") {\n" << setup << body.statements << "    cplx acc = 0.0;\n";
-        for (const auto& [g, v] : body.terms) out << "    if (std::real(" << g << ") > 0) acc += " << v << ";\n";
-        out << result << "}\n\n";
+        kernel_function(out, d, linkage, ret, name, args, terms, result);
     };
-    const Arg a{"double", "a", "A_"};
-    const std::string real_result = "    return acc.real();\n";
+    const Arg& a = contact_length;
     function("double", "pl_frame_x0", {a}, {{1, d.profile().frame_x0}}, real_result);
     if (const auto& u = d.profile().unknown) {
         // the limit condition R = K_left - K_right = 0 that fixes the unknown at each a, its

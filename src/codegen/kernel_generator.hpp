@@ -17,6 +17,9 @@ std::map<GiNaC::ex, std::string, GiNaC::ex_is_less> kernel_symbol_names(Derivati
 // inline). Expects `cplx`, `ipow` and the rt_* wrappers to be defined before it.
 std::string kernel_functions(Derivation& d, const std::vector<FieldKind>& fields, const std::string& linkage);
 
+// `double name(const double* P, double a)` evaluating the real part of e (parameters, a, the unknown).
+std::string scalar_kernel(Derivation& d, const std::string& name, const GiNaC::ex& e, const std::string& linkage);
+
 // `cplx`, `ipow` and the rt_* wrappers over punchline_runtime (runtime/*.hpp, which must be
 // included or pasted before), for kernels that carry their runtime: exported headers, built-ins.
 std::string cpp_runtime_wrappers(bool hyp2f1);

@@ -158,6 +158,22 @@ GatedSum Derivation::derive(FieldKind k) {
     return out;
 }
 
+std::optional<ex> Derivation::growth_frame_slope() {
+    const ex x0 = profile_.frame_x0;
+    if (!diff(x0, a(), 2).is_zero() || !punch_fixed_in_frame()) return std::nullopt;
+    return diff(x0, a());
+}
+
+std::vector<std::optional<Derivation::GateLine>> Derivation::dforce_switch_on() {
+    std::vector<std::optional<GateLine>> out;
+    for (const GatedTerm& t : field(FieldKind::dforce)) {
+        const ex g = t.gate.expand();
+        if (g.is_polynomial(s) && g.degree(s) == 1) out.push_back(GateLine{-g.coeff(s, 0) / g.coeff(s, 1), g.coeff(s, 1)});
+        else out.push_back(std::nullopt);
+    }
+    return out;
+}
+
 bool Derivation::punch_fixed_in_frame() {
     if (fixed_punch_) return *fixed_punch_;
     bool fixed = !profile_.unknown.has_value();

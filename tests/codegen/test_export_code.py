@@ -8,10 +8,13 @@ Run by meson: test_export_code.py PUNCHLINE_EXE SOURCE_DIR. Needs NumPy and scip
 own dependencies) and a C++ compiler ($PUNCHLINE_CXX or c++). Prints 'N passed, N failed'.
 
 Bounds (stated as the compiled kernels' test states them, tests/codegen/test_compiled.cpp):
-- C++ header: 1e-12 of the field's scale; 1e-9 within 1e-6 a of a contact edge (the header holds the
-  very kernel text of `--backend compiled`, where the double kernels lose digits at the edges).
-- Python module: the same (its 2F1 comes from scipy for real arguments and from mpmath for complex
-  ones, where scipy's loses digits near |z| = 1).
+- C++ header: 1e-12 of the field's scale everywhere, down to 1e-11 a from the edges and for a
+  contact just past where its growth starts: the header holds the kernels of `--backend compiled`
+  and its growth routes where the closed forms cancel. A 'solve' profile has no growth route: 1e-12
+  plus the conditioning of a point near an edge whose position comes from the unknown.
+- Python module: 1e-12, 1e-9 within 1e-6 a of a contact edge (closed forms only; its 2F1 comes from
+  scipy for real arguments and from mpmath for complex ones, where scipy's loses digits near
+  |z| = 1).
 """
 import importlib.util
 import os
@@ -20,6 +23,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+from decimal import Decimal
 
 import numpy as np
 
@@ -44,10 +48,15 @@ def run(*args):
     return p.stdout
 
 
+def dec(v):
+    """A double's exact decimal value: the exact back end sees the very number the exports see."""
+    return format(Decimal(v))
+
+
 def exact(prof, field, a, points):
     """The exact back end at 20 digits: a list of floats (or complex for potentials)."""
     at = ",".join(points)
-    rows = run("eval", prof, "--field", field, "--set", f"a={a!r}", "--at=" + at, "--digits", "20").split("\n")[1:]
+    rows = run("eval", prof, "--field", field, "--set", f"a={dec(a)}", "--at=" + at, "--digits", "20").split("\n")[1:]
     cells = [r.split(",") for r in rows if r]
     if field in ("potential", "dpotential"):
         return [complex(float(c[2]), float(c[3])) for c in cells]
@@ -55,7 +64,7 @@ def exact(prof, field, a, points):
 
 
 def exact_scalar(prof, field, values):
-    rows = run("eval", prof, "--field", field, "--at=" + ",".join(repr(v) for v in values), "--digits", "20")
+    rows = run("eval", prof, "--field", field, "--at=" + ",".join(dec(v) for v in values), "--digits", "20")
     return [[float(x) for x in r.split(",")[1:]] for r in rows.split("\n")[1:] if r]
 
 
@@ -103,6 +112,8 @@ class CppExport:
         driver = os.path.join(tmp, "driver.cpp")
         with open(driver, "w") as f:
             f.write(DRIVER)
+        # the growth routes where the closed forms cancel (near smooth edges, a short growth)
+        self.growth = "punchline_runtime::Growth growth(" in text
         self.exe = os.path.join(tmp, "driver")
         libs = ["-lflint-arb", "-lflint"] if "acb_hypgeom" in text else []
         solve = ["-DSOLVE"] if "inline double unknown(" in text else []
@@ -127,19 +138,20 @@ def load_python(prof, tmp):
     return module
 
 
-CASES = [  # profile, a, points where a rounding starts (local frame; from the module's own unknown)
-    ("hertz_edge.prof", 2.0, lambda py: []),
-    ("rounded.prof", 2.0, lambda py: [1.2]),
-    ("rounded_wedge.prof", 3.0, lambda py: [1.2]),
-    ("power.prof", 2.0, lambda py: []),  # 2F1
-    ("sympower.prof", 2.0, lambda py: []),  # 2F1
-    ("flat_rounded.prof", 12.4, lambda py: [6.2 - 5.0, 6.2 + 5.0]),
+CASES = [  # profile, a, points where a rounding starts (local frame; from the module's own unknown),
+    # the contact length where the growth starts (p'(s) = 0 below it) if it has a growth route
+    ("hertz_edge.prof", 2.0, lambda py: [], None),
+    ("rounded.prof", 2.0, lambda py: [1.2], 1.2),
+    ("rounded_wedge.prof", 3.0, lambda py: [1.2], None),
+    ("power.prof", 2.0, lambda py: [], None),  # 2F1
+    ("sympower.prof", 2.0, lambda py: [], None),  # 2F1
+    ("flat_rounded.prof", 12.4, lambda py: [6.2 - 5.0, 6.2 + 5.0], 10.0),
     # a 'solve' unknown b1 (the flat c = 10 ends at b1 from the left edge): the root solve exported
-    ("flat_rounded_asym.prof", 12.4, lambda py: [py.unknown(12.4) - 10, py.unknown(12.4)]),
+    ("flat_rounded_asym.prof", 12.4, lambda py: [py.unknown(12.4) - 10, py.unknown(12.4)], None),
 ]
 
 rng = random.Random(2026)
-for name, a, rounding_starts in CASES:
+for name, a, rounding_starts, growth_start in CASES:
     prof = os.path.join(src, "profiles", name)
     with tempfile.TemporaryDirectory() as tmp:
         cpp = CppExport(prof, tmp)
@@ -149,17 +161,23 @@ for name, a, rounding_starts in CASES:
         py_bound = 1e-12
 
         # pressure: the extremes (edges, where a rounding starts) and random points, outside = 0
-        local = [1e-9 * a, 1e-6 * a, 1e-3 * a, 0.5 * a, a * (1 - 1e-3), a * (1 - 1e-6), a * (1 - 1e-9)]
+        ladder = [1e-11, 1e-9, 1e-6, 1e-3]
+        local = [d * a for d in ladder] + [0.5 * a] + [a * (1 - d) for d in ladder]
         local += [s + d for s in starts for d in (-1e-7, 1e-7, -1e-3, 1e-3)]
         local += [a * rng.random() for _ in range(40)]
         xs = [x0 + t for t in local]
-        want = exact(prof, "pressure", a, [repr(x) for x in xs])
+        want = exact(prof, "pressure", a, [dec(x) for x in xs])
         scale = max(abs(v) for v in want)
         got_cpp = [r[0] for r in cpp([f"pressure {a!r} {x!r}" for x in xs])]
         got_py = py.pressure(a, np.array(xs))
-        for t, w, c, p in zip(local, want, got_cpp, got_py):
-            near = min(t, a - t) <= 1.001e-6 * a  # 1e-6 a, rounding included
-            check(f"{name} cpp pressure at xi={t!r}", abs(c - w) <= (1e-9 if near else 1e-12) * scale, f"{c} vs {w}")
+        for t, x, w, c, p in zip(local, xs, want, got_cpp, got_py):
+            d = min(x - x0, x0 + a - x)
+            near = d <= 1.001e-6 * a  # 1e-6 a, rounding included
+            # C++: the growth route near smooth edges (1e-12); without one (a 'solve' profile) the
+            # closed forms hold 1e-12 too, but the edge's position comes from the unknown, known to
+            # a few ulps: the point's conditioning |dp/dx| * 8 ulp on top (as test_compiled.cpp)
+            conditioning = 0 if cpp.growth else abs(w) / (2 * d) * 8 * 2.0 ** -52 * (abs(x0) + a)
+            check(f"{name} cpp pressure at xi={t!r}", abs(c - w) <= 1e-12 * scale + conditioning, f"{c} vs {w}")
             check(f"{name} python pressure at xi={t!r}", abs(p - w) <= (1e-9 if near else py_bound) * scale, f"{p} vs {w}")
         outside = [x0 - 0.1 * a, x0 + 1.1 * a]
         check(f"{name} pressure outside", list(py.pressure(a, np.array(outside))) == [0, 0] and
@@ -170,7 +188,7 @@ for name, a, rounding_starts in CASES:
               complex(x0 + 1.5 * a, -0.01 * a), complex(x0 + 0.5 * a, -3 * a), complex(1e3 * a, -1e3 * a)]
         ws += [complex(x0 + a * (3 * rng.random() - 1), -a * 2 * rng.random() - 1e-3) for _ in range(20)]
         for field in ("potential", "dpotential"):
-            want = exact(prof, field, a, [f"{w.real!r}:{w.imag!r}" for w in ws])
+            want = exact(prof, field, a, [f"{dec(w.real)}:{dec(w.imag)}" for w in ws])
             scale = max(abs(v) for v in want)
             got_cpp = [complex(*r) for r in cpp([f"{field} {a!r} {w.real!r} {w.imag!r}" for w in ws])]
             got_py = getattr(py, field)(a, np.array(ws))
@@ -188,12 +206,47 @@ for name, a, rounding_starts in CASES:
                 check(f"{name} cpp {field} above the surface at {w}",
                       abs(e + want[up.index(w)].conjugate()) <= 1e-12 * scale)
             axis = [x0 - 0.5 * a, x0 + 1.7 * a]
-            want_axis = exact(prof, field, a, [f"{x!r}:{-1e-30 * a!r}" for x in axis])
+            want_axis = exact(prof, field, a, [f"{dec(x)}:{-1e-30 * a!r}" for x in axis])
             got_axis = getattr(py, field)(a, np.array(axis, dtype=complex))
             got_axis_cpp = [complex(*r) for r in cpp([f"{field} {a!r} {x!r} 0" for x in axis])]
             for x, e, p, c in zip(axis, want_axis, got_axis, got_axis_cpp):
                 check(f"{name} python {field} on the real axis at {x}", abs(p - e) <= py_bound * scale, f"{p} vs {e}")
                 check(f"{name} cpp {field} on the real axis at {x}", abs(c - e) <= 1e-12 * scale, f"{c} vs {e}")
+
+        # potentials within 1e-3 a of both edges, inside and outside: C++ by the growth route.
+        # (Not yet held: the Python module, and a 'solve' profile, which has no growth route: their
+        # closed forms cancel there, 2e-8 of phi and 4e-4 of phi' at 1e-9 a.)
+        near_ws = [complex(x0 + t * a, -z * a) for t, z in ((1e-7, 1e-8), (-1e-9, 1e-9), (1e-4, 1e-6), (1 - 1e-6, 1e-7),
+                                                            (1 + 1e-8, 1e-10), (1 + 1e-4, 1e-4))]
+        want_n = {f: exact(prof, f, a, [f"{dec(w.real)}:{dec(w.imag)}" for w in near_ws])
+                  for f in (("potential", "dpotential") if cpp.growth else ())}
+        for field in ("potential", "dpotential") if cpp.growth else ():
+            scale = max(abs(v) for v in want_n[field])
+            got_cpp = [complex(*r) for r in cpp([f"{field} {a!r} {w.real!r} {w.imag!r}" for w in near_ws])]
+            for w, e, c in zip(near_ws, want_n[field], got_cpp):
+                check(f"{name} cpp {field} near an edge at {w}", abs(c - e) <= 1e-12 * scale, f"{c} vs {e}")
+
+        # a contact just past where its growth starts: every field's closed form cancels as
+        # (a - start)/a; C++ integrates the growth instead
+        if growth_start:
+            a2 = growth_start * (1 + 1e-3)
+            (fw,), = exact_scalar(prof, "force", [a2])
+            (fc,), = cpp([f"force {a2!r}"])
+            check(f"{name} cpp force just past the growth start", abs(fc - fw) <= 1e-12 * abs(fw), f"{fc} vs {fw}")
+            x2 = py.frame_x0(a2)
+            xs2 = [x2 + t * a2 for t in (1e-6, 0.01, 0.3, 0.5, 0.8, 1 - 1e-6)]
+            want = exact(prof, "pressure", a2, [dec(x) for x in xs2])
+            got = [r[0] for r in cpp([f"pressure {a2!r} {x!r}" for x in xs2])]
+            for x, w, c in zip(xs2, want, got):
+                check(f"{name} cpp pressure just past the growth start at {x}", abs(c - w) <= 1e-12 * max(want),
+                      f"{c} vs {w}")
+            ws2 = [complex(x2 + 0.4 * a2, -0.1 * a2), complex(x2 - 0.01 * a2, -1e-3 * a2), complex(x2 + 2 * a2, -a2)]
+            for field in ("potential", "dpotential"):
+                want = exact(prof, field, a2, [f"{dec(w.real)}:{dec(w.imag)}" for w in ws2])
+                got = [complex(*r) for r in cpp([f"{field} {a2!r} {w.real!r} {w.imag!r}" for w in ws2])]
+                for w, e, c in zip(ws2, want, got):
+                    check(f"{name} cpp {field} just past the growth start at {w}",
+                          abs(c - e) <= 1e-12 * max(abs(v) for v in want), f"{c} vs {e}")
 
         # scalars: force, its density, the edge factors at two contact lengths
         for length in (0.85 * a, a):  # both beyond where each rounding starts

@@ -1,18 +1,55 @@
-// Gauss-Legendre nodes and weights on [0, 1] (Newton's iteration on P_n; computed once per n).
-#pragma once
+// Gauss-Legendre quadrature on [0, 1] and graded composite rules towards near-singular points, in
+// double precision, for the growth superpositions (runtime/growth_double.hpp). Compiled into
+// libpunchline and pasted into exported C++ headers. Standard C++17 only.
+// Include guard, not #pragma once: the text is also pasted into exported headers, and two of
+// them in one program must share one copy.
+#ifndef PUNCHLINE_RUNTIME_GAUSS_LEGENDRE
+#define PUNCHLINE_RUNTIME_GAUSS_LEGENDRE
 
 #include <algorithm>
 #include <cmath>
 #include <utility>
 #include <vector>
 
-namespace punchline {
+namespace punchline_runtime {
 
 struct QuadratureRule {
     std::vector<double> nodes, weights;
 };
 
-const QuadratureRule& gauss_legendre01(int n);
+// Newton's iteration on P_n from Tricomi's first guesses.
+inline QuadratureRule gauss_legendre_rule(int n) {
+    QuadratureRule r;
+    const double pi = 3.14159265358979323846;
+    for (int i = 0; i < n; ++i) {
+        double x = std::cos(pi * (i + 0.75) / (n + 0.5)), dp = 0;
+        for (int it = 0; it < 100; ++it) {
+            double p0 = 1, p1 = x;
+            for (int k = 2; k <= n; ++k) {
+                const double p2 = ((2 * k - 1) * x * p1 - (k - 1) * p0) / k;
+                p0 = p1;
+                p1 = p2;
+            }
+            dp = n * (x * p1 - p0) / (x * x - 1);
+            const double step = p1 / dp;
+            x -= step;
+            if (std::abs(step) < 1e-16) break;
+        }
+        r.nodes.push_back((1 - x) / 2);
+        r.weights.push_back(1 / ((1 - x * x) * dp * dp));  // 2/((1-x^2) P'^2), halved for [0, 1]
+    }
+    return r;
+}
+
+// The two rules in use, each built once (function-local statics: thread-safe, no lock after).
+inline const QuadratureRule& gauss_legendre16() {
+    static const QuadratureRule r = gauss_legendre_rule(16);
+    return r;
+}
+inline const QuadratureRule& gauss_legendre24() {
+    static const QuadratureRule r = gauss_legendre_rule(24);
+    return r;
+}
 
 // int f over [from, to] (either order: the sign follows) for an f that is nearly singular at a
 // point `dist` away from `to`: composite 16-point Gauss-Legendre on intervals halving towards
@@ -21,7 +58,7 @@ const QuadratureRule& gauss_legendre01(int n);
 // interval to `to`.
 template <class T, class F>
 T graded_integral(const F& f, double from, double to, double dist) {
-    const QuadratureRule& g = gauss_legendre01(16);
+    const QuadratureRule& g = gauss_legendre16();
     auto gl = [&](double lo, double hi) {  // oriented: lo -> hi
         T sum = 0;
         for (size_t k = 0; k < g.nodes.size(); ++k) sum += g.weights[k] * f(lo + (hi - lo) * g.nodes[k]);
@@ -64,4 +101,6 @@ T graded_integral_over(const F& f, double lo, double hi, std::vector<std::pair<d
     return total;
 }
 
-}  // namespace punchline
+}  // namespace punchline_runtime
+
+#endif  // PUNCHLINE_RUNTIME_GAUSS_LEGENDRE

@@ -1,0 +1,151 @@
+// The growth superposition in double precision (THEORY 2): where the closed forms cancel (within
+// 1e-3 a of a smooth edge, their inverse square roots; a contact just past where its growth
+// starts, (a - b)/a) a field is the sum of the flat punches the contact grew through,
+// int p'(s) (flat punch of width s) ds, which has no cancellation. Valid for a punch that keeps
+// its shape as the contact grows and a contact [x0(s), x0(s) + s] with x0 linear in s. Used by
+// the compiled back end and pasted into exported C++ headers, so both take the same routes.
+// Needs runtime/gauss_legendre.hpp included (or pasted) before it.
+// Include guard, not #pragma once: the text is also pasted into exported headers, and two of
+// them in one program must share one copy.
+#ifndef PUNCHLINE_RUNTIME_GROWTH
+#define PUNCHLINE_RUNTIME_GROWTH
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <optional>
+#include <utility>
+#include <vector>
+
+namespace punchline_runtime {
+
+struct Growth {
+    double beta = 0;             // x0(s) = x0(a) - beta (a - s)
+    std::vector<double> breaks;  // widths where a term of p'(s) switches on (p' is not smooth there)
+    bool has_start = false;      // p'(s) = 0 below `start` (no load before the contact reaches it)
+    double start = 0;
+    bool smooth_left = false, smooth_right = false;
+
+    // the contact has grown less than 5% beyond its start: every field by growth
+    bool short_growth(double a) const { return has_start && a - start < 0.05 * a; }
+    // distances dl, dr to the edges: the nearer one is within 1e-3 a, smooth, and moves as the
+    // contact grows (the left one if beta < 0, the right one if beta > -1)
+    bool near_moving_edge(double a, double dl, double dr) const {
+        return std::min(dl, dr) < 1e-3 * a &&
+               ((dl < dr && smooth_left && beta < 0) || (dl >= dr && smooth_right && beta > -1));
+    }
+};
+
+// `gates`: per term of p'(s), (root, rise) of its gate when that is linear in s, NaN otherwise.
+// The growth starts at the first root if every term switches on that way (square-square
+// profiles excepted: a flat punch of their own carries load from the start).
+inline Growth make_growth(double beta, const std::vector<std::pair<double, double>>& gates, bool square_square,
+                          bool smooth_left, bool smooth_right) {
+    Growth g;
+    g.beta = beta;
+    g.smooth_left = smooth_left;
+    g.smooth_right = smooth_right;
+    bool all_switch_on = true;
+    for (const auto& [root, rise] : gates) {
+        if (std::isfinite(root) && rise > 0) g.breaks.push_back(root);
+        else all_switch_on = false;  // e.g. a term on from s = 0
+    }
+    if (all_switch_on && !g.breaks.empty() && !square_square) {
+        const double first = *std::min_element(g.breaks.begin(), g.breaks.end());
+        if (first > 0) g.has_start = true, g.start = first;
+    }
+    return g;
+}
+
+// P(a) = int_start^a p'(s) ds (for a short growth, where the closed form cancels as (a - b)/a)
+template <class DForce>
+double force_by_growth(const DForce& dforce, const Growth& g, double a) {
+    std::vector<std::pair<double, double>> kinks;
+    for (const double k : g.breaks)
+        if (k >= g.start && k < a) kinks.push_back({k, 0});
+    return graded_integral_over<double>(dforce, g.start, a, kinks);
+}
+
+// p(a, x) at distances dl, dr (from punch-frame positions) to the edges; nullopt where the growth
+// is not bounded. Contact at width s: [x0(s), x0(s) + s], x0(s) = x0(a) - beta (a - s). With
+// tau = a - s the flat punch of width s sees the point at distances dl + beta tau (left) and
+// dr - (1 + beta) tau (right). The growth is integrated back to tau_end: where the point leaves
+// the contact (a distance closes: it is then c (tau_end - tau) exactly, no difference of nearby
+// numbers) or the width below which p' vanishes, whichever comes first. tau = tau_end (1 - v^2)
+// removes the inverse square root: the integrand is smooth in v.
+template <class DForce>
+std::optional<double> pressure_by_growth(const DForce& dforce, const Growth& g, double a, double dl, double dr) {
+    const double beta = g.beta;
+    double tau_end = HUGE_VAL;
+    int closing = 0;  // -1: the left distance closes at tau_end, 1: the right one, 0: neither
+    if (beta < 0 && dl / -beta < tau_end) tau_end = dl / -beta, closing = -1;
+    if (beta > -1 && dr / (1 + beta) < tau_end) tau_end = dr / (1 + beta), closing = 1;
+    if (g.has_start && a - g.start < tau_end) tau_end = a - g.start, closing = 0;
+    if (!(tau_end < HUGE_VAL) || tau_end <= 0) return std::nullopt;
+    auto integrand = [&](double v) {
+        const double tau = tau_end * (1 - v * v);
+        const double nl = closing == -1 ? -beta * tau_end * v * v : dl + beta * tau;
+        const double nr = closing == 1 ? (1 + beta) * tau_end * v * v : dr - (1 + beta) * tau;
+        // p'(s) / (pi sqrt(nl nr)) dtau, dtau = 2 tau_end v dv
+        return dforce(a - tau) * 2 * tau_end * v / (3.14159265358979323846 * std::sqrt(nl * nr));
+    };
+    // where a term of p'(s) switches on among the widths integrated, p' is not smooth: grade there
+    std::vector<std::pair<double, double>> kinks;
+    for (const double b : g.breaks)
+        if (b > a - tau_end && b < a) kinks.push_back({std::sqrt(1 - (a - b) / tau_end), 0});
+    if (kinks.empty()) {
+        const QuadratureRule& r = gauss_legendre24();
+        double sum = 0;
+        for (size_t i = 0; i < r.nodes.size(); ++i) sum += r.weights[i] * integrand(r.nodes[i]);
+        return sum;
+    }
+    return graded_integral_over<double>(integrand, 0, 1, kinks);
+}
+
+// phi(a, w) (or phi'(a, w)) within 1e-3 a of the nearer edge, if that one is smooth and moves with
+// the growth, or at any w while the growth is short; nullopt elsewhere. `closed(a1, w)` is the
+// closed form at contact length a1; x0 the left edge at a.
+//   phi(a, w) = phi(a1, w) + int_{a1}^{a} p'(s) phi_flat(s, w) ds  (the growth from a1 to a):
+// at a1 = a - 0.05 a the edges are 1e-2 a away from w and the closed form is accurate (below the
+// first width where p'(s) switches on it is 0, which it also is).
+template <class DForce, class Closed>
+std::optional<std::complex<double>> potential_by_growth(const DForce& dforce, const Closed& closed, const Growth& g,
+                                                        double a, double x0, std::complex<double> w, bool derivative) {
+    using cd = std::complex<double>;
+    const double beta = g.beta;
+    const cd eps_l = w - x0, eps_r = w - (x0 + a);  // formed once: small and exact to rounding
+    const bool left = std::abs(eps_l) < std::abs(eps_r);
+    const cd eps = left ? eps_l : eps_r;
+    const bool shortg = g.short_growth(a);
+    if (!shortg && (std::abs(eps) >= 1e-3 * a || !(left ? g.smooth_left && beta < 0 : g.smooth_right && beta > -1)))
+        return std::nullopt;
+    const double tau0 = shortg ? a - g.start : 0.05 * a, a1 = a - tau0;
+    const cd base = shortg ? cd(0) : closed(a1, w);  // no load at the growth's start
+    // At tau = a - s: w - l(s) = eps_l + beta tau, w - r(s) = eps_r + (1 + beta) tau. Sums keep
+    // the imaginary part of w as it is (its sign of zero picks the side of a cut on the real axis).
+    auto shifted = [](cd e, double d) { return cd(e.real() + d, e.imag()); };
+    const double pi = 3.14159265358979323846;
+    const cd i(0, 1);
+    auto integrand = [&](double tau) -> cd {
+        const cd nl = shifted(eps_l, beta * tau), nr = shifted(eps_r, (1 + beta) * tau);
+        const cd rl = std::sqrt(nl), rr = std::sqrt(nr);
+        const cd f = derivative ? -i / (4 * pi) * (1.0 / (nl * rl * rr) + 1.0 / (rl * nr * rr)) : i / (2 * pi * rl * rr);
+        return dforce(a - tau) * f;
+    };
+    // the factor of each moving edge is singular at tau_s = -eps / kappa, off the real axis by
+    // |Im eps| / kappa: graded towards its nearest real point from both sides
+    std::vector<std::pair<double, double>> points;
+    for (const auto& [e, kappa] : {std::pair<cd, double>{eps_l, beta}, std::pair<cd, double>{eps_r, 1 + beta}}) {
+        if (kappa == 0) continue;  // an edge fixed in the punch frame: its factor is constant
+        const cd ts = -e / kappa;
+        const double tc = std::clamp(ts.real(), 0.0, tau0);
+        points.push_back({tc, std::max(std::abs(ts - tc), 1e-300)});
+    }
+    for (const double b : g.breaks)  // p'(s) is not smooth where a term switches on
+        if (b >= a1 && b < a) points.push_back({a - b, 0});
+    return base + graded_integral_over<cd>(integrand, 0, tau0, points);
+}
+
+}  // namespace punchline_runtime
+
+#endif  // PUNCHLINE_RUNTIME_GROWTH
