@@ -61,6 +61,8 @@ private:
     // exact back end at 20 digits instead (~10 ms a value), one evaluation at a time: GiNaC and
     // CLN are not thread-safe.
     bool near_solve_start(double a) const { return solve_start_ && a - *solve_start_ < 0.05 * a; }
+    // ... and its potentials within 1e-2 a of a smooth edge (no growth route there either)
+    bool potential_needs_exact(double a, std::complex<double> w) const;
     template <class T, class F>
     T exact(const F& f) const;
     std::optional<double> solve_start_;

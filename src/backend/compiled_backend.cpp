@@ -215,8 +215,19 @@ std::complex<double> CompiledBackend::closed_potential(double a, std::complex<do
     return {out[0], out[1]};
 }
 
+bool CompiledBackend::potential_needs_exact(double a, std::complex<double> w) const {
+    if (near_solve_start(a)) return true;
+    if (!solve_) return false;
+    // a 'solve' profile has no growth route, and within 1e-2 a of a smooth edge its closed-form
+    // potentials cancel (at 1e-9 a: 2e-8 of phi, 4e-4 of phi')
+    const double x0 = need(frame_, "frame_x0")(at(a).get(), a);
+    const Profile& p = derivation_->profile();
+    return (p.left == Edge::smooth && std::abs(w - x0) < 1e-2 * a) ||
+           (p.right == Edge::smooth && std::abs(w - (x0 + a)) < 1e-2 * a);
+}
+
 std::complex<double> CompiledBackend::potential_at(double a, std::complex<double> w) const {
-    if (near_solve_start(a))
+    if (potential_needs_exact(a, w))
         return exact<std::complex<double>>([&](ExactBackend& e) {
             return e.potential_at(exact_number(a), exact_number(w.real()) + GiNaC::I * exact_number(w.imag()));
         });
@@ -225,7 +236,7 @@ std::complex<double> CompiledBackend::potential_at(double a, std::complex<double
 }
 
 std::complex<double> CompiledBackend::dpotential_at(double a, std::complex<double> w) const {
-    if (near_solve_start(a))
+    if (potential_needs_exact(a, w))
         return exact<std::complex<double>>([&](ExactBackend& e) {
             return e.dpotential_at(exact_number(a), exact_number(w.real()) + GiNaC::I * exact_number(w.imag()));
         });

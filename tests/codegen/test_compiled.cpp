@@ -368,6 +368,26 @@ TEST_CASE("a 'solve' profile on the compiled backend: the unknown solved in doub
         CHECK(std::abs(k.potential_at(a, w) - e.phi(w)) <= 1e-12 * std::abs(e.phi(w)));
         CHECK(std::abs(k.dpotential_at(a, w) - e.dphi(w)) <= 1e-12 * std::abs(e.dphi(w)));
     }
+    // near the smooth edges (where the closed forms cancel, hence the exact fallback within 1e-2 a)
+    // inside and outside, from 1e-11 a to 2e-2 a, against the scale of each field near the edges
+    std::vector<cd> near;
+    for (const double d : {1e-11, 1e-9, 1e-6, 1e-3, 5e-3, 9e-3, 1.1e-2, 2e-2})
+        for (const double edge : {x0, x0 + a})
+            for (const cd dir : {cd(1, -1), cd(-1, -1), cd(0, -1), cd(1, -1e-3)})
+                near.push_back(edge + d * a * dir / std::abs(dir));
+    std::vector<cd> phi, dphi;
+    double sp = 0, sd = 0;
+    for (const cd& w : near) {
+        phi.push_back(e.phi(w));
+        dphi.push_back(e.dphi(w));
+        sp = std::max(sp, std::abs(phi.back()));
+        sd = std::max(sd, std::abs(dphi.back()));
+    }
+    for (size_t i = 0; i < near.size(); ++i) {
+        CAPTURE(near[i]);
+        CHECK(std::abs(k.potential_at(a, near[i]) - phi[i]) <= 1e-12 * sp);
+        CHECK(std::abs(k.dpotential_at(a, near[i]) - dphi[i]) <= 1e-12 * sd);
+    }
 }
 
 TEST_CASE("a 'solve' profile just past its growth start: the exact fallback within 5%, closed forms beyond") {
