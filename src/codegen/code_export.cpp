@@ -236,6 +236,11 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
       << "(each where exported).\n\"\"\"\n"
       << embedded::cauchy_numpy_text << "\n";
     if (solve) o << embedded::limit_root_py_text << "\n";
+    // the growth routes where the closed forms cancel, as the compiled back end takes them
+    const std::optional<ex> slope = d.growth_frame_slope();
+    const bool growth = slope && (has(fields, FieldKind::pressure) || has(fields, FieldKind::potential) ||
+                                  has(fields, FieldKind::dpotential) || has(fields, FieldKind::force));
+    if (growth) o << embedded::growth_numpy_text << "\n";
     o << "\nDEFAULT_PARAMETERS = (";
     for (size_t i = 0; i < P.size(); ++i) o << codegen::double_literal(P[i]) << (P.size() == 1 || i + 1 < P.size() ? ", " : "");
     o << ")\n\n\n"
@@ -280,10 +285,47 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
           << "def unknown(a, P=DEFAULT_PARAMETERS):\n    return _each(a, lambda v: _inputs(v, P)[-1])\n\n\n";
     }
     o << "def frame_x0(a, P=DEFAULT_PARAMETERS):\n    return _each(a, lambda v: _frame_x0(v, " << at("v") << "))\n\n\n";
+    if (growth) {
+        // p'(s) over an array of widths, and the route's data at the parameters P
+        o << "def _dforce_v(s, P):\n"
+          << body(d.field(FieldKind::dforce), "        S_ = np.asarray(s, dtype=complex)\n")
+          << "    return np.real(acc) + np.zeros(np.shape(S_))\n\n\n";
+        scalar("_growth_beta", {{1, *slope}}, "a");
+        std::string gates;
+        int k = 0;
+        for (const auto& line : d.dforce_switch_on()) {
+            std::string item = "(np.nan, np.nan)";
+            if (line) {
+                const std::string r = "_growth_root" + std::to_string(k), q = "_growth_rise" + std::to_string(k);
+                scalar(r, {{1, line->root}}, "a");
+                scalar(q, {{1, line->rise}}, "a");
+                item = "(" + r + "(0.0, P), " + q + "(0.0, P))";
+                ++k;
+            }
+            gates += (gates.empty() ? "" : ", ") + item;
+        }
+        auto flag = [](bool b) { return b ? "True" : "False"; };
+        const Profile& pr = d.profile();
+        o << "def _growth(P):\n"
+          << "    return _rt_make_growth(_growth_beta(0.0, P), [" << gates << "], "
+          << flag(pr.left == Edge::square && pr.right == Edge::square) << ", " << flag(pr.left == Edge::smooth) << ", "
+          << flag(pr.right == Edge::smooth) << ")\n\n\n";
+    }
     for (const FieldKind k : fields) {
         const std::string n = field_name(k);
         switch (k) {
             case FieldKind::force:
+                scalar("_force", d.field(k), "a");
+                if (growth)  // a short growth: the closed form cancels as (a - b)/a, P = int p'(s) ds
+                    o << "def _force_growth(a, P):\n    g = _growth(P)\n"
+                      << "    if g.short_growth(a):\n"
+                      << "        return _rt_force_by_growth(lambda s: _dforce_v(s, P), g, a)\n"
+                      << "    return _force(a, P)\n\n\n"
+                      << "def force(a, P=DEFAULT_PARAMETERS):\n    return _each(a, lambda v: _force_growth(v, P))\n\n\n";
+                else
+                    o << "def force(a, P=DEFAULT_PARAMETERS):\n"
+                      << "    return _each(a, lambda v: _force(v, " << at("v") << "))\n\n\n";
+                break;
             case FieldKind::edge_left:
             case FieldKind::edge_right:
                 scalar("_" + n, d.field(k), "a");
@@ -308,18 +350,52 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
             case FieldKind::pressure:
                 o << "def pressure(a, x, P=DEFAULT_PARAMETERS):\n"
                   << (solve ? "    P = _inputs(a, P)\n" : "")
-                  << "    xi = np.asarray(x, dtype=float) - _frame_x0(a, P)\n"
+                  << "    x0 = _frame_x0(a, P)\n"
+                  << "    xi = np.asarray(x, dtype=float) - x0\n"
                   << "    inside = (xi > 0) & (xi < a)\n"
                   << body(d.field(k), "        A_ = complex(a)\n        X_ = np.where(inside, xi, a / 2) + 0j\n")
-                  << "    return np.where(inside, np.real(acc) + np.zeros(np.shape(xi)), 0.0)\n\n\n";
+                  << "    p = np.where(inside, np.real(acc) + np.zeros(np.shape(xi)), 0.0)\n";
+                if (growth)
+                    o << "    # near a smooth edge (or in a short growth) the closed form cancels: the growth instead\n"
+                      << "    g = _growth(P)\n"
+                      << "    xs = np.asarray(x, dtype=float) + np.zeros(np.shape(p))\n"
+                      << "    dl, dr = xs - x0, (x0 + a) - xs  # from punch-frame positions\n"
+                      << "    redo = inside & (g.near_moving_edge(a, dl, dr) | g.short_growth(a))\n"
+                      << "    if np.any(redo):\n"
+                      << "        p = np.array(p, dtype=float, ndmin=1)\n"
+                      << "        flat = p.reshape(-1)\n"
+                      << "        for i in np.flatnonzero(redo):\n"
+                      << "            v = _rt_pressure_by_growth(lambda s: _dforce_v(s, P), g, a, dl.flat[i], dr.flat[i])\n"
+                      << "            if v is not None:\n"
+                      << "                flat[i] = v\n"
+                      << "        p = flat.reshape(np.shape(xs))\n";
+                o << "    return p\n\n\n";
                 break;
             case FieldKind::potential:
-            case FieldKind::dpotential:
-                o << "def " << n << "(a, w, P=DEFAULT_PARAMETERS):\n"
+            case FieldKind::dpotential: {
+                const std::string closed = growth ? "_" + n + "_closed" : n;
+                o << "def " << closed << "(a, w, P" << (growth ? "" : "=DEFAULT_PARAMETERS") << "):\n"
                   << (solve ? "    P = _inputs(a, P)\n" : "")
                   << body(d.field(k), "        A_ = complex(a)\n        W_ = np.asarray(w, dtype=complex) - _frame_x0(a, P)\n")
                   << "    return acc + np.zeros(np.shape(w))\n\n\n";
+                if (growth)
+                    o << "def " << n << "(a, w, P=DEFAULT_PARAMETERS):\n"
+                      << "    v = np.array(" << closed << "(a, w, P), dtype=complex)\n"
+                      << "    # near a smooth edge (or in a short growth) the closed form cancels: the growth instead\n"
+                      << "    g, x0 = _growth(P), _frame_x0(a, P)\n"
+                      << "    ws = np.asarray(w, dtype=complex) + np.zeros(np.shape(v))\n"
+                      << "    redo = _rt_potential_growth_mask(g, a, x0, ws)\n"
+                      << "    if np.any(redo):\n"
+                      << "        flat = v.reshape(-1)\n"
+                      << "        for i in np.flatnonzero(redo):\n"
+                      << "            flat[i] = _rt_potential_by_growth(lambda s: _dforce_v(s, P), lambda a1, u: " << closed
+                      << "(a1, u, P), g, a, x0,\n"
+                      << "                                              ws.flat[i], " << (k == FieldKind::dpotential ? "True" : "False")
+                      << ")\n"
+                      << "        v = flat.reshape(np.shape(v))\n"
+                      << "    return v if np.ndim(v) else v[()]\n\n\n";
                 break;
+            }
             default: throw std::invalid_argument(std::string("export: no code for the field ") + n);
         }
     }

@@ -1,7 +1,7 @@
 // The runtime sources as text (generated at build time by tools/embed_text.py), pasted into
 // exported code: cauchy_double.hpp, hyp2f1_arb.hpp (closed forms with 2F1), limit_root.hpp
 // ('solve' profiles), gauss_legendre.hpp and growth_double.hpp (the growth routes) into C++
-// headers; cauchy_numpy.py and limit_root.py into Python modules.
+// headers; cauchy_numpy.py, limit_root.py and growth_numpy.py into Python modules.
 #pragma once
 
 namespace punchline::embedded {
@@ -12,4 +12,5 @@ extern const char* const limit_root_text;
 extern const char* const limit_root_py_text;
 extern const char* const gauss_legendre_text;
 extern const char* const growth_double_text;
+extern const char* const growth_numpy_text;
 }  // namespace punchline::embedded

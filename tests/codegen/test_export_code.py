@@ -12,9 +12,8 @@ Bounds (stated as the compiled kernels' test states them, tests/codegen/test_com
   contact just past where its growth starts: the header holds the kernels of `--backend compiled`
   and its growth routes where the closed forms cancel. A 'solve' profile has no growth route: 1e-12
   plus the conditioning of a point near an edge whose position comes from the unknown.
-- Python module: 1e-12, 1e-9 within 1e-6 a of a contact edge (closed forms only; its 2F1 comes from
-  scipy for real arguments and from mpmath for complex ones, where scipy's loses digits near
-  |z| = 1).
+- Python module: the same, with the same growth routes (its 2F1 comes from scipy for real
+  arguments and from mpmath for complex ones, where scipy's loses digits near |z| = 1).
 """
 import importlib.util
 import os
@@ -178,7 +177,8 @@ for name, a, rounding_starts, growth_start in CASES:
             # a few ulps: the point's conditioning |dp/dx| * 8 ulp on top (as test_compiled.cpp)
             conditioning = 0 if cpp.growth else abs(w) / (2 * d) * 8 * 2.0 ** -52 * (abs(x0) + a)
             check(f"{name} cpp pressure at xi={t!r}", abs(c - w) <= 1e-12 * scale + conditioning, f"{c} vs {w}")
-            check(f"{name} python pressure at xi={t!r}", abs(p - w) <= (1e-9 if near else py_bound) * scale, f"{p} vs {w}")
+            check(f"{name} python pressure at xi={t!r}",
+                  abs(p - w) <= (1e-9 if near and not cpp.growth else py_bound) * scale + conditioning, f"{p} vs {w}")
         outside = [x0 - 0.1 * a, x0 + 1.1 * a]
         check(f"{name} pressure outside", list(py.pressure(a, np.array(outside))) == [0, 0] and
               [r[0] for r in cpp([f"pressure {a!r} {x!r}" for x in outside])] == [0, 0])
@@ -213,9 +213,9 @@ for name, a, rounding_starts, growth_start in CASES:
                 check(f"{name} python {field} on the real axis at {x}", abs(p - e) <= py_bound * scale, f"{p} vs {e}")
                 check(f"{name} cpp {field} on the real axis at {x}", abs(c - e) <= 1e-12 * scale, f"{c} vs {e}")
 
-        # potentials within 1e-3 a of both edges, inside and outside: C++ by the growth route.
-        # (Not yet held: the Python module, and a 'solve' profile, which has no growth route: their
-        # closed forms cancel there, 2e-8 of phi and 4e-4 of phi' at 1e-9 a.)
+        # potentials within 1e-3 a of both edges, inside and outside, by the growth route. (Not
+        # held: a 'solve' profile, which has no growth route in exported code: its closed forms
+        # cancel there, 2e-8 of phi and 4e-4 of phi' at 1e-9 a.)
         near_ws = [complex(x0 + t * a, -z * a) for t, z in ((1e-7, 1e-8), (-1e-9, 1e-9), (1e-4, 1e-6), (1 - 1e-6, 1e-7),
                                                             (1 + 1e-8, 1e-10), (1 + 1e-4, 1e-4))]
         want_n = {f: exact(prof, f, a, [f"{dec(w.real)}:{dec(w.imag)}" for w in near_ws])
@@ -223,8 +223,10 @@ for name, a, rounding_starts, growth_start in CASES:
         for field in ("potential", "dpotential") if cpp.growth else ():
             scale = max(abs(v) for v in want_n[field])
             got_cpp = [complex(*r) for r in cpp([f"{field} {a!r} {w.real!r} {w.imag!r}" for w in near_ws])]
-            for w, e, c in zip(near_ws, want_n[field], got_cpp):
+            got_py = getattr(py, field)(a, np.array(near_ws))
+            for w, e, c, p in zip(near_ws, want_n[field], got_cpp, got_py):
                 check(f"{name} cpp {field} near an edge at {w}", abs(c - e) <= 1e-12 * scale, f"{c} vs {e}")
+                check(f"{name} python {field} near an edge at {w}", abs(p - e) <= 1e-12 * scale, f"{p} vs {e}")
 
         # a contact just past where its growth starts: every field's closed form cancels as
         # (a - start)/a; C++ integrates the growth instead
@@ -233,20 +235,25 @@ for name, a, rounding_starts, growth_start in CASES:
             (fw,), = exact_scalar(prof, "force", [a2])
             (fc,), = cpp([f"force {a2!r}"])
             check(f"{name} cpp force just past the growth start", abs(fc - fw) <= 1e-12 * abs(fw), f"{fc} vs {fw}")
+            fp = py.force(a2)
+            check(f"{name} python force just past the growth start", abs(fp - fw) <= 1e-12 * abs(fw), f"{fp} vs {fw}")
             x2 = py.frame_x0(a2)
             xs2 = [x2 + t * a2 for t in (1e-6, 0.01, 0.3, 0.5, 0.8, 1 - 1e-6)]
             want = exact(prof, "pressure", a2, [dec(x) for x in xs2])
             got = [r[0] for r in cpp([f"pressure {a2!r} {x!r}" for x in xs2])]
-            for x, w, c in zip(xs2, want, got):
+            for x, w, c, p in zip(xs2, want, got, py.pressure(a2, np.array(xs2))):
                 check(f"{name} cpp pressure just past the growth start at {x}", abs(c - w) <= 1e-12 * max(want),
                       f"{c} vs {w}")
+                check(f"{name} python pressure just past the growth start at {x}", abs(p - w) <= 1e-12 * max(want),
+                      f"{p} vs {w}")
             ws2 = [complex(x2 + 0.4 * a2, -0.1 * a2), complex(x2 - 0.01 * a2, -1e-3 * a2), complex(x2 + 2 * a2, -a2)]
             for field in ("potential", "dpotential"):
                 want = exact(prof, field, a2, [f"{dec(w.real)}:{dec(w.imag)}" for w in ws2])
                 got = [complex(*r) for r in cpp([f"{field} {a2!r} {w.real!r} {w.imag!r}" for w in ws2])]
-                for w, e, c in zip(ws2, want, got):
-                    check(f"{name} cpp {field} just past the growth start at {w}",
-                          abs(c - e) <= 1e-12 * max(abs(v) for v in want), f"{c} vs {e}")
+                for w, e, c, p in zip(ws2, want, got, getattr(py, field)(a2, np.array(ws2))):
+                    for tag, v in (("cpp", c), ("python", p)):
+                        check(f"{name} {tag} {field} just past the growth start at {w}",
+                              abs(v - e) <= 1e-12 * max(abs(u) for u in want), f"{v} vs {e}")
 
         # scalars: force, its density, the edge factors at two contact lengths
         for length in (0.85 * a, a):  # both beyond where each rounding starts

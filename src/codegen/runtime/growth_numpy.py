@@ -1,0 +1,146 @@
+# The growth superposition of exported Python modules: the NumPy port of growth_double.hpp and
+# gauss_legendre.hpp (the mathematics is stated there). Where the closed forms cancel (within
+# 1e-3 a of a smooth edge, a contact just past where its growth starts) a field is the sum of the
+# flat punches the contact grew through, int p'(s) (flat punch of width s) ds. Gauss-Legendre nodes
+# from numpy.polynomial.legendre; integrands take arrays of nodes.
+import numpy as _np
+
+
+def _rt_rule01(n):
+    x, w = _np.polynomial.legendre.leggauss(n)
+    return (1 - x) / 2, w / 2
+
+
+_RT_GL16 = _rt_rule01(16)
+_RT_GL24 = _rt_rule01(24)
+
+
+def _rt_graded_integral(f, start, to, dist):
+    # int f over [start, to], nearly singular `dist` away from `to`: intervals halving towards it
+    nodes, weights = _RT_GL16
+    total = 0.0
+    length = to - start
+    for _ in range(2000):
+        if length == 0:
+            break
+        nxt = length / 2 if abs(length) > dist / 4 else 0.0
+        lo, hi = to - length, to - nxt
+        total = total + _np.sum(weights * f(lo + (hi - lo) * nodes)) * (hi - lo)
+        length = nxt
+    return total
+
+
+def _rt_graded_integral_over(f, lo, hi, points):
+    # int f over [lo, hi], nearly singular at points (t, dist): split there and half way between
+    floor = 1e-15 * (hi - lo)
+    pts = sorted([(min(max(t, lo), hi), max(d, floor)) for t, d in points] + [(lo, _np.inf), (hi, _np.inf)])
+    merged = []
+    for t, d in pts:
+        if merged and merged[-1][0] == t:
+            merged[-1] = (t, min(merged[-1][1], d))
+        else:
+            merged.append((t, d))
+    total = 0.0
+    for (p, dp), (q, dq) in zip(merged, merged[1:]):
+        if not q > p:
+            continue
+        m = (p + q) / 2
+        total = total + _rt_graded_integral(f, m, q, dq) - _rt_graded_integral(f, m, p, dp)
+    return total
+
+
+class _RtGrowth:
+    def __init__(self, beta, breaks, start, smooth_left, smooth_right):
+        self.beta, self.breaks, self.start = beta, breaks, start  # start: None if p' never vanishes
+        self.smooth_left, self.smooth_right = smooth_left, smooth_right
+
+    def short_growth(self, a):
+        return self.start is not None and a - self.start < 0.05 * a
+
+    def near_moving_edge(self, a, dl, dr):
+        left = (dl < dr) & self.smooth_left & (self.beta < 0)
+        right = (dl >= dr) & self.smooth_right & (self.beta > -1)
+        return (_np.minimum(dl, dr) < 1e-3 * a) & (left | right)
+
+
+def _rt_make_growth(beta, gates, square_square, smooth_left, smooth_right):
+    breaks = [root for root, rise in gates if _np.isfinite(root) and rise > 0]
+    all_switch_on = len(breaks) == len(gates)
+    start = None
+    if all_switch_on and breaks and not square_square and min(breaks) > 0:
+        start = min(breaks)
+    return _RtGrowth(beta, breaks, start, smooth_left, smooth_right)
+
+
+def _rt_force_by_growth(dforce, g, a):
+    kinks = [(k, 0.0) for k in g.breaks if g.start <= k < a]
+    return float(_rt_graded_integral_over(dforce, g.start, a, kinks))
+
+
+def _rt_pressure_by_growth(dforce, g, a, dl, dr):
+    beta = g.beta
+    tau_end, closing = _np.inf, 0
+    if beta < 0 and dl / -beta < tau_end:
+        tau_end, closing = dl / -beta, -1
+    if beta > -1 and dr / (1 + beta) < tau_end:
+        tau_end, closing = dr / (1 + beta), 1
+    if g.start is not None and a - g.start < tau_end:
+        tau_end, closing = a - g.start, 0
+    if not tau_end < _np.inf or tau_end <= 0:
+        return None
+
+    def integrand(v):
+        tau = tau_end * (1 - v * v)
+        nl = -beta * tau_end * v * v if closing == -1 else dl + beta * tau
+        nr = (1 + beta) * tau_end * v * v if closing == 1 else dr - (1 + beta) * tau
+        return dforce(a - tau) * 2 * tau_end * v / (_np.pi * _np.sqrt(nl * nr))
+
+    kinks = [(_np.sqrt(1 - (a - b) / tau_end), 0.0) for b in g.breaks if a - tau_end < b < a]
+    if not kinks:
+        nodes, weights = _RT_GL24
+        return float(_np.sum(weights * integrand(nodes)))
+    return float(_rt_graded_integral_over(integrand, 0.0, 1.0, kinks))
+
+
+def _rt_potential_growth_mask(g, a, x0, w):
+    # which points w take the growth route: the nearer edge within 1e-3 a, smooth and moving
+    eps_l, eps_r = w - x0, w - (x0 + a)
+    left = _np.abs(eps_l) < _np.abs(eps_r)
+    if g.short_growth(a):
+        return _np.ones(_np.shape(w), dtype=bool)
+    moving = _np.where(left, g.smooth_left and g.beta < 0, g.smooth_right and g.beta > -1)
+    return (_np.abs(_np.where(left, eps_l, eps_r)) < 1e-3 * a) & moving
+
+
+def _rt_potential_by_growth(dforce, closed, g, a, x0, w, derivative):
+    # at one point w that _rt_potential_growth_mask selects: phi(a1, w) + the growth from a1 to a
+    beta = g.beta
+    eps_l, eps_r = complex(w) - x0, complex(w) - (x0 + a)
+    shortg = g.short_growth(a)
+    tau0 = a - g.start if shortg else 0.05 * a
+    a1 = a - tau0
+    base = 0j if shortg else complex(closed(a1, w))
+
+    def shifted(e, d):  # e + d keeping e's imaginary part as it is (its sign of zero picks a side)
+        out = _np.full(_np.shape(d), e, dtype=complex)
+        out.real += d
+        return out
+
+    def integrand(tau):
+        nl, nr = shifted(eps_l, beta * tau), shifted(eps_r, (1 + beta) * tau)
+        rl, rr = _np.sqrt(nl), _np.sqrt(nr)
+        if derivative:
+            f = -1j / (4 * _np.pi) * (1.0 / (nl * rl * rr) + 1.0 / (rl * nr * rr))
+        else:
+            f = 1j / (2 * _np.pi * rl * rr)
+        return dforce(a - tau) * f
+
+    points = []
+    for e, kappa in ((eps_l, beta), (eps_r, 1 + beta)):
+        if kappa == 0:
+            continue
+        ts = -e / kappa
+        tc = min(max(ts.real, 0.0), tau0)
+        points.append((tc, max(abs(ts - tc), 1e-300)))
+    points += [(a - b, 0.0) for b in g.breaks if a1 <= b < a]
+    return base + complex(_rt_graded_integral_over(integrand, 0.0, tau0, points))
