@@ -1,5 +1,6 @@
 #include "expression_printer.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cstdio>
 #include <cstdlib>
@@ -192,6 +193,68 @@ public:
     }
 };
 
+// The printer's rewrites, for forms that keep their digits in double where a rounding starts
+// (b -> s, b -> a). They act on the square roots and arccosines of ratios of parameters and
+// lengths (no point x or w in them):
+// - sqrt(1 - b/s) and the like: the sum under the root is normalised symbolically when that gives
+//   a linear numerator, (s - b)/s: a difference of nearby doubles is exact (Sterbenz) where
+//   1 - b/s would lose digits like 1/(1 - b/s);
+// - arccos(sqrt(Y)), Y = b/s in (0, 1] (the angle where a rounding starts, with any positive
+//   factor pulled out of the root): atan(sqrt((1 - Y)/Y)) is the same angle, with (1 - Y)/Y
+//   normalised to (s - b)/b, accurate both as b -> s and as b -> 0.
+class StableForms : public map_function {
+public:
+    explicit StableForms(std::vector<ex> points) : points_(std::move(points)) {}
+    ex operator()(const ex& e) override {
+        const bool of_point = std::any_of(points_.begin(), points_.end(), [&](const ex& p) { return e.has(p); });
+        if (!of_point && is_a<power>(e) && is_a<add>(e.op(0)) && is_a<numeric>(e.op(1)) &&
+            ex_to<numeric>(e.op(1)).denom() == 2) {
+            const ex base = e.op(0).normal();
+            if (linear_numerator(base)) return pow(base, e.op(1));
+        }
+        if (!of_point && is_a<function>(e) && ex_to<function>(e).get_name() == "acos") {
+            const ex y = pow(e.op(0), 2).expand().normal();  // arg = sqrt(y) if it is a product of roots
+            if (root_product(e.op(0)) && linear_numerator(((1 - y) / y).normal()))
+                return atan(sqrt(((1 - y) / y).normal()));
+        }
+        return e.map(*this);
+    }
+
+private:
+    // a positive number times square roots: the principal root of its square
+    static bool root_product(const ex& e) {
+        auto root = [](const ex& f) {
+            return is_a<power>(f) && f.op(1).is_equal(numeric(1, 2));
+        };
+        if (root(e)) return true;
+        if (!is_a<mul>(e)) return false;
+        for (size_t i = 0; i < e.nops(); ++i) {
+            const ex f = e.op(i);
+            if (is_a<numeric>(f) ? !ex_to<numeric>(f).is_positive() : !root(f)) return false;
+        }
+        return true;
+    }
+    // numerator of degree <= 1: a difference of nearby values, not of their powers
+    static bool linear_numerator(const ex& q) {
+        const ex n = q.numer().expand();
+        auto linear = [](const ex& t) {
+            int symbols = 0;
+            const ex m = is_a<mul>(t) ? t : ex(lst{t});
+            for (size_t i = 0; i < m.nops(); ++i) {
+                const ex f = m.op(i);
+                if (is_a<symbol>(f)) ++symbols;
+                else if (!is_a<numeric>(f) && !is_a<constant>(f)) return false;
+            }
+            return symbols <= 1;
+        };
+        if (!is_a<add>(n)) return linear(n);
+        for (size_t i = 0; i < n.nops(); ++i)
+            if (!linear(n.op(i))) return false;
+        return true;
+    }
+    std::vector<ex> points_;
+};
+
 }  // namespace
 
 const Dialect& cpp_dialect() {
@@ -204,7 +267,13 @@ const Dialect& python_dialect() {
     return d;
 }
 
-PrintedSum print_gated_sum(const GatedSum& terms, const std::map<ex, std::string, ex_is_less>& names, const Dialect& dialect) {
+PrintedSum print_gated_sum(const GatedSum& given, const std::map<ex, std::string, ex_is_less>& names, const Dialect& dialect) {
+    std::vector<ex> points;  // the symbols printed as X_ and W_
+    for (const auto& [e, name] : names)
+        if (name == "X_" || name == "W_") points.push_back(e);
+    StableForms stable(points);
+    GatedSum terms;
+    for (const GatedTerm& t : given) terms.push_back({stable(t.gate), stable(t.value)});
     CsePrinter pr(dialect, names);
     for (const GatedTerm& t : terms) {
         pr.count(t.gate);

@@ -59,7 +59,7 @@ TEST_CASE("compiled kernels equal the exact back end to 1e-12 of each field's sc
         {head + "frame x0 = -a/2\nedges smooth smooth\ngap = sympower(3, C)", 2.0},
         {shipped("flat_rounded.prof"), 12.4},
         // the extremes of where a rounding starts: b -> 0, b -> a (the contact just past it; the
-        // fields come from the growth there, whose p'(s) kernel itself loses ~1e-16 a / (a - b))
+        // fields come from the growth there, whose p'(s) kernel is printed in stable forms)
         {head + "gap = rounded(1e-8, R)", 2.0},
         {head + "gap = rounded(b, R)", 1.2 * (1 + 1e-3)},
         {shipped("flat_rounded.prof"), 10 * (1 + 1e-2)},
