@@ -81,14 +81,16 @@ private:
     bool solve_ = false;
     mutable std::mutex roots_mutex_;
     mutable std::map<double, double> roots_;
-    using Scalar_ = double (*)(const double*, double);
-    Scalar_ residual_ = nullptr, solve_lo_ = nullptr, solve_hi_ = nullptr, force_du_ = nullptr, residual_da_ = nullptr,
-            residual_du_ = nullptr;
+    using Scalar = double (*)(const double*, double);
+    Scalar residual_ = nullptr, solve_lo_ = nullptr, solve_hi_ = nullptr, force_du_ = nullptr, residual_da_ = nullptr,
+           residual_du_ = nullptr;
     std::vector<double> displacement_line(double a, const std::vector<double>& xs) const;
     double compliance_ = 0;  // A
-    // The potential (or its derivative) within 1e-3 a of a smooth edge, where the closed form
-    // cancels: phi(a1, w) plus the flat punches of the growth from a1 = a - 0.05 a to a.
+    // the potential (or its derivative) by whichever route holds at (a, w): exact, growth, closed form
+    std::complex<double> potential_value(double a, std::complex<double> w, bool derivative) const;
     std::complex<double> closed_potential(double a, std::complex<double> w, bool derivative) const;  // the kernel
+    // Within 1e-3 a of a smooth edge, where the closed form cancels: phi(a1, w) plus the flat
+    // punches of the growth from a1 = a - 0.05 a to a (runtime/growth_double.hpp).
     std::optional<std::complex<double>> potential_by_growth(double a, std::complex<double> w, bool derivative) const;
     // the growth route's data (runtime/growth_double.hpp): when the frame x0(a) = alpha + beta a
     // is linear in a and the punch keeps its shape (the route needs both)
@@ -97,7 +99,6 @@ private:
     std::optional<double> a_;
     std::unique_ptr<KernelLibrary> lib_;
     // resolved once (dlsym takes a lock: per-call look-ups would serialise the threads)
-    using Scalar = double (*)(const double*, double);
     using Point = double (*)(const double*, double, double);
     using Complex = void (*)(const double*, double, double, double, double*);
     Scalar frame_ = nullptr, force_ = nullptr, dforce_ = nullptr, edge_left_ = nullptr, edge_right_ = nullptr;

@@ -226,22 +226,22 @@ bool CompiledBackend::potential_needs_exact(double a, std::complex<double> w) co
            (p.right == Edge::smooth && std::abs(w - (x0 + a)) < 1e-2 * a);
 }
 
-std::complex<double> CompiledBackend::potential_at(double a, std::complex<double> w) const {
+std::complex<double> CompiledBackend::potential_value(double a, std::complex<double> w, bool derivative) const {
     if (potential_needs_exact(a, w))
         return exact<std::complex<double>>([&](ExactBackend& e) {
-            return e.potential_at(exact_number(a), exact_number(w.real()) + GiNaC::I * exact_number(w.imag()));
+            const GiNaC::numeric ea = exact_number(a), ew = exact_number(w.real()) + GiNaC::I * exact_number(w.imag());
+            return derivative ? e.dpotential_at(ea, ew) : e.potential_at(ea, ew);
         });
-    if (auto v = potential_by_growth(a, w, false)) return *v;
-    return closed_potential(a, w, false);
+    if (auto v = potential_by_growth(a, w, derivative)) return *v;
+    return closed_potential(a, w, derivative);
+}
+
+std::complex<double> CompiledBackend::potential_at(double a, std::complex<double> w) const {
+    return potential_value(a, w, false);
 }
 
 std::complex<double> CompiledBackend::dpotential_at(double a, std::complex<double> w) const {
-    if (potential_needs_exact(a, w))
-        return exact<std::complex<double>>([&](ExactBackend& e) {
-            return e.dpotential_at(exact_number(a), exact_number(w.real()) + GiNaC::I * exact_number(w.imag()));
-        });
-    if (auto v = potential_by_growth(a, w, true)) return *v;
-    return closed_potential(a, w, true);
+    return potential_value(a, w, true);
 }
 
 std::optional<std::complex<double>> CompiledBackend::potential_by_growth(double a, std::complex<double> w,

@@ -156,13 +156,13 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
     for (size_t i = 0; i < n; ++i) o << (i ? ", " : "") << codegen::double_literal(P[i]);
     o << "};\n\n";
     // a function's body: the kernels' inputs at contact length `a` (for a 'solve' profile the
-    // unknown solved there), then `body` with Q for them
+    // unknown solved there), then `body` with $Q for them
     auto define = [&](const std::string& signature, const std::string& a, std::string body) {
-        for (size_t at; (at = body.find("Q")) != std::string::npos;) body.replace(at, 1, solve ? "q.data()" : "P");
+        for (size_t at; (at = body.find("$Q")) != std::string::npos;) body.replace(at, 2, solve ? "q.data()" : "P");
         o << "inline " << signature << " {\n"
           << (solve ? "    const auto q = detail::inputs(P, " + a + ");\n" : "") << body << "}\n";
     };
-    define("double frame_x0(const double* P, double a)", "a", "    return detail::pl_frame_x0(Q, a);\n");
+    define("double frame_x0(const double* P, double a)", "a", "    return detail::pl_frame_x0($Q, a);\n");
     if (solve)
         o << "inline double unknown(const double* P, double a) { return detail::inputs(P, a)[" << n << "]; }\n";
     const std::string density = "[&](double s) { return detail::pl_dforce(P, s); }";
@@ -172,17 +172,17 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
                         "    // a short growth: the closed form cancels as (a - b)/a, P = int p'(s) ds\n"
                         "    if (g.short_growth(a)) return punchline_runtime::force_by_growth(" + density + ", g, a);\n"
                         "    return detail::pl_force(P, a);\n"
-                      : "    return detail::pl_force(Q, a);\n");
+                      : "    return detail::pl_force($Q, a);\n");
     if (has(fields, FieldKind::dforce))
         define("double dforce(const double* P, double s)", "s",
                solve ? "    // the implicit derivative through the unknown: du/da = -R_a / R_u\n"
-                       "    return detail::pl_dforce(Q, s) -\n"
-                       "           detail::pl_force_du(Q, s) * detail::pl_residual_da(Q, s) / detail::pl_residual_du(Q, s);\n"
-                     : "    return detail::pl_dforce(Q, s);\n");
+                       "    return detail::pl_dforce($Q, s) -\n"
+                       "           detail::pl_force_du($Q, s) * detail::pl_residual_da($Q, s) / detail::pl_residual_du($Q, s);\n"
+                     : "    return detail::pl_dforce($Q, s);\n");
     if (has(fields, FieldKind::edge_left))
-        define("double edge_left(const double* P, double a)", "a", "    return detail::pl_edge_left(Q, a);\n");
+        define("double edge_left(const double* P, double a)", "a", "    return detail::pl_edge_left($Q, a);\n");
     if (has(fields, FieldKind::edge_right))
-        define("double edge_right(const double* P, double a)", "a", "    return detail::pl_edge_right(Q, a);\n");
+        define("double edge_right(const double* P, double a)", "a", "    return detail::pl_edge_right($Q, a);\n");
     if (has(fields, FieldKind::pressure))
         define("double pressure(const double* P, double a, double x)", "a",
                growth ? "    const double x0 = detail::pl_frame_x0(P, a), xi = x - x0;\n"
@@ -193,8 +193,8 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
                         "    if (g.near_moving_edge(a, dl, dr) || g.short_growth(a))\n"
                         "        if (const auto p = punchline_runtime::pressure_by_growth(" + density + ", g, a, dl, dr)) return *p;\n"
                         "    return detail::pl_pressure(P, a, xi);\n"
-                      : "    const double xi = x - detail::pl_frame_x0(Q, a);\n"
-                        "    return xi > 0 && xi < a ? detail::pl_pressure(Q, a, xi) : 0.0;\n");
+                      : "    const double xi = x - detail::pl_frame_x0($Q, a);\n"
+                        "    return xi > 0 && xi < a ? detail::pl_pressure($Q, a, xi) : 0.0;\n");
     for (const FieldKind k : {FieldKind::potential, FieldKind::dpotential})
         if (has(fields, k))
             define(std::string("std::complex<double> ") + field_name(k) + "(const double* P, double a, std::complex<double> w)", "a",
@@ -208,7 +208,7 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
                                 "                                                              detail::pl_frame_x0(P, a), w, " +
                                 (k == FieldKind::dpotential ? "true" : "false") + "))\n"
                                 "        return *v;\n    return closed(a, w);\n"
-                          : std::string("    double out[2];\n    detail::pl_") + field_name(k) + "(Q, a, w.real() - detail::pl_frame_x0(Q, a), w.imag(), out);\n"
+                          : std::string("    double out[2];\n    detail::pl_") + field_name(k) + "($Q, a, w.real() - detail::pl_frame_x0($Q, a), w.imag(), out);\n"
                                 "    return {out[0], out[1]};\n");
     o << "\n}  // namespace " << ns << "\n\n#endif  // PUNCHLINE_EXPORT_" << ns << "\n";
     return o.str();
