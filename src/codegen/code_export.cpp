@@ -88,7 +88,10 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
     if (solve)
         o << "//   unknown(P, a): the 'solve' unknown " << d.profile().unknown->name
           << " at contact length a, the root of K_left = K_right in its\n"
-          << "//     interval; every function solves it at its a (std::domain_error where there is no root)\n";
+          << "//     interval; every function solves it at its a (std::domain_error where there is no root).\n"
+          << "//     Accuracy: these are the closed forms in double. Within 5% of the contact length where the\n"
+          << "//     interval opens they cancel like ((a - start)/a)^-2, and their potentials do within 1e-2 a\n"
+          << "//     of a smooth edge; `punchline eval` evaluates those cases exactly.\n";
     if (has(fields, FieldKind::force)) o << "//   force(P, a): P(a)\n";
     if (has(fields, FieldKind::dforce)) o << "//   dforce(P, s): p'(s), the density of flat punches of width s\n";
     if (has(fields, FieldKind::edge_left)) o << "//   edge_left(P, a), edge_right(P, a): K0(a), Ka(a)\n";
@@ -229,7 +232,10 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
     if (solve)
         o << "    unknown(a, P): the 'solve' unknown " << d.profile().unknown->name
           << " at contact length a, the root of K_left = K_right in its\n"
-          << "        interval; every function solves it at its a (ValueError where there is no root)\n";
+          << "        interval; every function solves it at its a (ValueError where there is no root).\n"
+          << "        Accuracy: these are the closed forms in double. Within 5% of the contact length where\n"
+          << "        the interval opens they cancel like ((a - start)/a)^-2, and their potentials do within\n"
+          << "        1e-2 a of a smooth edge; `punchline eval` evaluates those cases exactly.\n";
     o << "    force(a, P), dforce(s, P), edge_left(a, P), edge_right(a, P): real\n"
       << "    pressure(a, x, P): real, 0 outside the contact\n"
       << "    potential(a, w, P), dpotential(a, w, P): complex, w off the contact segment\n"
