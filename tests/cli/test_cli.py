@@ -10,23 +10,16 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from checks import check, report  # noqa: E402
+
 exe, src = sys.argv[1], os.path.abspath(sys.argv[2])
 prof = lambda name: os.path.join(src, "profiles", name)
-passed = failed = 0
 
 
 def run(*args):
     p = subprocess.run([exe, *args], capture_output=True, text=True, timeout=600)
     return p.returncode, p.stdout, p.stderr
-
-
-def check(name, cond, detail=""):
-    global passed, failed
-    if cond:
-        passed += 1
-    else:
-        failed += 1
-        print(f"FAIL {name} {detail}")
 
 
 def sig_digits(cell):
@@ -352,5 +345,4 @@ x = [-6, 0, 4]
     left = [n for n in os.listdir(tmp) if n.startswith("fail.out")]
     check("failed run leaves nothing", rc == 4 and left == [], err + str(left))
 
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+report()

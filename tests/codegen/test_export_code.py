@@ -26,18 +26,11 @@ from decimal import Decimal
 
 import numpy as np
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from checks import check, report  # noqa: E402
+
 exe, src = sys.argv[1], os.path.abspath(sys.argv[2])
 cxx = os.environ.get("PUNCHLINE_CXX") or "c++"
-passed = failed = 0
-
-
-def check(name, cond, detail=""):
-    global passed, failed
-    if cond:
-        passed += 1
-    else:
-        failed += 1
-        print(f"FAIL {name} {detail}")
 
 
 def run(*args):
@@ -314,5 +307,4 @@ p = subprocess.run([exe, "export", os.path.join(src, "profiles", "hertz_edge.pro
                     "--namespace", "x{}; int evil"], capture_output=True, text=True)
 check("namespace refused", p.returncode == 2 and "--namespace" in p.stderr and p.stdout == "", p.stderr)
 
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+report()
