@@ -79,5 +79,33 @@ int main(int argc, char** argv) {
     std::printf("%-34s %14.3g %14.3g\n", "stress, compiled, 1 core", side * side / ts1, (side * side / ts1) / (ns / tse));
     std::printf("%-34s %14.3g %14.3g\n", "stress, compiled, all cores", side * side / tsn, (side * side / tsn) / (ns / tse));
     std::printf("all cores / 1 core: pressure %.2f, stress %.2f\n", tp1 / tpn, ts1 / tsn);
+
+    // The accuracy routes' cost, one core: near an edge the growth superposition replaces the
+    // closed form; a 'solve' profile just past its growth start takes the exact backend's values.
+    const long nn = std::max(1000L, n / 100);
+    Eigen::ArrayXd xn = Eigen::ArrayXd::LinSpaced(nn, -6.2 + 1e-9, -6.2 + 1e-3 * a), on(nn);
+    const double tg = median_seconds([&] { parallel_for(nn, [&](Eigen::Index i) { on(i) = c.pressure_at(a, xn(i)); }, 1); });
+    const Profile pa = load_profile(dir + "/flat_rounded_asym.prof");
+    Derivation da(pa, {});
+    CompiledBackend ca(da, {}, {FieldKind::pressure});
+    ExactBackend ea(da, {}, 17);
+    const double a_far = 12.4, a_near = 10.2;  // 2% past where the contact starts growing (c = 10)
+    // inside both contacts: (-6.47, 5.93) at a = 12.4, (-5.12, 5.08) at a = 10.2
+    Eigen::ArrayXd xa = Eigen::ArrayXd::LinSpaced(nn, -6.4, 5.6), oa(nn);
+    const double tcf = median_seconds([&] { parallel_for(nn, [&](Eigen::Index i) { oa(i) = ca.pressure_at(a_far, xa(i)); }, 1); });
+    const long nf = 50;
+    const double tcn = median_seconds([&] {
+        for (long i = 0; i < nf; ++i) ca.pressure_at(a_near, -5.0 + 10.0 * (i + 1) / (nf + 1));
+    });
+    const double tea = median_seconds([&] {
+        for (long i = 0; i < nf; ++i)
+            ea.pressure_at(GiNaC::numeric(62, 5), GiNaC::numeric(-32, 5) + GiNaC::numeric(12 * (i + 1), nf + 1));
+    });
+    std::printf("\naccuracy routes, 1 core\n%-52s %14s\n", "", "evals/s");
+    std::printf("%-52s %14.3g\n", "flat_rounded pressure, closed form (above)", n / tp1);
+    std::printf("%-52s %14.3g\n", "flat_rounded pressure within 1e-3 a of an edge (growth)", nn / tg);
+    std::printf("%-52s %14.3g\n", "flat_rounded_asym pressure, a = 12.4, compiled", nn / tcf);
+    std::printf("%-52s %14.3g\n", "flat_rounded_asym pressure, a = 10.2 (exact fallback)", nf / tcn);
+    std::printf("%-52s %14.3g\n", "flat_rounded_asym pressure, a = 12.4, exact backend", nf / tea);
     return 0;
 }

@@ -58,7 +58,7 @@ private:
     // A 'solve' profile just past the contact length where its solve interval opens (the contact
     // grows from there): its closed forms cancel like ((a - start)/a)^-2 in double, and it has no
     // growth route (its frame is not linear in a). Within 5% of the start the fields come from the
-    // exact back end at 20 digits instead (~10 ms a value), one evaluation at a time: GiNaC and
+    // exact back end at 20 digits instead (~0.5 ms a value), one evaluation at a time: GiNaC and
     // CLN are not thread-safe.
     bool near_solve_start(double a) const { return solve_start_ && a - *solve_start_ < 0.05 * a; }
     // ... and its potentials within 1e-2 a of a smooth edge (no growth route there either)
