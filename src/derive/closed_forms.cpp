@@ -128,6 +128,38 @@ std::optional<ex> native_abel(const Component& c, const LocalFrame& f) {
     return std::nullopt;
 }
 
+ex piece_growth_density(const Component& c, const LocalFrame& f, bool corrected) {
+    // With t = a u both master integrals run over (b/a, 1) with a-free weights, so
+    //   d/da sum q_k J_k = (1/a) sum (k+1) q_k J_k + sum q_k' J_k - a r' sqrt(r) q(b)/sqrt(1 - r),
+    //   d/da sum q_k E_k = (1/a) sum k q_k E_k     + sum q_k' E_k - r' q(b)/sqrt(r (1 - r)),
+    // r = b/a, ' = d/da; J_k = int_b^a x^(k+1/2)/sqrt(a - x) dx, E_k = int_b^a t^k/sqrt(t (a - t)) dt.
+    // q(b) = 0 where the piece joins its flat smoothly (a rounding): those terms, singular as
+    // b -> a, are then absent instead of cancelling.
+    const ex& a = f.a;
+    ex J = 0, dJ = 0, E = 0, dE = 0;
+    for (int k = 0; k < degree(c); ++k) {
+        const ex qk = c.q.op(k), dqk = qk.diff(ex_to<symbol>(a));
+        const ex Jk = abel_moment(k, c.b, a);
+        J += qk * Jk;
+        dJ += ((k + 1) * qk / a + dqk) * Jk;
+        if (corrected) {
+            const ex Ek = edge_moment(k, c.b, a);
+            E += qk * Ek;
+            dE += (k * qk / a + dqk) * Ek;
+        }
+    }
+    const ex qb = normal(q_at(c, c.b));
+    const ex r = c.b / a, dr = normal(r.diff(ex_to<symbol>(a)));  // dr = 0: b = 0, or b fixed at a constant ratio
+    if (!qb.is_zero() && !dr.is_zero()) {
+        dJ -= a * dr * sqrt(r) * qb / sqrt(1 - r);
+        if (corrected) dE -= dr * qb / sqrt(r * (1 - r));
+    }
+    // P_c = coeff (J - a E [corrected]) / A
+    const ex P = (J - (corrected ? a * E : ex(0))) / f.A;
+    const ex dP = (dJ - (corrected ? E + a * dE : ex(0))) / f.A;
+    return c.coeff.diff(ex_to<symbol>(a)) * P + c.coeff * dP;
+}
+
 GatedTerm native_gap(const Component& c, const LocalFrame& f, const ex& xi) {
     switch (c.kind) {
         case Kind::piece: {

@@ -22,6 +22,13 @@ GiNaC::ex native_potential(const Component& c, const LocalFrame& f);
 // J10's Abel inversion p'(s) (gate s - b); nullopt where the gap moves with a (no such density).
 std::optional<GiNaC::ex> native_abel(const Component& c, const LocalFrame& f);
 
+// dP/da of a piece whose flat-punch start b, slope coefficients q and coefficient move with a
+// (the growth density of moving profiles), term by term from the master integrals' own
+// derivatives rather than by differentiating their closed forms, whose 1/sqrt(1 - b/a) terms
+// cancel as b -> a. `corrected`: the placement adds the flat punch -pi sqrt(a) K0 that cancels
+// this piece's square-side edge factor (its force is then part of P).
+GiNaC::ex piece_growth_density(const Component& c, const LocalFrame& f, bool corrected);
+
 // The component's own gap z(xi) at the point xi (any real xi), gated where it is piecewise.
 GatedTerm native_gap(const Component& c, const LocalFrame& f, const GiNaC::ex& xi);
 

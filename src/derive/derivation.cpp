@@ -85,14 +85,25 @@ struct Placed {
     ex kleft() const { return c.mirrored ? detail::native_edge_right(c, f) : detail::native_edge_left(c, f); }
     ex kright() const { return c.mirrored ? detail::native_edge_left(c, f) : detail::native_edge_right(c, f); }
 
+    // Which edge factor the correction below cancels: the right one (true), the left one, or none.
+    std::optional<bool> corrects_right() const {
+        if (right == Edge::smooth && left == Edge::square) return true;
+        if (left == Edge::smooth) return false;  // smooth-square, and smooth-smooth (see residual)
+        // square-square: the right-smooth solution plus the flat punches written in the gap
+        if (c.kind == Component::Kind::flat) return std::nullopt;
+        return true;
+    }
     // Force of the flat punch with two square edges added to impose the edge conditions:
     // it changes both edge factors by F/(pi sqrt(a)).
     ex correction() const {
-        const ex scale = -Pi * sqrt(f.a);
-        if (right == Edge::smooth && left == Edge::square) return scale * kright();
-        if (left == Edge::smooth) return scale * kleft();  // smooth-square, and smooth-smooth (see residual)
-        // square-square: the right-smooth solution plus the flat punches written in the gap
-        return c.kind == Component::Kind::flat ? ex(0) : scale * kright();
+        const auto by_right = corrects_right();
+        return by_right ? -Pi * sqrt(f.a) * (*by_right ? kright() : kleft()) : ex(0);
+    }
+    // whether that edge factor is the piece's own square-side one (native_edge_left), the only
+    // nonzero one of a piece
+    bool corrects_native_left() const {
+        const auto by_right = corrects_right();
+        return by_right && (*by_right == c.mirrored);
     }
 };
 
@@ -122,9 +133,15 @@ GatedSum Derivation::derive(FieldKind k) {
         return out;
     }
     if (k == FieldKind::dforce && !abel_) {
-        // growth density dP/da at a = s (partial in the unknown, if any: the evaluator adds the rest)
-        for (const GatedTerm& t : field(FieldKind::force))
-            out.push_back({t.gate.subs(a() == s), t.value.diff(a()).subs(a() == s)});
+        // growth density dP/da at a = s, per component as the force's terms (at a fixed unknown,
+        // if any: the evaluator adds the rest); pieces from their master integrals' derivatives
+        for (const Component& c : components_) {
+            const Placed pc{c, f, profile_.left, profile_.right};
+            const ex v = c.kind == Component::Kind::piece
+                             ? detail::piece_growth_density(c, f, pc.corrects_native_left())
+                             : (c.coeff * (detail::native_force(c, f) + pc.correction())).diff(a());
+            out.push_back({detail::native_gate(c, a()).subs(a() == s), v.subs(a() == s)});
+        }
         return out;
     }
     for (const Component& c : components_) {

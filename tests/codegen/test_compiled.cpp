@@ -59,10 +59,14 @@ TEST_CASE("compiled kernels equal the exact back end to 1e-12 of each field's sc
         {head + "frame x0 = -a/2\nedges smooth smooth\ngap = sympower(3, C)", 2.0},
         {shipped("flat_rounded.prof"), 12.4},
         // the extremes of where a rounding starts: b -> 0, b -> a (the contact just past it; the
-        // fields come from the growth there, whose p'(s) kernel is printed in stable forms)
+        // fields come from the growth there, whose p'(s) kernel is printed in stable forms; for
+        // flat_rounded p'(s) is the growth density from the master integrals' derivatives. Not
+        // closer than 1e-4: the widths s integrated over are doubles next to c, and p'(s) ~
+        // sqrt(s - c) turns their rounding into ~2e-16 a/(a - c) of the fields)
         {head + "gap = rounded(1e-8, R)", 2.0},
         {head + "gap = rounded(b, R)", 1.2 * (1 + 1e-3)},
         {shipped("flat_rounded.prof"), 10 * (1 + 1e-2)},
+        {shipped("flat_rounded.prof"), 10 * (1 + 1e-4)},
     };
     std::mt19937 rng(12345);
     std::uniform_real_distribution<double> u(0, 1);

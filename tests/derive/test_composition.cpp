@@ -3,6 +3,8 @@
 // its unknown. Checked against independent forms and quadrature.
 #include <doctest/doctest.h>
 
+#include <tuple>
+
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -142,6 +144,18 @@ TEST_CASE("flat_rounded.prof: growth superposition of centred flat punches and t
     for (const cd& w : {cd(0, -1), cd(5, -0.01), cd(-7, -0.5), cd(100, -50)}) {
         CAPTURE(w);
         CHECK(rel_diff(e.phi(w), cauchy_of_pressure(e, -a / 2, a, w)) < 1e-9);
+    }
+}
+
+TEST_CASE("flat_rounded.prof: the growth density p'(s) = dP/da, also just past the flat (b -> a)") {
+    // p'(s) comes from the master integrals' own derivatives (closed_forms.cpp); central
+    // differences of the engine's force are an independent route (truncation ~ (h/(s - c))^2)
+    test::Engine e(shipped("flat_rounded.prof"), {}, 30);
+    for (const auto& [s, h, bound] : {std::tuple{12.4, 1e-4, 1e-8}, std::tuple{10.5, 1e-4, 1e-7},
+                                      std::tuple{10.01, 1e-6, 1e-7}, std::tuple{10.0001, 1e-8, 1e-7}}) {
+        CAPTURE(s);
+        const double up = s + h, down = s - h;  // their difference is exact, 2 h only to rounding
+        CHECK(rel_diff(e.dforce(s), (e.force(up) - e.force(down)) / (up - down)) < bound);
     }
 }
 
