@@ -3,6 +3,7 @@
 // with its dialect; the C++ header carries the same kernel functions as the run-time kernels and
 // the runtime's own text (runtime/*.hpp), so it evaluates exactly what `--backend compiled` does.
 #include <algorithm>
+#include <functional>
 #include <regex>
 #include <sstream>
 
@@ -58,6 +59,52 @@ std::vector<double> defaults(Derivation& d, const ValueMap& values) {
 
 bool has(const std::vector<FieldKind>& f, FieldKind k) { return std::find(f.begin(), f.end(), k) != f.end(); }
 
+// The frame slope when the export takes the growth routes where the closed forms cancel (near
+// smooth edges, a short growth), as the compiled back end does: the punch keeps its shape, x0 is
+// linear in a, and an exported field uses them.
+std::optional<ex> growth_slope(Derivation& d, const std::vector<FieldKind>& fields) {
+    const bool used = has(fields, FieldKind::pressure) || has(fields, FieldKind::potential) ||
+                      has(fields, FieldKind::dpotential) || has(fields, FieldKind::force);
+    return used ? d.growth_frame_slope() : std::nullopt;
+}
+
+// The arguments of the runtime's make_growth after the frame slope, as one language spells them:
+// per term of p'(s), `emit` prints kernels of its switch-on root and rise (named prefix + root/rise
+// + k) where its gate is linear in s, and the gate list holds `pair` of their names, else `none`;
+// returned with the three edge flags, {gate list, flags}.
+std::pair<std::string, std::string> growth_arguments(Derivation& d, const std::string& prefix,
+                             const std::function<void(const std::string&, const ex&)>& emit,
+                             const std::function<std::string(const std::string&, const std::string&)>& pair,
+                             const std::string& none, const char* yes, const char* no) {
+    std::string gates;
+    int k = 0;
+    for (const auto& line : d.dforce_switch_on()) {
+        std::string item = none;
+        if (line) {
+            const std::string r = prefix + "root" + std::to_string(k), q = prefix + "rise" + std::to_string(k);
+            emit(r, line->root);
+            emit(q, line->rise);
+            item = pair(r, q);
+            ++k;
+        }
+        gates += (gates.empty() ? "" : ", ") + item;
+    }
+    const Profile& p = d.profile();
+    auto flag = [&](bool b) { return std::string(b ? yes : no); };
+    return {gates, flag(p.left == Edge::square && p.right == Edge::square) + ", " + flag(p.left == Edge::smooth) +
+                       ", " + flag(p.right == Edge::smooth)};
+}
+
+// The documentation of unknown() in an exported header or module, each line after `lead`.
+std::string unknown_doc(Derivation& d, const std::string& call, const std::string& lead, const std::string& error) {
+    return lead + call + ": the 'solve' unknown " + d.profile().unknown->name +
+           " at contact length a, the root of K_left = K_right in its\n" + lead +
+           "  interval; every function solves it at its a (" + error + " where there is no root).\n" + lead +
+           "  Accuracy: these are the closed forms in double. Within 5% of the contact length where the\n" + lead +
+           "  interval opens they cancel like ((a - start)/a)^-2, and their potentials do within 1e-2 a\n" + lead +
+           "  of a smooth edge; `punchline eval` evaluates those cases exactly.\n";
+}
+
 }  // namespace
 
 bool valid_code_namespace(const std::string& name) {
@@ -85,13 +132,7 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
       << "// " << ns << "::default_parameters holds the defaults.\n//\n"
       << "// Functions (a: contact length; x and w in the punch frame, as `punchline eval` reports them):\n"
       << "//   frame_x0(P, a): left contact edge; the contact is frame_x0 < x < frame_x0 + a\n";
-    if (solve)
-        o << "//   unknown(P, a): the 'solve' unknown " << d.profile().unknown->name
-          << " at contact length a, the root of K_left = K_right in its\n"
-          << "//     interval; every function solves it at its a (std::domain_error where there is no root).\n"
-          << "//     Accuracy: these are the closed forms in double. Within 5% of the contact length where the\n"
-          << "//     interval opens they cancel like ((a - start)/a)^-2, and their potentials do within 1e-2 a\n"
-          << "//     of a smooth edge; `punchline eval` evaluates those cases exactly.\n";
+    if (solve) o << unknown_doc(d, "unknown(P, a)", "//   ", "std::domain_error");
     if (has(fields, FieldKind::force)) o << "//   force(P, a): P(a)\n";
     if (has(fields, FieldKind::dforce)) o << "//   dforce(P, s): p'(s), the density of flat punches of width s\n";
     if (has(fields, FieldKind::edge_left)) o << "//   edge_left(P, a), edge_right(P, a): K0(a), Ka(a)\n";
@@ -103,12 +144,9 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
       << embedded::cauchy_double_text << "\n";
     if (f21) o << embedded::hyp2f1_arb_text << "\n";
     if (solve) o << embedded::limit_root_text << "\n";
-    // the growth superposition where the closed forms cancel (near smooth edges, a short growth),
-    // as the compiled back end takes it: it needs p'(s) among the kernels
-    const std::optional<ex> slope = d.growth_frame_slope();
-    const bool growth = slope && (has(fields, FieldKind::pressure) || has(fields, FieldKind::potential) ||
-                                  has(fields, FieldKind::dpotential) || has(fields, FieldKind::force));
-    std::vector<FieldKind> kernels = fields;
+    const std::optional<ex> slope = growth_slope(d, fields);
+    const bool growth = slope.has_value();
+    std::vector<FieldKind> kernels = fields;  // the growth routes need p'(s) among the kernels
     if (growth) {
         o << embedded::gauss_legendre_text << "\n" << embedded::growth_double_text << "\n";
         if (!has(kernels, FieldKind::dforce)) kernels.push_back(FieldKind::dforce);
@@ -118,24 +156,12 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
     if (growth) {
         // the route's data at the parameters P: frame slope, where each term of p'(s) switches on
         o << scalar_kernel(d, "pl_growth_beta", *slope, "inline");
-        std::string gates;
-        int k = 0;
-        for (const auto& line : d.dforce_switch_on()) {
-            if (!line) {
-                gates += std::string(gates.empty() ? "" : ", ") + "{NAN, NAN}";
-                continue;
-            }
-            const std::string r = "pl_growth_root" + std::to_string(k), q = "pl_growth_rise" + std::to_string(k);
-            o << scalar_kernel(d, r, line->root, "inline") << scalar_kernel(d, q, line->rise, "inline");
-            gates += std::string(gates.empty() ? "" : ", ") + "{" + r + "(P, 0), " + q + "(P, 0)}";
-            ++k;
-        }
-        auto flag = [](bool b) { return b ? "true" : "false"; };
-        const Profile& pr = d.profile();
+        const auto [gates, flags] = growth_arguments(
+            d, "pl_growth_", [&](const std::string& name, const ex& e) { o << scalar_kernel(d, name, e, "inline"); },
+            [](const std::string& r, const std::string& q) { return "{" + r + "(P, 0), " + q + "(P, 0)}"; },
+            "{NAN, NAN}", "true", "false");
         o << "inline punchline_runtime::Growth growth(const double* P) {\n"
-          << "    return punchline_runtime::make_growth(pl_growth_beta(P, 0), {" << gates << "}, "
-          << flag(pr.left == Edge::square && pr.right == Edge::square) << ", " << flag(pr.left == Edge::smooth) << ", "
-          << flag(pr.right == Edge::smooth) << ");\n}\n\n";
+          << "    return punchline_runtime::make_growth(pl_growth_beta(P, 0), {" << gates << "}, " << flags << ");\n}\n\n";
     }
     const size_t n = P.size();
     if (solve) {
@@ -229,23 +255,15 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
       << "DEFAULT_PARAMETERS holds the defaults.\n\n"
       << "Functions (a, s: numbers or sequences; x, w: numbers or NumPy arrays in the punch frame):\n"
       << "    frame_x0(a, P): left contact edge; the contact is frame_x0 < x < frame_x0 + a\n";
-    if (solve)
-        o << "    unknown(a, P): the 'solve' unknown " << d.profile().unknown->name
-          << " at contact length a, the root of K_left = K_right in its\n"
-          << "        interval; every function solves it at its a (ValueError where there is no root).\n"
-          << "        Accuracy: these are the closed forms in double. Within 5% of the contact length where\n"
-          << "        the interval opens they cancel like ((a - start)/a)^-2, and their potentials do within\n"
-          << "        1e-2 a of a smooth edge; `punchline eval` evaluates those cases exactly.\n";
+    if (solve) o << unknown_doc(d, "unknown(a, P)", "    ", "ValueError");
     o << "    force(a, P), dforce(s, P), edge_left(a, P), edge_right(a, P): real\n"
       << "    pressure(a, x, P): real, 0 outside the contact\n"
       << "    potential(a, w, P), dpotential(a, w, P): complex, w off the contact segment\n"
       << "(each where exported).\n\"\"\"\n"
       << embedded::cauchy_numpy_text << "\n";
     if (solve) o << embedded::limit_root_py_text << "\n";
-    // the growth routes where the closed forms cancel, as the compiled back end takes them
-    const std::optional<ex> slope = d.growth_frame_slope();
-    const bool growth = slope && (has(fields, FieldKind::pressure) || has(fields, FieldKind::potential) ||
-                                  has(fields, FieldKind::dpotential) || has(fields, FieldKind::force));
+    const std::optional<ex> slope = growth_slope(d, fields);
+    const bool growth = slope.has_value();
     if (growth) o << embedded::growth_numpy_text << "\n";
     o << "\nDEFAULT_PARAMETERS = (";
     for (size_t i = 0; i < P.size(); ++i) o << codegen::double_literal(P[i]) << (P.size() == 1 || i + 1 < P.size() ? ", " : "");
@@ -297,25 +315,11 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
           << body(d.field(FieldKind::dforce), "        S_ = np.asarray(s, dtype=complex)\n")
           << "    return np.real(acc) + np.zeros(np.shape(S_))\n\n\n";
         scalar("_growth_beta", {{1, *slope}}, "a");
-        std::string gates;
-        int k = 0;
-        for (const auto& line : d.dforce_switch_on()) {
-            std::string item = "(np.nan, np.nan)";
-            if (line) {
-                const std::string r = "_growth_root" + std::to_string(k), q = "_growth_rise" + std::to_string(k);
-                scalar(r, {{1, line->root}}, "a");
-                scalar(q, {{1, line->rise}}, "a");
-                item = "(" + r + "(0.0, P), " + q + "(0.0, P))";
-                ++k;
-            }
-            gates += (gates.empty() ? "" : ", ") + item;
-        }
-        auto flag = [](bool b) { return b ? "True" : "False"; };
-        const Profile& pr = d.profile();
-        o << "def _growth(P):\n"
-          << "    return _rt_make_growth(_growth_beta(0.0, P), [" << gates << "], "
-          << flag(pr.left == Edge::square && pr.right == Edge::square) << ", " << flag(pr.left == Edge::smooth) << ", "
-          << flag(pr.right == Edge::smooth) << ")\n\n\n";
+        const auto [gates, flags] = growth_arguments(
+            d, "_growth_", [&](const std::string& name, const ex& e) { scalar(name, {{1, e}}, "a"); },
+            [](const std::string& r, const std::string& q) { return "(" + r + "(0.0, P), " + q + "(0.0, P))"; },
+            "(np.nan, np.nan)", "True", "False");
+        o << "def _growth(P):\n    return _rt_make_growth(_growth_beta(0.0, P), [" << gates << "], " << flags << ")\n\n\n";
     }
     for (const FieldKind k : fields) {
         const std::string n = field_name(k);
