@@ -12,7 +12,7 @@
 
 namespace punchline {
 
-constexpr const char* generator_version = "punchline-kernels-6";
+constexpr const char* generator_version = "punchline-kernels-7";
 
 // The fields every kernel library can hold (built-in libraries hold all of them).
 extern const std::vector<FieldKind> kernel_fields;

@@ -87,6 +87,13 @@ public:
     };
     std::optional<GiNaC::ex> growth_frame_slope();
     std::vector<std::optional<GateLine>> dforce_switch_on();
+    // p'(s) at s = start + sigma, when every term switches on linearly at one and the same width
+    // `start` (a rounding that the contact reaches): gates and values with s - start replaced by
+    // sigma symbolically. Right at a growth start the fields scale like a power of a - start, and
+    // a width s near start carries the rounding of s (ulp(a)/(a - start) of the field); sigma
+    // carries none. nullopt when the terms start at different widths, not linearly or at 0, and
+    // for a 'solve' profile (no growth route).
+    std::optional<GatedSum> dforce_from_start();
     // For 'edges smooth smooth': true when K_left - K_right vanishes identically in GiNaC's normal form.
     bool residual_vanishes_symbolically();
 
@@ -97,6 +104,7 @@ public:
 
     const GiNaC::symbol& a() const { return profile_.a; }
     const GiNaC::symbol s{"s"}, x{"x"}, w{"w"};
+    const GiNaC::symbol sigma{"sigma"};  // the width's offset from the growth start (dforce_from_start)
     const GiNaC::ex& A() const { return A_; }
 
 private:

@@ -83,6 +83,7 @@ CompiledBackend::CompiledBackend(Derivation& d, const ValueMap& values, std::vec
     frame_ = reinterpret_cast<Scalar>(sym("pl_frame_x0"));
     force_ = reinterpret_cast<Scalar>(sym("pl_force"));
     dforce_ = reinterpret_cast<Scalar>(sym("pl_dforce"));
+    dforce_from_start_ = reinterpret_cast<Scalar>(sym("pl_dforce_from_start"));
     edge_left_ = reinterpret_cast<Scalar>(sym("pl_edge_left"));
     edge_right_ = reinterpret_cast<Scalar>(sym("pl_edge_right"));
     pressure_ = reinterpret_cast<Point>(sym("pl_pressure"));
@@ -163,10 +164,15 @@ double CompiledBackend::dforce(double s) const {
              need(residual_du_, "dR/du")(in.get(), s);
     return v;
 }
+double CompiledBackend::growth_density(double sigma) const {
+    if (dforce_from_start_ && growth_->has_start) return dforce_from_start_(P_.data(), sigma);
+    return need(dforce_, "dforce")(P_.data(), growth_->origin() + sigma);
+}
+
 double CompiledBackend::force(double a) const {
     if (near_solve_start(a)) return exact<double>([&](ExactBackend& e) { return e.force(exact_number(a)); });
     if (growth_ && growth_->short_growth(a) && dforce_)  // the closed form cancels as (a - b)/a: P = int p'(s) ds
-        return punchline_runtime::force_by_growth([&](double s) { return dforce_(P_.data(), s); }, *growth_, a);
+        return punchline_runtime::force_by_growth([&](double sigma) { return growth_density(sigma); }, *growth_, a);
     return need(force_, "force")(at(a).get(), a);
 }
 
@@ -198,8 +204,7 @@ double CompiledBackend::pressure_at(double a, double x) const {
         // the distances to the edges from punch-frame positions (a - xi would round twice)
         const double x0 = need(frame_, "frame_x0")(P_.data(), a), dl = x - x0, dr = (x0 + a) - x;
         if (growth_->near_moving_edge(a, dl, dr) || growth_->short_growth(a)) {
-            const auto dforce = need(dforce_, "dforce");
-            auto density = [&](double s) { return dforce(P_.data(), s); };
+            auto density = [&](double sigma) { return growth_density(sigma); };
             if (const auto p = punchline_runtime::pressure_by_growth(density, *growth_, a, dl, dr)) return *p;
         }
     }
@@ -247,8 +252,7 @@ std::complex<double> CompiledBackend::dpotential_at(double a, std::complex<doubl
 std::optional<std::complex<double>> CompiledBackend::potential_by_growth(double a, std::complex<double> w,
                                                                          bool derivative) const {
     if (!growth_) return std::nullopt;
-    const auto dforce = need(dforce_, "dforce");
-    return punchline_runtime::potential_by_growth([&](double s) { return dforce(P_.data(), s); },
+    return punchline_runtime::potential_by_growth([&](double sigma) { return growth_density(sigma); },
                                                   [&](double a1, std::complex<double> v) { return closed_potential(a1, v, derivative); },
                                                   *growth_, a, need(frame_, "frame_x0")(P_.data(), a), w, derivative);
 }
@@ -263,10 +267,10 @@ double CompiledBackend::traction_at(double a, double astar, double f, double x) 
         const double beta = growth_->beta, x0 = need(frame_, "frame_x0")(P_.data(), a);
         const double x0s = need(frame_, "frame_x0")(P_.data(), astar);
         if (x > x0s && x < x0s + astar) {  // in the stick zone (in the slip zone p(a*) = 0)
-            const double span = a - astar, dl = x - x0, dr = (x0 + a) - x;
+            const double span = a - astar, dl = x - x0, dr = (x0 + a) - x, from_origin = a - growth_->origin();
             // flat punch of width s = a - tau: distances dl + beta tau, dr - (1 + beta) tau
             auto integrand = [&](double tau) {
-                return dforce_(P_.data(), a - tau) /
+                return growth_density(from_origin - tau) /
                        (3.14159265358979323846 * std::sqrt((dl + beta * tau) * (dr - (1 + beta) * tau)));
             };
             // the nearer edge of the stick zone: where a distance vanishes beyond tau = span
@@ -274,8 +278,8 @@ double CompiledBackend::traction_at(double a, double astar, double f, double x) 
             if (beta < 0) dist = std::min(dist, dl / -beta - span);
             if (beta > -1) dist = std::min(dist, dr / (1 + beta) - span);
             std::vector<std::pair<double, double>> points = {{span, std::max(dist, 0.0)}};
-            for (const double b : growth_->breaks)  // p'(s) is not smooth where a term switches on
-                if (b > astar && b < a) points.push_back({a - b, 0});
+            for (const double b : growth_->breaks)  // p'(s) is not smooth where a term switches on (or just below a*)
+                if (b < a) points.push_back({from_origin - (b - growth_->origin()), std::max(astar - b, 0.0)});
             return f * punchline_runtime::graded_integral_over<double>(integrand, 0, span, points);
         }
     }

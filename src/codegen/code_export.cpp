@@ -161,7 +161,12 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
             [](const std::string& r, const std::string& q) { return "{" + r + "(P, 0), " + q + "(P, 0)}"; },
             "{NAN, NAN}", "true", "false");
         o << "inline punchline_runtime::Growth growth(const double* P) {\n"
-          << "    return punchline_runtime::make_growth(pl_growth_beta(P, 0), {" << gates << "}, " << flags << ");\n}\n\n";
+          << "    return punchline_runtime::make_growth(pl_growth_beta(P, 0), {" << gates << "}, " << flags << ");\n}\n\n"
+          << "// the growth routes' density p'(origin + sigma)"
+          << (d.dforce_from_start() ? ": in sigma itself from where the growth starts\n" : "\n")
+          << "inline double growth_density(const double* P, const punchline_runtime::Growth& g, double sigma) {\n"
+          << (d.dforce_from_start() ? "    if (g.has_start) return pl_dforce_from_start(P, sigma);\n" : "")
+          << "    return pl_dforce(P, g.origin() + sigma);\n}\n\n";
     }
     const size_t n = P.size();
     if (solve) {
@@ -194,7 +199,7 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
     define("double frame_x0(const double* P, double a)", "a", "    return detail::pl_frame_x0($Q, a);\n");
     if (solve)
         o << "inline double unknown(const double* P, double a) { return detail::inputs(P, a)[" << n << "]; }\n";
-    const std::string density = "[&](double s) { return detail::pl_dforce(P, s); }";
+    const std::string density = "[&](double sigma) { return detail::growth_density(P, g, sigma); }";
     if (has(fields, FieldKind::force))
         define("double force(const double* P, double a)", "a",
                growth ? "    const punchline_runtime::Growth g = detail::growth(P);\n"
@@ -232,8 +237,9 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
                                 "(P, a1, v.real() - detail::pl_frame_x0(P, a1), v.imag(), out);\n"
                                 "        return std::complex<double>(out[0], out[1]);\n    };\n"
                                 "    // near a smooth edge (or in a short growth) the closed form cancels: the growth instead\n"
+                                "    const punchline_runtime::Growth g = detail::growth(P);\n"
                                 "    if (const auto v = punchline_runtime::potential_by_growth(" + density +
-                                ", closed, detail::growth(P), a,\n"
+                                ", closed, g, a,\n"
                                 "                                                              detail::pl_frame_x0(P, a), w, " +
                                 (k == FieldKind::dpotential ? "true" : "false") + "))\n"
                                 "        return *v;\n    return closed(a, w);\n"
@@ -314,6 +320,14 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
         o << "def _dforce_v(s, P):\n"
           << body(d.field(FieldKind::dforce), "        S_ = np.asarray(s, dtype=complex)\n")
           << "    return np.real(acc) + np.zeros(np.shape(S_))\n\n\n";
+        const auto from_start = d.dforce_from_start();
+        if (from_start)  // p'(start + sigma) in sigma itself, for the growth integrals right at their start
+            o << "def _dforce_from_start_v(sigma, P):\n"
+              << body(*from_start, "        G_ = np.asarray(sigma, dtype=complex)\n")
+              << "    return np.real(acc) + np.zeros(np.shape(G_))\n\n\n";
+        o << "def _growth_density(sigma, P, g):\n    # p'(origin + sigma) for the growth routes\n"
+          << (from_start ? "    if g.start is not None:\n        return _dforce_from_start_v(sigma, P)\n" : "")
+          << "    return _dforce_v(g.origin() + sigma, P)\n\n\n";
         scalar("_growth_beta", {{1, *slope}}, "a");
         const auto [gates, flags] = growth_arguments(
             d, "_growth_", [&](const std::string& name, const ex& e) { scalar(name, {{1, e}}, "a"); },
@@ -329,7 +343,7 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
                 if (growth)  // a short growth: the closed form cancels as (a - b)/a, P = int p'(s) ds
                     o << "def _force_growth(a, P):\n    g = _growth(P)\n"
                       << "    if g.short_growth(a):\n"
-                      << "        return _rt_force_by_growth(lambda s: _dforce_v(s, P), g, a)\n"
+                      << "        return _rt_force_by_growth(lambda sigma: _growth_density(sigma, P, g), g, a)\n"
                       << "    return _force(a, P)\n\n\n"
                       << "def force(a, P=DEFAULT_PARAMETERS):\n    return _each(a, lambda v: _force_growth(v, P))\n\n\n";
                 else
@@ -375,7 +389,8 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
                       << "        p = np.array(p, dtype=float, ndmin=1)\n"
                       << "        flat = p.reshape(-1)\n"
                       << "        for i in np.flatnonzero(redo):\n"
-                      << "            v = _rt_pressure_by_growth(lambda s: _dforce_v(s, P), g, a, dl.flat[i], dr.flat[i])\n"
+                      << "            v = _rt_pressure_by_growth(lambda sigma: _growth_density(sigma, P, g), g, a, dl.flat[i],\n"
+                      << "                                       dr.flat[i])\n"
                       << "            if v is not None:\n"
                       << "                flat[i] = v\n"
                       << "        p = flat.reshape(np.shape(xs))\n";
@@ -398,7 +413,7 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
                       << "    if np.any(redo):\n"
                       << "        flat = v.reshape(-1)\n"
                       << "        for i in np.flatnonzero(redo):\n"
-                      << "            flat[i] = _rt_potential_by_growth(lambda s: _dforce_v(s, P), lambda a1, u: " << closed
+                      << "            flat[i] = _rt_potential_by_growth(lambda sigma: _growth_density(sigma, P, g), lambda a1, u: " << closed
                       << "(a1, u, P), g, a, x0,\n"
                       << "                                              ws.flat[i], " << (k == FieldKind::dpotential ? "True" : "False")
                       << ")\n"

@@ -51,6 +51,7 @@ std::map<ex, std::string, ex_is_less> kernel_symbol_names(Derivation& d) {
     if (p.unknown) base[p.unknown->symbol] = "P" + std::to_string(p.params.size());
     base[d.a()] = "A_";
     base[d.s] = "S_";
+    base[d.sigma] = "G_";
     base[d.x] = "X_";
     base[d.w] = "W_";
     return base;
@@ -128,7 +129,12 @@ std::string kernel_functions(Derivation& d, const std::vector<FieldKind>& fields
             case FieldKind::force:
             case FieldKind::edge_left:
             case FieldKind::edge_right: function("double", name, {a}, d.field(k), real_result); break;
-            case FieldKind::dforce: function("double", name, {{"double", "s", "S_"}}, d.field(k), real_result); break;
+            case FieldKind::dforce:
+                function("double", name, {{"double", "s", "S_"}}, d.field(k), real_result);
+                // p'(start + sigma), for the growth integrals right at their start
+                if (const auto from_start = d.dforce_from_start())
+                    function("double", "pl_dforce_from_start", {{"double", "sigma", "G_"}}, *from_start, real_result);
+                break;
             case FieldKind::pressure:
             case FieldKind::gap:
                 function("double", name, {a, {"double", "x", "X_"}}, d.field(k), real_result);

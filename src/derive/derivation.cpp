@@ -191,6 +191,22 @@ std::vector<std::optional<Derivation::GateLine>> Derivation::dforce_switch_on() 
     return out;
 }
 
+std::optional<GatedSum> Derivation::dforce_from_start() {
+    if (profile_.unknown) return std::nullopt;
+    std::optional<ex> start;
+    for (const auto& line : dforce_switch_on()) {
+        if (!line) return std::nullopt;
+        if (!start) start = line->root;
+        else if (!(line->root - *start).normal().is_zero()) return std::nullopt;
+    }
+    if (!start || start->is_zero()) return std::nullopt;  // from s = 0: p'(sigma) itself
+    const exmap at = {{s, *start + sigma}};
+    GatedSum out;
+    for (const GatedTerm& t : field(FieldKind::dforce))
+        out.push_back({t.gate.subs(at).expand().normal(), t.value.subs(at)});
+    return out;
+}
+
 bool Derivation::punch_fixed_in_frame() {
     if (fixed_punch_) return *fixed_punch_;
     bool fixed = !profile_.unknown.has_value();

@@ -60,13 +60,20 @@ TEST_CASE("compiled kernels equal the exact back end to 1e-12 of each field's sc
         {shipped("flat_rounded.prof"), 12.4},
         // the extremes of where a rounding starts: b -> 0, b -> a (the contact just past it; the
         // fields come from the growth there, whose p'(s) kernel is printed in stable forms; for
-        // flat_rounded p'(s) is the growth density from the master integrals' derivatives. Not
-        // closer than 1e-4: the widths s integrated over are doubles next to c, and p'(s) ~
-        // sqrt(s - c) turns their rounding into ~2e-16 a/(a - c) of the fields)
+        // flat_rounded p'(s) is the growth density from the master integrals' derivatives). Right
+        // at the start the fields scale like a power of a - b: the growth integrals take p'(s)
+        // at s = b + sigma from a kernel in sigma itself (a width s formed in double next to b
+        // would carry ulp(a)/(a - b) of the fields: 2e-11 at a = c (1 + 1e-6))
         {head + "gap = rounded(1e-8, R)", 2.0},
         {head + "gap = rounded(b, R)", 1.2 * (1 + 1e-3)},
+        // (b exact in double: b's own rounding would move the start by ulp(b), which the fields
+        // feel as ulp(b)/(a - b), as any program that takes b as a double would)
+        {head + "param b2 = 1.25\ngap = rounded(b2, R)", 1.25 * (1 + 1e-6)},
+        {head + "param b2 = 1.25\ngap = rounded(b2, R)", 1.25 * (1 + 1e-9)},
         {shipped("flat_rounded.prof"), 10 * (1 + 1e-2)},
         {shipped("flat_rounded.prof"), 10 * (1 + 1e-4)},
+        {shipped("flat_rounded.prof"), 10 * (1 + 1e-6)},
+        {shipped("flat_rounded.prof"), 10 * (1 + 1e-9)},
     };
     std::mt19937 rng(12345);
     std::uniform_real_distribution<double> u(0, 1);
@@ -213,7 +220,9 @@ TEST_CASE("compiled traction as the stick zone closes, a* -> a: 1e-12 of the tra
     const std::vector<std::pair<std::string, double>> cases = {
         {head + "gap = hertz(R)", 2.0},
         {head + "frame x0 = -a/2\nedges smooth smooth\ngap = sympower(2.5, C)", 2.0},
-        {shipped("flat_rounded.prof"), 12.4}};
+        {shipped("flat_rounded.prof"), 12.4},
+        // a and a* right at the growth start (p(a*) = 0 once a* < c)
+        {shipped("flat_rounded.prof"), 10 * (1 + 1e-6)}};
     for (const auto& [profile, a] : cases) {
         CAPTURE(profile);
         test::Engine e(profile, {{"a", test::Engine::q(a)}}, 20);

@@ -222,30 +222,36 @@ for name, a, rounding_starts, growth_start in CASES:
                 check(f"{name} python {field} near an edge at {w}", abs(p - e) <= 1e-12 * scale, f"{p} vs {e}")
 
         # a contact just past where its growth starts: every field's closed form cancels as
-        # (a - start)/a; C++ integrates the growth instead
-        if growth_start:
-            a2 = growth_start * (1 + 1e-3)
+        # (a - start)/a; the exports integrate the growth instead, with p'(s) at s = start + sigma
+        # from a kernel in sigma (exact offsets). Right at the start (1e-6, 1e-9) only where the
+        # start is a double exactly (flat_rounded's c = 10): a rounded parameter moves it by an
+        # ulp, which the fields feel as ulp/(a - start) in any program
+        exact_start = growth_start is not None and Decimal(growth_start) == Decimal(str(growth_start))
+        for past in ((1e-3, 1e-6, 1e-9) if exact_start else (1e-3,)) if growth_start else ():
+            a2 = growth_start * (1 + past)
             (fw,), = exact_scalar(prof, "force", [a2])
             (fc,), = cpp([f"force {a2!r}"])
-            check(f"{name} cpp force just past the growth start", abs(fc - fw) <= 1e-12 * abs(fw), f"{fc} vs {fw}")
+            check(f"{name} cpp force at {past} past the growth start", abs(fc - fw) <= 1e-12 * abs(fw), f"{fc} vs {fw}")
             fp = py.force(a2)
-            check(f"{name} python force just past the growth start", abs(fp - fw) <= 1e-12 * abs(fw), f"{fp} vs {fw}")
+            check(f"{name} python force at {past} past the growth start", abs(fp - fw) <= 1e-12 * abs(fw),
+                  f"{fp} vs {fw}")
             x2 = py.frame_x0(a2)
             xs2 = [x2 + t * a2 for t in (1e-6, 0.01, 0.3, 0.5, 0.8, 1 - 1e-6)]
             want = exact(prof, "pressure", a2, [dec(x) for x in xs2])
             got = [r[0] for r in cpp([f"pressure {a2!r} {x!r}" for x in xs2])]
             for x, w, c, p in zip(xs2, want, got, py.pressure(a2, np.array(xs2))):
-                check(f"{name} cpp pressure just past the growth start at {x}", abs(c - w) <= 1e-12 * max(want),
+                check(f"{name} cpp pressure at {past} past the growth start at {x}", abs(c - w) <= 1e-12 * max(want),
                       f"{c} vs {w}")
-                check(f"{name} python pressure just past the growth start at {x}", abs(p - w) <= 1e-12 * max(want),
-                      f"{p} vs {w}")
-            ws2 = [complex(x2 + 0.4 * a2, -0.1 * a2), complex(x2 - 0.01 * a2, -1e-3 * a2), complex(x2 + 2 * a2, -a2)]
+                check(f"{name} python pressure at {past} past the growth start at {x}",
+                      abs(p - w) <= 1e-12 * max(want), f"{p} vs {w}")
+            ws2 = [complex(x2 + 0.4 * a2, -0.1 * a2), complex(x2 - 0.01 * a2, -1e-3 * a2), complex(x2 + 2 * a2, -a2),
+                   complex(x2 + 1e-7 * a2, -1e-8 * a2)]
             for field in ("potential", "dpotential"):
                 want = exact(prof, field, a2, [f"{dec(w.real)}:{dec(w.imag)}" for w in ws2])
                 got = [complex(*r) for r in cpp([f"{field} {a2!r} {w.real!r} {w.imag!r}" for w in ws2])]
                 for w, e, c, p in zip(ws2, want, got, getattr(py, field)(a2, np.array(ws2))):
                     for tag, v in (("cpp", c), ("python", p)):
-                        check(f"{name} {tag} {field} just past the growth start at {w}",
+                        check(f"{name} {tag} {field} at {past} past the growth start at {w}",
                               abs(v - e) <= 1e-12 * max(abs(u) for u in want), f"{v} vs {e}")
 
         # scalars: force, its density, the edge factors at two contact lengths

@@ -159,6 +159,45 @@ TEST_CASE("flat_rounded.prof: the growth density p'(s) = dP/da, also just past t
     }
 }
 
+TEST_CASE("p'(start + sigma): the growth density in the offset from where the growth starts") {
+    // dforce_from_start substitutes s = start + sigma term by term: it must equal p'(s) there, on
+    // both sides of the start (0 below it), to 30 digits; none where the terms start elsewhere
+    const std::string head = "param A = 0.7\nparam R = 3\nparam b = 1.2\n";
+    for (const auto& [text, start] : {std::pair{shipped("flat_rounded.prof"), numeric(10)},
+                                      std::pair{head + "gap = rounded(b, R)", numeric(6, 5)}}) {
+        test::Engine e(text, {}, 30);
+        const auto from_start = e.derivation->dforce_from_start();
+        REQUIRE(from_start.has_value());
+        GiNaC::exmap at;
+        for (const auto& p : e.profile.params) at[p.symbol] = p.value;
+        auto sum = [&](const punchline::GatedSum& terms, const GiNaC::symbol& v, const numeric& value) {
+            at[v] = value;
+            numeric total = 0;
+            for (const auto& t : terms)
+                if (GiNaC::ex_to<numeric>(t.gate.subs(at).evalf()).is_positive())
+                    total += GiNaC::ex_to<numeric>(t.value.subs(at).evalf());
+            return total;
+        };
+        const long digits = GiNaC::Digits;
+        GiNaC::Digits = 40;
+        for (const numeric& sigma : {numeric(1, 1000000000), numeric(1, 1000), numeric(3, 2), numeric(-1, 1000)}) {
+            CAPTURE(sigma.to_double());
+            const numeric want = sum(e.derivation->field(punchline::FieldKind::dforce), e.derivation->s, start + sigma);
+            const numeric got = sum(*from_start, e.derivation->sigma, sigma);
+            CHECK(abs(got - want).to_double() <= 1e-30 * abs(want).to_double());
+            if (sigma.is_negative()) CHECK(got.is_zero());
+        }
+        GiNaC::Digits = digits;
+    }
+    // rounded_wedge: a Hertzian term from s = 0 and a rounding from b; hertz: from 0; a 'solve'
+    // profile has no growth route
+    for (const char* name : {"rounded_wedge.prof", "hertz_edge.prof", "flat_rounded_asym.prof"}) {
+        CAPTURE(name);
+        test::Engine e(shipped(name));
+        CHECK_FALSE(e.derivation->dforce_from_start().has_value());
+    }
+}
+
 TEST_CASE("symmetric power law (A.10-A.16) against the direct symmetric forms") {
     const double A = 0.7, C = 0.2, l = 1.0, a = 2 * l;
     for (const double& alpha : {1.0, 2.0, 3.0, 2.5, 0.6}) {

@@ -5,6 +5,12 @@
 // its shape as the contact grows and a contact [x0(s), x0(s) + s] with x0 linear in s. Used by
 // the compiled back end and pasted into exported C++ headers, so both take the same routes.
 // Needs runtime/gauss_legendre.hpp included (or pasted) before it.
+//
+// The density is passed as p'(origin + sigma), a function of the offset sigma from the growth's
+// origin (its start, 0 without one): right at a growth start the fields scale like a power of
+// a - start, and a width s = a - tau formed in double next to start would carry ulp(a)/(a - start)
+// of them; the offsets formed here from a - start carry none. A density kernel with s - start
+// replaced by sigma symbolically (Derivation::dforce_from_start) keeps them exact.
 // Include guard, not #pragma once: the text is also pasted into exported headers, and two of
 // them in one program must share one copy.
 #ifndef PUNCHLINE_RUNTIME_GROWTH
@@ -25,6 +31,9 @@ struct Growth {
     bool has_start = false;      // p'(s) = 0 below `start` (no load before the contact reaches it)
     double start = 0;
     bool smooth_left = false, smooth_right = false;
+
+    // where the density's offsets are counted from
+    double origin() const { return has_start ? start : 0.0; }
 
     // the contact has grown less than 5% beyond its start: every field by growth
     bool short_growth(double a) const { return has_start && a - start < 0.05 * a; }
@@ -57,13 +66,15 @@ inline Growth make_growth(double beta, const std::vector<std::pair<double, doubl
     return g;
 }
 
-// P(a) = int_start^a p'(s) ds (for a short growth, where the closed form cancels as (a - b)/a)
-template <class DForce>
-double force_by_growth(const DForce& dforce, const Growth& g, double a) {
+// P(a) = int_start^a p'(s) ds (for a short growth, where the closed form cancels as (a - b)/a),
+// integrated over the offset sigma = s - origin
+template <class Density>
+double force_by_growth(const Density& density, const Growth& g, double a) {
+    const double o = g.origin();
     std::vector<std::pair<double, double>> kinks;
     for (const double k : g.breaks)
-        if (k >= g.start && k < a) kinks.push_back({k, 0});
-    return graded_integral_over<double>(dforce, g.start, a, kinks);
+        if (k >= o && k < a) kinks.push_back({k - o, 0});
+    return graded_integral_over<double>(density, 0.0, a - o, kinks);
 }
 
 // p(a, x) at distances dl, dr (from punch-frame positions) to the edges; nullopt where the growth
@@ -73,8 +84,8 @@ double force_by_growth(const DForce& dforce, const Growth& g, double a) {
 // the contact (a distance closes: it is then c (tau_end - tau) exactly, no difference of nearby
 // numbers) or the width below which p' vanishes, whichever comes first. tau = tau_end (1 - v^2)
 // removes the inverse square root: the integrand is smooth in v.
-template <class DForce>
-std::optional<double> pressure_by_growth(const DForce& dforce, const Growth& g, double a, double dl, double dr) {
+template <class Density>
+std::optional<double> pressure_by_growth(const Density& density, const Growth& g, double a, double dl, double dr) {
     const double beta = g.beta;
     double tau_end = HUGE_VAL;
     int closing = 0;  // -1: the left distance closes at tau_end, 1: the right one, 0: neither
@@ -82,17 +93,25 @@ std::optional<double> pressure_by_growth(const DForce& dforce, const Growth& g, 
     if (beta > -1 && dr / (1 + beta) < tau_end) tau_end = dr / (1 + beta), closing = 1;
     if (g.has_start && a - g.start < tau_end) tau_end = a - g.start, closing = 0;
     if (!(tau_end < HUGE_VAL) || tau_end <= 0) return std::nullopt;
+    // the offset of width s = a - tau from the origin: rest + tau_end v^2 (rest = 0 when the
+    // integral runs back to the start, so that sigma is exact there)
+    const double rest = (a - g.origin()) - tau_end;
     auto integrand = [&](double v) {
         const double tau = tau_end * (1 - v * v);
         const double nl = closing == -1 ? -beta * tau_end * v * v : dl + beta * tau;
         const double nr = closing == 1 ? (1 + beta) * tau_end * v * v : dr - (1 + beta) * tau;
         // p'(s) / (pi sqrt(nl nr)) dtau, dtau = 2 tau_end v dv
-        return dforce(a - tau) * 2 * tau_end * v / (3.14159265358979323846 * std::sqrt(nl * nr));
+        return density(rest + tau_end * v * v) * 2 * tau_end * v / (3.14159265358979323846 * std::sqrt(nl * nr));
     };
-    // where a term of p'(s) switches on among the widths integrated, p' is not smooth: grade there
+    // where a term of p'(s) switches on among the widths integrated (at v^2 = u), p' is not
+    // smooth: grade there; one that switches on just below them (u < 0, as the point nears where
+    // a rounding starts) puts a branch point sqrt(-u) off v = 0: grade towards 0
     std::vector<std::pair<double, double>> kinks;
-    for (const double b : g.breaks)
-        if (b > a - tau_end && b < a) kinks.push_back({std::sqrt(1 - (a - b) / tau_end), 0});
+    for (const double b : g.breaks) {
+        const double u = ((b - g.origin()) - rest) / tau_end;
+        if (u > 0 && u < 1) kinks.push_back({std::sqrt(u), 0});
+        else if (u <= 0 && u > -1) kinks.push_back({0, std::sqrt(-u)});
+    }
     if (kinks.empty()) {
         const QuadratureRule& r = gauss_legendre24();
         double sum = 0;
@@ -108,8 +127,8 @@ std::optional<double> pressure_by_growth(const DForce& dforce, const Growth& g, 
 //   phi(a, w) = phi(a1, w) + int_{a1}^{a} p'(s) phi_flat(s, w) ds  (the growth from a1 to a):
 // at a1 = a - 0.05 a the edges are 1e-2 a away from w and the closed form is accurate (below the
 // first width where p'(s) switches on it is 0, which it also is).
-template <class DForce, class Closed>
-std::optional<std::complex<double>> potential_by_growth(const DForce& dforce, const Closed& closed, const Growth& g,
+template <class Density, class Closed>
+std::optional<std::complex<double>> potential_by_growth(const Density& density, const Closed& closed, const Growth& g,
                                                         double a, double x0, std::complex<double> w, bool derivative) {
     using cd = std::complex<double>;
     const double beta = g.beta;
@@ -119,7 +138,7 @@ std::optional<std::complex<double>> potential_by_growth(const DForce& dforce, co
     const bool shortg = g.short_growth(a);
     if (!shortg && (std::abs(eps) >= 1e-3 * a || !(left ? g.smooth_left && beta < 0 : g.smooth_right && beta > -1)))
         return std::nullopt;
-    const double tau0 = shortg ? a - g.start : 0.05 * a, a1 = a - tau0;
+    const double tau0 = shortg ? a - g.start : 0.05 * a, a1 = a - tau0, span = a - g.origin();
     const cd base = shortg ? cd(0) : closed(a1, w);  // no load at the growth's start
     // At tau = a - s: w - l(s) = eps_l + beta tau, w - r(s) = eps_r + (1 + beta) tau. Sums keep
     // the imaginary part of w as it is (its sign of zero picks the side of a cut on the real axis).
@@ -130,7 +149,7 @@ std::optional<std::complex<double>> potential_by_growth(const DForce& dforce, co
         const cd nl = shifted(eps_l, beta * tau), nr = shifted(eps_r, (1 + beta) * tau);
         const cd rl = std::sqrt(nl), rr = std::sqrt(nr);
         const cd f = derivative ? -i / (4 * pi) * (1.0 / (nl * rl * rr) + 1.0 / (rl * nr * rr)) : i / (2 * pi * rl * rr);
-        return dforce(a - tau) * f;
+        return density(span - tau) * f;  // width a - tau
     };
     // the factor of each moving edge is singular at tau_s = -eps / kappa, off the real axis by
     // |Im eps| / kappa: graded towards its nearest real point from both sides
@@ -141,8 +160,8 @@ std::optional<std::complex<double>> potential_by_growth(const DForce& dforce, co
         const double tc = std::clamp(ts.real(), 0.0, tau0);
         points.push_back({tc, std::max(std::abs(ts - tc), 1e-300)});
     }
-    for (const double b : g.breaks)  // p'(s) is not smooth where a term switches on
-        if (b >= a1 && b < a) points.push_back({a - b, 0});
+    for (const double b : g.breaks)  // p'(s) is not smooth where a term switches on (or just below a1)
+        if (b < a) points.push_back({span - (b - g.origin()), std::max(a1 - b, 0.0)});
     return base + graded_integral_over<cd>(integrand, 0, tau0, points);
 }
 

@@ -2,7 +2,8 @@
 # gauss_legendre.hpp (the mathematics is stated there). Where the closed forms cancel (within
 # 1e-3 a of a smooth edge, a contact just past where its growth starts) a field is the sum of the
 # flat punches the contact grew through, int p'(s) (flat punch of width s) ds. Gauss-Legendre nodes
-# from numpy.polynomial.legendre; integrands take arrays of nodes.
+# from numpy.polynomial.legendre; integrands take arrays of nodes. The density is p'(origin + sigma),
+# a function of the offset sigma from the growth's start (0 without one), as in growth_double.hpp.
 import numpy as _np
 
 
@@ -54,6 +55,9 @@ class _RtGrowth:
         self.beta, self.breaks, self.start = beta, breaks, start  # start: None if p' never vanishes
         self.smooth_left, self.smooth_right = smooth_left, smooth_right
 
+    def origin(self):
+        return 0.0 if self.start is None else self.start
+
     def short_growth(self, a):
         return self.start is not None and a - self.start < 0.05 * a
 
@@ -72,12 +76,13 @@ def _rt_make_growth(beta, gates, square_square, smooth_left, smooth_right):
     return _RtGrowth(beta, breaks, start, smooth_left, smooth_right)
 
 
-def _rt_force_by_growth(dforce, g, a):
-    kinks = [(k, 0.0) for k in g.breaks if g.start <= k < a]
-    return float(_rt_graded_integral_over(dforce, g.start, a, kinks))
+def _rt_force_by_growth(density, g, a):
+    o = g.origin()
+    kinks = [(k - o, 0.0) for k in g.breaks if o <= k < a]
+    return float(_rt_graded_integral_over(density, 0.0, a - o, kinks))
 
 
-def _rt_pressure_by_growth(dforce, g, a, dl, dr):
+def _rt_pressure_by_growth(density, g, a, dl, dr):
     beta = g.beta
     tau_end, closing = _np.inf, 0
     if beta < 0 and dl / -beta < tau_end:
@@ -88,14 +93,21 @@ def _rt_pressure_by_growth(dforce, g, a, dl, dr):
         tau_end, closing = a - g.start, 0
     if not tau_end < _np.inf or tau_end <= 0:
         return None
+    rest = (a - g.origin()) - tau_end  # the offset at tau_end: 0 when the integral runs back to the start
 
     def integrand(v):
         tau = tau_end * (1 - v * v)
         nl = -beta * tau_end * v * v if closing == -1 else dl + beta * tau
         nr = (1 + beta) * tau_end * v * v if closing == 1 else dr - (1 + beta) * tau
-        return dforce(a - tau) * 2 * tau_end * v / (_np.pi * _np.sqrt(nl * nr))
+        return density(rest + tau_end * v * v) * 2 * tau_end * v / (_np.pi * _np.sqrt(nl * nr))
 
-    kinks = [(_np.sqrt(1 - (a - b) / tau_end), 0.0) for b in g.breaks if a - tau_end < b < a]
+    kinks = []
+    for b in g.breaks:  # a term switching on inside (v^2 = u) or just below (a branch point sqrt(-u) off 0)
+        u = ((b - g.origin()) - rest) / tau_end
+        if 0 < u < 1:
+            kinks.append((_np.sqrt(u), 0.0))
+        elif -1 < u <= 0:
+            kinks.append((0.0, _np.sqrt(-u)))
     if not kinks:
         nodes, weights = _RT_GL24
         return float(_np.sum(weights * integrand(nodes)))
@@ -112,13 +124,13 @@ def _rt_potential_growth_mask(g, a, x0, w):
     return (_np.abs(_np.where(left, eps_l, eps_r)) < 1e-3 * a) & moving
 
 
-def _rt_potential_by_growth(dforce, closed, g, a, x0, w, derivative):
+def _rt_potential_by_growth(density, closed, g, a, x0, w, derivative):
     # at one point w that _rt_potential_growth_mask selects: phi(a1, w) + the growth from a1 to a
     beta = g.beta
     eps_l, eps_r = complex(w) - x0, complex(w) - (x0 + a)
     shortg = g.short_growth(a)
     tau0 = a - g.start if shortg else 0.05 * a
-    a1 = a - tau0
+    a1, span = a - tau0, a - g.origin()
     base = 0j if shortg else complex(closed(a1, w))
 
     def shifted(e, d):  # e + d keeping e's imaginary part as it is (its sign of zero picks a side)
@@ -133,7 +145,7 @@ def _rt_potential_by_growth(dforce, closed, g, a, x0, w, derivative):
             f = -1j / (4 * _np.pi) * (1.0 / (nl * rl * rr) + 1.0 / (rl * nr * rr))
         else:
             f = 1j / (2 * _np.pi * rl * rr)
-        return dforce(a - tau) * f
+        return density(span - tau) * f  # width a - tau
 
     points = []
     for e, kappa in ((eps_l, beta), (eps_r, 1 + beta)):
@@ -142,5 +154,5 @@ def _rt_potential_by_growth(dforce, closed, g, a, x0, w, derivative):
         ts = -e / kappa
         tc = min(max(ts.real, 0.0), tau0)
         points.append((tc, max(abs(ts - tc), 1e-300)))
-    points += [(a - b, 0.0) for b in g.breaks if a1 <= b < a]
+    points += [(span - (b - g.origin()), max(a1 - b, 0.0)) for b in g.breaks if b < a]
     return base + complex(_rt_graded_integral_over(integrand, 0.0, tau0, points))
