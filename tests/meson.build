@@ -9,7 +9,7 @@ unit_tests = {
   'derive_power_appendix' : files('derive/test_power_appendix.cpp'),
   'language' : files('language/test_profile_parser.cpp'),
   'backend_exact' : files('backend/test_exact_precision.cpp'),
-  'mechanics' : files('mechanics/test_mechanics.cpp'),
+  'mechanics' : files('mechanics/test_mechanics.cpp', 'mechanics/test_admissibility.cpp'),
   'codegen' : files('codegen/test_compiled.cpp', 'codegen/test_export.cpp'),
 }
 

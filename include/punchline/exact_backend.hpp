@@ -69,7 +69,9 @@ public:
 
     // Contact lengths in (0, a) where a term of p'(s) switches on: kinks for quadrature over s.
     std::vector<GiNaC::numeric> dforce_breakpoints(const GiNaC::numeric& a, int samples = 64);
-    bool solvable(const GiNaC::numeric& a);  // the solve interval is not empty at a
+    // the solve interval is not empty at a (wider than margin * a: where it opens, the unknown
+    // cannot be resolved at the working precision within a few ulps of a)
+    bool solvable(const GiNaC::numeric& a, const GiNaC::numeric& margin = 0);
 
     const GiNaC::numeric& contact_length() const;
     Derivation& derivation() { return d_; }

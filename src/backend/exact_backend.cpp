@@ -136,8 +136,40 @@ numeric ExactBackend::unknown(const numeric& a) {
 }
 
 std::vector<numeric> ExactBackend::dforce_breakpoints(const numeric& a, int samples) {
-    // where a term of p'(s) switches on (a rounding reached): sign changes of the gates, bisected
+    // where a term of p'(s) switches on (a rounding reached): sign changes of the gates, bisected;
+    // for a 'solve' profile also where its solve interval opens (p'(s) = 0 below it, no contact
+    // of that length): a kink that quadratures over s would otherwise converge on slowly
     std::vector<numeric> out;
+    if (const auto& u = d_.profile().unknown) {
+        // where hi(a) = lo(a), exactly when that is linear in a (as for flat_rounded_asym)
+        const ex gap = (u->hi - u->lo).subs(params_).expand();
+        if (gap.is_polynomial(d_.a()) && gap.degree(d_.a()) == 1) {
+            const ex root = (-gap.coeff(d_.a(), 0) / gap.coeff(d_.a(), 1)).normal();
+            if (is_a<numeric>(root) && ex_to<numeric>(root).is_rational() && ex_to<numeric>(root).is_positive() &&
+                ex_to<numeric>(root) < a)
+                out.push_back(ex_to<numeric>(root));
+        }
+    }
+    if (d_.profile().unknown && out.empty()) {
+        // else bisected between samples, kept on the solvable side: a node of a quadrature over
+        // s must not fall where there is no contact of that length
+        numeric prev_s = 0;
+        bool prev = false;
+        for (int i = 1; i <= samples; ++i) {
+            const numeric s = a * numeric(i, samples);
+            const bool now = solvable(s);
+            if (i > 1 && now != prev) {
+                numeric lo = prev_s, hi = s;
+                for (int it = 0; it < 60; ++it) {
+                    const numeric mid = (lo + hi) / 2;
+                    (solvable(mid) == now ? hi : lo) = mid;
+                }
+                out.push_back(now ? hi : lo);
+            }
+            prev_s = s;
+            prev = now;
+        }
+    }
     const GatedSum& g = d_.field(FieldKind::dforce);
     auto gate = [&](size_t k, const numeric& s) {
         exmap m = at(s);
@@ -168,12 +200,12 @@ std::vector<numeric> ExactBackend::dforce_breakpoints(const numeric& a, int samp
     return out;
 }
 
-bool ExactBackend::solvable(const numeric& a) {
+bool ExactBackend::solvable(const numeric& a, const numeric& margin) {
     const auto& u = d_.profile().unknown;
     if (!u) return true;
     exmap m = params_;
     m[d_.a()] = a;
-    return evaluate(u->lo, m, "the solve interval") < evaluate(u->hi, m, "the solve interval");
+    return evaluate(u->lo, m, "the solve interval") + margin * a < evaluate(u->hi, m, "the solve interval");
 }
 
 exmap ExactBackend::at(const numeric& a) {

@@ -57,11 +57,16 @@ AdmissibilityReport check_contact(ExactBackend& b, const numeric& a, int samples
         // arccosh(u) = log(u + sqrt((u - 1)(u + 1))): CLN's acosh divides by zero for some real u > 1
         return log(u + sqrt((u - 1) * (u + 1)));
     };
-    // p'(s) does not depend on x: the same quadrature nodes serve every x, evaluated once
+    // p'(s) does not depend on x: the same quadrature nodes serve every x, evaluated once. For a
+    // 'solve' profile p'(s) = 0 below where its solve interval opens (no contact of that length),
+    // and the quadrature's nodes crowd towards that width (a cut): within 1e-12 s of it the
+    // unknown is not resolved at the working precision, and p'(s) -> 0 there, so those widths
+    // carry nothing this sign test can see.
+    const numeric opening_margin = numeric(1, 1000000000000);
     std::map<numeric, numeric, std::less<>> dforce_at;
     auto dforce = [&](const numeric& s) {
         if (auto it = dforce_at.find(s); it != dforce_at.end()) return it->second;
-        return dforce_at[s] = b.solvable(s) ? b.dforce_once(s) : numeric(0);
+        return dforce_at[s] = b.solvable(s, opening_margin) ? b.dforce_once(s) : numeric(0);
     };
     auto uz = [&](const numeric& x) {
         numeric total = 0;
