@@ -40,3 +40,7 @@ if not py_numeric.found()
 endif
 test('export_code', py_numeric, args : [files('codegen/test_export_code.py'), punchline_exe, meson.project_source_root()],
   timeout : 900, env : ['PUNCHLINE_CACHE=' + meson.current_build_dir() / 'kernel-cache'])
+
+# the build-time generator is reproducible: the same kernels from every run
+test('generator_reproducible', python3, args : [files('codegen/test_reproducible.py'), generator_exe,
+  meson.project_source_root()], timeout : 600)
