@@ -85,6 +85,10 @@ int main(int argc, char** argv) {
     const long nn = std::max(1000L, n / 100);
     Eigen::ArrayXd xn = Eigen::ArrayXd::LinSpaced(nn, -6.2 + 1e-9, -6.2 + 1e-3 * a), on(nn);
     const double tg = median_seconds([&] { parallel_for(nn, [&](Eigen::Index i) { on(i) = c.pressure_at(a, xn(i)); }, 1); });
+    // right at the growth start (a = c (1 + 1e-6)): every point by growth, p'(c + sigma)
+    const double a_short = 10 * (1 + 1e-6);
+    Eigen::ArrayXd xs = Eigen::ArrayXd::LinSpaced(nn, -0.5 * a_short * (1 - 1e-3), 0.5 * a_short * (1 - 1e-3)), os(nn);
+    const double tsg = median_seconds([&] { parallel_for(nn, [&](Eigen::Index i) { os(i) = c.pressure_at(a_short, xs(i)); }, 1); });
     const Profile pa = load_profile(dir + "/flat_rounded_asym.prof");
     Derivation da(pa, {});
     CompiledBackend ca(da, {}, {FieldKind::pressure});
@@ -104,6 +108,7 @@ int main(int argc, char** argv) {
     std::printf("\naccuracy routes, 1 core\n%-52s %14s\n", "", "evals/s");
     std::printf("%-52s %14.3g\n", "flat_rounded pressure, closed form (above)", n / tp1);
     std::printf("%-52s %14.3g\n", "flat_rounded pressure within 1e-3 a of an edge (growth)", nn / tg);
+    std::printf("%-52s %14.3g\n", "flat_rounded pressure at a = c (1 + 1e-6) (growth)", nn / tsg);
     std::printf("%-52s %14.3g\n", "flat_rounded_asym pressure, a = 12.4, compiled", nn / tcf);
     std::printf("%-52s %14.3g\n", "flat_rounded_asym pressure, a = 10.2 (exact fallback)", nf / tcn);
     std::printf("%-52s %14.3g\n", "flat_rounded_asym pressure, a = 12.4, exact backend", nf / tea);

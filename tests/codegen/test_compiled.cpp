@@ -47,6 +47,7 @@ TEST_CASE("compiled kernels equal the exact back end to 1e-12 of each field's sc
     struct Case {
         std::string profile;
         double a;
+        std::vector<double> starts = {};  // punch-frame points where a rounding starts (tested next to them)
     };
     const std::string head = "param A = 0.7\nparam R = 3\nparam b = 1.2\nparam C = 0.2\n";
     const std::vector<Case> cases = {
@@ -65,15 +66,15 @@ TEST_CASE("compiled kernels equal the exact back end to 1e-12 of each field's sc
         // at s = b + sigma from a kernel in sigma itself (a width s formed in double next to b
         // would carry ulp(a)/(a - b) of the fields: 2e-11 at a = c (1 + 1e-6))
         {head + "gap = rounded(1e-8, R)", 2.0},
-        {head + "gap = rounded(b, R)", 1.2 * (1 + 1e-3)},
+        {head + "gap = rounded(b, R)", 1.2 * (1 + 1e-3), {1.2}},
         // (b exact in double: b's own rounding would move the start by ulp(b), which the fields
         // feel as ulp(b)/(a - b), as any program that takes b as a double would)
-        {head + "param b2 = 1.25\ngap = rounded(b2, R)", 1.25 * (1 + 1e-6)},
-        {head + "param b2 = 1.25\ngap = rounded(b2, R)", 1.25 * (1 + 1e-9)},
-        {shipped("flat_rounded.prof"), 10 * (1 + 1e-2)},
-        {shipped("flat_rounded.prof"), 10 * (1 + 1e-4)},
-        {shipped("flat_rounded.prof"), 10 * (1 + 1e-6)},
-        {shipped("flat_rounded.prof"), 10 * (1 + 1e-9)},
+        {head + "param b2 = 1.25\ngap = rounded(b2, R)", 1.25 * (1 + 1e-6), {1.25}},
+        {head + "param b2 = 1.25\ngap = rounded(b2, R)", 1.25 * (1 + 1e-9), {1.25}},
+        {shipped("flat_rounded.prof"), 10 * (1 + 1e-2), {-5, 5}},
+        {shipped("flat_rounded.prof"), 10 * (1 + 1e-4), {-5, 5}},
+        {shipped("flat_rounded.prof"), 10 * (1 + 1e-6), {-5, 5}},
+        {shipped("flat_rounded.prof"), 10 * (1 + 1e-9), {-5, 5}},
     };
     std::mt19937 rng(12345);
     std::uniform_real_distribution<double> u(0, 1);
@@ -90,6 +91,9 @@ TEST_CASE("compiled kernels equal the exact back end to 1e-12 of each field's sc
             xs.push_back(x0 + d * c.a);
             xs.push_back(x0 + c.a * (1 - d));
         }
+        for (const double b : c.starts)  // the edge's distance nearly closes as the growth runs back to its start
+            for (const double d : {0.0, -1e-12, 1e-12, -1e-9, 1e-9, -1e-6, 1e-6})
+                if (b + d * c.a > x0 && b + d * c.a < x0 + c.a) xs.push_back(b + d * c.a);
         for (int i = 0; i < 400; ++i) xs.push_back(x0 + c.a * u(rng));
         std::vector<std::pair<double, double>> ps;
         double scale = 0;

@@ -130,16 +130,17 @@ def load_python(prof, tmp):
     return module
 
 
-CASES = [  # profile, a, points where a rounding starts (local frame; from the module's own unknown),
-    # the contact length where the growth starts (p'(s) = 0 below it) if it has a growth route
-    ("hertz_edge.prof", 2.0, lambda py: [], None),
-    ("rounded.prof", 2.0, lambda py: [1.2], 1.2),
-    ("rounded_wedge.prof", 3.0, lambda py: [1.2], None),
-    ("power.prof", 2.0, lambda py: [], None),  # 2F1
-    ("sympower.prof", 2.0, lambda py: [], None),  # 2F1
-    ("flat_rounded.prof", 12.4, lambda py: [6.2 - 5.0, 6.2 + 5.0], 10.0),
+CASES = [  # profile, a, points where a rounding starts at contact length a (local frame; from the
+    # module's own unknown), the contact length where the growth starts (p'(s) = 0 below it) if it
+    # has a growth route
+    ("hertz_edge.prof", 2.0, lambda py, a: [], None),
+    ("rounded.prof", 2.0, lambda py, a: [1.2], 1.2),
+    ("rounded_wedge.prof", 3.0, lambda py, a: [1.2], None),
+    ("power.prof", 2.0, lambda py, a: [], None),  # 2F1
+    ("sympower.prof", 2.0, lambda py, a: [], None),  # 2F1
+    ("flat_rounded.prof", 12.4, lambda py, a: [a / 2 - 5.0, a / 2 + 5.0], 10.0),
     # a 'solve' unknown b1 (the flat c = 10 ends at b1 from the left edge): the root solve exported
-    ("flat_rounded_asym.prof", 12.4, lambda py: [py.unknown(12.4) - 10, py.unknown(12.4)], None),
+    ("flat_rounded_asym.prof", 12.4, lambda py, a: [py.unknown(a) - 10, py.unknown(a)], None),
 ]
 
 rng = random.Random(2026)
@@ -148,7 +149,7 @@ for name, a, rounding_starts, growth_start in CASES:
     with tempfile.TemporaryDirectory() as tmp:
         cpp = CppExport(prof, tmp)
         py = load_python(prof, tmp)
-        starts = rounding_starts(py)
+        starts = rounding_starts(py, a)
         x0 = py.frame_x0(a)
         py_bound = 1e-12
 
@@ -237,6 +238,10 @@ for name, a, rounding_starts, growth_start in CASES:
                   f"{fp} vs {fw}")
             x2 = py.frame_x0(a2)
             xs2 = [x2 + t * a2 for t in (1e-6, 0.01, 0.3, 0.5, 0.8, 1 - 1e-6)]
+            # where the roundings start and next to it (the distance to the edge nearly closes
+            # as the growth runs back to its start)
+            xs2 += [x2 + b + d * a2 for b in rounding_starts(py, a2) for d in (0, -1e-12, 1e-12, -1e-9, 1e-9)
+                    if 0 < b + d * a2 < a2]
             want = exact(prof, "pressure", a2, [dec(x) for x in xs2])
             got = [r[0] for r in cpp([f"pressure {a2!r} {x!r}" for x in xs2])]
             for x, w, c, p in zip(xs2, want, got, py.pressure(a2, np.array(xs2))):

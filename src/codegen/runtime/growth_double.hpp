@@ -105,13 +105,22 @@ std::optional<double> pressure_by_growth(const Density& density, const Growth& g
     };
     // where a term of p'(s) switches on among the widths integrated (at v^2 = u), p' is not
     // smooth: grade there; one that switches on just below them (u < 0, as the point nears where
-    // a rounding starts) puts a branch point sqrt(-u) off v = 0: grade towards 0
+    // a rounding starts) puts a branch point sqrt(-u) off v = 0: grade towards 0. At u = 0 (the
+    // integral runs back to the growth start) p' ~ sigma^(k/2) = (tau_end v^2)^(k/2) is smooth in v
     std::vector<std::pair<double, double>> kinks;
     for (const double b : g.breaks) {
         const double u = ((b - g.origin()) - rest) / tau_end;
         if (u > 0 && u < 1) kinks.push_back({std::sqrt(u), 0});
-        else if (u <= 0 && u > -1) kinks.push_back({0, std::sqrt(-u)});
+        else if (u < 0 && u > -1) kinks.push_back({0, std::sqrt(-u)});
     }
+    // a distance that does not close at tau_end but nearly does (the point just outside where a
+    // rounding starts, when the integral runs back to the growth start) is rem + kappa tau_end v^2
+    // there: a branch point sqrt(rem / (kappa tau_end)) off v = 0
+    auto nearly_closing = [&](double rem, double kappa) {
+        if (kappa > 0 && rem < kappa * tau_end) kinks.push_back({0, std::sqrt(std::max(rem, 0.0) / (kappa * tau_end))});
+    };
+    if (closing != -1) nearly_closing(dl + beta * tau_end, -beta);
+    if (closing != 1) nearly_closing(dr - (1 + beta) * tau_end, 1 + beta);
     if (kinks.empty()) {
         const QuadratureRule& r = gauss_legendre24();
         double sum = 0;

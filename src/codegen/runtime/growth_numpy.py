@@ -106,8 +106,12 @@ def _rt_pressure_by_growth(density, g, a, dl, dr):
         u = ((b - g.origin()) - rest) / tau_end
         if 0 < u < 1:
             kinks.append((_np.sqrt(u), 0.0))
-        elif -1 < u <= 0:
+        elif -1 < u < 0:
             kinks.append((0.0, _np.sqrt(-u)))
+    # a distance that nearly closes at tau_end (rem + kappa tau_end v^2): a branch point off v = 0
+    for rem, kappa, side in ((dl + beta * tau_end, -beta, -1), (dr - (1 + beta) * tau_end, 1 + beta, 1)):
+        if closing != side and kappa > 0 and rem < kappa * tau_end:
+            kinks.append((0.0, _np.sqrt(max(rem, 0.0) / (kappa * tau_end))))
     if not kinks:
         nodes, weights = _RT_GL24
         return float(_np.sum(weights * integrand(nodes)))
