@@ -51,6 +51,7 @@ libpunchline_sources = files(
   'src/codegen/code_export.cpp',
   'src/codegen/builtin_kernels.cpp',
   'src/codegen/kernel_library.cpp',
+  'src/codegen/stable_term_order.cpp',
   'src/backend/compiled_backend.cpp',
   'src/backend/grid.cpp',
   'src/scene/scene_reader.cpp',

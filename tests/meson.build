@@ -41,6 +41,6 @@ endif
 test('export_code', py_numeric, args : [files('codegen/test_export_code.py'), punchline_exe, meson.project_source_root()],
   timeout : 900, env : ['PUNCHLINE_CACHE=' + meson.current_build_dir() / 'kernel-cache'])
 
-# the build-time generator is reproducible: the same kernels from every run
-test('generator_reproducible', python3, args : [files('codegen/test_reproducible.py'), generator_exe,
+# generated text is reproducible: the same kernels, exports and derivations from every run
+test('reproducible_text', python3, args : [files('codegen/test_reproducible.py'), generator_exe, punchline_exe,
   meson.project_source_root()], timeout : 600)

@@ -14,6 +14,12 @@ namespace punchline {
 
 constexpr const char* generator_version = "punchline-kernels-7";
 
+// Re-executes the program (argv as given to main) with address-space randomisation off, once,
+// before any output: GiNaC's term order follows libginac's load address, and text meant to be
+// kept (generated kernels, `derive`, `export`) should be the same bytes on every run. Linux;
+// a no-op elsewhere or where refused.
+void rerun_with_stable_term_order(char** argv);
+
 // The fields every kernel library can hold (built-in libraries hold all of them).
 extern const std::vector<FieldKind> kernel_fields;
 

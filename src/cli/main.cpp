@@ -1,12 +1,17 @@
 // punchline: exact solutions of plane elastic contact by superposition of flat punches.
 // Exit status: 0 success, 2 usage error, 3 profile-file error, 4 profile not admissible, 1 internal.
+#include <cstring>
 #include <iostream>
 
 #include "commands.hpp"
+#include "punchline/codegen.hpp"
 #include "punchline/errors.hpp"
 
 int main(int argc, char** argv) {
     using namespace punchline;
+    // closed forms printed to be kept (derive, export): the same bytes on every run
+    if (argc > 1 && (std::strcmp(argv[1], "derive") == 0 || std::strcmp(argv[1], "export") == 0))
+        rerun_with_stable_term_order(argv);
     CLI::App app{"punchline: exact plane contact solutions by superposition of flat punches"};
     app.require_subcommand(1);
     const auto derive = cli::add_derive(app);
