@@ -22,8 +22,9 @@ std::vector<FieldKind> with_dependencies(std::vector<FieldKind> f) {
         f.push_back(FieldKind::edge_right);
         f.push_back(FieldKind::dforce);
     }
-    // the potentials near a smooth edge and while the growth is short need p'(s)
-    for (const FieldKind k : {FieldKind::potential, FieldKind::dpotential})
+    // the force and the potentials while the growth is short (and the potentials near a smooth
+    // edge) need p'(s)
+    for (const FieldKind k : {FieldKind::force, FieldKind::potential, FieldKind::dpotential})
         if (std::find(f.begin(), f.end(), k) != f.end()) f.push_back(FieldKind::dforce);
     std::sort(f.begin(), f.end());
     f.erase(std::unique(f.begin(), f.end()), f.end());

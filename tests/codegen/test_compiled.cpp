@@ -145,6 +145,17 @@ TEST_CASE("compiled kernels equal the exact back end to 1e-12 of each field's sc
     }
 }
 
+TEST_CASE("a job asking for the force alone gets p'(s) for its short-growth route") {
+    // run-time kernels hold only the fields a job asks for (and what their routes need): just
+    // past a growth start the force comes from int p'(s) ds, not from its cancelling closed form
+    Cache cache;
+    const std::string text = "param A = 0.7\nparam R = 3\nparam b = 1.25\ngap = rounded(b, R)\n";
+    const double a = 1.25 * (1 + 1e-9);
+    test::Engine e(text, {{"a", test::Engine::q(a)}}, 20);
+    const CompiledBackend k(*e.derivation, e.values, {FieldKind::force});
+    CHECK(std::abs(k.force(a) - e.force(a)) <= 1e-12 * std::abs(e.force(a)));
+}
+
 TEST_CASE("the compile cache: miss, hit, invalidation by a changed profile, a broken compiler") {
     Cache cache;
     const std::string prof = "param A = 0.7\nparam R = 3\ngap = hertz(R)\n";
