@@ -95,8 +95,8 @@ private:
     // the growth route's data (runtime/growth_double.hpp): when the frame x0(a) = alpha + beta a
     // is linear in a and the punch keeps its shape (the route needs both)
     std::shared_ptr<const punchline_runtime::Growth> growth_;
-    // the growth routes' density p'(origin + sigma): the kernel of p'(start + sigma) when the
-    // growth has a start and the profile one (exact offsets right at the start), else p'(s)
+    // the growth routes' density p'(origin + sigma): the kernel of p'(start + sigma) for the
+    // width where the growth starts (exact offsets right at the start), else p'(s)
     double growth_density(double sigma) const;
     std::vector<double> P_;
     std::optional<double> a_;
@@ -104,8 +104,8 @@ private:
     // resolved once (dlsym takes a lock: per-call look-ups would serialise the threads)
     using Point = double (*)(const double*, double, double);
     using Complex = void (*)(const double*, double, double, double, double*);
-    Scalar frame_ = nullptr, force_ = nullptr, dforce_ = nullptr, dforce_from_start_ = nullptr, edge_left_ = nullptr,
-           edge_right_ = nullptr;
+    Scalar frame_ = nullptr, force_ = nullptr, dforce_ = nullptr, edge_left_ = nullptr, edge_right_ = nullptr;
+    Scalar from_start_ = nullptr;  // p'(start + sigma) for the growth's own start, if generated
     Point pressure_ = nullptr, gap_ = nullptr;
     Complex potential_ = nullptr, dpotential_ = nullptr;
 };

@@ -87,13 +87,20 @@ public:
     };
     std::optional<GiNaC::ex> growth_frame_slope();
     std::vector<std::optional<GateLine>> dforce_switch_on();
-    // p'(s) at s = start + sigma, when every term switches on linearly at one and the same width
-    // `start` (a rounding that the contact reaches): gates and values with s - start replaced by
-    // sigma symbolically. Right at a growth start the fields scale like a power of a - start, and
-    // a width s near start carries the rounding of s (ulp(a)/(a - start) of the field); sigma
-    // carries none. nullopt when the terms start at different widths, not linearly or at 0, and
-    // for a 'solve' profile (no growth route).
-    std::optional<GatedSum> dforce_from_start();
+    // p'(s) at s = start + sigma for each width `start` where a term switches on linearly (a
+    // rounding that the contact reaches): gates and values with s - start replaced by sigma
+    // symbolically. Right at a growth start the fields scale like a power of a - start, and a
+    // width s near start carries the rounding of s (ulp(a)/(a - start) of the field); sigma
+    // carries none. Which width the growth starts at depends on the parameters' values: the one
+    // of the term whose root is smallest (runtime Growth::start_term), hence one density per
+    // distinct width. nullopt when a term's gate is not linear in s, and for a 'solve' profile
+    // (no growth route); widths 0 are left out (p'(sigma) itself).
+    struct StartDensities {
+        std::vector<GiNaC::ex> starts;      // distinct symbolic widths, in the order terms name them
+        std::vector<GatedSum> densities;    // p'(starts[j] + sigma)
+        std::vector<int> start_of_term;     // per term of p'(s): j of its own width, -1 for 0
+    };
+    std::optional<StartDensities> dforce_from_start();
     // For 'edges smooth smooth': true when K_left - K_right vanishes identically in GiNaC's normal form.
     bool residual_vanishes_symbolically();
 

@@ -84,7 +84,11 @@ CompiledBackend::CompiledBackend(Derivation& d, const ValueMap& values, std::vec
     frame_ = reinterpret_cast<Scalar>(sym("pl_frame_x0"));
     force_ = reinterpret_cast<Scalar>(sym("pl_force"));
     dforce_ = reinterpret_cast<Scalar>(sym("pl_dforce"));
-    dforce_from_start_ = reinterpret_cast<Scalar>(sym("pl_dforce_from_start"));
+    // the density from the growth's start: the kernel of the width of the term that opens first
+    if (growth_ && growth_->has_start)
+        if (const auto from_start = d.dforce_from_start())
+            if (const int j = from_start->start_of_term.at(growth_->start_term); j >= 0)
+                from_start_ = reinterpret_cast<Scalar>(sym(("pl_dforce_from_start" + std::to_string(j)).c_str()));
     edge_left_ = reinterpret_cast<Scalar>(sym("pl_edge_left"));
     edge_right_ = reinterpret_cast<Scalar>(sym("pl_edge_right"));
     pressure_ = reinterpret_cast<Point>(sym("pl_pressure"));
@@ -166,7 +170,7 @@ double CompiledBackend::dforce(double s) const {
     return v;
 }
 double CompiledBackend::growth_density(double sigma) const {
-    if (dforce_from_start_ && growth_->has_start) return dforce_from_start_(P_.data(), sigma);
+    if (from_start_) return from_start_(P_.data(), sigma);
     return need(dforce_, "dforce")(P_.data(), growth_->origin() + sigma);
 }
 

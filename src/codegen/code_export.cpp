@@ -95,6 +95,13 @@ std::pair<std::string, std::string> growth_arguments(Derivation& d, const std::s
                        ", " + flag(p.right == Edge::smooth)};
 }
 
+// Per term of p'(s), which p'(start + sigma) density serves a growth that starts at its gate's
+// root (index into Derivation::dforce_from_start, -1: none).
+std::vector<int> start_densities_of_terms(Derivation& d) {
+    const auto from_start = d.dforce_from_start();
+    return from_start ? from_start->start_of_term : std::vector<int>(d.field(FieldKind::dforce).size(), -1);
+}
+
 // The documentation of unknown() in an exported header or module, each line after `lead`.
 std::string unknown_doc(Derivation& d, const std::string& call, const std::string& lead, const std::string& error) {
     return lead + call + ": the 'solve' unknown " + d.profile().unknown->name +
@@ -162,11 +169,15 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
             "{NAN, NAN}", "true", "false");
         o << "inline punchline_runtime::Growth growth(const double* P) {\n"
           << "    return punchline_runtime::make_growth(pl_growth_beta(P, 0), {" << gates << "}, " << flags << ");\n}\n\n"
-          << "// the growth routes' density p'(origin + sigma)"
-          << (d.dforce_from_start() ? ": in sigma itself from where the growth starts\n" : "\n")
+          << "// the growth routes' density p'(origin + sigma): in sigma itself from the width where the\n"
+          << "// growth starts (that of the term whose gate opens first)\n"
           << "inline double growth_density(const double* P, const punchline_runtime::Growth& g, double sigma) {\n"
-          << (d.dforce_from_start() ? "    if (g.has_start) return pl_dforce_from_start(P, sigma);\n" : "")
-          << "    return pl_dforce(P, g.origin() + sigma);\n}\n\n";
+          << "    switch (g.has_start ? g.start_term : -1) {\n";
+        const std::vector<int> of_term = start_densities_of_terms(d);
+        for (size_t k = 0; k < of_term.size(); ++k)
+            if (of_term[k] >= 0)
+                o << "        case " << k << ": return pl_dforce_from_start" << of_term[k] << "(P, sigma);\n";
+        o << "        default: return pl_dforce(P, g.origin() + sigma);\n    }\n}\n\n";
     }
     const size_t n = P.size();
     if (solve) {
@@ -320,13 +331,21 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
         o << "def _dforce_v(s, P):\n"
           << body(d.field(FieldKind::dforce), "        S_ = np.asarray(s, dtype=complex)\n")
           << "    return np.real(acc) + np.zeros(np.shape(S_))\n\n\n";
-        const auto from_start = d.dforce_from_start();
-        if (from_start)  // p'(start + sigma) in sigma itself, for the growth integrals right at their start
-            o << "def _dforce_from_start_v(sigma, P):\n"
-              << body(*from_start, "        G_ = np.asarray(sigma, dtype=complex)\n")
-              << "    return np.real(acc) + np.zeros(np.shape(G_))\n\n\n";
-        o << "def _growth_density(sigma, P, g):\n    # p'(origin + sigma) for the growth routes\n"
-          << (from_start ? "    if g.start is not None:\n        return _dforce_from_start_v(sigma, P)\n" : "")
+        // p'(start + sigma) in sigma itself per width where a term switches on, for the growth
+        // integrals right at their start; the growth takes that of the term whose gate opens first
+        if (const auto from_start = d.dforce_from_start())
+            for (size_t j = 0; j < from_start->densities.size(); ++j)
+                o << "def _dforce_from_start" << j << "_v(sigma, P):\n"
+                  << body(from_start->densities[j], "        G_ = np.asarray(sigma, dtype=complex)\n")
+                  << "    return np.real(acc) + np.zeros(np.shape(G_))\n\n\n";
+        o << "_FROM_START = {";
+        const std::vector<int> of_term = start_densities_of_terms(d);
+        for (size_t k = 0, n = 0; k < of_term.size(); ++k)
+            if (of_term[k] >= 0) o << (n++ ? ", " : "") << k << ": _dforce_from_start" << of_term[k] << "_v";
+        o << "}\n\n\n"
+          << "def _growth_density(sigma, P, g):\n    # p'(origin + sigma) for the growth routes\n"
+          << "    from_start = _FROM_START.get(g.start_term) if g.start is not None else None\n"
+          << "    if from_start is not None:\n        return from_start(sigma, P)\n"
           << "    return _dforce_v(g.origin() + sigma, P)\n\n\n";
         scalar("_growth_beta", {{1, *slope}}, "a");
         const auto [gates, flags] = growth_arguments(

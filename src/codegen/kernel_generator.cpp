@@ -131,9 +131,12 @@ std::string kernel_functions(Derivation& d, const std::vector<FieldKind>& fields
             case FieldKind::edge_right: function("double", name, {a}, d.field(k), real_result); break;
             case FieldKind::dforce:
                 function("double", name, {{"double", "s", "S_"}}, d.field(k), real_result);
-                // p'(start + sigma), for the growth integrals right at their start
+                // p'(start + sigma) per width where a term switches on, for the growth integrals
+                // right at their start
                 if (const auto from_start = d.dforce_from_start())
-                    function("double", "pl_dforce_from_start", {{"double", "sigma", "G_"}}, *from_start, real_result);
+                    for (size_t j = 0; j < from_start->densities.size(); ++j)
+                        function("double", "pl_dforce_from_start" + std::to_string(j), {{"double", "sigma", "G_"}},
+                                 from_start->densities[j], real_result);
                 break;
             case FieldKind::pressure:
             case FieldKind::gap:

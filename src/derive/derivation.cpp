@@ -191,19 +191,28 @@ std::vector<std::optional<Derivation::GateLine>> Derivation::dforce_switch_on() 
     return out;
 }
 
-std::optional<GatedSum> Derivation::dforce_from_start() {
+std::optional<Derivation::StartDensities> Derivation::dforce_from_start() {
     if (profile_.unknown) return std::nullopt;
-    std::optional<ex> start;
+    StartDensities out;
     for (const auto& line : dforce_switch_on()) {
         if (!line) return std::nullopt;
-        if (!start) start = line->root;
-        else if (!(line->root - *start).normal().is_zero()) return std::nullopt;
+        int j = -1;
+        for (size_t k = 0; k < out.starts.size() && j < 0; ++k)
+            if ((line->root - out.starts[k]).normal().is_zero()) j = static_cast<int>(k);
+        if (j < 0 && !line->root.normal().is_zero()) {
+            j = static_cast<int>(out.starts.size());
+            out.starts.push_back(line->root);
+        }
+        out.start_of_term.push_back(j);
     }
-    if (!start || start->is_zero()) return std::nullopt;  // from s = 0: p'(sigma) itself
-    const exmap at = {{s, *start + sigma}};
-    GatedSum out;
-    for (const GatedTerm& t : field(FieldKind::dforce))
-        out.push_back({t.gate.subs(at).expand().normal(), t.value.subs(at)});
+    if (out.starts.empty()) return std::nullopt;
+    for (const ex& start : out.starts) {
+        const exmap at = {{s, start + sigma}};
+        GatedSum density;
+        for (const GatedTerm& t : field(FieldKind::dforce))
+            density.push_back({t.gate.subs(at).expand().normal(), t.value.subs(at)});
+        out.densities.push_back(std::move(density));
+    }
     return out;
 }
 

@@ -71,6 +71,9 @@ TEST_CASE("compiled kernels equal the exact back end to 1e-12 of each field's sc
         // feel as ulp(b)/(a - b), as any program that takes b as a double would)
         {head + "param b2 = 1.25\ngap = rounded(b2, R)", 1.25 * (1 + 1e-6), {1.25}},
         {head + "param b2 = 1.25\ngap = rounded(b2, R)", 1.25 * (1 + 1e-9), {1.25}},
+        // two roundings from different widths: the growth starts at the smaller one
+        {head + "param b2 = 1.25\nparam b3 = 1.5\ngap = rounded(b2, R) + rounded(b3, 5)/2", 1.25 * (1 + 1e-6), {1.25}},
+        {head + "param b2 = 1.25\nparam b3 = 1.5\ngap = rounded(b3, R)/2 + rounded(b2, 5)", 1.25 * (1 + 1e-9), {1.25}},
         {shipped("flat_rounded.prof"), 10 * (1 + 1e-2), {-5, 5}},
         {shipped("flat_rounded.prof"), 10 * (1 + 1e-4), {-5, 5}},
         {shipped("flat_rounded.prof"), 10 * (1 + 1e-6), {-5, 5}},

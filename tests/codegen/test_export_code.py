@@ -141,12 +141,20 @@ CASES = [  # profile, a, points where a rounding starts at contact length a (loc
     ("flat_rounded.prof", 12.4, lambda py, a: [a / 2 - 5.0, a / 2 + 5.0], 10.0),
     # a 'solve' unknown b1 (the flat c = 10 ends at b1 from the left edge): the root solve exported
     ("flat_rounded_asym.prof", 12.4, lambda py, a: [py.unknown(a) - 10, py.unknown(a)], None),
+    # not shipped: two roundings from different widths (the growth starts at the smaller one)
+    ("two_roundings.prof", 2.0, lambda py, a: [1.25, 1.5], 1.25),
 ]
+TEXTS = {"two_roundings.prof": "param A = 0.7\nparam R = 3\nparam b = 1.25\nparam b2 = 1.5\n"
+                               "gap = rounded(b2, 5)/2 + rounded(b, R)\n"}
 
 rng = random.Random(2026)
 for name, a, rounding_starts, growth_start in CASES:
-    prof = os.path.join(src, "profiles", name)
     with tempfile.TemporaryDirectory() as tmp:
+        prof = os.path.join(src, "profiles", name)
+        if name in TEXTS:
+            prof = os.path.join(tmp, name)
+            with open(prof, "w") as f:
+                f.write(TEXTS[name])
         cpp = CppExport(prof, tmp)
         py = load_python(prof, tmp)
         starts = rounding_starts(py, a)

@@ -3,6 +3,7 @@
 // its unknown. Checked against independent forms and quadrature.
 #include <doctest/doctest.h>
 
+#include <set>
 #include <tuple>
 
 #include <cmath>
@@ -159,17 +160,42 @@ TEST_CASE("flat_rounded.prof: the growth density p'(s) = dP/da, also just past t
     }
 }
 
-TEST_CASE("p'(start + sigma): the growth density in the offset from where the growth starts") {
-    // dforce_from_start substitutes s = start + sigma term by term: it must equal p'(s) there, on
-    // both sides of the start (0 below it), to 30 digits; none where the terms start elsewhere
-    const std::string head = "param A = 0.7\nparam R = 3\nparam b = 1.2\n";
-    for (const auto& [text, start] : {std::pair{shipped("flat_rounded.prof"), numeric(10)},
-                                      std::pair{head + "gap = rounded(b, R)", numeric(6, 5)}}) {
-        test::Engine e(text, {}, 30);
+TEST_CASE("p'(start + sigma): the growth density in the offset from each width where a term starts") {
+    // dforce_from_start substitutes s = start + sigma term by term, one density per distinct
+    // width: each must equal p'(s) there, on both sides of it (0 below the first), to 30 digits
+    const std::string head = "param A = 0.7\nparam R = 3\nparam R2 = 5\nparam b = 1.2\nparam b2 = 1.5\n";
+    struct Case {
+        std::string text;
+        std::set<double> starts;  // the distinct widths (GiNaC's term order varies from run to run)
+    };
+    const std::vector<Case> cases = {
+        {shipped("flat_rounded.prof"), {10}},
+        {head + "gap = rounded(b, R)", {1.2}},
+        {head + "gap = rounded(b, R) + rounded(b, R2)/2", {1.2}},
+        {head + "gap = rounded(b, R) + rounded(b2, R2)/2", {1.2, 1.5}},
+        // a Hertzian term on from s = 0 and a rounding from b
+        {shipped("rounded_wedge.prof"), {1.2}},
+    };
+    for (const Case& c : cases) {
+        CAPTURE(c.text);
+        test::Engine e(c.text, {}, 30);
         const auto from_start = e.derivation->dforce_from_start();
         REQUIRE(from_start.has_value());
         GiNaC::exmap at;
         for (const auto& p : e.profile.params) at[p.symbol] = p.value;
+        auto value = [&](const GiNaC::ex& v) { return GiNaC::ex_to<numeric>(v.subs(at)); };
+        std::set<double> starts;
+        for (const GiNaC::ex& w : from_start->starts) starts.insert(value(w).to_double());
+        CHECK(starts == c.starts);
+        CHECK(starts.size() == from_start->starts.size());
+        // each term points at the density of its own width (none for a width 0)
+        const auto lines = e.derivation->dforce_switch_on();
+        REQUIRE(from_start->start_of_term.size() == lines.size());
+        for (size_t k = 0; k < lines.size(); ++k) {
+            const int j = from_start->start_of_term[k];
+            if (value(lines[k]->root).is_zero()) CHECK(j == -1);
+            else CHECK((j >= 0 && value(from_start->starts[j]) == value(lines[k]->root)));
+        }
         auto sum = [&](const punchline::GatedSum& terms, const GiNaC::symbol& v, const numeric& value) {
             at[v] = value;
             numeric total = 0;
@@ -180,18 +206,26 @@ TEST_CASE("p'(start + sigma): the growth density in the offset from where the gr
         };
         const long digits = GiNaC::Digits;
         GiNaC::Digits = 40;
-        for (const numeric& sigma : {numeric(1, 1000000000), numeric(1, 1000), numeric(3, 2), numeric(-1, 1000)}) {
-            CAPTURE(sigma.to_double());
-            const numeric want = sum(e.derivation->field(punchline::FieldKind::dforce), e.derivation->s, start + sigma);
-            const numeric got = sum(*from_start, e.derivation->sigma, sigma);
-            CHECK(abs(got - want).to_double() <= 1e-30 * abs(want).to_double());
-            if (sigma.is_negative()) CHECK(got.is_zero());
+        const double first = *starts.begin();  // the smallest width
+        for (size_t j = 0; j < from_start->starts.size(); ++j) {
+            const numeric start = value(from_start->starts[j]);
+            for (const numeric& sigma :
+                 {numeric(1, 1000000000), numeric(1, 1000), numeric(3, 2), numeric(-1, 1000), numeric(-1, 1000000000)}) {
+                CAPTURE(j);
+                CAPTURE(sigma.to_double());
+                const numeric want = sum(e.derivation->field(punchline::FieldKind::dforce), e.derivation->s, start + sigma);
+                const numeric got = sum(from_start->densities[j], e.derivation->sigma, sigma);
+                CHECK(abs(got - want).to_double() <= 1e-30 * abs(want).to_double());
+                // below the first width nothing is on, unless a term is on from 0
+                const bool from_zero = std::find(from_start->start_of_term.begin(), from_start->start_of_term.end(), -1) !=
+                                       from_start->start_of_term.end();
+                if (start.to_double() == first && sigma.is_negative() && !from_zero) CHECK(got.is_zero());
+            }
         }
         GiNaC::Digits = digits;
     }
-    // rounded_wedge: a Hertzian term from s = 0 and a rounding from b; hertz: from 0; a 'solve'
-    // profile has no growth route
-    for (const char* name : {"rounded_wedge.prof", "hertz_edge.prof", "flat_rounded_asym.prof"}) {
+    // hertz: from 0 only; a 'solve' profile has no growth route
+    for (const char* name : {"hertz_edge.prof", "flat_rounded_asym.prof"}) {
         CAPTURE(name);
         test::Engine e(shipped(name));
         CHECK_FALSE(e.derivation->dforce_from_start().has_value());

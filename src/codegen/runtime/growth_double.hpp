@@ -30,6 +30,7 @@ struct Growth {
     std::vector<double> breaks;  // widths where a term of p'(s) switches on (p' is not smooth there)
     bool has_start = false;      // p'(s) = 0 below `start` (no load before the contact reaches it)
     double start = 0;
+    int start_term = -1;         // the term of p'(s) whose gate opens at `start` (the first such)
     bool smooth_left = false, smooth_right = false;
 
     // where the density's offsets are counted from
@@ -60,8 +61,8 @@ inline Growth make_growth(double beta, const std::vector<std::pair<double, doubl
         else all_switch_on = false;  // e.g. a term on from s = 0
     }
     if (all_switch_on && !g.breaks.empty() && !square_square) {
-        const double first = *std::min_element(g.breaks.begin(), g.breaks.end());
-        if (first > 0) g.has_start = true, g.start = first;
+        const auto first = std::min_element(g.breaks.begin(), g.breaks.end());
+        if (*first > 0) g.has_start = true, g.start = *first, g.start_term = static_cast<int>(first - g.breaks.begin());
     }
     return g;
 }

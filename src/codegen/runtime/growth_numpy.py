@@ -51,8 +51,9 @@ def _rt_graded_integral_over(f, lo, hi, points):
 
 
 class _RtGrowth:
-    def __init__(self, beta, breaks, start, smooth_left, smooth_right):
+    def __init__(self, beta, breaks, start, start_term, smooth_left, smooth_right):
         self.beta, self.breaks, self.start = beta, breaks, start  # start: None if p' never vanishes
+        self.start_term = start_term  # the term of p'(s) whose gate opens at start (the first such)
         self.smooth_left, self.smooth_right = smooth_left, smooth_right
 
     def origin(self):
@@ -70,10 +71,11 @@ class _RtGrowth:
 def _rt_make_growth(beta, gates, square_square, smooth_left, smooth_right):
     breaks = [root for root, rise in gates if _np.isfinite(root) and rise > 0]
     all_switch_on = len(breaks) == len(gates)
-    start = None
+    start, start_term = None, None
     if all_switch_on and breaks and not square_square and min(breaks) > 0:
         start = min(breaks)
-    return _RtGrowth(beta, breaks, start, smooth_left, smooth_right)
+        start_term = breaks.index(start)
+    return _RtGrowth(beta, breaks, start, start_term, smooth_left, smooth_right)
 
 
 def _rt_force_by_growth(density, g, a):
