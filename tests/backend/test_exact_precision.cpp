@@ -3,9 +3,6 @@
 // same value at 80 digits; the bound enforced is a relative error below 1e-19 (all 20 digits right).
 #include <doctest/doctest.h>
 
-#include <fstream>
-#include <sstream>
-
 #include "support/engine.hpp"
 
 using namespace GiNaC;
@@ -65,13 +62,11 @@ TEST_CASE("potential and its derivative in the far field") {
 }
 
 TEST_CASE("the paper's punch at nu -> 1/2 and near first contact (a -> c)") {
-    std::ifstream in(std::string(PUNCHLINE_SOURCE_DIR) + "/profiles/flat_rounded.prof");
-    std::stringstream s;
-    s << in.rdbuf();
+    const std::string text = test::shipped_profile("flat_rounded.prof");
     for (const numeric& nu : {numeric(1, 2), numeric(4999, 10000)}) {
         const punchline::ValueMap v = {{"a", numeric(124, 10)}, {"nu", nu}};
-        same_digits(s.str(), v, [](punchline::ExactBackend& e) { return e.pressure(numeric(5)); });
-        same_digits(s.str(), v, [](punchline::ExactBackend& e) { return e.pressure(numeric(0)); });
-        same_digits(s.str(), v, [](punchline::ExactBackend& e) { return e.force(numeric(10) + numeric(1, 1000000)); });
+        same_digits(text, v, [](punchline::ExactBackend& e) { return e.pressure(numeric(5)); });
+        same_digits(text, v, [](punchline::ExactBackend& e) { return e.pressure(numeric(0)); });
+        same_digits(text, v, [](punchline::ExactBackend& e) { return e.force(numeric(10) + numeric(1, 1000000)); });
     }
 }

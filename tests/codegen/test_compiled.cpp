@@ -6,9 +6,7 @@
 #include <cfloat>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <random>
-#include <sstream>
 
 #include "punchline/compiled_backend.hpp"
 #include "punchline/mechanics.hpp"
@@ -23,13 +21,6 @@ namespace {
 
 const std::vector<FieldKind> all = {FieldKind::force, FieldKind::dforce, FieldKind::pressure, FieldKind::potential,
                                     FieldKind::dpotential, FieldKind::edge_left, FieldKind::edge_right};
-
-std::string shipped(const std::string& name) {
-    std::ifstream in(std::string(PUNCHLINE_SOURCE_DIR) + "/profiles/" + name);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
 
 struct Cache {
     std::filesystem::path dir = std::filesystem::temp_directory_path() / ("punchline-test-cache-" + std::to_string(::getpid()));
@@ -58,7 +49,7 @@ TEST_CASE("compiled kernels equal the exact back end to 1e-12 of each field's sc
         {head + "gap = power(3, C) + mirror(rounded(b, R))/4", 2.0},
         {head + "frame x0 = -a/2\nedges smooth smooth\ngap = sympower(2.5, C)", 2.0},
         {head + "frame x0 = -a/2\nedges smooth smooth\ngap = sympower(3, C)", 2.0},
-        {shipped("flat_rounded.prof"), 12.4},
+        {test::shipped_profile("flat_rounded.prof"), 12.4},
         // the extremes of where a rounding starts: b -> 0, b -> a (the contact just past it; the
         // fields come from the growth there, whose p'(s) kernel is printed in stable forms; for
         // flat_rounded p'(s) is the growth density from the master integrals' derivatives). Right
@@ -74,10 +65,10 @@ TEST_CASE("compiled kernels equal the exact back end to 1e-12 of each field's sc
         // two roundings from different widths: the growth starts at the smaller one
         {head + "param b2 = 1.25\nparam b3 = 1.5\ngap = rounded(b2, R) + rounded(b3, 5)/2", 1.25 * (1 + 1e-6), {1.25}},
         {head + "param b2 = 1.25\nparam b3 = 1.5\ngap = rounded(b3, R)/2 + rounded(b2, 5)", 1.25 * (1 + 1e-9), {1.25}},
-        {shipped("flat_rounded.prof"), 10 * (1 + 1e-2), {-5, 5}},
-        {shipped("flat_rounded.prof"), 10 * (1 + 1e-4), {-5, 5}},
-        {shipped("flat_rounded.prof"), 10 * (1 + 1e-6), {-5, 5}},
-        {shipped("flat_rounded.prof"), 10 * (1 + 1e-9), {-5, 5}},
+        {test::shipped_profile("flat_rounded.prof"), 10 * (1 + 1e-2), {-5, 5}},
+        {test::shipped_profile("flat_rounded.prof"), 10 * (1 + 1e-4), {-5, 5}},
+        {test::shipped_profile("flat_rounded.prof"), 10 * (1 + 1e-6), {-5, 5}},
+        {test::shipped_profile("flat_rounded.prof"), 10 * (1 + 1e-9), {-5, 5}},
     };
     std::mt19937 rng(12345);
     std::uniform_real_distribution<double> u(0, 1);
@@ -208,7 +199,7 @@ TEST_CASE("shipped profiles use the kernels built into the library; a changed pr
     CHECK(punchline::builtin_kernel_profiles().size() == shipped_profiles.size());
     for (const auto& [name, a] : shipped_profiles) {
         CAPTURE(name);
-        test::Engine e(shipped(name), {{"a", test::Engine::q(a)}}, 20);
+        test::Engine e(test::shipped_profile(name), {{"a", test::Engine::q(a)}}, 20);
         const CompiledBackend k(*e.derivation, e.values, all);
         CHECK(k.library().builtin());
         const double x0 = e.exact->frame_x0(test::Engine::q(a)).to_double();
@@ -221,11 +212,11 @@ TEST_CASE("shipped profiles use the kernels built into the library; a changed pr
     }
     CHECK((!std::filesystem::exists(cache.dir) || std::filesystem::is_empty(cache.dir)));  // nothing compiled
     // an edited profile text needs its own kernels (and here the compiler fails)
-    test::Engine edited(shipped("hertz_edge.prof") + "\n# edited\n", {{"a", numeric(2)}});
+    test::Engine edited(test::shipped_profile("hertz_edge.prof") + "\n# edited\n", {{"a", numeric(2)}});
     CHECK_THROWS_WITH(CompiledBackend(*edited.derivation, edited.values, all), doctest::Contains("compiling"));
     // so does a shipped profile whose compliance a scene's material replaces (a 'let A' becomes a
     // parameter: the kernels' parameter list changes)
-    punchline::Profile p = punchline::parse_profile(shipped("flat_rounded.prof"), "flat_rounded.prof");
+    punchline::Profile p = punchline::parse_profile(test::shipped_profile("flat_rounded.prof"), "flat_rounded.prof");
     p.set_compliance(numeric(1, 500));
     punchline::Derivation d(p, {});
     CHECK_THROWS_WITH(CompiledBackend(d, {{"a", numeric(12)}}, all), doctest::Contains("compiling"));
@@ -238,9 +229,9 @@ TEST_CASE("compiled traction as the stick zone closes, a* -> a: 1e-12 of the tra
     const std::vector<std::pair<std::string, double>> cases = {
         {head + "gap = hertz(R)", 2.0},
         {head + "frame x0 = -a/2\nedges smooth smooth\ngap = sympower(2.5, C)", 2.0},
-        {shipped("flat_rounded.prof"), 12.4},
+        {test::shipped_profile("flat_rounded.prof"), 12.4},
         // a and a* right at the growth start (p(a*) = 0 once a* < c)
-        {shipped("flat_rounded.prof"), 10 * (1 + 1e-6)}};
+        {test::shipped_profile("flat_rounded.prof"), 10 * (1 + 1e-6)}};
     for (const auto& [profile, a] : cases) {
         CAPTURE(profile);
         test::Engine e(profile, {{"a", test::Engine::q(a)}}, 20);
@@ -273,7 +264,7 @@ TEST_CASE("compiled traction as the stick zone closes, a* -> a: 1e-12 of the tra
 TEST_CASE("compiled stresses at the extremes: near the edges, deep, nu -> 1/2, plane stress, a* -> a") {
     Cache cache;
     const double a = 12.4;
-    test::Engine e(shipped("flat_rounded.prof"), {{"a", test::Engine::q(a)}}, 20);
+    test::Engine e(test::shipped_profile("flat_rounded.prof"), {{"a", test::Engine::q(a)}}, 20);
     punchline::ExactMechanics m(*e.exact);
     const CompiledBackend k(*e.derivation, e.values, {FieldKind::potential, FieldKind::dpotential});
     const std::vector<cd> points = {{0, -1}, {6.2 - 1e-6, -1e-6}, {-6.2 + 1e-9, -1e-9}, {6.2 + 1e-4, -1e-5},
@@ -321,8 +312,8 @@ TEST_CASE("compiled surface displacements equal the exact ones: uz and ux along 
     const std::vector<Case> cases = {{head + "gap = hertz(R)", 2.0, 1.2},
                                      {head + "gap = rounded(b, R)", 2.0, 1.5},
                                      {head + "frame x0 = -a/2\nedges smooth smooth\ngap = sympower(2.5, C)", 2.0, 1.0},
-                                     {shipped("flat_rounded.prof"), 12.4, 10.8},
-                                     {shipped("flat_rounded.prof"), 12.4, 12.4 * (1 - 1e-6)}};
+                                     {test::shipped_profile("flat_rounded.prof"), 12.4, 10.8},
+                                     {test::shipped_profile("flat_rounded.prof"), 12.4, 12.4 * (1 - 1e-6)}};
     for (const Case& c : cases) {
         CAPTURE(c.profile);
         CAPTURE(c.astar);
@@ -359,7 +350,7 @@ TEST_CASE("compiled surface displacements equal the exact ones: uz and ux along 
 TEST_CASE("a 'solve' profile on the compiled backend: the unknown solved in double, p'(s) through it") {
     Cache cache;
     setenv("PUNCHLINE_CXX", "/bin/false", 1);  // shipped: built in
-    test::Engine e(shipped("flat_rounded_asym.prof"), {{"a", test::Engine::q(12.4)}}, 20);
+    test::Engine e(test::shipped_profile("flat_rounded_asym.prof"), {{"a", test::Engine::q(12.4)}}, 20);
     const CompiledBackend k(*e.derivation, e.values, all);
     CHECK(k.library().builtin());
     unsetenv("PUNCHLINE_CXX");
@@ -426,7 +417,7 @@ TEST_CASE("a 'solve' profile just past its growth start: the exact fallback with
     // opens. Just past it the closed forms cancel like ((a - c)/a)^-2 in double (at a = c + 1e-4 the
     // force was off by 1e-6, at c + 2.5% c the pressure near an edge by 1.2e-12); within 5% of c the
     // compiled backend takes the exact backend's values.
-    test::Engine e(shipped("flat_rounded_asym.prof"), {}, 20);
+    test::Engine e(test::shipped_profile("flat_rounded_asym.prof"), {}, 20);
     const CompiledBackend k(*e.derivation, e.values, all);
     auto& x = *e.exact;
     const auto q = test::Engine::q;

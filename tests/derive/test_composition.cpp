@@ -7,7 +7,6 @@
 #include <tuple>
 
 #include <cmath>
-#include <fstream>
 #include <sstream>
 
 #include "punchline/errors.hpp"
@@ -19,13 +18,6 @@ using GiNaC::numeric;
 using test::rel_diff;
 
 namespace {
-
-std::string shipped(const std::string& name) {
-    std::ifstream in(std::string(PUNCHLINE_SOURCE_DIR) + "/profiles/" + name);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
 
 // phi(w) = (1/(2 pi i)) int p(t)/(t - w) dt over the contact (x0, x0 + a), from the engine's pressure
 // (in 16 pieces: the pressure has points of infinite slope where roundings start)
@@ -86,7 +78,7 @@ TEST_CASE("a mirrored primitive under 'square smooth': regularised by a flat pun
 }
 
 TEST_CASE("flat_rounded.prof: the paper's forces (THEORY 5) and Ciavarella's closed form, 35 digits") {
-    const std::string text = shipped("flat_rounded.prof");
+    const std::string text = test::shipped_profile("flat_rounded.prof");
     test::Engine e(text);
     CHECK(rel_diff(e.force(10.8), 9.13305783679221) < 1e-13);
     CHECK(rel_diff(e.force(11.6), 26.5074382580304) < 1e-13);
@@ -132,7 +124,7 @@ TEST_CASE("flat_rounded.prof: the paper's forces (THEORY 5) and Ciavarella's clo
 TEST_CASE("flat_rounded.prof: growth superposition of centred flat punches and the potential") {
     // p(a,x) = int_{2|x|}^{a} p'(s) ds / (pi sqrt(s^2/4 - x^2)): centred flat punches of width s
     const double a = 12.4;
-    test::Engine e(shipped("flat_rounded.prof"), {{"a", test::Engine::q(a)}});
+    test::Engine e(test::shipped_profile("flat_rounded.prof"), {{"a", test::Engine::q(a)}});
     CHECK_FALSE(e.derivation->abel_dforce());
     for (const double& x : {0.0, 2.0, 5.0, 5.9, -6.0}) {
         CAPTURE(x);
@@ -151,7 +143,7 @@ TEST_CASE("flat_rounded.prof: growth superposition of centred flat punches and t
 TEST_CASE("flat_rounded.prof: the growth density p'(s) = dP/da, also just past the flat (b -> a)") {
     // p'(s) comes from the master integrals' own derivatives (closed_forms.cpp); central
     // differences of the engine's force are an independent route (truncation ~ (h/(s - c))^2)
-    test::Engine e(shipped("flat_rounded.prof"), {}, 30);
+    test::Engine e(test::shipped_profile("flat_rounded.prof"), {}, 30);
     for (const auto& [s, h, bound] : {std::tuple{12.4, 1e-4, 1e-8}, std::tuple{10.5, 1e-4, 1e-7},
                                       std::tuple{10.01, 1e-6, 1e-7}, std::tuple{10.0001, 1e-8, 1e-7}}) {
         CAPTURE(s);
@@ -169,12 +161,12 @@ TEST_CASE("p'(start + sigma): the growth density in the offset from each width w
         std::set<double> starts;  // the distinct widths (GiNaC's term order varies from run to run)
     };
     const std::vector<Case> cases = {
-        {shipped("flat_rounded.prof"), {10}},
+        {test::shipped_profile("flat_rounded.prof"), {10}},
         {head + "gap = rounded(b, R)", {1.2}},
         {head + "gap = rounded(b, R) + rounded(b, R2)/2", {1.2}},
         {head + "gap = rounded(b, R) + rounded(b2, R2)/2", {1.2, 1.5}},
         // a Hertzian term on from s = 0 and a rounding from b
-        {shipped("rounded_wedge.prof"), {1.2}},
+        {test::shipped_profile("rounded_wedge.prof"), {1.2}},
     };
     for (const Case& c : cases) {
         CAPTURE(c.text);
@@ -227,7 +219,7 @@ TEST_CASE("p'(start + sigma): the growth density in the offset from each width w
     // hertz: from 0 only; a 'solve' profile has no growth route
     for (const char* name : {"hertz_edge.prof", "flat_rounded_asym.prof"}) {
         CAPTURE(name);
-        test::Engine e(shipped(name));
+        test::Engine e(test::shipped_profile(name));
         CHECK_FALSE(e.derivation->dforce_from_start().has_value());
     }
 }
@@ -276,7 +268,7 @@ TEST_CASE("symmetric power law (A.10-A.16) against the direct symmetric forms") 
 }
 
 TEST_CASE("flat_rounded_asym.prof: the solved unknown cancels both edge singularities") {
-    const std::string text = shipped("flat_rounded_asym.prof");
+    const std::string text = test::shipped_profile("flat_rounded_asym.prof");
     test::Engine e(text);
     double last = 0;
     for (const double& a : {10.5, 11.0, 12.4, 14.0}) {

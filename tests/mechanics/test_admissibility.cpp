@@ -2,30 +2,16 @@
 // condition, including a 'solve' profile whose contacts begin at a finite length.
 #include <doctest/doctest.h>
 
-#include <fstream>
-#include <sstream>
-
 #include "punchline/admissibility.hpp"
 #include "punchline/errors.hpp"
 #include "support/engine.hpp"
 
 using GiNaC::numeric;
 
-namespace {
-
-std::string shipped(const std::string& name) {
-    std::ifstream in(std::string(PUNCHLINE_SOURCE_DIR) + "/profiles/" + name);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-}  // namespace
-
 TEST_CASE("a 'solve' profile: the separation quadrature over s starts where its solve interval opens") {
     // flat_rounded_asym has contacts from a = c = 10 on (its interval for b1 opens there, linear
     // in a): the width where p'(s) switches on is a cut of the quadrature over s, exactly
-    test::Engine e(shipped("flat_rounded_asym.prof"), {}, 20);
+    test::Engine e(test::shipped_profile("flat_rounded_asym.prof"), {}, 20);
     for (const numeric& a : {numeric(21, 2), numeric(20), numeric(30)}) {
         const auto cuts = e.exact->dforce_breakpoints(a);
         REQUIRE_FALSE(cuts.empty());

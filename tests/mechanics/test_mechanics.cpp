@@ -3,8 +3,6 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include "punchline/mechanics.hpp"
 #include "support/engine.hpp"
@@ -19,13 +17,6 @@ using test::rel_diff;
 namespace {
 
 const numeric i_unit = ex_to<numeric>(I);
-
-std::string shipped(const std::string& name) {
-    std::ifstream in(std::string(PUNCHLINE_SOURCE_DIR) + "/profiles/" + name);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
 
 double d(const numeric& v) { return v.to_double(); }
 
@@ -49,7 +40,7 @@ TEST_CASE("stresses from the potential of a point force are Flamant's") {
 
 TEST_CASE("surface values: sigma_z = -p and tau_xz = q in the contact, no traction outside") {
     const numeric a = numeric(124, 10), astar = numeric(116, 10), f = numeric(1, 2), nu = numeric(4999, 10000);
-    test::Engine e(shipped("flat_rounded.prof"), {{"a", a}}, 20);
+    test::Engine e(test::shipped_profile("flat_rounded.prof"), {{"a", a}}, 20);
     ExactMechanics m(*e.exact);
     const Tangential t{astar, f};
     const numeric z = -numeric(1, 1000000000) / 1000000000;
@@ -89,7 +80,7 @@ TEST_CASE("Hertz line contact: maximum principal shear 0.30 p0 at depth 0.786 ha
 
 TEST_CASE("far from the contact the stresses approach Flamant's") {
     const numeric a = numeric(124, 10);
-    test::Engine e(shipped("flat_rounded.prof"), {{"a", a}}, 20);
+    test::Engine e(test::shipped_profile("flat_rounded.prof"), {{"a", a}}, 20);
     ExactMechanics m(*e.exact);
     const double P = d(e.exact->force(a));
     for (const double& r : {1e3, 1e5}) {
@@ -103,7 +94,7 @@ TEST_CASE("far from the contact the stresses approach Flamant's") {
 
 TEST_CASE("traction and tangential force: growth superposition, equilibrium, a* -> a") {
     const numeric a = numeric(124, 10), f = numeric(1, 2);
-    test::Engine e(shipped("flat_rounded.prof"), {{"a", a}}, 20);
+    test::Engine e(test::shipped_profile("flat_rounded.prof"), {{"a", a}}, 20);
     ExactMechanics m(*e.exact);
     for (const numeric& astar : {numeric(0), numeric(108, 10), numeric(116, 10)}) {
         const Tangential t{astar, f};
@@ -175,7 +166,7 @@ TEST_CASE("uz of a flat punch (THEORY 1) and ux") {
 
 TEST_CASE("displacements along a line equal the point-by-point values, zeros by symmetry included") {
     const numeric a = numeric(124, 10);
-    test::Engine e(shipped("flat_rounded.prof"), {{"a", a}}, 20);
+    test::Engine e(test::shipped_profile("flat_rounded.prof"), {{"a", a}}, 20);
     ExactMechanics m(*e.exact);
     const std::vector<numeric> xs = {numeric(-50), numeric(-7), numeric(0), numeric(31, 5), numeric(9), numeric(50)};
     const Tangential t{numeric(116, 10), numeric(1, 2)};

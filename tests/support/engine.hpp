@@ -4,13 +4,24 @@
 #include <complex>
 #include <cln/cln.h>
 
+#include <fstream>
 #include <memory>
+#include <sstream>
+#include <string>
 
 #include "punchline/derivation.hpp"
 #include "punchline/exact_backend.hpp"
 #include "punchline/profile.hpp"
 
 namespace test {
+
+// The text of a shipped profile, profiles/NAME (PUNCHLINE_SOURCE_DIR: set by tests/meson.build).
+inline std::string shipped_profile(const std::string& name) {
+    std::ifstream in(std::string(PUNCHLINE_SOURCE_DIR) + "/profiles/" + name);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
 
 struct Engine {
     punchline::Profile profile;
