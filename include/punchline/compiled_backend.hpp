@@ -63,8 +63,9 @@ private:
     bool near_solve_start(double a) const { return solve_start_ && a - *solve_start_ < 0.05 * a; }
     // ... and its potentials within 1e-2 a of a smooth edge (no growth route there either)
     bool potential_needs_exact(double a, std::complex<double> w) const;
-    template <class T, class F>
-    T exact(const F& f) const;
+    // f(exact back end) under the lock, returning doubles (converted inside f, still under it)
+    template <class F>
+    auto exact(const F& f) const;
     std::optional<double> solve_start_;
     Derivation* derivation_ = nullptr;
     ValueMap values_;

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <type_traits>
 
 #include <cln/cln.h>
 
@@ -123,13 +122,11 @@ std::mutex ginac_mutex;  // GiNaC and CLN are not thread-safe: one exact evaluat
 GiNaC::numeric exact_number(double v) { return GiNaC::numeric(cln::rational(cln::cl_DF(v))); }
 }  // namespace
 
-template <class T, class F>
-T CompiledBackend::exact(const F& f) const {
+template <class F>
+auto CompiledBackend::exact(const F& f) const {
     std::lock_guard<std::mutex> lock(ginac_mutex);
     if (!exact_) exact_ = std::make_unique<ExactBackend>(*derivation_, values_, 20);
-    const GiNaC::numeric v = f(*exact_);
-    if constexpr (std::is_same_v<T, double>) return v.to_double();
-    else return {GiNaC::real(v).to_double(), GiNaC::imag(v).to_double()};
+    return f(*exact_);
 }
 
 double CompiledBackend::solve_unknown(double a) const {
@@ -161,7 +158,7 @@ CompiledBackend::Inputs CompiledBackend::at(double a) const {
 }
 
 double CompiledBackend::dforce(double s) const {
-    if (near_solve_start(s)) return exact<double>([&](ExactBackend& e) { return e.dforce(exact_number(s)); });
+    if (near_solve_start(s)) return exact([&](ExactBackend& e) { return e.dforce(exact_number(s)).to_double(); });
     const Inputs in = at(s);
     double v = need(dforce_, "dforce")(in.get(), s);
     if (solve_)  // the implicit derivative through the unknown: du/da = -R_a / R_u
@@ -175,24 +172,25 @@ double CompiledBackend::growth_density(double sigma) const {
 }
 
 double CompiledBackend::force(double a) const {
-    if (near_solve_start(a)) return exact<double>([&](ExactBackend& e) { return e.force(exact_number(a)); });
+    if (near_solve_start(a)) return exact([&](ExactBackend& e) { return e.force(exact_number(a)).to_double(); });
     if (growth_ && growth_->short_growth(a) && dforce_)  // the closed form cancels as (a - b)/a: P = int p'(s) ds
         return punchline_runtime::force_by_growth([&](double sigma) { return growth_density(sigma); }, *growth_, a);
     return need(force_, "force")(at(a).get(), a);
 }
 
 std::pair<double, double> CompiledBackend::edge_factors(double a) const {
-    if (near_solve_start(a)) {
-        const double l = exact<double>([&](ExactBackend& e) { return e.edge_factors(exact_number(a)).first; });
-        return {l, exact<double>([&](ExactBackend& e) { return e.edge_factors(exact_number(a)).second; })};
-    }
+    if (near_solve_start(a))
+        return exact([&](ExactBackend& e) {
+            const auto k = e.edge_factors(exact_number(a));
+            return std::pair{k.first.to_double(), k.second.to_double()};
+        });
     const Inputs in = at(a);
     return {need(edge_left_, "edge_left")(in.get(), a), need(edge_right_, "edge_right")(in.get(), a)};
 }
 
 double CompiledBackend::pressure_at(double a, double x) const {
     if (near_solve_start(a))
-        return exact<double>([&](ExactBackend& e) { return e.pressure_at(exact_number(a), exact_number(x)); });
+        return exact([&](ExactBackend& e) { return e.pressure_at(exact_number(a), exact_number(x)).to_double(); });
     const Inputs in = at(a);
     double xi = x - need(frame_, "frame_x0")(in.get(), a);
     const double tol = 64 * std::numeric_limits<double>::epsilon() * a;
@@ -238,9 +236,10 @@ bool CompiledBackend::potential_needs_exact(double a, std::complex<double> w) co
 
 std::complex<double> CompiledBackend::potential_value(double a, std::complex<double> w, bool derivative) const {
     if (potential_needs_exact(a, w))
-        return exact<std::complex<double>>([&](ExactBackend& e) {
+        return exact([&](ExactBackend& e) {
             const GiNaC::numeric ea = exact_number(a), ew = exact_number(w.real()) + GiNaC::I * exact_number(w.imag());
-            return derivative ? e.dpotential_at(ea, ew) : e.potential_at(ea, ew);
+            const GiNaC::numeric v = derivative ? e.dpotential_at(ea, ew) : e.potential_at(ea, ew);
+            return std::complex<double>(GiNaC::real(v).to_double(), GiNaC::imag(v).to_double());
         });
     if (auto v = potential_by_growth(a, w, derivative)) return *v;
     return closed_potential(a, w, derivative);
