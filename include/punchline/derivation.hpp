@@ -101,6 +101,10 @@ public:
         std::vector<int> start_of_term;     // per term of p'(s): j of its own width, -1 for 0
     };
     std::optional<StartDensities> dforce_from_start();
+    // For a 'solve' profile: where its interval (lo, hi) opens, hi - lo = rise (a - root), when
+    // that is linear in a (the contact length its contacts grow from); else nullopt. Evaluate
+    // rise first: root divides by it.
+    std::optional<GateLine> solve_opening() const;
     // For 'edges smooth smooth': true when K_left - K_right vanishes identically in GiNaC's normal form.
     bool residual_vanishes_symbolically();
 

@@ -62,10 +62,9 @@ CompiledBackend::CompiledBackend(Derivation& d, const ValueMap& values, std::vec
         }
     if (solve_) {
         // where the solve interval opens: hi(a) = lo(a), when that is linear in a
-        const GiNaC::ex gap = (d.profile().unknown->hi - d.profile().unknown->lo).subs(at_values).expand();
-        if (gap.is_polynomial(d.a()) && gap.degree(d.a()) == 1)
-            if (const auto root = real_value(-gap.coeff(d.a(), 0) / gap.coeff(d.a(), 1)); root && *root > 0)
-                solve_start_ = *root;
+        if (const auto opening = d.solve_opening())
+            if (const auto rise = real_value(opening->rise); rise && *rise != 0)
+                if (const auto root = real_value(opening->root); root && *root > 0) solve_start_ = *root;
         derivation_ = &d;
         values_ = values;
     }

@@ -140,15 +140,13 @@ std::vector<numeric> ExactBackend::dforce_breakpoints(const numeric& a, int samp
     // for a 'solve' profile also where its solve interval opens (p'(s) = 0 below it, no contact
     // of that length): a kink that quadratures over s would otherwise converge on slowly
     std::vector<numeric> out;
-    if (const auto& u = d_.profile().unknown) {
+    if (const auto opening = d_.solve_opening()) {
         // where hi(a) = lo(a), exactly when that is linear in a (as for flat_rounded_asym)
-        const ex gap = (u->hi - u->lo).subs(params_).expand();
-        if (gap.is_polynomial(d_.a()) && gap.degree(d_.a()) == 1) {
-            const ex root = (-gap.coeff(d_.a(), 0) / gap.coeff(d_.a(), 1)).normal();
-            if (is_a<numeric>(root) && ex_to<numeric>(root).is_rational() && ex_to<numeric>(root).is_positive() &&
-                ex_to<numeric>(root) < a)
-                out.push_back(ex_to<numeric>(root));
-        }
+        const ex rise = opening->rise.subs(params_).normal();
+        const ex root = is_a<numeric>(rise) && !rise.is_zero() ? opening->root.subs(params_).normal() : ex(0);
+        if (is_a<numeric>(root) && ex_to<numeric>(root).is_rational() && ex_to<numeric>(root).is_positive() &&
+            ex_to<numeric>(root) < a)
+            out.push_back(ex_to<numeric>(root));
     }
     if (d_.profile().unknown && out.empty()) {
         // else bisected between samples, kept on the solvable side: a node of a quadrature over

@@ -216,6 +216,13 @@ std::optional<Derivation::StartDensities> Derivation::dforce_from_start() {
     return out;
 }
 
+std::optional<Derivation::GateLine> Derivation::solve_opening() const {
+    if (!profile_.unknown) return std::nullopt;
+    const ex gap = (profile_.unknown->hi - profile_.unknown->lo).expand();
+    if (!gap.is_polynomial(a()) || gap.degree(a()) != 1) return std::nullopt;
+    return GateLine{-gap.coeff(a(), 0) / gap.coeff(a(), 1), gap.coeff(a(), 1)};
+}
+
 bool Derivation::punch_fixed_in_frame() {
     if (fixed_punch_) return *fixed_punch_;
     bool fixed = !profile_.unknown.has_value();
