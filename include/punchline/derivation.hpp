@@ -100,7 +100,7 @@ public:
         std::vector<GatedSum> densities;    // p'(starts[j] + sigma)
         std::vector<int> start_of_term;     // per term of p'(s): j of its own width, -1 for 0
     };
-    std::optional<StartDensities> dforce_from_start();
+    const std::optional<StartDensities>& dforce_from_start();  // derived once
     // For a 'solve' profile: where its interval (lo, hi) opens, hi - lo = rise (a - root), when
     // that is linear in a (the contact length its contacts grow from); else nullopt. Evaluate
     // rise first: root divides by it.
@@ -120,6 +120,7 @@ public:
 
 private:
     GatedSum derive(FieldKind k);
+    std::optional<StartDensities> derive_from_start();
     Profile profile_;
     GiNaC::ex A_;
     std::vector<Component> components_;
@@ -128,6 +129,7 @@ private:
     std::map<FieldKind, GatedSum> cache_;
     bool abel_ = false;
     std::optional<bool> fixed_punch_;
+    std::optional<std::optional<StartDensities>> from_start_;
 };
 
 // Sum of the values of a GatedSum with every gate taken as open (for printing and symbolic checks).

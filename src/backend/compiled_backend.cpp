@@ -84,7 +84,7 @@ CompiledBackend::CompiledBackend(Derivation& d, const ValueMap& values, std::vec
     dforce_ = reinterpret_cast<Scalar>(sym("pl_dforce"));
     // the density from the growth's start: the kernel of the width of the term that opens first
     if (growth_ && growth_->has_start)
-        if (const auto from_start = d.dforce_from_start())
+        if (const auto& from_start = d.dforce_from_start())
             if (const int j = from_start->start_of_term.at(growth_->start_term); j >= 0)
                 from_start_ = reinterpret_cast<Scalar>(sym(("pl_dforce_from_start" + std::to_string(j)).c_str()));
     edge_left_ = reinterpret_cast<Scalar>(sym("pl_edge_left"));

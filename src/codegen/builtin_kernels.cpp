@@ -87,7 +87,7 @@ std::string generate_builtin_kernels(Derivation& d, const std::string& profile_n
       << "        k.symbols = {{\"pl_frame_x0\", reinterpret_cast<void*>(&pl_frame_x0)}";
     for (const FieldKind f : kernel_fields)
         o << ",\n                     {\"pl_" << field_name(f) << "\", reinterpret_cast<void*>(&pl_" << field_name(f) << ")}";
-    if (const auto from_start = d.dforce_from_start())
+    if (const auto& from_start = d.dforce_from_start())
         for (size_t j = 0; j < from_start->densities.size(); ++j)
             o << ",\n                     {\"pl_dforce_from_start" << j << "\", reinterpret_cast<void*>(&pl_dforce_from_start"
               << j << ")}";

@@ -98,7 +98,7 @@ std::pair<std::string, std::string> growth_arguments(Derivation& d, const std::s
 // Per term of p'(s), which p'(start + sigma) density serves a growth that starts at its gate's
 // root (index into Derivation::dforce_from_start, -1: none).
 std::vector<int> start_densities_of_terms(Derivation& d) {
-    const auto from_start = d.dforce_from_start();
+    const auto& from_start = d.dforce_from_start();
     return from_start ? from_start->start_of_term : std::vector<int>(d.field(FieldKind::dforce).size(), -1);
 }
 
@@ -333,7 +333,7 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
           << "    return np.real(acc) + np.zeros(np.shape(S_))\n\n\n";
         // p'(start + sigma) in sigma itself per width where a term switches on, for the growth
         // integrals right at their start; the growth takes that of the term whose gate opens first
-        if (const auto from_start = d.dforce_from_start())
+        if (const auto& from_start = d.dforce_from_start())
             for (size_t j = 0; j < from_start->densities.size(); ++j)
                 o << "def _dforce_from_start" << j << "_v(sigma, P):\n"
                   << body(from_start->densities[j], "        G_ = np.asarray(sigma, dtype=complex)\n")

@@ -133,7 +133,7 @@ std::string kernel_functions(Derivation& d, const std::vector<FieldKind>& fields
                 function("double", name, {{"double", "s", "S_"}}, d.field(k), real_result);
                 // p'(start + sigma) per width where a term switches on, for the growth integrals
                 // right at their start
-                if (const auto from_start = d.dforce_from_start())
+                if (const auto& from_start = d.dforce_from_start())
                     for (size_t j = 0; j < from_start->densities.size(); ++j)
                         function("double", "pl_dforce_from_start" + std::to_string(j), {{"double", "sigma", "G_"}},
                                  from_start->densities[j], real_result);

@@ -191,7 +191,12 @@ std::vector<std::optional<Derivation::GateLine>> Derivation::dforce_switch_on() 
     return out;
 }
 
-std::optional<Derivation::StartDensities> Derivation::dforce_from_start() {
+const std::optional<Derivation::StartDensities>& Derivation::dforce_from_start() {
+    if (!from_start_) from_start_ = derive_from_start();
+    return *from_start_;
+}
+
+std::optional<Derivation::StartDensities> Derivation::derive_from_start() {
     if (profile_.unknown) return std::nullopt;
     StartDensities out;
     for (const auto& line : dforce_switch_on()) {
