@@ -5,6 +5,7 @@ project('punchline', 'cpp',
   default_options : ['cpp_std=c++17', 'warning_level=2', 'buildtype=debugoptimized'])
 
 cxx = meson.get_compiler('cpp')
+add_project_arguments('-DPUNCHLINE_VERSION="' + meson.project_version() + '"', language : 'cpp')
 
 ginac = dependency('ginac')
 cln = dependency('cln')
@@ -45,6 +46,7 @@ libpunchline_sources = files(
   'src/mechanics/material.cpp',
   'src/mechanics/admissibility.cpp',
   'src/output/number_format.cpp',
+  'src/output/output.cpp',
   'src/codegen/runtime.cpp',
   'src/codegen/expression_printer.cpp',
   'src/codegen/kernel_generator.cpp',

@@ -30,6 +30,10 @@ python3 = find_program('python3')
 test('cli', python3, args : [files('cli/test_cli.py'), punchline_exe, meson.project_source_root()], timeout : 900,
   env : ['PUNCHLINE_CACHE=' + meson.current_build_dir() / 'kernel-cache'])
 
+# every -o keeps what punchline did not write; outputs appear whole or not at all
+test('outputs', python3, args : [files('cli/test_outputs.py'), punchline_exe, meson.project_source_root()],
+  timeout : 600, env : ['PUNCHLINE_CACHE=' + meson.current_build_dir() / 'kernel-cache'])
+
 # exported C++ and Python against the engine; the Python module needs NumPy, scipy and mpmath (on
 # Debian: python3-numpy python3-scipy python3-mpmath for the system interpreter)
 pymod = import('python')

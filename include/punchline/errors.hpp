@@ -41,4 +41,11 @@ public:
     using std::runtime_error::runtime_error;
 };
 
+// An output, or the kernel cache, could not be written: a full disk, a folder without write
+// permission (exit status 5). The message names the path and the system's reason.
+class OutputError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
 }  // namespace punchline

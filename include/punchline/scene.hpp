@@ -68,8 +68,10 @@ struct RunReport {
     std::vector<std::string> warnings;
 };
 
-// Runs the scene into `out_dir` (created; written to a temporary folder first and renamed, so a
-// failed run leaves nothing behind). Writes one CSV per output and step, and manifest.json.
-RunReport run_scene(const Scene& scene, const std::string& out_dir);
+// Runs the scene into the folder `out_dir`: one CSV per output and step, and manifest.json. The
+// folder is written as an OutputFolder (output.hpp): checked before any work, renamed into place
+// at the end, never replacing what punchline did not write unless `force`; a failed or
+// interrupted run leaves the destination as it was.
+RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force = false);
 
 }  // namespace punchline

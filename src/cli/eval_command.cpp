@@ -3,6 +3,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "commands.hpp"
@@ -10,6 +11,7 @@
 #include "punchline/compiled_backend.hpp"
 #include "punchline/mechanics.hpp"
 #include "punchline/number_format.hpp"
+#include "punchline/output.hpp"
 
 namespace punchline::cli {
 
@@ -18,7 +20,8 @@ using namespace GiNaC;
 namespace {
 
 struct Options {
-    std::string file, field, at, backend, plane = "strain";  // backend "": the compiled one where it exists
+    std::string file, field, at, backend, plane = "strain", out;  // backend "": the compiled one where it exists
+    bool force = false;
     std::vector<std::string> sets;
     int digits = 0;  // 0: 20 for exact, 17 for compiled
 };
@@ -103,6 +106,8 @@ int run(const Options& o) {
     const std::vector<Item> items = parse_items(o.at, spec->point);
 
     const Profile p = load_profile(o.file);
+    std::optional<OutputFile> file;  // checked before any work; written whole, then renamed
+    if (!o.out.empty()) file.emplace(o.out, o.force, std::vector<std::string>{o.file}, false);
     // no --backend: compiled wherever it exists (the field, at most 17 digits)
     const bool compiled = o.backend == "compiled" || (o.backend.empty() && compiled_fields.count(o.field) && o.digits <= 17);
     const int digits = o.digits ? o.digits : (compiled ? 17 : 20);
@@ -220,7 +225,12 @@ int run(const Options& o) {
         }
         out << "\n";
     }
-    std::cout << out.str();
+    if (file) {
+        file->write(out.str());
+        file->commit();
+    } else {
+        std::cout << out.str();
+    }
     return 0;
 }
 
@@ -246,6 +256,9 @@ std::function<int()> add_eval(CLI::App& app) {
                   "compiled (generated C++ kernels in double precision: built in for the shipped profiles, else "
                   "compiled once into a cache) or exact (GiNaC/CLN at any precision). Default: compiled where it "
                   "exists (the field and profile, --digits <= 17), else exact");
+    c->add_option("-o,--output", o->out,
+                  "Write the CSV to this file (default: standard output); an existing file is replaced only with --force");
+    c->add_flag("--force", o->force, "Replace an existing output file");
     c->add_option("--digits", o->digits,
                   "Significant digits (exact: default 20, at least 17 are printed; compiled: 17)");
     return [o, c]() { return c->parsed() ? run(*o) : -1; };

@@ -1,17 +1,20 @@
 // punchline: exact solutions of plane elastic contact by superposition of flat punches.
-// Exit status: 0 success, 2 usage error, 3 profile-file error, 4 profile not admissible, 1 internal.
+// Exit status: 0 success, 2 usage error, 3 profile-file error, 4 profile not admissible, 5 output
+// or cache not writable, 1 internal.
 #include <cstring>
 #include <iostream>
 
 #include "commands.hpp"
 #include "punchline/codegen.hpp"
 #include "punchline/errors.hpp"
+#include "punchline/output.hpp"
 
 int main(int argc, char** argv) {
     using namespace punchline;
     // closed forms printed to be kept (derive, export): the same bytes on every run
     if (argc > 1 && (std::strcmp(argv[1], "derive") == 0 || std::strcmp(argv[1], "export") == 0))
         rerun_with_stable_term_order(argv);
+    install_signal_cleanup();  // before any thread: a signal removes the temporaries of unfinished outputs
     CLI::App app{"punchline: exact plane contact solutions by superposition of flat punches"};
     app.require_subcommand(1);
     const auto derive = cli::add_derive(app);
@@ -42,6 +45,9 @@ int main(int argc, char** argv) {
     } catch (const AdmissibilityError& e) {
         std::cerr << "punchline: not admissible: " << e.what() << "\n";
         return 4;
+    } catch (const OutputError& e) {
+        std::cerr << "punchline: " << e.what() << "\n";
+        return 5;
     } catch (const std::exception& e) {
         std::cerr << "punchline: internal error: " << e.what() << "\n";
         return 1;

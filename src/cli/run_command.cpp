@@ -10,6 +10,7 @@ namespace {
 
 struct Options {
     std::string scene, out;
+    bool force = false;
 };
 
 int run(const Options& o) {
@@ -20,7 +21,7 @@ int run(const Options& o) {
         if (const size_t dot = out.rfind(".scene"); dot != std::string::npos) out = out.substr(0, dot);
         out = std::filesystem::path(out).filename().string() + ".out";
     }
-    const RunReport r = run_scene(s, out);
+    const RunReport r = run_scene(s, out, o.force);
     for (const std::string& w : r.warnings) std::cerr << "punchline: warning: " << w << "\n";
     std::cout << "wrote " << r.files.size() << " files to " << out << "/\n";
     for (const StepState& st : r.steps) {
@@ -41,7 +42,10 @@ std::function<int()> add_run(CLI::App& app) {
     auto o = std::make_shared<Options>();
     CLI::App* c = app.add_subcommand("run", "Run a scene: load history and outputs, written to a folder with manifest.json");
     c->add_option("scene", o->scene, "Scene file (.scene, TOML)")->required();
-    c->add_option("-o,--output", o->out, "Output folder (default: SCENE_NAME.out in the current folder)");
+    c->add_option("-o,--output", o->out,
+                  "Output folder (default: SCENE_NAME.out in the current folder). An existing folder is replaced "
+                  "only when it is a previous punchline output holding nothing else");
+    c->add_flag("--force", o->force, "Replace an existing output folder that punchline did not write");
     return [o, c]() { return c->parsed() ? run(*o) : -1; };
 }
 

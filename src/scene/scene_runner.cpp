@@ -6,7 +6,6 @@
 #include <filesystem>
 #include <memory>
 #include <fstream>
-#include <random>
 #include <sstream>
 
 #include "punchline/admissibility.hpp"
@@ -14,6 +13,7 @@
 #include "punchline/grid.hpp"
 #include "punchline/mechanics.hpp"
 #include "punchline/number_format.hpp"
+#include "punchline/output.hpp"
 #include "punchline/scene.hpp"
 
 namespace punchline {
@@ -59,7 +59,9 @@ std::string step_name(int n) { return "step" + std::to_string(n); }
 
 }  // namespace
 
-RunReport run_scene(const Scene& scene, const std::string& out_dir) {
+RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) {
+    // the destination is checked (and the temporary folder made) before any work
+    OutputFolder out(out_dir, force, {scene.file, scene.profile.file});
     RunReport report;
     Profile profile = scene.profile;
     const numeric A = scene.material.compliance();
@@ -122,12 +124,8 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir) {
         report.steps.push_back(s);
     }
 
-    // outputs, into a temporary folder renamed at the end
-    const fs::path final_dir(out_dir);
-    std::random_device rd;
-    const fs::path tmp = final_dir.parent_path() / (final_dir.filename().string() + ".tmp-" + std::to_string(rd()));
-    fs::create_directories(tmp);
-    try {
+    // outputs, into the temporary folder renamed at the end
+    {
         nlohmann::json outputs = nlohmann::json::array();
         for (const OutputRequest& o : scene.outputs) {
             for (const int n : o.steps) {
@@ -202,7 +200,7 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir) {
                     for (size_t k = 0; k < values.size(); ++k)
                         csv << decimal(o.points.x[k], digits) << "," << decimal(values[k], digits) << "\n";
                 }
-                std::ofstream(tmp / name) << csv.str();
+                out.write(name, csv.str());
                 report.files.push_back(name);
                 nlohmann::json j = {{"file", name}, {"field", o.field}, {"step", n}, {"backend", fast ? "compiled" : "exact"},
                                     {"points", o.points.z.empty() ? o.points.x.size() : o.points.x.size() * o.points.z.size()}};
@@ -230,7 +228,10 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir) {
             auto it = scene.parameters.find(p.name);
             params[p.name] = decimal(it != scene.parameters.end() ? it->second : p.value, digits);
         }
+        report.files.push_back("manifest.json");
         const nlohmann::json manifest = {
+            {"generator", output_generator},
+            {"version", PUNCHLINE_VERSION},
             {"scene", scene.file},
             {"profile", scene.profile.file},
             {"backend", compiled ? "compiled" : "exact"},
@@ -245,15 +246,11 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir) {
             {"derived_fields", report.derived},
             {"outputs", outputs},
             {"warnings", report.warnings},
+            {"files", report.files},  // everything in the folder: what a later run may replace
         };
-        std::ofstream(tmp / "manifest.json") << manifest.dump(2) << "\n";
-        report.files.push_back("manifest.json");
-        if (fs::exists(final_dir)) fs::remove_all(final_dir);
-        fs::rename(tmp, final_dir);
-    } catch (...) {
-        fs::remove_all(tmp);
-        throw;
+        out.write("manifest.json", manifest.dump(2) + "\n");
     }
+    out.commit();
     return report;
 }
 

@@ -1,0 +1,88 @@
+// Outputs that never destroy what the user did not ask to replace (every `-o` of the CLI).
+//
+// An output is written whole into a temporary next to its destination and renamed into place by
+// commit(); until then the destination is untouched, and a failure, an exception or a signal
+// (with install_signal_cleanup()) removes the temporary. The destination rule, checked before any
+// work and again at commit():
+//   - absent: created (missing parent folders too);
+//   - an existing folder (for a folder output): replaced only when it is a previous punchline
+//     output (its manifest.json says so) holding nothing but the files that manifest lists (or
+//     empty), or with `force` when it holds no subfolder; never the current folder or one
+//     containing it, nor one containing an input;
+//   - an existing regular file (for a file output): replaced only when punchline wrote it (its
+//     first line or JSON "generator" says so; CSV has no such mark) or with `force`; never an input;
+//   - anything else (a file where a folder goes, a folder where a file goes, a device, a link):
+//     refused, `force` or not.
+// Refusals are UsageError (exit 2); I/O failures are OutputError (exit 5).
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace punchline {
+
+// A temporary folder that becomes `destination` at commit().
+class OutputFolder {
+public:
+    // `inputs`: files the job reads (scene, profile), which the destination must not contain.
+    OutputFolder(const std::string& destination, bool force, const std::vector<std::string>& inputs = {});
+    ~OutputFolder();
+    OutputFolder(const OutputFolder&) = delete;
+    OutputFolder& operator=(const OutputFolder&) = delete;
+
+    const std::filesystem::path& path() const { return tmp_; }  // write here
+    void write(const std::string& name, const std::string& text) const;  // one file, checked
+    void commit();
+
+private:
+    std::string given_;  // as the user wrote it, for messages
+    std::filesystem::path destination_, tmp_;
+    bool force_, committed_ = false;
+    std::vector<std::string> inputs_;
+};
+
+// A temporary file that becomes `destination` at commit().
+class OutputFile {
+public:
+    // `marked`: the content names punchline as its writer (exports), so a file punchline wrote is
+    // recognised and replaced; unmarked outputs (CSV) replace an existing file only with `force`.
+    OutputFile(const std::string& destination, bool force, const std::vector<std::string>& inputs = {},
+               bool marked = true);
+    ~OutputFile();
+    OutputFile(const OutputFile&) = delete;
+    OutputFile& operator=(const OutputFile&) = delete;
+
+    void write(const std::string& text);  // the whole content
+    void commit();
+
+private:
+    std::string given_;
+    std::filesystem::path destination_, tmp_;
+    bool force_, marked_, committed_ = false;
+    std::vector<std::string> inputs_;
+};
+
+// Whether `folder` is a previous punchline output: manifest.json written by punchline, and no
+// entry but manifest.json and the files it lists.
+bool is_punchline_output_folder(const std::filesystem::path& folder);
+// Whether the regular file `file` was written by punchline (first line, or JSON "generator").
+bool is_punchline_output_file(const std::filesystem::path& file);
+
+// The first line of every text file punchline writes for `export` names punchline; this is the
+// JSON manifest's and JSON export's "generator" value.
+constexpr const char* output_generator = "punchline";
+
+// SIGINT, SIGTERM and SIGHUP remove the pending temporaries (outputs, kernel-cache files) and
+// stop the running compiler before the process dies of the signal. Call once, first thing in
+// main, before any thread starts (it blocks those signals and waits for them in its own thread).
+void install_signal_cleanup();
+
+// Temporaries and child processes the signal cleanup takes care of (used by the classes above
+// and by the kernel cache).
+void register_temporary(const std::filesystem::path& p);
+void unregister_temporary(const std::filesystem::path& p);
+void register_child(int pid);
+void unregister_child(int pid);
+
+}  // namespace punchline

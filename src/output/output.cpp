@@ -1,0 +1,385 @@
+// Outputs written to temporaries and renamed into place, with the destination rule of output.hpp.
+#include <fcntl.h>
+#include <pthread.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <mutex>
+#include <random>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "punchline/errors.hpp"
+#include "punchline/output.hpp"
+
+namespace punchline {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// --- what the signal cleanup removes -----------------------------------------------------------
+
+std::mutex& registry_mutex() {
+    static std::mutex m;
+    return m;
+}
+std::set<std::string>& temporaries() {
+    static std::set<std::string> t;
+    return t;
+}
+std::set<int>& children() {
+    static std::set<int> c;
+    return c;
+}
+
+sigset_t cleanup_signals() {
+    sigset_t s;
+    sigemptyset(&s);
+    for (const int sig : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&s, sig);
+    return s;
+}
+
+// --- paths ---------------------------------------------------------------------------------------
+
+std::string system_reason() { return std::strerror(errno); }
+
+// The destination as an absolute path without '.', '..' or a trailing separator, its folder's
+// links resolved (the destination itself is not followed: a link there is refused).
+fs::path normal_destination(const std::string& destination) {
+    if (destination.empty()) throw UsageError("an empty output path");
+    fs::path p = fs::absolute(destination).lexically_normal();
+    if (!p.has_filename()) p = p.parent_path();
+    if (p == p.root_path()) throw UsageError("output '" + destination + "': the root folder is never an output");
+    return fs::weakly_canonical(p.parent_path()) / p.filename();
+}
+
+bool contains(const fs::path& folder, const fs::path& p) {
+    const fs::path rel = p.lexically_relative(folder);
+    return !rel.empty() && *rel.begin() != "..";
+}
+
+std::string in_quotes(const fs::path& p) { return "'" + p.string() + "'"; }
+
+std::vector<std::string> unaccounted_entries(const fs::path& folder);
+std::string listing(const std::vector<std::string>& names);
+std::vector<std::string> subfolders(const fs::path& folder);
+
+// The destination rule for a folder output (output.hpp). Returns whether something is there to replace.
+bool check_folder_destination(const fs::path& dest, const std::string& given, bool force,
+                              const std::vector<std::string>& inputs) {
+    const fs::path cwd = fs::canonical(fs::current_path());
+    if (dest == cwd || contains(dest, cwd))
+        throw UsageError("output folder '" + given + "' is the current folder or contains it: give a new folder, such as '" +
+                         given + "/run.out'");
+    for (const std::string& in : inputs)
+        if (!in.empty() && contains(dest, fs::weakly_canonical(fs::absolute(in))))
+            throw UsageError("output folder '" + given + "' contains the input " + in_quotes(in) + ": give another folder");
+    const fs::file_status st = fs::symlink_status(dest);
+    if (st.type() == fs::file_type::not_found) return false;
+    if (st.type() != fs::file_type::directory)
+        throw UsageError("output folder '" + given + "' exists and is not a folder: punchline never replaces it (give a new name)");
+    const std::vector<std::string> foreign = unaccounted_entries(dest);
+    if (foreign.empty()) return true;  // a previous punchline output
+    // --force replaces a flat folder of files (what an output is), never a tree such as a project
+    const std::vector<std::string> trees = subfolders(dest);
+    if (force && trees.empty()) return true;
+    if (force)
+        throw UsageError("output folder '" + given + "' holds subfolders (" + listing(trees) +
+                         "): punchline does not replace it, even with --force");
+    throw UsageError("output folder '" + given + "' exists and is not a punchline output (it holds " +
+                     listing(foreign) + "): give a new folder, or --force to replace it");
+}
+
+// The destination rule for a file output. Returns whether something is there to replace.
+bool check_file_destination(const fs::path& dest, const std::string& given, bool force,
+                            const std::vector<std::string>& inputs, bool marked) {
+    for (const std::string& in : inputs)
+        if (!in.empty() && fs::weakly_canonical(fs::absolute(in)) == fs::weakly_canonical(dest))
+            throw UsageError("output file '" + given + "' is the input " + in_quotes(in) + ": give another file");
+    const fs::file_status st = fs::symlink_status(dest);
+    if (st.type() == fs::file_type::not_found) return false;
+    if (st.type() != fs::file_type::regular)
+        throw UsageError("output file '" + given + "' exists and is not a regular file: punchline never replaces it");
+    if (force || (marked && is_punchline_output_file(dest))) return true;
+    if (!marked)  // a CSV carries no mark of who wrote it
+        throw UsageError("output file '" + given + "' exists: give a new name, or --force to replace it");
+    throw UsageError("output file '" + given + "' exists and was not written by punchline: give a new name, or --force to "
+                     "replace it");
+}
+
+std::string random_tag() {
+    static std::mt19937_64 gen(std::random_device{}() ^ static_cast<unsigned long>(::getpid()));
+    static std::mutex m;
+    std::lock_guard<std::mutex> lock(m);
+    char buf[17];
+    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(gen()));
+    return buf;
+}
+
+mode_t default_mode(mode_t full) {
+    const mode_t mask = ::umask(0);
+    ::umask(mask);
+    return full & ~mask;
+}
+
+void write_text(const fs::path& file, const std::string& text, const std::string& shown) {
+    std::ofstream f(file, std::ios::binary | std::ios::trunc);
+    if (f) f << text;
+    if (f) f.close();
+    if (!f) throw OutputError("cannot write " + shown + ": " + system_reason());
+}
+
+// Renames `from` onto `to`: without replacing anything (`replace` false), or exchanging the two
+// (`replace` true; `from` then holds the old content). Falls back to plain renames where the file
+// system has no renameat2 flags.
+void rename_into_place(const fs::path& from, const fs::path& to, bool replace, const std::string& shown) {
+#ifdef RENAME_NOREPLACE
+    const unsigned flags = replace ? RENAME_EXCHANGE : RENAME_NOREPLACE;
+    if (::renameat2(AT_FDCWD, from.c_str(), AT_FDCWD, to.c_str(), flags) == 0) return;
+    if (errno == EEXIST) throw UsageError(shown + " appeared while punchline was writing it: not replaced");
+    if (errno != EINVAL && errno != ENOSYS) throw OutputError("cannot rename into " + shown + ": " + system_reason());
+#endif
+    if (replace) {  // move the old one aside, the new one in, the old one back where `from` was
+        const fs::path aside = from.string() + ".old";
+        if (::rename(to.c_str(), aside.c_str()) != 0 || ::rename(from.c_str(), to.c_str()) != 0 ||
+            ::rename(aside.c_str(), from.c_str()) != 0)
+            throw OutputError("cannot rename into " + shown + ": " + system_reason());
+        return;
+    }
+    if (fs::exists(fs::symlink_status(to))) throw UsageError(shown + " appeared while punchline was writing it");
+    if (::rename(from.c_str(), to.c_str()) != 0) throw OutputError("cannot rename into " + shown + ": " + system_reason());
+}
+
+void remove_quietly(const fs::path& p) {
+    std::error_code ec;
+    for (int attempt = 0; attempt < 3 && fs::exists(fs::symlink_status(p, ec)); ++attempt) fs::remove_all(p, ec);
+}
+
+std::set<std::string> listed_files(const nlohmann::json& manifest) {
+    std::set<std::string> names = {"manifest.json"};
+    auto add = [&](const nlohmann::json& v) {
+        if (v.is_string()) names.insert(v.get<std::string>());
+    };
+    if (manifest.contains("files") && manifest["files"].is_array())
+        for (const auto& f : manifest["files"]) add(f);
+    if (manifest.contains("outputs") && manifest["outputs"].is_array())
+        for (const auto& o : manifest["outputs"])
+            if (o.is_object() && o.contains("file")) add(o["file"]);
+    return names;
+}
+
+// A manifest written by punchline: "generator": "punchline", or one from before that key (a scene,
+// outputs and derived fields).
+bool punchline_manifest(const nlohmann::json& j) {
+    if (!j.is_object()) return false;
+    if (j.contains("generator")) return j["generator"] == output_generator;
+    return j.contains("scene") && j.contains("outputs") && j["outputs"].is_array() && j.contains("derived_fields");
+}
+
+// The entries of `folder` (relative paths) that no punchline manifest.json in it lists: all of
+// them when there is no such manifest.
+std::vector<std::string> unaccounted_entries(const fs::path& folder) {
+    std::set<std::string> names;
+    try {
+        std::ifstream in(folder / "manifest.json");
+        const nlohmann::json j = nlohmann::json::parse(in);
+        if (fs::symlink_status(folder / "manifest.json").type() == fs::file_type::regular && punchline_manifest(j))
+            names = listed_files(j);
+    } catch (const std::exception&) {
+    }
+    std::vector<std::string> unaccounted;
+    std::error_code ec;
+    for (auto it = fs::recursive_directory_iterator(folder, ec); !ec && it != fs::recursive_directory_iterator();
+         it.increment(ec)) {
+        const std::string rel = it->path().lexically_relative(folder).generic_string();
+        const fs::file_type t = it->symlink_status().type();
+        const bool listed = t == fs::file_type::directory
+            ? std::any_of(names.begin(), names.end(), [&](const std::string& n) { return n.rfind(rel + "/", 0) == 0; })
+            : t == fs::file_type::regular && names.count(rel);
+        if (!listed) unaccounted.push_back(rel);
+        if (!listed && t == fs::file_type::directory) it.disable_recursion_pending();
+    }
+    if (ec) unaccounted.push_back("(unreadable: " + ec.message() + ")");
+    std::sort(unaccounted.begin(), unaccounted.end());
+    return unaccounted;
+}
+
+std::string listing(const std::vector<std::string>& names) {
+    if (names.empty()) return "nothing";
+    std::string s;
+    for (size_t i = 0; i < names.size() && i < 3; ++i) s += (i ? ", " : "") + names[i];
+    return names.size() > 3 ? s + " and " + std::to_string(names.size() - 3) + " more" : s;
+}
+
+std::vector<std::string> subfolders(const fs::path& folder) {
+    std::vector<std::string> names;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(folder, ec))
+        if (e.symlink_status().type() == fs::file_type::directory) names.push_back(e.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+}  // namespace
+
+bool is_punchline_output_folder(const fs::path& folder) {
+    return fs::symlink_status(folder).type() == fs::file_type::directory && unaccounted_entries(folder).empty();
+}
+
+bool is_punchline_output_file(const fs::path& file) {
+    std::error_code ec;
+    if (fs::symlink_status(file, ec).type() != fs::file_type::regular) return false;
+    std::ifstream in(file, std::ios::binary);
+    std::string first;
+    std::getline(in, first);
+    if (first.find("by punchline") != std::string::npos) return true;
+    if (first.find_first_not_of(" \t\r") == std::string::npos || first[first.find_first_not_of(" \t\r")] != '{')
+        return false;
+    try {
+        in.clear();
+        in.seekg(0);
+        const nlohmann::json j = nlohmann::json::parse(in);
+        return j.is_object() && j.contains("generator") && j["generator"] == output_generator;
+    } catch (const std::exception&) {
+        return false;
+    }
+}
+
+// --- OutputFolder ----------------------------------------------------------------------------------
+
+OutputFolder::OutputFolder(const std::string& destination, bool force, const std::vector<std::string>& inputs)
+    : given_(destination), destination_(normal_destination(destination)), force_(force), inputs_(inputs) {
+    check_folder_destination(destination_, given_, force_, inputs_);
+    std::error_code ec;
+    fs::create_directories(destination_.parent_path(), ec);
+    if (ec) throw OutputError("cannot create the folder " + in_quotes(destination_.parent_path()) + ": " + ec.message());
+    std::string templ = (destination_.parent_path() / (destination_.filename().string() + ".tmp-XXXXXX")).string();
+    std::lock_guard<std::mutex> lock(registry_mutex());
+    if (!::mkdtemp(templ.data()))
+        throw OutputError("cannot write to the folder " + in_quotes(destination_.parent_path()) + ": " + system_reason());
+    tmp_ = templ;
+    temporaries().insert(tmp_.string());
+}
+
+OutputFolder::~OutputFolder() {
+    if (committed_ || tmp_.empty()) return;
+    std::lock_guard<std::mutex> lock(registry_mutex());
+    remove_quietly(tmp_);
+    temporaries().erase(tmp_.string());
+}
+
+void OutputFolder::write(const std::string& name, const std::string& text) const {
+    write_text(tmp_ / name, text, in_quotes(destination_ / name));
+}
+
+void OutputFolder::commit() {
+    std::lock_guard<std::mutex> lock(registry_mutex());
+    // the destination may have changed while the job ran: the same rule, again
+    const bool replace = check_folder_destination(destination_, given_, force_, inputs_);
+    if (::chmod(tmp_.c_str(), default_mode(0777)) != 0)
+        throw OutputError("cannot set the permissions of " + in_quotes(tmp_) + ": " + system_reason());
+    rename_into_place(tmp_, destination_, replace, in_quotes(destination_));
+    if (replace) remove_quietly(tmp_);  // now the previous output
+    temporaries().erase(tmp_.string());
+    committed_ = true;
+}
+
+// --- OutputFile ------------------------------------------------------------------------------------
+
+OutputFile::OutputFile(const std::string& destination, bool force, const std::vector<std::string>& inputs,
+                       bool marked)
+    : given_(destination), destination_(normal_destination(destination)), force_(force), marked_(marked),
+      inputs_(inputs) {
+    check_file_destination(destination_, given_, force_, inputs_, marked_);
+    const fs::path dir = destination_.parent_path();
+    if (fs::symlink_status(dir).type() != fs::file_type::directory)
+        throw OutputError("cannot write " + in_quotes(destination_) + ": no folder " + in_quotes(dir));
+    std::lock_guard<std::mutex> lock(registry_mutex());
+    tmp_ = dir / ("." + destination_.filename().string() + ".tmp-" + random_tag());
+    const int fd = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd < 0) {
+        const std::string why = system_reason();
+        tmp_.clear();
+        throw OutputError("cannot write to the folder " + in_quotes(dir) + ": " + why);
+    }
+    ::close(fd);
+    temporaries().insert(tmp_.string());
+}
+
+OutputFile::~OutputFile() {
+    if (committed_ || tmp_.empty()) return;
+    std::lock_guard<std::mutex> lock(registry_mutex());
+    remove_quietly(tmp_);
+    temporaries().erase(tmp_.string());
+}
+
+void OutputFile::write(const std::string& text) { write_text(tmp_, text, in_quotes(destination_)); }
+
+void OutputFile::commit() {
+    std::lock_guard<std::mutex> lock(registry_mutex());
+    const bool replace = check_file_destination(destination_, given_, force_, inputs_, marked_);
+    if (replace) {  // a plain rename replaces a regular file atomically
+        if (::rename(tmp_.c_str(), destination_.c_str()) != 0)
+            throw OutputError("cannot rename into " + in_quotes(destination_) + ": " + system_reason());
+    } else {
+        rename_into_place(tmp_, destination_, false, in_quotes(destination_));
+    }
+    temporaries().erase(tmp_.string());
+    committed_ = true;
+}
+
+// --- signals ---------------------------------------------------------------------------------------
+
+void register_temporary(const fs::path& p) {
+    std::lock_guard<std::mutex> lock(registry_mutex());
+    temporaries().insert(p.string());
+}
+
+void unregister_temporary(const fs::path& p) {
+    std::lock_guard<std::mutex> lock(registry_mutex());
+    temporaries().erase(p.string());
+}
+
+void register_child(int pid) {
+    std::lock_guard<std::mutex> lock(registry_mutex());
+    children().insert(pid);
+}
+
+void unregister_child(int pid) {
+    std::lock_guard<std::mutex> lock(registry_mutex());
+    children().erase(pid);
+}
+
+void install_signal_cleanup() {
+    static std::once_flag once;
+    std::call_once(once, [] {
+        const sigset_t set = cleanup_signals();
+        pthread_sigmask(SIG_BLOCK, &set, nullptr);  // inherited by every thread started later
+        std::thread([set] {
+            int sig = 0;
+            if (sigwait(&set, &sig) != 0) return;
+            registry_mutex().lock();  // held until the end: no commit can start after this point
+            for (const int pid : children()) ::kill(pid, SIGTERM);
+            for (const std::string& t : temporaries()) remove_quietly(t);
+            // die of the signal, as without this handler (the shell sees 128 + sig)
+            ::signal(sig, SIG_DFL);
+            sigset_t one;
+            sigemptyset(&one);
+            sigaddset(&one, sig);
+            pthread_sigmask(SIG_UNBLOCK, &one, nullptr);
+            ::raise(sig);
+            ::_exit(128 + sig);
+        }).detach();
+    });
+}
+
+}  // namespace punchline

@@ -1,0 +1,187 @@
+#!/usr/bin/env python3
+"""Every `-o` keeps what punchline did not write (include/punchline/output.hpp): `run` replaces a
+folder only when it is a previous punchline output holding nothing else (or, with --force, a flat
+folder), never a file, a device, a link, the current folder or a parent of it; `eval -o` and
+`export -o` replace a file only when punchline wrote it (or with --force); outputs appear whole or
+not at all, also when the run is stopped by a signal.
+
+Run by meson: test_outputs.py PUNCHLINE_EXE SOURCE_DIR. Prints 'N passed, N failed'.
+"""
+import hashlib
+import json
+import os
+import signal
+import stat
+import subprocess
+import sys
+import tempfile
+import time
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from checks import check, report  # noqa: E402
+
+exe, src = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
+profile = os.path.join(src, "profiles", "flat_rounded.prof")
+
+
+def run(*args, cwd=None):
+    p = subprocess.run([exe, *args], capture_output=True, text=True, timeout=600, cwd=cwd)
+    return p.returncode, p.stdout, p.stderr
+
+
+def digest(path):
+    """Type and content of everything at path, to tell whether it was touched."""
+    st = os.lstat(path)
+    if stat.S_ISDIR(st.st_mode):
+        return {n: digest(os.path.join(path, n)) for n in sorted(os.listdir(path))}
+    if stat.S_ISREG(st.st_mode):
+        with open(path, "rb") as f:
+            return hashlib.sha256(f.read()).hexdigest()
+    return stat.S_IFMT(st.st_mode)
+
+
+def leftovers(folder):
+    return [n for n in os.listdir(folder) if ".tmp-" in n]
+
+
+SCENE = f"""profile = "{profile}"
+[material]
+E = 1000
+nu = 0.3
+rigid_punch = true
+[[normal]]
+contact = 12.4
+[[output]]
+field = "pressure"
+steps = [1]
+line = [-7, 7, 5]
+"""
+
+with tempfile.TemporaryDirectory() as tmp:
+    scene = os.path.join(tmp, "s.scene")
+    with open(scene, "w") as f:
+        f.write(SCENE)
+
+    # existing things that are not punchline's: refused with exit 2, untouched
+    notes = os.path.join(tmp, "notes.txt")
+    with open(notes, "w") as f:
+        f.write("my notes\n")
+    own = os.path.join(tmp, "olddir")
+    os.mkdir(own)
+    with open(os.path.join(own, "mine.txt"), "w") as f:
+        f.write("mine\n")
+    fifo = os.path.join(tmp, "fifo")
+    os.mkfifo(fifo)
+    link = os.path.join(tmp, "link")
+    os.symlink(own, link)
+    for what, path, says in [("a file", notes, "is not a folder"), ("a user's folder", own, "not a punchline output"),
+                             ("a fifo", fifo, "is not a folder"), ("a link to a folder", link, "is not a folder")]:
+        before = digest(path)
+        rc, out, err = run("run", scene, "-o", path)
+        check(f"run -o {what}: refused", rc == 2 and says in err and path in err, err)
+        check(f"run -o {what}: untouched", digest(path) == before)
+    for what, path in [("a file", notes), ("a fifo", fifo), ("a link", link)]:
+        before = digest(path)
+        rc, out, err = run("run", scene, "-o", path, "--force")
+        check(f"run -o {what} --force: still refused", rc == 2 and digest(path) == before, err)
+    check("refusals leave no temporaries", leftovers(tmp) == [], str(os.listdir(tmp)))
+
+    # the current folder and its parents, from inside a scratch folder
+    inner = os.path.join(tmp, "inner")
+    os.mkdir(inner)
+    with open(os.path.join(inner, "keep.txt"), "w") as f:
+        f.write("keep\n")
+    before = digest(tmp)
+    for path in [".", "..", inner + "/", "./"]:
+        for force in ([], ["--force"]):
+            rc, out, err = run("run", scene, "-o", path, *force, cwd=inner)
+            check(f"run -o {path} {force}: refused", rc == 2 and "current folder" in err, err)
+    check("-o . and -o ..: nothing changed", digest(tmp) == before)
+
+    # a folder holding the scene is never replaced
+    rc, out, err = run("run", scene, "-o", tmp, "--force", cwd="/")
+    check("-o the scene's own folder: refused", rc == 2 and "contains the input" in err and digest(tmp) == before, err)
+
+    # a previous output is replaced; one with a user's file in it is not; --force replaces flat folders
+    out_dir = os.path.join(tmp, "p.out")
+    rc, out, err = run("run", scene, "-o", out_dir)
+    man = json.load(open(os.path.join(out_dir, "manifest.json"))) if rc == 0 else {}
+    check("new output folder", rc == 0 and sorted(os.listdir(out_dir)) == ["manifest.json", "pressure_step1.csv"], err)
+    check("the manifest lists its files", man.get("generator") == "punchline" and
+          sorted(man.get("files", [])) == ["manifest.json", "pressure_step1.csv"], str(man))
+    rc, out, err = run("run", scene, "-o", out_dir)
+    check("a previous output is replaced", rc == 0 and leftovers(tmp) == [], err)
+    with open(os.path.join(out_dir, "analysis.txt"), "w") as f:
+        f.write("the user's own file\n")
+    before = digest(out_dir)
+    rc, out, err = run("run", scene, "-o", out_dir)
+    check("an output holding a user's file is refused", rc == 2 and "analysis.txt" in err and digest(out_dir) == before,
+          err)
+    rc, out, err = run("run", scene, "-o", out_dir, "--force")
+    check("--force replaces it", rc == 0 and sorted(os.listdir(out_dir)) == ["manifest.json", "pressure_step1.csv"], err)
+    tree = os.path.join(tmp, "tree")
+    os.makedirs(os.path.join(tree, "sub"))
+    rc, out, err = run("run", scene, "-o", tree, "--force")
+    check("--force never replaces a folder with subfolders", rc == 2 and "subfolders" in err and
+          os.path.isdir(os.path.join(tree, "sub")), err)
+    empty = os.path.join(tmp, "empty")
+    os.mkdir(empty)
+    rc, out, err = run("run", scene, "-o", empty)
+    check("an empty folder is used", rc == 0 and "manifest.json" in os.listdir(empty), err)
+
+    # an output that cannot be written: its own status (5), before any work
+    t0 = time.time()
+    rc, out, err = run("run", scene, "-o", os.path.join(notes, "sub"))
+    check("unwritable output folder: exit 5", rc == 5 and "cannot" in err and notes in err, err)
+
+    # eval -o and export -o: written whole; an existing file only when punchline wrote it
+    csv = os.path.join(tmp, "f.csv")
+    args = ["eval", profile, "--field", "force", "--at", "12", "-o", csv]
+    rc, out, err = run(*args)
+    check("eval -o", rc == 0 and out == "" and open(csv).read().startswith("a,force\n"), err)
+    rc, out, err = run(*args)
+    check("eval -o an existing CSV needs --force", rc == 2 and "--force" in err, err)
+    rc, out, err = run(*args, "--force")
+    check("eval -o --force", rc == 0, err)
+    before = digest(notes)
+    for to in ["cpp", "python", "json", "latex"]:
+        target = os.path.join(tmp, "export." + to)
+        rc1, _, err1 = run("export", profile, "--to", to, "-o", target)
+        rc2, _, err2 = run("export", profile, "--to", to, "-o", target)
+        check(f"export --to {to} -o twice: replaces its own file", rc1 == 0 and rc2 == 0, err1 + err2)
+        rc, out, err = run("export", profile, "--to", to, "-o", notes)
+        check(f"export --to {to} -o a user's file: refused", rc == 2 and digest(notes) == before, err)
+    rc, out, err = run("export", profile, "--to", "latex", "--standalone", "-o", os.path.join(tmp, "export.latex"))
+    check("a standalone document replaces an export", rc == 0, err)
+    rc, out, err = run("export", profile, "--to", "cpp", "-o", fifo, "--force")
+    check("export -o a fifo: refused even with --force", rc == 2 and stat.S_ISFIFO(os.lstat(fifo).st_mode), err)
+    copy = os.path.join(tmp, "copy.prof")
+    with open(profile) as f, open(copy, "w") as g:
+        g.write(f.read())
+    before = digest(copy)
+    rc, out, err = run("export", copy, "--to", "cpp", "-o", copy, "--force")
+    check("export -o its own input: refused", rc == 2 and "is the input" in err and digest(copy) == before, err)
+    check("file outputs leave no temporaries", [n for n in os.listdir(tmp) if ".tmp-" in n] == [], str(os.listdir(tmp)))
+
+    # a run stopped by a signal: the earlier output intact, no temporary left
+    slow = os.path.join(tmp, "slow.scene")
+    with open(slow, "w") as f:
+        f.write(SCENE.replace("[material]", 'backend = "exact"\n[material]', 1) +
+                '[[output]]\nfield = "stress"\nsteps = [1]\ngrid = { x = [-8, 8, 60], z = [-6, -0.5, 60] }\n')
+    rc, out, err = run("run", scene, "-o", out_dir)
+    before = digest(out_dir)
+    for sig in (signal.SIGTERM, signal.SIGINT):
+        p = subprocess.Popen([exe, "run", slow, "-o", out_dir], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+        deadline = time.time() + 60
+        while not leftovers(tmp) and time.time() < deadline and p.poll() is None:
+            time.sleep(0.05)
+        time.sleep(1.0)
+        started = bool(leftovers(tmp)) and p.poll() is None
+        p.send_signal(sig)
+        p.communicate(timeout=60)
+        check(f"{signal.Signals(sig).name}: the run was under way", started)
+        check(f"{signal.Signals(sig).name}: dies of the signal", p.returncode == -sig, str(p.returncode))
+        check(f"{signal.Signals(sig).name}: earlier output intact", digest(out_dir) == before)
+        check(f"{signal.Signals(sig).name}: no temporary left", leftovers(tmp) == [], str(os.listdir(tmp)))
+
+report()
