@@ -5,6 +5,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "punchline/mechanics.hpp"
 
@@ -14,6 +15,11 @@ struct AdmissibilityReport {
     int dforce_points = 0, pressure_points = 0, separation_points = 0;
     std::string summary() const;
 };
+
+// The separation beyond the contact, (uz(a,x) - uz(a,xL)) + (z(x) - z(xL)) at each x (punch
+// frame, outside the contact), z the profile continued beyond the edges: > 0 where the deformed
+// surface stays below the punch. To about 10 digits (it serves a sign test).
+std::vector<GiNaC::numeric> separation(ExactBackend& b, const GiNaC::numeric& a, const std::vector<GiNaC::numeric>& xs);
 
 // Sampled checks; throws AdmissibilityError saying what fails and where.
 AdmissibilityReport check_contact(ExactBackend& b, const GiNaC::numeric& a, int samples = 32);

@@ -52,6 +52,9 @@ struct Component {
     bool mirrored = false;
     GiNaC::ex b = 0;     // piece: slope z'(xi) = H(xi - b) q(xi) on the contact
     GiNaC::lst q;        // piece: coefficients of q in powers of xi
+    // piece: whether z'(xi) = q(xi) holds on the whole line (hertz, integer powers), so that the
+    // punch beyond the contact edges continues the polynomial, not H(xi - b) q(xi) (separation)
+    bool whole_line = false;
     GiNaC::ex alpha, C;  // power laws with non-integer exponent (Gamma / 2F1 closed forms)
     GiNaC::ex F;         // flat punch force
     std::string origin;  // the primitive as written, for messages and `derive`

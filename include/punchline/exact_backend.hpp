@@ -67,6 +67,9 @@ public:
     // if a parameter is non-physical, or if 'edges smooth smooth' cannot hold at a.
     void check_admissible(const GiNaC::numeric& a, int samples = 24);
 
+    // Points of the contact at length a (punch frame) where the pressure has a kink: where a term
+    // of the gap switches on (a rounding starts), for quadratures over the contact.
+    std::vector<GiNaC::numeric> pressure_kinks(const GiNaC::numeric& a);
     // Contact lengths in (0, a) where a term of p'(s) switches on: kinks for quadrature over s.
     std::vector<GiNaC::numeric> dforce_breakpoints(const GiNaC::numeric& a, int samples = 64);
     // the solve interval is not empty at a (wider than margin * a: where it opens, the unknown

@@ -135,6 +135,21 @@ numeric ExactBackend::unknown(const numeric& a) {
     return roots_[key] = numeric(cln::rational(cln::the<cln::cl_R>(x.to_cl_N())));
 }
 
+std::vector<numeric> ExactBackend::pressure_kinks(const numeric& a) {
+    const exmap m = at(a);
+    const numeric x0 = frame_x0(a);
+    std::vector<numeric> out;
+    for (const GatedTerm& t : d_.field(FieldKind::gap)) {
+        const ex g = t.gate.subs(m).expand();
+        if (!g.is_polynomial(d_.x) || g.degree(d_.x) != 1) continue;
+        const ex root = (-g.coeff(d_.x, 0) / g.coeff(d_.x, 1)).evalf();
+        if (!is_a<numeric>(root) || !ex_to<numeric>(root).is_real()) continue;
+        const numeric xi = ex_to<numeric>(root);
+        if (xi.is_positive() && xi < a) out.push_back(x0 + xi);
+    }
+    return out;
+}
+
 std::vector<numeric> ExactBackend::dforce_breakpoints(const numeric& a, int samples) {
     // where a term of p'(s) switches on (a rounding reached): sign changes of the gates, bisected;
     // for a 'solve' profile also where its solve interval opens (p'(s) = 0 below it, no contact

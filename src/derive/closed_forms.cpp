@@ -163,13 +163,16 @@ ex piece_growth_density(const Component& c, const LocalFrame& f, bool corrected)
 GatedTerm native_gap(const Component& c, const LocalFrame& f, const ex& xi) {
     switch (c.kind) {
         case Kind::piece: {
-            // z = int_b^xi q(t) dt for xi > b
+            // z = int_b^xi q(t) dt: for xi > b, or on the whole line where q is the punch's slope
+            // everywhere (the punch continued beyond the contact edges, for the separation check)
             ex z = 0;
             for (int k = 0; k < degree(c); ++k)
                 z += c.q.op(k) * (pow(xi, k + 1) - pow(c.b, k + 1)) / (k + 1);
-            return {xi - c.b, z};
+            return {c.whole_line ? ex(1) : xi - c.b, z};
         }
-        case Kind::power_hyp: return {xi, c.C * pow(xi, c.alpha)};  // (xi < 0 is outside the punch face)
+        // C xi^alpha has no real value for xi < 0: continued there by its mirror image C |xi|^alpha
+        // (what the polynomial is for even integer alpha)
+        case Kind::power_hyp: return {1, c.C * pow(abs(xi), c.alpha)};
         case Kind::sympower_hyp: return {1, c.C * pow(abs(xi - f.a / 2), c.alpha)};
         case Kind::flat: return {1, 0};
     }

@@ -91,10 +91,12 @@ private:
         return c;
     }
 
-    void piece(const ex& coeff, bool mirrored, const ex& origin, const ex& b, const ex& slope) {
-        // slope: polynomial in xi for xi > b
+    // slope: polynomial in xi for xi > b; `whole_line`: the slope of the punch for every xi (b = 0
+    // only marks where the contact starts), else 0 for xi < b (a rounding, a sympower's kink)
+    void piece(const ex& coeff, bool mirrored, const ex& origin, const ex& b, const ex& slope, bool whole_line) {
         Component c = base(Component::Kind::piece, coeff, mirrored, origin);
         c.b = b;
+        c.whole_line = whole_line;
         const ex poly = expand(slope);
         const int deg = poly.degree(xi_);
         for (int k = 0; k <= deg; ++k) c.q.append(poly.coeff(xi_, k));
@@ -116,14 +118,14 @@ private:
         if (is_ex_the_function(f, prim_hertz)) {
             const ex R = f.op(0);
             positive(R, name + ": R must be > 0");
-            piece(coeff, mirrored, f, 0, xi_ / R);
+            piece(coeff, mirrored, f, 0, xi_ / R, true);
             return;
         }
         if (is_ex_the_function(f, prim_rounded)) {
             const ex b = f.op(0), R = f.op(1);
             positive(R, name + ": R must be > 0");
             positive(b, name + ": the flat length b must be >= 0", false);
-            piece(coeff, mirrored, f, b, (xi_ - b) / R);
+            piece(coeff, mirrored, f, b, (xi_ - b) / R, false);
             return;
         }
         const bool sym = is_ex_the_function(f, prim_sympower);
@@ -132,7 +134,7 @@ private:
         if (!al.is_positive()) throw error(name + ": the exponent alpha must be > 0, not " + text(al));
         if (!sym) {
             if (al.is_integer()) {
-                piece(coeff, mirrored, f, 0, al * C * pow(xi_, al - 1));
+                piece(coeff, mirrored, f, 0, al * C * pow(xi_, al - 1), true);
             } else {
                 Component c = base(Component::Kind::power_hyp, coeff, mirrored, f);
                 c.alpha = al;
@@ -143,11 +145,11 @@ private:
         }
         const ex u = xi_ - p_.a / 2;
         if (al.is_integer() && al.is_even()) {
-            piece(coeff, mirrored, f, 0, al * C * pow(u, al - 1));
+            piece(coeff, mirrored, f, 0, al * C * pow(u, al - 1), true);
         } else if (al.is_integer()) {
             // z' = alpha C sign(u) u^(alpha-1): -alpha C u^(alpha-1) everywhere, twice that added past the centre
-            piece(coeff, mirrored, f, 0, -al * C * pow(u, al - 1));
-            piece(coeff, mirrored, f, p_.a / 2, 2 * al * C * pow(u, al - 1));
+            piece(coeff, mirrored, f, 0, -al * C * pow(u, al - 1), true);
+            piece(coeff, mirrored, f, p_.a / 2, 2 * al * C * pow(u, al - 1), false);
         } else {
             Component c = base(Component::Kind::sympower_hyp, coeff, mirrored, f);
             c.alpha = al;

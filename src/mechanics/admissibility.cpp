@@ -1,5 +1,6 @@
 #include "punchline/admissibility.hpp"
 
+#include <algorithm>
 #include <map>
 #include <sstream>
 
@@ -15,6 +16,42 @@ std::string AdmissibilityReport::summary() const {
     os << "p'(s) >= 0 at " << dforce_points << " points, p >= 0 at " << pressure_points
        << " points, separation at " << separation_points << " points";
     return os.str();
+}
+
+std::vector<numeric> separation(ExactBackend& b, const numeric& a, const std::vector<numeric>& xs) {
+    // Flamant's kernel (J1 integrated) over the pressure at a alone:
+    //   uz(a,x) - uz(a,xL) = -(A/pi) int_xL^xR p(a,t) ln|(x - t)/(t - xL)| dt,
+    // which holds for every profile, also for a punch that moves in its frame as a grows (there
+    // the growth superposition over p'(s) is not the pressure at a). The quadrature is cut where
+    // p has kinks (roundings start, a symmetric power law's apex at the centre): every x shares
+    // its nodes, so p is evaluated once per node. Single evaluations at the working precision
+    // suffice: where they cancel (nodes ~10^-Digits from an edge) their weights are as small.
+    const numeric xl = b.frame_x0(a), A = b.compliance();
+    std::vector<numeric> cuts = {xl, xl + a / 2, xl + a};
+    for (const numeric& k : b.pressure_kinks(a)) cuts.push_back(k);
+    std::sort(cuts.begin(), cuts.end());
+    cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
+    // nodes within 10^-(Digits - 6) a of a cut are left out (the pressure there takes them for the
+    // edge, or for a wedge's apex: log 0); what they carry, ~ sqrt(that distance) for a square
+    // edge's inverse square root, is below the sign test's resolution
+    const numeric too_close = a * numeric(10).power(-static_cast<long>(Digits) + 6);
+    std::map<numeric, numeric, std::less<>> p_at;
+    auto p = [&](const numeric& t) {
+        if (auto it = p_at.find(t); it != p_at.end()) return it->second;
+        const bool unresolved =
+            std::any_of(cuts.begin(), cuts.end(), [&](const numeric& c) { return abs(t - c) < too_close; });
+        return p_at[t] = unresolved ? numeric(0) : b.pressure_once(a, t);
+    };
+    const numeric zl = b.gap_at(a, xl), pi = ex_to<numeric>(Pi.evalf());
+    std::vector<numeric> h;
+    for (const numeric& x : xs) {
+        numeric total = 0;
+        for (size_t i = 0; i + 1 < cuts.size(); ++i)
+            total += tanh_sinh([&](const numeric& t) { return p(t) * log(abs((x - t) / (t - xl))); }, cuts[i],
+                               cuts[i + 1], numeric(10).power(-10), 8, false);  // a sign test: ~8 digits suffice
+        h.push_back(-A / pi * total + (b.gap_at(a, x) - zl));
+    }
+    return h;
 }
 
 AdmissibilityReport check_contact(ExactBackend& b, const numeric& a, int samples) {
@@ -37,61 +74,20 @@ AdmissibilityReport check_contact(ExactBackend& b, const numeric& a, int samples
                                      "): the contact assumption fails");
     r.pressure_points = samples;
     // separation: sampled on a contact length beyond each smooth edge (a square edge is the
-    // punch's corner: there is no punch face beyond it to touch). The displacement comes from the
-    // growth superposition of flat punches (THEORY 2, J20 generalised to contacts that move):
-    //   uz(a,x) - uz(a,xL) = -(A/pi) int_0^a p'(s) [g(x; s) - g(xL; s)] ds,
-    //   g(x; s) = arccosh(|2x - l - r|/(r - l)) outside the contact (l, r) of length s, 0 inside,
-    // which needs p'(s) only: checking a pressure-only job does not derive the potential.
-    const numeric zl = b.gap_at(a, xl);
-    const int side = std::max(4, samples / 4);
+    // punch's corner: there is no punch face beyond it to touch)
     const Profile& prof = b.derivation().profile();
-    const numeric A = b.compliance();
-    std::vector<numeric> cuts = {0};
-    for (const numeric& c : b.dforce_breakpoints(a)) cuts.push_back(c);
-    cuts.push_back(a);
-    auto g = [&](const numeric& x, const numeric& s) {
-        const numeric l = b.frame_x0(s), rr = l + s;
-        if (x > l && x < rr) return numeric(0);
-        const numeric u = abs(2 * x - l - rr) / s;
-        if (u <= 1) return numeric(0);
-        // arccosh(u) = log(u + sqrt((u - 1)(u + 1))): CLN's acosh divides by zero for some real u > 1
-        return log(u + sqrt((u - 1) * (u + 1)));
-    };
-    // p'(s) does not depend on x: the same quadrature nodes serve every x, evaluated once. For a
-    // 'solve' profile p'(s) = 0 below where its solve interval opens (no contact of that length),
-    // and the quadrature's nodes crowd towards that width (a cut): within 1e-12 s of it the
-    // unknown is not resolved at the working precision, and p'(s) -> 0 there, so those widths
-    // carry nothing this sign test can see.
-    const numeric opening_margin = numeric(1, 1000000000000);
-    std::map<numeric, numeric, std::less<>> dforce_at;
-    auto dforce = [&](const numeric& s) {
-        if (auto it = dforce_at.find(s); it != dforce_at.end()) return it->second;
-        return dforce_at[s] = b.solvable(s, opening_margin) ? b.dforce_once(s) : numeric(0);
-    };
-    auto uz = [&](const numeric& x) {
-        numeric total = 0;
-        for (size_t i = 0; i + 1 < cuts.size(); ++i) {
-            if (!(cuts[i] < cuts[i + 1])) continue;
-            total += tanh_sinh(
-                [&](const numeric& s) {
-                    const numeric ps = dforce(s);  // 0 where the solve interval is empty: no frame there
-                    return ps.is_zero() ? ps : ps * (g(x, s) - g(xl, s));
-                },
-                cuts[i], cuts[i + 1], numeric(10).power(-10), 8, false);  // a sign test: ~8 digits suffice
-        }
-        return -A / ex_to<numeric>(Pi.evalf()) * total;
-    };
+    const int side = std::max(4, samples / 4);
+    std::vector<numeric> xs;
     for (int i = 1; i <= side; ++i) {
-        std::vector<numeric> xs;
         if (prof.left == Edge::smooth) xs.push_back(xl - a * numeric(i, side));
         if (prof.right == Edge::smooth) xs.push_back(xl + a + a * numeric(i, side));
-        for (const numeric& x : xs) {
-            const numeric h = uz(x) + (b.gap_at(a, x) - zl);
-            if (!h.is_positive())
-                throw AdmissibilityError("the surface penetrates the punch at x = " + show(x) + " (a = " + show(a) +
-                                         "): gap " + show(h) + " <= 0, the separation condition fails");
-            ++r.separation_points;
-        }
+    }
+    const std::vector<numeric> h = separation(b, a, xs);
+    for (size_t i = 0; i < xs.size(); ++i) {
+        if (!h[i].is_positive())
+            throw AdmissibilityError("the surface penetrates the punch at x = " + show(xs[i]) + " (a = " + show(a) +
+                                     "): gap " + show(h[i]) + " <= 0, the separation condition fails");
+        ++r.separation_points;
     }
     return r;
 }

@@ -251,6 +251,19 @@ check("traction needs astar", rc == 2 and "needs astar: --set astar=VALUE" in er
 rc, out, err = run("eval", fr, "--set", "a=12.4", "--set", "astar=13", "--set", "f=0.5", "--field", "traction", "--at", "0")
 check("astar > a", rc == 2 and "0 <= astar <= a" in err, err)
 
+# centred and tilted profiles whose punch continues beyond the contact (once refused: the
+# separation check took a polynomial's gap as 0 beyond the edges)
+for alpha in ["1", "2", "3", "4"]:
+    rc, out, err = run("check", prof("sympower.prof"), "--set", "alpha=" + alpha, "--at", "1,2,3")
+    check(f"sympower alpha = {alpha} admissible", rc == 0 and out.count("admissible") == 3, out + err)
+with tempfile.TemporaryDirectory() as tmp:
+    tilted = os.path.join(tmp, "tilted.prof")
+    with open(tilted, "w") as f:
+        f.write("param A = 0.3\nparam R = 2\nedges smooth smooth\ngap = hertz(R) + power(1, -a/(2*R))\n")
+    rc, out, err = run("eval", tilted, "--set", "a=3", "--field", "pressure", "--at", "1.5", "--backend", "exact")
+    want = 3 / (2 * 0.3 * 2)  # centred Hertz: p(centre) = l / (A R) with half-width l = a/2
+    check("centred Hertz by a tilt: evaluates", rc == 0 and abs(float(csv(out)[1][0][1]) / want - 1) < 1e-15, out + err)
+
 # check: admissibility with where it fails
 rc, out, err = run("check", fr, "--at", "10.8,12.4")
 check("check ok", rc == 0 and out.count("admissible") == 2, out + err)

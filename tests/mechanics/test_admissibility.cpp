@@ -1,14 +1,19 @@
 // The contact checks (src/mechanics/admissibility.cpp): p'(s) >= 0, p >= 0 and the separation
-// condition, including a 'solve' profile whose contacts begin at a finite length.
+// condition (every primitive, edge-aligned and centred, against an independent quadrature),
+// including a 'solve' profile whose contacts begin at a finite length.
 #include <doctest/doctest.h>
+
+#include <cmath>
+#include <functional>
 
 #include "punchline/admissibility.hpp"
 #include "punchline/errors.hpp"
 #include "support/engine.hpp"
+#include "support/quadrature.hpp"
 
 using GiNaC::numeric;
 
-TEST_CASE("a 'solve' profile: the separation quadrature over s starts where its solve interval opens") {
+TEST_CASE("a 'solve' profile: admissible from just past where its solve interval opens") {
     // flat_rounded_asym has contacts from a = c = 10 on (its interval for b1 opens there, linear
     // in a): the width where p'(s) switches on is a cut of the quadrature over s, exactly
     test::Engine e(test::shipped_profile("flat_rounded_asym.prof"), {}, 20);
@@ -37,4 +42,109 @@ TEST_CASE("the separation condition fails where the surface would cross the punc
     // without the rounding it holds
     test::Engine plain("param A = 0.7\nparam C = 0.2\ngap = power(1.5, C)\n", {}, 20);
     CHECK(punchline::check_contact(*plain.exact, numeric(2), 16).separation_points == 4);
+}
+
+namespace {
+
+// The profile in the punch frame, continued beyond the contact edges, written out independently
+// of the engine's decomposition.
+struct SeparationCase {
+    const char* name;
+    std::string text;
+    double a;
+    std::function<double(double)> z;
+};
+
+double pos(double v) { return v > 0 ? v : 0; }
+
+std::vector<SeparationCase> separation_cases() {
+    const double R = 3, C = 0.2, b = 1.2;
+    auto centred = [](const std::string& gap) {
+        return "param A = 0.3\nparam C = 0.7\nframe x0 = -a/2\nedges smooth smooth\ngap = " + gap + "\n";
+    };
+    auto sym = [](double alpha) { return [alpha](double x) { return 0.7 * std::pow(std::abs(x), alpha); }; };
+    const double c = 10, R1 = 80, R2 = 40, Rs = 80;
+    return {
+        {"hertz, square smooth", "param A = 0.7\nparam R = 3\ngap = hertz(R)\n", 2, [=](double x) { return x * x / (2 * R); }},
+        {"rounded", "param A = 0.7\nparam R = 3\nparam b = 1.2\ngap = rounded(b, R)\n", 2,
+         [=](double x) { return pos(x - b) * pos(x - b) / (2 * R); }},
+        {"power 1.5", "param A = 0.7\nparam C = 0.2\ngap = power(1.5, C)\n", 2, [=](double x) { return C * std::pow(x, 1.5); }},
+        {"power 2", "param A = 0.7\nparam C = 0.2\ngap = power(2, C)\n", 2, [=](double x) { return C * x * x; }},
+        {"power 3", "param A = 0.7\nparam C = 0.2\ngap = power(3, C)\n", 2, [=](double x) { return C * x * x * x; }},
+        {"mirrored hertz, smooth square", "param A = 0.7\nparam R = 3\nedges smooth square\ngap = mirror(hertz(R))\n", 2,
+         [=](double x) { return (2 - x) * (2 - x) / (2 * R); }},
+        {"mirrored power 2.5, smooth square", "param A = 0.7\nparam C = 0.2\nedges smooth square\ngap = mirror(power(2.5, C))\n",
+         2, [=](double x) { return C * std::pow(2 - x, 2.5); }},
+        // power laws from both edges, smooth smooth: C xi^alpha is continued as C |xi|^alpha for xi < 0
+        {"power 2.5 from both edges", "param A = 0.7\nparam C = 0.2\nedges smooth smooth\n"
+                                      "gap = power(2.5, C) + mirror(power(2.5, C))\n",
+         2, [=](double x) { return C * (std::pow(std::abs(x), 2.5) + std::pow(std::abs(2 - x), 2.5)); }},
+        {"centred hertz by a tilt", "param A = 0.3\nparam R = 2\nedges smooth smooth\ngap = hertz(R) + power(1, -a/(2*R))\n",
+         3, [](double x) { return (x * x - 3 * x) / 4; }},
+        {"centred sympower 1", centred("sympower(1, C)"), 2, sym(1)},
+        {"centred sympower 2", centred("sympower(2, C)"), 2, sym(2)},
+        {"centred sympower 2.5", centred("sympower(2.5, C)"), 2, sym(2.5)},
+        {"centred sympower 3", centred("sympower(3, C)"), 2, sym(3)},
+        {"centred sympower 4", centred("sympower(4, C)"), 2, sym(4)},
+        {"edge-aligned sympower 2", "param A = 0.3\nparam C = 0.7\nedges smooth smooth\ngap = sympower(2, C)\n", 2,
+         [](double x) { return 0.7 * (x - 1) * (x - 1); }},
+        {"flat_rounded", test::shipped_profile("flat_rounded.prof"), 12.4,
+         [=](double x) { return pos(std::abs(x) - c / 2) * pos(std::abs(x) - c / 2) / (2 * Rs); }},
+        {"flat_rounded_asym (solve)", test::shipped_profile("flat_rounded_asym.prof"), 12.4,
+         [=](double x) { return pos(x - c / 2) * pos(x - c / 2) / (2 * R2) + pos(-c / 2 - x) * pos(-c / 2 - x) / (2 * R1); }},
+    };
+}
+
+}  // namespace
+
+TEST_CASE("the separation beyond each smooth edge equals an independent quadrature of Flamant's kernel") {
+    // h(x) = (uz(a,x) - uz(a,xL)) + (z(x) - z(xL)) with uz(a,x) = -(A/pi) int p(a,t) ln|x - t| dt
+    // (GSL's QAWS with the edges' algebraic weights; the log weight for the datum at xL), and z the
+    // profile written out above, continued beyond the edges
+    for (const SeparationCase& sc : separation_cases()) {
+        const std::string name = sc.name;
+        CAPTURE(name);
+        test::Engine e(sc.text, {}, 17);
+        const numeric a = test::Engine::q(sc.a);
+        REQUIRE_NOTHROW(punchline::check_contact(*e.exact, a, 16));  // admissible (was refused: centred profiles)
+        const double xl = e.exact->frame_x0(a).to_double(), xr = xl + sc.a;
+        const double A = e.exact->compliance().to_double();
+        const double al = e.profile.left == punchline::Edge::square ? -0.5 : 0.5;
+        const double be = e.profile.right == punchline::Edge::square ? -0.5 : 0.5;
+        // QAWS's Clenshaw-Curtis rules sample the ends themselves: p/weight is finite there, taken
+        // 1e-12 a inside (the edge factor, or the smooth edge's slope of p/sqrt); the same shift off
+        // a point where p is singular (a wedge's apex, which a Gauss-Kronrod node can hit)
+        auto p_over_weight = [&](double t) {
+            t = std::min(std::max(t, xl + 1e-12 * sc.a), xr - 1e-12 * sc.a);
+            double p;
+            try {
+                p = e.exact->pressure_at(a, test::Engine::q(t)).to_double();
+            } catch (const GiNaC::pole_error&) {
+                p = e.exact->pressure_at(a, test::Engine::q(t + 1e-12 * sc.a)).to_double();
+            }
+            return p / (std::pow(t - xl, al) * std::pow(xr - t, be));
+        };
+        const double datum = test::integrate_log_weighted(p_over_weight, xl, xr, al, be, 1, 0, 1e-10);
+        std::vector<numeric> xs;
+        std::vector<double> want;
+        double scale = 0;
+        for (const double d : {0.05, 0.3, 1.0}) {
+            std::vector<double> here;
+            if (e.profile.left == punchline::Edge::smooth) here.push_back(xl - d * sc.a);
+            if (e.profile.right == punchline::Edge::smooth) here.push_back(xr + d * sc.a);
+            for (const double x : here) {
+                const double I = test::integrate_weighted([&](double t) { return p_over_weight(t) * std::log(std::abs(x - t)); },
+                                                          xl, xr, al, be, 1e-10);
+                xs.push_back(test::Engine::q(x));
+                want.push_back(-A / M_PI * (I - datum) + sc.z(x) - sc.z(xl));
+                scale = std::max(scale, std::abs(sc.z(x) - sc.z(xl)));
+            }
+        }
+        const std::vector<numeric> got = punchline::separation(*e.exact, a, xs);
+        for (size_t i = 0; i < xs.size(); ++i) {
+            CAPTURE(xs[i].to_double());
+            CHECK(want[i] > 0);
+            CHECK(std::abs(got[i].to_double() - want[i]) <= 1e-9 * scale);  // 10 digits, as the check resolves
+        }
+    }
 }

@@ -40,8 +40,13 @@ double integrate(const Real& f, double lo, double hi, double rel) {
 }
 
 double integrate_weighted(const Real& f, double lo, double hi, double alpha, double beta, double rel) {
+    return integrate_log_weighted(f, lo, hi, alpha, beta, 0, 0, rel);
+}
+
+double integrate_log_weighted(const Real& f, double lo, double hi, double alpha, double beta, int mu, int nu,
+                              double rel) {
     Workspace ws;
-    gsl_integration_qaws_table* t = gsl_integration_qaws_table_alloc(alpha, beta, 0, 0);
+    gsl_integration_qaws_table* t = gsl_integration_qaws_table_alloc(alpha, beta, mu, nu);
     gsl_function F{trampoline, const_cast<Real*>(&f)};
     double r, err;
     const int status = gsl_integration_qaws(&F, lo, hi, t, 0, rel, 4000, ws.w, &r, &err);

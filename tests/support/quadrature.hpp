@@ -14,6 +14,9 @@ using Complex = std::function<std::complex<double>(double)>;
 double integrate(const Real& f, double lo, double hi, double rel = 1e-13);
 // int_lo^hi f(t) (t - lo)^alpha (hi - t)^beta dt (QAWS), for integrable end singularities
 double integrate_weighted(const Real& f, double lo, double hi, double alpha, double beta, double rel = 1e-13);
+// int_lo^hi f(t) (t - lo)^alpha (hi - t)^beta log(t - lo)^mu log(hi - t)^nu dt (QAWS, mu, nu in {0, 1})
+double integrate_log_weighted(const Real& f, double lo, double hi, double alpha, double beta, int mu, int nu,
+                              double rel = 1e-13);
 // PV int_lo^hi f(t) / (t - c) dt (QAWC)
 double principal_value(const Real& f, double lo, double hi, double c, double rel = 1e-13);
 std::complex<double> integrate_weighted_complex(const Complex& f, double lo, double hi, double alpha, double beta,
