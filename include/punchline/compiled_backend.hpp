@@ -61,7 +61,9 @@ private:
     // exact back end at 20 digits instead (~0.5 ms a value), one evaluation at a time: GiNaC and
     // CLN are not thread-safe.
     bool near_solve_start(double a) const { return solve_start_ && a - *solve_start_ < 0.05 * a; }
-    // ... and its potentials within 1e-2 a of a smooth edge (no growth route there either)
+    // Without a growth route, points within radius * a of a smooth edge, where the closed forms
+    // cancel: the exact back end's values there (pressure: 1e-3, potentials: 1e-2).
+    bool near_smooth_edge_without_growth(double a, std::complex<double> w, double radius) const;
     bool potential_needs_exact(double a, std::complex<double> w) const;
     // f(exact back end) under the lock, returning doubles (converted inside f, still under it)
     template <class F>
@@ -80,6 +82,7 @@ private:
     Inputs at(double a) const;
     double solve_unknown(double a) const;
     bool solve_ = false;
+    bool left_square_ = true, right_square_ = false;  // the profile's edges
     mutable std::mutex roots_mutex_;
     mutable std::map<double, double> roots_;
     using Scalar = double (*)(const double*, double);

@@ -21,6 +21,12 @@ std::vector<FieldKind> with_dependencies(std::vector<FieldKind> f) {
         f.push_back(FieldKind::edge_right);
         f.push_back(FieldKind::dforce);
     }
+    // displacements (the gap, with the potential outside) take the square-edge singularity of
+    // the slope out analytically, with its edge factor
+    if (std::find(f.begin(), f.end(), FieldKind::gap) != f.end()) {
+        f.push_back(FieldKind::edge_left);
+        f.push_back(FieldKind::edge_right);
+    }
     // the force and the potentials while the growth is short (and the potentials near a smooth
     // edge) need p'(s)
     for (const FieldKind k : {FieldKind::force, FieldKind::potential, FieldKind::dpotential})
@@ -33,6 +39,8 @@ std::vector<FieldKind> with_dependencies(std::vector<FieldKind> f) {
 
 CompiledBackend::CompiledBackend(Derivation& d, const ValueMap& values, std::vector<FieldKind> fields) {
     solve_ = d.profile().unknown.has_value();
+    left_square_ = d.profile().left == Edge::square;
+    right_square_ = d.profile().right == Edge::square;
     GiNaC::exmap at_values;  // the parameters' values (defaults and overrides)
     for (const ParamDecl& p : d.profile().params) {
         auto it = values.find(p.name);
@@ -65,9 +73,9 @@ CompiledBackend::CompiledBackend(Derivation& d, const ValueMap& values, std::vec
         if (const auto opening = d.solve_opening())
             if (const auto rise = real_value(opening->rise); rise && *rise != 0)
                 if (const auto root = real_value(opening->root); root && *root > 0) solve_start_ = *root;
-        derivation_ = &d;
-        values_ = values;
     }
+    derivation_ = &d;  // for the exact fallbacks
+    values_ = values;
     fields = with_dependencies(std::move(fields));
     const std::string profile_key = kernel_profile_key(d);
     if (const BuiltinKernels* b = find_builtin_kernels(profile_key)) {
@@ -188,7 +196,9 @@ std::pair<double, double> CompiledBackend::edge_factors(double a) const {
 }
 
 double CompiledBackend::pressure_at(double a, double x) const {
-    if (near_solve_start(a))
+    // within 1e-3 a of a smooth edge the closed form cancels (1/sqrt terms summing to a sqrt: a
+    // tilted Hertz profile at 1e-9 a, 1e-11 of the scale); without a growth route: exact there
+    if (near_solve_start(a) || near_smooth_edge_without_growth(a, x, 1e-3))
         return exact([&](ExactBackend& e) { return e.pressure_at(exact_number(a), exact_number(x)).to_double(); });
     const Inputs in = at(a);
     double xi = x - need(frame_, "frame_x0")(in.get(), a);
@@ -222,15 +232,17 @@ std::complex<double> CompiledBackend::closed_potential(double a, std::complex<do
     return {out[0], out[1]};
 }
 
-bool CompiledBackend::potential_needs_exact(double a, std::complex<double> w) const {
-    if (near_solve_start(a)) return true;
-    if (!solve_) return false;
-    // a 'solve' profile has no growth route, and within 1e-2 a of a smooth edge its closed-form
-    // potentials cancel (at 1e-9 a: 2e-8 of phi, 4e-4 of phi')
+bool CompiledBackend::near_smooth_edge_without_growth(double a, std::complex<double> w, double radius) const {
+    if (growth_) return false;  // the growth superposition holds there
     const double x0 = need(frame_, "frame_x0")(at(a).get(), a);
-    const Profile& p = derivation_->profile();
-    return (p.left == Edge::smooth && std::abs(w - x0) < 1e-2 * a) ||
-           (p.right == Edge::smooth && std::abs(w - (x0 + a)) < 1e-2 * a);
+    return (!left_square_ && std::abs(w - x0) < radius * a) || (!right_square_ && std::abs(w - (x0 + a)) < radius * a);
+}
+
+bool CompiledBackend::potential_needs_exact(double a, std::complex<double> w) const {
+    // without a growth route (a 'solve' profile, a punch that moves in its frame), within 1e-2 a
+    // of a smooth edge the closed-form potentials cancel (a 'solve' profile at 1e-9 a: 2e-8 of
+    // phi, 4e-4 of phi'; a tilted Hertz profile at 1e-15 a: 6% of phi, and NaN closer)
+    return near_solve_start(a) || near_smooth_edge_without_growth(a, w, 1e-2);
 }
 
 std::complex<double> CompiledBackend::potential_value(double a, std::complex<double> w, bool derivative) const {
@@ -292,20 +304,37 @@ double CompiledBackend::traction_at(double a, double astar, double f, double x) 
 std::vector<double> CompiledBackend::displacement_line(double a, const std::vector<double>& xs) const {
     // as ExactMechanics::displacement_line_once: u relative to the left contact edge
     const Inputs in = at(a);
-    const double xl = need(frame_, "frame_x0")(in.get(), a), xr = xl + a;
-    auto gap = [&](double x) { return need(gap_, "gap")(in.get(), a, x - xl); };
+    const double x0 = need(frame_, "frame_x0")(in.get(), a), xl = x0, xr = x0 + a;
+    auto gap = [&](double x) { return need(gap_, "gap")(in.get(), a, x - x0); };
     const double zl = gap(xl);
-    auto slope = [&](double t) { return -2 * compliance_ * potential_at(a, {t, 0.0}).imag(); };
+    // Outside the contact u' = -2A Im phi(t - i0). At a square edge with factor K it is
+    // +A K / sqrt(d) left of the contact and -A K / sqrt(d) right of it (d: the distance to the
+    // edge; the flat punch's arccosh), which is integrated in closed form; the rest is bounded.
+    // The singular part is taken at the very distance the kernel sees (the local coordinate
+    // t - x0 as closed_potential forms it), so the two cancel to rounding and the quadrature is
+    // free of the ~ulp(edge)/d error of a distance formed twice.
+    const auto k = edge_factors(a);
+    const double kl = left_square_ ? k.first : 0, kr = right_square_ ? k.second : 0;
+    const double A = compliance_;
+    auto regular = [&](double t) {
+        const double wl = t - x0;
+        if (wl == 0 || wl == a) return 0.0;  // a node rounded onto the edge: its weight is below rounding
+        double v = -2 * A * potential_at(a, {t, 0.0}).imag();
+        if (wl < 0) v -= A * kl / std::sqrt(-wl);
+        if (wl > a) v += A * kr / std::sqrt(wl - a);
+        return v;
+    };
     std::vector<size_t> order(xs.size());
     for (size_t i = 0; i < order.size(); ++i) order[i] = i;
     std::sort(order.begin(), order.end(), [&](size_t i, size_t j) { return xs[i] < xs[j]; });
     std::vector<double> out(xs.size());
-    // outside: march outwards from each edge; the slope has a square-root (smooth edge) or
-    // inverse square-root (square edge) singularity at the edge, graded towards
+    // march outwards from each edge; the bounded part has a square-root singularity (or one of
+    // its derivative) at the edge, graded towards
     double at = xr, value = -(gap(xr) - zl);
     for (const size_t k : order) {
         if (xs[k] <= xr) continue;
-        value += punchline_runtime::graded_integral_over<double>(slope, at, xs[k], {{xr, 0}});
+        value += punchline_runtime::graded_integral_over<double>(regular, at, xs[k], {{xr, 0}}) -
+                 2 * A * kr * (std::sqrt(xs[k] - xr) - std::sqrt(at - xr));
         at = xs[k];
         out[k] = value;
     }
@@ -314,7 +343,8 @@ std::vector<double> CompiledBackend::displacement_line(double a, const std::vect
     for (auto it = order.rbegin(); it != order.rend(); ++it) {
         const size_t k = *it;
         if (xs[k] >= xl) continue;
-        value -= punchline_runtime::graded_integral_over<double>(slope, xs[k], at, {{xl, 0}});
+        value -= punchline_runtime::graded_integral_over<double>(regular, xs[k], at, {{xl, 0}}) +
+                 2 * A * kl * (std::sqrt(xl - xs[k]) - std::sqrt(xl - at));
         at = xs[k];
         out[k] = value;
     }

@@ -308,41 +308,65 @@ TEST_CASE("compiled surface displacements equal the exact ones: uz and ux along 
     struct Case {
         std::string profile;
         double a, astar;
+        bool every_datum = true;  // else the datum outside on the right only, and no points 1e-9 a from the edges
     };
-    const std::vector<Case> cases = {{head + "gap = hertz(R)", 2.0, 1.2},
-                                     {head + "gap = rounded(b, R)", 2.0, 1.5},
-                                     {head + "frame x0 = -a/2\nedges smooth smooth\ngap = sympower(2.5, C)", 2.0, 1.0},
-                                     {test::shipped_profile("flat_rounded.prof"), 12.4, 10.8},
-                                     {test::shipped_profile("flat_rounded.prof"), 12.4, 12.4 * (1 - 1e-6)}};
+    // square edges left, right, off the frame's origin, in a frame that follows the punch; smooth
+    // edges with and without a growth route (a tilted Hertz profile moves in its frame)
+    const std::vector<Case> cases = {
+        {head + "gap = hertz(R)", 2.0, 1.2},
+        {head + "gap = rounded(b, R)", 2.0, 1.5},
+        {head + "gap = rounded(b, R)", 2.5, 2.0},  // the reported case: ~1e-10 off left of the square edge
+        {head + "frame x0 = 0.7\ngap = rounded(b, R)", 2.5, 2.0},
+        {head + "edges smooth square\ngap = mirror(rounded(b, R))", 2.5, 2.0},
+        {head + "frame x0 = -a\nedges smooth square\ngap = mirror(rounded(b, R))", 2.5, 2.0},
+        {head + "edges smooth smooth\ngap = hertz(R) + power(1, -a/(2*R))", 2.5, 2.0},
+        {head + "frame x0 = -a/2\nedges smooth smooth\ngap = sympower(2.5, C)", 2.0, 1.0},
+        {test::shipped_profile("flat_rounded.prof"), 12.4, 10.8, false},  // (the exact lines take ~10 s here)
+        {test::shipped_profile("flat_rounded.prof"), 12.4, 12.4 * (1 - 1e-6), false}};
     for (const Case& c : cases) {
         CAPTURE(c.profile);
+        CAPTURE(c.a);
         CAPTURE(c.astar);
         test::Engine e(c.profile, {{"a", test::Engine::q(c.a)}}, 20);
         punchline::ExactMechanics m(*e.exact);
         const CompiledBackend k(*e.derivation, e.values, {FieldKind::potential, FieldKind::gap});
         const double x0 = e.exact->frame_x0(test::Engine::q(c.a)).to_double();
-        // outside on both sides (near the edges and far), inside, and the datum outside
-        std::vector<double> xs = {x0 - 5 * c.a, x0 - 0.3 * c.a, x0 - 1e-6 * c.a, x0 + 0.2 * c.a, x0 + 0.7 * c.a,
-                                  x0 + c.a * (1 + 1e-6),  x0 + 1.4 * c.a, x0 + 4 * c.a};
-        const double xref = x0 + 3 * c.a;
+        // outside on both sides (next to the edges and far), inside
+        std::vector<double> xs = {x0 - 5 * c.a,   x0 - 0.3 * c.a,        x0 - 1e-6 * c.a, x0 + 0.2 * c.a,
+                                  x0 + 0.7 * c.a, x0 + c.a * (1 + 1e-6), x0 + 1.4 * c.a,  x0 + 4 * c.a};
+        if (c.every_datum) xs.insert(xs.end(), {x0 - 1e-9 * c.a, x0 + c.a * (1 + 1e-9)});
+        // the datum outside on either side, at the left edge (exactly: 0.7 is not a double), inside
+        std::vector<double> datums = {x0 + 3 * c.a};
+        if (c.every_datum) datums.insert(datums.end(), {x0 - 2 * c.a, x0, x0 + 0.4 * c.a});
         std::vector<numeric> qx;
         for (const double x : xs) qx.push_back(test::Engine::q(x));
-        const std::vector<numeric> uz = m.uz_line(test::Engine::q(c.a), qx, test::Engine::q(xref));
-        const std::vector<numeric> ux =
-            m.ux_line(test::Engine::q(c.a), {test::Engine::q(c.astar), numeric(1, 2)}, qx, test::Engine::q(xref));
-        const std::vector<double> kz = k.relative_line(c.a, 0, 1, xs, xref);
-        const std::vector<double> kx = k.relative_line(c.a, c.astar, 0.5, xs, xref);
-        double sz = 0, sx = 0;
-        for (size_t i = 0; i < xs.size(); ++i) {
-            sz = std::max(sz, std::abs(uz[i].to_double()));
-            sx = std::max(sx, std::abs(ux[i].to_double()));
-        }
-        for (size_t i = 0; i < xs.size(); ++i) {
-            CAPTURE(xs[i]);
-            CHECK(std::abs(kz[i] - uz[i].to_double()) <= 1e-12 * sz);
-            // ux = f (u(a) - u(a*)): as a* -> a a difference of nearly equal displacements, held to
-            // 1e-12 of the normal displacement's scale (as the exact backend's convergence test)
-            CHECK(std::abs(kx[i] - ux[i].to_double()) <= 1e-12 * std::max(sx, 0.5 * sz));
+        for (const double x : datums) qx.push_back(x == x0 ? e.exact->frame_x0(test::Engine::q(c.a)) : test::Engine::q(x));
+        // exact lines once, against the first datum; another datum is a difference of them
+        const std::vector<numeric> uz0 = m.uz_line(test::Engine::q(c.a), qx, qx[xs.size()]);
+        const std::vector<numeric> ux0 =
+            m.ux_line(test::Engine::q(c.a), {test::Engine::q(c.astar), numeric(1, 2)}, qx, qx[xs.size()]);
+        for (size_t j = 0; j < datums.size(); ++j) {
+            const double xref = datums[j];
+            CAPTURE(xref);
+            std::vector<double> uz, ux;
+            for (size_t i = 0; i < xs.size(); ++i) {
+                uz.push_back((uz0[i] - uz0[xs.size() + j]).to_double());
+                ux.push_back((ux0[i] - ux0[xs.size() + j]).to_double());
+            }
+            const std::vector<double> kz = k.relative_line(c.a, 0, 1, xs, xref);
+            const std::vector<double> kx = k.relative_line(c.a, c.astar, 0.5, xs, xref);
+            double sz = 0, sx = 0;
+            for (size_t i = 0; i < xs.size(); ++i) {
+                sz = std::max(sz, std::abs(uz[i]));
+                sx = std::max(sx, std::abs(ux[i]));
+            }
+            for (size_t i = 0; i < xs.size(); ++i) {
+                CAPTURE(xs[i]);
+                CHECK(std::abs(kz[i] - uz[i]) <= 1e-12 * sz);
+                // ux = f (u(a) - u(a*)): as a* -> a a difference of nearly equal displacements, held
+                // to 1e-12 of the normal displacement's scale (as the exact backend's convergence test)
+                CHECK(std::abs(kx[i] - ux[i]) <= 1e-12 * std::max(sx, 0.5 * sz));
+            }
         }
     }
 }
