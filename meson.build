@@ -45,6 +45,7 @@ libpunchline_sources = files(
   'src/mechanics/exact_mechanics.cpp',
   'src/mechanics/material.cpp',
   'src/mechanics/admissibility.cpp',
+  'src/mechanics/fields.cpp',
   'src/output/number_format.cpp',
   'src/output/output.cpp',
   'src/codegen/runtime.cpp',

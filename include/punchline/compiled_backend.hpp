@@ -44,6 +44,8 @@ public:
 
     // Mechanics on the compiled fields (THEORY 6, 7), as in ExactMechanics.
     double traction_at(double a, double astar, double f, double x) const;
+    // Q = f (P(a) - P(a*)); within 5% of a* = a the growth from a* to a, integrated directly
+    double tforce(double a, double astar, double f) const;
     // Surface displacements along a line (THEORY 6, as ExactMechanics::uz_line / ux_line):
     // f [(u(a,x) - u(a,xref)) - (u(a*,x) - u(a*,xref))] with u the normal displacement of the
     // normal problem; uz is f = 1, a* = 0. Inside the contact u follows the profile (the gap

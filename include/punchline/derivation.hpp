@@ -83,7 +83,7 @@ public:
     bool punch_fixed_in_frame();
     // The growth route's data (THEORY 2), symbolic in the parameters. frame slope: dx0/da when the
     // punch keeps its shape and x0 is linear in a (the contact [x0(s), x0(s) + s] then moves
-    // linearly as it grows), else nullopt. Switch-on: per term of p'(s), its gate as
+    // linearly as it grows) and the profile has no flat punch of its own, else nullopt. Switch-on: per term of p'(s), its gate as
     // rise (s - root) when linear in s (the width where the term switches on), else nullopt.
     struct GateLine {
         GiNaC::ex root, rise;

@@ -11,6 +11,9 @@ namespace punchline {
 // `v` must be real.
 std::string format_number(const GiNaC::numeric& v, int digits);
 
+// A double from a compiled back end: as format_number, or "inf", "-inf", "nan".
+std::string format_double(double v, int digits);
+
 // A short, readable form for messages: integers exactly, others with 6 significant digits (the
 // real part of a complex value).
 std::string short_number(const GiNaC::numeric& v);

@@ -64,7 +64,9 @@ struct StepState {
 struct RunReport {
     std::vector<StepState> steps;
     std::vector<std::string> files;    // written, relative to the output folder
-    std::vector<std::string> derived;  // the fields the derivation stage produced
+    std::vector<std::string> needed;   // the closed forms the job needs (the manifest's derived_fields)
+    std::vector<std::string> derived;  // those the derivation stage produced in this process (a subset:
+                                       // kernels found in the cache derive nothing)
     std::vector<std::string> warnings;
 };
 

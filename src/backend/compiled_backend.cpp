@@ -185,6 +185,14 @@ double CompiledBackend::force(double a) const {
     return need(force_, "force")(at(a).get(), a);
 }
 
+double CompiledBackend::tforce(double a, double astar, double f) const {
+    // Q = f (P(a) - P(a*)); within 5% the difference cancels: the growth from a* to a, integrated
+    if (growth_ && dforce_ && astar > 0 && astar < a && a - astar < 0.05 * a)
+        return f * punchline_runtime::force_growth_between([&](double sigma) { return growth_density(sigma); }, *growth_,
+                                                           astar, a);
+    return f * (force(a) - (astar > 0 ? force(astar) : 0.0));
+}
+
 std::pair<double, double> CompiledBackend::edge_factors(double a) const {
     if (near_solve_start(a))
         return exact([&](ExactBackend& e) {
@@ -298,7 +306,16 @@ double CompiledBackend::traction_at(double a, double astar, double f, double x) 
             return f * punchline_runtime::graded_integral_over<double>(integrand, 0, span, points);
         }
     }
-    return f * (pressure_at(a, x) - (astar > 0 ? pressure_at(astar, x) : 0.0));
+    const double p = pressure_at(a, x), pstar = astar > 0 ? pressure_at(astar, x) : 0.0;
+    if (std::isinf(p) && std::isinf(pstar)) {  // a square edge of both contacts: the sign of f (K(a) - K(a*))
+        if (f == 0) return 0;
+        const double x0 = need(frame_, "frame_x0")(at(a).get(), a);
+        const auto k = edge_factors(a), ks = edge_factors(astar);
+        const double dk = std::abs(x - x0) < std::abs(x - (x0 + a)) ? k.first - ks.first : k.second - ks.second;
+        return dk > 0 ? HUGE_VAL : dk < 0 ? -HUGE_VAL : NAN;
+    }
+    if (std::isinf(p) || std::isinf(pstar)) return f == 0 ? 0.0 : std::isinf(p) ? HUGE_VAL : -HUGE_VAL;
+    return f * (p - pstar);
 }
 
 std::vector<double> CompiledBackend::displacement_line(double a, const std::vector<double>& xs) const {

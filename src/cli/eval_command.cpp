@@ -9,6 +9,7 @@
 #include "commands.hpp"
 #include "punchline/admissibility.hpp"
 #include "punchline/compiled_backend.hpp"
+#include "punchline/fields.hpp"
 #include "punchline/mechanics.hpp"
 #include "punchline/number_format.hpp"
 #include "punchline/output.hpp"
@@ -25,25 +26,6 @@ struct Options {
     std::vector<std::string> sets;
     int digits = 0;  // 0: 20 for exact, 17 for compiled
 };
-
-struct FieldSpec {
-    const char* name;
-    bool point;  // items are x:z pairs
-    const char* inputs;
-    const char* outputs;
-};
-
-const std::vector<FieldSpec>& fields() {
-    static const std::vector<FieldSpec> f = {
-        {"dforce", false, "s", "dforce"},          {"force", false, "a", "force"},
-        {"pressure", false, "x", "pressure"},      {"edge", false, "a", "k_left,k_right"},
-        {"potential", true, "x,z", "re_phi,im_phi"}, {"dpotential", true, "x,z", "re_dphi,im_dphi"},
-        {"traction", false, "x", "traction"},      {"tforce", false, "astar", "tforce"},
-        {"uz", false, "x", "uz"},                  {"ux", false, "x", "ux"},
-        {"stress", true, "x,z", "sigma_x,sigma_z,tau_xz,von_mises"},
-    };
-    return f;
-}
 
 struct Item {
     std::string text;  // as given, echoed in the input column(s)
@@ -76,30 +58,22 @@ std::vector<Item> parse_items(const std::string& list, bool pairs) {
     return items;
 }
 
-// A value, or inf/nan where the field is singular at the point.
+// A value, or inf/-inf where the field is singular at the point.
 std::string cell(const std::function<numeric()>& f, int digits) {
     try {
         return format_number(f(), digits);
+    } catch (const InfiniteValue& e) {
+        return e.what();
     } catch (const pole_error&) {
         return "inf";
     }
 }
 
 int run(const Options& o) {
-    const FieldSpec* spec = nullptr;
-    for (const FieldSpec& f : fields())
-        if (o.field == f.name) spec = &f;
-    if (!spec) throw UsageError("unknown --field '" + o.field + "'");
+    const FieldSpec* spec = find_field(o.field);
+    if (!spec) throw UsageError("unknown --field '" + o.field + "' (one of " + field_names() + ")");
     if (!o.backend.empty() && o.backend != "exact" && o.backend != "compiled")
         throw UsageError("unknown --backend '" + o.backend + "' (available: exact, compiled)");
-    static const std::map<std::string, std::vector<FieldKind>> compiled_fields = {
-        {"dforce", {FieldKind::dforce}},     {"force", {FieldKind::force}},
-        {"edge", {FieldKind::edge_left, FieldKind::edge_right}}, {"pressure", {FieldKind::pressure}},
-        {"potential", {FieldKind::potential}}, {"dpotential", {FieldKind::dpotential}},
-        {"traction", {FieldKind::pressure}}, {"stress", {FieldKind::potential, FieldKind::dpotential}},
-        {"uz", {FieldKind::potential, FieldKind::gap}}, {"ux", {FieldKind::potential, FieldKind::gap}}};
-    if (o.backend == "compiled" && !compiled_fields.count(o.field))
-        throw UsageError("--field " + o.field + " is not in the compiled backend yet; use --backend exact");
     if (o.backend == "compiled" && o.digits > 17)
         throw UsageError("the compiled backend computes in double precision: --digits <= 17");
     if (o.digits < 0 || o.digits > 2000) throw UsageError("--digits must be between 1 and 2000");
@@ -108,8 +82,8 @@ int run(const Options& o) {
     const Profile p = load_profile(o.file);
     std::optional<OutputFile> file;  // checked before any work; written whole, then renamed
     if (!o.out.empty()) file.emplace(o.out, o.force, std::vector<std::string>{o.file}, false);
-    // no --backend: compiled wherever it exists (the field, at most 17 digits)
-    const bool compiled = o.backend == "compiled" || (o.backend.empty() && compiled_fields.count(o.field) && o.digits <= 17);
+    // no --backend: compiled wherever it exists (at most 17 digits)
+    const bool compiled = o.backend == "compiled" || (o.backend.empty() && o.digits <= 17);
     const int digits = o.digits ? o.digits : (compiled ? 17 : 20);
     const ValueMap values = parse_sets(p, o.sets, {"astar", "f", "xref", "nu"});
     if (o.plane != "strain" && o.plane != "stress") throw UsageError("--plane must be 'strain' or 'stress'");
@@ -140,12 +114,8 @@ int run(const Options& o) {
     }
 
     std::unique_ptr<CompiledBackend> cb;
-    if (compiled) cb = std::make_unique<CompiledBackend>(d, values, compiled_fields.at(f));
-    auto dbl = [](double v) -> std::string {
-        if (std::isinf(v)) return "inf";
-        if (std::isnan(v)) return "nan";
-        return format_number(numeric(v), 17);
-    };
+    if (compiled) cb = std::make_unique<CompiledBackend>(d, values, spec->closed_forms);
+    auto dbl = [](double v) { return format_double(v, 17); };
 
     // displacements are lines (marched out from the edges): all points in one go
     std::vector<double> line;
@@ -175,6 +145,11 @@ int run(const Options& o) {
                 out << "," << dbl(k.first) << "," << dbl(k.second);
             }
             else if (f == "pressure") out << "," << dbl(cb->pressure_at(cb->contact_length(), x));
+            else if (f == "tforce") {
+                const Tangential t{v0, need("f")};
+                check_tangential(cb->contact_length(), t);
+                out << "," << dbl(cb->tforce(cb->contact_length(), x, t.f.to_double()));
+            }
             else if (f == "uz" || f == "ux") out << "," << dbl(line[static_cast<size_t>(&it - items.data())]);
             else if (f == "traction") {
                 const Tangential t = tangential();
@@ -243,9 +218,7 @@ std::function<int()> add_eval(CLI::App& app) {
     c->add_option("--set", o->sets,
                   "Override a parameter: NAME=VALUE (repeatable); also a (contact length), astar (stick length), "
                   "f (friction coefficient), xref (displacement datum), nu (Poisson's ratio)");
-    c->add_option("--field", o->field,
-                  "dforce | force | pressure | edge | potential | dpotential | traction | tforce | uz | ux | stress")
-        ->required();
+    c->add_option("--field", o->field, field_names())->required();
     c->add_option("--plane", o->plane, "strain (default) or stress, for --field stress");
     c->add_option("--at", o->at,
                   "Comma-separated points: s, a or x (punch frame) values, or x:z pairs for potentials; "
@@ -254,8 +227,8 @@ std::function<int()> add_eval(CLI::App& app) {
         ->allow_extra_args(false);
     c->add_option("--backend", o->backend,
                   "compiled (generated C++ kernels in double precision: built in for the shipped profiles, else "
-                  "compiled once into a cache) or exact (GiNaC/CLN at any precision). Default: compiled where it "
-                  "exists (the field and profile, --digits <= 17), else exact");
+                  "compiled once into a cache) or exact (GiNaC/CLN at any precision). Default: compiled for "
+                  "--digits <= 17, else exact");
     c->add_option("-o,--output", o->out,
                   "Write the CSV to this file (default: standard output); an existing file is replaced only with --force");
     c->add_flag("--force", o->force, "Replace an existing output file");

@@ -30,8 +30,8 @@ int run(const Options& o) {
         if (st.astar) std::cout << ", a* = " << st.astar->to_double() << ", Q = " << st.Q->to_double();
         std::cout << "\n";
     }
-    std::cout << "  derived: ";
-    for (size_t i = 0; i < r.derived.size(); ++i) std::cout << (i ? ", " : "") << r.derived[i];
+    std::cout << "  closed forms: ";
+    for (size_t i = 0; i < r.needed.size(); ++i) std::cout << (i ? ", " : "") << r.needed[i];
     std::cout << "\n";
     return 0;
 }

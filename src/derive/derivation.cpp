@@ -178,6 +178,11 @@ GatedSum Derivation::derive(FieldKind k) {
 std::optional<ex> Derivation::growth_frame_slope() {
     const ex x0 = profile_.frame_x0;
     if (!diff(x0, a(), 2).is_zero() || !punch_fixed_in_frame()) return std::nullopt;
+    // a flat punch of the profile's own (square-square) carries a pressure that is not made of
+    // the flat punches p'(s) describes: the superposition would miss it (7% of the traction as
+    // a* -> a for hertz(R) + flat(P0))
+    for (const Component& c : components_)
+        if (c.kind == Component::Kind::flat) return std::nullopt;
     return diff(x0, a());
 }
 

@@ -17,8 +17,37 @@ void check_tangential(const numeric& a, const Tangential& t) {
     if (!t.f.is_real() || t.f.is_negative()) throw UsageError("the friction coefficient f must be >= 0");
 }
 
+namespace {
+// Whether p(len, x) is infinite: x is a square edge of the contact of length len.
+bool singular_pressure(ExactBackend& b, const numeric& len, const numeric& x) {
+    try {
+        b.pressure_once(len, x);
+        return false;
+    } catch (const pole_error&) {
+        return true;
+    }
+}
+}  // namespace
+
 numeric ExactMechanics::traction(const numeric& a, const Tangential& t, const numeric& x) {
     check_tangential(a, t);
+    const bool at_edge = singular_pressure(b_, a, x), at_stick_edge = t.astar.is_positive() && singular_pressure(b_, t.astar, x);
+    if (at_edge || at_stick_edge) {
+        // a square edge: q ~ f (K(a) - K(a*)) / sqrt(distance) where both contacts have it (an
+        // edge-aligned stick zone), else f p(a) = +inf or -f p(a*) = -inf
+        if (t.f.is_zero()) return 0;
+        numeric dk = at_edge ? 1 : -1;
+        if (at_edge && at_stick_edge) {
+            const bool left = x == b_.frame_x0(a);
+            auto k = [&](const numeric& len) {
+                const auto e = b_.edge_factors(len);
+                return left ? e.first : e.second;
+            };
+            dk = k(a) - k(t.astar);
+        }
+        if (dk.is_zero()) throw std::domain_error("traction: the square edge factors of a and a* are equal");
+        throw InfiniteValue(dk.is_positive() ? 1 : -1);
+    }
     // q = f (p(a,x) - p(a*,x)); converged as a difference (a* -> a cancels)
     return b_.converged([&] {
         const numeric pstar = t.astar.is_zero() ? numeric(0) : b_.pressure_once(t.astar, x);

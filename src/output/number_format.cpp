@@ -50,4 +50,10 @@ std::string format_number(const numeric& v, int digits) {
     return out + buf;
 }
 
+std::string format_double(double v, int digits) {
+    if (std::isnan(v)) return "nan";
+    if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+    return format_number(GiNaC::numeric(v), digits);
+}
+
 }  // namespace punchline

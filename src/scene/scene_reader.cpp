@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <toml++/toml.h>
 
+#include "punchline/fields.hpp"
 #include "punchline/scene.hpp"
 
 namespace punchline {
@@ -169,9 +170,8 @@ Scene load_scene(const std::string& path) {
             OutputRequest o;
             o.where = at(path, e);
             const auto field = t["field"].value<std::string>();
-            static const std::vector<std::string> known = {"pressure", "traction", "uz", "ux", "stress"};
-            if (!field || std::find(known.begin(), known.end(), *field) == known.end())
-                throw r.error(e, "'field' must be one of pressure, traction, uz, ux, stress");
+            const FieldSpec* spec = field ? find_field(*field) : nullptr;
+            if (!spec || !spec->scene_output) throw r.error(e, "'field' must be one of " + field_names(true));
             o.field = *field;
             const toml::array* st = t["steps"].as_array();
             if (!st || st->empty()) throw r.error(e, "'steps' must be a list of step numbers");

@@ -5,11 +5,13 @@
 #include <cmath>
 #include <filesystem>
 #include <memory>
+#include <set>
 #include <fstream>
 #include <sstream>
 
 #include "punchline/admissibility.hpp"
 #include "punchline/compiled_backend.hpp"
+#include "punchline/fields.hpp"
 #include "punchline/grid.hpp"
 #include "punchline/mechanics.hpp"
 #include "punchline/number_format.hpp"
@@ -57,12 +59,35 @@ numeric solve_length(const std::function<numeric(const numeric&)>& g, const nume
 
 std::string step_name(int n) { return "step" + std::to_string(n); }
 
+// An exact value, or inf / -inf at a square edge.
+std::string exact_cell(const std::function<numeric()>& f, int digits) {
+    try {
+        return decimal(f(), digits);
+    } catch (const InfiniteValue& e) {
+        return e.what();
+    } catch (const pole_error&) {
+        return "inf";
+    }
+}
+
+// The closed forms a scene needs: the admissibility checks' (every step is checked) and its
+// outputs' fields', in the order of FieldKind.
+std::vector<std::string> needed_closed_forms(const Scene& scene) {
+    std::set<FieldKind> k(admissibility_closed_forms().begin(), admissibility_closed_forms().end());
+    for (const OutputRequest& o : scene.outputs)
+        for (const FieldKind f : find_field(o.field)->closed_forms) k.insert(f);
+    std::vector<std::string> names;
+    for (const FieldKind f : k) names.push_back(field_name(f));
+    return names;
+}
+
 }  // namespace
 
 RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) {
     // the destination is checked (and the temporary folder made) before any work
     OutputFolder out(out_dir, force, {scene.file, scene.profile.file});
     RunReport report;
+    report.needed = needed_closed_forms(scene);
     Profile profile = scene.profile;
     const numeric A = scene.material.compliance();
     profile.set_compliance(A);
@@ -85,9 +110,8 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
         if (!cb) {  // the kernels of the fields the outputs need, no more (nothing else is derived)
             std::vector<FieldKind> fields;
             for (const OutputRequest& o : scene.outputs) {
-                if (o.field == "pressure" || o.field == "traction") fields.push_back(FieldKind::pressure);
-                if (o.field == "stress") fields.insert(fields.end(), {FieldKind::potential, FieldKind::dpotential});
-                if (o.field == "uz" || o.field == "ux") fields.insert(fields.end(), {FieldKind::potential, FieldKind::gap});
+                const std::vector<FieldKind>& k = find_field(o.field)->closed_forms;
+                fields.insert(fields.end(), k.begin(), k.end());
             }
             cb = std::make_unique<CompiledBackend>(d, scene.parameters, fields);
         }
@@ -155,7 +179,7 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
                     }, 0, name);
                     for (Eigen::Index i = 0; i < nx * nz; ++i) {
                         csv << decimal(o.points.x[i % nx], digits) << "," << decimal(o.points.z[i / nx], digits);
-                        for (int c = 0; c < 4; ++c) csv << "," << decimal(numeric(v(i, c)), digits);
+                        for (int c = 0; c < 4; ++c) csv << "," << format_double(v(i, c), digits);
                         csv << "\n";
                     }
                 } else if (fast && (o.field == "uz" || o.field == "ux")) {
@@ -168,7 +192,7 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
                                         : k.relative_line(s.a.to_double(), s.astar->to_double(), scene.friction.to_double(),
                                                           xs, o.xref->to_double());
                     for (size_t i = 0; i < xs.size(); ++i)
-                        csv << decimal(o.points.x[i], digits) << "," << decimal(numeric(v[i]), digits) << "\n";
+                        csv << decimal(o.points.x[i], digits) << "," << format_double(v[i], digits) << "\n";
                 } else if (fast) {
                     csv << "x," << o.field << "\n";
                     const CompiledBackend& k = kernels();
@@ -177,7 +201,7 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
                         const double xv = x.to_double();
                         const double v = o.field == "pressure" ? k.pressure_at(a, xv)
                                                                : k.traction_at(a, s.astar->to_double(), scene.friction.to_double(), xv);
-                        csv << decimal(x, digits) << "," << (std::isinf(v) ? std::string("inf") : decimal(numeric(v), digits)) << "\n";
+                        csv << decimal(x, digits) << "," << format_double(v, digits) << "\n";
                     }
                 } else if (o.field == "stress") {
                     csv << "x,z,sigma_x,sigma_z,tau_xz,von_mises\n";
@@ -191,14 +215,19 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
                         }
                 } else {
                     csv << "x," << o.field << "\n";
-                    std::vector<numeric> values;
-                    if (o.field == "uz") values = m.uz_line(s.a, o.points.x, *o.xref);
-                    else if (o.field == "ux") values = m.ux_line(s.a, *t, o.points.x, *o.xref);
-                    else
+                    std::vector<std::string> values;
+                    if (o.field == "uz" || o.field == "ux") {
+                        for (const numeric& v : o.field == "uz" ? m.uz_line(s.a, o.points.x, *o.xref)
+                                                                : m.ux_line(s.a, *t, o.points.x, *o.xref))
+                            values.push_back(decimal(v, digits));
+                    } else {
                         for (const numeric& x : o.points.x)
-                            values.push_back(o.field == "pressure" ? b.pressure_at(s.a, x) : m.traction(s.a, *t, x));
+                            values.push_back(exact_cell(
+                                [&] { return o.field == "pressure" ? b.pressure_at(s.a, x) : m.traction(s.a, *t, x); },
+                                digits));
+                    }
                     for (size_t k = 0; k < values.size(); ++k)
-                        csv << decimal(o.points.x[k], digits) << "," << decimal(values[k], digits) << "\n";
+                        csv << decimal(o.points.x[k], digits) << "," << values[k] << "\n";
                 }
                 out.write(name, csv.str());
                 report.files.push_back(name);
@@ -210,6 +239,9 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
         }
         for (int k = 0; k <= static_cast<int>(FieldKind::gap); ++k)
             if (d.derived(static_cast<FieldKind>(k))) report.derived.push_back(field_name(static_cast<FieldKind>(k)));
+        std::vector<std::string> fields;  // the outputs' fields, each once
+        for (const OutputRequest& o : scene.outputs)
+            if (std::find(fields.begin(), fields.end(), o.field) == fields.end()) fields.push_back(o.field);
 
         nlohmann::json steps = nlohmann::json::array();
         for (const StepState& s : report.steps) {
@@ -243,7 +275,8 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
               {"plane", scene.material.plane == Plane::strain ? "strain" : "stress"},
               {"friction", decimal(scene.friction, digits)}}},
             {"steps", steps},
-            {"derived_fields", report.derived},
+            {"fields", fields},
+            {"derived_fields", report.needed},  // what the job needs: the same whatever the kernel cache holds
             {"outputs", outputs},
             {"warnings", report.warnings},
             {"files", report.files},  // everything in the folder: what a later run may replace

@@ -170,8 +170,40 @@ check("default backend: compiled for the pressure", rc == 0 and all(sig_digits(r
       abs(float(rows[0][1]) / 2.7916268227473540456 - 1) < 1e-12, out + err)
 rc, out, err = run("eval", prof("flat_rounded.prof"), "--set", "a=12.4", "--field", "pressure", "--at", "3", "--digits", "25")
 check("default backend: exact beyond 17 digits", rc == 0 and sig_digits(csv(out)[1][0][1]) == 25, out + err)
+# every field on both backends, the same values (1e-12 of the largest): none is missing from one
+every = {"dforce": ("0.5,1.5,1.9", []), "force": ("1.5,2", []), "pressure": ("0.1,1.5", []), "edge": ("2", []),
+         "potential": ("1:-0.5,3:-1", []), "dpotential": ("1:-0.5,3:-1", []),
+         "traction": ("0.1,1.5", ["--set", "astar=1.5", "--set", "f=0.5"]), "tforce": ("0,1.5,1.99", ["--set", "f=0.5"]),
+         "uz": ("-1,0.5,3", ["--set", "xref=4"]), "ux": ("-1,0.5,3", ["--set", "astar=1.5", "--set", "f=0.5", "--set", "xref=4"]),
+         "stress": ("1:-0.5,3:-1", ["--set", "nu=0.3"])}
+rc, out, err = run("eval", "--help")
+for field, (at, extra) in every.items():
+    args = ["eval", prof("rounded.prof"), "--set", "a=2", *extra, "--field", field, "--at=" + at]
+    rc1, out1, err1 = run(*args, "--backend", "compiled")
+    rc2, out2, err2 = run(*args, "--backend", "exact")
+    ok = rc1 == 0 and rc2 == 0
+    if ok:
+        first = 2 if field in ("potential", "dpotential", "stress") else 1
+        v1 = [float(c) for r in csv(out1)[1] for c in r[first:]]
+        v2 = [float(c) for r in csv(out2)[1] for c in r[first:]]
+        ok = len(v1) == len(v2) and max(abs(x - y) for x, y in zip(v1, v2)) <= 1e-12 * max(abs(y) for y in v2)
+    check(f"--field {field} on both backends", ok, out1 + err1 + out2 + err2)
+check("every field is listed in the help", all(f in out for f in every), out)
+# traction at square edges: +-inf with the sign of f (K(a) - K(a*)), or of the edge's own side
+with tempfile.TemporaryDirectory() as tmp:
+    ss = os.path.join(tmp, "ss.prof")
+    with open(ss, "w") as f:
+        f.write("param A = 0.7\nparam R = 3\nparam P0 = 0.5\nedges square square\ngap = hertz(R) + flat(P0)\n")
+    for name, path, at, want in [("rounded_wedge", prof("rounded_wedge.prof"), "0,1", ["inf", None]),
+                                 ("square square", ss, "0,1.5,2", ["inf", "-inf", "inf"])]:
+        for backend in ["compiled", "exact"]:
+            rc, out, err = run("eval", path, "--set", "a=2", "--set", "astar=1.5", "--set", "f=0.5", "--field", "traction",
+                               "--at", at, "--backend", backend)
+            got = [r[1] for r in csv(out)[1]] if rc == 0 else []
+            ok = rc == 0 and all(w is None or g == w for g, w in zip(got, want)) and "nan" not in got
+            check(f"traction at square edges, {name}, {backend}", ok, out + err)
 rc, out, err = run("eval", prof("hertz_edge.prof"), "--set", "a=2", "--field", "tforce", "--at", "1", "--set", "f=0.5")
-check("default backend: exact for a field the kernels lack", rc == 0 and sig_digits(csv(out)[1][0][1]) == 20, out + err)
+check("default backend: compiled for tforce too", rc == 0 and sig_digits(csv(out)[1][0][1]) == 17, out + err)
 with tempfile.TemporaryDirectory() as tmp:
     solve = os.path.join(tmp, "solve.prof")
     with open(solve, "w") as f:
@@ -300,6 +332,7 @@ line = [-7, 7, 15]
     check("pressure-only scene derives no potential",
           "pressure" in man["derived_fields"] and "potential" not in man["derived_fields"]
           and "dpotential" not in man["derived_fields"], str(man["derived_fields"]))
+    check("the manifest lists the fields", man["fields"] == ["pressure"], str(man))
     check("coupling warning", "Dundurs" in err and man["warnings"], err)
     rows = open(os.path.join(out_dir, "pressure_step1.csv")).read().splitlines()
     check("scene csv", rows[0] == "x,pressure" and len(rows) == 16, str(rows[:3]))
@@ -344,6 +377,21 @@ x = [-6, 0, 4]
         man = json.load(open(os.path.join(tmp, "c.out", "manifest.json")))
         ok = ok and man["backend"] == "compiled" and all(o["backend"] == "compiled" for o in man["outputs"])
     check("scene on the compiled backend", ok, o1 + e1 + o2 + e2)
+    # what the job needs, whatever the kernel cache holds: a fresh cache and a filled one
+    listed = []
+    for run_number in range(2):
+        env = dict(os.environ, PUNCHLINE_CACHE=os.path.join(tmp, "fresh-cache"))
+        out_dir = os.path.join(tmp, "d.out")
+        p = subprocess.run([exe, "run", scene('backend = "compiled"\n' + base.replace(fr, prof("rounded.prof").replace(
+            "rounded", "rounded_wedge")) + grid.replace("12.4", "2").replace("10.8", "1.5").replace("-8, 8", "-3, 3"),
+            "d.scene"), "-o", out_dir], capture_output=True, text=True, env=env)
+        man = json.load(open(os.path.join(out_dir, "manifest.json"))) if p.returncode == 0 else {}
+        listed.append((man.get("derived_fields"), man.get("fields")))
+        check(f"manifest, run {run_number}", p.returncode == 0, p.stdout + p.stderr)
+    check("derived_fields do not depend on the kernel cache", listed[0] == listed[1] and listed[0][0], str(listed))
+    check("derived_fields name the potentials for stress", all(k in (listed[0][0] or []) for k in
+                                                               ["potential", "dpotential"]), str(listed))
+    check("fields name the outputs", listed[0][1] == ["stress", "traction"], str(listed))
 
     s = scene(base + "[[normal]]\ncontact = 12.4\n[[output]]\nfield = \"traction\"\nsteps = [1]\nx = [0]\n")
     rc, out, err = run("run", s, "-o", os.path.join(tmp, "bad.out"))

@@ -223,20 +223,28 @@ TEST_CASE("shipped profiles use the kernels built into the library; a changed pr
     unsetenv("PUNCHLINE_CXX");
 }
 
-TEST_CASE("compiled traction as the stick zone closes, a* -> a: 1e-12 of the traction's scale") {
+TEST_CASE("compiled traction and tangential force as the stick zone closes, a* -> a: 1e-12 of their scale") {
     Cache cache;
     const std::string head = "param A = 0.7\nparam R = 3\nparam b = 1.2\nparam C = 0.2\n";
-    const std::vector<std::pair<std::string, double>> cases = {
+    struct Case {
+        std::string profile;
+        double a;
+        bool growth = true;  // Q by the growth from a* to a: 1e-12 of Q itself; else of f P(a)
+    };
+    const std::vector<Case> cases = {
         {head + "gap = hertz(R)", 2.0},
         {head + "frame x0 = -a/2\nedges smooth smooth\ngap = sympower(2.5, C)", 2.0},
         {test::shipped_profile("flat_rounded.prof"), 12.4},
         // a and a* right at the growth start (p(a*) = 0 once a* < c)
-        {test::shipped_profile("flat_rounded.prof"), 10 * (1 + 1e-6)}};
-    for (const auto& [profile, a] : cases) {
+        {test::shipped_profile("flat_rounded.prof"), 10 * (1 + 1e-6)},
+        // a flat punch of the profile's own: no growth route (it missed the flat's pressure, 7%)
+        {head + "param P0 = 0.5\nedges square square\ngap = hertz(R) + flat(P0)", 2.0, false}};
+    for (const auto& [profile, a, growth] : cases) {
         CAPTURE(profile);
         test::Engine e(profile, {{"a", test::Engine::q(a)}}, 20);
         punchline::ExactMechanics m(*e.exact);
-        const CompiledBackend k(*e.derivation, e.values, {FieldKind::pressure});
+        const CompiledBackend k(*e.derivation, e.values, {FieldKind::pressure, FieldKind::force});
+        const double force = e.exact->force(test::Engine::q(a)).to_double();
         const double x0 = e.exact->frame_x0(test::Engine::q(a)).to_double();
         for (double gap = 1e-2; gap > 1e-11; gap /= 10) {
             const double astar = a * (1 - gap), f = 0.4;
@@ -257,6 +265,8 @@ TEST_CASE("compiled traction as the stick zone closes, a* -> a: 1e-12 of the tra
                 CAPTURE(xs[i]);
                 CHECK(std::abs(qs[i].first - qs[i].second) <= 1e-12 * scale);
             }
+            const double Q = m.tforce(test::Engine::q(a), {test::Engine::q(astar), test::Engine::q(f)}).to_double();
+            CHECK(std::abs(k.tforce(a, astar, f) - Q) <= 1e-12 * (growth ? std::abs(Q) : f * force));
         }
     }
 }

@@ -69,13 +69,22 @@ inline Growth make_growth(double beta, const std::vector<std::pair<double, doubl
 
 // P(a) = int_start^a p'(s) ds (for a short growth, where the closed form cancels as (a - b)/a),
 // integrated over the offset sigma = s - origin
+// P(hi) - P(lo) = int_lo^hi p'(s) ds without the difference (which cancels as lo -> hi: the
+// tangential force as a* -> a); widths below the origin carry nothing.
 template <class Density>
-double force_by_growth(const Density& density, const Growth& g, double a) {
+double force_growth_between(const Density& density, const Growth& g, double lo, double hi) {
     const double o = g.origin();
+    lo = std::max(lo, o);
+    if (!(hi > lo)) return 0;
     std::vector<std::pair<double, double>> kinks;
     for (const double k : g.breaks)
-        if (k >= o && k < a) kinks.push_back({k - o, 0});
-    return graded_integral_over<double>(density, 0.0, a - o, kinks);
+        if (k >= lo && k < hi) kinks.push_back({k - o, 0});
+    return graded_integral_over<double>(density, lo - o, hi - o, kinks);
+}
+
+template <class Density>
+double force_by_growth(const Density& density, const Growth& g, double a) {
+    return force_growth_between(density, g, g.origin(), a);
 }
 
 // p(a, x) at distances dl, dr (from punch-frame positions) to the edges; nullopt where the growth

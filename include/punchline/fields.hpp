@@ -1,0 +1,28 @@
+// The fields a user asks for (`eval --field`, a scene's outputs): one list, each with its CSV
+// columns and the derived closed forms it evaluates. Every field is on every back end.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "punchline/derivation.hpp"
+
+namespace punchline {
+
+struct FieldSpec {
+    std::string name;
+    bool point;       // items are x:z pairs (a point in the body), else one number each
+    std::string inputs, outputs;            // CSV columns: what an item is, what is computed
+    std::vector<FieldKind> closed_forms;    // what it evaluates (kernels of the compiled back end)
+    bool scene_output;                      // may be a scene's [[output]]
+};
+
+const std::vector<FieldSpec>& field_specs();
+const FieldSpec* find_field(const std::string& name);  // nullptr if there is no such field
+std::string field_names(bool scene_outputs_only = false);  // "a, b, c" for messages and help
+
+// The closed forms the admissibility checks use (p'(s) >= 0, p >= 0, separation, the limit
+// conditions): a job that checks its contact needs these besides its fields'.
+const std::vector<FieldKind>& admissibility_closed_forms();
+
+}  // namespace punchline
