@@ -6,6 +6,9 @@ project('punchline', 'cpp',
 
 cxx = meson.get_compiler('cpp')
 add_project_arguments('-DPUNCHLINE_VERSION="' + meson.project_version() + '"', language : 'cpp')
+# the kernel generator, run by the kernel cache (next to libpunchline in a build tree)
+add_project_arguments('-DPUNCHLINE_INSTALLED_GENERATOR="' +
+                      (get_option('prefix') / get_option('libexecdir') / 'punchline-generate') + '"', language : 'cpp')
 
 ginac = dependency('ginac')
 cln = dependency('cln')
@@ -48,11 +51,13 @@ libpunchline_sources = files(
   'src/mechanics/fields.cpp',
   'src/output/number_format.cpp',
   'src/output/output.cpp',
+  'src/output/warnings.cpp',
   'src/codegen/runtime.cpp',
   'src/codegen/expression_printer.cpp',
   'src/codegen/kernel_generator.cpp',
   'src/codegen/code_export.cpp',
   'src/codegen/builtin_kernels.cpp',
+  'src/codegen/kernel_request.cpp',
   'src/codegen/kernel_library.cpp',
   'src/codegen/stable_term_order.cpp',
   'src/backend/compiled_backend.cpp',
@@ -85,7 +90,9 @@ punchline_core = static_library('punchline_core', libpunchline_sources, embedded
 generator_exe = executable('punchline-generate', files('tools/generate_kernels.cpp'),
   include_directories : inc,
   link_with : punchline_core,
-  dependencies : punchline_deps)
+  dependencies : punchline_deps,
+  install : true,
+  install_dir : get_option('libexecdir'))
 
 # Built-in kernels of the shipped profiles (every field), generated at build time and compiled
 # into the library; `--backend compiled` finds them by profile text and needs no compiler then.

@@ -1,29 +1,57 @@
-// punchline-generate PROFILE.prof OUTPUT.cpp: the built-in kernels of a shipped profile (build
-// step, run by meson as a custom target; the output is compiled into libpunchline).
+// punchline-generate: the kernel generator, in a process of its own (GiNaC's term order follows
+// symbol serials and libginac's load address, so generated text is reproducible only from a fresh
+// process without address randomisation).
+//   punchline-generate PROFILE.prof OUTPUT.cpp       built-in kernels of a shipped profile (a build
+//                                                    step: meson compiles the output into libpunchline)
+//   punchline-generate --request REQUEST OUTPUT.cpp  run-time kernels of a KernelRequest (codegen.hpp),
+//                                                    run by the kernel cache on a miss
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include "punchline/codegen.hpp"
 #include "punchline/special.hpp"
 
+namespace {
+
+void write_whole(const std::string& path, const std::string& text) {
+    const std::string tmp = path + ".tmp";
+    if (!(std::ofstream(tmp) << text)) throw std::runtime_error("cannot write " + tmp);
+    std::filesystem::rename(tmp, path);
+}
+
+std::string read(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw std::runtime_error("cannot open " + path);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
-    if (argc != 3) {
-        std::cerr << "usage: punchline-generate PROFILE.prof OUTPUT.cpp\n";
+    const bool request = argc == 4 && std::strcmp(argv[1], "--request") == 0;
+    if (argc != 3 && !request) {
+        std::cerr << "usage: punchline-generate PROFILE.prof OUTPUT.cpp\n"
+                     "       punchline-generate --request REQUEST OUTPUT.cpp\n";
         return 2;
     }
-    punchline::rerun_with_stable_term_order(argv);  // reproducible kernels from every build
+    punchline::rerun_with_stable_term_order(argv);  // the same text from every run
+    const std::string input = argv[request ? 2 : 1], output = argv[request ? 3 : 2];
     try {
         punchline::register_special_functions();
-        const punchline::Profile p = punchline::load_profile(argv[1]);
-        punchline::Derivation d(p, {});
-        const std::string source =
-            punchline::generate_builtin_kernels(d, std::filesystem::path(argv[1]).filename().string());
-        const std::string tmp = std::string(argv[2]) + ".tmp";
-        std::ofstream(tmp) << source;
-        std::filesystem::rename(tmp, argv[2]);
+        if (request) {
+            write_whole(output, punchline::generate_requested_kernels(punchline::KernelRequest::parse(read(input))));
+        } else {
+            const punchline::Profile p = punchline::load_profile(input);
+            punchline::Derivation d(p, {});
+            write_whole(output, punchline::generate_builtin_kernels(d, std::filesystem::path(input).filename().string()));
+        }
     } catch (const std::exception& e) {
-        std::cerr << "punchline-generate: " << argv[1] << ": " << e.what() << "\n";
+        std::cerr << "punchline-generate: " << input << ": " << e.what() << "\n";
         return 1;
     }
     return 0;

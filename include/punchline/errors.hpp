@@ -48,4 +48,16 @@ public:
     using std::runtime_error::runtime_error;
 };
 
+// Generating or compiling run-time kernels failed or timed out (exit status 6). Without an
+// explicit `--backend compiled` the CLI falls back to the exact backend with a warning instead.
+class CompileError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+// Warnings a user should see (a fallback taken, an approximation made): printed to stderr as
+// "punchline: warning: ..." unless a program installs its own handler.
+void warn(const std::string& message);
+void set_warning_handler(void (*handler)(const std::string&));
+
 }  // namespace punchline

@@ -79,7 +79,7 @@ constexpr const char* output_generator = "punchline";
 void install_signal_cleanup();
 
 // Temporaries and child processes the signal cleanup takes care of (used by the classes above
-// and by the kernel cache).
+// and by the kernel cache; a child is the leader of a process group of its own).
 void register_temporary(const std::filesystem::path& p);
 void unregister_temporary(const std::filesystem::path& p);
 void register_child(int pid);

@@ -81,20 +81,27 @@ CompiledBackend::CompiledBackend(Derivation& d, const ValueMap& values, std::vec
     if (const BuiltinKernels* b = find_builtin_kernels(profile_key)) {
         lib_ = std::make_unique<KernelLibrary>(*b);  // a shipped profile: compiled into the library
     } else {
-        std::string key = profile_key;
-        for (const FieldKind f : fields) key += std::string("field ") + field_name(f) + "\n";
-        lib_ = std::make_unique<KernelLibrary>(key, [&] { return generate_kernels(d, fields); });
+        lib_ = std::make_unique<KernelLibrary>(kernel_request(d, fields));
     }
     // absent symbols stay null: `need` names the missing field when one is used
     auto sym = [&](const char* name) { return lib_->symbol(name); };
     frame_ = reinterpret_cast<Scalar>(sym("pl_frame_x0"));
     force_ = reinterpret_cast<Scalar>(sym("pl_force"));
     dforce_ = reinterpret_cast<Scalar>(sym("pl_dforce"));
-    // the density from the growth's start: the kernel of the width of the term that opens first
-    if (growth_ && growth_->has_start)
-        if (const auto& from_start = d.dforce_from_start())
-            if (const int j = from_start->start_of_term.at(growth_->start_term); j >= 0)
+    // the density from the growth's start: the kernel whose width is where the growth starts (the
+    // kernels number their widths in the order of the process that generated them)
+    if (growth_ && growth_->has_start) {
+        double best = HUGE_VAL;
+        for (int j = 0;; ++j) {
+            const auto start = reinterpret_cast<Scalar>(sym(("pl_dforce_start" + std::to_string(j)).c_str()));
+            if (!start) break;
+            const double off = std::abs(start(P_.data(), growth_->start) - growth_->start);
+            if (off < best && off <= 1e-12 * growth_->start) {
+                best = off;
                 from_start_ = reinterpret_cast<Scalar>(sym(("pl_dforce_from_start" + std::to_string(j)).c_str()));
+            }
+        }
+    }
     edge_left_ = reinterpret_cast<Scalar>(sym("pl_edge_left"));
     edge_right_ = reinterpret_cast<Scalar>(sym("pl_edge_right"));
     pressure_ = reinterpret_cast<Point>(sym("pl_pressure"));

@@ -114,7 +114,12 @@ int run(const Options& o) {
     }
 
     std::unique_ptr<CompiledBackend> cb;
-    if (compiled) cb = std::make_unique<CompiledBackend>(d, values, spec->closed_forms);
+    if (compiled) try {
+            cb = std::make_unique<CompiledBackend>(d, values, spec->closed_forms);
+        } catch (const CompileError& e) {
+            if (o.backend == "compiled") throw;  // asked for: the error; else the exact backend
+            warn(std::string(e.what()) + "\nusing the exact backend instead");
+        }
     auto dbl = [](double v) { return format_double(v, 17); };
 
     // displacements are lines (marched out from the edges): all points in one go

@@ -1,6 +1,6 @@
 // punchline: exact solutions of plane elastic contact by superposition of flat punches.
 // Exit status: 0 success, 2 usage error, 3 profile-file error, 4 profile not admissible, 5 output
-// or cache not writable, 1 internal.
+// or cache not writable, 6 run-time kernels could not be generated or compiled, 1 internal.
 #include <cstring>
 #include <iostream>
 
@@ -48,6 +48,9 @@ int main(int argc, char** argv) {
     } catch (const OutputError& e) {
         std::cerr << "punchline: " << e.what() << "\n";
         return 5;
+    } catch (const CompileError& e) {
+        std::cerr << "punchline: " << e.what() << "\n";
+        return 6;
     } catch (const std::exception& e) {
         std::cerr << "punchline: internal error: " << e.what() << "\n";
         return 1;

@@ -89,8 +89,8 @@ std::string generate_builtin_kernels(Derivation& d, const std::string& profile_n
         o << ",\n                     {\"pl_" << field_name(f) << "\", reinterpret_cast<void*>(&pl_" << field_name(f) << ")}";
     if (const auto& from_start = d.dforce_from_start())
         for (size_t j = 0; j < from_start->densities.size(); ++j)
-            o << ",\n                     {\"pl_dforce_from_start" << j << "\", reinterpret_cast<void*>(&pl_dforce_from_start"
-              << j << ")}";
+            for (const char* f : {"pl_dforce_from_start", "pl_dforce_start"})
+                o << ",\n                     {\"" << f << j << "\", reinterpret_cast<void*>(&" << f << j << ")}";
     if (d.profile().unknown)
         for (const char* f : {"pl_residual", "pl_solve_lo", "pl_solve_hi", "pl_force_du", "pl_residual_da", "pl_residual_du"})
             o << ",\n                     {\"" << f << "\", reinterpret_cast<void*>(&" << f << ")}";

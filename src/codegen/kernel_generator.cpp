@@ -133,10 +133,15 @@ std::string kernel_functions(Derivation& d, const std::vector<FieldKind>& fields
                 function("double", name, {{"double", "s", "S_"}}, d.field(k), real_result);
                 // p'(start + sigma) per width where a term switches on, for the growth integrals
                 // right at their start
+                // right at their start, each with its width pl_dforce_start<j> (the numbering j
+                // follows the generating process's term order: a user finds j by the width)
                 if (const auto& from_start = d.dforce_from_start())
-                    for (size_t j = 0; j < from_start->densities.size(); ++j)
+                    for (size_t j = 0; j < from_start->densities.size(); ++j) {
                         function("double", "pl_dforce_from_start" + std::to_string(j), {{"double", "sigma", "G_"}},
                                  from_start->densities[j], real_result);
+                        function("double", "pl_dforce_start" + std::to_string(j), {a}, {{1, from_start->starts[j]}},
+                                 real_result);
+                    }
                 break;
             case FieldKind::pressure:
             case FieldKind::gap:

@@ -368,7 +368,7 @@ void install_signal_cleanup() {
             int sig = 0;
             if (sigwait(&set, &sig) != 0) return;
             registry_mutex().lock();  // held until the end: no commit can start after this point
-            for (const int pid : children()) ::kill(pid, SIGTERM);
+            for (const int pid : children()) ::kill(-pid, SIGTERM);  // each leads a process group
             for (const std::string& t : temporaries()) remove_quietly(t);
             // die of the signal, as without this handler (the shell sees 128 + sig)
             ::signal(sig, SIG_DFL);

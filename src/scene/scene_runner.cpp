@@ -103,20 +103,26 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
     ExactBackend b(d, scene.parameters, scene.digits);
     ExactMechanics m(b);
     // no 'backend': the compiled one where it exists (at most 17 digits)
-    const bool compiled = scene.backend == "compiled" || (scene.backend.empty() && scene.digits <= 17);
+    bool compiled = scene.backend == "compiled" || (scene.backend.empty() && scene.digits <= 17);
     const int digits = compiled ? 17 : std::max(scene.digits, 17);
-    std::unique_ptr<CompiledBackend> cb;  // built on first use, for the fields it has
-    auto kernels = [&]() -> CompiledBackend& {
-        if (!cb) {  // the kernels of the fields the outputs need, no more (nothing else is derived)
-            std::vector<FieldKind> fields;
-            for (const OutputRequest& o : scene.outputs) {
-                const std::vector<FieldKind>& k = find_field(o.field)->closed_forms;
-                fields.insert(fields.end(), k.begin(), k.end());
-            }
-            cb = std::make_unique<CompiledBackend>(d, scene.parameters, fields);
+    // the kernels of the fields the outputs need, no more (nothing else is derived); where they
+    // cannot be built and the scene did not ask for them, the exact backend instead
+    std::unique_ptr<CompiledBackend> cb;
+    if (compiled && !scene.outputs.empty()) {
+        std::vector<FieldKind> fields;
+        for (const OutputRequest& o : scene.outputs) {
+            const std::vector<FieldKind>& k = find_field(o.field)->closed_forms;
+            fields.insert(fields.end(), k.begin(), k.end());
         }
-        return *cb;
-    };
+        try {
+            cb = std::make_unique<CompiledBackend>(d, scene.parameters, fields);
+        } catch (const CompileError& e) {
+            if (scene.backend == "compiled") throw;
+            report.warnings.push_back(std::string(e.what()) + "\nusing the exact backend instead");
+            compiled = false;
+        }
+    }
+    auto kernels = [&]() -> const CompiledBackend& { return *cb; };
 
     // load history
     numeric a = 0, P = 0;

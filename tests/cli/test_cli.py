@@ -9,6 +9,7 @@ import re
 import subprocess
 import sys
 import tempfile
+import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
 from checks import check, report  # noqa: E402
@@ -237,6 +238,35 @@ with tempfile.TemporaryDirectory() as tmp:
     p = subprocess.run([exe, "eval", edited, *args], capture_output=True, text=True, env=env)
     check("an edited profile is compiled at run time", p.returncode != 0 and
           "compiling the generated kernels failed (/bin/false" in p.stderr and p.stdout == "", p.stdout + p.stderr)
+
+# a compiler that hangs is stopped after $PUNCHLINE_COMPILE_TIMEOUT (exit 6 when the compiled
+# backend was asked for, else the exact backend with a warning); an unwritable cache is replaced
+# by a temporary one for the run
+with tempfile.TemporaryDirectory() as tmp:
+    slow = os.path.join(tmp, "slow-cxx")
+    with open(slow, "w") as f:
+        f.write("#!/bin/sh\nsleep 60\n")
+    os.chmod(slow, 0o755)
+    edited = os.path.join(tmp, "edited.prof")
+    with open(prof("rounded.prof")) as f, open(edited, "w") as g:
+        g.write(f.read() + "# edited\n")
+    env = dict(os.environ, PUNCHLINE_CXX=slow, PUNCHLINE_COMPILE_TIMEOUT="1", PUNCHLINE_CACHE=os.path.join(tmp, "c"))
+    args = [exe, "eval", edited, "--set", "a=2", "--field", "pressure", "--at", "0.5"]
+    t0 = time.time()
+    p = subprocess.run(args + ["--backend", "compiled"], capture_output=True, text=True, env=env)
+    check("a hanging compiler: stopped, exit 6", p.returncode == 6 and "did not finish within 1 s" in p.stderr and
+          time.time() - t0 < 30 and p.stdout == "", p.stdout + p.stderr)
+    p = subprocess.run(args, capture_output=True, text=True, env=env)
+    check("a hanging compiler: the exact backend instead", p.returncode == 0 and "using the exact backend" in p.stderr and
+          abs(float(csv(p.stdout)[1][0][1]) / 0.2564687753115677103 - 1) < 1e-15, p.stdout + p.stderr)
+    notes = os.path.join(tmp, "notes.txt")
+    open(notes, "w").close()
+    env = dict(os.environ, PUNCHLINE_CACHE=os.path.join(notes, "cache"))
+    before = set(os.listdir(tempfile.gettempdir()))
+    p = subprocess.run(args, capture_output=True, text=True, env=env)
+    check("an unwritable cache: a temporary one, with a warning", p.returncode == 0 and "cannot be written" in p.stderr
+          and csv(p.stdout)[1], p.stdout + p.stderr)
+    check("the temporary cache is removed", set(os.listdir(tempfile.gettempdir())) - before == set())
 
 for field, at, extra in [("traction", "0,3", ["--set", "astar=10.8", "--set", "f=0.5"]),
                          ("stress", "0:-3,5:-1", ["--set", "astar=10.8", "--set", "f=0.5"])]:

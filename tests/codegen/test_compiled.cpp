@@ -170,9 +170,9 @@ TEST_CASE("the compile cache: miss, hit, invalidation by a changed profile, a br
     const CompiledBackend fourth(*e3.derivation, e3.values, {FieldKind::force});
     CHECK_FALSE(fourth.library().from_cache());
     CHECK(fourth.library().path() != first.library().path());
-    // no temporaries are left in the cache
+    // no temporaries are left in the cache: libraries and their sources
     for (const auto& f : std::filesystem::directory_iterator(cache.dir))
-        CHECK(f.path().extension() == ".so");
+        CHECK((f.path().extension() == ".so" || f.path().extension() == ".cpp"));
     // a broken compiler is reported with its output
     setenv("PUNCHLINE_CXX", "/bin/false", 1);
     test::Engine e4("param A = 0.7\nparam R = 3\ngap = rounded(1.5, R)\n", {{"a", numeric(2)}});
