@@ -38,6 +38,9 @@ public:
     std::complex<double> potential_at(double a, std::complex<double> w) const;
     std::complex<double> dpotential_at(double a, std::complex<double> w) const;
     double contact_length() const;
+    // the left contact edge x0(a) in the punch frame, and a 'solve' profile's unknown at a
+    double frame_x0(double a) const;
+    double unknown(double a) const { return solve_unknown(a); }
 
     // Potentials at w off the contact segment (punch frame); within 1e-3 a of a smooth edge by
     // the growth superposition, like the pressure.
@@ -82,6 +85,8 @@ private:
         const double* get() const { return own.empty() ? fixed : own.data(); }
     };
     Inputs at(double a) const;
+    // a contact of this length exists (as ExactBackend::has_contact)
+    bool has_contact(double len) const;
     double solve_unknown(double a) const;
     bool solve_ = false;
     bool left_square_ = true, right_square_ = false;  // the profile's edges

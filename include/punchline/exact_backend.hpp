@@ -75,6 +75,9 @@ public:
     // the solve interval is not empty at a (wider than margin * a: where it opens, the unknown
     // cannot be resolved at the working precision within a few ulps of a)
     bool solvable(const GiNaC::numeric& a, const GiNaC::numeric& margin = 0);
+    // whether a contact of this length exists (a stick zone shorter than where a 'solve' profile's
+    // contacts begin has none: its pressure, force and displacements are 0, full slip)
+    bool has_contact(const GiNaC::numeric& len) { return len.is_positive() && solvable(len); }
 
     const GiNaC::numeric& contact_length() const;
     Derivation& derivation() { return d_; }

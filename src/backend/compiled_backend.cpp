@@ -126,6 +126,8 @@ F need(F f, const char* field) {
 }
 }  // namespace
 
+double CompiledBackend::frame_x0(double a) const { return need(frame_, "frame_x0")(at(a).get(), a); }
+
 double CompiledBackend::contact_length() const {
     if (!a_) throw UsageError("this field needs the contact length: --set a=VALUE");
     return *a_;
@@ -164,6 +166,14 @@ double CompiledBackend::solve_unknown(double a) const {
     return roots_[a] = r.u;
 }
 
+bool CompiledBackend::has_contact(double len) const {
+    if (!(len > 0)) return false;
+    if (!solve_) return true;
+    std::vector<double> in = P_;  // the interval's bounds do not depend on the unknown
+    in.push_back(0);
+    return need(solve_lo_, "the solve interval")(in.data(), len) < need(solve_hi_, "the solve interval")(in.data(), len);
+}
+
 CompiledBackend::Inputs CompiledBackend::at(double a) const {
     if (!solve_) return {{}, P_.data()};
     Inputs in{P_, nullptr};
@@ -197,7 +207,7 @@ double CompiledBackend::tforce(double a, double astar, double f) const {
     if (growth_ && dforce_ && astar > 0 && astar < a && a - astar < 0.05 * a)
         return f * punchline_runtime::force_growth_between([&](double sigma) { return growth_density(sigma); }, *growth_,
                                                            astar, a);
-    return f * (force(a) - (astar > 0 ? force(astar) : 0.0));
+    return f * (force(a) - (has_contact(astar) ? force(astar) : 0.0));
 }
 
 std::pair<double, double> CompiledBackend::edge_factors(double a) const {
@@ -313,7 +323,7 @@ double CompiledBackend::traction_at(double a, double astar, double f, double x) 
             return f * punchline_runtime::graded_integral_over<double>(integrand, 0, span, points);
         }
     }
-    const double p = pressure_at(a, x), pstar = astar > 0 ? pressure_at(astar, x) : 0.0;
+    const double p = pressure_at(a, x), pstar = has_contact(astar) ? pressure_at(astar, x) : 0.0;
     if (std::isinf(p) && std::isinf(pstar)) {  // a square edge of both contacts: the sign of f (K(a) - K(a*))
         if (f == 0) return 0;
         const double x0 = need(frame_, "frame_x0")(at(a).get(), a);
@@ -382,7 +392,7 @@ std::vector<double> CompiledBackend::relative_line(double a, double astar, doubl
     std::vector<double> pts = xs;
     pts.push_back(xref);
     const std::vector<double> u = displacement_line(a, pts);
-    const std::vector<double> us = astar > 0 ? displacement_line(astar, pts) : std::vector<double>(pts.size(), 0.0);
+    const std::vector<double> us = has_contact(astar) ? displacement_line(astar, pts) : std::vector<double>(pts.size(), 0.0);
     std::vector<double> r(xs.size());
     for (size_t k = 0; k < xs.size(); ++k) r[k] = f * ((u[k] - u.back()) - (us[k] - us.back()));
     return r;
@@ -398,7 +408,7 @@ std::array<double, 4> CompiledBackend::stress_at(double a, double astar, double 
         cd r = one(a);
         if (f != 0) {
             r *= 1.0 + i * f;
-            if (astar > 0) r -= i * f * one(astar);
+            if (has_contact(astar)) r -= i * f * one(astar);
         }
         return r;
     };

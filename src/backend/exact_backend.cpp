@@ -421,7 +421,19 @@ void ExactBackend::check_admissible(const numeric& a, int samples) {
     for (int i = 0; i < samples; ++i) {
         const numeric s = a * numeric(2 * i + 1, 2 * samples);
         if (!solvable(s)) continue;  // below the first contact length of a 'solve' profile: no growth yet
-        const numeric v = dforce(s);
+        numeric v;
+        try {
+            v = dforce(s);
+        } catch (const AdmissibilityError& e) {
+            if (!d_.profile().unknown) throw;
+            // the unknown is solved at every width the contact grew through, not at a alone
+            const std::string name = d_.profile().unknown->name;
+            throw AdmissibilityError(std::string(e.what()) + ". The solution at a = " + show(a) +
+                                     " superposes every contact width 0 < s < a it grew through, so the interval "
+                                     "of '" + name + "' must hold a root at each of them (p'(s) is checked at " +
+                                     std::to_string(samples) + "): give bounds that follow the contact length, "
+                                     "such as (c, a) (an interval empty below a width c means no shorter contact)");
+        }
         largest = std::max(largest, abs(v));
         values.emplace_back(s, v);
     }

@@ -104,7 +104,7 @@ int run(const Options& o) {
     };
 
     // Admissibility first (p'(s) >= 0, p >= 0, separation), so that no partial output is written.
-    if (f == "force" || f == "edge") {
+    if (f == "force" || f == "edge" || f == "frame") {
         for (const Item& it : items) {
             if (!it.values[0].is_positive()) throw UsageError(f + ": a must be > 0");
             check_contact(backend, it.values[0], 16);
@@ -136,7 +136,8 @@ int run(const Options& o) {
         }
     }
     std::ostringstream out;
-    out << spec->inputs << "," << spec->outputs << "\n";
+    const auto& unknown = p.unknown;  // the frame of a 'solve' profile comes with its unknown
+    out << spec->inputs << "," << spec->outputs << (f == "frame" && unknown ? "," + unknown->name : "") << "\n";
     for (const Item& it : items) {
         out << (spec->point ? it.text.substr(0, it.text.find(':')) + "," + it.text.substr(it.text.find(':') + 1)
                             : it.text);
@@ -150,6 +151,11 @@ int run(const Options& o) {
                 out << "," << dbl(k.first) << "," << dbl(k.second);
             }
             else if (f == "pressure") out << "," << dbl(cb->pressure_at(cb->contact_length(), x));
+            else if (f == "frame") {
+                const double x0 = cb->frame_x0(x);
+                out << "," << dbl(x0) << "," << dbl(x0 + x);
+                if (unknown) out << "," << dbl(cb->unknown(x));
+            }
             else if (f == "tforce") {
                 const Tangential t{v0, need("f")};
                 check_tangential(cb->contact_length(), t);
@@ -196,6 +202,10 @@ int run(const Options& o) {
             const StressState st = mech.stress(backend.contact_length(), t, v0, it.values[1], need("nu"),
                                                o.plane == "stress" ? Plane::stress : Plane::strain);
             for (const numeric& c : {st.sigma_x, st.sigma_z, st.tau_xz, st.von_mises}) out << "," << format_number(c, shown);
+        } else if (f == "frame") {
+            const numeric x0 = backend.frame_x0(v0);
+            out << "," << format_number(x0, shown) << "," << format_number(x0 + v0, shown);
+            if (unknown) out << "," << format_number(backend.unknown(v0), shown);
         } else if (f == "edge") {
             const auto k = backend.edge_factors(v0);
             out << "," << format_number(k.first, shown) << "," << format_number(k.second, shown);

@@ -31,7 +31,7 @@ bool singular_pressure(ExactBackend& b, const numeric& len, const numeric& x) {
 
 numeric ExactMechanics::traction(const numeric& a, const Tangential& t, const numeric& x) {
     check_tangential(a, t);
-    const bool at_edge = singular_pressure(b_, a, x), at_stick_edge = t.astar.is_positive() && singular_pressure(b_, t.astar, x);
+    const bool at_edge = singular_pressure(b_, a, x), at_stick_edge = b_.has_contact(t.astar) && singular_pressure(b_, t.astar, x);
     if (at_edge || at_stick_edge) {
         // a square edge: q ~ f (K(a) - K(a*)) / sqrt(distance) where both contacts have it (an
         // edge-aligned stick zone), else f p(a) = +inf or -f p(a*) = -inf
@@ -50,7 +50,7 @@ numeric ExactMechanics::traction(const numeric& a, const Tangential& t, const nu
     }
     // q = f (p(a,x) - p(a*,x)); converged as a difference (a* -> a cancels)
     return b_.converged([&] {
-        const numeric pstar = t.astar.is_zero() ? numeric(0) : b_.pressure_once(t.astar, x);
+        const numeric pstar = b_.has_contact(t.astar) ? b_.pressure_once(t.astar, x) : numeric(0);
         return t.f * (b_.pressure_once(a, x) - pstar);
     });
 }
@@ -58,7 +58,7 @@ numeric ExactMechanics::traction(const numeric& a, const Tangential& t, const nu
 numeric ExactMechanics::tforce(const numeric& a, const Tangential& t) {
     check_tangential(a, t);
     return b_.converged([&] {
-        const numeric Pstar = t.astar.is_zero() ? numeric(0) : b_.force_once(t.astar);
+        const numeric Pstar = b_.has_contact(t.astar) ? b_.force_once(t.astar) : numeric(0);
         return t.f * (b_.force_once(a) - Pstar);
     });
 }
@@ -105,7 +105,7 @@ std::vector<numeric> ExactMechanics::relative_line(const numeric& a, const Tange
         [&] {
             const std::vector<numeric> u = displacement_line_once(a, pts);
             std::vector<numeric> us(pts.size(), numeric(0));
-            if (!t.astar.is_zero()) us = displacement_line_once(t.astar, pts);
+            if (b_.has_contact(t.astar)) us = displacement_line_once(t.astar, pts);
             std::vector<numeric> r(xs.size());
             for (size_t k = 0; k < xs.size(); ++k) {
                 r[k] = t.f * ((u[k] - u.back()) - (us[k] - us.back()));
@@ -146,7 +146,7 @@ StressState ExactMechanics::stress(const numeric& a, const std::optional<Tangent
             numeric r = one(a);
             if (t && !t->f.is_zero()) {
                 r = (1 + i_unit * t->f) * r;
-                if (!t->astar.is_zero()) r -= i_unit * t->f * one(t->astar);
+                if (b_.has_contact(t->astar)) r -= i_unit * t->f * one(t->astar);
             }
             return r;
         };

@@ -9,6 +9,8 @@ const std::vector<FieldSpec>& field_specs() {
         {"force", false, "a", "force", {K::force}, false},
         {"pressure", false, "x", "pressure", {K::pressure}, true},
         {"edge", false, "a", "k_left,k_right", {K::edge_left, K::edge_right}, false},
+        // the contact's edges in the punch frame (and a 'solve' profile's unknown, a column of its name)
+        {"frame", false, "a", "x_left,x_right", {}, false},
         {"potential", true, "x,z", "re_phi,im_phi", {K::potential}, false},
         {"dpotential", true, "x,z", "re_dphi,im_dphi", {K::dpotential}, false},
         {"traction", false, "x", "traction", {K::pressure}, true},

@@ -28,17 +28,9 @@ namespace {
 std::string decimal(const numeric& v, int digits) { return format_number(v, digits); }
 
 // The length at which an increasing function reaches `target` on (lo, hi): bracket, then bisect
-// to the working precision. `g` may throw AdmissibilityError below the first contact (asymmetric
-// punches); such lengths count as zero force.
-numeric solve_length(const std::function<numeric(const numeric&)>& g, const numeric& target, numeric lo, numeric hi,
+// to the working precision.
+numeric solve_length(const std::function<numeric(const numeric&)>& value, const numeric& target, numeric lo, numeric hi,
                      bool grow, const std::string& what) {
-    auto value = [&](const numeric& v) {
-        try {
-            return g(v);
-        } catch (const AdmissibilityError&) {
-            return numeric(0);
-        }
-    };
     if (grow) {
         int k = 0;
         while (value(hi) < target) {
@@ -131,21 +123,28 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
         StepState s{++number, st.kind, 0, 0, std::nullopt, std::nullopt};
         const std::string where = scene.file + ":" + std::to_string(st.where.line) + ": step " + std::to_string(number);
         if (st.kind == LoadStep::Kind::normal) {
+            // no contact of length v (below where a 'solve' profile's contacts begin): no force
             a = st.length ? *st.length
-                          : solve_length([&](const numeric& v) { return b.force(v); }, *st.force, 0, 1, true, where);
+                          : solve_length([&](const numeric& v) { return b.has_contact(v) ? b.force(v) : numeric(0); },
+                                         *st.force, 0, 1, true, where);
             if (!a.is_positive()) throw AdmissibilityError(where + ": the contact length must be > 0");
             check_contact(b, a, 16);
             P = b.force(a);
             s.a = a;
             s.P = P;
         } else {
-            // Q grows with the slip length a - a*: solve for it
+            // Q grows with the slip length a - a*, up to f P(a) (full slip); a* < the first contact
+            // length carries no P(a*): the solve stays within the widths the contact grew through
+            if (st.force && !(*st.force < scene.friction * P))
+                throw AdmissibilityError(where + ": Q = " + short_number(*st.force) + " reaches f P = " +
+                                         short_number(scene.friction * P) + " (friction " +
+                                         short_number(scene.friction) + "): the punch slides, no stick zone holds it");
             const numeric astar =
                 st.length ? *st.length
                           : a - solve_length([&](const numeric& v) { return m.tforce(a, {a - v, scene.friction}); },
                                              *st.force, 0, a, false, where);
             if (astar.is_negative() || astar > a) throw AdmissibilityError(where + ": the stick length must be in [0, a]");
-            if (astar.is_positive()) b.check_admissible(astar);
+            if (b.has_contact(astar)) b.check_admissible(astar);
             s.a = a;
             s.P = P;
             s.astar = astar;
@@ -251,13 +250,23 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
 
         nlohmann::json steps = nlohmann::json::array();
         for (const StepState& s : report.steps) {
+            // the contact's edges in the punch frame (where a 'solve' profile's are found at all)
+            const numeric x0 = b.frame_x0(s.a);
             nlohmann::json j = {{"step", s.number},
                                 {"kind", s.kind == LoadStep::Kind::normal ? "normal" : "tangential"},
                                 {"a", decimal(s.a, digits)},
-                                {"P", decimal(s.P, digits)}};
+                                {"P", decimal(s.P, digits)},
+                                {"x_left", decimal(x0, digits)},
+                                {"x_right", decimal(x0 + s.a, digits)}};
+            if (const auto& u = profile.unknown) j["unknown"] = {{u->name, decimal(b.unknown(s.a), digits)}};
             if (s.astar) {
                 j["astar"] = decimal(*s.astar, digits);
                 j["Q"] = decimal(*s.Q, digits);
+                if (b.has_contact(*s.astar)) {
+                    const numeric xs = b.frame_x0(*s.astar);
+                    j["stick_x_left"] = decimal(xs, digits);
+                    j["stick_x_right"] = decimal(xs + *s.astar, digits);
+                }
             }
             steps.push_back(j);
         }

@@ -154,6 +154,28 @@ with tempfile.TemporaryDirectory() as tmp:
     rc, out, err = run("eval", p, "--field", "force", "--at", "2")
     check("no root", rc == 4 and "no root of the limit condition K_left = K_right for 'u' in (0.1, 0.2)" in err, err)
 
+# a 'solve' interval that holds a root near a only: the message says why smaller widths matter
+with tempfile.TemporaryDirectory() as tmp:
+    const = os.path.join(tmp, "const.prof")
+    with open(prof("flat_rounded_asym.prof")) as f, open(const, "w") as g:
+        g.write(f.read().replace("solve b1 in (c, a)", "solve b1 in (5.0001, 5.9999)"))
+    rc, out, err = run("eval", const, "--set", "c=5", "--field", "force", "--at", "6")
+    check("constant solve bounds: why widths below a are solved", rc == 4 and "in (5.0001, 5.9999)" in err and
+          "superposes every contact width 0 < s < a" in err and "such as (c, a)" in err, err)
+
+# the contact's edges (and a 'solve' profile's unknown) on both backends
+for backend in ["compiled", "exact"]:
+    rc, out, err = run("eval", prof("flat_rounded_asym.prof"), "--field", "frame", "--at", "10.5,12.4", "--backend", backend)
+    head, rows = csv(out) if rc == 0 else ([], [])
+    ok = head == ["a", "x_left", "x_right", "b1"] and len(rows) == 2
+    for r in rows:  # the right rounding starts at c/2 = 5: x_left = c/2 - b1, x_right = x_left + a
+        a, xl, xr, b1 = map(float, r)
+        ok = ok and abs(xl - (5 - b1)) < 1e-12 * a and abs(xr - xl - a) < 1e-12 * a and 10 < b1 < a
+    check(f"--field frame, {backend}", ok, out + err)
+rc, out, err = run("eval", prof("flat_rounded.prof"), "--field", "frame", "--at", "12.4")
+check("--field frame, centred", rc == 0 and csv(out)[0] == ["a", "x_left", "x_right"] and
+      [float(v) for v in csv(out)[1][0][1:]] == [-6.2, 6.2], out + err)
+
 # compiled backend (generated kernels, double precision)
 rc, out, err = run("eval", prof("flat_rounded.prof"), "--set", "a=12.4", "--field", "pressure", "--at", "0.5,3",
                    "--backend", "compiled")
@@ -261,12 +283,13 @@ with tempfile.TemporaryDirectory() as tmp:
           abs(float(csv(p.stdout)[1][0][1]) / 0.2564687753115677103 - 1) < 1e-15, p.stdout + p.stderr)
     notes = os.path.join(tmp, "notes.txt")
     open(notes, "w").close()
-    env = dict(os.environ, PUNCHLINE_CACHE=os.path.join(notes, "cache"))
-    before = set(os.listdir(tempfile.gettempdir()))
+    scratch = os.path.join(tmp, "tmpdir")  # where the temporary cache goes: nothing else writes there
+    os.mkdir(scratch)
+    env = dict(os.environ, PUNCHLINE_CACHE=os.path.join(notes, "cache"), TMPDIR=scratch)
     p = subprocess.run(args, capture_output=True, text=True, env=env)
     check("an unwritable cache: a temporary one, with a warning", p.returncode == 0 and "cannot be written" in p.stderr
-          and csv(p.stdout)[1], p.stdout + p.stderr)
-    check("the temporary cache is removed", set(os.listdir(tempfile.gettempdir())) - before == set())
+          and scratch in p.stderr and csv(p.stdout)[1], p.stdout + p.stderr)
+    check("the temporary cache is removed", os.listdir(scratch) == [], str(os.listdir(scratch)))
 
 for field, at, extra in [("traction", "0,3", ["--set", "astar=10.8", "--set", "f=0.5"]),
                          ("stress", "0:-3,5:-1", ["--set", "astar=10.8", "--set", "f=0.5"])]:
@@ -422,6 +445,24 @@ x = [-6, 0, 4]
     check("derived_fields name the potentials for stress", all(k in (listed[0][0] or []) for k in
                                                                ["potential", "dpotential"]), str(listed))
     check("fields name the outputs", listed[0][1] == ["stress", "traction"], str(listed))
+
+    # tangential steps by force on a 'solve' profile: a* within the widths the contact grew through
+    asym = scene(base.replace(fr, prof("flat_rounded_asym.prof")) + "[[normal]]\nforce = 30\n[[tangential]]\nforce = 10\n"
+                 "[[tangential]]\nforce = 14.99\n[[output]]\nfield = \"traction\"\nsteps = [3]\nx = [-5, 0, 5]\n",
+                 "asym.scene")
+    rc, out, err = run("run", asym, "-o", os.path.join(tmp, "asym.out"))
+    man = json.load(open(os.path.join(tmp, "asym.out", "manifest.json"))) if rc == 0 else {"steps": []}
+    st = man["steps"]
+    ok = rc == 0 and len(st) == 3 and abs(float(st[1]["Q"]) - 10) < 1e-12 and abs(float(st[2]["Q"]) - 14.99) < 1e-12
+    ok = ok and all(10 < float(x["astar"]) < float(x["a"]) for x in st[1:])
+    check("'solve' profile, tangential steps by force", ok, out + err)
+    check("the manifest gives the contact's edges and the unknown",
+          ok and all("x_left" in x and "x_right" in x and "b1" in x["unknown"] for x in st) and
+          abs(float(st[0]["x_right"]) - float(st[0]["x_left"]) - float(st[0]["a"])) < 1e-12 and
+          "stick_x_left" in st[1], str(st))
+    rc, out, err = run("run", scene(base.replace(fr, prof("flat_rounded_asym.prof")) + "[[normal]]\nforce = 30\n"
+                                    "[[tangential]]\nforce = 15.5\n", "slide.scene"), "-o", os.path.join(tmp, "slide.out"))
+    check("Q = f P: the punch slides", rc == 4 and "the punch slides" in err, err)
 
     s = scene(base + "[[normal]]\ncontact = 12.4\n[[output]]\nfield = \"traction\"\nsteps = [1]\nx = [0]\n")
     rc, out, err = run("run", s, "-o", os.path.join(tmp, "bad.out"))
