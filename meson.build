@@ -51,7 +51,7 @@ libpunchline_sources = files(
   'src/mechanics/fields.cpp',
   'src/output/number_format.cpp',
   'src/output/output.cpp',
-  'src/output/warnings.cpp',
+  'src/output/messages.cpp',
   'src/codegen/runtime.cpp',
   'src/codegen/expression_printer.cpp',
   'src/codegen/kernel_generator.cpp',

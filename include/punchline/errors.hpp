@@ -3,6 +3,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace punchline {
 
@@ -59,5 +60,8 @@ public:
 // "punchline: warning: ..." unless a program installs its own handler.
 void warn(const std::string& message);
 void set_warning_handler(void (*handler)(const std::string&));
+
+// The allowed name closest to a misspelt one ("" if none is close), for "did you mean".
+std::string nearest_name(const std::string& name, const std::vector<std::string>& allowed);
 
 }  // namespace punchline

@@ -2,12 +2,17 @@
 // columns and the derived closed forms it evaluates. Every field is on every back end.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
 #include "punchline/derivation.hpp"
 
 namespace punchline {
+
+// Resource limits, checked before any work: points of one output or --at list, and digits.
+constexpr std::size_t max_points = 100000000;
+constexpr int max_digits = 2000;
 
 struct FieldSpec {
     std::string name;

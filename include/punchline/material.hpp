@@ -14,6 +14,9 @@ struct Elastic {
     GiNaC::numeric E, nu;
 };
 
+// Throws UsageError (`who`: nu must be in [0, 1/2]) for a Poisson's ratio outside [0, 1/2].
+void check_poisson(const GiNaC::numeric& nu, const std::string& who);
+
 struct MaterialPair {
     Elastic body;                  // the half plane z < 0
     std::optional<Elastic> punch;  // none: rigid punch

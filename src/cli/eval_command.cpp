@@ -10,6 +10,7 @@
 #include "punchline/admissibility.hpp"
 #include "punchline/compiled_backend.hpp"
 #include "punchline/fields.hpp"
+#include "punchline/material.hpp"
 #include "punchline/mechanics.hpp"
 #include "punchline/number_format.hpp"
 #include "punchline/output.hpp"
@@ -24,7 +25,7 @@ struct Options {
     std::string file, field, at, backend, plane = "strain", out;  // backend "": the compiled one where it exists
     bool force = false;
     std::vector<std::string> sets;
-    int digits = 0;  // 0: 20 for exact, 17 for compiled
+    int digits = -1;  // not given: 20 for exact, 17 for compiled
 };
 
 struct Item {
@@ -76,7 +77,8 @@ int run(const Options& o) {
         throw UsageError("unknown --backend '" + o.backend + "' (available: exact, compiled)");
     if (o.backend == "compiled" && o.digits > 17)
         throw UsageError("the compiled backend computes in double precision: --digits <= 17");
-    if (o.digits < 0 || o.digits > 2000) throw UsageError("--digits must be between 1 and 2000");
+    if (o.digits != -1 && (o.digits < 1 || o.digits > max_digits))
+        throw UsageError("--digits must be between 1 and " + std::to_string(max_digits));
     const std::vector<Item> items = parse_items(o.at, spec->point);
 
     const Profile p = load_profile(o.file);
@@ -84,7 +86,7 @@ int run(const Options& o) {
     if (!o.out.empty()) file.emplace(o.out, o.force, std::vector<std::string>{o.file}, false);
     // no --backend: compiled wherever it exists (at most 17 digits)
     const bool compiled = o.backend == "compiled" || (o.backend.empty() && o.digits <= 17);
-    const int digits = o.digits ? o.digits : (compiled ? 17 : 20);
+    const int digits = o.digits > 0 ? o.digits : (compiled ? 17 : 20);
     const ValueMap values = parse_sets(p, o.sets, {"astar", "f", "xref", "nu"});
     if (o.plane != "strain" && o.plane != "stress") throw UsageError("--plane must be 'strain' or 'stress'");
     Derivation d(p, values);
@@ -94,7 +96,10 @@ int run(const Options& o) {
     const std::string f = spec->name;
     auto need = [&](const std::string& name) -> numeric {
         if (auto it = values.find(name); it != values.end()) return it->second;
-        if (const ParamDecl* q = p.find_param(name)) return q->value;  // e.g. the profile's own nu
+        if (const ParamDecl* q = p.find_param(name)) {  // e.g. the profile's own nu
+            if (name == "nu") check_poisson(q->value, p.file + ": the parameter nu");
+            return q->value;
+        }
         throw UsageError("--field " + f + " needs " + name + ": --set " + name + "=VALUE");
     };
     auto tangential = [&] {

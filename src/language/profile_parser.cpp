@@ -1,5 +1,6 @@
 // The profile language: one statement per line (see README "Profile files").
 #include <cctype>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -212,6 +213,9 @@ public:
         if (!scope_.names.count("A"))
             throw ProfileError({profile_.file, last_line, 1},
                                "missing the compliance A = 2/E*: 'param A = NUMBER' or 'let A = EXPR'");
+        if (const auto& u = profile_.unknown; u && !profile_.gap.has(u->symbol))
+            throw ProfileError(u->where, "solve '" + u->name + "': the gap does not depend on it, so no limit "
+                                         "condition can fix it (use it in the gap, e.g. as a flat length)");
         return std::move(profile_);
     }
 
@@ -324,6 +328,8 @@ Profile parse_profile(const std::string& text, const std::string& file) {
 }
 
 Profile load_profile(const std::string& path) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) throw UsageError("'" + path + "' is a folder, not a profile file");
     std::ifstream in(path);
     if (!in) throw UsageError("cannot open profile '" + path + "'");
     std::ostringstream ss;

@@ -12,9 +12,13 @@ numeric shear(const Elastic& m) { return m.E / (2 * (1 + m.nu)); }
 
 void check(const Elastic& m, const std::string& who) {
     if (!m.E.is_positive()) throw UsageError(who + ": E must be > 0");
-    if (m.nu.is_negative() || m.nu > numeric(1, 2)) throw UsageError(who + ": nu must be in [0, 1/2]");
+    check_poisson(m.nu, who);
 }
 }  // namespace
+
+void check_poisson(const numeric& nu, const std::string& who) {
+    if (nu.is_negative() || nu > numeric(1, 2)) throw UsageError(who + ": nu must be in [0, 1/2]");
+}
 
 void MaterialPair::validate() const {
     check(body, "material (body)");

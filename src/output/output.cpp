@@ -131,8 +131,8 @@ mode_t default_mode(mode_t full) {
     return full & ~mask;
 }
 
-void write_text(const fs::path& file, const std::string& text, const std::string& shown) {
-    std::ofstream f(file, std::ios::binary | std::ios::trunc);
+void write_text(const fs::path& file, const std::string& text, const std::string& shown, bool append = false) {
+    std::ofstream f(file, std::ios::binary | (append ? std::ios::app : std::ios::trunc));
     if (f) f << text;
     if (f) f.close();
     if (!f) throw OutputError("cannot write " + shown + ": " + system_reason());
@@ -279,6 +279,10 @@ OutputFolder::~OutputFolder() {
 
 void OutputFolder::write(const std::string& name, const std::string& text) const {
     write_text(tmp_ / name, text, in_quotes(destination_ / name));
+}
+
+void OutputFolder::append(const std::string& name, const std::string& text) const {
+    write_text(tmp_ / name, text, in_quotes(destination_ / name), true);
 }
 
 void OutputFolder::commit() {

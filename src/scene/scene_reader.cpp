@@ -1,9 +1,11 @@
 // Scene files (TOML, read with toml++): see profiles/jaeger2002_fem.scene for the format.
 #include <charconv>
+#include <cmath>
 #include <filesystem>
 #include <toml++/toml.h>
 
 #include "punchline/fields.hpp"
+#include "punchline/number_format.hpp"
 #include "punchline/scene.hpp"
 
 namespace punchline {
@@ -26,11 +28,33 @@ public:
     numeric number(const toml::node& n, const std::string& what) const {
         if (auto i = n.value<int64_t>(); i && n.is_integer()) return numeric(static_cast<long>(*i));
         if (auto d = n.value<double>()) {
+            if (!std::isfinite(*d)) throw error(n, what + " must be a finite number, not " + std::to_string(*d));
             char buf[64];
             const auto r = std::to_chars(buf, buf + sizeof buf, *d);
             return *parse_exact_number(std::string(buf, r.ptr));
         }
         throw error(n, what + " must be a number");
+    }
+
+    numeric positive(const toml::node& n, const std::string& what) const {
+        const numeric v = number(n, what);
+        if (!v.is_positive()) throw error(n, what + " must be > 0, not " + short_number(v));
+        return v;
+    }
+
+    // Every key of `t` must be one of `allowed` (the scene schema): a misspelt key is an error,
+    // with the nearest allowed key when it is close.
+    void only(const toml::table& t, const std::vector<std::string>& allowed, const std::string& where) const {
+        for (const auto& [k, v] : t) {
+            const std::string key(k.str());
+            if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
+            std::string msg = "unknown key '" + key + "' in " + where;
+            if (const std::string near = nearest_name(key, allowed); !near.empty()) msg += " (did you mean '" + near + "'?)";
+            std::string all;
+            for (const std::string& a : allowed) all += (all.empty() ? "" : ", ") + a;
+            throw ProfileError({file_, static_cast<int>(k.source().begin.line), static_cast<int>(k.source().begin.column)},
+                               msg + "; the keys there are " + all);
+        }
     }
 
     numeric number(const toml::table& t, const std::string& key, const toml::node& owner) const {
@@ -69,6 +93,7 @@ Points read_points(const Reader& r, const toml::table& out, const toml::node& ow
         p.x = linspace(*line, "'line'");
     } else if (const toml::node* grid = out.get("grid")) {
         const toml::table& g = r.table(*grid, "'grid'");
+        r.only(g, {"x", "z"}, "'grid'");
         if (!g.get("x") || !g.get("z")) throw r.error(*grid, "'grid' needs x = [from, to, count] and z = [from, to, count]");
         p.x = linspace(*g.get("x"), "'grid.x'");
         p.z = linspace(*g.get("z"), "'grid.z'");
@@ -98,6 +123,8 @@ Scene load_scene(const std::string& path) {
     }
     Scene s;
     s.file = path;
+    r.only(doc, {"profile", "digits", "backend", "parameters", "material", "normal", "tangential", "output"},
+           "the scene");
     const toml::node* prof = doc.get("profile");
     if (!prof || !prof->is_string()) throw ProfileError({path, 1, 1}, "missing 'profile = \"FILE.prof\"'");
     const std::filesystem::path ppath = std::filesystem::path(path).parent_path() / **prof->as_string();
@@ -105,7 +132,8 @@ Scene load_scene(const std::string& path) {
     s.profile = load_profile(ppath.string());
     if (const toml::node* d = doc.get("digits")) {
         const numeric v = r.number(*d, "'digits'");
-        if (!v.is_integer() || v < 1 || v > 1000) throw r.error(*d, "'digits' must be an integer in [1, 1000]");
+        if (!v.is_integer() || v < 1 || v > max_digits)
+            throw r.error(*d, "'digits' must be an integer in [1, " + std::to_string(max_digits) + "]");
         s.digits = static_cast<int>(v.to_long());
     }
     if (const toml::node* be = doc.get("backend")) {
@@ -116,14 +144,20 @@ Scene load_scene(const std::string& path) {
     if (const toml::node* params = doc.get("parameters")) {
         for (const auto& [k, v] : r.table(*params, "'parameters'")) {
             const std::string name(k.str());
-            if (!s.profile.find_param(name))
-                throw r.error(v, "the profile " + s.profile.file + " has no parameter '" + name + "'");
+            if (!s.profile.find_param(name)) {
+                std::vector<std::string> names;
+                for (const ParamDecl& q : s.profile.params) names.push_back(q.name);
+                const std::string near = nearest_name(name, names);
+                throw r.error(v, "the profile " + s.profile.file + " has no parameter '" + name + "'" +
+                                     (near.empty() ? "" : " (did you mean '" + near + "'?)"));
+            }
             s.parameters[name] = r.number(v, "'" + name + "'");
         }
     }
     const toml::node* mat = doc.get("material");
     if (!mat) throw ProfileError({path, 1, 1}, "missing [material] (E, nu of the body; rigid_punch or [material.punch])");
     const toml::table& m = r.table(*mat, "[material]");
+    r.only(m, {"E", "nu", "plane", "rigid_punch", "punch", "friction"}, "[material]");
     s.material.body = {r.number(m, "E", *mat), r.number(m, "nu", *mat)};
     if (const toml::node* pl = m.get("plane")) {
         const auto v = pl->value<std::string>();
@@ -132,6 +166,7 @@ Scene load_scene(const std::string& path) {
     }
     if (const toml::node* pu = m.get("punch")) {
         const toml::table& t = r.table(*pu, "[material.punch]");
+        r.only(t, {"E", "nu"}, "[material.punch]");
         s.material.punch = Elastic{r.number(t, "E", *pu), r.number(t, "nu", *pu)};
     } else if (const toml::node* rigid = m.get("rigid_punch"); !rigid || !rigid->value<bool>().value_or(false)) {
         throw r.error(*mat, "say 'rigid_punch = true' or give [material.punch] with E and nu");
@@ -152,9 +187,15 @@ Scene load_scene(const std::string& path) {
         if (!arr) throw r.error(*n, std::string("'") + key + "' must be an array of tables [[" + key + "]]");
         for (const toml::node& e : *arr) {
             const toml::table& t = r.table(e, std::string("[[") + key + "]]");
+            r.only(t, {length, force}, std::string("[[") + key + "]]");
             LoadStep st{kind, r.optional_number(t, length), r.optional_number(t, force), at(path, e)};
             if (st.length.has_value() == st.force.has_value())
                 throw r.error(e, std::string("give exactly one of '") + length + "' and '" + force + "'");
+            // a contact or a force must be > 0; a stick length may be 0 (full slip)
+            if (st.force) r.positive(*t.get(force), std::string("'") + force + "'");
+            if (st.length && kind == LoadStep::Kind::normal) r.positive(*t.get(length), std::string("'") + length + "'");
+            if (st.length && st.length->is_negative())
+                throw r.error(*t.get(length), std::string("'") + length + "' must be >= 0");
             s.steps.push_back(st);
         }
     };
@@ -167,6 +208,7 @@ Scene load_scene(const std::string& path) {
         if (!arr) throw r.error(*outs, "'output' must be an array of tables [[output]]");
         for (const toml::node& e : *arr) {
             const toml::table& t = r.table(e, "[[output]]");
+            r.only(t, {"field", "steps", "line", "grid", "x", "xref"}, "[[output]]");
             OutputRequest o;
             o.where = at(path, e);
             const auto field = t["field"].value<std::string>();
@@ -178,7 +220,7 @@ Scene load_scene(const std::string& path) {
             for (const toml::node& n : *st) {
                 const numeric k = r.number(n, "'steps'");
                 if (!k.is_integer() || k < 1 || k > static_cast<long>(s.steps.size()))
-                    throw r.error(n, "no step " + std::to_string(k.to_double()) + " in the load history (1.." +
+                    throw r.error(n, "no step " + short_number(k) + " in the load history (1.." +
                                          std::to_string(s.steps.size()) + ")");
                 const int num = static_cast<int>(k.to_long());
                 const bool tangential = s.steps[num - 1].kind == LoadStep::Kind::tangential;
@@ -187,10 +229,16 @@ Scene load_scene(const std::string& path) {
                 o.steps.push_back(num);
             }
             o.points = read_points(r, t, e);
+            if (o.points.x.size() * std::max<size_t>(1, o.points.z.size()) > max_points)
+                throw r.error(e, "an output of " + std::to_string(o.points.x.size() * o.points.z.size()) +
+                                     " points: at most " + std::to_string(max_points));
             if (o.field == "stress" && o.points.z.empty()) throw r.error(e, "'stress' needs grid = {x = [...], z = [...]}");
             if (o.field != "stress" && !o.points.z.empty()) throw r.error(e, "'" + o.field + "' is a surface field: use line or x");
             o.xref = r.optional_number(t, "xref");
-            if ((o.field == "uz" || o.field == "ux") && !o.xref) throw r.error(e, "'" + o.field + "' needs 'xref', the datum");
+            const bool displacement = o.field == "uz" || o.field == "ux";
+            if (displacement && !o.xref) throw r.error(e, "'" + o.field + "' needs 'xref', the datum");
+            if (!displacement && o.xref)
+                throw r.error(*t.get("xref"), "'xref' (a displacement datum) does not apply to '" + o.field + "'");
             s.outputs.push_back(o);
         }
     }

@@ -167,7 +167,6 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
                 if (fast && o.field == "stress") {
                     csv << "x,z,sigma_x,sigma_z,tau_xz,von_mises\n";
                     const Eigen::Index nx = static_cast<Eigen::Index>(o.points.x.size()), nz = static_cast<Eigen::Index>(o.points.z.size());
-                    Eigen::ArrayXXd v(nx * nz, 4);
                     const CompiledBackend& k = kernels();
                     const double a = s.a.to_double(), as = s.astar ? s.astar->to_double() : 0.0,
                                  f = s.astar ? scene.friction.to_double() : 0.0, nu = scene.material.body.nu.to_double();
@@ -177,15 +176,25 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
                     for (const numeric& x : o.points.x) gx.push_back(x.to_double());
                     for (const numeric& z : o.points.z) gz.push_back(z.to_double());
                     const bool strain = scene.material.plane == Plane::strain;
-                    parallel_for(nx * nz, [&](Eigen::Index i) {
-                        const auto st = k.stress_at(a, as, f, gx[static_cast<size_t>(i % nx)], gz[static_cast<size_t>(i / nx)], nu,
-                                                    strain);
-                        for (int c = 0; c < 4; ++c) v(i, c) = st[c];
-                    }, 0, name);
-                    for (Eigen::Index i = 0; i < nx * nz; ++i) {
-                        csv << decimal(o.points.x[i % nx], digits) << "," << decimal(o.points.z[i / nx], digits);
-                        for (int c = 0; c < 4; ++c) csv << "," << format_double(v(i, c), digits);
-                        csv << "\n";
+                    // in blocks, each written out before the next: memory stays bounded for large grids
+                    const Eigen::Index total = nx * nz, block = Eigen::Index(1) << 20;
+                    Eigen::ArrayXXd v(std::min(total, block), 4);
+                    for (Eigen::Index start = 0; start < total; start += block) {
+                        const Eigen::Index count = std::min(block, total - start);
+                        parallel_for(count, [&](Eigen::Index j) {
+                            const Eigen::Index i = start + j;
+                            const auto st = k.stress_at(a, as, f, gx[static_cast<size_t>(i % nx)],
+                                                        gz[static_cast<size_t>(i / nx)], nu, strain);
+                            for (int c = 0; c < 4; ++c) v(j, c) = st[c];
+                        }, 0, name);
+                        for (Eigen::Index j = 0; j < count; ++j) {
+                            const Eigen::Index i = start + j;
+                            csv << decimal(o.points.x[i % nx], digits) << "," << decimal(o.points.z[i / nx], digits);
+                            for (int c = 0; c < 4; ++c) csv << "," << format_double(v(j, c), digits);
+                            csv << "\n";
+                        }
+                        out.append(name, csv.str());
+                        csv.str("");
                     }
                 } else if (fast && (o.field == "uz" || o.field == "ux")) {
                     csv << "x," << o.field << "\n";
@@ -234,7 +243,7 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
                     for (size_t k = 0; k < values.size(); ++k)
                         csv << decimal(o.points.x[k], digits) << "," << values[k] << "\n";
                 }
-                out.write(name, csv.str());
+                out.append(name, csv.str());
                 report.files.push_back(name);
                 nlohmann::json j = {{"file", name}, {"field", o.field}, {"step", n}, {"backend", fast ? "compiled" : "exact"},
                                     {"points", o.points.z.empty() ? o.points.x.size() : o.points.x.size() * o.points.z.size()}};

@@ -89,7 +89,22 @@ for name in ["hertz_edge.prof", "rounded.prof", "rounded_wedge.prof", "power.pro
 # usage errors: exit 2, message, no output
 rc, out, err = run("eval", prof("rounded.prof"), "--set", "R2=3", "--field", "force", "--at", "1")
 check("unknown --set", rc == 2 and out == "" and
-      err.strip() == f"punchline: bad --set 'R2=3': {prof('rounded.prof')} has no parameter 'R2'", err)
+      err.strip() == f"punchline: bad --set 'R2=3': {prof('rounded.prof')} has no parameter 'R2' (did you mean 'R'?)", err)
+# bad values and inputs: a message naming what is wrong, never numbers or a crash
+for args, says in [(["--set", "a=-1", "--field", "pressure", "--at", "1"], "the contact length a must be > 0"),
+                   (["--set", "a=2", "--set", "nu=5", "--field", "stress", "--at", "1:-1"], "nu must be in [0, 1/2]"),
+                   (["--set", "a=2", "--set", "nu=-3", "--field", "stress", "--at", "1:-1"], "nu must be in [0, 1/2]"),
+                   (["--field", "force", "--at", "2", "--digits", "0"], "--digits must be between 1 and 2000"),
+                   (["--field", "force", "--at", "2", "--digits", "2001"], "--digits must be between 1 and 2000"),
+                   (["--set", "a=2", "--set", "astar=-1", "--set", "f=0.5", "--field", "traction", "--at", "1"],
+                    "astar must be >= 0")]:
+    rc, out, err = run("eval", prof("rounded.prof"), *args)
+    check(f"refused: {' '.join(args)}", rc == 2 and out == "" and says in err, out + err)
+rc, out, err = run("eval", prof("flat_rounded.prof"), "--set", "a=12.4", "--set", "nu=0.9", "--field", "stress",
+                   "--at", "0:-1")
+check("refused: a profile's own nu beyond 1/2", rc == 2 and "nu must be in [0, 1/2]" in err, out + err)
+rc, out, err = run("eval", os.path.join(src, "profiles"), "--field", "force", "--at", "1")
+check("a folder as the profile", rc == 2 and "is a folder, not a profile file" in err, err)
 rc, out, err = run("eval", prof("rounded.prof"), "--set", "R", "--field", "force", "--at", "1")
 check("bad --set", rc == 2 and err.strip() == "punchline: bad --set 'R': expected NAME=VALUE", err)
 rc, out, err = run("eval", prof("rounded.prof"), "--set", "R=x", "--field", "force", "--at", "1")
@@ -153,6 +168,9 @@ with tempfile.TemporaryDirectory() as tmp:
     p = write("param A = 0.7\nparam R = 3\nsolve u in (0.1, 0.2)\nedges smooth smooth\ngap = rounded(u, R) + mirror(rounded(1, R))\n")
     rc, out, err = run("eval", p, "--field", "force", "--at", "2")
     check("no root", rc == 4 and "no root of the limit condition K_left = K_right for 'u' in (0.1, 0.2)" in err, err)
+    p = write("param A = 0.7\nparam R = 3\nsolve u in (0, a)\ngap = hertz(R)\n")
+    rc, out, err = run("eval", p, "--field", "force", "--at", "1")
+    check("an unused 'solve'", rc == 3 and f"{p}:3:1: solve 'u': the gap does not depend on it" in err, err)
 
 # a 'solve' interval that holds a root near a only: the message says why smaller widths matter
 with tempfile.TemporaryDirectory() as tmp:
@@ -467,6 +485,28 @@ x = [-6, 0, 4]
     s = scene(base + "[[normal]]\ncontact = 12.4\n[[output]]\nfield = \"traction\"\nsteps = [1]\nx = [0]\n")
     rc, out, err = run("run", s, "-o", os.path.join(tmp, "bad.out"))
     check("traction needs a tangential step", rc == 3 and re.match(r".*s\.scene:\d+:\d+: 'traction' needs a \[\[tangential\]\] step", err.strip()), err)
+    # scene values and keys: every key not in the schema, every bad value, with its line and column
+    good = base + "[[normal]]\ncontact = 12.4\n[[output]]\nfield = \"pressure\"\nsteps = [1]\nx = [0]\n"
+    for what, text, says in [
+            ("force = nan", good.replace("contact = 12.4", "force = nan"), r"s\.scene:8:9: 'force' must be a finite number"),
+            ("force = inf", good.replace("contact = 12.4", "force = inf"), r"s\.scene:8:9: 'force' must be a finite number"),
+            ("force = 0", good.replace("contact = 12.4", "force = 0"), r"s\.scene:8:9: 'force' must be > 0"),
+            ("force = -5", good.replace("contact = 12.4", "force = -5"), r"s\.scene:8:9: 'force' must be > 0"),
+            ("contact = 0", good.replace("contact = 12.4", "contact = 0"), r"s\.scene:8:11: 'contact' must be > 0"),
+            ("frictoin", good.replace("friction =", "frictoin ="), r"s\.scene:6:1: unknown key 'frictoin' in \[material\] "
+                                                                     r"\(did you mean 'friction'\?\)"),
+            ("digts", "digts = 3\n" + good, r"s\.scene:1:1: unknown key 'digts' in the scene \(did you mean 'digits'\?\)"),
+            ("contcat", good.replace("contact =", "contcat ="), r"s\.scene:8:1: unknown key 'contcat' .*'contact'"),
+            ("Poisson", good.replace("nu =", "Poisson ="), r"s\.scene:4:1: unknown key 'Poisson' in \[material\]"),
+            ("xref on a traction", good.replace("x = [0]", "x = [0]\nxref = 3"), r"s\.scene:13:8: 'xref' .* 'pressure'"),
+            ("no step 3", good.replace("steps = [1]", "steps = [3]"), r"s\.scene:11:10: no step 3 in the load history"),
+            ("a grid too large", good.replace('field = "pressure"', 'field = "stress"').replace(
+                "x = [0]", "grid = { x = [-1, 1, 100000], z = [-2, -1, 100000] }"), r"s\.scene:9:1: an output of "
+                                                                                     r"10000000000 points: at most")]:
+        rc, out, err = run("run", scene(text), "-o", os.path.join(tmp, "bad.out"))
+        check("scene refused: " + what, rc == 3 and re.search(says, err.strip()) and
+              not os.path.exists(os.path.join(tmp, "bad.out")), err)
+
     s = scene(base + "[[normal]]\ncontact = 12.4\nfoo = = 3\n")
     rc, out, err = run("run", s, "-o", os.path.join(tmp, "bad.out"))
     check("toml syntax error", rc == 3 and re.match(r".*s\.scene:9:\d+: ", err.strip()), err)
