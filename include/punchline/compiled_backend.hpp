@@ -49,11 +49,16 @@ public:
     double traction_at(double a, double astar, double f, double x) const;
     // Q = f (P(a) - P(a*)); within 5% of a* = a the growth from a* to a, integrated directly
     double tforce(double a, double astar, double f) const;
-    // Surface displacements along a line (THEORY 6, as ExactMechanics::uz_line / ux_line):
-    // f [(u(a,x) - u(a,xref)) - (u(a*,x) - u(a*,xref))] with u the normal displacement of the
-    // normal problem; uz is f = 1, a* = 0. Inside the contact u follows the profile (the gap
-    // relation), outside it is int -2A Im phi(t) dt marched out from each edge.
-    std::vector<double> relative_line(double a, double astar, double f, const std::vector<double>& xs, double xref) const;
+    // Surface displacements along a line relative to xref, as ExactMechanics::uz_line / ux_line:
+    // uz = u(a) + beta A f (F(a) - F(a*)), ux = f (u(a) - u(a*)) - beta A F(a) (f = 0: no
+    // tangential load; beta: Dundurs' coupling). Inside the contact u follows the profile (the
+    // gap relation), outside it is int -2A Im phi(t) dt marched out from each edge.
+    std::vector<double> uz_line(double a, double astar, double f, double beta, const std::vector<double>& xs,
+                                double xref) const;
+    std::vector<double> ux_line(double a, double astar, double f, double beta, const std::vector<double>& xs,
+                                double xref) const;
+    // F(len, x) = int_xL^x p(len, t) dt, the force left of each x
+    std::vector<double> cumulative_force(double len, const std::vector<double>& xs) const;
     // sigma_x, sigma_z, tau_xz, von Mises at x + i z; f = 0 for no tangential load
     std::array<double, 4> stress_at(double a, double astar, double f, double x, double z, double nu, bool plane_strain) const;
 
@@ -96,6 +101,14 @@ private:
     Scalar residual_ = nullptr, solve_lo_ = nullptr, solve_hi_ = nullptr, force_du_ = nullptr, residual_da_ = nullptr,
            residual_du_ = nullptr;
     std::vector<double> displacement_line(double a, const std::vector<double>& xs) const;
+    std::vector<double> coupled_line(double a, double astar, double f, double beta, bool tangential,
+                                     const std::vector<double>& xs, double xref) const;
+    // where the pressure has kinks (a rounding starts): local positions r0 + r1 a + r2 u (u the
+    // unknown), from the gap's gates; `kinks_linear_` false: not of that form (then the exact
+    // back end gives them)
+    std::vector<std::array<double, 3>> kink_lines_;
+    bool kinks_linear_ = true;
+    std::vector<double> pressure_kinks(double a) const;  // local positions in (0, a)
     double compliance_ = 0;  // A
     // the potential (or its derivative) by whichever route holds at (a, w): exact, growth, closed form
     std::complex<double> potential_value(double a, std::complex<double> w, bool derivative) const;

@@ -83,8 +83,9 @@ public:
     Derivation& derivation() { return d_; }
     int digits() const { return digits_; }
 
-private:
     std::pair<GiNaC::numeric, GiNaC::numeric> edge_factors_once(const GiNaC::numeric& a);
+
+private:
     GiNaC::exmap at(const GiNaC::numeric& a);  // parameter values, a, and the unknown at a
     GiNaC::numeric sum(const GatedSum& g, const GiNaC::exmap& m, GiNaC::numeric* magnitude = nullptr);
     GiNaC::numeric evaluate(const GiNaC::ex& e, const GiNaC::exmap& m, const char* what);

@@ -61,16 +61,25 @@ public:
 
     GiNaC::numeric traction(const GiNaC::numeric& a, const Tangential& t, const GiNaC::numeric& x);  // q(x)
     GiNaC::numeric tforce(const GiNaC::numeric& a, const Tangential& t);                              // Q
-    // uz(a, x) - uz(a, xref): the gap relation (J7) inside the contact, -2A int Im phi(t - i0) dt outside
-    GiNaC::numeric uz(const GiNaC::numeric& a, const GiNaC::numeric& x, const GiNaC::numeric& xref);
-    // ux(x) - ux(xref) = f [(uz(a,x) - uz(a,xref)) - (uz(a*,x) - uz(a*,xref))]  (same kernel)
-    GiNaC::numeric ux(const GiNaC::numeric& a, const Tangential& t, const GiNaC::numeric& x, const GiNaC::numeric& xref);
+    // Surface displacements relative to the datum xref, with the normal-tangential coupling of
+    // the material pair (Dundurs' beta; 0: uncoupled): the surface under the tractions p and
+    // q = f (p(a) - p(a*)) (Flamant and Cerruti superposed),
+    //   uz = u(a) + beta A f (F(a) - F(a*)),    ux = f (u(a) - u(a*)) - beta A F(a),
+    // u(a, x): the normal displacement of the normal problem (the gap relation, J7, inside the
+    // contact; -2A int Im phi(t - i0) dt outside), F(a, x) = int p(a, t) dt left of x; `t` absent:
+    // no tangential load. uz is positive into the body, ux along x.
+    GiNaC::numeric uz(const GiNaC::numeric& a, const GiNaC::numeric& x, const GiNaC::numeric& xref,
+                      const std::optional<Tangential>& t = std::nullopt, const GiNaC::numeric& beta = 0);
+    GiNaC::numeric ux(const GiNaC::numeric& a, const std::optional<Tangential>& t, const GiNaC::numeric& x,
+                      const GiNaC::numeric& xref, const GiNaC::numeric& beta);
     // The same along a line: one quadrature per gap between neighbouring points (much cheaper
     // than a point at a time from the contact edge).
     std::vector<GiNaC::numeric> uz_line(const GiNaC::numeric& a, const std::vector<GiNaC::numeric>& xs,
-                                        const GiNaC::numeric& xref);
-    std::vector<GiNaC::numeric> ux_line(const GiNaC::numeric& a, const Tangential& t,
-                                        const std::vector<GiNaC::numeric>& xs, const GiNaC::numeric& xref);
+                                        const GiNaC::numeric& xref, const std::optional<Tangential>& t = std::nullopt,
+                                        const GiNaC::numeric& beta = 0);
+    std::vector<GiNaC::numeric> ux_line(const GiNaC::numeric& a, const std::optional<Tangential>& t,
+                                        const std::vector<GiNaC::numeric>& xs, const GiNaC::numeric& xref,
+                                        const GiNaC::numeric& beta);
     // at w = x + i z, z < 0; with t the total potential (1 + i f) phi(a) - i f phi(a*) (J22)
     StressState stress(const GiNaC::numeric& a, const std::optional<Tangential>& t, const GiNaC::numeric& x,
                        const GiNaC::numeric& z, const GiNaC::numeric& nu, Plane plane);
@@ -78,7 +87,10 @@ public:
 private:
     // u(a, x) relative to the left contact edge, at the current precision
     std::vector<GiNaC::numeric> displacement_line_once(const GiNaC::numeric& a, const std::vector<GiNaC::numeric>& xs);
-    std::vector<GiNaC::numeric> relative_line(const GiNaC::numeric& a, const Tangential& t,
+    // F(len, x) = int_xL^x p(len, t) dt at each x, at the current precision
+    std::vector<GiNaC::numeric> cumulative_force_once(const GiNaC::numeric& len, const std::vector<GiNaC::numeric>& xs);
+    std::vector<GiNaC::numeric> relative_line(const GiNaC::numeric& a, const std::optional<Tangential>& t,
+                                              const GiNaC::numeric& beta, bool tangential_component,
                                               const std::vector<GiNaC::numeric>& xs, const GiNaC::numeric& xref);
     ExactBackend& b_;
 };

@@ -26,6 +26,8 @@ std::vector<FieldKind> with_dependencies(std::vector<FieldKind> f) {
     if (std::find(f.begin(), f.end(), FieldKind::gap) != f.end()) {
         f.push_back(FieldKind::edge_left);
         f.push_back(FieldKind::edge_right);
+        f.push_back(FieldKind::pressure);  // the coupling terms: the force left of a point
+        f.push_back(FieldKind::dforce);
     }
     // the force and the potentials while the growth is short (and the potentials near a smooth
     // edge) need p'(s)
@@ -76,6 +78,31 @@ CompiledBackend::CompiledBackend(Derivation& d, const ValueMap& values, std::vec
     }
     derivation_ = &d;  // for the exact fallbacks
     values_ = values;
+    // kinks of the pressure (the gap's gates linear in x), as lines in a and the unknown
+    if (std::find(fields.begin(), fields.end(), FieldKind::gap) != fields.end()) {
+        const GiNaC::symbol& ua = d.a();
+        for (const GatedTerm& t : d.field(FieldKind::gap)) {
+            const GiNaC::ex gate = t.gate.subs(at_values).expand();
+            if (!gate.is_polynomial(d.x) || gate.degree(d.x) != 1) continue;
+            const GiNaC::ex root = GiNaC::normal(-gate.coeff(d.x, 0) / gate.coeff(d.x, 1)).expand();
+            std::vector<GiNaC::symbol> vars = {ua};
+            if (solve_) vars.push_back(d.profile().unknown->symbol);
+            std::array<double, 3> line{0, 0, 0};
+            GiNaC::ex rest = root;
+            bool linear = true;
+            for (size_t i = 0; i < vars.size() && linear; ++i) {
+                linear = rest.is_polynomial(vars[i]) && rest.degree(vars[i]) <= 1;
+                if (!linear) break;
+                const auto c = real_value(rest.coeff(vars[i], 1));
+                linear = c.has_value();
+                if (linear) line[i + 1] = *c;
+                rest = rest.coeff(vars[i], 0);
+            }
+            const auto c0 = linear ? real_value(rest) : std::nullopt;
+            if (!c0) kinks_linear_ = false;
+            else line[0] = *c0, kink_lines_.push_back(line);
+        }
+    }
     fields = with_dependencies(std::move(fields));
     const std::string profile_key = kernel_profile_key(d);
     if (const BuiltinKernels* b = find_builtin_kernels(profile_key)) {
@@ -273,7 +300,15 @@ bool CompiledBackend::potential_needs_exact(double a, std::complex<double> w) co
 std::complex<double> CompiledBackend::potential_value(double a, std::complex<double> w, bool derivative) const {
     if (potential_needs_exact(a, w))
         return exact([&](ExactBackend& e) {
-            const GiNaC::numeric ea = exact_number(a), ew = exact_number(w.real()) + GiNaC::I * exact_number(w.imag());
+            const GiNaC::numeric ea = exact_number(a);
+            GiNaC::numeric ew = exact_number(w.real()) + GiNaC::I * exact_number(w.imag());
+            if (w.imag() == 0) {
+                // a point on the real axis next to an edge that the double-precision frame puts outside
+                // the contact may lie a few ulps inside the exact one: the value just outside it
+                const GiNaC::numeric x0 = e.frame_x0(ea), x1 = x0 + ea, off = ea * GiNaC::numeric(1, 1000000) *
+                                                                              GiNaC::numeric(1, 1000000000000000LL);
+                if (ew >= x0 && ew <= x1) ew = abs(ew - x0) < abs(ew - x1) ? x0 - off : x1 + off;
+            }
             const GiNaC::numeric v = derivative ? e.dpotential_at(ea, ew) : e.potential_at(ea, ew);
             return std::complex<double>(GiNaC::real(v).to_double(), GiNaC::imag(v).to_double());
         });
@@ -387,15 +422,68 @@ std::vector<double> CompiledBackend::displacement_line(double a, const std::vect
     return out;
 }
 
-std::vector<double> CompiledBackend::relative_line(double a, double astar, double f, const std::vector<double>& xs,
-                                                   double xref) const {
+std::vector<double> CompiledBackend::pressure_kinks(double a) const {
+    std::vector<double> out;
+    if (!kinks_linear_) {
+        const std::vector<GiNaC::numeric> k = exact([&](ExactBackend& e) { return e.pressure_kinks(exact_number(a)); });
+        const double x0 = frame_x0(a);
+        for (const GiNaC::numeric& v : k) out.push_back(v.to_double() - x0);
+        return out;
+    }
+    const double u = solve_ ? solve_unknown(a) : 0.0;
+    for (const auto& [r0, r1, r2] : kink_lines_)
+        if (const double xi = r0 + r1 * a + r2 * u; xi > 0 && xi < a) out.push_back(xi);
+    return out;
+}
+
+std::vector<double> CompiledBackend::cumulative_force(double len, const std::vector<double>& xs) const {
+    // F(x) = int_xL^x p dt with xi = len sin^2(theta/2), dt = (len/2) sin(theta) dtheta: the edges'
+    // inverse square roots (and square roots) become smooth in theta; graded towards the kinks,
+    // where p has (x - b) log|x - b| terms
+    const double x0 = frame_x0(len);
+    auto theta = [&](double xi) { return 2 * std::asin(std::sqrt(std::clamp(xi / len, 0.0, 1.0))); };
+    std::vector<std::pair<double, double>> kinks = {{theta(len / 2), 0.0}};  // the centre: a sympower's apex
+    for (const double k : pressure_kinks(len)) kinks.push_back({theta(k), 0.0});
+    auto g = [&](double th) {
+        const double s = std::sin(th / 2);
+        return pressure_at(len, x0 + len * s * s) * (len / 2) * std::sin(th);
+    };
+    std::vector<double> out;
+    for (const double x : xs) {
+        const double to = theta(x - x0);
+        out.push_back(to > 0 ? punchline_runtime::graded_integral_over<double>(g, 0.0, to, kinks) : 0.0);
+    }
+    return out;
+}
+
+std::vector<double> CompiledBackend::coupled_line(double a, double astar, double f, double beta, bool tangential,
+                                                  const std::vector<double>& xs, double xref) const {
+    // as ExactMechanics::relative_line
     std::vector<double> pts = xs;
     pts.push_back(xref);
-    const std::vector<double> u = displacement_line(a, pts);
-    const std::vector<double> us = has_contact(astar) ? displacement_line(astar, pts) : std::vector<double>(pts.size(), 0.0);
+    const std::vector<double> zero(pts.size(), 0.0);
+    const bool stick = has_contact(astar) && f != 0, need_F = beta != 0 && (tangential || f != 0);
+    const std::vector<double> u = !tangential || f != 0 ? displacement_line(a, pts) : zero;
+    const std::vector<double> us = stick ? displacement_line(astar, pts) : zero;
+    const std::vector<double> F = need_F ? cumulative_force(a, pts) : zero;
+    const std::vector<double> Fs = need_F && stick ? cumulative_force(astar, pts) : zero;
+    const double bA = beta * compliance_;
     std::vector<double> r(xs.size());
-    for (size_t k = 0; k < xs.size(); ++k) r[k] = f * ((u[k] - u.back()) - (us[k] - us.back()));
+    for (size_t k = 0; k < xs.size(); ++k) {
+        auto rel = [&](const std::vector<double>& v) { return v[k] - v.back(); };
+        r[k] = tangential ? f * (rel(u) - rel(us)) - bA * rel(F) : rel(u) + bA * f * (rel(F) - rel(Fs));
+    }
     return r;
+}
+
+std::vector<double> CompiledBackend::uz_line(double a, double astar, double f, double beta, const std::vector<double>& xs,
+                                             double xref) const {
+    return coupled_line(a, astar, f, beta, false, xs, xref);
+}
+
+std::vector<double> CompiledBackend::ux_line(double a, double astar, double f, double beta, const std::vector<double>& xs,
+                                             double xref) const {
+    return coupled_line(a, astar, f, beta, true, xs, xref);
 }
 
 std::array<double, 4> CompiledBackend::stress_at(double a, double astar, double f, double x, double z, double nu,

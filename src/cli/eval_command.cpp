@@ -87,7 +87,7 @@ int run(const Options& o) {
     // no --backend: compiled wherever it exists (at most 17 digits)
     const bool compiled = o.backend == "compiled" || (o.backend.empty() && o.digits <= 17);
     const int digits = o.digits > 0 ? o.digits : (compiled ? 17 : 20);
-    const ValueMap values = parse_sets(p, o.sets, {"astar", "f", "xref", "nu"});
+    const ValueMap values = parse_sets(p, o.sets, {"astar", "f", "xref", "nu", "beta"});
     if (o.plane != "strain" && o.plane != "stress") throw UsageError("--plane must be 'strain' or 'stress'");
     Derivation d(p, values);
     ExactBackend backend(d, values, digits);
@@ -106,6 +106,19 @@ int run(const Options& o) {
         const Tangential t{need("astar"), need("f")};
         check_tangential(backend.contact_length(), t);
         return t;
+    };
+    auto optional_tangential = [&]() -> std::optional<Tangential> {
+        if (values.count("astar") || values.count("f")) return tangential();
+        return std::nullopt;
+    };
+    // Dundurs' beta: given, or of a rigid punch on a body of Poisson's ratio nu
+    auto coupling = [&]() -> numeric {
+        if (auto it = values.find("beta"); it != values.end()) return it->second;
+        if (!values.count("nu") && !p.find_param("nu"))
+            throw UsageError("--field " + f + " couples the normal and tangential problems: --set nu=VALUE (a rigid "
+                             "punch on a body of Poisson's ratio nu) or --set beta=VALUE (Dundurs' beta of the pair)");
+        return MaterialPair{{1, need("nu")}, std::nullopt, o.plane == "stress" ? Plane::stress : Plane::strain}
+            .dundurs_beta();
     };
 
     // Admissibility first (p'(s) >= 0, p >= 0, separation), so that no partial output is written.
@@ -128,16 +141,24 @@ int run(const Options& o) {
     auto dbl = [](double v) { return format_double(v, 17); };
 
     // displacements are lines (marched out from the edges): all points in one go
-    std::vector<double> line;
-    if (cb && (f == "uz" || f == "ux")) {
-        std::vector<double> xs;
-        for (const Item& it : items) xs.push_back(it.values[0].to_double());
-        const double xref = need("xref").to_double();
-        if (f == "uz") {
-            line = cb->relative_line(cb->contact_length(), 0, 1, xs, xref);
+    std::vector<std::string> line;
+    if (f == "uz" || f == "ux") {
+        const std::optional<Tangential> t = optional_tangential();
+        const numeric beta = f == "ux" || t ? coupling() : numeric(0);  // uz alone: no tangential load to couple
+        std::vector<numeric> xs;
+        for (const Item& it : items) xs.push_back(it.values[0]);
+        const numeric xref = need("xref");
+        if (cb) {
+            std::vector<double> dx;
+            for (const numeric& x : xs) dx.push_back(x.to_double());
+            const double a = cb->contact_length(), as = t ? t->astar.to_double() : 0, fr = t ? t->f.to_double() : 0;
+            for (const double v : f == "uz" ? cb->uz_line(a, as, fr, beta.to_double(), dx, xref.to_double())
+                                            : cb->ux_line(a, as, fr, beta.to_double(), dx, xref.to_double()))
+                line.push_back(dbl(v));
         } else {
-            const Tangential t = tangential();
-            line = cb->relative_line(cb->contact_length(), t.astar.to_double(), t.f.to_double(), xs, xref);
+            const numeric a = backend.contact_length();
+            for (const numeric& v : f == "uz" ? mech.uz_line(a, xs, xref, t, beta) : mech.ux_line(a, t, xs, xref, beta))
+                line.push_back(format_number(v, shown));
         }
     }
     std::ostringstream out;
@@ -166,7 +187,7 @@ int run(const Options& o) {
                 check_tangential(cb->contact_length(), t);
                 out << "," << dbl(cb->tforce(cb->contact_length(), x, t.f.to_double()));
             }
-            else if (f == "uz" || f == "ux") out << "," << dbl(line[static_cast<size_t>(&it - items.data())]);
+            else if (f == "uz" || f == "ux") out << "," << line[static_cast<size_t>(&it - items.data())];
             else if (f == "traction") {
                 const Tangential t = tangential();
                 out << "," << dbl(cb->traction_at(cb->contact_length(), t.astar.to_double(), t.f.to_double(), x));
@@ -196,11 +217,8 @@ int run(const Options& o) {
             out << "," << cell([&] { return mech.traction(backend.contact_length(), t, v0); }, shown);
         } else if (f == "tforce") {
             out << "," << cell([&] { return mech.tforce(backend.contact_length(), {v0, need("f")}); }, shown);
-        } else if (f == "uz") {
-            out << "," << cell([&] { return mech.uz(backend.contact_length(), v0, need("xref")); }, shown);
-        } else if (f == "ux") {
-            const Tangential t = tangential();
-            out << "," << cell([&] { return mech.ux(backend.contact_length(), t, v0, need("xref")); }, shown);
+        } else if (f == "uz" || f == "ux") {
+            out << "," << line[static_cast<size_t>(&it - items.data())];
         } else if (f == "stress") {
             std::optional<Tangential> t;
             if (values.count("astar") || values.count("f")) t = tangential();

@@ -3,6 +3,8 @@
 
 namespace punchline::cli {
 
+using GiNaC::numeric;
+
 ValueMap parse_sets(const Profile& p, const std::vector<std::string>& sets, const std::set<std::string>& extra) {
     ValueMap values;
     for (const std::string& s : sets) {
@@ -25,6 +27,8 @@ ValueMap parse_sets(const Profile& p, const std::vector<std::string>& sets, cons
         if (name == "a" && !v->is_positive()) throw UsageError("bad --set '" + s + "': the contact length a must be > 0");
         if ((name == "astar" || name == "f") && v->is_negative())
             throw UsageError("bad --set '" + s + "': " + name + " must be >= 0");
+        if (name == "beta" && (*v < numeric(-1, 2) || *v > numeric(1, 2)))
+            throw UsageError("bad --set '" + s + "': Dundurs' beta lies in [-1/2, 1/2]");
         if (name == "nu") check_poisson(*v, "bad --set '" + s + "'");  // also a profile's own nu (the stresses use it)
         values[name] = *v;
     }

@@ -6,6 +6,7 @@
 
 #include "punchline/errors.hpp"
 #include "punchline/number_format.hpp"
+#include "pressure_nodes.hpp"
 
 namespace punchline {
 
@@ -27,27 +28,14 @@ std::vector<numeric> separation(ExactBackend& b, const numeric& a, const std::ve
     // its nodes, so p is evaluated once per node. Single evaluations at the working precision
     // suffice: where they cancel (nodes ~10^-Digits from an edge) their weights are as small.
     const numeric xl = b.frame_x0(a), A = b.compliance();
-    std::vector<numeric> cuts = {xl, xl + a / 2, xl + a};
-    for (const numeric& k : b.pressure_kinks(a)) cuts.push_back(k);
-    std::sort(cuts.begin(), cuts.end());
-    cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
-    // nodes within 10^-(Digits - 6) a of a cut are left out (the pressure there takes them for the
-    // edge, or for a wedge's apex: log 0); what they carry, ~ sqrt(that distance) for a square
-    // edge's inverse square root, is below the sign test's resolution
-    const numeric too_close = a * numeric(10).power(-static_cast<long>(Digits) + 6);
-    std::map<numeric, numeric, std::less<>> p_at;
-    auto p = [&](const numeric& t) {
-        if (auto it = p_at.find(t); it != p_at.end()) return it->second;
-        const bool unresolved =
-            std::any_of(cuts.begin(), cuts.end(), [&](const numeric& c) { return abs(t - c) < too_close; });
-        return p_at[t] = unresolved ? numeric(0) : b.pressure_once(a, t);
-    };
+    detail::PressureNodes p(b, a);
+    const std::vector<numeric>& cuts = p.cuts();
     const numeric zl = b.gap_at(a, xl), pi = ex_to<numeric>(Pi.evalf());
     std::vector<numeric> h;
     for (const numeric& x : xs) {
         numeric total = 0;
         for (size_t i = 0; i + 1 < cuts.size(); ++i)
-            total += tanh_sinh([&](const numeric& t) { return p(t) * log(abs((x - t) / (t - xl))); }, cuts[i],
+            total += tanh_sinh([&](const numeric& t) { return p(t).value_or(0) * log(abs((x - t) / (t - xl))); }, cuts[i],
                                cuts[i + 1], numeric(10).power(-10), 8, false);  // a sign test: ~8 digits suffice
         h.push_back(-A / pi * total + (b.gap_at(a, x) - zl));
     }

@@ -2,6 +2,7 @@
 
 #include "punchline/errors.hpp"
 #include "punchline/mechanics.hpp"
+#include "pressure_nodes.hpp"
 
 namespace punchline {
 
@@ -95,41 +96,90 @@ std::vector<numeric> ExactMechanics::displacement_line_once(const numeric& a, co
     return out;
 }
 
-// f [(u(a,x) - u(a,xref)) - (u(a*,x) - u(a*,xref))]; uz is the case f = 1, a* = 0
-std::vector<numeric> ExactMechanics::relative_line(const numeric& a, const Tangential& t, const std::vector<numeric>& xs,
-                                                   const numeric& xref) {
+std::vector<numeric> ExactMechanics::cumulative_force_once(const numeric& len, const std::vector<numeric>& xs) {
+    // F(x) = int_xL^x p dt. A square edge's K / sqrt(distance) is integrated in closed form
+    // (2 K sqrt(distance)); the rest, bounded, by tanh-sinh cut at the pressure's kinks
+    const numeric xl = b_.frame_x0(len), xr = xl + len;
+    const auto [k_left, k_right] = b_.edge_factors_once(len);  // at the working precision; 0 at smooth edges
+    detail::PressureNodes nodes(b_, len);
+    auto rest = [&](const numeric& t) {
+        const std::optional<numeric> p = nodes(t);
+        return p ? *p - k_left / sqrt(t - xl) - k_right / sqrt(xr - t) : numeric(0);
+    };
+    std::vector<numeric> out;
+    for (const numeric& x : xs) {
+        const numeric to = std::min(std::max(x, xl), xr);
+        numeric total = 2 * k_left * sqrt(to - xl) + 2 * k_right * (sqrt(len) - sqrt(xr - to)), from = xl;
+        for (const numeric& c : nodes.cuts())
+            if (c > from && c < to) total += tanh_sinh(rest, from, c), from = c;
+        out.push_back(total + tanh_sinh(rest, from, to));
+    }
+    return out;
+}
+
+// The displacements along a line relative to xref, with the coupling of the normal and
+// tangential problems (Dundurs' beta; Flamant and Cerruti):
+//   uz' = -2A Im phi(x - i0) + beta A q(x),    ux' = -2A Im phi_q(x - i0) - beta A p(x),
+// q = f (p(a) - p(a*)) and phi_q = f (phi(a) - phi(a*)) by the generalized Coulomb law, so that
+//   uz = u(a) + beta A f (F(a) - F(a*)),   ux = f (u(a) - u(a*)) - beta A F(a),
+// u the normal displacement of the normal problem, F(x) = int_xL^x p dt the force left of x.
+std::vector<numeric> ExactMechanics::relative_line(const numeric& a, const std::optional<Tangential>& t,
+                                                   const numeric& beta, bool tangential_component,
+                                                   const std::vector<numeric>& xs, const numeric& xref) {
     std::vector<numeric> pts = xs;
     pts.push_back(xref);
+    const numeric f = t ? t->f : numeric(0);
+    const bool stick = t && b_.has_contact(t->astar) && !f.is_zero();
+    const numeric bA = beta * b_.compliance();
     std::vector<numeric> scale(xs.size());
     return b_.converged_all(
         [&] {
-            const std::vector<numeric> u = displacement_line_once(a, pts);
-            std::vector<numeric> us(pts.size(), numeric(0));
-            if (b_.has_contact(t.astar)) us = displacement_line_once(t.astar, pts);
+            const size_t n = pts.size();
+            const std::vector<numeric> zero(n, numeric(0));
+            const bool need_u = !tangential_component || !f.is_zero();
+            const std::vector<numeric> u = need_u ? displacement_line_once(a, pts) : zero;
+            const std::vector<numeric> us = stick ? displacement_line_once(t->astar, pts) : zero;
+            const bool need_F = !bA.is_zero() && (tangential_component || !f.is_zero());
+            const std::vector<numeric> F = need_F ? cumulative_force_once(a, pts) : zero;
+            const std::vector<numeric> Fs = need_F && stick ? cumulative_force_once(t->astar, pts) : zero;
             std::vector<numeric> r(xs.size());
             for (size_t k = 0; k < xs.size(); ++k) {
-                r[k] = t.f * ((u[k] - u.back()) - (us[k] - us.back()));
-                scale[k] = t.f * (abs(u[k]) + abs(u.back()) + abs(us[k]) + abs(us.back()));
+                auto rel = [&](const std::vector<numeric>& v) { return v[k] - v.back(); };
+                if (tangential_component) {
+                    r[k] = f * (rel(u) - rel(us)) - bA * rel(F);
+                    scale[k] = abs(f) * (abs(u[k]) + abs(u.back()) + abs(us[k]) + abs(us.back())) +
+                               abs(bA) * (abs(F[k]) + abs(F.back()));
+                } else {
+                    r[k] = rel(u) + bA * f * (rel(F) - rel(Fs));
+                    scale[k] = abs(u[k]) + abs(u.back()) + abs(bA * f) * (abs(F[k]) + abs(F.back()) + abs(Fs[k]) +
+                                                                          abs(Fs.back()));
+                }
             }
             return r;
         },
         &scale);
 }
 
-std::vector<numeric> ExactMechanics::uz_line(const numeric& a, const std::vector<numeric>& xs, const numeric& xref) {
-    return relative_line(a, {0, 1}, xs, xref);
+std::vector<numeric> ExactMechanics::uz_line(const numeric& a, const std::vector<numeric>& xs, const numeric& xref,
+                                             const std::optional<Tangential>& t, const numeric& beta) {
+    if (t) check_tangential(a, *t);
+    return relative_line(a, t, beta, false, xs, xref);
 }
 
-std::vector<numeric> ExactMechanics::ux_line(const numeric& a, const Tangential& t, const std::vector<numeric>& xs,
-                                             const numeric& xref) {
-    check_tangential(a, t);
-    return relative_line(a, t, xs, xref);
+std::vector<numeric> ExactMechanics::ux_line(const numeric& a, const std::optional<Tangential>& t,
+                                             const std::vector<numeric>& xs, const numeric& xref, const numeric& beta) {
+    if (t) check_tangential(a, *t);
+    return relative_line(a, t, beta, true, xs, xref);
 }
 
-numeric ExactMechanics::uz(const numeric& a, const numeric& x, const numeric& xref) { return uz_line(a, {x}, xref)[0]; }
+numeric ExactMechanics::uz(const numeric& a, const numeric& x, const numeric& xref, const std::optional<Tangential>& t,
+                           const numeric& beta) {
+    return uz_line(a, {x}, xref, t, beta)[0];
+}
 
-numeric ExactMechanics::ux(const numeric& a, const Tangential& t, const numeric& x, const numeric& xref) {
-    return ux_line(a, t, {x}, xref)[0];
+numeric ExactMechanics::ux(const numeric& a, const std::optional<Tangential>& t, const numeric& x, const numeric& xref,
+                           const numeric& beta) {
+    return ux_line(a, t, {x}, xref, beta)[0];
 }
 
 StressState ExactMechanics::stress(const numeric& a, const std::optional<Tangential>& t, const numeric& x,

@@ -15,8 +15,9 @@ const std::vector<FieldSpec>& field_specs() {
         {"dpotential", true, "x,z", "re_dphi,im_dphi", {K::dpotential}, false},
         {"traction", false, "x", "traction", {K::pressure}, true},
         {"tforce", false, "astar", "tforce", {K::force}, false},
-        {"uz", false, "x", "uz", {K::potential, K::gap}, true},
-        {"ux", false, "x", "ux", {K::potential, K::gap}, true},
+        // the coupling terms (Dundurs' beta) take the force left of a point: the pressure
+        {"uz", false, "x", "uz", {K::potential, K::gap, K::pressure}, true},
+        {"ux", false, "x", "ux", {K::potential, K::gap, K::pressure}, true},
         {"stress", true, "x,z", "sigma_x,sigma_z,tau_xz,von_mises", {K::potential, K::dpotential}, true},
     };
     return f;

@@ -224,7 +224,7 @@ Scene load_scene(const std::string& path) {
                                          std::to_string(s.steps.size()) + ")");
                 const int num = static_cast<int>(k.to_long());
                 const bool tangential = s.steps[num - 1].kind == LoadStep::Kind::tangential;
-                if ((o.field == "traction" || o.field == "ux") && !tangential)
+                if (o.field == "traction" && !tangential)
                     throw r.error(n, "'" + o.field + "' needs a [[tangential]] step, step " + std::to_string(num) + " is normal");
                 o.steps.push_back(num);
             }

@@ -84,11 +84,15 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
     const numeric A = scene.material.compliance();
     profile.set_compliance(A);
     const numeric beta = scene.material.dundurs_beta();
-    if (!beta.is_zero()) {
+    // The contact solution is the uncoupled one (beta = 0); its corrections are of the order of
+    // beta (Spence's, Nowell and Hills' coupled solutions), so under 1% where |beta| <= 0.01 (the
+    // paper's rigid punch on nu = 0.4999: beta = 2e-4). The displacements include the coupling.
+    if (abs(beta) > numeric(1, 100)) {
         std::ostringstream w;
         w << "Dundurs' beta = " << format_number(beta, 3)
-          << " != 0: normal and tangential problems are coupled for this material pair; the generalized Coulomb "
-             "law (q = f (p(a) - p(a*))) is an approximation";
+          << ": the normal and tangential problems are coupled for this material pair (by terms of the order "
+             "of beta, more than 1% here); the pressure and the generalized Coulomb law (q = f (p(a) - p(a*))) "
+             "are those of the uncoupled problem, an approximation";
         report.warnings.push_back(w.str());
     }
     Derivation d(profile, scene.parameters);
@@ -201,10 +205,10 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
                     const CompiledBackend& k = kernels();
                     std::vector<double> xs;
                     for (const numeric& x : o.points.x) xs.push_back(x.to_double());
+                    const double as = t ? t->astar.to_double() : 0, fr = t ? t->f.to_double() : 0;
                     const std::vector<double> v =
-                        o.field == "uz" ? k.relative_line(s.a.to_double(), 0, 1, xs, o.xref->to_double())
-                                        : k.relative_line(s.a.to_double(), s.astar->to_double(), scene.friction.to_double(),
-                                                          xs, o.xref->to_double());
+                        o.field == "uz" ? k.uz_line(s.a.to_double(), as, fr, beta.to_double(), xs, o.xref->to_double())
+                                        : k.ux_line(s.a.to_double(), as, fr, beta.to_double(), xs, o.xref->to_double());
                     for (size_t i = 0; i < xs.size(); ++i)
                         csv << decimal(o.points.x[i], digits) << "," << format_double(v[i], digits) << "\n";
                 } else if (fast) {
@@ -231,8 +235,8 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
                     csv << "x," << o.field << "\n";
                     std::vector<std::string> values;
                     if (o.field == "uz" || o.field == "ux") {
-                        for (const numeric& v : o.field == "uz" ? m.uz_line(s.a, o.points.x, *o.xref)
-                                                                : m.ux_line(s.a, *t, o.points.x, *o.xref))
+                        for (const numeric& v : o.field == "uz" ? m.uz_line(s.a, o.points.x, *o.xref, t, beta)
+                                                                : m.ux_line(s.a, t, o.points.x, *o.xref, beta))
                             values.push_back(decimal(v, digits));
                     } else {
                         for (const numeric& x : o.points.x)

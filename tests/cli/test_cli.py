@@ -215,7 +215,8 @@ check("default backend: exact beyond 17 digits", rc == 0 and sig_digits(csv(out)
 every = {"dforce": ("0.5,1.5,1.9", []), "force": ("1.5,2", []), "pressure": ("0.1,1.5", []), "edge": ("2", []),
          "potential": ("1:-0.5,3:-1", []), "dpotential": ("1:-0.5,3:-1", []),
          "traction": ("0.1,1.5", ["--set", "astar=1.5", "--set", "f=0.5"]), "tforce": ("0,1.5,1.99", ["--set", "f=0.5"]),
-         "uz": ("-1,0.5,3", ["--set", "xref=4"]), "ux": ("-1,0.5,3", ["--set", "astar=1.5", "--set", "f=0.5", "--set", "xref=4"]),
+         "uz": ("-1,0.5,3", ["--set", "xref=4", "--set", "astar=1.5", "--set", "f=0.5", "--set", "beta=0.2"]),
+         "ux": ("-1,0.5,3", ["--set", "astar=1.5", "--set", "f=0.5", "--set", "xref=4", "--set", "nu=0.3"]),
          "stress": ("1:-0.5,3:-1", ["--set", "nu=0.3"])}
 rc, out, err = run("eval", "--help")
 for field, (at, extra) in every.items():
@@ -334,6 +335,8 @@ check("tforce", rc == 0 and head == ["astar", "tforce"] and abs(float(rows[1][1]
 rc, out, err = run("eval", fr, "--set", "a=12.4", "--set", "xref=50", "--field", "uz", "--at=-10,0,10,50", "--backend", "exact")
 head, rows = csv(out)
 check("uz", rc == 0 and head == ["x", "uz"] and rows[0][1] == rows[2][1] and float(rows[3][1]) == 0.0, out + err)
+rc, out, err = run("eval", prof("rounded.prof"), "--set", "a=2", "--set", "xref=4", "--field", "ux", "--at", "1")
+check("ux needs the coupling", rc == 2 and "--set nu=VALUE" in err and "--set beta=VALUE" in err, err)
 for field, extra in [("uz", []), ("ux", ["--set", "astar=10.8", "--set", "f=0.5"])]:
     args = ["eval", fr, "--set", "a=12.4", "--set", "xref=50", *extra, "--field", field, "--at=-30,-10,-6.3,0,6.1,10,50"]
     rc1, out1, err1 = run(*args, "--backend", "exact")
@@ -404,7 +407,23 @@ line = [-7, 7, 15]
           "pressure" in man["derived_fields"] and "potential" not in man["derived_fields"]
           and "dpotential" not in man["derived_fields"], str(man["derived_fields"]))
     check("the manifest lists the fields", man["fields"] == ["pressure"], str(man))
-    check("coupling warning", "Dundurs" in err and man["warnings"], err)
+    check("no coupling warning at beta = 2e-4 (nu = 0.4999)", "Dundurs" not in err and not man["warnings"], err)
+    rc, out, err = run("run", scene(base.replace("nu = 0.4999", "nu = 0.3") + """[[normal]]
+contact = 12.4
+[[output]]
+field = "ux"
+steps = [1]
+x = [-30, 30]
+xref = 30
+""", "coupled.scene"), "-o", os.path.join(tmp, "coupled.out"))
+    man = json.load(open(os.path.join(tmp, "coupled.out", "manifest.json"))) if rc == 0 else {"warnings": []}
+    check("coupling warning at beta = 0.29 (nu = 0.3)", rc == 0 and "Dundurs' beta = 2.86e-01" in err and man["warnings"],
+          err)
+    # ux under the normal load alone: (1 - 2 nu)(1 + nu) P / (2 E) each side, of opposite signs
+    P = float(man["steps"][0]["P"]) if rc == 0 else 0
+    rows = open(os.path.join(tmp, "coupled.out", "ux_step1.csv")).read().splitlines()[1:] if rc == 0 else []
+    check("ux at a normal step: the classical coupling", rc == 0 and
+          abs(float(rows[0].split(",")[1]) / (2 * 0.4 * 1.3 * P / 2000) - 1) < 1e-13, str(rows))
     rows = open(os.path.join(out_dir, "pressure_step1.csv")).read().splitlines()
     check("scene csv", rows[0] == "x,pressure" and len(rows) == 16, str(rows[:3]))
 

@@ -354,7 +354,8 @@ TEST_CASE("compiled surface displacements equal the exact ones: uz and ux along 
         // exact lines once, against the first datum; another datum is a difference of them
         const std::vector<numeric> uz0 = m.uz_line(test::Engine::q(c.a), qx, qx[xs.size()]);
         const std::vector<numeric> ux0 =
-            m.ux_line(test::Engine::q(c.a), {test::Engine::q(c.astar), numeric(1, 2)}, qx, qx[xs.size()]);
+            m.ux_line(test::Engine::q(c.a), punchline::Tangential{test::Engine::q(c.astar), numeric(1, 2)}, qx,
+                      qx[xs.size()], 0);
         for (size_t j = 0; j < datums.size(); ++j) {
             const double xref = datums[j];
             CAPTURE(xref);
@@ -363,8 +364,8 @@ TEST_CASE("compiled surface displacements equal the exact ones: uz and ux along 
                 uz.push_back((uz0[i] - uz0[xs.size() + j]).to_double());
                 ux.push_back((ux0[i] - ux0[xs.size() + j]).to_double());
             }
-            const std::vector<double> kz = k.relative_line(c.a, 0, 1, xs, xref);
-            const std::vector<double> kx = k.relative_line(c.a, c.astar, 0.5, xs, xref);
+            const std::vector<double> kz = k.uz_line(c.a, 0, 0, 0, xs, xref);
+            const std::vector<double> kx = k.ux_line(c.a, c.astar, 0.5, 0, xs, xref);
             double sz = 0, sx = 0;
             for (size_t i = 0; i < xs.size(); ++i) {
                 sz = std::max(sz, std::abs(uz[i]));
@@ -377,6 +378,49 @@ TEST_CASE("compiled surface displacements equal the exact ones: uz and ux along 
                 // to 1e-12 of the normal displacement's scale (as the exact backend's convergence test)
                 CHECK(std::abs(kx[i] - ux[i]) <= 1e-12 * std::max(sx, 0.5 * sz));
             }
+        }
+    }
+}
+
+TEST_CASE("compiled displacements with the normal-tangential coupling equal the exact ones") {
+    Cache cache;
+    const std::string head = "param A = 0.7\nparam R = 3\nparam b = 1.2\nparam C = 0.2\n";
+    struct Case {
+        std::string profile;
+        double a, astar, beta;
+    };
+    const std::vector<Case> cases = {{head + "gap = rounded(b, R)", 2.5, 2.0, 0.4 / 1.4},
+                                     {head + "edges smooth square\ngap = mirror(rounded(b, R))", 2.5, 2.0, -0.2},
+                                     {head + "frame x0 = -a/2\nedges smooth smooth\ngap = sympower(2.5, C)", 2.0, 1.0, 0.3},
+                                     {test::shipped_profile("flat_rounded_asym.prof"), 12.4, 10.8, 0.4 / 1.4}};
+    for (const Case& c : cases) {
+        CAPTURE(c.profile);
+        test::Engine e(c.profile, {{"a", test::Engine::q(c.a)}}, 20);
+        punchline::ExactMechanics m(*e.exact);
+        const CompiledBackend k(*e.derivation, e.values, {FieldKind::potential, FieldKind::gap});
+        const double x0 = e.exact->frame_x0(test::Engine::q(c.a)).to_double(), xref = x0 + 3 * c.a, f = 0.5;
+        // outside, next to the edges, inside (the force left of a point), across the stick zone
+        const std::vector<double> xs = {x0 - 2 * c.a, x0 - 1e-6 * c.a, x0 + 1e-6 * c.a, x0 + 0.3 * c.a,
+                                        x0 + 0.55 * c.a, x0 + c.a * (1 - 1e-6), x0 + 1.5 * c.a};
+        std::vector<numeric> qx;
+        for (const double x : xs) qx.push_back(test::Engine::q(x));
+        const punchline::Tangential t{test::Engine::q(c.astar), test::Engine::q(f)};
+        const numeric beta = test::Engine::q(c.beta), a = test::Engine::q(c.a), ref = test::Engine::q(xref);
+        const std::vector<numeric> uz = m.uz_line(a, qx, ref, t, beta), ux = m.ux_line(a, t, qx, ref, beta);
+        const std::vector<numeric> ux0 = m.ux_line(a, std::nullopt, qx, ref, beta);
+        const std::vector<double> kz = k.uz_line(c.a, c.astar, f, c.beta, xs, xref);
+        const std::vector<double> kx = k.ux_line(c.a, c.astar, f, c.beta, xs, xref);
+        const std::vector<double> kx0 = k.ux_line(c.a, 0, 0, c.beta, xs, xref);
+        double sz = 0, sx = 0;
+        for (size_t i = 0; i < xs.size(); ++i) {
+            sz = std::max(sz, std::abs(uz[i].to_double()));
+            sx = std::max({sx, std::abs(ux[i].to_double()), std::abs(ux0[i].to_double())});
+        }
+        for (size_t i = 0; i < xs.size(); ++i) {
+            CAPTURE(xs[i]);
+            CHECK(std::abs(kz[i] - uz[i].to_double()) <= 1e-12 * sz);
+            CHECK(std::abs(kx[i] - ux[i].to_double()) <= 1e-12 * sx);
+            CHECK(std::abs(kx0[i] - ux0[i].to_double()) <= 1e-12 * sx);
         }
     }
 }

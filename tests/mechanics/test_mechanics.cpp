@@ -2,7 +2,10 @@
 // force (quadrature, equilibrium), displacements (gap relation J7, displacement integral J20).
 #include <doctest/doctest.h>
 
+#include <array>
 #include <cmath>
+#include <functional>
+#include <sstream>
 
 #include "punchline/mechanics.hpp"
 #include "support/engine.hpp"
@@ -161,7 +164,7 @@ TEST_CASE("uz of a flat punch (THEORY 1) and ux") {
     const Tangential t{numeric(1), numeric(3, 10)};
     const numeric x = 5, xref = 9;
     const numeric want = numeric(3, 10) * (mh.uz(a, x, xref) - mh.uz(numeric(1), x, xref));
-    CHECK(abs(mh.ux(a, t, x, xref) - want).to_double() < 1e-18 * abs(want).to_double());
+    CHECK(abs(mh.ux(a, t, x, xref, 0) - want).to_double() < 1e-18 * abs(want).to_double());
 }
 
 TEST_CASE("displacements along a line equal the point-by-point values, zeros by symmetry included") {
@@ -170,13 +173,123 @@ TEST_CASE("displacements along a line equal the point-by-point values, zeros by 
     ExactMechanics m(*e.exact);
     const std::vector<numeric> xs = {numeric(-50), numeric(-7), numeric(0), numeric(31, 5), numeric(9), numeric(50)};
     const Tangential t{numeric(116, 10), numeric(1, 2)};
-    const std::vector<numeric> uz = m.uz_line(a, xs, 50), ux = m.ux_line(a, t, xs, 50);
+    const std::vector<numeric> uz = m.uz_line(a, xs, 50), ux = m.ux_line(a, t, xs, 50, 0);
     for (size_t k = 0; k < xs.size(); ++k) {
         CAPTURE(xs[k]);
-        const numeric pu = m.uz(a, xs[k], 50), px = m.ux(a, t, xs[k], 50);
+        const numeric pu = m.uz(a, xs[k], 50), px = m.ux(a, t, xs[k], 50, 0);
         CHECK(abs(uz[k] - pu).to_double() <= 1e-19 * abs(pu).to_double());
         CHECK(abs(ux[k] - px).to_double() <= 1e-19 * abs(px).to_double());
     }
     CHECK(uz[0].is_zero());  // -50 mirrors the datum at +50
     CHECK(ux[0].is_zero());
+}
+
+namespace {
+
+// For the contact of length len: int p(len,t) ln|x - t| dt and F(x) = int_xL^x p dt by GSL's QAWS,
+// with the edges' algebraic weights (and a log weight where x splits the contact), and the
+// pressure from the closed forms (exact backend): independent of the engine's displacement routes.
+struct FlamantIntegrals {
+    test::Engine& e;
+    double len;
+    double xl() { return e.exact->frame_x0(test::Engine::q(len)).to_double(); }
+    double weight_exponent(bool left) {
+        return (left ? e.profile.left : e.profile.right) == punchline::Edge::square ? -0.5 : 0.5;
+    }
+    double p(double t) {
+        try {
+            return e.exact->pressure_at(test::Engine::q(len), test::Engine::q(t)).to_double();
+        } catch (const GiNaC::pole_error&) {  // a Clenshaw-Curtis node on a square edge: its weight takes it
+            return 0;
+        }
+    }
+    // int_lo^hi p(t) g(t) dt, p's edge weights at the contact's ends; `log_end`: 1 for ln(t - lo), 2 for ln(hi - t)
+    double integral(const std::function<double(double)>& g, double lo, double hi, int log_end = 0) {
+        const double l = xl(), r = l + len;
+        const double al = lo == l ? weight_exponent(true) : 0, be = hi == r ? weight_exponent(false) : 0;
+        const double eps = 1e-12 * len;
+        auto f = [&](double t) {
+            t = std::min(std::max(t, lo + eps), hi - eps);  // the rule's end nodes: finite limits just inside
+            return p(t) * g(t) / (std::pow(t - lo, al) * std::pow(hi - t, be));
+        };
+        return test::integrate_log_weighted(f, lo, hi, al, be, log_end == 1, log_end == 2, 1e-11);
+    }
+    double log_kernel(double x) {
+        const double l = xl(), r = l + len;
+        if (x <= l || x >= r) return integral([&](double t) { return std::log(std::abs(x - t)); }, l, r);
+        return integral([](double) { return 1.0; }, l, x, 2) + integral([](double) { return 1.0; }, x, r, 1);
+    }
+    double force_left_of(double x) {
+        const double l = xl(), r = l + len;
+        if (x <= l) return 0;
+        return integral([](double) { return 1.0; }, l, std::min(x, r));
+    }
+};
+
+}  // namespace
+
+TEST_CASE("surface displacements with the normal-tangential coupling equal Flamant's and Cerruti's") {
+    // uz = -(A/pi) int p ln|x - t| dt + (beta A / 2) int q sign(x - t) dt,
+    // ux = -(A/pi) int q ln|x - t| dt - (beta A / 2) int p sign(x - t) dt   (+ constants),
+    // q = f (p(a) - p(a*)); beta A = (1 - 2 nu)(1 + nu)/E for a rigid punch in plane strain
+    struct Case {
+        std::string profile;
+        double a, astar, beta;
+    };
+    const std::string head = "param A = 0.7\nparam R = 3\nparam b = 1.2\nparam C = 0.2\n";
+    const double rigid_03 = 0.4 / 1.4;  // (1 - 2 nu) / (2 (1 - nu)), nu = 0.3
+    const std::vector<Case> cases = {{test::shipped_profile("flat_rounded.prof"), 12.4, 10.8, rigid_03},
+                                     {head + "gap = rounded(b, R)", 2.0, 1.5, rigid_03},
+                                     {head + "frame x0 = -a/2\nedges smooth smooth\ngap = sympower(2.5, C)", 2.0, 1.0, -0.2}};
+    for (const Case& c : cases) {
+        CAPTURE(c.profile);
+        test::Engine e(c.profile, {{"a", test::Engine::q(c.a)}}, 20);
+        ExactMechanics m(*e.exact);
+        const double A = e.exact->compliance().to_double(), f = 0.4, bA = c.beta * A;
+        FlamantIntegrals on_a{e, c.a}, on_s{e, c.astar};
+        const double x0 = on_a.xl(), xref = x0 + 2.5 * c.a;
+        // both sides outside, inside the stick zone, in the slip zones
+        const std::vector<double> xs = {x0 - 1.5 * c.a, x0 - 0.1 * c.a, x0 + 0.03 * c.a, x0 + 0.4 * c.a,
+                                        x0 + 0.97 * c.a, x0 + 1.2 * c.a};
+        std::vector<numeric> qx;
+        for (const double x : xs) qx.push_back(test::Engine::q(x));
+        const Tangential t{test::Engine::q(c.astar), test::Engine::q(f)};
+        const numeric beta = test::Engine::q(c.beta);
+        const std::vector<numeric> uz = m.uz_line(test::Engine::q(c.a), qx, test::Engine::q(xref), t, beta);
+        const std::vector<numeric> ux = m.ux_line(test::Engine::q(c.a), t, qx, test::Engine::q(xref), beta);
+        const std::vector<numeric> ux_normal =
+            m.ux_line(test::Engine::q(c.a), std::nullopt, qx, test::Engine::q(xref), beta);  // no tangential load
+        const double La_ref = on_a.log_kernel(xref), Ls_ref = on_s.log_kernel(xref);
+        const double Fa_ref = on_a.force_left_of(xref), Fs_ref = on_s.force_left_of(xref);
+        double sz = 0, sx = 0;
+        std::vector<std::array<double, 3>> want;
+        for (const double x : xs) {
+            const double dLa = on_a.log_kernel(x) - La_ref, dLs = on_s.log_kernel(x) - Ls_ref;
+            const double dFa = on_a.force_left_of(x) - Fa_ref, dFs = on_s.force_left_of(x) - Fs_ref;
+            want.push_back({-A / M_PI * dLa + bA * f * (dFa - dFs), -A / M_PI * f * (dLa - dLs) - bA * dFa, -bA * dFa});
+            sz = std::max(sz, std::abs(want.back()[0]));
+            sx = std::max(sx, std::abs(want.back()[1]));
+        }
+        for (size_t i = 0; i < xs.size(); ++i) {
+            CAPTURE(xs[i]);
+            CHECK(std::abs(uz[i].to_double() - want[i][0]) <= 1e-9 * sz);
+            CHECK(std::abs(ux[i].to_double() - want[i][1]) <= 1e-9 * sx);
+            CHECK(std::abs(ux_normal[i].to_double() - want[i][2]) <= 1e-9 * sx);
+        }
+    }
+}
+
+TEST_CASE("under a normal load alone, ux outside the contact is the classical (1 - 2 nu)(1 + nu) P / (2E) sign(x)") {
+    // a rigid flat punch on nu = 0.3, E = 1000 (plane strain): ux(x) - ux(xref) = -beta A (F(x) - F(xref))
+    const numeric E = 1000, nu = numeric(3, 10), a = 2;
+    const numeric A = 2 * (1 - nu * nu) / E;
+    std::ostringstream text;
+    text << "param A = " << A << "\nparam P0 = 3\nedges square square\ngap = flat(P0)\n";
+    test::Engine e(text.str(), {{"a", a}}, 20);
+    ExactMechanics m(*e.exact);
+    const numeric beta = (1 - 2 * nu) / (2 * (1 - nu));
+    const std::vector<numeric> ux = m.ux_line(a, std::nullopt, {numeric(-5), numeric(7)}, numeric(50), beta);
+    const double classical = ((1 - 2 * nu) * (1 + nu) * 3 / (2 * E)).to_double();  // |ux| each side
+    CHECK(ux[0].to_double() == doctest::Approx(2 * classical).epsilon(1e-15));  // left: +, datum right: -
+    CHECK(std::abs(ux[1].to_double()) < 1e-20);
 }
