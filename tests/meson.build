@@ -48,3 +48,27 @@ test('export_code', py_numeric, args : [files('codegen/test_export_code.py'), pu
 # generated text is reproducible: the same kernels, exports and derivations from every run
 test('reproducible_text', python3, args : [files('codegen/test_reproducible.py'), generator_exe, punchline_exe,
   meson.project_source_root()], timeout : 600)
+
+# fuzz targets (tests/fuzz/): every build replays the seed corpus and every input that once was a
+# finding; tools/fuzz.sh builds them with libFuzzer (-Dfuzzing=true, clang) and runs them
+fuzz_targets = ['expression', 'profile', 'scene']
+foreach name : fuzz_targets
+  replay = executable('replay_' + name, files('fuzz/fuzz_' + name + '.cpp', 'fuzz/replay_main.cpp'),
+    include_directories : [inc, include_directories('.')],
+    cpp_args : source_dir_arg,
+    link_with : punchline_core,
+    dependencies : punchline_deps)
+  inputs = [meson.current_source_dir() / 'fuzz' / 'regressions' / name]
+  if name != 'expression'
+    inputs += [meson.project_source_root() / 'profiles']
+  endif
+  test('fuzz_regressions_' + name, replay, args : inputs, timeout : 300)
+  if get_option('fuzzing')
+    executable('fuzz_' + name, files('fuzz/fuzz_' + name + '.cpp'),
+      include_directories : [inc, include_directories('.')],
+      cpp_args : source_dir_arg,
+      link_args : ['-fsanitize=fuzzer'],
+      link_with : punchline_core,
+      dependencies : punchline_deps)
+  endif
+endforeach

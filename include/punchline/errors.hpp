@@ -56,6 +56,17 @@ public:
     using std::runtime_error::runtime_error;
 };
 
+// Not an error: a field that is infinite at the point asked for (a square edge): thrown by the exact back end
+// with the sign of the infinity (a plain GiNaC::pole_error means +inf).
+class InfiniteValue : public std::domain_error {
+public:
+    explicit InfiniteValue(int sign) : std::domain_error(sign > 0 ? "inf" : "-inf"), sign_(sign) {}
+    int sign() const { return sign_; }
+
+private:
+    int sign_;
+};
+
 // Warnings a user should see (a fallback taken, an approximation made): printed to stderr as
 // "punchline: warning: ..." unless a program installs its own handler.
 void warn(const std::string& message);

@@ -6,8 +6,8 @@
 
 #include <functional>
 #include <optional>
-#include <stdexcept>
 
+#include "punchline/errors.hpp"
 #include "punchline/exact_backend.hpp"
 
 namespace punchline {
@@ -16,17 +16,6 @@ enum class Plane { strain, stress };
 
 // Complex conjugate of a GiNaC number (numeric::conjugate() returns an ex).
 inline GiNaC::numeric conj(const GiNaC::numeric& z) { return z.real() - GiNaC::ex_to<GiNaC::numeric>(GiNaC::I) * z.imag(); }
-
-// A field that is infinite at the point asked for (a square edge): thrown by the exact back end
-// with the sign of the infinity (a plain GiNaC::pole_error means +inf).
-class InfiniteValue : public std::domain_error {
-public:
-    explicit InfiniteValue(int sign) : std::domain_error(sign > 0 ? "inf" : "-inf"), sign_(sign) {}
-    int sign() const { return sign_; }
-
-private:
-    int sign_;
-};
 
 struct StressState {
     GiNaC::numeric sigma_x, sigma_z, tau_xz, von_mises;

@@ -3,6 +3,7 @@
 
 #include <ginac/ginac.h>
 
+#include <functional>
 #include <string>
 
 namespace punchline {
@@ -10,6 +11,10 @@ namespace punchline {
 // Scientific notation with `digits` significant digits, correctly rounded: "-1.2345e-03".
 // `v` must be real.
 std::string format_number(const GiNaC::numeric& v, int digits);
+
+// f()'s value as format_number, or "inf" / "-inf" where it is infinite (GiNaC's pole_error, or
+// InfiniteValue with its sign): an exact field at a square edge.
+std::string format_value(const std::function<GiNaC::numeric()>& f, int digits);
 
 // A double from a compiled back end: as format_number, or "inf", "-inf", "nan".
 std::string format_double(double v, int digits);

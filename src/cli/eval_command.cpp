@@ -56,18 +56,9 @@ std::vector<Item> parse_items(const std::string& list, bool pairs) {
         items.push_back(it);
     }
     if (items.empty()) throw UsageError("--at needs at least one item");
+    if (items.size() > max_points)
+        throw UsageError("--at has " + std::to_string(items.size()) + " items: at most " + std::to_string(max_points));
     return items;
-}
-
-// A value, or inf/-inf where the field is singular at the point.
-std::string cell(const std::function<numeric()>& f, int digits) {
-    try {
-        return format_number(f(), digits);
-    } catch (const InfiniteValue& e) {
-        return e.what();
-    } catch (const pole_error&) {
-        return "inf";
-    }
 }
 
 int run(const Options& o) {
@@ -209,14 +200,14 @@ int run(const Options& o) {
                                                                 : cb->dpotential_at(cb->contact_length(), {x, z});
                 out << "," << dbl(v.real()) << "," << dbl(v.imag());
             }
-        } else if (f == "dforce") out << "," << cell([&] { return backend.dforce(v0); }, shown);
-        else if (f == "force") out << "," << cell([&] { return backend.force(v0); }, shown);
-        else if (f == "pressure") out << "," << cell([&] { return backend.pressure(v0); }, shown);
+        } else if (f == "dforce") out << "," << format_value([&] { return backend.dforce(v0); }, shown);
+        else if (f == "force") out << "," << format_value([&] { return backend.force(v0); }, shown);
+        else if (f == "pressure") out << "," << format_value([&] { return backend.pressure(v0); }, shown);
         else if (f == "traction") {
             const Tangential t = tangential();
-            out << "," << cell([&] { return mech.traction(backend.contact_length(), t, v0); }, shown);
+            out << "," << format_value([&] { return mech.traction(backend.contact_length(), t, v0); }, shown);
         } else if (f == "tforce") {
-            out << "," << cell([&] { return mech.tforce(backend.contact_length(), {v0, need("f")}); }, shown);
+            out << "," << format_value([&] { return mech.tforce(backend.contact_length(), {v0, need("f")}); }, shown);
         } else if (f == "uz" || f == "ux") {
             out << "," << line[static_cast<size_t>(&it - items.data())];
         } else if (f == "stress") {

@@ -204,6 +204,15 @@ ex read_expression(const std::string& text, const SourceLocation& where, const E
     } catch (const parse_error& e) {
         // The checks above catch what a user writes wrongly; this is a last line of defence.
         throw fail(first, std::string("cannot parse expression: ") + e.what());
+    } catch (const pole_error&) {  // GiNaC evaluates as it reads: (a + c)/0
+        throw fail(first, "the expression divides by zero");
+    } catch (const std::invalid_argument& e) {
+        // GiNaC's reader takes no chained powers (found by fuzzing: 9^9^9)
+        if (std::string(e.what()).find("power") != std::string::npos)
+            throw fail(first, "a^b^c is ambiguous: write (a^b)^c or a^(b^c)");
+        throw fail(first, std::string("cannot read expression: ") + e.what());
+    } catch (const std::exception& e) {
+        throw fail(first, std::string("cannot read expression: ") + e.what());
     }
 }
 

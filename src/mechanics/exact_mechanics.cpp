@@ -100,7 +100,8 @@ std::vector<numeric> ExactMechanics::cumulative_force_once(const numeric& len, c
     // F(x) = int_xL^x p dt. A square edge's K / sqrt(distance) is integrated in closed form
     // (2 K sqrt(distance)); the rest, bounded, by tanh-sinh cut at the pressure's kinks
     const numeric xl = b_.frame_x0(len), xr = xl + len;
-    const auto [k_left, k_right] = b_.edge_factors_once(len);  // at the working precision; 0 at smooth edges
+    const std::pair<numeric, numeric> k = b_.edge_factors_once(len);  // at the working precision; 0 at smooth edges
+    const numeric k_left = k.first, k_right = k.second;
     detail::PressureNodes nodes(b_, len);
     auto rest = [&](const numeric& t) {
         const std::optional<numeric> p = nodes(t);

@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "punchline/errors.hpp"
+
 namespace punchline {
 
 using namespace GiNaC;
@@ -48,6 +50,16 @@ std::string format_number(const numeric& v, int digits) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "e%c%02ld", e < 0 ? '-' : '+', e < 0 ? -e : e);
     return out + buf;
+}
+
+std::string format_value(const std::function<GiNaC::numeric()>& f, int digits) {
+    try {
+        return format_number(f(), digits);
+    } catch (const InfiniteValue& e) {
+        return e.what();
+    } catch (const GiNaC::pole_error&) {
+        return "inf";
+    }
 }
 
 std::string format_double(double v, int digits) {

@@ -26,7 +26,8 @@ public:
 
     // TOML numbers are doubles (or integers): the shortest decimal that round-trips, read exactly.
     numeric number(const toml::node& n, const std::string& what) const {
-        if (auto i = n.value<int64_t>(); i && n.is_integer()) return numeric(static_cast<long>(*i));
+        // integers first: toml++'s value<int64_t>() of a float out of range is undefined (fuzzing: 1e37)
+        if (n.is_integer()) return numeric(static_cast<long>(n.as_integer()->get()));
         if (auto d = n.value<double>()) {
             if (!std::isfinite(*d)) throw error(n, what + " must be a finite number, not " + std::to_string(*d));
             char buf[64];

@@ -51,17 +51,6 @@ numeric solve_length(const std::function<numeric(const numeric&)>& value, const 
 
 std::string step_name(int n) { return "step" + std::to_string(n); }
 
-// An exact value, or inf / -inf at a square edge.
-std::string exact_cell(const std::function<numeric()>& f, int digits) {
-    try {
-        return decimal(f(), digits);
-    } catch (const InfiniteValue& e) {
-        return e.what();
-    } catch (const pole_error&) {
-        return "inf";
-    }
-}
-
 // The closed forms a scene needs: the admissibility checks' (every step is checked) and its
 // outputs' fields', in the order of FieldKind.
 std::vector<std::string> needed_closed_forms(const Scene& scene) {
@@ -240,7 +229,7 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
                             values.push_back(decimal(v, digits));
                     } else {
                         for (const numeric& x : o.points.x)
-                            values.push_back(exact_cell(
+                            values.push_back(format_value(
                                 [&] { return o.field == "pressure" ? b.pressure_at(s.a, x) : m.traction(s.a, *t, x); },
                                 digits));
                     }

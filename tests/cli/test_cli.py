@@ -138,6 +138,13 @@ with tempfile.TemporaryDirectory() as tmp:
     check("profile error", rc == 3 and out == "" and err.strip() == f"{p}:3:18: unknown function 'wobble'", err)
     rc, out, err = run("derive", p)
     check("profile error in derive", rc == 3 and out == "", err)
+    # found by fuzzing: GiNaC's reader threw past the profile error (internal error, exit 1)
+    p = write("param A = 1\nparam R = 2\ngap = hertz(R)^2^2\n")
+    rc, out, err = run("derive", p)
+    check("chained powers", rc == 3 and err.strip() == f"{p}:3:7: a^b^c is ambiguous: write (a^b)^c or a^(b^c)", err)
+    p = write("param A = 1\nparam c = 10\nparam R = 80\nlet b = (a + c)/0\ngap = rounded(b, R)\n")
+    rc, out, err = run("derive", p)
+    check("division by zero", rc == 3 and err.strip() == f"{p}:4:9: the expression divides by zero", err)
     rc, out, err = run("eval", os.path.join(tmp, "missing.prof"), "--field", "force", "--at", "1")
     check("missing file", rc == 2 and "cannot open profile" in err, err)
 

@@ -1,0 +1,43 @@
+// libFuzzer target: the scene reader (src/scene/scene_reader.cpp, TOML through toml++). Each
+// input is written as a scene file next to copies of the shipped profiles (a scene names its
+// profile relative to itself). Any input must give a scene or a ProfileError with a place, or a
+// UsageError; anything else is a finding.
+#include <unistd.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "punchline/scene.hpp"
+#include "punchline/special.hpp"
+
+namespace {
+
+std::filesystem::path scratch() {
+    namespace fs = std::filesystem;
+    const fs::path dir = fs::temp_directory_path() / ("punchline-fuzz-scene-" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    for (const auto& f : fs::directory_iterator(PUNCHLINE_SOURCE_DIR "/profiles"))
+        if (f.path().extension() == ".prof") fs::copy_file(f.path(), dir / f.path().filename(), fs::copy_options::skip_existing);
+    return dir;
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+    static const std::filesystem::path dir = [] {
+        punchline::register_special_functions();
+        return scratch();
+    }();
+    if (size > 16384) return 0;
+    const std::filesystem::path file = dir / "fuzz.scene";
+    std::ofstream(file, std::ios::binary).write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
+    try {
+        punchline::load_scene(file.string());
+    } catch (const punchline::ProfileError&) {
+    } catch (const punchline::UsageError&) {
+    }
+    return 0;
+}

@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# The whole test suite under AddressSanitizer and UndefinedBehaviorSanitizer (gcc), in build-asan:
+#   bash tools/sanitize.sh [MESON TEST ARGS...]
+# Any report fails the run (UBSan does not recover); LeakSanitizer ignores only the libraries'
+# static allocations (tools/sanitizers/lsan.supp). Run-time kernels are compiled without
+# sanitizers and loaded into the instrumented process.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+export LSAN_OPTIONS="suppressions=$PWD/tools/sanitizers/lsan.supp:print_suppressions=0"
+export ASAN_OPTIONS="detect_leaks=1:strict_string_checks=1:check_initialization_order=1"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+if [ ! -f build-asan/build.ninja ]; then
+  meson setup build-asan -Db_sanitize=address,undefined -Db_lundef=false -Dcpp_args=-fno-sanitize-recover=all
+fi
+meson compile -C build-asan
+# CLN's exact arithmetic is several times slower under the sanitizers
+meson test -C build-asan --print-errorlogs --timeout-multiplier 8 "$@"
