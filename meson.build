@@ -106,8 +106,10 @@ foreach name : shipped_kernel_profiles
     command : [generator_exe, '@INPUT@', '@OUTPUT@'])
 endforeach
 
+# kernel_flags: also the run-time kernels' (src/codegen/kernel_library.cpp)
 libpunchline = library('punchline', builtin_kernel_sources,
   include_directories : [inc, include_directories('src/codegen')],
+  cpp_args : ['-fcx-fortran-rules'],
   link_whole : punchline_core,
   dependencies : punchline_deps,
   install : true)
@@ -123,7 +125,7 @@ punchline_exe = executable('punchline',
   install : true)
 
 benchmark_exe = executable('punchline-benchmark', files('tools/benchmark.cpp'),
-  dependencies : [punchline_dep, threads])
+  dependencies : [punchline_dep, threads, json])
 benchmark('kernels', benchmark_exe, args : [meson.project_source_root() / 'profiles'], timeout : 3600)
 
 subdir('tests')

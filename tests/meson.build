@@ -9,8 +9,9 @@ unit_tests = {
   'derive_power_appendix' : files('derive/test_power_appendix.cpp'),
   'language' : files('language/test_profile_parser.cpp'),
   'backend_exact' : files('backend/test_exact_precision.cpp'),
+  'output' : files('output/test_number_format.cpp'),
   'mechanics' : files('mechanics/test_mechanics.cpp', 'mechanics/test_admissibility.cpp'),
-  'codegen' : files('codegen/test_compiled.cpp', 'codegen/test_export.cpp'),
+  'codegen' : files('codegen/test_compiled.cpp', 'codegen/test_export.cpp', 'codegen/test_blocks.cpp'),
 }
 
 source_dir_arg = ['-DPUNCHLINE_SOURCE_DIR="' + meson.project_source_root() + '"',

@@ -1,13 +1,25 @@
-// Benchmark (not a test): evaluations per second of the compiled kernels for the pressure on a
-// 1e6-point line and the stress on a 1e6-point grid, on one core and on all cores, next to the
-// exact back end on a small sample. Medians of 3 runs, measured side by side in one process.
-//   punchline-benchmark PROFILES_DIR [points]
-#include <Eigen/Core>
+// Benchmark (not a test): nanoseconds per point of the compiled backend next to what a user would
+// otherwise write, side by side in one run, as medians of 5 runs (the machines are shared):
+// the closed form of flat_rounded.prof typed by hand in scalar C++ (THEORY 5, Ciavarella et al.),
+// the exported C++ header, and when python3 has NumPy the exported module and the same formula by
+// hand in NumPy (a subprocess with its own timing). Also the exact backend, the accuracy routes,
+// the set-up per (profile, a) and the growth of the cost with the number of points.
+//   punchline-benchmark [--json] [PROFILES_DIR] [POINTS]
+// --json: one object {"machine", "date", "rows": [{"name", "ns_per_point", "points", "cores",
+// "max_rel_error"?}]} on stdout; otherwise a table.
+#include <cln/cln.h>
+#include <nlohmann/json.hpp>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <thread>
 
@@ -17,100 +29,301 @@
 
 using namespace punchline;
 using Clock = std::chrono::steady_clock;
+namespace fs = std::filesystem;
 
 namespace {
 
-template <class F>
-double median_seconds(F&& f) {
+// the paper's punch (THEORY 8): flat length c = 10, R = 80, E = 1000, nu = 0.4999, plane strain
+const double c_flat = 10, R_edge = 80, E_mod = 1000, nu_p = 0.4999, A_comp = 2 * (1 - nu_p * nu_p) / E_mod;
+const double a_len = 12.4, astar_len = 10.8, friction = 0.5;
+
+double median_seconds(const std::function<void()>& f, int runs = 5) {
     std::vector<double> t;
-    for (int r = 0; r < 3; ++r) {
+    for (int r = 0; r < runs; ++r) {
         const auto t0 = Clock::now();
         f();
         t.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
     }
     std::sort(t.begin(), t.end());
-    return t[1];
+    return t[t.size() / 2];
+}
+
+// What a user types from THEORY 5: the symmetric flat punch with rounded edges in the style of
+// Ciavarella, Hills and Monno (1998), centred frame, x = l sin(phi).
+double hand_pressure(double a, double x) {
+    const double l = a / 2, h = c_flat / 2;
+    if (std::abs(x) >= l) return 0;
+    const double phi0 = std::asin(h / l), phi = std::asin(x / l), pi = 3.14159265358979323846;
+    return l / (pi * A_comp * R_edge) *
+           ((pi - 2 * phi0) * std::cos(phi) + std::sin(phi) * std::log(std::abs(std::sin(phi + phi0) / std::sin(phi - phi0))) +
+            std::sin(phi0) * std::log(std::abs(std::tan((phi + phi0) / 2) * std::tan((phi - phi0) / 2))));
+}
+
+struct Row {
+    std::string name;
+    double ns = 0;
+    long points = 0;
+    unsigned cores = 1;
+    double max_rel_error = -1;  // < 0: not measured
+};
+
+std::string capture(const std::string& command) {
+    std::string out;
+    if (FILE* p = ::popen(command.c_str(), "r")) {
+        char buf[4096];
+        for (size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) out.append(buf, n);
+        if (::pclose(p) != 0) return "";
+    }
+    return out;
+}
+
+GiNaC::numeric exact_decimal(double v) { return GiNaC::numeric(cln::rational(cln::cl_DF(v))); }
+
+std::string quoted(const std::string& s) { return "'" + s + "'"; }
+
+// The exported C++ header of flat_rounded.prof built with -O2 and timed by its own driver.
+std::optional<Row> export_cpp_row(const std::string& punchline, const std::string& profile, const fs::path& tmp, long n) {
+    const fs::path header = tmp / "flat_rounded.hpp", driver = tmp / "driver.cpp", exe = tmp / "driver";
+    if (capture(quoted(punchline) + " export " + quoted(profile) + " --to cpp --field pressure --namespace fr -o " +
+                quoted(header.string()) + " --force && echo ok")
+            .empty())
+        return std::nullopt;
+    std::ofstream(driver) << "#include <chrono>\n#include <cstdio>\n#include <vector>\n#include \"flat_rounded.hpp\"\n"
+                             "int main() {\n    const long n = " << n << ";\n"
+                             "    std::vector<double> x(n), p(n);\n"
+                             "    for (long i = 0; i < n; ++i) x[i] = -6.2 + 1e-6 + (12.4 - 2e-6) * double(i) / double(n - 1);\n"
+                             "    double best = 1e300;\n"
+                             "    for (int r = 0; r < 5; ++r) {\n"
+                             "        const auto t0 = std::chrono::steady_clock::now();\n"
+                             "        for (long i = 0; i < n; ++i) p[i] = fr::pressure(fr::default_parameters.data(), 12.4, x[i]);\n"
+                             "        const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();\n"
+                             "        best = r == 2 ? t : best;  // the third run: warm\n"
+                             "    }\n"
+                             "    std::printf(\"%.6g %.17g\\n\", best / double(n) * 1e9, p[n / 3]);\n}\n";
+    const std::string cxx = std::getenv("CXX") ? std::getenv("CXX") : "c++";
+    if (capture(cxx + " -std=c++17 -O2 -I " + quoted(tmp.string()) + " " + quoted(driver.string()) + " -o " +
+                quoted(exe.string()) + " && echo ok")
+            .empty())
+        return std::nullopt;
+    std::istringstream r(capture(quoted(exe.string())));
+    Row row{"pressure/export-cpp/1", 0, n, 1};
+    if (!(r >> row.ns)) return std::nullopt;
+    return row;
+}
+
+// The exported NumPy module and the hand-written NumPy formula, in one python3 subprocess.
+std::vector<Row> numpy_rows(const std::string& punchline, const std::string& profile, const fs::path& tmp, long n) {
+    if (capture("/usr/bin/python3 -c 'import numpy, scipy' 2>/dev/null && echo ok").empty()) return {};
+    const fs::path module = tmp / "flat_rounded_export.py", script = tmp / "peers.py";
+    if (capture(quoted(punchline) + " export " + quoted(profile) + " --to python --field pressure -o " +
+                quoted(module.string()) + " --force && echo ok")
+            .empty())
+        return {};
+    std::ofstream(script) << R"(import sys, time
+import numpy as np
+sys.path.insert(0, sys.argv[1])
+import flat_rounded_export as fr
+n = int(sys.argv[2])
+x = np.linspace(-6.2 + 1e-6, 6.2 - 1e-6, n)
+c, R, E, nu, a = 10.0, 80.0, 1000.0, 0.4999, 12.4
+A = 2 * (1 - nu**2) / E
+
+def hand(a, x):  # THEORY 5, typed by hand: no loops
+    l, h = a / 2, c / 2
+    phi0, phi = np.arcsin(h / l), np.arcsin(x / l)
+    return l / (np.pi * A * R) * ((np.pi - 2 * phi0) * np.cos(phi)
+        + np.sin(phi) * np.log(np.abs(np.sin(phi + phi0) / np.sin(phi - phi0)))
+        + np.sin(phi0) * np.log(np.abs(np.tan((phi + phi0) / 2) * np.tan((phi - phi0) / 2))))
+
+def median(f, runs=5):
+    t = []
+    for _ in range(runs):
+        t0 = time.perf_counter(); f(); t.append(time.perf_counter() - t0)
+    return sorted(t)[runs // 2]
+
+ph = hand(a, x)
+pe = np.asarray(fr.pressure(a, x, fr.DEFAULT_PARAMETERS))
+scale = np.max(np.abs(ph))
+print("hand-numpy", median(lambda: hand(a, x)) / n * 1e9, 0)
+print("export-numpy", median(lambda: fr.pressure(a, x, fr.DEFAULT_PARAMETERS), 3) / n * 1e9,
+      np.max(np.abs(pe - ph)) / scale)
+)";
+    std::istringstream r(capture("/usr/bin/python3 " + quoted(script.string()) + " " + quoted(tmp.string()) + " " +
+                                 std::to_string(n)));
+    std::vector<Row> rows;
+    std::string tag;
+    double ns, err;
+    while (r >> tag >> ns >> err) {
+        Row row{"pressure/" + tag + "/1", ns, n, 1};
+        if (tag == "export-numpy") row.max_rel_error = err;
+        rows.push_back(row);
+    }
+    return rows;
+}
+
+std::string machine() {
+    std::ifstream cpu("/proc/cpuinfo");
+    std::string line;
+    while (std::getline(cpu, line))
+        if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+    return "unknown";
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-    const std::string dir = argc > 1 ? argv[1] : "profiles";
-    const long n = argc > 2 ? std::stol(argv[2]) : 1000000;
-    const Profile p = load_profile(dir + "/flat_rounded.prof");
+    bool json = false;
+    std::vector<std::string> pos;
+    for (int i = 1; i < argc; ++i) (std::string(argv[i]) == "--json" ? json = true : (pos.push_back(argv[i]), false));
+    const std::string dir = pos.size() > 0 ? pos[0] : "profiles";
+    const long n = pos.size() > 1 ? std::stol(pos[1]) : 1000000;
+    const std::string profile = dir + "/flat_rounded.prof";
+    const std::string punchline = (fs::canonical("/proc/self/exe").parent_path() / "punchline").string();
+    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+    std::vector<Row> rows;
+
+    const Profile p = load_profile(profile);
     const ValueMap values = {{"a", GiNaC::numeric(62, 5)}};
     Derivation d(p, values);
-    CompiledBackend c(d, values, {FieldKind::pressure, FieldKind::potential, FieldKind::dpotential});
+    CompiledBackend cb(d, values, {FieldKind::pressure, FieldKind::potential, FieldKind::dpotential});
     ExactBackend e(d, values, 17);
     ExactMechanics m(e);
-    const double a = 12.4, astar = 10.8, f = 0.5, nu = 0.4999;
-    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
 
-    Eigen::ArrayXd x = Eigen::ArrayXd::LinSpaced(n, -6.2 + 1e-6, 6.2 - 1e-6), out(n);
-    const long side = static_cast<long>(std::sqrt(double(n)));
-    Eigen::ArrayXd gx = Eigen::ArrayXd::LinSpaced(side, -10, 10), gz = Eigen::ArrayXd::LinSpaced(side, -8, -0.01);
-    Eigen::ArrayXd vm(side * side);
-
-    auto pressure = [&](unsigned threads) {
-        parallel_for(n, [&](Eigen::Index i) { out(i) = c.pressure_at(a, x(i)); }, threads);
+    // pressure on a line inside the contact, one core and all
+    std::vector<double> x(static_cast<size_t>(n)), out(x.size());
+    for (long i = 0; i < n; ++i) x[size_t(i)] = -6.2 + 1e-6 + (12.4 - 2e-6) * double(i) / double(n - 1);
+    auto pressure = [&](unsigned threads, long count) {
+        parallel_ranges(count, [&](Eigen::Index b, Eigen::Index en) { cb.pressure_line(a_len, &x[b], &out[b], size_t(en - b)); },
+                        threads);
     };
+    // against the exact backend at 200 points: error relative to the field's scale
+    const long ne = 200;
+    std::vector<double> xe, pe;
+    for (long i = 0; i < ne; ++i) xe.push_back(-6.2 + 12.4 * double(i + 1) / double(ne + 2));
+    const double tpe = median_seconds([&] {
+        pe.clear();
+        for (const double xv : xe) pe.push_back(e.pressure_at(GiNaC::numeric(62, 5), exact_decimal(xv)).to_double());
+    }, 3);
+    const double pscale = *std::max_element(pe.begin(), pe.end());
+    auto max_error = [&](const std::function<double(double)>& f) {
+        double err = 0;
+        for (size_t i = 0; i < xe.size(); ++i) err = std::max(err, std::abs(f(xe[i]) - pe[i]) / pscale);
+        return err;
+    };
+    const double err_compiled = max_error([&](double xv) { return cb.pressure_at(a_len, xv); });
+    const double err_hand = max_error([&](double xv) { return hand_pressure(a_len, xv); });
+    rows.push_back({"pressure/compiled/1", median_seconds([&] { pressure(1, n); }) / double(n) * 1e9, n, 1, err_compiled});
+    rows.push_back({"pressure/compiled/all", median_seconds([&] { pressure(cores, n); }) / double(n) * 1e9, n, cores, err_compiled});
+    rows.push_back({"pressure/exact/1", tpe / ne * 1e9, ne, 1});
+    rows.push_back({"pressure/hand-cpp/1", median_seconds([&] {
+        for (long i = 0; i < n; ++i) out[size_t(i)] = hand_pressure(a_len, x[size_t(i)]);
+    }) / double(n) * 1e9, n, 1, err_hand});
+    // traction (a* = 10.8, f = 0.5)
+    rows.push_back({"traction/compiled/1", median_seconds([&] {
+        parallel_ranges(n, [&](Eigen::Index b, Eigen::Index en) {
+            cb.traction_line(a_len, astar_len, friction, &x[b], &out[b], size_t(en - b));
+        }, 1);
+    }) / double(n) * 1e9, n, 1});
+    // set-up per (profile, a): a block of two points at 2000 contact lengths
+    {
+        const long na = 2000;
+        double two[2] = {-0.1, 0.1}, o2[2];
+        const double t = median_seconds([&] {
+            for (long i = 0; i < na; ++i) cb.pressure_line(10.5 + 1.9 * double(i) / na, two, o2, 2);
+        });
+        rows.push_back({"pressure-setup/compiled/1", t / na * 1e9, na, 1});
+    }
+    // the cost as the line grows: 1e4 .. 10 n points
+    for (long k = 10000; k <= 10 * n; k *= 10) {
+        std::vector<double> xs(static_cast<size_t>(k)), o(static_cast<size_t>(k));
+        for (long i = 0; i < k; ++i) xs[size_t(i)] = -6.2 + 1e-6 + (12.4 - 2e-6) * double(i) / double(k - 1);
+        rows.push_back({"pressure-scaling/compiled/1", median_seconds([&] { cb.pressure_line(a_len, xs.data(), o.data(), size_t(k)); }) /
+                                                           double(k) * 1e9, k, 1});
+    }
+
+    // stress on the grid x in [-10, 10], z in [-8, -0.01] (a* = 10.8, f = 0.5, plane strain)
+    const long side = std::max(2L, static_cast<long>(std::sqrt(double(n)))), ng = side * side;
+    const size_t ngs = static_cast<size_t>(ng);
+    std::vector<double> gx(ngs), gz(ngs), st(4 * ngs);
+    for (long i = 0; i < ng; ++i)
+        gx[size_t(i)] = -10 + 20.0 * double(i % side) / double(side - 1), gz[size_t(i)] = -8 + 7.99 * double(i / side) / double(side - 1);
     auto stress = [&](unsigned threads) {
-        parallel_for(side * side, [&](Eigen::Index i) {
-            vm(i) = c.stress_at(a, astar, f, gx(i % side), gz(i / side), nu, true)[3];
+        parallel_ranges(ng, [&](Eigen::Index b, Eigen::Index en) {
+            cb.stress_line(a_len, astar_len, friction, &gx[b], &gz[b], size_t(en - b), nu_p, true, &st[4 * b]);
         }, threads);
     };
-    const long ne = 200, ns = 40;
-    const double tp1 = median_seconds([&] { pressure(1); }), tpn = median_seconds([&] { pressure(cores); });
-    const double ts1 = median_seconds([&] { stress(1); }), tsn = median_seconds([&] { stress(cores); });
-    const double tpe = median_seconds([&] {
-        for (long i = 0; i < ne; ++i) e.pressure_at(GiNaC::numeric(62, 5), GiNaC::numeric(i + 1, ne + 2) * 12 - 6);
-    });
+    const long ns = 40;
+    std::vector<double> vm_exact;
     const double tse = median_seconds([&] {
+        vm_exact.clear();
         for (long i = 0; i < ns; ++i)
-            m.stress(GiNaC::numeric(62, 5), Tangential{GiNaC::numeric(54, 5), GiNaC::numeric(1, 2)},
-                     GiNaC::numeric(i - 20, 2), GiNaC::numeric(-3), GiNaC::numeric(4999, 10000), Plane::strain);
-    });
-    std::printf("flat_rounded.prof, a = 12.4 (stress with a* = 10.8, f = 0.5), %u cores, medians of 3 runs\n", cores);
-    std::printf("%-34s %14s %14s\n", "", "evals/s", "vs exact");
-    std::printf("%-34s %14.3g %14s\n", "pressure, exact (17 digits)", ne / tpe, "1");
-    std::printf("%-34s %14.3g %14.3g\n", "pressure, compiled, 1 core", n / tp1, (n / tp1) / (ne / tpe));
-    std::printf("%-34s %14.3g %14.3g\n", "pressure, compiled, all cores", n / tpn, (n / tpn) / (ne / tpe));
-    std::printf("%-34s %14.3g %14s\n", "stress, exact (17 digits)", ns / tse, "1");
-    std::printf("%-34s %14.3g %14.3g\n", "stress, compiled, 1 core", side * side / ts1, (side * side / ts1) / (ns / tse));
-    std::printf("%-34s %14.3g %14.3g\n", "stress, compiled, all cores", side * side / tsn, (side * side / tsn) / (ns / tse));
-    std::printf("all cores / 1 core: pressure %.2f, stress %.2f\n", tp1 / tpn, ts1 / tsn);
+            vm_exact.push_back(m.stress(GiNaC::numeric(62, 5), Tangential{GiNaC::numeric(54, 5), GiNaC::numeric(1, 2)},
+                                        GiNaC::numeric(i - 20, 2), GiNaC::numeric(-3), GiNaC::numeric(4999, 10000), Plane::strain)
+                                   .von_mises.to_double());
+    }, 3);
+    double vm_err = 0, vm_scale = *std::max_element(vm_exact.begin(), vm_exact.end());
+    for (long i = 0; i < ns; ++i)
+        vm_err = std::max(vm_err, std::abs(cb.stress_at(a_len, astar_len, friction, 0.5 * double(i - 20), -3, nu_p, true)[3] -
+                                           vm_exact[size_t(i)]) / vm_scale);
+    rows.push_back({"stress/compiled/1", median_seconds([&] { stress(1); }, 3) / double(ng) * 1e9, ng, 1, vm_err});
+    rows.push_back({"stress/compiled/all", median_seconds([&] { stress(cores); }, 3) / double(ng) * 1e9, ng, cores, vm_err});
+    rows.push_back({"stress/exact/1", tse / ns * 1e9, ns, 1});
+    {
+        std::vector<std::complex<double>> w(ngs), phi(ngs);
+        for (long i = 0; i < ng; ++i) w[size_t(i)] = {gx[size_t(i)], gz[size_t(i)]};
+        rows.push_back({"potential/compiled/1", median_seconds([&] {
+            parallel_ranges(ng, [&](Eigen::Index b, Eigen::Index en) {
+                cb.potential_line(a_len, &w[b], &phi[b], size_t(en - b), false);
+            }, 1);
+        }, 3) / double(ng) * 1e9, ng, 1});
+    }
 
-    // The accuracy routes' cost, one core: near an edge the growth superposition replaces the
-    // closed form; a 'solve' profile just past its growth start takes the exact backend's values.
+    // the accuracy routes, one core: near an edge the growth superposition replaces the closed
+    // form; a 'solve' profile just past its growth start takes the exact backend's values
     const long nn = std::max(1000L, n / 100);
-    Eigen::ArrayXd xn = Eigen::ArrayXd::LinSpaced(nn, -6.2 + 1e-9, -6.2 + 1e-3 * a), on(nn);
-    const double tg = median_seconds([&] { parallel_for(nn, [&](Eigen::Index i) { on(i) = c.pressure_at(a, xn(i)); }, 1); });
-    // right at the growth start (a = c (1 + 1e-6)): every point by growth, p'(c + sigma)
-    const double a_short = 10 * (1 + 1e-6);
-    Eigen::ArrayXd xs = Eigen::ArrayXd::LinSpaced(nn, -0.5 * a_short * (1 - 1e-3), 0.5 * a_short * (1 - 1e-3)), os(nn);
-    const double tsg = median_seconds([&] { parallel_for(nn, [&](Eigen::Index i) { os(i) = c.pressure_at(a_short, xs(i)); }, 1); });
+    std::vector<double> xn(static_cast<size_t>(nn)), on(static_cast<size_t>(nn));
+    auto line_row = [&](const char* name, const CompiledBackend& k, double a, double lo, double hi, long count) {
+        for (long i = 0; i < count; ++i) xn[size_t(i)] = lo + (hi - lo) * double(i) / double(count - 1);
+        rows.push_back({name, median_seconds([&] { k.pressure_line(a, xn.data(), on.data(), size_t(count)); }, 3) /
+                                  double(count) * 1e9, count, 1});
+    };
+    line_row("pressure-near-edge/compiled/1", cb, a_len, -6.2 + 1e-9, -6.2 + 1e-3 * a_len, nn);
+    const double a_short = 10 * (1 + 1e-6);  // right at the growth start: every point by growth
+    line_row("pressure-growth-start/compiled/1", cb, a_short, -0.5 * a_short * (1 - 1e-3), 0.5 * a_short * (1 - 1e-3), nn);
     const Profile pa = load_profile(dir + "/flat_rounded_asym.prof");
     Derivation da(pa, {});
     CompiledBackend ca(da, {}, {FieldKind::pressure});
-    ExactBackend ea(da, {}, 17);
-    const double a_far = 12.4, a_near = 10.2;  // 2% past where the contact starts growing (c = 10)
-    // inside both contacts: (-6.47, 5.93) at a = 12.4, (-5.12, 5.08) at a = 10.2
-    Eigen::ArrayXd xa = Eigen::ArrayXd::LinSpaced(nn, -6.4, 5.6), oa(nn);
-    const double tcf = median_seconds([&] { parallel_for(nn, [&](Eigen::Index i) { oa(i) = ca.pressure_at(a_far, xa(i)); }, 1); });
-    const long nf = 50;
-    const double tcn = median_seconds([&] {
-        for (long i = 0; i < nf; ++i) ca.pressure_at(a_near, -5.0 + 10.0 * (i + 1) / (nf + 1));
-    });
-    const double tea = median_seconds([&] {
-        for (long i = 0; i < nf; ++i)
-            ea.pressure_at(GiNaC::numeric(62, 5), GiNaC::numeric(-32, 5) + GiNaC::numeric(12 * (i + 1), nf + 1));
-    });
-    std::printf("\naccuracy routes, 1 core\n%-52s %14s\n", "", "evals/s");
-    std::printf("%-52s %14.3g\n", "flat_rounded pressure, closed form (above)", n / tp1);
-    std::printf("%-52s %14.3g\n", "flat_rounded pressure within 1e-3 a of an edge (growth)", nn / tg);
-    std::printf("%-52s %14.3g\n", "flat_rounded pressure at a = c (1 + 1e-6) (growth)", nn / tsg);
-    std::printf("%-52s %14.3g\n", "flat_rounded_asym pressure, a = 12.4, compiled", nn / tcf);
-    std::printf("%-52s %14.3g\n", "flat_rounded_asym pressure, a = 10.2 (exact fallback)", nf / tcn);
-    std::printf("%-52s %14.3g\n", "flat_rounded_asym pressure, a = 12.4, exact backend", nf / tea);
+    // inside both contacts: (-6.47, 5.93) at a = 12.4, (-5.12, 5.08) at a = 10.2 (2% past the start)
+    line_row("pressure-asym/compiled/1", ca, 12.4, -6.4, 5.6, nn);
+    line_row("pressure-asym-near-start/compiled/1", ca, 10.2, -5.0, 5.0, 50);
+
+    // the peers a user would pick, in subprocesses
+    const fs::path tmp = fs::temp_directory_path() / ("punchline-benchmark-" + std::to_string(::getpid()));
+    fs::create_directories(tmp);
+    if (auto r = export_cpp_row(punchline, profile, tmp, n)) rows.push_back(*r);
+    for (const Row& r : numpy_rows(punchline, profile, tmp, n)) rows.push_back(r);
+    fs::remove_all(tmp);
+
+    char date[32];
+    const std::time_t now = std::time(nullptr);
+    std::strftime(date, sizeof date, "%Y-%m-%d", std::gmtime(&now));
+    if (json) {
+        nlohmann::json j = {{"profile", "flat_rounded.prof"}, {"a", a_len}, {"machine", machine()}, {"date", date},
+                            {"cores", cores}, {"rows", nlohmann::json::array()}};
+        for (const Row& r : rows) {
+            nlohmann::json o = {{"name", r.name}, {"ns_per_point", r.ns}, {"points", r.points}, {"cores", r.cores}};
+            if (r.max_rel_error >= 0) o["max_rel_error"] = r.max_rel_error;
+            j["rows"].push_back(o);
+        }
+        std::printf("%s\n", j.dump(1).c_str());
+        return 0;
+    }
+    std::printf("flat_rounded.prof, a = 12.4 (a* = 10.8, f = 0.5), %s, %u cores, %s, medians\n", machine().c_str(), cores, date);
+    std::printf("%-38s %12s %10s %6s %14s\n", "", "ns/point", "points", "cores", "max rel error");
+    for (const Row& r : rows) {
+        std::printf("%-38s %12.4g %10ld %6u", r.name.c_str(), r.ns, r.points, r.cores);
+        if (r.max_rel_error >= 0) std::printf(" %14.2e", r.max_rel_error);
+        std::printf("\n");
+    }
     return 0;
 }

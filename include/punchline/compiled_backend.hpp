@@ -35,6 +35,10 @@ public:
     // flat punches that the contact grew through, p = int p'(s) p_flat(s, x) ds over the last
     // widths s, which has no cancellation (THEORY 2).
     double pressure_at(double a, double x) const;
+    // The same at n points of one contact length: the set-up once, the points where the closed
+    // form holds through the block kernel, those of other routes one by one (pressure_at is a
+    // block of one). Thread-safe; no allocation.
+    void pressure_line(double a, const double* x, double* out, size_t n) const;
     std::complex<double> potential_at(double a, std::complex<double> w) const;
     std::complex<double> dpotential_at(double a, std::complex<double> w) const;
     double contact_length() const;
@@ -47,6 +51,7 @@ public:
 
     // Mechanics on the compiled fields (THEORY 6, 7), as in ExactMechanics.
     double traction_at(double a, double astar, double f, double x) const;
+    void traction_line(double a, double astar, double f, const double* x, double* out, size_t n) const;
     // Q = f (P(a) - P(a*)); within 5% of a* = a the growth from a* to a, integrated directly
     double tforce(double a, double astar, double f) const;
     // Surface displacements along a line relative to xref, as ExactMechanics::uz_line / ux_line:
@@ -61,6 +66,12 @@ public:
     std::vector<double> cumulative_force(double len, const std::vector<double>& xs) const;
     // sigma_x, sigma_z, tau_xz, von Mises at x + i z; f = 0 for no tangential load
     std::array<double, 4> stress_at(double a, double astar, double f, double x, double z, double nu, bool plane_strain) const;
+    // the same at n points x + i z, out[4 i .. 4 i + 3]: the potentials by block kernels
+    void stress_line(double a, double astar, double f, const double* x, const double* z, size_t n, double nu,
+                     bool plane_strain, double* out) const;
+    // phi(a, w) (or phi') at n points, each by its route (exact, growth, closed form in blocks)
+    void potential_line(double a, const std::complex<double>* w, std::complex<double>* out, size_t n,
+                        bool derivative) const;
 
     const KernelLibrary& library() const { return *lib_; }
 
@@ -131,6 +142,16 @@ private:
     Scalar frame_ = nullptr, force_ = nullptr, dforce_ = nullptr, edge_left_ = nullptr, edge_right_ = nullptr;
     Scalar from_start_ = nullptr;  // p'(start + sigma) for the growth's own start, if generated
     Point pressure_ = nullptr, gap_ = nullptr;
+    // block kernels (kernel_generator.hpp), null in libraries generated before them
+    using Block = void (*)(const double*, double, const double*, double*, long);
+    Block pressure_block_ = nullptr;
+    using Block2 = void (*)(const double*, double, const double*, const double*, double*, long);
+    Block2 potential_block_ = nullptr, dpotential_block_ = nullptr;
+    // q = f (p(a) - p(a*)) from both pressures, with the signs at square edges
+    double coulomb_traction(double a, double astar, double f, double x, double p, double pstar) const;
+    // within 5% of a* = a, in the stick zone: the growth from a* to a, integrated directly
+    std::optional<double> traction_by_growth(double a, double astar, double f, double x) const;
+    std::complex<double> exact_potential(double a, std::complex<double> w, bool derivative) const;
     Complex potential_ = nullptr, dpotential_ = nullptr;
 };
 

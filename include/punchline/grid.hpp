@@ -14,4 +14,9 @@ namespace punchline {
 void parallel_for(Eigen::Index n, const std::function<void(Eigen::Index)>& f, unsigned threads = 0,
                   const std::string& label = "");
 
+// f(begin, end) over consecutive ranges covering [0, n) (at most 4096 indices each), for block
+// kernels: one call per range.
+void parallel_ranges(Eigen::Index n, const std::function<void(Eigen::Index, Eigen::Index)>& f, unsigned threads = 0,
+                     const std::string& label = "");
+
 }  // namespace punchline

@@ -132,8 +132,11 @@ CompiledBackend::CompiledBackend(Derivation& d, const ValueMap& values, std::vec
     edge_left_ = reinterpret_cast<Scalar>(sym("pl_edge_left"));
     edge_right_ = reinterpret_cast<Scalar>(sym("pl_edge_right"));
     pressure_ = reinterpret_cast<Point>(sym("pl_pressure"));
+    pressure_block_ = reinterpret_cast<Block>(sym("pl_pressure_block"));
     gap_ = reinterpret_cast<Point>(sym("pl_gap"));
     potential_ = reinterpret_cast<Complex>(sym("pl_potential"));
+    potential_block_ = reinterpret_cast<Block2>(sym("pl_potential_block"));
+    dpotential_block_ = reinterpret_cast<Block2>(sym("pl_dpotential_block"));
     dpotential_ = reinterpret_cast<Complex>(sym("pl_dpotential"));
     if (solve_) {
         residual_ = reinterpret_cast<Scalar>(sym("pl_residual"));
@@ -248,31 +251,73 @@ std::pair<double, double> CompiledBackend::edge_factors(double a) const {
 }
 
 double CompiledBackend::pressure_at(double a, double x) const {
-    // within 1e-3 a of a smooth edge the closed form cancels (1/sqrt terms summing to a sqrt: a
-    // tilted Hertz profile at 1e-9 a, 1e-11 of the scale); without a growth route: exact there
-    if (near_solve_start(a) || near_smooth_edge_without_growth(a, x, 1e-3))
+    double p;
+    pressure_line(a, &x, &p, 1);
+    return p;
+}
+
+void CompiledBackend::pressure_line(double a, const double* xs, double* out, size_t n) const {
+    auto exact_at = [&](double x) {
         return exact([&](ExactBackend& e) { return e.pressure_at(exact_number(a), exact_number(x)).to_double(); });
+    };
+    if (near_solve_start(a)) {
+        for (size_t i = 0; i < n; ++i) out[i] = exact_at(xs[i]);
+        return;
+    }
     const Inputs in = at(a);
-    double xi = x - need(frame_, "frame_x0")(in.get(), a);
-    const double tol = 64 * std::numeric_limits<double>::epsilon() * a;
-    if (std::abs(xi) <= tol) xi = 0;
-    if (std::abs(xi - a) <= tol) xi = a;
-    if (xi < 0 || xi > a) return 0;
-    if (xi == 0 || xi == a) {
-        const auto k = edge_factors(a);
-        const double K = xi == 0 ? k.first : k.second;
-        return std::abs(K) <= 1e-12 * (std::abs(k.first) + std::abs(k.second) + 1e-300) ? 0.0
-                                                                                       : std::numeric_limits<double>::infinity();
-    }
-    if (growth_) {
-        // the distances to the edges from punch-frame positions (a - xi would round twice)
-        const double x0 = need(frame_, "frame_x0")(P_.data(), a), dl = x - x0, dr = (x0 + a) - x;
-        if (growth_->near_moving_edge(a, dl, dr) || growth_->short_growth(a)) {
-            auto density = [&](double sigma) { return growth_density(sigma); };
-            if (const auto p = punchline_runtime::pressure_by_growth(density, *growth_, a, dl, dr)) return *p;
+    const double x0 = need(frame_, "frame_x0")(in.get(), a), tol = 64 * std::numeric_limits<double>::epsilon() * a;
+    std::optional<std::pair<double, double>> k;  // the edge factors, once a point is at an edge
+    auto closed = [&](double xi) { return need(pressure_, "pressure")(in.get(), a, xi); };
+    // the points where the closed form holds, gathered in chunks for the block kernel
+    constexpr size_t chunk = 4096;  // the set-up once per chunk: 96 KiB of stack
+    double local[chunk], value[chunk];
+    size_t index[chunk], m = 0;
+    auto flush = [&] {
+        // a single point: the point kernel, whose set-up is not separate
+        const bool block = pressure_block_ && m > 1;
+        if (block) pressure_block_(in.get(), a, local, value, static_cast<long>(m));
+        for (size_t j = 0; j < m; ++j)  // NaN from the real block: a real function left its domain
+            out[index[j]] = block && !std::isnan(value[j]) ? value[j] : closed(local[j]);
+        m = 0;
+    };
+    for (size_t i = 0; i < n; ++i) {
+        const double x = xs[i];
+        // within 1e-3 a of a smooth edge the closed form cancels (1/sqrt terms summing to a sqrt: a
+        // tilted Hertz profile at 1e-9 a, 1e-11 of the scale); without a growth route: exact there
+        if (!growth_ && ((!left_square_ && std::abs(x - x0) < 1e-3 * a) || (!right_square_ && std::abs(x - (x0 + a)) < 1e-3 * a))) {
+            out[i] = exact_at(x);
+            continue;
         }
+        double xi = x - x0;
+        if (std::abs(xi) <= tol) xi = 0;
+        if (std::abs(xi - a) <= tol) xi = a;
+        if (xi < 0 || xi > a) {
+            out[i] = 0;
+            continue;
+        }
+        if (xi == 0 || xi == a) {
+            if (!k) k = edge_factors(a);
+            const double K = xi == 0 ? k->first : k->second;
+            out[i] = std::abs(K) <= 1e-12 * (std::abs(k->first) + std::abs(k->second) + 1e-300)
+                         ? 0.0 : std::numeric_limits<double>::infinity();
+            continue;
+        }
+        if (growth_) {
+            // the distances to the edges from punch-frame positions (a - xi would round twice)
+            const double dl = x - x0, dr = (x0 + a) - x;
+            if (growth_->near_moving_edge(a, dl, dr) || growth_->short_growth(a)) {
+                auto density = [&](double sigma) { return growth_density(sigma); };
+                if (const auto p = punchline_runtime::pressure_by_growth(density, *growth_, a, dl, dr)) {
+                    out[i] = *p;
+                    continue;
+                }
+            }
+        }
+        local[m] = xi;
+        index[m++] = i;
+        if (m == chunk) flush();
     }
-    return need(pressure_, "pressure")(in.get(), a, xi);
+    flush();
 }
 
 std::complex<double> CompiledBackend::closed_potential(double a, std::complex<double> w, bool derivative) const {
@@ -297,23 +342,61 @@ bool CompiledBackend::potential_needs_exact(double a, std::complex<double> w) co
     return near_solve_start(a) || near_smooth_edge_without_growth(a, w, 1e-2);
 }
 
+std::complex<double> CompiledBackend::exact_potential(double a, std::complex<double> w, bool derivative) const {
+    return exact([&](ExactBackend& e) {
+        const GiNaC::numeric ea = exact_number(a);
+        GiNaC::numeric ew = exact_number(w.real()) + GiNaC::I * exact_number(w.imag());
+        if (w.imag() == 0) {
+            // a point on the real axis next to an edge that the double-precision frame puts outside
+            // the contact may lie a few ulps inside the exact one: the value just outside it
+            const GiNaC::numeric x0 = e.frame_x0(ea), x1 = x0 + ea, off = ea * GiNaC::numeric(1, 1000000) *
+                                                                          GiNaC::numeric(1, 1000000000000000LL);
+            if (ew >= x0 && ew <= x1) ew = abs(ew - x0) < abs(ew - x1) ? x0 - off : x1 + off;
+        }
+        const GiNaC::numeric v = derivative ? e.dpotential_at(ea, ew) : e.potential_at(ea, ew);
+        return std::complex<double>(GiNaC::real(v).to_double(), GiNaC::imag(v).to_double());
+    });
+}
+
 std::complex<double> CompiledBackend::potential_value(double a, std::complex<double> w, bool derivative) const {
-    if (potential_needs_exact(a, w))
-        return exact([&](ExactBackend& e) {
-            const GiNaC::numeric ea = exact_number(a);
-            GiNaC::numeric ew = exact_number(w.real()) + GiNaC::I * exact_number(w.imag());
-            if (w.imag() == 0) {
-                // a point on the real axis next to an edge that the double-precision frame puts outside
-                // the contact may lie a few ulps inside the exact one: the value just outside it
-                const GiNaC::numeric x0 = e.frame_x0(ea), x1 = x0 + ea, off = ea * GiNaC::numeric(1, 1000000) *
-                                                                              GiNaC::numeric(1, 1000000000000000LL);
-                if (ew >= x0 && ew <= x1) ew = abs(ew - x0) < abs(ew - x1) ? x0 - off : x1 + off;
-            }
-            const GiNaC::numeric v = derivative ? e.dpotential_at(ea, ew) : e.potential_at(ea, ew);
-            return std::complex<double>(GiNaC::real(v).to_double(), GiNaC::imag(v).to_double());
-        });
-    if (auto v = potential_by_growth(a, w, derivative)) return *v;
-    return closed_potential(a, w, derivative);
+    std::complex<double> v;
+    potential_line(a, &w, &v, 1, derivative);
+    return v;
+}
+
+void CompiledBackend::potential_line(double a, const std::complex<double>* ws, std::complex<double>* out, size_t n,
+                                     bool derivative) const {
+    const Block2 block = derivative ? dpotential_block_ : potential_block_;
+    constexpr size_t chunk = 2048;  // the set-up once per chunk: 96 KiB of stack
+    double re[chunk], im[chunk], value[2 * chunk];
+    size_t index[chunk], m = 0;
+    double x0 = 0;
+    bool framed = false;
+    auto flush = [&] {
+        const bool use_block = block && m > 1;  // a single point: the point kernel
+        if (use_block) block(at(a).get(), a, re, im, value, static_cast<long>(m));
+        for (size_t j = 0; j < m; ++j)
+            out[index[j]] = use_block ? std::complex<double>(value[2 * j], value[2 * j + 1])
+                                      : closed_potential(a, std::complex<double>(re[j], im[j]) + x0, derivative);
+        m = 0;
+    };
+    for (size_t i = 0; i < n; ++i) {
+        const std::complex<double> w = ws[i];
+        if (potential_needs_exact(a, w)) {
+            out[i] = exact_potential(a, w, derivative);
+            continue;
+        }
+        if (auto v = potential_by_growth(a, w, derivative)) {
+            out[i] = *v;
+            continue;
+        }
+        if (!framed) x0 = need(frame_, "frame_x0")(at(a).get(), a), framed = true;
+        re[m] = w.real() - x0;
+        im[m] = w.imag();
+        index[m++] = i;
+        if (m == chunk) flush();
+    }
+    flush();
 }
 
 std::complex<double> CompiledBackend::potential_at(double a, std::complex<double> w) const {
@@ -337,6 +420,12 @@ std::optional<std::complex<double>> CompiledBackend::potential_by_growth(double 
 namespace punchline {
 
 double CompiledBackend::traction_at(double a, double astar, double f, double x) const {
+    double q;
+    traction_line(a, astar, f, &x, &q, 1);
+    return q;
+}
+
+std::optional<double> CompiledBackend::traction_by_growth(double a, double astar, double f, double x) const {
     if (astar > 0 && astar < a && growth_ && a - astar < 0.05 * a) {
         // a* -> a: p(a) - p(a*) cancels; it is the growth from a* to a, integrated directly
         const double beta = growth_->beta, x0 = need(frame_, "frame_x0")(P_.data(), a);
@@ -358,7 +447,26 @@ double CompiledBackend::traction_at(double a, double astar, double f, double x) 
             return f * punchline_runtime::graded_integral_over<double>(integrand, 0, span, points);
         }
     }
-    const double p = pressure_at(a, x), pstar = has_contact(astar) ? pressure_at(astar, x) : 0.0;
+    return std::nullopt;
+}
+
+void CompiledBackend::traction_line(double a, double astar, double f, const double* xs, double* out, size_t n) const {
+    constexpr size_t chunk = 2048;
+    double p[chunk], ps[chunk];
+    const bool stick = has_contact(astar);
+    for (size_t start = 0; start < n; start += chunk) {
+        const size_t m = std::min(chunk, n - start);
+        pressure_line(a, xs + start, p, m);
+        if (stick) pressure_line(astar, xs + start, ps, m);
+        for (size_t j = 0; j < m; ++j) {
+            const double x = xs[start + j];
+            if (const auto q = traction_by_growth(a, astar, f, x)) out[start + j] = *q;
+            else out[start + j] = coulomb_traction(a, astar, f, x, p[j], stick ? ps[j] : 0.0);
+        }
+    }
+}
+
+double CompiledBackend::coulomb_traction(double a, double astar, double f, double x, double p, double pstar) const {
     if (std::isinf(p) && std::isinf(pstar)) {  // a square edge of both contacts: the sign of f (K(a) - K(a*))
         if (f == 0) return 0;
         const double x0 = need(frame_, "frame_x0")(at(a).get(), a);
@@ -488,23 +596,44 @@ std::vector<double> CompiledBackend::ux_line(double a, double astar, double f, d
 
 std::array<double, 4> CompiledBackend::stress_at(double a, double astar, double f, double x, double z, double nu,
                                                  bool plane_strain) const {
+    std::array<double, 4> out;
+    stress_line(a, astar, f, &x, &z, 1, nu, plane_strain, out.data());
+    return out;
+}
+
+void CompiledBackend::stress_line(double a, double astar, double f, const double* x, const double* z, size_t n,
+                                  double nu, bool plane_strain, double* out) const {
     using cd = std::complex<double>;
-    const cd w(x, z), wbar(x, -z), i(0, 1);
-    // the total potential (1 + i f) phi(a) - i f phi(a*) (J22) and its derivative
-    auto total = [&](bool derivative, cd at) {
-        auto one = [&](double len) { return derivative ? dpotential_at(len, at) : potential_at(len, at); };
-        cd r = one(a);
-        if (f != 0) {
-            r *= 1.0 + i * f;
-            if (has_contact(astar)) r -= i * f * one(astar);
+    const cd i(0, 1);
+    constexpr size_t chunk = 1024;
+    cd w[chunk], phi[chunk], dphi[chunk], phis[chunk], dphis[chunk];
+    const bool stick = f != 0 && has_contact(astar);
+    for (size_t start = 0; start < n; start += chunk) {
+        const size_t m = std::min(chunk, n - start);
+        for (size_t j = 0; j < m; ++j) w[j] = cd(x[start + j], z[start + j]);
+        potential_line(a, w, phi, m, false);
+        potential_line(a, w, dphi, m, true);
+        if (stick) {
+            potential_line(astar, w, phis, m, false);
+            potential_line(astar, w, dphis, m, true);
         }
-        return r;
-    };
-    const cd phi = total(false, w), dphi = total(true, w), phibar = std::conj(total(false, wbar));
-    const double c1 = 2 * phi.real();
-    const cd d1 = (std::conj(w) - w) * dphi - phibar - phi;
-    const double mean = plane_strain ? (1 - 2 * nu) * c1 : c1;
-    return {c1 - d1.real(), c1 + d1.real(), d1.imag(), std::sqrt(mean * mean + 3 * std::norm(d1))};
+        for (size_t j = 0; j < m; ++j) {
+            // the total potential (1 + i f) phi(a) - i f phi(a*) (J22) and its derivative; with
+            // real densities phi(conj w) = -conj(phi(w)), so phibar(w) := conj(phi_total(conj w))
+            // = -(1 - i f) phi(a, w) + ... needs no second evaluation
+            cd p = phi[j], dp = dphi[j], pbar = -phi[j];
+            if (f != 0) {
+                p *= 1.0 + i * f, dp *= 1.0 + i * f, pbar *= 1.0 - i * f;
+                if (stick) p -= i * f * phis[j], dp -= i * f * dphis[j], pbar -= i * f * phis[j];
+            }
+            const double c1 = 2 * p.real();
+            const cd d1 = (std::conj(w[j]) - w[j]) * dp - pbar - p;
+            const double mean = plane_strain ? (1 - 2 * nu) * c1 : c1;
+            double* o = out + 4 * (start + j);
+            o[0] = c1 - d1.real(), o[1] = c1 + d1.real(), o[2] = d1.imag();
+            o[3] = std::sqrt(mean * mean + 3 * std::norm(d1));
+        }
+    }
 }
 
 }  // namespace punchline

@@ -12,6 +12,13 @@
 namespace punchline {
 
 void parallel_for(Eigen::Index n, const std::function<void(Eigen::Index)>& f, unsigned threads, const std::string& label) {
+    parallel_ranges(n, [&](Eigen::Index begin, Eigen::Index end) {
+        for (Eigen::Index i = begin; i < end; ++i) f(i);
+    }, threads, label);
+}
+
+void parallel_ranges(Eigen::Index n, const std::function<void(Eigen::Index, Eigen::Index)>& f, unsigned threads,
+                     const std::string& label) {
     if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
     const bool bar = !label.empty() && ::isatty(STDERR_FILENO) && n >= 10000;
     std::atomic<Eigen::Index> next{0}, done{0};
@@ -22,7 +29,7 @@ void parallel_for(Eigen::Index n, const std::function<void(Eigen::Index)>& f, un
         try {
             for (Eigen::Index start; (start = next.fetch_add(chunk)) < n;) {
                 const Eigen::Index end = std::min(n, start + chunk);
-                for (Eigen::Index i = start; i < end; ++i) f(i);
+                f(start, end);
                 done += end - start;
             }
         } catch (...) {

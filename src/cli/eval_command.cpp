@@ -10,6 +10,7 @@
 #include "punchline/admissibility.hpp"
 #include "punchline/compiled_backend.hpp"
 #include "punchline/fields.hpp"
+#include "punchline/grid.hpp"
 #include "punchline/material.hpp"
 #include "punchline/mechanics.hpp"
 #include "punchline/number_format.hpp"
@@ -152,6 +153,53 @@ int run(const Options& o) {
                 line.push_back(format_number(v, shown));
         }
     }
+    // the point fields of the compiled backend: all points through its block kernels, on all cores
+    const bool point_field = f == "pressure" || f == "traction" || f == "stress" || f == "potential" || f == "dpotential";
+    if (cb && point_field) {
+        const size_t n = items.size();
+        const bool complex_point = f == "stress" || f == "potential" || f == "dpotential";
+        std::vector<double> x(n), z(complex_point ? n : 0);
+        for (size_t i = 0; i < n; ++i) {
+            x[i] = items[i].values[0].to_double();
+            if (complex_point && !((z[i] = items[i].values[1].to_double()) < 0))
+                throw UsageError(f + ": z must be < 0 (the body is z < 0)");
+        }
+        const double a = cb->contact_length();
+        const int width = f == "stress" ? 4 : complex_point ? 2 : 1;
+        std::vector<double> v(n * size_t(width));
+        std::function<void(Eigen::Index, Eigen::Index)> block;
+        if (f == "pressure") {
+            block = [&](Eigen::Index b, Eigen::Index e) { cb->pressure_line(a, &x[b], &v[b], size_t(e - b)); };
+        } else if (f == "traction") {
+            const Tangential t = tangential();
+            const double as = t.astar.to_double(), fr = t.f.to_double();
+            block = [&, as, fr](Eigen::Index b, Eigen::Index e) { cb->traction_line(a, as, fr, &x[b], &v[b], size_t(e - b)); };
+        } else if (f == "stress") {
+            double as = 0, fr = 0;
+            if (values.count("astar") || values.count("f")) {
+                const Tangential t = tangential();
+                as = t.astar.to_double(), fr = t.f.to_double();
+            }
+            const double nu = need("nu").to_double();
+            const bool strain = o.plane != "stress";
+            block = [&, as, fr, nu, strain](Eigen::Index b, Eigen::Index e) {
+                cb->stress_line(a, as, fr, &x[b], &z[b], size_t(e - b), nu, strain, &v[4 * b]);
+            };
+        } else {
+            block = [&](Eigen::Index b, Eigen::Index e) {
+                std::vector<std::complex<double>> w(size_t(e - b)), r(size_t(e - b));
+                for (Eigen::Index i = b; i < e; ++i) w[size_t(i - b)] = {x[i], z[i]};
+                cb->potential_line(a, w.data(), r.data(), w.size(), f == "dpotential");
+                for (Eigen::Index i = b; i < e; ++i) v[2 * i] = r[size_t(i - b)].real(), v[2 * i + 1] = r[size_t(i - b)].imag();
+            };
+        }
+        parallel_ranges(static_cast<Eigen::Index>(n), block, 0, f);
+        for (size_t i = 0; i < n; ++i) {
+            std::string cells;
+            for (int c = 0; c < width; ++c) cells += "," + dbl(v[i * size_t(width) + size_t(c)]);
+            line.push_back(cells);
+        }
+    }
     std::ostringstream out;
     const auto& unknown = p.unknown;  // the frame of a 'solve' profile comes with its unknown
     out << spec->inputs << "," << spec->outputs << (f == "frame" && unknown ? "," + unknown->name : "") << "\n";
@@ -167,7 +215,7 @@ int run(const Options& o) {
                 const auto k = cb->edge_factors(x);
                 out << "," << dbl(k.first) << "," << dbl(k.second);
             }
-            else if (f == "pressure") out << "," << dbl(cb->pressure_at(cb->contact_length(), x));
+            else if (point_field) out << line[static_cast<size_t>(&it - items.data())];
             else if (f == "frame") {
                 const double x0 = cb->frame_x0(x);
                 out << "," << dbl(x0) << "," << dbl(x0 + x);
@@ -179,27 +227,6 @@ int run(const Options& o) {
                 out << "," << dbl(cb->tforce(cb->contact_length(), x, t.f.to_double()));
             }
             else if (f == "uz" || f == "ux") out << "," << line[static_cast<size_t>(&it - items.data())];
-            else if (f == "traction") {
-                const Tangential t = tangential();
-                out << "," << dbl(cb->traction_at(cb->contact_length(), t.astar.to_double(), t.f.to_double(), x));
-            } else if (f == "stress") {
-                const double z = it.values[1].to_double();
-                if (!(z < 0)) throw UsageError("stress: z must be < 0 (the body is z < 0)");
-                double astar = 0, fr = 0;
-                if (values.count("astar") || values.count("f")) {
-                    const Tangential t = tangential();
-                    astar = t.astar.to_double();
-                    fr = t.f.to_double();
-                }
-                for (const double v : cb->stress_at(cb->contact_length(), astar, fr, x, z, need("nu").to_double(), o.plane != "stress"))
-                    out << "," << dbl(v);
-            } else {
-                const double z = it.values[1].to_double();
-                if (!(z < 0)) throw UsageError("potential: z must be < 0 (the body is z < 0)");
-                const std::complex<double> v = f == "potential" ? cb->potential_at(cb->contact_length(), {x, z})
-                                                                : cb->dpotential_at(cb->contact_length(), {x, z});
-                out << "," << dbl(v.real()) << "," << dbl(v.imag());
-            }
         } else if (f == "dforce") out << "," << format_value([&] { return backend.dforce(v0); }, shown);
         else if (f == "force") out << "," << format_value([&] { return backend.force(v0); }, shown);
         else if (f == "pressure") out << "," << format_value([&] { return backend.pressure(v0); }, shown);

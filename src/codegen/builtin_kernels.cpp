@@ -81,12 +81,14 @@ std::string generate_builtin_kernels(Derivation& d, const std::string& profile_n
       << "// punchline-generate (" << generator_version << "): do not edit.\n"
       << "#include \"punchline/codegen.hpp\"\n#include \"runtime/cauchy_double.hpp\"\n#include \"runtime/hyp2f1_arb.hpp\"\n\n"
       << "namespace {\n\n" << cpp_runtime_wrappers(true) << "\n"
-      << kernel_functions(d, kernel_fields, "static")
+      << kernel_functions(d, kernel_fields, "static") << block_functions(d, kernel_fields, "static")
       << "struct Registrar {\n    Registrar() {\n        punchline::BuiltinKernels k;\n"
       << "        k.profile = " << c_literal(profile_name) << ";\n"
       << "        k.symbols = {{\"pl_frame_x0\", reinterpret_cast<void*>(&pl_frame_x0)}";
     for (const FieldKind f : kernel_fields)
         o << ",\n                     {\"pl_" << field_name(f) << "\", reinterpret_cast<void*>(&pl_" << field_name(f) << ")}";
+    for (const BlockKernel& b : block_kernels())
+        o << ",\n                     {\"" << b.name << "\", reinterpret_cast<void*>(&" << b.name << ")}";
     if (const auto& from_start = d.dforce_from_start())
         for (size_t j = 0; j < from_start->densities.size(); ++j)
             for (const char* f : {"pl_dforce_from_start", "pl_dforce_start"})

@@ -1,5 +1,7 @@
 #include "expression_printer.hpp"
 
+#include "runtime/cauchy_double.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <cstdio>
@@ -34,7 +36,9 @@ std::string text(const ex& e) {
 
 class CsePrinter {
 public:
-    CsePrinter(const Dialect& d, std::map<ex, std::string, ex_is_less> names) : d_(d), names_(std::move(names)) {}
+    // `points`: the symbols that change from point to point of a block (none: a single point)
+    CsePrinter(const Dialect& d, std::map<ex, std::string, ex_is_less> names, std::vector<ex> points)
+        : d_(d), names_(std::move(names)), points_(std::move(points)) {}
 
     void count(const ex& e) {
         if (leaf(e)) return;
@@ -50,15 +54,21 @@ public:
             throw std::invalid_argument("codegen: no code form for the constant " + text(e));
         }
         if (is_a<symbol>(e)) throw std::invalid_argument("codegen: unbound symbol " + text(e));
+        // the largest subexpressions free of the point go to the set-up, named even if used once
+        const bool hoist = !in_setup_ && !points_.empty() && !of_point(e);
+        const bool was_in_setup = in_setup_;
+        in_setup_ = in_setup_ || hoist;
         const std::string code = node(e);
-        if (uses_[e] < 2) return "(" + code + ")";
+        in_setup_ = was_in_setup;
+        if (!hoist && uses_[e] < 2) return "(" + code + ")";
         const std::string name = "t" + std::to_string(temps_++);
-        statements_ += d_.temporary(name, code);
+        (in_setup_ || hoist ? setup_ : statements_) += d_.temporary(name, code);
         names_[e] = name;
         return name;
     }
 
     std::string statements() const { return statements_; }
+    std::string setup() const { return setup_; }
 
 private:
     std::string node(const ex& e) {
@@ -93,11 +103,29 @@ private:
         if (f == "tgamma") return d_.gamma(d_.real(arg(0)));
         if (f == "hyp2f1") return d_.hyp2f1(arg(0), arg(1), arg(2), arg(3));
         if (f == "cauchy" || f == "dcauchy" || f == "cauchy_pv") {
+            if (e.op(0).nops() > size_t(punchline_runtime::max_piece_terms))
+                throw std::invalid_argument("codegen: a polynomial piece of degree above " +
+                                            std::to_string(punchline_runtime::max_piece_terms - 1));
+            // the coefficients, the rounding start b and a: the piece's set-up, free of the point
+            const bool was_in_setup = in_setup_;
+            in_setup_ = in_setup_ || (!points_.empty() && !of_point(e.op(0)) && !of_point(e.op(1)) && !of_point(e.op(2)));
             std::vector<std::string> items;  // first: their temporaries go before the array
             for (size_t i = 0; i < e.op(0).nops(); ++i) items.push_back(d_.real((*this)(e.op(0).op(i))));
             const std::string q = "q" + std::to_string(temps_++);
-            statements_ += d_.real_array(q, items);
-            return d_.cauchy(f, q, items.size(), d_.real(arg(1)), d_.real(arg(2)), arg(3));
+            const std::string b = d_.real(arg(1)), a = d_.real(arg(2));
+            std::string& where = in_setup_ ? setup_ : statements_;
+            where += d_.real_array(q, items);
+            std::string c;
+            bool once = false;
+            if (in_setup_) {
+                c = "c" + std::to_string(temps_++);
+                const std::string set_up = d_.piece(c, q, items.size(), b, a);
+                once = !set_up.empty();
+                setup_ += set_up;
+            }
+            in_setup_ = was_in_setup;
+            const std::string z = arg(3);
+            return once ? d_.cauchy_at(f, c, z) : d_.cauchy(f, q, items.size(), b, a, z);
         }
         if (e.nops() == 1) {
             const std::string code = d_.elementary(f, arg(0));
@@ -106,14 +134,25 @@ private:
         throw std::invalid_argument("codegen: no code form for the function " + f);
     }
 
+    bool of_point(const ex& e) {
+        auto it = of_point_.find(e);
+        if (it != of_point_.end()) return it->second;
+        const bool r = std::any_of(points_.begin(), points_.end(), [&](const ex& p) { return e.has(p); });
+        of_point_.emplace(e, r);
+        return r;
+    }
+
     const Dialect& d_;
     std::map<ex, std::string, ex_is_less> names_;
     std::map<ex, int, ex_is_less> uses_;
-    std::string statements_;
+    std::vector<ex> points_;
+    std::map<ex, bool, ex_is_less> of_point_;
+    bool in_setup_ = false;  // printing a subexpression of the set-up
+    std::string statements_, setup_;
     int temps_ = 0;
 };
 
-class Cpp final : public Dialect {
+class Cpp : public Dialect {
 public:
     std::string number(const numeric& n) const override {
         if (n.is_real()) return "cplx(" + double_literal(n.to_double()) + ")";
@@ -122,7 +161,7 @@ public:
     std::string pi() const override { return "cplx(3.14159265358979323846)"; }
     std::string int_power(const std::string& b, long k) const override { return "ipow(" + b + ", " + std::to_string(k) + ")"; }
     std::string reciprocal(const std::string& v) const override { return "1.0 / " + v; }
-    std::string sqrt(const std::string& b) const override { return "std::sqrt(" + b + ")"; }
+    std::string sqrt(const std::string& b) const override { return "punchline_runtime::sqrt_c(" + b + ")"; }
     std::string power(const std::string& b, const std::string& e) const override { return "std::pow(" + b + ", " + e + ")"; }
     std::string elementary(const std::string& f, const std::string& arg) const override {
         static const char* known[] = {"acos", "asin", "atan", "atanh", "log", "exp", "sin", "cos",
@@ -140,6 +179,14 @@ public:
                        const std::string& z) const override {
         return "rt_" + f + "(" + q + ", " + std::to_string(n) + ", " + b + ", " + a + ", " + z + ")";
     }
+    std::string piece(const std::string& name, const std::string& q, size_t n, const std::string& b,
+                      const std::string& a) const override {
+        return "    const punchline_runtime::Piece " + name + " = punchline_runtime::piece(" + q + ", " +
+               std::to_string(n) + ", " + b + ", " + a + ");\n";
+    }
+    std::string cauchy_at(const std::string& f, const std::string& piece, const std::string& z) const override {
+        return "rt_" + f + "_at(" + piece + ", " + z + ")";
+    }
     std::string real(const std::string& v) const override { return "std::real(" + v + ")"; }
     std::string temporary(const std::string& name, const std::string& code) const override {
         return "    const cplx " + name + " = " + code + ";\n";
@@ -148,6 +195,34 @@ public:
         std::string s = "    const double " + name + "[] = {";
         for (size_t i = 0; i < items.size(); ++i) s += (i ? ", " : "") + items[i];
         return s + "};\n";
+    }
+};
+
+class RealCpp final : public Cpp {
+public:
+    std::string number(const numeric& n) const override {
+        if (!n.is_real()) throw std::invalid_argument("codegen: a complex number has no real form");
+        return double_literal(n.to_double());
+    }
+    std::string pi() const override { return "3.14159265358979323846"; }
+    std::string sqrt(const std::string& b) const override { return "std::sqrt(" + b + ")"; }
+    std::string abs(const std::string& a) const override { return "std::abs(" + a + ")"; }
+    std::string gamma(const std::string& a) const override { return "std::tgamma(" + a + ")"; }
+    std::string hyp2f1(const std::string& a, const std::string& b, const std::string& c, const std::string& z) const override {
+        return "rt_hyp2f1_real(" + a + ", " + b + ", " + c + ", " + z + ")";
+    }
+    std::string cauchy(const std::string& f, const std::string& q, size_t n, const std::string& b, const std::string& a,
+                       const std::string& z) const override {
+        if (f != "cauchy_pv") throw std::invalid_argument("codegen: " + f + " has no real form");
+        return Cpp::cauchy(f, q, n, b, a, z);
+    }
+    std::string cauchy_at(const std::string& f, const std::string& piece, const std::string& z) const override {
+        if (f != "cauchy_pv") throw std::invalid_argument("codegen: " + f + " has no real form");
+        return Cpp::cauchy_at(f, piece, z);
+    }
+    std::string real(const std::string& v) const override { return v; }
+    std::string temporary(const std::string& name, const std::string& code) const override {
+        return "    const double " + name + " = " + code + ";\n";
     }
 };
 
@@ -262,19 +337,28 @@ const Dialect& cpp_dialect() {
     return d;
 }
 
+const Dialect& real_cpp_dialect() {
+    static const RealCpp d;
+    return d;
+}
+
 const Dialect& python_dialect() {
     static const Python d;
     return d;
 }
 
-PrintedSum print_gated_sum(const GatedSum& given, const std::map<ex, std::string, ex_is_less>& names, const Dialect& dialect) {
+PrintedSum print_gated_sum(const GatedSum& given, const std::map<ex, std::string, ex_is_less>& names, const Dialect& dialect,
+                           const std::vector<std::string>& point_names) {
     std::vector<ex> points;  // the symbols printed as X_ and W_
     for (const auto& [e, name] : names)
         if (name == "X_" || name == "W_") points.push_back(e);
     StableForms stable(points);
     GatedSum terms;
     for (const GatedTerm& t : given) terms.push_back({stable(t.gate), stable(t.value)});
-    CsePrinter pr(dialect, names);
+    std::vector<ex> block_points;
+    for (const auto& [e, name] : names)
+        if (std::find(point_names.begin(), point_names.end(), name) != point_names.end()) block_points.push_back(e);
+    CsePrinter pr(dialect, names, block_points);
     for (const GatedTerm& t : terms) {
         pr.count(t.gate);
         pr.count(t.value);
@@ -286,6 +370,7 @@ PrintedSum print_gated_sum(const GatedSum& given, const std::map<ex, std::string
         out.terms.emplace_back(g, pr(t.value));
     }
     out.statements = pr.statements();
+    out.setup = pr.setup();
     return out;
 }
 
@@ -297,7 +382,7 @@ bool uses_identifier(const PrintedSum& s, const std::string& id) {
                 return true;
         return false;
     };
-    if (in(s.statements)) return true;
+    if (in(s.setup) || in(s.statements)) return true;
     for (const auto& [g, v] : s.terms)
         if (in(g) || in(v)) return true;
     return false;

@@ -34,16 +34,31 @@ public:
     // cauchy, dcauchy, cauchy_pv with the coefficient array `q` of length n
     virtual std::string cauchy(const std::string& f, const std::string& q, size_t n, const std::string& b,
                                const std::string& a, const std::string& z) const = 0;
+    // Block kernels: a piece's set-up record as a statement ("" if the dialect has none: then
+    // each call carries its set-up), and the integral at z from that record.
+    virtual std::string piece(const std::string&, const std::string&, size_t, const std::string&,
+                              const std::string&) const {
+        return "";
+    }
+    virtual std::string cauchy_at(const std::string&, const std::string&, const std::string&) const { return ""; }
     virtual std::string real(const std::string& v) const = 0;
     virtual std::string temporary(const std::string& name, const std::string& code) const = 0;    // a statement
     virtual std::string real_array(const std::string& name, const std::vector<std::string>& items) const = 0;
 };
 
 const Dialect& cpp_dialect();     // std::complex<double>, rt_* runtime wrappers
+// double: for fields that are real with real arguments. Any node with no real form (a complex
+// number, a Cauchy integral off the axis) throws std::invalid_argument; where the real functions
+// leave their domain (sqrt of a negative, atanh beyond 1, a complex 2F1) the value is NaN, the
+// caller's sign to take the complex kernel: on their real domain both agree.
+const Dialect& real_cpp_dialect();
 const Dialect& python_dialect();  // NumPy complex arrays, _rt_* runtime functions
 
 // A gated sum printed: statements defining the temporaries, then per term (gate, value) codes.
+// Printed for a block (point symbols given), every subexpression free of the point is named in
+// `setup`, computed once per block, and `statements` holds what each point computes.
 struct PrintedSum {
+    std::string setup;
     std::string statements;
     std::vector<std::pair<std::string, std::string>> terms;
 };
@@ -51,7 +66,7 @@ struct PrintedSum {
 // `names`: the code for each free symbol (the generator's own identifiers). Throws
 // std::invalid_argument for a node with no form in the dialect or an unbound symbol.
 PrintedSum print_gated_sum(const GatedSum& terms, const std::map<GiNaC::ex, std::string, GiNaC::ex_is_less>& names,
-                           const Dialect& dialect);
+                           const Dialect& dialect, const std::vector<std::string>& point_names = {});
 
 // Whether `id` occurs in the printed code as a whole identifier.
 bool uses_identifier(const PrintedSum& s, const std::string& id);

@@ -17,6 +17,22 @@ std::map<GiNaC::ex, std::string, GiNaC::ex_is_less> kernel_symbol_names(Derivati
 // inline). Expects `cplx`, `ipow` and the rt_* wrappers to be defined before it.
 std::string kernel_functions(Derivation& d, const std::vector<FieldKind>& fields, const std::string& linkage);
 
+// Block kernels: one call evaluates a field at n points of one contact length, with every
+// subexpression free of the point computed once, in real arithmetic where the field allows:
+//   void pl_pressure_block(const double* P, double a, const double* x, double* out, long n)
+//   (pl_gap_block alike; pl_dforce_block(P, s, out, n); pl_potential_block(P, a, wr, wi, out, n)
+//   with out[2i], out[2i+1] the real and imaginary parts). A real block writes NaN where a real
+//   function left its domain: the caller takes the point kernel (complex arithmetic) there.
+struct BlockKernel {
+    FieldKind field;
+    const char* name;
+    bool with_a;          // takes the contact length
+    const char* point;    // the local that varies over the block: X_, S_ or W_
+    bool complex_result;  // two doubles per point
+};
+const std::vector<BlockKernel>& block_kernels();
+std::string block_functions(Derivation& d, const std::vector<FieldKind>& fields, const std::string& linkage);
+
 // `double name(const double* P, double a)` evaluating the real part of e (parameters, a, the unknown).
 std::string scalar_kernel(Derivation& d, const std::string& name, const GiNaC::ex& e, const std::string& linkage);
 

@@ -32,7 +32,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::vector<std::string> flags = {"-std=c++17", "-O2", "-fPIC", "-shared"};
+// -fcx-fortran-rules: complex products without the inf/NaN recovery of C's Annex G (a library call
+// per product otherwise), quotients still by Smith's scaled algorithm; the generated kernels never
+// multiply infinities. meson.build compiles the built-in kernels with the same flag, and the
+// differential tests (tests/codegen) hold both to the exact backend.
+const std::vector<std::string> flags = {"-std=c++17", "-O2", "-fcx-fortran-rules", "-fPIC", "-shared"};
 
 std::string fnv1a(const std::string& s) {
     std::uint64_t h = 1469598103934665603ULL;

@@ -2,8 +2,11 @@
 
 #include <cln/cln.h>
 
+#include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <stdexcept>
 
 #include "punchline/errors.hpp"
@@ -62,9 +65,34 @@ std::string format_value(const std::function<GiNaC::numeric()>& f, int digits) {
     }
 }
 
+namespace {
+
+// v in scientific notation with `digits` significant digits, correctly rounded from its exact
+// binary value (std::to_chars); empty where that value lies exactly halfway between two
+// candidates, which to_chars rounds to even and format_number away from zero.
+std::string to_chars_scientific(double v, int digits) {
+    char buf[64];
+    // one digit more, and more behind it: a tie shows as 5 followed by zeros only
+    const int extra = 20;
+    auto longer = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::scientific, digits + extra - 1);
+    const char* mantissa_end = std::find(buf, longer.ptr, 'e');
+    const char* next = mantissa_end - extra;
+    if (*next == '5' && std::all_of(next + 1, mantissa_end, [](char c) { return c == '0'; })) return "";
+    auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::scientific, digits - 1);
+    return std::string(buf, r.ptr);  // "d.ddde+XX": format_number's form
+}
+
+}  // namespace
+
 std::string format_double(double v, int digits) {
     if (std::isnan(v)) return "nan";
     if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+    if (v == 0) return format_number(GiNaC::numeric(0), digits);
+    // the shortest route for doubles: CLN's exact decimal conversion only for exact ties
+    if (digits >= 1 && digits <= 40) {
+        std::string s = to_chars_scientific(v, digits);
+        if (!s.empty()) return s;
+    }
     return format_number(GiNaC::numeric(v), digits);
 }
 

@@ -169,20 +169,29 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
                     for (const numeric& x : o.points.x) gx.push_back(x.to_double());
                     for (const numeric& z : o.points.z) gz.push_back(z.to_double());
                     const bool strain = scene.material.plane == Plane::strain;
+                    // each coordinate printed once, not once per grid point
+                    std::vector<std::string> sx, sz;
+                    for (const numeric& x : o.points.x) sx.push_back(decimal(x, digits));
+                    for (const numeric& z : o.points.z) sz.push_back(decimal(z, digits));
                     // in blocks, each written out before the next: memory stays bounded for large grids
                     const Eigen::Index total = nx * nz, block = Eigen::Index(1) << 20;
                     Eigen::ArrayXXd v(std::min(total, block), 4);
                     for (Eigen::Index start = 0; start < total; start += block) {
                         const Eigen::Index count = std::min(block, total - start);
-                        parallel_for(count, [&](Eigen::Index j) {
-                            const Eigen::Index i = start + j;
-                            const auto st = k.stress_at(a, as, f, gx[static_cast<size_t>(i % nx)],
-                                                        gz[static_cast<size_t>(i / nx)], nu, strain);
-                            for (int c = 0; c < 4; ++c) v(j, c) = st[c];
+                        parallel_ranges(count, [&](Eigen::Index b, Eigen::Index e) {
+                            const size_t m = static_cast<size_t>(e - b);
+                            std::vector<double> px(m), pz(m), st(4 * m);
+                            for (size_t j = 0; j < m; ++j) {
+                                const Eigen::Index i = start + b + static_cast<Eigen::Index>(j);
+                                px[j] = gx[static_cast<size_t>(i % nx)], pz[j] = gz[static_cast<size_t>(i / nx)];
+                            }
+                            k.stress_line(a, as, f, px.data(), pz.data(), m, nu, strain, st.data());
+                            for (size_t j = 0; j < m; ++j)
+                                for (int c = 0; c < 4; ++c) v(b + static_cast<Eigen::Index>(j), c) = st[4 * j + size_t(c)];
                         }, 0, name);
                         for (Eigen::Index j = 0; j < count; ++j) {
                             const Eigen::Index i = start + j;
-                            csv << decimal(o.points.x[i % nx], digits) << "," << decimal(o.points.z[i / nx], digits);
+                            csv << sx[static_cast<size_t>(i % nx)] << "," << sz[static_cast<size_t>(i / nx)];
                             for (int c = 0; c < 4; ++c) csv << "," << format_double(v(j, c), digits);
                             csv << "\n";
                         }
@@ -204,12 +213,17 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
                     csv << "x," << o.field << "\n";
                     const CompiledBackend& k = kernels();
                     const double a = s.a.to_double();
-                    for (const numeric& x : o.points.x) {
-                        const double xv = x.to_double();
-                        const double v = o.field == "pressure" ? k.pressure_at(a, xv)
-                                                               : k.traction_at(a, s.astar->to_double(), scene.friction.to_double(), xv);
-                        csv << decimal(x, digits) << "," << format_double(v, digits) << "\n";
-                    }
+                    std::vector<double> xs, v(o.points.x.size());
+                    for (const numeric& x : o.points.x) xs.push_back(x.to_double());
+                    // doubles for the threads (CLN's reference counts are not atomic)
+                    const bool pressure = o.field == "pressure";
+                    const double as = pressure ? 0.0 : s.astar->to_double(), fr = scene.friction.to_double();
+                    parallel_ranges(static_cast<Eigen::Index>(xs.size()), [&](Eigen::Index b, Eigen::Index e) {
+                        if (pressure) k.pressure_line(a, &xs[b], &v[b], size_t(e - b));
+                        else k.traction_line(a, as, fr, &xs[b], &v[b], size_t(e - b));
+                    }, 0, name);
+                    for (size_t i = 0; i < xs.size(); ++i)
+                        csv << decimal(o.points.x[i], digits) << "," << format_double(v[i], digits) << "\n";
                 } else if (o.field == "stress") {
                     csv << "x,z,sigma_x,sigma_z,tau_xz,von_mises\n";
                     for (const numeric& z : o.points.z)

@@ -1,5 +1,6 @@
 // Double-precision Cauchy integrals of polynomial profile pieces (THEORY 3), the counterpart of
-// src/special/cauchy.cpp with the same branch and cancellation handling:
+// src/special/cauchy.cpp with the same branch and cancellation handling; a Piece holds what
+// does not depend on the point (block kernels build it once per contact length):
 //   cauchy(q, n, b, a, z)    = int_b^a sqrt(t/(a-t)) q(t)/(t - z) dt,  q(t) = sum_{k<n} q[k] t^k
 //   dcauchy(q, n, b, a, z)   = d/dz of the above
 //   cauchy_pv(q, n, b, a, x) = principal value on the contact, 0 < x < a
@@ -10,6 +11,7 @@
 #ifndef PUNCHLINE_RUNTIME_CAUCHY_DOUBLE
 #define PUNCHLINE_RUNTIME_CAUCHY_DOUBLE
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <vector>
@@ -19,9 +21,29 @@ namespace punchline_runtime {
 using cplx = std::complex<double>;
 constexpr double pi = 3.14159265358979323846;
 
+// The principal square root, as std::sqrt(cplx) (the same branch: the cut on the negative axis
+// with the sign of a zero imaginary part), without glibc's general-purpose hypot: |z| from
+// x^2 + y^2 where that cannot overflow or underflow. |x| + |z| has no cancellation, so both parts
+// keep a few ulps.
+inline cplx sqrt_c(cplx z) {
+    const double x = z.real(), y = z.imag(), ax = std::abs(x), ay = std::abs(y);
+    const double big = std::max(ax, ay);
+    if (!(big < 1e150) || big < 1e-150 || std::isnan(x) || std::isnan(y)) return std::sqrt(z);
+    const double t = std::sqrt(0.5 * (ax + std::sqrt(x * x + y * y)));
+    if (x >= 0) return {t, y / (2 * t)};
+    return {ay / (2 * t), std::copysign(t, y)};
+}
+
+// |z| > r, without a square root
+inline bool beyond(cplx z, double r) { return std::norm(z) > r * r; }
+
+// At most this many coefficients per piece (a polynomial slope of degree 23): the generator
+// refuses longer ones, so a piece's set-up needs no allocation.
+constexpr int max_piece_terms = 24;
+
 // W_m(theta0) = int_theta0^{pi/2} sin^{2m} t dt with sin theta0 = sqrt(b/v), m = 0..mmax
-inline std::vector<double> wallis(int mmax, double b, double v) {
-    std::vector<double> W(static_cast<size_t>(mmax) + 1);
+template <class Out>
+void wallis(int mmax, double b, double v, Out& W) {
     const double s2 = b / v, sn = std::sqrt(s2), cs = std::sqrt(1 - s2);
     W[0] = std::acos(sn);
     double sp = sn;
@@ -29,61 +51,79 @@ inline std::vector<double> wallis(int mmax, double b, double v) {
         W[m] = (2.0 * m - 1) / (2.0 * m) * W[m - 1] + sp * cs / (2 * m);
         sp *= s2;
     }
-    return W;
 }
 
 // N_j = int_b^a sqrt(t/(a-t)) t^j dt, j = 0..jmax
-inline std::vector<double> moments(double b, double a, int jmax) {
-    const std::vector<double> W = wallis(jmax + 1, b, a);
-    std::vector<double> N(static_cast<size_t>(jmax) + 1);
+template <class Out>
+void moments(double b, double a, int jmax, Out& N) {
+    double W[2 * max_piece_terms + 256];
+    std::vector<double> big;
+    double* w = W;
+    if (jmax + 2 > int(sizeof W / sizeof W[0])) big.resize(size_t(jmax) + 2), w = big.data();
+    wallis(jmax + 1, b, a, w);
     double ap = a;
-    for (int j = 0; j <= jmax; ++j, ap *= a) N[j] = 2 * ap * W[j + 1];
-    return N;
+    for (int j = 0; j <= jmax; ++j, ap *= a) N[j] = 2 * ap * w[j + 1];
 }
 
-template <class T>
-T poly(const double* q, int n, T z, bool derivative) {
-    T r = 0;
-    for (int k = n; k-- > (derivative ? 1 : 0);) r = r * z + q[k] * (derivative ? double(k) : 1.0);
-    return r;
-}
+// One polynomial slope piece H(t - b) q(t) at one contact length a: everything its Cauchy
+// integrals share between points, computed once (a kernel's set-up), so that a point costs a
+// few multiplications, a square root and an inverse hyperbolic tangent.
+struct Piece {
+    double q[max_piece_terms];
+    double c[max_piece_terms];  // the polynomial part sum_e c_e z^e (degree n - 2), from the moments
+    int n = 0;
+    double b = 0, a = 0;
+    double m0_const = 0;        // Re M_0 on the flat part: 2 acos sqrt(b/a)
+    double r = 0;               // sqrt(b/(a - b)): where M_0's arctanh changes branch
+};
 
-// sum_k q_k sum_{j<k} z^{k-1-j} N_j (or its z-derivative): the polynomial part of M_k
-template <class T>
-T polynomial_part(const double* q, int n, const std::vector<double>& N, T z, bool derivative) {
-    T r = 0;
-    for (int k = 1; k < n; ++k) {
-        T inner = 0;
-        for (int j = 0; j < k; ++j) {
-            const int e = k - 1 - j;
-            if (!derivative) inner += std::pow(z, e) * N[j];
-            else if (e > 0) inner += double(e) * std::pow(z, e - 1) * N[j];
-        }
-        r += q[k] * inner;
+inline Piece piece(const double* q, int n, double b, double a) {
+    Piece p;
+    p.n = n < max_piece_terms ? n : max_piece_terms;
+    p.b = b;
+    p.a = a;
+    double N[max_piece_terms + 1];
+    moments(b, a, p.n, N);
+    for (int k = 0; k < p.n; ++k) p.q[k] = q[k];
+    // sum_k q_k sum_{j<k} z^{k-1-j} N_j = sum_e z^e sum_{k>e} q_k N_{k-1-e}
+    for (int e = 0; e + 1 < p.n; ++e) {
+        double ce = 0;
+        for (int k = e + 1; k < p.n; ++k) ce += q[k] * N[k - 1 - e];
+        p.c[e] = ce;
     }
+    p.m0_const = 2 * std::acos(std::sqrt(b / a));
+    p.r = b != 0 ? std::sqrt(b / (a - b)) : 0;
+    return p;
+}
+
+// sum_{k<n} c[k] z^k, or its z-derivative
+template <class T>
+T horner(const double* c, int n, T z, bool derivative) {
+    T r = 0;
+    for (int k = n; k-- > (derivative ? 1 : 0);) r = r * z + c[k] * (derivative ? double(k) : 1.0);
     return r;
 }
 
 // M_0(z) - 2 acos sqrt(b/a), written so that its only cut is [b, a]
-inline cplx m0_excess(double b, double a, cplx z) {
-    if (b == 0) {
-        if (std::abs(z) < a) return -pi * std::sqrt(z) / std::sqrt(z - a);
-        return -pi / std::sqrt(1.0 - a / z);
+inline cplx m0_excess(const Piece& p, cplx z) {
+    if (p.b == 0) {
+        if (!beyond(z, p.a)) return -pi * sqrt_c(z) / sqrt_c(z - p.a);
+        return -pi / sqrt_c(1.0 - p.a / z);
     }
-    const cplx S = std::sqrt(z / (a - z));
-    const double r = std::sqrt(b / (a - b));
-    return 2.0 * S * std::atanh(S / r);
+    const cplx S = sqrt_c(z / (p.a - z));
+    return 2.0 * S * std::atanh(S / p.r);
 }
 
 // |z| > 3a: -sum_j mu_j / z^{j+1} (order 0) or its derivative (order 1), mu_j = sum_k q_k N_{j+k}
-inline cplx far_series(const double* q, int n, double b, double a, cplx z, int order) {
+inline cplx far_series(const Piece& p, cplx z, int order) {
     const int jmax = 200;
-    const std::vector<double> N = moments(b, a, jmax + n);
+    std::vector<double> N(size_t(jmax + p.n) + 1);
+    moments(p.b, p.a, jmax + p.n, N);
     cplx sum = 0, zp = std::pow(z, order + 1);
     int small = 0;
     for (int j = 0; j <= jmax; ++j, zp *= z) {
         double mu = 0;
-        for (int k = 0; k < n; ++k) mu += q[k] * N[j + k];
+        for (int k = 0; k < p.n; ++k) mu += p.q[k] * N[size_t(j + k)];
         const cplx term = (order == 0 ? -mu : (j + 1) * mu) / zp;
         sum += term;
         if (std::abs(term) <= 1e-18 * std::abs(sum)) {
@@ -95,48 +135,52 @@ inline cplx far_series(const double* q, int n, double b, double a, cplx z, int o
     return sum;
 }
 
-inline cplx cauchy(const double* q, int n, double b, double a, cplx z) {
-    if (std::abs(z) > 3 * a) return far_series(q, n, b, a, z, 0);
-    const std::vector<double> N = moments(b, a, n);
-    cplx r = polynomial_part(q, n, N, z, false);
-    const cplx qz = poly(q, n, z, false);
-    if (qz != 0.0) r += qz * (2 * std::acos(std::sqrt(b / a)) + m0_excess(b, a, z));
+inline cplx cauchy(const Piece& p, cplx z) {
+    if (beyond(z, 3 * p.a)) return far_series(p, z, 0);
+    cplx r = horner(p.c, p.n - 1, z, false);
+    const cplx qz = horner(p.q, p.n, z, false);
+    if (qz != 0.0) r += qz * (p.m0_const + m0_excess(p, z));
     return r;
 }
 
-inline cplx dcauchy(const double* q, int n, double b, double a, cplx z) {
-    if (std::abs(z) > 3 * a) return far_series(q, n, b, a, z, 1);
-    const std::vector<double> N = moments(b, a, n);
-    const cplx E = m0_excess(b, a, z);
-    cplx r = polynomial_part(q, n, N, z, true) + poly(q, n, z, true) * (2 * std::acos(std::sqrt(b / a)) + E);
-    const cplx qz = poly(q, n, z, false);
+inline cplx dcauchy(const Piece& p, cplx z) {
+    if (beyond(z, 3 * p.a)) return far_series(p, z, 1);
+    const cplx E = m0_excess(p, z);
+    cplx r = horner(p.c, p.n - 1, z, true) + horner(p.q, p.n, z, true) * (p.m0_const + E);
+    const cplx qz = horner(p.q, p.n, z, false);
     if (qz != 0.0) {
-        cplx dm0 = a * E / (2.0 * z * (a - z));
-        if (b != 0) dm0 += std::sqrt(b * (a - b)) / ((a - z) * (b - z));
+        cplx dm0 = p.a * E / (2.0 * z * (p.a - z));
+        if (p.b != 0) dm0 += std::sqrt(p.b * (p.a - p.b)) / ((p.a - z) * (p.b - z));
         r += qz * dm0;
     }
     return r;
 }
 
-inline double cauchy_pv(const double* q, int n, double b, double a, double x) {
-    const std::vector<double> N = moments(b, a, n);
-    double r = polynomial_part(q, n, N, x, false);
-    const double qx = poly(q, n, x, false);
+inline double cauchy_pv(const Piece& p, double x) {
+    double r = horner(p.c, p.n - 1, x, false);
+    const double qx = horner(p.q, p.n, x, false);
     if (qx == 0) return r;
-    double re_m0 = 2 * std::acos(std::sqrt(b / a));
-    if (b != 0) {
-        const double S = std::sqrt(x / (a - x)), rr = std::sqrt(b / (a - b));
-        const double y = S < rr ? S / rr : rr / S;
+    double re_m0 = p.m0_const;
+    if (p.b != 0) {
+        const double S = std::sqrt(x / (p.a - x));
+        const double y = S < p.r ? S / p.r : p.r / S;
         if (y >= 1) {
             // x = b to rounding: (x - b) log|x - b| -> 0 when q(b) = 0 (a smooth profile), a true
             // logarithmic singularity otherwise (a kink of the profile at b)
-            double size = 0;
-            for (int k = 0; k < n; ++k) size += std::abs(q[k] * std::pow(x, k));
+            double size = 0, xk = 1;
+            for (int k = 0; k < p.n; ++k, xk *= x) size += std::abs(p.q[k] * xk);
             return std::abs(qx) <= 1e-12 * size ? r + qx * re_m0 : std::copysign(HUGE_VAL, qx);
         }
         re_m0 += 2 * S * std::atanh(y);
     }
     return r + qx * re_m0;
+}
+
+// The same for one call: the set-up and the point together.
+inline cplx cauchy(const double* q, int n, double b, double a, cplx z) { return cauchy(piece(q, n, b, a), z); }
+inline cplx dcauchy(const double* q, int n, double b, double a, cplx z) { return dcauchy(piece(q, n, b, a), z); }
+inline double cauchy_pv(const double* q, int n, double b, double a, double x) {
+    return cauchy_pv(piece(q, n, b, a), x);
 }
 
 }  // namespace punchline_runtime

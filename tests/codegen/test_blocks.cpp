@@ -1,0 +1,70 @@
+// Block kernels (real arithmetic, the set-up once per block) against the point kernels (complex
+// arithmetic, everything per point): two printings of the same closed forms, which agree to a few
+// ulps of each field's scale; and the runtime's complex square root against std::sqrt.
+#include <doctest/doctest.h>
+
+#include <cfloat>
+#include <random>
+
+#include "../../src/codegen/runtime/cauchy_double.hpp"
+#include "punchline/compiled_backend.hpp"
+#include "support/engine.hpp"
+
+using punchline::CompiledBackend;
+using punchline::FieldKind;
+using cd = std::complex<double>;
+
+TEST_CASE("sqrt_c is the principal square root, with std::sqrt's branch cut") {
+    std::mt19937_64 g(7);
+    std::uniform_real_distribution<double> decade(-140, 140), angle(-3.14159265358979, 3.14159265358979);
+    double worst = 0;
+    for (int i = 0; i < 200000; ++i) {
+        const cd z = std::polar(std::pow(10.0, decade(g)), angle(g));
+        const cd r = punchline_runtime::sqrt_c(z), want = std::sqrt(z);
+        worst = std::max(worst, std::abs(r - want) / std::abs(want));
+    }
+    CHECK(worst <= 4 * DBL_EPSILON);
+    for (const double x : {-4.0, -1e-3, -1e140, 0.0, 2.0}) {  // the cut: the sign of the zero imaginary part
+        for (const double y : {0.0, -0.0}) {
+            const cd r = punchline_runtime::sqrt_c({x, y}), want = std::sqrt(cd(x, y));
+            CHECK(r.real() == doctest::Approx(want.real()).epsilon(1e-15));
+            CHECK(r.imag() == doctest::Approx(want.imag()).epsilon(1e-15));
+            CHECK(std::signbit(r.imag()) == std::signbit(want.imag()));
+        }
+    }
+    CHECK(punchline_runtime::sqrt_c({1e300, 1e300}) == std::sqrt(cd(1e300, 1e300)));  // beyond x^2 + y^2's range
+}
+
+TEST_CASE("block kernels equal the point kernels of every shipped profile") {
+    for (const char* name : {"hertz_edge.prof", "rounded.prof", "rounded_wedge.prof", "power.prof", "sympower.prof",
+                             "flat_rounded.prof", "flat_rounded_asym.prof"}) {
+        CAPTURE(name);
+        test::Engine e(test::shipped_profile(name));
+        CompiledBackend c(*e.derivation, {}, {FieldKind::pressure, FieldKind::potential, FieldKind::dpotential});
+        const double a = name == std::string("flat_rounded_asym.prof") ? 12.4 : name == std::string("flat_rounded.prof") ? 12.4 : 2.5;
+        const double x0 = c.frame_x0(a);
+        // inside the contact, away from the edges (where both take other routes)
+        std::vector<double> x;
+        for (int i = 1; i < 400; ++i) x.push_back(x0 + a * (0.01 + 0.98 * i / 400.0));
+        std::vector<double> block(x.size());
+        c.pressure_line(a, x.data(), block.data(), x.size());
+        double scale = 0, worst = 0;
+        for (size_t i = 0; i < x.size(); ++i) scale = std::max(scale, std::abs(c.pressure_at(a, x[i])));
+        for (size_t i = 0; i < x.size(); ++i) worst = std::max(worst, std::abs(block[i] - c.pressure_at(a, x[i])) / scale);
+        CHECK(worst <= 64 * DBL_EPSILON);
+        // potentials below the surface, near and far
+        std::vector<cd> w, pb(0), dpb(0);
+        for (int i = 0; i < 200; ++i) w.push_back({x0 - a + 3 * a * i / 200.0, -a * (0.001 + 0.5 * (i % 7) / 7.0)});
+        pb.resize(w.size()), dpb.resize(w.size());
+        c.potential_line(a, w.data(), pb.data(), w.size(), false);
+        c.potential_line(a, w.data(), dpb.data(), w.size(), true);
+        double ps = 0, dps = 0, pw = 0, dpw = 0;
+        for (size_t i = 0; i < w.size(); ++i) ps = std::max(ps, std::abs(c.potential_at(a, w[i]))), dps = std::max(dps, std::abs(c.dpotential_at(a, w[i])));
+        for (size_t i = 0; i < w.size(); ++i) {
+            pw = std::max(pw, std::abs(pb[i] - c.potential_at(a, w[i])) / ps);
+            dpw = std::max(dpw, std::abs(dpb[i] - c.dpotential_at(a, w[i])) / dps);
+        }
+        CHECK(pw <= 64 * DBL_EPSILON);
+        CHECK(dpw <= 64 * DBL_EPSILON);
+    }
+}

@@ -1,0 +1,62 @@
+#!/usr/bin/env python3
+"""README's performance table from `punchline-benchmark --json` output:
+
+    build/punchline-benchmark --json profiles > bench.json
+    python3 tools/benchmark_table.py bench.json README.md
+
+rewrites the lines between '<!-- benchmark:begin -->' and '<!-- benchmark:end -->' of README.md
+(prints the table when no README is given)."""
+import json
+import sys
+import textwrap
+
+LABELS = {
+    "pressure/compiled/1": "pressure, compiled (block kernels)",
+    "pressure/compiled/all": "pressure, compiled, all cores",
+    "pressure/hand-cpp/1": "pressure, THEORY 5 by hand in scalar C++ (g++ -O2)",
+    "pressure/hand-numpy/1": "pressure, THEORY 5 by hand in NumPy",
+    "pressure/export-cpp/1": "pressure, exported C++ header (g++ -O2)",
+    "pressure/export-numpy/1": "pressure, exported NumPy module",
+    "pressure/exact/1": "pressure, exact backend (17 digits)",
+    "traction/compiled/1": "traction, compiled",
+    "potential/compiled/1": "potential, compiled",
+    "stress/compiled/1": "stress (4 components + von Mises), compiled",
+    "stress/compiled/all": "stress, compiled, all cores",
+    "stress/exact/1": "stress, exact backend (17 digits)",
+    "pressure-setup/compiled/1": "set-up per (profile, a): a block of 2 points",
+    "pressure-scaling/compiled/1": "pressure, compiled, one block",
+    "pressure-near-edge/compiled/1": "pressure within 1e-3 a of a smooth edge (growth route)",
+    "pressure-growth-start/compiled/1": "pressure at a = c (1 + 1e-6) (growth route)",
+    "pressure-asym/compiled/1": "flat_rounded_asym pressure, a = 12.4 (unknown solved per a)",
+    "pressure-asym-near-start/compiled/1": "flat_rounded_asym pressure, 2% past its start (exact fallback)",
+}
+
+
+def table(bench):
+    head = (f"{bench['profile']} at a = {bench['a']} (a* = 10.8, f = 0.5 where it applies), {bench['machine']}, "
+            f"{bench['cores']} cores, {bench['date']}; medians; error: the largest difference relative to the "
+            "field's scale, against the exact backend (the exported NumPy module: against the hand-written one)")
+    lines = textwrap.wrap(head, 100) + ["", "| | ns/point | points | cores | max rel. error |", "|---|---|---|---|---|"]
+    for r in bench["rows"]:
+        err = f"{r['max_rel_error']:.1e}" if "max_rel_error" in r else ""
+        ns = r["ns_per_point"]
+        lines.append(f"| {LABELS.get(r['name'], r['name'])} | {ns:.3g} | {r['points']:.0e} | {r['cores']} | {err} |")
+    return lines
+
+
+def main():
+    with open(sys.argv[1]) as f:
+        bench = json.load(f)
+    rows = table(bench)
+    if len(sys.argv) < 3:
+        print("\n".join(rows))
+        return
+    with open(sys.argv[2]) as f:
+        text = f.read().split("\n")
+    begin, end = text.index("<!-- benchmark:begin -->"), text.index("<!-- benchmark:end -->")
+    with open(sys.argv[2], "w") as f:
+        f.write("\n".join(text[:begin + 1] + rows + text[end:]))
+
+
+if __name__ == "__main__":
+    main()
