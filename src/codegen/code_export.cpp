@@ -301,6 +301,22 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
         for (const auto& [g, v] : s.terms) b << "        acc = acc + np.where(np.real(" << g << ") > 0, " << v << ", 0)\n";
         return b.str();
     };
+    // the same in real arithmetic (python_real_dialect), "" where the terms have no real form
+    auto real_body = [&](const GatedSum& terms, const std::string& setup) -> std::string {
+        codegen::PrintedSum s;
+        try {
+            s = codegen::print_gated_sum(terms, names, codegen::python_real_dialect());
+        } catch (const std::invalid_argument&) {
+            return "";
+        }
+        std::ostringstream b;
+        b << "    with np.errstate(all=\"ignore\"):\n";
+        for (size_t i = 0; i < inputs; ++i)
+            if (codegen::uses_identifier(s, "P" + std::to_string(i))) b << "        P" << i << " = float(P[" << i << "])\n";
+        b << setup << s.statements << "        acc = 0.0\n";
+        for (const auto& [g, v] : s.terms) b << "        acc = acc + np.where(" << g << " > 0, " << v << ", 0)\n";
+        return b.str();
+    };
     // a real function of a contact length (or width, `var` = s), of the closed forms' inputs P
     auto scalar = [&](const std::string& name, const GatedSum& terms, const std::string& var) {
         o << "def " << name << "(" << var << ", P):\n"
@@ -390,14 +406,29 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
                     o << "def dforce(s, P=DEFAULT_PARAMETERS):\n    return _each(s, lambda v: _dforce(v, P))\n\n\n";
                 }
                 break;
-            case FieldKind::pressure:
+            case FieldKind::pressure: {
+                // real arithmetic where the closed form prints in it; the complex printing for the
+                // points where a real function left its domain (NaN)
+                const std::string real = real_body(d.field(k), "        A_ = float(a)\n");
+                o << "def _pressure_complex(a, X, P):\n"
+                  << body(d.field(k), "        A_ = complex(a)\n        X_ = X + 0j\n")
+                  << "    return np.real(acc) + np.zeros(np.shape(X))\n\n\n";
+                if (!real.empty())
+                    o << "def _pressure_real(a, X_, P):\n" << real << "    return acc + np.zeros(np.shape(X_))\n\n\n";
                 o << "def pressure(a, x, P=DEFAULT_PARAMETERS):\n"
                   << (solve ? "    P = _inputs(a, P)\n" : "")
                   << "    x0 = _frame_x0(a, P)\n"
                   << "    xi = np.asarray(x, dtype=float) - x0\n"
                   << "    inside = (xi > 0) & (xi < a)\n"
-                  << body(d.field(k), "        A_ = complex(a)\n        X_ = np.where(inside, xi, a / 2) + 0j\n")
-                  << "    p = np.where(inside, np.real(acc) + np.zeros(np.shape(xi)), 0.0)\n";
+                  << "    X = np.atleast_1d(np.where(inside, xi, a / 2))\n";
+                if (!real.empty())
+                    o << "    v = np.array(_pressure_real(a, X, P), dtype=float)\n"
+                      << "    bad = np.isnan(v) & np.atleast_1d(inside)\n"
+                      << "    if np.any(bad):\n"
+                      << "        v[bad] = _pressure_complex(a, X[bad], P)\n";
+                else
+                    o << "    v = _pressure_complex(a, X, P)\n";
+                o << "    p = np.where(inside, v.reshape(np.shape(xi)), 0.0)\n";
                 if (growth)
                     o << "    # near a smooth edge (or in a short growth) the closed form cancels: the growth instead\n"
                       << "    g = _growth(P)\n"
@@ -415,6 +446,7 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
                       << "        p = flat.reshape(np.shape(xs))\n";
                 o << "    return p\n\n\n";
                 break;
+            }
             case FieldKind::potential:
             case FieldKind::dpotential: {
                 const std::string closed = growth ? "_" + n + "_closed" : n;

@@ -226,7 +226,7 @@ public:
     }
 };
 
-class Python final : public Dialect {
+class Python : public Dialect {
 public:
     std::string number(const numeric& n) const override {
         if (n.is_real()) return double_literal(n.to_double());
@@ -330,7 +330,32 @@ private:
     std::vector<ex> points_;
 };
 
+// NumPy float arrays for real fields, as RealCpp for C++: NaN where a real function leaves its
+// domain (errstate ignores the warnings), the caller's sign to take the complex printing.
+class PythonReal final : public Python {
+public:
+    std::string number(const numeric& n) const override {
+        if (!n.is_real()) throw std::invalid_argument("codegen: a complex number has no real form");
+        return double_literal(n.to_double());
+    }
+    std::string hyp2f1(const std::string& a, const std::string& b, const std::string& c, const std::string& z) const override {
+        return "_rt_hyp2f1_real(" + a + ", " + b + ", " + c + ", " + z + ")";
+    }
+    std::string cauchy(const std::string& f, const std::string& q, size_t n, const std::string& b, const std::string& a,
+                       const std::string& z) const override {
+        if (f != "cauchy_pv") throw std::invalid_argument("codegen: " + f + " has no real form");
+        return "_rt_cauchy_pv_real(" + q + ", " + b + ", " + a + ", " + z + ")";
+        (void)n;
+    }
+    std::string real(const std::string& v) const override { return v; }
+};
+
 }  // namespace
+
+const Dialect& python_real_dialect() {
+    static const PythonReal d;
+    return d;
+}
 
 const Dialect& cpp_dialect() {
     static const Cpp d;

@@ -53,6 +53,7 @@ const Dialect& cpp_dialect();     // std::complex<double>, rt_* runtime wrappers
 // caller's sign to take the complex kernel: on their real domain both agree.
 const Dialect& real_cpp_dialect();
 const Dialect& python_dialect();  // NumPy complex arrays, _rt_* runtime functions
+const Dialect& python_real_dialect();  // NumPy float arrays, as real_cpp_dialect
 
 // A gated sum printed: statements defining the temporaries, then per term (gate, value) codes.
 // Printed for a block (point symbols given), every subexpression free of the point is named in

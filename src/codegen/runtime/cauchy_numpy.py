@@ -108,22 +108,40 @@ def _rt_dcauchy(q, b, a, z):
     return _rt_near_far(q, b, a, z, 1, near)
 
 
-def _rt_cauchy_pv(q, b, a, x):
-    x = np.real(np.asarray(x, dtype=complex))
-    r = _rt_polynomial_part(q, _rt_moments(b, a, len(q)), x, False)
+def _rt_cauchy_pv_real(q, b, a, x):
+    # x: floats; everything here is real
+    shape = np.shape(x)
+    x = np.atleast_1d(np.asarray(x, dtype=float))
+    # the polynomial part sum_e c_e x^e, c_e = sum_{k>e} q_k N_{k-1-e}, by Horner
+    N = _rt_moments(b, a, len(q))
+    c = [sum(q[k] * N[k - 1 - e] for k in range(e + 1, len(q))) for e in range(len(q) - 1)]
+    r = _rt_poly(c, x, False) if c else np.zeros_like(x)
     qx = _rt_poly(q, x, False)
-    re_m0 = 2 * np.arccos(np.sqrt(b / a)) + np.zeros_like(x)
+    re_m0 = 2 * np.arccos(np.sqrt(b / a))
     if b != 0:
         S, rr = np.sqrt(x / (a - x)), np.sqrt(b / (a - b))
         y = np.where(S < rr, S / rr, rr / S)
-        # x = b to rounding: (x - b) log|x - b| -> 0 when q(b) = 0 (a smooth profile), a true
-        # logarithmic singularity otherwise (a kink of the profile at b)
-        size = sum(np.abs(q[k] * x ** k) for k in range(len(q)))
-        at_b = np.where(np.abs(qx) <= 1e-12 * size, r + qx * re_m0, np.copysign(np.inf, qx))
-        value = np.where(y >= 1, at_b, r + qx * (re_m0 + 2 * S * np.arctanh(np.minimum(y, 1))))
+        value = r + qx * (re_m0 + 2 * S * np.arctanh(np.minimum(y, 1)))
+        at = y >= 1
+        if np.any(at):
+            # x = b to rounding: (x - b) log|x - b| -> 0 when q(b) = 0 (a smooth profile), a true
+            # logarithmic singularity otherwise (a kink of the profile at b)
+            xb, qb = x[at], qx[at]
+            size = sum(np.abs(q[k] * xb ** k) for k in range(len(q)))
+            value[at] = np.where(np.abs(qb) <= 1e-12 * size, r[at] + qb * re_m0, np.copysign(np.inf, qb))
     else:
         value = r + qx * re_m0
-    return np.where(qx == 0, r, value) + 0j
+    return np.where(qx == 0, r, value).reshape(shape)
+
+
+def _rt_cauchy_pv(q, b, a, x):
+    return _rt_cauchy_pv_real(q, b, a, np.real(np.asarray(x, dtype=complex))) + 0j
+
+
+def _rt_hyp2f1_real(a, b, c, z):
+    # 2F1 where the field is real: NaN where it is not (the complex printing's turn)
+    v = _rt_hyp2f1(a, b, c, z)
+    return np.where(np.imag(v) == 0, np.real(v), np.nan)
 
 
 def _rt_hyp2f1(a, b, c, z):
