@@ -5,6 +5,8 @@
 //                                                    step: meson compiles the output into libpunchline)
 //   punchline-generate --request REQUEST OUTPUT.cpp  run-time kernels of a KernelRequest (codegen.hpp),
 //                                                    run by the kernel cache on a miss
+// Exit status 4 (the message alone on stderr): the profile is not admissible at the request's
+// parameters; 1: any other failure.
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +14,7 @@
 #include <sstream>
 
 #include "punchline/codegen.hpp"
+#include "punchline/errors.hpp"
 #include "punchline/special.hpp"
 
 namespace {
@@ -50,6 +53,11 @@ int main(int argc, char** argv) {
             punchline::Derivation d(p, {});
             write_whole(output, punchline::generate_builtin_kernels(d, std::filesystem::path(input).filename().string()));
         }
+    } catch (const punchline::AdmissibilityError& e) {
+        // the profile is no contact solution at the parameters asked for: the caller reports it
+        // as its own (exit status 4, the message alone)
+        std::cerr << e.what() << "\n";
+        return 4;
     } catch (const std::exception& e) {
         std::cerr << "punchline-generate: " << input << ": " << e.what() << "\n";
         return 1;

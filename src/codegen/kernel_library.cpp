@@ -197,9 +197,15 @@ KernelLibrary::KernelLibrary(const KernelRequest& request) {
         const std::string gen = generator();
         if (const int rc = run_child({gen, "--request", req.path.string(), src.path.string()}, log.path,
                                      "generating the kernels");
-            rc != 0)
+            rc != 0) {
+            std::string message = read(log.path);
+            if (rc == 4) {  // not admissible: the generator's message, as if derived here
+                while (!message.empty() && message.back() == '\n') message.pop_back();
+                throw AdmissibilityError(message);
+            }
             throw CompileError("generating the kernels failed (" + gen + ", exit status " + std::to_string(rc) + "):\n" +
-                               read(log.path));
+                               message);
+        }
         // the source is kept beside the library (to read, and to compare: it is the same bytes
         // from every process), renamed into place whole
         const fs::path source = dir / ("kernels-" + key + ".cpp");

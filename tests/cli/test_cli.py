@@ -145,6 +145,13 @@ with tempfile.TemporaryDirectory() as tmp:
     p = write("param A = 1\nparam c = 10\nparam R = 80\nlet b = (a + c)/0\ngap = rounded(b, R)\n")
     rc, out, err = run("derive", p)
     check("division by zero", rc == 3 and err.strip() == f"{p}:4:9: the expression divides by zero", err)
+    # a profile the kernel generator finds not admissible (deriving the edge factors the compiled
+    # pressure needs): exit 4 with the reason, as from the exact backend, not a compile failure
+    p = write("param C = 1\nparam alpha = 1/2\nparam A = 1\ngap = power(alpha, C) + sympower(3/2, C)\n")
+    rc, out, err = run("eval", p, "--field", "pressure", "--set", "a=2", "--at=0.3", "--backend", "compiled")
+    check("not admissible in the generator", rc == 4 and err.strip() ==
+          "punchline: not admissible: power(alpha,C): the edge factor is unbounded for alpha <= 1/2 (p ~ xi^(alpha-1))"
+          and out == "", err)
     rc, out, err = run("eval", os.path.join(tmp, "missing.prof"), "--field", "force", "--at", "1")
     check("missing file", rc == 2 and "cannot open profile" in err, err)
 
