@@ -7,10 +7,17 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export LSAN_OPTIONS="suppressions=$PWD/tools/sanitizers/lsan.supp:print_suppressions=0"
-export ASAN_OPTIONS="detect_leaks=1:strict_string_checks=1:check_initialization_order=1"
+# short allocation stacks and a small quarantine: CLN allocates for every number
+export ASAN_OPTIONS="detect_leaks=1:strict_string_checks=1:check_initialization_order=1:malloc_context_size=5:quarantine_size_mb=32"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+# UBSan's vptr check is left out: it looks up the dynamic type of every polymorphic object at each
+# member call, every GiNaC expression operation (the exact tests ran 15x slower with it); the
+# other UBSan checks and all of ASan stay on.
+args="['-fno-sanitize-recover=all', '-fno-sanitize=vptr']"
 if [ ! -f build-asan/build.ninja ]; then
-  meson setup build-asan -Db_sanitize=address,undefined -Db_lundef=false -Dcpp_args=-fno-sanitize-recover=all
+  meson setup build-asan -Db_sanitize=address,undefined -Db_lundef=false -Dcpp_args="$args"
+else
+  meson configure build-asan -Dcpp_args="$args"
 fi
 meson compile -C build-asan
 # CLN's exact arithmetic is several times slower under the sanitizers
