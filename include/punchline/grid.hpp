@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 
+#include <chrono>
 #include <functional>
 #include <string>
 
@@ -18,5 +19,24 @@ void parallel_for(Eigen::Index n, const std::function<void(Eigen::Index)>& f, un
 // kernels: one call per range.
 void parallel_ranges(Eigen::Index n, const std::function<void(Eigen::Index, Eigen::Index)>& f, unsigned threads = 0,
                      const std::string& label = "");
+
+// A progress bar on stderr for work done one step at a time on this thread (the exact backend,
+// which is not thread-safe): drawn only when stderr is a terminal, at most every 200 ms, and
+// finished on destruction.
+class Progress {
+public:
+    Progress(std::string label, long total);
+    ~Progress();
+    Progress(const Progress&) = delete;
+    Progress& operator=(const Progress&) = delete;
+    void tick(long steps = 1);
+
+private:
+    void draw(long done) const;
+    std::string label_;
+    long total_, done_ = 0;
+    bool shown_;
+    std::chrono::steady_clock::time_point last_;
+};
 
 }  // namespace punchline

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdio>
 #include <exception>
@@ -57,6 +58,31 @@ void parallel_ranges(Eigen::Index n, const std::function<void(Eigen::Index, Eige
         for (auto& t : pool) t.join();
     }
     if (failure) std::rethrow_exception(failure);
+}
+
+Progress::Progress(std::string label, long total)
+    : label_(std::move(label)), total_(total), shown_(::isatty(STDERR_FILENO) && total > 0 && !label_.empty()),
+      last_(std::chrono::steady_clock::now()) {}
+
+Progress::~Progress() {
+    if (shown_ && done_ > 0) {
+        draw(total_);
+        std::fprintf(stderr, "\n");
+    }
+}
+
+void Progress::tick(long steps) {
+    done_ += steps;
+    if (!shown_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_ < std::chrono::milliseconds(200)) return;
+    last_ = now;
+    draw(done_);
+}
+
+void Progress::draw(long done) const {
+    const int pct = static_cast<int>(100 * std::min(done, total_) / total_);
+    std::fprintf(stderr, "\r%s [%-50s] %3d%%", label_.c_str(), std::string(size_t(pct / 2), '#').c_str(), pct);
 }
 
 }  // namespace punchline

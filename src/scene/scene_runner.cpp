@@ -226,8 +226,10 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
                         csv << decimal(o.points.x[i], digits) << "," << format_double(v[i], digits) << "\n";
                 } else if (o.field == "stress") {
                     csv << "x,z,sigma_x,sigma_z,tau_xz,von_mises\n";
+                    Progress progress(name, static_cast<long>(o.points.x.size() * o.points.z.size()));
                     for (const numeric& z : o.points.z)
                         for (const numeric& x : o.points.x) {
+                            progress.tick();
                             const StressState st = m.stress(s.a, t, x, z, scene.material.body.nu, scene.material.plane);
                             csv << decimal(x, digits) << "," << decimal(z, digits);
                             for (const numeric& c : {st.sigma_x, st.sigma_z, st.tau_xz, st.von_mises})
@@ -242,8 +244,9 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
                                                                 : m.ux_line(s.a, t, o.points.x, *o.xref, beta))
                             values.push_back(decimal(v, digits));
                     } else {
+                        Progress progress(name, static_cast<long>(o.points.x.size()));
                         for (const numeric& x : o.points.x)
-                            values.push_back(format_value(
+                            progress.tick(), values.push_back(format_value(
                                 [&] { return o.field == "pressure" ? b.pressure_at(s.a, x) : m.traction(s.a, *t, x); },
                                 digits));
                     }
