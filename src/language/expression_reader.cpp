@@ -1,6 +1,8 @@
 #include "expression_reader.hpp"
 
 #include <cctype>
+#include <cmath>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -60,6 +62,45 @@ prototype_table make_reader(bool with_primitives) {
 bool ident_start(char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_'; }
 bool ident_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
 
+// Bits of |v| as an upper bound (numerators and denominators of both parts): no conversion to
+// double, which CLN refuses beyond its range.
+long binary_size(const numeric& v) {
+    long bits = 1;
+    for (const numeric& part : {v.real(), v.imag()})
+        for (const numeric& n : {part.numer(), part.denom()}) bits = std::max(bits, long(n.int_length()));
+    return bits;
+}
+
+// e with the literal numbers put back bottom-up, refusing a power of numbers whose exact value
+// would have more than about 1e5 digits (GiNaC would compute it, for hours).
+class CheckedValue : public map_function {
+public:
+    CheckedValue(const exmap& numbers, std::function<void()> too_large)
+        : numbers_(numbers), too_large_(std::move(too_large)) {}
+    ex operator()(const ex& e) override {
+        if (is_a<symbol>(e)) {
+            auto it = numbers_.find(e);
+            return it == numbers_.end() ? e : it->second;
+        }
+        if (is_a<power>(e)) {
+            const ex b = (*this)(e.op(0)), x = (*this)(e.op(1));
+            if (is_a<numeric>(b) && is_a<numeric>(x) && !ex_to<numeric>(b).is_zero()) {
+                const numeric r = ex_to<numeric>(x).real();
+                const long nb = r.numer().int_length(), db = r.denom().int_length();
+                // |x| < 2^(nb - db + 1); the value has about |x| * bits(b) bits
+                const double magnitude = nb - db > 40 ? HUGE_VAL : std::ldexp(1.0, int(nb - db + 1));
+                if (magnitude * double(binary_size(ex_to<numeric>(b))) > 3.4e5) too_large_();
+            }
+            return pow(b, x);
+        }
+        return e.map(*this);
+    }
+
+private:
+    const exmap& numbers_;
+    std::function<void()> too_large_;
+};
+
 struct Call {
     std::string name;
     int column;
@@ -77,6 +118,7 @@ ex read_expression(const std::string& text, const SourceLocation& where, const E
         return ProfileError(at, msg);
     };
     std::string rewritten;
+    std::vector<std::pair<std::string, numeric>> literals;
     std::vector<std::optional<Call>> parens;  // one entry per open parenthesis
     bool expect_operand = true;
     size_t i = 0;
@@ -134,9 +176,12 @@ ex read_expression(const std::string& text, const SourceLocation& where, const E
             const auto value = parse_exact_number(lit);
             if (!value) throw fail(i, "malformed number '" + lit + "'");
             if (!expect_operand) throw fail(i, "expected an operator before '" + lit + "'");
-            std::ostringstream os;
-            os << "(" << *value << ")";
-            rewritten += os.str();
+            // a symbol for now: GiNaC would evaluate 9^9e999 as it reads (a hang found by fuzzing);
+            // checked_value puts the numbers back with each power's size checked first
+            std::string name = "pl_literal" + std::to_string(literals.size());
+            while (scope.names.count(name)) name += "_";  // never a name in scope
+            literals.emplace_back(name, *value);
+            rewritten += name;
             i = j;
             expect_operand = false;
             if (!parens.empty() && parens.back()) parens.back()->any_token = true;
@@ -199,8 +244,21 @@ ex read_expression(const std::string& text, const SourceLocation& where, const E
     if (!parens.empty()) throw fail(n, "missing ')'");
     if (expect_operand) throw fail(n, "expression ends with an operator");
     try {
-        parser reader(scope.names, true, make_reader(scope.allow_primitives));
-        return reader(rewritten);
+        symtab names = scope.names;
+        exmap numbers;
+        for (const auto& [name, v] : literals) {
+            const symbol s(name);
+            names[name] = s;
+            numbers[s] = v;
+        }
+        parser reader(names, true, make_reader(scope.allow_primitives));
+        const ex read = reader(rewritten);
+        CheckedValue value(numbers, [&] {
+            throw fail(first, "a power in the expression is too large to compute exactly (over 100000 digits)");
+        });
+        return value(read);
+    } catch (const ProfileError&) {
+        throw;
     } catch (const parse_error& e) {
         // The checks above catch what a user writes wrongly; this is a last line of defence.
         throw fail(first, std::string("cannot parse expression: ") + e.what());

@@ -142,6 +142,11 @@ with tempfile.TemporaryDirectory() as tmp:
     p = write("param A = 1\nparam R = 2\ngap = hertz(R)^2^2\n")
     rc, out, err = run("derive", p)
     check("chained powers", rc == 3 and err.strip() == f"{p}:3:7: a^b^c is ambiguous: write (a^b)^c or a^(b^c)", err)
+    # found by fuzzing: GiNaC evaluated 9^9e999 exactly as it read it (a hang)
+    p = write("param A = 1\nparam R = 2\nlet k = 9^9e999\ngap = hertz(R)*k\n")
+    rc, out, err = run("derive", p)
+    check("huge power", rc == 3 and err.strip() ==
+          f"{p}:3:9: a power in the expression is too large to compute exactly (over 100000 digits)", err)
     p = write("param A = 1\nparam c = 10\nparam R = 80\nlet b = (a + c)/0\ngap = rounded(b, R)\n")
     rc, out, err = run("derive", p)
     check("division by zero", rc == 3 and err.strip() == f"{p}:4:9: the expression divides by zero", err)
