@@ -84,6 +84,11 @@ public:
         }
         if (is_a<power>(e)) {
             const ex b = (*this)(e.op(0)), x = (*this)(e.op(1));
+            // 0^0 and 0^-k throw from inside GiNaC's allocation of the power, which then leaks
+            // (found by fuzzing: 0^--0^0): refused before
+            if (is_a<numeric>(b) && is_a<numeric>(x) && ex_to<numeric>(b).is_zero() &&
+                !(ex_to<numeric>(x).is_real() && ex_to<numeric>(x).is_positive()))
+                throw pole_error("0 to a power that is not positive", 0);
             if (is_a<numeric>(b) && is_a<numeric>(x) && !ex_to<numeric>(b).is_zero()) {
                 const numeric r = ex_to<numeric>(x).real();
                 const long nb = r.numer().int_length(), db = r.denom().int_length();
