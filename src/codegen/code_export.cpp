@@ -291,32 +291,29 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
       << "        return f(float(a))\n"
       << "    return np.array([f(float(v)) for v in np.ravel(a)]).reshape(np.shape(a))\n\n\n";
     const size_t inputs = d.profile().params.size() + (solve ? 1 : 0);  // P0.., then the unknown
-    auto body = [&](const GatedSum& terms, const std::string& setup) {
-        const codegen::PrintedSum s = codegen::print_gated_sum(terms, names, codegen::python_dialect());
-        std::ostringstream b;
-        b << "    with np.errstate(all=\"ignore\"):\n";
-        for (size_t i = 0; i < inputs; ++i)
-            if (codegen::uses_identifier(s, "P" + std::to_string(i))) b << "        P" << i << " = complex(P[" << i << "])\n";
-        b << setup << s.statements << "        acc = 0j\n";
-        for (const auto& [g, v] : s.terms) b << "        acc = acc + np.where(np.real(" << g << ") > 0, " << v << ", 0)\n";
-        return b.str();
-    };
-    // the same in real arithmetic (python_real_dialect), "" where the terms have no real form
-    auto real_body = [&](const GatedSum& terms, const std::string& setup) -> std::string {
+    // the terms printed as NumPy statements accumulating `acc`: complex arithmetic, or (real) float
+    // arithmetic with python_real_dialect, "" where the terms have no real form
+    auto printed = [&](const GatedSum& terms, const std::string& setup, bool real) -> std::string {
+        const codegen::Dialect& dialect = real ? codegen::python_real_dialect() : codegen::python_dialect();
         codegen::PrintedSum s;
         try {
-            s = codegen::print_gated_sum(terms, names, codegen::python_real_dialect());
+            s = codegen::print_gated_sum(terms, names, dialect);
         } catch (const std::invalid_argument&) {
+            if (!real) throw;
             return "";
         }
         std::ostringstream b;
         b << "    with np.errstate(all=\"ignore\"):\n";
         for (size_t i = 0; i < inputs; ++i)
-            if (codegen::uses_identifier(s, "P" + std::to_string(i))) b << "        P" << i << " = float(P[" << i << "])\n";
-        b << setup << s.statements << "        acc = 0.0\n";
-        for (const auto& [g, v] : s.terms) b << "        acc = acc + np.where(" << g << " > 0, " << v << ", 0)\n";
+            if (codegen::uses_identifier(s, "P" + std::to_string(i)))
+                b << "        P" << i << " = " << (real ? "float" : "complex") << "(P[" << i << "])\n";
+        b << setup << s.statements << "        acc = " << (real ? "0.0" : "0j") << "\n";
+        for (const auto& [g, v] : s.terms)
+            b << "        acc = acc + np.where(" << dialect.real(g) << " > 0, " << v << ", 0)\n";
         return b.str();
     };
+    auto body = [&](const GatedSum& terms, const std::string& setup) { return printed(terms, setup, false); };
+    auto real_body = [&](const GatedSum& terms, const std::string& setup) { return printed(terms, setup, true); };
     // a real function of a contact length (or width, `var` = s), of the closed forms' inputs P
     auto scalar = [&](const std::string& name, const GatedSum& terms, const std::string& var) {
         o << "def " << name << "(" << var << ", P):\n"

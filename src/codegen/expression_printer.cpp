@@ -341,11 +341,10 @@ public:
     std::string hyp2f1(const std::string& a, const std::string& b, const std::string& c, const std::string& z) const override {
         return "_rt_hyp2f1_real(" + a + ", " + b + ", " + c + ", " + z + ")";
     }
-    std::string cauchy(const std::string& f, const std::string& q, size_t n, const std::string& b, const std::string& a,
+    std::string cauchy(const std::string& f, const std::string& q, size_t, const std::string& b, const std::string& a,
                        const std::string& z) const override {
         if (f != "cauchy_pv") throw std::invalid_argument("codegen: " + f + " has no real form");
         return "_rt_cauchy_pv_real(" + q + ", " + b + ", " + a + ", " + z + ")";
-        (void)n;
     }
     std::string real(const std::string& v) const override { return v; }
 };
