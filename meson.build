@@ -18,6 +18,9 @@ eigen = dependency('eigen3')
 threads = dependency('threads')
 tomlpp = dependency('tomlplusplus')
 json = dependency('nlohmann_json')
+# the block kernels' SIMD lanes (runtime/simd_double.hpp, header-only; the run-time kernels find
+# it on the compiler's default path)
+xsimd = dependency('xsimd', version : '>=8')
 flint = cxx.find_library('flint')
 arb = cxx.find_library('flint-arb')
 gmp = dependency('gmp', required : false)
@@ -72,14 +75,15 @@ embedded_runtime = custom_target('embedded_runtime',
   output : 'embedded_runtime.cpp',
   input : files('tools/embed_text.py', runtime_dir + 'cauchy_double.hpp', runtime_dir + 'hyp2f1_arb.hpp',
                 runtime_dir + 'cauchy_numpy.py', runtime_dir + 'limit_root.hpp', runtime_dir + 'limit_root.py',
-                runtime_dir + 'gauss_legendre.hpp', runtime_dir + 'growth_double.hpp', runtime_dir + 'growth_numpy.py'),
+                runtime_dir + 'gauss_legendre.hpp', runtime_dir + 'growth_double.hpp', runtime_dir + 'growth_numpy.py',
+                runtime_dir + 'simd_double.hpp', runtime_dir + 'routes_double.hpp'),
   command : [find_program('python3'), '@INPUT0@', '@OUTPUT@', 'cauchy_double_text=@INPUT1@',
              'hyp2f1_arb_text=@INPUT2@', 'cauchy_numpy_text=@INPUT3@', 'limit_root_text=@INPUT4@',
              'limit_root_py_text=@INPUT5@', 'gauss_legendre_text=@INPUT6@', 'growth_double_text=@INPUT7@',
-             'growth_numpy_text=@INPUT8@'])
+             'growth_numpy_text=@INPUT8@', 'simd_double_text=@INPUT9@', 'routes_double_text=@INPUT10@'])
 
 dl = cxx.find_library('dl', required : false)
-punchline_deps = [ginac, cln, arb, flint, gmp, tomlpp, json, dl, eigen, threads]
+punchline_deps = [ginac, cln, arb, flint, gmp, tomlpp, json, dl, eigen, threads, xsimd]
 
 # Everything but the shipped profiles' built-in kernels: the generator links it to produce them.
 punchline_core = static_library('punchline_core', libpunchline_sources, embedded_runtime,
@@ -113,6 +117,21 @@ libpunchline = library('punchline', builtin_kernel_sources,
   link_whole : punchline_core,
   dependencies : punchline_deps,
   install : true)
+
+# The same kernels for AVX-512 (8 lanes), a module libpunchline loads on processors that have it
+# (builtin_kernels.cpp; the flags are simd_flags()'s in kernel_library.cpp).
+if host_machine.cpu_family() == 'x86_64'
+  shared_module('punchline-kernels-avx512', builtin_kernel_sources,
+    name_prefix : '',
+    include_directories : [inc, include_directories('src/codegen')],
+    # (GCC 12's own AVX-512 intrinsics warn of their deliberately undefined registers)
+    cpp_args : ['-fcx-fortran-rules', '-mavx512f', '-mavx512dq', '-mavx512cd', '-mavx512bw', '-mavx512vl', '-mavx2',
+                '-mfma', '-Wno-maybe-uninitialized'],
+    link_with : libpunchline,
+    dependencies : punchline_deps,
+    install : true,
+    install_dir : get_option('libdir') / 'punchline')
+endif
 
 punchline_dep = declare_dependency(link_with : libpunchline,
   include_directories : inc,

@@ -9,6 +9,7 @@ packages=(
   libflint-dev libflint-arb-dev          # Arb: complex 2F1 at any precision
   libgsl-dev                             # quadrature and root finding (tests, numeric checks)
   libeigen3-dev                          # arrays for grid evaluation
+  libxsimd-dev                           # SIMD lanes of the block kernels (header-only)
   doctest-dev                            # unit tests
   libcli11-dev                           # command-line parsing
   libtomlplusplus-dev                    # scene files (TOML)

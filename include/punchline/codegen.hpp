@@ -12,7 +12,7 @@
 
 namespace punchline {
 
-constexpr const char* generator_version = "punchline-kernels-11";
+constexpr const char* generator_version = "punchline-kernels-14";
 
 // Re-executes the program (argv as given to main) with address-space randomisation off, once,
 // before any output: GiNaC's term order follows libginac's load address, and text meant to be
@@ -60,7 +60,13 @@ std::string generate_requested_kernels(const KernelRequest& r);
 struct BuiltinKernels {
     std::string profile;                   // file name, for messages
     std::map<std::string, void*> symbols;  // pl_force, pl_pressure, ...
+    long lanes = 1;                        // the block kernels' SIMD lanes: the widest registered wins
 };
+// The widest SIMD instruction set of this processor as compiler flags (-mavx512f ... or -mavx2
+// -mfma), empty for the baseline or when $PUNCHLINE_ISA is `baseline`: the run-time kernels are
+// compiled with them, and with AVX-512 the built-in kernels come from the module compiled for it
+// (meson.build: punchline-kernels-avx512), loaded beside libpunchline when present.
+std::vector<std::string> simd_flags();
 void register_builtin_kernels(const std::string& profile_key, BuiltinKernels kernels);
 const BuiltinKernels* find_builtin_kernels(const std::string& profile_key);  // nullptr if none
 std::vector<std::string> builtin_kernel_profiles();

@@ -84,7 +84,7 @@ private:
     bool near_solve_start(double a) const { return solve_start_ && a - *solve_start_ < 0.05 * a; }
     // Without a growth route, points within radius * a of a smooth edge, where the closed forms
     // cancel: the exact back end's values there (pressure: 1e-3, potentials: 1e-2).
-    bool near_smooth_edge_without_growth(double a, std::complex<double> w, double radius) const;
+    bool near_smooth_edge_without_growth(double a, double x0, std::complex<double> w, double radius) const;
     bool potential_needs_exact(double a, std::complex<double> w) const;
     // f(exact back end) under the lock, returning doubles (converted inside f, still under it)
     template <class F>
@@ -133,6 +133,13 @@ private:
     // the growth routes' density p'(origin + sigma): the kernel of p'(start + sigma) for the
     // width where the growth starts (exact offsets right at the start), else p'(s)
     double growth_density(double sigma) const;
+    void growth_densities(const double* sigma, double* out, size_t n) const;  // one block call
+    // the density as the growth routes take it: one offset, or a quadrature rule's in one call
+    struct Density {
+        const CompiledBackend* b;
+        double operator()(double sigma) const { return b->growth_density(sigma); }
+        void operator()(const double* sigma, double* out, size_t n) const { b->growth_densities(sigma, out, n); }
+    };
     std::vector<double> P_;
     std::optional<double> a_;
     std::unique_ptr<KernelLibrary> lib_;
@@ -145,6 +152,8 @@ private:
     // block kernels (kernel_generator.hpp), null in libraries generated before them
     using Block = void (*)(const double*, double, const double*, double*, long);
     Block pressure_block_ = nullptr;
+    using DensityBlock = void (*)(const double*, const double*, double*, long);  // pl_dforce_block alike
+    DensityBlock dforce_block_ = nullptr, from_start_block_ = nullptr;
     using Block2 = void (*)(const double*, double, const double*, const double*, double*, long);
     Block2 potential_block_ = nullptr, dpotential_block_ = nullptr;
     // q = f (p(a) - p(a*)) from both pressures, with the signs at square edges

@@ -6,12 +6,16 @@
 
 #include <cln/cln.h>
 
+#include "kernel_generator.hpp"
 #include "punchline/errors.hpp"
 #include "runtime/gauss_legendre.hpp"
 #include "runtime/growth_double.hpp"
 #include "runtime/limit_root.hpp"
+#include "runtime/routes_double.hpp"
 
 namespace punchline {
+
+namespace rt = punchline_runtime;
 
 namespace {
 std::vector<FieldKind> with_dependencies(std::vector<FieldKind> f) {
@@ -115,6 +119,7 @@ CompiledBackend::CompiledBackend(Derivation& d, const ValueMap& values, std::vec
     frame_ = reinterpret_cast<Scalar>(sym("pl_frame_x0"));
     force_ = reinterpret_cast<Scalar>(sym("pl_force"));
     dforce_ = reinterpret_cast<Scalar>(sym("pl_dforce"));
+    dforce_block_ = reinterpret_cast<DensityBlock>(sym("pl_dforce_block"));
     // the density from the growth's start: the kernel whose width is where the growth starts (the
     // kernels number their widths in the order of the process that generated them)
     if (growth_ && growth_->has_start) {
@@ -126,6 +131,7 @@ CompiledBackend::CompiledBackend(Derivation& d, const ValueMap& values, std::vec
             if (off < best && off <= 1e-12 * growth_->start) {
                 best = off;
                 from_start_ = reinterpret_cast<Scalar>(sym(("pl_dforce_from_start" + std::to_string(j)).c_str()));
+                from_start_block_ = reinterpret_cast<DensityBlock>(sym(from_start_block_name(size_t(j)).c_str()));
             }
         }
     }
@@ -225,6 +231,23 @@ double CompiledBackend::growth_density(double sigma) const {
     return need(dforce_, "dforce")(P_.data(), growth_->origin() + sigma);
 }
 
+void CompiledBackend::growth_densities(const double* sigma, double* out, size_t n) const {
+    const DensityBlock block = from_start_ ? from_start_block_ : dforce_block_;
+    if (!block || n < 2) {
+        for (size_t i = 0; i < n; ++i) out[i] = growth_density(sigma[i]);
+        return;
+    }
+    if (from_start_) {
+        block(P_.data(), sigma, out, static_cast<long>(n));
+    } else {
+        std::vector<double> s(n);
+        for (size_t i = 0; i < n; ++i) s[i] = growth_->origin() + sigma[i];
+        block(P_.data(), s.data(), out, static_cast<long>(n));
+    }
+    for (size_t i = 0; i < n; ++i)  // NaN from the real block: the point kernel (complex arithmetic)
+        if (std::isnan(out[i])) out[i] = growth_density(sigma[i]);
+}
+
 double CompiledBackend::force(double a) const {
     if (near_solve_start(a)) return exact([&](ExactBackend& e) { return e.force(exact_number(a)).to_double(); });
     if (growth_ && growth_->short_growth(a) && dforce_)  // the closed form cancels as (a - b)/a: P = int p'(s) ds
@@ -265,59 +288,31 @@ void CompiledBackend::pressure_line(double a, const double* xs, double* out, siz
         return;
     }
     const Inputs in = at(a);
-    const double x0 = need(frame_, "frame_x0")(in.get(), a), tol = 64 * std::numeric_limits<double>::epsilon() * a;
+    rt::PressureLine line;
+    line.a = a;
+    line.x0 = need(frame_, "frame_x0")(in.get(), a);
+    line.growth = growth_.get();
+    // within 1e-3 a of a smooth edge the closed form cancels (1/sqrt terms summing to a sqrt: a
+    // tilted Hertz profile at 1e-9 a, 1e-11 of the scale); without a growth route: exact there
+    if (!growth_) line.special_left = left_square_ ? 0 : rt::near_edge * a;
+    if (!growth_) line.special_right = right_square_ ? 0 : rt::near_edge * a;
     std::optional<std::pair<double, double>> k;  // the edge factors, once a point is at an edge
-    auto closed = [&](double xi) { return need(pressure_, "pressure")(in.get(), a, xi); };
-    // the points where the closed form holds, gathered in chunks for the block kernel
-    constexpr size_t chunk = 4096;  // the set-up once per chunk: 96 KiB of stack
-    double local[chunk], value[chunk];
-    size_t index[chunk], m = 0;
-    auto flush = [&] {
-        // a single point: the point kernel, whose set-up is not separate
-        const bool block = pressure_block_ && m > 1;
-        if (block) pressure_block_(in.get(), a, local, value, static_cast<long>(m));
-        for (size_t j = 0; j < m; ++j)  // NaN from the real block: a real function left its domain
-            out[index[j]] = block && !std::isnan(value[j]) ? value[j] : closed(local[j]);
-        m = 0;
+    auto special = [&](double x, double xi) -> std::optional<double> {
+        if (near_smooth_edge_without_growth(a, line.x0, x, rt::near_edge)) return exact_at(x);
+        if (xi != 0 && xi != a) return std::nullopt;
+        // at an edge: 0 where its factor vanishes (smooth), else the square-root singularity
+        if (!k) k = edge_factors(a);
+        const double K = xi == 0 ? k->first : k->second;
+        return std::abs(K) <= 1e-12 * (std::abs(k->first) + std::abs(k->second) + 1e-300)
+                   ? 0.0 : std::numeric_limits<double>::infinity();
     };
-    for (size_t i = 0; i < n; ++i) {
-        const double x = xs[i];
-        // within 1e-3 a of a smooth edge the closed form cancels (1/sqrt terms summing to a sqrt: a
-        // tilted Hertz profile at 1e-9 a, 1e-11 of the scale); without a growth route: exact there
-        if (!growth_ && ((!left_square_ && std::abs(x - x0) < 1e-3 * a) || (!right_square_ && std::abs(x - (x0 + a)) < 1e-3 * a))) {
-            out[i] = exact_at(x);
-            continue;
-        }
-        double xi = x - x0;
-        if (std::abs(xi) <= tol) xi = 0;
-        if (std::abs(xi - a) <= tol) xi = a;
-        if (xi < 0 || xi > a) {
-            out[i] = 0;
-            continue;
-        }
-        if (xi == 0 || xi == a) {
-            if (!k) k = edge_factors(a);
-            const double K = xi == 0 ? k->first : k->second;
-            out[i] = std::abs(K) <= 1e-12 * (std::abs(k->first) + std::abs(k->second) + 1e-300)
-                         ? 0.0 : std::numeric_limits<double>::infinity();
-            continue;
-        }
-        if (growth_) {
-            // the distances to the edges from punch-frame positions (a - xi would round twice)
-            const double dl = x - x0, dr = (x0 + a) - x;
-            if (growth_->near_moving_edge(a, dl, dr) || growth_->short_growth(a)) {
-                auto density = [&](double sigma) { return growth_density(sigma); };
-                if (const auto p = punchline_runtime::pressure_by_growth(density, *growth_, a, dl, dr)) {
-                    out[i] = *p;
-                    continue;
-                }
-            }
-        }
-        local[m] = xi;
-        index[m++] = i;
-        if (m == chunk) flush();
-    }
-    flush();
+    const Point point = need(pressure_, "pressure");
+    auto block = [&](const double* xi, double* v, size_t m) {
+        if (pressure_block_) pressure_block_(in.get(), a, xi, v, static_cast<long>(m));
+        else std::fill(v, v + m, std::numeric_limits<double>::quiet_NaN());  // the point kernel
+    };
+    rt::pressure_line(line, block, [&](double xi) { return point(in.get(), a, xi); }, special, Density{this}, xs, out,
+                      n);
 }
 
 std::complex<double> CompiledBackend::closed_potential(double a, std::complex<double> w, bool derivative) const {
@@ -329,9 +324,9 @@ std::complex<double> CompiledBackend::closed_potential(double a, std::complex<do
     return {out[0], out[1]};
 }
 
-bool CompiledBackend::near_smooth_edge_without_growth(double a, std::complex<double> w, double radius) const {
+bool CompiledBackend::near_smooth_edge_without_growth(double a, double x0, std::complex<double> w,
+                                                     double radius) const {
     if (growth_) return false;  // the growth superposition holds there
-    const double x0 = need(frame_, "frame_x0")(at(a).get(), a);
     return (!left_square_ && std::abs(w - x0) < radius * a) || (!right_square_ && std::abs(w - (x0 + a)) < radius * a);
 }
 
@@ -339,7 +334,7 @@ bool CompiledBackend::potential_needs_exact(double a, std::complex<double> w) co
     // without a growth route (a 'solve' profile, a punch that moves in its frame), within 1e-2 a
     // of a smooth edge the closed-form potentials cancel (a 'solve' profile at 1e-9 a: 2e-8 of
     // phi, 4e-4 of phi'; a tilted Hertz profile at 1e-15 a: 6% of phi, and NaN closer)
-    return near_solve_start(a) || near_smooth_edge_without_growth(a, w, 1e-2);
+    return near_solve_start(a) || near_smooth_edge_without_growth(a, frame_x0(a), w, 1e-2);
 }
 
 std::complex<double> CompiledBackend::exact_potential(double a, std::complex<double> w, bool derivative) const {

@@ -1,11 +1,16 @@
 // The registry of kernels compiled into libpunchline (the shipped profiles, generated at build
 // time), and the generator of their sources.
+#include <dlfcn.h>
+
+#include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <mutex>
 #include <sstream>
 
 #include "kernel_generator.hpp"
 #include "punchline/codegen.hpp"
+#include "punchline/errors.hpp"
 #include "punchline/number_format.hpp"
 
 namespace punchline {
@@ -40,6 +45,28 @@ std::string c_literal(const std::string& s) {
     return out + "\"";
 }
 
+// On an AVX-512 processor, the built-in kernels compiled for it: a module beside libpunchline (the
+// build folder) or in its punchline/ folder (installed), whose registrars replace the baseline
+// kernels (more lanes win). dlopen with RTLD_LOCAL, as the run-time kernels: the module binds to
+// libpunchline's symbols, never libpunchline to its, so no baseline code runs AVX-512 code.
+void load_simd_kernels() {
+    static std::once_flag once;
+    std::call_once(once, [] {
+        const std::vector<std::string> flags = simd_flags();
+        if (std::find(flags.begin(), flags.end(), "-mavx512f") == flags.end()) return;
+        Dl_info info{};
+        if (!::dladdr(reinterpret_cast<void*>(&register_builtin_kernels), &info) || !info.dli_fname) return;
+        const std::filesystem::path dir = std::filesystem::path(info.dli_fname).parent_path();
+        for (const auto& p : {dir / "punchline-kernels-avx512.so", dir / "punchline" / "punchline-kernels-avx512.so"}) {
+            std::error_code ec;
+            if (!std::filesystem::exists(p, ec)) continue;
+            if (!::dlopen(p.c_str(), RTLD_NOW | RTLD_LOCAL))
+                warn(std::string("the AVX-512 built-in kernels did not load (") + ::dlerror() + "): using the baseline ones");
+            return;
+        }
+    });
+}
+
 }  // namespace
 
 const std::vector<FieldKind> kernel_fields = {FieldKind::force,      FieldKind::dforce,    FieldKind::pressure,
@@ -59,16 +86,19 @@ std::string kernel_profile_key(const Derivation& d) {
 
 void register_builtin_kernels(const std::string& profile_key, BuiltinKernels kernels) {
     std::lock_guard<std::mutex> lock(registry_mutex());
-    registry()[profile_key] = std::move(kernels);
+    auto it = registry().find(profile_key);
+    if (it == registry().end() || it->second.lanes < kernels.lanes) registry()[profile_key] = std::move(kernels);
 }
 
 const BuiltinKernels* find_builtin_kernels(const std::string& profile_key) {
+    load_simd_kernels();
     std::lock_guard<std::mutex> lock(registry_mutex());
     auto it = registry().find(profile_key);
     return it == registry().end() ? nullptr : &it->second;
 }
 
 std::vector<std::string> builtin_kernel_profiles() {
+    load_simd_kernels();
     std::lock_guard<std::mutex> lock(registry_mutex());
     std::vector<std::string> names;
     for (const auto& [key, k] : registry()) names.push_back(k.profile);
@@ -79,11 +109,13 @@ std::string generate_builtin_kernels(Derivation& d, const std::string& profile_n
     std::ostringstream o;
     o << "// Built-in kernels of the shipped profile " << profile_name << ", generated at build time by\n"
       << "// punchline-generate (" << generator_version << "): do not edit.\n"
-      << "#include \"punchline/codegen.hpp\"\n#include \"runtime/cauchy_double.hpp\"\n#include \"runtime/hyp2f1_arb.hpp\"\n\n"
+      << "#include \"punchline/codegen.hpp\"\n#include \"runtime/simd_double.hpp\"\n"
+      << "#include \"runtime/cauchy_double.hpp\"\n#include \"runtime/hyp2f1_arb.hpp\"\n\n"
       << "namespace {\n\n" << cpp_runtime_wrappers(true) << "\n"
       << kernel_functions(d, kernel_fields, "static") << block_functions(d, kernel_fields, "static")
       << "struct Registrar {\n    Registrar() {\n        punchline::BuiltinKernels k;\n"
       << "        k.profile = " << c_literal(profile_name) << ";\n"
+      << "        k.lanes = punchline_runtime::lanes;\n"
       << "        k.symbols = {{\"pl_frame_x0\", reinterpret_cast<void*>(&pl_frame_x0)}";
     for (const FieldKind f : kernel_fields)
         o << ",\n                     {\"pl_" << field_name(f) << "\", reinterpret_cast<void*>(&pl_" << field_name(f) << ")}";
@@ -91,8 +123,9 @@ std::string generate_builtin_kernels(Derivation& d, const std::string& profile_n
         o << ",\n                     {\"" << b.name << "\", reinterpret_cast<void*>(&" << b.name << ")}";
     if (const auto& from_start = d.dforce_from_start())
         for (size_t j = 0; j < from_start->densities.size(); ++j)
-            for (const char* f : {"pl_dforce_from_start", "pl_dforce_start"})
-                o << ",\n                     {\"" << f << j << "\", reinterpret_cast<void*>(&" << f << j << ")}";
+            for (const std::string& f : {"pl_dforce_from_start" + std::to_string(j),
+                                         "pl_dforce_start" + std::to_string(j), from_start_block_name(j)})
+                o << ",\n                     {\"" << f << "\", reinterpret_cast<void*>(&" << f << ")}";
     if (d.profile().unknown)
         for (const char* f : {"pl_residual", "pl_solve_lo", "pl_solve_hi", "pl_force_du", "pl_residual_da", "pl_residual_du"})
             o << ",\n                     {\"" << f << "\", reinterpret_cast<void*>(&" << f << ")}";

@@ -148,7 +148,7 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
     if (has(fields, FieldKind::dpotential)) o << "//   dpotential(P, a, w): phi'(a, w)\n";
     o << "#ifndef PUNCHLINE_EXPORT_" << ns << "\n#define PUNCHLINE_EXPORT_" << ns << "\n\n"
       << "#include <array>\n#include <complex>\n" << (solve ? "#include <stdexcept>\n#include <string>\n" : "") << "\n"
-      << embedded::cauchy_double_text << "\n";
+      << embedded::simd_double_text << "\n" << embedded::cauchy_double_text << "\n";
     if (f21) o << embedded::hyp2f1_arb_text << "\n";
     if (solve) o << embedded::limit_root_text << "\n";
     const std::optional<ex> slope = growth_slope(d, fields);

@@ -1,10 +1,12 @@
 // The runtime sources as text (generated at build time by tools/embed_text.py), pasted into
-// exported code: cauchy_double.hpp, hyp2f1_arb.hpp (closed forms with 2F1), limit_root.hpp
-// ('solve' profiles), gauss_legendre.hpp and growth_double.hpp (the growth routes) into C++
+// exported code: simd_double.hpp (SIMD lanes of the real block kernels), cauchy_double.hpp,
+// hyp2f1_arb.hpp (closed forms with 2F1), limit_root.hpp
+// ('solve' profiles), gauss_legendre.hpp, growth_double.hpp and routes_double.hpp (the routes) into C++
 // headers; cauchy_numpy.py, limit_root.py and growth_numpy.py into Python modules.
 #pragma once
 
 namespace punchline::embedded {
+extern const char* const simd_double_text;
 extern const char* const cauchy_double_text;
 extern const char* const hyp2f1_arb_text;
 extern const char* const cauchy_numpy_text;
@@ -12,5 +14,6 @@ extern const char* const limit_root_text;
 extern const char* const limit_root_py_text;
 extern const char* const gauss_legendre_text;
 extern const char* const growth_double_text;
+extern const char* const routes_double_text;
 extern const char* const growth_numpy_text;
 }  // namespace punchline::embedded

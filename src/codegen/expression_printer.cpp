@@ -1,5 +1,6 @@
 #include "expression_printer.hpp"
 
+#include "runtime/simd_double.hpp"
 #include "runtime/cauchy_double.hpp"
 
 #include <algorithm>
@@ -205,9 +206,17 @@ public:
         return double_literal(n.to_double());
     }
     std::string pi() const override { return "3.14159265358979323846"; }
-    std::string sqrt(const std::string& b) const override { return "std::sqrt(" + b + ")"; }
-    std::string abs(const std::string& a) const override { return "std::abs(" + a + ")"; }
-    std::string gamma(const std::string& a) const override { return "std::tgamma(" + a + ")"; }
+    // punchline_runtime::vm (runtime/simd_double.hpp): one spelling for a double and for a vreal
+    std::string sqrt(const std::string& b) const override { return "vm::sqrt(" + b + ")"; }
+    std::string power(const std::string& b, const std::string& e) const override {
+        return "vm::pow(" + b + ", " + e + ")";
+    }
+    std::string elementary(const std::string& f, const std::string& arg) const override {
+        const std::string code = Cpp::elementary(f, arg);
+        return code.empty() ? code : "vm::" + code.substr(5);  // std::f(arg)
+    }
+    std::string abs(const std::string& a) const override { return "vm::abs(" + a + ")"; }
+    std::string gamma(const std::string& a) const override { return "vm::tgamma(" + a + ")"; }
     std::string hyp2f1(const std::string& a, const std::string& b, const std::string& c, const std::string& z) const override {
         return "rt_hyp2f1_real(" + a + ", " + b + ", " + c + ", " + z + ")";
     }
@@ -221,8 +230,9 @@ public:
         return Cpp::cauchy_at(f, piece, z);
     }
     std::string real(const std::string& v) const override { return v; }
+    // a double in the set-up, a vreal (every lane's point) in the loop
     std::string temporary(const std::string& name, const std::string& code) const override {
-        return "    const double " + name + " = " + code + ";\n";
+        return "    const auto " + name + " = " + code + ";\n";
     }
 };
 

@@ -47,7 +47,8 @@ public:
 };
 
 const Dialect& cpp_dialect();     // std::complex<double>, rt_* runtime wrappers
-// double: for fields that are real with real arguments. Any node with no real form (a complex
+// Real (a double or a SIMD vreal through runtime/simd_double.hpp's vm functions, temporaries
+// `const auto`): for fields that are real with real arguments. Any node with no real form (a complex
 // number, a Cauchy integral off the axis) throws std::invalid_argument; where the real functions
 // leave their domain (sqrt of a negative, atanh beyond 1, a complex 2F1) the value is NaN, the
 // caller's sign to take the complex kernel: on their real domain both agree.

@@ -17,9 +17,16 @@ using namespace GiNaC;
 namespace {
 
 // 2F1 where the field is real: its real part when it is real, NaN (the complex kernel's turn) otherwise
+// (lane by lane in a SIMD block: Arb has no vector form)
 const char* const real_hyp2f1_wrapper =
     "inline double rt_hyp2f1_real(double a, double b, double c, double z) {\n"
-    "    const cplx r = rt_hyp2f1(a, b, c, z);\n    return r.imag() == 0 ? r.real() : NAN;\n}\n";
+    "    const cplx r = rt_hyp2f1(a, b, c, z);\n    return r.imag() == 0 ? r.real() : NAN;\n}\n"
+    "#ifdef PUNCHLINE_SIMD\n"
+    "inline vreal rt_hyp2f1_real(const vreal& a, const vreal& b, const vreal& c, const vreal& z) {\n"
+    "    alignas(64) double r[punchline_runtime::lanes];\n"
+    "    for (long k = 0; k < punchline_runtime::lanes; ++k)\n"
+    "        r[k] = rt_hyp2f1_real(vm::lane(a, k), vm::lane(b, k), vm::lane(c, k), vm::lane(z, k));\n"
+    "    return vreal::load_aligned(r);\n}\n#endif\n";
 
 // The run-time kernels carry the Cauchy runtime's text (so that block kernels inline it) and
 // call 2F1 in libpunchline (Arb) through C linkage.
@@ -28,7 +35,7 @@ std::string jit_prelude() {
                        "#include <cmath>\n#include <complex>\n#include <vector>\n"
                        "extern \"C\" void pl_rt_hyp2f1(double, double, double, double, double, double, double, double,"
                        " double*);\n") +
-           embedded::cauchy_double_text + "\n" + cpp_runtime_wrappers(false) +
+           embedded::simd_double_text + "\n" + embedded::cauchy_double_text + "\n" + cpp_runtime_wrappers(false) +
            "static inline cplx rt_hyp2f1(cplx a, cplx b, cplx c, cplx z) {\n"
            "    double o[2];\n"
            "    pl_rt_hyp2f1(a.real(), a.imag(), b.real(), b.imag(), c.real(), c.imag(), z.real(), z.imag(), o);\n"
@@ -182,21 +189,29 @@ void block_function(std::ostream& out, Derivation& d, const std::string& linkage
     if (k.point == std::string("W_")) signature += uses_point ? ", const double* wr, const double* wi" : ", const double*, const double*";
     else signature += std::string(", const double*") + (uses_point ? " x" : "");
     signature += ", double* out, long n";
+    // a real block takes `lanes` points at a time (runtime/simd_double.hpp), a complex one one
+    const std::string V = real ? "vreal" : T, step = real ? "punchline_runtime::lanes" : "1";
     std::string point;
     if (uses_point)
         point = k.point == std::string("W_") ? "        const cplx W_(wr[i], wi[i]);\n"
+                : real                       ? "        const vreal " + std::string(k.point) + " = vm::load(x, i, n);\n"
                                              : "        const " + T + " " + k.point + " = x[i];\n";
     std::string statements;  // one level deeper, inside the loop
     for (size_t at = 0, next; at < body.statements.size(); at = next + 1) {
         next = body.statements.find('\n', at);
         statements += "    " + body.statements.substr(at, next - at + 1);
     }
-    out << linkage << " " << signature << ") {\n" << setup << body.setup << "    for (long i = 0; i < n; ++i) {\n"
-        << point << statements << "        " << T << " acc = 0.0;\n";
-    for (const auto& [g, v] : body.terms)
-        out << "        if (" << (real ? g : "std::real(" + g + ")") << " > 0) acc += " << v << ";\n";
+    out << linkage << " " << signature << ") {\n" << setup << body.setup << "    for (long i = 0; i < n; i += " << step
+        << ") {\n" << point << statements << "        " << V << " acc(0.0);\n";
+    // a gate that varies over the lanes masks its term (computed where any lane needs it)
+    for (const auto& [g, v] : body.terms) {
+        if (real)
+            out << "        if (const auto on = " << g << " > 0; vm::any(on)) acc += vm::where(on, " << v << ");\n";
+        else out << "        if (std::real(" << g << ") > 0) acc += " << v << ";\n";
+    }
     if (k.complex_result) out << "        out[2 * i] = acc.real();\n        out[2 * i + 1] = acc.imag();\n";
-    else out << "        out[i] = " << (real ? "acc" : "acc.real()") << ";\n";
+    else if (real) out << "        vm::store(out, i, n, acc);\n";
+    else out << "        out[i] = acc.real();\n";
     out << "    }\n}\n\n";
 }
 
@@ -217,8 +232,18 @@ std::string block_functions(Derivation& d, const std::vector<FieldKind>& fields,
     std::ostringstream out;
     for (const BlockKernel& k : block_kernels())
         if (std::find(fields.begin(), fields.end(), k.field) != fields.end()) block_function(out, d, linkage, k, d.field(k.field));
+    // the growth routes' densities from their starts, at the offsets of a quadrature rule
+    if (std::find(fields.begin(), fields.end(), FieldKind::dforce) != fields.end())
+        if (const auto& from_start = d.dforce_from_start())
+            for (size_t j = 0; j < from_start->densities.size(); ++j) {
+                const std::string name = from_start_block_name(j);
+                block_function(out, d, linkage, {FieldKind::dforce, name.c_str(), false, "G_", false},
+                               from_start->densities[j]);
+            }
     return out.str();
 }
+
+std::string from_start_block_name(size_t j) { return "pl_dforce_from_start" + std::to_string(j) + "_block"; }
 
 std::string cpp_runtime_wrappers(bool hyp2f1) {
     std::string s =
@@ -230,6 +255,12 @@ std::string cpp_runtime_wrappers(bool hyp2f1) {
         "inline cplx rt_dcauchy_at(const Piece& p, cplx z) { return punchline_runtime::dcauchy(p, z); }\n"
         "inline cplx rt_cauchy_pv_at(const Piece& p, cplx x) { return punchline_runtime::cauchy_pv(p, x.real()); }\n"
         "inline double rt_cauchy_pv_at(const Piece& p, double x) { return punchline_runtime::cauchy_pv(p, x); }\n"
+        "namespace vm = punchline_runtime::vm;\n"
+        "using punchline_runtime::vreal;\n"
+        "#ifdef PUNCHLINE_SIMD\n"
+        "inline vreal ipow(vreal b, long k) { vreal r(1.0); for (; k > 0; --k) r *= b; return r; }\n"
+        "inline vreal rt_cauchy_pv_at(const Piece& p, const vreal& x) { return punchline_runtime::cauchy_pv(p, x); }\n"
+        "#endif\n"
         "inline double rt_cauchy_pv(const double* q, int n, double b, double a, double x) {\n"
         "    return punchline_runtime::cauchy_pv(q, n, b, a, x);\n}\n"
         "inline cplx rt_cauchy(const double* q, int n, double b, double a, cplx z) {\n"

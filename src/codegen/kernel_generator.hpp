@@ -31,6 +31,9 @@ struct BlockKernel {
     bool complex_result;  // two doubles per point
 };
 const std::vector<BlockKernel>& block_kernels();
+// The block kernels of `fields`, and with p'(s) those of p'(start + sigma) per growth start j:
+//   void pl_dforce_from_start<j>_block(const double* P, const double* sigma, double* out, long n)
+std::string from_start_block_name(size_t j);
 std::string block_functions(Derivation& d, const std::vector<FieldKind>& fields, const std::string& linkage);
 
 // `double name(const double* P, double a)` evaluating the real part of e (parameters, a, the unknown).

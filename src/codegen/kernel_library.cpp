@@ -36,7 +36,16 @@ namespace {
 // per product otherwise), quotients still by Smith's scaled algorithm; the generated kernels never
 // multiply infinities. meson.build compiles the built-in kernels with the same flag, and the
 // differential tests (tests/codegen) hold both to the exact backend.
-const std::vector<std::string> flags = {"-std=c++17", "-O2", "-fcx-fortran-rules", "-fPIC", "-shared"};
+const std::vector<std::string> base_flags = {"-std=c++17", "-O2", "-fcx-fortran-rules", "-fPIC", "-shared"};
+
+// Named SIMD flags, not -march=native, so that the cache key says what a library needs (a cache
+// shared between machines keeps one library per instruction set). -std=c++17 keeps
+// -ffp-contract=off: no fused multiply-adds the source did not write.
+std::vector<std::string> flags() {
+    std::vector<std::string> f = base_flags;
+    for (const std::string& s : simd_flags()) f.push_back(s);
+    return f;
+}
 
 std::string fnv1a(const std::string& s) {
     std::uint64_t h = 1469598103934665603ULL;
@@ -158,6 +167,16 @@ fs::path writable_cache_dir() {
 
 }  // namespace
 
+std::vector<std::string> simd_flags() {
+    if (const char* isa = std::getenv("PUNCHLINE_ISA"); isa && std::string(isa) == "baseline") return {};
+    __builtin_cpu_init();
+    if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512cd") &&
+        __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl"))
+        return {"-mavx512f", "-mavx512dq", "-mavx512cd", "-mavx512bw", "-mavx512vl", "-mavx2", "-mfma"};
+    if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return {"-mavx2", "-mfma"};
+    return {};
+}
+
 std::string KernelLibrary::cache_dir() {
     if (const char* c = std::getenv("PUNCHLINE_CACHE"); c && *c) return c;
     if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x) return std::string(x) + "/punchline";
@@ -182,6 +201,7 @@ std::string KernelLibrary::generator() {
 
 KernelLibrary::KernelLibrary(const KernelRequest& request) {
     const std::string cxx = compiler(), what = request.text();
+    const std::vector<std::string> flags = punchline::flags();
     std::string flag_text;
     for (const std::string& f : flags) flag_text += f + " ";
     const std::string key = fnv1a(std::string(generator_version) + "\n" + cxx + "\n" + flag_text + "\n" + what);

@@ -6,6 +6,7 @@
 #include <cfloat>
 #include <random>
 
+#include "../../src/codegen/runtime/simd_double.hpp"
 #include "../../src/codegen/runtime/cauchy_double.hpp"
 #include "punchline/compiled_backend.hpp"
 #include "support/engine.hpp"
@@ -35,11 +36,28 @@ TEST_CASE("sqrt_c is the principal square root, with std::sqrt's branch cut") {
     CHECK(punchline_runtime::sqrt_c({1e300, 1e300}) == std::sqrt(cd(1e300, 1e300)));  // beyond x^2 + y^2's range
 }
 
+namespace {
+
+// Every shipped profile with its built-in kernels (compiled with the library's flags: SSE2 lanes
+// on x86-64), and three of them, a comment added, with run-time kernels (this processor's widest
+// lanes, runtime/simd_double.hpp): 2F1 lane by lane (power), pieces (flat_rounded), square edges.
+struct Case {
+    const char* name;
+    bool run_time;
+};
+const Case block_cases[] = {{"hertz_edge.prof", false}, {"rounded.prof", false},    {"rounded_wedge.prof", false},
+                            {"power.prof", false},      {"sympower.prof", false},   {"flat_rounded.prof", false},
+                            {"flat_rounded_asym.prof", false}, {"power.prof", true}, {"flat_rounded.prof", true},
+                            {"hertz_edge.prof", true}};
+
+}  // namespace
+
 TEST_CASE("block kernels equal the point kernels of every shipped profile") {
-    for (const char* name : {"hertz_edge.prof", "rounded.prof", "rounded_wedge.prof", "power.prof", "sympower.prof",
-                             "flat_rounded.prof", "flat_rounded_asym.prof"}) {
-        CAPTURE(name);
-        test::Engine e(test::shipped_profile(name));
+    for (const auto& [name, run_time] : block_cases) {
+        const std::string profile = name;
+        CAPTURE(profile);
+        CAPTURE(run_time);
+        test::Engine e(test::shipped_profile(name) + (run_time ? "\n# run-time kernels\n" : ""));
         CompiledBackend c(*e.derivation, {}, {FieldKind::pressure, FieldKind::potential, FieldKind::dpotential});
         const double a = name == std::string("flat_rounded_asym.prof") ? 12.4 : name == std::string("flat_rounded.prof") ? 12.4 : 2.5;
         const double x0 = c.frame_x0(a);

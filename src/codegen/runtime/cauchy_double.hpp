@@ -6,6 +6,7 @@
 //   cauchy_pv(q, n, b, a, x) = principal value on the contact, 0 < x < a
 // Standard C++ only: this text is compiled into libpunchline (runtime.cpp) and copied verbatim into
 // exported C++ headers (`punchline export --to cpp`), so both evaluate the same code.
+// Needs runtime/simd_double.hpp included (or pasted) before it: cauchy_pv also takes a vreal.
 // Include guard, not #pragma once: the text is also pasted into exported headers, and two of
 // them in one program must share one copy.
 #ifndef PUNCHLINE_RUNTIME_CAUCHY_DOUBLE
@@ -99,7 +100,7 @@ inline Piece piece(const double* q, int n, double b, double a) {
 // sum_{k<n} c[k] z^k, or its z-derivative
 template <class T>
 T horner(const double* c, int n, T z, bool derivative) {
-    T r = 0;
+    T r(0.0);
     for (int k = n; k-- > (derivative ? 1 : 0);) r = r * z + c[k] * (derivative ? double(k) : 1.0);
     return r;
 }
@@ -175,6 +176,20 @@ inline double cauchy_pv(const Piece& p, double x) {
     }
     return r + qx * re_m0;
 }
+
+#ifdef PUNCHLINE_SIMD
+// cauchy_pv in every lane: the same formulas, the branch on S < r a select; where a lane sits at
+// x = b to rounding (the rare branch), every lane takes the scalar code.
+inline vreal cauchy_pv(const Piece& p, const vreal& x) {
+    const vreal r = horner(p.c, p.n - 1, x, false), qx = horner(p.q, p.n, x, false);
+    if (p.b == 0) return xsimd::select(qx == 0.0, r, r + qx * p.m0_const);
+    const vreal S = vm::sqrt(x / (p.a - x));
+    const auto below = S < p.r;  // one quotient of the selected operands: the scalar code's value
+    const vreal y = xsimd::select(below, S, vreal(p.r)) / xsimd::select(below, vreal(p.r), S);
+    if (xsimd::any(y >= 1.0)) return vm::lanewise(x, [&](double xk) { return cauchy_pv(p, xk); });
+    return xsimd::select(qx == 0.0, r, r + qx * (p.m0_const + 2.0 * S * vm::atanh(y)));
+}
+#endif
 
 // The same for one call: the set-up and the point together.
 inline cplx cauchy(const double* q, int n, double b, double a, cplx z) { return cauchy(piece(q, n, b, a), z); }

@@ -20,10 +20,16 @@
 #include <cmath>
 #include <complex>
 #include <optional>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
 namespace punchline_runtime {
+
+// Where the closed forms cancel, as fractions of the contact length a (the reasons: above, and
+// compiled_backend.cpp); written once here for the compiled back end and the exported headers.
+constexpr double near_edge = 1e-3;              // pressure and potentials, next to a smooth edge
+constexpr double short_growth_fraction = 0.05;  // a contact this little past its growth start
 
 struct Growth {
     double beta = 0;             // x0(s) = x0(a) - beta (a - s)
@@ -37,12 +43,14 @@ struct Growth {
     double origin() const { return has_start ? start : 0.0; }
 
     // the contact has grown less than 5% beyond its start: every field by growth
-    bool short_growth(double a) const { return has_start && a - start < 0.05 * a; }
+    bool short_growth(double a) const { return has_start && a - start < short_growth_fraction * a; }
+    // whether the left (right) edge is smooth and moves as the contact grows
+    bool moving_left() const { return smooth_left && beta < 0; }
+    bool moving_right() const { return smooth_right && beta > -1; }
     // distances dl, dr to the edges: the nearer one is within 1e-3 a, smooth, and moves as the
-    // contact grows (the left one if beta < 0, the right one if beta > -1)
+    // contact grows. Points farther than that from each moving edge never take the route.
     bool near_moving_edge(double a, double dl, double dr) const {
-        return std::min(dl, dr) < 1e-3 * a &&
-               ((dl < dr && smooth_left && beta < 0) || (dl >= dr && smooth_right && beta > -1));
+        return std::min(dl, dr) < near_edge * a && ((dl < dr && moving_left()) || (dl >= dr && moving_right()));
     }
 };
 
@@ -87,6 +95,17 @@ double force_by_growth(const Density& density, const Growth& g, double a) {
     return force_growth_between(density, g, g.origin(), a);
 }
 
+// The density at n offsets: in one call where the caller's density takes arrays (a block
+// kernel: SIMD lanes), else offset by offset.
+template <class Density>
+void densities(const Density& density, const double* sigma, double* out, size_t n) {
+    if constexpr (std::is_invocable_v<const Density&, const double*, double*, size_t>) {
+        density(sigma, out, n);
+    } else {
+        for (size_t i = 0; i < n; ++i) out[i] = density(sigma[i]);
+    }
+}
+
 // p(a, x) at distances dl, dr (from punch-frame positions) to the edges; nullopt where the growth
 // is not bounded. Contact at width s: [x0(s), x0(s) + s], x0(s) = x0(a) - beta (a - s). With
 // tau = a - s the flat punch of width s sees the point at distances dl + beta tau (left) and
@@ -106,13 +125,15 @@ std::optional<double> pressure_by_growth(const Density& density, const Growth& g
     // the offset of width s = a - tau from the origin: rest + tau_end v^2 (rest = 0 when the
     // integral runs back to the start, so that sigma is exact there)
     const double rest = (a - g.origin()) - tau_end;
-    auto integrand = [&](double v) {
+    // p'(s) / (pi sqrt(nl nr)) dtau, dtau = 2 tau_end v dv, with p'(s) given
+    auto with_density = [&](double v, double p) {
         const double tau = tau_end * (1 - v * v);
         const double nl = closing == -1 ? -beta * tau_end * v * v : dl + beta * tau;
         const double nr = closing == 1 ? (1 + beta) * tau_end * v * v : dr - (1 + beta) * tau;
-        // p'(s) / (pi sqrt(nl nr)) dtau, dtau = 2 tau_end v dv
-        return density(rest + tau_end * v * v) * 2 * tau_end * v / (3.14159265358979323846 * std::sqrt(nl * nr));
+        return p * 2 * tau_end * v / (3.14159265358979323846 * std::sqrt(nl * nr));
     };
+    auto offset = [&](double v) { return rest + tau_end * v * v; };
+    auto integrand = [&](double v) { return with_density(v, density(offset(v))); };
     // where a term of p'(s) switches on among the widths integrated (at v^2 = u), p' is not
     // smooth: grade there; one that switches on just below them (u < 0, as the point nears where
     // a rounding starts) puts a branch point sqrt(-u) off v = 0: grade towards 0. At u = 0 (the
@@ -133,8 +154,12 @@ std::optional<double> pressure_by_growth(const Density& density, const Growth& g
     if (closing != 1) nearly_closing(dr - (1 + beta) * tau_end, 1 + beta);
     if (kinks.empty()) {
         const QuadratureRule& r = gauss_legendre24();
+        constexpr size_t m = 24;  // the rule's nodes
+        double sigma[m], p[m];
+        for (size_t i = 0; i < m; ++i) sigma[i] = offset(r.nodes[i]);
+        densities(density, sigma, p, m);
         double sum = 0;
-        for (size_t i = 0; i < r.nodes.size(); ++i) sum += r.weights[i] * integrand(r.nodes[i]);
+        for (size_t i = 0; i < m; ++i) sum += r.weights[i] * with_density(r.nodes[i], p[i]);
         return sum;
     }
     return graded_integral_over<double>(integrand, 0, 1, kinks);
@@ -155,9 +180,9 @@ std::optional<std::complex<double>> potential_by_growth(const Density& density, 
     const bool left = std::abs(eps_l) < std::abs(eps_r);
     const cd eps = left ? eps_l : eps_r;
     const bool shortg = g.short_growth(a);
-    if (!shortg && (std::abs(eps) >= 1e-3 * a || !(left ? g.smooth_left && beta < 0 : g.smooth_right && beta > -1)))
+    if (!shortg && (std::abs(eps) >= near_edge * a || !(left ? g.moving_left() : g.moving_right())))
         return std::nullopt;
-    const double tau0 = shortg ? a - g.start : 0.05 * a, a1 = a - tau0, span = a - g.origin();
+    const double tau0 = shortg ? a - g.start : short_growth_fraction * a, a1 = a - tau0, span = a - g.origin();
     const cd base = shortg ? cd(0) : closed(a1, w);  // no load at the growth's start
     // At tau = a - s: w - l(s) = eps_l + beta tau, w - r(s) = eps_r + (1 + beta) tau. Sums keep
     // the imaginary part of w as it is (its sign of zero picks the side of a cut on the real axis).
