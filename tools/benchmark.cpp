@@ -23,6 +23,7 @@
 #include <sstream>
 #include <thread>
 
+#include "punchline/codegen.hpp"
 #include "punchline/compiled_backend.hpp"
 #include "punchline/grid.hpp"
 #include "punchline/mechanics.hpp"
@@ -81,34 +82,50 @@ GiNaC::numeric exact_decimal(double v) { return GiNaC::numeric(cln::rational(cln
 
 std::string quoted(const std::string& s) { return "'" + s + "'"; }
 
-// The exported C++ header of flat_rounded.prof built with -O2 and timed by its own driver.
-std::optional<Row> export_cpp_row(const std::string& punchline, const std::string& profile, const fs::path& tmp, long n) {
-    const fs::path header = tmp / "flat_rounded.hpp", driver = tmp / "driver.cpp", exe = tmp / "driver";
+// The exported C++ header of flat_rounded.prof built with -O2 and timed by its own driver: its
+// array form with the run-time kernels' SIMD flags, the same without SIMD (PUNCHLINE_NO_SIMD), and
+// a loop over its one-point form. Medians of five runs.
+std::vector<Row> export_cpp_rows(const std::string& punchline, const std::string& profile, const fs::path& tmp, long n) {
+    const fs::path header = tmp / "flat_rounded.hpp", driver = tmp / "driver.cpp";
     if (capture(quoted(punchline) + " export " + quoted(profile) + " --to cpp --field pressure --namespace fr -o " +
                 quoted(header.string()) + " --force && echo ok")
             .empty())
-        return std::nullopt;
-    std::ofstream(driver) << "#include <chrono>\n#include <cstdio>\n#include <vector>\n#include \"flat_rounded.hpp\"\n"
-                             "int main() {\n    const long n = " << n << ";\n"
-                             "    std::vector<double> x(n), p(n);\n"
-                             "    for (long i = 0; i < n; ++i) x[i] = -6.2 + 1e-6 + (12.4 - 2e-6) * double(i) / double(n - 1);\n"
-                             "    double best = 1e300;\n"
+        return {};
+    std::ofstream(driver) << "#include <algorithm>\n#include <chrono>\n#include <cstdio>\n#include <vector>\n"
+                             "#include \"flat_rounded.hpp\"\n"
+                             "template <class F> double median_ns(F f, long n) {\n"
+                             "    std::vector<double> t;\n"
                              "    for (int r = 0; r < 5; ++r) {\n"
                              "        const auto t0 = std::chrono::steady_clock::now();\n"
-                             "        for (long i = 0; i < n; ++i) p[i] = fr::pressure(fr::default_parameters.data(), 12.4, x[i]);\n"
-                             "        const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();\n"
-                             "        best = r == 2 ? t : best;  // the third run: warm\n"
+                             "        f();\n"
+                             "        t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());\n"
                              "    }\n"
-                             "    std::printf(\"%.6g %.17g\\n\", best / double(n) * 1e9, p[n / 3]);\n}\n";
+                             "    std::sort(t.begin(), t.end());\n    return t[2] / double(n) * 1e9;\n}\n"
+                             "int main() {\n    const long n = " << n << ";\n"
+                             "    const double* P = fr::default_parameters.data();\n"
+                             "    std::vector<double> x(n), p(n);\n"
+                             "    for (long i = 0; i < n; ++i) x[i] = -6.2 + 1e-6 + (12.4 - 2e-6) * double(i) / double(n - 1);\n"
+                             "    const double line = median_ns([&] { fr::pressure(P, 12.4, x.data(), p.data(), n); }, n);\n"
+                             "    const double point = median_ns([&] {\n"
+                             "        for (long i = 0; i < n; ++i) p[i] = fr::pressure(P, 12.4, x[i]);\n    }, n);\n"
+                             "    std::printf(\"%.6g %.6g\\n\", line, point);\n}\n";
     const std::string cxx = std::getenv("CXX") ? std::getenv("CXX") : "c++";
-    if (capture(cxx + " -std=c++17 -O2 -I " + quoted(tmp.string()) + " " + quoted(driver.string()) + " -o " +
-                quoted(exe.string()) + " && echo ok")
-            .empty())
-        return std::nullopt;
-    std::istringstream r(capture(quoted(exe.string())));
-    Row row{"pressure/export-cpp/1", 0, n, 1};
-    if (!(r >> row.ns)) return std::nullopt;
-    return row;
+    std::string simd;
+    for (const std::string& f : punchline::simd_flags()) simd += " " + f;
+    std::vector<Row> rows;
+    for (const auto& [tag, flags] : {std::pair<std::string, std::string>{"", simd}, {"-nosimd", " -DPUNCHLINE_NO_SIMD"}}) {
+        const fs::path exe = tmp / ("driver" + tag);
+        if (capture(cxx + " -std=c++17 -O2" + flags + " -I " + quoted(tmp.string()) + " " + quoted(driver.string()) +
+                    " -o " + quoted(exe.string()) + " && echo ok")
+                .empty())
+            return rows;
+        std::istringstream r(capture(quoted(exe.string())));
+        double line = 0, point = 0;
+        if (!(r >> line >> point)) return rows;
+        rows.push_back({"pressure/export-cpp" + tag + "/1", line, n, 1});
+        if (tag.empty()) rows.push_back({"pressure/export-cpp-point/1", point, n, 1});
+    }
+    return rows;
 }
 
 // The exported NumPy module and the hand-written NumPy formula, in one python3 subprocess.
@@ -300,7 +317,7 @@ int main(int argc, char** argv) {
     // the peers a user would pick, in subprocesses
     const fs::path tmp = fs::temp_directory_path() / ("punchline-benchmark-" + std::to_string(::getpid()));
     fs::create_directories(tmp);
-    if (auto r = export_cpp_row(punchline, profile, tmp, n)) rows.push_back(*r);
+    for (const Row& r : export_cpp_rows(punchline, profile, tmp, n)) rows.push_back(r);
     for (const Row& r : numpy_rows(punchline, profile, tmp, n)) rows.push_back(r);
     fs::remove_all(tmp);
 

@@ -143,7 +143,9 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
     if (has(fields, FieldKind::force)) o << "//   force(P, a): P(a)\n";
     if (has(fields, FieldKind::dforce)) o << "//   dforce(P, s): p'(s), the density of flat punches of width s\n";
     if (has(fields, FieldKind::edge_left)) o << "//   edge_left(P, a), edge_right(P, a): K0(a), Ka(a)\n";
-    if (has(fields, FieldKind::pressure)) o << "//   pressure(P, a, x): p(a, x) inside the contact, 0 outside (edges: see the edge factors)\n";
+    if (has(fields, FieldKind::pressure))
+        o << "//   pressure(P, a, x): p(a, x) inside the contact, 0 outside (edges: see the edge factors)\n"
+          << "//   pressure(P, a, x, out, n): the same at n points, in SIMD blocks\n";
     if (has(fields, FieldKind::potential)) o << "//   potential(P, a, w): phi(a, w), complex w off the contact segment\n";
     if (has(fields, FieldKind::dpotential)) o << "//   dpotential(P, a, w): phi'(a, w)\n";
     o << "#ifndef PUNCHLINE_EXPORT_" << ns << "\n#define PUNCHLINE_EXPORT_" << ns << "\n\n"
@@ -154,12 +156,14 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
     const std::optional<ex> slope = growth_slope(d, fields);
     const bool growth = slope.has_value();
     std::vector<FieldKind> kernels = fields;  // the growth routes need p'(s) among the kernels
-    if (growth) {
+    // the pressure's routes (runtime/routes_double.hpp) refer to the growth route's types
+    if (growth || has(fields, FieldKind::pressure))
         o << embedded::gauss_legendre_text << "\n" << embedded::growth_double_text << "\n";
-        if (!has(kernels, FieldKind::dforce)) kernels.push_back(FieldKind::dforce);
-    }
+    if (has(fields, FieldKind::pressure)) o << embedded::routes_double_text << "\n";
+    if (growth && !has(kernels, FieldKind::dforce)) kernels.push_back(FieldKind::dforce);
     o << "namespace " << ns << " {\nnamespace detail {\n\n" << cpp_runtime_wrappers(f21);
     o << "\n" << kernel_functions(d, kernels, "inline");
+    if (has(fields, FieldKind::pressure)) o << block_functions(d, {FieldKind::pressure}, "inline");
     if (growth) {
         // the route's data at the parameters P: frame slope, where each term of p'(s) switches on
         o << scalar_kernel(d, "pl_growth_beta", *slope, "inline");
@@ -228,18 +232,21 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
         define("double edge_left(const double* P, double a)", "a", "    return detail::pl_edge_left($Q, a);\n");
     if (has(fields, FieldKind::edge_right))
         define("double edge_right(const double* P, double a)", "a", "    return detail::pl_edge_right($Q, a);\n");
-    if (has(fields, FieldKind::pressure))
-        define("double pressure(const double* P, double a, double x)", "a",
-               growth ? "    const double x0 = detail::pl_frame_x0(P, a), xi = x - x0;\n"
-                        "    if (!(xi > 0 && xi < a)) return 0.0;\n"
-                        "    // near a smooth edge (or in a short growth) the closed form cancels: the growth instead\n"
-                        "    const punchline_runtime::Growth g = detail::growth(P);\n"
-                        "    const double dl = x - x0, dr = (x0 + a) - x;  // from punch-frame positions\n"
-                        "    if (g.near_moving_edge(a, dl, dr) || g.short_growth(a))\n"
-                        "        if (const auto p = punchline_runtime::pressure_by_growth(" + density + ", g, a, dl, dr)) return *p;\n"
-                        "    return detail::pl_pressure(P, a, xi);\n"
-                      : "    const double xi = x - detail::pl_frame_x0($Q, a);\n"
-                        "    return xi > 0 && xi < a ? detail::pl_pressure($Q, a, xi) : 0.0;\n");
+    if (has(fields, FieldKind::pressure)) {
+        // the routes are the compiled back end's (runtime/routes_double.hpp), with 0 at the edges
+        define("void pressure(const double* P, double a, const double* x, double* out, std::size_t n)", "a",
+               std::string("    punchline_runtime::PressureLine line;\n    line.a = a;\n"
+                           "    line.x0 = detail::pl_frame_x0($Q, a);\n") +
+                   (growth ? "    const punchline_runtime::Growth g = detail::growth(P);\n    line.growth = &g;\n" : "") +
+                   "    const auto block = [&](const double* xi, double* v, std::size_t m) {\n"
+                   "        detail::pl_pressure_block($Q, a, xi, v, long(m));\n    };\n"
+                   "    const auto point = [&](double xi) { return detail::pl_pressure($Q, a, xi); };\n"
+                   "    const auto edge = [](double, double) { return std::optional<double>(0.0); };\n"
+                   "    punchline_runtime::pressure_line(line, block, point, edge, " +
+                   (growth ? density : std::string("[](double) { return 0.0; }")) + ", x, out, n);\n");
+        o << "inline double pressure(const double* P, double a, double x) {\n"
+          << "    double p;\n    pressure(P, a, &x, &p, 1);\n    return p;\n}\n";
+    }
     for (const FieldKind k : {FieldKind::potential, FieldKind::dpotential})
         if (has(fields, k))
             define(std::string("std::complex<double> ") + field_name(k) + "(const double* P, double a, std::complex<double> w)", "a",

@@ -65,6 +65,7 @@ DRIVER = r"""
 #include <cstdio>
 #include <iostream>
 #include <string>
+#include <vector>
 #include "profile.hpp"
 // reads: 'pressure a x' | 'potential a x z' | 'dpotential a x z' | 'force a' | 'dforce s' | 'edge a'
 // | 'unknown a' (a 'solve' profile, -DSOLVE)
@@ -74,6 +75,15 @@ int main() {
     while (std::cin >> f) {
         double a, x, z;
         if (f == "pressure") { std::cin >> a >> x; std::printf("%.17g\n", exported::pressure(P, a, x)); }
+        else if (f == "pressures") {  // the array form: 'pressures a n x1 .. xn', one line of n values
+            long n;
+            std::cin >> a >> n;
+            std::vector<double> xs(static_cast<size_t>(n)), ps(xs.size());
+            for (double& v : xs) std::cin >> v;
+            exported::pressure(P, a, xs.data(), ps.data(), xs.size());
+            for (const double v : ps) std::printf("%.17g ", v);
+            std::printf("\n");
+        }
         else if (f == "potential" || f == "dpotential") {
             std::cin >> a >> x >> z;
             const std::complex<double> v = f == "potential" ? exported::potential(P, a, {x, z}) : exported::dpotential(P, a, {x, z});
@@ -171,19 +181,27 @@ for name, a, rounding_starts, growth_start in CASES:
         scale = max(abs(v) for v in want)
         got_cpp = [r[0] for r in cpp([f"pressure {a!r} {x!r}" for x in xs])]
         got_py = py.pressure(a, np.array(xs))
-        for t, x, w, c, p in zip(local, xs, want, got_cpp, got_py):
-            d = min(x - x0, x0 + a - x)
-            near = d <= 1.001e-6 * a  # 1e-6 a, rounding included
+
+        def conditioning(x, w):
             # C++: the growth route near smooth edges (1e-12); without one (a 'solve' profile) the
             # closed forms hold 1e-12 too, but the edge's position comes from the unknown, known to
             # a few ulps: the point's conditioning |dp/dx| * 8 ulp on top (as test_compiled.cpp)
-            conditioning = 0 if cpp.growth else abs(w) / (2 * d) * 8 * 2.0 ** -52 * (abs(x0) + a)
-            check(f"{name} cpp pressure at xi={t!r}", abs(c - w) <= 1e-12 * scale + conditioning, f"{c} vs {w}")
+            d = min(x - x0, x0 + a - x)
+            return 0 if cpp.growth else abs(w) / (2 * d) * 8 * 2.0 ** -52 * (abs(x0) + a)
+
+        for t, x, w, c, p in zip(local, xs, want, got_cpp, got_py):
+            near = min(x - x0, x0 + a - x) <= 1.001e-6 * a  # 1e-6 a, rounding included
+            check(f"{name} cpp pressure at xi={t!r}", abs(c - w) <= 1e-12 * scale + conditioning(x, w), f"{c} vs {w}")
             check(f"{name} python pressure at xi={t!r}",
-                  abs(p - w) <= (1e-9 if near and not cpp.growth else py_bound) * scale + conditioning, f"{p} vs {w}")
+                  abs(p - w) <= (1e-9 if near and not cpp.growth else py_bound) * scale + conditioning(x, w), f"{p} vs {w}")
+        # the array form (SIMD blocks, runtime/routes_double.hpp) takes the same routes
+        got_line = cpp([f"pressures {a!r} {len(xs)} " + " ".join(repr(x) for x in xs)])[0]
+        bad = [(x, w, c) for x, w, c in zip(xs, want, got_line) if not abs(c - w) <= 1e-12 * scale + conditioning(x, w)]
+        check(f"{name} cpp pressure array form", len(got_line) == len(xs) and not bad, str(bad[:3]))
         outside = [x0 - 0.1 * a, x0 + 1.1 * a]
         check(f"{name} pressure outside", list(py.pressure(a, np.array(outside))) == [0, 0] and
-              [r[0] for r in cpp([f"pressure {a!r} {x!r}" for x in outside])] == [0, 0])
+              [r[0] for r in cpp([f"pressure {a!r} {x!r}" for x in outside])] == [0, 0] and
+              cpp([f"pressures {a!r} 2 {outside[0]!r} {outside[1]!r}"])[0] == [0, 0])
 
         # potentials below the surface: near the contact segment, beside it, far away
         ws = [complex(x0 + 0.3 * a, -1e-9 * a), complex(x0 + 0.7 * a, -1e-3 * a), complex(x0 - 0.2 * a, -1e-3),
