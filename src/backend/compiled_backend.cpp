@@ -239,10 +239,14 @@ void CompiledBackend::growth_densities(const double* sigma, double* out, size_t 
     }
     if (from_start_) {
         block(P_.data(), sigma, out, static_cast<long>(n));
-    } else {
-        std::vector<double> s(n);
-        for (size_t i = 0; i < n; ++i) s[i] = growth_->origin() + sigma[i];
-        block(P_.data(), s.data(), out, static_cast<long>(n));
+    } else {  // widths from the offsets, a stack buffer at a time (this is per point of a growth route)
+        constexpr size_t chunk = 64;
+        double s[chunk];
+        for (size_t from = 0; from < n; from += chunk) {
+            const size_t m = std::min(chunk, n - from);
+            for (size_t i = 0; i < m; ++i) s[i] = growth_->origin() + sigma[from + i];
+            block(P_.data(), s, out + from, static_cast<long>(m));
+        }
     }
     for (size_t i = 0; i < n; ++i)  // NaN from the real block: the point kernel (complex arithmetic)
         if (std::isnan(out[i])) out[i] = growth_density(sigma[i]);
@@ -294,8 +298,10 @@ void CompiledBackend::pressure_line(double a, const double* xs, double* out, siz
     line.growth = growth_.get();
     // within 1e-3 a of a smooth edge the closed form cancels (1/sqrt terms summing to a sqrt: a
     // tilted Hertz profile at 1e-9 a, 1e-11 of the scale); without a growth route: exact there
-    if (!growth_) line.special_left = left_square_ ? 0 : rt::near_edge * a;
-    if (!growth_) line.special_right = right_square_ ? 0 : rt::near_edge * a;
+    if (!growth_) {
+        line.special_left = left_square_ ? 0 : rt::near_edge * a;
+        line.special_right = right_square_ ? 0 : rt::near_edge * a;
+    }
     std::optional<std::pair<double, double>> k;  // the edge factors, once a point is at an edge
     auto special = [&](double x, double xi) -> std::optional<double> {
         if (near_smooth_edge_without_growth(a, line.x0, x, rt::near_edge)) return exact_at(x);

@@ -4,6 +4,7 @@
 #include "runtime/cauchy_double.hpp"
 
 #include <algorithm>
+#include <iterator>
 #include <cctype>
 #include <cstdio>
 #include <cstdlib>
@@ -165,11 +166,7 @@ public:
     std::string sqrt(const std::string& b) const override { return "punchline_runtime::sqrt_c(" + b + ")"; }
     std::string power(const std::string& b, const std::string& e) const override { return "std::pow(" + b + ", " + e + ")"; }
     std::string elementary(const std::string& f, const std::string& arg) const override {
-        static const char* known[] = {"acos", "asin", "atan", "atanh", "log", "exp", "sin", "cos",
-                                      "tan", "sinh", "cosh", "tanh", "asinh", "acosh"};
-        for (const char* k : known)
-            if (f == k) return "std::" + f + "(" + arg + ")";
-        return "";
+        return has_elementary(f) ? "std::" + f + "(" + arg + ")" : "";
     }
     std::string abs(const std::string& a) const override { return "cplx(std::abs(" + a + "))"; }
     std::string gamma(const std::string& a) const override { return "cplx(std::tgamma(" + a + "))"; }
@@ -197,6 +194,14 @@ public:
         for (size_t i = 0; i < items.size(); ++i) s += (i ? ", " : "") + items[i];
         return s + "};\n";
     }
+
+protected:
+    // the elementary functions <cmath> and <complex> (and runtime/simd_double.hpp's vm) provide
+    static bool has_elementary(const std::string& f) {
+        static const char* known[] = {"acos", "asin", "atan", "atanh", "log", "exp", "sin", "cos",
+                                      "tan", "sinh", "cosh", "tanh", "asinh", "acosh"};
+        return std::any_of(std::begin(known), std::end(known), [&](const char* k) { return f == k; });
+    }
 };
 
 class RealCpp final : public Cpp {
@@ -212,8 +217,7 @@ public:
         return "vm::pow(" + b + ", " + e + ")";
     }
     std::string elementary(const std::string& f, const std::string& arg) const override {
-        const std::string code = Cpp::elementary(f, arg);
-        return code.empty() ? code : "vm::" + code.substr(5);  // std::f(arg)
+        return has_elementary(f) ? "vm::" + f + "(" + arg + ")" : "";
     }
     std::string abs(const std::string& a) const override { return "vm::abs(" + a + ")"; }
     std::string gamma(const std::string& a) const override { return "vm::tgamma(" + a + ")"; }

@@ -76,10 +76,10 @@ void pressure_line(const PressureLine& L, const Block& block, const Point& point
             closed(local, out + from, len);
             continue;
         }
-        size_t m = 0;
+        size_t m = 0;  // the closed-form points, gathered at the front of local (m <= j)
         for (size_t j = 0; j < len; ++j) {
             if (const std::optional<double> v = route(xs[from + j])) out[from + j] = *v;
-            else local[m] = xs[from + j] - x0, index[m++] = from + j;
+            else local[m] = local[j], index[m++] = from + j;
         }
         if (m == 0) continue;
         closed(local, value, m);
