@@ -18,6 +18,8 @@ std::string format_value(const std::function<GiNaC::numeric()>& f, int digits);
 
 // A double from a compiled back end: as format_number, or "inf", "-inf", "nan".
 std::string format_double(double v, int digits);
+// The same into buf (at least 64 chars, digits <= 40), without allocating: the end of the text.
+char* format_double_to(char* buf, double v, int digits);
 
 // A short, readable form for messages: integers exactly, others with 6 significant digits (the
 // real part of a complex value).

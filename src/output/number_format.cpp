@@ -67,33 +67,49 @@ std::string format_value(const std::function<GiNaC::numeric()>& f, int digits) {
 
 namespace {
 
+// Whether v's exact decimal value could lie halfway between two numbers of `digits` significant
+// digits. v = M 2^E with M odd: for E < 0 its expansion is M 5^-E / 10^-E, whose significant
+// digits (M 5^-E has no trailing zero) number at least -E log10(5); a tie needs exactly digits + 1
+// of them. Doubles with more fractional bits than that (almost every computed value) cannot tie.
+bool may_tie(double v, int digits) {
+    int e2 = 0;
+    const double f = std::frexp(std::abs(v), &e2);                     // |v| = f 2^e2, f in [0.5, 1)
+    auto m = static_cast<unsigned long long>(std::ldexp(f, 53));       // |v| = m 2^(e2 - 53), exact
+    int E = e2 - 53;
+    if (m == 0) return true;
+    while (!(m & 1)) m >>= 1, ++E;
+    return E >= 0 || -E * 0.69897 < digits + 2;
+}
+
 // v in scientific notation with `digits` significant digits, correctly rounded from its exact
-// binary value (std::to_chars); empty where that value lies exactly halfway between two
-// candidates, which to_chars rounds to even and format_number away from zero.
-std::string to_chars_scientific(double v, int digits) {
-    char buf[64];
-    // one digit more, and more behind it: a tie shows as 5 followed by zeros only
-    const int extra = 20;
-    auto longer = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::scientific, digits + extra - 1);
-    const char* mantissa_end = std::find(buf, longer.ptr, 'e');
-    const char* next = mantissa_end - extra;
-    if (*next == '5' && std::all_of(next + 1, mantissa_end, [](char c) { return c == '0'; })) return "";
-    auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::scientific, digits - 1);
-    return std::string(buf, r.ptr);  // "d.ddde+XX": format_number's form
+// binary value (std::to_chars) into buf (64 chars); nullptr where that value lies exactly halfway
+// between two candidates, which to_chars rounds to even and format_number away from zero.
+char* to_chars_scientific(char* buf, double v, int digits) {
+    if (may_tie(v, digits)) {
+        // one digit more, and more behind it: a tie shows as 5 followed by zeros only
+        const int extra = 20;
+        auto longer = std::to_chars(buf, buf + 64, v, std::chars_format::scientific, digits + extra - 1);
+        const char* mantissa_end = std::find(buf, longer.ptr, 'e');
+        const char* next = mantissa_end - extra;
+        if (*next == '5' && std::all_of(next + 1, mantissa_end, [](char c) { return c == '0'; })) return nullptr;
+    }
+    return std::to_chars(buf, buf + 64, v, std::chars_format::scientific, digits - 1).ptr;  // format_number's form
 }
 
 }  // namespace
 
+char* format_double_to(char* buf, double v, int digits) {
+    auto copy = [&](const std::string& s) { return std::copy(s.begin(), s.end(), buf); };
+    if (std::isnan(v)) return copy("nan");
+    if (std::isinf(v)) return copy(v > 0 ? "inf" : "-inf");
+    if (v != 0 && digits >= 1 && digits <= 40)  // the shortest route: CLN's exact conversion only for ties
+        if (char* end = to_chars_scientific(buf, v, digits)) return end;
+    return copy(format_number(GiNaC::numeric(v), digits));
+}
+
 std::string format_double(double v, int digits) {
-    if (std::isnan(v)) return "nan";
-    if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-    if (v == 0) return format_number(GiNaC::numeric(0), digits);
-    // the shortest route for doubles: CLN's exact decimal conversion only for exact ties
-    if (digits >= 1 && digits <= 40) {
-        std::string s = to_chars_scientific(v, digits);
-        if (!s.empty()) return s;
-    }
-    return format_number(GiNaC::numeric(v), digits);
+    char buf[64];
+    return std::string(buf, format_double_to(buf, v, digits));
 }
 
 }  // namespace punchline

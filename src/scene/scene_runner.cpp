@@ -51,6 +51,55 @@ numeric solve_length(const std::function<numeric(const numeric&)>& value, const 
 
 std::string step_name(int n) { return "step" + std::to_string(n); }
 
+// One stress state of a compiled back end: contact and stick lengths, friction, material.
+struct StressCase {
+    double a, astar, f, nu;
+    bool plane_strain;
+};
+
+// A grid of stresses from the compiled back end as CSV, x fastest: rows of points evaluated and
+// printed on every core, a block of them at a time appended to the file (memory stays bounded
+// whatever the grid's size), with one progress bar for the whole grid.
+void write_stress_grid(const OutputFolder& out, const std::string& name, const CompiledBackend& k,
+                       const Points& points, int digits, const StressCase& c) {
+    // plain doubles and text for the threads: GiNaC/CLN numbers are reference counted without
+    // atomics, so even reading them from several threads corrupts them
+    std::vector<double> gx, gz;
+    std::vector<std::string> sx, sz;  // each coordinate printed once, not once per grid point
+    for (const numeric& x : points.x) gx.push_back(x.to_double()), sx.push_back(format_number(x, digits) + ",");
+    for (const numeric& z : points.z) gz.push_back(z.to_double()), sz.push_back(format_number(z, digits));
+    out.append(name, "x,z,sigma_x,sigma_z,tau_xz,von_mises\n");
+    const size_t nx = gx.size(), total = nx * gz.size(), piece = 4096, block = 64 * piece;
+    Progress progress(name, static_cast<long>(total));
+    std::vector<std::string> text((block + piece - 1) / piece);  // reused: no fresh pages per block
+    std::string all;
+    for (size_t start = 0; start < total; start += block) {
+        const size_t count = std::min(block, total - start), pieces = (count + piece - 1) / piece;
+        parallel_ranges(static_cast<Eigen::Index>(pieces), [&](Eigen::Index from, Eigen::Index to) {
+            std::vector<double> px(piece), pz(piece), st(4 * piece);
+            char buf[64];
+            for (Eigen::Index p = from; p < to; ++p) {
+                const size_t first = start + size_t(p) * piece, m = std::min(piece, start + count - first);
+                for (size_t j = 0; j < m; ++j) px[j] = gx[(first + j) % nx], pz[j] = gz[(first + j) / nx];
+                k.stress_line(c.a, c.astar, c.f, px.data(), pz.data(), m, c.nu, c.plane_strain, st.data());
+                std::string& t = text[size_t(p)];
+                t.clear();
+                for (size_t j = 0; j < m; ++j) {
+                    t += sx[(first + j) % nx];
+                    t += sz[(first + j) / nx];
+                    for (int v = 0; v < 4; ++v)
+                        t += ',', t.append(buf, format_double_to(buf, st[4 * j + size_t(v)], digits));
+                    t += '\n';
+                }
+            }
+        });
+        all.clear();
+        for (size_t p = 0; p < pieces; ++p) all += text[p];
+        out.append(name, all);
+        progress.tick(static_cast<long>(count));
+    }
+}
+
 // The closed forms a scene needs: the admissibility checks' (every step is checked) and its
 // outputs' fields', in the order of FieldKind.
 std::vector<std::string> needed_closed_forms(const Scene& scene) {
@@ -158,46 +207,11 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
                 std::ostringstream csv;
                 const bool fast = compiled;
                 if (fast && o.field == "stress") {
-                    csv << "x,z,sigma_x,sigma_z,tau_xz,von_mises\n";
-                    const Eigen::Index nx = static_cast<Eigen::Index>(o.points.x.size()), nz = static_cast<Eigen::Index>(o.points.z.size());
-                    const CompiledBackend& k = kernels();
-                    const double a = s.a.to_double(), as = s.astar ? s.astar->to_double() : 0.0,
-                                 f = s.astar ? scene.friction.to_double() : 0.0, nu = scene.material.body.nu.to_double();
-                    // plain doubles for the threads: GiNaC/CLN numbers are reference counted without
-                    // atomics, so even reading them from several threads corrupts them
-                    std::vector<double> gx, gz;
-                    for (const numeric& x : o.points.x) gx.push_back(x.to_double());
-                    for (const numeric& z : o.points.z) gz.push_back(z.to_double());
-                    const bool strain = scene.material.plane == Plane::strain;
-                    // each coordinate printed once, not once per grid point
-                    std::vector<std::string> sx, sz;
-                    for (const numeric& x : o.points.x) sx.push_back(decimal(x, digits));
-                    for (const numeric& z : o.points.z) sz.push_back(decimal(z, digits));
-                    // in blocks, each written out before the next: memory stays bounded for large grids
-                    const Eigen::Index total = nx * nz, block = Eigen::Index(1) << 20;
-                    Eigen::ArrayXXd v(std::min(total, block), 4);
-                    for (Eigen::Index start = 0; start < total; start += block) {
-                        const Eigen::Index count = std::min(block, total - start);
-                        parallel_ranges(count, [&](Eigen::Index b, Eigen::Index e) {
-                            const size_t m = static_cast<size_t>(e - b);
-                            std::vector<double> px(m), pz(m), st(4 * m);
-                            for (size_t j = 0; j < m; ++j) {
-                                const Eigen::Index i = start + b + static_cast<Eigen::Index>(j);
-                                px[j] = gx[static_cast<size_t>(i % nx)], pz[j] = gz[static_cast<size_t>(i / nx)];
-                            }
-                            k.stress_line(a, as, f, px.data(), pz.data(), m, nu, strain, st.data());
-                            for (size_t j = 0; j < m; ++j)
-                                for (int c = 0; c < 4; ++c) v(b + static_cast<Eigen::Index>(j), c) = st[4 * j + size_t(c)];
-                        }, 0, name);
-                        for (Eigen::Index j = 0; j < count; ++j) {
-                            const Eigen::Index i = start + j;
-                            csv << sx[static_cast<size_t>(i % nx)] << "," << sz[static_cast<size_t>(i / nx)];
-                            for (int c = 0; c < 4; ++c) csv << "," << format_double(v(j, c), digits);
-                            csv << "\n";
-                        }
-                        out.append(name, csv.str());
-                        csv.str("");
-                    }
+                    const double as = s.astar ? s.astar->to_double() : 0.0;
+                    const double f = s.astar ? scene.friction.to_double() : 0.0;
+                    write_stress_grid(out, name, kernels(), o.points, digits,
+                                      {s.a.to_double(), as, f, scene.material.body.nu.to_double(),
+                                       scene.material.plane == Plane::strain});
                 } else if (fast && (o.field == "uz" || o.field == "ux")) {
                     csv << "x," << o.field << "\n";
                     const CompiledBackend& k = kernels();
