@@ -126,7 +126,10 @@ if host_machine.cpu_family() == 'x86_64'
     include_directories : [inc, include_directories('src/codegen')],
     # (GCC 12's own AVX-512 intrinsics warn of their deliberately undefined registers)
     cpp_args : ['-fcx-fortran-rules', '-mavx512f', '-mavx512dq', '-mavx512cd', '-mavx512bw', '-mavx512vl', '-mavx2',
-                '-mfma', '-Wno-maybe-uninitialized'],
+                '-mfma', '-Wno-maybe-uninitialized', '-Wno-uninitialized'],
+    # its copies of the runtime's inline functions are AVX-512 code: hidden, so that the module
+    # calls its own and neither it nor libpunchline binds to the other's
+    gnu_symbol_visibility : 'hidden',
     link_with : libpunchline,
     dependencies : punchline_deps,
     install : true,

@@ -27,6 +27,16 @@ foreach name, sources : unit_tests
     env : ['PUNCHLINE_CACHE=' + meson.current_build_dir() / 'kernel-cache'])
 endforeach
 
+# the complex SIMD lanes against std::complex, for the baseline lanes and (on x86-64) AVX-512's
+lane_builds = {'lanes' : []}
+if host_machine.cpu_family() == 'x86_64'
+  lane_builds += {'lanes_avx512' : ['-DPUNCHLINE_TEST_AVX512', '-mavx512f', '-mavx512dq', '-mavx512cd', '-mavx512bw',
+                                    '-mavx512vl', '-mavx2', '-mfma', '-Wno-maybe-uninitialized', '-Wno-uninitialized']}
+endif
+foreach name, args : lane_builds
+  test(name, executable('test_' + name, files('codegen/test_lanes.cpp'), cpp_args : args, dependencies : xsimd))
+endforeach
+
 python3 = find_program('python3')
 test('cli', python3, args : [files('cli/test_cli.py'), punchline_exe, meson.project_source_root()], timeout : 900,
   env : ['PUNCHLINE_CACHE=' + meson.current_build_dir() / 'kernel-cache'])

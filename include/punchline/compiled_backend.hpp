@@ -72,6 +72,9 @@ public:
     // phi(a, w) (or phi') at n points, each by its route (exact, growth, closed form in blocks)
     void potential_line(double a, const std::complex<double>* w, std::complex<double>* out, size_t n,
                         bool derivative) const;
+    // both at once (either may be null): one block kernel computes what they share
+    void potentials_line(double a, const std::complex<double>* w, std::complex<double>* phi,
+                         std::complex<double>* dphi, size_t n) const;
 
     const KernelLibrary& library() const { return *lib_; }
 
@@ -85,7 +88,7 @@ private:
     // Without a growth route, points within radius * a of a smooth edge, where the closed forms
     // cancel: the exact back end's values there (pressure: 1e-3, potentials: 1e-2).
     bool near_smooth_edge_without_growth(double a, double x0, std::complex<double> w, double radius) const;
-    bool potential_needs_exact(double a, std::complex<double> w) const;
+    bool potential_needs_exact(double a, double x0, std::complex<double> w) const;  // x0: the frame at a
     // f(exact back end) under the lock, returning doubles (converted inside f, still under it)
     template <class F>
     auto exact(const F& f) const;
@@ -155,7 +158,7 @@ private:
     using DensityBlock = void (*)(const double*, const double*, double*, long);  // pl_dforce_block alike
     DensityBlock dforce_block_ = nullptr, from_start_block_ = nullptr;
     using Block2 = void (*)(const double*, double, const double*, const double*, double*, long);
-    Block2 potential_block_ = nullptr, dpotential_block_ = nullptr;
+    Block2 potential_block_ = nullptr, dpotential_block_ = nullptr, potentials_block_ = nullptr;
     // q = f (p(a) - p(a*)) from both pressures, with the signs at square edges
     double coulomb_traction(double a, double astar, double f, double x, double p, double pstar) const;
     // within 5% of a* = a, in the stick zone: the growth from a* to a, integrated directly

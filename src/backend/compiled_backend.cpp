@@ -143,6 +143,7 @@ CompiledBackend::CompiledBackend(Derivation& d, const ValueMap& values, std::vec
     potential_ = reinterpret_cast<Complex>(sym("pl_potential"));
     potential_block_ = reinterpret_cast<Block2>(sym("pl_potential_block"));
     dpotential_block_ = reinterpret_cast<Block2>(sym("pl_dpotential_block"));
+    potentials_block_ = reinterpret_cast<Block2>(sym("pl_potentials_block"));
     dpotential_ = reinterpret_cast<Complex>(sym("pl_dpotential"));
     if (solve_) {
         residual_ = reinterpret_cast<Scalar>(sym("pl_residual"));
@@ -333,14 +334,15 @@ std::complex<double> CompiledBackend::closed_potential(double a, std::complex<do
 bool CompiledBackend::near_smooth_edge_without_growth(double a, double x0, std::complex<double> w,
                                                      double radius) const {
     if (growth_) return false;  // the growth superposition holds there
-    return (!left_square_ && std::abs(w - x0) < radius * a) || (!right_square_ && std::abs(w - (x0 + a)) < radius * a);
+    const double r2 = radius * a * radius * a;  // squared distances: no square root per point
+    return (!left_square_ && std::norm(w - x0) < r2) || (!right_square_ && std::norm(w - (x0 + a)) < r2);
 }
 
-bool CompiledBackend::potential_needs_exact(double a, std::complex<double> w) const {
+bool CompiledBackend::potential_needs_exact(double a, double x0, std::complex<double> w) const {
     // without a growth route (a 'solve' profile, a punch that moves in its frame), within 1e-2 a
     // of a smooth edge the closed-form potentials cancel (a 'solve' profile at 1e-9 a: 2e-8 of
     // phi, 4e-4 of phi'; a tilted Hertz profile at 1e-15 a: 6% of phi, and NaN closer)
-    return near_solve_start(a) || near_smooth_edge_without_growth(a, frame_x0(a), w, 1e-2);
+    return near_solve_start(a) || near_smooth_edge_without_growth(a, x0, w, 1e-2);
 }
 
 std::complex<double> CompiledBackend::exact_potential(double a, std::complex<double> w, bool derivative) const {
@@ -367,31 +369,48 @@ std::complex<double> CompiledBackend::potential_value(double a, std::complex<dou
 
 void CompiledBackend::potential_line(double a, const std::complex<double>* ws, std::complex<double>* out, size_t n,
                                      bool derivative) const {
-    const Block2 block = derivative ? dpotential_block_ : potential_block_;
-    constexpr size_t chunk = 2048;  // the set-up once per chunk: 96 KiB of stack
-    double re[chunk], im[chunk], value[2 * chunk];
+    potentials_line(a, ws, derivative ? nullptr : out, derivative ? out : nullptr, n);
+}
+
+void CompiledBackend::potentials_line(double a, const std::complex<double>* ws, std::complex<double>* phi,
+                                      std::complex<double>* dphi, size_t n) const {
+    using cd = std::complex<double>;
+    constexpr size_t chunk = 1024;  // the set-up once per chunk: 64 KiB of stack
+    double re[chunk], im[chunk], value[4 * chunk];
     size_t index[chunk], m = 0;
-    double x0 = 0;
-    bool framed = false;
-    auto flush = [&] {
-        const bool use_block = block && m > 1;  // a single point: the point kernel
+    // (right past a 'solve' profile's start every point is exact: no frame in double needed)
+    const double x0 = near_solve_start(a) ? 0.0 : frame_x0(a);
+    const bool both = phi && dphi && potentials_block_;
+    // the closed forms at the m queued points: both in one block, or each in its own (one point:
+    // the point kernel)
+    auto closed = [&](Block2 block, bool derivative, cd* out) {
+        if (!out) return;
+        const bool use_block = block && m > 1;
         if (use_block) block(at(a).get(), a, re, im, value, static_cast<long>(m));
         for (size_t j = 0; j < m; ++j)
-            out[index[j]] = use_block ? std::complex<double>(value[2 * j], value[2 * j + 1])
-                                      : closed_potential(a, std::complex<double>(re[j], im[j]) + x0, derivative);
+            out[index[j]] = use_block ? cd(value[2 * j], value[2 * j + 1])
+                                      : closed_potential(a, cd(re[j], im[j]) + x0, derivative);
+    };
+    auto flush = [&] {
+        if (both && m > 1) {
+            potentials_block_(at(a).get(), a, re, im, value, static_cast<long>(m));
+            for (size_t j = 0; j < m; ++j)
+                phi[index[j]] = {value[4 * j], value[4 * j + 1]}, dphi[index[j]] = {value[4 * j + 2], value[4 * j + 3]};
+        } else {
+            closed(potential_block_, false, phi);
+            closed(dpotential_block_, true, dphi);
+        }
         m = 0;
     };
     for (size_t i = 0; i < n; ++i) {
-        const std::complex<double> w = ws[i];
-        if (potential_needs_exact(a, w)) {
-            out[i] = exact_potential(a, w, derivative);
+        const cd w = ws[i];
+        const bool exact_here = potential_needs_exact(a, x0, w);
+        if (exact_here || (growth_ && punchline_runtime::potential_takes_growth(*growth_, a, x0, w))) {
+            for (const bool derivative : {false, true})
+                if (cd* out = derivative ? dphi : phi)
+                    out[i] = exact_here ? exact_potential(a, w, derivative) : *potential_by_growth(a, w, derivative);
             continue;
         }
-        if (auto v = potential_by_growth(a, w, derivative)) {
-            out[i] = *v;
-            continue;
-        }
-        if (!framed) x0 = need(frame_, "frame_x0")(at(a).get(), a), framed = true;
         re[m] = w.real() - x0;
         im[m] = w.imag();
         index[m++] = i;
@@ -411,7 +430,7 @@ std::complex<double> CompiledBackend::dpotential_at(double a, std::complex<doubl
 std::optional<std::complex<double>> CompiledBackend::potential_by_growth(double a, std::complex<double> w,
                                                                          bool derivative) const {
     if (!growth_) return std::nullopt;
-    return punchline_runtime::potential_by_growth([&](double sigma) { return growth_density(sigma); },
+    return punchline_runtime::potential_by_growth(Density{this},
                                                   [&](double a1, std::complex<double> v) { return closed_potential(a1, v, derivative); },
                                                   *growth_, a, need(frame_, "frame_x0")(P_.data(), a), w, derivative);
 }
@@ -612,12 +631,8 @@ void CompiledBackend::stress_line(double a, double astar, double f, const double
     for (size_t start = 0; start < n; start += chunk) {
         const size_t m = std::min(chunk, n - start);
         for (size_t j = 0; j < m; ++j) w[j] = cd(x[start + j], z[start + j]);
-        potential_line(a, w, phi, m, false);
-        potential_line(a, w, dphi, m, true);
-        if (stick) {
-            potential_line(astar, w, phis, m, false);
-            potential_line(astar, w, dphis, m, true);
-        }
+        potentials_line(a, w, phi, dphi, m);
+        if (stick) potentials_line(astar, w, phis, dphis, m);
         for (size_t j = 0; j < m; ++j) {
             // the total potential (1 + i f) phi(a) - i f phi(a*) (J22) and its derivative; with
             // real densities phi(conj w) = -conj(phi(w)), so phibar(w) := conj(phi_total(conj w))

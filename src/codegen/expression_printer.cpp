@@ -92,8 +92,14 @@ private:
                 return k > 0 ? d_.int_power(r, k) : d_.reciprocal(d_.int_power(r, -k));
             };
             if (n.is_integer()) return signed_power(b, n.to_long());
-            // half-integer: the principal square root, then an integer power
-            if (n.is_rational() && n.denom() == 2) return signed_power(d_.sqrt(b), n.numer().to_long());
+            // half-integer: the principal square root, then an integer power; the root named once
+            // for every power of the same base (b^(1/2), b^(-1/2), b^(3/2) share one square root)
+            if (n.is_rational() && n.denom() == 2) {
+                if (n == numeric(1, 2)) return d_.sqrt(b);
+                const ex root = pow(base, numeric(1, 2));
+                uses_[root] = std::max(uses_[root], 2);
+                return signed_power((*this)(root), n.numer().to_long());
+            }
         }
         return d_.power(b, (*this)(expo));
     }
@@ -113,21 +119,32 @@ private:
             in_setup_ = in_setup_ || (!points_.empty() && !of_point(e.op(0)) && !of_point(e.op(1)) && !of_point(e.op(2)));
             std::vector<std::string> items;  // first: their temporaries go before the array
             for (size_t i = 0; i < e.op(0).nops(); ++i) items.push_back(d_.real((*this)(e.op(0).op(i))));
-            const std::string q = "q" + std::to_string(temps_++);
             const std::string b = d_.real(arg(1)), a = d_.real(arg(2));
-            std::string& where = in_setup_ ? setup_ : statements_;
-            where += d_.real_array(q, items);
-            std::string c;
+            std::string key = b + ";" + a;  // a piece set up once for every integral over it
+            for (const std::string& item : items) key += ";" + item;
+            std::string c, q;
             bool once = false;
-            if (in_setup_) {
-                c = "c" + std::to_string(temps_++);
-                const std::string set_up = d_.piece(c, q, items.size(), b, a);
-                once = !set_up.empty();
-                setup_ += set_up;
+            if (auto it = pieces_.find(key); in_setup_ && it != pieces_.end()) {
+                c = it->second, once = true;
+            } else {
+                q = "q" + std::to_string(temps_++);
+                (in_setup_ ? setup_ : statements_) += d_.real_array(q, items);
+                if (in_setup_) {
+                    c = "c" + std::to_string(temps_++);
+                    const std::string set_up = d_.piece(c, q, items.size(), b, a);
+                    once = !set_up.empty();
+                    setup_ += set_up;
+                    if (once) pieces_[key] = c;
+                }
             }
             in_setup_ = was_in_setup;
             const std::string z = arg(3);
-            return once ? d_.cauchy_at(f, c, z) : d_.cauchy(f, q, items.size(), b, a, z);
+            if (!once) return d_.cauchy(f, q, items.size(), b, a, z);
+            const std::string shared = f == "cauchy_pv" ? "" : d_.cauchy_shared(c, z);
+            if (shared.empty()) return d_.cauchy_at(f, c, z);
+            auto [it, fresh] = shared_.emplace(c + "@" + z, "m" + std::to_string(temps_));
+            if (fresh) ++temps_, (in_setup_ ? setup_ : statements_) += d_.temporary(it->second, shared);
+            return d_.cauchy_with(f, c, z, it->second);
         }
         if (e.nops() == 1) {
             const std::string code = d_.elementary(f, arg(0));
@@ -149,6 +166,8 @@ private:
     std::map<ex, int, ex_is_less> uses_;
     std::vector<ex> points_;
     std::map<ex, bool, ex_is_less> of_point_;
+    std::map<std::string, std::string> pieces_;  // a set-up piece's name by its printed arguments
+    std::map<std::string, std::string> shared_;  // cauchy_shared's temporary by piece and point
     bool in_setup_ = false;  // printing a subexpression of the set-up
     std::string statements_, setup_;
     int temps_ = 0;
@@ -184,6 +203,13 @@ public:
     }
     std::string cauchy_at(const std::string& f, const std::string& piece, const std::string& z) const override {
         return "rt_" + f + "_at(" + piece + ", " + z + ")";
+    }
+    std::string cauchy_shared(const std::string& piece, const std::string& z) const override {
+        return "rt_m0_excess_at(" + piece + ", " + z + ")";
+    }
+    std::string cauchy_with(const std::string& f, const std::string& piece, const std::string& z,
+                            const std::string& shared) const override {
+        return "rt_" + f + "_with(" + piece + ", " + z + ", " + shared + ")";
     }
     std::string real(const std::string& v) const override { return "std::real(" + v + ")"; }
     std::string temporary(const std::string& name, const std::string& code) const override {
@@ -235,6 +261,30 @@ public:
     }
     std::string real(const std::string& v) const override { return v; }
     // a double in the set-up, a vreal (every lane's point) in the loop
+    std::string temporary(const std::string& name, const std::string& code) const override {
+        return "    const auto " + name + " = " + code + ";\n";
+    }
+};
+
+// Complex, in SIMD lanes where the point varies: a cplx in the set-up, a vcplx (every lane's point)
+// in the loop, through runtime/simd_double.hpp's vm functions, which take either. A Cauchy piece
+// that depends on the point has no vector form (std::invalid_argument: the scalar complex block).
+class VectorCpp final : public Cpp {
+public:
+    std::string sqrt(const std::string& b) const override { return "vm::sqrt_c(" + b + ")"; }
+    std::string power(const std::string& b, const std::string& e) const override {
+        return "vm::pow(" + b + ", " + e + ")";
+    }
+    std::string elementary(const std::string& f, const std::string& arg) const override {
+        return has_elementary(f) ? "vm::" + f + "(" + arg + ")" : "";
+    }
+    std::string abs(const std::string& a) const override { return "vm::abs_c(" + a + ")"; }
+    std::string gamma(const std::string& a) const override { return "vm::gamma_c(" + a + ")"; }
+    std::string cauchy(const std::string& f, const std::string&, size_t, const std::string&, const std::string&,
+                       const std::string&) const override {
+        throw std::invalid_argument("codegen: " + f + " of a piece that varies over the block has no vector form");
+    }
+    std::string real(const std::string& v) const override { return "vm::re(" + v + ")"; }
     std::string temporary(const std::string& name, const std::string& code) const override {
         return "    const auto " + name + " = " + code + ";\n";
     }
@@ -380,19 +430,26 @@ const Dialect& real_cpp_dialect() {
     return d;
 }
 
+const Dialect& vector_cpp_dialect() {
+    static const VectorCpp d;
+    return d;
+}
+
 const Dialect& python_dialect() {
     static const Python d;
     return d;
 }
 
-PrintedSum print_gated_sum(const GatedSum& given, const std::map<ex, std::string, ex_is_less>& names, const Dialect& dialect,
-                           const std::vector<std::string>& point_names) {
+PrintedSum print_gated_sums(const std::vector<GatedSum>& sums, const std::map<ex, std::string, ex_is_less>& names,
+                            const Dialect& dialect, const std::vector<std::string>& point_names) {
     std::vector<ex> points;  // the symbols printed as X_ and W_
     for (const auto& [e, name] : names)
         if (name == "X_" || name == "W_") points.push_back(e);
     StableForms stable(points);
     GatedSum terms;
-    for (const GatedTerm& t : given) terms.push_back({stable(t.gate), stable(t.value)});
+    std::vector<size_t> sum_of;
+    for (size_t k = 0; k < sums.size(); ++k)
+        for (const GatedTerm& t : sums[k]) terms.push_back({stable(t.gate), stable(t.value)}), sum_of.push_back(k);
     std::vector<ex> block_points;
     for (const auto& [e, name] : names)
         if (std::find(point_names.begin(), point_names.end(), name) != point_names.end()) block_points.push_back(e);
@@ -401,7 +458,7 @@ PrintedSum print_gated_sum(const GatedSum& given, const std::map<ex, std::string
         pr.count(t.gate);
         pr.count(t.value);
     }
-    // every temporary at function scope (terms share them), then the gated sum
+    // every temporary at function scope (terms share them), then the gated sums
     PrintedSum out;
     for (const GatedTerm& t : terms) {
         const std::string g = pr(t.gate);
@@ -409,7 +466,13 @@ PrintedSum print_gated_sum(const GatedSum& given, const std::map<ex, std::string
     }
     out.statements = pr.statements();
     out.setup = pr.setup();
+    out.sum = sum_of;
     return out;
+}
+
+PrintedSum print_gated_sum(const GatedSum& given, const std::map<ex, std::string, ex_is_less>& names,
+                           const Dialect& dialect, const std::vector<std::string>& point_names) {
+    return print_gated_sums({given}, names, dialect, point_names);
 }
 
 bool uses_identifier(const PrintedSum& s, const std::string& id) {

@@ -41,6 +41,13 @@ public:
         return "";
     }
     virtual std::string cauchy_at(const std::string&, const std::string&, const std::string&) const { return ""; }
+    // The part of cauchy and dcauchy at z that both share (its code, "" if the dialect has none),
+    // and either integral given it, so that a kernel with both at one point computes it once.
+    virtual std::string cauchy_shared(const std::string&, const std::string&) const { return ""; }
+    virtual std::string cauchy_with(const std::string&, const std::string&, const std::string&,
+                                    const std::string&) const {
+        return "";
+    }
     virtual std::string real(const std::string& v) const = 0;
     virtual std::string temporary(const std::string& name, const std::string& code) const = 0;    // a statement
     virtual std::string real_array(const std::string& name, const std::vector<std::string>& items) const = 0;
@@ -53,6 +60,9 @@ const Dialect& cpp_dialect();     // std::complex<double>, rt_* runtime wrappers
 // leave their domain (sqrt of a negative, atanh beyond 1, a complex 2F1) the value is NaN, the
 // caller's sign to take the complex kernel: on their real domain both agree.
 const Dialect& real_cpp_dialect();
+// Complex in SIMD lanes (runtime/simd_double.hpp's vcplx and vm functions), temporaries `const auto`:
+// the complex block kernels' loop over points.
+const Dialect& vector_cpp_dialect();
 const Dialect& python_dialect();  // NumPy complex arrays, _rt_* runtime functions
 const Dialect& python_real_dialect();  // NumPy float arrays, as real_cpp_dialect
 
@@ -63,12 +73,18 @@ struct PrintedSum {
     std::string setup;
     std::string statements;
     std::vector<std::pair<std::string, std::string>> terms;
+    std::vector<size_t> sum;  // printed by print_gated_sums: which of the sums each term belongs to
 };
 
 // `names`: the code for each free symbol (the generator's own identifiers). Throws
 // std::invalid_argument for a node with no form in the dialect or an unbound symbol.
 PrintedSum print_gated_sum(const GatedSum& terms, const std::map<GiNaC::ex, std::string, GiNaC::ex_is_less>& names,
                            const Dialect& dialect, const std::vector<std::string>& point_names = {});
+// Several sums with one set of temporaries (a kernel with several outputs computes what they share
+// once): the terms of all, in order, `sum` saying whose each is.
+PrintedSum print_gated_sums(const std::vector<GatedSum>& sums,
+                            const std::map<GiNaC::ex, std::string, GiNaC::ex_is_less>& names, const Dialect& dialect,
+                            const std::vector<std::string>& point_names = {});
 
 // Whether `id` occurs in the printed code as a whole identifier.
 bool uses_identifier(const PrintedSum& s, const std::string& id);

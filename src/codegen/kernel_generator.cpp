@@ -16,12 +16,19 @@ using namespace GiNaC;
 
 namespace {
 
-// 2F1 where the field is real: its real part when it is real, NaN (the complex kernel's turn) otherwise
-// (lane by lane in a SIMD block: Arb has no vector form)
+// 2F1 where the field is real: its real part when it is real, NaN (the complex kernel's turn) otherwise;
+// lane by lane in a SIMD block (Arb has no vector form), real or complex
 const char* const real_hyp2f1_wrapper =
     "inline double rt_hyp2f1_real(double a, double b, double c, double z) {\n"
     "    const cplx r = rt_hyp2f1(a, b, c, z);\n    return r.imag() == 0 ? r.real() : NAN;\n}\n"
     "#ifdef PUNCHLINE_SIMD\n"
+    "inline vcplx rt_hyp2f1(const vcplx& a, const vcplx& b, const vcplx& c, const vcplx& z) {\n"
+    "    alignas(64) double r[punchline_runtime::lanes], m[punchline_runtime::lanes];\n"
+    "    for (long k = 0; k < punchline_runtime::lanes; ++k) {\n"
+    "        auto at = [k](const vcplx& v) { return cplx(vm::lane(v.re, k), vm::lane(v.im, k)); };\n"
+    "        const cplx v = rt_hyp2f1(at(a), at(b), at(c), at(z));\n"
+    "        r[k] = v.real(), m[k] = v.imag();\n    }\n"
+    "    return {vreal::load_aligned(r), vreal::load_aligned(m)};\n}\n"
     "inline vreal rt_hyp2f1_real(const vreal& a, const vreal& b, const vreal& c, const vreal& z) {\n"
     "    alignas(64) double r[punchline_runtime::lanes];\n"
     "    for (long k = 0; k < punchline_runtime::lanes; ++k)\n"
@@ -161,57 +168,88 @@ std::string kernel_functions(Derivation& d, const std::vector<FieldKind>& fields
 
 namespace {
 
-// One block kernel: the set-up (every subexpression free of the point) once, then a loop over n
-// points. Real arithmetic where the field prints in it (see real_cpp_dialect), complex otherwise.
-void block_function(std::ostream& out, Derivation& d, const std::string& linkage, const BlockKernel& k,
-                    const GatedSum& terms) {
+// A block kernel's body in the first arithmetic that prints it: real lanes (a real field with real
+// arguments), complex lanes (a complex point, every node with a vector form), one complex point.
+struct BlockBody {
+    codegen::PrintedSum printed;
+    bool real = false, lanes = false;
+};
+
+BlockBody block_body(Derivation& d, const BlockKernel& k, const std::vector<GatedSum>& sums) {
     const auto names = kernel_symbol_names(d);
-    const size_t np = d.profile().params.size() + (d.profile().unknown ? 1 : 0);
-    codegen::PrintedSum body;
-    bool real = false;
-    if (!k.complex_result) {
+    auto attempt = [&](const codegen::Dialect& dialect, BlockBody& b) {
         try {
-            body = codegen::print_gated_sum(terms, names, codegen::real_cpp_dialect(), {k.point});
-            real = true;
+            b.printed = codegen::print_gated_sums(sums, names, dialect, {k.point});
+            return true;
         } catch (const std::invalid_argument&) {
+            return false;
         }
-    }
-    if (!real) body = codegen::print_gated_sum(terms, names, codegen::cpp_dialect(), {k.point});
-    const std::string T = real ? "double" : "cplx";
+    };
+    BlockBody b;
+    if (!k.complex_result && attempt(codegen::real_cpp_dialect(), b)) return b.real = b.lanes = true, b;
+    if (k.point == std::string("W_") && attempt(codegen::vector_cpp_dialect(), b)) return b.lanes = true, b;
+    b.printed = codegen::print_gated_sums(sums, names, codegen::cpp_dialect(), {k.point});
+    return b;
+}
+
+// One block kernel: the set-up (every subexpression free of the point) once, then a loop over n
+// points. With several sums (outputs), out holds each point's values one after the other.
+void block_function(std::ostream& out, Derivation& d, const std::string& linkage, const BlockKernel& k,
+                    const std::vector<GatedSum>& sums) {
+    const size_t np = d.profile().params.size() + (d.profile().unknown ? 1 : 0);
+    const BlockBody b = block_body(d, k, sums);
+    const codegen::PrintedSum& body = b.printed;
+    const std::string T = b.real ? "double" : "cplx";
     std::string setup;
     for (size_t i = 0; i < np; ++i)
         if (codegen::uses_identifier(body, "P" + std::to_string(i)))
             setup += "    const " + T + " P" + std::to_string(i) + " = P[" + std::to_string(i) + "];\n";
     const bool uses_a = codegen::uses_identifier(body, "A_"), uses_point = codegen::uses_identifier(body, k.point);
+    const bool complex_point = k.point == std::string("W_");
     if (uses_a) setup += "    const " + T + " A_ = a;\n";
     std::string signature = std::string("void ") + k.name + "(const double*" + (setup.empty() ? "" : " P");
     if (k.with_a) signature += std::string(", double") + (uses_a ? " a" : "");
-    if (k.point == std::string("W_")) signature += uses_point ? ", const double* wr, const double* wi" : ", const double*, const double*";
+    if (complex_point)
+        signature += uses_point ? ", const double* wr, const double* wi" : ", const double*, const double*";
     else signature += std::string(", const double*") + (uses_point ? " x" : "");
     signature += ", double* out, long n";
-    // a real block takes `lanes` points at a time (runtime/simd_double.hpp), a complex one one
-    const std::string V = real ? "vreal" : T, step = real ? "punchline_runtime::lanes" : "1";
+    // a block in lanes takes `lanes` points at a time (runtime/simd_double.hpp), any other one
+    const std::string V = b.real ? "vreal" : b.lanes ? "vcplx" : T, step = b.lanes ? "punchline_runtime::lanes" : "1";
     std::string point;
     if (uses_point)
-        point = k.point == std::string("W_") ? "        const cplx W_(wr[i], wi[i]);\n"
-                : real                       ? "        const vreal " + std::string(k.point) + " = vm::load(x, i, n);\n"
-                                             : "        const " + T + " " + k.point + " = x[i];\n";
+        point = complex_point && b.lanes ? "        const vcplx W_ = vm::load_c(wr, wi, i, n);\n"
+                : complex_point          ? "        const cplx W_(wr[i], wi[i]);\n"
+                : b.real                 ? "        const vreal " + std::string(k.point) + " = vm::load(x, i, n);\n"
+                                         : "        const " + T + " " + k.point + " = x[i];\n";
     std::string statements;  // one level deeper, inside the loop
     for (size_t at = 0, next; at < body.statements.size(); at = next + 1) {
         next = body.statements.find('\n', at);
         statements += "    " + body.statements.substr(at, next - at + 1);
     }
     out << linkage << " " << signature << ") {\n" << setup << body.setup << "    for (long i = 0; i < n; i += " << step
-        << ") {\n" << point << statements << "        " << V << " acc(0.0);\n";
+        << ") {\n" << point << statements;
+    auto acc = [&](size_t j) { return sums.size() == 1 ? std::string("acc") : "acc" + std::to_string(j); };
+    for (size_t j = 0; j < sums.size(); ++j) out << "        " << V << " " << acc(j) << "(0.0);\n";
     // a gate that varies over the lanes masks its term (computed where any lane needs it)
-    for (const auto& [g, v] : body.terms) {
-        if (real)
-            out << "        if (const auto on = " << g << " > 0; vm::any(on)) acc += vm::where(on, " << v << ");\n";
-        else out << "        if (std::real(" << g << ") > 0) acc += " << v << ";\n";
+    for (size_t t = 0; t < body.terms.size(); ++t) {
+        const auto& [g, v] = body.terms[t];
+        const std::string a = acc(body.sum[t]);
+        if (b.lanes)
+            out << "        if (const auto on = " << (b.real ? g : "vm::re(" + g + ")") << " > 0; vm::any(on)) " << a
+                << " += vm::where(on, " << v << ");\n";
+        else out << "        if (std::real(" << g << ") > 0) " << a << " += " << v << ";\n";
     }
-    if (k.complex_result) out << "        out[2 * i] = acc.real();\n        out[2 * i + 1] = acc.imag();\n";
-    else if (real) out << "        vm::store(out, i, n, acc);\n";
-    else out << "        out[i] = acc.real();\n";
+    const std::string stride = std::to_string(2 * sums.size());
+    for (size_t j = 0; j < sums.size(); ++j) {
+        const std::string at = std::to_string(2 * j), o = j ? "out + " + at : "out";
+        if (k.complex_result && b.lanes)
+            out << "        vm::store_c(" << o << ", i, n, " << acc(j) << ", " << stride << ");\n";
+        else if (k.complex_result)
+            out << "        out[" << stride << " * i + " << at << "] = " << acc(j) << ".real();\n        out[" << stride
+                << " * i + " << at << " + 1] = " << acc(j) << ".imag();\n";
+        else if (b.real) out << "        vm::store(out, i, n, acc);\n";
+        else out << "        out[i] = acc.real();\n";
+    }
     out << "    }\n}\n\n";
 }
 
@@ -219,26 +257,34 @@ void block_function(std::ostream& out, Derivation& d, const std::string& linkage
 
 const std::vector<BlockKernel>& block_kernels() {
     static const std::vector<BlockKernel> k = {
-        {FieldKind::dforce, "pl_dforce_block", false, "S_", false},
-        {FieldKind::pressure, "pl_pressure_block", true, "X_", false},
-        {FieldKind::gap, "pl_gap_block", true, "X_", false},
-        {FieldKind::potential, "pl_potential_block", true, "W_", true},
-        {FieldKind::dpotential, "pl_dpotential_block", true, "W_", true},
+        {{FieldKind::dforce}, "pl_dforce_block", false, "S_", false},
+        {{FieldKind::pressure}, "pl_pressure_block", true, "X_", false},
+        {{FieldKind::gap}, "pl_gap_block", true, "X_", false},
+        {{FieldKind::potential}, "pl_potential_block", true, "W_", true},
+        {{FieldKind::dpotential}, "pl_dpotential_block", true, "W_", true},
+        // both potentials at once, out[4i .. 4i + 3]: what they share (square roots, the pieces'
+        // arctanh) computed once, for the stresses
+        {{FieldKind::potential, FieldKind::dpotential}, "pl_potentials_block", true, "W_", true},
     };
     return k;
 }
 
 std::string block_functions(Derivation& d, const std::vector<FieldKind>& fields, const std::string& linkage) {
     std::ostringstream out;
-    for (const BlockKernel& k : block_kernels())
-        if (std::find(fields.begin(), fields.end(), k.field) != fields.end()) block_function(out, d, linkage, k, d.field(k.field));
+    auto wanted = [&](FieldKind f) { return std::find(fields.begin(), fields.end(), f) != fields.end(); };
+    for (const BlockKernel& k : block_kernels()) {
+        if (!std::all_of(k.fields.begin(), k.fields.end(), wanted)) continue;
+        std::vector<GatedSum> sums;
+        for (const FieldKind f : k.fields) sums.push_back(d.field(f));
+        block_function(out, d, linkage, k, sums);
+    }
     // the growth routes' densities from their starts, at the offsets of a quadrature rule
-    if (std::find(fields.begin(), fields.end(), FieldKind::dforce) != fields.end())
+    if (wanted(FieldKind::dforce))
         if (const auto& from_start = d.dforce_from_start())
             for (size_t j = 0; j < from_start->densities.size(); ++j) {
                 const std::string name = from_start_block_name(j);
-                block_function(out, d, linkage, {FieldKind::dforce, name.c_str(), false, "G_", false},
-                               from_start->densities[j]);
+                block_function(out, d, linkage, {{FieldKind::dforce}, name.c_str(), false, "G_", false},
+                               {from_start->densities[j]});
             }
     return out.str();
 }
@@ -254,12 +300,24 @@ std::string cpp_runtime_wrappers(bool hyp2f1) {
         "inline cplx rt_cauchy_at(const Piece& p, cplx z) { return punchline_runtime::cauchy(p, z); }\n"
         "inline cplx rt_dcauchy_at(const Piece& p, cplx z) { return punchline_runtime::dcauchy(p, z); }\n"
         "inline cplx rt_cauchy_pv_at(const Piece& p, cplx x) { return punchline_runtime::cauchy_pv(p, x.real()); }\n"
+        "inline cplx rt_m0_excess_at(const Piece& p, cplx z) { return punchline_runtime::m0_excess_near(p, z); }\n"
+        "inline cplx rt_cauchy_with(const Piece& p, cplx z, cplx E) { return punchline_runtime::cauchy(p, z, E); }\n"
+        "inline cplx rt_dcauchy_with(const Piece& p, cplx z, cplx E) { return punchline_runtime::dcauchy(p, z, E); }\n"
         "inline double rt_cauchy_pv_at(const Piece& p, double x) { return punchline_runtime::cauchy_pv(p, x); }\n"
         "namespace vm = punchline_runtime::vm;\n"
         "using punchline_runtime::vreal;\n"
+        "using punchline_runtime::vcplx;\n"
         "#ifdef PUNCHLINE_SIMD\n"
         "inline vreal ipow(vreal b, long k) { vreal r(1.0); for (; k > 0; --k) r *= b; return r; }\n"
+        "inline vcplx ipow(vcplx b, long k) { vcplx r(1.0); for (; k > 0; --k) r *= b; return r; }\n"
         "inline vreal rt_cauchy_pv_at(const Piece& p, const vreal& x) { return punchline_runtime::cauchy_pv(p, x); }\n"
+        "inline vcplx rt_cauchy_at(const Piece& p, const vcplx& z) { return punchline_runtime::cauchy(p, z); }\n"
+        "inline vcplx rt_dcauchy_at(const Piece& p, const vcplx& z) { return punchline_runtime::dcauchy(p, z); }\n"
+        "inline vcplx rt_m0_excess_at(const Piece& p, const vcplx& z) { return punchline_runtime::m0_excess(p, z); }\n"
+        "inline vcplx rt_cauchy_with(const Piece& p, const vcplx& z, const vcplx& E) {\n"
+        "    return punchline_runtime::cauchy(p, z, E);\n}\n"
+        "inline vcplx rt_dcauchy_with(const Piece& p, const vcplx& z, const vcplx& E) {\n"
+        "    return punchline_runtime::dcauchy(p, z, E);\n}\n"
         "#endif\n"
         "inline double rt_cauchy_pv(const double* q, int n, double b, double a, double x) {\n"
         "    return punchline_runtime::cauchy_pv(q, n, b, a, x);\n}\n"

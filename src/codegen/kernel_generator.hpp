@@ -21,10 +21,11 @@ std::string kernel_functions(Derivation& d, const std::vector<FieldKind>& fields
 // subexpression free of the point computed once, in real arithmetic where the field allows:
 //   void pl_pressure_block(const double* P, double a, const double* x, double* out, long n)
 //   (pl_gap_block alike; pl_dforce_block(P, s, out, n); pl_potential_block(P, a, wr, wi, out, n)
-//   with out[2i], out[2i+1] the real and imaginary parts). A real block writes NaN where a real
+//   with out[2i], out[2i+1] the real and imaginary parts; pl_potentials_block both potentials,
+//   out[4i .. 4i+3]). A real block writes NaN where a real
 //   function left its domain: the caller takes the point kernel (complex arithmetic) there.
 struct BlockKernel {
-    FieldKind field;
+    std::vector<FieldKind> fields;  // one output per field, in this order
     const char* name;
     bool with_a;          // takes the contact length
     const char* point;    // the local that varies over the block: X_, S_ or W_

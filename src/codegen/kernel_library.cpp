@@ -35,8 +35,11 @@ namespace {
 // -fcx-fortran-rules: complex products without the inf/NaN recovery of C's Annex G (a library call
 // per product otherwise), quotients still by Smith's scaled algorithm; the generated kernels never
 // multiply infinities. meson.build compiles the built-in kernels with the same flag, and the
-// differential tests (tests/codegen) hold both to the exact backend.
-const std::vector<std::string> base_flags = {"-std=c++17", "-O2", "-fcx-fortran-rules", "-fPIC", "-shared"};
+// differential tests (tests/codegen) hold both to the exact backend. -Bsymbolic: a kernel library
+// calls its own copies of the runtime's inline functions, compiled for its lanes, never the
+// same-named ones libpunchline exports (compiled for its baseline lanes, another vcplx layout).
+const std::vector<std::string> base_flags = {"-std=c++17", "-O2", "-fcx-fortran-rules", "-fPIC", "-shared",
+                                             "-Wl,-Bsymbolic"};
 
 // Named SIMD flags, not -march=native, so that the cache key says what a library needs (a cache
 // shared between machines keeps one library per instruction set). -std=c++17 keeps

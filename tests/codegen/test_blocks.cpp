@@ -70,17 +70,34 @@ TEST_CASE("block kernels equal the point kernels of every shipped profile") {
         for (size_t i = 0; i < x.size(); ++i) scale = std::max(scale, std::abs(c.pressure_at(a, x[i])));
         for (size_t i = 0; i < x.size(); ++i) worst = std::max(worst, std::abs(block[i] - c.pressure_at(a, x[i])) / scale);
         CHECK(worst <= 64 * DBL_EPSILON);
-        // potentials below the surface, near and far
+        // potentials below the surface, near and far; on the surface outside the contact (both
+        // signs of a zero imaginary part: the sides of the cuts); above it; beyond 3a (the far
+        // series, lane by lane) in blocks of their own and mixed into blocks of near points
         std::vector<cd> w, pb(0), dpb(0);
         for (int i = 0; i < 200; ++i) w.push_back({x0 - a + 3 * a * i / 200.0, -a * (0.001 + 0.5 * (i % 7) / 7.0)});
+        for (int i = 0; i < 64; ++i) {
+            const double off = a * (1e-3 + 0.6 * i / 64.0);
+            w.push_back({x0 - off, i % 2 ? 0.0 : -0.0});
+            w.push_back({x0 + a + off, i % 2 ? -0.0 : 0.0});
+            w.push_back({x0 + a * i / 64.0, a * (0.01 + i / 64.0)});
+        }
+        for (int i = 0; i < 24; ++i) w.push_back(std::polar(a * (3.5 + i), -0.1 - 0.12 * i) + x0 + 0.5 * a);
+        for (int i = 0; i < 24; ++i) w.push_back(i % 3 ? cd(x0 + 0.3 * a, -0.2 * a) : cd(x0 + 0.5 * a, -4.0 * a));
+        // each potential by its own block kernel, and both by the one that shares their parts
+        std::vector<cd> pf(w.size()), dpf(w.size());
         pb.resize(w.size()), dpb.resize(w.size());
         c.potential_line(a, w.data(), pb.data(), w.size(), false);
         c.potential_line(a, w.data(), dpb.data(), w.size(), true);
+        c.potentials_line(a, w.data(), pf.data(), dpf.data(), w.size());
         double ps = 0, dps = 0, pw = 0, dpw = 0;
-        for (size_t i = 0; i < w.size(); ++i) ps = std::max(ps, std::abs(c.potential_at(a, w[i]))), dps = std::max(dps, std::abs(c.dpotential_at(a, w[i])));
         for (size_t i = 0; i < w.size(); ++i) {
-            pw = std::max(pw, std::abs(pb[i] - c.potential_at(a, w[i])) / ps);
-            dpw = std::max(dpw, std::abs(dpb[i] - c.dpotential_at(a, w[i])) / dps);
+            ps = std::max(ps, std::abs(c.potential_at(a, w[i])));
+            dps = std::max(dps, std::abs(c.dpotential_at(a, w[i])));
+        }
+        for (size_t i = 0; i < w.size(); ++i) {
+            const cd p = c.potential_at(a, w[i]), dp = c.dpotential_at(a, w[i]);
+            pw = std::max({pw, std::abs(pb[i] - p) / ps, std::abs(pf[i] - p) / ps});
+            dpw = std::max({dpw, std::abs(dpb[i] - dp) / dps, std::abs(dpf[i] - dp) / dps});
         }
         CHECK(pw <= 64 * DBL_EPSILON);
         CHECK(dpw <= 64 * DBL_EPSILON);

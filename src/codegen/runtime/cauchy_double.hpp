@@ -6,7 +6,8 @@
 //   cauchy_pv(q, n, b, a, x) = principal value on the contact, 0 < x < a
 // Standard C++ only: this text is compiled into libpunchline (runtime.cpp) and copied verbatim into
 // exported C++ headers (`punchline export --to cpp`), so both evaluate the same code.
-// Needs runtime/simd_double.hpp included (or pasted) before it: cauchy_pv also takes a vreal.
+// Needs runtime/simd_double.hpp included (or pasted) before it: sqrt_c, and the forms of cauchy_pv
+// for a vreal and of cauchy and dcauchy for a vcplx (every lane a point).
 // Include guard, not #pragma once: the text is also pasted into exported headers, and two of
 // them in one program must share one copy.
 #ifndef PUNCHLINE_RUNTIME_CAUCHY_DOUBLE
@@ -21,19 +22,6 @@ namespace punchline_runtime {
 
 using cplx = std::complex<double>;
 constexpr double pi = 3.14159265358979323846;
-
-// The principal square root, as std::sqrt(cplx) (the same branch: the cut on the negative axis
-// with the sign of a zero imaginary part), without glibc's general-purpose hypot: |z| from
-// x^2 + y^2 where that cannot overflow or underflow. |x| + |z| has no cancellation, so both parts
-// keep a few ulps.
-inline cplx sqrt_c(cplx z) {
-    const double x = z.real(), y = z.imag(), ax = std::abs(x), ay = std::abs(y);
-    const double big = std::max(ax, ay);
-    if (!(big < 1e150) || big < 1e-150 || std::isnan(x) || std::isnan(y)) return std::sqrt(z);
-    const double t = std::sqrt(0.5 * (ax + std::sqrt(x * x + y * y)));
-    if (x >= 0) return {t, y / (2 * t)};
-    return {ay / (2 * t), std::copysign(t, y)};
-}
 
 // |z| > r, without a square root
 inline bool beyond(cplx z, double r) { return std::norm(z) > r * r; }
@@ -136,17 +124,18 @@ inline cplx far_series(const Piece& p, cplx z, int order) {
     return sum;
 }
 
-inline cplx cauchy(const Piece& p, cplx z) {
+// cauchy and dcauchy given E = m0_excess(p, z) (a kernel that needs both at one point computes
+// E once), and without it
+inline cplx cauchy(const Piece& p, cplx z, cplx E) {
     if (beyond(z, 3 * p.a)) return far_series(p, z, 0);
     cplx r = horner(p.c, p.n - 1, z, false);
     const cplx qz = horner(p.q, p.n, z, false);
-    if (qz != 0.0) r += qz * (p.m0_const + m0_excess(p, z));
+    if (qz != 0.0) r += qz * (p.m0_const + E);
     return r;
 }
 
-inline cplx dcauchy(const Piece& p, cplx z) {
+inline cplx dcauchy(const Piece& p, cplx z, cplx E) {
     if (beyond(z, 3 * p.a)) return far_series(p, z, 1);
-    const cplx E = m0_excess(p, z);
     cplx r = horner(p.c, p.n - 1, z, true) + horner(p.q, p.n, z, true) * (p.m0_const + E);
     const cplx qz = horner(p.q, p.n, z, false);
     if (qz != 0.0) {
@@ -156,6 +145,10 @@ inline cplx dcauchy(const Piece& p, cplx z) {
     }
     return r;
 }
+
+inline cplx m0_excess_near(const Piece& p, cplx z) { return beyond(z, 3 * p.a) ? cplx(0.0) : m0_excess(p, z); }
+inline cplx cauchy(const Piece& p, cplx z) { return cauchy(p, z, m0_excess_near(p, z)); }
+inline cplx dcauchy(const Piece& p, cplx z) { return dcauchy(p, z, m0_excess_near(p, z)); }
 
 inline double cauchy_pv(const Piece& p, double x) {
     double r = horner(p.c, p.n - 1, x, false);
@@ -189,6 +182,46 @@ inline vreal cauchy_pv(const Piece& p, const vreal& x) {
     if (xsimd::any(y >= 1.0)) return vm::lanewise(x, [&](double xk) { return cauchy_pv(p, xk); });
     return xsimd::select(qx == 0.0, r, r + qx * (p.m0_const + 2.0 * S * vm::atanh(y)));
 }
+
+// cauchy and dcauchy in every lane (a complex point each): the scalar formulas, their branches
+// selects; a block with a lane beyond 3a (the far series) takes the scalar code in every lane.
+inline vmask beyond(const vcplx& z, double r) { return z.re * z.re + z.im * z.im > r * r; }
+
+inline vcplx m0_excess(const Piece& p, const vcplx& z) {
+    if (p.b == 0) {
+        const vmask far = beyond(z, p.a);
+        vcplx in, out;
+        if (!vm::all(far)) in = -pi * vm::sqrt_c(z) / vm::sqrt_c(z - p.a);
+        if (xsimd::any(far)) out = -pi / vm::sqrt_c(1.0 - p.a / z);
+        return vm::select(far, out, in);
+    }
+    const vcplx S = vm::sqrt_c(z / (p.a - z));
+    return 2.0 * S * vm::atanh(S / p.r);
+}
+
+inline vmask is_zero(const vcplx& z) { return (z.re == 0.0) & (z.im == 0.0); }
+
+inline vcplx cauchy(const Piece& p, const vcplx& z, const vcplx& E) {
+    if (xsimd::any(beyond(z, 3 * p.a))) return vm::lanewise_c(z, [&](cplx v) { return cauchy(p, v); });
+    const vcplx r = horner(p.c, p.n - 1, z, false), qz = horner(p.q, p.n, z, false);
+    const vmask zero = is_zero(qz);
+    if (vm::all(zero)) return r;
+    return vm::select(zero, r, r + qz * (p.m0_const + E));
+}
+
+inline vcplx dcauchy(const Piece& p, const vcplx& z, const vcplx& E) {
+    if (xsimd::any(beyond(z, 3 * p.a))) return vm::lanewise_c(z, [&](cplx v) { return dcauchy(p, v); });
+    const vcplx r = horner(p.c, p.n - 1, z, true) + horner(p.q, p.n, z, true) * (p.m0_const + E);
+    const vcplx qz = horner(p.q, p.n, z, false);
+    const vmask zero = is_zero(qz);
+    if (vm::all(zero)) return r;
+    vcplx dm0 = p.a * E / (2.0 * z * (p.a - z));
+    if (p.b != 0) dm0 += std::sqrt(p.b * (p.a - p.b)) / ((p.a - z) * (p.b - z));
+    return vm::select(zero, r, r + qz * dm0);
+}
+
+inline vcplx cauchy(const Piece& p, const vcplx& z) { return cauchy(p, z, m0_excess(p, z)); }
+inline vcplx dcauchy(const Piece& p, const vcplx& z) { return dcauchy(p, z, m0_excess(p, z)); }
 #endif
 
 // The same for one call: the set-up and the point together.

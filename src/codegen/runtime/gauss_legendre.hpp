@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -61,7 +62,16 @@ T graded_integral(const F& f, double from, double to, double dist) {
     const QuadratureRule& g = gauss_legendre16();
     auto gl = [&](double lo, double hi) {  // oriented: lo -> hi
         T sum = 0;
-        for (size_t k = 0; k < g.nodes.size(); ++k) sum += g.weights[k] * f(lo + (hi - lo) * g.nodes[k]);
+        if constexpr (std::is_invocable_v<const F&, const double*, T*, size_t>) {  // a panel's nodes in one call
+            constexpr size_t n = 16;
+            double t[n];
+            T v[n];
+            for (size_t k = 0; k < n; ++k) t[k] = lo + (hi - lo) * g.nodes[k];
+            f(static_cast<const double*>(t), v, n);
+            for (size_t k = 0; k < n; ++k) sum += g.weights[k] * v[k];
+        } else {
+            for (size_t k = 0; k < g.nodes.size(); ++k) sum += g.weights[k] * f(lo + (hi - lo) * g.nodes[k]);
+        }
         return sum * (hi - lo);
     };
     T total = 0;

@@ -171,17 +171,22 @@ std::optional<double> pressure_by_growth(const Density& density, const Growth& g
 //   phi(a, w) = phi(a1, w) + int_{a1}^{a} p'(s) phi_flat(s, w) ds  (the growth from a1 to a):
 // at a1 = a - 0.05 a the edges are 1e-2 a away from w and the closed form is accurate (below the
 // first width where p'(s) switches on it is 0, which it also is).
+// Whether potential_by_growth takes w: a few multiplications, no square root (every point of a
+// line or grid asks).
+inline bool potential_takes_growth(const Growth& g, double a, double x0, std::complex<double> w) {
+    if (g.short_growth(a)) return true;
+    const double nl = std::norm(w - x0), nr = std::norm(w - (x0 + a)), r = near_edge * a;
+    return nl < nr ? nl < r * r && g.moving_left() : nr < r * r && g.moving_right();
+}
+
 template <class Density, class Closed>
 std::optional<std::complex<double>> potential_by_growth(const Density& density, const Closed& closed, const Growth& g,
                                                         double a, double x0, std::complex<double> w, bool derivative) {
     using cd = std::complex<double>;
+    if (!potential_takes_growth(g, a, x0, w)) return std::nullopt;
     const double beta = g.beta;
     const cd eps_l = w - x0, eps_r = w - (x0 + a);  // formed once: small and exact to rounding
-    const bool left = std::abs(eps_l) < std::abs(eps_r);
-    const cd eps = left ? eps_l : eps_r;
     const bool shortg = g.short_growth(a);
-    if (!shortg && (std::abs(eps) >= near_edge * a || !(left ? g.moving_left() : g.moving_right())))
-        return std::nullopt;
     const double tau0 = shortg ? a - g.start : short_growth_fraction * a, a1 = a - tau0, span = a - g.origin();
     const cd base = shortg ? cd(0) : closed(a1, w);  // no load at the growth's start
     // At tau = a - s: w - l(s) = eps_l + beta tau, w - r(s) = eps_r + (1 + beta) tau. Sums keep
@@ -189,11 +194,18 @@ std::optional<std::complex<double>> potential_by_growth(const Density& density, 
     auto shifted = [](cd e, double d) { return cd(e.real() + d, e.imag()); };
     const double pi = 3.14159265358979323846;
     const cd i(0, 1);
-    auto integrand = [&](double tau) -> cd {
-        const cd nl = shifted(eps_l, beta * tau), nr = shifted(eps_r, (1 + beta) * tau);
-        const cd rl = std::sqrt(nl), rr = std::sqrt(nr);
-        const cd f = derivative ? -i / (4 * pi) * (1.0 / (nl * rl * rr) + 1.0 / (rl * nr * rr)) : i / (2 * pi * rl * rr);
-        return density(span - tau) * f;  // width a - tau
+    // a quadrature panel's nodes at once: the density in one call (a block kernel's SIMD lanes)
+    auto integrand = [&](const double* tau, cd* out, size_t n) {
+        double sigma[16], p[16];
+        for (size_t k = 0; k < n; ++k) sigma[k] = span - tau[k];  // width a - tau
+        densities(density, sigma, p, n);
+        for (size_t k = 0; k < n; ++k) {
+            const cd nl = shifted(eps_l, beta * tau[k]), nr = shifted(eps_r, (1 + beta) * tau[k]);
+            const cd rl = std::sqrt(nl), rr = std::sqrt(nr);
+            const cd f =
+                derivative ? -i / (4 * pi) * (1.0 / (nl * rl * rr) + 1.0 / (rl * nr * rr)) : i / (2 * pi * rl * rr);
+            out[k] = p[k] * f;
+        }
     };
     // the factor of each moving edge is singular at tau_s = -eps / kappa, off the real axis by
     // |Im eps| / kappa: graded towards its nearest real point from both sides

@@ -11,7 +11,9 @@
 #ifndef PUNCHLINE_RUNTIME_SIMD
 #define PUNCHLINE_RUNTIME_SIMD
 
+#include <cfloat>
 #include <cmath>
+#include <complex>
 
 #if !defined(PUNCHLINE_NO_SIMD) && defined(__has_include)
 #if __has_include(<xsimd/xsimd.hpp>)
@@ -101,6 +103,230 @@ inline void store(double* out, long i, long n, const vreal& v) {
     out[i] = v;
 #endif
 }
+
+}  // namespace vm
+
+// ---- Complex lanes, for the potentials' block kernels ----------------------------------------
+// `vcplx` holds `lanes` complex numbers as two vreals (or is std::complex<double> without SIMD).
+// Its arithmetic is GCC's for std::complex<double> under -fcx-fortran-rules (the kernels' flag),
+// operation by operation: a real operand touches only the parts it meets (so signs of zero, which
+// pick the side of a branch cut, come out as in the point kernels), products are the textbook
+// formula and quotients Smith's. The functions in vm take a cplx (the point kernels' own code) or
+// a vcplx; those without a vector form below run lane by lane.
+
+using cplx = std::complex<double>;
+
+// The principal square root, as std::sqrt(cplx) (the same branch: the cut on the negative axis
+// with the sign of a zero imaginary part), without glibc's general-purpose hypot: |z| from
+// x^2 + y^2 where that cannot overflow or underflow. |x| + |z| has no cancellation, so both parts
+// keep a few ulps.
+inline cplx sqrt_c(cplx z) {
+    const double x = z.real(), y = z.imag(), ax = std::abs(x), ay = std::abs(y);
+    const double big = std::max(ax, ay);
+    if (!(big < 1e150) || big < 1e-150 || std::isnan(x) || std::isnan(y)) return std::sqrt(z);
+    const double t = std::sqrt(0.5 * (ax + std::sqrt(x * x + y * y)));
+    if (x >= 0) return {t, y / (2 * t)};
+    return {ay / (2 * t), std::copysign(t, y)};
+}
+
+#ifdef PUNCHLINE_SIMD
+struct vcplx {
+    vreal re, im;
+    vcplx() : re(0.0), im(0.0) {}
+    vcplx(const vreal& r, const vreal& i) : re(r), im(i) {}
+    vcplx(double r) : re(r), im(0.0) {}  // NOLINT: a real constant, as std::complex's
+    vcplx(cplx z) : re(z.real()), im(z.imag()) {}  // NOLINT: every lane the same number
+};
+using vmask = vreal::batch_bool_type;
+
+namespace vm {
+// -x with the sign of zero flipped too (xsimd 8's AVX-512 negation is 0 - x, which keeps +0)
+inline vreal neg(const vreal& x) { return xsimd::bitwise_xor(x, vreal(-0.0)); }
+}  // namespace vm
+
+inline vcplx operator-(const vcplx& z) { return {vm::neg(z.re), vm::neg(z.im)}; }
+inline vcplx operator+(const vcplx& z, const vcplx& w) { return {z.re + w.re, z.im + w.im}; }
+inline vcplx operator-(const vcplx& z, const vcplx& w) { return {z.re - w.re, z.im - w.im}; }
+inline vcplx operator*(const vcplx& z, const vcplx& w) {
+    return {z.re * w.re - z.im * w.im, z.re * w.im + z.im * w.re};
+}
+// Smith's quotient, in the order of GCC's inline expansion (range reduction, no NaN recovery)
+inline vcplx operator/(const vcplx& z, const vcplx& w) {
+    const vmask tall = xsimd::abs(w.re) < xsimd::abs(w.im);
+    const vreal ratio = xsimd::select(tall, w.re, w.im) / xsimd::select(tall, w.im, w.re);
+    const vreal den = xsimd::select(tall, w.re * ratio + w.im, w.im * ratio + w.re);
+    const vreal re = xsimd::select(tall, z.re * ratio + z.im, z.im * ratio + z.re);
+    const vreal im = xsimd::select(tall, z.im * ratio - z.re, z.im - z.re * ratio);
+    return {re / den, im / den};
+}
+inline vcplx operator+(const vcplx& z, double d) { return {z.re + d, z.im}; }
+inline vcplx operator+(double d, const vcplx& z) { return {d + z.re, z.im}; }
+inline vcplx operator-(const vcplx& z, double d) { return {z.re - d, z.im}; }
+inline vcplx operator-(double d, const vcplx& z) { return {vm::neg(z.re) + d, vm::neg(z.im)}; }
+inline vcplx operator*(const vcplx& z, double d) { return {z.re * d, z.im * d}; }
+inline vcplx operator*(double d, const vcplx& z) { return {z.re * d, z.im * d}; }
+inline vcplx operator/(const vcplx& z, double d) { return {z.re / d, z.im / d}; }
+inline vcplx operator/(double d, const vcplx& w) { return vcplx(d) / w; }
+// a cplx operand: as std::complex's own operators, every lane the same number
+inline vcplx operator+(const vcplx& z, cplx w) { return z + vcplx(w); }
+inline vcplx operator+(cplx w, const vcplx& z) { return vcplx(w) + z; }
+inline vcplx operator-(const vcplx& z, cplx w) { return z - vcplx(w); }
+inline vcplx operator-(cplx w, const vcplx& z) { return vcplx(w) - z; }
+inline vcplx operator*(const vcplx& z, cplx w) { return z * vcplx(w); }
+inline vcplx operator*(cplx w, const vcplx& z) { return vcplx(w) * z; }
+inline vcplx operator/(const vcplx& z, cplx w) { return z / vcplx(w); }
+inline vcplx operator/(cplx w, const vcplx& z) { return vcplx(w) / z; }
+inline vcplx& operator+=(vcplx& z, const vcplx& w) { return z = z + w; }
+inline vcplx& operator-=(vcplx& z, const vcplx& w) { return z = z - w; }
+inline vcplx& operator*=(vcplx& z, const vcplx& w) { return z = z * w; }
+#else
+using vcplx = cplx;
+#endif
+
+namespace vm {
+
+inline double re(cplx z) { return z.real(); }
+inline cplx sqrt_c(cplx z) { return punchline_runtime::sqrt_c(z); }
+inline cplx abs_c(cplx z) { return cplx(std::abs(z)); }
+inline cplx gamma_c(double x) { return cplx(std::tgamma(x)); }
+inline cplx pow(cplx b, cplx e) { return std::pow(b, e); }
+#define PUNCHLINE_VM_COMPLEX(f) \
+    inline cplx f(cplx z) { return std::f(z); }
+#define PUNCHLINE_VM_COMPLEX_LIST(X) X(acos) X(asin) X(atan) X(atanh) X(log) X(exp) X(sin) X(cos) X(tan) X(sinh) \
+    X(cosh) X(tanh) X(asinh) X(acosh)
+PUNCHLINE_VM_COMPLEX_LIST(PUNCHLINE_VM_COMPLEX)
+#undef PUNCHLINE_VM_COMPLEX
+inline cplx where(bool m, cplx v) { return m ? v : cplx(0.0); }
+template <class F>
+cplx lanewise_c(cplx z, F f) {
+    return f(z);
+}
+
+inline vcplx load_c(const double* re, const double* im, long i, long n) {
+#ifdef PUNCHLINE_SIMD
+    return {load(re, i, n), load(im, i, n)};
+#else
+    (void)n;
+    return {re[i], im[i]};
+#endif
+}
+
+// out[stride k], out[stride k + 1]: the real and imaginary parts of point k
+inline void store_c(double* out, long i, long n, const vcplx& v, long stride = 2) {
+#ifdef PUNCHLINE_SIMD
+    alignas(64) double r[lanes], m[lanes];
+    v.re.store_aligned(r);
+    v.im.store_aligned(m);
+    for (long k = 0; k < lanes && i + k < n; ++k) out[stride * (i + k)] = r[k], out[stride * (i + k) + 1] = m[k];
+#else
+    (void)n;
+    out[stride * i] = v.real(), out[stride * i + 1] = v.imag();
+#endif
+}
+
+#ifdef PUNCHLINE_SIMD
+inline vreal re(const vcplx& z) { return z.re; }
+inline vcplx select(const vmask& m, const vcplx& a, const vcplx& b) {
+    return {xsimd::select(m, a.re, b.re), xsimd::select(m, a.im, b.im)};
+}
+inline vcplx where(const vmask& m, const vcplx& v) { return select(m, v, vcplx()); }
+inline vcplx where(bool m, const vcplx& v) { return m ? v : vcplx(); }
+inline bool all(const vmask& m) { return xsimd::all(m); }
+
+// f applied lane by lane (functions with no vector form, and the rare ranges of those with one)
+template <class F>
+vcplx lanewise_c(const vcplx& z, F f) {
+    alignas(64) double r[lanes], m[lanes];
+    z.re.store_aligned(r);
+    z.im.store_aligned(m);
+    for (long k = 0; k < lanes; ++k) {
+        const cplx v = f(cplx(r[k], m[k]));
+        r[k] = v.real(), m[k] = v.imag();
+    }
+    return {vreal::load_aligned(r), vreal::load_aligned(m)};
+}
+template <class F>
+vcplx lanewise_c(const vcplx& a, const vcplx& b, F f) {
+    alignas(64) double ar[lanes], ai[lanes], br[lanes], bi[lanes];
+    a.re.store_aligned(ar), a.im.store_aligned(ai), b.re.store_aligned(br), b.im.store_aligned(bi);
+    for (long k = 0; k < lanes; ++k) {
+        const cplx v = f(cplx(ar[k], ai[k]), cplx(br[k], bi[k]));
+        ar[k] = v.real(), ai[k] = v.imag();
+    }
+    return {vreal::load_aligned(ar), vreal::load_aligned(ai)};
+}
+
+inline vcplx sqrt_c(const vcplx& z) {
+    const vreal x = z.re, y = z.im, ax = xsimd::abs(x), ay = xsimd::abs(y), big = xsimd::max(ax, ay);
+    if (xsimd::any((big >= 1e150) | (big < 1e-150) | xsimd::isnan(x) | xsimd::isnan(y)))
+        return lanewise_c(z, [](cplx v) { return punchline_runtime::sqrt_c(v); });
+    const vreal t = xsimd::sqrt(0.5 * (ax + xsimd::sqrt(x * x + y * y)));
+    const vmask right = x >= 0.0;
+    return {xsimd::select(right, t, ay / (2.0 * t)), xsimd::select(right, y / (2.0 * t), xsimd::copysign(t, y))};
+}
+
+// a^2 and its rounding error, exactly (|a| < 1e150)
+inline vreal square_error(const vreal& a, const vreal& p) {
+#if defined(__AVX512F__)
+    return vreal(_mm512_fmadd_pd(a, a, vm::neg(p)));  // (xsimd 8's AVX-512 fma is not fused)
+#elif defined(__FMA__)
+    return xsimd::fma(a, a, vm::neg(p));
+#else
+    const vreal c = 134217729.0 * a, hi = c - (c - a), lo = a - hi;  // Veltkamp's split
+    return ((hi * hi - p) + 2.0 * hi * lo) + lo * lo;
+#endif
+}
+
+// x^2 + y^2 - 1 without the cancellation near the unit circle (as glibc's __x2y2m1)
+inline vreal x2y2m1(const vreal& x, const vreal& y) {
+    const vreal px = x * x, py = y * y, ex = square_error(x, px), ey = square_error(y, py);
+    const vreal s = px - 1.0, sb = s - px, e1 = (px - (s - sb)) + (-1.0 - sb);
+    const vreal t = s + py, tb = t - s, e2 = (s - (t - tb)) + (py - tb);
+    return t + (((e1 + e2) + ex) + ey);
+}
+
+// atanh, in glibc's catanh formulas: Re = log(num/den)/4 or log1p(4x/den)/4, Im = atan2(2y,
+// 1 - x^2 - y^2)/2 (the cut beyond +-1 on the real axis, its side the sign of a zero y). The
+// ranges glibc takes apart (|z| near 2^53 and beyond, z = +-1 + tiny i, NaN) go lane by lane.
+inline vcplx atanh(const vcplx& z) {
+    const vreal x = z.re, y = z.im, ax = xsimd::abs(x), ay = xsimd::abs(y);
+    const double huge = 16 / DBL_EPSILON;
+    if (xsimd::any((ax >= huge) | (ay >= huge) | ((ax == 1.0) & (ay < DBL_EPSILON)) | xsimd::isnan(x) |
+                   xsimd::isnan(y)))
+        return lanewise_c(z, [](cplx v) { return std::atanh(v); });
+    const vreal i2 = xsimd::select(ay < DBL_EPSILON, vreal(0.0), y * y);
+    const vreal up = 1.0 + x, down = 1.0 - x, num = i2 + up * up, den = i2 + down * down, f = num / den;
+    const vmask small = f < 0.5;
+    vreal r(0.0);
+    if (xsimd::any(small)) r = 0.25 * xsimd::log(f);
+    if (!xsimd::all(small)) r = xsimd::select(small, r, 0.25 * xsimd::log1p(4.0 * x / den));
+    r = xsimd::copysign(r, x);  // Re atanh z has the sign of Re z, zero's too (xsimd's log1p(-0) is +0)
+    const vreal big = xsimd::max(ax, ay);
+    vreal d = xsimd::select(xsimd::min(ax, ay) < 0.5 * DBL_EPSILON, (1.0 - big) * (1.0 + big), -x2y2m1(ax, ay));
+    d = xsimd::select(d == 0.0, vreal(0.0), d);
+    return {r, 0.5 * xsimd::atan2(2.0 * y, d)};
+}
+
+// atan z = -i atanh(i z) (C's own definition of catan, its cuts on the imaginary axis)
+inline vcplx atan(const vcplx& z) {
+    const vcplx w = atanh(vcplx(neg(z.im), z.re));
+    return {w.im, neg(w.re)};
+}
+
+#define PUNCHLINE_VM_COMPLEX_LANEWISE(f) \
+    inline vcplx f(const vcplx& z) { return lanewise_c(z, [](cplx v) { return std::f(v); }); }
+PUNCHLINE_VM_COMPLEX_LANEWISE(acos) PUNCHLINE_VM_COMPLEX_LANEWISE(asin) PUNCHLINE_VM_COMPLEX_LANEWISE(log)
+PUNCHLINE_VM_COMPLEX_LANEWISE(exp) PUNCHLINE_VM_COMPLEX_LANEWISE(sin) PUNCHLINE_VM_COMPLEX_LANEWISE(cos)
+PUNCHLINE_VM_COMPLEX_LANEWISE(tan) PUNCHLINE_VM_COMPLEX_LANEWISE(sinh) PUNCHLINE_VM_COMPLEX_LANEWISE(cosh)
+PUNCHLINE_VM_COMPLEX_LANEWISE(tanh) PUNCHLINE_VM_COMPLEX_LANEWISE(asinh) PUNCHLINE_VM_COMPLEX_LANEWISE(acosh)
+#undef PUNCHLINE_VM_COMPLEX_LANEWISE
+inline vcplx abs_c(const vcplx& z) { return lanewise_c(z, [](cplx v) { return cplx(std::abs(v)); }); }
+inline vcplx gamma_c(const vreal& x) { return {lanewise(x, [](double v) { return std::tgamma(v); }), vreal(0.0)}; }
+inline vcplx pow(const vcplx& b, const vcplx& e) {
+    return lanewise_c(b, e, [](cplx u, cplx v) { return std::pow(u, v); });
+}
+#endif
+#undef PUNCHLINE_VM_COMPLEX_LIST
 
 }  // namespace vm
 }  // namespace punchline_runtime
