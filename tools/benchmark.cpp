@@ -285,14 +285,26 @@ int main(int argc, char** argv) {
     rows.push_back({"stress/compiled/1", median_seconds([&] { stress(1); }, 3) / double(ng) * 1e9, ng, 1, vm_err});
     rows.push_back({"stress/compiled/all", median_seconds([&] { stress(cores); }, 3) / double(ng) * 1e9, ng, cores, vm_err});
     rows.push_back({"stress/exact/1", tse / ns * 1e9, ns, 1});
+    // the cost as the grid grows: 1e4 .. 10 ng points (the same grid, repeated)
+    for (long k = 10000; k <= 10 * ng; k *= 10) {
+        std::vector<double> xs(static_cast<size_t>(k)), zs(xs.size()), o(4 * xs.size());
+        for (long i = 0; i < k; ++i) xs[size_t(i)] = gx[size_t(i % ng)], zs[size_t(i)] = gz[size_t(i % ng)];
+        rows.push_back({"stress-scaling/compiled/1", median_seconds([&] {
+            cb.stress_line(a_len, astar_len, friction, xs.data(), zs.data(), size_t(k), nu_p, true, o.data());
+        }, 3) / double(k) * 1e9, k, 1});
+    }
     {
-        std::vector<std::complex<double>> w(ngs), phi(ngs);
+        std::vector<std::complex<double>> w(ngs), phi(ngs), dphi(ngs);
         for (long i = 0; i < ng; ++i) w[size_t(i)] = {gx[size_t(i)], gz[size_t(i)]};
-        rows.push_back({"potential/compiled/1", median_seconds([&] {
-            parallel_ranges(ng, [&](Eigen::Index b, Eigen::Index en) {
-                cb.potential_line(a_len, &w[b], &phi[b], size_t(en - b), false);
-            }, 1);
-        }, 3) / double(ng) * 1e9, ng, 1});
+        auto potentials = [&](bool value, bool derivative) {
+            return median_seconds([&] {
+                cb.potentials_line(a_len, w.data(), value ? phi.data() : nullptr, derivative ? dphi.data() : nullptr,
+                                   ngs);
+            }, 3) / double(ng) * 1e9;
+        };
+        rows.push_back({"potential/compiled/1", potentials(true, false), ng, 1});
+        rows.push_back({"dpotential/compiled/1", potentials(false, true), ng, 1});
+        rows.push_back({"potentials/compiled/1", potentials(true, true), ng, 1});
     }
 
     // the accuracy routes, one core: near an edge the growth superposition replaces the closed
