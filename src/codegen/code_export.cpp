@@ -315,8 +315,10 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
             if (codegen::uses_identifier(s, "P" + std::to_string(i)))
                 b << "        P" << i << " = " << (real ? "float" : "complex") << "(P[" << i << "])\n";
         b << setup << s.statements << "        acc = " << (real ? "0.0" : "0j") << "\n";
+        // a gate free of the point is one number: its term is added or not, without a masked pass
         for (const auto& [g, v] : s.terms)
-            b << "        acc = acc + np.where(" << dialect.real(g) << " > 0, " << v << ", 0)\n";
+            b << "        on = " << dialect.real(g) << " > 0\n        if np.all(on):\n            acc = acc + " << v
+              << "\n        elif np.any(on):\n            acc = acc + np.where(on, " << v << ", 0)\n";
         return b.str();
     };
     auto body = [&](const GatedSum& terms, const std::string& setup) { return printed(terms, setup, false); };
@@ -441,12 +443,10 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
                       << "    redo = inside & (g.near_moving_edge(a, dl, dr) | g.short_growth(a))\n"
                       << "    if np.any(redo):\n"
                       << "        p = np.array(p, dtype=float, ndmin=1)\n"
-                      << "        flat = p.reshape(-1)\n"
-                      << "        for i in np.flatnonzero(redo):\n"
-                      << "            v = _rt_pressure_by_growth(lambda sigma: _growth_density(sigma, P, g), g, a, dl.flat[i],\n"
-                      << "                                       dr.flat[i])\n"
-                      << "            if v is not None:\n"
-                      << "                flat[i] = v\n"
+                      << "        flat, at = p.reshape(-1), np.flatnonzero(redo)\n"
+                      << "        v = _rt_pressure_by_growth_many(lambda sigma: _growth_density(sigma, P, g), g, a,\n"
+                      << "                                        dl.reshape(-1)[at], dr.reshape(-1)[at])\n"
+                      << "        flat[at] = np.where(np.isnan(v), flat[at], v)\n"
                       << "        p = flat.reshape(np.shape(xs))\n";
                 o << "    return p\n\n\n";
                 break;

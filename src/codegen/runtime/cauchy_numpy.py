@@ -28,10 +28,14 @@ def _rt_moments(b, a, jmax):
 
 
 def _rt_poly(q, z, derivative):
-    r = np.zeros_like(z)
+    # Horner from the leading coefficient (a number): no passes over z for a zero start
+    r = None
     for k in range(len(q) - 1, 0 if derivative else -1, -1):
-        r = r * z + q[k] * (k if derivative else 1.0)
-    return r
+        c = q[k] * (k if derivative else 1.0)
+        r = c if r is None else r * z + c
+    if r is not None and np.shape(r) == np.shape(z):
+        return r
+    return np.zeros_like(z) + (0.0 if r is None else r)
 
 
 def _rt_polynomial_part(q, N, z, derivative):

@@ -120,6 +120,44 @@ def _rt_pressure_by_growth(density, g, a, dl, dr):
     return float(_rt_graded_integral_over(integrand, 0.0, 1.0, kinks))
 
 
+def _rt_pressure_by_growth_many(density, g, a, dl, dr):
+    # _rt_pressure_by_growth at arrays of distances, NaN where it has no value: the points whose
+    # integrand is smooth (no kink) take the 24-node rule together, the density in one call at
+    # every node of every point; the others go one by one
+    dl, dr = _np.asarray(dl, dtype=float), _np.asarray(dr, dtype=float)
+    beta = g.beta
+    tau_end, closing = _np.full(dl.shape, _np.inf), _np.zeros(dl.shape, dtype=int)
+    for on, bound, side in ((beta < 0, dl / -beta if beta < 0 else None, -1),
+                            (beta > -1, dr / (1 + beta) if beta > -1 else None, 1),
+                            (g.start is not None, None if g.start is None else _np.full(dl.shape, a - g.start), 0)):
+        if on:
+            take = bound < tau_end
+            tau_end, closing = _np.where(take, bound, tau_end), _np.where(take, side, closing)
+    valid = (tau_end < _np.inf) & (tau_end > 0)
+    te = _np.where(valid, tau_end, 1.0)
+    rest = (a - g.origin()) - te
+    kinked = _np.zeros(dl.shape, dtype=bool)
+    for b in g.breaks:
+        u = ((b - g.origin()) - rest) / te
+        kinked |= ((0 < u) & (u < 1)) | ((-1 < u) & (u < 0))
+    for rem, kappa, side in ((dl + beta * te, -beta, -1), (dr - (1 + beta) * te, 1 + beta, 1)):
+        if kappa > 0:
+            kinked |= (closing != side) & (rem < kappa * te)
+    out = _np.full(dl.shape, _np.nan)
+    smooth = valid & ~kinked
+    if _np.any(smooth):
+        nodes, weights = _RT_GL24
+        v, t, c, r = nodes[None, :], te[smooth][:, None], closing[smooth][:, None], rest[smooth][:, None]
+        tau = t * (1 - v * v)
+        nl = _np.where(c == -1, -beta * t * v * v, dl[smooth][:, None] + beta * tau)
+        nr = _np.where(c == 1, (1 + beta) * t * v * v, dr[smooth][:, None] - (1 + beta) * tau)
+        p = _np.reshape(density(_np.ravel(r + t * v * v)), tau.shape)
+        out[smooth] = _np.sum(weights * (p * 2 * t * v / (_np.pi * _np.sqrt(nl * nr))), axis=1)
+    for i in _np.flatnonzero(valid & kinked):
+        out[i] = _rt_pressure_by_growth(density, g, a, dl[i], dr[i])
+    return out
+
+
 def _rt_potential_growth_mask(g, a, x0, w):
     # which points w take the growth route: the nearer edge within 1e-3 a, smooth and moving
     eps_l, eps_r = w - x0, w - (x0 + a)
