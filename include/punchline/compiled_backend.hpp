@@ -126,10 +126,6 @@ private:
     double compliance_ = 0;  // A
     // the potential (or its derivative) by whichever route holds at (a, w): exact, growth, closed form
     std::complex<double> potential_value(double a, std::complex<double> w, bool derivative) const;
-    std::complex<double> closed_potential(double a, std::complex<double> w, bool derivative) const;  // the kernel
-    // Within 1e-3 a of a smooth edge, where the closed form cancels: phi(a1, w) plus the flat
-    // punches of the growth from a1 = a - 0.05 a to a (runtime/growth_double.hpp).
-    std::optional<std::complex<double>> potential_by_growth(double a, std::complex<double> w, bool derivative) const;
     // the growth route's data (runtime/growth_double.hpp): when the frame x0(a) = alpha + beta a
     // is linear in a and the punch keeps its shape (the route needs both)
     std::shared_ptr<const punchline_runtime::Growth> growth_;

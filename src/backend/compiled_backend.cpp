@@ -11,6 +11,7 @@
 #include "runtime/gauss_legendre.hpp"
 #include "runtime/growth_double.hpp"
 #include "runtime/limit_root.hpp"
+#include "runtime/stresses.hpp"
 #include "runtime/routes_double.hpp"
 
 namespace punchline {
@@ -322,15 +323,6 @@ void CompiledBackend::pressure_line(double a, const double* xs, double* out, siz
                       n);
 }
 
-std::complex<double> CompiledBackend::closed_potential(double a, std::complex<double> w, bool derivative) const {
-    double out[2];
-    const Inputs in = at(a);
-    const std::complex<double> wl = w - need(frame_, "frame_x0")(in.get(), a);
-    need(derivative ? dpotential_ : potential_, derivative ? "dpotential" : "potential")(in.get(), a, wl.real(),
-                                                                                    wl.imag(), out);
-    return {out[0], out[1]};
-}
-
 bool CompiledBackend::near_smooth_edge_without_growth(double a, double x0, std::complex<double> w,
                                                      double radius) const {
     if (growth_) return false;  // the growth superposition holds there
@@ -375,48 +367,25 @@ void CompiledBackend::potential_line(double a, const std::complex<double>* ws, s
 void CompiledBackend::potentials_line(double a, const std::complex<double>* ws, std::complex<double>* phi,
                                       std::complex<double>* dphi, size_t n) const {
     using cd = std::complex<double>;
-    constexpr size_t chunk = 1024;  // the set-up once per chunk: 64 KiB of stack
-    double re[chunk], im[chunk], value[4 * chunk];
-    size_t index[chunk], m = 0;
-    // (right past a 'solve' profile's start every point is exact: no frame in double needed)
-    const double x0 = near_solve_start(a) ? 0.0 : frame_x0(a);
-    const bool both = phi && dphi && potentials_block_;
-    // the closed forms at the m queued points: both in one block, or each in its own (one point:
-    // the point kernel)
-    auto closed = [&](Block2 block, bool derivative, cd* out) {
-        if (!out) return;
-        const bool use_block = block && m > 1;
-        if (use_block) block(at(a).get(), a, re, im, value, static_cast<long>(m));
-        for (size_t j = 0; j < m; ++j)
-            out[index[j]] = use_block ? cd(value[2 * j], value[2 * j + 1])
-                                      : closed_potential(a, cd(re[j], im[j]) + x0, derivative);
+    rt::PotentialLine line;
+    line.a = a;
+    // right past a 'solve' profile's start every point is exact: no unknown or frame in double
+    const bool all_exact = near_solve_start(a);
+    line.x0 = all_exact ? 0.0 : frame_x0(a);
+    line.growth = growth_.get();
+    const Inputs in = all_exact ? Inputs{{}, P_.data()} : at(a);
+    rt::PotentialKernels k;
+    k.inputs = in.get();
+    k.frame = need(frame_, "frame_x0");
+    if (phi) need(potential_, "potential");
+    if (dphi) need(dpotential_, "dpotential");
+    k.both = potentials_block_, k.value = potential_block_, k.derivative = dpotential_block_;
+    k.value_point = potential_, k.derivative_point = dpotential_;
+    auto special = [&](cd w, bool derivative) -> std::optional<cd> {
+        if (!potential_needs_exact(a, line.x0, w)) return std::nullopt;
+        return exact_potential(a, w, derivative);
     };
-    auto flush = [&] {
-        if (both && m > 1) {
-            potentials_block_(at(a).get(), a, re, im, value, static_cast<long>(m));
-            for (size_t j = 0; j < m; ++j)
-                phi[index[j]] = {value[4 * j], value[4 * j + 1]}, dphi[index[j]] = {value[4 * j + 2], value[4 * j + 3]};
-        } else {
-            closed(potential_block_, false, phi);
-            closed(dpotential_block_, true, dphi);
-        }
-        m = 0;
-    };
-    for (size_t i = 0; i < n; ++i) {
-        const cd w = ws[i];
-        const bool exact_here = potential_needs_exact(a, x0, w);
-        if (exact_here || (growth_ && punchline_runtime::potential_takes_growth(*growth_, a, x0, w))) {
-            for (const bool derivative : {false, true})
-                if (cd* out = derivative ? dphi : phi)
-                    out[i] = exact_here ? exact_potential(a, w, derivative) : *potential_by_growth(a, w, derivative);
-            continue;
-        }
-        re[m] = w.real() - x0;
-        im[m] = w.imag();
-        index[m++] = i;
-        if (m == chunk) flush();
-    }
-    flush();
+    rt::potentials_line(line, k, special, Density{this}, ws, phi, dphi, n);
 }
 
 std::complex<double> CompiledBackend::potential_at(double a, std::complex<double> w) const {
@@ -427,13 +396,6 @@ std::complex<double> CompiledBackend::dpotential_at(double a, std::complex<doubl
     return potential_value(a, w, true);
 }
 
-std::optional<std::complex<double>> CompiledBackend::potential_by_growth(double a, std::complex<double> w,
-                                                                         bool derivative) const {
-    if (!growth_) return std::nullopt;
-    return punchline_runtime::potential_by_growth(Density{this},
-                                                  [&](double a1, std::complex<double> v) { return closed_potential(a1, v, derivative); },
-                                                  *growth_, a, need(frame_, "frame_x0")(P_.data(), a), w, derivative);
-}
 
 }  // namespace punchline
 
@@ -508,7 +470,7 @@ std::vector<double> CompiledBackend::displacement_line(double a, const std::vect
     // +A K / sqrt(d) left of the contact and -A K / sqrt(d) right of it (d: the distance to the
     // edge; the flat punch's arccosh), which is integrated in closed form; the rest is bounded.
     // The singular part is taken at the very distance the kernel sees (the local coordinate
-    // t - x0 as closed_potential forms it), so the two cancel to rounding and the quadrature is
+    // t - x0 as the potential kernels get it), so the two cancel to rounding and the quadrature is
     // free of the ~ulp(edge)/d error of a distance formed twice.
     const auto k = edge_factors(a);
     const double kl = left_square_ ? k.first : 0, kr = right_square_ ? k.second : 0;
@@ -623,33 +585,10 @@ std::array<double, 4> CompiledBackend::stress_at(double a, double astar, double 
 
 void CompiledBackend::stress_line(double a, double astar, double f, const double* x, const double* z, size_t n,
                                   double nu, bool plane_strain, double* out) const {
-    using cd = std::complex<double>;
-    const cd i(0, 1);
-    constexpr size_t chunk = 1024;
-    cd w[chunk], phi[chunk], dphi[chunk], phis[chunk], dphis[chunk];
     const bool stick = f != 0 && has_contact(astar);
-    for (size_t start = 0; start < n; start += chunk) {
-        const size_t m = std::min(chunk, n - start);
-        for (size_t j = 0; j < m; ++j) w[j] = cd(x[start + j], z[start + j]);
-        potentials_line(a, w, phi, dphi, m);
-        if (stick) potentials_line(astar, w, phis, dphis, m);
-        for (size_t j = 0; j < m; ++j) {
-            // the total potential (1 + i f) phi(a) - i f phi(a*) (J22) and its derivative; with
-            // real densities phi(conj w) = -conj(phi(w)), so phibar(w) := conj(phi_total(conj w))
-            // = -(1 - i f) phi(a, w) + ... needs no second evaluation
-            cd p = phi[j], dp = dphi[j], pbar = -phi[j];
-            if (f != 0) {
-                p *= 1.0 + i * f, dp *= 1.0 + i * f, pbar *= 1.0 - i * f;
-                if (stick) p -= i * f * phis[j], dp -= i * f * dphis[j], pbar -= i * f * phis[j];
-            }
-            const double c1 = 2 * p.real();
-            const cd d1 = (std::conj(w[j]) - w[j]) * dp - pbar - p;
-            const double mean = plane_strain ? (1 - 2 * nu) * c1 : c1;
-            double* o = out + 4 * (start + j);
-            o[0] = c1 - d1.real(), o[1] = c1 + d1.real(), o[2] = d1.imag();
-            o[3] = std::sqrt(mean * mean + 3 * std::norm(d1));
-        }
-    }
+    auto potentials = [&](double len, const std::complex<double>* w, std::complex<double>* phi,
+                          std::complex<double>* dphi, size_t m) { potentials_line(len, w, phi, dphi, m); };
+    rt::stress_line(potentials, a, astar, f, stick, x, z, n, nu, plane_strain, out);
 }
 
 }  // namespace punchline

@@ -146,8 +146,17 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
     if (has(fields, FieldKind::pressure))
         o << "//   pressure(P, a, x): p(a, x) inside the contact, 0 outside (edges: see the edge factors)\n"
           << "//   pressure(P, a, x, out, n): the same at n points, in SIMD blocks\n";
-    if (has(fields, FieldKind::potential)) o << "//   potential(P, a, w): phi(a, w), complex w off the contact segment\n";
-    if (has(fields, FieldKind::dpotential)) o << "//   dpotential(P, a, w): phi'(a, w)\n";
+    const bool value = has(fields, FieldKind::potential), derivative = has(fields, FieldKind::dpotential);
+    if (value) o << "//   potential(P, a, w): phi(a, w), complex w off the contact segment\n";
+    if (derivative) o << "//   dpotential(P, a, w): phi'(a, w)\n";
+    if (value || derivative)
+        o << "//   potential(P, a, w, out, n), ...: the same at n points, in SIMD blocks; potentials(P, a, w, phi,\n"
+          << "//     dphi, n) both at once (null: not wanted; a potential not exported must be null)\n";
+    const bool stresses = value && derivative;
+    if (stresses)
+        o << "//   stress(P, a, astar, f, x, z, nu, plane_strain, out): sigma_x, sigma_z, tau_xz, von Mises at\n"
+          << "//     x + i z (z < 0) into out[0..3], after tangential loading to stick length astar with friction f\n"
+          << "//     (f = 0: normal load only); stress(P, a, astar, f, x, z, n, nu, plane_strain, out) at n points\n";
     o << "#ifndef PUNCHLINE_EXPORT_" << ns << "\n#define PUNCHLINE_EXPORT_" << ns << "\n\n"
       << "#include <array>\n#include <complex>\n" << (solve ? "#include <stdexcept>\n#include <string>\n" : "") << "\n"
       << embedded::simd_double_text << "\n" << embedded::cauchy_double_text << "\n";
@@ -157,13 +166,18 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
     const bool growth = slope.has_value();
     std::vector<FieldKind> kernels = fields;  // the growth routes need p'(s) among the kernels
     // the pressure's routes (runtime/routes_double.hpp) refer to the growth route's types
-    if (growth || has(fields, FieldKind::pressure))
-        o << embedded::gauss_legendre_text << "\n" << embedded::growth_double_text << "\n";
-    if (has(fields, FieldKind::pressure)) o << embedded::routes_double_text << "\n";
+    // the routes (runtime/routes_double.hpp) refer to the growth route's types
+    const bool routes = has(fields, FieldKind::pressure) || value || derivative;
+    if (growth || routes) o << embedded::gauss_legendre_text << "\n" << embedded::growth_double_text << "\n";
+    if (stresses) o << embedded::stresses_text << "\n";
+    if (routes) o << embedded::routes_double_text << "\n";
     if (growth && !has(kernels, FieldKind::dforce)) kernels.push_back(FieldKind::dforce);
     o << "namespace " << ns << " {\nnamespace detail {\n\n" << cpp_runtime_wrappers(f21);
     o << "\n" << kernel_functions(d, kernels, "inline");
-    if (has(fields, FieldKind::pressure)) o << block_functions(d, {FieldKind::pressure}, "inline");
+    std::vector<FieldKind> blocks;
+    for (const FieldKind k : {FieldKind::pressure, FieldKind::potential, FieldKind::dpotential})
+        if (has(fields, k)) blocks.push_back(k);
+    o << block_functions(d, blocks, "inline");
     if (growth) {
         // the route's data at the parameters P: frame slope, where each term of p'(s) switches on
         o << scalar_kernel(d, "pl_growth_beta", *slope, "inline");
@@ -247,22 +261,51 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
         o << "inline double pressure(const double* P, double a, double x) {\n"
           << "    double p;\n    pressure(P, a, &x, &p, 1);\n    return p;\n}\n";
     }
-    for (const FieldKind k : {FieldKind::potential, FieldKind::dpotential})
-        if (has(fields, k))
-            define(std::string("std::complex<double> ") + field_name(k) + "(const double* P, double a, std::complex<double> w)", "a",
-                   growth ? std::string("    auto closed = [&](double a1, std::complex<double> v) {\n"
-                                        "        double out[2];\n        detail::pl_") + field_name(k) +
-                                "(P, a1, v.real() - detail::pl_frame_x0(P, a1), v.imag(), out);\n"
-                                "        return std::complex<double>(out[0], out[1]);\n    };\n"
-                                "    // near a smooth edge (or in a short growth) the closed form cancels: the growth instead\n"
-                                "    const punchline_runtime::Growth g = detail::growth(P);\n"
-                                "    if (const auto v = punchline_runtime::potential_by_growth(" + density +
-                                ", closed, g, a,\n"
-                                "                                                              detail::pl_frame_x0(P, a), w, " +
-                                (k == FieldKind::dpotential ? "true" : "false") + "))\n"
-                                "        return *v;\n    return closed(a, w);\n"
-                          : std::string("    double out[2];\n    detail::pl_") + field_name(k) + "($Q, a, w.real() - detail::pl_frame_x0($Q, a), w.imag(), out);\n"
-                                "    return {out[0], out[1]};\n");
+    if (value || derivative) {
+        // the routes are the compiled back end's (runtime/routes_double.hpp), without its exact fallback
+        std::string kernels = "    k.inputs = $Q;\n    k.frame = &detail::pl_frame_x0;\n";
+        if (stresses) kernels += "    k.both = &detail::pl_potentials_block;\n";
+        if (value) kernels += "    k.value = &detail::pl_potential_block, k.value_point = &detail::pl_potential;\n";
+        if (derivative)
+            kernels += "    k.derivative = &detail::pl_dpotential_block, k.derivative_point = &detail::pl_dpotential;\n";
+        define("void potentials(const double* P, double a, const std::complex<double>* w, std::complex<double>* phi,\n"
+               "                       std::complex<double>* dphi, std::size_t n)", "a",
+               std::string("    punchline_runtime::PotentialLine line;\n    line.a = a;\n"
+                           "    line.x0 = detail::pl_frame_x0($Q, a);\n") +
+                   (growth ? "    const punchline_runtime::Growth g = detail::growth(P);\n    line.growth = &g;\n" : "") +
+                   "    punchline_runtime::PotentialKernels k;\n" + kernels +
+                   "    const auto special = [](std::complex<double>, bool) { return std::optional<std::complex<double>>(); };\n"
+                   "    punchline_runtime::potentials_line(line, k, special, " +
+                   (growth ? density : std::string("[](double) { return 0.0; }")) + ", w, phi, dphi, n);\n");
+        for (const FieldKind f : {FieldKind::potential, FieldKind::dpotential}) {
+            if (!has(fields, f)) continue;
+            const std::string name = field_name(f), out = f == FieldKind::potential ? "out, nullptr" : "nullptr, out";
+            o << "inline void " << name << "(const double* P, double a, const std::complex<double>* w, "
+              << "std::complex<double>* out, std::size_t n) {\n    potentials(P, a, w, " << out << ", n);\n}\n"
+              << "inline std::complex<double> " << name << "(const double* P, double a, std::complex<double> w) {\n"
+              << "    std::complex<double> v;\n    " << name << "(P, a, &w, &v, 1);\n    return v;\n}\n";
+        }
+    }
+    if (stresses) {
+        // a stick zone of length astar carries load where such a contact exists (for a 'solve'
+        // profile: where the unknown's interval is not empty), as CompiledBackend::has_contact
+        o << "\nnamespace detail {\ninline bool has_contact(const double* P, double len) {\n"
+          << "    if (!(len > 0)) return false;\n";
+        if (solve)
+            o << "    std::array<double, " << n + 1 << "> q{};\n"
+              << (n ? "    for (int i = 0; i < " + std::to_string(n) + "; ++i) q[i] = P[i];\n" : "")
+              << "    return pl_solve_lo(q.data(), len) < pl_solve_hi(q.data(), len);\n}\n}  // namespace detail\n\n";
+        else o << "    (void)P;\n    return true;\n}\n}  // namespace detail\n\n";
+        o << "inline void stress(const double* P, double a, double astar, double f, const double* x, const double* z,\n"
+          << "                   std::size_t n, double nu, bool plane_strain, double* out) {\n"
+          << "    const auto both = [&](double len, const std::complex<double>* w, std::complex<double>* phi,\n"
+          << "                          std::complex<double>* dphi, std::size_t m) { potentials(P, len, w, phi, dphi, m); };\n"
+          << "    punchline_runtime::stress_line(both, a, astar, f, f != 0 && detail::has_contact(P, astar), x, z, n, nu,\n"
+          << "                                   plane_strain, out);\n}\n"
+          << "inline void stress(const double* P, double a, double astar, double f, double x, double z, double nu,\n"
+          << "                   bool plane_strain, double* out) {\n"
+          << "    stress(P, a, astar, f, &x, &z, 1, nu, plane_strain, out);\n}\n";
+    }
     o << "\n}  // namespace " << ns << "\n\n#endif  // PUNCHLINE_EXPORT_" << ns << "\n";
     return o.str();
 }
@@ -283,8 +326,13 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
     o << "    force(a, P), dforce(s, P), edge_left(a, P), edge_right(a, P): real\n"
       << "    pressure(a, x, P): real, 0 outside the contact\n"
       << "    potential(a, w, P), dpotential(a, w, P): complex, w off the contact segment\n"
+      << "    stress(a, astar, f, x, z, nu, plane_strain, P): sigma_x, sigma_z, tau_xz, von Mises at x + i z\n"
+      << "        (z < 0) along a last axis of 4, after tangential loading to stick length astar with\n"
+      << "        friction f (f = 0: normal load only); with both potentials\n"
       << "(each where exported).\n\"\"\"\n"
       << embedded::cauchy_numpy_text << "\n";
+    const bool stresses = has(fields, FieldKind::potential) && has(fields, FieldKind::dpotential);
+    if (stresses) o << embedded::stresses_numpy_text << "\n";
     if (solve) o << embedded::limit_root_py_text << "\n";
     const std::optional<ex> slope = growth_slope(d, fields);
     const bool growth = slope.has_value();
@@ -478,6 +526,19 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
             }
             default: throw std::invalid_argument(std::string("export: no code for the field ") + n);
         }
+    }
+    if (stresses) {
+        // a stick zone carries load where such a contact exists (a 'solve' profile: where the
+        // unknown's interval is not empty), as CompiledBackend::has_contact
+        o << "def _has_contact(length, P):\n    if not length > 0:\n        return False\n"
+          << (solve ? "    q = tuple(P) + (0.0,)\n    return _solve_lo(length, q) < _solve_hi(length, q)\n\n\n"
+                    : "    return True\n\n\n")
+          << "def stress(a, astar, f, x, z, nu, plane_strain=True, P=DEFAULT_PARAMETERS):\n"
+          << "    w = np.asarray(x, dtype=float) + 1j * np.asarray(z, dtype=float)\n"
+          << "    stick = f != 0 and _has_contact(astar, P)\n"
+          << "    phis, dphis = (potential(astar, w, P), dpotential(astar, w, P)) if stick else (0j, 0j)\n"
+          << "    return _rt_stresses_at(w, potential(a, w, P), dpotential(a, w, P), phis, dphis, f, stick, nu,\n"
+          << "                           plane_strain)\n\n\n";
     }
     std::string text = o.str();
     while (text.size() > 1 && text[text.size() - 2] == '\n') text.pop_back();  // one newline at the end

@@ -1,8 +1,9 @@
 // The runtime sources as text (generated at build time by tools/embed_text.py), pasted into
 // exported code: simd_double.hpp (SIMD lanes of the real block kernels), cauchy_double.hpp,
 // hyp2f1_arb.hpp (closed forms with 2F1), limit_root.hpp
-// ('solve' profiles), gauss_legendre.hpp, growth_double.hpp and routes_double.hpp (the routes) into C++
-// headers; cauchy_numpy.py, limit_root.py and growth_numpy.py into Python modules.
+// ('solve' profiles), gauss_legendre.hpp, growth_double.hpp and routes_double.hpp (the routes),
+// stresses.hpp (the stresses from the potentials) into C++ headers; cauchy_numpy.py, limit_root.py,
+// growth_numpy.py and stresses_numpy.py into Python modules.
 #pragma once
 
 namespace punchline::embedded {
@@ -15,5 +16,7 @@ extern const char* const limit_root_py_text;
 extern const char* const gauss_legendre_text;
 extern const char* const growth_double_text;
 extern const char* const routes_double_text;
+extern const char* const stresses_text;
+extern const char* const stresses_numpy_text;
 extern const char* const growth_numpy_text;
 }  // namespace punchline::embedded

@@ -2,6 +2,8 @@
 
 #include "punchline/errors.hpp"
 #include "punchline/mechanics.hpp"
+
+#include "../codegen/runtime/stresses.hpp"
 #include "pressure_nodes.hpp"
 
 namespace punchline {
@@ -194,12 +196,9 @@ StressState ExactMechanics::stress(const numeric& a, const std::optional<Tangent
             auto one = [&](const numeric& len) {
                 return derivative ? b_.dpotential_once(len, at) : b_.potential_once(len, at);
             };
-            numeric r = one(a);
-            if (t && !t->f.is_zero()) {
-                r = (1 + i_unit * t->f) * r;
-                if (b_.has_contact(t->astar)) r -= i_unit * t->f * one(t->astar);
-            }
-            return r;
+            if (!t || t->f.is_zero()) return one(a);
+            const bool stick = b_.has_contact(t->astar);
+            return punchline_runtime::total_potential(one(a), stick ? one(t->astar) : numeric(0), t->f, stick, i_unit);
         };
         const StressState s = stresses_from_potential(w, total(false, w), total(true, w), conj(total(false, wbar)), nu, plane);
         return std::vector<numeric>{s.sigma_x, s.sigma_z, s.tau_xz, s.von_mises};

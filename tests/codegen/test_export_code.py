@@ -17,6 +17,7 @@ Bounds (stated as the compiled kernels' test states them, tests/codegen/test_com
 """
 import importlib.util
 import os
+import re
 import random
 import shutil
 import subprocess
@@ -67,7 +68,8 @@ DRIVER = r"""
 #include <string>
 #include <vector>
 #include "profile.hpp"
-// reads: 'pressure a x' | 'potential a x z' | 'dpotential a x z' | 'force a' | 'dforce s' | 'edge a'
+// reads: 'pressure a x' | 'potential a x z' | 'dpotential a x z' | 'stress a astar f x z nu strain' | 'force a' |
+// 'dforce s' | 'edge a' | the array forms 'pressures ..', 'potentials ..', 'stresses ..' (see below)
 // | 'unknown a' (a 'solve' profile, -DSOLVE)
 int main() {
     const double* P = exported::default_parameters.data();
@@ -88,6 +90,35 @@ int main() {
             std::cin >> a >> x >> z;
             const std::complex<double> v = f == "potential" ? exported::potential(P, a, {x, z}) : exported::dpotential(P, a, {x, z});
             std::printf("%.17g %.17g\n", v.real(), v.imag());
+        }
+        else if (f == "stress") {  // 'stress a astar f x z nu strain': four values
+            double astar, fr, nu;
+            int strain;
+            std::cin >> a >> astar >> fr >> x >> z >> nu >> strain;
+            double o[4];
+            exported::stress(P, a, astar, fr, x, z, nu, strain != 0, o);
+            std::printf("%.17g %.17g %.17g %.17g\n", o[0], o[1], o[2], o[3]);
+        }
+        else if (f == "stresses") {  // the array form: 'stresses a astar f nu strain n x1 z1 .. xn zn', one line
+            double astar, fr, nu;
+            int strain;
+            long n;
+            std::cin >> a >> astar >> fr >> nu >> strain >> n;
+            std::vector<double> xs(static_cast<size_t>(n)), zs(xs.size()), o(4 * xs.size());
+            for (long k = 0; k < n; ++k) std::cin >> xs[size_t(k)] >> zs[size_t(k)];
+            exported::stress(P, a, astar, fr, xs.data(), zs.data(), xs.size(), nu, strain != 0, o.data());
+            for (const double v : o) std::printf("%.17g ", v);
+            std::printf("\n");
+        }
+        else if (f == "potentials") {  // the array form: 'potentials a n x1 z1 .. xn zn': phi, phi' per point
+            long n;
+            std::cin >> a >> n;
+            std::vector<std::complex<double>> ws(static_cast<size_t>(n)), p(ws.size()), dp(ws.size());
+            for (auto& w : ws) { std::cin >> x >> z; w = {x, z}; }
+            exported::potentials(P, a, ws.data(), p.data(), dp.data(), ws.size());
+            for (size_t k = 0; k < ws.size(); ++k)
+                std::printf("%.17g %.17g %.17g %.17g ", p[k].real(), p[k].imag(), dp[k].real(), dp[k].imag());
+            std::printf("\n");
         }
         else if (f == "force") { std::cin >> a; std::printf("%.17g\n", exported::force(P, a)); }
         else if (f == "dforce") { std::cin >> a; std::printf("%.17g\n", exported::dforce(P, a)); }
@@ -212,9 +243,15 @@ for name, a, rounding_starts, growth_start in CASES:
             scale = max(abs(v) for v in want)
             got_cpp = [complex(*r) for r in cpp([f"{field} {a!r} {w.real!r} {w.imag!r}" for w in ws])]
             got_py = getattr(py, field)(a, np.array(ws))
-            for w, e, c, p in zip(ws, want, got_cpp, got_py):
+            # the array form: both potentials per point, in blocks of every point given
+            both = cpp([f"potentials {a!r} {len(ws)} " + " ".join(f"{w.real!r} {w.imag!r}" for w in ws)])[0]
+            at = 0 if field == "potential" else 2
+            got_line = [complex(both[4 * k + at], both[4 * k + at + 1]) for k in range(len(both) // 4)]
+            check(f"{name} cpp {field} array form", len(got_line) == len(ws))
+            for w, e, c, p, b in zip(ws, want, got_cpp, got_py, got_line):
                 ref = abs(e) if abs(w) > 100 * a else scale  # far field: relative to the value
                 check(f"{name} cpp {field} at {w}", abs(c - e) <= 1e-12 * ref, f"{c} vs {e}")
+                check(f"{name} cpp {field} array form at {w}", abs(b - e) <= 1e-12 * ref, f"{b} vs {e}")
                 check(f"{name} python {field} at {w}", abs(p - e) <= py_bound * ref, f"{p} vs {e}")
             # both sides of the cut: phi(conj w) = -conj(phi(w)) (a real pressure); the real axis
             # outside the contact is the limit from below (exact at z = -1e-30 a)
@@ -233,6 +270,40 @@ for name, a, rounding_starts, growth_start in CASES:
                 check(f"{name} python {field} on the real axis at {x}", abs(p - e) <= py_bound * scale, f"{p} vs {e}")
                 check(f"{name} cpp {field} on the real axis at {x}", abs(c - e) <= 1e-12 * scale, f"{c} vs {e}")
 
+        # stresses (runtime/stresses.hpp on the exported potentials): normal load alone, and after
+        # tangential loading to a stick zone of 0.9 a (where one exists: else slip everywhere), plane
+        # strain and stress, at points 5% of a and more below the surface (near the surface a 'solve'
+        # profile's potentials are not held at 1e-12, above). A profile with a parameter nu takes
+        # its default (the exported P), which `eval --set nu` would change.
+        sws = [(x0 + a * t, -a * d) for t, d in ((0.5, 0.05), (0.1, 0.2), (-0.3, 0.4), (1.2, 0.1), (0.8, 1.5))]
+        has_nu = re.search(r"= nu \(default ([^)]+)\)", py.__doc__)
+        nu_p = float(has_nu.group(1)) if has_nu else 0.3
+        for astar, fr, nu, plane in ((0.0, 0.0, nu_p, "stress"), (0.9 * a, 0.5, nu_p, "strain")):
+            sets = ["--set", f"a={dec(a)}", "--set", f"nu={dec(nu)}", "--plane", plane]
+            if fr:
+                sets += ["--set", f"astar={dec(astar)}", "--set", f"f={dec(fr)}"]
+            rows = run("eval", prof, "--field", "stress", *sets, "--digits", "20",
+                       "--at=" + ",".join(f"{dec(x)}:{dec(z)}" for x, z in sws)).split("\n")[1:]
+            want = [[float(v) for v in r.split(",")[2:]] for r in rows if r]
+            got = cpp([f"stress {a!r} {astar!r} {fr!r} {x!r} {z!r} {nu!r} {int(plane == 'strain')}" for x, z in sws])
+            scale = max(abs(v) for r in want for v in r)
+            for (x, z), e, c in zip(sws, want, got):
+                check(f"{name} cpp stress (f = {fr}, {plane}) at {x}:{z}",
+                      len(c) == 4 and all(abs(u - v) <= 1e-12 * scale for u, v in zip(c, e)), f"{c} vs {e}")
+            # the Python module's (runtime/stresses_numpy.py, vectorised over the points)
+            got_py = py.stress(a, astar, fr, np.array([x for x, _ in sws]), np.array([z for _, z in sws]), nu,
+                               plane == "strain")
+            for (x, z), e, p in zip(sws, want, got_py):
+                check(f"{name} python stress (f = {fr}, {plane}) at {x}:{z}",
+                      all(abs(u - v) <= py_bound * scale for u, v in zip(p, e)), f"{list(p)} vs {e}")
+            # the array form (SIMD blocks of both potentials, runtime/routes_double.hpp)
+            line = cpp([f"stresses {a!r} {astar!r} {fr!r} {nu!r} {int(plane == 'strain')} {len(sws)} " +
+                        " ".join(f"{x!r} {z!r}" for x, z in sws)])[0]
+            flat = [v for r in want for v in r]
+            check(f"{name} cpp stress array form (f = {fr}, {plane})",
+                  len(line) == len(flat) and all(abs(u - v) <= 1e-12 * scale for u, v in zip(line, flat)),
+                  f"{line[:4]} vs {flat[:4]}")
+
         # potentials within 1e-3 a of both edges, inside and outside, by the growth route. (Not
         # held: a 'solve' profile, which has no growth route in exported code: its closed forms
         # cancel there, 2e-8 of phi and 4e-4 of phi' at 1e-9 a.)
@@ -244,8 +315,12 @@ for name, a, rounding_starts, growth_start in CASES:
             scale = max(abs(v) for v in want_n[field])
             got_cpp = [complex(*r) for r in cpp([f"{field} {a!r} {w.real!r} {w.imag!r}" for w in near_ws])]
             got_py = getattr(py, field)(a, np.array(near_ws))
-            for w, e, c, p in zip(near_ws, want_n[field], got_cpp, got_py):
+            both = cpp([f"potentials {a!r} {len(near_ws)} " + " ".join(f"{w.real!r} {w.imag!r}" for w in near_ws)])[0]
+            at = 0 if field == "potential" else 2
+            got_line = [complex(both[4 * k + at], both[4 * k + at + 1]) for k in range(len(near_ws))]
+            for w, e, c, p, b in zip(near_ws, want_n[field], got_cpp, got_py, got_line):
                 check(f"{name} cpp {field} near an edge at {w}", abs(c - e) <= 1e-12 * scale, f"{c} vs {e}")
+                check(f"{name} cpp {field} array form near an edge at {w}", abs(b - e) <= 1e-12 * scale, f"{b} vs {e}")
                 check(f"{name} python {field} near an edge at {w}", abs(p - e) <= 1e-12 * scale, f"{p} vs {e}")
 
         # a contact just past where its growth starts: every field's closed form cancels as

@@ -1,14 +1,16 @@
-// The routes of a line of pressures, written once for the compiled back end and exported C++
-// headers (which paste this text): which points take the closed form (in blocks of SIMD lanes),
-// which the growth superposition, which are outside the contact, and which the owner's own
-// routes (the compiled back end's exact fallback and edge factors).
-// Needs runtime/growth_double.hpp included (or pasted) before it.
+// The routes of a line of pressures and of potentials, written once for the compiled back end and
+// exported C++ headers (which paste this text): which points take the closed form (in blocks of
+// SIMD lanes), which the growth superposition, which are outside the contact, and which the
+// owner's own routes (the compiled back end's exact fallback and edge factors).
+// Needs runtime/growth_double.hpp included (or pasted) before it, and runtime/stresses.hpp for the
+// stresses' line.
 // Include guard, not #pragma once: the text is also pasted into exported headers.
 #ifndef PUNCHLINE_RUNTIME_ROUTES
 #define PUNCHLINE_RUNTIME_ROUTES
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <cstddef>
 #include <limits>
 #include <optional>
@@ -86,6 +88,122 @@ void pressure_line(const PressureLine& L, const Block& block, const Point& point
         for (size_t j = 0; j < m; ++j) out[index[j]] = value[j];
     }
 }
+
+// The potentials' kernels (kernel_generator.hpp's signatures), null where not generated: blocks
+// of phi and phi' together, of each, and the point kernels; `inputs` are the kernels' P at a.
+using PotentialBlock = void (*)(const double*, double, const double*, const double*, double*, long);
+using PotentialPoint = void (*)(const double*, double, double, double, double*);
+using FrameKernel = double (*)(const double*, double);
+struct PotentialKernels {
+    const double* inputs = nullptr;
+    FrameKernel frame = nullptr;
+    PotentialBlock both = nullptr, value = nullptr, derivative = nullptr;
+    PotentialPoint value_point = nullptr, derivative_point = nullptr;
+};
+
+constexpr size_t potential_chunk = 1024;  // points per block call: the set-up once per chunk
+
+// The closed forms at m local points (w - x0): both potentials in one block where both are wanted,
+// each in its own otherwise; one point by the point kernel (its set-up is not separate).
+inline void closed_potentials(const PotentialKernels& k, double a, const double* re, const double* im, size_t m,
+                              std::complex<double>* phi, std::complex<double>* dphi) {
+    double value[4 * potential_chunk];
+    const long len = static_cast<long>(m);
+    if (phi && dphi && k.both && m > 1) {
+        k.both(k.inputs, a, re, im, value, len);
+        for (size_t j = 0; j < m; ++j)
+            phi[j] = {value[4 * j], value[4 * j + 1]}, dphi[j] = {value[4 * j + 2], value[4 * j + 3]};
+        return;
+    }
+    for (const bool derivative : {false, true}) {
+        std::complex<double>* out = derivative ? dphi : phi;
+        if (!out) continue;
+        const PotentialBlock block = m > 1 ? (derivative ? k.derivative : k.value) : nullptr;
+        if (block) block(k.inputs, a, re, im, value, len);
+        const PotentialPoint point = derivative ? k.derivative_point : k.value_point;
+        for (size_t j = 0; j < m; ++j) {
+            if (!block) point(k.inputs, a, re[j], im[j], value + 2 * j);
+            out[j] = {value[2 * j], value[2 * j + 1]};
+        }
+    }
+}
+
+// phi(a, w) and phi'(a, w) at n points w (either output may be null: not wanted) of one contact
+// length, frame x0: first the owner's `special(w, derivative)` (an optional value: nullopt where
+// it has no route of its own; the compiled back end's exact fallback), then within near_edge a of
+// a smooth edge that moves with the growth, or anywhere in a short growth, the growth
+// superposition (its closed part from the point kernels at the shorter contact length), elsewhere
+// the closed forms in blocks over chunks of points.
+struct PotentialLine {
+    double a = 0, x0 = 0;
+    const Growth* growth = nullptr;
+};
+
+template <class Special, class Density>
+void potentials_line(const PotentialLine& L, const PotentialKernels& k, const Special& special, const Density& density,
+                     const std::complex<double>* ws, std::complex<double>* phi, std::complex<double>* dphi, size_t n) {
+    using cd = std::complex<double>;
+    constexpr size_t chunk = potential_chunk;  // 56 KiB of stack
+    double re[chunk], im[chunk];
+    cd p[chunk], dp[chunk];
+    size_t index[chunk], m = 0;
+    auto flush = [&] {
+        if (m == 0) return;
+        closed_potentials(k, L.a, re, im, m, phi ? p : nullptr, dphi ? dp : nullptr);
+        for (size_t j = 0; j < m; ++j) {
+            if (phi) phi[index[j]] = p[j];
+            if (dphi) dphi[index[j]] = dp[j];
+        }
+        m = 0;
+    };
+    for (size_t i = 0; i < n; ++i) {
+        const cd w = ws[i];
+        const std::optional<cd> s0 = special(w, false);
+        if (s0 || (L.growth && potential_takes_growth(*L.growth, L.a, L.x0, w))) {
+            auto at = [&](bool derivative) {
+                if (s0) return derivative ? *special(w, true) : *s0;
+                auto closed = [&](double a1, cd v) {  // the growth's profiles keep their parameters
+                    double o[2];
+                    const cd u = v - k.frame(k.inputs, a1);
+                    (derivative ? k.derivative_point : k.value_point)(k.inputs, a1, u.real(), u.imag(), o);
+                    return cd(o[0], o[1]);
+                };
+                return *potential_by_growth(density, closed, *L.growth, L.a, L.x0, w, derivative);
+            };
+            if (phi) phi[i] = at(false);
+            if (dphi) dphi[i] = at(true);
+            continue;
+        }
+        re[m] = w.real() - L.x0;
+        im[m] = w.imag();
+        index[m++] = i;
+        if (m == chunk) flush();
+    }
+    flush();
+}
+
+#ifdef PUNCHLINE_RUNTIME_STRESSES
+// The stresses at n points x + i z (out[4i .. 4i + 3]): phi and phi' at a and, in a stick zone
+// (`stick`), at a* from `potentials(len, w, phi, dphi, m)` (potentials_line), a chunk of points
+// at a time, then runtime/stresses.hpp's stresses_at.
+template <class Potentials>
+void stress_line(const Potentials& potentials, double a, double astar, double f, bool stick, const double* x,
+                 const double* z, size_t n, double nu, bool plane_strain, double* out) {
+    using cd = std::complex<double>;
+    const cd i(0, 1), zero = 0.0;
+    constexpr size_t chunk = potential_chunk;
+    cd w[chunk], phi[chunk], dphi[chunk], phis[chunk], dphis[chunk];
+    for (size_t start = 0; start < n; start += chunk) {
+        const size_t m = std::min(chunk, n - start);
+        for (size_t j = 0; j < m; ++j) w[j] = cd(x[start + j], z[start + j]);
+        potentials(a, static_cast<const cd*>(w), phi, dphi, m);
+        if (stick) potentials(astar, static_cast<const cd*>(w), phis, dphis, m);
+        for (size_t j = 0; j < m; ++j)
+            stresses_at(w[j], phi[j], dphi[j], stick ? phis[j] : zero, stick ? dphis[j] : zero, f, stick, nu,
+                        plane_strain, i, out + 4 * (start + j));
+    }
+}
+#endif
 
 }  // namespace punchline_runtime
 

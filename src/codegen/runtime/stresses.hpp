@@ -1,0 +1,59 @@
+// Interior stresses from the complex potentials (THEORY 7, Muskhelishvili's form), written once for
+// every number type: the exact mechanics instantiate it with GiNaC numbers, the compiled back end
+// and exported C++ headers (which paste this text) with std::complex<double>. Standard C++ only;
+// the number type's real(), imag() and sqrt() are found by argument-dependent lookup (GiNaC's and
+// std's), doubles' from <cmath>; `i` is the complex type's imaginary unit.
+//
+// With Phi the total potential, Phi' its derivative and Phibar(w) = conj(Phi(conj w)):
+//   c1 = (sx + sz)/2 = Phi + conj(Phi) = 2 Re Phi,
+//   d1 = (sz - sx)/2 + i txz = (conj(w) - w) Phi'(w) - Phibar(w) - Phi(w), conj(w) - w = -2 i Im w
+//   von Mises^2 = c1^2 + 3 |d1|^2 (plane stress), (1 - 2 nu)^2 c1^2 + 3 |d1|^2 (plane strain)
+// Under tangential load the total potential is (1 + i f) phi(a) - i f phi(a*) (J22).
+// Include guard, not #pragma once: the text is also pasted into exported headers.
+#ifndef PUNCHLINE_RUNTIME_STRESSES
+#define PUNCHLINE_RUNTIME_STRESSES
+
+#include <cmath>
+
+namespace punchline_runtime {
+
+// sigma_x, sigma_z, tau_xz, von Mises into out[0..3]
+template <class C, class R>
+void stresses_from_potentials(const C& w, const C& phi, const C& dphi, const C& phibar, const R& nu,
+                              bool plane_strain, const C& i, R* out) {
+    using std::sqrt;
+    const R c1 = 2 * real(phi);
+    const C d1 = -2 * imag(w) * i * dphi - phibar - phi;
+    const R dr = real(d1), di = imag(d1);
+    const R mean = plane_strain ? (1 - 2 * nu) * c1 : c1;
+    out[0] = c1 - dr;
+    out[1] = c1 + dr;
+    out[2] = di;
+    out[3] = sqrt(mean * mean + 3 * (dr * dr + di * di));
+}
+
+// The total potential (1 + i f) phi(a) - i f phi(a*) from phi at a and at a* (stick: a* > 0 has
+// a contact); the same combination for the derivatives. `i` is the number type's imaginary unit.
+template <class C, class R>
+C total_potential(const C& at_a, const C& at_astar, const R& f, bool stick, const C& i) {
+    if (f == 0) return at_a;
+    C r = (R(1) + i * f) * at_a;
+    if (stick) r -= i * f * at_astar;
+    return r;
+}
+
+// The stresses at w from phi and phi' at a and (in a stick zone: `stick`) at a*, friction f:
+// Phibar from the symmetry of real densities, phi(conj w) = -conj(phi(w)), which makes it the
+// total potential of -phi with -f (no evaluation at conj w). The compiled back end and exported
+// headers call this; the exact mechanics evaluate Phibar at conj w instead (a check of the symmetry).
+template <class C, class R>
+void stresses_at(const C& w, const C& phi, const C& dphi, const C& phis, const C& dphis, const R& f, bool stick,
+                 const R& nu, bool plane_strain, const C& i, R* out) {
+    const C p = total_potential(phi, phis, f, stick, i), dp = total_potential(dphi, dphis, f, stick, i);
+    const C pbar = total_potential(C(-phi), C(-phis), R(-f), stick, i);
+    stresses_from_potentials(w, p, dp, pbar, nu, plane_strain, i, out);
+}
+
+}  // namespace punchline_runtime
+
+#endif  // PUNCHLINE_RUNTIME_STRESSES
