@@ -267,14 +267,18 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
         if (stresses) kernels += "    k.both = &detail::pl_potentials_block;\n";
         if (value) kernels += "    k.value = &detail::pl_potential_block, k.value_point = &detail::pl_potential;\n";
         if (derivative)
-            kernels += "    k.derivative = &detail::pl_dpotential_block, k.derivative_point = &detail::pl_dpotential;\n";
+            kernels += "    k.derivative = &detail::pl_dpotential_block;\n"
+                       "    k.derivative_point = &detail::pl_dpotential;\n";
         define("void potentials(const double* P, double a, const std::complex<double>* w, std::complex<double>* phi,\n"
                "                       std::complex<double>* dphi, std::size_t n)", "a",
                std::string("    punchline_runtime::PotentialLine line;\n    line.a = a;\n"
                            "    line.x0 = detail::pl_frame_x0($Q, a);\n") +
-                   (growth ? "    const punchline_runtime::Growth g = detail::growth(P);\n    line.growth = &g;\n" : "") +
+                   (growth ? "    const punchline_runtime::Growth g = detail::growth(P);\n"
+                             "    line.growth = &g;\n"
+                           : "") +
                    "    punchline_runtime::PotentialKernels k;\n" + kernels +
-                   "    const auto special = [](std::complex<double>, bool) { return std::optional<std::complex<double>>(); };\n"
+                   "    const auto special = [](std::complex<double>, bool) {\n"
+                   "        return std::optional<std::complex<double>>();\n    };\n"
                    "    punchline_runtime::potentials_line(line, k, special, " +
                    (growth ? density : std::string("[](double) { return 0.0; }")) + ", w, phi, dphi, n);\n");
         for (const FieldKind f : {FieldKind::potential, FieldKind::dpotential}) {
@@ -299,9 +303,10 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
         o << "inline void stress(const double* P, double a, double astar, double f, const double* x, const double* z,\n"
           << "                   std::size_t n, double nu, bool plane_strain, double* out) {\n"
           << "    const auto both = [&](double len, const std::complex<double>* w, std::complex<double>* phi,\n"
-          << "                          std::complex<double>* dphi, std::size_t m) { potentials(P, len, w, phi, dphi, m); };\n"
-          << "    punchline_runtime::stress_line(both, a, astar, f, f != 0 && detail::has_contact(P, astar), x, z, n, nu,\n"
-          << "                                   plane_strain, out);\n}\n"
+          << "                          std::complex<double>* dphi, std::size_t m) {\n"
+          << "        potentials(P, len, w, phi, dphi, m);\n    };\n"
+          << "    const bool stick = f != 0 && detail::has_contact(P, astar);\n"
+          << "    punchline_runtime::stress_line(both, a, astar, f, stick, x, z, n, nu, plane_strain, out);\n}\n"
           << "inline void stress(const double* P, double a, double astar, double f, double x, double z, double nu,\n"
           << "                   bool plane_strain, double* out) {\n"
           << "    stress(P, a, astar, f, &x, &z, 1, nu, plane_strain, out);\n}\n";

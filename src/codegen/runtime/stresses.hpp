@@ -19,7 +19,7 @@ namespace punchline_runtime {
 
 // sigma_x, sigma_z, tau_xz, von Mises into out[0..3]
 template <class C, class R>
-void stresses_from_potentials(const C& w, const C& phi, const C& dphi, const C& phibar, const R& nu,
+inline void stresses_from_potentials(const C& w, const C& phi, const C& dphi, const C& phibar, const R& nu,
                               bool plane_strain, const C& i, R* out) {
     using std::sqrt;
     const R c1 = 2 * real(phi);
@@ -35,7 +35,7 @@ void stresses_from_potentials(const C& w, const C& phi, const C& dphi, const C& 
 // The total potential (1 + i f) phi(a) - i f phi(a*) from phi at a and at a* (stick: a* > 0 has
 // a contact); the same combination for the derivatives. `i` is the number type's imaginary unit.
 template <class C, class R>
-C total_potential(const C& at_a, const C& at_astar, const R& f, bool stick, const C& i) {
+inline C total_potential(const C& at_a, const C& at_astar, const R& f, bool stick, const C& i) {
     if (f == 0) return at_a;
     C r = (R(1) + i * f) * at_a;
     if (stick) r -= i * f * at_astar;
@@ -47,7 +47,7 @@ C total_potential(const C& at_a, const C& at_astar, const R& f, bool stick, cons
 // total potential of -phi with -f (no evaluation at conj w). The compiled back end and exported
 // headers call this; the exact mechanics evaluate Phibar at conj w instead (a check of the symmetry).
 template <class C, class R>
-void stresses_at(const C& w, const C& phi, const C& dphi, const C& phis, const C& dphis, const R& f, bool stick,
+inline void stresses_at(const C& w, const C& phi, const C& dphi, const C& phis, const C& dphis, const R& f, bool stick,
                  const R& nu, bool plane_strain, const C& i, R* out) {
     const C p = total_potential(phi, phis, f, stick, i), dp = total_potential(dphi, dphis, f, stick, i);
     const C pbar = total_potential(C(-phi), C(-phis), R(-f), stick, i);
