@@ -84,14 +84,15 @@ std::string quoted(const std::string& s) { return "'" + s + "'"; }
 
 // The exported C++ header of flat_rounded.prof built with -O2 and timed by its own driver: its
 // array form with the run-time kernels' SIMD flags, the same without SIMD (PUNCHLINE_NO_SIMD), and
-// a loop over its one-point form. Medians of five runs.
+// a loop over its one-point form; its stresses on the benchmark's grid. Medians of five runs.
 std::vector<Row> export_cpp_rows(const std::string& punchline, const std::string& profile, const fs::path& tmp, long n) {
     const fs::path header = tmp / "flat_rounded.hpp", driver = tmp / "driver.cpp";
-    if (capture(quoted(punchline) + " export " + quoted(profile) + " --to cpp --field pressure --namespace fr -o " +
-                quoted(header.string()) + " --force && echo ok")
+    if (capture(quoted(punchline) + " export " + quoted(profile) + " --to cpp --field pressure --field potential " +
+                "--field dpotential --namespace fr -o " + quoted(header.string()) + " --force && echo ok")
             .empty())
         return {};
-    std::ofstream(driver) << "#include <algorithm>\n#include <chrono>\n#include <cstdio>\n#include <vector>\n"
+    std::ofstream(driver) << "#include <algorithm>\n#include <chrono>\n#include <cmath>\n#include <cstdio>\n"
+                             "#include <vector>\n"
                              "#include \"flat_rounded.hpp\"\n"
                              "template <class F> double median_ns(F f, long n) {\n"
                              "    std::vector<double> t;\n"
@@ -108,7 +109,16 @@ std::vector<Row> export_cpp_rows(const std::string& punchline, const std::string
                              "    const double line = median_ns([&] { fr::pressure(P, 12.4, x.data(), p.data(), n); }, n);\n"
                              "    const double point = median_ns([&] {\n"
                              "        for (long i = 0; i < n; ++i) p[i] = fr::pressure(P, 12.4, x[i]);\n    }, n);\n"
-                             "    std::printf(\"%.6g %.6g\\n\", line, point);\n}\n";
+                             "    const long side = std::max(2L, long(std::sqrt(double(n)))), ng = side * side;\n"
+                             "    std::vector<double> gx(ng), gz(ng), st(4 * ng);\n"
+                             "    for (long i = 0; i < ng; ++i)\n"
+                             "        gx[i] = -10 + 20.0 * double(i % side) / double(side - 1),\n"
+                             "        gz[i] = -8 + 7.99 * double(i / side) / double(side - 1);\n"
+                             "    const double stress = median_ns([&] {\n"
+                             "        fr::stress(P, 12.4, 10.8, 0.5, gx.data(), gz.data(), ng, 0.4999, true,\n"
+                             "                   st.data());\n"
+                             "    }, ng);\n"
+                             "    std::printf(\"%.6g %.6g %.6g %ld\\n\", line, point, stress, ng);\n}\n";
     const std::string cxx = std::getenv("CXX") ? std::getenv("CXX") : "c++";
     std::string simd;
     for (const std::string& f : punchline::simd_flags()) simd += " " + f;
@@ -120,10 +130,12 @@ std::vector<Row> export_cpp_rows(const std::string& punchline, const std::string
                 .empty())
             return rows;
         std::istringstream r(capture(quoted(exe.string())));
-        double line = 0, point = 0;
-        if (!(r >> line >> point)) return rows;
+        double line = 0, point = 0, stress = 0;
+        long ng = 0;
+        if (!(r >> line >> point >> stress >> ng)) return rows;
         rows.push_back({"pressure/export-cpp" + tag + "/1", line, n, 1});
         if (tag.empty()) rows.push_back({"pressure/export-cpp-point/1", point, n, 1});
+        rows.push_back({"stress/export-cpp" + tag + "/1", stress, ng, 1});
     }
     return rows;
 }

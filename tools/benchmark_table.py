@@ -19,6 +19,8 @@ LABELS = {
     "pressure/export-cpp-nosimd/1": "pressure, exported C++ header, array form, without SIMD",
     "pressure/export-cpp-point/1": "pressure, exported C++ header, one-point form in a loop",
     "pressure/export-numpy/1": "pressure, exported NumPy module",
+    "stress/export-cpp/1": "stress, exported C++ header, array form (the same SIMD flags)",
+    "stress/export-cpp-nosimd/1": "stress, exported C++ header, array form, without SIMD",
     "pressure/exact/1": "pressure, exact backend (17 digits)",
     "traction/compiled/1": "traction, compiled",
     "potential/compiled/1": "potential phi, compiled (complex SIMD lanes)",
