@@ -436,14 +436,22 @@ void CompiledBackend::traction_line(double a, double astar, double f, const doub
     constexpr size_t chunk = 2048;
     double p[chunk], ps[chunk];
     const bool stick = has_contact(astar);
+    // the growth route's condition is the line's, not the point's: a* within 5% of a
+    const bool near_a = astar > 0 && astar < a && growth_ && a - astar < 0.05 * a;
     for (size_t start = 0; start < n; start += chunk) {
         const size_t m = std::min(chunk, n - start);
         pressure_line(a, xs + start, p, m);
         if (stick) pressure_line(astar, xs + start, ps, m);
         for (size_t j = 0; j < m; ++j) {
-            const double x = xs[start + j];
-            if (const auto q = traction_by_growth(a, astar, f, x)) out[start + j] = *q;
-            else out[start + j] = coulomb_traction(a, astar, f, x, p[j], stick ? ps[j] : 0.0);
+            const double x = xs[start + j], pa = p[j], pb = stick ? ps[j] : 0.0;
+            if (near_a)
+                if (const auto q = traction_by_growth(a, astar, f, x)) {
+                    out[start + j] = *q;
+                    continue;
+                }
+            // finite pressures (all but square edges): Coulomb's law inline
+            const bool edge = std::isinf(pa) || std::isinf(pb);
+            out[start + j] = edge ? coulomb_traction(a, astar, f, x, pa, pb) : f * (pa - pb);
         }
     }
 }
