@@ -234,24 +234,12 @@ double CompiledBackend::growth_density(double sigma) const {
 }
 
 void CompiledBackend::growth_densities(const double* sigma, double* out, size_t n) const {
-    const DensityBlock block = from_start_ ? from_start_block_ : dforce_block_;
-    if (!block || n < 2) {
+    if (!(from_start_ ? from_start_block_ : dforce_block_) || n < 2) {
         for (size_t i = 0; i < n; ++i) out[i] = growth_density(sigma[i]);
         return;
     }
-    if (from_start_) {
-        block(P_.data(), sigma, out, static_cast<long>(n));
-    } else {  // widths from the offsets, a stack buffer at a time (this is per point of a growth route)
-        constexpr size_t chunk = 64;
-        double s[chunk];
-        for (size_t from = 0; from < n; from += chunk) {
-            const size_t m = std::min(chunk, n - from);
-            for (size_t i = 0; i < m; ++i) s[i] = growth_->origin() + sigma[from + i];
-            block(P_.data(), s, out + from, static_cast<long>(m));
-        }
-    }
-    for (size_t i = 0; i < n; ++i)  // NaN from the real block: the point kernel (complex arithmetic)
-        if (std::isnan(out[i])) out[i] = growth_density(sigma[i]);
+    rt::block_densities(from_start_ ? from_start_block_ : nullptr, dforce_block_, P_.data(), growth_->origin(),
+                        [&](double v) { return growth_density(v); }, sigma, out, n);
 }
 
 double CompiledBackend::force(double a) const {

@@ -177,6 +177,7 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
     std::vector<FieldKind> blocks;
     for (const FieldKind k : {FieldKind::pressure, FieldKind::potential, FieldKind::dpotential})
         if (has(fields, k)) blocks.push_back(k);
+    if (growth) blocks.push_back(FieldKind::dforce);  // the growth routes' densities, a rule's nodes at once
     o << block_functions(d, blocks, "inline");
     if (growth) {
         // the route's data at the parameters P: frame slope, where each term of p'(s) switches on
@@ -195,7 +196,22 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
         for (size_t k = 0; k < of_term.size(); ++k)
             if (of_term[k] >= 0)
                 o << "        case " << k << ": return pl_dforce_from_start" << of_term[k] << "(P, sigma);\n";
-        o << "        default: return pl_dforce(P, g.origin() + sigma);\n    }\n}\n\n";
+        o << "        default: return pl_dforce(P, g.origin() + sigma);\n    }\n}\n\n"
+          << "// the same at n offsets by the block kernels (runtime/growth_double.hpp), as the growth routes\n"
+          << "// take it: one offset or a quadrature rule's nodes in one call\n"
+          << "struct GrowthDensity {\n    const double* P;\n    const punchline_runtime::Growth* g;\n"
+          << "    double operator()(double sigma) const { return growth_density(P, *g, sigma); }\n"
+          << "    void operator()(const double* sigma, double* out, std::size_t n) const {\n"
+          << "        punchline_runtime::DensityBlock from_start = nullptr;\n"
+          << "        switch (g->has_start ? g->start_term : -1) {\n";
+        for (size_t k = 0; k < of_term.size(); ++k)
+            if (of_term[k] >= 0)
+                o << "            case " << k << ": from_start = &" << from_start_block_name(size_t(of_term[k]))
+                  << "; break;\n";
+        o << "            default: break;\n        }\n"
+          << "        punchline_runtime::block_densities(from_start, &pl_dforce_block, P, g->origin(), *this, sigma, out,\n"
+          << "                                           n);\n"
+          << "    }\n};\n\n";
     }
     const size_t n = P.size();
     if (solve) {
@@ -228,7 +244,7 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
     define("double frame_x0(const double* P, double a)", "a", "    return detail::pl_frame_x0($Q, a);\n");
     if (solve)
         o << "inline double unknown(const double* P, double a) { return detail::inputs(P, a)[" << n << "]; }\n";
-    const std::string density = "[&](double sigma) { return detail::growth_density(P, g, sigma); }";
+    const std::string density = "detail::GrowthDensity{P, &g}";
     if (has(fields, FieldKind::force))
         define("double force(const double* P, double a)", "a",
                growth ? "    const punchline_runtime::Growth g = detail::growth(P);\n"

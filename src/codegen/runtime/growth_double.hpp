@@ -106,6 +106,28 @@ void densities(const Density& density, const double* sigma, double* out, size_t 
     }
 }
 
+// The density at n offsets by block kernels (kernel_generator.hpp's pl_dforce_block signature):
+// `from_start` of the offsets themselves (p'(start + sigma)), else `widths` of origin + sigma, a
+// stack buffer at a time; where a real block left its domain (NaN), `point(sigma)`.
+using DensityBlock = void (*)(const double*, const double*, double*, long);
+template <class Point>
+void block_densities(DensityBlock from_start, DensityBlock widths, const double* P, double origin, const Point& point,
+                     const double* sigma, double* out, size_t n) {
+    if (from_start) {
+        from_start(P, sigma, out, static_cast<long>(n));
+    } else {
+        constexpr size_t chunk = 64;
+        double s[chunk];
+        for (size_t from = 0; from < n; from += chunk) {
+            const size_t m = std::min(chunk, n - from);
+            for (size_t i = 0; i < m; ++i) s[i] = origin + sigma[from + i];
+            widths(P, s, out + from, static_cast<long>(m));
+        }
+    }
+    for (size_t i = 0; i < n; ++i)
+        if (std::isnan(out[i])) out[i] = point(sigma[i]);
+}
+
 // p(a, x) at distances dl, dr (from punch-frame positions) to the edges; nullopt where the growth
 // is not bounded. Contact at width s: [x0(s), x0(s) + s], x0(s) = x0(a) - beta (a - s). With
 // tau = a - s the flat punch of width s sees the point at distances dl + beta tau (left) and
