@@ -384,7 +384,6 @@ std::complex<double> CompiledBackend::dpotential_at(double a, std::complex<doubl
     return potential_value(a, w, true);
 }
 
-
 }  // namespace punchline
 
 namespace punchline {

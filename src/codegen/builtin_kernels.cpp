@@ -47,8 +47,9 @@ std::string c_literal(const std::string& s) {
 
 // On an AVX-512 processor, the built-in kernels compiled for it: a module beside libpunchline (the
 // build folder) or in its punchline/ folder (installed), whose registrars replace the baseline
-// kernels (more lanes win). dlopen with RTLD_LOCAL, as the run-time kernels: the module binds to
-// libpunchline's symbols, never libpunchline to its, so no baseline code runs AVX-512 code.
+// kernels (more lanes win). dlopen with RTLD_LOCAL, as the run-time kernels: libpunchline never
+// binds to the module's symbols, and the module (hidden visibility) calls its own AVX-512 copies
+// of the runtime's inline functions, libpunchline only for what it exports (the registry, 2F1).
 void load_simd_kernels() {
     static std::once_flag once;
     std::call_once(once, [] {

@@ -165,7 +165,6 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
     const std::optional<ex> slope = growth_slope(d, fields);
     const bool growth = slope.has_value();
     std::vector<FieldKind> kernels = fields;  // the growth routes need p'(s) among the kernels
-    // the pressure's routes (runtime/routes_double.hpp) refer to the growth route's types
     // the routes (runtime/routes_double.hpp) refer to the growth route's types
     const bool routes = has(fields, FieldKind::pressure) || value || derivative;
     if (growth || routes) o << embedded::gauss_legendre_text << "\n" << embedded::growth_double_text << "\n";
@@ -188,29 +187,25 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
             "{NAN, NAN}", "true", "false");
         o << "inline punchline_runtime::Growth growth(const double* P) {\n"
           << "    return punchline_runtime::make_growth(pl_growth_beta(P, 0), {" << gates << "}, " << flags << ");\n}\n\n"
-          << "// the growth routes' density p'(origin + sigma): in sigma itself from the width where the\n"
+          << "// the growth routes' density p'(origin + sigma), at one offset or at a quadrature rule's nodes in\n"
+          << "// one call (block kernels: runtime/growth_double.hpp): in sigma itself from the width where the\n"
           << "// growth starts (that of the term whose gate opens first)\n"
-          << "inline double growth_density(const double* P, const punchline_runtime::Growth& g, double sigma) {\n"
-          << "    switch (g.has_start ? g.start_term : -1) {\n";
+          << "struct GrowthDensity {\n    const double* P;\n    const punchline_runtime::Growth* g;\n"
+          << "    double (*from_start)(const double*, double) = nullptr;\n"
+          << "    punchline_runtime::DensityBlock from_start_block = nullptr;\n"
+          << "    GrowthDensity(const double* p, const punchline_runtime::Growth& growth) : P(p), g(&growth) {\n"
+          << "        switch (g->has_start ? g->start_term : -1) {\n";
         const std::vector<int> of_term = start_densities_of_terms(d);
         for (size_t k = 0; k < of_term.size(); ++k)
             if (of_term[k] >= 0)
-                o << "        case " << k << ": return pl_dforce_from_start" << of_term[k] << "(P, sigma);\n";
-        o << "        default: return pl_dforce(P, g.origin() + sigma);\n    }\n}\n\n"
-          << "// the same at n offsets by the block kernels (runtime/growth_double.hpp), as the growth routes\n"
-          << "// take it: one offset or a quadrature rule's nodes in one call\n"
-          << "struct GrowthDensity {\n    const double* P;\n    const punchline_runtime::Growth* g;\n"
-          << "    double operator()(double sigma) const { return growth_density(P, *g, sigma); }\n"
+                o << "            case " << k << ": from_start = &pl_dforce_from_start" << of_term[k]
+                  << ", from_start_block = &" << from_start_block_name(size_t(of_term[k])) << "; break;\n";
+        o << "            default: break;\n        }\n    }\n"
+          << "    double operator()(double sigma) const {\n"
+          << "        return from_start ? from_start(P, sigma) : pl_dforce(P, g->origin() + sigma);\n    }\n"
           << "    void operator()(const double* sigma, double* out, std::size_t n) const {\n"
-          << "        punchline_runtime::DensityBlock from_start = nullptr;\n"
-          << "        switch (g->has_start ? g->start_term : -1) {\n";
-        for (size_t k = 0; k < of_term.size(); ++k)
-            if (of_term[k] >= 0)
-                o << "            case " << k << ": from_start = &" << from_start_block_name(size_t(of_term[k]))
-                  << "; break;\n";
-        o << "            default: break;\n        }\n"
-          << "        punchline_runtime::block_densities(from_start, &pl_dforce_block, P, g->origin(), *this, sigma, out,\n"
-          << "                                           n);\n"
+          << "        punchline_runtime::block_densities(from_start_block, &pl_dforce_block, P, g->origin(), *this,\n"
+          << "                                           sigma, out, n);\n"
           << "    }\n};\n\n";
     }
     const size_t n = P.size();
@@ -244,7 +239,7 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
     define("double frame_x0(const double* P, double a)", "a", "    return detail::pl_frame_x0($Q, a);\n");
     if (solve)
         o << "inline double unknown(const double* P, double a) { return detail::inputs(P, a)[" << n << "]; }\n";
-    const std::string density = "detail::GrowthDensity{P, &g}";
+    const std::string density = "detail::GrowthDensity(P, g)";
     if (has(fields, FieldKind::force))
         define("double force(const double* P, double a)", "a",
                growth ? "    const punchline_runtime::Growth g = detail::growth(P);\n"

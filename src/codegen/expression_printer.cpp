@@ -230,21 +230,30 @@ protected:
     }
 };
 
-class RealCpp final : public Cpp {
+// The block kernels' C++: the functions of runtime/simd_double.hpp's namespace vm, one spelling
+// for a scalar in the set-up and a SIMD vector in the loop, and temporaries `const auto` (either).
+class LanesCpp : public Cpp {
 public:
-    std::string number(const numeric& n) const override {
-        if (!n.is_real()) throw std::invalid_argument("codegen: a complex number has no real form");
-        return double_literal(n.to_double());
-    }
-    std::string pi() const override { return "3.14159265358979323846"; }
-    // punchline_runtime::vm (runtime/simd_double.hpp): one spelling for a double and for a vreal
-    std::string sqrt(const std::string& b) const override { return "vm::sqrt(" + b + ")"; }
     std::string power(const std::string& b, const std::string& e) const override {
         return "vm::pow(" + b + ", " + e + ")";
     }
     std::string elementary(const std::string& f, const std::string& arg) const override {
         return has_elementary(f) ? "vm::" + f + "(" + arg + ")" : "";
     }
+    std::string temporary(const std::string& name, const std::string& code) const override {
+        return "    const auto " + name + " = " + code + ";\n";
+    }
+};
+
+// a double in the set-up, a vreal (every lane's point) in the loop
+class RealCpp final : public LanesCpp {
+public:
+    std::string number(const numeric& n) const override {
+        if (!n.is_real()) throw std::invalid_argument("codegen: a complex number has no real form");
+        return double_literal(n.to_double());
+    }
+    std::string pi() const override { return "3.14159265358979323846"; }
+    std::string sqrt(const std::string& b) const override { return "vm::sqrt(" + b + ")"; }
     std::string abs(const std::string& a) const override { return "vm::abs(" + a + ")"; }
     std::string gamma(const std::string& a) const override { return "vm::tgamma(" + a + ")"; }
     std::string hyp2f1(const std::string& a, const std::string& b, const std::string& c, const std::string& z) const override {
@@ -260,24 +269,14 @@ public:
         return Cpp::cauchy_at(f, piece, z);
     }
     std::string real(const std::string& v) const override { return v; }
-    // a double in the set-up, a vreal (every lane's point) in the loop
-    std::string temporary(const std::string& name, const std::string& code) const override {
-        return "    const auto " + name + " = " + code + ";\n";
-    }
 };
 
 // Complex, in SIMD lanes where the point varies: a cplx in the set-up, a vcplx (every lane's point)
-// in the loop, through runtime/simd_double.hpp's vm functions, which take either. A Cauchy piece
-// that depends on the point has no vector form (std::invalid_argument: the scalar complex block).
-class VectorCpp final : public Cpp {
+// in the loop. A Cauchy piece that depends on the point has no vector form (std::invalid_argument:
+// the scalar complex block).
+class VectorCpp final : public LanesCpp {
 public:
     std::string sqrt(const std::string& b) const override { return "vm::sqrt_c(" + b + ")"; }
-    std::string power(const std::string& b, const std::string& e) const override {
-        return "vm::pow(" + b + ", " + e + ")";
-    }
-    std::string elementary(const std::string& f, const std::string& arg) const override {
-        return has_elementary(f) ? "vm::" + f + "(" + arg + ")" : "";
-    }
     std::string abs(const std::string& a) const override { return "vm::abs_c(" + a + ")"; }
     std::string gamma(const std::string& a) const override { return "vm::gamma_c(" + a + ")"; }
     std::string cauchy(const std::string& f, const std::string&, size_t, const std::string&, const std::string&,
@@ -285,9 +284,6 @@ public:
         throw std::invalid_argument("codegen: " + f + " of a piece that varies over the block has no vector form");
     }
     std::string real(const std::string& v) const override { return "vm::re(" + v + ")"; }
-    std::string temporary(const std::string& name, const std::string& code) const override {
-        return "    const auto " + name + " = " + code + ";\n";
-    }
 };
 
 class Python : public Dialect {

@@ -42,9 +42,12 @@ inline QuadratureRule gauss_legendre_rule(int n) {
     return r;
 }
 
+// the nodes of each panel of graded_integral: an integrand that takes arrays gets this many at once
+constexpr size_t panel_nodes = 16;
+
 // The two rules in use, each built once (function-local statics: thread-safe, no lock after).
 inline const QuadratureRule& gauss_legendre16() {
-    static const QuadratureRule r = gauss_legendre_rule(16);
+    static const QuadratureRule r = gauss_legendre_rule(int(panel_nodes));
     return r;
 }
 inline const QuadratureRule& gauss_legendre24() {
@@ -63,7 +66,7 @@ T graded_integral(const F& f, double from, double to, double dist) {
     auto gl = [&](double lo, double hi) {  // oriented: lo -> hi
         T sum = 0;
         if constexpr (std::is_invocable_v<const F&, const double*, T*, size_t>) {  // a panel's nodes in one call
-            constexpr size_t n = 16;
+            constexpr size_t n = panel_nodes;
             double t[n];
             T v[n];
             for (size_t k = 0; k < n; ++k) t[k] = lo + (hi - lo) * g.nodes[k];

@@ -218,7 +218,7 @@ std::optional<std::complex<double>> potential_by_growth(const Density& density, 
     const cd i(0, 1);
     // a quadrature panel's nodes at once: the density in one call (a block kernel's SIMD lanes)
     auto integrand = [&](const double* tau, cd* out, size_t n) {
-        double sigma[16], p[16];
+        double sigma[panel_nodes], p[panel_nodes];  // n: graded_integral's panel
         for (size_t k = 0; k < n; ++k) sigma[k] = span - tau[k];  // width a - tau
         densities(density, sigma, p, n);
         for (size_t k = 0; k < n; ++k) {
