@@ -114,9 +114,8 @@ private:
     using Scalar = double (*)(const double*, double);
     Scalar residual_ = nullptr, solve_lo_ = nullptr, solve_hi_ = nullptr, force_du_ = nullptr, residual_da_ = nullptr,
            residual_du_ = nullptr;
-    std::vector<double> displacement_line(double a, const std::vector<double>& xs) const;
-    std::vector<double> coupled_line(double a, double astar, double f, double beta, bool tangential,
-                                     const std::vector<double>& xs, double xref) const;
+    // the fields as runtime/mechanics_double.hpp reads them (traction, tforce, displacements)
+    struct MechanicsFields;
     // where the pressure has kinks (a rounding starts): local positions r0 + r1 a + r2 u (u the
     // unknown), from the gap's gates; `kinks_linear_` false: not of that form (then the exact
     // back end gives them)
@@ -155,10 +154,6 @@ private:
     DensityBlock dforce_block_ = nullptr, from_start_block_ = nullptr;
     using Block2 = void (*)(const double*, double, const double*, const double*, double*, long);
     Block2 potential_block_ = nullptr, dpotential_block_ = nullptr, potentials_block_ = nullptr;
-    // q = f (p(a) - p(a*)) from both pressures, with the signs at square edges
-    double coulomb_traction(double a, double astar, double f, double x, double p, double pstar) const;
-    // within 5% of a* = a, in the stick zone: the growth from a* to a, integrated directly
-    std::optional<double> traction_by_growth(double a, double astar, double f, double x) const;
     std::complex<double> exact_potential(double a, std::complex<double> w, bool derivative) const;
     Complex potential_ = nullptr, dpotential_ = nullptr;
 };

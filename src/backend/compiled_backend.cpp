@@ -11,6 +11,7 @@
 #include "runtime/gauss_legendre.hpp"
 #include "runtime/growth_double.hpp"
 #include "runtime/limit_root.hpp"
+#include "runtime/mechanics_double.hpp"
 #include "runtime/stresses.hpp"
 #include "runtime/routes_double.hpp"
 
@@ -166,6 +167,31 @@ F need(F f, const char* field) {
 
 double CompiledBackend::frame_x0(double a) const { return need(frame_, "frame_x0")(at(a).get(), a); }
 
+// The compiled fields as the runtime's mechanics read them (runtime/mechanics_double.hpp).
+struct CompiledBackend::MechanicsFields {
+    const CompiledBackend* b;
+    double frame_x0(double a) const { return b->frame_x0(a); }
+    void pressure_line(double a, const double* x, double* out, size_t n) const { b->pressure_line(a, x, out, n); }
+    double force(double a) const { return b->force(a); }
+    std::pair<double, double> edge_factors(double a) const { return b->edge_factors(a); }
+    void potentials(double a, const std::complex<double>* w, std::complex<double>* phi, size_t n) const {
+        b->potentials_line(a, w, phi, nullptr, n);
+    }
+    void gap_line(double a, const double* xi, double* out, size_t n) const {
+        const Inputs in = b->at(a);
+        const Point gap = need(b->gap_, "gap");
+        for (size_t i = 0; i < n; ++i) out[i] = gap(in.get(), a, xi[i]);
+    }
+    std::vector<double> pressure_kinks(double a) const { return b->pressure_kinks(a); }
+    bool has_contact(double len) const { return b->has_contact(len); }
+    const rt::Growth* growth() const { return b->dforce_ ? b->growth_.get() : nullptr; }
+    double density(double sigma) const { return b->growth_density(sigma); }
+    void density(const double* sigma, double* out, size_t n) const { b->growth_densities(sigma, out, n); }
+    double compliance() const { return b->compliance_; }
+    bool left_square() const { return b->left_square_; }
+    bool right_square() const { return b->right_square_; }
+};
+
 double CompiledBackend::contact_length() const {
     if (!a_) throw UsageError("this field needs the contact length: --set a=VALUE");
     return *a_;
@@ -250,11 +276,8 @@ double CompiledBackend::force(double a) const {
 }
 
 double CompiledBackend::tforce(double a, double astar, double f) const {
-    // Q = f (P(a) - P(a*)); within 5% the difference cancels: the growth from a* to a, integrated
-    if (growth_ && dforce_ && astar > 0 && astar < a && a - astar < 0.05 * a)
-        return f * punchline_runtime::force_growth_between([&](double sigma) { return growth_density(sigma); }, *growth_,
-                                                           astar, a);
-    return f * (force(a) - (has_contact(astar) ? force(astar) : 0.0));
+    MechanicsFields F{this};
+    return rt::tforce(F, a, astar, f);
 }
 
 std::pair<double, double> CompiledBackend::edge_factors(double a) const {
@@ -394,117 +417,9 @@ double CompiledBackend::traction_at(double a, double astar, double f, double x) 
     return q;
 }
 
-std::optional<double> CompiledBackend::traction_by_growth(double a, double astar, double f, double x) const {
-    if (astar > 0 && astar < a && growth_ && a - astar < 0.05 * a) {
-        // a* -> a: p(a) - p(a*) cancels; it is the growth from a* to a, integrated directly
-        const double beta = growth_->beta, x0 = need(frame_, "frame_x0")(P_.data(), a);
-        const double x0s = need(frame_, "frame_x0")(P_.data(), astar);
-        if (x > x0s && x < x0s + astar) {  // in the stick zone (in the slip zone p(a*) = 0)
-            const double span = a - astar, dl = x - x0, dr = (x0 + a) - x, from_origin = a - growth_->origin();
-            // flat punch of width s = a - tau: distances dl + beta tau, dr - (1 + beta) tau
-            auto integrand = [&](double tau) {
-                return growth_density(from_origin - tau) /
-                       (3.14159265358979323846 * std::sqrt((dl + beta * tau) * (dr - (1 + beta) * tau)));
-            };
-            // the nearer edge of the stick zone: where a distance vanishes beyond tau = span
-            double dist = HUGE_VAL;
-            if (beta < 0) dist = std::min(dist, dl / -beta - span);
-            if (beta > -1) dist = std::min(dist, dr / (1 + beta) - span);
-            std::vector<std::pair<double, double>> points = {{span, std::max(dist, 0.0)}};
-            for (const double b : growth_->breaks)  // p'(s) is not smooth where a term switches on (or just below a*)
-                if (b < a) points.push_back({from_origin - (b - growth_->origin()), std::max(astar - b, 0.0)});
-            return f * punchline_runtime::graded_integral_over<double>(integrand, 0, span, points);
-        }
-    }
-    return std::nullopt;
-}
-
 void CompiledBackend::traction_line(double a, double astar, double f, const double* xs, double* out, size_t n) const {
-    constexpr size_t chunk = 2048;
-    double p[chunk], ps[chunk];
-    const bool stick = has_contact(astar);
-    // the growth route's condition is the line's, not the point's: a* within 5% of a
-    const bool near_a = astar > 0 && astar < a && growth_ && a - astar < 0.05 * a;
-    for (size_t start = 0; start < n; start += chunk) {
-        const size_t m = std::min(chunk, n - start);
-        pressure_line(a, xs + start, p, m);
-        if (stick) pressure_line(astar, xs + start, ps, m);
-        for (size_t j = 0; j < m; ++j) {
-            const double x = xs[start + j], pa = p[j], pb = stick ? ps[j] : 0.0;
-            if (near_a)
-                if (const auto q = traction_by_growth(a, astar, f, x)) {
-                    out[start + j] = *q;
-                    continue;
-                }
-            // finite pressures (all but square edges): Coulomb's law inline
-            const bool edge = std::isinf(pa) || std::isinf(pb);
-            out[start + j] = edge ? coulomb_traction(a, astar, f, x, pa, pb) : f * (pa - pb);
-        }
-    }
-}
-
-double CompiledBackend::coulomb_traction(double a, double astar, double f, double x, double p, double pstar) const {
-    if (std::isinf(p) && std::isinf(pstar)) {  // a square edge of both contacts: the sign of f (K(a) - K(a*))
-        if (f == 0) return 0;
-        const double x0 = need(frame_, "frame_x0")(at(a).get(), a);
-        const auto k = edge_factors(a), ks = edge_factors(astar);
-        const double dk = std::abs(x - x0) < std::abs(x - (x0 + a)) ? k.first - ks.first : k.second - ks.second;
-        return dk > 0 ? HUGE_VAL : dk < 0 ? -HUGE_VAL : NAN;
-    }
-    if (std::isinf(p) || std::isinf(pstar)) return f == 0 ? 0.0 : std::isinf(p) ? HUGE_VAL : -HUGE_VAL;
-    return f * (p - pstar);
-}
-
-std::vector<double> CompiledBackend::displacement_line(double a, const std::vector<double>& xs) const {
-    // as ExactMechanics::displacement_line_once: u relative to the left contact edge
-    const Inputs in = at(a);
-    const double x0 = need(frame_, "frame_x0")(in.get(), a), xl = x0, xr = x0 + a;
-    auto gap = [&](double x) { return need(gap_, "gap")(in.get(), a, x - x0); };
-    const double zl = gap(xl);
-    // Outside the contact u' = -2A Im phi(t - i0). At a square edge with factor K it is
-    // +A K / sqrt(d) left of the contact and -A K / sqrt(d) right of it (d: the distance to the
-    // edge; the flat punch's arccosh), which is integrated in closed form; the rest is bounded.
-    // The singular part is taken at the very distance the kernel sees (the local coordinate
-    // t - x0 as the potential kernels get it), so the two cancel to rounding and the quadrature is
-    // free of the ~ulp(edge)/d error of a distance formed twice.
-    const auto k = edge_factors(a);
-    const double kl = left_square_ ? k.first : 0, kr = right_square_ ? k.second : 0;
-    const double A = compliance_;
-    auto regular = [&](double t) {
-        const double wl = t - x0;
-        if (wl == 0 || wl == a) return 0.0;  // a node rounded onto the edge: its weight is below rounding
-        double v = -2 * A * potential_at(a, {t, 0.0}).imag();
-        if (wl < 0) v -= A * kl / std::sqrt(-wl);
-        if (wl > a) v += A * kr / std::sqrt(wl - a);
-        return v;
-    };
-    std::vector<size_t> order(xs.size());
-    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::sort(order.begin(), order.end(), [&](size_t i, size_t j) { return xs[i] < xs[j]; });
-    std::vector<double> out(xs.size());
-    // march outwards from each edge; the bounded part has a square-root singularity (or one of
-    // its derivative) at the edge, graded towards
-    double at = xr, value = -(gap(xr) - zl);
-    for (const size_t k : order) {
-        if (xs[k] <= xr) continue;
-        value += punchline_runtime::graded_integral_over<double>(regular, at, xs[k], {{xr, 0}}) -
-                 2 * A * kr * (std::sqrt(xs[k] - xr) - std::sqrt(at - xr));
-        at = xs[k];
-        out[k] = value;
-    }
-    at = xl;
-    value = 0;
-    for (auto it = order.rbegin(); it != order.rend(); ++it) {
-        const size_t k = *it;
-        if (xs[k] >= xl) continue;
-        value -= punchline_runtime::graded_integral_over<double>(regular, xs[k], at, {{xl, 0}}) +
-                 2 * A * kl * (std::sqrt(xl - xs[k]) - std::sqrt(xl - at));
-        at = xs[k];
-        out[k] = value;
-    }
-    for (size_t k = 0; k < xs.size(); ++k)
-        if (xs[k] >= xl && xs[k] <= xr) out[k] = -(gap(xs[k]) - zl);  // the gap relation (J7)
-    return out;
+    MechanicsFields F{this};
+    rt::traction_line(F, a, astar, f, xs, out, n);
 }
 
 std::vector<double> CompiledBackend::pressure_kinks(double a) const {
@@ -522,53 +437,20 @@ std::vector<double> CompiledBackend::pressure_kinks(double a) const {
 }
 
 std::vector<double> CompiledBackend::cumulative_force(double len, const std::vector<double>& xs) const {
-    // F(x) = int_xL^x p dt with xi = len sin^2(theta/2), dt = (len/2) sin(theta) dtheta: the edges'
-    // inverse square roots (and square roots) become smooth in theta; graded towards the kinks,
-    // where p has (x - b) log|x - b| terms
-    const double x0 = frame_x0(len);
-    auto theta = [&](double xi) { return 2 * std::asin(std::sqrt(std::clamp(xi / len, 0.0, 1.0))); };
-    std::vector<std::pair<double, double>> kinks = {{theta(len / 2), 0.0}};  // the centre: a sympower's apex
-    for (const double k : pressure_kinks(len)) kinks.push_back({theta(k), 0.0});
-    auto g = [&](double th) {
-        const double s = std::sin(th / 2);
-        return pressure_at(len, x0 + len * s * s) * (len / 2) * std::sin(th);
-    };
-    std::vector<double> out;
-    for (const double x : xs) {
-        const double to = theta(x - x0);
-        out.push_back(to > 0 ? punchline_runtime::graded_integral_over<double>(g, 0.0, to, kinks) : 0.0);
-    }
-    return out;
-}
-
-std::vector<double> CompiledBackend::coupled_line(double a, double astar, double f, double beta, bool tangential,
-                                                  const std::vector<double>& xs, double xref) const {
-    // as ExactMechanics::relative_line
-    std::vector<double> pts = xs;
-    pts.push_back(xref);
-    const std::vector<double> zero(pts.size(), 0.0);
-    const bool stick = has_contact(astar) && f != 0, need_F = beta != 0 && (tangential || f != 0);
-    const std::vector<double> u = !tangential || f != 0 ? displacement_line(a, pts) : zero;
-    const std::vector<double> us = stick ? displacement_line(astar, pts) : zero;
-    const std::vector<double> F = need_F ? cumulative_force(a, pts) : zero;
-    const std::vector<double> Fs = need_F && stick ? cumulative_force(astar, pts) : zero;
-    const double bA = beta * compliance_;
-    std::vector<double> r(xs.size());
-    for (size_t k = 0; k < xs.size(); ++k) {
-        auto rel = [&](const std::vector<double>& v) { return v[k] - v.back(); };
-        r[k] = tangential ? f * (rel(u) - rel(us)) - bA * rel(F) : rel(u) + bA * f * (rel(F) - rel(Fs));
-    }
-    return r;
+    MechanicsFields F{this};
+    return rt::cumulative_force(F, len, xs);
 }
 
 std::vector<double> CompiledBackend::uz_line(double a, double astar, double f, double beta, const std::vector<double>& xs,
                                              double xref) const {
-    return coupled_line(a, astar, f, beta, false, xs, xref);
+    MechanicsFields F{this};
+    return rt::surface_displacements(F, a, astar, f, beta, false, xs, xref);
 }
 
 std::vector<double> CompiledBackend::ux_line(double a, double astar, double f, double beta, const std::vector<double>& xs,
                                              double xref) const {
-    return coupled_line(a, astar, f, beta, true, xs, xref);
+    MechanicsFields F{this};
+    return rt::surface_displacements(F, a, astar, f, beta, true, xs, xref);
 }
 
 std::array<double, 4> CompiledBackend::stress_at(double a, double astar, double f, double x, double z, double nu,

@@ -1,0 +1,229 @@
+// The surface mechanics on the double-precision fields (generalized Coulomb law, tangential force,
+// surface displacements), written once for the compiled back end and exported C++ headers (which
+// paste this text). Each function takes the owner's fields as a `Fields` object with these members:
+//   double frame_x0(double a)                       the left contact edge (punch frame)
+//   void pressure_line(double a, const double* x, double* out, size_t n)   p(a, x), 0 outside
+//   double force(double a)                          P(a)
+//   std::pair<double, double> edge_factors(double a)        K0(a), Ka(a)
+//   void potentials(double a, const std::complex<double>* w, std::complex<double>* phi, size_t n)
+//   void gap_line(double a, const double* xi, double* out, size_t n)   the gap at local positions x - x0
+//   std::vector<double> pressure_kinks(double a)    local positions in (0, a) where p has kinks
+//   bool has_contact(double len)                    a contact of this length exists
+//   const Growth* growth()                          the growth route's record, or null
+//   double density(double sigma); void density(const double* sigma, double* out, size_t n)
+//                                                   p'(origin + sigma) for the growth routes
+//   double compliance()                             A = 2 (1 - nu^2) / E of the pair
+//   bool left_square(), right_square()              the profile's edges
+// The exact back end's ExactMechanics computes the same fields at any precision; the tests hold
+// the two together.
+// Needs runtime/gauss_legendre.hpp and runtime/growth_double.hpp included (or pasted) before it.
+// Include guard, not #pragma once: the text is also pasted into exported headers.
+#ifndef PUNCHLINE_RUNTIME_MECHANICS
+#define PUNCHLINE_RUNTIME_MECHANICS
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <cstddef>
+#include <optional>
+#include <utility>
+#include <vector>
+
+namespace punchline_runtime {
+
+// a* this close to a (relative): p(a) - p(a*) and P(a) - P(a*) cancel, and the growth from a* to a
+// is integrated instead
+constexpr double near_stick = 0.05;
+
+template <class Fields>
+bool stick_near_contact(Fields& F, double a, double astar) {
+    return astar > 0 && astar < a && F.growth() && a - astar < near_stick * a;
+}
+
+// Q = f (P(a) - P(a*)); within near_stick of a* = a the growth from a* to a, integrated directly.
+template <class Fields>
+double tforce(Fields& F, double a, double astar, double f) {
+    if (stick_near_contact(F, a, astar))
+        return f * force_growth_between([&](double sigma) { return F.density(sigma); }, *F.growth(), astar, a);
+    return f * (F.force(a) - (F.has_contact(astar) ? F.force(astar) : 0.0));
+}
+
+// q = f (p(a) - p(a*)) from both pressures at x, with the signs of the square-root singularities at
+// square edges: both infinite, the sign of f (K(a) - K(a*)) at the nearer edge.
+template <class Fields>
+double coulomb_traction(Fields& F, double a, double astar, double f, double x, double p, double pstar) {
+    if (std::isinf(p) && std::isinf(pstar)) {
+        if (f == 0) return 0;
+        const double x0 = F.frame_x0(a);
+        const auto k = F.edge_factors(a), ks = F.edge_factors(astar);
+        const double dk = std::abs(x - x0) < std::abs(x - (x0 + a)) ? k.first - ks.first : k.second - ks.second;
+        return dk > 0 ? HUGE_VAL : dk < 0 ? -HUGE_VAL : NAN;
+    }
+    if (std::isinf(p) || std::isinf(pstar)) return f == 0 ? 0.0 : std::isinf(p) ? HUGE_VAL : -HUGE_VAL;
+    return f * (p - pstar);
+}
+
+// In the stick zone of a* within near_stick of a: p(a) - p(a*) is the growth from a* to a, the flat
+// punches of widths a - tau (0 < tau < a - a*) integrated directly. nullopt in the slip zone
+// (where p(a*) = 0 and the closed form has nothing to cancel).
+template <class Fields>
+std::optional<double> traction_by_growth(Fields& F, double a, double astar, double f, double x) {
+    const Growth& g = *F.growth();
+    const double beta = g.beta, x0 = F.frame_x0(a), x0s = F.frame_x0(astar);
+    if (!(x > x0s && x < x0s + astar)) return std::nullopt;
+    const double span = a - astar, dl = x - x0, dr = (x0 + a) - x, from_origin = a - g.origin();
+    // flat punch of width s = a - tau: distances dl + beta tau, dr - (1 + beta) tau
+    auto integrand = [&](double tau) {
+        const double pi = 3.14159265358979323846;
+        return F.density(from_origin - tau) / (pi * std::sqrt((dl + beta * tau) * (dr - (1 + beta) * tau)));
+    };
+    // the nearer edge of the stick zone: where a distance vanishes beyond tau = span
+    double dist = HUGE_VAL;
+    if (beta < 0) dist = std::min(dist, dl / -beta - span);
+    if (beta > -1) dist = std::min(dist, dr / (1 + beta) - span);
+    std::vector<std::pair<double, double>> points = {{span, std::max(dist, 0.0)}};
+    for (const double b : g.breaks)  // p'(s) is not smooth where a term switches on (or just below a*)
+        if (b < a) points.push_back({from_origin - (b - g.origin()), std::max(astar - b, 0.0)});
+    return f * graded_integral_over<double>(integrand, 0, span, points);
+}
+
+// q(x) = f (p(a, x) - p(a*, x)) at n points by the generalized Coulomb law (f = 0 or no stick zone:
+// f p(a, x)), both pressures by the owner's lines a chunk at a time.
+template <class Fields>
+void traction_line(Fields& F, double a, double astar, double f, const double* xs, double* out, size_t n) {
+    constexpr size_t chunk = 2048;
+    double p[chunk], ps[chunk];
+    const bool stick = F.has_contact(astar);
+    const bool near_a = stick_near_contact(F, a, astar);  // the line's condition, not the point's
+    for (size_t start = 0; start < n; start += chunk) {
+        const size_t m = std::min(chunk, n - start);
+        F.pressure_line(a, xs + start, p, m);
+        if (stick) F.pressure_line(astar, xs + start, ps, m);
+        for (size_t j = 0; j < m; ++j) {
+            const double x = xs[start + j], pa = p[j], pb = stick ? ps[j] : 0.0;
+            if (near_a)
+                if (const auto q = traction_by_growth(F, a, astar, f, x)) {
+                    out[start + j] = *q;
+                    continue;
+                }
+            // finite pressures (all but square edges): Coulomb's law inline
+            const bool edge = std::isinf(pa) || std::isinf(pb);
+            out[start + j] = edge ? coulomb_traction(F, a, astar, f, x, pa, pb) : f * (pa - pb);
+        }
+    }
+}
+
+// The normal surface displacement u(x) of contact length a at each x, relative to the left contact
+// edge. Inside the contact it follows the profile (the gap relation u = -(gap(x) - gap(x0))); outside,
+// u' = -2A Im phi(t - i0), marched outwards from each edge through the points in order.
+template <class Fields>
+std::vector<double> displacement_line(Fields& F, double a, const std::vector<double>& xs) {
+    using cd = std::complex<double>;
+    const double x0 = F.frame_x0(a), xl = x0, xr = x0 + a, A = F.compliance();
+    std::vector<double> out(xs.size());
+    std::vector<size_t> left, right, inside;
+    std::vector<double> local = {xl - x0, xr - x0};  // the edges as the points see them, then the points inside
+    for (size_t i = 0; i < xs.size(); ++i) {
+        if (xs[i] < xl) left.push_back(i);
+        else if (xs[i] > xr) right.push_back(i);
+        else inside.push_back(i), local.push_back(xs[i] - x0);
+    }
+    std::vector<double> gap(local.size());
+    F.gap_line(a, local.data(), gap.data(), local.size());
+    const double zl = gap[0];
+    for (size_t j = 0; j < inside.size(); ++j) out[inside[j]] = -(gap[j + 2] - zl);
+    if (left.empty() && right.empty()) return out;
+    // At a square edge with factor K, u' is +A K / sqrt(d) left of the contact and -A K / sqrt(d)
+    // right of it (d: the distance to the edge; the flat punch's arccosh), which is integrated in
+    // closed form; the rest is bounded. The singular part is taken at the very distance the kernel
+    // sees (the local coordinate t - x0 as the potential kernels get it), so the two cancel to
+    // rounding and the quadrature is free of the ~ulp(edge)/d error of a distance formed twice.
+    const auto k = F.edge_factors(a);
+    const double kl = F.left_square() ? k.first : 0, kr = F.right_square() ? k.second : 0;
+    auto regular = [&](const double* t, double* v, size_t m) {  // a panel's nodes: one potential line
+        cd w[panel_nodes], phi[panel_nodes];
+        for (size_t j = 0; j < m; ++j) w[j] = cd(t[j], 0.0);
+        F.potentials(a, w, phi, m);
+        for (size_t j = 0; j < m; ++j) {
+            const double wl = t[j] - x0;
+            v[j] = 0;
+            if (wl == 0 || wl == a) continue;  // a node rounded onto the edge: its weight is below rounding
+            v[j] = -2 * A * phi[j].imag();
+            if (wl < 0) v[j] -= A * kl / std::sqrt(-wl);
+            if (wl > a) v[j] += A * kr / std::sqrt(wl - a);
+        }
+    };
+    // march outwards from each edge; the bounded part has a square-root singularity (or one of its
+    // derivative) at the edge, graded towards
+    std::sort(right.begin(), right.end(), [&](size_t i, size_t j) { return xs[i] < xs[j]; });
+    double at = xr, value = -(gap[1] - zl);
+    for (const size_t i : right) {
+        value += graded_integral_over<double>(regular, at, xs[i], {{xr, 0}}) -
+                 2 * A * kr * (std::sqrt(xs[i] - xr) - std::sqrt(at - xr));
+        at = xs[i];
+        out[i] = value;
+    }
+    std::sort(left.begin(), left.end(), [&](size_t i, size_t j) { return xs[i] > xs[j]; });
+    at = xl;
+    value = 0;
+    for (const size_t i : left) {
+        value -= graded_integral_over<double>(regular, xs[i], at, {{xl, 0}}) +
+                 2 * A * kl * (std::sqrt(xl - xs[i]) - std::sqrt(xl - at));
+        at = xs[i];
+        out[i] = value;
+    }
+    return out;
+}
+
+// F(len, x) = int_xL^x p(len, t) dt, the force left of each x: with xi = len sin^2(theta/2) the edges'
+// inverse square roots (and square roots) become smooth in theta; graded towards the kinks, where p
+// has (x - b) log|x - b| terms.
+template <class Fields>
+std::vector<double> cumulative_force(Fields& F, double len, const std::vector<double>& xs) {
+    const double x0 = F.frame_x0(len);
+    auto theta = [&](double xi) { return 2 * std::asin(std::sqrt(std::clamp(xi / len, 0.0, 1.0))); };
+    std::vector<std::pair<double, double>> kinks = {{theta(len / 2), 0.0}};  // the centre: a sympower's apex
+    for (const double k : F.pressure_kinks(len)) kinks.push_back({theta(k), 0.0});
+    auto g = [&](const double* th, double* v, size_t m) {  // a panel's nodes: one pressure line
+        double x[panel_nodes];
+        for (size_t j = 0; j < m; ++j) {
+            const double s = std::sin(th[j] / 2);
+            x[j] = x0 + len * s * s;
+        }
+        F.pressure_line(len, x, v, m);
+        for (size_t j = 0; j < m; ++j) v[j] *= (len / 2) * std::sin(th[j]);
+    };
+    std::vector<double> out;
+    for (const double x : xs) {
+        const double to = theta(x - x0);
+        out.push_back(to > 0 ? graded_integral_over<double>(g, 0.0, to, kinks) : 0.0);
+    }
+    return out;
+}
+
+// The surface displacements after tangential loading to stick length a* with friction f, relative
+// to their values at xref (beta: Dundurs' coupling of normal and tangential loads):
+//   uz = u(a) + beta A f (F(a) - F(a*)),   ux = f (u(a) - u(a*)) - beta A F(a).
+template <class Fields>
+std::vector<double> surface_displacements(Fields& F, double a, double astar, double f, double beta, bool tangential,
+                                          const std::vector<double>& xs, double xref) {
+    std::vector<double> pts = xs;
+    pts.push_back(xref);
+    const std::vector<double> zero(pts.size(), 0.0);
+    const bool stick = F.has_contact(astar) && f != 0, need_F = beta != 0 && (tangential || f != 0);
+    const std::vector<double> u = !tangential || f != 0 ? displacement_line(F, a, pts) : zero;
+    const std::vector<double> us = stick ? displacement_line(F, astar, pts) : zero;
+    const std::vector<double> Fa = need_F ? cumulative_force(F, a, pts) : zero;
+    const std::vector<double> Fs = need_F && stick ? cumulative_force(F, astar, pts) : zero;
+    const double bA = beta * F.compliance();
+    std::vector<double> r(xs.size());
+    for (size_t k = 0; k < xs.size(); ++k) {
+        auto rel = [&](const std::vector<double>& v) { return v[k] - v.back(); };
+        r[k] = tangential ? f * (rel(u) - rel(us)) - bA * rel(Fa) : rel(u) + bA * f * (rel(Fa) - rel(Fs));
+    }
+    return r;
+}
+
+}  // namespace punchline_runtime
+
+#endif  // PUNCHLINE_RUNTIME_MECHANICS
