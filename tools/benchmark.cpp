@@ -253,6 +253,27 @@ int main(int argc, char** argv) {
             cb.traction_line(a_len, astar_len, friction, &x[b], &out[b], size_t(en - b));
         }, 1);
     }) / double(n) * 1e9, n, 1});
+    // surface displacements (runtime/mechanics_double.hpp): inside the contact the gap relation, or
+    // with the coupling (Dundurs' beta = 0.3) the force left of each point by quadrature; outside,
+    // the march from the edges (1e3 and 1e4 points over 3 a: the cost per point and its growth)
+    {
+        const CompiledBackend cu(d, values, {FieldKind::potential, FieldKind::gap});
+        const std::vector<double> inside(x.begin(), x.end());
+        auto per_point = [&](const std::vector<double>& xs, double af, double f, double beta, bool tangential) {
+            return median_seconds([&] {
+                if (tangential) cu.ux_line(a_len, af, f, beta, xs, 0.0);
+                else cu.uz_line(a_len, af, f, beta, xs, 0.0);
+            }, 3) / double(xs.size()) * 1e9;
+        };
+        rows.push_back({"uz/compiled/1", per_point(inside, 0, 0, 0, false), n, 1});
+        const std::vector<double> few(inside.begin(), inside.begin() + std::min<long>(n, 1000));
+        rows.push_back({"ux-coupled/compiled/1", per_point(few, astar_len, friction, 0.3, true), long(few.size()), 1});
+        for (const long k : {1000L, 10000L}) {
+            std::vector<double> out_x;
+            for (long i = 0; i < k; ++i) out_x.push_back(6.2 + 1e-3 + 3 * a_len * double(i) / double(k));
+            rows.push_back({"uz-outside-" + std::to_string(k) + "/compiled/1", per_point(out_x, 0, 0, 0, false), k, 1});
+        }
+    }
     // set-up per (profile, a): a block of two points at 2000 contact lengths
     {
         const long na = 2000;

@@ -149,7 +149,7 @@ private:
     Point pressure_ = nullptr, gap_ = nullptr;
     // block kernels (kernel_generator.hpp), null in libraries generated before them
     using Block = void (*)(const double*, double, const double*, double*, long);
-    Block pressure_block_ = nullptr;
+    Block pressure_block_ = nullptr, gap_block_ = nullptr;
     using DensityBlock = void (*)(const double*, const double*, double*, long);  // pl_dforce_block alike
     DensityBlock dforce_block_ = nullptr, from_start_block_ = nullptr;
     using Block2 = void (*)(const double*, double, const double*, const double*, double*, long);

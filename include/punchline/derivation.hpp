@@ -108,6 +108,10 @@ public:
     // that is linear in a (the contact length its contacts grow from); else nullopt. Evaluate
     // rise first: root divides by it.
     std::optional<GateLine> solve_opening() const;
+    // Where the pressure may have kinks (a rounding or another piece of the gap starts): the local
+    // positions -c0/c1 of the gap's gates c1 x + c0 linear in x, symbolic in a, the parameters and
+    // the unknown (the force left of a point is graded towards them).
+    std::vector<GiNaC::ex> pressure_kinks();
     // For 'edges smooth smooth': true when K_left - K_right vanishes identically in GiNaC's normal form.
     bool residual_vanishes_symbolically();
 

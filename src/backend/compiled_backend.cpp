@@ -87,10 +87,8 @@ CompiledBackend::CompiledBackend(Derivation& d, const ValueMap& values, std::vec
     // kinks of the pressure (the gap's gates linear in x), as lines in a and the unknown
     if (std::find(fields.begin(), fields.end(), FieldKind::gap) != fields.end()) {
         const GiNaC::symbol& ua = d.a();
-        for (const GatedTerm& t : d.field(FieldKind::gap)) {
-            const GiNaC::ex gate = t.gate.subs(at_values).expand();
-            if (!gate.is_polynomial(d.x) || gate.degree(d.x) != 1) continue;
-            const GiNaC::ex root = GiNaC::normal(-gate.coeff(d.x, 0) / gate.coeff(d.x, 1)).expand();
+        for (const GiNaC::ex& kink : d.pressure_kinks()) {
+            const GiNaC::ex root = GiNaC::normal(kink.subs(at_values)).expand();
             std::vector<GiNaC::symbol> vars = {ua};
             if (solve_) vars.push_back(d.profile().unknown->symbol);
             std::array<double, 3> line{0, 0, 0};
@@ -142,6 +140,7 @@ CompiledBackend::CompiledBackend(Derivation& d, const ValueMap& values, std::vec
     pressure_ = reinterpret_cast<Point>(sym("pl_pressure"));
     pressure_block_ = reinterpret_cast<Block>(sym("pl_pressure_block"));
     gap_ = reinterpret_cast<Point>(sym("pl_gap"));
+    gap_block_ = reinterpret_cast<Block>(sym("pl_gap_block"));
     potential_ = reinterpret_cast<Complex>(sym("pl_potential"));
     potential_block_ = reinterpret_cast<Block2>(sym("pl_potential_block"));
     dpotential_block_ = reinterpret_cast<Block2>(sym("pl_dpotential_block"));
@@ -180,7 +179,9 @@ struct CompiledBackend::MechanicsFields {
     void gap_line(double a, const double* xi, double* out, size_t n) const {
         const Inputs in = b->at(a);
         const Point gap = need(b->gap_, "gap");
-        for (size_t i = 0; i < n; ++i) out[i] = gap(in.get(), a, xi[i]);
+        if (b->gap_block_ && n > 1) b->gap_block_(in.get(), a, xi, out, static_cast<long>(n));
+        for (size_t i = 0; i < n; ++i)  // the point kernel where there is no block or it left its real domain
+            if (!b->gap_block_ || n == 1 || std::isnan(out[i])) out[i] = gap(in.get(), a, xi[i]);
     }
     std::vector<double> pressure_kinks(double a) const { return b->pressure_kinks(a); }
     bool has_contact(double len) const { return b->has_contact(len); }

@@ -10,6 +10,7 @@
 #include "commands.hpp"
 #include "punchline/codegen.hpp"
 #include "punchline/derivation.hpp"
+#include "punchline/fields.hpp"
 #include "punchline/output.hpp"
 
 namespace punchline::cli {
@@ -61,12 +62,26 @@ const char* latex_title(FieldKind k) {
 int run(const Options& o) {
     if (o.to != "latex" && o.to != "json" && o.to != "cpp" && o.to != "python")
         throw UsageError("--to must be latex, cpp, python or json");
+    // the closed forms named, and those that a named field of the mechanics reads (fields.cpp): the
+    // header and the module carry traction, tforce, uz, ux and stress where their closed forms are
+    std::vector<FieldKind> wanted;
+    for (const std::string& f : o.fields) {
+        const auto named =
+            std::find_if(exportable().begin(), exportable().end(), [&](const auto& e) { return e.first == f; });
+        const FieldSpec* spec = find_field(f);
+        if (named != exportable().end()) {
+            wanted.push_back(named->second);
+        } else if (spec) {
+            for (const FieldKind k : spec->closed_forms)
+                if (k != FieldKind::gap) wanted.push_back(k);  // the gap comes with the displacements
+        } else {
+            throw UsageError("unknown --field '" + f + "' for export: one of " + field_names() +
+                             ", edge_left, edge_right");
+        }
+    }
     std::vector<std::pair<std::string, FieldKind>> chosen;
     for (const auto& [name, k] : exportable())
-        if (o.fields.empty() || std::find(o.fields.begin(), o.fields.end(), name) != o.fields.end()) chosen.push_back({name, k});
-    for (const std::string& f : o.fields)
-        if (std::none_of(exportable().begin(), exportable().end(), [&](const auto& e) { return e.first == f; }))
-            throw UsageError("unknown --field '" + f + "' for export");
+        if (o.fields.empty() || std::find(wanted.begin(), wanted.end(), k) != wanted.end()) chosen.push_back({name, k});
     const Profile p = load_profile(o.file);
     const ValueMap values = parse_sets(p, o.sets);
     std::optional<OutputFile> file;  // checked before the derivation; written whole, then renamed
@@ -138,7 +153,10 @@ std::function<int()> add_export(CLI::App& app) {
     c->add_option("--to", o->to, "latex | cpp | python | json")->required();
     c->add_flag("--standalone", o->standalone, "--to latex: a complete document (article, amsmath), not a fragment");
     c->add_option("--namespace", o->name_space, "C++ namespace of --to cpp (default punchline_export)");
-    c->add_option("--field", o->fields, "dforce | force | pressure | edge_left | edge_right | potential | dpotential (repeatable; default all)");
+    c->add_option("--field", o->fields,
+                  "A field to export (repeatable; default all): a closed form (dforce, force, pressure, edge, "
+                  "edge_left, edge_right, potential, dpotential), or traction, tforce, uz, ux, stress with the "
+                  "closed forms they read (cpp and python carry the field itself)");
     c->add_option("--set", o->sets, "Override a parameter: NAME=VALUE (repeatable)");
     c->add_option("-o,--output", o->out,
                   "Output file (default: standard output). An existing file is replaced only when punchline wrote it");

@@ -102,6 +102,18 @@ std::vector<int> start_densities_of_terms(Derivation& d) {
     return from_start ? from_start->start_of_term : std::vector<int>(d.field(FieldKind::dforce).size(), -1);
 }
 
+// The mechanics an export carries (runtime/mechanics_double.hpp and its NumPy port): each where
+// the closed forms it reads are exported (fields.cpp: traction and the displacements' coupling
+// read the pressure, the tangential force the force, the displacements the potential).
+struct Mechanics {
+    bool traction = false, tforce = false, displacements = false;
+    bool any() const { return traction || tforce || displacements; }
+};
+Mechanics exported_mechanics(const std::vector<FieldKind>& fields) {
+    const bool p = has(fields, FieldKind::pressure);
+    return {p, has(fields, FieldKind::force), p && has(fields, FieldKind::potential)};
+}
+
 // The documentation of unknown() in an exported header or module, each line after `lead`.
 std::string unknown_doc(Derivation& d, const std::string& call, const std::string& lead, const std::string& error) {
     return lead + call + ": the 'solve' unknown " + d.profile().unknown->name +
@@ -110,6 +122,147 @@ std::string unknown_doc(Derivation& d, const std::string& call, const std::strin
            "  Accuracy: these are the closed forms in double. Within 5% of the contact length where the\n" + lead +
            "  interval opens they cancel like ((a - start)/a)^-2, and their potentials do within 1e-2 a\n" + lead +
            "  of a smooth edge; `punchline eval` evaluates those cases exactly.\n";
+}
+
+// The kernels the header's mechanics read besides the fields' own, into its detail namespace: the
+// compliance A, and the local positions where the pressure may have kinks (pl_kink<k>).
+std::string cpp_mechanics_kernels(Derivation& d, const Mechanics& m) {
+    std::string out;
+    if (!m.displacements) return out;
+    out += scalar_kernel(d, "pl_compliance", d.A(), "inline");
+    const std::vector<ex> kinks = d.pressure_kinks();
+    for (size_t k = 0; k < kinks.size(); ++k)
+        out += scalar_kernel(d, "pl_kink" + std::to_string(k), kinks[k], "inline");
+    return out;
+}
+
+// The header's mechanics (runtime/mechanics_double.hpp): the exported fields as its templates read
+// them (detail::Mechanics, as the compiled back end's MechanicsFields), then traction, tforce, uz and
+// ux. `Q` is the kernels' inputs after `inputs` (a 'solve' profile's unknown solved at a).
+std::string cpp_mechanics(Derivation& d, const Mechanics& m, const std::string& ns, bool growth) {
+    if (!m.any()) return "";
+    const bool solve = d.profile().unknown.has_value();
+    const std::string inputs = solve ? "        const auto q = inputs(P, a);\n" : "", Q = solve ? "q.data()" : "P";
+    std::ostringstream o;
+    o << "\nnamespace detail {\n"
+      << "// the exported fields at the parameters P as runtime/mechanics_double.hpp reads them\n"
+      << "struct Mechanics {\n    const double* P;\n";
+    if (growth)
+        o << "    punchline_runtime::Growth g;\n"
+          << "    explicit Mechanics(const double* p) : P(p), g(detail::growth(p)) {}\n";
+    else o << "    explicit Mechanics(const double* p) : P(p) {}\n";
+    o << "    double frame_x0(double a) const { return ::" << ns << "::frame_x0(P, a); }\n"
+      << "    bool has_contact(double len) const { return detail::has_contact(P, len); }\n"
+      << "    const punchline_runtime::Growth* growth() const { return " << (growth ? "&g" : "nullptr") << "; }\n"
+      << (growth ? "    double density(double sigma) const { return GrowthDensity(P, g)(sigma); }\n"
+                 : "    double density(double) const { return 0.0; }\n");
+    if (growth)
+        o << "    void density(const double* sigma, double* out, std::size_t n) const {\n"
+          << "        GrowthDensity(P, g)(sigma, out, n);\n    }\n";
+    if (m.tforce) o << "    double force(double a) const { return ::" << ns << "::force(P, a); }\n";
+    if (m.traction)
+        o << "    void pressure_line(double a, const double* x, double* out, std::size_t n) const {\n"
+          << "        ::" << ns << "::pressure(P, a, x, out, n);\n    }\n"
+          << "    std::pair<double, double> edge_factors(double a) const {\n" << inputs
+          << "        return {pl_edge_left(" << Q << ", a), pl_edge_right(" << Q << ", a)};\n    }\n";
+    if (m.displacements) {
+        const Profile& p = d.profile();
+        o << "    void potentials(double a, const std::complex<double>* w, std::complex<double>* phi,\n"
+          << "                    std::size_t n) const {\n"
+          << "        ::" << ns << "::potentials(P, a, w, phi, nullptr, n);\n    }\n"
+          << "    void gap_line(double a, const double* xi, double* out, std::size_t n) const {\n" << inputs
+          << "        for (std::size_t i = 0; i < n; ++i) out[i] = pl_gap(" << Q << ", a, xi[i]);\n    }\n"
+          << "    std::vector<double> pressure_kinks(double a) const {\n";
+        const size_t kinks = d.pressure_kinks().size();
+        if (kinks == 0) o << "        (void)a;\n        return {};\n    }\n";
+        else {
+            o << inputs << "        std::vector<double> k;\n        for (const double v : {";
+            for (size_t k = 0; k < kinks; ++k) o << (k ? ", " : "") << "pl_kink" << k << "(" << Q << ", a)";
+            o << "})\n            if (v > 0 && v < a) k.push_back(v);\n        return k;\n    }\n";
+        }
+        o
+          << "    double compliance() const { return pl_compliance(P, 0); }\n"
+          << "    bool left_square() const { return " << (p.left == Edge::square ? "true" : "false") << "; }\n"
+          << "    bool right_square() const { return " << (p.right == Edge::square ? "true" : "false") << "; }\n";
+    }
+    o << "};\n}  // namespace detail\n\n";
+    const std::string F = "    detail::Mechanics F(P);\n";
+    if (m.traction)
+        o << "inline void traction(const double* P, double a, double astar, double f, const double* x, double* out,\n"
+          << "                     std::size_t n) {\n" << F
+          << "    punchline_runtime::traction_line(F, a, astar, f, x, out, n);\n}\n"
+          << "inline double traction(const double* P, double a, double astar, double f, double x) {\n"
+          << "    double q;\n    traction(P, a, astar, f, &x, &q, 1);\n    return q;\n}\n";
+    if (m.tforce)
+        o << "inline double tforce(const double* P, double a, double astar, double f) {\n" << F
+          << "    return punchline_runtime::tforce(F, a, astar, f);\n}\n";
+    if (m.displacements)
+        for (const char* u : {"uz", "ux"})
+            o << "inline void " << u << "(const double* P, double a, double astar, double f, double beta,\n"
+              << "               const double* x, std::size_t n, double xref, double* out) {\n" << F
+              << "    const std::vector<double> v = punchline_runtime::surface_displacements(\n"
+              << "        F, a, astar, f, beta, " << (u[1] == 'x' ? "true" : "false")
+              << ", std::vector<double>(x, x + n), xref);\n"
+              << "    std::copy(v.begin(), v.end(), out);\n}\n"
+              << "inline double " << u << "(const double* P, double a, double astar, double f, double beta, double x,\n"
+              << "                 double xref) {\n"
+              << "    double v;\n    " << u << "(P, a, astar, f, beta, &x, 1, xref, &v);\n    return v;\n}\n";
+    return o.str();
+}
+
+// The module's mechanics (runtime/mechanics_numpy.py): the closed forms they read that the module
+// does not carry as fields (edge factors, the gap, the compliance, where the pressure kinks), its
+// fields at P as _RtFields, then traction, tforce, uz and ux. `scalar` prints a real function of a
+// contact length, `body` the statements accumulating a gated sum (export_python_module's).
+using PyScalar = std::function<void(const std::string&, const GatedSum&, const std::string&)>;
+using PyBody = std::function<std::string(const GatedSum&, const std::string&)>;
+void python_mechanics(std::ostream& o, Derivation& d, const std::vector<FieldKind>& fields, const Mechanics& m,
+                      bool growth, const PyScalar& scalar, const PyBody& body) {
+    const Profile& p = d.profile();
+    auto at = [&](const std::string& a) { return p.unknown ? "_inputs(" + a + ", P)" : std::string("P"); };
+    if (m.displacements) {
+        for (const FieldKind k : {FieldKind::edge_left, FieldKind::edge_right})
+            if (!has(fields, k)) scalar(std::string("_") + field_name(k), d.field(k), "a");
+        o << "def _gap(a, X, P):\n"
+          << body(d.field(FieldKind::gap), "        A_ = complex(a)\n        X_ = np.asarray(X, dtype=complex)\n")
+          << "    return np.real(acc) + np.zeros(np.shape(X_))\n\n\n";
+        scalar("_compliance", {{1, d.A()}}, "a");
+        const std::vector<ex> kinks = d.pressure_kinks();
+        std::string calls;
+        for (size_t k = 0; k < kinks.size(); ++k) {
+            scalar("_kink" + std::to_string(k), {{1, kinks[k]}}, "a");
+            calls += "_kink" + std::to_string(k) + "(a, P), ";
+        }
+        o << "def _kinks(a, P):\n    return [k for k in (" << calls << ") if 0 < k < a]\n\n\n";
+    }
+    o << "def _fields(P):\n    # the fields the mechanics read (runtime/mechanics_numpy.py), at the parameters P\n"
+      << (growth ? "    g = _growth(P)\n" : "") << "    return _RtFields(\n"
+      << "        frame_x0=lambda a: _frame_x0(a, " << at("a") << "),\n"
+      << "        has_contact=lambda length: _has_contact(length, P),\n"
+      << "        growth=" << (growth ? "g" : "None") << ",\n"
+      << "        density=" << (growth ? "lambda sigma: _growth_density(sigma, P, g)" : "None");
+    if (m.tforce) o << ",\n        force=lambda a: force(a, P)";
+    if (m.traction) o << ",\n        pressure=lambda a, x: pressure(a, x, P)";
+    if (m.displacements)
+        o << ",\n        edges=lambda a: (_edge_left(a, " << at("a") << "), _edge_right(a, " << at("a") << ")),\n"
+          << "        potential=lambda a, w: potential(a, w, P),\n"
+          << "        gap=lambda a, xi: _gap(a, xi, " << at("a") << "),\n"
+          << "        kinks=lambda a: _kinks(a, " << at("a") << "),\n"
+          << "        compliance=_compliance(0.0, P),\n"
+          << "        left_square=" << (p.left == Edge::square ? "True" : "False")
+          << ", right_square=" << (p.right == Edge::square ? "True" : "False");
+    o << ")\n\n\n";
+    if (m.traction)
+        o << "def traction(a, astar, f, x, P=DEFAULT_PARAMETERS):\n"
+          << "    return _rt_traction(_fields(P), float(a), float(astar), float(f), x)\n\n\n";
+    if (m.tforce)
+        o << "def tforce(a, astar, f, P=DEFAULT_PARAMETERS):\n    F = _fields(P)\n"
+          << "    return _each(astar, lambda v: _rt_tforce(F, float(a), v, float(f)))\n\n\n";
+    if (m.displacements)
+        for (const char* u : {"uz", "ux"})
+            o << "def " << u << "(a, astar, f, beta, x, xref, P=DEFAULT_PARAMETERS):\n"
+              << "    return _rt_surface_displacements(_fields(P), float(a), float(astar), float(f), float(beta), "
+              << (u[1] == 'x' ? "True" : "False") << ", x,\n                                     float(xref))\n\n\n";
 }
 
 }  // namespace
@@ -157,8 +310,18 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
         o << "//   stress(P, a, astar, f, x, z, nu, plane_strain, out): sigma_x, sigma_z, tau_xz, von Mises at\n"
           << "//     x + i z (z < 0) into out[0..3], after tangential loading to stick length astar with friction f\n"
           << "//     (f = 0: normal load only); stress(P, a, astar, f, x, z, n, nu, plane_strain, out) at n points\n";
+    const Mechanics mech = exported_mechanics(fields);
+    if (mech.traction)
+        o << "//   traction(P, a, astar, f, x): q(x) = f (p(a, x) - p(astar, x)), the generalized Coulomb law\n"
+          << "//     (astar <= 0: no stick zone); traction(P, a, astar, f, x, out, n) at n points\n";
+    if (mech.tforce) o << "//   tforce(P, a, astar, f): Q = f (P(a) - P(astar))\n";
+    if (mech.displacements)
+        o << "//   uz(P, a, astar, f, beta, x, xref), ux(...): surface displacements at x relative to xref after\n"
+          << "//     tangential loading (f = 0: normal load only; beta: Dundurs' coupling of the pair);\n"
+          << "//     uz(P, a, astar, f, beta, x, n, xref, out) at n points\n";
     o << "#ifndef PUNCHLINE_EXPORT_" << ns << "\n#define PUNCHLINE_EXPORT_" << ns << "\n\n"
-      << "#include <array>\n#include <complex>\n" << (solve ? "#include <stdexcept>\n#include <string>\n" : "") << "\n"
+      << "#include <array>\n#include <complex>\n" << (solve ? "#include <stdexcept>\n#include <string>\n" : "")
+      << (mech.any() ? "#include <utility>\n#include <vector>\n" : "") << "\n"
       << embedded::simd_double_text << "\n" << embedded::cauchy_double_text << "\n";
     if (f21) o << embedded::hyp2f1_arb_text << "\n";
     if (solve) o << embedded::limit_root_text << "\n";
@@ -167,17 +330,23 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
     std::vector<FieldKind> kernels = fields;  // the growth routes need p'(s) among the kernels
     // the routes (runtime/routes_double.hpp) refer to the growth route's types
     const bool routes = has(fields, FieldKind::pressure) || value || derivative;
-    if (growth || routes) o << embedded::gauss_legendre_text << "\n" << embedded::growth_double_text << "\n";
+    if (growth || routes || mech.any())
+        o << embedded::gauss_legendre_text << "\n" << embedded::growth_double_text << "\n";
     if (stresses) o << embedded::stresses_text << "\n";
     if (routes) o << embedded::routes_double_text << "\n";
+    if (mech.any()) o << embedded::mechanics_double_text << "\n";
     if (growth && !has(kernels, FieldKind::dforce)) kernels.push_back(FieldKind::dforce);
+    // the mechanics' own closed forms: the edge factors (Coulomb's law at square edges, the
+    // displacements' singular parts) and the gap (the displacements inside the contact)
+    for (const FieldKind k : {FieldKind::edge_left, FieldKind::edge_right, FieldKind::gap})
+        if ((k == FieldKind::gap ? mech.displacements : mech.traction) && !has(kernels, k)) kernels.push_back(k);
     o << "namespace " << ns << " {\nnamespace detail {\n\n" << cpp_runtime_wrappers(f21);
     o << "\n" << kernel_functions(d, kernels, "inline");
     std::vector<FieldKind> blocks;
     for (const FieldKind k : {FieldKind::pressure, FieldKind::potential, FieldKind::dpotential})
         if (has(fields, k)) blocks.push_back(k);
     if (growth) blocks.push_back(FieldKind::dforce);  // the growth routes' densities, a rule's nodes at once
-    o << block_functions(d, blocks, "inline");
+    o << block_functions(d, blocks, "inline") << cpp_mechanics_kernels(d, mech);
     if (growth) {
         // the route's data at the parameters P: frame slope, where each term of p'(s) switches on
         o << scalar_kernel(d, "pl_growth_beta", *slope, "inline");
@@ -301,7 +470,7 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
               << "    std::complex<double> v;\n    " << name << "(P, a, &w, &v, 1);\n    return v;\n}\n";
         }
     }
-    if (stresses) {
+    if (stresses || mech.any()) {
         // a stick zone of length astar carries load where such a contact exists (for a 'solve'
         // profile: where the unknown's interval is not empty), as CompiledBackend::has_contact
         o << "\nnamespace detail {\ninline bool has_contact(const double* P, double len) {\n"
@@ -311,6 +480,8 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
               << (n ? "    for (int i = 0; i < " + std::to_string(n) + "; ++i) q[i] = P[i];\n" : "")
               << "    return pl_solve_lo(q.data(), len) < pl_solve_hi(q.data(), len);\n}\n}  // namespace detail\n\n";
         else o << "    (void)P;\n    return true;\n}\n}  // namespace detail\n\n";
+    }
+    if (stresses)
         o << "inline void stress(const double* P, double a, double astar, double f, const double* x, const double* z,\n"
           << "                   std::size_t n, double nu, bool plane_strain, double* out) {\n"
           << "    const auto both = [&](double len, const std::complex<double>* w, std::complex<double>* phi,\n"
@@ -321,7 +492,7 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
           << "inline void stress(const double* P, double a, double astar, double f, double x, double z, double nu,\n"
           << "                   bool plane_strain, double* out) {\n"
           << "    stress(P, a, astar, f, &x, &z, 1, nu, plane_strain, out);\n}\n";
-    }
+    o << cpp_mechanics(d, mech, ns, growth);
     o << "\n}  // namespace " << ns << "\n\n#endif  // PUNCHLINE_EXPORT_" << ns << "\n";
     return o.str();
 }
@@ -345,6 +516,10 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
       << "    stress(a, astar, f, x, z, nu, plane_strain, P): sigma_x, sigma_z, tau_xz, von Mises at x + i z\n"
       << "        (z < 0) along a last axis of 4, after tangential loading to stick length astar with\n"
       << "        friction f (f = 0: normal load only); with both potentials\n"
+      << "    traction(a, astar, f, x, P): f (p(a, x) - p(astar, x)), the generalized Coulomb law; with the pressure\n"
+      << "    tforce(a, astar, f, P): f (P(a) - P(astar)); with the force\n"
+      << "    uz(a, astar, f, beta, x, xref, P), ux(...): surface displacements relative to xref after tangential\n"
+      << "        loading (beta: Dundurs' coupling of the pair); with the pressure and the potential\n"
       << "(each where exported).\n\"\"\"\n"
       << embedded::cauchy_numpy_text << "\n";
     const bool stresses = has(fields, FieldKind::potential) && has(fields, FieldKind::dpotential);
@@ -352,7 +527,9 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
     if (solve) o << embedded::limit_root_py_text << "\n";
     const std::optional<ex> slope = growth_slope(d, fields);
     const bool growth = slope.has_value();
-    if (growth) o << embedded::growth_numpy_text << "\n";
+    const Mechanics mech = exported_mechanics(fields);
+    if (growth || mech.any()) o << embedded::growth_numpy_text << "\n";
+    if (mech.any()) o << embedded::mechanics_numpy_text << "\n";
     o << "\nDEFAULT_PARAMETERS = (";
     for (size_t i = 0; i < P.size(); ++i) o << codegen::double_literal(P[i]) << (P.size() == 1 || i + 1 < P.size() ? ", " : "");
     o << ")\n\n\n"
@@ -543,19 +720,21 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
             default: throw std::invalid_argument(std::string("export: no code for the field ") + n);
         }
     }
-    if (stresses) {
+    if (stresses || mech.any())
         // a stick zone carries load where such a contact exists (a 'solve' profile: where the
         // unknown's interval is not empty), as CompiledBackend::has_contact
         o << "def _has_contact(length, P):\n    if not length > 0:\n        return False\n"
           << (solve ? "    q = tuple(P) + (0.0,)\n    return _solve_lo(length, q) < _solve_hi(length, q)\n\n\n"
-                    : "    return True\n\n\n")
-          << "def stress(a, astar, f, x, z, nu, plane_strain=True, P=DEFAULT_PARAMETERS):\n"
+                    : "    return True\n\n\n");
+    if (stresses) {
+        o << "def stress(a, astar, f, x, z, nu, plane_strain=True, P=DEFAULT_PARAMETERS):\n"
           << "    w = np.asarray(x, dtype=float) + 1j * np.asarray(z, dtype=float)\n"
           << "    stick = f != 0 and _has_contact(astar, P)\n"
           << "    phis, dphis = (potential(astar, w, P), dpotential(astar, w, P)) if stick else (0j, 0j)\n"
           << "    return _rt_stresses_at(w, potential(a, w, P), dpotential(a, w, P), phis, dphis, f, stick, nu,\n"
           << "                           plane_strain)\n\n\n";
     }
+    if (mech.any()) python_mechanics(o, d, fields, mech, growth, scalar, body);
     std::string text = o.str();
     while (text.size() > 1 && text[text.size() - 2] == '\n') text.pop_back();  // one newline at the end
     return text;

@@ -196,6 +196,15 @@ std::vector<std::optional<Derivation::GateLine>> Derivation::dforce_switch_on() 
     return out;
 }
 
+std::vector<ex> Derivation::pressure_kinks() {
+    std::vector<ex> out;
+    for (const GatedTerm& t : field(FieldKind::gap)) {
+        const ex g = t.gate.expand();
+        if (g.is_polynomial(x) && g.degree(x) == 1) out.push_back(normal(-g.coeff(x, 0) / g.coeff(x, 1)).expand());
+    }
+    return out;
+}
+
 const std::optional<Derivation::StartDensities>& Derivation::dforce_from_start() {
     if (!from_start_) from_start_ = derive_from_start();
     return *from_start_;

@@ -111,6 +111,15 @@ rc, out, err = run("eval", prof("rounded.prof"), "--set", "R=x", "--field", "for
 check("bad --set value", rc == 2 and err.strip() == "punchline: bad --set 'R=x': 'x' is not a number", err)
 rc, out, err = run("eval", prof("rounded.prof"), "--field", "strain", "--at", "1")
 check("unknown field", rc == 2 and "unknown --field 'strain'" in err, err)
+rc, out, err = run("export", prof("rounded.prof"), "--to", "python", "--field", "strain")
+check("export: unknown field", rc == 2 and out == "" and "unknown --field 'strain' for export: one of" in err, err)
+# a field of the mechanics brings the closed forms it reads, and only those
+rc, out, err = run("export", prof("rounded.prof"), "--to", "python", "--field", "traction")
+check("export --field traction", rc == 0 and "\ndef traction(" in out and "\ndef pressure(" in out and
+      "\ndef potential(" not in out and "\ndef uz(" not in out and "\ndef tforce(" not in out, err)
+rc, out, err = run("export", prof("rounded.prof"), "--to", "cpp", "--field", "ux")
+check("export --field ux", rc == 0 and "inline void ux(" in out and "inline void uz(" in out and
+      "inline void traction(" in out and "inline double tforce(" not in out, err)
 rc, out, err = run("eval", prof("rounded.prof"), "--field", "force")
 check("missing --at", rc == 2, err)
 rc, out, err = run("eval", prof("rounded.prof"), "--field", "pressure", "--at", "1")

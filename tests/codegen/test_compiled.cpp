@@ -392,7 +392,9 @@ TEST_CASE("compiled displacements with the normal-tangential coupling equal the 
     const std::vector<Case> cases = {{head + "gap = rounded(b, R)", 2.5, 2.0, 0.4 / 1.4},
                                      {head + "edges smooth square\ngap = mirror(rounded(b, R))", 2.5, 2.0, -0.2},
                                      {head + "frame x0 = -a/2\nedges smooth smooth\ngap = sympower(2.5, C)", 2.0, 1.0, 0.3},
-                                     {test::shipped_profile("flat_rounded_asym.prof"), 12.4, 10.8, 0.4 / 1.4}};
+                                     {test::shipped_profile("flat_rounded_asym.prof"), 12.4, 10.8, 0.4 / 1.4},
+                                     // x log x at the square edge: the force left of a point graded there
+                                     {test::shipped_profile("power.prof"), 2.0, 1.74, 0.3}};
     for (const Case& c : cases) {
         CAPTURE(c.profile);
         test::Engine e(c.profile, {{"a", test::Engine::q(c.a)}}, 20);

@@ -70,6 +70,7 @@ DRIVER = r"""
 #include "profile.hpp"
 // reads: 'pressure a x' | 'potential a x z' | 'dpotential a x z' | 'stress a astar f x z nu strain' | 'force a' |
 // 'dforce s' | 'edge a' | the array forms 'pressures ..', 'potentials ..', 'stresses ..' (see below)
+// | 'traction a astar f x' | 'tforce a astar f' | 'tractions ..', 'uz ..', 'ux ..' (lines, see below)
 // | 'unknown a' (a 'solve' profile, -DSOLVE)
 int main() {
     const double* P = exported::default_parameters.data();
@@ -119,6 +120,31 @@ int main() {
             for (size_t k = 0; k < ws.size(); ++k)
                 std::printf("%.17g %.17g %.17g %.17g ", p[k].real(), p[k].imag(), dp[k].real(), dp[k].imag());
             std::printf("\n");
+        }
+        else if (f == "tractions" || f == "uz" || f == "ux") {
+            // 'tractions a astar f n x1 .. xn', 'uz a astar f beta xref n x1 .. xn' (ux alike): one line
+            double astar, fr, beta = 0, xref = 0;
+            long n;
+            std::cin >> a >> astar >> fr;
+            if (f != "tractions") std::cin >> beta >> xref;
+            std::cin >> n;
+            std::vector<double> xs(static_cast<size_t>(n)), out(xs.size());
+            for (double& v : xs) std::cin >> v;
+            if (f == "tractions") exported::traction(P, a, astar, fr, xs.data(), out.data(), xs.size());
+            else if (f == "uz") exported::uz(P, a, astar, fr, beta, xs.data(), xs.size(), xref, out.data());
+            else exported::ux(P, a, astar, fr, beta, xs.data(), xs.size(), xref, out.data());
+            for (const double v : out) std::printf("%.17g ", v);
+            std::printf("\n");
+        }
+        else if (f == "traction") {
+            double astar, fr;
+            std::cin >> a >> astar >> fr >> x;
+            std::printf("%.17g\n", exported::traction(P, a, astar, fr, x));
+        }
+        else if (f == "tforce") {
+            double astar, fr;
+            std::cin >> a >> astar >> fr;
+            std::printf("%.17g\n", exported::tforce(P, a, astar, fr));
         }
         else if (f == "force") { std::cin >> a; std::printf("%.17g\n", exported::force(P, a)); }
         else if (f == "dforce") { std::cin >> a; std::printf("%.17g\n", exported::dforce(P, a)); }
@@ -303,6 +329,51 @@ for name, a, rounding_starts, growth_start in CASES:
             check(f"{name} cpp stress array form (f = {fr}, {plane})",
                   len(line) == len(flat) and all(abs(u - v) <= 1e-12 * scale for u, v in zip(line, flat)),
                   f"{line[:4]} vs {flat[:4]}")
+
+        # mechanics (runtime/mechanics_double.hpp and its NumPy port on the exported fields): the
+        # traction by Coulomb's law and the tangential force at a stick zone of 0.87 a and, where the
+        # growth route holds, of a (1 - 1e-3) (p(a) - p(a*) cancels: the growth between them); the
+        # surface displacements with Dundurs' coupling, outside (next to the edges and far) and inside
+        fr, beta = 0.5, 0.3
+        for astar in (0.87 * a, a * (1 - 1e-3)) if cpp.growth else (0.87 * a,):
+            x0s = py.frame_x0(astar)
+            # (not at a centred sympower's apex, x = 0: there 4 x (a - x)/a^2 rounds to 1 + ulp and the
+            # pressure's 2F1 feels (1 - z)^(3/4) ~ 1e-12, a defect of its closed form as printed)
+            txs = [x0 + 0.45 * a, x0s + 1e-3 * astar, x0s + astar * (1 - 1e-3), x0s + 0.3 * astar,
+                   x0 + a * (1 - 1e-4), x0 + 1e-4 * a]
+            txs = [x for x in txs if x0 < x < x0 + a]
+            sets = ["--set", f"a={dec(a)}", "--set", f"astar={dec(astar)}", "--set", f"f={dec(fr)}"]
+            rows = run("eval", prof, "--field", "traction", *sets, "--digits", "20",
+                       "--at=" + ",".join(dec(x) for x in txs)).split("\n")[1:]
+            want = [float(r.split(",")[-1]) for r in rows if r]
+            scale = max(abs(v) for v in want)
+            got_cpp = cpp([f"tractions {a!r} {astar!r} {fr!r} {len(txs)} " + " ".join(repr(x) for x in txs)])[0]
+            got_one = [r[0] for r in cpp([f"traction {a!r} {astar!r} {fr!r} {x!r}" for x in txs])]
+            got_py = py.traction(a, astar, fr, np.array(txs))
+            for x, w, c, o, p in zip(txs, want, got_cpp, got_one, got_py):
+                for tag, v in (("cpp", c), ("cpp point", o), ("python", p)):
+                    check(f"{name} {tag} traction (a* = {astar}) at {x}", abs(v - w) <= 1e-12 * scale, f"{v} vs {w}")
+            (qw,), = [[float(v) for v in r.split(",")[1:]] for r in
+                      run("eval", prof, "--field", "tforce", "--set", f"a={dec(a)}", "--set", f"f={dec(fr)}",
+                          "--at=" + dec(astar), "--digits", "20").split("\n")[1:] if r]
+            (qc,), = cpp([f"tforce {a!r} {astar!r} {fr!r}"])
+            for tag, v in (("cpp", qc), ("python", py.tforce(a, astar, fr))):
+                check(f"{name} {tag} tforce (a* = {astar})", abs(v - qw) <= 1e-12 * abs(qw), f"{v} vs {qw}")
+        astar, xref = 0.87 * a, x0 + 3 * a
+        uxs = [x0 - 2 * a, x0 - 1e-6 * a, x0 + 0.3 * a, x0 + 0.55 * a, x0 + a * (1 + 1e-6), x0 + 1.5 * a]
+        for field in ("uz", "ux"):
+            sets = ["--set", f"a={dec(a)}", "--set", f"astar={dec(astar)}", "--set", f"f={dec(fr)}",
+                    "--set", f"beta={dec(beta)}", "--set", f"xref={dec(xref)}"]
+            rows = run("eval", prof, "--field", field, *sets, "--digits", "20",
+                       "--at=" + ",".join(dec(x) for x in uxs)).split("\n")[1:]
+            want = [float(r.split(",")[-1]) for r in rows if r]
+            scale = max(abs(v) for v in want)
+            got_cpp = cpp([f"{field} {a!r} {astar!r} {fr!r} {beta!r} {xref!r} {len(uxs)} " +
+                           " ".join(repr(x) for x in uxs)])[0]
+            got_py = getattr(py, field)(a, astar, fr, beta, np.array(uxs), xref)
+            for x, w, c, p in zip(uxs, want, got_cpp, got_py):
+                for tag, v in (("cpp", c), ("python", p)):
+                    check(f"{name} {tag} {field} at {x}", abs(v - w) <= 1e-12 * scale, f"{v} vs {w}")
 
         # potentials within 1e-3 a of both edges, inside and outside, by the growth route. (Not
         # held: a 'solve' profile, which has no growth route in exported code: its closed forms

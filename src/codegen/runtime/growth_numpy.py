@@ -78,10 +78,18 @@ def _rt_make_growth(beta, gates, square_square, smooth_left, smooth_right):
     return _RtGrowth(beta, breaks, start, start_term, smooth_left, smooth_right)
 
 
-def _rt_force_by_growth(density, g, a):
+def _rt_force_growth_between(density, g, lo, hi):
+    # P(hi) - P(lo) = int_lo^hi p'(s) ds without the difference; widths below the origin carry nothing
     o = g.origin()
-    kinks = [(k - o, 0.0) for k in g.breaks if o <= k < a]
-    return float(_rt_graded_integral_over(density, 0.0, a - o, kinks))
+    lo = max(lo, o)
+    if not hi > lo:
+        return 0.0
+    kinks = [(k - o, 0.0) for k in g.breaks if lo <= k < hi]
+    return float(_rt_graded_integral_over(density, lo - o, hi - o, kinks))
+
+
+def _rt_force_by_growth(density, g, a):
+    return _rt_force_growth_between(density, g, g.origin(), a)
 
 
 def _rt_pressure_by_growth(density, g, a, dl, dr):

@@ -25,6 +25,7 @@
 #include <cmath>
 #include <complex>
 #include <cstddef>
+#include <limits>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -140,6 +141,9 @@ std::vector<double> displacement_line(Fields& F, double a, const std::vector<dou
     // rounding and the quadrature is free of the ~ulp(edge)/d error of a distance formed twice.
     const auto k = F.edge_factors(a);
     const double kl = F.left_square() ? k.first : 0, kr = F.right_square() ? k.second : 0;
+    // nodes within 64 ulps of an edge (where the closed forms lose every digit, and the pressure
+    // puts a point on its edge) count 0: their weights are below rounding, the integrand bounded
+    const double tol = 64 * std::numeric_limits<double>::epsilon() * a;
     auto regular = [&](const double* t, double* v, size_t m) {  // a panel's nodes: one potential line
         cd w[panel_nodes], phi[panel_nodes];
         for (size_t j = 0; j < m; ++j) w[j] = cd(t[j], 0.0);
@@ -147,7 +151,7 @@ std::vector<double> displacement_line(Fields& F, double a, const std::vector<dou
         for (size_t j = 0; j < m; ++j) {
             const double wl = t[j] - x0;
             v[j] = 0;
-            if (wl == 0 || wl == a) continue;  // a node rounded onto the edge: its weight is below rounding
+            if (std::abs(wl) <= tol || std::abs(wl - a) <= tol) continue;
             v[j] = -2 * A * phi[j].imag();
             if (wl < 0) v[j] -= A * kl / std::sqrt(-wl);
             if (wl > a) v[j] += A * kr / std::sqrt(wl - a);
@@ -177,13 +181,18 @@ std::vector<double> displacement_line(Fields& F, double a, const std::vector<dou
 
 // F(len, x) = int_xL^x p(len, t) dt, the force left of each x: with xi = len sin^2(theta/2) the edges'
 // inverse square roots (and square roots) become smooth in theta; graded towards the kinks, where p
-// has (x - b) log|x - b| terms.
+// has (x - b) log|x - b| terms, and towards both ends, where p may have x log x terms (a power law's
+// at a square edge). At a square edge with factor K the part K / sqrt(d) is integrated in closed
+// form, taken at the very distance d the pressure's kernel sees at each node, so the two cancel to
+// rounding: near an edge a node's position is known to ulp(x0)/d, which p ~ K / sqrt(d) would feel.
 template <class Fields>
 std::vector<double> cumulative_force(Fields& F, double len, const std::vector<double>& xs) {
-    const double x0 = F.frame_x0(len);
+    const double x0 = F.frame_x0(len), pi = 2 * std::asin(1.0);
+    const auto k = F.edge_factors(len);
+    const double kl = F.left_square() ? k.first : 0, kr = F.right_square() ? k.second : 0;
     auto theta = [&](double xi) { return 2 * std::asin(std::sqrt(std::clamp(xi / len, 0.0, 1.0))); };
     std::vector<std::pair<double, double>> kinks = {{theta(len / 2), 0.0}};  // the centre: a sympower's apex
-    for (const double k : F.pressure_kinks(len)) kinks.push_back({theta(k), 0.0});
+    for (const double b : F.pressure_kinks(len)) kinks.push_back({theta(b), 0.0});
     auto g = [&](const double* th, double* v, size_t m) {  // a panel's nodes: one pressure line
         double x[panel_nodes];
         for (size_t j = 0; j < m; ++j) {
@@ -191,12 +200,36 @@ std::vector<double> cumulative_force(Fields& F, double len, const std::vector<do
             x[j] = x0 + len * s * s;
         }
         F.pressure_line(len, x, v, m);
-        for (size_t j = 0; j < m; ++j) v[j] *= (len / 2) * std::sin(th[j]);
+        for (size_t j = 0; j < m; ++j) {
+            const double xi = x[j] - x0;  // the local position the pressure line gives its kernel
+            if (kl != 0) v[j] -= kl / std::sqrt(xi);
+            if (kr != 0) v[j] -= kr / std::sqrt(len - xi);
+            v[j] *= (len / 2) * std::sin(th[j]);
+        }
     };
+    auto singular = [&](double xi) {  // int_0^xi of the square edges' K / sqrt(d)
+        return 2 * kl * std::sqrt(xi) + 2 * kr * (std::sqrt(len) - std::sqrt(len - xi));
+    };
+    std::optional<double> whole;  // F beyond the contact, the force: integrated once
     std::vector<double> out;
     for (const double x : xs) {
-        const double to = theta(x - x0);
-        out.push_back(to > 0 ? graded_integral_over<double>(g, 0.0, to, kinks) : 0.0);
+        const double xi = std::min(x - x0, len);
+        if (!(xi > 0)) {
+            out.push_back(0.0);
+            continue;
+        }
+        if (xi == len && whole) {
+            out.push_back(*whole);
+            continue;
+        }
+        // the ends graded down to panels of 1e-3/4: their nodes stay off the 64 ulps within which
+        // the pressure puts a point on its edge
+        const double to = theta(xi);
+        std::vector<std::pair<double, double>> points = kinks;
+        points.push_back({0.0, 1e-3});
+        points.push_back({to, std::max(pi - to, 1e-3)});
+        out.push_back(graded_integral_over<double>(g, 0.0, to, points) + singular(xi));
+        if (xi == len) whole = out.back();
     }
     return out;
 }

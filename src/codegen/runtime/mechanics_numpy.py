@@ -1,0 +1,159 @@
+# The surface mechanics of exported Python modules: the NumPy port of mechanics_double.hpp (the
+# mathematics is stated there): the generalized Coulomb law, the tangential force, the surface
+# displacements. F is the module's fields at one parameter set (_RtFields, filled by the module's
+# _fields(P)): frame_x0(a), pressure(a, x), force(a), edges(a) -> (K0, Ka), potential(a, w),
+# gap(a, xi) (local positions, arrays), kinks(a), has_contact(length), growth (or None),
+# density(sigma), compliance, left_square, right_square. The exported pressure is finite (0 at the
+# edges), so Coulomb's law needs no signs of infinities here.
+# Needs growth_numpy.py (the graded quadrature, the growth between two widths) pasted before it.
+import numpy as _np
+
+_RT_NEAR_STICK = 0.05  # a* this close to a (relative): the growth from a* to a instead of a difference
+
+
+class _RtFields:
+    def __init__(self, **fields):
+        self.__dict__.update(fields)
+
+
+def _rt_stick_near_contact(F, a, astar):
+    return 0 < astar < a and F.growth is not None and a - astar < _RT_NEAR_STICK * a
+
+
+def _rt_tforce(F, a, astar, f):
+    if _rt_stick_near_contact(F, a, astar):
+        return f * _rt_force_growth_between(F.density, F.growth, astar, a)
+    return f * (F.force(a) - (F.force(astar) if F.has_contact(astar) else 0.0))
+
+
+def _rt_traction_by_growth(F, a, astar, f, x):
+    # in the stick zone: p(a) - p(a*) is the growth from a* to a (flat punches of widths a - tau)
+    g = F.growth
+    beta, x0, x0s = g.beta, F.frame_x0(a), F.frame_x0(astar)
+    if not x0s < x < x0s + astar:
+        return None
+    span, dl, dr, from_origin = a - astar, x - x0, (x0 + a) - x, a - g.origin()
+
+    def integrand(tau):
+        return F.density(from_origin - tau) / (_np.pi * _np.sqrt((dl + beta * tau) * (dr - (1 + beta) * tau)))
+
+    dist = _np.inf
+    if beta < 0:
+        dist = min(dist, dl / -beta - span)
+    if beta > -1:
+        dist = min(dist, dr / (1 + beta) - span)
+    points = [(span, max(dist, 0.0))]
+    points += [(from_origin - (b - g.origin()), max(astar - b, 0.0)) for b in g.breaks if b < a]
+    return f * float(_rt_graded_integral_over(integrand, 0.0, span, points))
+
+
+def _rt_traction(F, a, astar, f, x):
+    xs = _np.asarray(x, dtype=float)
+    stick = F.has_contact(astar)
+    q = f * (F.pressure(a, xs) - (F.pressure(astar, xs) if stick else 0.0))
+    if _rt_stick_near_contact(F, a, astar):
+        q = _np.array(q, dtype=float, ndmin=1)
+        flat = q.reshape(-1)
+        for i, xi in enumerate(_np.ravel(xs)):
+            v = _rt_traction_by_growth(F, a, astar, f, float(xi))
+            if v is not None:
+                flat[i] = v
+        q = flat.reshape(_np.shape(xs))
+    return q
+
+
+def _rt_displacement_line(F, a, xs):
+    # u relative to the left contact edge at the points xs (1-d): the gap relation inside, outside
+    # u' = -2A Im phi(t - i0) marched outwards from each edge, square edges' singular parts in closed form
+    x0 = F.frame_x0(a)
+    xl, xr, A = x0, x0 + a, F.compliance
+    out = _np.zeros(len(xs))
+    inside = (xs >= xl) & (xs <= xr)
+    gap = F.gap(a, _np.concatenate(([xl - x0, xr - x0], xs[inside] - x0)))
+    zl = gap[0]
+    out[inside] = -(gap[2:] - zl)
+    left, right = _np.flatnonzero(xs < xl), _np.flatnonzero(xs > xr)
+    if not (left.size or right.size):
+        return out
+    k = F.edges(a)
+    kl, kr = (k[0] if F.left_square else 0.0), (k[1] if F.right_square else 0.0)
+
+    def regular(t):
+        wl = t - x0
+        with _np.errstate(all="ignore"):
+            v = -2 * A * _np.imag(F.potential(a, t + 0j))
+            v = v - _np.where(wl < 0, A * kl / _np.sqrt(_np.abs(wl)), 0.0)
+            v = v + _np.where(wl > a, A * kr / _np.sqrt(_np.abs(wl - a)), 0.0)
+        # nodes within 64 ulps of an edge count 0: their weights are below rounding
+        tol = 64 * _np.finfo(float).eps * a
+        return _np.where((_np.abs(wl) <= tol) | (_np.abs(wl - a) <= tol), 0.0, v)
+
+    at, value = xr, -(gap[1] - zl)
+    for i in right[_np.argsort(xs[right], kind="stable")]:
+        value += _rt_graded_integral_over(regular, at, xs[i], [(xr, 0.0)]) - \
+            2 * A * kr * (_np.sqrt(xs[i] - xr) - _np.sqrt(at - xr))
+        at = xs[i]
+        out[i] = value
+    at, value = xl, 0.0
+    for i in left[_np.argsort(-xs[left], kind="stable")]:
+        value -= _rt_graded_integral_over(regular, xs[i], at, [(xl, 0.0)]) + \
+            2 * A * kl * (_np.sqrt(xl - xs[i]) - _np.sqrt(xl - at))
+        at = xs[i]
+        out[i] = value
+    return out
+
+
+def _rt_cumulative_force(F, length, xs):
+    # the force left of each x, with xi = length sin^2(theta/2), graded towards the kinks and the ends;
+    # square edges' K / sqrt(d) in closed form, at the distance the pressure's kernel sees
+    x0 = F.frame_x0(length)
+    k = F.edges(length)
+    kl, kr = (k[0] if F.left_square else 0.0), (k[1] if F.right_square else 0.0)
+
+    def theta(xi):
+        return 2 * _np.arcsin(_np.sqrt(min(max(xi / length, 0.0), 1.0)))
+
+    kinks = [(theta(length / 2), 0.0)] + [(theta(b), 0.0) for b in F.kinks(length)]
+
+    def g(th):
+        s = _np.sin(th / 2)
+        x = x0 + length * s * s
+        xi = x - x0
+        with _np.errstate(all="ignore"):
+            v = F.pressure(length, x) - (kl / _np.sqrt(xi) if kl else 0.0) - (kr / _np.sqrt(length - xi) if kr else 0.0)
+        return v * (length / 2) * _np.sin(th)
+
+    out, whole = _np.zeros(len(xs)), None
+    for i, x in enumerate(xs):
+        xi = min(x - x0, length)
+        if not xi > 0:
+            continue
+        if xi == length and whole is not None:
+            out[i] = whole
+            continue
+        to = theta(xi)
+        points = kinks + [(0.0, 1e-3), (to, max(_np.pi - to, 1e-3))]
+        out[i] = _rt_graded_integral_over(g, 0.0, to, points) + \
+            2 * kl * _np.sqrt(xi) + 2 * kr * (_np.sqrt(length) - _np.sqrt(length - xi))
+        if xi == length:
+            whole = out[i]
+    return out
+
+
+def _rt_surface_displacements(F, a, astar, f, beta, tangential, x, xref):
+    # uz = u(a) + beta A f (F(a) - F(a*)), ux = f (u(a) - u(a*)) - beta A F(a), relative to xref
+    pts = _np.append(_np.ravel(_np.asarray(x, dtype=float)), float(xref))
+    zero = _np.zeros(len(pts))
+    stick = F.has_contact(astar) and f != 0
+    need_f = beta != 0 and (tangential or f != 0)
+    u = _rt_displacement_line(F, a, pts) if not tangential or f != 0 else zero
+    us = _rt_displacement_line(F, astar, pts) if stick else zero
+    fa = _rt_cumulative_force(F, a, pts) if need_f else zero
+    fs = _rt_cumulative_force(F, astar, pts) if need_f and stick else zero
+    ba = beta * F.compliance
+
+    def rel(v):
+        return v[:-1] - v[-1]
+
+    r = f * (rel(u) - rel(us)) - ba * rel(fa) if tangential else rel(u) + ba * f * (rel(fa) - rel(fs))
+    return r.reshape(_np.shape(x)) if _np.ndim(x) else float(r[0])
