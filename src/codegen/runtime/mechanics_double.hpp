@@ -179,20 +179,24 @@ std::vector<double> displacement_line(Fields& F, double a, const std::vector<dou
     return out;
 }
 
-// F(len, x) = int_xL^x p(len, t) dt, the force left of each x: with xi = len sin^2(theta/2) the edges'
-// inverse square roots (and square roots) become smooth in theta; graded towards the kinks, where p
-// has (x - b) log|x - b| terms, and towards both ends, where p may have x log x terms (a power law's
-// at a square edge). At a square edge with factor K the part K / sqrt(d) is integrated in closed
-// form, taken at the very distance d the pressure's kernel sees at each node, so the two cancel to
-// rounding: near an edge a node's position is known to ulp(x0)/d, which p ~ K / sqrt(d) would feel.
+// F(len, x) = int_xL^x p(len, t) dt, the force left of each x, marched through the points in order
+// (compensated sums): with xi = len sin^2(theta/2) the edges' inverse square roots (and square roots)
+// become smooth in theta; each piece is graded towards the kinks, where p has (x - b) log|x - b|
+// terms, and towards both ends, where p may have x log x terms (a power law's at a square edge). At
+// a square edge with factor K the part K / sqrt(d) is integrated in closed form, taken at the very
+// distance d the pressure's kernel sees at each node, so the two cancel to rounding: near an edge a
+// node's position is known to ulp(x0)/d, which p ~ K / sqrt(d) would feel.
 template <class Fields>
 std::vector<double> cumulative_force(Fields& F, double len, const std::vector<double>& xs) {
     const double x0 = F.frame_x0(len), pi = 2 * std::asin(1.0);
     const auto k = F.edge_factors(len);
     const double kl = F.left_square() ? k.first : 0, kr = F.right_square() ? k.second : 0;
     auto theta = [&](double xi) { return 2 * std::asin(std::sqrt(std::clamp(xi / len, 0.0, 1.0))); };
-    std::vector<std::pair<double, double>> kinks = {{theta(len / 2), 0.0}};  // the centre: a sympower's apex
-    for (const double b : F.pressure_kinks(len)) kinks.push_back({theta(b), 0.0});
+    // the integrand's singular points in theta, each with its distance: the kinks, the centre (a
+    // sympower's apex), both ends graded down to panels of 1e-3/4 (their nodes stay off the 64 ulps
+    // within which the pressure puts a point on its edge)
+    std::vector<std::pair<double, double>> singular = {{theta(len / 2), 0.0}, {0.0, 1e-3}, {pi, 1e-3}};
+    for (const double b : F.pressure_kinks(len)) singular.push_back({theta(b), 0.0});
     auto g = [&](const double* th, double* v, size_t m) {  // a panel's nodes: one pressure line
         double x[panel_nodes];
         for (size_t j = 0; j < m; ++j) {
@@ -207,29 +211,34 @@ std::vector<double> cumulative_force(Fields& F, double len, const std::vector<do
             v[j] *= (len / 2) * std::sin(th[j]);
         }
     };
-    auto singular = [&](double xi) {  // int_0^xi of the square edges' K / sqrt(d)
+    auto piece = [&](double lo, double hi) {  // each singular point at its distance from [lo, hi]
+        std::vector<std::pair<double, double>> points;
+        for (const auto& [t, d] : singular) {
+            const double c = std::clamp(t, lo, hi);
+            points.push_back({c, std::max(d, std::abs(t - c))});
+        }
+        return graded_integral_over<double>(g, lo, hi, points);
+    };
+    auto edges = [&](double xi) {  // int_0^xi of the square edges' K / sqrt(d)
         return 2 * kl * std::sqrt(xi) + 2 * kr * (std::sqrt(len) - std::sqrt(len - xi));
     };
-    std::optional<double> whole;  // F beyond the contact, the force: integrated once
-    std::vector<double> out;
-    for (const double x : xs) {
-        const double xi = std::min(x - x0, len);
-        if (!(xi > 0)) {
-            out.push_back(0.0);
-            continue;
+    std::vector<double> local(xs.size()), out(xs.size(), 0.0);
+    std::vector<size_t> order;
+    for (size_t i = 0; i < xs.size(); ++i) {
+        local[i] = std::min(xs[i] - x0, len);
+        if (local[i] > 0) order.push_back(i);
+    }
+    std::sort(order.begin(), order.end(), [&](size_t i, size_t j) { return local[i] < local[j]; });
+    double at = 0, sum = 0, carry = 0;  // Neumaier's compensated sum of the pieces
+    for (const size_t i : order) {
+        const double to = theta(local[i]);
+        if (to > at) {
+            const double v = piece(at, to), t = sum + v;
+            carry += std::abs(sum) >= std::abs(v) ? (sum - t) + v : (v - t) + sum;
+            sum = t;
+            at = to;
         }
-        if (xi == len && whole) {
-            out.push_back(*whole);
-            continue;
-        }
-        // the ends graded down to panels of 1e-3/4: their nodes stay off the 64 ulps within which
-        // the pressure puts a point on its edge
-        const double to = theta(xi);
-        std::vector<std::pair<double, double>> points = kinks;
-        points.push_back({0.0, 1e-3});
-        points.push_back({to, std::max(pi - to, 1e-3)});
-        out.push_back(graded_integral_over<double>(g, 0.0, to, points) + singular(xi));
-        if (xi == len) whole = out.back();
+        out[i] = sum + carry + edges(local[i]);
     }
     return out;
 }

@@ -104,8 +104,9 @@ def _rt_displacement_line(F, a, xs):
 
 
 def _rt_cumulative_force(F, length, xs):
-    # the force left of each x, with xi = length sin^2(theta/2), graded towards the kinks and the ends;
-    # square edges' K / sqrt(d) in closed form, at the distance the pressure's kernel sees
+    # the force left of each x, marched through the points in order (compensated sums), with
+    # xi = length sin^2(theta/2); each piece graded towards the kinks and the ends; square edges'
+    # K / sqrt(d) in closed form, at the distance the pressure's kernel sees
     x0 = F.frame_x0(length)
     k = F.edges(length)
     kl, kr = (k[0] if F.left_square else 0.0), (k[1] if F.right_square else 0.0)
@@ -113,7 +114,7 @@ def _rt_cumulative_force(F, length, xs):
     def theta(xi):
         return 2 * _np.arcsin(_np.sqrt(min(max(xi / length, 0.0), 1.0)))
 
-    kinks = [(theta(length / 2), 0.0)] + [(theta(b), 0.0) for b in F.kinks(length)]
+    singular = [(theta(length / 2), 0.0), (0.0, 1e-3), (_np.pi, 1e-3)] + [(theta(b), 0.0) for b in F.kinks(length)]
 
     def g(th):
         s = _np.sin(th / 2)
@@ -123,20 +124,25 @@ def _rt_cumulative_force(F, length, xs):
             v = F.pressure(length, x) - (kl / _np.sqrt(xi) if kl else 0.0) - (kr / _np.sqrt(length - xi) if kr else 0.0)
         return v * (length / 2) * _np.sin(th)
 
-    out, whole = _np.zeros(len(xs)), None
-    for i, x in enumerate(xs):
-        xi = min(x - x0, length)
-        if not xi > 0:
-            continue
-        if xi == length and whole is not None:
-            out[i] = whole
-            continue
-        to = theta(xi)
-        points = kinks + [(0.0, 1e-3), (to, max(_np.pi - to, 1e-3))]
-        out[i] = _rt_graded_integral_over(g, 0.0, to, points) + \
-            2 * kl * _np.sqrt(xi) + 2 * kr * (_np.sqrt(length) - _np.sqrt(length - xi))
-        if xi == length:
-            whole = out[i]
+    def piece(lo, hi):
+        points = []
+        for t, d in singular:
+            c = min(max(t, lo), hi)
+            points.append((c, max(d, abs(t - c))))
+        return _rt_graded_integral_over(g, lo, hi, points)
+
+    local = _np.minimum(_np.asarray(xs, dtype=float) - x0, length)
+    out = _np.zeros(len(local))
+    at, total, carry = 0.0, 0.0, 0.0  # Neumaier's compensated sum of the pieces
+    for i in sorted(_np.flatnonzero(local > 0), key=lambda i: local[i]):
+        to = theta(local[i])
+        if to > at:
+            v = float(piece(at, to))
+            t = total + v
+            carry += (total - t) + v if abs(total) >= abs(v) else (v - t) + total
+            total, at = t, to
+        xi = local[i]
+        out[i] = total + carry + 2 * kl * _np.sqrt(xi) + 2 * kr * (_np.sqrt(length) - _np.sqrt(length - xi))
     return out
 
 
