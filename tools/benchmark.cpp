@@ -260,9 +260,10 @@ int main(int argc, char** argv) {
         const CompiledBackend cu(d, values, {FieldKind::potential, FieldKind::gap});
         const std::vector<double> inside(x.begin(), x.end());
         auto per_point = [&](const std::vector<double>& xs, double af, double f, double beta, bool tangential) {
+            std::vector<double> u(xs.size());
             return median_seconds([&] {
-                if (tangential) cu.ux_line(a_len, af, f, beta, xs, 0.0);
-                else cu.uz_line(a_len, af, f, beta, xs, 0.0);
+                if (tangential) cu.ux_line(a_len, af, f, beta, xs.data(), xs.size(), 0.0, u.data());
+                else cu.uz_line(a_len, af, f, beta, xs.data(), xs.size(), 0.0, u.data());
             }, 3) / double(xs.size()) * 1e9;
         };
         rows.push_back({"uz/compiled/1", per_point(inside, 0, 0, 0, false), n, 1});

@@ -62,6 +62,11 @@ public:
                                 double xref) const;
     std::vector<double> ux_line(double a, double astar, double f, double beta, const std::vector<double>& xs,
                                 double xref) const;
+    // the same at n points into out (no allocation inside the contact)
+    void uz_line(double a, double astar, double f, double beta, const double* x, size_t n, double xref,
+                 double* out) const;
+    void ux_line(double a, double astar, double f, double beta, const double* x, size_t n, double xref,
+                 double* out) const;
     // F(len, x) = int_xL^x p(len, t) dt, the force left of each x
     std::vector<double> cumulative_force(double len, const std::vector<double>& xs) const;
     // sigma_x, sigma_z, tau_xz, von Mises at x + i z; f = 0 for no tangential load

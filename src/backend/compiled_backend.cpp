@@ -439,19 +439,35 @@ std::vector<double> CompiledBackend::pressure_kinks(double a) const {
 
 std::vector<double> CompiledBackend::cumulative_force(double len, const std::vector<double>& xs) const {
     MechanicsFields F{this};
-    return rt::cumulative_force(F, len, xs);
+    std::vector<double> out(xs.size());
+    rt::cumulative_force(F, len, xs.data(), xs.size(), out.data());
+    return out;
+}
+
+void CompiledBackend::uz_line(double a, double astar, double f, double beta, const double* x, size_t n, double xref,
+                              double* out) const {
+    MechanicsFields F{this};
+    rt::surface_displacements(F, a, astar, f, beta, false, x, n, xref, out);
+}
+
+void CompiledBackend::ux_line(double a, double astar, double f, double beta, const double* x, size_t n, double xref,
+                              double* out) const {
+    MechanicsFields F{this};
+    rt::surface_displacements(F, a, astar, f, beta, true, x, n, xref, out);
 }
 
 std::vector<double> CompiledBackend::uz_line(double a, double astar, double f, double beta, const std::vector<double>& xs,
                                              double xref) const {
-    MechanicsFields F{this};
-    return rt::surface_displacements(F, a, astar, f, beta, false, xs, xref);
+    std::vector<double> out(xs.size());
+    uz_line(a, astar, f, beta, xs.data(), xs.size(), xref, out.data());
+    return out;
 }
 
 std::vector<double> CompiledBackend::ux_line(double a, double astar, double f, double beta, const std::vector<double>& xs,
                                              double xref) const {
-    MechanicsFields F{this};
-    return rt::surface_displacements(F, a, astar, f, beta, true, xs, xref);
+    std::vector<double> out(xs.size());
+    ux_line(a, astar, f, beta, xs.data(), xs.size(), xref, out.data());
+    return out;
 }
 
 std::array<double, 4> CompiledBackend::stress_at(double a, double astar, double f, double x, double z, double nu,

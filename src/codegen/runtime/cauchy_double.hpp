@@ -105,17 +105,19 @@ inline cplx m0_excess(const Piece& p, cplx z) {
 
 // |z| > 3a: -sum_j mu_j / z^{j+1} (order 0) or its derivative (order 1), mu_j = sum_k q_k N_{j+k}
 inline cplx far_series(const Piece& p, cplx z, int order) {
-    const int jmax = 200;
-    std::vector<double> N(size_t(jmax + p.n) + 1);
+    // the terms fall like (a/|z|)^j (|z| > 3a): the moments for 1e-18 of the sum, at most 200 terms
+    const int jmax = std::min(200, int(41.5 / std::log(std::sqrt(std::norm(z)) / p.a)) + 4);
+    double N[200 + max_piece_terms + 1];
     moments(p.b, p.a, jmax + p.n, N);
-    cplx sum = 0, zp = std::pow(z, order + 1);
+    const cplx inv = 1.0 / z;
+    cplx sum = 0, zp = order == 0 ? inv : inv * inv;  // 1 / z^(j + 1 + order)
     int small = 0;
-    for (int j = 0; j <= jmax; ++j, zp *= z) {
+    for (int j = 0; j <= jmax; ++j, zp *= inv) {
         double mu = 0;
-        for (int k = 0; k < p.n; ++k) mu += p.q[k] * N[size_t(j + k)];
-        const cplx term = (order == 0 ? -mu : (j + 1) * mu) / zp;
+        for (int k = 0; k < p.n; ++k) mu += p.q[k] * N[j + k];
+        const cplx term = (order == 0 ? -mu : (j + 1) * mu) * zp;
         sum += term;
-        if (std::abs(term) <= 1e-18 * std::abs(sum)) {
+        if (std::norm(term) <= 1e-36 * std::norm(sum)) {
             if (++small >= 2) break;
         } else {
             small = 0;

@@ -118,22 +118,30 @@ void traction_line(Fields& F, double a, double astar, double f, const double* xs
 // edge. Inside the contact it follows the profile (the gap relation u = -(gap(x) - gap(x0))); outside,
 // u' = -2A Im phi(t - i0), marched outwards from each edge through the points in order.
 template <class Fields>
-std::vector<double> displacement_line(Fields& F, double a, const std::vector<double>& xs) {
+void displacement_line(Fields& F, double a, const double* xs, size_t n, double* out) {
     using cd = std::complex<double>;
     const double x0 = F.frame_x0(a), xl = x0, xr = x0 + a, A = F.compliance();
-    std::vector<double> out(xs.size());
-    std::vector<size_t> left, right, inside;
-    std::vector<double> local = {xl - x0, xr - x0};  // the edges as the points see them, then the points inside
-    for (size_t i = 0; i < xs.size(); ++i) {
+    double edges[2] = {xl - x0, xr - x0}, gap[2];  // the edges as the points see them
+    F.gap_line(a, edges, gap, 2);
+    const double zl = gap[0];
+    // inside: the gap relation, a chunk of points at a time (no allocation); outside: gathered
+    constexpr size_t chunk = 1024;
+    double local[chunk], z[chunk];
+    size_t index[chunk], m = 0;
+    auto flush = [&] {
+        F.gap_line(a, local, z, m);
+        for (size_t j = 0; j < m; ++j) out[index[j]] = -(z[j] - zl);
+        m = 0;
+    };
+    std::vector<size_t> left, right;
+    for (size_t i = 0; i < n; ++i) {
         if (xs[i] < xl) left.push_back(i);
         else if (xs[i] > xr) right.push_back(i);
-        else inside.push_back(i), local.push_back(xs[i] - x0);
+        else local[m] = xs[i] - x0, index[m++] = i;
+        if (m == chunk) flush();
     }
-    std::vector<double> gap(local.size());
-    F.gap_line(a, local.data(), gap.data(), local.size());
-    const double zl = gap[0];
-    for (size_t j = 0; j < inside.size(); ++j) out[inside[j]] = -(gap[j + 2] - zl);
-    if (left.empty() && right.empty()) return out;
+    if (m) flush();
+    if (left.empty() && right.empty()) return;
     // At a square edge with factor K, u' is +A K / sqrt(d) left of the contact and -A K / sqrt(d)
     // right of it (d: the distance to the edge; the flat punch's arccosh), which is integrated in
     // closed form; the rest is bounded. The singular part is taken at the very distance the kernel
@@ -162,7 +170,7 @@ std::vector<double> displacement_line(Fields& F, double a, const std::vector<dou
     std::sort(right.begin(), right.end(), [&](size_t i, size_t j) { return xs[i] < xs[j]; });
     double at = xr, value = -(gap[1] - zl);
     for (const size_t i : right) {
-        value += graded_integral_over<double>(regular, at, xs[i], {{xr, 0}}) -
+        value += graded_integral_over<double>(regular, at, xs[i], {{at, at - xr}}) -  // the edge: at - xr away
                  2 * A * kr * (std::sqrt(xs[i] - xr) - std::sqrt(at - xr));
         at = xs[i];
         out[i] = value;
@@ -171,12 +179,11 @@ std::vector<double> displacement_line(Fields& F, double a, const std::vector<dou
     at = xl;
     value = 0;
     for (const size_t i : left) {
-        value -= graded_integral_over<double>(regular, xs[i], at, {{xl, 0}}) +
+        value -= graded_integral_over<double>(regular, xs[i], at, {{at, xl - at}}) +
                  2 * A * kl * (std::sqrt(xl - xs[i]) - std::sqrt(xl - at));
         at = xs[i];
         out[i] = value;
     }
-    return out;
 }
 
 // F(len, x) = int_xL^x p(len, t) dt, the force left of each x, marched through the points in order
@@ -187,7 +194,7 @@ std::vector<double> displacement_line(Fields& F, double a, const std::vector<dou
 // distance d the pressure's kernel sees at each node, so the two cancel to rounding: near an edge a
 // node's position is known to ulp(x0)/d, which p ~ K / sqrt(d) would feel.
 template <class Fields>
-std::vector<double> cumulative_force(Fields& F, double len, const std::vector<double>& xs) {
+void cumulative_force(Fields& F, double len, const double* xs, size_t n, double* out) {
     const double x0 = F.frame_x0(len), pi = 2 * std::asin(1.0);
     const auto k = F.edge_factors(len);
     const double kl = F.left_square() ? k.first : 0, kr = F.right_square() ? k.second : 0;
@@ -222,10 +229,11 @@ std::vector<double> cumulative_force(Fields& F, double len, const std::vector<do
     auto edges = [&](double xi) {  // int_0^xi of the square edges' K / sqrt(d)
         return 2 * kl * std::sqrt(xi) + 2 * kr * (std::sqrt(len) - std::sqrt(len - xi));
     };
-    std::vector<double> local(xs.size()), out(xs.size(), 0.0);
+    std::vector<double> local(n);
     std::vector<size_t> order;
-    for (size_t i = 0; i < xs.size(); ++i) {
+    for (size_t i = 0; i < n; ++i) {
         local[i] = std::min(xs[i] - x0, len);
+        out[i] = 0;
         if (local[i] > 0) order.push_back(i);
     }
     std::sort(order.begin(), order.end(), [&](size_t i, size_t j) { return local[i] < local[j]; });
@@ -240,30 +248,42 @@ std::vector<double> cumulative_force(Fields& F, double len, const std::vector<do
         }
         out[i] = sum + carry + edges(local[i]);
     }
-    return out;
 }
 
-// The surface displacements after tangential loading to stick length a* with friction f, relative
-// to their values at xref (beta: Dundurs' coupling of normal and tangential loads):
-//   uz = u(a) + beta A f (F(a) - F(a*)),   ux = f (u(a) - u(a*)) - beta A F(a).
+// The surface displacements after tangential loading to stick length a* with friction f, at n points
+// relative to their values at xref (beta: Dundurs' coupling of normal and tangential loads):
+//   uz = u(a) + beta A f (F(a) - F(a*)),   ux = f (u(a) - u(a*)) - beta A F(a),
+// each term c (v(x) - v(xref)) a line of its own: the first written into out, the others added.
 template <class Fields>
-std::vector<double> surface_displacements(Fields& F, double a, double astar, double f, double beta, bool tangential,
-                                          const std::vector<double>& xs, double xref) {
-    std::vector<double> pts = xs;
-    pts.push_back(xref);
-    const std::vector<double> zero(pts.size(), 0.0);
+void surface_displacements(Fields& F, double a, double astar, double f, double beta, bool tangential,
+                           const double* xs, size_t n, double xref, double* out) {
     const bool stick = F.has_contact(astar) && f != 0, need_F = beta != 0 && (tangential || f != 0);
-    const std::vector<double> u = !tangential || f != 0 ? displacement_line(F, a, pts) : zero;
-    const std::vector<double> us = stick ? displacement_line(F, astar, pts) : zero;
-    const std::vector<double> Fa = need_F ? cumulative_force(F, a, pts) : zero;
-    const std::vector<double> Fs = need_F && stick ? cumulative_force(F, astar, pts) : zero;
     const double bA = beta * F.compliance();
-    std::vector<double> r(xs.size());
-    for (size_t k = 0; k < xs.size(); ++k) {
-        auto rel = [&](const std::vector<double>& v) { return v[k] - v.back(); };
-        r[k] = tangential ? f * (rel(u) - rel(us)) - bA * rel(Fa) : rel(u) + bA * f * (rel(Fa) - rel(Fs));
+    struct Term {
+        bool on, force;  // force: F(len, x), else u(len, x)
+        double len, c;
+    };
+    const Term terms[] = {{!tangential || f != 0, false, a, tangential ? f : 1.0},
+                          {tangential && stick, false, astar, -f},
+                          {need_F, true, a, tangential ? -bA : bA * f},
+                          {!tangential && need_F && stick, true, astar, -bA * f}};
+    std::fill(out, out + n, 0.0);
+    std::vector<double> v;  // the second term on
+    bool first = true;
+    for (const Term& t : terms) {
+        if (!t.on) continue;
+        auto line = [&](const double* x, size_t m, double* o) {
+            if (t.force) cumulative_force(F, t.len, x, m, o);
+            else displacement_line(F, t.len, x, m, o);
+        };
+        double ref;
+        line(&xref, 1, &ref);
+        if (!first) v.resize(n);
+        double* to = first ? out : v.data();
+        line(xs, n, to);
+        for (size_t k = 0; k < n; ++k) out[k] = (first ? 0.0 : out[k]) + t.c * (to[k] - ref);
+        first = false;
     }
-    return r;
 }
 
 }  // namespace punchline_runtime

@@ -90,13 +90,13 @@ def _rt_displacement_line(F, a, xs):
 
     at, value = xr, -(gap[1] - zl)
     for i in right[_np.argsort(xs[right], kind="stable")]:
-        value += _rt_graded_integral_over(regular, at, xs[i], [(xr, 0.0)]) - \
+        value += _rt_graded_integral_over(regular, at, xs[i], [(at, at - xr)]) - \
             2 * A * kr * (_np.sqrt(xs[i] - xr) - _np.sqrt(at - xr))
         at = xs[i]
         out[i] = value
     at, value = xl, 0.0
     for i in left[_np.argsort(-xs[left], kind="stable")]:
-        value -= _rt_graded_integral_over(regular, xs[i], at, [(xl, 0.0)]) + \
+        value -= _rt_graded_integral_over(regular, xs[i], at, [(at, xl - at)]) + \
             2 * A * kl * (_np.sqrt(xl - xs[i]) - _np.sqrt(xl - at))
         at = xs[i]
         out[i] = value
@@ -147,19 +147,18 @@ def _rt_cumulative_force(F, length, xs):
 
 
 def _rt_surface_displacements(F, a, astar, f, beta, tangential, x, xref):
-    # uz = u(a) + beta A f (F(a) - F(a*)), ux = f (u(a) - u(a*)) - beta A F(a), relative to xref
-    pts = _np.append(_np.ravel(_np.asarray(x, dtype=float)), float(xref))
-    zero = _np.zeros(len(pts))
+    # uz = u(a) + beta A f (F(a) - F(a*)), ux = f (u(a) - u(a*)) - beta A F(a), relative to xref: each
+    # term c (v(x) - v(xref)) a line of its own
+    xs = _np.ravel(_np.asarray(x, dtype=float))
     stick = F.has_contact(astar) and f != 0
     need_f = beta != 0 and (tangential or f != 0)
-    u = _rt_displacement_line(F, a, pts) if not tangential or f != 0 else zero
-    us = _rt_displacement_line(F, astar, pts) if stick else zero
-    fa = _rt_cumulative_force(F, a, pts) if need_f else zero
-    fs = _rt_cumulative_force(F, astar, pts) if need_f and stick else zero
     ba = beta * F.compliance
-
-    def rel(v):
-        return v[:-1] - v[-1]
-
-    r = f * (rel(u) - rel(us)) - ba * rel(fa) if tangential else rel(u) + ba * f * (rel(fa) - rel(fs))
+    terms = ((not tangential or f != 0, _rt_displacement_line, a, f if tangential else 1.0),
+             (tangential and stick, _rt_displacement_line, astar, -f),
+             (need_f, _rt_cumulative_force, a, -ba if tangential else ba * f),
+             (not tangential and need_f and stick, _rt_cumulative_force, astar, -ba * f))
+    r = _np.zeros(len(xs))
+    for on, line, length, c in terms:
+        if on:
+            r = r + c * (line(F, length, xs) - line(F, length, _np.array([float(xref)]))[0])
     return r.reshape(_np.shape(x)) if _np.ndim(x) else float(r[0])
