@@ -200,8 +200,8 @@ std::string cpp_mechanics(Derivation& d, const Mechanics& m, const std::string& 
         for (const char* u : {"uz", "ux"})
             o << "inline void " << u << "(const double* P, double a, double astar, double f, double beta,\n"
               << "               const double* x, std::size_t n, double xref, double* out) {\n" << F
-              << "    punchline_runtime::surface_displacements(F, a, astar, f, beta, " << (u[1] == 'x' ? "true" : "false")
-              << ", x, n, xref, out);\n}\n"
+              << "    punchline_runtime::surface_displacements(F, a, astar, f, beta, "
+              << (u[1] == 'x' ? "true" : "false") << ", x, n, xref, out);\n}\n"
               << "inline double " << u << "(const double* P, double a, double astar, double f, double beta, double x,\n"
               << "                 double xref) {\n"
               << "    double v;\n    " << u << "(P, a, astar, f, beta, &x, 1, xref, &v);\n    return v;\n}\n";
