@@ -166,11 +166,14 @@ void displacement_line(Fields& F, double a, const double* xs, size_t n, double* 
         }
     };
     // march outwards from each edge; the bounded part has a square-root singularity (or one of its
-    // derivative) at the edge, graded towards
+    // derivative) at the edge, graded towards. Next to a smooth edge u' - u'(edge) ~ sqrt(d): panels
+    // down to 1e-7 a leave 16-point Gauss 1e-14 of the field there, and no closer (each of those
+    // nodes takes the potentials' growth route); a square edge's regular part is graded to rounding
+    const double floor_l = F.left_square() ? 0.0 : 4e-7 * a, floor_r = F.right_square() ? 0.0 : 4e-7 * a;
     std::sort(right.begin(), right.end(), [&](size_t i, size_t j) { return xs[i] < xs[j]; });
     double at = xr, value = -(gap[1] - zl);
-    for (const size_t i : right) {
-        value += graded_integral_over<double>(regular, at, xs[i], {{at, at - xr}}) -  // the edge: at - xr away
+    for (const size_t i : right) {  // each piece knows its distance from the edge
+        value += graded_integral_over<double>(regular, at, xs[i], {{at, std::max(at - xr, floor_r)}}) -
                  2 * A * kr * (std::sqrt(xs[i] - xr) - std::sqrt(at - xr));
         at = xs[i];
         out[i] = value;
@@ -179,7 +182,7 @@ void displacement_line(Fields& F, double a, const double* xs, size_t n, double* 
     at = xl;
     value = 0;
     for (const size_t i : left) {
-        value -= graded_integral_over<double>(regular, xs[i], at, {{at, xl - at}}) +
+        value -= graded_integral_over<double>(regular, xs[i], at, {{at, std::max(xl - at, floor_l)}}) +
                  2 * A * kl * (std::sqrt(xl - xs[i]) - std::sqrt(xl - at));
         at = xs[i];
         out[i] = value;

@@ -88,15 +88,17 @@ def _rt_displacement_line(F, a, xs):
         tol = 64 * _np.finfo(float).eps * a
         return _np.where((_np.abs(wl) <= tol) | (_np.abs(wl - a) <= tol), 0.0, v)
 
+    # next to a smooth edge u' - u'(edge) ~ sqrt(d): panels down to 1e-7 a (as mechanics_double.hpp)
+    floor_l, floor_r = (0.0 if F.left_square else 4e-7 * a), (0.0 if F.right_square else 4e-7 * a)
     at, value = xr, -(gap[1] - zl)
     for i in right[_np.argsort(xs[right], kind="stable")]:
-        value += _rt_graded_integral_over(regular, at, xs[i], [(at, at - xr)]) - \
+        value += _rt_graded_integral_over(regular, at, xs[i], [(at, max(at - xr, floor_r))]) - \
             2 * A * kr * (_np.sqrt(xs[i] - xr) - _np.sqrt(at - xr))
         at = xs[i]
         out[i] = value
     at, value = xl, 0.0
     for i in left[_np.argsort(-xs[left], kind="stable")]:
-        value -= _rt_graded_integral_over(regular, xs[i], at, [(at, xl - at)]) + \
+        value -= _rt_graded_integral_over(regular, xs[i], at, [(at, max(xl - at, floor_l))]) + \
             2 * A * kl * (_np.sqrt(xl - xs[i]) - _np.sqrt(xl - at))
         at = xs[i]
         out[i] = value
