@@ -179,9 +179,11 @@ struct CompiledBackend::MechanicsFields {
     void gap_line(double a, const double* xi, double* out, size_t n) const {
         const Inputs in = b->at(a);
         const Point gap = need(b->gap_, "gap");
-        if (b->gap_block_ && n > 1) b->gap_block_(in.get(), a, xi, out, static_cast<long>(n));
-        for (size_t i = 0; i < n; ++i)  // the point kernel where there is no block or it left its real domain
-            if (!b->gap_block_ || n == 1 || std::isnan(out[i])) out[i] = gap(in.get(), a, xi[i]);
+        auto block = [&](const double* x, double* v, size_t m) {
+            if (b->gap_block_) b->gap_block_(in.get(), a, x, v, static_cast<long>(m));
+            else std::fill(v, v + m, std::numeric_limits<double>::quiet_NaN());  // the point kernel
+        };
+        rt::real_block(block, [&](double x) { return gap(in.get(), a, x); }, xi, out, n);
     }
     std::vector<double> pressure_kinks(double a) const { return b->pressure_kinks(a); }
     bool has_contact(double len) const { return b->has_contact(len); }

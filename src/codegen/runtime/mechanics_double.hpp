@@ -198,7 +198,7 @@ void displacement_line(Fields& F, double a, const double* xs, size_t n, double* 
 // node's position is known to ulp(x0)/d, which p ~ K / sqrt(d) would feel.
 template <class Fields>
 void cumulative_force(Fields& F, double len, const double* xs, size_t n, double* out) {
-    const double x0 = F.frame_x0(len), pi = 2 * std::asin(1.0);
+    const double x0 = F.frame_x0(len), pi = 3.14159265358979323846;
     const auto k = F.edge_factors(len);
     const double kl = F.left_square() ? k.first : 0, kr = F.right_square() ? k.second : 0;
     auto theta = [&](double xi) { return 2 * std::asin(std::sqrt(std::clamp(xi / len, 0.0, 1.0))); };
@@ -270,7 +270,6 @@ void surface_displacements(Fields& F, double a, double astar, double f, double b
                           {tangential && stick, false, astar, -f},
                           {need_F, true, a, tangential ? -bA : bA * f},
                           {!tangential && need_F && stick, true, astar, -bA * f}};
-    std::fill(out, out + n, 0.0);
     std::vector<double> v;  // the second term on
     bool first = true;
     for (const Term& t : terms) {
@@ -287,6 +286,7 @@ void surface_displacements(Fields& F, double a, double astar, double f, double b
         for (size_t k = 0; k < n; ++k) out[k] = (first ? 0.0 : out[k]) + t.c * (to[k] - ref);
         first = false;
     }
+    if (first) std::fill(out, out + n, 0.0);  // no term: no load that moves the surface
 }
 
 }  // namespace punchline_runtime

@@ -17,6 +17,20 @@
 
 namespace punchline_runtime {
 
+// A real field at m local points: `block(xi, out, m)` (a real block kernel: NaN where a real
+// function left its domain), `point(xi)` (the point kernel, complex arithmetic) there and for a
+// single point, whose set-up is not separate.
+template <class Block, class Point>
+void real_block(const Block& block, const Point& point, const double* xi, double* v, size_t m) {
+    if (m == 1) {
+        v[0] = point(xi[0]);
+        return;
+    }
+    block(xi, v, m);
+    for (size_t j = 0; j < m; ++j)
+        if (std::isnan(v[j])) v[j] = point(xi[j]);
+}
+
 // A line of pressures at one contact length: the contact is x0 < x < x0 + a (punch frame).
 struct PressureLine {
     double a = 0, x0 = 0;
@@ -54,15 +68,7 @@ void pressure_line(const PressureLine& L, const Block& block, const Point& point
         if (g && (g->near_moving_edge(a, dl, dr) || g->short_growth(a))) return pressure_by_growth(density, *g, a, dl, dr);
         return std::nullopt;
     };
-    auto closed = [&](const double* xi, double* v, size_t m) {
-        if (m == 1) {  // a single point: the point kernel, whose set-up is not separate
-            v[0] = point(xi[0]);
-            return;
-        }
-        block(xi, v, m);
-        for (size_t j = 0; j < m; ++j)
-            if (std::isnan(v[j])) v[j] = point(xi[j]);
-    };
+    auto closed = [&](const double* xi, double* v, size_t m) { real_block(block, point, xi, v, m); };
     constexpr size_t chunk = 4096;  // the block's set-up once per chunk: 96 KiB of stack
     double local[chunk], value[chunk];
     size_t index[chunk];
