@@ -7,6 +7,18 @@ project('punchline', 'cpp',
 cxx = meson.get_compiler('cpp')
 add_project_arguments('-DPUNCHLINE_VERSION="' + meson.project_version() + '"', language : 'cpp')
 # the kernel generator, run by the kernel cache (next to libpunchline in a build tree)
+# The SIMD instruction sets beyond the baseline, widest first: libpunchline loads the built-in kernels
+# of the widest one this processor has from its module (punchline-kernels-NAME, below), and the
+# run-time kernels are compiled with its flags (simd_flags() in kernel_library.cpp reads this list).
+simd_isas = [
+  ['avx512', ['-mavx512f', '-mavx512dq', '-mavx512cd', '-mavx512bw', '-mavx512vl', '-mavx2', '-mfma']],
+  ['avx2', ['-mavx2', '-mfma']],
+]
+simd_isas_text = []
+foreach isa : simd_isas
+  simd_isas_text += isa[0] + ':' + ','.join(isa[1])
+endforeach
+add_project_arguments('-DPUNCHLINE_SIMD_ISAS="' + ';'.join(simd_isas_text) + '"', language : 'cpp')
 add_project_arguments('-DPUNCHLINE_INSTALLED_GENERATOR="' +
                       (get_option('prefix') / get_option('libexecdir') / 'punchline-generate') + '"', language : 'cpp')
 
@@ -122,22 +134,23 @@ libpunchline = library('punchline', builtin_kernel_sources,
   dependencies : punchline_deps,
   install : true)
 
-# The same kernels for AVX-512 (8 lanes), a module libpunchline loads on processors that have it
-# (builtin_kernels.cpp; the flags are simd_flags()'s in kernel_library.cpp).
+# The same kernels for each SIMD set (AVX-512: 8 lanes, AVX2: 4), modules libpunchline loads on
+# processors that have them (builtin_kernels.cpp).
 if host_machine.cpu_family() == 'x86_64'
-  shared_module('punchline-kernels-avx512', builtin_kernel_sources,
-    name_prefix : '',
-    include_directories : [inc, include_directories('src/codegen')],
-    # (GCC 12's own AVX-512 intrinsics warn of their deliberately undefined registers)
-    cpp_args : ['-fcx-fortran-rules', '-mavx512f', '-mavx512dq', '-mavx512cd', '-mavx512bw', '-mavx512vl', '-mavx2',
-                '-mfma', '-Wno-maybe-uninitialized', '-Wno-uninitialized'],
-    # its copies of the runtime's inline functions are AVX-512 code: hidden, so that the module
-    # calls its own and neither it nor libpunchline binds to the other's
-    gnu_symbol_visibility : 'hidden',
-    link_with : libpunchline,
-    dependencies : punchline_deps,
-    install : true,
-    install_dir : get_option('libdir') / 'punchline')
+  foreach isa : simd_isas
+    shared_module('punchline-kernels-' + isa[0], builtin_kernel_sources,
+      name_prefix : '',
+      include_directories : [inc, include_directories('src/codegen')],
+      # (GCC 12's own AVX-512 intrinsics warn of their deliberately undefined registers)
+      cpp_args : ['-fcx-fortran-rules'] + isa[1] + ['-Wno-maybe-uninitialized', '-Wno-uninitialized'],
+      # its copies of the runtime's inline functions are SIMD code: hidden, so that the module
+      # calls its own and neither it nor libpunchline binds to the other's
+      gnu_symbol_visibility : 'hidden',
+      link_with : libpunchline,
+      dependencies : punchline_deps,
+      install : true,
+      install_dir : get_option('libdir') / 'punchline')
+  endforeach
 endif
 
 punchline_dep = declare_dependency(link_with : libpunchline,

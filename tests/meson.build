@@ -27,17 +27,18 @@ foreach name, sources : unit_tests
     env : ['PUNCHLINE_CACHE=' + meson.current_build_dir() / 'kernel-cache'])
 endforeach
 
-# the complex SIMD lanes against std::complex, for the baseline lanes and (on x86-64) AVX-512's
-lane_builds = {'lanes' : []}
-if host_machine.cpu_family() == 'x86_64'
-  lane_builds += {'lanes_avx512' : ['-DPUNCHLINE_TEST_AVX512', '-mavx512f', '-mavx512dq', '-mavx512cd', '-mavx512bw',
-                                    '-mavx512vl', '-mavx2', '-mfma', '-Wno-maybe-uninitialized', '-Wno-uninitialized']}
-endif
-foreach name, args : lane_builds
-  test(name, executable('test_' + name, files('codegen/test_lanes.cpp'), cpp_args : args, dependencies : xsimd))
-endforeach
-
+# the complex SIMD lanes against std::complex, for the baseline lanes and (on x86-64) each SIMD set's,
+# run where the processor has the set (support/run_if_cpu.py)
 python3 = find_program('python3')
+test('lanes', executable('test_lanes', files('codegen/test_lanes.cpp'), dependencies : xsimd))
+if host_machine.cpu_family() == 'x86_64'
+  foreach isa : simd_isas
+    lane_exe = executable('test_lanes_' + isa[0], files('codegen/test_lanes.cpp'), dependencies : xsimd,
+      cpp_args : isa[1] + ['-Wno-maybe-uninitialized', '-Wno-uninitialized'])
+    test('lanes_' + isa[0], python3, args : [files('support/run_if_cpu.py'), ','.join(isa[1]), lane_exe])
+  endforeach
+endif
+
 test('cli', python3, args : [files('cli/test_cli.py'), punchline_exe, meson.project_source_root()], timeout : 900,
   env : ['PUNCHLINE_CACHE=' + meson.current_build_dir() / 'kernel-cache'])
 

@@ -62,11 +62,17 @@ struct BuiltinKernels {
     std::map<std::string, void*> symbols;  // pl_force, pl_pressure, ...
     long lanes = 1;                        // the block kernels' SIMD lanes: the widest registered wins
 };
-// The widest SIMD instruction set of this processor as compiler flags (-mavx512f ... or -mavx2
-// -mfma), empty for the baseline or when $PUNCHLINE_ISA is `baseline`: the run-time kernels are
-// compiled with them, and with AVX-512 the built-in kernels come from the module compiled for it
-// (meson.build: punchline-kernels-avx512), loaded beside libpunchline when present.
-std::vector<std::string> simd_flags();
+// A SIMD instruction set beyond the baseline (meson.build's simd_isas): its name and compiler flags.
+struct SimdIsa {
+    std::string name;  // "" for the baseline
+    std::vector<std::string> flags;
+};
+// The widest set this processor has (AVX-512, then AVX2 with FMA), or the baseline; $PUNCHLINE_ISA
+// names a narrower limit (`baseline`, `avx2`). The run-time kernels are compiled with its flags,
+// and the built-in kernels come from the module compiled for it (punchline-kernels-NAME beside
+// libpunchline, or in its punchline/ folder), when present.
+SimdIsa simd_isa();
+std::vector<std::string> simd_flags();  // simd_isa().flags
 void register_builtin_kernels(const std::string& profile_key, BuiltinKernels kernels);
 const BuiltinKernels* find_builtin_kernels(const std::string& profile_key);  // nullptr if none
 std::vector<std::string> builtin_kernel_profiles();

@@ -45,24 +45,26 @@ std::string c_literal(const std::string& s) {
     return out + "\"";
 }
 
-// On an AVX-512 processor, the built-in kernels compiled for it: a module beside libpunchline (the
-// build folder) or in its punchline/ folder (installed), whose registrars replace the baseline
-// kernels (more lanes win). dlopen with RTLD_LOCAL, as the run-time kernels: libpunchline never
-// binds to the module's symbols, and the module (hidden visibility) calls its own AVX-512 copies
-// of the runtime's inline functions, libpunchline only for what it exports (the registry, 2F1).
+// On a processor with a SIMD set beyond the baseline, the built-in kernels compiled for it: a module
+// beside libpunchline (the build folder) or in its punchline/ folder (installed), whose registrars
+// replace the baseline kernels (more lanes win). dlopen with RTLD_LOCAL, as the run-time kernels:
+// libpunchline never binds to the module's symbols, and the module (hidden visibility) calls its
+// own SIMD copies of the runtime's inline functions, libpunchline only for what it exports (the
+// registry, 2F1).
 void load_simd_kernels() {
     static std::once_flag once;
     std::call_once(once, [] {
-        const std::vector<std::string> flags = simd_flags();
-        if (std::find(flags.begin(), flags.end(), "-mavx512f") == flags.end()) return;
+        const SimdIsa isa = simd_isa();
+        if (isa.name.empty()) return;
         Dl_info info{};
         if (!::dladdr(reinterpret_cast<void*>(&register_builtin_kernels), &info) || !info.dli_fname) return;
         const std::filesystem::path dir = std::filesystem::path(info.dli_fname).parent_path();
-        for (const auto& p : {dir / "punchline-kernels-avx512.so", dir / "punchline" / "punchline-kernels-avx512.so"}) {
+        const std::string file = "punchline-kernels-" + isa.name + ".so";
+        for (const auto& p : {dir / file, dir / "punchline" / file}) {
             std::error_code ec;
             if (!std::filesystem::exists(p, ec)) continue;
             if (!::dlopen(p.c_str(), RTLD_NOW | RTLD_LOCAL))
-                warn(std::string("the AVX-512 built-in kernels did not load (") + ::dlerror() + "): using the baseline ones");
+                warn("the " + isa.name + " built-in kernels did not load (" + ::dlerror() + "): using the baseline ones");
             return;
         }
     });

@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -168,17 +169,50 @@ fs::path writable_cache_dir() {
     return fallback.path;
 }
 
+// Whether this processor has what a compiler flag -mFEATURE of a SIMD set asks for.
+// __builtin_cpu_supports takes literals only: the features meson.build's simd_isas name; any other
+// flag counts as missing (its set is then not used)
+bool cpu_supports_flag(const std::string& flag) {
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_cpu_init();
+    if (flag == "-mavx512f") return __builtin_cpu_supports("avx512f");
+    if (flag == "-mavx512dq") return __builtin_cpu_supports("avx512dq");
+    if (flag == "-mavx512cd") return __builtin_cpu_supports("avx512cd");
+    if (flag == "-mavx512bw") return __builtin_cpu_supports("avx512bw");
+    if (flag == "-mavx512vl") return __builtin_cpu_supports("avx512vl");
+    if (flag == "-mavx2") return __builtin_cpu_supports("avx2");
+    if (flag == "-mfma") return __builtin_cpu_supports("fma");
+#endif
+    (void)flag;
+    return false;
+}
+
 }  // namespace
 
-std::vector<std::string> simd_flags() {
-    if (const char* isa = std::getenv("PUNCHLINE_ISA"); isa && std::string(isa) == "baseline") return {};
-    __builtin_cpu_init();
-    if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512cd") &&
-        __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl"))
-        return {"-mavx512f", "-mavx512dq", "-mavx512cd", "-mavx512bw", "-mavx512vl", "-mavx2", "-mfma"};
-    if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return {"-mavx2", "-mfma"};
+SimdIsa simd_isa() {
+    // the sets, widest first, as meson.build spells them: "NAME:FLAG,FLAG;NAME:..."
+    std::vector<SimdIsa> sets;
+    std::istringstream all(PUNCHLINE_SIMD_ISAS);
+    for (std::string item; std::getline(all, item, ';');) {
+        const size_t colon = item.find(':');
+        SimdIsa isa{item.substr(0, colon), {}};
+        std::istringstream flags(item.substr(colon + 1));
+        for (std::string f; std::getline(flags, f, ',');) isa.flags.push_back(f);
+        sets.push_back(isa);
+    }
+    const char* limit = std::getenv("PUNCHLINE_ISA");
+    const std::string lim = limit ? limit : "";
+    bool allowed = lim.empty() || lim == "best" ||
+                   std::none_of(sets.begin(), sets.end(), [&](const SimdIsa& s) { return s.name == lim; });
+    if (lim == "baseline") return {};
+    for (const SimdIsa& isa : sets) {
+        allowed = allowed || isa.name == lim;
+        if (allowed && std::all_of(isa.flags.begin(), isa.flags.end(), cpu_supports_flag)) return isa;
+    }
     return {};
 }
+
+std::vector<std::string> simd_flags() { return simd_isa().flags; }
 
 std::string KernelLibrary::cache_dir() {
     if (const char* c = std::getenv("PUNCHLINE_CACHE"); c && *c) return c;

@@ -564,18 +564,19 @@ x = [-6, 0, 4]
     left = [n for n in os.listdir(tmp) if n.startswith("fail.out")]
     check("failed run leaves nothing", rc == 4 and left == [], err + str(left))
 
-# the built-in kernels' lanes: the baseline (SSE2) and, on a processor with AVX-512, the module
-# compiled for it give the same pressures to rounding (PUNCHLINE_ISA=baseline picks the first)
+# the built-in kernels' lanes: the baseline (SSE2) and, on a processor with AVX2 or AVX-512, the
+# modules compiled for them give the same pressures to rounding (PUNCHLINE_ISA limits the set)
 xs = ",".join("%.6f" % (-6.2 + 12.4 * (i + 0.5) / 61) for i in range(61))
 lanes = {}
-for isa in ("baseline", "best"):
+for isa in ("baseline", "avx2", "best"):
     env = dict(os.environ, PUNCHLINE_ISA=isa)
     p = subprocess.run([exe, "eval", prof("flat_rounded.prof"), "--set", "a=12.4", "--field", "pressure",
                         "--backend", "compiled", "--at=" + xs], capture_output=True, text=True, timeout=600, env=env)
     lanes[isa] = [float(r[1]) for r in csv(p.stdout)[1]] if p.returncode == 0 else []
-    check("compiled pressure, ISA " + isa, p.returncode == 0 and len(lanes[isa]) == 61, p.stderr)
+    check("compiled pressure, ISA " + isa, p.returncode == 0 and len(lanes[isa]) == 61 and not p.stderr, p.stderr)
 scale = max(map(abs, lanes["baseline"]), default=1)
-check("baseline and widest lanes agree", len(lanes["best"]) == len(lanes["baseline"]) and
-      all(abs(u - v) <= 64 * 2.2e-16 * scale for u, v in zip(lanes["best"], lanes["baseline"])), str(lanes))
+for isa in ("avx2", "best"):
+    check("baseline and " + isa + " lanes agree", len(lanes[isa]) == len(lanes["baseline"]) and
+          all(abs(u - v) <= 64 * 2.2e-16 * scale for u, v in zip(lanes[isa], lanes["baseline"])), str(lanes))
 
 report()

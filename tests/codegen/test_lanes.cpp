@@ -1,8 +1,8 @@
 // The complex lanes of runtime/simd_double.hpp (vcplx and its functions) against std::complex,
-// lane by lane: compiled for the library's baseline lanes (test_lanes) and, as test_lanes_avx512,
-// for the AVX-512 lanes of the built-in module and the run-time kernels (skipped, exit status 77,
-// on a processor without them).
-#define DOCTEST_CONFIG_IMPLEMENT
+// lane by lane: compiled for the library's baseline lanes (test_lanes) and, as test_lanes_NAME,
+// for each SIMD set of the built-in modules and the run-time kernels (run by support/run_if_cpu.py:
+// skipped on a processor without the set).
+#define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
 
 #include <cfloat>
@@ -12,14 +12,6 @@
 #include "../../src/codegen/runtime/simd_double.hpp"
 
 using cd = std::complex<double>;
-
-int main(int argc, char** argv) {
-#ifdef PUNCHLINE_TEST_AVX512
-    __builtin_cpu_init();
-    if (!__builtin_cpu_supports("avx512f") || !__builtin_cpu_supports("avx512dq")) return 77;
-#endif
-    return doctest::Context(argc, argv).run();
-}
 
 #ifdef PUNCHLINE_SIMD
 namespace {
