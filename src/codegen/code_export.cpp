@@ -528,7 +528,8 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
     const Mechanics mech = exported_mechanics(fields);
     if (growth || mech.any()) o << embedded::growth_numpy_text << "\n";
     if (mech.any()) o << embedded::mechanics_numpy_text << "\n";
-    o << "\nDEFAULT_PARAMETERS = (";
+    o << "\n_CHUNK = 65536  # points per pass over an array: a chunk's arrays stay in the cache\n"
+      << "DEFAULT_PARAMETERS = (";
     for (size_t i = 0; i < P.size(); ++i) o << codegen::double_literal(P[i]) << (P.size() == 1 || i + 1 < P.size() ? ", " : "");
     o << ")\n\n\n"
       << "def _each(a, f):\n"
@@ -543,7 +544,8 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
         const codegen::Dialect& dialect = real ? codegen::python_real_dialect() : codegen::python_dialect();
         codegen::PrintedSum s;
         try {
-            s = codegen::print_gated_sum(terms, names, dialect);
+            // the points' arrays (a function of one width also names it S_: then nothing varies)
+            s = codegen::print_gated_sum(terms, names, dialect, {"X_", "W_", "S_", "G_"});
         } catch (const std::invalid_argument&) {
             if (!real) throw;
             return "";
@@ -553,7 +555,7 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
         for (size_t i = 0; i < inputs; ++i)
             if (codegen::uses_identifier(s, "P" + std::to_string(i)))
                 b << "        P" << i << " = " << (real ? "float" : "complex") << "(P[" << i << "])\n";
-        b << setup << s.statements << "        acc = " << (real ? "0.0" : "0j") << "\n";
+        b << setup << s.setup << s.statements << "        acc = " << (real ? "0.0" : "0j") << "\n";
         // a gate free of the point is one number: its term is added or not, without a masked pass
         for (const auto& [g, v] : s.terms)
             b << "        on = " << dialect.real(g) << " > 0\n        if np.all(on):\n            acc = acc + " << v
@@ -588,17 +590,29 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
     }
     o << "def frame_x0(a, P=DEFAULT_PARAMETERS):\n    return _each(a, lambda v: _frame_x0(v, " << at("v") << "))\n\n\n";
     if (growth) {
-        // p'(s) over an array of widths, and the route's data at the parameters P
-        o << "def _dforce_v(s, P):\n"
-          << body(d.field(FieldKind::dforce), "        S_ = np.asarray(s, dtype=complex)\n")
-          << "    return np.real(acc) + np.zeros(np.shape(S_))\n\n\n";
+        // p'(s) over an array of widths, and the route's data at the parameters P: real arithmetic
+        // where it prints in it, the complex printing where a real function left its domain
+        auto real_first = [&](const std::string& name, const GatedSum& terms, const std::string& var,
+                              const std::string& local) {
+            const std::string real = real_body(terms, "        " + local + " = np.asarray(" + var + ", dtype=float)\n");
+            o << "def " << name << "_complex(" << var << ", P):\n"
+              << body(terms, "        " + local + " = np.asarray(" + var + ", dtype=complex)\n")
+              << "    return np.real(acc) + np.zeros(np.shape(" << local << "))\n\n\n";
+            if (real.empty()) {
+                o << "def " << name << "(" << var << ", P):\n    return " << name << "_complex(" << var << ", P)\n\n\n";
+                return;
+            }
+            o << "def " << name << "_real(" << var << ", P):\n" << real << "    return acc + np.zeros(np.shape(" << local
+              << "))\n\n\n"
+              << "def " << name << "(" << var << ", P):\n    return _rt_real_first(lambda v: " << name
+              << "_real(v, P), lambda v: " << name << "_complex(v, P), " << var << ")\n\n\n";
+        };
+        real_first("_dforce_v", d.field(FieldKind::dforce), "s", "S_");
         // p'(start + sigma) in sigma itself per width where a term switches on, for the growth
         // integrals right at their start; the growth takes that of the term whose gate opens first
         if (const auto& from_start = d.dforce_from_start())
             for (size_t j = 0; j < from_start->densities.size(); ++j)
-                o << "def _dforce_from_start" << j << "_v(sigma, P):\n"
-                  << body(from_start->densities[j], "        G_ = np.asarray(sigma, dtype=complex)\n")
-                  << "    return np.real(acc) + np.zeros(np.shape(G_))\n\n\n";
+                real_first("_dforce_from_start" + std::to_string(j) + "_v", from_start->densities[j], "sigma", "G_");
         o << "_FROM_START = {";
         const std::vector<int> of_term = start_densities_of_terms(d);
         for (size_t k = 0, n = 0; k < of_term.size(); ++k)
@@ -660,34 +674,34 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
                   << "    return np.real(acc) + np.zeros(np.shape(X))\n\n\n";
                 if (!real.empty())
                     o << "def _pressure_real(a, X_, P):\n" << real << "    return acc + np.zeros(np.shape(X_))\n\n\n";
-                o << "def pressure(a, x, P=DEFAULT_PARAMETERS):\n"
-                  << (solve ? "    P = _inputs(a, P)\n" : "")
-                  << "    x0 = _frame_x0(a, P)\n"
-                  << "    xi = np.asarray(x, dtype=float) - x0\n"
+                // a chunk of points at a time, whose arrays stay in cache; inside the contact the
+                // closed form, near a smooth edge (or in a short growth) where it cancels the growth
+                o << "def _pressure_chunk(a, x0, x, P" << (growth ? ", g" : "") << "):\n"
+                  << "    xi = x - x0\n"
                   << "    inside = (xi > 0) & (xi < a)\n"
-                  << "    X = np.atleast_1d(np.where(inside, xi, a / 2))\n";
+                  << "    every = np.all(inside)\n"
+                  << "    X = xi if every else np.where(inside, xi, a / 2)\n";
                 if (!real.empty())
-                    o << "    v = np.array(_pressure_real(a, X, P), dtype=float)\n"
-                      << "    bad = np.isnan(v) & np.atleast_1d(inside)\n"
-                      << "    if np.any(bad):\n"
-                      << "        v[bad] = _pressure_complex(a, X[bad], P)\n";
+                    o << "    v = _rt_real_first(lambda X: _pressure_real(a, X, P), lambda X: _pressure_complex(a, X, P), X)\n";
                 else
                     o << "    v = _pressure_complex(a, X, P)\n";
-                o << "    p = np.where(inside, v.reshape(np.shape(xi)), 0.0)\n";
+                o << "    p = v if every else np.where(inside, v, 0.0)\n";
                 if (growth)
-                    o << "    # near a smooth edge (or in a short growth) the closed form cancels: the growth instead\n"
-                      << "    g = _growth(P)\n"
-                      << "    xs = np.asarray(x, dtype=float) + np.zeros(np.shape(p))\n"
-                      << "    dl, dr = xs - x0, (x0 + a) - xs  # from punch-frame positions\n"
-                      << "    redo = inside & (g.near_moving_edge(a, dl, dr) | g.short_growth(a))\n"
-                      << "    if np.any(redo):\n"
-                      << "        p = np.array(p, dtype=float, ndmin=1)\n"
-                      << "        flat, at = p.reshape(-1), np.flatnonzero(redo)\n"
-                      << "        v = _rt_pressure_by_growth_many(lambda sigma: _growth_density(sigma, P, g), g, a,\n"
-                      << "                                        dl.reshape(-1)[at], dr.reshape(-1)[at])\n"
-                      << "        flat[at] = np.where(np.isnan(v), flat[at], v)\n"
-                      << "        p = flat.reshape(np.shape(xs))\n";
-                o << "    return p\n\n\n";
+                    o << "    dl, dr = xi, (x0 + a) - x  # from punch-frame positions\n"
+                      << "    at = g.pressure_growth_points(a, inside, dl, dr)\n"
+                      << "    if at.size:\n"
+                      << "        v = _rt_pressure_by_growth_many(lambda sigma: _growth_density(sigma, P, g), g, a, dl[at], dr[at])\n"
+                      << "        p[at] = np.where(np.isnan(v), p[at], v)\n";
+                o << "    return p\n\n\n"
+                  << "def pressure(a, x, P=DEFAULT_PARAMETERS):\n"
+                  << (solve ? "    P = _inputs(a, P)\n" : "")
+                  << "    xs = np.asarray(x, dtype=float)\n"
+                  << "    flat, x0, out = np.ravel(xs), _frame_x0(a, P), np.empty(xs.size)\n"
+                  << (growth ? "    g = _growth(P)\n" : "")
+                  << "    for lo in range(0, flat.size, _CHUNK):\n"
+                  << "        out[lo:lo + _CHUNK] = _pressure_chunk(a, x0, flat[lo:lo + _CHUNK], P" << (growth ? ", g" : "")
+                  << ")\n"
+                  << "    return out.reshape(xs.shape)\n\n\n";
                 break;
             }
             case FieldKind::potential:

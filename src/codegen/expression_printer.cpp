@@ -74,7 +74,9 @@ public:
 
 private:
     std::string node(const ex& e) {
-        if (is_a<add>(e) || is_a<mul>(e)) {
+        if (is_a<mul>(e) && !points_.empty() && !in_setup_) return product(e);
+        if (is_a<add>(e)) return sum(e);
+        if (is_a<mul>(e)) {
             std::string s;
             for (size_t i = 0; i < e.nops(); ++i) s += (i ? (is_a<add>(e) ? " + " : " * ") : "") + (*this)(e.op(i));
             return s;
@@ -82,6 +84,46 @@ private:
         if (is_a<power>(e)) return power_of(e.op(0), e.op(1));
         if (is_a<function>(e)) return call(e);
         throw std::invalid_argument("codegen: no code form for " + text(e));
+    }
+
+    // A sum, a term with a negative coefficient (not shared) as a subtraction: x - y, not x + (-1 * y).
+    std::string sum(const ex& e) {
+        std::string s;
+        for (size_t i = 0; i < e.nops(); ++i) {
+            const ex t = e.op(i);
+            const ex c = is_a<mul>(t) ? t.op(t.nops() - 1) : ex(1);
+            const bool negated = i > 0 && is_a<numeric>(c) && ex_to<numeric>(c).is_negative() && !names_.count(t) &&
+                                 uses_[t] < 2;
+            s += (i ? (negated ? " - " : " + ") : "") + (*this)(negated ? ex(-t) : t);
+        }
+        return s;
+    }
+
+    // A product over the block: its factors free of the point as one set-up value (one pass over the
+    // points for all of them, not one each), then the point's factors, and its negative powers of
+    // the point as one quotient (one division for all of them, not a reciprocal each).
+    std::string product(const ex& e) {
+        ex fixed = 1;
+        std::vector<ex> over, under;
+        for (size_t i = 0; i < e.nops(); ++i) {
+            const ex f = e.op(i);
+            if (!of_point(f)) {
+                fixed *= f;
+            } else if (is_a<power>(f) && is_a<numeric>(f.op(1)) && ex_to<numeric>(f.op(1)).is_negative() &&
+                       !names_.count(f)) {
+                const ex positive = pow(f.op(0), -f.op(1));
+                uses_[positive] += uses_[f];  // shared as the reciprocal was
+                under.push_back(positive);
+            } else {
+                over.push_back(f);
+            }
+        }
+        std::string s = fixed.is_equal(1) ? "" : (*this)(fixed);
+        for (const ex& f : over) s += (s.empty() ? "" : " * ") + (*this)(f);
+        if (under.empty()) return s;
+        std::string d;
+        for (const ex& f : under) d += (d.empty() ? "" : " * ") + (*this)(f);
+        return d_.quotient(s.empty() ? d_.number(1) : s, under.size() > 1 ? "(" + d + ")" : d);
     }
 
     std::string power_of(const ex& base, const ex& expo) {

@@ -23,6 +23,7 @@ public:
     virtual std::string pi() const = 0;
     virtual std::string int_power(const std::string& base, long k) const = 0;  // k >= 1
     virtual std::string reciprocal(const std::string& value) const = 0;
+    virtual std::string quotient(const std::string& num, const std::string& den) const { return num + " / " + den; }
     virtual std::string sqrt(const std::string& base) const = 0;  // principal branch
     virtual std::string power(const std::string& base, const std::string& expo) const = 0;
     // acos, asin, atan, atanh, log, exp, sin, cos, tan, sinh, cosh, tanh, asinh, acosh; "" if none

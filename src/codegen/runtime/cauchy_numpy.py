@@ -27,15 +27,29 @@ def _rt_moments(b, a, jmax):
     return [2 * a ** (j + 1) * W[j + 1] for j in range(jmax + 1)]
 
 
+def _rt_real_first(real, complex_, x):
+    # real(x), and complex_ (real values from complex arithmetic) where a real function of real()
+    # left its domain (NaN): one pass over the values to find out whether there is such a point
+    x = np.asarray(x, dtype=float)
+    v = np.array(real(x), dtype=float)
+    if np.isnan(np.sum(v)):
+        bad = np.isnan(v)
+        v[bad] = complex_(x[bad])
+    return v
+
+
+def _rt_horner(q, x):
+    # sum_k q[k] x^k for numbers q: a number if q has one item (or none), no pass for it
+    r = 0.0
+    for k in range(len(q) - 1, -1, -1):
+        r = r * x + q[k] if k < len(q) - 1 else q[k]
+    return r
+
+
 def _rt_poly(q, z, derivative):
-    # Horner from the leading coefficient (a number): no passes over z for a zero start
-    r = None
-    for k in range(len(q) - 1, 0 if derivative else -1, -1):
-        c = q[k] * (k if derivative else 1.0)
-        r = c if r is None else r * z + c
-    if r is not None and np.shape(r) == np.shape(z):
-        return r
-    return np.zeros_like(z) + (0.0 if r is None else r)
+    # q(z) or q'(z) as an array of z's shape
+    r = _rt_horner([k * q[k] for k in range(1, len(q))] if derivative else q, z)
+    return r if np.shape(r) == np.shape(z) else np.zeros_like(z) + r
 
 
 def _rt_polynomial_part(q, N, z, derivative):
@@ -113,29 +127,40 @@ def _rt_dcauchy(q, b, a, z):
 
 
 def _rt_cauchy_pv_real(q, b, a, x):
-    # x: floats; everything here is real
+    # x: floats; everything here is real. Few passes over the points: a polynomial of degree 0
+    # stays a number, and the exceptional points (x = b, q(x) = 0 where a factor is infinite) are
+    # looked for only when the sum of the values is not finite
     shape = np.shape(x)
     x = np.atleast_1d(np.asarray(x, dtype=float))
     # the polynomial part sum_e c_e x^e, c_e = sum_{k>e} q_k N_{k-1-e}, by Horner
     N = _rt_moments(b, a, len(q))
     c = [sum(q[k] * N[k - 1 - e] for k in range(e + 1, len(q))) for e in range(len(q) - 1)]
-    r = _rt_poly(c, x, False) if c else np.zeros_like(x)
-    qx = _rt_poly(q, x, False)
+    r = _rt_horner(c, x)
+    qx = _rt_horner(q, x)
     re_m0 = 2 * np.arccos(np.sqrt(b / a))
-    if b != 0:
-        S, rr = np.sqrt(x / (a - x)), np.sqrt(b / (a - b))
-        y = np.where(S < rr, S / rr, rr / S)
-        value = r + qx * (re_m0 + 2 * S * np.arctanh(np.minimum(y, 1)))
-        at = y >= 1
-        if np.any(at):
-            # x = b to rounding: (x - b) log|x - b| -> 0 when q(b) = 0 (a smooth profile), a true
-            # logarithmic singularity otherwise (a kink of the profile at b)
-            xb, qb = x[at], qx[at]
-            size = sum(np.abs(q[k] * xb ** k) for k in range(len(q)))
-            value[at] = np.where(np.abs(qb) <= 1e-12 * size, r[at] + qb * re_m0, np.copysign(np.inf, qb))
-    else:
+    if b == 0:
         value = r + qx * re_m0
-    return np.where(qx == 0, r, value).reshape(shape)
+        return (value + np.zeros_like(x)).reshape(shape)
+    # Re M_0 = re_m0 + 2 S atanh(min(S/rr, rr/S)), S = sqrt(x/(a - x)), rr = sqrt(b/(a - b))
+    S, rr = np.sqrt(x / (a - x)), np.sqrt(b / (a - b))
+    t = np.arctanh(np.minimum(S * (1 / rr), rr / S))
+    t *= S
+    t *= 2.0
+    t += re_m0
+    t *= qx
+    t += r
+    if np.isfinite(np.sum(t)):
+        return t.reshape(shape)
+    r, qx = r + np.zeros_like(x), qx + np.zeros_like(x)
+    t = np.where(qx == 0, r, t)
+    at = np.minimum(S * (1 / rr), rr / S) >= 1
+    if np.any(at):
+        # x = b to rounding: (x - b) log|x - b| -> 0 when q(b) = 0 (a smooth profile), a true
+        # logarithmic singularity otherwise (a kink of the profile at b)
+        xb, qb = x[at], qx[at]
+        size = sum(np.abs(q[k] * xb ** k) for k in range(len(q)))
+        t[at] = np.where(np.abs(qb) <= 1e-12 * size, r[at] + qb * re_m0, np.copysign(np.inf, qb))
+    return t.reshape(shape)
 
 
 def _rt_cauchy_pv(q, b, a, x):

@@ -50,6 +50,10 @@ def _rt_graded_integral_over(f, lo, hi, points):
     return total
 
 
+_RT_NEAR_EDGE = 1e-3  # pressure and potentials within this fraction of a of a smooth edge: the growth
+_RT_SHORT_GROWTH = 0.05  # a contact this little (relative) past its growth start: the growth from there
+
+
 class _RtGrowth:
     def __init__(self, beta, breaks, start, start_term, smooth_left, smooth_right):
         self.beta, self.breaks, self.start = beta, breaks, start  # start: None if p' never vanishes
@@ -60,12 +64,21 @@ class _RtGrowth:
         return 0.0 if self.start is None else self.start
 
     def short_growth(self, a):
-        return self.start is not None and a - self.start < 0.05 * a
+        return self.start is not None and a - self.start < _RT_SHORT_GROWTH * a
 
     def near_moving_edge(self, a, dl, dr):
         left = (dl < dr) & self.smooth_left & (self.beta < 0)
         right = (dl >= dr) & self.smooth_right & (self.beta > -1)
-        return (_np.minimum(dl, dr) < 1e-3 * a) & (left | right)
+        return (_np.minimum(dl, dr) < _RT_NEAR_EDGE * a) & (left | right)
+
+    def pressure_growth_points(self, a, inside, dl, dr):
+        # the indices of the points (inside the contact, distances dl, dr to its edges) whose
+        # pressure takes the growth: all in a short growth, else those near a smooth moving edge,
+        # found among the few near an edge at all (one pass over the points)
+        if self.short_growth(a):
+            return _np.flatnonzero(inside)
+        at = _np.flatnonzero(_np.minimum(dl, dr) < _RT_NEAR_EDGE * a)
+        return at[inside[at] & self.near_moving_edge(a, dl[at], dr[at])]
 
 
 def _rt_make_growth(beta, gates, square_square, smooth_left, smooth_right):
@@ -173,7 +186,7 @@ def _rt_potential_growth_mask(g, a, x0, w):
     if g.short_growth(a):
         return _np.ones(_np.shape(w), dtype=bool)
     moving = _np.where(left, g.smooth_left and g.beta < 0, g.smooth_right and g.beta > -1)
-    return (_np.abs(_np.where(left, eps_l, eps_r)) < 1e-3 * a) & moving
+    return (_np.abs(_np.where(left, eps_l, eps_r)) < _RT_NEAR_EDGE * a) & moving
 
 
 def _rt_potential_by_growth(density, closed, g, a, x0, w, derivative):
@@ -181,7 +194,7 @@ def _rt_potential_by_growth(density, closed, g, a, x0, w, derivative):
     beta = g.beta
     eps_l, eps_r = complex(w) - x0, complex(w) - (x0 + a)
     shortg = g.short_growth(a)
-    tau0 = a - g.start if shortg else 0.05 * a
+    tau0 = a - g.start if shortg else _RT_SHORT_GROWTH * a
     a1, span = a - tau0, a - g.origin()
     base = 0j if shortg else complex(closed(a1, w))
 
