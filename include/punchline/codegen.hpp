@@ -23,14 +23,10 @@ void rerun_with_stable_term_order(char** argv);
 // The fields every kernel library can hold (built-in libraries hold all of them).
 extern const std::vector<FieldKind> kernel_fields;
 
-// C++ source defining, with C linkage, for each field asked for:
-//   double pl_force(const double* P, double a)          double pl_dforce(const double* P, double s)
-//   double pl_pressure(const double* P, double a, double x)   (local coordinate, 0 < x < a)
-//   double pl_gap(const double* P, double a, double x)        (the profile, up to a constant)
-//   void pl_potential(const double* P, double a, double wr, double wi, double* out)   (local w)
-//   void pl_dpotential(...), double pl_edge_left/right(const double* P, double a),
-//   double pl_frame_x0(const double* P, double a)
-// P holds the profile's parameters in declaration order. Throws std::invalid_argument for an
+// C++ source defining, with C linkage, the kernels of the fields asked for (the rows of
+// kernel_table() in src/codegen/kernel_generator.hpp: pl_force(P, a), pl_pressure(P, a, x) in the
+// local coordinate 0 < x < a, pl_pressure_block(P, a, x, out, n), ...). P holds the profile's
+// parameters in declaration order (then a 'solve' profile's unknown). Throws std::invalid_argument for an
 // expression with no C++ form (e.g. a derivative GiNaC cannot close).
 std::string generate_kernels(Derivation& d, const std::vector<FieldKind>& fields);
 

@@ -115,44 +115,44 @@ CompiledBackend::CompiledBackend(Derivation& d, const ValueMap& values, std::vec
         lib_ = std::make_unique<KernelLibrary>(kernel_request(d, fields));
     }
     // absent symbols stay null: `need` names the missing field when one is used
-    auto sym = [&](const char* name) { return lib_->symbol(name); };
-    frame_ = reinterpret_cast<Scalar>(sym("pl_frame_x0"));
-    force_ = reinterpret_cast<Scalar>(sym("pl_force"));
-    dforce_ = reinterpret_cast<Scalar>(sym("pl_dforce"));
-    dforce_block_ = reinterpret_cast<DensityBlock>(sym("pl_dforce_block"));
+    auto sym = [&](Kernel k, size_t j = 0) { return lib_->symbol(kernel_name(k, j).c_str()); };
+    frame_ = reinterpret_cast<Scalar>(sym(Kernel::frame_x0));
+    force_ = reinterpret_cast<Scalar>(sym(Kernel::force));
+    dforce_ = reinterpret_cast<Scalar>(sym(Kernel::dforce));
+    dforce_block_ = reinterpret_cast<DensityBlock>(sym(Kernel::dforce_block));
     // the density from the growth's start: the kernel whose width is where the growth starts (the
     // kernels number their widths in the order of the process that generated them)
     if (growth_ && growth_->has_start) {
         double best = HUGE_VAL;
-        for (int j = 0;; ++j) {
-            const auto start = reinterpret_cast<Scalar>(sym(("pl_dforce_start" + std::to_string(j)).c_str()));
+        for (size_t j = 0;; ++j) {
+            const auto start = reinterpret_cast<Scalar>(sym(Kernel::dforce_start, j));
             if (!start) break;
             const double off = std::abs(start(P_.data(), growth_->start) - growth_->start);
             if (off < best && off <= 1e-12 * growth_->start) {
                 best = off;
-                from_start_ = reinterpret_cast<Scalar>(sym(("pl_dforce_from_start" + std::to_string(j)).c_str()));
-                from_start_block_ = reinterpret_cast<DensityBlock>(sym(from_start_block_name(size_t(j)).c_str()));
+                from_start_ = reinterpret_cast<Scalar>(sym(Kernel::dforce_from_start, j));
+                from_start_block_ = reinterpret_cast<DensityBlock>(sym(Kernel::dforce_from_start_block, j));
             }
         }
     }
-    edge_left_ = reinterpret_cast<Scalar>(sym("pl_edge_left"));
-    edge_right_ = reinterpret_cast<Scalar>(sym("pl_edge_right"));
-    pressure_ = reinterpret_cast<Point>(sym("pl_pressure"));
-    pressure_block_ = reinterpret_cast<Block>(sym("pl_pressure_block"));
-    gap_ = reinterpret_cast<Point>(sym("pl_gap"));
-    gap_block_ = reinterpret_cast<Block>(sym("pl_gap_block"));
-    potential_ = reinterpret_cast<Complex>(sym("pl_potential"));
-    potential_block_ = reinterpret_cast<Block2>(sym("pl_potential_block"));
-    dpotential_block_ = reinterpret_cast<Block2>(sym("pl_dpotential_block"));
-    potentials_block_ = reinterpret_cast<Block2>(sym("pl_potentials_block"));
-    dpotential_ = reinterpret_cast<Complex>(sym("pl_dpotential"));
+    edge_left_ = reinterpret_cast<Scalar>(sym(Kernel::edge_left));
+    edge_right_ = reinterpret_cast<Scalar>(sym(Kernel::edge_right));
+    pressure_ = reinterpret_cast<Point>(sym(Kernel::pressure));
+    pressure_block_ = reinterpret_cast<Block>(sym(Kernel::pressure_block));
+    gap_ = reinterpret_cast<Point>(sym(Kernel::gap));
+    gap_block_ = reinterpret_cast<Block>(sym(Kernel::gap_block));
+    potential_ = reinterpret_cast<Complex>(sym(Kernel::potential));
+    potential_block_ = reinterpret_cast<Block2>(sym(Kernel::potential_block));
+    dpotential_block_ = reinterpret_cast<Block2>(sym(Kernel::dpotential_block));
+    potentials_block_ = reinterpret_cast<Block2>(sym(Kernel::potentials_block));
+    dpotential_ = reinterpret_cast<Complex>(sym(Kernel::dpotential));
     if (solve_) {
-        residual_ = reinterpret_cast<Scalar>(sym("pl_residual"));
-        solve_lo_ = reinterpret_cast<Scalar>(sym("pl_solve_lo"));
-        solve_hi_ = reinterpret_cast<Scalar>(sym("pl_solve_hi"));
-        force_du_ = reinterpret_cast<Scalar>(sym("pl_force_du"));
-        residual_da_ = reinterpret_cast<Scalar>(sym("pl_residual_da"));
-        residual_du_ = reinterpret_cast<Scalar>(sym("pl_residual_du"));
+        residual_ = reinterpret_cast<Scalar>(sym(Kernel::residual));
+        solve_lo_ = reinterpret_cast<Scalar>(sym(Kernel::solve_lo));
+        solve_hi_ = reinterpret_cast<Scalar>(sym(Kernel::solve_hi));
+        force_du_ = reinterpret_cast<Scalar>(sym(Kernel::force_du));
+        residual_da_ = reinterpret_cast<Scalar>(sym(Kernel::residual_da));
+        residual_du_ = reinterpret_cast<Scalar>(sym(Kernel::residual_du));
     }
 }
 

@@ -119,19 +119,11 @@ std::string generate_builtin_kernels(Derivation& d, const std::string& profile_n
       << "struct Registrar {\n    Registrar() {\n        punchline::BuiltinKernels k;\n"
       << "        k.profile = " << c_literal(profile_name) << ";\n"
       << "        k.lanes = punchline_runtime::lanes;\n"
-      << "        k.symbols = {{\"pl_frame_x0\", reinterpret_cast<void*>(&pl_frame_x0)}";
-    for (const FieldKind f : kernel_fields)
-        o << ",\n                     {\"pl_" << field_name(f) << "\", reinterpret_cast<void*>(&pl_" << field_name(f) << ")}";
-    for (const BlockKernel& b : block_kernels())
-        o << ",\n                     {\"" << b.name << "\", reinterpret_cast<void*>(&" << b.name << ")}";
-    if (const auto& from_start = d.dforce_from_start())
-        for (size_t j = 0; j < from_start->densities.size(); ++j)
-            for (const std::string& f : {"pl_dforce_from_start" + std::to_string(j),
-                                         "pl_dforce_start" + std::to_string(j), from_start_block_name(j)})
-                o << ",\n                     {\"" << f << "\", reinterpret_cast<void*>(&" << f << ")}";
-    if (d.profile().unknown)
-        for (const char* f : {"pl_residual", "pl_solve_lo", "pl_solve_hi", "pl_force_du", "pl_residual_da", "pl_residual_du"})
-            o << ",\n                     {\"" << f << "\", reinterpret_cast<void*>(&" << f << ")}";
+      << "        k.symbols = {";
+    const std::vector<std::string> symbols = kernel_symbols(d, kernel_fields);
+    for (size_t i = 0; i < symbols.size(); ++i)
+        o << (i ? ",\n                     " : "") << "{\"" << symbols[i] << "\", reinterpret_cast<void*>(&" << symbols[i]
+          << ")}";
     o << "};\n        punchline::register_builtin_kernels(" << c_literal(kernel_profile_key(d)) << ", std::move(k));\n"
       << "    }\n} registrar;\n\n}  // namespace\n";
     return o.str();

@@ -365,8 +365,9 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
         const std::vector<int> of_term = start_densities_of_terms(d);
         for (size_t k = 0; k < of_term.size(); ++k)
             if (of_term[k] >= 0)
-                o << "            case " << k << ": from_start = &pl_dforce_from_start" << of_term[k]
-                  << ", from_start_block = &" << from_start_block_name(size_t(of_term[k])) << "; break;\n";
+                o << "            case " << k << ": from_start = &" << kernel_name(Kernel::dforce_from_start, size_t(of_term[k]))
+                  << ", from_start_block = &" << kernel_name(Kernel::dforce_from_start_block, size_t(of_term[k]))
+                  << "; break;\n";
         o << "            default: break;\n        }\n    }\n"
           << "    double operator()(double sigma) const {\n"
           << "        return from_start ? from_start(P, sigma) : pl_dforce(P, g->origin() + sigma);\n    }\n"

@@ -82,7 +82,9 @@ void kernel_function(std::ostream& out, Derivation& d, const std::string& linkag
                      const std::string& result) {
     const auto names = kernel_symbol_names(d);
     const size_t np = d.profile().params.size() + (d.profile().unknown ? 1 : 0);
-    const codegen::PrintedSum body = codegen::print_gated_sum(terms, names, codegen::cpp_dialect());
+    // printed as a block of one point (the same grouping of a product's factors as the block
+    // kernels: the two agree to rounding even where a closed form cancels)
+    const codegen::PrintedSum body = codegen::print_gated_sum(terms, names, codegen::cpp_dialect(), {"X_", "W_", "S_", "G_"});
     std::string setup;
     for (size_t i = 0; i < np; ++i)
         if (codegen::uses_identifier(body, "P" + std::to_string(i)))
@@ -97,7 +99,7 @@ void kernel_function(std::ostream& out, Derivation& d, const std::string& linkag
         setup += std::string("    const cplx ") + a.local +
                  (std::string(a.local) == "W_" ? "(wr, wi);\n" : std::string(" = ") + a.name + ";\n");
     }
-    out << linkage << " " << signature << ") {\n" << setup << body.statements << "    cplx acc = 0.0;\n";
+    out << linkage << " " << signature << ") {\n" << setup << body.setup << body.statements << "    cplx acc = 0.0;\n";
     for (const auto& [g, v] : body.terms) out << "    if (std::real(" << g << ") > 0) acc += " << v << ";\n";
     out << result << "}\n\n";
 }
@@ -113,55 +115,131 @@ std::string scalar_kernel(Derivation& d, const std::string& name, const GiNaC::e
     return out.str();
 }
 
+// In the order the kernels are printed: GiNaC's term order (and so the last bits of a printed
+// value) follows the order in which the fields are derived, kept as it was for the shipped profiles.
+// The rows of one growth start j are printed together.
+const std::vector<KernelSpec>& kernel_table() {
+    using F = FieldKind;
+    using K = Kernel;
+    static const std::vector<KernelSpec> t = {
+        {K::frame_x0, "pl_frame_x0", {}, nullptr},
+        {K::residual, "pl_residual", {}, nullptr, false, true},
+        {K::solve_lo, "pl_solve_lo", {}, nullptr, false, true},
+        {K::solve_hi, "pl_solve_hi", {}, nullptr, false, true},
+        {K::force_du, "pl_force_du", {}, nullptr, false, true},
+        {K::residual_da, "pl_residual_da", {}, nullptr, false, true},
+        {K::residual_du, "pl_residual_du", {}, nullptr, false, true},
+        {K::force, "pl_force", {F::force}, nullptr},
+        {K::dforce, "pl_dforce", {F::dforce}, "S_"},
+        {K::dforce_from_start, "pl_dforce_from_start#", {F::dforce}, "G_", true},
+        {K::dforce_start, "pl_dforce_start#", {F::dforce}, nullptr, true},
+        {K::pressure, "pl_pressure", {F::pressure}, "X_"},
+        {K::edge_left, "pl_edge_left", {F::edge_left}, nullptr},
+        {K::edge_right, "pl_edge_right", {F::edge_right}, nullptr},
+        {K::potential, "pl_potential", {F::potential}, "W_"},
+        {K::dpotential, "pl_dpotential", {F::dpotential}, "W_"},
+        {K::gap, "pl_gap", {F::gap}, "X_"},
+        {K::dforce_block, "pl_dforce_block", {F::dforce}, "S_", false, false, true},
+        {K::pressure_block, "pl_pressure_block", {F::pressure}, "X_", false, false, true},
+        {K::gap_block, "pl_gap_block", {F::gap}, "X_", false, false, true},
+        {K::potential_block, "pl_potential_block", {F::potential}, "W_", false, false, true},
+        {K::dpotential_block, "pl_dpotential_block", {F::dpotential}, "W_", false, false, true},
+        {K::potentials_block, "pl_potentials_block", {F::potential, F::dpotential}, "W_", false, false, true},
+        {K::dforce_from_start_block, "pl_dforce_from_start#_block", {F::dforce}, "G_", true, false, true},
+    };
+    return t;
+}
+
+namespace {
+
+const KernelSpec& spec(Kernel k) {
+    for (const KernelSpec& s : kernel_table())
+        if (s.kernel == k) return s;
+    throw std::logic_error("codegen: a kernel missing from kernel_table");
+}
+
+std::string spec_name(const KernelSpec& s, size_t j) {
+    std::string n = s.name;
+    if (const size_t at = n.find('#'); at != std::string::npos) n.replace(at, 1, std::to_string(j));
+    return n;
+}
+
+// How many kernels a row stands for in a library of `fields`: 0 if it is not there.
+size_t instances(Derivation& d, const KernelSpec& s, const std::vector<FieldKind>& fields) {
+    auto wanted = [&](FieldKind f) { return std::find(fields.begin(), fields.end(), f) != fields.end(); };
+    if (!std::all_of(s.fields.begin(), s.fields.end(), wanted) || (s.solve && !d.profile().unknown)) return 0;
+    if (!s.per_start) return 1;
+    const auto& from_start = d.dforce_from_start();
+    return from_start ? from_start->densities.size() : 0;
+}
+
+// Each kernel's closed form: the gated sums it prints (one per output), for growth start j.
+std::vector<GatedSum> kernel_terms(Derivation& d, Kernel k, size_t j) {
+    const Profile& p = d.profile();
+    switch (k) {
+        case Kernel::frame_x0: return {{{1, p.frame_x0}}};
+        case Kernel::residual: return {d.field(FieldKind::residual)};
+        case Kernel::solve_lo: return {{{1, p.unknown->lo}}};
+        case Kernel::solve_hi: return {{{1, p.unknown->hi}}};
+        case Kernel::force_du: return {d.partial(FieldKind::force, p.unknown->symbol)};
+        case Kernel::residual_da: return {d.partial(FieldKind::residual, d.a())};
+        case Kernel::residual_du: return {d.partial(FieldKind::residual, p.unknown->symbol)};
+        case Kernel::dforce_from_start:
+        case Kernel::dforce_from_start_block: return {d.dforce_from_start()->densities[j]};
+        case Kernel::dforce_start: return {{{1, d.dforce_from_start()->starts[j]}}};
+        default: break;
+    }
+    std::vector<GatedSum> sums;
+    for (const FieldKind f : spec(k).fields) sums.push_back(d.field(f));
+    return sums;
+}
+
+}  // namespace
+
+std::string kernel_name(Kernel k, size_t start) { return spec_name(spec(k), start); }
+
+std::vector<std::string> kernel_symbols(Derivation& d, const std::vector<FieldKind>& fields) {
+    std::vector<std::string> names;
+    for (const bool block : {false, true})
+        for (const KernelSpec& s : kernel_table())
+            if (s.block == block)
+                for (size_t j = 0, n = instances(d, s, fields); j < n; ++j) names.push_back(spec_name(s, j));
+    return names;
+}
+
+namespace {
+
+// One point kernel of a row, for growth start j: its signature follows the point it takes.
+void point_kernel(std::ostream& out, Derivation& d, const std::string& linkage, const KernelSpec& s, size_t j) {
+    const GatedSum terms = kernel_terms(d, s.kernel, j).front();
+    const std::string name = spec_name(s, j), point = s.point ? s.point : "";
+    if (point == "W_")
+        kernel_function(out, d, linkage, "void", name,
+                        {contact_length, {"double", "wr", "W_"}, {"double", "wi", "W_"}, {"double*", "out", nullptr}},
+                        terms, "    out[0] = acc.real();\n    out[1] = acc.imag();\n");
+    else if (point == "X_")
+        kernel_function(out, d, linkage, "double", name, {contact_length, {"double", "x", "X_"}}, terms, real_result);
+    else if (point == "S_")
+        kernel_function(out, d, linkage, "double", name, {{"double", "s", "S_"}}, terms, real_result);
+    else if (point == "G_")
+        kernel_function(out, d, linkage, "double", name, {{"double", "sigma", "G_"}}, terms, real_result);
+    else
+        kernel_function(out, d, linkage, "double", name, {contact_length}, terms, real_result);
+}
+
+}  // namespace
+
 std::string kernel_functions(Derivation& d, const std::vector<FieldKind>& fields, const std::string& linkage) {
     std::ostringstream out;
-    auto function = [&](const std::string& ret, const std::string& name, const std::vector<Arg>& args,
-                        const GatedSum& terms, const std::string& result) {
-        kernel_function(out, d, linkage, ret, name, args, terms, result);
-    };
-    const Arg& a = contact_length;
-    function("double", "pl_frame_x0", {a}, {{1, d.profile().frame_x0}}, real_result);
-    if (const auto& u = d.profile().unknown) {
-        // the limit condition R = K_left - K_right = 0 that fixes the unknown at each a, its
-        // interval, and the partial derivatives of the implicit p'(s) = P_a - P_u R_a / R_u
-        function("double", "pl_residual", {a}, d.field(FieldKind::residual), real_result);
-        function("double", "pl_solve_lo", {a}, {{1, u->lo}}, real_result);
-        function("double", "pl_solve_hi", {a}, {{1, u->hi}}, real_result);
-        function("double", "pl_force_du", {a}, d.partial(FieldKind::force, u->symbol), real_result);
-        function("double", "pl_residual_da", {a}, d.partial(FieldKind::residual, d.a()), real_result);
-        function("double", "pl_residual_du", {a}, d.partial(FieldKind::residual, u->symbol), real_result);
-    }
-    for (const FieldKind k : fields) {
-        const std::string name = std::string("pl_") + field_name(k);
-        switch (k) {
-            case FieldKind::force:
-            case FieldKind::edge_left:
-            case FieldKind::edge_right: function("double", name, {a}, d.field(k), real_result); break;
-            case FieldKind::dforce:
-                function("double", name, {{"double", "s", "S_"}}, d.field(k), real_result);
-                // p'(start + sigma) per width where a term switches on, for the growth integrals
-                // right at their start
-                // right at their start, each with its width pl_dforce_start<j> (the numbering j
-                // follows the generating process's term order: a user finds j by the width)
-                if (const auto& from_start = d.dforce_from_start())
-                    for (size_t j = 0; j < from_start->densities.size(); ++j) {
-                        function("double", "pl_dforce_from_start" + std::to_string(j), {{"double", "sigma", "G_"}},
-                                 from_start->densities[j], real_result);
-                        function("double", "pl_dforce_start" + std::to_string(j), {a}, {{1, from_start->starts[j]}},
-                                 real_result);
-                    }
-                break;
-            case FieldKind::pressure:
-            case FieldKind::gap:
-                function("double", name, {a, {"double", "x", "X_"}}, d.field(k), real_result);
-                break;
-            case FieldKind::potential:
-            case FieldKind::dpotential:
-                function("void", name, {a, {"double", "wr", "W_"}, {"double", "wi", "W_"}, {"double*", "out", nullptr}},
-                         d.field(k), "    out[0] = acc.real();\n    out[1] = acc.imag();\n");
-                break;
-            default: throw std::invalid_argument(std::string("codegen: no kernel for the field ") + field_name(k));
-        }
+    const std::vector<KernelSpec>& table = kernel_table();
+    for (size_t r = 0; r < table.size(); ++r) {
+        if (table[r].block) continue;
+        size_t last = r;  // consecutive rows per growth start: start j's kernels, then j + 1's
+        while (table[r].per_start && last + 1 < table.size() && table[last + 1].per_start && !table[last + 1].block)
+            ++last;
+        for (size_t j = 0, n = instances(d, table[r], fields); j < n; ++j)
+            for (size_t row = r; row <= last; ++row) point_kernel(out, d, linkage, table[row], j);
+        r = last;
     }
     return out.str();
 }
@@ -175,7 +253,7 @@ struct BlockBody {
     bool real = false, lanes = false;
 };
 
-BlockBody block_body(Derivation& d, const BlockKernel& k, const std::vector<GatedSum>& sums) {
+BlockBody block_body(Derivation& d, const KernelSpec& k, bool complex_result, const std::vector<GatedSum>& sums) {
     const auto names = kernel_symbol_names(d);
     auto attempt = [&](const codegen::Dialect& dialect, BlockBody& b) {
         try {
@@ -186,7 +264,7 @@ BlockBody block_body(Derivation& d, const BlockKernel& k, const std::vector<Gate
         }
     };
     BlockBody b;
-    if (!k.complex_result && attempt(codegen::real_cpp_dialect(), b)) return b.real = b.lanes = true, b;
+    if (!complex_result && attempt(codegen::real_cpp_dialect(), b)) return b.real = b.lanes = true, b;
     if (k.point == std::string("W_") && attempt(codegen::vector_cpp_dialect(), b)) return b.lanes = true, b;
     b.printed = codegen::print_gated_sums(sums, names, codegen::cpp_dialect(), {k.point});
     return b;
@@ -194,10 +272,12 @@ BlockBody block_body(Derivation& d, const BlockKernel& k, const std::vector<Gate
 
 // One block kernel: the set-up (every subexpression free of the point) once, then a loop over n
 // points. With several sums (outputs), out holds each point's values one after the other.
-void block_function(std::ostream& out, Derivation& d, const std::string& linkage, const BlockKernel& k,
-                    const std::vector<GatedSum>& sums) {
+void block_function(std::ostream& out, Derivation& d, const std::string& linkage, const KernelSpec& k,
+                    const std::string& name, const std::vector<GatedSum>& sums) {
     const size_t np = d.profile().params.size() + (d.profile().unknown ? 1 : 0);
-    const BlockBody b = block_body(d, k, sums);
+    const bool complex_result = k.point == std::string("W_");  // two doubles per point
+    const bool with_a = complex_result || k.point == std::string("X_");
+    const BlockBody b = block_body(d, k, complex_result, sums);
     const codegen::PrintedSum& body = b.printed;
     const std::string T = b.real ? "double" : "cplx";
     std::string setup;
@@ -207,8 +287,8 @@ void block_function(std::ostream& out, Derivation& d, const std::string& linkage
     const bool uses_a = codegen::uses_identifier(body, "A_"), uses_point = codegen::uses_identifier(body, k.point);
     const bool complex_point = k.point == std::string("W_");
     if (uses_a) setup += "    const " + T + " A_ = a;\n";
-    std::string signature = std::string("void ") + k.name + "(const double*" + (setup.empty() ? "" : " P");
-    if (k.with_a) signature += std::string(", double") + (uses_a ? " a" : "");
+    std::string signature = "void " + name + "(const double*" + (setup.empty() ? "" : " P");
+    if (with_a) signature += std::string(", double") + (uses_a ? " a" : "");
     if (complex_point)
         signature += uses_point ? ", const double* wr, const double* wi" : ", const double*, const double*";
     else signature += std::string(", const double*") + (uses_point ? " x" : "");
@@ -242,9 +322,9 @@ void block_function(std::ostream& out, Derivation& d, const std::string& linkage
     const std::string stride = std::to_string(2 * sums.size());
     for (size_t j = 0; j < sums.size(); ++j) {
         const std::string at = std::to_string(2 * j), o = j ? "out + " + at : "out";
-        if (k.complex_result && b.lanes)
+        if (complex_result && b.lanes)
             out << "        vm::store_c(" << o << ", i, n, " << acc(j) << ", " << stride << ");\n";
-        else if (k.complex_result)
+        else if (complex_result)
             out << "        out[" << stride << " * i + " << at << "] = " << acc(j) << ".real();\n        out[" << stride
                 << " * i + " << at << " + 1] = " << acc(j) << ".imag();\n";
         else if (b.real) out << "        vm::store(out, i, n, acc);\n";
@@ -255,41 +335,14 @@ void block_function(std::ostream& out, Derivation& d, const std::string& linkage
 
 }  // namespace
 
-const std::vector<BlockKernel>& block_kernels() {
-    static const std::vector<BlockKernel> k = {
-        {{FieldKind::dforce}, "pl_dforce_block", false, "S_", false},
-        {{FieldKind::pressure}, "pl_pressure_block", true, "X_", false},
-        {{FieldKind::gap}, "pl_gap_block", true, "X_", false},
-        {{FieldKind::potential}, "pl_potential_block", true, "W_", true},
-        {{FieldKind::dpotential}, "pl_dpotential_block", true, "W_", true},
-        // both potentials at once, out[4i .. 4i + 3]: what they share (square roots, the pieces'
-        // arctanh) computed once, for the stresses
-        {{FieldKind::potential, FieldKind::dpotential}, "pl_potentials_block", true, "W_", true},
-    };
-    return k;
-}
-
 std::string block_functions(Derivation& d, const std::vector<FieldKind>& fields, const std::string& linkage) {
     std::ostringstream out;
-    auto wanted = [&](FieldKind f) { return std::find(fields.begin(), fields.end(), f) != fields.end(); };
-    for (const BlockKernel& k : block_kernels()) {
-        if (!std::all_of(k.fields.begin(), k.fields.end(), wanted)) continue;
-        std::vector<GatedSum> sums;
-        for (const FieldKind f : k.fields) sums.push_back(d.field(f));
-        block_function(out, d, linkage, k, sums);
-    }
-    // the growth routes' densities from their starts, at the offsets of a quadrature rule
-    if (wanted(FieldKind::dforce))
-        if (const auto& from_start = d.dforce_from_start())
-            for (size_t j = 0; j < from_start->densities.size(); ++j) {
-                const std::string name = from_start_block_name(j);
-                block_function(out, d, linkage, {{FieldKind::dforce}, name.c_str(), false, "G_", false},
-                               {from_start->densities[j]});
-            }
+    for (const KernelSpec& s : kernel_table())
+        if (s.block)
+            for (size_t j = 0, n = instances(d, s, fields); j < n; ++j)
+                block_function(out, d, linkage, s, spec_name(s, j), kernel_terms(d, s.kernel, j));
     return out.str();
 }
-
-std::string from_start_block_name(size_t j) { return "pl_dforce_from_start" + std::to_string(j) + "_block"; }
 
 std::string cpp_runtime_wrappers(bool hyp2f1) {
     std::string s =

@@ -13,28 +13,60 @@ namespace punchline {
 // X_, W_ (contact length, flat-punch width, real and complex point in the local frame).
 std::map<GiNaC::ex, std::string, GiNaC::ex_is_less> kernel_symbol_names(Derivation& d);
 
-// pl_frame_x0 and one pl_<field> function per field, each declared with `linkage` (extern "C" or
-// inline). Expects `cplx`, `ipow` and the rt_* wrappers to be defined before it.
-std::string kernel_functions(Derivation& d, const std::vector<FieldKind>& fields, const std::string& linkage);
-
-// Block kernels: one call evaluates a field at n points of one contact length, with every
-// subexpression free of the point computed once, in real arithmetic where the field allows:
-//   void pl_pressure_block(const double* P, double a, const double* x, double* out, long n)
-//   (pl_gap_block alike; pl_dforce_block(P, s, out, n); pl_potential_block(P, a, wr, wi, out, n)
-//   with out[2i], out[2i+1] the real and imaginary parts; pl_potentials_block both potentials,
-//   out[4i .. 4i+3]). A real block writes NaN where a real
-//   function left its domain: the caller takes the point kernel (complex arithmetic) there.
-struct BlockKernel {
-    std::vector<FieldKind> fields;  // one output per field, in this order
-    const char* name;
-    bool with_a;          // takes the contact length
-    const char* point;    // the local that varies over the block: X_, S_ or W_
-    bool complex_result;  // two doubles per point
+// The kernels a library holds, one row each in kernel_table(): the generator prints the rows the
+// fields ask for, the built-in registrar registers their symbols, the compiled backend loads them by
+// kernel_name, and exported headers carry the same functions inline. Adding a kernel is a row here
+// and its closed form in kernel_terms (kernel_generator.cpp).
+enum class Kernel {
+    // point kernels: one value per call
+    frame_x0,     // double pl_frame_x0(P, a): the left edge in the punch frame
+    residual,     // a 'solve' profile: K_left - K_right at a, the unknown's interval, and the partial
+    solve_lo,     // derivatives of the implicit p'(s) = P_a - P_u R_a / R_u
+    solve_hi,
+    force_du,
+    residual_da,
+    residual_du,
+    force,              // double pl_force(P, a)
+    dforce,             // double pl_dforce(P, s)
+    dforce_from_start,  // double pl_dforce_from_start<j>(P, sigma): p'(start_j + sigma) in sigma itself
+    dforce_start,       // double pl_dforce_start<j>(P, a): the width start_j where a term switches on
+    edge_left,          // double pl_edge_left(P, a), pl_edge_right
+    edge_right,
+    pressure,    // double pl_pressure(P, a, x), local coordinate 0 < x < a
+    gap,         // double pl_gap(P, a, x): the profile, up to a constant
+    potential,   // void pl_potential(P, a, wr, wi, out): out[0], out[1] at the local w
+    dpotential,  // void pl_dpotential(...)
+    // block kernels: one call evaluates n points of one contact length, every subexpression free of
+    // the point computed once, in real arithmetic where the field allows (a real block writes NaN
+    // where a real function left its domain: the caller takes the point kernel there)
+    dforce_block,             // void pl_dforce_block(P, s, out, n)
+    dforce_from_start_block,  // void pl_dforce_from_start<j>_block(P, sigma, out, n)
+    pressure_block,           // void pl_pressure_block(P, a, x, out, n)
+    gap_block,                // void pl_gap_block(P, a, x, out, n)
+    potential_block,          // void pl_potential_block(P, a, wr, wi, out, n): out[2i], out[2i+1]
+    dpotential_block,
+    potentials_block,  // both potentials, out[4i .. 4i+3]: what they share computed once (the stresses)
 };
-const std::vector<BlockKernel>& block_kernels();
-// The block kernels of `fields`, and with p'(s) those of p'(start + sigma) per growth start j:
-//   void pl_dforce_from_start<j>_block(const double* P, const double* sigma, double* out, long n)
-std::string from_start_block_name(size_t j);
+
+struct KernelSpec {
+    Kernel kernel;
+    const char* name;               // its symbol; '#' stands for the growth start's number j
+    std::vector<FieldKind> fields;  // the fields it evaluates (one output each) or needs; none: every library
+    const char* point;              // the local that varies (X_, S_, G_, W_), nullptr for a function of a
+    bool per_start = false;         // one kernel per growth start (Derivation::dforce_from_start)
+    bool solve = false;             // only for a profile with a 'solve' unknown
+    bool block = false;
+};
+const std::vector<KernelSpec>& kernel_table();
+std::string kernel_name(Kernel k, size_t start = 0);
+// The symbols of the kernels generated for `fields`, in the order they are printed.
+std::vector<std::string> kernel_symbols(Derivation& d, const std::vector<FieldKind>& fields);
+
+// The point kernels of `fields` (and pl_frame_x0, and a 'solve' profile's), each declared with
+// `linkage` (extern "C", static or inline). Expects `cplx`, `ipow` and the rt_* wrappers to be
+// defined before it.
+std::string kernel_functions(Derivation& d, const std::vector<FieldKind>& fields, const std::string& linkage);
+// The block kernels of `fields`, and with p'(s) those of p'(start + sigma) per growth start j.
 std::string block_functions(Derivation& d, const std::vector<FieldKind>& fields, const std::string& linkage);
 
 // `double name(const double* P, double a)` evaluating the real part of e (parameters, a, the unknown).
