@@ -190,12 +190,18 @@ print("export-numpy", median(lambda: fr.pressure(a, x, fr.DEFAULT_PARAMETERS), 3
     return rows;
 }
 
+// the processor and the SIMD set the kernels run in (the figures depend on both)
 std::string machine() {
     std::ifstream cpu("/proc/cpuinfo");
-    std::string line;
+    std::string line, model = "unknown";
     while (std::getline(cpu, line))
-        if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
-    return "unknown";
+        if (line.rfind("model name", 0) == 0) {
+            model = line.substr(line.find(':') + 2);
+            break;
+        }
+    const std::string isa = punchline::simd_isa().name;
+    return model + " (" + (isa.empty() ? "baseline SIMD" : isa == "avx512" ? "AVX-512" : isa == "avx2" ? "AVX2" : isa) +
+           ")";
 }
 
 }  // namespace
