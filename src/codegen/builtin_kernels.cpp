@@ -64,7 +64,8 @@ void load_simd_kernels() {
             std::error_code ec;
             if (!std::filesystem::exists(p, ec)) continue;
             if (!::dlopen(p.c_str(), RTLD_NOW | RTLD_LOCAL))
-                warn("the " + isa.name + " built-in kernels did not load (" + ::dlerror() + "): using the baseline ones");
+                warn("the " + isa.name + " built-in kernels did not load (" + ::dlerror() +
+                     "): using the baseline ones");
             return;
         }
     });
@@ -122,8 +123,8 @@ std::string generate_builtin_kernels(Derivation& d, const std::string& profile_n
       << "        k.symbols = {";
     const std::vector<std::string> symbols = kernel_symbols(d, kernel_fields);
     for (size_t i = 0; i < symbols.size(); ++i)
-        o << (i ? ",\n                     " : "") << "{\"" << symbols[i] << "\", reinterpret_cast<void*>(&" << symbols[i]
-          << ")}";
+        o << (i ? ",\n                     " : "") << "{\"" << symbols[i] << "\", reinterpret_cast<void*>(&"
+          << symbols[i] << ")}";
     o << "};\n        punchline::register_builtin_kernels(" << c_literal(kernel_profile_key(d)) << ", std::move(k));\n"
       << "    }\n} registrar;\n\n}  // namespace\n";
     return o.str();

@@ -365,7 +365,8 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
         const std::vector<int> of_term = start_densities_of_terms(d);
         for (size_t k = 0; k < of_term.size(); ++k)
             if (of_term[k] >= 0)
-                o << "            case " << k << ": from_start = &" << kernel_name(Kernel::dforce_from_start, size_t(of_term[k]))
+                o << "            case " << k
+                  << ": from_start = &" << kernel_name(Kernel::dforce_from_start, size_t(of_term[k]))
                   << ", from_start_block = &" << kernel_name(Kernel::dforce_from_start_block, size_t(of_term[k]))
                   << "; break;\n";
         o << "            default: break;\n        }\n    }\n"
@@ -603,7 +604,8 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
                 o << "def " << name << "(" << var << ", P):\n    return " << name << "_complex(" << var << ", P)\n\n\n";
                 return;
             }
-            o << "def " << name << "_real(" << var << ", P):\n" << real << "    return acc + np.zeros(np.shape(" << local
+            o << "def " << name << "_real(" << var << ", P):\n"
+              << real << "    return acc + np.zeros(np.shape(" << local
               << "))\n\n\n"
               << "def " << name << "(" << var << ", P):\n    return _rt_real_first(lambda v: " << name
               << "_real(v, P), lambda v: " << name << "_complex(v, P), " << var << ")\n\n\n";
@@ -683,7 +685,8 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
                   << "    every = np.all(inside)\n"
                   << "    X = xi if every else np.where(inside, xi, a / 2)\n";
                 if (!real.empty())
-                    o << "    v = _rt_real_first(lambda X: _pressure_real(a, X, P), lambda X: _pressure_complex(a, X, P), X)\n";
+                    o << "    v = _rt_real_first(lambda X: _pressure_real(a, X, P), "
+                      << "lambda X: _pressure_complex(a, X, P), X)\n";
                 else
                     o << "    v = _pressure_complex(a, X, P)\n";
                 o << "    p = v if every else np.where(inside, v, 0.0)\n";
@@ -691,7 +694,8 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
                     o << "    dl, dr = xi, (x0 + a) - x  # from punch-frame positions\n"
                       << "    at = g.pressure_growth_points(a, inside, dl, dr)\n"
                       << "    if at.size:\n"
-                      << "        v = _rt_pressure_by_growth_many(lambda sigma: _growth_density(sigma, P, g), g, a, dl[at], dr[at])\n"
+                      << "        v = _rt_pressure_by_growth_many(lambda sigma: _growth_density(sigma, P, g), g, a, "
+                      << "dl[at], dr[at])\n"
                       << "        p[at] = np.where(np.isnan(v), p[at], v)\n";
                 o << "    return p\n\n\n"
                   << "def pressure(a, x, P=DEFAULT_PARAMETERS):\n"
@@ -700,7 +704,8 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
                   << "    flat, x0, out = np.ravel(xs), _frame_x0(a, P), np.empty(xs.size)\n"
                   << (growth ? "    g = _growth(P)\n" : "")
                   << "    for lo in range(0, flat.size, _CHUNK):\n"
-                  << "        out[lo:lo + _CHUNK] = _pressure_chunk(a, x0, flat[lo:lo + _CHUNK], P" << (growth ? ", g" : "")
+                  << "        out[lo:lo + _CHUNK] = _pressure_chunk(a, x0, flat[lo:lo + _CHUNK], P"
+                  << (growth ? ", g" : "")
                   << ")\n"
                   << "    return out.reshape(xs.shape)\n\n\n";
                 break;

@@ -84,7 +84,8 @@ void kernel_function(std::ostream& out, Derivation& d, const std::string& linkag
     const size_t np = d.profile().params.size() + (d.profile().unknown ? 1 : 0);
     // printed as a block of one point (the same grouping of a product's factors as the block
     // kernels: the two agree to rounding even where a closed form cancels)
-    const codegen::PrintedSum body = codegen::print_gated_sum(terms, names, codegen::cpp_dialect(), {"X_", "W_", "S_", "G_"});
+    const codegen::PrintedSum body =
+        codegen::print_gated_sum(terms, names, codegen::cpp_dialect(), {"X_", "W_", "S_", "G_"});
     std::string setup;
     for (size_t i = 0; i < np; ++i)
         if (codegen::uses_identifier(body, "P" + std::to_string(i)))
