@@ -71,6 +71,7 @@ int run(const Options& o) {
 std::function<int()> add_derive(CLI::App& app) {
     auto o = std::make_shared<Options>();
     CLI::App* c = app.add_subcommand("derive", "Derive and print the closed forms of a profile");
+    c->footer("Example:\n  punchline derive profiles/flat_rounded.prof");
     c->add_option("file", o->file, "Profile file (.prof)")->required();
     c->add_option("--set", o->sets, "Override a parameter: NAME=VALUE (repeatable)");
     return [o, c]() { return c->parsed() ? run(*o) : -1; };

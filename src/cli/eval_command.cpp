@@ -270,6 +270,7 @@ int run(const Options& o) {
 std::function<int()> add_eval(CLI::App& app) {
     auto o = std::make_shared<Options>();
     CLI::App* c = app.add_subcommand("eval", "Evaluate one derived field at a list of points (CSV on stdout)");
+    c->footer("Example:\n  punchline eval profiles/flat_rounded.prof --set a=12.4 --field pressure --at 0.5,3,6");
     c->add_option("file", o->file, "Profile file (.prof)")->required();
     c->add_option("--set", o->sets,
                   "Override a parameter: NAME=VALUE (repeatable); also a (contact length), astar (stick length), "

@@ -149,6 +149,7 @@ int run(const Options& o) {
 std::function<int()> add_export(CLI::App& app) {
     auto o = std::make_shared<Options>();
     CLI::App* c = app.add_subcommand("export", "Export the derived closed forms (LaTeX, C++ header, Python module or JSON)");
+    c->footer("Example:\n  punchline export profiles/flat_rounded.prof --to python -o flat_rounded.py");
     c->add_option("file", o->file, "Profile file (.prof)")->required();
     c->add_option("--to", o->to, "latex | cpp | python | json")->required();
     c->add_flag("--standalone", o->standalone, "--to latex: a complete document (article, amsmath), not a fragment");

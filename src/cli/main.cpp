@@ -16,7 +16,10 @@ int main(int argc, char** argv) {
         rerun_with_stable_term_order(argv);
     install_signal_cleanup();  // before any thread: a signal removes the temporaries of unfinished outputs
     CLI::App app{"punchline: exact plane contact solutions by superposition of flat punches"};
+    app.set_version_flag("--version", std::string("punchline ") + PUNCHLINE_VERSION + " (" + generator_version + ")");
     app.require_subcommand(1);
+    app.footer("Each command's --help ends with an example. Exit status: 0 success, 2 usage error, 3 profile-file\n"
+               "error, 4 not admissible, 5 output or cache not writable, 6 kernels not compiled, 1 internal.");
     const auto derive = cli::add_derive(app);
     const auto eval = cli::add_eval(app);
     const auto run_scene = cli::add_run(app);
@@ -27,6 +30,8 @@ int main(int argc, char** argv) {
     } catch (const CLI::CallForHelp& e) {
         return app.exit(e);
     } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
         return app.exit(e);
     } catch (const CLI::ParseError& e) {
         app.exit(e);

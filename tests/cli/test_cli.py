@@ -564,6 +564,17 @@ x = [-6, 0, 4]
     left = [n for n in os.listdir(tmp) if n.startswith("fail.out")]
     check("failed run leaves nothing", rc == 4 and left == [], err + str(left))
 
+# --version, and every command's --help ends with an example that names a shipped file
+rc, out, err = run("--version")
+check("--version", rc == 0 and re.match(r"punchline \d+\.\d+\.\d+ \(punchline-kernels-\d+\)$", out.strip()) is not None,
+      out + err)
+for command in ("derive", "eval", "check", "run", "export"):
+    rc, out, err = run(command, "--help")
+    last = out.rstrip().splitlines()[-2:]
+    check(command + " --help ends with an example", rc == 0 and len(last) == 2 and last[0] == "Example:" and
+          last[1].strip().startswith("punchline " + command + " profiles/") and
+          os.path.exists(os.path.join(src, last[1].split()[2])), out)
+
 # the built-in kernels' lanes: the baseline (SSE2) and, on a processor with AVX2 or AVX-512, the
 # modules compiled for them give the same pressures to rounding (PUNCHLINE_ISA limits the set)
 xs = ",".join("%.6f" % (-6.2 + 12.4 * (i + 0.5) / 61) for i in range(61))
