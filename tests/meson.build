@@ -39,6 +39,9 @@ if host_machine.cpu_family() == 'x86_64'
   endforeach
 endif
 
+# every citation of docs/theory.md names a section it has
+test('docs_citations', python3, args : [files('docs/check_citations.py'), meson.project_source_root()])
+
 test('cli', python3, args : [files('cli/test_cli.py'), punchline_exe, meson.project_source_root()], timeout : 900,
   env : ['PUNCHLINE_CACHE=' + meson.current_build_dir() / 'kernel-cache'])
 

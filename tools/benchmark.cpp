@@ -1,6 +1,6 @@
 // Benchmark (not a test): nanoseconds per point of the compiled backend next to what a user would
 // otherwise write, side by side in one run, as medians of 5 runs (the machines are shared):
-// the closed form of flat_rounded.prof typed by hand in scalar C++ (THEORY 5, Ciavarella et al.),
+// the closed form of flat_rounded.prof typed by hand in scalar C++ (theory.md §5, Ciavarella et al.),
 // the exported C++ header, and when python3 has NumPy the exported module and the same formula by
 // hand in NumPy (a subprocess with its own timing). Also the exact backend, the accuracy routes,
 // the set-up per (profile, a) and the growth of the cost with the number of points.
@@ -34,7 +34,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// the paper's punch (THEORY 8): flat length c = 10, R = 80, E = 1000, nu = 0.4999, plane strain
+// the paper's punch (theory.md §8): flat length c = 10, R = 80, E = 1000, nu = 0.4999, plane strain
 const double c_flat = 10, R_edge = 80, E_mod = 1000, nu_p = 0.4999, A_comp = 2 * (1 - nu_p * nu_p) / E_mod;
 const double a_len = 12.4, astar_len = 10.8, friction = 0.5;
 
@@ -49,7 +49,7 @@ double median_seconds(const std::function<void()>& f, int runs = 5) {
     return t[t.size() / 2];
 }
 
-// What a user types from THEORY 5: the symmetric flat punch with rounded edges in the style of
+// What a user types from theory.md §5: the symmetric flat punch with rounded edges in the style of
 // Ciavarella, Hills and Monno (1998), centred frame, x = l sin(phi).
 double hand_pressure(double a, double x) {
     const double l = a / 2, h = c_flat / 2;
@@ -157,7 +157,7 @@ x = np.linspace(-6.2 + 1e-6, 6.2 - 1e-6, n)
 c, R, E, nu, a = 10.0, 80.0, 1000.0, 0.4999, 12.4
 A = 2 * (1 - nu**2) / E
 
-def hand(a, x):  # THEORY 5, typed by hand: no loops
+def hand(a, x):  # theory.md §5, typed by hand: no loops
     l, h = a / 2, c / 2
     phi0, phi = np.arcsin(h / l), np.arcsin(x / l)
     return l / (np.pi * A * R) * ((np.pi - 2 * phi0) * np.cos(phi)

@@ -13,8 +13,8 @@ import textwrap
 LABELS = {
     "pressure/compiled/1": "pressure, compiled (block kernels)",
     "pressure/compiled/all": "pressure, compiled, all cores",
-    "pressure/hand-cpp/1": "pressure, THEORY 5 by hand in scalar C++ (g++ -O2)",
-    "pressure/hand-numpy/1": "pressure, THEORY 5 by hand in NumPy",
+    "pressure/hand-cpp/1": "pressure, theory.md §5 by hand in scalar C++ (g++ -O2)",
+    "pressure/hand-numpy/1": "pressure, theory.md §5 by hand in NumPy",
     "pressure/export-cpp/1": "pressure, exported C++ header, array form (g++ -O2, the same SIMD flags)",
     "pressure/export-cpp-nosimd/1": "pressure, exported C++ header, array form, without SIMD",
     "pressure/export-cpp-point/1": "pressure, exported C++ header, one-point form in a loop",

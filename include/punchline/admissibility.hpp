@@ -1,4 +1,4 @@
-// Whether a derived solution is a contact solution at contact length a (THEORY 2, 6):
+// Whether a derived solution is a contact solution at contact length a (theory.md §2, §6):
 // p'(s) >= 0 on (0, a) (contact and Coulomb's inequalities), p >= 0 in the contact, and the
 // separation condition outside it: the deformed surface stays below the punch,
 // (uz(a,x) - uz(a,xL)) + (z(x) - z(xL)) > 0 (zero inside by the gap relation).

@@ -33,7 +33,7 @@ public:
     // Punch frame; 0 outside, inf at a square edge. Within 1e-3 a of a smooth edge the closed form
     // cancels (its 1/sqrt terms sum to a sqrt): there the pressure is the superposition of the
     // flat punches that the contact grew through, p = int p'(s) p_flat(s, x) ds over the last
-    // widths s, which has no cancellation (THEORY 2).
+    // widths s, which has no cancellation (theory.md §2).
     double pressure_at(double a, double x) const;
     // The same at n points of one contact length: the set-up once, the points where the closed
     // form holds through the block kernel, those of other routes one by one (pressure_at is a
@@ -49,7 +49,7 @@ public:
     // Potentials at w off the contact segment (punch frame); within 1e-3 a of a smooth edge by
     // the growth superposition, like the pressure.
 
-    // Mechanics on the compiled fields (THEORY 6, 7), as in ExactMechanics.
+    // Mechanics on the compiled fields (theory.md §6, §7), as in ExactMechanics.
     double traction_at(double a, double astar, double f, double x) const;
     void traction_line(double a, double astar, double f, const double* x, double* out, size_t n) const;
     // Q = f (P(a) - P(a*)); within 5% of a* = a the growth from a* to a, integrated directly

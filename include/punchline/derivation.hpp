@@ -78,10 +78,10 @@ public:
     bool abel_dforce() const { return abel_; }
     // Whether the punch keeps its shape as the contact grows: the slope of the gap in the punch
     // frame (x = x_punch - x0(a)), piece boundaries included, does not depend on a. Then the
-    // contact grows through nested flat punches, p(a, x) = int p'(s) p_flat(s, x) ds (THEORY 2).
+    // contact grows through nested flat punches, p(a, x) = int p'(s) p_flat(s, x) ds (theory.md §2).
     // False for a 'solve' profile (the unknown moves with a and is not symbolic in it).
     bool punch_fixed_in_frame();
-    // The growth route's data (THEORY 2), symbolic in the parameters. frame slope: dx0/da when the
+    // The growth route's data (theory.md §2), symbolic in the parameters. frame slope: dx0/da when the
     // punch keeps its shape and x0 is linear in a (the contact [x0(s), x0(s) + s] then moves
     // linearly as it grows) and the profile has no flat punch of its own, else nullopt. Switch-on: per term of p'(s), its gate as
     // rise (s - root) when linear in s (the width where the term switches on), else nullopt.

@@ -1,4 +1,4 @@
-// Elastic material pairs: the compliance A of THEORY 0 and Dundurs' beta (coupling).
+// Elastic material pairs: the compliance A of theory.md §0 and Dundurs' beta (coupling).
 #pragma once
 
 #include <ginac/ginac.h>

@@ -1,4 +1,4 @@
-// Mechanics on top of a back end's fields (THEORY sections 2, 6, 7): tangential traction by the
+// Mechanics on top of a back end's fields (theory.md §2, §6, §7): tangential traction by the
 // generalized Coulomb law, surface displacements, interior stresses. Fields in the punch frame.
 #pragma once
 
@@ -21,7 +21,7 @@ struct StressState {
     GiNaC::numeric sigma_x, sigma_z, tau_xz, von_mises;
 };
 
-// THEORY 7, with phibar(w) = conj(phi(conj w)):
+// theory.md §7, with phibar(w) = conj(phi(conj w)):
 //   c1 = (sx + sz)/2 = phi + conj(phi),   d1 = (sz - sx)/2 + i txz = (conj(w) - w) phi'(w) - phibar(w) - phi(w)
 //   von Mises^2 = c1^2 + 3|d1|^2 (plane stress), (1 - 2 nu)^2 c1^2 + 3|d1|^2 (plane strain)
 StressState stresses_from_potential(const GiNaC::numeric& w, const GiNaC::numeric& phi, const GiNaC::numeric& dphi,

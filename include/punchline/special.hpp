@@ -13,7 +13,7 @@ namespace punchline {
 // arbitrary precision (evaluated with Arb's acb_hypgeom_2f1).
 DECLARE_FUNCTION_4P(hyp2f1)
 
-// Cauchy integral of one polynomial piece of a profile slope (THEORY section 3):
+// Cauchy integral of one polynomial piece of a profile slope (theory.md §3):
 //     cauchy(q, b, a, zeta) = int_b^a sqrt(t/(a - t)) q(t) / (t - zeta) dt,   q(t) = sum_k q[k] t^k
 // with q a GiNaC lst of coefficients and 0 <= b < a. Analytic off the segment [b, a] (closed form
 // M_k of section 3 near the contact, asymptotic series far from it, so no cancellation there).

@@ -74,7 +74,7 @@ ex native_pressure(const Component& c, const LocalFrame& f) {
     const ex& x = f.x;
     switch (c.kind) {
         case Kind::piece:
-            // direct form (THEORY 2): (1/(pi A)) sqrt((a-x)/x) PV int_b^a sqrt(t/(a-t)) z'(t)/(t-x) dt
+            // direct form (theory.md §2): (1/(pi A)) sqrt((a-x)/x) PV int_b^a sqrt(t/(a-t)) z'(t)/(t-x) dt
             return sqrt((f.a - x) / x) / (Pi * f.A) * cauchy_pv(c.q, c.b, f.a, x);
         case Kind::power_hyp:  // (A.7)
             return native_force(c, f) * 2 * c.alpha / (Pi * f.a) * sqrt((f.a - x) / x) *

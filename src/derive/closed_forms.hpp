@@ -32,7 +32,7 @@ GiNaC::ex piece_growth_density(const Component& c, const LocalFrame& f, bool cor
 // The component's own gap z(xi) at the point xi (any real xi), gated where it is piecewise.
 GatedTerm native_gap(const Component& c, const LocalFrame& f, const GiNaC::ex& xi);
 
-// The flat punch with two square edges on (0, a) carrying force F (THEORY section 1).
+// The flat punch with two square edges on (0, a) carrying force F (theory.md §1).
 GiNaC::ex flat_pressure(const GiNaC::ex& F, const LocalFrame& f);
 GiNaC::ex flat_potential(const GiNaC::ex& F, const LocalFrame& f);
 GiNaC::ex flat_edge(const GiNaC::ex& F, const LocalFrame& f);

@@ -1,4 +1,4 @@
-// Composition of component solutions (THEORY sections 4 and 5): mirroring, the flat punch that
+// Composition of component solutions (theory.md §4, §5): mirroring, the flat punch that
 // imposes the edge conditions, and the fields of the whole profile as sums of gated terms.
 #include "punchline/derivation.hpp"
 

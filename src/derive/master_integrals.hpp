@@ -1,4 +1,4 @@
-// THEORY section 3: the master integrals to which every polynomial profile piece reduces,
+// theory.md §3: the master integrals to which every polynomial profile piece reduces,
 // as exact GiNaC expressions (substitution t = v sin^2(theta), theta0 = arcsin sqrt(b/v)).
 #pragma once
 

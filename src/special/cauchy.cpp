@@ -1,4 +1,4 @@
-// Cauchy integrals of polynomial profile pieces (THEORY section 3) as GiNaC functions.
+// Cauchy integrals of polynomial profile pieces (theory.md §3) as GiNaC functions.
 //
 //   cauchy(q, b, a, zeta)    = int_b^a sqrt(t/(a-t)) q(t)/(t - zeta) dt
 //   dcauchy(q, b, a, zeta)   = d/dzeta of the above

@@ -1,4 +1,4 @@
-// Composition (THEORY sections 4-5): mirror rules, the regularising flat punch, symmetric power
+// Composition (theory.md §4, §5): mirror rules, the regularising flat punch, symmetric power
 // laws (A.10-A.16), the paper's symmetric flat rounded punch, and the non-symmetric punch solved for
 // its unknown. Checked against independent forms and quadrature.
 #include <doctest/doctest.h>
@@ -77,7 +77,7 @@ TEST_CASE("a mirrored primitive under 'square smooth': regularised by a flat pun
     CHECK(rel_diff(e.dforce(1.5), (e.force(1.5 + h) - e.force(1.5 - h)) / (2 * h)) < 1e-7);
 }
 
-TEST_CASE("flat_rounded.prof: the paper's forces (THEORY 5) and Ciavarella's closed form, 35 digits") {
+TEST_CASE("flat_rounded.prof: the paper's forces (theory.md §5) and Ciavarella's closed form, 35 digits") {
     const std::string text = test::shipped_profile("flat_rounded.prof");
     test::Engine e(text);
     CHECK(rel_diff(e.force(10.8), 9.13305783679221) < 1e-13);

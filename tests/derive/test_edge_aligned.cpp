@@ -1,4 +1,4 @@
-// Edge-aligned profiles (square edge at x = 0, smooth at x = a; THEORY section 2): every closed form
+// Edge-aligned profiles (square edge at x = 0, smooth at x = a; theory.md §2): every closed form
 // the engine derives against GSL quadrature of its defining integral, by two routes where there are
 // two (superposition integrals over p'(s), and the direct forms over the profile slope z').
 #include <doctest/doctest.h>

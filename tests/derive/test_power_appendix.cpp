@@ -12,7 +12,7 @@ using punchline::hyp2f1;
 
 namespace {
 
-// The appendix formulas, typed here from THEORY section 4 (not from the engine).
+// The appendix formulas, typed here from theory.md §4 (not from the engine).
 struct Appendix {
     numeric A, alpha, C, a;
     ex P() const { return sqrt(Pi) * tgamma(alpha + numeric(1, 2)) / (A * tgamma(alpha)) * C * pow(a, alpha); }

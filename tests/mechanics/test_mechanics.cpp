@@ -1,4 +1,4 @@
-// Mechanics (THEORY 2, 6, 7): stresses (Flamant, Hertz, surface values), tangential traction and
+// Mechanics (theory.md §2, §6, §7): stresses (Flamant, Hertz, surface values), tangential traction and
 // force (quadrature, equilibrium), displacements (gap relation J7, displacement integral J20).
 #include <doctest/doctest.h>
 
@@ -149,7 +149,7 @@ TEST_CASE("uz: the gap relation in the contact, the displacement integral J20 ou
     }
 }
 
-TEST_CASE("uz of a flat punch (THEORY 1) and ux") {
+TEST_CASE("uz of a flat punch (theory.md §1) and ux") {
     const numeric a = 2, P0 = 3;
     test::Engine e("param A = 0.7\nparam P0 = 3\nedges square square\ngap = flat(P0)\n", {{"a", a}}, 20);
     ExactMechanics m(*e.exact);

@@ -1,4 +1,4 @@
-// Double-precision Cauchy integrals of polynomial profile pieces (THEORY 3), the counterpart of
+// Double-precision Cauchy integrals of polynomial profile pieces (theory.md §3), the counterpart of
 // src/special/cauchy.cpp with the same branch and cancellation handling; a Piece holds what
 // does not depend on the point (block kernels build it once per contact length):
 //   cauchy(q, n, b, a, z)    = int_b^a sqrt(t/(a-t)) q(t)/(t - z) dt,  q(t) = sum_{k<n} q[k] t^k

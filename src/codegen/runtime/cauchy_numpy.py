@@ -1,5 +1,5 @@
 # Runtime of closed forms exported by punchline: the NumPy counterpart of cauchy_double.hpp (the
-# Cauchy integrals of polynomial profile pieces, THEORY 3, with the same branch and cancellation
+# Cauchy integrals of polynomial profile pieces, theory.md §3, with the same branch and cancellation
 # handling) and 2F1: scipy.special for real z <= 1, mpmath elsewhere (scipy's complex 2F1 loses up to
 # all digits near |z| = 1, which is where the potentials of power laws need it). Vectorised over the
 # point z or x; b and a are numbers.

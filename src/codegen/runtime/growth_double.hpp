@@ -1,4 +1,4 @@
-// The growth superposition in double precision (THEORY 2): where the closed forms cancel (within
+// The growth superposition in double precision (theory.md §2): where the closed forms cancel (within
 // 1e-3 a of a smooth edge, their inverse square roots; a contact just past where its growth
 // starts, (a - b)/a) a field is the sum of the flat punches the contact grew through,
 // int p'(s) (flat punch of width s) ds, which has no cancellation. Valid for a punch that keeps

@@ -1,5 +1,5 @@
 // The 'solve' unknown in double precision: the root u of the limit condition R(u) = K_left - K_right
-// in its interval (lo, hi) at one contact length (THEORY 5). Compiled into libpunchline (the
+// in its interval (lo, hi) at one contact length (theory.md §5). Compiled into libpunchline (the
 // compiled back end) and pasted into exported headers of 'solve' profiles, so that both solve it
 // the same way.
 // Include guard, not #pragma once: the text is also pasted into exported headers, and two of

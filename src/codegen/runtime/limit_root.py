@@ -1,5 +1,5 @@
 # The 'solve' unknown of exported Python modules: the root u of the limit condition
-# R(u) = K_left - K_right in its interval (lo, hi) at one contact length (THEORY 5), by Brent's
+# R(u) = K_left - K_right in its interval (lo, hi) at one contact length (theory.md §5), by Brent's
 # method (scipy.optimize.brentq) to scipy's tightest tolerance (4 ulp). The interval's ends are
 # often where a rounding just starts, where the closed forms divide by zero: each end steps inside
 # until the residual is finite there (as runtime/limit_root.hpp does for C++).

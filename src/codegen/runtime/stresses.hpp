@@ -1,4 +1,4 @@
-// Interior stresses from the complex potentials (THEORY 7, Muskhelishvili's form), written once for
+// Interior stresses from the complex potentials (theory.md §7, Muskhelishvili's form), written once for
 // every number type: the exact mechanics instantiate it with GiNaC numbers, the compiled back end
 // and exported C++ headers (which paste this text) with std::complex<double>. Standard C++ only;
 // the number type's real(), imag() and sqrt() are found by argument-dependent lookup (GiNaC's and
