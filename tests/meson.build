@@ -57,7 +57,8 @@ py_numeric = pymod.find_installation('python3', modules : numeric_modules, requi
 if not py_numeric.found()
   py_numeric = pymod.find_installation('/usr/bin/python3', modules : numeric_modules)
 endif
-test('export_code', py_numeric, args : [files('codegen/test_export_code.py'), punchline_exe, meson.project_source_root()],
+test('export_code', py_numeric,
+  args : [files('codegen/test_export_code.py'), punchline_exe, meson.project_source_root()],
   timeout : 900, env : ['PUNCHLINE_CACHE=' + meson.current_build_dir() / 'kernel-cache'])
 
 # generated text is reproducible: the same kernels, exports and derivations from every run

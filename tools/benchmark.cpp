@@ -56,7 +56,8 @@ double hand_pressure(double a, double x) {
     if (std::abs(x) >= l) return 0;
     const double phi0 = std::asin(h / l), phi = std::asin(x / l), pi = 3.14159265358979323846;
     return l / (pi * A_comp * R_edge) *
-           ((pi - 2 * phi0) * std::cos(phi) + std::sin(phi) * std::log(std::abs(std::sin(phi + phi0) / std::sin(phi - phi0))) +
+           ((pi - 2 * phi0) * std::cos(phi) +
+            std::sin(phi) * std::log(std::abs(std::sin(phi + phi0) / std::sin(phi - phi0))) +
             std::sin(phi0) * std::log(std::abs(std::tan((phi + phi0) / 2) * std::tan((phi - phi0) / 2))));
 }
 
@@ -85,45 +86,50 @@ std::string quoted(const std::string& s) { return "'" + s + "'"; }
 // The exported C++ header of flat_rounded.prof built with -O2 and timed by its own driver: its
 // array form with the run-time kernels' SIMD flags, the same without SIMD (PUNCHLINE_NO_SIMD), and
 // a loop over its one-point form; its stresses on the benchmark's grid. Medians of five runs.
-std::vector<Row> export_cpp_rows(const std::string& punchline, const std::string& profile, const fs::path& tmp, long n) {
+std::vector<Row> export_cpp_rows(const std::string& punchline, const std::string& profile, const fs::path& tmp,
+                                 long n) {
     const fs::path header = tmp / "flat_rounded.hpp", driver = tmp / "driver.cpp";
     if (capture(quoted(punchline) + " export " + quoted(profile) + " --to cpp --field pressure --field potential " +
                 "--field dpotential --namespace fr -o " + quoted(header.string()) + " --force && echo ok")
             .empty())
         return {};
-    std::ofstream(driver) << "#include <algorithm>\n#include <chrono>\n#include <cmath>\n#include <cstdio>\n"
-                             "#include <vector>\n"
-                             "#include \"flat_rounded.hpp\"\n"
-                             "template <class F> double median_ns(F f, long n) {\n"
-                             "    std::vector<double> t;\n"
-                             "    for (int r = 0; r < 5; ++r) {\n"
-                             "        const auto t0 = std::chrono::steady_clock::now();\n"
-                             "        f();\n"
-                             "        t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());\n"
-                             "    }\n"
-                             "    std::sort(t.begin(), t.end());\n    return t[2] / double(n) * 1e9;\n}\n"
-                             "int main() {\n    const long n = " << n << ";\n"
-                             "    const double* P = fr::default_parameters.data();\n"
-                             "    std::vector<double> x(n), p(n);\n"
-                             "    for (long i = 0; i < n; ++i) x[i] = -6.2 + 1e-6 + (12.4 - 2e-6) * double(i) / double(n - 1);\n"
-                             "    const double line = median_ns([&] { fr::pressure(P, 12.4, x.data(), p.data(), n); }, n);\n"
-                             "    const double point = median_ns([&] {\n"
-                             "        for (long i = 0; i < n; ++i) p[i] = fr::pressure(P, 12.4, x[i]);\n    }, n);\n"
-                             "    const long side = std::max(2L, long(std::sqrt(double(n)))), ng = side * side;\n"
-                             "    std::vector<double> gx(ng), gz(ng), st(4 * ng);\n"
-                             "    for (long i = 0; i < ng; ++i)\n"
-                             "        gx[i] = -10 + 20.0 * double(i % side) / double(side - 1),\n"
-                             "        gz[i] = -8 + 7.99 * double(i / side) / double(side - 1);\n"
-                             "    const double stress = median_ns([&] {\n"
-                             "        fr::stress(P, 12.4, 10.8, 0.5, gx.data(), gz.data(), ng, 0.4999, true,\n"
-                             "                   st.data());\n"
-                             "    }, ng);\n"
-                             "    std::printf(\"%.6g %.6g %.6g %ld\\n\", line, point, stress, ng);\n}\n";
+    std::ofstream(driver)
+        << "#include <algorithm>\n#include <chrono>\n#include <cmath>\n#include <cstdio>\n"
+           "#include <vector>\n"
+           "#include \"flat_rounded.hpp\"\n"
+           "template <class F> double median_ns(F f, long n) {\n"
+           "    std::vector<double> t;\n"
+           "    for (int r = 0; r < 5; ++r) {\n"
+           "        const auto t0 = std::chrono::steady_clock::now();\n"
+           "        f();\n"
+           "        t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());\n"
+           "    }\n"
+           "    std::sort(t.begin(), t.end());\n    return t[2] / double(n) * 1e9;\n}\n"
+           "int main() {\n    const long n = "
+        << n
+        << ";\n"
+           "    const double* P = fr::default_parameters.data();\n"
+           "    std::vector<double> x(n), p(n);\n"
+           "    for (long i = 0; i < n; ++i) x[i] = -6.2 + 1e-6 + (12.4 - 2e-6) * double(i) / double(n - 1);\n"
+           "    const double line = median_ns([&] { fr::pressure(P, 12.4, x.data(), p.data(), n); }, n);\n"
+           "    const double point = median_ns([&] {\n"
+           "        for (long i = 0; i < n; ++i) p[i] = fr::pressure(P, 12.4, x[i]);\n    }, n);\n"
+           "    const long side = std::max(2L, long(std::sqrt(double(n)))), ng = side * side;\n"
+           "    std::vector<double> gx(ng), gz(ng), st(4 * ng);\n"
+           "    for (long i = 0; i < ng; ++i)\n"
+           "        gx[i] = -10 + 20.0 * double(i % side) / double(side - 1),\n"
+           "        gz[i] = -8 + 7.99 * double(i / side) / double(side - 1);\n"
+           "    const double stress = median_ns([&] {\n"
+           "        fr::stress(P, 12.4, 10.8, 0.5, gx.data(), gz.data(), ng, 0.4999, true,\n"
+           "                   st.data());\n"
+           "    }, ng);\n"
+           "    std::printf(\"%.6g %.6g %.6g %ld\\n\", line, point, stress, ng);\n}\n";
     const std::string cxx = std::getenv("CXX") ? std::getenv("CXX") : "c++";
     std::string simd;
     for (const std::string& f : punchline::simd_flags()) simd += " " + f;
     std::vector<Row> rows;
-    for (const auto& [tag, flags] : {std::pair<std::string, std::string>{"", simd}, {"-nosimd", " -DPUNCHLINE_NO_SIMD"}}) {
+    for (const auto& [tag, flags] :
+         {std::pair<std::string, std::string>{"", simd}, {"-nosimd", " -DPUNCHLINE_NO_SIMD"}}) {
         const fs::path exe = tmp / ("driver" + tag);
         if (capture(cxx + " -std=c++17 -O2" + flags + " -I " + quoted(tmp.string()) + " " + quoted(driver.string()) +
                     " -o " + quoted(exe.string()) + " && echo ok")
@@ -177,8 +183,8 @@ print("hand-numpy", median(lambda: hand(a, x)) / n * 1e9, 0)
 print("export-numpy", median(lambda: fr.pressure(a, x, fr.DEFAULT_PARAMETERS), 3) / n * 1e9,
       np.max(np.abs(pe - ph)) / scale)
 )";
-    std::istringstream r(capture("/usr/bin/python3 " + quoted(script.string()) + " " + quoted(tmp.string()) + " " +
-                                 std::to_string(n)));
+    std::istringstream r(
+        capture("/usr/bin/python3 " + quoted(script.string()) + " " + quoted(tmp.string()) + " " + std::to_string(n)));
     std::vector<Row> rows;
     std::string tag;
     double ns, err;
@@ -200,7 +206,11 @@ std::string machine() {
             break;
         }
     const std::string isa = punchline::simd_isa().name;
-    return model + " (" + (isa.empty() ? "baseline SIMD" : isa == "avx512" ? "AVX-512" : isa == "avx2" ? "AVX2" : isa) +
+    return model + " (" +
+           (isa.empty()       ? "baseline SIMD"
+            : isa == "avx512" ? "AVX-512"
+            : isa == "avx2"   ? "AVX2"
+                              : isa) +
            ")";
 }
 
@@ -228,17 +238,21 @@ int main(int argc, char** argv) {
     std::vector<double> x(static_cast<size_t>(n)), out(x.size());
     for (long i = 0; i < n; ++i) x[size_t(i)] = -6.2 + 1e-6 + (12.4 - 2e-6) * double(i) / double(n - 1);
     auto pressure = [&](unsigned threads, long count) {
-        parallel_ranges(count, [&](Eigen::Index b, Eigen::Index en) { cb.pressure_line(a_len, &x[b], &out[b], size_t(en - b)); },
-                        threads);
+        parallel_ranges(
+            count, [&](Eigen::Index b, Eigen::Index en) { cb.pressure_line(a_len, &x[b], &out[b], size_t(en - b)); },
+            threads);
     };
     // against the exact backend at 200 points: error relative to the field's scale
     const long ne = 200;
     std::vector<double> xe, pe;
     for (long i = 0; i < ne; ++i) xe.push_back(-6.2 + 12.4 * double(i + 1) / double(ne + 2));
-    const double tpe = median_seconds([&] {
-        pe.clear();
-        for (const double xv : xe) pe.push_back(e.pressure_at(GiNaC::numeric(62, 5), exact_decimal(xv)).to_double());
-    }, 3);
+    const double tpe = median_seconds(
+        [&] {
+            pe.clear();
+            for (const double xv : xe)
+                pe.push_back(e.pressure_at(GiNaC::numeric(62, 5), exact_decimal(xv)).to_double());
+        },
+        3);
     const double pscale = *std::max_element(pe.begin(), pe.end());
     auto max_error = [&](const std::function<double(double)>& f) {
         double err = 0;
@@ -247,18 +261,29 @@ int main(int argc, char** argv) {
     };
     const double err_compiled = max_error([&](double xv) { return cb.pressure_at(a_len, xv); });
     const double err_hand = max_error([&](double xv) { return hand_pressure(a_len, xv); });
-    rows.push_back({"pressure/compiled/1", median_seconds([&] { pressure(1, n); }) / double(n) * 1e9, n, 1, err_compiled});
-    rows.push_back({"pressure/compiled/all", median_seconds([&] { pressure(cores, n); }) / double(n) * 1e9, n, cores, err_compiled});
+    rows.push_back(
+        {"pressure/compiled/1", median_seconds([&] { pressure(1, n); }) / double(n) * 1e9, n, 1, err_compiled});
+    rows.push_back({"pressure/compiled/all", median_seconds([&] { pressure(cores, n); }) / double(n) * 1e9, n, cores,
+                    err_compiled});
     rows.push_back({"pressure/exact/1", tpe / ne * 1e9, ne, 1});
-    rows.push_back({"pressure/hand-cpp/1", median_seconds([&] {
-        for (long i = 0; i < n; ++i) out[size_t(i)] = hand_pressure(a_len, x[size_t(i)]);
-    }) / double(n) * 1e9, n, 1, err_hand});
+    rows.push_back({"pressure/hand-cpp/1",
+                    median_seconds([&] {
+                        for (long i = 0; i < n; ++i) out[size_t(i)] = hand_pressure(a_len, x[size_t(i)]);
+                    }) / double(n) *
+                        1e9,
+                    n, 1, err_hand});
     // traction (a* = 10.8, f = 0.5)
-    rows.push_back({"traction/compiled/1", median_seconds([&] {
-        parallel_ranges(n, [&](Eigen::Index b, Eigen::Index en) {
-            cb.traction_line(a_len, astar_len, friction, &x[b], &out[b], size_t(en - b));
-        }, 1);
-    }) / double(n) * 1e9, n, 1});
+    rows.push_back({"traction/compiled/1",
+                    median_seconds([&] {
+                        parallel_ranges(
+                            n,
+                            [&](Eigen::Index b, Eigen::Index en) {
+                                cb.traction_line(a_len, astar_len, friction, &x[b], &out[b], size_t(en - b));
+                            },
+                            1);
+                    }) / double(n) *
+                        1e9,
+                    n, 1});
     // surface displacements (runtime/mechanics_double.hpp): inside the contact the gap relation, or
     // with the coupling (Dundurs' beta = 0.3) the force left of each point by quadrature; outside,
     // the march from the edges (1e3 and 1e4 points over 3 a: the cost per point and its growth)
@@ -267,10 +292,13 @@ int main(int argc, char** argv) {
         const std::vector<double> inside(x.begin(), x.end());
         auto per_point = [&](const std::vector<double>& xs, double af, double f, double beta, bool tangential) {
             std::vector<double> u(xs.size());
-            return median_seconds([&] {
-                if (tangential) cu.ux_line(a_len, af, f, beta, xs.data(), xs.size(), 0.0, u.data());
-                else cu.uz_line(a_len, af, f, beta, xs.data(), xs.size(), 0.0, u.data());
-            }, 3) / double(xs.size()) * 1e9;
+            return median_seconds(
+                       [&] {
+                           if (tangential) cu.ux_line(a_len, af, f, beta, xs.data(), xs.size(), 0.0, u.data());
+                           else cu.uz_line(a_len, af, f, beta, xs.data(), xs.size(), 0.0, u.data());
+                       },
+                       3) /
+                   double(xs.size()) * 1e9;
         };
         rows.push_back({"uz/compiled/1", per_point(inside, 0, 0, 0, false), n, 1});
         const std::vector<double> few(inside.begin(), inside.begin() + std::min<long>(n, 1000));
@@ -294,8 +322,9 @@ int main(int argc, char** argv) {
     for (long k = 10000; k <= 10 * n; k *= 10) {
         std::vector<double> xs(static_cast<size_t>(k)), o(static_cast<size_t>(k));
         for (long i = 0; i < k; ++i) xs[size_t(i)] = -6.2 + 1e-6 + (12.4 - 2e-6) * double(i) / double(k - 1);
-        rows.push_back({"pressure-scaling/compiled/1", median_seconds([&] { cb.pressure_line(a_len, xs.data(), o.data(), size_t(k)); }) /
-                                                           double(k) * 1e9, k, 1});
+        rows.push_back(
+            {"pressure-scaling/compiled/1",
+             median_seconds([&] { cb.pressure_line(a_len, xs.data(), o.data(), size_t(k)); }) / double(k) * 1e9, k, 1});
     }
 
     // stress on the grid x in [-10, 10], z in [-8, -0.01] (a* = 10.8, f = 0.5, plane strain)
@@ -303,44 +332,63 @@ int main(int argc, char** argv) {
     const size_t ngs = static_cast<size_t>(ng);
     std::vector<double> gx(ngs), gz(ngs), st(4 * ngs);
     for (long i = 0; i < ng; ++i)
-        gx[size_t(i)] = -10 + 20.0 * double(i % side) / double(side - 1), gz[size_t(i)] = -8 + 7.99 * double(i / side) / double(side - 1);
+        gx[size_t(i)] = -10 + 20.0 * double(i % side) / double(side - 1),
+        gz[size_t(i)] = -8 + 7.99 * double(i / side) / double(side - 1);
     auto stress = [&](unsigned threads) {
-        parallel_ranges(ng, [&](Eigen::Index b, Eigen::Index en) {
-            cb.stress_line(a_len, astar_len, friction, &gx[b], &gz[b], size_t(en - b), nu_p, true, &st[4 * b]);
-        }, threads);
+        parallel_ranges(
+            ng,
+            [&](Eigen::Index b, Eigen::Index en) {
+                cb.stress_line(a_len, astar_len, friction, &gx[b], &gz[b], size_t(en - b), nu_p, true, &st[4 * b]);
+            },
+            threads);
     };
     const long ns = 40;
     std::vector<double> vm_exact;
-    const double tse = median_seconds([&] {
-        vm_exact.clear();
-        for (long i = 0; i < ns; ++i)
-            vm_exact.push_back(m.stress(GiNaC::numeric(62, 5), Tangential{GiNaC::numeric(54, 5), GiNaC::numeric(1, 2)},
-                                        GiNaC::numeric(i - 20, 2), GiNaC::numeric(-3), GiNaC::numeric(4999, 10000), Plane::strain)
-                                   .von_mises.to_double());
-    }, 3);
+    const double tse = median_seconds(
+        [&] {
+            vm_exact.clear();
+            for (long i = 0; i < ns; ++i)
+                vm_exact.push_back(
+                    m.stress(GiNaC::numeric(62, 5), Tangential{GiNaC::numeric(54, 5), GiNaC::numeric(1, 2)},
+                             GiNaC::numeric(i - 20, 2), GiNaC::numeric(-3), GiNaC::numeric(4999, 10000), Plane::strain)
+                        .von_mises.to_double());
+        },
+        3);
     double vm_err = 0, vm_scale = *std::max_element(vm_exact.begin(), vm_exact.end());
     for (long i = 0; i < ns; ++i)
-        vm_err = std::max(vm_err, std::abs(cb.stress_at(a_len, astar_len, friction, 0.5 * double(i - 20), -3, nu_p, true)[3] -
-                                           vm_exact[size_t(i)]) / vm_scale);
+        vm_err = std::max(vm_err,
+                          std::abs(cb.stress_at(a_len, astar_len, friction, 0.5 * double(i - 20), -3, nu_p, true)[3] -
+                                   vm_exact[size_t(i)]) /
+                              vm_scale);
     rows.push_back({"stress/compiled/1", median_seconds([&] { stress(1); }, 3) / double(ng) * 1e9, ng, 1, vm_err});
-    rows.push_back({"stress/compiled/all", median_seconds([&] { stress(cores); }, 3) / double(ng) * 1e9, ng, cores, vm_err});
+    rows.push_back(
+        {"stress/compiled/all", median_seconds([&] { stress(cores); }, 3) / double(ng) * 1e9, ng, cores, vm_err});
     rows.push_back({"stress/exact/1", tse / ns * 1e9, ns, 1});
     // the cost as the grid grows: 1e4 .. 10 ng points (the same grid, repeated)
     for (long k = 10000; k <= 10 * ng; k *= 10) {
         std::vector<double> xs(static_cast<size_t>(k)), zs(xs.size()), o(4 * xs.size());
         for (long i = 0; i < k; ++i) xs[size_t(i)] = gx[size_t(i % ng)], zs[size_t(i)] = gz[size_t(i % ng)];
-        rows.push_back({"stress-scaling/compiled/1", median_seconds([&] {
-            cb.stress_line(a_len, astar_len, friction, xs.data(), zs.data(), size_t(k), nu_p, true, o.data());
-        }, 3) / double(k) * 1e9, k, 1});
+        rows.push_back({"stress-scaling/compiled/1",
+                        median_seconds(
+                            [&] {
+                                cb.stress_line(a_len, astar_len, friction, xs.data(), zs.data(), size_t(k), nu_p, true,
+                                               o.data());
+                            },
+                            3) /
+                            double(k) * 1e9,
+                        k, 1});
     }
     {
         std::vector<std::complex<double>> w(ngs), phi(ngs), dphi(ngs);
         for (long i = 0; i < ng; ++i) w[size_t(i)] = {gx[size_t(i)], gz[size_t(i)]};
         auto potentials = [&](bool value, bool derivative) {
-            return median_seconds([&] {
-                cb.potentials_line(a_len, w.data(), value ? phi.data() : nullptr, derivative ? dphi.data() : nullptr,
-                                   ngs);
-            }, 3) / double(ng) * 1e9;
+            return median_seconds(
+                       [&] {
+                           cb.potentials_line(a_len, w.data(), value ? phi.data() : nullptr,
+                                              derivative ? dphi.data() : nullptr, ngs);
+                       },
+                       3) /
+                   double(ng) * 1e9;
         };
         rows.push_back({"potential/compiled/1", potentials(true, false), ng, 1});
         rows.push_back({"dpotential/compiled/1", potentials(false, true), ng, 1});
@@ -353,12 +401,15 @@ int main(int argc, char** argv) {
     std::vector<double> xn(static_cast<size_t>(nn)), on(static_cast<size_t>(nn));
     auto line_row = [&](const char* name, const CompiledBackend& k, double a, double lo, double hi, long count) {
         for (long i = 0; i < count; ++i) xn[size_t(i)] = lo + (hi - lo) * double(i) / double(count - 1);
-        rows.push_back({name, median_seconds([&] { k.pressure_line(a, xn.data(), on.data(), size_t(count)); }, 3) /
-                                  double(count) * 1e9, count, 1});
+        rows.push_back(
+            {name,
+             median_seconds([&] { k.pressure_line(a, xn.data(), on.data(), size_t(count)); }, 3) / double(count) * 1e9,
+             count, 1});
     };
     line_row("pressure-near-edge/compiled/1", cb, a_len, -6.2 + 1e-9, -6.2 + 1e-3 * a_len, nn);
     const double a_short = 10 * (1 + 1e-6);  // right at the growth start: every point by growth
-    line_row("pressure-growth-start/compiled/1", cb, a_short, -0.5 * a_short * (1 - 1e-3), 0.5 * a_short * (1 - 1e-3), nn);
+    line_row("pressure-growth-start/compiled/1", cb, a_short, -0.5 * a_short * (1 - 1e-3), 0.5 * a_short * (1 - 1e-3),
+             nn);
     const Profile pa = load_profile(dir + "/flat_rounded_asym.prof");
     Derivation da(pa, {});
     CompiledBackend ca(da, {}, {FieldKind::pressure});
@@ -377,8 +428,9 @@ int main(int argc, char** argv) {
     const std::time_t now = std::time(nullptr);
     std::strftime(date, sizeof date, "%Y-%m-%d", std::gmtime(&now));
     if (json) {
-        nlohmann::json j = {{"profile", "flat_rounded.prof"}, {"a", a_len}, {"machine", machine()}, {"date", date},
-                            {"cores", cores}, {"rows", nlohmann::json::array()}};
+        nlohmann::json j = {
+            {"profile", "flat_rounded.prof"}, {"a", a_len}, {"machine", machine()}, {"date", date}, {"cores", cores},
+            {"rows", nlohmann::json::array()}};
         for (const Row& r : rows) {
             nlohmann::json o = {{"name", r.name}, {"ns_per_point", r.ns}, {"points", r.points}, {"cores", r.cores}};
             if (r.max_rel_error >= 0) o["max_rel_error"] = r.max_rel_error;
@@ -387,7 +439,8 @@ int main(int argc, char** argv) {
         std::printf("%s\n", j.dump(1).c_str());
         return 0;
     }
-    std::printf("flat_rounded.prof, a = 12.4 (a* = 10.8, f = 0.5), %s, %u cores, %s, medians\n", machine().c_str(), cores, date);
+    std::printf("flat_rounded.prof, a = 12.4 (a* = 10.8, f = 0.5), %s, %u cores, %s, medians\n", machine().c_str(),
+                cores, date);
     std::printf("%-38s %12s %10s %6s %14s\n", "", "ns/point", "points", "cores", "max rel error");
     for (const Row& r : rows) {
         std::printf("%-38s %12.4g %10ld %6u", r.name.c_str(), r.ns, r.points, r.cores);

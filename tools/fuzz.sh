@@ -28,7 +28,8 @@ for target in expression profile scene; do
   echo "== fuzz_$target: $seconds s"
   if ! build-fuzz/tests/fuzz_$target "$corpus" "tests/fuzz/regressions/$target" -max_total_time="$seconds" \
        -timeout=20 -rss_limit_mb=4096 -artifact_prefix="$findings/" -print_final_stats=1 2>&1 |
-       tee "build-fuzz/fuzz_$target.log" | grep -E '^(#[0-9]+ +DONE|stat::number_of_executed_units|==[0-9]+==ERROR|SUMMARY)'; then
+       tee "build-fuzz/fuzz_$target.log" |
+       grep -E '^(#[0-9]+ +DONE|stat::number_of_executed_units|==[0-9]+==ERROR|SUMMARY)'; then
     :
   fi
   if ls "$findings"/* > /dev/null 2>&1; then

@@ -51,7 +51,8 @@ int main(int argc, char** argv) {
         } else {
             const punchline::Profile p = punchline::load_profile(input);
             punchline::Derivation d(p, {});
-            write_whole(output, punchline::generate_builtin_kernels(d, std::filesystem::path(input).filename().string()));
+            write_whole(output,
+                        punchline::generate_builtin_kernels(d, std::filesystem::path(input).filename().string()));
         }
     } catch (const punchline::AdmissibilityError& e) {
         // the profile is no contact solution at the parameters asked for: the caller reports it

@@ -18,6 +18,7 @@ packages=(
   python3-numpy python3-scipy python3-mpmath  # exported Python modules (and their test)
   texlive-latex-base                     # pdflatex: the exported LaTeX is compiled in the tests
   clang libclang-rt-14-dev               # libFuzzer and clang's sanitizer runtimes (tools/fuzz.sh)
+  clang-format                           # the C++ layout (.clang-format, tools/format.sh, the test `style`)
 )
 
 if [ "$(id -u)" -eq 0 ]; then sudo=""; else sudo="sudo"; fi

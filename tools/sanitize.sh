@@ -9,7 +9,8 @@ cd "$(dirname "$0")/.."
 export LSAN_OPTIONS="suppressions=$PWD/tools/sanitizers/lsan.supp:print_suppressions=0"
 # two-frame allocation stacks (enough for the suppressions) and a small quarantine: CLN allocates
 # for every number, and storing deeper stacks took 3/4 of the time (perf: StackDepot::Put)
-export ASAN_OPTIONS="detect_leaks=1:strict_string_checks=1:check_initialization_order=1:malloc_context_size=2:quarantine_size_mb=32"
+export ASAN_OPTIONS="detect_leaks=1:strict_string_checks=1:check_initialization_order=1"
+ASAN_OPTIONS+=":malloc_context_size=2:quarantine_size_mb=32"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 # UBSan's vptr check is left out: it looks up the dynamic type of every polymorphic object at each
 # member call, every GiNaC expression operation (the exact tests ran 15x slower with it); the

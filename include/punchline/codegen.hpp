@@ -12,7 +12,7 @@
 
 namespace punchline {
 
-constexpr const char* generator_version = "punchline-kernels-20";
+constexpr const char* generator_version = "punchline-kernels-21";
 
 // Re-executes the program (argv as given to main) with address-space randomisation off, once,
 // before any output: GiNaC's term order follows libginac's load address, and text meant to be
@@ -41,10 +41,10 @@ std::string kernel_profile_key(const Derivation& d);
 // libginac's load address).
 struct KernelRequest {
     std::string profile_text;
-    std::vector<std::string> parameters;              // declaration order (a scene may add A)
-    std::map<std::string, GiNaC::numeric> fixed;      // structural parameters (exponents), exact
+    std::vector<std::string> parameters;          // declaration order (a scene may add A)
+    std::map<std::string, GiNaC::numeric> fixed;  // structural parameters (exponents), exact
     std::vector<FieldKind> fields;
-    std::string text() const;                         // the record as text: also the cache key
+    std::string text() const;                             // the record as text: also the cache key
     static KernelRequest parse(const std::string& text);  // throws std::invalid_argument
 };
 KernelRequest kernel_request(const Derivation& d, const std::vector<FieldKind>& fields);

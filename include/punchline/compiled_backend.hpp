@@ -70,7 +70,8 @@ public:
     // F(len, x) = int_xL^x p(len, t) dt, the force left of each x
     std::vector<double> cumulative_force(double len, const std::vector<double>& xs) const;
     // sigma_x, sigma_z, tau_xz, von Mises at x + i z; f = 0 for no tangential load
-    std::array<double, 4> stress_at(double a, double astar, double f, double x, double z, double nu, bool plane_strain) const;
+    std::array<double, 4> stress_at(double a, double astar, double f, double x, double z, double nu,
+                                    bool plane_strain) const;
     // the same at n points x + i z, out[4 i .. 4 i + 3]: the potentials by block kernels
     void stress_line(double a, double astar, double f, const double* x, const double* z, size_t n, double nu,
                      bool plane_strain, double* out) const;
@@ -78,8 +79,8 @@ public:
     void potential_line(double a, const std::complex<double>* w, std::complex<double>* out, size_t n,
                         bool derivative) const;
     // both at once (either may be null): one block kernel computes what they share
-    void potentials_line(double a, const std::complex<double>* w, std::complex<double>* phi,
-                         std::complex<double>* dphi, size_t n) const;
+    void potentials_line(double a, const std::complex<double>* w, std::complex<double>* phi, std::complex<double>* dphi,
+                         size_t n) const;
 
     const KernelLibrary& library() const { return *lib_; }
 
@@ -127,7 +128,7 @@ private:
     std::vector<std::array<double, 3>> kink_lines_;
     bool kinks_linear_ = true;
     std::vector<double> pressure_kinks(double a) const;  // local positions in (0, a)
-    double compliance_ = 0;  // A
+    double compliance_ = 0;                              // A
     // the potential (or its derivative) by whichever route holds at (a, w): exact, growth, closed form
     std::complex<double> potential_value(double a, std::complex<double> w, bool derivative) const;
     // the growth route's data (runtime/growth_double.hpp): when the frame x0(a) = alpha + beta a

@@ -20,7 +20,7 @@
 namespace punchline {
 
 struct GatedTerm {
-    GiNaC::ex gate;   // the term is active where gate > 0
+    GiNaC::ex gate;  // the term is active where gate > 0
     GiNaC::ex value;
 };
 using GatedSum = std::vector<GatedTerm>;
@@ -48,10 +48,10 @@ struct Constraint {
 // One primitive of the gap with its coefficient, as the derivation stage sees it.
 struct Component {
     enum class Kind { piece, power_hyp, sympower_hyp, flat } kind;
-    GiNaC::ex coeff;     // scalar multiple from the gap expression
+    GiNaC::ex coeff;  // scalar multiple from the gap expression
     bool mirrored = false;
-    GiNaC::ex b = 0;     // piece: slope z'(xi) = H(xi - b) q(xi) on the contact
-    GiNaC::lst q;        // piece: coefficients of q in powers of xi
+    GiNaC::ex b = 0;  // piece: slope z'(xi) = H(xi - b) q(xi) on the contact
+    GiNaC::lst q;     // piece: coefficients of q in powers of xi
     // piece: whether z'(xi) = q(xi) holds on the whole line (hertz, integer powers), so that the
     // punch beyond the contact edges continues the polynomial, not H(xi - b) q(xi) (separation)
     bool whole_line = false;
@@ -83,8 +83,8 @@ public:
     bool punch_fixed_in_frame();
     // The growth route's data (theory.md §2), symbolic in the parameters. frame slope: dx0/da when the
     // punch keeps its shape and x0 is linear in a (the contact [x0(s), x0(s) + s] then moves
-    // linearly as it grows) and the profile has no flat punch of its own, else nullopt. Switch-on: per term of p'(s), its gate as
-    // rise (s - root) when linear in s (the width where the term switches on), else nullopt.
+    // linearly as it grows) and the profile has no flat punch of its own, else nullopt. Switch-on: per term of p'(s),
+    // its gate as rise (s - root) when linear in s (the width where the term switches on), else nullopt.
     struct GateLine {
         GiNaC::ex root, rise;
     };
@@ -99,9 +99,9 @@ public:
     // distinct width. nullopt when a term's gate is not linear in s, and for a 'solve' profile
     // (no growth route); widths 0 are left out (p'(sigma) itself).
     struct StartDensities {
-        std::vector<GiNaC::ex> starts;      // distinct symbolic widths, in the order terms name them
-        std::vector<GatedSum> densities;    // p'(starts[j] + sigma)
-        std::vector<int> start_of_term;     // per term of p'(s): j of its own width, -1 for 0
+        std::vector<GiNaC::ex> starts;    // distinct symbolic widths, in the order terms name them
+        std::vector<GatedSum> densities;  // p'(starts[j] + sigma)
+        std::vector<int> start_of_term;   // per term of p'(s): j of its own width, -1 for 0
     };
     const std::optional<StartDensities>& dforce_from_start();  // derived once
     // For a 'solve' profile: where its interval (lo, hi) opens, hi - lo = rise (a - root), when

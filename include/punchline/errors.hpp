@@ -20,7 +20,8 @@ public:
     ProfileError(SourceLocation where, const std::string& message)
         : std::runtime_error(where.file + ":" + std::to_string(where.line) + ":" + std::to_string(where.column) + ": " +
                              message),
-          where_(std::move(where)), message_(message) {}
+          where_(std::move(where)),
+          message_(message) {}
     const SourceLocation& where() const { return where_; }
     const std::string& message() const { return message_; }
 

@@ -16,14 +16,14 @@ constexpr int max_digits = 2000;
 
 struct FieldSpec {
     std::string name;
-    bool point;       // items are x:z pairs (a point in the body), else one number each
-    std::string inputs, outputs;            // CSV columns: what an item is, what is computed
-    std::vector<FieldKind> closed_forms;    // what it evaluates (kernels of the compiled back end)
-    bool scene_output;                      // may be a scene's [[output]]
+    bool point;                           // items are x:z pairs (a point in the body), else one number each
+    std::string inputs, outputs;          // CSV columns: what an item is, what is computed
+    std::vector<FieldKind> closed_forms;  // what it evaluates (kernels of the compiled back end)
+    bool scene_output;                    // may be a scene's [[output]]
 };
 
 const std::vector<FieldSpec>& field_specs();
-const FieldSpec* find_field(const std::string& name);  // nullptr if there is no such field
+const FieldSpec* find_field(const std::string& name);      // nullptr if there is no such field
 std::string field_names(bool scene_outputs_only = false);  // "a, b, c" for messages and help
 
 // The closed forms the admissibility checks use (p'(s) >= 0, p >= 0, separation, the limit

@@ -15,7 +15,9 @@ namespace punchline {
 enum class Plane { strain, stress };
 
 // Complex conjugate of a GiNaC number (numeric::conjugate() returns an ex).
-inline GiNaC::numeric conj(const GiNaC::numeric& z) { return z.real() - GiNaC::ex_to<GiNaC::numeric>(GiNaC::I) * z.imag(); }
+inline GiNaC::numeric conj(const GiNaC::numeric& z) {
+    return z.real() - GiNaC::ex_to<GiNaC::numeric>(GiNaC::I) * z.imag();
+}
 
 struct StressState {
     GiNaC::numeric sigma_x, sigma_z, tau_xz, von_mises;
@@ -49,7 +51,7 @@ public:
     explicit ExactMechanics(ExactBackend& b) : b_(b) {}
 
     GiNaC::numeric traction(const GiNaC::numeric& a, const Tangential& t, const GiNaC::numeric& x);  // q(x)
-    GiNaC::numeric tforce(const GiNaC::numeric& a, const Tangential& t);                              // Q
+    GiNaC::numeric tforce(const GiNaC::numeric& a, const Tangential& t);                             // Q
     // Surface displacements relative to the datum xref, with the normal-tangential coupling of
     // the material pair (Dundurs' beta; 0: uncoupled): the surface under the tractions p and
     // q = f (p(a) - p(a*)) (Flamant and Cerruti superposed),

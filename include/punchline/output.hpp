@@ -31,7 +31,7 @@ public:
     OutputFolder(const OutputFolder&) = delete;
     OutputFolder& operator=(const OutputFolder&) = delete;
 
-    const std::filesystem::path& path() const { return tmp_; }  // write here
+    const std::filesystem::path& path() const { return tmp_; }            // write here
     void write(const std::string& name, const std::string& text) const;   // one file, checked
     void append(const std::string& name, const std::string& text) const;  // to it, in parts
     void commit();

@@ -183,7 +183,8 @@ struct CompiledBackend::MechanicsFields {
             if (b->gap_block_) b->gap_block_(in.get(), a, x, v, static_cast<long>(m));
             else std::fill(v, v + m, std::numeric_limits<double>::quiet_NaN());  // the point kernel
         };
-        rt::real_block(block, [&](double x) { return gap(in.get(), a, x); }, xi, out, n);
+        rt::real_block(
+            block, [&](double x) { return gap(in.get(), a, x); }, xi, out, n);
     }
     std::vector<double> pressure_kinks(double a) const { return b->pressure_kinks(a); }
     bool has_contact(double len) const { return b->has_contact(len); }
@@ -223,7 +224,8 @@ double CompiledBackend::solve_unknown(double a) const {
         in.back() = u;
         return need(residual_, "the limit condition")(in.data(), a);
     };
-    const double lo = need(solve_lo_, "the solve interval")(in.data(), a), hi = need(solve_hi_, "the solve interval")(in.data(), a);
+    const double lo = need(solve_lo_, "the solve interval")(in.data(), a),
+                 hi = need(solve_hi_, "the solve interval")(in.data(), a);
     const punchline_runtime::LimitRoot r = punchline_runtime::limit_root(f, lo, hi);
     if (r.status == punchline_runtime::RootStatus::empty_interval)
         throw AdmissibilityError("empty solve interval at a = " + std::to_string(a));
@@ -238,7 +240,8 @@ bool CompiledBackend::has_contact(double len) const {
     if (!solve_) return true;
     std::vector<double> in = P_;  // the interval's bounds do not depend on the unknown
     in.push_back(0);
-    return need(solve_lo_, "the solve interval")(in.data(), len) < need(solve_hi_, "the solve interval")(in.data(), len);
+    return need(solve_lo_, "the solve interval")(in.data(), len) <
+           need(solve_hi_, "the solve interval")(in.data(), len);
 }
 
 CompiledBackend::Inputs CompiledBackend::at(double a) const {
@@ -267,8 +270,9 @@ void CompiledBackend::growth_densities(const double* sigma, double* out, size_t 
         for (size_t i = 0; i < n; ++i) out[i] = growth_density(sigma[i]);
         return;
     }
-    rt::block_densities(from_start_ ? from_start_block_ : nullptr, dforce_block_, P_.data(), growth_->origin(),
-                        [&](double v) { return growth_density(v); }, sigma, out, n);
+    rt::block_densities(
+        from_start_ ? from_start_block_ : nullptr, dforce_block_, P_.data(), growth_->origin(),
+        [&](double v) { return growth_density(v); }, sigma, out, n);
 }
 
 double CompiledBackend::force(double a) const {
@@ -326,20 +330,21 @@ void CompiledBackend::pressure_line(double a, const double* xs, double* out, siz
         if (!k) k = edge_factors(a);
         const double K = xi == 0 ? k->first : k->second;
         return std::abs(K) <= 1e-12 * (std::abs(k->first) + std::abs(k->second) + 1e-300)
-                   ? 0.0 : std::numeric_limits<double>::infinity();
+                   ? 0.0
+                   : std::numeric_limits<double>::infinity();
     };
     const Point point = need(pressure_, "pressure");
     auto block = [&](const double* xi, double* v, size_t m) {
         if (pressure_block_) pressure_block_(in.get(), a, xi, v, static_cast<long>(m));
         else std::fill(v, v + m, std::numeric_limits<double>::quiet_NaN());  // the point kernel
     };
-    rt::pressure_line(line, block, [&](double xi) { return point(in.get(), a, xi); }, special, Density{this}, xs, out,
-                      n);
+    rt::pressure_line(
+        line, block, [&](double xi) { return point(in.get(), a, xi); }, special, Density{this}, xs, out, n);
 }
 
 bool CompiledBackend::near_smooth_edge_without_growth(double a, double x0, std::complex<double> w,
-                                                     double radius) const {
-    if (growth_) return false;  // the growth superposition holds there
+                                                      double radius) const {
+    if (growth_) return false;                  // the growth superposition holds there
     const double r2 = radius * a * radius * a;  // squared distances: no square root per point
     return (!left_square_ && std::norm(w - x0) < r2) || (!right_square_ && std::norm(w - (x0 + a)) < r2);
 }
@@ -358,8 +363,8 @@ std::complex<double> CompiledBackend::exact_potential(double a, std::complex<dou
         if (w.imag() == 0) {
             // a point on the real axis next to an edge that the double-precision frame puts outside
             // the contact may lie a few ulps inside the exact one: the value just outside it
-            const GiNaC::numeric x0 = e.frame_x0(ea), x1 = x0 + ea, off = ea * GiNaC::numeric(1, 1000000) *
-                                                                          GiNaC::numeric(1, 1000000000000000LL);
+            const GiNaC::numeric x0 = e.frame_x0(ea), x1 = x0 + ea,
+                                 off = ea * GiNaC::numeric(1, 1000000) * GiNaC::numeric(1, 1000000000000000LL);
             if (ew >= x0 && ew <= x1) ew = abs(ew - x0) < abs(ew - x1) ? x0 - off : x1 + off;
         }
         const GiNaC::numeric v = derivative ? e.dpotential_at(ea, ew) : e.potential_at(ea, ew);
@@ -458,15 +463,15 @@ void CompiledBackend::ux_line(double a, double astar, double f, double beta, con
     rt::surface_displacements(F, a, astar, f, beta, true, x, n, xref, out);
 }
 
-std::vector<double> CompiledBackend::uz_line(double a, double astar, double f, double beta, const std::vector<double>& xs,
-                                             double xref) const {
+std::vector<double> CompiledBackend::uz_line(double a, double astar, double f, double beta,
+                                             const std::vector<double>& xs, double xref) const {
     std::vector<double> out(xs.size());
     uz_line(a, astar, f, beta, xs.data(), xs.size(), xref, out.data());
     return out;
 }
 
-std::vector<double> CompiledBackend::ux_line(double a, double astar, double f, double beta, const std::vector<double>& xs,
-                                             double xref) const {
+std::vector<double> CompiledBackend::ux_line(double a, double astar, double f, double beta,
+                                             const std::vector<double>& xs, double xref) const {
     std::vector<double> out(xs.size());
     ux_line(a, astar, f, beta, xs.data(), xs.size(), xref, out.data());
     return out;

@@ -107,8 +107,8 @@ numeric ExactBackend::unknown(const numeric& a) {
     if (flo.is_zero()) return roots_[key] = lo;
     if (fhi.is_zero()) return roots_[key] = hi;
     if ((flo > 0) == (fhi > 0))
-        throw AdmissibilityError("no root of the limit condition K_left = K_right " + where() +
-                                 ": it is " + show(flo) + " and " + show(fhi) + " at the ends");
+        throw AdmissibilityError("no root of the limit condition K_left = K_right " + where() + ": it is " + show(flo) +
+                                 " and " + show(fhi) + " at the ends");
     // Illinois false position with bisection fallback: converges to the working precision.
     const numeric tol = (hi - lo) * ipow10(-static_cast<int>(Digits) + 3);
     int side = 0;
@@ -340,7 +340,7 @@ numeric ExactBackend::compliance() { return evaluate(d_.A(), params_, "the compl
 // value is accepted only when raising the working precision by 20, 40, ... digits no longer
 // changes it in the digits that are printed.
 std::vector<numeric> ExactBackend::converged_all(const std::function<std::vector<numeric>()>& f,
-                                                const std::vector<numeric>* scale) {
+                                                 const std::vector<numeric>* scale) {
     const long base = Digits;
     const numeric tol = ipow10(-(std::max(digits_, 17) + 2));
     struct Restore {
@@ -367,8 +367,10 @@ std::vector<numeric> ExactBackend::converged_all(const std::function<std::vector
     }
     for (size_t i = 0; i < previous.size(); ++i) {
         if (settled[i]) continue;
-        const numeric noise = scale ? (*scale)[i] * ipow10(-static_cast<int>(base) + 8) : ipow10(-static_cast<int>(base) - 1000);
-        if (abs(previous[i]) > noise) throw std::runtime_error("exact backend: no convergence with increasing precision");
+        const numeric noise =
+            scale ? (*scale)[i] * ipow10(-static_cast<int>(base) + 8) : ipow10(-static_cast<int>(base) - 1000);
+        if (abs(previous[i]) > noise)
+            throw std::runtime_error("exact backend: no convergence with increasing precision");
         previous[i] = 0;
     }
     return previous;
@@ -430,8 +432,10 @@ void ExactBackend::check_admissible(const numeric& a, int samples) {
             const std::string name = d_.profile().unknown->name;
             throw AdmissibilityError(std::string(e.what()) + ". The solution at a = " + show(a) +
                                      " superposes every contact width 0 < s < a it grew through, so the interval "
-                                     "of '" + name + "' must hold a root at each of them (p'(s) is checked at " +
-                                     std::to_string(samples) + "): give bounds that follow the contact length, "
+                                     "of '" +
+                                     name + "' must hold a root at each of them (p'(s) is checked at " +
+                                     std::to_string(samples) +
+                                     "): give bounds that follow the contact length, "
                                      "such as (c, a) (an interval empty below a width c means no shorter contact)");
         }
         largest = std::max(largest, abs(v));

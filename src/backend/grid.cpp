@@ -12,10 +12,14 @@
 
 namespace punchline {
 
-void parallel_for(Eigen::Index n, const std::function<void(Eigen::Index)>& f, unsigned threads, const std::string& label) {
-    parallel_ranges(n, [&](Eigen::Index begin, Eigen::Index end) {
-        for (Eigen::Index i = begin; i < end; ++i) f(i);
-    }, threads, label);
+void parallel_for(Eigen::Index n, const std::function<void(Eigen::Index)>& f, unsigned threads,
+                  const std::string& label) {
+    parallel_ranges(
+        n,
+        [&](Eigen::Index begin, Eigen::Index end) {
+            for (Eigen::Index i = begin; i < end; ++i) f(i);
+        },
+        threads, label);
 }
 
 void parallel_ranges(Eigen::Index n, const std::function<void(Eigen::Index, Eigen::Index)>& f, unsigned threads,
@@ -61,7 +65,9 @@ void parallel_ranges(Eigen::Index n, const std::function<void(Eigen::Index, Eige
 }
 
 Progress::Progress(std::string label, long total)
-    : label_(std::move(label)), total_(total), shown_(::isatty(STDERR_FILENO) && total > 0 && !label_.empty()),
+    : label_(std::move(label)),
+      total_(total),
+      shown_(::isatty(STDERR_FILENO) && total > 0 && !label_.empty()),
       last_(std::chrono::steady_clock::now()) {}
 
 Progress::~Progress() {

@@ -39,7 +39,8 @@ int run(const Options& o) {
 
 std::function<int()> add_check(CLI::App& app) {
     auto o = std::make_shared<Options>();
-    CLI::App* c = app.add_subcommand("check", "Check that a profile's solution is a contact solution at given contact lengths");
+    CLI::App* c =
+        app.add_subcommand("check", "Check that a profile's solution is a contact solution at given contact lengths");
     c->footer("Example:\n  punchline check profiles/flat_rounded.prof --at 10.4,11.6,12.4");
     c->add_option("file", o->file, "Profile file (.prof)")->required();
     c->add_option("--set", o->sets, "Override a parameter: NAME=VALUE (repeatable)");

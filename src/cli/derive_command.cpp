@@ -47,15 +47,16 @@ int run(const Options& o) {
     os << "edges " << edge_name(p.left) << " " << edge_name(p.right) << "\n";
     if (p.unknown) os << "solve " << p.unknown->name << " in (" << p.unknown->lo << ", " << p.unknown->hi << ")\n";
     os << "\n";
-    print_sum(os, d.abel_dforce() ? "p'(s)  [Abel inversion, J10; flat punches on (0, s)]:"
-                                  : "p'(s)  [growth density dP/da at a = s]:",
+    print_sum(os,
+              d.abel_dforce() ? "p'(s)  [Abel inversion, J10; flat punches on (0, s)]:"
+                              : "p'(s)  [growth density dP/da at a = s]:",
               d.field(FieldKind::dforce));
     print_sum(os, "P(a):", d.field(FieldKind::force));
     print_sum(os, "p(a,x), 0 < x < a:", d.field(FieldKind::pressure));
     print_sum(os, "K0(a) = lim sqrt(x) p  (left edge factor):", d.field(FieldKind::edge_left));
     print_sum(os, "Ka(a) = lim sqrt(a-x) p  (right edge factor):", d.field(FieldKind::edge_right));
-    print_sum(os, "limit condition K_left - K_right (before the regularising flat punch):",
-              d.field(FieldKind::residual));
+    print_sum(os,
+              "limit condition K_left - K_right (before the regularising flat punch):", d.field(FieldKind::residual));
     if (p.left == Edge::smooth && p.right == Edge::smooth) {
         if (d.residual_vanishes_symbolically()) os << "  vanishes identically: both edges smooth at every a\n";
         else if (p.unknown) os << "  solved for " << p.unknown->name << " at each a\n";

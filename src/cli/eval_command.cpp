@@ -107,7 +107,8 @@ int run(const Options& o) {
     auto coupling = [&]() -> numeric {
         if (auto it = values.find("beta"); it != values.end()) return it->second;
         if (!values.count("nu") && !p.find_param("nu"))
-            throw UsageError("--field " + f + " couples the normal and tangential problems: --set nu=VALUE (a rigid "
+            throw UsageError("--field " + f +
+                             " couples the normal and tangential problems: --set nu=VALUE (a rigid "
                              "punch on a body of Poisson's ratio nu) or --set beta=VALUE (Dundurs' beta of the pair)");
         return MaterialPair{{1, need("nu")}, std::nullopt, o.plane == "stress" ? Plane::stress : Plane::strain}
             .dundurs_beta();
@@ -154,7 +155,8 @@ int run(const Options& o) {
         }
     }
     // the point fields of the compiled backend: all points through its block kernels, on all cores
-    const bool point_field = f == "pressure" || f == "traction" || f == "stress" || f == "potential" || f == "dpotential";
+    const bool point_field =
+        f == "pressure" || f == "traction" || f == "stress" || f == "potential" || f == "dpotential";
     if (cb && point_field) {
         const size_t n = items.size();
         const bool complex_point = f == "stress" || f == "potential" || f == "dpotential";
@@ -173,7 +175,9 @@ int run(const Options& o) {
         } else if (f == "traction") {
             const Tangential t = tangential();
             const double as = t.astar.to_double(), fr = t.f.to_double();
-            block = [&, as, fr](Eigen::Index b, Eigen::Index e) { cb->traction_line(a, as, fr, &x[b], &v[b], size_t(e - b)); };
+            block = [&, as, fr](Eigen::Index b, Eigen::Index e) {
+                cb->traction_line(a, as, fr, &x[b], &v[b], size_t(e - b));
+            };
         } else if (f == "stress") {
             double as = 0, fr = 0;
             if (values.count("astar") || values.count("f")) {
@@ -190,7 +194,8 @@ int run(const Options& o) {
                 std::vector<std::complex<double>> w(size_t(e - b)), r(size_t(e - b));
                 for (Eigen::Index i = b; i < e; ++i) w[size_t(i - b)] = {x[i], z[i]};
                 cb->potential_line(a, w.data(), r.data(), w.size(), f == "dpotential");
-                for (Eigen::Index i = b; i < e; ++i) v[2 * i] = r[size_t(i - b)].real(), v[2 * i + 1] = r[size_t(i - b)].imag();
+                for (Eigen::Index i = b; i < e; ++i)
+                    v[2 * i] = r[size_t(i - b)].real(), v[2 * i + 1] = r[size_t(i - b)].imag();
             };
         }
         parallel_ranges(static_cast<Eigen::Index>(n), block, 0, f);
@@ -214,19 +219,16 @@ int run(const Options& o) {
             else if (f == "edge") {
                 const auto k = cb->edge_factors(x);
                 out << "," << dbl(k.first) << "," << dbl(k.second);
-            }
-            else if (point_field) out << line[static_cast<size_t>(&it - items.data())];
+            } else if (point_field) out << line[static_cast<size_t>(&it - items.data())];
             else if (f == "frame") {
                 const double x0 = cb->frame_x0(x);
                 out << "," << dbl(x0) << "," << dbl(x0 + x);
                 if (unknown) out << "," << dbl(cb->unknown(x));
-            }
-            else if (f == "tforce") {
+            } else if (f == "tforce") {
                 const Tangential t{v0, need("f")};
                 check_tangential(cb->contact_length(), t);
                 out << "," << dbl(cb->tforce(cb->contact_length(), x, t.f.to_double()));
-            }
-            else if (f == "uz" || f == "ux") out << "," << line[static_cast<size_t>(&it - items.data())];
+            } else if (f == "uz" || f == "ux") out << "," << line[static_cast<size_t>(&it - items.data())];
         } else if (f == "dforce") out << "," << format_value([&] { return backend.dforce(v0); }, shown);
         else if (f == "force") out << "," << format_value([&] { return backend.force(v0); }, shown);
         else if (f == "pressure") out << "," << format_value([&] { return backend.pressure(v0); }, shown);
@@ -242,7 +244,8 @@ int run(const Options& o) {
             if (values.count("astar") || values.count("f")) t = tangential();
             const StressState st = mech.stress(backend.contact_length(), t, v0, it.values[1], need("nu"),
                                                o.plane == "stress" ? Plane::stress : Plane::strain);
-            for (const numeric& c : {st.sigma_x, st.sigma_z, st.tau_xz, st.von_mises}) out << "," << format_number(c, shown);
+            for (const numeric& c : {st.sigma_x, st.sigma_z, st.tau_xz, st.von_mises})
+                out << "," << format_number(c, shown);
         } else if (f == "frame") {
             const numeric x0 = backend.frame_x0(v0);
             out << "," << format_number(x0, shown) << "," << format_number(x0 + v0, shown);
@@ -251,7 +254,8 @@ int run(const Options& o) {
             const auto k = backend.edge_factors(v0);
             out << "," << format_number(k.first, shown) << "," << format_number(k.second, shown);
         } else {
-            const numeric v = f == "potential" ? backend.potential(v0, it.values[1]) : backend.dpotential(v0, it.values[1]);
+            const numeric v =
+                f == "potential" ? backend.potential(v0, it.values[1]) : backend.dpotential(v0, it.values[1]);
             out << "," << format_number(v.real(), shown) << "," << format_number(v.imag(), shown);
         }
         out << "\n";
@@ -286,8 +290,9 @@ std::function<int()> add_eval(CLI::App& app) {
                   "compiled (generated C++ kernels in double precision: built in for the shipped profiles, else "
                   "compiled once into a cache) or exact (GiNaC/CLN at any precision). Default: compiled for "
                   "--digits <= 17, else exact");
-    c->add_option("-o,--output", o->out,
-                  "Write the CSV to this file (default: standard output); an existing file is replaced only with --force");
+    c->add_option(
+        "-o,--output", o->out,
+        "Write the CSV to this file (default: standard output); an existing file is replaced only with --force");
     c->add_flag("--force", o->force, "Replace an existing output file");
     c->add_option("--digits", o->digits,
                   "Significant digits (exact: default 20, at least 17 are printed; compiled: 17)");

@@ -48,14 +48,22 @@ std::string latex_of(const ex& e) {
 
 const char* latex_title(FieldKind k) {
     switch (k) {
-        case FieldKind::dforce: return "p'(s)";
-        case FieldKind::force: return "P(a)";
-        case FieldKind::pressure: return "p(a,x)";
-        case FieldKind::edge_left: return "K_0(a)";
-        case FieldKind::edge_right: return "K_a(a)";
-        case FieldKind::potential: return "\\varphi(a,w)";
-        case FieldKind::dpotential: return "\\varphi'(a,w)";
-        default: return "?";
+        case FieldKind::dforce:
+            return "p'(s)";
+        case FieldKind::force:
+            return "P(a)";
+        case FieldKind::pressure:
+            return "p(a,x)";
+        case FieldKind::edge_left:
+            return "K_0(a)";
+        case FieldKind::edge_right:
+            return "K_a(a)";
+        case FieldKind::potential:
+            return "\\varphi(a,w)";
+        case FieldKind::dpotential:
+            return "\\varphi'(a,w)";
+        default:
+            return "?";
     }
 }
 
@@ -100,7 +108,8 @@ int run(const Options& o) {
         j["generator"] = "punchline";
         j["local_frame"] = "0 < x < a; x_punch = x + x0";
         j["frame_x0"] = text(p.frame_x0);
-        for (const ParamDecl& q : p.params) j["parameters"][q.name] = text(values.count(q.name) ? values.at(q.name) : q.value);
+        for (const ParamDecl& q : p.params)
+            j["parameters"][q.name] = text(values.count(q.name) ? values.at(q.name) : q.value);
         for (const auto& [n, v] : d.fixed_parameters()) j["fixed_parameters"][n] = text(v);
         j["functions"] = {{"cauchy(q,b,a,z)", "int_b^a sqrt(t/(a-t)) q(t)/(t-z) dt, q(t) = sum_k q[k] t^k"},
                           {"dcauchy(q,b,a,z)", "d/dz cauchy(q,b,a,z)"},
@@ -108,7 +117,8 @@ int run(const Options& o) {
                           {"hyp2f1(a,b,c,z)", "Gauss hypergeometric function, principal branch"}};
         for (const auto& [name, k] : chosen) {
             nlohmann::json terms = nlohmann::json::array();
-            for (const GatedTerm& t : d.field(k)) terms.push_back({{"where_positive", text(t.gate)}, {"value", text(t.value)}});
+            for (const GatedTerm& t : d.field(k))
+                terms.push_back({{"where_positive", text(t.gate)}, {"value", text(t.value)}});
             j["fields"][name] = terms;
         }
         out << j.dump(2) << "\n";
@@ -119,7 +129,8 @@ int run(const Options& o) {
                 << "\\begin{document}\n";
         out << "% Closed forms derived by punchline from " << p.file << "\n"
             << "% Local frame 0 < x < a (x_punch = x + x_0, x_0 = " << text(p.frame_x0) << ").\n"
-            << "% \\mathcal{C}[q; b, a](z) = \\int_b^a \\sqrt{t/(a-t)}\\, q(t)/(t - z)\\, dt with q(t) = \\sum_k q_k t^k.\n"
+            << "% \\mathcal{C}[q; b, a](z) = \\int_b^a \\sqrt{t/(a-t)}\\, q(t)/(t - z)\\, dt with q(t) = \\sum_k q_k "
+               "t^k.\n"
             << "% A term marked [g > 0] contributes where g > 0.\n";
         for (const auto& [name, k] : chosen) {
             out << "\\begin{align}\n";
@@ -148,7 +159,8 @@ int run(const Options& o) {
 
 std::function<int()> add_export(CLI::App& app) {
     auto o = std::make_shared<Options>();
-    CLI::App* c = app.add_subcommand("export", "Export the derived closed forms (LaTeX, C++ header, Python module or JSON)");
+    CLI::App* c =
+        app.add_subcommand("export", "Export the derived closed forms (LaTeX, C++ header, Python module or JSON)");
     c->footer("Example:\n  punchline export profiles/flat_rounded.prof --to python -o flat_rounded.py");
     c->add_option("file", o->file, "Profile file (.prof)")->required();
     c->add_option("--to", o->to, "latex | cpp | python | json")->required();

@@ -18,8 +18,9 @@ int main(int argc, char** argv) {
     CLI::App app{"punchline: exact plane contact solutions by superposition of flat punches"};
     app.set_version_flag("--version", std::string("punchline ") + PUNCHLINE_VERSION + " (" + generator_version + ")");
     app.require_subcommand(1);
-    app.footer("Each command's --help ends with an example. Exit status: 0 success, 2 usage error, 3 profile-file\n"
-               "error, 4 not admissible, 5 output or cache not writable, 6 kernels not compiled, 1 internal.");
+    app.footer(
+        "Each command's --help ends with an example. Exit status: 0 success, 2 usage error, 3 profile-file\n"
+        "error, 4 not admissible, 5 output or cache not writable, 6 kernels not compiled, 1 internal.");
     const auto derive = cli::add_derive(app);
     const auto eval = cli::add_eval(app);
     const auto run_scene = cli::add_run(app);

@@ -9,8 +9,7 @@ ValueMap parse_sets(const Profile& p, const std::vector<std::string>& sets, cons
     ValueMap values;
     for (const std::string& s : sets) {
         const size_t eq = s.find('=');
-        if (eq == std::string::npos || eq == 0)
-            throw UsageError("bad --set '" + s + "': expected NAME=VALUE");
+        if (eq == std::string::npos || eq == 0) throw UsageError("bad --set '" + s + "': expected NAME=VALUE");
         const std::string name = s.substr(0, eq), text = s.substr(eq + 1);
         if (name != "a" && !extra.count(name) && !p.find_param(name)) {
             std::vector<std::string> names(extra.begin(), extra.end());
@@ -24,7 +23,8 @@ ValueMap parse_sets(const Profile& p, const std::vector<std::string>& sets, cons
         if (!v) throw UsageError("bad --set '" + s + "': '" + text + "' is not a number");
         // the names the CLI adds have ranges of their own (the profile's parameters are checked by
         // its constraints)
-        if (name == "a" && !v->is_positive()) throw UsageError("bad --set '" + s + "': the contact length a must be > 0");
+        if (name == "a" && !v->is_positive())
+            throw UsageError("bad --set '" + s + "': the contact length a must be > 0");
         if ((name == "astar" || name == "f") && v->is_negative())
             throw UsageError("bad --set '" + s + "': " + name + " must be >= 0");
         if (name == "beta" && (*v < numeric(-1, 2) || *v > numeric(1, 2)))

@@ -73,7 +73,7 @@ void load_simd_kernels() {
 
 }  // namespace
 
-const std::vector<FieldKind> kernel_fields = {FieldKind::force,      FieldKind::dforce,    FieldKind::pressure,
+const std::vector<FieldKind> kernel_fields = {FieldKind::force,      FieldKind::dforce,     FieldKind::pressure,
                                               FieldKind::edge_left,  FieldKind::edge_right, FieldKind::potential,
                                               FieldKind::dpotential, FieldKind::gap};
 
@@ -115,7 +115,8 @@ std::string generate_builtin_kernels(Derivation& d, const std::string& profile_n
       << "// punchline-generate (" << generator_version << "): do not edit.\n"
       << "#include \"punchline/codegen.hpp\"\n#include \"runtime/simd_double.hpp\"\n"
       << "#include \"runtime/cauchy_double.hpp\"\n#include \"runtime/hyp2f1_arb.hpp\"\n\n"
-      << "namespace {\n\n" << cpp_runtime_wrappers(true) << "\n"
+      << "namespace {\n\n"
+      << cpp_runtime_wrappers(true) << "\n"
       << kernel_functions(d, kernel_fields, "static") << block_functions(d, kernel_fields, "static")
       << "struct Registrar {\n    Registrar() {\n        punchline::BuiltinKernels k;\n"
       << "        k.profile = " << c_literal(profile_name) << ";\n"

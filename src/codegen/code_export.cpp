@@ -44,8 +44,7 @@ std::string parameter_comment(Derivation& d, const ValueMap& values, const std::
         s << lead << "P[" << i << "] = " << q.name;
         if (auto f = d.fixed_parameters().find(q.name); f != d.fixed_parameters().end())
             s << ": fixed at " << f->second << " in these closed forms (the entry is not read)\n";
-        else
-            s << " (default " << short_number(values.count(q.name) ? values.at(q.name) : q.value) << ")\n";
+        else s << " (default " << short_number(values.count(q.name) ? values.at(q.name) : q.value) << ")\n";
     }
     if (p.params.empty()) s << lead << "(no parameters: P is not read)\n";
     return s.str();
@@ -53,7 +52,8 @@ std::string parameter_comment(Derivation& d, const ValueMap& values, const std::
 
 std::vector<double> defaults(Derivation& d, const ValueMap& values) {
     std::vector<double> v;
-    for (const ParamDecl& q : d.profile().params) v.push_back((values.count(q.name) ? values.at(q.name) : q.value).to_double());
+    for (const ParamDecl& q : d.profile().params)
+        v.push_back((values.count(q.name) ? values.at(q.name) : q.value).to_double());
     return v;
 }
 
@@ -72,10 +72,10 @@ std::optional<ex> growth_slope(Derivation& d, const std::vector<FieldKind>& fiel
 // per term of p'(s), `emit` prints kernels of its switch-on root and rise (named prefix + root/rise
 // + k) where its gate is linear in s, and the gate list holds `pair` of their names, else `none`;
 // returned with the three edge flags, {gate list, flags}.
-std::pair<std::string, std::string> growth_arguments(Derivation& d, const std::string& prefix,
-                             const std::function<void(const std::string&, const ex&)>& emit,
-                             const std::function<std::string(const std::string&, const std::string&)>& pair,
-                             const std::string& none, const char* yes, const char* no) {
+std::pair<std::string, std::string> growth_arguments(
+    Derivation& d, const std::string& prefix, const std::function<void(const std::string&, const ex&)>& emit,
+    const std::function<std::string(const std::string&, const std::string&)>& pair, const std::string& none,
+    const char* yes, const char* no) {
     std::string gates;
     int k = 0;
     for (const auto& line : d.dforce_switch_on()) {
@@ -163,15 +163,15 @@ std::string cpp_mechanics(Derivation& d, const Mechanics& m, const std::string& 
     if (m.traction)
         o << "    void pressure_line(double a, const double* x, double* out, std::size_t n) const {\n"
           << "        ::" << ns << "::pressure(P, a, x, out, n);\n    }\n"
-          << "    std::pair<double, double> edge_factors(double a) const {\n" << inputs
-          << "        return {pl_edge_left(" << Q << ", a), pl_edge_right(" << Q << ", a)};\n    }\n";
+          << "    std::pair<double, double> edge_factors(double a) const {\n"
+          << inputs << "        return {pl_edge_left(" << Q << ", a), pl_edge_right(" << Q << ", a)};\n    }\n";
     if (m.displacements) {
         const Profile& p = d.profile();
         o << "    void potentials(double a, const std::complex<double>* w, std::complex<double>* phi,\n"
           << "                    std::size_t n) const {\n"
           << "        ::" << ns << "::potentials(P, a, w, phi, nullptr, n);\n    }\n"
-          << "    void gap_line(double a, const double* xi, double* out, std::size_t n) const {\n" << inputs
-          << "        for (std::size_t i = 0; i < n; ++i) out[i] = pl_gap(" << Q << ", a, xi[i]);\n    }\n"
+          << "    void gap_line(double a, const double* xi, double* out, std::size_t n) const {\n"
+          << inputs << "        for (std::size_t i = 0; i < n; ++i) out[i] = pl_gap(" << Q << ", a, xi[i]);\n    }\n"
           << "    std::vector<double> pressure_kinks(double a) const {\n";
         const size_t kinks = d.pressure_kinks().size();
         if (kinks == 0) o << "        (void)a;\n        return {};\n    }\n";
@@ -180,8 +180,7 @@ std::string cpp_mechanics(Derivation& d, const Mechanics& m, const std::string& 
             for (size_t k = 0; k < kinks; ++k) o << (k ? ", " : "") << "pl_kink" << k << "(" << Q << ", a)";
             o << "})\n            if (v > 0 && v < a) k.push_back(v);\n        return k;\n    }\n";
         }
-        o
-          << "    double compliance() const { return pl_compliance(P, 0); }\n"
+        o << "    double compliance() const { return pl_compliance(P, 0); }\n"
           << "    bool left_square() const { return " << (p.left == Edge::square ? "true" : "false") << "; }\n"
           << "    bool right_square() const { return " << (p.right == Edge::square ? "true" : "false") << "; }\n";
     }
@@ -189,18 +188,18 @@ std::string cpp_mechanics(Derivation& d, const Mechanics& m, const std::string& 
     const std::string F = "    detail::Mechanics F(P);\n";
     if (m.traction)
         o << "inline void traction(const double* P, double a, double astar, double f, const double* x, double* out,\n"
-          << "                     std::size_t n) {\n" << F
-          << "    punchline_runtime::traction_line(F, a, astar, f, x, out, n);\n}\n"
+          << "                     std::size_t n) {\n"
+          << F << "    punchline_runtime::traction_line(F, a, astar, f, x, out, n);\n}\n"
           << "inline double traction(const double* P, double a, double astar, double f, double x) {\n"
           << "    double q;\n    traction(P, a, astar, f, &x, &q, 1);\n    return q;\n}\n";
     if (m.tforce)
-        o << "inline double tforce(const double* P, double a, double astar, double f) {\n" << F
-          << "    return punchline_runtime::tforce(F, a, astar, f);\n}\n";
+        o << "inline double tforce(const double* P, double a, double astar, double f) {\n"
+          << F << "    return punchline_runtime::tforce(F, a, astar, f);\n}\n";
     if (m.displacements)
         for (const char* u : {"uz", "ux"})
             o << "inline void " << u << "(const double* P, double a, double astar, double f, double beta,\n"
-              << "               const double* x, std::size_t n, double xref, double* out) {\n" << F
-              << "    punchline_runtime::surface_displacements(F, a, astar, f, beta, "
+              << "               const double* x, std::size_t n, double xref, double* out) {\n"
+              << F << "    punchline_runtime::surface_displacements(F, a, astar, f, beta, "
               << (u[1] == 'x' ? "true" : "false") << ", x, n, xref, out);\n}\n"
               << "inline double " << u << "(const double* P, double a, double astar, double f, double beta, double x,\n"
               << "                 double xref) {\n"
@@ -267,9 +266,14 @@ void python_mechanics(std::ostream& o, Derivation& d, const std::vector<FieldKin
 
 bool valid_code_namespace(const std::string& name) {
     static const std::regex id("[A-Za-z][A-Za-z0-9_]*");
-    static const char* reserved[] = {"std", "detail", "punchline_runtime", "and", "or", "not", "xor",
-                                     "int", "double", "namespace", "class", "struct", "inline", "const",
-                                     "return", "if", "else", "for", "while", "do", "new", "delete", "this"};
+    static const char* reserved[] = {"std",       "detail", "punchline_runtime",
+                                     "and",       "or",     "not",
+                                     "xor",       "int",    "double",
+                                     "namespace", "class",  "struct",
+                                     "inline",    "const",  "return",
+                                     "if",        "else",   "for",
+                                     "while",     "do",     "new",
+                                     "delete",    "this"};
     if (!std::regex_match(name, id) || name.find("__") != std::string::npos) return false;
     return std::none_of(std::begin(reserved), std::end(reserved), [&](const char* r) { return name == r; });
 }
@@ -281,13 +285,13 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
     const bool f21 = uses_hyp2f1(d, fields);
     const std::vector<double> P = defaults(d, values);
     std::ostringstream o;
-    o << "// Closed forms of the profile " << d.profile().file << ", exported by punchline (" << generator_version << ").\n"
+    o << "// Closed forms of the profile " << d.profile().file << ", exported by punchline (" << generator_version
+      << ").\n"
       << "// Generated: do not edit. Standard C++17"
       << (f21 ? "; the 2F1 closed forms use Arb (FLINT): link with -lflint-arb -lflint (FLINT 3: -lflint)"
               : ", no other dependency")
       << ".\n//\n// Parameters: const double* P in the profile's declaration order\n"
-      << parameter_comment(d, values, "//   ")
-      << "// " << ns << "::default_parameters holds the defaults.\n//\n"
+      << parameter_comment(d, values, "//   ") << "// " << ns << "::default_parameters holds the defaults.\n//\n"
       << "// Functions (a: contact length; x and w in the punch frame, as `punchline eval` reports them):\n"
       << "//   frame_x0(P, a): left contact edge; the contact is frame_x0 < x < frame_x0 + a\n";
     if (solve) o << unknown_doc(d, "unknown(P, a)", "//   ", "std::domain_error");
@@ -318,9 +322,11 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
           << "//     tangential loading (f = 0: normal load only; beta: Dundurs' coupling of the pair);\n"
           << "//     uz(P, a, astar, f, beta, x, n, xref, out) at n points\n";
     o << "#ifndef PUNCHLINE_EXPORT_" << ns << "\n#define PUNCHLINE_EXPORT_" << ns << "\n\n"
-      << "#include <array>\n#include <complex>\n" << (solve ? "#include <stdexcept>\n#include <string>\n" : "")
+      << "#include <array>\n#include <complex>\n"
+      << (solve ? "#include <stdexcept>\n#include <string>\n" : "")
       << (mech.any() ? "#include <utility>\n#include <vector>\n" : "") << "\n"
-      << embedded::simd_double_text << "\n" << embedded::cauchy_double_text << "\n";
+      << embedded::simd_double_text << "\n"
+      << embedded::cauchy_double_text << "\n";
     if (f21) o << embedded::hyp2f1_arb_text << "\n";
     if (solve) o << embedded::limit_root_text << "\n";
     const std::optional<ex> slope = growth_slope(d, fields);
@@ -353,7 +359,8 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
             [](const std::string& r, const std::string& q) { return "{" + r + "(P, 0), " + q + "(P, 0)}"; },
             "{NAN, NAN}", "true", "false");
         o << "inline punchline_runtime::Growth growth(const double* P) {\n"
-          << "    return punchline_runtime::make_growth(pl_growth_beta(P, 0), {" << gates << "}, " << flags << ");\n}\n\n"
+          << "    return punchline_runtime::make_growth(pl_growth_beta(P, 0), {" << gates << "}, " << flags
+          << ");\n}\n\n"
           << "// the growth routes' density p'(origin + sigma), at one offset or at a quadrature rule's nodes in\n"
           << "// one call (block kernels: runtime/growth_double.hpp): in sigma itself from the width where the\n"
           << "// growth starts (that of the term whose gate opens first)\n"
@@ -365,10 +372,9 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
         const std::vector<int> of_term = start_densities_of_terms(d);
         for (size_t k = 0; k < of_term.size(); ++k)
             if (of_term[k] >= 0)
-                o << "            case " << k
-                  << ": from_start = &" << kernel_name(Kernel::dforce_from_start, size_t(of_term[k]))
-                  << ", from_start_block = &" << kernel_name(Kernel::dforce_from_start_block, size_t(of_term[k]))
-                  << "; break;\n";
+                o << "            case " << k << ": from_start = &"
+                  << kernel_name(Kernel::dforce_from_start, size_t(of_term[k])) << ", from_start_block = &"
+                  << kernel_name(Kernel::dforce_from_start_block, size_t(of_term[k])) << "; break;\n";
         o << "            default: break;\n        }\n    }\n"
           << "    double operator()(double sigma) const {\n"
           << "        return from_start ? from_start(P, sigma) : pl_dforce(P, g->origin() + sigma);\n    }\n"
@@ -391,7 +397,8 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
           << "    if (r.status == punchline_runtime::RootStatus::empty_interval)\n"
           << "        throw std::domain_error(\"empty solve interval for the unknown at a = \" + std::to_string(a));\n"
           << "    if (r.status == punchline_runtime::RootStatus::no_sign_change)\n"
-          << "        throw std::domain_error(\"no root of the limit condition K_left = K_right at a = \" + std::to_string(a));\n"
+          << "        throw std::domain_error(\"no root of the limit condition K_left = K_right at a = \" + "
+             "std::to_string(a));\n"
           << "    q[" << N << "] = r.u;\n    return q;\n}\n\n";
     }
     o << "}  // namespace detail\n\n";
@@ -406,21 +413,23 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
           << (solve ? "    const auto q = detail::inputs(P, " + a + ");\n" : "") << body << "}\n";
     };
     define("double frame_x0(const double* P, double a)", "a", "    return detail::pl_frame_x0($Q, a);\n");
-    if (solve)
-        o << "inline double unknown(const double* P, double a) { return detail::inputs(P, a)[" << n << "]; }\n";
+    if (solve) o << "inline double unknown(const double* P, double a) { return detail::inputs(P, a)[" << n << "]; }\n";
     const std::string density = "detail::GrowthDensity(P, g)";
     if (has(fields, FieldKind::force))
         define("double force(const double* P, double a)", "a",
                growth ? "    const punchline_runtime::Growth g = detail::growth(P);\n"
                         "    // a short growth: the closed form cancels as (a - b)/a, P = int p'(s) ds\n"
-                        "    if (g.short_growth(a)) return punchline_runtime::force_by_growth(" + density + ", g, a);\n"
-                        "    return detail::pl_force(P, a);\n"
+                        "    if (g.short_growth(a)) return punchline_runtime::force_by_growth(" +
+                            density +
+                            ", g, a);\n"
+                            "    return detail::pl_force(P, a);\n"
                       : "    return detail::pl_force($Q, a);\n");
     if (has(fields, FieldKind::dforce))
         define("double dforce(const double* P, double s)", "s",
                solve ? "    // the implicit derivative through the unknown: du/da = -R_a / R_u\n"
                        "    return detail::pl_dforce($Q, s) -\n"
-                       "           detail::pl_force_du($Q, s) * detail::pl_residual_da($Q, s) / detail::pl_residual_du($Q, s);\n"
+                       "           detail::pl_force_du($Q, s) * detail::pl_residual_da($Q, s) / "
+                       "detail::pl_residual_du($Q, s);\n"
                      : "    return detail::pl_dforce($Q, s);\n");
     if (has(fields, FieldKind::edge_left))
         define("double edge_left(const double* P, double a)", "a", "    return detail::pl_edge_left($Q, a);\n");
@@ -428,16 +437,17 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
         define("double edge_right(const double* P, double a)", "a", "    return detail::pl_edge_right($Q, a);\n");
     if (has(fields, FieldKind::pressure)) {
         // the routes are the compiled back end's (runtime/routes_double.hpp), with 0 at the edges
-        define("void pressure(const double* P, double a, const double* x, double* out, std::size_t n)", "a",
-               std::string("    punchline_runtime::PressureLine line;\n    line.a = a;\n"
-                           "    line.x0 = detail::pl_frame_x0($Q, a);\n") +
-                   (growth ? "    const punchline_runtime::Growth g = detail::growth(P);\n    line.growth = &g;\n" : "") +
-                   "    const auto block = [&](const double* xi, double* v, std::size_t m) {\n"
-                   "        detail::pl_pressure_block($Q, a, xi, v, long(m));\n    };\n"
-                   "    const auto point = [&](double xi) { return detail::pl_pressure($Q, a, xi); };\n"
-                   "    const auto edge = [](double, double) { return std::optional<double>(0.0); };\n"
-                   "    punchline_runtime::pressure_line(line, block, point, edge, " +
-                   (growth ? density : std::string("[](double) { return 0.0; }")) + ", x, out, n);\n");
+        define(
+            "void pressure(const double* P, double a, const double* x, double* out, std::size_t n)", "a",
+            std::string("    punchline_runtime::PressureLine line;\n    line.a = a;\n"
+                        "    line.x0 = detail::pl_frame_x0($Q, a);\n") +
+                (growth ? "    const punchline_runtime::Growth g = detail::growth(P);\n    line.growth = &g;\n" : "") +
+                "    const auto block = [&](const double* xi, double* v, std::size_t m) {\n"
+                "        detail::pl_pressure_block($Q, a, xi, v, long(m));\n    };\n"
+                "    const auto point = [&](double xi) { return detail::pl_pressure($Q, a, xi); };\n"
+                "    const auto edge = [](double, double) { return std::optional<double>(0.0); };\n"
+                "    punchline_runtime::pressure_line(line, block, point, edge, " +
+                (growth ? density : std::string("[](double) { return 0.0; }")) + ", x, out, n);\n");
         o << "inline double pressure(const double* P, double a, double x) {\n"
           << "    double p;\n    pressure(P, a, &x, &p, 1);\n    return p;\n}\n";
     }
@@ -447,20 +457,23 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
         if (stresses) kernels += "    k.both = &detail::pl_potentials_block;\n";
         if (value) kernels += "    k.value = &detail::pl_potential_block, k.value_point = &detail::pl_potential;\n";
         if (derivative)
-            kernels += "    k.derivative = &detail::pl_dpotential_block;\n"
-                       "    k.derivative_point = &detail::pl_dpotential;\n";
-        define("void potentials(const double* P, double a, const std::complex<double>* w, std::complex<double>* phi,\n"
-               "                       std::complex<double>* dphi, std::size_t n)", "a",
-               std::string("    punchline_runtime::PotentialLine line;\n    line.a = a;\n"
-                           "    line.x0 = detail::pl_frame_x0($Q, a);\n") +
-                   (growth ? "    const punchline_runtime::Growth g = detail::growth(P);\n"
-                             "    line.growth = &g;\n"
-                           : "") +
-                   "    punchline_runtime::PotentialKernels k;\n" + kernels +
-                   "    const auto special = [](std::complex<double>, bool) {\n"
-                   "        return std::optional<std::complex<double>>();\n    };\n"
-                   "    punchline_runtime::potentials_line(line, k, special, " +
-                   (growth ? density : std::string("[](double) { return 0.0; }")) + ", w, phi, dphi, n);\n");
+            kernels +=
+                "    k.derivative = &detail::pl_dpotential_block;\n"
+                "    k.derivative_point = &detail::pl_dpotential;\n";
+        define(
+            "void potentials(const double* P, double a, const std::complex<double>* w, std::complex<double>* phi,\n"
+            "                       std::complex<double>* dphi, std::size_t n)",
+            "a",
+            std::string("    punchline_runtime::PotentialLine line;\n    line.a = a;\n"
+                        "    line.x0 = detail::pl_frame_x0($Q, a);\n") +
+                (growth ? "    const punchline_runtime::Growth g = detail::growth(P);\n"
+                          "    line.growth = &g;\n"
+                        : "") +
+                "    punchline_runtime::PotentialKernels k;\n" + kernels +
+                "    const auto special = [](std::complex<double>, bool) {\n"
+                "        return std::optional<std::complex<double>>();\n    };\n"
+                "    punchline_runtime::potentials_line(line, k, special, " +
+                (growth ? density : std::string("[](double) { return 0.0; }")) + ", w, phi, dphi, n);\n");
         for (const FieldKind f : {FieldKind::potential, FieldKind::dpotential}) {
             if (!has(fields, f)) continue;
             const std::string name = field_name(f), out = f == FieldKind::potential ? "out, nullptr" : "nullptr, out";
@@ -505,8 +518,7 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
     o << "\"\"\"Closed forms of the profile " << d.profile().file << ", exported by punchline (" << generator_version
       << ").\n\nGenerated: do not edit. Needs NumPy and scipy (scipy.special.hyp2f1, gamma).\n\n"
       << "Parameters: the sequence P in the profile's declaration order\n"
-      << parameter_comment(d, values, "    ")
-      << "DEFAULT_PARAMETERS holds the defaults.\n\n"
+      << parameter_comment(d, values, "    ") << "DEFAULT_PARAMETERS holds the defaults.\n\n"
       << "Functions (a, s: numbers or sequences; x, w: numbers or NumPy arrays in the punch frame):\n"
       << "    frame_x0(a, P): left contact edge; the contact is frame_x0 < x < frame_x0 + a\n";
     if (solve) o << unknown_doc(d, "unknown(a, P)", "    ", "ValueError");
@@ -532,7 +544,8 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
     if (mech.any()) o << embedded::mechanics_numpy_text << "\n";
     o << "\n_CHUNK = 65536  # points per pass over an array: a chunk's arrays stay in the cache\n"
       << "DEFAULT_PARAMETERS = (";
-    for (size_t i = 0; i < P.size(); ++i) o << codegen::double_literal(P[i]) << (P.size() == 1 || i + 1 < P.size() ? ", " : "");
+    for (size_t i = 0; i < P.size(); ++i)
+        o << codegen::double_literal(P[i]) << (P.size() == 1 || i + 1 < P.size() ? ", " : "");
     o << ")\n\n\n"
       << "def _each(a, f):\n"
       << "    # a contact length (or width) is a number inside the closed forms: loop over a sequence\n"
@@ -605,8 +618,7 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
                 return;
             }
             o << "def " << name << "_real(" << var << ", P):\n"
-              << real << "    return acc + np.zeros(np.shape(" << local
-              << "))\n\n\n"
+              << real << "    return acc + np.zeros(np.shape(" << local << "))\n\n\n"
               << "def " << name << "(" << var << ", P):\n    return _rt_real_first(lambda v: " << name
               << "_real(v, P), lambda v: " << name << "_complex(v, P), " << var << ")\n\n\n";
         };
@@ -627,10 +639,14 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
           << "    return _dforce_v(g.origin() + sigma, P)\n\n\n";
         scalar("_growth_beta", {{1, *slope}}, "a");
         const auto [gates, flags] = growth_arguments(
-            d, "_growth_", [&](const std::string& name, const ex& e) { scalar(name, {{1, e}}, "a"); },
+            d, "_growth_",
+            [&](const std::string& name, const ex& e) {
+                scalar(name, {{1, e}}, "a");
+            },
             [](const std::string& r, const std::string& q) { return "(" + r + "(0.0, P), " + q + "(0.0, P))"; },
             "(np.nan, np.nan)", "True", "False");
-        o << "def _growth(P):\n    return _rt_make_growth(_growth_beta(0.0, P), [" << gates << "], " << flags << ")\n\n\n";
+        o << "def _growth(P):\n    return _rt_make_growth(_growth_beta(0.0, P), [" << gates << "], " << flags
+          << ")\n\n\n";
     }
     for (const FieldKind k : fields) {
         const std::string n = field_name(k);
@@ -642,7 +658,8 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
                       << "    if g.short_growth(a):\n"
                       << "        return _rt_force_by_growth(lambda sigma: _growth_density(sigma, P, g), g, a)\n"
                       << "    return _force(a, P)\n\n\n"
-                      << "def force(a, P=DEFAULT_PARAMETERS):\n    return _each(a, lambda v: _force_growth(v, P))\n\n\n";
+                      << "def force(a, P=DEFAULT_PARAMETERS):\n    return _each(a, lambda v: _force_growth(v, "
+                         "P))\n\n\n";
                 else
                     o << "def force(a, P=DEFAULT_PARAMETERS):\n"
                       << "    return _each(a, lambda v: _force(v, " << at("v") << "))\n\n\n";
@@ -687,8 +704,7 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
                 if (!real.empty())
                     o << "    v = _rt_real_first(lambda X: _pressure_real(a, X, P), "
                       << "lambda X: _pressure_complex(a, X, P), X)\n";
-                else
-                    o << "    v = _pressure_complex(a, X, P)\n";
+                else o << "    v = _pressure_complex(a, X, P)\n";
                 o << "    p = v if every else np.where(inside, v, 0.0)\n";
                 if (growth)
                     o << "    dl, dr = xi, (x0 + a) - x  # from punch-frame positions\n"
@@ -699,14 +715,11 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
                       << "        p[at] = np.where(np.isnan(v), p[at], v)\n";
                 o << "    return p\n\n\n"
                   << "def pressure(a, x, P=DEFAULT_PARAMETERS):\n"
-                  << (solve ? "    P = _inputs(a, P)\n" : "")
-                  << "    xs = np.asarray(x, dtype=float)\n"
+                  << (solve ? "    P = _inputs(a, P)\n" : "") << "    xs = np.asarray(x, dtype=float)\n"
                   << "    flat, x0, out = np.ravel(xs), _frame_x0(a, P), np.empty(xs.size)\n"
-                  << (growth ? "    g = _growth(P)\n" : "")
-                  << "    for lo in range(0, flat.size, _CHUNK):\n"
+                  << (growth ? "    g = _growth(P)\n" : "") << "    for lo in range(0, flat.size, _CHUNK):\n"
                   << "        out[lo:lo + _CHUNK] = _pressure_chunk(a, x0, flat[lo:lo + _CHUNK], P"
-                  << (growth ? ", g" : "")
-                  << ")\n"
+                  << (growth ? ", g" : "") << ")\n"
                   << "    return out.reshape(xs.shape)\n\n\n";
                 break;
             }
@@ -715,7 +728,8 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
                 const std::string closed = growth ? "_" + n + "_closed" : n;
                 o << "def " << closed << "(a, w, P" << (growth ? "" : "=DEFAULT_PARAMETERS") << "):\n"
                   << (solve ? "    P = _inputs(a, P)\n" : "")
-                  << body(d.field(k), "        A_ = complex(a)\n        W_ = np.asarray(w, dtype=complex) - _frame_x0(a, P)\n")
+                  << body(d.field(k),
+                          "        A_ = complex(a)\n        W_ = np.asarray(w, dtype=complex) - _frame_x0(a, P)\n")
                   << "    return acc + np.zeros(np.shape(w))\n\n\n";
                 if (growth)
                     o << "def " << n << "(a, w, P=DEFAULT_PARAMETERS):\n"
@@ -727,15 +741,17 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
                       << "    if np.any(redo):\n"
                       << "        flat = v.reshape(-1)\n"
                       << "        for i in np.flatnonzero(redo):\n"
-                      << "            flat[i] = _rt_potential_by_growth(lambda sigma: _growth_density(sigma, P, g), lambda a1, u: " << closed
-                      << "(a1, u, P), g, a, x0,\n"
-                      << "                                              ws.flat[i], " << (k == FieldKind::dpotential ? "True" : "False")
-                      << ")\n"
+                      << "            flat[i] = _rt_potential_by_growth(lambda sigma: _growth_density(sigma, P, g), "
+                         "lambda a1, u: "
+                      << closed << "(a1, u, P), g, a, x0,\n"
+                      << "                                              ws.flat[i], "
+                      << (k == FieldKind::dpotential ? "True" : "False") << ")\n"
                       << "        v = flat.reshape(np.shape(v))\n"
                       << "    return v if np.ndim(v) else v[()]\n\n\n";
                 break;
             }
-            default: throw std::invalid_argument(std::string("export: no code for the field ") + n);
+            default:
+                throw std::invalid_argument(std::string("export: no code for the field ") + n);
         }
     }
     if (stresses || mech.any())

@@ -92,8 +92,8 @@ private:
         for (size_t i = 0; i < e.nops(); ++i) {
             const ex t = e.op(i);
             const ex c = is_a<mul>(t) ? t.op(t.nops() - 1) : ex(1);
-            const bool negated = i > 0 && is_a<numeric>(c) && ex_to<numeric>(c).is_negative() && !names_.count(t) &&
-                                 uses_[t] < 2;
+            const bool negated =
+                i > 0 && is_a<numeric>(c) && ex_to<numeric>(c).is_negative() && !names_.count(t) && uses_[t] < 2;
             s += (i ? (negated ? " - " : " + ") : "") + (*this)(negated ? ex(-t) : t);
         }
         return s;
@@ -158,7 +158,8 @@ private:
                                             std::to_string(punchline_runtime::max_piece_terms - 1));
             // the coefficients, the rounding start b and a: the piece's set-up, free of the point
             const bool was_in_setup = in_setup_;
-            in_setup_ = in_setup_ || (!points_.empty() && !of_point(e.op(0)) && !of_point(e.op(1)) && !of_point(e.op(2)));
+            in_setup_ =
+                in_setup_ || (!points_.empty() && !of_point(e.op(0)) && !of_point(e.op(1)) && !of_point(e.op(2)));
             std::vector<std::string> items;  // first: their temporaries go before the array
             for (size_t i = 0; i < e.op(0).nops(); ++i) items.push_back(d_.real((*this)(e.op(0).op(i))));
             const std::string b = d_.real(arg(1)), a = d_.real(arg(2));
@@ -210,7 +211,7 @@ private:
     std::map<ex, bool, ex_is_less> of_point_;
     std::map<std::string, std::string> pieces_;  // a set-up piece's name by its printed arguments
     std::map<std::string, std::string> shared_;  // cauchy_shared's temporary by piece and point
-    bool in_setup_ = false;  // printing a subexpression of the set-up
+    bool in_setup_ = false;                      // printing a subexpression of the set-up
     std::string statements_, setup_;
     int temps_ = 0;
 };
@@ -222,16 +223,21 @@ public:
         return "cplx(" + double_literal(n.real().to_double()) + ", " + double_literal(n.imag().to_double()) + ")";
     }
     std::string pi() const override { return "cplx(3.14159265358979323846)"; }
-    std::string int_power(const std::string& b, long k) const override { return "ipow(" + b + ", " + std::to_string(k) + ")"; }
+    std::string int_power(const std::string& b, long k) const override {
+        return "ipow(" + b + ", " + std::to_string(k) + ")";
+    }
     std::string reciprocal(const std::string& v) const override { return "1.0 / " + v; }
     std::string sqrt(const std::string& b) const override { return "punchline_runtime::sqrt_c(" + b + ")"; }
-    std::string power(const std::string& b, const std::string& e) const override { return "std::pow(" + b + ", " + e + ")"; }
+    std::string power(const std::string& b, const std::string& e) const override {
+        return "std::pow(" + b + ", " + e + ")";
+    }
     std::string elementary(const std::string& f, const std::string& arg) const override {
         return has_elementary(f) ? "std::" + f + "(" + arg + ")" : "";
     }
     std::string abs(const std::string& a) const override { return "cplx(std::abs(" + a + "))"; }
     std::string gamma(const std::string& a) const override { return "cplx(std::tgamma(" + a + "))"; }
-    std::string hyp2f1(const std::string& a, const std::string& b, const std::string& c, const std::string& z) const override {
+    std::string hyp2f1(const std::string& a, const std::string& b, const std::string& c,
+                       const std::string& z) const override {
         return "rt_hyp2f1(" + a + ", " + b + ", " + c + ", " + z + ")";
     }
     std::string cauchy(const std::string& f, const std::string& q, size_t n, const std::string& b, const std::string& a,
@@ -266,8 +272,8 @@ public:
 protected:
     // the elementary functions <cmath> and <complex> (and runtime/simd_double.hpp's vm) provide
     static bool has_elementary(const std::string& f) {
-        static const char* known[] = {"acos", "asin", "atan", "atanh", "log", "exp", "sin", "cos",
-                                      "tan", "sinh", "cosh", "tanh", "asinh", "acosh"};
+        static const char* known[] = {"acos", "asin", "atan", "atanh", "log",  "exp",   "sin",
+                                      "cos",  "tan",  "sinh", "cosh",  "tanh", "asinh", "acosh"};
         return std::any_of(std::begin(known), std::end(known), [&](const char* k) { return f == k; });
     }
 };
@@ -298,7 +304,8 @@ public:
     std::string sqrt(const std::string& b) const override { return "vm::sqrt(" + b + ")"; }
     std::string abs(const std::string& a) const override { return "vm::abs(" + a + ")"; }
     std::string gamma(const std::string& a) const override { return "vm::tgamma(" + a + ")"; }
-    std::string hyp2f1(const std::string& a, const std::string& b, const std::string& c, const std::string& z) const override {
+    std::string hyp2f1(const std::string& a, const std::string& b, const std::string& c,
+                       const std::string& z) const override {
         return "rt_hyp2f1_real(" + a + ", " + b + ", " + c + ", " + z + ")";
     }
     std::string cauchy(const std::string& f, const std::string& q, size_t n, const std::string& b, const std::string& a,
@@ -340,19 +347,22 @@ public:
     }
     std::string reciprocal(const std::string& v) const override { return "1.0 / " + v; }
     std::string sqrt(const std::string& b) const override { return "np.sqrt(" + b + ")"; }
-    std::string power(const std::string& b, const std::string& e) const override { return "np.power(" + b + ", " + e + ")"; }
+    std::string power(const std::string& b, const std::string& e) const override {
+        return "np.power(" + b + ", " + e + ")";
+    }
     std::string elementary(const std::string& f, const std::string& arg) const override {
         static const std::map<std::string, std::string> known = {
-            {"acos", "np.arccos"}, {"asin", "np.arcsin"}, {"atan", "np.arctan"}, {"atanh", "np.arctanh"},
-            {"log", "np.log"},     {"exp", "np.exp"},     {"sin", "np.sin"},     {"cos", "np.cos"},
-            {"tan", "np.tan"},     {"sinh", "np.sinh"},   {"cosh", "np.cosh"},   {"tanh", "np.tanh"},
+            {"acos", "np.arccos"},   {"asin", "np.arcsin"},  {"atan", "np.arctan"}, {"atanh", "np.arctanh"},
+            {"log", "np.log"},       {"exp", "np.exp"},      {"sin", "np.sin"},     {"cos", "np.cos"},
+            {"tan", "np.tan"},       {"sinh", "np.sinh"},    {"cosh", "np.cosh"},   {"tanh", "np.tanh"},
             {"asinh", "np.arcsinh"}, {"acosh", "np.arccosh"}};
         auto it = known.find(f);
         return it == known.end() ? "" : it->second + "(" + arg + ")";
     }
     std::string abs(const std::string& a) const override { return "np.abs(" + a + ")"; }
     std::string gamma(const std::string& a) const override { return "_sp.gamma(" + a + ")"; }
-    std::string hyp2f1(const std::string& a, const std::string& b, const std::string& c, const std::string& z) const override {
+    std::string hyp2f1(const std::string& a, const std::string& b, const std::string& c,
+                       const std::string& z) const override {
         return "_rt_hyp2f1(" + a + ", " + b + ", " + c + ", " + z + ")";
     }
     std::string cauchy(const std::string& f, const std::string& q, size_t, const std::string& b, const std::string& a,
@@ -400,9 +410,7 @@ public:
 private:
     // a positive number times square roots: the principal root of its square
     static bool root_product(const ex& e) {
-        auto root = [](const ex& f) {
-            return is_a<power>(f) && f.op(1).is_equal(numeric(1, 2));
-        };
+        auto root = [](const ex& f) { return is_a<power>(f) && f.op(1).is_equal(numeric(1, 2)); };
         if (root(e)) return true;
         if (!is_a<mul>(e)) return false;
         for (size_t i = 0; i < e.nops(); ++i) {
@@ -440,7 +448,8 @@ public:
         if (!n.is_real()) throw std::invalid_argument("codegen: a complex number has no real form");
         return double_literal(n.to_double());
     }
-    std::string hyp2f1(const std::string& a, const std::string& b, const std::string& c, const std::string& z) const override {
+    std::string hyp2f1(const std::string& a, const std::string& b, const std::string& c,
+                       const std::string& z) const override {
         return "_rt_hyp2f1_real(" + a + ", " + b + ", " + c + ", " + z + ")";
     }
     std::string cauchy(const std::string& f, const std::string& q, size_t, const std::string& b, const std::string& a,

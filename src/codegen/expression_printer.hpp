@@ -50,11 +50,11 @@ public:
         return "";
     }
     virtual std::string real(const std::string& v) const = 0;
-    virtual std::string temporary(const std::string& name, const std::string& code) const = 0;    // a statement
+    virtual std::string temporary(const std::string& name, const std::string& code) const = 0;  // a statement
     virtual std::string real_array(const std::string& name, const std::vector<std::string>& items) const = 0;
 };
 
-const Dialect& cpp_dialect();     // std::complex<double>, rt_* runtime wrappers
+const Dialect& cpp_dialect();  // std::complex<double>, rt_* runtime wrappers
 // Real (a double or a SIMD vreal through runtime/simd_double.hpp's vm functions, temporaries
 // `const auto`): for fields that are real with real arguments. Any node with no real form (a complex
 // number, a Cauchy integral off the axis) throws std::invalid_argument; where the real functions
@@ -64,7 +64,7 @@ const Dialect& real_cpp_dialect();
 // Complex in SIMD lanes (runtime/simd_double.hpp's vcplx and vm functions), temporaries `const auto`:
 // the complex block kernels' loop over points.
 const Dialect& vector_cpp_dialect();
-const Dialect& python_dialect();  // NumPy complex arrays, _rt_* runtime functions
+const Dialect& python_dialect();       // NumPy complex arrays, _rt_* runtime functions
 const Dialect& python_real_dialect();  // NumPy float arrays, as real_cpp_dialect
 
 // A gated sum printed: statements defining the temporaries, then per term (gate, value) codes.

@@ -19,9 +19,9 @@ std::map<GiNaC::ex, std::string, GiNaC::ex_is_less> kernel_symbol_names(Derivati
 // and its closed form in kernel_terms (kernel_generator.cpp).
 enum class Kernel {
     // point kernels: one value per call
-    frame_x0,     // double pl_frame_x0(P, a): the left edge in the punch frame
-    residual,     // a 'solve' profile: K_left - K_right at a, the unknown's interval, and the partial
-    solve_lo,     // derivatives of the implicit p'(s) = P_a - P_u R_a / R_u
+    frame_x0,  // double pl_frame_x0(P, a): the left edge in the punch frame
+    residual,  // a 'solve' profile: K_left - K_right at a, the unknown's interval, and the partial
+    solve_lo,  // derivatives of the implicit p'(s) = P_a - P_u R_a / R_u
     solve_hi,
     force_du,
     residual_da,

@@ -39,8 +39,8 @@ namespace {
 // differential tests (tests/codegen) hold both to the exact backend. -Bsymbolic: a kernel library
 // calls its own copies of the runtime's inline functions, compiled for its lanes, never the
 // same-named ones libpunchline exports (compiled for its baseline lanes, another vcplx layout).
-const std::vector<std::string> base_flags = {"-std=c++17", "-O2", "-fcx-fortran-rules", "-fPIC", "-shared",
-                                             "-Wl,-Bsymbolic"};
+const std::vector<std::string> base_flags = {"-std=c++17", "-O2",     "-fcx-fortran-rules",
+                                             "-fPIC",      "-shared", "-Wl,-Bsymbolic"};
 
 // Named SIMD flags, not -march=native, so that the cache key says what a library needs (a cache
 // shared between machines keeps one library per instruction set). -std=c++17 keeps
@@ -252,16 +252,16 @@ KernelLibrary::KernelLibrary(const KernelRequest& request) {
         const Temporary req(file(".request")), src(file(".cpp")), tmp(file(".so")), log(file(".log"));
         if (!(std::ofstream(req.path) << what)) throw OutputError("cannot write to the kernel cache " + dir.string());
         const std::string gen = generator();
-        if (const int rc = run_child({gen, "--request", req.path.string(), src.path.string()}, log.path,
-                                     "generating the kernels");
+        if (const int rc =
+                run_child({gen, "--request", req.path.string(), src.path.string()}, log.path, "generating the kernels");
             rc != 0) {
             std::string message = read(log.path);
             if (rc == 4) {  // not admissible: the generator's message, as if derived here
                 while (!message.empty() && message.back() == '\n') message.pop_back();
                 throw AdmissibilityError(message);
             }
-            throw CompileError("generating the kernels failed (" + gen + ", exit status " + std::to_string(rc) + "):\n" +
-                               message);
+            throw CompileError("generating the kernels failed (" + gen + ", exit status " + std::to_string(rc) +
+                               "):\n" + message);
         }
         // the source is kept beside the library (to read, and to compare: it is the same bytes
         // from every process), renamed into place whole
@@ -275,8 +275,8 @@ KernelLibrary::KernelLibrary(const KernelRequest& request) {
         const int rc = run_child(command, log.path, "compiling the generated kernels");
         if (rc != 0 || !fs::exists(tmp.path)) {
             const std::string out = read(log.path);
-            throw CompileError("compiling the generated kernels failed (" + cxx + ", exit status " + std::to_string(rc) +
-                               ")" + (out.empty() ? std::string() : ":\n" + out));
+            throw CompileError("compiling the generated kernels failed (" + cxx + ", exit status " +
+                               std::to_string(rc) + ")" + (out.empty() ? std::string() : ":\n" + out));
         }
         fs::rename(tmp.path, lib, ec);
         if (ec) throw OutputError("cannot write to the kernel cache " + dir.string() + ": " + ec.message());

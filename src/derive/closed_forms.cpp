@@ -39,9 +39,12 @@ ex native_force(const Component& c, const LocalFrame& f) {
             for (int k = 0; k < degree(c); ++k) P += c.q.op(k) * abel_moment(k, c.b, f.a);
             return P / f.A;
         }
-        case Kind::power_hyp: return power_kappa(c.alpha, f.A) * c.C * pow(f.a, c.alpha);
-        case Kind::sympower_hyp: return sympower_force(c, f);
-        case Kind::flat: return c.F;
+        case Kind::power_hyp:
+            return power_kappa(c.alpha, f.A) * c.C * pow(f.a, c.alpha);
+        case Kind::sympower_hyp:
+            return sympower_force(c, f);
+        case Kind::flat:
+            return c.F;
     }
     return 0;
 }
@@ -56,12 +59,15 @@ ex native_edge_left(const Component& c, const LocalFrame& f) {
         case Kind::power_hyp: {
             // (1/pi) int_0^a p'(s)/sqrt(s) ds; finite only for alpha > 1/2 (otherwise p ~ xi^(alpha-1))
             if (!(is_a<numeric>(c.alpha) && ex_to<numeric>(c.alpha) > numeric(1, 2)))
-                throw AdmissibilityError(c.origin + ": the edge factor is unbounded for alpha <= 1/2 (p ~ xi^(alpha-1))");
+                throw AdmissibilityError(c.origin +
+                                         ": the edge factor is unbounded for alpha <= 1/2 (p ~ xi^(alpha-1))");
             return c.alpha * c.C * pow(f.a, c.alpha - numeric(1, 2)) * tgamma(c.alpha - numeric(1, 2)) /
                    (sqrt(Pi) * f.A * tgamma(c.alpha));
         }
-        case Kind::sympower_hyp: return 0;
-        case Kind::flat: return flat_edge(c.F, f);
+        case Kind::sympower_hyp:
+            return 0;
+        case Kind::flat:
+            return flat_edge(c.F, f);
     }
     return 0;
 }
@@ -84,7 +90,8 @@ ex native_pressure(const Component& c, const LocalFrame& f) {
             const ex l = f.a / 2, u = x * (f.a - x) / pow(l, 2);
             return sympower_force(c, f) * c.alpha / (Pi * l) * sqrt(u) * hyp2f1(1, (2 - c.alpha) / 2, numeric(3, 2), u);
         }
-        case Kind::flat: return flat_pressure(c.F, f);
+        case Kind::flat:
+            return flat_pressure(c.F, f);
     }
     return 0;
 }
@@ -102,7 +109,8 @@ ex native_potential(const Component& c, const LocalFrame& f) {
             return I * sympower_force(c, f) / (2 * Pi * wc) *
                    hyp2f1(c.alpha / 2, numeric(1, 2), (c.alpha + 2) / 2, pow(l / wc, 2));
         }
-        case Kind::flat: return flat_potential(c.F, f);
+        case Kind::flat:
+            return flat_potential(c.F, f);
     }
     return 0;
 }
@@ -122,8 +130,10 @@ std::optional<ex> native_abel(const Component& c, const LocalFrame& f) {
         }
         case Kind::power_hyp:  // (A.5)
             return power_kappa(c.alpha, f.A) * c.alpha * c.C * pow(s, c.alpha - 1);
-        case Kind::sympower_hyp: return std::nullopt;
-        case Kind::flat: return std::nullopt;
+        case Kind::sympower_hyp:
+            return std::nullopt;
+        case Kind::flat:
+            return std::nullopt;
     }
     return std::nullopt;
 }
@@ -166,15 +176,17 @@ GatedTerm native_gap(const Component& c, const LocalFrame& f, const ex& xi) {
             // z = int_b^xi q(t) dt: for xi > b, or on the whole line where q is the punch's slope
             // everywhere (the punch continued beyond the contact edges, for the separation check)
             ex z = 0;
-            for (int k = 0; k < degree(c); ++k)
-                z += c.q.op(k) * (pow(xi, k + 1) - pow(c.b, k + 1)) / (k + 1);
+            for (int k = 0; k < degree(c); ++k) z += c.q.op(k) * (pow(xi, k + 1) - pow(c.b, k + 1)) / (k + 1);
             return {c.whole_line ? ex(1) : xi - c.b, z};
         }
         // C xi^alpha has no real value for xi < 0: continued there by its mirror image C |xi|^alpha
         // (what the polynomial is for even integer alpha)
-        case Kind::power_hyp: return {1, c.C * pow(abs(xi), c.alpha)};
-        case Kind::sympower_hyp: return {1, c.C * pow(abs(xi - f.a / 2), c.alpha)};
-        case Kind::flat: return {1, 0};
+        case Kind::power_hyp:
+            return {1, c.C * pow(abs(xi), c.alpha)};
+        case Kind::sympower_hyp:
+            return {1, c.C * pow(abs(xi - f.a / 2), c.alpha)};
+        case Kind::flat:
+            return {1, 0};
     }
     return {1, 0};
 }

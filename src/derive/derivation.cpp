@@ -12,15 +12,24 @@ using namespace GiNaC;
 
 const char* field_name(FieldKind k) {
     switch (k) {
-        case FieldKind::dforce: return "dforce";
-        case FieldKind::force: return "force";
-        case FieldKind::pressure: return "pressure";
-        case FieldKind::edge_left: return "edge_left";
-        case FieldKind::edge_right: return "edge_right";
-        case FieldKind::potential: return "potential";
-        case FieldKind::dpotential: return "dpotential";
-        case FieldKind::residual: return "residual";
-        case FieldKind::gap: return "gap";
+        case FieldKind::dforce:
+            return "dforce";
+        case FieldKind::force:
+            return "force";
+        case FieldKind::pressure:
+            return "pressure";
+        case FieldKind::edge_left:
+            return "edge_left";
+        case FieldKind::edge_right:
+            return "edge_right";
+        case FieldKind::potential:
+            return "potential";
+        case FieldKind::dpotential:
+            return "dpotential";
+        case FieldKind::residual:
+            return "residual";
+        case FieldKind::gap:
+            return "gap";
     }
     return "?";
 }
@@ -109,9 +118,7 @@ struct Placed {
 
 }  // namespace
 
-bool Derivation::residual_vanishes_symbolically() {
-    return normal(ungated(field(FieldKind::residual))).is_zero();
-}
+bool Derivation::residual_vanishes_symbolically() { return normal(ungated(field(FieldKind::residual))).is_zero(); }
 
 const GatedSum& Derivation::field(FieldKind k) {
     auto it = cache_.find(k);
@@ -152,17 +159,26 @@ GatedSum Derivation::derive(FieldKind k) {
             case FieldKind::dforce:
                 out.push_back({detail::native_gate(c, s), c.coeff.subs(a() == s) * *detail::native_abel(c, f)});
                 continue;
-            case FieldKind::force: v = detail::native_force(c, f) + pc.correction(); break;
-            case FieldKind::edge_left: v = pc.kleft() + detail::flat_edge(pc.correction(), f); break;
-            case FieldKind::edge_right: v = pc.kright() + detail::flat_edge(pc.correction(), f); break;
-            case FieldKind::residual: v = pc.kleft() - pc.kright(); break;
+            case FieldKind::force:
+                v = detail::native_force(c, f) + pc.correction();
+                break;
+            case FieldKind::edge_left:
+                v = pc.kleft() + detail::flat_edge(pc.correction(), f);
+                break;
+            case FieldKind::edge_right:
+                v = pc.kright() + detail::flat_edge(pc.correction(), f);
+                break;
+            case FieldKind::residual:
+                v = pc.kleft() - pc.kright();
+                break;
             case FieldKind::pressure:
                 v = pc.mirror_x(detail::native_pressure(c, f)) + detail::flat_pressure(pc.correction(), f);
                 break;
             case FieldKind::potential:
                 v = pc.mirror_w(detail::native_potential(c, f)) + detail::flat_potential(pc.correction(), f);
                 break;
-            case FieldKind::dpotential: break;  // handled above
+            case FieldKind::dpotential:
+                break;  // handled above
             case FieldKind::gap: {
                 const ex xi = c.mirrored ? a() - x : ex(x);
                 out.push_back(detail::native_gap(c, f, xi));
@@ -190,7 +206,8 @@ std::vector<std::optional<Derivation::GateLine>> Derivation::dforce_switch_on() 
     std::vector<std::optional<GateLine>> out;
     for (const GatedTerm& t : field(FieldKind::dforce)) {
         const ex g = t.gate.expand();
-        if (g.is_polynomial(s) && g.degree(s) == 1) out.push_back(GateLine{-g.coeff(s, 0) / g.coeff(s, 1), g.coeff(s, 1)});
+        if (g.is_polynomial(s) && g.degree(s) == 1)
+            out.push_back(GateLine{-g.coeff(s, 0) / g.coeff(s, 1), g.coeff(s, 1)});
         else out.push_back(std::nullopt);
     }
     return out;
@@ -253,10 +270,10 @@ bool Derivation::punch_fixed_in_frame() {
         ex g = t.gate;
         if (g.is_polynomial(x) && g.degree(x) <= 1) {
             const ex slope = g.diff(x);
-            const bool from_left = g.subs(x == 0).normal().is_zero() && is_a<numeric>(slope) &&
-                                   ex_to<numeric>(slope).is_positive();
-            const bool from_right = g.subs(x == a()).normal().is_zero() && is_a<numeric>(slope) &&
-                                    ex_to<numeric>(slope).is_negative();
+            const bool from_left =
+                g.subs(x == 0).normal().is_zero() && is_a<numeric>(slope) && ex_to<numeric>(slope).is_positive();
+            const bool from_right =
+                g.subs(x == a()).normal().is_zero() && is_a<numeric>(slope) && ex_to<numeric>(slope).is_negative();
             if (from_left || from_right) g = 1;
         }
         const exmap to_punch = {{x, xp - profile_.frame_x0}};  // local x = x_punch - x0(a)

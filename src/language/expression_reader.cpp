@@ -22,17 +22,17 @@ struct Arity {
 // Mathematical functions a profile may use, with their arities.
 const std::map<std::string, Arity>& math_functions() {
     static const std::map<std::string, Arity> f = {
-        {"sqrt", {1, 1}}, {"exp", {1, 1}},  {"log", {1, 1}},   {"sin", {1, 1}},    {"cos", {1, 1}},
-        {"tan", {1, 1}},  {"asin", {1, 1}}, {"acos", {1, 1}},  {"atan", {1, 1}},   {"sinh", {1, 1}},
-        {"cosh", {1, 1}}, {"tanh", {1, 1}}, {"abs", {1, 1}},   {"tgamma", {1, 1}}, {"pow", {2, 2}},
+        {"sqrt", {1, 1}}, {"exp", {1, 1}},  {"log", {1, 1}},  {"sin", {1, 1}},    {"cos", {1, 1}},
+        {"tan", {1, 1}},  {"asin", {1, 1}}, {"acos", {1, 1}}, {"atan", {1, 1}},   {"sinh", {1, 1}},
+        {"cosh", {1, 1}}, {"tanh", {1, 1}}, {"abs", {1, 1}},  {"tgamma", {1, 1}}, {"pow", {2, 2}},
     };
     return f;
 }
 
 const std::map<std::string, Arity>& primitive_functions() {
     static const std::map<std::string, Arity> f = {
-        {"hertz", {1, 1}}, {"rounded", {2, 2}}, {"power", {2, 2}},
-        {"sympower", {2, 2}}, {"flat", {0, 1}}, {"mirror", {1, 1}},
+        {"hertz", {1, 1}},    {"rounded", {2, 2}}, {"power", {2, 2}},
+        {"sympower", {2, 2}}, {"flat", {0, 1}},    {"mirror", {1, 1}},
     };
     return f;
 }
@@ -223,7 +223,8 @@ ex read_expression(const std::string& text, const SourceLocation& where, const E
                         if (call->arity.max != call->arity.min) want += " or " + std::to_string(call->arity.max);
                         throw fail(static_cast<size_t>(call->column),
                                    "function '" + call->name + "' takes " + want + " argument" +
-                                       (call->arity.max == 1 && call->arity.min == 1 ? "" : "s") + ", not " + std::to_string(args));
+                                       (call->arity.max == 1 && call->arity.min == 1 ? "" : "s") + ", not " +
+                                       std::to_string(args));
                     }
                 } else if (expect_operand) {
                     throw fail(i, "expected an operand before ')'");

@@ -26,9 +26,9 @@ symbol named_symbol(const std::string& name) {
     size_t cut = name.size();
     while (cut > 1 && std::isdigit(static_cast<unsigned char>(name[cut - 1]))) --cut;
     if (cut == name.size() || cut == 0) return symbol(name);
-    static const char* greek[] = {"alpha", "beta",  "gamma", "delta", "epsilon", "zeta",  "eta",   "theta",
-                                  "iota",  "kappa", "lambda", "mu",   "nu",      "xi",    "pi",    "rho",
-                                  "sigma", "tau",   "upsilon", "phi", "chi",     "psi",   "omega"};
+    static const char* greek[] = {"alpha", "beta",  "gamma",   "delta", "epsilon", "zeta", "eta",  "theta",
+                                  "iota",  "kappa", "lambda",  "mu",    "nu",      "xi",   "pi",   "rho",
+                                  "sigma", "tau",   "upsilon", "phi",   "chi",     "psi",  "omega"};
     std::string base = name.substr(0, cut);
     for (const char* g : greek)
         if (base == g) base = "\\" + base;
@@ -103,10 +103,10 @@ std::optional<numeric> parse_exact_number(const std::string& raw) {
 namespace {
 
 const std::set<std::string>& reserved() {
-    static const std::set<std::string> r = {
-        "a", "pi", "Pi", "I", "param", "let", "gap", "frame", "edges", "solve", "in",
-        "hertz", "rounded", "power", "sympower", "flat", "mirror", "sqrt", "exp", "log",
-        "sin", "cos", "tan", "asin", "acos", "atan", "sinh", "cosh", "tanh", "abs", "tgamma", "pow"};
+    static const std::set<std::string> r = {"a",      "pi",    "Pi",   "I",     "param",   "let",   "gap",      "frame",
+                                            "edges",  "solve", "in",   "hertz", "rounded", "power", "sympower", "flat",
+                                            "mirror", "sqrt",  "exp",  "log",   "sin",     "cos",   "tan",      "asin",
+                                            "acos",   "atan",  "sinh", "cosh",  "tanh",    "abs",   "tgamma",   "pow"};
     return r;
 }
 
@@ -214,8 +214,9 @@ public:
             throw ProfileError({profile_.file, last_line, 1},
                                "missing the compliance A = 2/E*: 'param A = NUMBER' or 'let A = EXPR'");
         if (const auto& u = profile_.unknown; u && !profile_.gap.has(u->symbol))
-            throw ProfileError(u->where, "solve '" + u->name + "': the gap does not depend on it, so no limit "
-                                         "condition can fix it (use it in the gap, e.g. as a flat length)");
+            throw ProfileError(u->where, "solve '" + u->name +
+                                             "': the gap does not depend on it, so no limit "
+                                             "condition can fix it (use it in the gap, e.g. as a flat length)");
         return std::move(profile_);
     }
 

@@ -14,8 +14,8 @@ using namespace GiNaC;
 
 std::string AdmissibilityReport::summary() const {
     std::ostringstream os;
-    os << "p'(s) >= 0 at " << dforce_points << " points, p >= 0 at " << pressure_points
-       << " points, separation at " << separation_points << " points";
+    os << "p'(s) >= 0 at " << dforce_points << " points, p >= 0 at " << pressure_points << " points, separation at "
+       << separation_points << " points";
     return os.str();
 }
 
@@ -35,8 +35,9 @@ std::vector<numeric> separation(ExactBackend& b, const numeric& a, const std::ve
     for (const numeric& x : xs) {
         numeric total = 0;
         for (size_t i = 0; i + 1 < cuts.size(); ++i)
-            total += tanh_sinh([&](const numeric& t) { return p(t).value_or(0) * log(abs((x - t) / (t - xl))); }, cuts[i],
-                               cuts[i + 1], numeric(10).power(-10), 8, false);  // a sign test: ~8 digits suffice
+            total +=
+                tanh_sinh([&](const numeric& t) { return p(t).value_or(0) * log(abs((x - t) / (t - xl))); }, cuts[i],
+                          cuts[i + 1], numeric(10).power(-10), 8, false);  // a sign test: ~8 digits suffice
         h.push_back(-A / pi * total + (b.gap_at(a, x) - zl));
     }
     return h;

@@ -34,7 +34,8 @@ bool singular_pressure(ExactBackend& b, const numeric& len, const numeric& x) {
 
 numeric ExactMechanics::traction(const numeric& a, const Tangential& t, const numeric& x) {
     check_tangential(a, t);
-    const bool at_edge = singular_pressure(b_, a, x), at_stick_edge = b_.has_contact(t.astar) && singular_pressure(b_, t.astar, x);
+    const bool at_edge = singular_pressure(b_, a, x),
+               at_stick_edge = b_.has_contact(t.astar) && singular_pressure(b_, t.astar, x);
     if (at_edge || at_stick_edge) {
         // a square edge: q ~ f (K(a) - K(a*)) / sqrt(distance) where both contacts have it (an
         // edge-aligned stick zone), else f p(a) = +inf or -f p(a*) = -inf
@@ -154,8 +155,8 @@ std::vector<numeric> ExactMechanics::relative_line(const numeric& a, const std::
                                abs(bA) * (abs(F[k]) + abs(F.back()));
                 } else {
                     r[k] = rel(u) + bA * f * (rel(F) - rel(Fs));
-                    scale[k] = abs(u[k]) + abs(u.back()) + abs(bA * f) * (abs(F[k]) + abs(F.back()) + abs(Fs[k]) +
-                                                                          abs(Fs.back()));
+                    scale[k] = abs(u[k]) + abs(u.back()) +
+                               abs(bA * f) * (abs(F[k]) + abs(F.back()) + abs(Fs[k]) + abs(Fs.back()));
                 }
             }
             return r;
@@ -200,7 +201,8 @@ StressState ExactMechanics::stress(const numeric& a, const std::optional<Tangent
             const bool stick = b_.has_contact(t->astar);
             return punchline_runtime::total_potential(one(a), stick ? one(t->astar) : numeric(0), t->f, stick, i_unit);
         };
-        const StressState s = stresses_from_potential(w, total(false, w), total(true, w), conj(total(false, wbar)), nu, plane);
+        const StressState s =
+            stresses_from_potential(w, total(false, w), total(true, w), conj(total(false, wbar)), nu, plane);
         return std::vector<numeric>{s.sigma_x, s.sigma_z, s.tau_xz, s.von_mises};
     });
     return {v[0], v[1], v[2], v[3]};

@@ -73,8 +73,8 @@ namespace {
 // of them. Doubles with more fractional bits than that (almost every computed value) cannot tie.
 bool may_tie(double v, int digits) {
     int e2 = 0;
-    const double f = std::frexp(std::abs(v), &e2);                     // |v| = f 2^e2, f in [0.5, 1)
-    auto m = static_cast<unsigned long long>(std::ldexp(f, 53));       // |v| = m 2^(e2 - 53), exact
+    const double f = std::frexp(std::abs(v), &e2);                // |v| = f 2^e2, f in [0.5, 1)
+    auto m = static_cast<unsigned long long>(std::ldexp(f, 53));  // |v| = m 2^(e2 - 53), exact
     int E = e2 - 53;
     if (m == 0) return true;
     while (!(m & 1)) m >>= 1, ++E;

@@ -78,15 +78,17 @@ bool check_folder_destination(const fs::path& dest, const std::string& given, bo
                               const std::vector<std::string>& inputs) {
     const fs::path cwd = fs::canonical(fs::current_path());
     if (dest == cwd || contains(dest, cwd))
-        throw UsageError("output folder '" + given + "' is the current folder or contains it: give a new folder, such as '" +
-                         given + "/run.out'");
+        throw UsageError("output folder '" + given +
+                         "' is the current folder or contains it: give a new folder, such as '" + given + "/run.out'");
     for (const std::string& in : inputs)
         if (!in.empty() && contains(dest, fs::weakly_canonical(fs::absolute(in))))
-            throw UsageError("output folder '" + given + "' contains the input " + in_quotes(in) + ": give another folder");
+            throw UsageError("output folder '" + given + "' contains the input " + in_quotes(in) +
+                             ": give another folder");
     const fs::file_status st = fs::symlink_status(dest);
     if (st.type() == fs::file_type::not_found) return false;
     if (st.type() != fs::file_type::directory)
-        throw UsageError("output folder '" + given + "' exists and is not a folder: punchline never replaces it (give a new name)");
+        throw UsageError("output folder '" + given +
+                         "' exists and is not a folder: punchline never replaces it (give a new name)");
     const std::vector<std::string> foreign = unaccounted_entries(dest);
     if (foreign.empty()) return true;  // a previous punchline output
     // --force replaces a flat folder of files (what an output is), never a tree such as a project
@@ -112,7 +114,8 @@ bool check_file_destination(const fs::path& dest, const std::string& given, bool
     if (force || (marked && is_punchline_output_file(dest))) return true;
     if (!marked)  // a CSV carries no mark of who wrote it
         throw UsageError("output file '" + given + "' exists: give a new name, or --force to replace it");
-    throw UsageError("output file '" + given + "' exists and was not written by punchline: give a new name, or --force to "
+    throw UsageError("output file '" + given +
+                     "' exists and was not written by punchline: give a new name, or --force to "
                      "replace it");
 }
 
@@ -156,7 +159,8 @@ void rename_into_place(const fs::path& from, const fs::path& to, bool replace, c
         return;
     }
     if (fs::exists(fs::symlink_status(to))) throw UsageError(shown + " appeared while punchline was writing it");
-    if (::rename(from.c_str(), to.c_str()) != 0) throw OutputError("cannot rename into " + shown + ": " + system_reason());
+    if (::rename(from.c_str(), to.c_str()) != 0)
+        throw OutputError("cannot rename into " + shown + ": " + system_reason());
 }
 
 void remove_quietly(const fs::path& p) {
@@ -194,8 +198,7 @@ std::vector<std::string> unaccounted_entries(const fs::path& folder) {
         const nlohmann::json j = nlohmann::json::parse(in);
         if (fs::symlink_status(folder / "manifest.json").type() == fs::file_type::regular && punchline_manifest(j))
             names = listed_files(j);
-    } catch (const std::exception&) {
-    }
+    } catch (const std::exception&) {}
     std::vector<std::string> unaccounted;
     std::error_code ec;
     for (auto it = fs::recursive_directory_iterator(folder, ec); !ec && it != fs::recursive_directory_iterator();
@@ -203,8 +206,9 @@ std::vector<std::string> unaccounted_entries(const fs::path& folder) {
         const std::string rel = it->path().lexically_relative(folder).generic_string();
         const fs::file_type t = it->symlink_status().type();
         const bool listed = t == fs::file_type::directory
-            ? std::any_of(names.begin(), names.end(), [&](const std::string& n) { return n.rfind(rel + "/", 0) == 0; })
-            : t == fs::file_type::regular && names.count(rel);
+                                ? std::any_of(names.begin(), names.end(),
+                                              [&](const std::string& n) { return n.rfind(rel + "/", 0) == 0; })
+                                : t == fs::file_type::regular && names.count(rel);
         if (!listed) unaccounted.push_back(rel);
         if (!listed && t == fs::file_type::directory) it.disable_recursion_pending();
     }
@@ -261,11 +265,13 @@ OutputFolder::OutputFolder(const std::string& destination, bool force, const std
     check_folder_destination(destination_, given_, force_, inputs_);
     std::error_code ec;
     fs::create_directories(destination_.parent_path(), ec);
-    if (ec) throw OutputError("cannot create the folder " + in_quotes(destination_.parent_path()) + ": " + ec.message());
+    if (ec)
+        throw OutputError("cannot create the folder " + in_quotes(destination_.parent_path()) + ": " + ec.message());
     std::string templ = (destination_.parent_path() / (destination_.filename().string() + ".tmp-XXXXXX")).string();
     std::lock_guard<std::mutex> lock(registry_mutex());
     if (!::mkdtemp(templ.data()))
-        throw OutputError("cannot write to the folder " + in_quotes(destination_.parent_path()) + ": " + system_reason());
+        throw OutputError("cannot write to the folder " + in_quotes(destination_.parent_path()) + ": " +
+                          system_reason());
     tmp_ = templ;
     temporaries().insert(tmp_.string());
 }
@@ -299,9 +305,11 @@ void OutputFolder::commit() {
 
 // --- OutputFile ------------------------------------------------------------------------------------
 
-OutputFile::OutputFile(const std::string& destination, bool force, const std::vector<std::string>& inputs,
-                       bool marked)
-    : given_(destination), destination_(normal_destination(destination)), force_(force), marked_(marked),
+OutputFile::OutputFile(const std::string& destination, bool force, const std::vector<std::string>& inputs, bool marked)
+    : given_(destination),
+      destination_(normal_destination(destination)),
+      force_(force),
+      marked_(marked),
       inputs_(inputs) {
     check_file_destination(destination_, given_, force_, inputs_, marked_);
     const fs::path dir = destination_.parent_path();

@@ -50,11 +50,13 @@ public:
             const std::string key(k.str());
             if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
             std::string msg = "unknown key '" + key + "' in " + where;
-            if (const std::string near = nearest_name(key, allowed); !near.empty()) msg += " (did you mean '" + near + "'?)";
+            if (const std::string near = nearest_name(key, allowed); !near.empty())
+                msg += " (did you mean '" + near + "'?)";
             std::string all;
             for (const std::string& a : allowed) all += (all.empty() ? "" : ", ") + a;
-            throw ProfileError({file_, static_cast<int>(k.source().begin.line), static_cast<int>(k.source().begin.column)},
-                               msg + "; the keys there are " + all);
+            throw ProfileError(
+                {file_, static_cast<int>(k.source().begin.line), static_cast<int>(k.source().begin.column)},
+                msg + "; the keys there are " + all);
         }
     }
 
@@ -83,8 +85,10 @@ Points read_points(const Reader& r, const toml::table& out, const toml::node& ow
     auto linspace = [&](const toml::node& n, const std::string& what) {
         const toml::array* a = n.as_array();
         if (!a || a->size() != 3) throw r.error(n, what + " must be [from, to, count]");
-        const numeric lo = r.number(*a->get(0), what), hi = r.number(*a->get(1), what), cnt = r.number(*a->get(2), what);
-        if (!cnt.is_integer() || cnt < 1 || cnt > 100000) throw r.error(n, what + ": count must be an integer in [1, 100000]");
+        const numeric lo = r.number(*a->get(0), what), hi = r.number(*a->get(1), what),
+                      cnt = r.number(*a->get(2), what);
+        if (!cnt.is_integer() || cnt < 1 || cnt > 100000)
+            throw r.error(n, what + ": count must be an integer in [1, 100000]");
         std::vector<numeric> v;
         const long m = cnt.to_long();
         for (long i = 0; i < m; ++i) v.push_back(m == 1 ? lo : lo + (hi - lo) * numeric(i, m - 1));
@@ -95,7 +99,8 @@ Points read_points(const Reader& r, const toml::table& out, const toml::node& ow
     } else if (const toml::node* grid = out.get("grid")) {
         const toml::table& g = r.table(*grid, "'grid'");
         r.only(g, {"x", "z"}, "'grid'");
-        if (!g.get("x") || !g.get("z")) throw r.error(*grid, "'grid' needs x = [from, to, count] and z = [from, to, count]");
+        if (!g.get("x") || !g.get("z"))
+            throw r.error(*grid, "'grid' needs x = [from, to, count] and z = [from, to, count]");
         p.x = linspace(*g.get("x"), "'grid.x'");
         p.z = linspace(*g.get("z"), "'grid.z'");
         for (const numeric& z : p.z)
@@ -156,7 +161,8 @@ Scene load_scene(const std::string& path) {
         }
     }
     const toml::node* mat = doc.get("material");
-    if (!mat) throw ProfileError({path, 1, 1}, "missing [material] (E, nu of the body; rigid_punch or [material.punch])");
+    if (!mat)
+        throw ProfileError({path, 1, 1}, "missing [material] (E, nu of the body; rigid_punch or [material.punch])");
     const toml::table& m = r.table(*mat, "[material]");
     r.only(m, {"E", "nu", "plane", "rigid_punch", "punch", "friction"}, "[material]");
     s.material.body = {r.number(m, "E", *mat), r.number(m, "nu", *mat)};
@@ -194,7 +200,8 @@ Scene load_scene(const std::string& path) {
                 throw r.error(e, std::string("give exactly one of '") + length + "' and '" + force + "'");
             // a contact or a force must be > 0; a stick length may be 0 (full slip)
             if (st.force) r.positive(*t.get(force), std::string("'") + force + "'");
-            if (st.length && kind == LoadStep::Kind::normal) r.positive(*t.get(length), std::string("'") + length + "'");
+            if (st.length && kind == LoadStep::Kind::normal)
+                r.positive(*t.get(length), std::string("'") + length + "'");
             if (st.length && st.length->is_negative())
                 throw r.error(*t.get(length), std::string("'") + length + "' must be >= 0");
             s.steps.push_back(st);
@@ -226,15 +233,18 @@ Scene load_scene(const std::string& path) {
                 const int num = static_cast<int>(k.to_long());
                 const bool tangential = s.steps[num - 1].kind == LoadStep::Kind::tangential;
                 if (o.field == "traction" && !tangential)
-                    throw r.error(n, "'" + o.field + "' needs a [[tangential]] step, step " + std::to_string(num) + " is normal");
+                    throw r.error(
+                        n, "'" + o.field + "' needs a [[tangential]] step, step " + std::to_string(num) + " is normal");
                 o.steps.push_back(num);
             }
             o.points = read_points(r, t, e);
             if (o.points.x.size() * std::max<size_t>(1, o.points.z.size()) > max_points)
                 throw r.error(e, "an output of " + std::to_string(o.points.x.size() * o.points.z.size()) +
                                      " points: at most " + std::to_string(max_points));
-            if (o.field == "stress" && o.points.z.empty()) throw r.error(e, "'stress' needs grid = {x = [...], z = [...]}");
-            if (o.field != "stress" && !o.points.z.empty()) throw r.error(e, "'" + o.field + "' is a surface field: use line or x");
+            if (o.field == "stress" && o.points.z.empty())
+                throw r.error(e, "'stress' needs grid = {x = [...], z = [...]}");
+            if (o.field != "stress" && !o.points.z.empty())
+                throw r.error(e, "'" + o.field + "' is a surface field: use line or x");
             o.xref = r.optional_number(t, "xref");
             const bool displacement = o.field == "uz" || o.field == "ux";
             if (displacement && !o.xref) throw r.error(e, "'" + o.field + "' needs 'xref', the datum");

@@ -60,8 +60,8 @@ struct StressCase {
 // A grid of stresses from the compiled back end as CSV, x fastest: rows of points evaluated and
 // printed on every core, a block of them at a time appended to the file (memory stays bounded
 // whatever the grid's size), with one progress bar for the whole grid.
-void write_stress_grid(const OutputFolder& out, const std::string& name, const CompiledBackend& k,
-                       const Points& points, int digits, const StressCase& c) {
+void write_stress_grid(const OutputFolder& out, const std::string& name, const CompiledBackend& k, const Points& points,
+                       int digits, const StressCase& c) {
     // plain doubles and text for the threads: GiNaC/CLN numbers are reference counted without
     // atomics, so even reading them from several threads corrupts them
     std::vector<double> gx, gz;
@@ -178,14 +178,17 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
             // Q grows with the slip length a - a*, up to f P(a) (full slip); a* < the first contact
             // length carries no P(a*): the solve stays within the widths the contact grew through
             if (st.force && !(*st.force < scene.friction * P))
-                throw AdmissibilityError(where + ": Q = " + short_number(*st.force) + " reaches f P = " +
-                                         short_number(scene.friction * P) + " (friction " +
+                throw AdmissibilityError(where + ": Q = " + short_number(*st.force) +
+                                         " reaches f P = " + short_number(scene.friction * P) + " (friction " +
                                          short_number(scene.friction) + "): the punch slides, no stick zone holds it");
-            const numeric astar =
-                st.length ? *st.length
-                          : a - solve_length([&](const numeric& v) { return m.tforce(a, {a - v, scene.friction}); },
-                                             *st.force, 0, a, false, where);
-            if (astar.is_negative() || astar > a) throw AdmissibilityError(where + ": the stick length must be in [0, a]");
+            const numeric astar = st.length ? *st.length
+                                            : a - solve_length(
+                                                      [&](const numeric& v) {
+                                                          return m.tforce(a, {a - v, scene.friction});
+                                                      },
+                                                      *st.force, 0, a, false, where);
+            if (astar.is_negative() || astar > a)
+                throw AdmissibilityError(where + ": the stick length must be in [0, a]");
             if (b.has_contact(astar)) b.check_admissible(astar);
             s.a = a;
             s.P = P;
@@ -232,10 +235,13 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
                     // doubles for the threads (CLN's reference counts are not atomic)
                     const bool pressure = o.field == "pressure";
                     const double as = pressure ? 0.0 : s.astar->to_double(), fr = scene.friction.to_double();
-                    parallel_ranges(static_cast<Eigen::Index>(xs.size()), [&](Eigen::Index b, Eigen::Index e) {
-                        if (pressure) k.pressure_line(a, &xs[b], &v[b], size_t(e - b));
-                        else k.traction_line(a, as, fr, &xs[b], &v[b], size_t(e - b));
-                    }, 0, name);
+                    parallel_ranges(
+                        static_cast<Eigen::Index>(xs.size()),
+                        [&](Eigen::Index b, Eigen::Index e) {
+                            if (pressure) k.pressure_line(a, &xs[b], &v[b], size_t(e - b));
+                            else k.traction_line(a, as, fr, &xs[b], &v[b], size_t(e - b));
+                        },
+                        0, name);
                     for (size_t i = 0; i < xs.size(); ++i)
                         csv << decimal(o.points.x[i], digits) << "," << format_double(v[i], digits) << "\n";
                 } else if (o.field == "stress") {
@@ -260,17 +266,24 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
                     } else {
                         Progress progress(name, static_cast<long>(o.points.x.size()));
                         for (const numeric& x : o.points.x)
-                            progress.tick(), values.push_back(format_value(
-                                [&] { return o.field == "pressure" ? b.pressure_at(s.a, x) : m.traction(s.a, *t, x); },
-                                digits));
+                            progress.tick(),
+                                values.push_back(format_value(
+                                    [&] {
+                                        return o.field == "pressure" ? b.pressure_at(s.a, x) : m.traction(s.a, *t, x);
+                                    },
+                                    digits));
                     }
                     for (size_t k = 0; k < values.size(); ++k)
                         csv << decimal(o.points.x[k], digits) << "," << values[k] << "\n";
                 }
                 out.append(name, csv.str());
                 report.files.push_back(name);
-                nlohmann::json j = {{"file", name}, {"field", o.field}, {"step", n}, {"backend", fast ? "compiled" : "exact"},
-                                    {"points", o.points.z.empty() ? o.points.x.size() : o.points.x.size() * o.points.z.size()}};
+                nlohmann::json j = {
+                    {"file", name},
+                    {"field", o.field},
+                    {"step", n},
+                    {"backend", fast ? "compiled" : "exact"},
+                    {"points", o.points.z.empty() ? o.points.x.size() : o.points.x.size() * o.points.z.size()}};
                 if (o.xref) j["xref"] = o.xref->to_double();
                 outputs.push_back(j);
             }

@@ -10,7 +10,7 @@ namespace {
 // x exactly as an arb: CLN floats are decoded into mantissa * 2^exponent, rationals are divided
 // in Arb at the working precision.
 void real_to_arb(arb_t out, const cln::cl_R& x, long prec) {
-    if (cln::instanceof(x, cln::cl_RA_ring)) {
+    if (cln:: instanceof (x, cln::cl_RA_ring)) {
         const cln::cl_RA q = cln::the<cln::cl_RA>(x);
         fmpz_t num, den;
         fmpz_init(num);

@@ -242,11 +242,17 @@ void cauchy_pv_latex(const ex& q, const ex& b, const ex& a, const ex& z, const p
 
 }  // namespace
 
-REGISTER_FUNCTION(cauchy, eval_func(cauchy_eval).evalf_func(cauchy_evalf).derivative_func(cauchy_deriv)
-                              .do_not_evalf_params().print_func<print_latex>(cauchy_latex))
-REGISTER_FUNCTION(dcauchy, eval_func(dcauchy_eval).evalf_func(dcauchy_evalf).do_not_evalf_params()
-                               .print_func<print_latex>(dcauchy_latex))
-REGISTER_FUNCTION(cauchy_pv, eval_func(cauchy_pv_eval).evalf_func(cauchy_pv_evalf).do_not_evalf_params()
+REGISTER_FUNCTION(cauchy, eval_func(cauchy_eval)
+                              .evalf_func(cauchy_evalf)
+                              .derivative_func(cauchy_deriv)
+                              .do_not_evalf_params()
+                              .print_func<print_latex>(cauchy_latex))
+REGISTER_FUNCTION(
+    dcauchy,
+    eval_func(dcauchy_eval).evalf_func(dcauchy_evalf).do_not_evalf_params().print_func<print_latex>(dcauchy_latex))
+REGISTER_FUNCTION(cauchy_pv, eval_func(cauchy_pv_eval)
+                                 .evalf_func(cauchy_pv_evalf)
+                                 .do_not_evalf_params()
                                  .print_func<print_latex>(cauchy_pv_latex))
 
 void register_special_functions() {

@@ -30,7 +30,11 @@ ex hyp2f1_eval(const ex& a, const ex& b, const ex& c, const ex& z) {
 ex hyp2f1_evalf(const ex& a, const ex& b, const ex& c, const ex& z) {
     if (!all_numeric({&a, &b, &c, &z})) return hyp2f1(a, b, c, z).hold();
     acb_t A, B, C, Z, R;
-    acb_init(A); acb_init(B); acb_init(C); acb_init(Z); acb_init(R);
+    acb_init(A);
+    acb_init(B);
+    acb_init(C);
+    acb_init(Z);
+    acb_init(R);
     const long want = detail::arb_precision_bits();
     // Arb returns a ball; raise the working precision until its midpoint is good to Digits
     // (near z = 1 or for large parameters the series loses bits).
@@ -45,7 +49,11 @@ ex hyp2f1_evalf(const ex& a, const ex& b, const ex& c, const ex& z) {
         ok = acb_is_finite(R) && acb_rel_accuracy_bits(R) >= want - 60;
     }
     numeric result = ok ? detail::from_acb(R) : numeric(0);
-    acb_clear(A); acb_clear(B); acb_clear(C); acb_clear(Z); acb_clear(R);
+    acb_clear(A);
+    acb_clear(B);
+    acb_clear(C);
+    acb_clear(Z);
+    acb_clear(R);
     if (!ok) throw std::runtime_error("hyp2f1: no finite value at this point (pole or z on the cut at 1)");
     return result;
 }
@@ -58,13 +66,22 @@ ex hyp2f1_deriv(const ex& a, const ex& b, const ex& c, const ex& z, unsigned par
 
 void hyp2f1_print_latex(const ex& a, const ex& b, const ex& c, const ex& z, const print_context& pc) {
     pc.s << "{}_2F_1\\left(";
-    a.print(pc); pc.s << ", "; b.print(pc); pc.s << "; "; c.print(pc); pc.s << "; "; z.print(pc);
+    a.print(pc);
+    pc.s << ", ";
+    b.print(pc);
+    pc.s << "; ";
+    c.print(pc);
+    pc.s << "; ";
+    z.print(pc);
     pc.s << "\\right)";
 }
 
 }  // namespace
 
-REGISTER_FUNCTION(hyp2f1, eval_func(hyp2f1_eval).evalf_func(hyp2f1_evalf).derivative_func(hyp2f1_deriv).do_not_evalf_params()
+REGISTER_FUNCTION(hyp2f1, eval_func(hyp2f1_eval)
+                              .evalf_func(hyp2f1_evalf)
+                              .derivative_func(hyp2f1_deriv)
+                              .do_not_evalf_params()
                               .print_func<print_latex>(hyp2f1_print_latex))
 
 }  // namespace punchline

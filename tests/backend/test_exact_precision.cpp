@@ -45,15 +45,16 @@ TEST_CASE("rounded punch with b -> 0 and b -> a") {
 TEST_CASE("pressure at and near the start of a rounding (x -> b), and at the edges") {
     const punchline::ValueMap v = {{"a", numeric(2)}};
     const std::string p = rounded("1.2");
-    for (const numeric& x : {numeric(6, 5), numeric(6, 5) + numeric(1, 1000000000000), numeric(6, 5) - numeric(1, 10000000000000),
-                            numeric(1, 1000000000000), numeric(2) - numeric(1, 1000000000000)})
+    for (const numeric& x :
+         {numeric(6, 5), numeric(6, 5) + numeric(1, 1000000000000), numeric(6, 5) - numeric(1, 10000000000000),
+          numeric(1, 1000000000000), numeric(2) - numeric(1, 1000000000000)})
         same_digits(p, v, [&](punchline::ExactBackend& e) { return e.pressure(x); });
 }
 
 TEST_CASE("potential and its derivative in the far field") {
     const punchline::ValueMap v = {{"a", numeric(2)}};
     for (const std::string& p : {rounded("1.2"), std::string("param A = 0.7\nparam C = 1\ngap = power(1.5, C)\n"),
-                                std::string("param A = 0.7\nparam C = 1\ngap = sympower(3, C) + power(4, C)\n")}) {
+                                 std::string("param A = 0.7\nparam C = 1\ngap = sympower(3, C) + power(4, C)\n")}) {
         for (const numeric& r : {numeric(1000), numeric(10000000000LL)}) {
             same_digits(p, v, [&](punchline::ExactBackend& e) { return e.potential(r, -r / 3); });
             same_digits(p, v, [&](punchline::ExactBackend& e) { return e.dpotential(-r, -r); });

@@ -60,17 +60,19 @@ check("paper forces", all(abs(float(r[1]) / w - 1) < 1e-13 for r, w in zip(rows,
 rc, out, err = run("eval", prof("flat_rounded.prof"), "--set", "a=12.4", "--field", "pressure", "--at=-1.5,0,0.7")
 head, rows = csv(out)
 check("--at=negative", rc == 0 and [r[0] for r in rows] == ["-1.5", "0", "0.7"], out + err)
-check("symmetric pressure", rc == 0 and rows[0][1][:12] == run("eval", prof("flat_rounded.prof"), "--set", "a=12.4",
-                                                              "--field", "pressure", "--at", "1.5")[1].splitlines()[1].split(",")[1][:12])
-rc, out, err = run("eval", prof("flat_rounded.prof"), "--set", "a=12.4", "--field", "potential", "--at=-0.4:-1.1,2:-0.5")
+mirror_image = run("eval", prof("flat_rounded.prof"), "--set", "a=12.4", "--field", "pressure", "--at", "1.5")[1]
+check("symmetric pressure", rc == 0 and rows[0][1][:12] == mirror_image.splitlines()[1].split(",")[1][:12])
+rc, out, err = run("eval", prof("flat_rounded.prof"), "--set", "a=12.4", "--field", "potential",
+                   "--at=-0.4:-1.1,2:-0.5")
 head, rows = csv(out)
-check("potential columns", rc == 0 and head == ["x", "z", "re_phi", "im_phi"] and rows[0][:2] == ["-0.4", "-1.1"], out + err)
+check("potential columns", rc == 0 and head == ["x", "z", "re_phi", "im_phi"] and rows[0][:2] == ["-0.4", "-1.1"],
+      out + err)
 rc, out, err = run("eval", prof("rounded.prof"), "--set", "a=2", "--field", "dpotential", "--at=3:-1")
 check("dpotential columns", rc == 0 and csv(out)[0] == ["x", "z", "re_dphi", "im_dphi"], out + err)
 rc, out, err = run("eval", prof("rounded.prof"), "--field", "edge", "--at", "2")
 head, rows = csv(out)
-check("edge", rc == 0 and head == ["a", "k_left", "k_right"] and abs(float(rows[0][1]) / 0.1513192105941069678753 - 1) < 1e-18,
-      out + err)
+check("edge", rc == 0 and head == ["a", "k_left", "k_right"] and
+      abs(float(rows[0][1]) / 0.1513192105941069678753 - 1) < 1e-18, out + err)
 rc, out, err = run("eval", prof("rounded.prof"), "--field", "dforce", "--at", "1,1.5")
 head, rows = csv(out)
 check("dforce", rc == 0 and head == ["s", "dforce"] and float(rows[0][1]) == 0.0 and float(rows[1][1]) > 0, out + err)
@@ -89,7 +91,8 @@ for name in ["hertz_edge.prof", "rounded.prof", "rounded_wedge.prof", "power.pro
 # usage errors: exit 2, message, no output
 rc, out, err = run("eval", prof("rounded.prof"), "--set", "R2=3", "--field", "force", "--at", "1")
 check("unknown --set", rc == 2 and out == "" and
-      err.strip() == f"punchline: bad --set 'R2=3': {prof('rounded.prof')} has no parameter 'R2' (did you mean 'R'?)", err)
+      err.strip() == f"punchline: bad --set 'R2=3': {prof('rounded.prof')} has no parameter 'R2' "
+                     "(did you mean 'R'?)", err)
 # bad values and inputs: a message naming what is wrong, never numbers or a crash
 for args, says in [(["--set", "a=-1", "--field", "pressure", "--at", "1"], "the contact length a must be > 0"),
                    (["--set", "a=2", "--set", "nu=5", "--field", "stress", "--at", "1:-1"], "nu must be in [0, 1/2]"),
@@ -175,7 +178,8 @@ with tempfile.TemporaryDirectory() as tmp:
     check("negative p'(s)", rc == 4 and out == "" and re.search(r"p'\(s\) = -[0-9.e-]+ < 0 at s = ", err), err)
     p = write("param A = 0.7\nparam R = 3\nparam P0 = -0.5\nedges square square\ngap = hertz(R) + flat(P0)\n")
     rc, out, err = run("eval", p, "--set", "a=2", "--field", "pressure", "--at", "1")
-    check("negative pressure", rc == 4 and out == "" and re.search(r"p = -[0-9.e-]+ < 0 at x = [0-9.]+ \(a = 2\)", err), err)
+    check("negative pressure", rc == 4 and out == "" and
+          re.search(r"p = -[0-9.e-]+ < 0 at x = [0-9.]+ \(a = 2\)", err), err)
     p = write("param A = 0.7\nparam C = 0.2\nparam b = 2.05\nparam R = 0.01\ngap = power(1.5, C) - rounded(b, R)\n")
     rc, out, err = run("eval", p, "--set", "a=2", "--field", "pressure", "--at", "1")
     check("separation", rc == 4 and out == "" and
@@ -193,7 +197,8 @@ with tempfile.TemporaryDirectory() as tmp:
     check("asym non-physical", rc == 4, err)
     rc, out, err = run("eval", prof("flat_rounded_asym.prof"), "--field", "force", "--at", "9")
     check("empty solve interval", rc == 4 and "empty solve interval for 'b1'" in err, err)
-    p = write("param A = 0.7\nparam R = 3\nsolve u in (0.1, 0.2)\nedges smooth smooth\ngap = rounded(u, R) + mirror(rounded(1, R))\n")
+    p = write("param A = 0.7\nparam R = 3\nsolve u in (0.1, 0.2)\nedges smooth smooth\n"
+              "gap = rounded(u, R) + mirror(rounded(1, R))\n")
     rc, out, err = run("eval", p, "--field", "force", "--at", "2")
     check("no root", rc == 4 and "no root of the limit condition K_left = K_right for 'u' in (0.1, 0.2)" in err, err)
     p = write("param A = 0.7\nparam R = 3\nsolve u in (0, a)\ngap = hertz(R)\n")
@@ -211,7 +216,8 @@ with tempfile.TemporaryDirectory() as tmp:
 
 # the contact's edges (and a 'solve' profile's unknown) on both backends
 for backend in ["compiled", "exact"]:
-    rc, out, err = run("eval", prof("flat_rounded_asym.prof"), "--field", "frame", "--at", "10.5,12.4", "--backend", backend)
+    rc, out, err = run("eval", prof("flat_rounded_asym.prof"), "--field", "frame", "--at", "10.5,12.4",
+                       "--backend", backend)
     head, rows = csv(out) if rc == 0 else ([], [])
     ok = head == ["a", "x_left", "x_right", "b1"] and len(rows) == 2
     for r in rows:  # the right rounding starts at c/2 = 5: x_left = c/2 - b1, x_right = x_left + a
@@ -237,12 +243,14 @@ rc, out, err = run("eval", prof("flat_rounded.prof"), "--set", "a=12.4", "--fiel
 head, rows = csv(out)
 check("default backend: compiled for the pressure", rc == 0 and all(sig_digits(r[1]) == 17 for r in rows) and
       abs(float(rows[0][1]) / 2.7916268227473540456 - 1) < 1e-12, out + err)
-rc, out, err = run("eval", prof("flat_rounded.prof"), "--set", "a=12.4", "--field", "pressure", "--at", "3", "--digits", "25")
+rc, out, err = run("eval", prof("flat_rounded.prof"), "--set", "a=12.4", "--field", "pressure", "--at", "3",
+                   "--digits", "25")
 check("default backend: exact beyond 17 digits", rc == 0 and sig_digits(csv(out)[1][0][1]) == 25, out + err)
 # every field on both backends, the same values (1e-12 of the largest): none is missing from one
 every = {"dforce": ("0.5,1.5,1.9", []), "force": ("1.5,2", []), "pressure": ("0.1,1.5", []), "edge": ("2", []),
          "potential": ("1:-0.5,3:-1", []), "dpotential": ("1:-0.5,3:-1", []),
-         "traction": ("0.1,1.5", ["--set", "astar=1.5", "--set", "f=0.5"]), "tforce": ("0,1.5,1.99", ["--set", "f=0.5"]),
+         "traction": ("0.1,1.5", ["--set", "astar=1.5", "--set", "f=0.5"]),
+         "tforce": ("0,1.5,1.99", ["--set", "f=0.5"]),
          "uz": ("-1,0.5,3", ["--set", "xref=4", "--set", "astar=1.5", "--set", "f=0.5", "--set", "beta=0.2"]),
          "ux": ("-1,0.5,3", ["--set", "astar=1.5", "--set", "f=0.5", "--set", "xref=4", "--set", "nu=0.3"]),
          "stress": ("1:-0.5,3:-1", ["--set", "nu=0.3"])}
@@ -267,8 +275,8 @@ with tempfile.TemporaryDirectory() as tmp:
     for name, path, at, want in [("rounded_wedge", prof("rounded_wedge.prof"), "0,1", ["inf", None]),
                                  ("square square", ss, "0,1.5,2", ["inf", "-inf", "inf"])]:
         for backend in ["compiled", "exact"]:
-            rc, out, err = run("eval", path, "--set", "a=2", "--set", "astar=1.5", "--set", "f=0.5", "--field", "traction",
-                               "--at", at, "--backend", backend)
+            rc, out, err = run("eval", path, "--set", "a=2", "--set", "astar=1.5", "--set", "f=0.5",
+                               "--field", "traction", "--at", at, "--backend", backend)
             got = [r[1] for r in csv(out)[1]] if rc == 0 else []
             ok = rc == 0 and all(w is None or g == w for g, w in zip(got, want)) and "nan" not in got
             check(f"traction at square edges, {name}, {backend}", ok, out + err)
@@ -326,7 +334,8 @@ with tempfile.TemporaryDirectory() as tmp:
     check("a hanging compiler: stopped, exit 6", p.returncode == 6 and "did not finish within 1 s" in p.stderr and
           time.time() - t0 < 30 and p.stdout == "", p.stdout + p.stderr)
     p = subprocess.run(args, capture_output=True, text=True, env=env)
-    check("a hanging compiler: the exact backend instead", p.returncode == 0 and "using the exact backend" in p.stderr and
+    check("a hanging compiler: the exact backend instead",
+          p.returncode == 0 and "using the exact backend" in p.stderr and
           abs(float(csv(p.stdout)[1][0][1]) / 0.2564687753115677103 - 1) < 1e-15, p.stdout + p.stderr)
     notes = os.path.join(tmp, "notes.txt")
     open(notes, "w").close()
@@ -358,15 +367,17 @@ head, rows = csv(out)
 check("traction", rc == 0 and head == ["x", "traction"] and len(rows) == 3, out + err)
 rc, out, err = run("eval", fr, "--set", "a=12.4", "--set", "f=0.5", "--field", "tforce", "--at", "11.6,0")
 head, rows = csv(out)
-check("tforce", rc == 0 and head == ["astar", "tforce"] and abs(float(rows[1][1]) / (0.5 * 49.9061136779996) - 1) < 1e-13,
-      out + err)
-rc, out, err = run("eval", fr, "--set", "a=12.4", "--set", "xref=50", "--field", "uz", "--at=-10,0,10,50", "--backend", "exact")
+check("tforce", rc == 0 and head == ["astar", "tforce"] and
+      abs(float(rows[1][1]) / (0.5 * 49.9061136779996) - 1) < 1e-13, out + err)
+rc, out, err = run("eval", fr, "--set", "a=12.4", "--set", "xref=50", "--field", "uz", "--at=-10,0,10,50",
+                   "--backend", "exact")
 head, rows = csv(out)
 check("uz", rc == 0 and head == ["x", "uz"] and rows[0][1] == rows[2][1] and float(rows[3][1]) == 0.0, out + err)
 rc, out, err = run("eval", prof("rounded.prof"), "--set", "a=2", "--set", "xref=4", "--field", "ux", "--at", "1")
 check("ux needs the coupling", rc == 2 and "--set nu=VALUE" in err and "--set beta=VALUE" in err, err)
 for field, extra in [("uz", []), ("ux", ["--set", "astar=10.8", "--set", "f=0.5"])]:
-    args = ["eval", fr, "--set", "a=12.4", "--set", "xref=50", *extra, "--field", field, "--at=-30,-10,-6.3,0,6.1,10,50"]
+    args = ["eval", fr, "--set", "a=12.4", "--set", "xref=50", *extra, "--field", field,
+            "--at=-30,-10,-6.3,0,6.1,10,50"]
     rc1, out1, err1 = run(*args, "--backend", "exact")
     rc2, out2, err2 = run(*args)  # the default: compiled
     ok = rc1 == 0 and rc2 == 0
@@ -382,7 +393,8 @@ check("stress", rc == 0 and head == ["x", "z", "sigma_x", "sigma_z", "tau_xz", "
       out + err)
 rc, out, err = run("eval", fr, "--set", "a=12.4", "--field", "traction", "--at", "0")
 check("traction needs astar", rc == 2 and "needs astar: --set astar=VALUE" in err, err)
-rc, out, err = run("eval", fr, "--set", "a=12.4", "--set", "astar=13", "--set", "f=0.5", "--field", "traction", "--at", "0")
+rc, out, err = run("eval", fr, "--set", "a=12.4", "--set", "astar=13", "--set", "f=0.5", "--field", "traction",
+                   "--at", "0")
 check("astar > a", rc == 2 and "0 <= astar <= a" in err, err)
 
 # centred and tilted profiles whose punch continues beyond the contact (once refused: the
@@ -445,8 +457,8 @@ x = [-30, 30]
 xref = 30
 """, "coupled.scene"), "-o", os.path.join(tmp, "coupled.out"))
     man = json.load(open(os.path.join(tmp, "coupled.out", "manifest.json"))) if rc == 0 else {"warnings": []}
-    check("coupling warning at beta = 0.29 (nu = 0.3)", rc == 0 and "Dundurs' beta = 2.86e-01" in err and man["warnings"],
-          err)
+    check("coupling warning at beta = 0.29 (nu = 0.3)",
+          rc == 0 and "Dundurs' beta = 2.86e-01" in err and man["warnings"], err)
     # ux under the normal load alone: (1 - 2 nu)(1 + nu) P / (2 E) each side, of opposite signs
     P = float(man["steps"][0]["P"]) if rc == 0 else 0
     rows = open(os.path.join(tmp, "coupled.out", "ux_step1.csv")).read().splitlines()[1:] if rc == 0 else []
@@ -512,8 +524,9 @@ x = [-6, 0, 4]
     check("fields name the outputs", listed[0][1] == ["stress", "traction"], str(listed))
 
     # tangential steps by force on a 'solve' profile: a* within the widths the contact grew through
-    asym = scene(base.replace(fr, prof("flat_rounded_asym.prof")) + "[[normal]]\nforce = 30\n[[tangential]]\nforce = 10\n"
-                 "[[tangential]]\nforce = 14.99\n[[output]]\nfield = \"traction\"\nsteps = [3]\nx = [-5, 0, 5]\n",
+    asym = scene(base.replace(fr, prof("flat_rounded_asym.prof")) +
+                 "[[normal]]\nforce = 30\n[[tangential]]\nforce = 10\n[[tangential]]\nforce = 14.99\n"
+                 "[[output]]\nfield = \"traction\"\nsteps = [3]\nx = [-5, 0, 5]\n",
                  "asym.scene")
     rc, out, err = run("run", asym, "-o", os.path.join(tmp, "asym.out"))
     man = json.load(open(os.path.join(tmp, "asym.out", "manifest.json"))) if rc == 0 else {"steps": []}
@@ -526,26 +539,31 @@ x = [-6, 0, 4]
           abs(float(st[0]["x_right"]) - float(st[0]["x_left"]) - float(st[0]["a"])) < 1e-12 and
           "stick_x_left" in st[1], str(st))
     rc, out, err = run("run", scene(base.replace(fr, prof("flat_rounded_asym.prof")) + "[[normal]]\nforce = 30\n"
-                                    "[[tangential]]\nforce = 15.5\n", "slide.scene"), "-o", os.path.join(tmp, "slide.out"))
+                                    "[[tangential]]\nforce = 15.5\n", "slide.scene"),
+                       "-o", os.path.join(tmp, "slide.out"))
     check("Q = f P: the punch slides", rc == 4 and "the punch slides" in err, err)
 
     s = scene(base + "[[normal]]\ncontact = 12.4\n[[output]]\nfield = \"traction\"\nsteps = [1]\nx = [0]\n")
     rc, out, err = run("run", s, "-o", os.path.join(tmp, "bad.out"))
-    check("traction needs a tangential step", rc == 3 and re.match(r".*s\.scene:\d+:\d+: 'traction' needs a \[\[tangential\]\] step", err.strip()), err)
+    check("traction needs a tangential step", rc == 3 and
+          re.match(r".*s\.scene:\d+:\d+: 'traction' needs a \[\[tangential\]\] step", err.strip()), err)
     # scene values and keys: every key not in the schema, every bad value, with its line and column
     good = base + "[[normal]]\ncontact = 12.4\n[[output]]\nfield = \"pressure\"\nsteps = [1]\nx = [0]\n"
+    finite = r"s\.scene:8:9: 'force' must be a finite number"
     for what, text, says in [
-            ("force = nan", good.replace("contact = 12.4", "force = nan"), r"s\.scene:8:9: 'force' must be a finite number"),
-            ("force = inf", good.replace("contact = 12.4", "force = inf"), r"s\.scene:8:9: 'force' must be a finite number"),
+            ("force = nan", good.replace("contact = 12.4", "force = nan"), finite),
+            ("force = inf", good.replace("contact = 12.4", "force = inf"), finite),
             ("force = 0", good.replace("contact = 12.4", "force = 0"), r"s\.scene:8:9: 'force' must be > 0"),
             ("force = -5", good.replace("contact = 12.4", "force = -5"), r"s\.scene:8:9: 'force' must be > 0"),
             ("contact = 0", good.replace("contact = 12.4", "contact = 0"), r"s\.scene:8:11: 'contact' must be > 0"),
-            ("frictoin", good.replace("friction =", "frictoin ="), r"s\.scene:6:1: unknown key 'frictoin' in \[material\] "
-                                                                     r"\(did you mean 'friction'\?\)"),
-            ("digts", "digts = 3\n" + good, r"s\.scene:1:1: unknown key 'digts' in the scene \(did you mean 'digits'\?\)"),
+            ("frictoin", good.replace("friction =", "frictoin ="),
+             r"s\.scene:6:1: unknown key 'frictoin' in \[material\] \(did you mean 'friction'\?\)"),
+            ("digts", "digts = 3\n" + good,
+             r"s\.scene:1:1: unknown key 'digts' in the scene \(did you mean 'digits'\?\)"),
             ("contcat", good.replace("contact =", "contcat ="), r"s\.scene:8:1: unknown key 'contcat' .*'contact'"),
             ("Poisson", good.replace("nu =", "Poisson ="), r"s\.scene:4:1: unknown key 'Poisson' in \[material\]"),
-            ("xref on a traction", good.replace("x = [0]", "x = [0]\nxref = 3"), r"s\.scene:13:8: 'xref' .* 'pressure'"),
+            ("xref on a traction", good.replace("x = [0]", "x = [0]\nxref = 3"),
+             r"s\.scene:13:8: 'xref' .* 'pressure'"),
             ("no step 3", good.replace("steps = [1]", "steps = [3]"), r"s\.scene:11:10: no step 3 in the load history"),
             ("a grid too large", good.replace('field = "pressure"', 'field = "stress"').replace(
                 "x = [0]", "grid = { x = [-1, 1, 100000], z = [-2, -1, 100000] }"), r"s\.scene:9:1: an output of "

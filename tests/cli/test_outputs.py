@@ -118,7 +118,8 @@ with tempfile.TemporaryDirectory() as tmp:
     check("an output holding a user's file is refused", rc == 2 and "analysis.txt" in err and digest(out_dir) == before,
           err)
     rc, out, err = run("run", scene, "-o", out_dir, "--force")
-    check("--force replaces it", rc == 0 and sorted(os.listdir(out_dir)) == ["manifest.json", "pressure_step1.csv"], err)
+    check("--force replaces it", rc == 0 and sorted(os.listdir(out_dir)) == ["manifest.json", "pressure_step1.csv"],
+          err)
     tree = os.path.join(tmp, "tree")
     os.makedirs(os.path.join(tree, "sub"))
     rc, out, err = run("run", scene, "-o", tree, "--force")

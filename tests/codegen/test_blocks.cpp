@@ -45,10 +45,10 @@ struct Case {
     const char* name;
     bool run_time;
 };
-const Case block_cases[] = {{"hertz_edge.prof", false}, {"rounded.prof", false},    {"rounded_wedge.prof", false},
-                            {"power.prof", false},      {"sympower.prof", false},   {"flat_rounded.prof", false},
-                            {"flat_rounded_asym.prof", false}, {"power.prof", true}, {"flat_rounded.prof", true},
-                            {"hertz_edge.prof", true}};
+const Case block_cases[] = {
+    {"hertz_edge.prof", false},  {"rounded.prof", false},      {"rounded_wedge.prof", false},     {"power.prof", false},
+    {"sympower.prof", false},    {"flat_rounded.prof", false}, {"flat_rounded_asym.prof", false}, {"power.prof", true},
+    {"flat_rounded.prof", true}, {"hertz_edge.prof", true}};
 
 }  // namespace
 
@@ -59,7 +59,9 @@ TEST_CASE("block kernels equal the point kernels of every shipped profile") {
         CAPTURE(run_time);
         test::Engine e(test::shipped_profile(name) + (run_time ? "\n# run-time kernels\n" : ""));
         CompiledBackend c(*e.derivation, {}, {FieldKind::pressure, FieldKind::potential, FieldKind::dpotential});
-        const double a = name == std::string("flat_rounded_asym.prof") ? 12.4 : name == std::string("flat_rounded.prof") ? 12.4 : 2.5;
+        const double a = name == std::string("flat_rounded_asym.prof") ? 12.4
+                         : name == std::string("flat_rounded.prof")    ? 12.4
+                                                                       : 2.5;
         const double x0 = c.frame_x0(a);
         // inside the contact, away from the edges (where both take other routes)
         std::vector<double> x;
@@ -68,7 +70,8 @@ TEST_CASE("block kernels equal the point kernels of every shipped profile") {
         c.pressure_line(a, x.data(), block.data(), x.size());
         double scale = 0, worst = 0;
         for (size_t i = 0; i < x.size(); ++i) scale = std::max(scale, std::abs(c.pressure_at(a, x[i])));
-        for (size_t i = 0; i < x.size(); ++i) worst = std::max(worst, std::abs(block[i] - c.pressure_at(a, x[i])) / scale);
+        for (size_t i = 0; i < x.size(); ++i)
+            worst = std::max(worst, std::abs(block[i] - c.pressure_at(a, x[i])) / scale);
         CHECK(worst <= 64 * DBL_EPSILON);
         // potentials below the surface, near and far; on the surface outside the contact (both
         // signs of a zero imaginary part: the sides of the cuts); above it; beyond 3a (the far

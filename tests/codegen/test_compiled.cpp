@@ -19,11 +19,13 @@ using cd = std::complex<double>;
 
 namespace {
 
-const std::vector<FieldKind> all = {FieldKind::force, FieldKind::dforce, FieldKind::pressure, FieldKind::potential,
-                                    FieldKind::dpotential, FieldKind::edge_left, FieldKind::edge_right};
+const std::vector<FieldKind> all = {FieldKind::force,     FieldKind::dforce,     FieldKind::pressure,
+                                    FieldKind::potential, FieldKind::dpotential, FieldKind::edge_left,
+                                    FieldKind::edge_right};
 
 struct Cache {
-    std::filesystem::path dir = std::filesystem::temp_directory_path() / ("punchline-test-cache-" + std::to_string(::getpid()));
+    std::filesystem::path dir =
+        std::filesystem::temp_directory_path() / ("punchline-test-cache-" + std::to_string(::getpid()));
     Cache() {
         std::filesystem::remove_all(dir);
         setenv("PUNCHLINE_CACHE", dir.c_str(), 1);
@@ -194,8 +196,8 @@ TEST_CASE("shipped profiles use the kernels built into the library; a changed pr
     Cache cache;
     setenv("PUNCHLINE_CXX", "/bin/false", 1);  // any run-time compile would fail
     const std::vector<std::pair<std::string, double>> shipped_profiles = {
-        {"hertz_edge.prof", 2.0}, {"rounded.prof", 2.0},  {"rounded_wedge.prof", 3.0},
-        {"power.prof", 2.0},      {"sympower.prof", 2.0}, {"flat_rounded.prof", 12.4}, {"flat_rounded_asym.prof", 12.4}};
+        {"hertz_edge.prof", 2.0}, {"rounded.prof", 2.0},       {"rounded_wedge.prof", 3.0},     {"power.prof", 2.0},
+        {"sympower.prof", 2.0},   {"flat_rounded.prof", 12.4}, {"flat_rounded_asym.prof", 12.4}};
     CHECK(punchline::builtin_kernel_profiles().size() == shipped_profiles.size());
     for (const auto& [name, a] : shipped_profiles) {
         CAPTURE(name);
@@ -251,13 +253,15 @@ TEST_CASE("compiled traction and tangential force as the stick zone closes, a* -
             const double x0s = e.exact->frame_x0(test::Engine::q(astar)).to_double();
             CAPTURE(gap);
             // inside the stick zone, next to its edges, in the slip zone
-            std::vector<double> xs = {x0s + 0.5 * astar, x0s + 1e-3 * astar, x0s + astar * (1 - 1e-3),
-                                      x0s + astar * (1 - 0.3 * gap), x0 + a * (1 - 0.5 * gap), x0s + 0.3 * gap * astar};
+            std::vector<double> xs = {x0s + 0.5 * astar,        x0s + 1e-3 * astar,
+                                      x0s + astar * (1 - 1e-3), x0s + astar * (1 - 0.3 * gap),
+                                      x0 + a * (1 - 0.5 * gap), x0s + 0.3 * gap * astar};
             std::vector<std::pair<double, double>> qs;
             double scale = 0;
             for (const double x : xs) {
-                const double want = m.traction(test::Engine::q(a), {test::Engine::q(astar), test::Engine::q(f)},
-                                               test::Engine::q(x)).to_double();
+                const double want =
+                    m.traction(test::Engine::q(a), {test::Engine::q(astar), test::Engine::q(f)}, test::Engine::q(x))
+                        .to_double();
                 qs.emplace_back(k.traction_at(a, astar, f, x), want);
                 scale = std::max(scale, std::abs(want));
             }
@@ -277,8 +281,8 @@ TEST_CASE("compiled stresses at the extremes: near the edges, deep, nu -> 1/2, p
     test::Engine e(test::shipped_profile("flat_rounded.prof"), {{"a", test::Engine::q(a)}}, 20);
     punchline::ExactMechanics m(*e.exact);
     const CompiledBackend k(*e.derivation, e.values, {FieldKind::potential, FieldKind::dpotential});
-    const std::vector<cd> points = {{0, -1}, {6.2 - 1e-6, -1e-6}, {-6.2 + 1e-9, -1e-9}, {6.2 + 1e-4, -1e-5},
-                                    {3, -0.01}, {0, -500}, {40, -3}};
+    const std::vector<cd> points = {
+        {0, -1}, {6.2 - 1e-6, -1e-6}, {-6.2 + 1e-9, -1e-9}, {6.2 + 1e-4, -1e-5}, {3, -0.01}, {0, -500}, {40, -3}};
     struct Load {
         double nu;
         bool strain;
@@ -294,8 +298,8 @@ TEST_CASE("compiled stresses at the extremes: near the edges, deep, nu -> 1/2, p
             const punchline::StressState st =
                 m.stress(test::Engine::q(a), t, test::Engine::q(w.real()), test::Engine::q(w.imag()),
                          test::Engine::q(nu), strain ? punchline::Plane::strain : punchline::Plane::stress);
-            const std::array<double, 4> want = {st.sigma_x.to_double(), st.sigma_z.to_double(),
-                                                st.tau_xz.to_double(), st.von_mises.to_double()};
+            const std::array<double, 4> want = {st.sigma_x.to_double(), st.sigma_z.to_double(), st.tau_xz.to_double(),
+                                                st.von_mises.to_double()};
             vs.emplace_back(k.stress_at(a, astar, astar > 0 ? 0.5 : 0, w.real(), w.imag(), nu, strain), want);
             for (const double v : want) scale = std::max(scale, std::abs(v));
         }
@@ -350,12 +354,12 @@ TEST_CASE("compiled surface displacements equal the exact ones: uz and ux along 
         if (c.every_datum) datums.insert(datums.end(), {x0 - 2 * c.a, x0, x0 + 0.4 * c.a});
         std::vector<numeric> qx;
         for (const double x : xs) qx.push_back(test::Engine::q(x));
-        for (const double x : datums) qx.push_back(x == x0 ? e.exact->frame_x0(test::Engine::q(c.a)) : test::Engine::q(x));
+        for (const double x : datums)
+            qx.push_back(x == x0 ? e.exact->frame_x0(test::Engine::q(c.a)) : test::Engine::q(x));
         // exact lines once, against the first datum; another datum is a difference of them
         const std::vector<numeric> uz0 = m.uz_line(test::Engine::q(c.a), qx, qx[xs.size()]);
-        const std::vector<numeric> ux0 =
-            m.ux_line(test::Engine::q(c.a), punchline::Tangential{test::Engine::q(c.astar), numeric(1, 2)}, qx,
-                      qx[xs.size()], 0);
+        const std::vector<numeric> ux0 = m.ux_line(
+            test::Engine::q(c.a), punchline::Tangential{test::Engine::q(c.astar), numeric(1, 2)}, qx, qx[xs.size()], 0);
         for (size_t j = 0; j < datums.size(); ++j) {
             const double xref = datums[j];
             CAPTURE(xref);
@@ -389,12 +393,13 @@ TEST_CASE("compiled displacements with the normal-tangential coupling equal the 
         std::string profile;
         double a, astar, beta;
     };
-    const std::vector<Case> cases = {{head + "gap = rounded(b, R)", 2.5, 2.0, 0.4 / 1.4},
-                                     {head + "edges smooth square\ngap = mirror(rounded(b, R))", 2.5, 2.0, -0.2},
-                                     {head + "frame x0 = -a/2\nedges smooth smooth\ngap = sympower(2.5, C)", 2.0, 1.0, 0.3},
-                                     {test::shipped_profile("flat_rounded_asym.prof"), 12.4, 10.8, 0.4 / 1.4},
-                                     // x log x at the square edge: the force left of a point graded there
-                                     {test::shipped_profile("power.prof"), 2.0, 1.74, 0.3}};
+    const std::vector<Case> cases = {
+        {head + "gap = rounded(b, R)", 2.5, 2.0, 0.4 / 1.4},
+        {head + "edges smooth square\ngap = mirror(rounded(b, R))", 2.5, 2.0, -0.2},
+        {head + "frame x0 = -a/2\nedges smooth smooth\ngap = sympower(2.5, C)", 2.0, 1.0, 0.3},
+        {test::shipped_profile("flat_rounded_asym.prof"), 12.4, 10.8, 0.4 / 1.4},
+        // x log x at the square edge: the force left of a point graded there
+        {test::shipped_profile("power.prof"), 2.0, 1.74, 0.3}};
     for (const Case& c : cases) {
         CAPTURE(c.profile);
         test::Engine e(c.profile, {{"a", test::Engine::q(c.a)}}, 20);
@@ -402,7 +407,7 @@ TEST_CASE("compiled displacements with the normal-tangential coupling equal the 
         const CompiledBackend k(*e.derivation, e.values, {FieldKind::potential, FieldKind::gap});
         const double x0 = e.exact->frame_x0(test::Engine::q(c.a)).to_double(), xref = x0 + 3 * c.a, f = 0.5;
         // outside, next to the edges, inside (the force left of a point), across the stick zone
-        const std::vector<double> xs = {x0 - 2 * c.a, x0 - 1e-6 * c.a, x0 + 1e-6 * c.a, x0 + 0.3 * c.a,
+        const std::vector<double> xs = {x0 - 2 * c.a,    x0 - 1e-6 * c.a,       x0 + 1e-6 * c.a, x0 + 0.3 * c.a,
                                         x0 + 0.55 * c.a, x0 + c.a * (1 - 1e-6), x0 + 1.5 * c.a};
         std::vector<numeric> qx;
         for (const double x : xs) qx.push_back(test::Engine::q(x));
@@ -526,7 +531,8 @@ TEST_CASE("a 'solve' profile just past its growth start: the exact fallback with
             CAPTURE(ts[i]);
             CHECK(std::abs(ps[i].first - ps[i].second) <= 1e-12 * scale);
         }
-        for (const cd w : {cd(x0 + 0.4 * a, -0.3), cd(x0 - 0.5, -0.01), cd(x0 + a + 0.5, -0.01), cd(x0 + 0.5 * a, -20.0)}) {
+        for (const cd w :
+             {cd(x0 + 0.4 * a, -0.3), cd(x0 - 0.5, -0.01), cd(x0 + a + 0.5, -0.01), cd(x0 + 0.5 * a, -20.0)}) {
             CAPTURE(w);
             const numeric ww = q(w.real()) + I * q(w.imag());
             const numeric p = x.potential_at(q(a), ww), dp = x.dpotential_at(q(a), ww);

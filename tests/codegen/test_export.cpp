@@ -42,8 +42,8 @@ TEST_CASE("exported JSON closed forms parse back and equal the engine") {
     parser reader(names);
     exmap values;
     for (const auto& [k, v] : j["parameters"].items()) values[names[k]] = reader(v.get<std::string>());
-    values[names["A"]] = e.derivation->A().subs(exmap{{e.profile.find_param("nu")->symbol, numeric(4999, 10000)},
-                                                      {e.profile.find_param("E")->symbol, 1000}});
+    values[names["A"]] = e.derivation->A().subs(
+        exmap{{e.profile.find_param("nu")->symbol, numeric(4999, 10000)}, {e.profile.find_param("E")->symbol, 1000}});
     values[names["a"]] = a;
     auto eval = [&](const std::string& field, const char* var, const numeric& at) {
         exmap m = values;
@@ -51,7 +51,8 @@ TEST_CASE("exported JSON closed forms parse back and equal the engine") {
         numeric total = 0;
         for (const auto& t : j["fields"][field]) {
             const ex g = reader(t["where_positive"].get<std::string>()).subs(m).evalf();
-            if (ex_to<numeric>(g).is_positive()) total += ex_to<numeric>(reader(t["value"].get<std::string>()).subs(m).evalf());
+            if (ex_to<numeric>(g).is_positive())
+                total += ex_to<numeric>(reader(t["value"].get<std::string>()).subs(m).evalf());
         }
         return total;
     };

@@ -89,7 +89,8 @@ int main() {
         }
         else if (f == "potential" || f == "dpotential") {
             std::cin >> a >> x >> z;
-            const std::complex<double> v = f == "potential" ? exported::potential(P, a, {x, z}) : exported::dpotential(P, a, {x, z});
+            const std::complex<double> v =
+                f == "potential" ? exported::potential(P, a, {x, z}) : exported::dpotential(P, a, {x, z});
             std::printf("%.17g %.17g\n", v.real(), v.imag());
         }
         else if (f == "stress") {  // 'stress a astar f x z nu strain': four values
@@ -148,7 +149,10 @@ int main() {
         }
         else if (f == "force") { std::cin >> a; std::printf("%.17g\n", exported::force(P, a)); }
         else if (f == "dforce") { std::cin >> a; std::printf("%.17g\n", exported::dforce(P, a)); }
-        else if (f == "edge") { std::cin >> a; std::printf("%.17g %.17g\n", exported::edge_left(P, a), exported::edge_right(P, a)); }
+        else if (f == "edge") {
+            std::cin >> a;
+            std::printf("%.17g %.17g\n", exported::edge_left(P, a), exported::edge_right(P, a));
+        }
 #ifdef SOLVE
         else if (f == "unknown") {
             std::cin >> a;
@@ -250,7 +254,8 @@ for name, a, rounding_starts, growth_start in CASES:
             near = min(x - x0, x0 + a - x) <= 1.001e-6 * a  # 1e-6 a, rounding included
             check(f"{name} cpp pressure at xi={t!r}", abs(c - w) <= 1e-12 * scale + conditioning(x, w), f"{c} vs {w}")
             check(f"{name} python pressure at xi={t!r}",
-                  abs(p - w) <= (1e-9 if near and not cpp.growth else py_bound) * scale + conditioning(x, w), f"{p} vs {w}")
+                  abs(p - w) <= (1e-9 if near and not cpp.growth else py_bound) * scale + conditioning(x, w),
+                  f"{p} vs {w}")
         # the array form (SIMD blocks, runtime/routes_double.hpp) takes the same routes
         got_line = cpp([f"pressures {a!r} {len(xs)} " + " ".join(repr(x) for x in xs)])[0]
         bad = [(x, w, c) for x, w, c in zip(xs, want, got_line) if not abs(c - w) <= 1e-12 * scale + conditioning(x, w)]
@@ -446,8 +451,8 @@ for name, a, rounding_starts, growth_start in CASES:
                 bound = 1e-12 if tag == "cpp" else py_bound
                 check(f"{name} {tag} force({length})", abs(got_f - fw) <= bound * abs(fw), f"{got_f} vs {fw}")
                 check(f"{name} {tag} dforce({length})", abs(got_d - dw) <= bound * abs(dw) + 1e-300, f"{got_d} vs {dw}")
-                check(f"{name} {tag} edges({length})", max(abs(got_k[0] - kw[0]), abs(got_k[1] - kw[1])) <= bound * ksize,
-                      f"{got_k} vs {kw}")
+                check(f"{name} {tag} edges({length})",
+                      max(abs(got_k[0] - kw[0]), abs(got_k[1] - kw[1])) <= bound * ksize, f"{got_k} vs {kw}")
         # arrays of contact lengths
         check(f"{name} python force over an array", np.allclose(py.force(np.array([0.9 * a, a])),
                                                                 [py.force(0.9 * a), py.force(a)], rtol=0, atol=0))
@@ -459,7 +464,8 @@ for name, a, rounding_starts, growth_start in CASES:
             got_cpp = [r[0] for r in cpp([f"unknown {v!r}" for v in lengths])]
             got_py = py.unknown(np.array(lengths))
             for v, c, p in zip(lengths, got_cpp, got_py):
-                check(f"{name} unknown({v}): C++ and Python agree", abs(c - p) <= 1e-13 * abs(p) and 10 <= p <= v, f"{c} vs {p}")
+                check(f"{name} unknown({v}): C++ and Python agree", abs(c - p) <= 1e-13 * abs(p) and 10 <= p <= v,
+                      f"{c} vs {p}")
             (line,) = cpp.raw(["unknown 5"])
             check(f"{name} cpp unknown without a root", line.startswith("domain_error empty solve interval"), line)
             try:
@@ -473,14 +479,16 @@ pdflatex = shutil.which("pdflatex")
 check("pdflatex installed (tools/install-deps.sh)", pdflatex is not None)
 for name in sorted(f for f in os.listdir(os.path.join(src, "profiles")) if f.endswith(".prof")) if pdflatex else []:
     with tempfile.TemporaryDirectory() as tmp:
-        run("export", os.path.join(src, "profiles", name), "--to", "latex", "--standalone", "-o", os.path.join(tmp, "forms.tex"))
+        run("export", os.path.join(src, "profiles", name), "--to", "latex", "--standalone",
+            "-o", os.path.join(tmp, "forms.tex"))
         p = subprocess.run([pdflatex, "-halt-on-error", "-interaction=nonstopmode", "forms.tex"], cwd=tmp,
                            capture_output=True, text=True, timeout=300)
         check(f"{name}: exported LaTeX compiles", p.returncode == 0 and os.path.exists(os.path.join(tmp, "forms.pdf")),
               p.stdout[-2000:])
         with open(os.path.join(tmp, "forms.tex")) as f:
             text = f.read()
-        check(f"{name}: one align block per field", text.count("\\begin{align}") == 7, str(text.count("\\begin{align}")))
+        blocks = text.count("\\begin{align}")
+        check(f"{name}: one align block per field", blocks == 7, str(blocks))
         if name == "flat_rounded_asym.prof":  # trailing digits of a name are a subscript
             body = text[text.index("\\begin{align}"):]
             check("LaTeX subscripts", "b_{1}" in body and "R_{2}" in body and "b1" not in body and "R2" not in body)

@@ -28,7 +28,7 @@ double lane_error(F f, G g) {
     std::vector<cd> z;
     for (int i = 0; i < 40000; ++i) z.push_back(std::polar(std::pow(10.0, decade(gen)), angle(gen)));
     for (int i = 0; i < 20000; ++i) z.push_back(std::polar(1 + 1e-9 * u(gen), angle(gen)));  // |z| = 1
-    for (int i = 0; i < 20000; ++i) z.push_back({1 + 1e-6 * u(gen), 1e-9 * u(gen)});       // near z = 1
+    for (int i = 0; i < 20000; ++i) z.push_back({1 + 1e-6 * u(gen), 1e-9 * u(gen)});         // near z = 1
     for (const double x : {-3.0, -1.5, -0.5, 0.0, 0.25, 0.999, 1.001, 2.0, 7.0})
         for (const double y : {0.0, -0.0}) z.push_back({x, y}), z.push_back({y, x});
     while (z.size() % lanes) z.push_back(0.5);
@@ -60,8 +60,7 @@ TEST_CASE("the complex lanes' functions agree with std::complex's, on both sides
           4 * DBL_EPSILON);
     CHECK(lane_error([](const vcplx& z) { return vm::atanh(z); }, [](cd z) { return std::atanh(z); }) <=
           8 * DBL_EPSILON);
-    CHECK(lane_error([](const vcplx& z) { return vm::atan(z); }, [](cd z) { return std::atan(z); }) <=
-          8 * DBL_EPSILON);
+    CHECK(lane_error([](const vcplx& z) { return vm::atan(z); }, [](cd z) { return std::atan(z); }) <= 8 * DBL_EPSILON);
     // each operation with a cplx, a double and a vcplx operand (Smith's quotients: a few ulps)
     const cd c(0.3, -1.7);
     CHECK(lane_error([&](const vcplx& z) { return c / z; }, [&](cd z) { return c / z; }) <= 8 * DBL_EPSILON);
@@ -73,7 +72,5 @@ TEST_CASE("the complex lanes' functions agree with std::complex's, on both sides
     CHECK(lane_error([&](const vcplx& z) { return -z + 0.5; }, [&](cd z) { return -z + 0.5; }) <= DBL_EPSILON);
 }
 #else
-TEST_CASE("without xsimd, vcplx is std::complex<double>") {
-    CHECK(std::is_same_v<punchline_runtime::vcplx, cd>);
-}
+TEST_CASE("without xsimd, vcplx is std::complex<double>") { CHECK(std::is_same_v<punchline_runtime::vcplx, cd>); }
 #endif

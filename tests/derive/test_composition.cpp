@@ -104,8 +104,8 @@ TEST_CASE("flat_rounded.prof: the paper's forces (theory.md §5) and Ciavarella'
                       sin(phi0) * log(abs(tan((ph + phi0) / 2) * tan((ph - phi0) / 2)));
             return ex_to<numeric>((l / (Pi * A * R) * br).evalf());
         };
-        for (const numeric& x : {numeric(0), numeric(1, 2), numeric(3), numeric(-49, 10), h, -h, h + numeric(1, 1000000),
-                                l - numeric(1, 1000), -l + numeric(1, 100000)}) {
+        for (const numeric& x : {numeric(0), numeric(1, 2), numeric(3), numeric(-49, 10), h, -h,
+                                 h + numeric(1, 1000000), l - numeric(1, 1000), -l + numeric(1, 100000)}) {
             CAPTURE(x);
             const numeric p = ea.exact->pressure(x);
             const numeric want = ciavarella(x);
@@ -130,8 +130,10 @@ TEST_CASE("flat_rounded.prof: growth superposition of centred flat punches and t
         CAPTURE(x);
         const double s0 = std::max(2 * std::abs(x), 10.0);  // no growth below the flat length c = 10
         const auto f = [&](double s) { return e.dforce(s) / (M_PI * std::sqrt(s / 2 + std::abs(x))) * std::sqrt(2.0); };
-        const double p = s0 > 2 * std::abs(x) ? test::integrate([&](double s) { return f(s) / std::sqrt(s - 2 * std::abs(x)); }, s0, a, 1e-12)
-                                              : test::integrate_weighted(f, s0, a, -0.5, 0, 1e-12);
+        const double p =
+            s0 > 2 * std::abs(x)
+                ? test::integrate([&](double s) { return f(s) / std::sqrt(s - 2 * std::abs(x)); }, s0, a, 1e-12)
+                : test::integrate_weighted(f, s0, a, -0.5, 0, 1e-12);
         CHECK(rel_diff(e.pressure(x), p) < 1e-9);
     }
     for (const cd& w : {cd(0, -1), cd(5, -0.01), cd(-7, -0.5), cd(100, -50)}) {
@@ -201,16 +203,17 @@ TEST_CASE("p'(start + sigma): the growth density in the offset from each width w
         const double first = *starts.begin();  // the smallest width
         for (size_t j = 0; j < from_start->starts.size(); ++j) {
             const numeric start = value(from_start->starts[j]);
-            for (const numeric& sigma :
-                 {numeric(1, 1000000000), numeric(1, 1000), numeric(3, 2), numeric(-1, 1000), numeric(-1, 1000000000)}) {
+            for (const numeric& sigma : {numeric(1, 1000000000), numeric(1, 1000), numeric(3, 2), numeric(-1, 1000),
+                                         numeric(-1, 1000000000)}) {
                 CAPTURE(j);
                 CAPTURE(sigma.to_double());
-                const numeric want = sum(e.derivation->field(punchline::FieldKind::dforce), e.derivation->s, start + sigma);
+                const numeric want =
+                    sum(e.derivation->field(punchline::FieldKind::dforce), e.derivation->s, start + sigma);
                 const numeric got = sum(from_start->densities[j], e.derivation->sigma, sigma);
                 CHECK(abs(got - want).to_double() <= 1e-30 * abs(want).to_double());
                 // below the first width nothing is on, unless a term is on from 0
-                const bool from_zero = std::find(from_start->start_of_term.begin(), from_start->start_of_term.end(), -1) !=
-                                       from_start->start_of_term.end();
+                const bool from_zero = std::find(from_start->start_of_term.begin(), from_start->start_of_term.end(),
+                                                 -1) != from_start->start_of_term.end();
                 if (start.to_double() == first && sigma.is_negative() && !from_zero) CHECK(got.is_zero());
             }
         }
@@ -234,7 +237,8 @@ TEST_CASE("symmetric power law (A.10-A.16) against the direct symmetric forms") 
         test::Engine e(prof.str(), {{"a", numeric(a)}});
         const auto slope = [&](double t) { return alpha * C * std::pow(std::abs(t), alpha - 1) * (t < 0 ? -1 : 1); };
         // P = (1/A) int_{-l}^{l} t z'(t) / sqrt(l^2 - t^2) dt
-        const double P = 2 / A * test::integrate_weighted([&](double t) { return t * slope(t) / std::sqrt(l + t); }, 0, l, 0, -0.5);
+        const double P =
+            2 / A * test::integrate_weighted([&](double t) { return t * slope(t) / std::sqrt(l + t); }, 0, l, 0, -0.5);
         CHECK(rel_diff(e.force(a), P) < 1e-10);
         const auto k = e.edges(a);
         CHECK(std::abs(k.first) < 1e-20);
@@ -249,15 +253,18 @@ TEST_CASE("symmetric power law (A.10-A.16) against the direct symmetric forms") 
             const double thc = std::asin(x / l);
             const auto gs = [&](double th) { return slope(l * std::sin(th)) * (th - thc) / (l * std::sin(th) - x); };
             const auto plain = [&](double th) { return slope(l * std::sin(th)) / (l * std::sin(th) - x); };
-            const double pv = x > 0 ? test::principal_value(gs, 0, M_PI / 2, thc, 1e-10) + test::integrate(plain, -M_PI / 2, 0, 1e-12)
-                                    : test::principal_value(gs, -M_PI / 2, 0, thc, 1e-10) + test::integrate(plain, 0, M_PI / 2, 1e-12);
+            const double pv =
+                x > 0
+                    ? test::principal_value(gs, 0, M_PI / 2, thc, 1e-10) + test::integrate(plain, -M_PI / 2, 0, 1e-12)
+                    : test::principal_value(gs, -M_PI / 2, 0, thc, 1e-10) + test::integrate(plain, 0, M_PI / 2, 1e-12);
             CHECK(rel_diff(e.pressure(x), std::sqrt(l * l - x * x) / (M_PI * A) * pv) < 1e-9);
         }
         if (alpha == 1.0) {  // wedge: phi = i P/(2 pi l) arcsin(l/w) in the centred frame
             for (const cd& w : {cd(0.3, -0.2), cd(2, -1), cd(-0.7, -0.01)}) {
                 const cd want = cd(0, 1) * P / (2 * M_PI * l) * std::asin(l / w);
                 CHECK(rel_diff(e.phi(w), want) < 1e-10);
-                CHECK(rel_diff(e.dphi(w), -cd(0, 1) * P / (2 * M_PI * w * std::sqrt(w - l) * std::sqrt(w + l))) < 1e-10);
+                CHECK(rel_diff(e.dphi(w), -cd(0, 1) * P / (2 * M_PI * w * std::sqrt(w - l) * std::sqrt(w + l))) <
+                      1e-10);
             }
         }
         for (const cd& w : {cd(0.2, -0.3), cd(-0.9, -0.01), cd(4, -2)}) {
@@ -295,7 +302,8 @@ TEST_CASE("flat_rounded_asym.prof: the solved unknown cancels both edge singular
     test::Engine ea(text, {{"a", test::Engine::q(a)}});
     const double x0 = ea.exact->frame_x0(test::Engine::q(a)).to_double();
     for (const double& d : {1e-4, 1e-6}) {
-        CHECK(ea.pressure(x0 + d) / std::sqrt(d) == doctest::Approx(ea.pressure(x0 + 100 * d) / std::sqrt(100 * d)).epsilon(1e-2));
+        CHECK(ea.pressure(x0 + d) / std::sqrt(d) ==
+              doctest::Approx(ea.pressure(x0 + 100 * d) / std::sqrt(100 * d)).epsilon(1e-2));
         CHECK(ea.pressure(x0 + a - d) / std::sqrt(d) ==
               doctest::Approx(ea.pressure(x0 + a - 100 * d) / std::sqrt(100 * d)).epsilon(1e-2));
     }
@@ -312,15 +320,23 @@ TEST_CASE("flat_rounded_asym.prof: the solved unknown cancels both edge singular
         };
         // first s whose contact contains x (bisection; contacts are nested)
         double lo = 10 + 1e-12, hi = a;
-        auto covers = [&](double s) { auto [l, r] = edges_at(s); return l < x && x < r; };
+        auto covers = [&](double s) {
+            auto [l, r] = edges_at(s);
+            return l < x && x < r;
+        };
         if (!covers(lo)) {
-            for (int i = 0; i < 200; ++i) { const double mid = 0.5 * (lo + hi); (covers(mid) ? hi : lo) = mid; }
+            for (int i = 0; i < 200; ++i) {
+                const double mid = 0.5 * (lo + hi);
+                (covers(mid) ? hi : lo) = mid;
+            }
         }
         const double s0 = covers(lo) ? lo : hi;
-        const double p = test::integrate([&](double s) {
-            auto [l, r] = edges_at(s);
-            return e.dforce(s) / (M_PI * std::sqrt((x - l) * (r - x)));
-        }, s0, a, 1e-11);
+        const double p = test::integrate(
+            [&](double s) {
+                auto [l, r] = edges_at(s);
+                return e.dforce(s) / (M_PI * std::sqrt((x - l) * (r - x)));
+            },
+            s0, a, 1e-11);
         CHECK(rel_diff(ea.pressure(x), p) < 1e-8);
     }
 }
@@ -355,13 +371,15 @@ TEST_CASE("a punch that keeps its shape as the contact grows, and ones that do n
     CHECK(fixed("gap = rounded(b, R)"));
     CHECK(fixed("frame x0 = -a/2\nedges smooth smooth\ngap = sympower(2.5, C)"));
     CHECK(fixed("frame x0 = -a/2\nedges smooth smooth\ngap = sympower(3, C)"));  // pieces from b = 0 and a/2
-    CHECK(fixed("let h = (a + c)/2\nframe x0 = -a/2\nedges smooth smooth\ngap = rounded(h, R) + mirror(rounded(h, R))"));
+    CHECK(
+        fixed("let h = (a + c)/2\nframe x0 = -a/2\nedges smooth smooth\ngap = rounded(h, R) + mirror(rounded(h, R))"));
     // a rounding attached to the moving right edge, a flat length that grows with a, a rounding
     // whose start is fixed in the local frame while the frame moves
     CHECK_FALSE(fixed("gap = power(3, C) + mirror(rounded(b, R))/4"));
     CHECK_FALSE(fixed("gap = rounded(a/2, R)"));
     CHECK_FALSE(fixed("frame x0 = -a/2\nedges smooth smooth\ngap = rounded(b, R) + mirror(rounded(b, R))"));
     // the unknown of a 'solve' profile moves with a and is not symbolic in it
-    CHECK_FALSE(fixed("solve u in (c, a)\nframe x0 = c/2 - u\nedges smooth smooth\n"
-                      "gap = rounded(u, R) + mirror(rounded(c + a - u, R))"));
+    CHECK_FALSE(
+        fixed("solve u in (c, a)\nframe x0 = c/2 - u\nedges smooth smooth\n"
+              "gap = rounded(u, R) + mirror(rounded(c + a - u, R))"));
 }

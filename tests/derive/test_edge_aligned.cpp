@@ -29,14 +29,42 @@ std::vector<Case> cases() {
     const std::string head = "param A = 0.7\nparam R = 3\nparam b = 1.2\nparam C = 0.2\n";
     return {
         {"hertz", head + "gap = hertz(R)", A, [](double x) { return x / R; }, 0, {1.0, 2.5}},
-        {"rounded", head + "gap = rounded(b, R)", A, [](double x) { return x > b ? (x - b) / R : 0; }, b, {1.5, 2.0, 3.7}},
-        {"rounded wedge", head + "gap = hertz(R) - rounded(b, R)", A,
-         [](double x) { return x > b ? b / R : x / R; }, b, {2.0, 3.0}},
-        {"power 3 (polynomial route)", head + "gap = power(3, C)", A, [](double x) { return 3 * C * x * x; }, 0, {1.0, 2.0}},
-        {"power 1.5 (2F1 route)", head + "gap = power(1.5, C)", A, [](double x) { return 1.5 * C * std::sqrt(x); }, 0, {1.0, 2.0}},
-        {"power 0.7 (2F1 route)", head + "gap = power(0.7, C)", A, [](double x) { return 0.7 * C * std::pow(x, -0.3); }, 0, {2.0}},
-        {"combination", head + "gap = 2*rounded(b, R) + power(2.5, C)/2", A,
-         [](double x) { return (x > b ? 2 * (x - b) / R : 0) + 0.5 * 2.5 * C * std::pow(x, 1.5); }, b, {2.0}},
+        {"rounded",
+         head + "gap = rounded(b, R)",
+         A,
+         [](double x) { return x > b ? (x - b) / R : 0; },
+         b,
+         {1.5, 2.0, 3.7}},
+        {"rounded wedge",
+         head + "gap = hertz(R) - rounded(b, R)",
+         A,
+         [](double x) { return x > b ? b / R : x / R; },
+         b,
+         {2.0, 3.0}},
+        {"power 3 (polynomial route)",
+         head + "gap = power(3, C)",
+         A,
+         [](double x) { return 3 * C * x * x; },
+         0,
+         {1.0, 2.0}},
+        {"power 1.5 (2F1 route)",
+         head + "gap = power(1.5, C)",
+         A,
+         [](double x) { return 1.5 * C * std::sqrt(x); },
+         0,
+         {1.0, 2.0}},
+        {"power 0.7 (2F1 route)",
+         head + "gap = power(0.7, C)",
+         A,
+         [](double x) { return 0.7 * C * std::pow(x, -0.3); },
+         0,
+         {2.0}},
+        {"combination",
+         head + "gap = 2*rounded(b, R) + power(2.5, C)/2",
+         A,
+         [](double x) { return (x > b ? 2 * (x - b) / R : 0) + 0.5 * 2.5 * C * std::pow(x, 1.5); },
+         b,
+         {2.0}},
     };
 }
 
@@ -65,7 +93,8 @@ TEST_CASE("force, edge factor and p'(s) of edge-aligned profiles against quadrat
             // P(a) = (1/A) int_0^a sqrt(x) z'(x) / sqrt(a - x) dx       (direct, from the slope)
             // (QAGS: it never evaluates the ends, where z' may be infinite)
             const auto split = [&](const test::Real& f) {
-                if (c.kink > 0 && c.kink < a) return test::integrate(f, 0, c.kink, 1e-12) + test::integrate(f, c.kink, a, 1e-12);
+                if (c.kink > 0 && c.kink < a)
+                    return test::integrate(f, 0, c.kink, 1e-12) + test::integrate(f, c.kink, a, 1e-12);
                 return test::integrate(f, 0, a, 1e-12);
             };
             const double P_direct = split([&](double x) { return std::sqrt(x / (a - x)) * c.slope(x); }) / c.A;
@@ -100,10 +129,11 @@ TEST_CASE("pressure of edge-aligned profiles: closed form = superposition integr
                 // route 1: p(a,x) = int_x^a p'(s) ds / (pi sqrt(x (s - x)))
                 // (at x = b, p'(s) ~ sqrt(s - b) cancels the weight: QAGS instead of QAWS there)
                 const double p1 =
-                    x == c.kink ? test::integrate([&](double s) { return e.dforce(s) / (M_PI * std::sqrt(x * (s - x))); },
-                                                  x, a, 1e-12)
-                                : integrate_split([&](double s) { return e.dforce(s) / (M_PI * std::sqrt(x)); }, x, a,
-                                                  c.kink, -0.5, 0);
+                    x == c.kink
+                        ? test::integrate([&](double s) { return e.dforce(s) / (M_PI * std::sqrt(x * (s - x))); }, x, a,
+                                          1e-12)
+                        : integrate_split([&](double s) { return e.dforce(s) / (M_PI * std::sqrt(x)); }, x, a, c.kink,
+                                          -0.5, 0);
                 CHECK(rel_diff(p, p1) < 1e-10);
                 // route 2 (skipped within 1e-5 of a kink of z', where QAWC cannot resolve a kink at
                 // the PV point; route 1 covers those points):
@@ -118,8 +148,7 @@ TEST_CASE("pressure of edge-aligned profiles: closed form = superposition integr
                 const double ub = std::sqrt(a - c.kink);  // the kink of z' in u
                 if (c.kink > 0 && ub > m && ub < U)
                     pv += test::integrate(plain, m, ub, 1e-12) + test::integrate(plain, ub, U, 1e-12);
-                else
-                    pv += test::integrate(plain, m, U, 1e-12);
+                else pv += test::integrate(plain, m, U, 1e-12);
                 const double p2 = std::sqrt((a - x) / x) / (M_PI * c.A) * pv;
                 CHECK(rel_diff(p, p2) < 1e-9);
             }
@@ -151,8 +180,8 @@ TEST_CASE("potential and its derivative of edge-aligned profiles against the sup
             return total;
         };
         for (const cd& w : {cd(3 * a, -a), cd(0.5 * a, -0.5 * a), cd(0.4 * a, -1e-3 * a), cd(0.9 * a, -1e-3 * a),
-                           cd(-0.5 * a, -1e-3 * a), cd(1.3 * a, -1e-3 * a), cd(-2 * a, -0.1 * a), cd(50 * a, -30 * a),
-                           cd(-3e3 * a, -2e3 * a)}) {
+                            cd(-0.5 * a, -1e-3 * a), cd(1.3 * a, -1e-3 * a), cd(-2 * a, -0.1 * a), cd(50 * a, -30 * a),
+                            cd(-3e3 * a, -2e3 * a)}) {
             CAPTURE(std::string(c.name));
             CAPTURE(w);
             CHECK(rel_diff(e.phi(w), phi_q(w, 0)) < 1e-10);
@@ -160,8 +189,10 @@ TEST_CASE("potential and its derivative of edge-aligned profiles against the sup
             // the other side of the cut [0, a] (and of each root's cut): the closed form is the one
             // analytic function of C \ [0, a] there too (mirrored profiles evaluate it there)
             const cd up = std::conj(w);
-            CHECK(rel_diff(e.raw(punchline::FieldKind::potential, e.derivation->w, test::Engine::num(up)), phi_q(up, 0)) < 1e-10);
-            CHECK(rel_diff(e.raw(punchline::FieldKind::dpotential, e.derivation->w, test::Engine::num(up)), phi_q(up, 1)) < 1e-9);
+            CHECK(rel_diff(e.raw(punchline::FieldKind::potential, e.derivation->w, test::Engine::num(up)),
+                           phi_q(up, 0)) < 1e-10);
+            CHECK(rel_diff(e.raw(punchline::FieldKind::dpotential, e.derivation->w, test::Engine::num(up)),
+                           phi_q(up, 1)) < 1e-9);
         }
     }
 }

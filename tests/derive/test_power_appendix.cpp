@@ -40,7 +40,8 @@ double rel(const numeric& got, const ex& want) {
 
 TEST_CASE("power law: engine (master integrals for integer alpha, 2F1 otherwise) equals A.5-A.9") {
     const numeric I1 = ex_to<numeric>(I);
-    for (const numeric& alpha : {numeric(1), numeric(2), numeric(3), numeric(5), numeric(3, 2), numeric(7, 10), numeric(13, 4)}) {
+    for (const numeric& alpha :
+         {numeric(1), numeric(2), numeric(3), numeric(5), numeric(3, 2), numeric(7, 10), numeric(13, 4)}) {
         CAPTURE(alpha);
         const numeric a = numeric(9, 5);
         std::ostringstream prof;
@@ -54,7 +55,8 @@ TEST_CASE("power law: engine (master integrals for integer alpha, 2F1 otherwise)
             CAPTURE(x);
             CHECK(rel(e.exact->pressure(x), ref.p(x)) < 1e-36);
         }
-        for (const numeric& w : {numeric(3) - I1, numeric(1, 2) - I1 / 1000, numeric(-2) - I1 / 3, numeric(500) - 200 * I1}) {
+        for (const numeric& w :
+             {numeric(3) - I1, numeric(1, 2) - I1 / 1000, numeric(-2) - I1 / 3, numeric(500) - 200 * I1}) {
             CAPTURE(w);
             CHECK(rel(e.exact->potential(w.real(), w.imag()), ref.phi(w)) < 1e-36);
             CHECK(rel(e.exact->dpotential(w.real(), w.imag()), ref.dphi(w)) < 1e-36);

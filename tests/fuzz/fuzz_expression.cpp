@@ -21,8 +21,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     scope.names = {{"R", R}, {"C", C}, {"b", b}, {"a", a}, {"pi", GiNaC::Pi}};
     scope.allow_primitives = true;
     try {
-        punchline::detail::read_expression(std::string(reinterpret_cast<const char*>(data), size), {"fuzz", 1, 1}, scope);
-    } catch (const punchline::ProfileError&) {
-    }
+        punchline::detail::read_expression(std::string(reinterpret_cast<const char*>(data), size), {"fuzz", 1, 1},
+                                           scope);
+    } catch (const punchline::ProfileError&) {}
     return 0;
 }

@@ -17,11 +17,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     (void)ready;
     if (size > 8192) return 0;
     try {
-        const punchline::Profile p = punchline::parse_profile(std::string(reinterpret_cast<const char*>(data), size), "fuzz");
+        const punchline::Profile p =
+            punchline::parse_profile(std::string(reinterpret_cast<const char*>(data), size), "fuzz");
         punchline::Derivation d(p, {});  // the decomposition and its constraints
     } catch (const punchline::ProfileError&) {
     } catch (const punchline::UsageError&) {
-    } catch (const punchline::AdmissibilityError&) {
-    }
+    } catch (const punchline::AdmissibilityError&) {}
     return 0;
 }

@@ -20,7 +20,8 @@ std::filesystem::path scratch() {
     const fs::path dir = fs::temp_directory_path() / ("punchline-fuzz-scene-" + std::to_string(::getpid()));
     fs::create_directories(dir);
     for (const auto& f : fs::directory_iterator(PUNCHLINE_SOURCE_DIR "/profiles"))
-        if (f.path().extension() == ".prof") fs::copy_file(f.path(), dir / f.path().filename(), fs::copy_options::skip_existing);
+        if (f.path().extension() == ".prof")
+            fs::copy_file(f.path(), dir / f.path().filename(), fs::copy_options::skip_existing);
     return dir;
 }
 
@@ -33,11 +34,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     }();
     if (size > 16384) return 0;
     const std::filesystem::path file = dir / "fuzz.scene";
-    std::ofstream(file, std::ios::binary).write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
+    std::ofstream(file, std::ios::binary)
+        .write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
     try {
         punchline::load_scene(file.string());
     } catch (const punchline::ProfileError&) {
-    } catch (const punchline::UsageError&) {
-    }
+    } catch (const punchline::UsageError&) {}
     return 0;
 }

@@ -83,7 +83,8 @@ TEST_CASE("error messages name file, line and column") {
     CHECK(error_of(A + "param R = 2\ngap = hurtz(R)\n") == "test.prof:3:7: unknown function 'hurtz'");
     CHECK(error_of(A + "gap = hertz(Q)\n") == "test.prof:2:13: unknown name 'Q'");
     CHECK(error_of(A + "param R = 2\n") == "test.prof:3:1: missing 'gap = EXPR' statement");
-    CHECK(error_of("gap = hertz(2)\n") == "test.prof:2:1: missing the compliance A = 2/E*: 'param A = NUMBER' or 'let A = EXPR'");
+    CHECK(error_of("gap = hertz(2)\n") ==
+          "test.prof:2:1: missing the compliance A = 2/E*: 'param A = NUMBER' or 'let A = EXPR'");
     CHECK(error_of(A + "gap = rounded(2)\n") == "test.prof:2:7: function 'rounded' takes 2 arguments, not 1");
     CHECK(error_of(A + "gap = hertz()\n") == "test.prof:2:7: function 'hertz' takes 1 argument, not 0");
     CHECK(error_of(A + "gap = flat(1, 2)\n") == "test.prof:2:7: function 'flat' takes 0 or 1 arguments, not 2");
@@ -96,7 +97,8 @@ TEST_CASE("error messages name file, line and column") {
     CHECK(error_of(A + "frame y0 = 1\n") == "test.prof:2:7: expected 'x0'");
     CHECK(error_of(A + "solve u in (1, a\n") == "test.prof:2:17: expected ')'");
     CHECK(error_of(A + "solve u of (1, a)\n") == "test.prof:2:9: expected 'in'");
-    CHECK(error_of(A + "let q = hertz(2)\n") == "test.prof:2:9: primitive 'hertz' is only allowed in the gap expression");
+    CHECK(error_of(A + "let q = hertz(2)\n") ==
+          "test.prof:2:9: primitive 'hertz' is only allowed in the gap expression");
     CHECK(error_of(A + "gap = hertz(2) +\n") == "test.prof:2:17: expression ends with an operator");
     CHECK(error_of(A + "gap = hertz(2) * * 3\n") == "test.prof:2:18: expected an operand before '*'");
     CHECK(error_of(A + "gap = (hertz(2)\n") == "test.prof:2:16: missing ')'");

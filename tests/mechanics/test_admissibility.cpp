@@ -35,8 +35,8 @@ TEST_CASE("a 'solve' profile: admissible from just past where its solve interval
 
 TEST_CASE("the separation condition fails where the surface would cross the punch beyond its edge") {
     // a sharp rounding (R = 0.01) just beyond the smooth edge at a = 2 turns the punch face down
-    test::Engine e("param A = 0.7\nparam C = 0.2\nparam b = 2.05\nparam R = 0.01\ngap = power(1.5, C) - rounded(b, R)\n",
-                   {}, 20);
+    test::Engine e(
+        "param A = 0.7\nparam C = 0.2\nparam b = 2.05\nparam R = 0.01\ngap = power(1.5, C) - rounded(b, R)\n", {}, 20);
     CHECK_THROWS_WITH_AS(punchline::check_contact(*e.exact, numeric(2), 16),
                          doctest::Contains("the separation condition fails"), punchline::AdmissibilityError);
     // without the rounding it holds
@@ -65,22 +65,27 @@ std::vector<SeparationCase> separation_cases() {
     auto sym = [](double alpha) { return [alpha](double x) { return 0.7 * std::pow(std::abs(x), alpha); }; };
     const double c = 10, R1 = 80, R2 = 40, Rs = 80;
     return {
-        {"hertz, square smooth", "param A = 0.7\nparam R = 3\ngap = hertz(R)\n", 2, [=](double x) { return x * x / (2 * R); }},
+        {"hertz, square smooth", "param A = 0.7\nparam R = 3\ngap = hertz(R)\n", 2,
+         [=](double x) { return x * x / (2 * R); }},
         {"rounded", "param A = 0.7\nparam R = 3\nparam b = 1.2\ngap = rounded(b, R)\n", 2,
          [=](double x) { return pos(x - b) * pos(x - b) / (2 * R); }},
-        {"power 1.5", "param A = 0.7\nparam C = 0.2\ngap = power(1.5, C)\n", 2, [=](double x) { return C * std::pow(x, 1.5); }},
+        {"power 1.5", "param A = 0.7\nparam C = 0.2\ngap = power(1.5, C)\n", 2,
+         [=](double x) { return C * std::pow(x, 1.5); }},
         {"power 2", "param A = 0.7\nparam C = 0.2\ngap = power(2, C)\n", 2, [=](double x) { return C * x * x; }},
         {"power 3", "param A = 0.7\nparam C = 0.2\ngap = power(3, C)\n", 2, [=](double x) { return C * x * x * x; }},
-        {"mirrored hertz, smooth square", "param A = 0.7\nparam R = 3\nedges smooth square\ngap = mirror(hertz(R))\n", 2,
-         [=](double x) { return (2 - x) * (2 - x) / (2 * R); }},
-        {"mirrored power 2.5, smooth square", "param A = 0.7\nparam C = 0.2\nedges smooth square\ngap = mirror(power(2.5, C))\n",
-         2, [=](double x) { return C * std::pow(2 - x, 2.5); }},
+        {"mirrored hertz, smooth square", "param A = 0.7\nparam R = 3\nedges smooth square\ngap = mirror(hertz(R))\n",
+         2, [=](double x) { return (2 - x) * (2 - x) / (2 * R); }},
+        {"mirrored power 2.5, smooth square",
+         "param A = 0.7\nparam C = 0.2\nedges smooth square\ngap = mirror(power(2.5, C))\n", 2,
+         [=](double x) { return C * std::pow(2 - x, 2.5); }},
         // power laws from both edges, smooth smooth: C xi^alpha is continued as C |xi|^alpha for xi < 0
-        {"power 2.5 from both edges", "param A = 0.7\nparam C = 0.2\nedges smooth smooth\n"
-                                      "gap = power(2.5, C) + mirror(power(2.5, C))\n",
+        {"power 2.5 from both edges",
+         "param A = 0.7\nparam C = 0.2\nedges smooth smooth\n"
+         "gap = power(2.5, C) + mirror(power(2.5, C))\n",
          2, [=](double x) { return C * (std::pow(std::abs(x), 2.5) + std::pow(std::abs(2 - x), 2.5)); }},
-        {"centred hertz by a tilt", "param A = 0.3\nparam R = 2\nedges smooth smooth\ngap = hertz(R) + power(1, -a/(2*R))\n",
-         3, [](double x) { return (x * x - 3 * x) / 4; }},
+        {"centred hertz by a tilt",
+         "param A = 0.3\nparam R = 2\nedges smooth smooth\ngap = hertz(R) + power(1, -a/(2*R))\n", 3,
+         [](double x) { return (x * x - 3 * x) / 4; }},
         {"centred sympower 1", centred("sympower(1, C)"), 2, sym(1)},
         {"centred sympower 2", centred("sympower(2, C)"), 2, sym(2)},
         {"centred sympower 2.5", centred("sympower(2.5, C)"), 2, sym(2.5)},
@@ -91,7 +96,9 @@ std::vector<SeparationCase> separation_cases() {
         {"flat_rounded", test::shipped_profile("flat_rounded.prof"), 12.4,
          [=](double x) { return pos(std::abs(x) - c / 2) * pos(std::abs(x) - c / 2) / (2 * Rs); }},
         {"flat_rounded_asym (solve)", test::shipped_profile("flat_rounded_asym.prof"), 12.4,
-         [=](double x) { return pos(x - c / 2) * pos(x - c / 2) / (2 * R2) + pos(-c / 2 - x) * pos(-c / 2 - x) / (2 * R1); }},
+         [=](double x) {
+             return pos(x - c / 2) * pos(x - c / 2) / (2 * R2) + pos(-c / 2 - x) * pos(-c / 2 - x) / (2 * R1);
+         }},
     };
 }
 
@@ -133,8 +140,8 @@ TEST_CASE("the separation beyond each smooth edge equals an independent quadratu
             if (e.profile.left == punchline::Edge::smooth) here.push_back(xl - d * sc.a);
             if (e.profile.right == punchline::Edge::smooth) here.push_back(xr + d * sc.a);
             for (const double x : here) {
-                const double I = test::integrate_weighted([&](double t) { return p_over_weight(t) * std::log(std::abs(x - t)); },
-                                                          xl, xr, al, be, 1e-10);
+                const double I = test::integrate_weighted(
+                    [&](double t) { return p_over_weight(t) * std::log(std::abs(x - t)); }, xl, xr, al, be, 1e-10);
                 xs.push_back(test::Engine::q(x));
                 want.push_back(-A / M_PI * (I - datum) + sc.z(x) - sc.z(xl));
                 scale = std::max(scale, std::abs(sc.z(x) - sc.z(xl)));

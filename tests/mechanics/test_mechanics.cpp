@@ -28,11 +28,13 @@ double d(const numeric& v) { return v.to_double(); }
 TEST_CASE("stresses from the potential of a point force are Flamant's") {
     Digits = 30;
     const numeric P = 3;
-    for (const auto& [x, z] : {std::pair{numeric(1, 2), numeric(-1)}, {numeric(-2), numeric(-1, 3)}, {numeric(0), numeric(-5)}}) {
+    for (const auto& [x, z] :
+         {std::pair{numeric(1, 2), numeric(-1)}, {numeric(-2), numeric(-1, 3)}, {numeric(0), numeric(-5)}}) {
         const numeric w = x + i_unit * z;
         auto phi = [&](const numeric& v) { return i_unit * P / (2 * ex_to<numeric>(Pi.evalf()) * v); };
         const numeric dphi = -i_unit * P / (2 * ex_to<numeric>(Pi.evalf()) * w * w);
-        const auto s = punchline::stresses_from_potential(w, phi(w), dphi, punchline::conj(phi(punchline::conj(w))), 0, Plane::stress);
+        const auto s = punchline::stresses_from_potential(w, phi(w), dphi, punchline::conj(phi(punchline::conj(w))), 0,
+                                                          Plane::stress);
         const double r2 = d(x * x + z * z), dep = -d(z), X = d(x);
         const double k = -2 * d(P) / (M_PI * r2 * r2);
         CHECK(d(s.sigma_x) == doctest::Approx(k * X * X * dep).epsilon(1e-14));
@@ -238,9 +240,10 @@ TEST_CASE("surface displacements with the normal-tangential coupling equal Flama
     };
     const std::string head = "param A = 0.7\nparam R = 3\nparam b = 1.2\nparam C = 0.2\n";
     const double rigid_03 = 0.4 / 1.4;  // (1 - 2 nu) / (2 (1 - nu)), nu = 0.3
-    const std::vector<Case> cases = {{test::shipped_profile("flat_rounded.prof"), 12.4, 10.8, rigid_03},
-                                     {head + "gap = rounded(b, R)", 2.0, 1.5, rigid_03},
-                                     {head + "frame x0 = -a/2\nedges smooth smooth\ngap = sympower(2.5, C)", 2.0, 1.0, -0.2}};
+    const std::vector<Case> cases = {
+        {test::shipped_profile("flat_rounded.prof"), 12.4, 10.8, rigid_03},
+        {head + "gap = rounded(b, R)", 2.0, 1.5, rigid_03},
+        {head + "frame x0 = -a/2\nedges smooth smooth\ngap = sympower(2.5, C)", 2.0, 1.0, -0.2}};
     for (const Case& c : cases) {
         CAPTURE(c.profile);
         test::Engine e(c.profile, {{"a", test::Engine::q(c.a)}}, 20);
@@ -249,8 +252,8 @@ TEST_CASE("surface displacements with the normal-tangential coupling equal Flama
         FlamantIntegrals on_a{e, c.a}, on_s{e, c.astar};
         const double x0 = on_a.xl(), xref = x0 + 2.5 * c.a;
         // both sides outside, inside the stick zone, in the slip zones
-        const std::vector<double> xs = {x0 - 1.5 * c.a, x0 - 0.1 * c.a, x0 + 0.03 * c.a, x0 + 0.4 * c.a,
-                                        x0 + 0.97 * c.a, x0 + 1.2 * c.a};
+        const std::vector<double> xs = {x0 - 1.5 * c.a, x0 - 0.1 * c.a,  x0 + 0.03 * c.a,
+                                        x0 + 0.4 * c.a, x0 + 0.97 * c.a, x0 + 1.2 * c.a};
         std::vector<numeric> qx;
         for (const double x : xs) qx.push_back(test::Engine::q(x));
         const Tangential t{test::Engine::q(c.astar), test::Engine::q(f)};
@@ -290,6 +293,6 @@ TEST_CASE("under a normal load alone, ux outside the contact is the classical (1
     const numeric beta = (1 - 2 * nu) / (2 * (1 - nu));
     const std::vector<numeric> ux = m.ux_line(a, std::nullopt, {numeric(-5), numeric(7)}, numeric(50), beta);
     const double classical = ((1 - 2 * nu) * (1 + nu) * 3 / (2 * E)).to_double();  // |ux| each side
-    CHECK(ux[0].to_double() == doctest::Approx(2 * classical).epsilon(1e-15));  // left: +, datum right: -
+    CHECK(ux[0].to_double() == doctest::Approx(2 * classical).epsilon(1e-15));     // left: +, datum right: -
     CHECK(std::abs(ux[1].to_double()) < 1e-20);
 }

@@ -35,16 +35,16 @@ lst coeffs(const Case& c) {
 
 // int_b^a sqrt(t/(a-t)) q(t) / (t - zeta)^n dt, weight (a - t)^(-1/2) handled by QAWS
 cd defining(const Case& c, cd zeta, int n) {
-    return test::integrate_weighted_complex([&](double t) { return std::sqrt(t) * qpoly(c, t) / std::pow(cd(t) - zeta, n); },
-                                    c.b, c.a, 0, -0.5, 1e-13);
+    return test::integrate_weighted_complex(
+        [&](double t) { return std::sqrt(t) * qpoly(c, t) / std::pow(cd(t) - zeta, n); }, c.b, c.a, 0, -0.5, 1e-13);
 }
 
 const std::vector<Case> cases = {
-    {0.0, 2.0, {0.0, 1.0 / 3.0}},       // Hertz slope x/R
-    {1.2, 2.0, {-0.4, 1.0 / 3.0}},      // rounded edge (x - b)/R
-    {0.5, 3.0, {1.0, -2.0, 0.5, 0.25}}, // general cubic, jump at b
-    {1.999, 2.0, {-1.999, 1.0}},        // b -> a
-    {1e-6, 2.0, {-1e-6, 1.0}},          // b -> 0
+    {0.0, 2.0, {0.0, 1.0 / 3.0}},        // Hertz slope x/R
+    {1.2, 2.0, {-0.4, 1.0 / 3.0}},       // rounded edge (x - b)/R
+    {0.5, 3.0, {1.0, -2.0, 0.5, 0.25}},  // general cubic, jump at b
+    {1.999, 2.0, {-1.999, 1.0}},         // b -> a
+    {1e-6, 2.0, {-1e-6, 1.0}},           // b -> 0
 };
 
 }  // namespace
@@ -54,7 +54,7 @@ TEST_CASE("cauchy equals its defining integral off the segment, both sides of th
     Digits = 30;
     for (const Case& c : cases) {
         for (const cd& zeta : {cd(3, -1), cd(1, -0.5), cd(1, 0.5), cd(0.7 * c.a, -1e-3), cd(0.7 * c.a, 1e-3),
-                              cd(-0.8, 0), cd(c.a + 0.4, 0), cd(0.2 * c.b, 0.0001), cd(-2, -5)}) {
+                               cd(-0.8, 0), cd(c.a + 0.4, 0), cd(0.2 * c.b, 0.0001), cd(-2, -5)}) {
             if (zeta.imag() == 0 && zeta.real() > 0 && zeta.real() < c.a) continue;
             CAPTURE(c.b);
             CAPTURE(zeta);
@@ -91,7 +91,8 @@ TEST_CASE("near and far forms agree where they meet (|zeta| = 3a)") {
     for (const double& ang : {-2.0, -0.5, 1.0}) {
         const numeric in = test::num(std::polar(3 * c.a * (1 - 1e-9), ang));
         const numeric out = test::num(std::polar(3 * c.a * (1 + 1e-9), ang));
-        const numeric d = ex_to<numeric>(cauchy(coeffs(c), c.b, c.a, in).evalf() - cauchy(coeffs(c), c.b, c.a, out).evalf());
+        const numeric d =
+            ex_to<numeric>(cauchy(coeffs(c), c.b, c.a, in).evalf() - cauchy(coeffs(c), c.b, c.a, out).evalf());
         CHECK(abs(d).to_double() < 1e-7);  // the function moves ~1e-9 between the two points
     }
 }

@@ -25,7 +25,7 @@ TEST_CASE("2F1(1,1;2;z) = -log(1-z)/z, principal branch on both sides of the cut
     punchline::register_special_functions();
     Digits = 40;
     for (const numeric& z : {numeric(1, 2), numeric(-3), numeric(2) + i_unit / 1000, numeric(2) - i_unit / 1000,
-                            numeric(5) + 3 * i_unit, numeric(-7, 3) - 2 * i_unit}) {
+                             numeric(5) + 3 * i_unit, numeric(-7, 3) - 2 * i_unit}) {
         CAPTURE(z);
         CHECK(rel(hyp2f1(1, 1, 2, z), -log(1 - z) / z) < 1e-35);
     }

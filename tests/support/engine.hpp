@@ -69,12 +69,8 @@ struct Engine {
         return {k.first.to_double(), k.second.to_double()};
     }
     static std::complex<double> c(const GiNaC::numeric& v) { return {v.real().to_double(), v.imag().to_double()}; }
-    std::complex<double> phi(std::complex<double> w) {
-        return c(exact->potential(q(w.real()), q(w.imag())));
-    }
-    std::complex<double> dphi(std::complex<double> w) {
-        return c(exact->dpotential(q(w.real()), q(w.imag())));
-    }
+    std::complex<double> phi(std::complex<double> w) { return c(exact->potential(q(w.real()), q(w.imag()))); }
+    std::complex<double> dphi(std::complex<double> w) { return c(exact->dpotential(q(w.real()), q(w.imag()))); }
 };
 
 }  // namespace test

@@ -65,13 +65,15 @@ double principal_value(const Real& f, double lo, double hi, double c, double rel
 }
 
 std::complex<double> integrate_weighted_complex(const Complex& f, double lo, double hi, double alpha, double beta,
-                                        double rel) {
+                                                double rel) {
     const double re = integrate_weighted(Real([&](double t) { return f(t).real(); }), lo, hi, alpha, beta, rel);
     const double im = integrate_weighted(Real([&](double t) { return f(t).imag(); }), lo, hi, alpha, beta, rel);
     return {re, im};
 }
 
-double rel_diff(double a, double b, double floor) { return std::abs(a - b) / std::max({std::abs(a), std::abs(b), floor}); }
+double rel_diff(double a, double b, double floor) {
+    return std::abs(a - b) / std::max({std::abs(a), std::abs(b), floor});
+}
 double rel_diff(std::complex<double> a, std::complex<double> b, double floor) {
     return std::abs(a - b) / std::max({std::abs(a), std::abs(b), floor});
 }

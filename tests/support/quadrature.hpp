@@ -20,7 +20,7 @@ double integrate_log_weighted(const Real& f, double lo, double hi, double alpha,
 // PV int_lo^hi f(t) / (t - c) dt (QAWC)
 double principal_value(const Real& f, double lo, double hi, double c, double rel = 1e-13);
 std::complex<double> integrate_weighted_complex(const Complex& f, double lo, double hi, double alpha, double beta,
-                                        double rel = 1e-13);
+                                                double rel = 1e-13);
 
 // relative difference, with `floor` guarding against division by ~0
 double rel_diff(double a, double b, double floor = 1e-300);

@@ -62,8 +62,8 @@ struct Piece {
     double c[max_piece_terms];  // the polynomial part sum_e c_e z^e (degree n - 2), from the moments
     int n = 0;
     double b = 0, a = 0;
-    double m0_const = 0;        // Re M_0 on the flat part: 2 acos sqrt(b/a)
-    double r = 0;               // sqrt(b/(a - b)): where M_0's arctanh changes branch
+    double m0_const = 0;  // Re M_0 on the flat part: 2 acos sqrt(b/a)
+    double r = 0;         // sqrt(b/(a - b)): where M_0's arctanh changes branch
 };
 
 inline Piece piece(const double* q, int n, double b, double a) {

@@ -99,7 +99,8 @@ T graded_integral_over(const F& f, double lo, double hi, std::vector<std::pair<d
     std::sort(points.begin(), points.end());
     std::vector<std::pair<double, double>> merged;  // one entry per point, its smallest distance
     for (const auto& p : points) {
-        if (!merged.empty() && merged.back().first == p.first) merged.back().second = std::min(merged.back().second, p.second);
+        if (!merged.empty() && merged.back().first == p.first)
+            merged.back().second = std::min(merged.back().second, p.second);
         else merged.push_back(p);
     }
     points = std::move(merged);

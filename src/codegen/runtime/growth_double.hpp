@@ -36,7 +36,7 @@ struct Growth {
     std::vector<double> breaks;  // widths where a term of p'(s) switches on (p' is not smooth there)
     bool has_start = false;      // p'(s) = 0 below `start` (no load before the contact reaches it)
     double start = 0;
-    int start_term = -1;         // the term of p'(s) whose gate opens at `start` (the first such)
+    int start_term = -1;  // the term of p'(s) whose gate opens at `start` (the first such)
     bool smooth_left = false, smooth_right = false;
 
     // where the density's offsets are counted from
@@ -218,7 +218,7 @@ std::optional<std::complex<double>> potential_by_growth(const Density& density, 
     const cd i(0, 1);
     // a quadrature panel's nodes at once: the density in one call (a block kernel's SIMD lanes)
     auto integrand = [&](const double* tau, cd* out, size_t n) {
-        double sigma[panel_nodes], p[panel_nodes];  // n: graded_integral's panel
+        double sigma[panel_nodes], p[panel_nodes];                // n: graded_integral's panel
         for (size_t k = 0; k < n; ++k) sigma[k] = span - tau[k];  // width a - tau
         densities(density, sigma, p, n);
         for (size_t k = 0; k < n; ++k) {

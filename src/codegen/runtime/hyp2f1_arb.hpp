@@ -16,7 +16,11 @@ namespace punchline_runtime {
 inline std::complex<double> hyp2f1(std::complex<double> a, std::complex<double> b, std::complex<double> c,
                                    std::complex<double> z) {
     acb_t A, B, C, Z, R;
-    acb_init(A); acb_init(B); acb_init(C); acb_init(Z); acb_init(R);
+    acb_init(A);
+    acb_init(B);
+    acb_init(C);
+    acb_init(Z);
+    acb_init(R);
     acb_set_d_d(A, a.real(), a.imag());
     acb_set_d_d(B, b.real(), b.imag());
     acb_set_d_d(C, c.real(), c.imag());
@@ -28,7 +32,11 @@ inline std::complex<double> hyp2f1(std::complex<double> a, std::complex<double> 
     }
     const std::complex<double> r(arf_get_d(arb_midref(acb_realref(R)), ARF_RND_NEAR),
                                  arf_get_d(arb_midref(acb_imagref(R)), ARF_RND_NEAR));
-    acb_clear(A); acb_clear(B); acb_clear(C); acb_clear(Z); acb_clear(R);
+    acb_clear(A);
+    acb_clear(B);
+    acb_clear(C);
+    acb_clear(Z);
+    acb_clear(R);
     return r;
 }
 

@@ -258,8 +258,8 @@ void cumulative_force(Fields& F, double len, const double* xs, size_t n, double*
 //   uz = u(a) + beta A f (F(a) - F(a*)),   ux = f (u(a) - u(a*)) - beta A F(a),
 // each term c (v(x) - v(xref)) a line of its own: the first written into out, the others added.
 template <class Fields>
-void surface_displacements(Fields& F, double a, double astar, double f, double beta, bool tangential,
-                           const double* xs, size_t n, double xref, double* out) {
+void surface_displacements(Fields& F, double a, double astar, double f, double beta, bool tangential, const double* xs,
+                           size_t n, double xref, double* out) {
     const bool stick = F.has_contact(astar) && f != 0, need_F = beta != 0 && (tangential || f != 0);
     const double bA = beta * F.compliance();
     struct Term {

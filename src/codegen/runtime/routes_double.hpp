@@ -56,7 +56,7 @@ void pressure_line(const PressureLine& L, const Block& block, const Point& point
     const double margin_r = std::max({tol, L.special_right, g && g->moving_right() ? near_edge * a : 0.0});
     const bool plain_inside = !(g && g->short_growth(a));
     const double lo = x0 + 2 * margin_l, hi = x0 + a - 2 * margin_r;  // 2x: the rounding of x - x0
-    auto route = [&](double x) -> std::optional<double> {  // nullopt: the closed form at x - x0
+    auto route = [&](double x) -> std::optional<double> {             // nullopt: the closed form at x - x0
         double xi = x - x0;
         if (std::abs(xi) <= tol) xi = 0;
         if (std::abs(xi - a) <= tol) xi = a;
@@ -65,7 +65,8 @@ void pressure_line(const PressureLine& L, const Block& block, const Point& point
             if (const std::optional<double> v = special(x, xi)) return v;
         // the distances to the edges from punch-frame positions (a - xi would round twice)
         const double dl = x - x0, dr = (x0 + a) - x;
-        if (g && (g->near_moving_edge(a, dl, dr) || g->short_growth(a))) return pressure_by_growth(density, *g, a, dl, dr);
+        if (g && (g->near_moving_edge(a, dl, dr) || g->short_growth(a)))
+            return pressure_by_growth(density, *g, a, dl, dr);
         return std::nullopt;
     };
     auto closed = [&](const double* xi, double* v, size_t m) { real_block(block, point, xi, v, m); };

@@ -36,18 +36,21 @@ namespace vm {
 
 // Elementary functions of a double (glibc) or of every lane (xsimd). The scalar forms are the
 // point kernels' own, so a vreal of one lane computes exactly what they do.
+// X-macro lists, kept as written
+// clang-format off
 #define PUNCHLINE_VM_UNARY(f)                          \
     inline double f(double x) { return std::f(x); }
 #define PUNCHLINE_VM_LIST(X) X(sqrt) X(abs) X(acos) X(asin) X(atan) X(atanh) X(log) X(exp) X(sin) X(cos) \
     X(tan) X(sinh) X(cosh) X(tanh) X(asinh) X(acosh) X(tgamma)
 PUNCHLINE_VM_LIST(PUNCHLINE_VM_UNARY)
+// clang-format on
 inline double pow(double b, double e) { return std::pow(b, e); }
 inline bool any(bool m) { return m; }
 inline double where(bool m, double v) { return m ? v : 0.0; }
 inline double lane(double v, long) { return v; }
 
 #ifdef PUNCHLINE_SIMD
-#define PUNCHLINE_VM_BATCH(f)                           \
+#define PUNCHLINE_VM_BATCH(f) \
     inline vreal f(const vreal& x) { return xsimd::f(x); }
 PUNCHLINE_VM_LIST(PUNCHLINE_VM_BATCH)
 #undef PUNCHLINE_VM_BATCH
@@ -134,7 +137,7 @@ struct vcplx {
     vreal re, im;
     vcplx() : re(0.0), im(0.0) {}
     vcplx(const vreal& r, const vreal& i) : re(r), im(i) {}
-    vcplx(double r) : re(r), im(0.0) {}  // NOLINT: a real constant, as std::complex's
+    vcplx(double r) : re(r), im(0.0) {}            // NOLINT: a real constant, as std::complex's
     vcplx(cplx z) : re(z.real()), im(z.imag()) {}  // NOLINT: every lane the same number
 };
 using vmask = vreal::batch_bool_type;
@@ -190,11 +193,14 @@ inline cplx sqrt_c(cplx z) { return punchline_runtime::sqrt_c(z); }
 inline cplx abs_c(cplx z) { return cplx(std::abs(z)); }
 inline cplx gamma_c(double x) { return cplx(std::tgamma(x)); }
 inline cplx pow(cplx b, cplx e) { return std::pow(b, e); }
+// X-macro lists, kept as written
+// clang-format off
 #define PUNCHLINE_VM_COMPLEX(f) \
     inline cplx f(cplx z) { return std::f(z); }
 #define PUNCHLINE_VM_COMPLEX_LIST(X) X(acos) X(asin) X(atan) X(atanh) X(log) X(exp) X(sin) X(cos) X(tan) X(sinh) \
     X(cosh) X(tanh) X(asinh) X(acosh)
 PUNCHLINE_VM_COMPLEX_LIST(PUNCHLINE_VM_COMPLEX)
+// clang-format on
 #undef PUNCHLINE_VM_COMPLEX
 inline cplx where(bool m, cplx v) { return m ? v : cplx(0.0); }
 template <class F>
@@ -313,6 +319,8 @@ inline vcplx atan(const vcplx& z) {
     return {w.im, neg(w.re)};
 }
 
+// X-macro lists, kept as written
+// clang-format off
 #define PUNCHLINE_VM_COMPLEX_LANEWISE(f) \
     inline vcplx f(const vcplx& z) { return lanewise_c(z, [](cplx v) { return std::f(v); }); }
 PUNCHLINE_VM_COMPLEX_LANEWISE(acos) PUNCHLINE_VM_COMPLEX_LANEWISE(asin) PUNCHLINE_VM_COMPLEX_LANEWISE(log)
@@ -320,8 +328,13 @@ PUNCHLINE_VM_COMPLEX_LANEWISE(exp) PUNCHLINE_VM_COMPLEX_LANEWISE(sin) PUNCHLINE_
 PUNCHLINE_VM_COMPLEX_LANEWISE(tan) PUNCHLINE_VM_COMPLEX_LANEWISE(sinh) PUNCHLINE_VM_COMPLEX_LANEWISE(cosh)
 PUNCHLINE_VM_COMPLEX_LANEWISE(tanh) PUNCHLINE_VM_COMPLEX_LANEWISE(asinh) PUNCHLINE_VM_COMPLEX_LANEWISE(acosh)
 #undef PUNCHLINE_VM_COMPLEX_LANEWISE
-inline vcplx abs_c(const vcplx& z) { return lanewise_c(z, [](cplx v) { return cplx(std::abs(v)); }); }
-inline vcplx gamma_c(const vreal& x) { return {lanewise(x, [](double v) { return std::tgamma(v); }), vreal(0.0)}; }
+    // clang-format on
+    inline vcplx abs_c(const vcplx& z) {
+    return lanewise_c(z, [](cplx v) { return cplx(std::abs(v)); });
+}
+inline vcplx gamma_c(const vreal& x) {
+    return {lanewise(x, [](double v) { return std::tgamma(v); }), vreal(0.0)};
+}
 inline vcplx pow(const vcplx& b, const vcplx& e) {
     return lanewise_c(b, e, [](cplx u, cplx v) { return std::pow(u, v); });
 }

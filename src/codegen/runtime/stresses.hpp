@@ -20,7 +20,7 @@ namespace punchline_runtime {
 // sigma_x, sigma_z, tau_xz, von Mises into out[0..3]
 template <class C, class R>
 inline void stresses_from_potentials(const C& w, const C& phi, const C& dphi, const C& phibar, const R& nu,
-                              bool plane_strain, const C& i, R* out) {
+                                     bool plane_strain, const C& i, R* out) {
     using std::sqrt;
     const R c1 = 2 * real(phi);
     const C d1 = -2 * imag(w) * i * dphi - phibar - phi;
@@ -48,7 +48,7 @@ inline C total_potential(const C& at_a, const C& at_astar, const R& f, bool stic
 // headers call this; the exact mechanics evaluate Phibar at conj w instead (a check of the symmetry).
 template <class C, class R>
 inline void stresses_at(const C& w, const C& phi, const C& dphi, const C& phis, const C& dphis, const R& f, bool stick,
-                 const R& nu, bool plane_strain, const C& i, R* out) {
+                        const R& nu, bool plane_strain, const C& i, R* out) {
     const C p = total_potential(phi, phis, f, stick, i), dp = total_potential(dphi, dphis, f, stick, i);
     const C pbar = total_potential(C(-phi), C(-phis), R(-f), stick, i);
     stresses_from_potentials(w, p, dp, pbar, nu, plane_strain, i, out);
