@@ -34,31 +34,83 @@ struct Item {
     std::vector<numeric> values;
 };
 
+// A range value as a user reads it: a terminating decimal exactly ("-19.9"), else 17 digits.
+std::string range_text(const numeric& v) {
+    numeric scaled = v;
+    for (int k = 0; k <= 17; ++k, scaled *= 10) {
+        if (!scaled.is_integer()) continue;
+        std::ostringstream digits;
+        digits << abs(scaled);  // an integer: its decimal digits
+        std::string d = digits.str();
+        if (k > 0) {
+            d.insert(0, std::string(std::max<int>(0, k + 1 - static_cast<int>(d.size())), '0'));
+            d.insert(d.size() - k, ".");
+        }
+        return (v < 0 ? "-" : "") + d;
+    }
+    return format_number(v, 17);
+}
+
+// "LO:HI:N": N equally spaced exact values from LO to HI (N >= 2), or N = 1: LO alone.
+std::vector<numeric> parse_range(const std::string& tok, const std::vector<std::string>& parts) {
+    const auto lo = parse_exact_number(parts[0]), hi = parse_exact_number(parts[1]);
+    const auto n = parse_exact_number(parts[2]);
+    for (const auto& [value, text] : {std::pair{lo, parts[0]}, std::pair{hi, parts[1]}})
+        if (!value) throw UsageError("bad --at range '" + tok + "': '" + text + "' is not a number");
+    if (!n || !n->is_pos_integer() || *n > numeric(static_cast<long>(max_points)))
+        throw UsageError("bad --at range '" + tok + "': the count '" + parts[2] + "' must be an integer from 1 to " +
+                         std::to_string(max_points));
+    const long count = n->to_long();
+    std::vector<numeric> values;
+    for (long k = 0; k < count; ++k) values.push_back(count == 1 ? *lo : *lo + (*hi - *lo) * numeric(k, count - 1));
+    return values;
+}
+
+std::vector<std::string> split(const std::string& text, char by) {
+    std::vector<std::string> parts;
+    std::stringstream ss(text);
+    for (std::string p; std::getline(ss, p, by);) parts.push_back(p);
+    if (!text.empty() && text.back() == by) parts.push_back("");
+    return parts;
+}
+
+// Items of --at: numbers and LO:HI:N ranges, or for points x:z pairs and one grid X1:X2:NX,Z1:Z2:NZ
+// (z outer, x inner: rows of constant z).
 std::vector<Item> parse_items(const std::string& list, bool pairs) {
     std::vector<Item> items;
-    std::stringstream ss(list);
-    std::string tok;
-    while (std::getline(ss, tok, ',')) {
-        Item it;
-        it.text = tok;
-        std::vector<std::string> parts;
-        if (pairs) {
-            const size_t c = tok.find(':');
-            if (c == std::string::npos) throw UsageError("bad --at item '" + tok + "': expected x:z");
-            parts = {tok.substr(0, c), tok.substr(c + 1)};
-        } else {
-            parts = {tok};
+    const std::vector<std::string> toks = split(list, ',');
+    auto check_size = [&](size_t n) {
+        if (n > max_points)
+            throw UsageError("--at has " + std::to_string(n) + " items: at most " + std::to_string(max_points));
+    };
+    if (pairs && toks.size() == 2 && split(toks[0], ':').size() == 3 && split(toks[1], ':').size() == 3) {
+        const std::vector<numeric> xs = parse_range(toks[0], split(toks[0], ':'));
+        const std::vector<numeric> zs = parse_range(toks[1], split(toks[1], ':'));
+        check_size(xs.size() * zs.size());
+        for (const numeric& z : zs)
+            for (const numeric& x : xs) items.push_back({range_text(x) + ":" + range_text(z), {x, z}});
+        return items;
+    }
+    for (const std::string& tok : toks) {
+        const std::vector<std::string> parts = split(tok, ':');
+        if (!pairs && parts.size() == 3) {
+            for (const numeric& v : parse_range(tok, parts)) items.push_back({range_text(v), {v}});
+            check_size(items.size());
+            continue;
         }
+        if (parts.size() != (pairs ? 2 : 1))
+            throw UsageError("bad --at item '" + tok + "': expected " +
+                             (pairs ? "x:z (or a grid X1:X2:NX,Z1:Z2:NZ)" : "a number or a range LO:HI:N"));
+        Item it{tok, {}};
         for (const std::string& p : parts) {
             const auto v = parse_exact_number(p);
             if (!v) throw UsageError("bad --at item '" + tok + "': '" + p + "' is not a number");
             it.values.push_back(*v);
         }
         items.push_back(it);
+        check_size(items.size());
     }
     if (items.empty()) throw UsageError("--at needs at least one item");
-    if (items.size() > max_points)
-        throw UsageError("--at has " + std::to_string(items.size()) + " items: at most " + std::to_string(max_points));
     return items;
 }
 
@@ -282,7 +334,8 @@ std::function<int()> add_eval(CLI::App& app) {
     c->add_option("--field", o->field, field_names())->required();
     c->add_option("--plane", o->plane, "strain (default) or stress, for --field stress");
     c->add_option("--at", o->at,
-                  "Comma-separated points: s, a or x (punch frame) values, or x:z pairs for potentials; "
+                  "Comma-separated points: s, a or x (punch frame) values or LO:HI:N ranges (N equally spaced "
+                  "values), or x:z pairs for the potentials and stresses, or a grid X1:X2:NX,Z1:Z2:NZ; "
                   "use --at=LIST when the list starts with '-'")
         ->required()
         ->allow_extra_args(false);

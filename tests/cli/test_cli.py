@@ -62,6 +62,28 @@ head, rows = csv(out)
 check("--at=negative", rc == 0 and [r[0] for r in rows] == ["-1.5", "0", "0.7"], out + err)
 mirror_image = run("eval", prof("flat_rounded.prof"), "--set", "a=12.4", "--field", "pressure", "--at", "1.5")[1]
 check("symmetric pressure", rc == 0 and rows[0][1][:12] == mirror_image.splitlines()[1].split(",")[1][:12])
+# ranges LO:HI:N (exact values, printed as decimals where they terminate) and grids of points
+rc, out, err = run("eval", prof("flat_rounded.prof"), "--set", "a=12.4", "--field", "pressure", "--at=-1:1:5,3")
+head, rows = csv(out)
+check("--at range", rc == 0 and [r[0] for r in rows] == ["-1", "-0.5", "0", "0.5", "1", "3"] and
+      rows[0][1] == rows[4][1] and rows[2][1] != rows[0][1], out + err)
+rc, out, err = run("eval", prof("flat_rounded.prof"), "--set", "a=12.4", "--field", "pressure", "--at", "0:1:4,2:2:1")
+check("--at range: a third, one value", rc == 0 and [r[0] for r in csv(out)[1]] ==
+      ["0", "3.3333333333333333e-01", "6.6666666666666667e-01", "1", "2"], out + err)
+rc, out, err = run("eval", prof("flat_rounded.prof"), "--set", "a=12.4", "--field", "potential", "--at=-8:8:3,-2:-1:2")
+head, rows = csv(out)
+check("--at grid", rc == 0 and [r[:2] for r in rows] == [[x, z] for z in ["-2", "-1"] for x in ["-8", "0", "8"]],
+      out + err)
+rc, out2, err = run("eval", prof("flat_rounded.prof"), "--set", "a=12.4", "--field", "potential",
+                    "--at=-8:-2,0:-2,8:-2,-8:-1,0:-1,8:-1")
+check("--at grid = its points", rc == 0 and out2 == out, out2 + err)
+for at, says in [("0:1:0", "the count '0' must be an integer from 1"), ("0:1:2.5", "the count '2.5'"),
+                 ("0:x:3", "'x' is not a number"), ("1:2", "expected a number or a range LO:HI:N"),
+                 ("1,,2", "bad --at item ''"), ("0:1:200000000", "must be an integer from 1 to 100000000")]:
+    rc, out, err = run("eval", prof("flat_rounded.prof"), "--set", "a=12.4", "--field", "pressure", "--at", at)
+    check(f"--at {at}: usage error", rc == 2 and out == "" and says in err, err)
+rc, out, err = run("eval", prof("flat_rounded.prof"), "--set", "a=12.4", "--field", "stress", "--at", "1:2:3")
+check("--at x:z expected", rc == 2 and "expected x:z (or a grid X1:X2:NX,Z1:Z2:NZ)" in err, err)
 rc, out, err = run("eval", prof("flat_rounded.prof"), "--set", "a=12.4", "--field", "potential",
                    "--at=-0.4:-1.1,2:-0.5")
 head, rows = csv(out)
