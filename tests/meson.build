@@ -41,6 +41,8 @@ endif
 
 # every citation of docs/theory.md names a section it has
 test('docs_citations', python3, args : [files('docs/check_citations.py'), meson.project_source_root()])
+# lines <= 120 characters everywhere, C++ formatted by .clang-format (tools/format.sh)
+test('style', python3, args : [files('docs/check_style.py'), meson.project_source_root()])
 
 test('cli', python3, args : [files('cli/test_cli.py'), punchline_exe, meson.project_source_root()], timeout : 900,
   env : ['PUNCHLINE_CACHE=' + meson.current_build_dir() / 'kernel-cache'])
@@ -60,6 +62,11 @@ endif
 test('export_code', py_numeric,
   args : [files('codegen/test_export_code.py'), punchline_exe, meson.project_source_root()],
   timeout : 900, env : ['PUNCHLINE_CACHE=' + meson.current_build_dir() / 'kernel-cache'])
+
+# the commands README.md and docs/examples/README.md show run as shown; README's Python example works
+test('docs_examples', py_numeric,
+  args : [files('docs/check_examples.py'), punchline_exe, meson.project_source_root()],
+  timeout : 600, env : ['PUNCHLINE_CACHE=' + meson.current_build_dir() / 'kernel-cache'])
 
 # generated text is reproducible: the same kernels, exports and derivations from every run
 test('reproducible_text', python3, args : [files('codegen/test_reproducible.py'), generator_exe, punchline_exe,

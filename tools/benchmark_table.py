@@ -1,11 +1,12 @@
 #!/usr/bin/env python3
-"""README's performance table from `punchline-benchmark --json` output:
+"""The performance tables from `punchline-benchmark --json` output:
 
     build/punchline-benchmark --json profiles > bench.json
-    python3 tools/benchmark_table.py bench.json README.md
+    python3 tools/benchmark_table.py bench.json docs/benchmark.md README.md
 
-rewrites the lines between '<!-- benchmark:begin -->' and '<!-- benchmark:end -->' of README.md
-(prints the table when no README is given)."""
+rewrites, in each file given, the lines between '<!-- benchmark:begin -->' and '<!-- benchmark:end -->'
+(the full table) and between '<!-- trade:begin -->' and '<!-- trade:end -->' (the short table of what
+each way of evaluating costs, README's). Prints the full table when no file is given."""
 import json
 import sys
 import textwrap
@@ -43,6 +44,25 @@ LABELS = {
 }
 
 
+# the short table: (label, benchmark row of the pressure, of the stress)
+TRADE = [
+    ("compiled backend, one core", "pressure/compiled/1", "stress/compiled/1"),
+    ("compiled backend, all cores", "pressure/compiled/all", "stress/compiled/all"),
+    ("exported C++ header", "pressure/export-cpp/1", "stress/export-cpp/1"),
+    ("exported NumPy module", "pressure/export-numpy/1", None),
+    ("the closed form typed by hand in scalar C++", "pressure/hand-cpp/1", None),
+    ("the closed form typed by hand in NumPy", "pressure/hand-numpy/1", None),
+    ("exact backend, 17 digits", "pressure/exact/1", "stress/exact/1"),
+]
+
+
+def trade(bench):
+    ns = {r["name"]: r["ns_per_point"] for r in bench["rows"]}
+    cell = lambda name: f"{ns[name]:.3g}" if name in ns else ""
+    lines = [f"| ns/point ({bench['machine']}, {bench['date']}) | pressure | stress |", "|---|---|---|"]
+    return lines + [f"| {label} | {cell(p)} | {cell(s) if s else ''} |" for label, p, s in TRADE]
+
+
 def table(bench):
     head = (f"{bench['profile']} at a = {bench['a']} (a* = 10.8, f = 0.5 where it applies), {bench['machine']}, "
             f"{bench['cores']} cores, {bench['date']}; medians; error: the largest difference relative to the "
@@ -58,15 +78,18 @@ def table(bench):
 def main():
     with open(sys.argv[1]) as f:
         bench = json.load(f)
-    rows = table(bench)
     if len(sys.argv) < 3:
-        print("\n".join(rows))
+        print("\n".join(table(bench)))
         return
-    with open(sys.argv[2]) as f:
-        text = f.read().split("\n")
-    begin, end = text.index("<!-- benchmark:begin -->"), text.index("<!-- benchmark:end -->")
-    with open(sys.argv[2], "w") as f:
-        f.write("\n".join(text[:begin + 1] + rows + text[end:]))
+    for path in sys.argv[2:]:
+        with open(path) as f:
+            text = f.read().split("\n")
+        for marker, rows in [("benchmark", table(bench)), ("trade", trade(bench))]:
+            if f"<!-- {marker}:begin -->" in text:
+                begin, end = text.index(f"<!-- {marker}:begin -->"), text.index(f"<!-- {marker}:end -->")
+                text = text[:begin + 1] + rows + text[end:]
+        with open(path, "w") as f:
+            f.write("\n".join(text))
 
 
 if __name__ == "__main__":

@@ -42,7 +42,7 @@ std::function<int()> add_run(CLI::App& app) {
     auto o = std::make_shared<Options>();
     CLI::App* c =
         app.add_subcommand("run", "Run a scene: load history and outputs, written to a folder with manifest.json");
-    c->footer("Example:\n  punchline run profiles/jaeger2002_fem.scene -o jaeger2002_fem.out");
+    c->footer("Example:\n  punchline run profiles/jaeger2002_fem.scene -o fem.out");
     c->add_option("scene", o->scene, "Scene file (.scene, TOML)")->required();
     c->add_option("-o,--output", o->out,
                   "Output folder (default: SCENE_NAME.out in the current folder). An existing folder is replaced "
