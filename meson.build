@@ -66,6 +66,7 @@ libpunchline_sources = files(
   'src/mechanics/fields.cpp',
   'src/output/number_format.cpp',
   'src/output/output.cpp',
+  'src/output/plot.cpp',
   'src/output/messages.cpp',
   'src/codegen/runtime.cpp',
   'src/codegen/expression_printer.cpp',
@@ -159,7 +160,8 @@ punchline_dep = declare_dependency(link_with : libpunchline,
 
 punchline_exe = executable('punchline',
   files('src/cli/main.cpp', 'src/cli/parse_sets.cpp', 'src/cli/derive_command.cpp', 'src/cli/eval_command.cpp',
-        'src/cli/run_command.cpp', 'src/cli/check_command.cpp', 'src/cli/export_command.cpp'),
+        'src/cli/run_command.cpp', 'src/cli/check_command.cpp', 'src/cli/export_command.cpp',
+        'src/cli/plot_command.cpp'),
   dependencies : [punchline_dep, cli11, json],
   install : true)
 

@@ -63,6 +63,15 @@ test('export_code', py_numeric,
   args : [files('codegen/test_export_code.py'), punchline_exe, meson.project_source_root()],
   timeout : 900, env : ['PUNCHLINE_CACHE=' + meson.current_build_dir() / 'kernel-cache'])
 
+# scenes' [[plot]] figures: PNGs of their size with their curves or maps, scripts and data beside them;
+# the pixels are read with PIL (Debian python3-pil)
+py_pil = pymod.find_installation('python3', modules : ['PIL'], required : false)
+if not py_pil.found()
+  py_pil = pymod.find_installation('/usr/bin/python3', modules : ['PIL'])
+endif
+test('plots', py_pil, args : [files('output/test_plots.py'), punchline_exe, meson.project_source_root()],
+  timeout : 600, env : ['PUNCHLINE_CACHE=' + meson.current_build_dir() / 'kernel-cache'])
+
 # the commands README.md and docs/examples/README.md show run as shown; README's Python example works
 test('docs_examples', py_numeric,
   args : [files('docs/check_examples.py'), punchline_exe, meson.project_source_root()],

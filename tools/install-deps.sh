@@ -19,7 +19,7 @@ packages=(
   texlive-latex-base                     # pdflatex: the exported LaTeX is compiled in the tests
   clang libclang-rt-14-dev               # libFuzzer and clang's sanitizer runtimes (tools/fuzz.sh)
   clang-format                           # the C++ layout (.clang-format, tools/format.sh, the test `style`)
-  gnuplot-nox                            # the figures of docs/examples/ (docs/examples/make.sh)
+  gnuplot-nox python3-pil                # figures (scenes' [[plot]], docs/examples/), their pixels in tests
 )
 
 if [ "$(id -u)" -eq 0 ]; then sudo=""; else sudo="sudo"; fi

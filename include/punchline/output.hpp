@@ -86,4 +86,16 @@ void unregister_temporary(const std::filesystem::path& p);
 void register_child(int pid);
 void unregister_child(int pid);
 
+// Runs argv (found on PATH) with stdout and stderr into `log`, signals unblocked (the CLI blocks
+// them for its cleanup thread), in a process group of its own that the signal cleanup stops, and
+// killed after `timeout_seconds`, in the folder `cwd` (empty: this one): the kernel generator and
+// compiler, gnuplot.
+struct ChildResult {
+    enum State { finished, not_started, timed_out } state;
+    int status;         // finished: the exit status (128 + N for signal N)
+    std::string error;  // not_started: why
+};
+ChildResult run_child_process(const std::vector<std::string>& argv, const std::filesystem::path& log,
+                              double timeout_seconds, const std::filesystem::path& cwd = {});
+
 }  // namespace punchline

@@ -35,6 +35,16 @@ struct OutputRequest {
     SourceLocation where;
 };
 
+// A figure of an output (plot.hpp): curves of a surface field over the steps, or a map of one
+// stress component per step. Written as NAME.png with its script NAME.gp and data NAME_stepN.csv.
+struct PlotRequest {
+    OutputRequest data;                 // what is evaluated, as an [[output]]
+    std::string name;                   // default plot_FIELD (plot_FIELD_2, ... when several)
+    std::string component;              // stress: sigma_x, sigma_z, tau_xz or von_mises (the default)
+    std::string title, xlabel, ylabel;  // empty: a default
+    int width = 900, height = 0;        // height 0: 560 for curves, a map's from its grid (equal axes)
+};
+
 struct Scene {
     std::string file;
     Profile profile;
@@ -43,6 +53,7 @@ struct Scene {
     GiNaC::numeric friction = 0;
     std::vector<LoadStep> steps;
     std::vector<OutputRequest> outputs;
+    std::vector<PlotRequest> plots;
     int digits = 17;
     // "exact", or "compiled": every output from generated kernels in double precision, grids
     // spread over all cores (the load history is solved on the exact backend). Empty (not
@@ -68,6 +79,7 @@ struct RunReport {
     std::vector<std::string> derived;  // those the derivation stage produced in this process (a subset:
                                        // kernels found in the cache derive nothing)
     std::vector<std::string> warnings;
+    std::vector<std::string> figures;  // the PNGs drawn (none without gnuplot: their data and scripts only)
 };
 
 // Runs the scene into the folder `out_dir`: one CSV per output and step, and manifest.json. The

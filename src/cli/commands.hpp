@@ -18,11 +18,22 @@ namespace punchline::cli {
 // `extra`: names the command accepts besides the profile's parameters and a.
 ValueMap parse_sets(const Profile& p, const std::vector<std::string>& sets, const std::set<std::string>& extra = {});
 
+// What `eval` evaluates: a field of a profile at points, with --set values.
+struct EvalRequest {
+    std::string file, field, at, backend, plane = "strain";  // backend "": the compiled one where it exists
+    std::vector<std::string> sets;
+    int digits = -1;  // not given: 20 for exact, 17 for compiled
+};
+// eval's CSV. `ready` runs once the request is checked and the profile read, before any work
+// (where an output's destination is checked).
+std::string evaluate_csv(const EvalRequest& request, const std::function<void(const Profile&)>& ready = {});
+
 // Each returns the process exit status; errors propagate as exceptions mapped in main.
 std::function<int()> add_derive(CLI::App& app);
 std::function<int()> add_eval(CLI::App& app);
 std::function<int()> add_run(CLI::App& app);
 std::function<int()> add_check(CLI::App& app);
 std::function<int()> add_export(CLI::App& app);
+std::function<int()> add_plot(CLI::App& app);
 
 }  // namespace punchline::cli

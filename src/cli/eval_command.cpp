@@ -22,11 +22,9 @@ using namespace GiNaC;
 
 namespace {
 
-struct Options {
-    std::string file, field, at, backend, plane = "strain", out;  // backend "": the compiled one where it exists
+struct Options : EvalRequest {
+    std::string out;
     bool force = false;
-    std::vector<std::string> sets;
-    int digits = -1;  // not given: 20 for exact, 17 for compiled
 };
 
 struct Item {
@@ -114,7 +112,9 @@ std::vector<Item> parse_items(const std::string& list, bool pairs) {
     return items;
 }
 
-int run(const Options& o) {
+}  // namespace
+
+std::string evaluate_csv(const EvalRequest& o, const std::function<void(const Profile&)>& ready) {
     const FieldSpec* spec = find_field(o.field);
     if (!spec) throw UsageError("unknown --field '" + o.field + "' (one of " + field_names() + ")");
     if (!o.backend.empty() && o.backend != "exact" && o.backend != "compiled")
@@ -126,8 +126,7 @@ int run(const Options& o) {
     const std::vector<Item> items = parse_items(o.at, spec->point);
 
     const Profile p = load_profile(o.file);
-    std::optional<OutputFile> file;  // checked before any work; written whole, then renamed
-    if (!o.out.empty()) file.emplace(o.out, o.force, std::vector<std::string>{o.file}, false);
+    if (ready) ready(p);
     // no --backend: compiled wherever it exists (at most 17 digits)
     const bool compiled = o.backend == "compiled" || (o.backend.empty() && o.digits <= 17);
     const int digits = o.digits > 0 ? o.digits : (compiled ? 17 : 20);
@@ -312,11 +311,21 @@ int run(const Options& o) {
         }
         out << "\n";
     }
+    return out.str();
+}
+
+namespace {
+
+int run(const Options& o) {
+    std::optional<OutputFile> file;  // checked before any work; written whole, then renamed
+    const std::string csv = evaluate_csv(o, [&](const Profile&) {
+        if (!o.out.empty()) file.emplace(o.out, o.force, std::vector<std::string>{o.file}, false);
+    });
     if (file) {
-        file->write(out.str());
+        file->write(csv);
         file->commit();
     } else {
-        std::cout << out.str();
+        std::cout << csv;
     }
     return 0;
 }

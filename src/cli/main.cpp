@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
     const auto run_scene = cli::add_run(app);
     const auto check = cli::add_check(app);
     const auto exporter = cli::add_export(app);
+    const auto plot = cli::add_plot(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -39,7 +40,7 @@ int main(int argc, char** argv) {
         return 2;
     }
     try {
-        for (const auto& run : {derive, eval, run_scene, check, exporter})
+        for (const auto& run : {derive, eval, run_scene, check, exporter, plot})
             if (const int rc = run(); rc >= 0) return rc;
         return 2;
     } catch (const UsageError& e) {

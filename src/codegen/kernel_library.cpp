@@ -3,9 +3,6 @@
 // the message; temporaries are renamed into place, so concurrent processes see whole files only.
 #include <dlfcn.h>
 #include <fcntl.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -24,8 +21,6 @@
 #include "punchline/codegen.hpp"
 #include "punchline/errors.hpp"
 #include "punchline/output.hpp"
-
-extern char** environ;
 
 namespace punchline {
 
@@ -78,49 +73,14 @@ double timeout_seconds() {
     return 600;
 }
 
-// Runs argv with stdout and stderr into `log`, signals unblocked (the CLI blocks them for its
-// cleanup thread), stopped after the timeout. Returns the exit status; throws CompileError
-// when it cannot start or times out.
+// The generator or the compiler, as a child with the timeout: its exit status, or CompileError.
 int run_child(const std::vector<std::string>& argv, const fs::path& log, const std::string& what) {
-    posix_spawn_file_actions_t files;
-    posix_spawn_file_actions_init(&files);
-    posix_spawn_file_actions_addopen(&files, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_adddup2(&files, 1, 2);
-    posix_spawnattr_t attr;
-    posix_spawnattr_init(&attr);
-    sigset_t none, defaults;
-    sigemptyset(&none);
-    sigemptyset(&defaults);
-    for (const int s : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&defaults, s);
-    posix_spawnattr_setsigmask(&attr, &none);
-    posix_spawnattr_setsigdefault(&attr, &defaults);
-    posix_spawnattr_setpgroup(&attr, 0);  // a group of its own: a timeout stops the compiler's children too
-    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETPGROUP);
-    std::vector<char*> args;
-    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    pid_t pid = 0;
-    const int rc = posix_spawnp(&pid, args[0], &files, &attr, args.data(), environ);
-    posix_spawn_file_actions_destroy(&files);
-    posix_spawnattr_destroy(&attr);
-    if (rc != 0) throw CompileError(what + ": cannot run '" + argv[0] + "': " + std::strerror(rc));
-    register_child(pid);
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_seconds());
-    int status = 0;
-    for (;;) {
-        const pid_t done = ::waitpid(pid, &status, WNOHANG);
-        if (done == pid || (done < 0 && errno != EINTR)) break;
-        if (std::chrono::steady_clock::now() > deadline) {
-            ::kill(-pid, SIGKILL);
-            ::waitpid(pid, &status, 0);
-            unregister_child(pid);
-            throw CompileError(what + " did not finish within " + std::to_string(static_cast<long>(timeout_seconds())) +
-                               " s (" + argv[0] + "; $PUNCHLINE_COMPILE_TIMEOUT sets the limit)");
-        }
-        std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    unregister_child(pid);
-    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+    const ChildResult r = run_child_process(argv, log, timeout_seconds());
+    if (r.state == ChildResult::not_started) throw CompileError(what + ": cannot run '" + argv[0] + "': " + r.error);
+    if (r.state == ChildResult::timed_out)
+        throw CompileError(what + " did not finish within " + std::to_string(static_cast<long>(timeout_seconds())) +
+                           " s (" + argv[0] + "; $PUNCHLINE_COMPILE_TIMEOUT sets the limit)");
+    return r.status;
 }
 
 // A file of ours in the cache, removed unless kept (and by the signal cleanup).

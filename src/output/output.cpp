@@ -2,12 +2,15 @@
 #include <fcntl.h>
 #include <pthread.h>
 #include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -19,6 +22,8 @@
 
 #include "punchline/errors.hpp"
 #include "punchline/output.hpp"
+
+extern char** environ;
 
 namespace punchline {
 
@@ -392,6 +397,51 @@ void install_signal_cleanup() {
             ::_exit(128 + sig);
         }).detach();
     });
+}
+
+ChildResult run_child_process(const std::vector<std::string>& argv, const fs::path& log, double timeout_seconds,
+                              const fs::path& cwd) {
+    const fs::path log_path = fs::absolute(log);  // opened after the change of folder
+    posix_spawn_file_actions_t files;
+    posix_spawn_file_actions_init(&files);
+    if (!cwd.empty()) posix_spawn_file_actions_addchdir_np(&files, cwd.c_str());
+    posix_spawn_file_actions_addopen(&files, 1, log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(&files, 1, 2);
+    posix_spawnattr_t attr;
+    posix_spawnattr_init(&attr);
+    sigset_t none, defaults;
+    sigemptyset(&none);
+    sigemptyset(&defaults);
+    for (const int s : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&defaults, s);
+    posix_spawnattr_setsigmask(&attr, &none);
+    posix_spawnattr_setsigdefault(&attr, &defaults);
+    posix_spawnattr_setpgroup(&attr, 0);  // a group of its own: a timeout stops the child's children too
+    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETPGROUP);
+    std::vector<char*> args;
+    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    pid_t pid = 0;
+    const int rc = posix_spawnp(&pid, args[0], &files, &attr, args.data(), environ);
+    posix_spawn_file_actions_destroy(&files);
+    posix_spawnattr_destroy(&attr);
+    if (rc != 0) return {ChildResult::not_started, 0, std::strerror(rc)};
+    register_child(pid);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_seconds);
+    int status = 0;
+    for (;;) {
+        const pid_t done = ::waitpid(pid, &status, WNOHANG);
+        if (done == pid || (done < 0 && errno != EINTR)) break;
+        if (std::chrono::steady_clock::now() > deadline) {
+            ::kill(-pid, SIGKILL);
+            ::waitpid(pid, &status, 0);
+            unregister_child(pid);
+            return {ChildResult::timed_out, 0, ""};
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    unregister_child(pid);
+    return {ChildResult::finished,
+            WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0), ""};
 }
 
 }  // namespace punchline

@@ -1,4 +1,6 @@
 // Scene files (TOML, read with toml++): see profiles/jaeger2002_fem.scene for the format.
+#include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -115,6 +117,99 @@ Points read_points(const Reader& r, const toml::table& out, const toml::node& ow
     return p;
 }
 
+const std::vector<std::string> output_keys = {"field", "steps", "line", "grid", "x", "xref"};
+
+// One [[output]] (or the data of a [[plot]]): the field, its steps and points, checked.
+OutputRequest read_output(const Reader& r, const Scene& s, const toml::table& t, const toml::node& e) {
+    OutputRequest o;
+    o.where = at(r.file_, e);
+    const auto field = t["field"].value<std::string>();
+    const FieldSpec* spec = field ? find_field(*field) : nullptr;
+    if (!spec || !spec->scene_output) throw r.error(e, "'field' must be one of " + field_names(true));
+    o.field = *field;
+    const toml::array* st = t["steps"].as_array();
+    if (!st || st->empty()) throw r.error(e, "'steps' must be a list of step numbers");
+    for (const toml::node& n : *st) {
+        const numeric k = r.number(n, "'steps'");
+        if (!k.is_integer() || k < 1 || k > static_cast<long>(s.steps.size()))
+            throw r.error(
+                n, "no step " + short_number(k) + " in the load history (1.." + std::to_string(s.steps.size()) + ")");
+        const int num = static_cast<int>(k.to_long());
+        const bool tangential = s.steps[num - 1].kind == LoadStep::Kind::tangential;
+        if (o.field == "traction" && !tangential)
+            throw r.error(n,
+                          "'" + o.field + "' needs a [[tangential]] step, step " + std::to_string(num) + " is normal");
+        o.steps.push_back(num);
+    }
+    o.points = read_points(r, t, e);
+    if (o.points.x.size() * std::max<size_t>(1, o.points.z.size()) > max_points)
+        throw r.error(e, "an output of " + std::to_string(o.points.x.size() * o.points.z.size()) + " points: at most " +
+                             std::to_string(max_points));
+    if (o.field == "stress" && o.points.z.empty()) throw r.error(e, "'stress' needs grid = {x = [...], z = [...]}");
+    if (o.field != "stress" && !o.points.z.empty())
+        throw r.error(e, "'" + o.field + "' is a surface field: use line or x");
+    o.xref = r.optional_number(t, "xref");
+    const bool displacement = o.field == "uz" || o.field == "ux";
+    if (displacement && !o.xref) throw r.error(e, "'" + o.field + "' needs 'xref', the datum");
+    if (!displacement && o.xref)
+        throw r.error(*t.get("xref"), "'xref' (a displacement datum) does not apply to '" + o.field + "'");
+    return o;
+}
+
+std::string optional_text(const Reader& r, const toml::table& t, const std::string& key) {
+    const toml::node* n = t.get(key);
+    if (!n) return "";
+    if (!n->is_string()) throw r.error(*n, "'" + key + "' must be a string");
+    return **n->as_string();
+}
+
+// One [[plot]]: an output's keys, then how it is drawn. Its files are NAME.png, NAME.gp and the
+// data NAME_stepN.csv, so NAME is a plain file name, and no two plots share one.
+PlotRequest read_plot(const Reader& r, const Scene& s, const toml::node& e) {
+    const toml::table& t = r.table(e, "[[plot]]");
+    std::vector<std::string> keys = output_keys;
+    for (const char* k : {"name", "component", "title", "xlabel", "ylabel", "size"}) keys.push_back(k);
+    r.only(t, keys, "[[plot]]");
+    PlotRequest p;
+    p.data = read_output(r, s, t, e);
+    p.component = optional_text(r, t, "component");
+    const std::vector<std::string> components = {"sigma_x", "sigma_z", "tau_xz", "von_mises"};
+    if (p.data.field != "stress" && !p.component.empty())
+        throw r.error(*t.get("component"), "'component' applies to 'stress' only");
+    if (p.data.field == "stress" && p.component.empty()) p.component = "von_mises";
+    if (p.data.field == "stress" && std::find(components.begin(), components.end(), p.component) == components.end())
+        throw r.error(*t.get("component"), "'component' must be sigma_x, sigma_z, tau_xz or von_mises");
+    p.name = optional_text(r, t, "name");
+    if (p.name.empty()) {
+        p.name = "plot_" + p.data.field;
+        for (int k = 2;
+             std::any_of(s.plots.begin(), s.plots.end(), [&](const PlotRequest& q) { return q.name == p.name; }); ++k)
+            p.name = "plot_" + p.data.field + "_" + std::to_string(k);
+    }
+    const bool plain = std::all_of(p.name.begin(), p.name.end(),
+                                   [](unsigned char c) { return std::isalnum(c) || c == '_' || c == '-'; });
+    if (!plain || p.name.size() > 100)
+        throw r.error(*t.get("name"), "'name' must be a plain file name: letters, digits, '_' and '-'");
+    if (find_field(p.name))  // its data would be an [[output]]'s file, FIELD_stepN.csv
+        throw r.error(*t.get("name"), "'name' must not be a field's name: '" + p.name + "'");
+    for (const PlotRequest& q : s.plots)
+        if (q.name == p.name) throw r.error(*t.get("name"), "another [[plot]] is named '" + p.name + "'");
+    p.title = optional_text(r, t, "title");
+    p.xlabel = optional_text(r, t, "xlabel");
+    p.ylabel = optional_text(r, t, "ylabel");
+    if (const toml::node* size = t.get("size")) {
+        const toml::array* a = size->as_array();
+        if (!a || a->size() != 2) throw r.error(*size, "'size' must be [width, height] in pixels");
+        for (int k = 0; k < 2; ++k) {
+            const numeric v = r.number(*a->get(size_t(k)), "'size'");
+            if (!v.is_integer() || v < 100 || v > 10000)
+                throw r.error(*a->get(size_t(k)), "'size': pixels must be integers in [100, 10000]");
+            (k == 0 ? p.width : p.height) = static_cast<int>(v.to_long());
+        }
+    }
+    return p;
+}
+
 }  // namespace
 
 Scene load_scene(const std::string& path) {
@@ -129,7 +224,7 @@ Scene load_scene(const std::string& path) {
     }
     Scene s;
     s.file = path;
-    r.only(doc, {"profile", "digits", "backend", "parameters", "material", "normal", "tangential", "output"},
+    r.only(doc, {"profile", "digits", "backend", "parameters", "material", "normal", "tangential", "output", "plot"},
            "the scene");
     const toml::node* prof = doc.get("profile");
     if (!prof || !prof->is_string()) throw ProfileError({path, 1, 1}, "missing 'profile = \"FILE.prof\"'");
@@ -216,42 +311,14 @@ Scene load_scene(const std::string& path) {
         if (!arr) throw r.error(*outs, "'output' must be an array of tables [[output]]");
         for (const toml::node& e : *arr) {
             const toml::table& t = r.table(e, "[[output]]");
-            r.only(t, {"field", "steps", "line", "grid", "x", "xref"}, "[[output]]");
-            OutputRequest o;
-            o.where = at(path, e);
-            const auto field = t["field"].value<std::string>();
-            const FieldSpec* spec = field ? find_field(*field) : nullptr;
-            if (!spec || !spec->scene_output) throw r.error(e, "'field' must be one of " + field_names(true));
-            o.field = *field;
-            const toml::array* st = t["steps"].as_array();
-            if (!st || st->empty()) throw r.error(e, "'steps' must be a list of step numbers");
-            for (const toml::node& n : *st) {
-                const numeric k = r.number(n, "'steps'");
-                if (!k.is_integer() || k < 1 || k > static_cast<long>(s.steps.size()))
-                    throw r.error(n, "no step " + short_number(k) + " in the load history (1.." +
-                                         std::to_string(s.steps.size()) + ")");
-                const int num = static_cast<int>(k.to_long());
-                const bool tangential = s.steps[num - 1].kind == LoadStep::Kind::tangential;
-                if (o.field == "traction" && !tangential)
-                    throw r.error(
-                        n, "'" + o.field + "' needs a [[tangential]] step, step " + std::to_string(num) + " is normal");
-                o.steps.push_back(num);
-            }
-            o.points = read_points(r, t, e);
-            if (o.points.x.size() * std::max<size_t>(1, o.points.z.size()) > max_points)
-                throw r.error(e, "an output of " + std::to_string(o.points.x.size() * o.points.z.size()) +
-                                     " points: at most " + std::to_string(max_points));
-            if (o.field == "stress" && o.points.z.empty())
-                throw r.error(e, "'stress' needs grid = {x = [...], z = [...]}");
-            if (o.field != "stress" && !o.points.z.empty())
-                throw r.error(e, "'" + o.field + "' is a surface field: use line or x");
-            o.xref = r.optional_number(t, "xref");
-            const bool displacement = o.field == "uz" || o.field == "ux";
-            if (displacement && !o.xref) throw r.error(e, "'" + o.field + "' needs 'xref', the datum");
-            if (!displacement && o.xref)
-                throw r.error(*t.get("xref"), "'xref' (a displacement datum) does not apply to '" + o.field + "'");
-            s.outputs.push_back(o);
+            r.only(t, output_keys, "[[output]]");
+            s.outputs.push_back(read_output(r, s, t, e));
         }
+    }
+    if (const toml::node* plots = doc.get("plot")) {
+        const toml::array* arr = plots->as_array();
+        if (!arr) throw r.error(*plots, "'plot' must be an array of tables [[plot]]");
+        for (const toml::node& e : *arr) s.plots.push_back(read_plot(r, s, e));
     }
     for (const LoadStep& st : s.steps)
         if (st.kind == LoadStep::Kind::tangential && !s.friction.is_positive())

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <set>
 #include <fstream>
@@ -16,6 +17,7 @@
 #include "punchline/mechanics.hpp"
 #include "punchline/number_format.hpp"
 #include "punchline/output.hpp"
+#include "punchline/plot.hpp"
 #include "punchline/scene.hpp"
 
 namespace punchline {
@@ -100,15 +102,111 @@ void write_stress_grid(const OutputFolder& out, const std::string& name, const C
     }
 }
 
+// What the scene evaluates: its outputs and its plots' data.
+std::vector<OutputRequest> scene_outputs(const Scene& scene) {
+    std::vector<OutputRequest> all = scene.outputs;
+    for (const PlotRequest& p : scene.plots) all.push_back(p.data);
+    return all;
+}
+
 // The closed forms a scene needs: the admissibility checks' (every step is checked) and its
 // outputs' fields', in the order of FieldKind.
 std::vector<std::string> needed_closed_forms(const Scene& scene) {
     std::set<FieldKind> k(admissibility_closed_forms().begin(), admissibility_closed_forms().end());
-    for (const OutputRequest& o : scene.outputs)
+    for (const OutputRequest& o : scene_outputs(scene))
         for (const FieldKind f : find_field(o.field)->closed_forms) k.insert(f);
     std::vector<std::string> names;
     for (const FieldKind f : k) names.push_back(field_name(f));
     return names;
+}
+
+using Evaluate = std::function<nlohmann::json(const OutputRequest&, int, const std::string&)>;
+
+std::string step_label(const StepState& s) {
+    return "step " + std::to_string(s.number) + ": " +
+           (s.astar ? "a* = " + short_number(*s.astar) : "a = " + short_number(s.a));
+}
+
+std::string read_text(const fs::path& p) {
+    std::ifstream in(p);
+    std::ostringstream text;
+    text << in.rdbuf();
+    return text.str();
+}
+
+// The figures of one [[plot]] (plot.hpp): its data evaluated as an output's, then one figure of
+// curves over the steps, or one map per step (a stress component, the contact marked).
+std::vector<std::pair<Figure, std::vector<std::string>>> plot_figures(
+    const Scene& scene, const PlotRequest& p, RunReport& report, const OutputFolder& out, const Evaluate& evaluate,
+    const std::function<std::pair<double, double>(const numeric&)>& contact) {
+    const std::string profile = fs::path(scene.profile.file).filename().string();
+    Figure base;
+    base.width = p.width, base.height = p.height;
+    base.xlabel = p.xlabel.empty() ? "x" : p.xlabel;
+    std::vector<std::pair<Figure, std::vector<std::string>>> figures;  // each with its data files
+    if (p.data.field != "stress") {
+        base.name = p.name;
+        base.title = p.title.empty() ? p.data.field + ", " + profile : p.title;
+        base.ylabel = p.ylabel.empty() ? p.data.field : p.ylabel;
+        figures.push_back({base, {}});
+    }
+    const std::vector<std::string> components = {"sigma_x", "sigma_z", "tau_xz", "von_mises"};
+    const int column =
+        3 + static_cast<int>(std::find(components.begin(), components.end(), p.component) - components.begin());
+    for (const int n : p.data.steps) {
+        const std::string data = p.name + "_" + step_name(n) + ".csv";
+        evaluate(p.data, n, data);
+        const StepState& s = report.steps[size_t(n) - 1];
+        if (p.data.field != "stress") {
+            figures.back().first.curves.push_back({data, step_label(s)});
+            figures.back().second.push_back(data);
+            continue;
+        }
+        Figure f = base;
+        f.kind = Figure::Kind::map;
+        f.name = p.data.steps.size() > 1 ? p.name + "_" + step_name(n) : p.name;
+        f.title = p.title.empty() ? p.component + ", " + profile + ", " + step_label(s) : p.title;
+        f.ylabel = p.ylabel.empty() ? "z" : p.ylabel;
+        f.value_label = p.component;
+        f.contact = contact(s.a);
+        const numeric xs = p.data.points.x.back() - p.data.points.x.front();
+        const numeric zs = p.data.points.z.back() - p.data.points.z.front();
+        f.aspect = xs.is_zero() ? 1.0 : (zs / xs).to_double();
+        const std::string grid = f.name + ".dat";  // gnuplot's grid layout: a blank line between rows
+        out.write(grid, grid_data(read_text(out.path() / data), column));
+        report.files.push_back(grid);
+        f.curves = {{grid, ""}};
+        figures.push_back({f, {data, grid}});
+    }
+    return figures;
+}
+
+// Every [[plot]]: data, script and (where gnuplot runs) the PNG; their manifest records. Without
+// gnuplot, or when it fails, one warning and no more attempts: the data and scripts stay.
+nlohmann::json draw_plots(const Scene& scene, RunReport& report, const OutputFolder& out, const Evaluate& evaluate,
+                          const std::function<std::pair<double, double>(const numeric&)>& contact) {
+    nlohmann::json records = nlohmann::json::array();
+    std::optional<std::string> failed;
+    for (const PlotRequest& p : scene.plots)
+        for (const auto& [f, files] : plot_figures(scene, p, report, out, evaluate, contact)) {
+            out.write(f.name + ".gp", gnuplot_script(f));
+            report.files.push_back(f.name + ".gp");
+            if (!failed) failed = draw(out.path(), f);
+            const bool drawn = !failed;
+            if (drawn) report.files.push_back(f.name + ".png"), report.figures.push_back(f.name + ".png");
+            nlohmann::json data = nlohmann::json::array();
+            for (const std::string& file : files) data.push_back(file);
+            records.push_back({{"name", f.name},
+                               {"field", p.data.field},
+                               {"steps", p.data.steps},
+                               {"script", f.name + ".gp"},
+                               {"png", drawn ? nlohmann::json(f.name + ".png") : nlohmann::json()},
+                               {"data", data}});
+        }
+    if (failed)
+        report.warnings.push_back("figures not drawn: " + *failed +
+                                  "; their data and gnuplot scripts are in the output folder");
+    return records;
 }
 
 }  // namespace
@@ -142,9 +240,9 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
     // the kernels of the fields the outputs need, no more (nothing else is derived); where they
     // cannot be built and the scene did not ask for them, the exact backend instead
     std::unique_ptr<CompiledBackend> cb;
-    if (compiled && !scene.outputs.empty()) {
+    if (compiled && !scene_outputs(scene).empty()) {
         std::vector<FieldKind> fields;
-        for (const OutputRequest& o : scene.outputs) {
+        for (const OutputRequest& o : scene_outputs(scene)) {
             const std::vector<FieldKind>& k = find_field(o.field)->closed_forms;
             fields.insert(fields.end(), k.begin(), k.end());
         }
@@ -198,100 +296,107 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
         report.steps.push_back(s);
     }
 
+    // one output at one step, into the file `name` of the temporary folder: its manifest record
+    auto evaluate = [&](const OutputRequest& o, int n, const std::string& name) {
+        const StepState& s = report.steps[n - 1];
+        std::optional<Tangential> t;
+        if (s.astar) t = Tangential{*s.astar, scene.friction};
+        std::ostringstream csv;
+        const bool fast = compiled;
+        if (fast && o.field == "stress") {
+            const double as = s.astar ? s.astar->to_double() : 0.0;
+            const double f = s.astar ? scene.friction.to_double() : 0.0;
+            write_stress_grid(
+                out, name, kernels(), o.points, digits,
+                {s.a.to_double(), as, f, scene.material.body.nu.to_double(), scene.material.plane == Plane::strain});
+        } else if (fast && (o.field == "uz" || o.field == "ux")) {
+            csv << "x," << o.field << "\n";
+            const CompiledBackend& k = kernels();
+            std::vector<double> xs;
+            for (const numeric& x : o.points.x) xs.push_back(x.to_double());
+            const double as = t ? t->astar.to_double() : 0, fr = t ? t->f.to_double() : 0;
+            const std::vector<double> v =
+                o.field == "uz" ? k.uz_line(s.a.to_double(), as, fr, beta.to_double(), xs, o.xref->to_double())
+                                : k.ux_line(s.a.to_double(), as, fr, beta.to_double(), xs, o.xref->to_double());
+            for (size_t i = 0; i < xs.size(); ++i)
+                csv << decimal(o.points.x[i], digits) << "," << format_double(v[i], digits) << "\n";
+        } else if (fast) {
+            csv << "x," << o.field << "\n";
+            const CompiledBackend& k = kernels();
+            const double a = s.a.to_double();
+            std::vector<double> xs, v(o.points.x.size());
+            for (const numeric& x : o.points.x) xs.push_back(x.to_double());
+            // doubles for the threads (CLN's reference counts are not atomic)
+            const bool pressure = o.field == "pressure";
+            const double as = pressure ? 0.0 : s.astar->to_double(), fr = scene.friction.to_double();
+            parallel_ranges(
+                static_cast<Eigen::Index>(xs.size()),
+                [&](Eigen::Index b, Eigen::Index e) {
+                    if (pressure) k.pressure_line(a, &xs[b], &v[b], size_t(e - b));
+                    else k.traction_line(a, as, fr, &xs[b], &v[b], size_t(e - b));
+                },
+                0, name);
+            for (size_t i = 0; i < xs.size(); ++i)
+                csv << decimal(o.points.x[i], digits) << "," << format_double(v[i], digits) << "\n";
+        } else if (o.field == "stress") {
+            csv << "x,z,sigma_x,sigma_z,tau_xz,von_mises\n";
+            Progress progress(name, static_cast<long>(o.points.x.size() * o.points.z.size()));
+            for (const numeric& z : o.points.z)
+                for (const numeric& x : o.points.x) {
+                    progress.tick();
+                    const StressState st = m.stress(s.a, t, x, z, scene.material.body.nu, scene.material.plane);
+                    csv << decimal(x, digits) << "," << decimal(z, digits);
+                    for (const numeric& c : {st.sigma_x, st.sigma_z, st.tau_xz, st.von_mises})
+                        csv << "," << decimal(c, digits);
+                    csv << "\n";
+                }
+        } else {
+            csv << "x," << o.field << "\n";
+            std::vector<std::string> values;
+            if (o.field == "uz" || o.field == "ux") {
+                for (const numeric& v : o.field == "uz" ? m.uz_line(s.a, o.points.x, *o.xref, t, beta)
+                                                        : m.ux_line(s.a, t, o.points.x, *o.xref, beta))
+                    values.push_back(decimal(v, digits));
+            } else {
+                Progress progress(name, static_cast<long>(o.points.x.size()));
+                for (const numeric& x : o.points.x)
+                    progress.tick(),
+                        values.push_back(format_value(
+                            [&] { return o.field == "pressure" ? b.pressure_at(s.a, x) : m.traction(s.a, *t, x); },
+                            digits));
+            }
+            for (size_t k = 0; k < values.size(); ++k)
+                csv << decimal(o.points.x[k], digits) << "," << values[k] << "\n";
+        }
+        out.append(name, csv.str());
+        report.files.push_back(name);
+        nlohmann::json j = {{"file", name},
+                            {"field", o.field},
+                            {"step", n},
+                            {"backend", fast ? "compiled" : "exact"},
+                            {"points", o.points.z.empty() ? o.points.x.size() : o.points.x.size() * o.points.z.size()}};
+        if (o.xref) j["xref"] = o.xref->to_double();
+        const FieldSpec* spec = find_field(o.field);
+        j["columns"] = spec->inputs + "," + spec->outputs;  // the CSV's header
+        if (!o.points.z.empty())
+            j["grid"] = {
+                {"nx", o.points.x.size()}, {"nz", o.points.z.size()}, {"order", "x fastest: rows of constant z"}};
+        return j;
+    };
+
     // outputs, into the temporary folder renamed at the end
     {
         nlohmann::json outputs = nlohmann::json::array();
-        for (const OutputRequest& o : scene.outputs) {
-            for (const int n : o.steps) {
-                const StepState& s = report.steps[n - 1];
-                std::optional<Tangential> t;
-                if (s.astar) t = Tangential{*s.astar, scene.friction};
-                const std::string name = o.field + "_" + step_name(n) + ".csv";
-                std::ostringstream csv;
-                const bool fast = compiled;
-                if (fast && o.field == "stress") {
-                    const double as = s.astar ? s.astar->to_double() : 0.0;
-                    const double f = s.astar ? scene.friction.to_double() : 0.0;
-                    write_stress_grid(out, name, kernels(), o.points, digits,
-                                      {s.a.to_double(), as, f, scene.material.body.nu.to_double(),
-                                       scene.material.plane == Plane::strain});
-                } else if (fast && (o.field == "uz" || o.field == "ux")) {
-                    csv << "x," << o.field << "\n";
-                    const CompiledBackend& k = kernels();
-                    std::vector<double> xs;
-                    for (const numeric& x : o.points.x) xs.push_back(x.to_double());
-                    const double as = t ? t->astar.to_double() : 0, fr = t ? t->f.to_double() : 0;
-                    const std::vector<double> v =
-                        o.field == "uz" ? k.uz_line(s.a.to_double(), as, fr, beta.to_double(), xs, o.xref->to_double())
-                                        : k.ux_line(s.a.to_double(), as, fr, beta.to_double(), xs, o.xref->to_double());
-                    for (size_t i = 0; i < xs.size(); ++i)
-                        csv << decimal(o.points.x[i], digits) << "," << format_double(v[i], digits) << "\n";
-                } else if (fast) {
-                    csv << "x," << o.field << "\n";
-                    const CompiledBackend& k = kernels();
-                    const double a = s.a.to_double();
-                    std::vector<double> xs, v(o.points.x.size());
-                    for (const numeric& x : o.points.x) xs.push_back(x.to_double());
-                    // doubles for the threads (CLN's reference counts are not atomic)
-                    const bool pressure = o.field == "pressure";
-                    const double as = pressure ? 0.0 : s.astar->to_double(), fr = scene.friction.to_double();
-                    parallel_ranges(
-                        static_cast<Eigen::Index>(xs.size()),
-                        [&](Eigen::Index b, Eigen::Index e) {
-                            if (pressure) k.pressure_line(a, &xs[b], &v[b], size_t(e - b));
-                            else k.traction_line(a, as, fr, &xs[b], &v[b], size_t(e - b));
-                        },
-                        0, name);
-                    for (size_t i = 0; i < xs.size(); ++i)
-                        csv << decimal(o.points.x[i], digits) << "," << format_double(v[i], digits) << "\n";
-                } else if (o.field == "stress") {
-                    csv << "x,z,sigma_x,sigma_z,tau_xz,von_mises\n";
-                    Progress progress(name, static_cast<long>(o.points.x.size() * o.points.z.size()));
-                    for (const numeric& z : o.points.z)
-                        for (const numeric& x : o.points.x) {
-                            progress.tick();
-                            const StressState st = m.stress(s.a, t, x, z, scene.material.body.nu, scene.material.plane);
-                            csv << decimal(x, digits) << "," << decimal(z, digits);
-                            for (const numeric& c : {st.sigma_x, st.sigma_z, st.tau_xz, st.von_mises})
-                                csv << "," << decimal(c, digits);
-                            csv << "\n";
-                        }
-                } else {
-                    csv << "x," << o.field << "\n";
-                    std::vector<std::string> values;
-                    if (o.field == "uz" || o.field == "ux") {
-                        for (const numeric& v : o.field == "uz" ? m.uz_line(s.a, o.points.x, *o.xref, t, beta)
-                                                                : m.ux_line(s.a, t, o.points.x, *o.xref, beta))
-                            values.push_back(decimal(v, digits));
-                    } else {
-                        Progress progress(name, static_cast<long>(o.points.x.size()));
-                        for (const numeric& x : o.points.x)
-                            progress.tick(),
-                                values.push_back(format_value(
-                                    [&] {
-                                        return o.field == "pressure" ? b.pressure_at(s.a, x) : m.traction(s.a, *t, x);
-                                    },
-                                    digits));
-                    }
-                    for (size_t k = 0; k < values.size(); ++k)
-                        csv << decimal(o.points.x[k], digits) << "," << values[k] << "\n";
-                }
-                out.append(name, csv.str());
-                report.files.push_back(name);
-                nlohmann::json j = {
-                    {"file", name},
-                    {"field", o.field},
-                    {"step", n},
-                    {"backend", fast ? "compiled" : "exact"},
-                    {"points", o.points.z.empty() ? o.points.x.size() : o.points.x.size() * o.points.z.size()}};
-                if (o.xref) j["xref"] = o.xref->to_double();
-                outputs.push_back(j);
-            }
-        }
+        for (const OutputRequest& o : scene.outputs)
+            for (const int n : o.steps) outputs.push_back(evaluate(o, n, o.field + "_" + step_name(n) + ".csv"));
+        const nlohmann::json figures = draw_plots(scene, report, out, evaluate, [&](const numeric& a) {
+            const numeric x0 = b.frame_x0(a);
+            return std::pair{x0.to_double(), (x0 + a).to_double()};
+        });
         for (int k = 0; k <= static_cast<int>(FieldKind::gap); ++k)
             if (d.derived(static_cast<FieldKind>(k))) report.derived.push_back(field_name(static_cast<FieldKind>(k)));
         std::vector<std::string> fields;  // the outputs' fields, each once
-        for (const OutputRequest& o : scene.outputs)
+        for (const OutputRequest& o : scene_outputs(scene))
             if (std::find(fields.begin(), fields.end(), o.field) == fields.end()) fields.push_back(o.field);
 
         nlohmann::json steps = nlohmann::json::array();
@@ -339,6 +444,7 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
             {"fields", fields},
             {"derived_fields", report.needed},  // what the job needs: the same whatever the kernel cache holds
             {"outputs", outputs},
+            {"figures", figures},
             {"warnings", report.warnings},
             {"files", report.files},  // everything in the folder: what a later run may replace
         };

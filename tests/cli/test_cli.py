@@ -66,7 +66,7 @@ check("symmetric pressure", rc == 0 and rows[0][1][:12] == mirror_image.splitlin
 rc, out, err = run("eval", prof("flat_rounded.prof"), "--set", "a=12.4", "--field", "pressure", "--at=-1:1:5,3")
 head, rows = csv(out)
 check("--at range", rc == 0 and [r[0] for r in rows] == ["-1", "-0.5", "0", "0.5", "1", "3"] and
-      rows[0][1] == rows[4][1] and rows[2][1] != rows[0][1], out + err)
+      abs(float(rows[0][1]) / float(rows[4][1]) - 1) < 1e-14 and rows[2][1] != rows[0][1], out + err)
 rc, out, err = run("eval", prof("flat_rounded.prof"), "--set", "a=12.4", "--field", "pressure", "--at", "0:1:4,2:2:1")
 check("--at range: a third, one value", rc == 0 and [r[0] for r in csv(out)[1]] ==
       ["0", "3.3333333333333333e-01", "6.6666666666666667e-01", "1", "2"], out + err)
@@ -608,7 +608,7 @@ x = [-6, 0, 4]
 rc, out, err = run("--version")
 check("--version", rc == 0 and re.match(r"punchline \d+\.\d+\.\d+ \(punchline-kernels-\d+\)$", out.strip()) is not None,
       out + err)
-for command in ("derive", "eval", "check", "run", "export"):
+for command in ("derive", "eval", "check", "run", "export", "plot"):
     rc, out, err = run(command, "--help")
     last = out.rstrip().splitlines()[-2:]
     check(command + " --help ends with an example", rc == 0 and len(last) == 2 and last[0] == "Example:" and

@@ -1,0 +1,42 @@
+// Figures drawn by gnuplot from the CSV files punchline writes (scenes' [[plot]], `punchline plot`).
+// A Figure is a plain record; gnuplot_script() prints it as a script kept beside the figure, so a
+// user can restyle it and run `gnuplot NAME.gp` again; draw() runs gnuplot on it.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace punchline {
+
+struct Curve {
+    std::string file;   // relative to the figure's folder
+    std::string title;  // its key entry
+};
+
+struct Figure {
+    // curves: each Curve's file is CSV with x in column 1 and the value in `column`;
+    // map: one Curve, its file gnuplot's grid data ("x z value" lines, a blank line between rows),
+    // drawn as filled colours with contour lines and equal axes
+    enum class Kind { curves, map } kind = Kind::curves;
+    std::string name;  // NAME.gp draws NAME.png
+    std::string title, xlabel, ylabel, value_label;
+    int width = 900, height = 0;  // height 0: 560 for curves; a map's follows `aspect` (equal axes)
+    double aspect = 1;            // a map: its z span over its x span
+    int column = 2;
+    std::vector<Curve> curves;
+    std::optional<std::pair<double, double>> contact;  // a map: the contact, marked on z = 0
+};
+
+std::string gnuplot_script(const Figure& f);
+
+// The `column` (1-based) of CSV rows "x,z,..." (z outer, x inner) as gnuplot's grid data.
+std::string grid_data(const std::string& csv, int column);
+
+// Runs gnuplot ($PUNCHLINE_GNUPLOT, else gnuplot on PATH) on NAME.gp in `dir`. Returns nullopt
+// when NAME.png was drawn, else why not (gnuplot missing, its error, a timeout of 120 s).
+std::optional<std::string> draw(const std::filesystem::path& dir, const Figure& f);
+
+}  // namespace punchline

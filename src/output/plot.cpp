@@ -1,0 +1,118 @@
+// Figures by gnuplot (plot.hpp): the script from the record, the grid data, the run.
+#include "punchline/plot.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "punchline/output.hpp"
+
+namespace punchline {
+
+namespace {
+
+// A gnuplot string literal: double quotes, backslashes and quotes escaped, no newlines.
+std::string quoted(const std::string& text) {
+    std::string q = "\"";
+    for (const char c : text) {
+        if (c == '"' || c == '\\') q += '\\';
+        q += c == '\n' ? ' ' : c;
+    }
+    return q + "\"";
+}
+
+// Equal axes leave room for the title and labels only: the height follows the map's shape.
+int height(const Figure& f) {
+    if (f.height > 0) return f.height;
+    if (f.kind == Figure::Kind::curves) return 560;
+    return static_cast<int>(std::clamp(0.8 * f.width * std::abs(f.aspect) + 140, 300.0, 4000.0));
+}
+
+std::string header(const Figure& f) {
+    std::ostringstream s;
+    s << "# punchline: `gnuplot " << f.name << ".gp` in this folder redraws " << f.name << ".png\n"
+      << "set terminal pngcairo size " << f.width << "," << height(f)
+      << " font \"Sans,11\" linewidth 1.5 noenhanced\n"
+      << "set output " << quoted(f.name + ".png") << "\n"
+      << "set title " << quoted(f.title) << "\n"
+      << "set xlabel " << quoted(f.xlabel) << "\n"
+      << "set ylabel " << quoted(f.ylabel) << "\n";
+    return s.str();
+}
+
+std::string curves(const Figure& f) {
+    std::ostringstream s;
+    s << "set datafile separator comma\n"
+      << "set grid\n"
+      << "set xzeroaxis\n"
+      << "set key bmargin center horizontal\n"  // under the plot: never over a curve
+      << "set bmargin 5\n"
+      << "plot ";
+    for (size_t i = 0; i < f.curves.size(); ++i)
+        s << (i ? ", \\\n     " : "") << quoted(f.curves[i].file) << " skip 1 using 1:" << f.column
+          << " with lines " << (f.curves[i].title.empty() ? "notitle" : "title " + quoted(f.curves[i].title));
+    return s.str() + "\n";
+}
+
+std::string map(const Figure& f) {
+    std::ostringstream s;
+    s.precision(17);
+    s << "set cblabel " << quoted(f.value_label) << "\n"
+      << "set view map\n"
+      << "set size ratio -1\n"
+      << "set palette rgbformulae 33,13,10\n"
+      << "set contour base\n"
+      << "set cntrparam levels auto 10\n"
+      << "unset clabel\n"
+      << "set key off\n";
+    if (f.contact)
+        s << "set arrow 1 from " << f.contact->first << ",0,0 to " << f.contact->second
+          << ",0,0 nohead linewidth 4 linecolor \"black\" front  # the contact\n";
+    const std::string data = quoted(f.curves.at(0).file);
+    s << "splot " << data << " using 1:2:3 with pm3d, \\\n      " << data
+      << " using 1:2:3 with lines linecolor \"black\" nosurface\n";
+    return s.str();
+}
+
+}  // namespace
+
+std::string gnuplot_script(const Figure& f) { return header(f) + (f.kind == Figure::Kind::map ? map(f) : curves(f)); }
+
+std::string grid_data(const std::string& csv, int column) {
+    std::istringstream in(csv);
+    std::string line, previous_z, out;
+    std::getline(in, line);  // the header
+    while (std::getline(in, line)) {
+        std::vector<std::string> cells;
+        std::istringstream row(line);
+        for (std::string c; std::getline(row, c, ',');) cells.push_back(c);
+        if (cells.size() < static_cast<size_t>(column)) continue;
+        if (!previous_z.empty() && cells[1] != previous_z) out += "\n";  // the next row of the grid
+        out += cells[0] + " " + cells[1] + " " + cells[size_t(column) - 1] + "\n";
+        previous_z = cells[1];
+    }
+    return out;
+}
+
+std::optional<std::string> draw(const std::filesystem::path& dir, const Figure& f) {
+    const char* env = std::getenv("PUNCHLINE_GNUPLOT");
+    const std::string gnuplot = env && *env ? env : "gnuplot";
+    const std::filesystem::path log = dir / (f.name + ".gnuplot.log");
+    // gnuplot resolves the script's file names in its working folder: run it there
+    const ChildResult r = run_child_process({gnuplot, f.name + ".gp"}, log, 120, dir);
+    const std::string script = (dir / (f.name + ".gp")).string();
+    std::ifstream in(log);
+    std::ostringstream text;
+    text << in.rdbuf();
+    std::error_code ec;
+    std::filesystem::remove(log, ec);
+    if (r.state == ChildResult::not_started) return "cannot run '" + gnuplot + "' (" + r.error + "; Debian: gnuplot-nox)";
+    if (r.state == ChildResult::timed_out) return gnuplot + " did not finish " + script + " within 120 s";
+    if (r.status != 0) return gnuplot + " failed on " + script + ": " + text.str();
+    if (!std::filesystem::exists(dir / (f.name + ".png"))) return gnuplot + " wrote no " + f.name + ".png";
+    return std::nullopt;
+}
+
+}  // namespace punchline
