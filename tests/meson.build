@@ -23,7 +23,8 @@ foreach name, sources : unit_tests
     cpp_args : source_dir_arg,
     link_with : test_support,
     dependencies : [punchline_dep, gsl, json])
-  test(name, exe, timeout : 600, depends : punchline_exe,
+  # codegen compiles run-time kernels for dozens of profiles (about 8 minutes on a quiet 2-core machine)
+  test(name, exe, timeout : name == 'codegen' ? 1800 : 900, depends : punchline_exe,
     env : ['PUNCHLINE_CACHE=' + meson.current_build_dir() / 'kernel-cache'])
 endforeach
 
