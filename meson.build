@@ -67,6 +67,7 @@ libpunchline_sources = files(
   'src/output/number_format.cpp',
   'src/output/output.cpp',
   'src/output/plot.cpp',
+  'src/output/vtk.cpp',
   'src/output/messages.cpp',
   'src/codegen/runtime.cpp',
   'src/codegen/expression_printer.cpp',

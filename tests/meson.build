@@ -73,6 +73,14 @@ endif
 test('plots', py_pil, args : [files('output/test_plots.py'), punchline_exe, meson.project_source_root()],
   timeout : 600, env : ['PUNCHLINE_CACHE=' + meson.current_build_dir() / 'kernel-cache'])
 
+# grid outputs as VTK XML, read back by VTK's own reader (Debian python3-vtk9)
+py_vtk = pymod.find_installation('python3', modules : ['vtk', 'numpy'], required : false)
+if not py_vtk.found()
+  py_vtk = pymod.find_installation('/usr/bin/python3', modules : ['vtk', 'numpy'])
+endif
+test('vtk', py_vtk, args : [files('output/test_vtk.py'), punchline_exe, meson.project_source_root()],
+  timeout : 900, env : ['PUNCHLINE_CACHE=' + meson.current_build_dir() / 'kernel-cache'])
+
 # the commands README.md and docs/examples/README.md show run as shown; README's Python example works
 test('docs_examples', py_numeric,
   args : [files('docs/check_examples.py'), punchline_exe, meson.project_source_root()],

@@ -20,6 +20,7 @@ packages=(
   clang libclang-rt-14-dev               # libFuzzer and clang's sanitizer runtimes (tools/fuzz.sh)
   clang-format                           # the C++ layout (.clang-format, tools/format.sh, the test `style`)
   gnuplot-nox python3-pil                # figures (scenes' [[plot]], docs/examples/), their pixels in tests
+  python3-vtk9                           # the tests read the VTK outputs back with VTK's own reader
 )
 
 if [ "$(id -u)" -eq 0 ]; then sudo=""; else sudo="sudo"; fi

@@ -56,11 +56,11 @@ int run(const Options& o) {
     const bool map = spec->point;
     if (!spec->point && !o.component.empty()) throw UsageError("--component applies to the fields at x:z points");
     if (map && split(o.at, ',').size() != 2) throw UsageError("a map needs --at X1:X2:NX,Z1:Z2:NZ (a grid)");
-    if (!o.size.empty() && (o.size.size() != 2 || o.size[0] < 100 || o.size[1] < 100 || o.size[0] > 10000 ||
-                            o.size[1] > 10000))
+    if (!o.size.empty() &&
+        (o.size.size() != 2 || o.size[0] < 100 || o.size[1] < 100 || o.size[0] > 10000 || o.size[1] > 10000))
         throw UsageError("--size must be WIDTH,HEIGHT in pixels, each in [100, 10000]");
     const int column = map ? map_column(*spec, o.component) : 2;  // checked before any work
-    std::vector<std::string> values = {""};  // one state, or one per --vary value
+    std::vector<std::string> values = {""};                       // one state, or one per --vary value
     std::string name;
     if (!o.vary.empty()) {
         const size_t eq = o.vary.find('=');

@@ -33,8 +33,7 @@ int height(const Figure& f) {
 std::string header(const Figure& f) {
     std::ostringstream s;
     s << "# punchline: `gnuplot " << f.name << ".gp` in this folder redraws " << f.name << ".png\n"
-      << "set terminal pngcairo size " << f.width << "," << height(f)
-      << " font \"Sans,11\" linewidth 1.5 noenhanced\n"
+      << "set terminal pngcairo size " << f.width << "," << height(f) << " font \"Sans,11\" linewidth 1.5 noenhanced\n"
       << "set output " << quoted(f.name + ".png") << "\n"
       << "set title " << quoted(f.title) << "\n"
       << "set xlabel " << quoted(f.xlabel) << "\n"
@@ -51,8 +50,8 @@ std::string curves(const Figure& f) {
       << "set bmargin 5\n"
       << "plot ";
     for (size_t i = 0; i < f.curves.size(); ++i)
-        s << (i ? ", \\\n     " : "") << quoted(f.curves[i].file) << " skip 1 using 1:" << f.column
-          << " with lines " << (f.curves[i].title.empty() ? "notitle" : "title " + quoted(f.curves[i].title));
+        s << (i ? ", \\\n     " : "") << quoted(f.curves[i].file) << " skip 1 using 1:" << f.column << " with lines "
+          << (f.curves[i].title.empty() ? "notitle" : "title " + quoted(f.curves[i].title));
     return s.str() + "\n";
 }
 
@@ -108,7 +107,8 @@ std::optional<std::string> draw(const std::filesystem::path& dir, const Figure& 
     text << in.rdbuf();
     std::error_code ec;
     std::filesystem::remove(log, ec);
-    if (r.state == ChildResult::not_started) return "cannot run '" + gnuplot + "' (" + r.error + "; Debian: gnuplot-nox)";
+    if (r.state == ChildResult::not_started)
+        return "cannot run '" + gnuplot + "' (" + r.error + "; Debian: gnuplot-nox)";
     if (r.state == ChildResult::timed_out) return gnuplot + " did not finish " + script + " within 120 s";
     if (r.status != 0) return gnuplot + " failed on " + script + ": " + text.str();
     if (!std::filesystem::exists(dir / (f.name + ".png"))) return gnuplot + " wrote no " + f.name + ".png";

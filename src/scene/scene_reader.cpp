@@ -190,8 +190,11 @@ PlotRequest read_plot(const Reader& r, const Scene& s, const toml::node& e) {
                                    [](unsigned char c) { return std::isalnum(c) || c == '_' || c == '-'; });
     if (!plain || p.name.size() > 100)
         throw r.error(*t.get("name"), "'name' must be a plain file name: letters, digits, '_' and '-'");
-    if (find_field(p.name))  // its data would be an [[output]]'s file, FIELD_stepN.csv
-        throw r.error(*t.get("name"), "'name' must not be a field's name: '" + p.name + "'");
+    // its data would be an [[output]]'s file, FIELD_stepN.csv or FIELD_K_stepN.csv
+    const size_t cut = p.name.find_last_not_of("0123456789");
+    const bool numbered = cut != std::string::npos && cut + 1 < p.name.size() && p.name[cut] == '_';
+    if (find_field(p.name) || (numbered && find_field(p.name.substr(0, cut))))
+        throw r.error(*t.get("name"), "'name' must not be a field's name (or FIELD_K): '" + p.name + "'");
     for (const PlotRequest& q : s.plots)
         if (q.name == p.name) throw r.error(*t.get("name"), "another [[plot]] is named '" + p.name + "'");
     p.title = optional_text(r, t, "title");

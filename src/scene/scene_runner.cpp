@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <memory>
 #include <set>
 #include <fstream>
@@ -18,6 +19,7 @@
 #include "punchline/number_format.hpp"
 #include "punchline/output.hpp"
 #include "punchline/plot.hpp"
+#include "punchline/vtk.hpp"
 #include "punchline/scene.hpp"
 
 namespace punchline {
@@ -387,8 +389,30 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
     // outputs, into the temporary folder renamed at the end
     {
         nlohmann::json outputs = nlohmann::json::array();
-        for (const OutputRequest& o : scene.outputs)
-            for (const int n : o.steps) outputs.push_back(evaluate(o, n, o.field + "_" + step_name(n) + ".csv"));
+        std::map<std::string, int> count;  // outputs of each field so far: the K-th is FIELD_K_stepN.csv
+        for (const OutputRequest& o : scene.outputs) {
+            const int k = ++count[o.field];
+            const std::string stem = o.field + (k > 1 ? "_" + std::to_string(k) : "");
+            std::vector<std::pair<int, std::string>> grids;  // a grid output also as VTK, one .vtr per step
+            for (const int n : o.steps) {
+                const std::string name = stem + "_" + step_name(n);
+                nlohmann::json record = evaluate(o, n, name + ".csv");
+                if (!o.points.z.empty()) {
+                    vtr_from_csv(out.path() / (name + ".csv"), o.points.x.size(), o.points.z.size(),
+                                 [&](const std::string& text) { out.append(name + ".vtr", text); });
+                    report.files.push_back(name + ".vtr");
+                    record["vtk"] = name + ".vtr";
+                    grids.push_back({n, name + ".vtr"});
+                }
+                outputs.push_back(record);
+            }
+            if (grids.empty()) continue;
+            const std::string pvd = stem + ".pvd";  // the steps of one output in ParaView
+            out.write(pvd, pvd_collection(grids));
+            report.files.push_back(pvd);
+            for (nlohmann::json& r : outputs)
+                if (r.contains("vtk") && !r.contains("pvd")) r["pvd"] = pvd;
+        }
         const nlohmann::json figures = draw_plots(scene, report, out, evaluate, [&](const numeric& a) {
             const numeric x0 = b.frame_x0(a);
             return std::pair{x0.to_double(), (x0 + a).to_double()};

@@ -140,6 +140,8 @@ with tempfile.TemporaryDirectory() as tmp:
              ":14:8: 'name' must be a plain file name"),
             ("a field's name", 'name = "pressure"\nfield = "pressure"\nsteps = [1]\nx = [0]',
              ":14:8: 'name' must not be a field's name"),
+            ("an output's file name", 'name = "ux_3"\nfield = "pressure"\nsteps = [1]\nx = [0]',
+             ":14:8: 'name' must not be a field's name (or FIELD_K)"),
             ("size", 'field = "pressure"\nsteps = [1]\nx = [0]\nsize = [50, 400]', ":17:9: 'size': pixels must be"),
             ("misspelt key", 'field = "pressure"\nsteps = [1]\nx = [0]\ntitel = "p"',
              ":17:1: unknown key 'titel' in [[plot]] (did you mean 'title'?)")]:
