@@ -73,6 +73,7 @@ libpunchline_sources = files(
   'src/codegen/expression_printer.cpp',
   'src/codegen/kernel_generator.cpp',
   'src/codegen/code_export.cpp',
+  'src/codegen/latex_export.cpp',
   'src/codegen/builtin_kernels.cpp',
   'src/codegen/kernel_request.cpp',
   'src/codegen/kernel_library.cpp',

@@ -120,4 +120,8 @@ std::string export_python_module(Derivation& d, const std::map<std::string, GiNa
                                  const std::vector<FieldKind>& fields);
 bool valid_code_namespace(const std::string& name);
 
+// Closed forms for papers (`punchline export --to latex`): an align block per field, long terms
+// broken over lines so that a page holds them; `standalone`: a whole document (article, amsmath).
+std::string export_latex(Derivation& d, const std::vector<FieldKind>& fields, bool standalone);
+
 }  // namespace punchline

@@ -1,13 +1,16 @@
 // `punchline export --to json`: the exported GiNaC text parses back and evaluates to the engine's
-// values (the round trip); `--to latex` gives one align block per field.
+// values (the round trip); `--to latex` gives one align block per field, printed as a paper prints
+// it (rational powers a^{3/2}, imaginary coefficients \frac{i}{2}) and broken over lines.
 #include <doctest/doctest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <memory>
 #include <sstream>
 
+#include "../../src/codegen/latex_export.hpp"
 #include "punchline/special.hpp"
 #include "support/engine.hpp"
 
@@ -77,4 +80,43 @@ TEST_CASE("exported LaTeX has one align block per field") {
     for (size_t at = 0; (at = tex.find("\\begin{align}", at)) != std::string::npos; ++at) ++blocks;
     CHECK(blocks == 2);
     CHECK(tex.find("\\mathcal{C}") != std::string::npos);
+}
+
+TEST_CASE("LaTeX as a paper prints it: rational powers, imaginary coefficients, long terms over lines") {
+    using punchline::latex_width;
+    using punchline::paper_latex;
+    const symbol a("a"), w("w"), c("c");
+    CHECK(paper_latex(pow(a, numeric(3, 2))) == "a^{3/2}");
+    CHECK(paper_latex(pow(a, numeric(-5, 3))) == "a^{-5/3}");
+    CHECK(paper_latex(pow(a + c, numeric(3, 2))).find("\\right)^{3/2}") != std::string::npos);
+    CHECK(paper_latex(sqrt(a)) == "\\sqrt{a}");  // GiNaC's own forms stay
+    CHECK(paper_latex(pow(a, 2)) == "a^{2}");
+    const std::string half = paper_latex(-I / 2 * w);
+    CHECK(half.find("-\\frac{i}{2}") != std::string::npos);
+    CHECK(half.find("{(") == std::string::npos);
+    CHECK(paper_latex(ex(0)) == "0");
+    CHECK(paper_latex(I) == "i");
+    CHECK(latex_width("\\frac{abc}{d}") < latex_width("abcd"));
+    CHECK(latex_width("\\pi") == 1);
+    CHECK(latex_width("\\arccos") == 6);
+
+    // a long term: lines within the width, breaking at the sum inside the product
+    ex sum = 0;
+    for (int k = 1; k <= 24; ++k) sum += pow(a, k) * acos(sqrt(c / a));
+    const ex term = w / (1 + c) * sum;
+    const std::vector<std::string> lines = punchline::paper_latex_lines(term, 44);
+    CHECK(lines.size() > 4);
+    std::string joined;
+    for (const std::string& l : lines) {
+        CHECK(latex_width(l) <= 44);
+        joined += l;
+    }
+    CHECK(joined.find("\\Big(") != std::string::npos);
+    CHECK(joined.find("\\Big)") == joined.size() - 5);
+    for (int k = 1; k <= 24; ++k)  // every summand, whole, on some line
+        CHECK(std::any_of(lines.begin(), lines.end(), [&](const std::string& l) {
+            return l.find(paper_latex(pow(a, k) * acos(sqrt(c / a)))) != std::string::npos;
+        }));
+    // a short one stays on one line
+    CHECK(punchline::paper_latex_lines(a + c, 44).size() == 1);
 }

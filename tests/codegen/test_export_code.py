@@ -485,8 +485,13 @@ for name in sorted(f for f in os.listdir(os.path.join(src, "profiles")) if f.end
                            capture_output=True, text=True, timeout=300)
         check(f"{name}: exported LaTeX compiles", p.returncode == 0 and os.path.exists(os.path.join(tmp, "forms.pdf")),
               p.stdout[-2000:])
+        log = open(os.path.join(tmp, "forms.log"), errors="replace").read() if p.returncode == 0 else ""
+        wide = [float(v) for v in re.findall(r"Overfull \\hbox \(([0-9.]+)pt too wide\)", log)]
+        check(f"{name}: the page holds every line (no overfull box over 3 pt)", max(wide, default=0) <= 3, str(wide))
         with open(os.path.join(tmp, "forms.tex")) as f:
             text = f.read()
+        check(f"{name}: powers as a^{{3/2}}, not a^{{(\\frac{{3}}{{2}})}}",
+              "^{(" not in text and "{(\\frac{1}{2} i)}" not in text, text[:500])
         blocks = text.count("\\begin{align}")
         check(f"{name}: one align block per field", blocks == 7, str(blocks))
         if name == "flat_rounded_asym.prof":  # trailing digits of a name are a subscript
