@@ -127,9 +127,10 @@ void pieces(const ex& e, double width, std::vector<std::string>& out, bool first
 }
 
 bool greek(const std::string& cmd) {
-    static const std::vector<std::string> letters = {
-        "alpha", "beta", "gamma", "delta", "epsilon", "zeta", "eta", "theta", "iota", "kappa", "lambda", "mu", "nu",
-        "xi", "pi", "rho", "sigma", "tau", "upsilon", "phi", "varphi", "chi", "psi", "omega", "Gamma", "Phi", "Pi"};
+    static const std::vector<std::string> letters = {"alpha", "beta", "gamma", "delta",  "epsilon", "zeta", "eta",
+                                                     "theta", "iota", "kappa", "lambda", "mu",      "nu",   "xi",
+                                                     "pi",    "rho",  "sigma", "tau",    "upsilon", "phi",  "varphi",
+                                                     "chi",   "psi",  "omega", "Gamma",  "Phi",     "Pi"};
     return cmd.size() <= 1 || std::find(letters.begin(), letters.end(), cmd) != letters.end();
 }
 
