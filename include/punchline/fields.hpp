@@ -14,6 +14,10 @@ namespace punchline {
 constexpr std::size_t max_points = 100000000;
 constexpr int max_digits = 2000;
 
+// `count` equally spaced exact values from lo to hi (the points of a line: eval's LO:HI:N, a
+// scene's [from, to, count]); count 1: lo alone.
+std::vector<GiNaC::numeric> equally_spaced(const GiNaC::numeric& lo, const GiNaC::numeric& hi, long count);
+
 struct FieldSpec {
     std::string name;
     bool point;                           // items are x:z pairs (a point in the body), else one number each

@@ -74,6 +74,11 @@ bool is_punchline_output_file(const std::filesystem::path& file);
 // JSON manifest's and JSON export's "generator" value.
 constexpr const char* output_generator = "punchline";
 
+// A file's whole text ("" when it cannot be read): a child's log, an output read back.
+std::string read_text(const std::filesystem::path& p);
+// text split at each `by`, empty parts kept ("a,,b," is "a", "", "b", ""): CSV rows, --at lists.
+std::vector<std::string> split_text(const std::string& text, char by);
+
 // SIGINT, SIGTERM and SIGHUP remove the pending temporaries (outputs, kernel-cache files) and
 // stop the running compiler before the process dies of the signal. Call once, first thing in
 // main, before any thread starts (it blocks those signals and waits for them in its own thread).

@@ -39,4 +39,10 @@ std::string grid_data(const std::string& csv, int column);
 // when NAME.png was drawn, else why not (gnuplot missing, its error, a timeout of 120 s).
 std::optional<std::string> draw(const std::filesystem::path& dir, const Figure& f);
 
+class OutputFolder;
+// f's script into `out` and, unless an earlier figure `failed` (then no more attempts: the data
+// and scripts stay), its PNG; the files written are added to `files`. Returns whether it was drawn.
+bool write_figure(const OutputFolder& out, const Figure& f, std::optional<std::string>& failed,
+                  std::vector<std::string>& files);
+
 }  // namespace punchline

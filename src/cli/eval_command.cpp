@@ -58,39 +58,28 @@ std::vector<numeric> parse_range(const std::string& tok, const std::vector<std::
     if (!n || !n->is_pos_integer() || *n > numeric(static_cast<long>(max_points)))
         throw UsageError("bad --at range '" + tok + "': the count '" + parts[2] + "' must be an integer from 1 to " +
                          std::to_string(max_points));
-    const long count = n->to_long();
-    std::vector<numeric> values;
-    for (long k = 0; k < count; ++k) values.push_back(count == 1 ? *lo : *lo + (*hi - *lo) * numeric(k, count - 1));
-    return values;
-}
-
-std::vector<std::string> split(const std::string& text, char by) {
-    std::vector<std::string> parts;
-    std::stringstream ss(text);
-    for (std::string p; std::getline(ss, p, by);) parts.push_back(p);
-    if (!text.empty() && text.back() == by) parts.push_back("");
-    return parts;
+    return equally_spaced(*lo, *hi, n->to_long());
 }
 
 // Items of --at: numbers and LO:HI:N ranges, or for points x:z pairs and one grid X1:X2:NX,Z1:Z2:NZ
 // (z outer, x inner: rows of constant z).
 std::vector<Item> parse_items(const std::string& list, bool pairs) {
     std::vector<Item> items;
-    const std::vector<std::string> toks = split(list, ',');
+    const std::vector<std::string> toks = split_text(list, ',');
     auto check_size = [&](size_t n) {
         if (n > max_points)
             throw UsageError("--at has " + std::to_string(n) + " items: at most " + std::to_string(max_points));
     };
-    if (pairs && toks.size() == 2 && split(toks[0], ':').size() == 3 && split(toks[1], ':').size() == 3) {
-        const std::vector<numeric> xs = parse_range(toks[0], split(toks[0], ':'));
-        const std::vector<numeric> zs = parse_range(toks[1], split(toks[1], ':'));
+    if (pairs && toks.size() == 2 && split_text(toks[0], ':').size() == 3 && split_text(toks[1], ':').size() == 3) {
+        const std::vector<numeric> xs = parse_range(toks[0], split_text(toks[0], ':'));
+        const std::vector<numeric> zs = parse_range(toks[1], split_text(toks[1], ':'));
         check_size(xs.size() * zs.size());
         for (const numeric& z : zs)
             for (const numeric& x : xs) items.push_back({range_text(x) + ":" + range_text(z), {x, z}});
         return items;
     }
     for (const std::string& tok : toks) {
-        const std::vector<std::string> parts = split(tok, ':');
+        const std::vector<std::string> parts = split_text(tok, ':');
         if (!pairs && parts.size() == 3) {
             for (const numeric& v : parse_range(tok, parts)) items.push_back({range_text(v), {v}});
             check_size(items.size());

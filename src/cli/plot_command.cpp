@@ -3,7 +3,6 @@
 #include <nlohmann/json.hpp>
 
 #include <iostream>
-#include <sstream>
 
 #include "commands.hpp"
 #include "punchline/errors.hpp"
@@ -21,16 +20,9 @@ struct Options : EvalRequest {
     bool force = false;
 };
 
-std::vector<std::string> split(const std::string& text, char by) {
-    std::vector<std::string> parts;
-    std::stringstream ss(text);
-    for (std::string p; std::getline(ss, p, by);) parts.push_back(p);
-    return parts;
-}
-
 // The CSV column a map shows: --component, else von_mises or the real part.
 int map_column(const FieldSpec& spec, const std::string& component) {
-    const std::vector<std::string> columns = split(spec.inputs + "," + spec.outputs, ',');
+    const std::vector<std::string> columns = split_text(spec.inputs + "," + spec.outputs, ',');
     const std::string want = !component.empty() ? component : spec.name == "stress" ? "von_mises" : columns.at(2);
     for (size_t k = 2; k < columns.size(); ++k)
         if (columns[k] == want) return static_cast<int>(k) + 1;
@@ -46,16 +38,31 @@ std::pair<double, double> contact(const EvalRequest& o) {
         if (s.rfind("a=", 0) == 0) a = s.substr(2);
     EvalRequest frame = o;
     frame.field = "frame", frame.at = a, frame.digits = -1;
-    const std::vector<std::string> row = split(split(evaluate_csv(frame), '\n').at(1), ',');
+    const std::vector<std::string> row = split_text(split_text(evaluate_csv(frame), '\n').at(1), ',');
     return {std::stod(row.at(1)), std::stod(row.at(2))};
+}
+
+// A grid's z span over its x span (equal axes), from --at X1:X2:NX,Z1:Z2:NZ; eval checks the
+// numbers, so one that does not read here is reported there.
+double grid_aspect(const std::string& at) {
+    auto span = [](const std::string& range) {
+        const std::vector<std::string> p = split_text(range, ':');
+        const auto lo = p.size() == 3 ? parse_exact_number(p[0]) : std::nullopt;
+        const auto hi = p.size() == 3 ? parse_exact_number(p[1]) : std::nullopt;
+        return lo && hi ? (*hi - *lo).to_double() : 0.0;
+    };
+    const std::vector<std::string> ranges = split_text(at, ',');
+    const double xs = span(ranges.at(0)), zs = span(ranges.at(1));
+    return xs == 0 ? 1.0 : zs / xs;
 }
 
 int run(const Options& o) {
     const FieldSpec* spec = find_field(o.field);
     if (!spec) throw UsageError("unknown --field '" + o.field + "' (one of " + field_names() + ")");
     const bool map = spec->point;
-    if (!spec->point && !o.component.empty()) throw UsageError("--component applies to the fields at x:z points");
-    if (map && split(o.at, ',').size() != 2) throw UsageError("a map needs --at X1:X2:NX,Z1:Z2:NZ (a grid)");
+    if (!map && !o.component.empty()) throw UsageError("--component applies to the fields at x:z points");
+    if (map && split_text(o.at, ',').size() != 2) throw UsageError("a map needs --at X1:X2:NX,Z1:Z2:NZ (a grid)");
+    const double aspect = map ? grid_aspect(o.at) : 1.0;
     if (!o.size.empty() &&
         (o.size.size() != 2 || o.size[0] < 100 || o.size[1] < 100 || o.size[0] > 10000 || o.size[1] > 10000))
         throw UsageError("--size must be WIDTH,HEIGHT in pixels, each in [100, 10000]");
@@ -67,7 +74,7 @@ int run(const Options& o) {
         if (eq == std::string::npos || eq == 0 || eq + 1 == o.vary.size())
             throw UsageError("--vary must be NAME=V1,V2,... (one curve per value)");
         name = o.vary.substr(0, eq);
-        values = split(o.vary.substr(eq + 1), ',');
+        values = split_text(o.vary.substr(eq + 1), ',');
     }
     const std::string stem = std::filesystem::path(o.file).stem().string();
     const std::string dir = o.out.empty() ? stem + "-" + o.field + ".plot" : o.out;
@@ -93,15 +100,13 @@ int run(const Options& o) {
         Figure f;
         f.kind = Figure::Kind::map;
         f.name = o.field + tag;
-        f.value_label = split(spec->inputs + "," + spec->outputs, ',')[size_t(column) - 1];
+        f.value_label = split_text(spec->inputs + "," + spec->outputs, ',')[size_t(column) - 1];
         f.title = f.value_label + ", " + stem + (key.empty() ? "" : ", " + key);
         out->write(f.name + ".dat", grid_data(csv, column));
         files.push_back(f.name + ".dat");
         f.curves = {{f.name + ".dat", ""}};
         f.contact = contact(r);
-        const std::vector<std::string> xr = split(split(o.at, ',')[0], ':'), zr = split(split(o.at, ',')[1], ':');
-        const double xs = std::stod(xr.at(1)) - std::stod(xr.at(0)), zs = std::stod(zr.at(1)) - std::stod(zr.at(0));
-        f.aspect = xs == 0 ? 1.0 : zs / xs;
+        f.aspect = aspect;
         f.ylabel = "z";
         figures.push_back(f);
     }
@@ -113,13 +118,10 @@ int run(const Options& o) {
     std::optional<std::string> failed;
     for (Figure& f : figures) {
         if (!o.title.empty()) f.title = o.title;
-        f.xlabel = !o.xlabel.empty() ? o.xlabel : split(spec->inputs, ',')[0];
+        f.xlabel = !o.xlabel.empty() ? o.xlabel : split_text(spec->inputs, ',')[0];
         if (!o.ylabel.empty()) f.ylabel = o.ylabel;
         if (!o.size.empty()) f.width = o.size[0], f.height = o.size[1];
-        out->write(f.name + ".gp", gnuplot_script(f));
-        files.push_back(f.name + ".gp");
-        if (!failed) failed = draw(out->path(), f);
-        if (!failed) files.push_back(f.name + ".png");
+        write_figure(*out, f, failed, files);
     }
     files.push_back("manifest.json");
     const nlohmann::json manifest = {{"generator", output_generator},

@@ -57,13 +57,6 @@ std::string fnv1a(const std::string& s) {
     return buf;
 }
 
-std::string read(const fs::path& p) {
-    std::ifstream in(p);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
 double timeout_seconds() {
     if (const char* t = std::getenv("PUNCHLINE_COMPILE_TIMEOUT"); t && *t) {
         char* end = nullptr;
@@ -215,7 +208,7 @@ KernelLibrary::KernelLibrary(const KernelRequest& request) {
         if (const int rc =
                 run_child({gen, "--request", req.path.string(), src.path.string()}, log.path, "generating the kernels");
             rc != 0) {
-            std::string message = read(log.path);
+            std::string message = read_text(log.path);
             if (rc == 4) {  // not admissible: the generator's message, as if derived here
                 while (!message.empty() && message.back() == '\n') message.pop_back();
                 throw AdmissibilityError(message);
@@ -234,7 +227,7 @@ KernelLibrary::KernelLibrary(const KernelRequest& request) {
         command.insert(command.end(), {"-o", tmp.path.string(), source.string()});
         const int rc = run_child(command, log.path, "compiling the generated kernels");
         if (rc != 0 || !fs::exists(tmp.path)) {
-            const std::string out = read(log.path);
+            const std::string out = read_text(log.path);
             throw CompileError("compiling the generated kernels failed (" + cxx + ", exit status " +
                                std::to_string(rc) + ")" + (out.empty() ? std::string() : ":\n" + out));
         }

@@ -43,4 +43,10 @@ const std::vector<FieldKind>& admissibility_closed_forms() {
     return k;
 }
 
+std::vector<GiNaC::numeric> equally_spaced(const GiNaC::numeric& lo, const GiNaC::numeric& hi, long count) {
+    std::vector<GiNaC::numeric> v;
+    for (long i = 0; i < count; ++i) v.push_back(count == 1 ? lo : lo + (hi - lo) * GiNaC::numeric(i, count - 1));
+    return v;
+}
+
 }  // namespace punchline

@@ -444,4 +444,19 @@ ChildResult run_child_process(const std::vector<std::string>& argv, const fs::pa
             WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0), ""};
 }
 
+std::string read_text(const fs::path& p) {
+    std::ifstream in(p);
+    std::ostringstream text;
+    text << in.rdbuf();
+    return text.str();
+}
+
+std::vector<std::string> split_text(const std::string& text, char by) {
+    std::vector<std::string> parts;
+    std::stringstream ss(text);
+    for (std::string p; std::getline(ss, p, by);) parts.push_back(p);
+    if (!text.empty() && text.back() == by) parts.push_back("");
+    return parts;
+}
+
 }  // namespace punchline

@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <sstream>
 
 #include "punchline/output.hpp"
@@ -84,9 +83,7 @@ std::string grid_data(const std::string& csv, int column) {
     std::string line, previous_z, out;
     std::getline(in, line);  // the header
     while (std::getline(in, line)) {
-        std::vector<std::string> cells;
-        std::istringstream row(line);
-        for (std::string c; std::getline(row, c, ',');) cells.push_back(c);
+        const std::vector<std::string> cells = split_text(line, ',');
         if (cells.size() < static_cast<size_t>(column)) continue;
         if (!previous_z.empty() && cells[1] != previous_z) out += "\n";  // the next row of the grid
         out += cells[0] + " " + cells[1] + " " + cells[size_t(column) - 1] + "\n";
@@ -102,17 +99,25 @@ std::optional<std::string> draw(const std::filesystem::path& dir, const Figure& 
     // gnuplot resolves the script's file names in its working folder: run it there
     const ChildResult r = run_child_process({gnuplot, f.name + ".gp"}, log, 120, dir);
     const std::string script = (dir / (f.name + ".gp")).string();
-    std::ifstream in(log);
-    std::ostringstream text;
-    text << in.rdbuf();
+    const std::string text = read_text(log);
     std::error_code ec;
     std::filesystem::remove(log, ec);
     if (r.state == ChildResult::not_started)
         return "cannot run '" + gnuplot + "' (" + r.error + "; Debian: gnuplot-nox)";
     if (r.state == ChildResult::timed_out) return gnuplot + " did not finish " + script + " within 120 s";
-    if (r.status != 0) return gnuplot + " failed on " + script + ": " + text.str();
+    if (r.status != 0) return gnuplot + " failed on " + script + ": " + text;
     if (!std::filesystem::exists(dir / (f.name + ".png"))) return gnuplot + " wrote no " + f.name + ".png";
     return std::nullopt;
+}
+
+bool write_figure(const OutputFolder& out, const Figure& f, std::optional<std::string>& failed,
+                  std::vector<std::string>& files) {
+    out.write(f.name + ".gp", gnuplot_script(f));
+    files.push_back(f.name + ".gp");
+    if (!failed) failed = draw(out.path(), f);
+    if (failed) return false;
+    files.push_back(f.name + ".png");
+    return true;
 }
 
 }  // namespace punchline

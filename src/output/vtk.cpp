@@ -1,6 +1,8 @@
 // VTK XML (vtk.hpp): rectilinear grids from grid CSV, and their collection over load steps.
 #include "punchline/vtk.hpp"
 
+#include "punchline/output.hpp"
+
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -8,13 +10,6 @@
 namespace punchline {
 
 namespace {
-
-std::vector<std::string> cells(const std::string& line) {
-    std::vector<std::string> c;
-    std::istringstream row(line);
-    for (std::string v; std::getline(row, v, ',');) c.push_back(v);
-    return c;
-}
 
 // One DataArray of the CSV's column k over the rows `keep` selects (a VTK reader parses "inf"
 // and "nan" as the IEEE values: a square edge's stress is infinite).
@@ -26,7 +21,7 @@ void array(const std::filesystem::path& csv, const std::string& name, size_t k, 
     size_t row = 0, written = 0;
     while (std::getline(in, line)) {
         if (keep(row++)) {
-            const std::vector<std::string> c = cells(line);
+            const std::vector<std::string> c = split_text(line, ',');
             if (k >= c.size()) throw std::logic_error("vtr_from_csv: a short row in " + csv.string());
             piece += (written++ % 8 == 0 ? "\n          " : " ") + c[k];
         }
@@ -42,7 +37,7 @@ void vtr_from_csv(const std::filesystem::path& csv, size_t nx, size_t nz,
     std::ifstream in(csv);
     std::string line;
     std::getline(in, line);
-    const std::vector<std::string> header = cells(line);
+    const std::vector<std::string> header = split_text(line, ',');
     if (header.size() < 3 || header[0] != "x" || header[1] != "z")
         throw std::logic_error("vtr_from_csv: not a grid CSV: " + csv.string());
     const std::string extent = "0 " + std::to_string(nx - 1) + " 0 " + std::to_string(nz - 1) + " 0 0";

@@ -91,10 +91,7 @@ Points read_points(const Reader& r, const toml::table& out, const toml::node& ow
                       cnt = r.number(*a->get(2), what);
         if (!cnt.is_integer() || cnt < 1 || cnt > 100000)
             throw r.error(n, what + ": count must be an integer in [1, 100000]");
-        std::vector<numeric> v;
-        const long m = cnt.to_long();
-        for (long i = 0; i < m; ++i) v.push_back(m == 1 ? lo : lo + (hi - lo) * numeric(i, m - 1));
-        return v;
+        return equally_spaced(lo, hi, cnt.to_long());
     };
     if (const toml::node* line = out.get("line")) {
         p.x = linspace(*line, "'line'");

@@ -8,7 +8,6 @@
 #include <map>
 #include <memory>
 #include <set>
-#include <fstream>
 #include <sstream>
 
 #include "punchline/admissibility.hpp"
@@ -129,13 +128,6 @@ std::string step_label(const StepState& s) {
            (s.astar ? "a* = " + short_number(*s.astar) : "a = " + short_number(s.a));
 }
 
-std::string read_text(const fs::path& p) {
-    std::ifstream in(p);
-    std::ostringstream text;
-    text << in.rdbuf();
-    return text.str();
-}
-
 // The figures of one [[plot]] (plot.hpp): its data evaluated as an output's, then one figure of
 // curves over the steps, or one map per step (a stress component, the contact marked).
 std::vector<std::pair<Figure, std::vector<std::string>>> plot_figures(
@@ -191,11 +183,8 @@ nlohmann::json draw_plots(const Scene& scene, RunReport& report, const OutputFol
     std::optional<std::string> failed;
     for (const PlotRequest& p : scene.plots)
         for (const auto& [f, files] : plot_figures(scene, p, report, out, evaluate, contact)) {
-            out.write(f.name + ".gp", gnuplot_script(f));
-            report.files.push_back(f.name + ".gp");
-            if (!failed) failed = draw(out.path(), f);
-            const bool drawn = !failed;
-            if (drawn) report.files.push_back(f.name + ".png"), report.figures.push_back(f.name + ".png");
+            const bool drawn = write_figure(out, f, failed, report.files);
+            if (drawn) report.figures.push_back(f.name + ".png");
             nlohmann::json data = nlohmann::json::array();
             for (const std::string& file : files) data.push_back(file);
             records.push_back({{"name", f.name},
@@ -394,6 +383,7 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
             const int k = ++count[o.field];
             const std::string stem = o.field + (k > 1 ? "_" + std::to_string(k) : "");
             std::vector<std::pair<int, std::string>> grids;  // a grid output also as VTK, one .vtr per step
+            std::vector<nlohmann::json> records;
             for (const int n : o.steps) {
                 const std::string name = stem + "_" + step_name(n);
                 nlohmann::json record = evaluate(o, n, name + ".csv");
@@ -404,14 +394,14 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
                     record["vtk"] = name + ".vtr";
                     grids.push_back({n, name + ".vtr"});
                 }
-                outputs.push_back(record);
+                records.push_back(record);
             }
-            if (grids.empty()) continue;
-            const std::string pvd = stem + ".pvd";  // the steps of one output in ParaView
-            out.write(pvd, pvd_collection(grids));
-            report.files.push_back(pvd);
-            for (nlohmann::json& r : outputs)
-                if (r.contains("vtk") && !r.contains("pvd")) r["pvd"] = pvd;
+            if (!grids.empty()) {  // the steps of one output in ParaView
+                out.write(stem + ".pvd", pvd_collection(grids));
+                report.files.push_back(stem + ".pvd");
+                for (nlohmann::json& r : records) r["pvd"] = stem + ".pvd";
+            }
+            for (nlohmann::json& r : records) outputs.push_back(std::move(r));
         }
         const nlohmann::json figures = draw_plots(scene, report, out, evaluate, [&](const numeric& a) {
             const numeric x0 = b.frame_x0(a);
