@@ -81,6 +81,7 @@ libpunchline_sources = files(
   'src/backend/compiled_backend.cpp',
   'src/backend/grid.cpp',
   'src/scene/scene_reader.cpp',
+  'src/scene/reference_table.cpp',
   'src/scene/scene_runner.cpp',
 )
 
@@ -163,7 +164,7 @@ punchline_dep = declare_dependency(link_with : libpunchline,
 punchline_exe = executable('punchline',
   files('src/cli/main.cpp', 'src/cli/parse_sets.cpp', 'src/cli/derive_command.cpp', 'src/cli/eval_command.cpp',
         'src/cli/run_command.cpp', 'src/cli/check_command.cpp', 'src/cli/export_command.cpp',
-        'src/cli/plot_command.cpp'),
+        'src/cli/plot_command.cpp', 'src/cli/table_command.cpp'),
   dependencies : [punchline_dep, cli11, json],
   install : true)
 

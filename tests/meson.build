@@ -48,6 +48,10 @@ test('style', python3, args : [files('docs/check_style.py'), meson.project_sourc
 test('cli', python3, args : [files('cli/test_cli.py'), punchline_exe, meson.project_source_root()], timeout : 900,
   env : ['PUNCHLINE_CACHE=' + meson.current_build_dir() / 'kernel-cache'])
 
+# reference tables: every value against eval --backend exact with 20 more digits; errors; output safety
+test('table', python3, args : [files('cli/test_table.py'), punchline_exe, meson.project_source_root()],
+  timeout : 900, env : ['PUNCHLINE_CACHE=' + meson.current_build_dir() / 'kernel-cache'])
+
 # every -o keeps what punchline did not write; outputs appear whole or not at all
 test('outputs', python3, args : [files('cli/test_outputs.py'), punchline_exe, meson.project_source_root()],
   timeout : 600, env : ['PUNCHLINE_CACHE=' + meson.current_build_dir() / 'kernel-cache'])

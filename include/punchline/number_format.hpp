@@ -21,6 +21,10 @@ std::string format_double(double v, int digits);
 // The same into buf (at least 64 chars, digits <= 40), without allocating: the end of the text.
 char* format_double_to(char* buf, double v, int digits);
 
+// An exact value as a user reads it: a terminating decimal exactly ("-19.9", up to 17 decimals),
+// else format_number's `digits` digits (a range's points, a table's coordinates).
+std::string exact_text(const GiNaC::numeric& v, int digits = 17);
+
 // A short, readable form for messages: integers exactly, others with 6 significant digits (the
 // real part of a complex value).
 std::string short_number(const GiNaC::numeric& v);

@@ -11,6 +11,7 @@
 
 #include "punchline/exact_backend.hpp"
 #include "punchline/material.hpp"
+#include "punchline/mechanics.hpp"
 #include "punchline/profile.hpp"
 
 namespace punchline {
@@ -45,6 +46,17 @@ struct PlotRequest {
     int width = 900, height = 0;        // height 0: 560 for curves, a map's from its grid (equal axes)
 };
 
+// A reference table (`punchline table`): fields at fixed points of every step (or of `steps`), as
+// many digits as asked, each checked by re-evaluating the whole table with more digits. Points not
+// given: defaults chosen from the largest contact (reference_table.cpp).
+struct TableRequest {
+    std::vector<GiNaC::numeric> x;                                // on the surface: pressure, traction
+    std::vector<std::pair<GiNaC::numeric, GiNaC::numeric>> body;  // (x, z), z < 0: stresses
+    std::vector<int> steps;                                       // 1-based; empty: every step
+    int digits = 20;
+    SourceLocation where;
+};
+
 struct Scene {
     std::string file;
     Profile profile;
@@ -54,6 +66,7 @@ struct Scene {
     std::vector<LoadStep> steps;
     std::vector<OutputRequest> outputs;
     std::vector<PlotRequest> plots;
+    std::optional<TableRequest> table;  // [table]
     int digits = 17;
     // "exact", or "compiled": every output from generated kernels in double precision, grids
     // spread over all cores (the load history is solved on the exact backend). Empty (not
@@ -82,10 +95,34 @@ struct RunReport {
     std::vector<std::string> figures;  // the PNGs drawn (none without gnuplot: their data and scripts only)
 };
 
+// The load history: each step's lengths and forces, solving P(a) = P and Q(a*) = Q by bisection at
+// the backend's precision where forces are given; every step is checked for admissibility.
+std::vector<StepState> solve_history(const Scene& scene, ExactBackend& b, ExactMechanics& m);
+
+// The warning for a material pair whose normal and tangential problems are coupled by more than
+// 1% (|Dundurs' beta| > 0.01): the contact solution is the uncoupled one.
+std::optional<std::string> coupling_warning(const MaterialPair& material);
+
 // Runs the scene into the folder `out_dir`: one CSV per output and step, and manifest.json. The
 // folder is written as an OutputFolder (output.hpp): checked before any work, renamed into place
 // at the end, never replacing what punchline did not write unless `force`; a failed or
 // interrupted run leaves the destination as it was.
 RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force = false);
+
+struct TableReport {
+    std::vector<StepState> steps;
+    std::vector<std::string> files;
+    int digits, check_digits;  // printed, and those of the re-evaluation that confirmed them
+    long values, rechecked;    // values in the table; those that needed still more digits to settle
+    std::vector<std::string> warnings;
+};
+
+// The reference table of `request` into the folder `out_dir` (an OutputFolder, as run_scene's):
+// steps.csv, surface.csv, stress.csv, table.json (the same values with the profile, parameters,
+// material and `command`) and manifest.json. Every value is evaluated on the exact backend with
+// `digits` digits, then again, load history included, with 20 more: a value is written only when
+// its printed digits agree (else more digits again, up to 160).
+TableReport write_reference_table(const Scene& scene, const TableRequest& request, const std::string& out_dir,
+                                  bool force, const std::string& command);
 
 }  // namespace punchline

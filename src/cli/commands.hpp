@@ -18,6 +18,15 @@ namespace punchline::cli {
 // `extra`: names the command accepts besides the profile's parameters and a.
 ValueMap parse_sets(const Profile& p, const std::vector<std::string>& sets, const std::set<std::string>& extra = {});
 
+// One item of a point list: as given (echoed in the input columns), and its exact value(s).
+struct Item {
+    std::string text;
+    std::vector<GiNaC::numeric> values;
+};
+// Items of a list such as --at: numbers and LO:HI:N ranges, or with `pairs` x:z pairs and one grid
+// X1:X2:NX,Z1:Z2:NZ (z outer, x inner: rows of constant z). Throws UsageError naming `option`.
+std::vector<Item> parse_items(const std::string& list, bool pairs, const std::string& option);
+
 // What `eval` evaluates: a field of a profile at points, with --set values.
 struct EvalRequest {
     std::string file, field, at, backend, plane = "strain";  // backend "": the compiled one where it exists
@@ -35,5 +44,9 @@ std::function<int()> add_run(CLI::App& app);
 std::function<int()> add_check(CLI::App& app);
 std::function<int()> add_export(CLI::App& app);
 std::function<int()> add_plot(CLI::App& app);
+std::function<int()> add_table(CLI::App& app);
+
+// The command line as typed (shell-quoted where needed), for the records outputs keep of it.
+std::string& command_line();
 
 }  // namespace punchline::cli

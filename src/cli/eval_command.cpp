@@ -27,81 +27,58 @@ struct Options : EvalRequest {
     bool force = false;
 };
 
-struct Item {
-    std::string text;  // as given, echoed in the input column(s)
-    std::vector<numeric> values;
-};
-
-// A range value as a user reads it: a terminating decimal exactly ("-19.9"), else 17 digits.
-std::string range_text(const numeric& v) {
-    numeric scaled = v;
-    for (int k = 0; k <= 17; ++k, scaled *= 10) {
-        if (!scaled.is_integer()) continue;
-        std::ostringstream digits;
-        digits << abs(scaled);  // an integer: its decimal digits
-        std::string d = digits.str();
-        if (k > 0) {
-            d.insert(0, std::string(std::max<int>(0, k + 1 - static_cast<int>(d.size())), '0'));
-            d.insert(d.size() - k, ".");
-        }
-        return (v < 0 ? "-" : "") + d;
-    }
-    return format_number(v, 17);
-}
-
 // "LO:HI:N": N equally spaced exact values from LO to HI (N >= 2), or N = 1: LO alone.
-std::vector<numeric> parse_range(const std::string& tok, const std::vector<std::string>& parts) {
+std::vector<numeric> parse_range(const std::string& tok, const std::vector<std::string>& parts,
+                                 const std::string& option) {
     const auto lo = parse_exact_number(parts[0]), hi = parse_exact_number(parts[1]);
     const auto n = parse_exact_number(parts[2]);
     for (const auto& [value, text] : {std::pair{lo, parts[0]}, std::pair{hi, parts[1]}})
-        if (!value) throw UsageError("bad --at range '" + tok + "': '" + text + "' is not a number");
+        if (!value) throw UsageError("bad " + option + " range '" + tok + "': '" + text + "' is not a number");
     if (!n || !n->is_pos_integer() || *n > numeric(static_cast<long>(max_points)))
-        throw UsageError("bad --at range '" + tok + "': the count '" + parts[2] + "' must be an integer from 1 to " +
-                         std::to_string(max_points));
+        throw UsageError("bad " + option + " range '" + tok + "': the count '" + parts[2] +
+                         "' must be an integer from 1 to " + std::to_string(max_points));
     return equally_spaced(*lo, *hi, n->to_long());
 }
 
-// Items of --at: numbers and LO:HI:N ranges, or for points x:z pairs and one grid X1:X2:NX,Z1:Z2:NZ
-// (z outer, x inner: rows of constant z).
-std::vector<Item> parse_items(const std::string& list, bool pairs) {
+}  // namespace
+
+std::vector<Item> parse_items(const std::string& list, bool pairs, const std::string& option) {
     std::vector<Item> items;
     const std::vector<std::string> toks = split_text(list, ',');
     auto check_size = [&](size_t n) {
         if (n > max_points)
-            throw UsageError("--at has " + std::to_string(n) + " items: at most " + std::to_string(max_points));
+            throw UsageError(option + " has " + std::to_string(n) + " items: at most " + std::to_string(max_points));
     };
     if (pairs && toks.size() == 2 && split_text(toks[0], ':').size() == 3 && split_text(toks[1], ':').size() == 3) {
-        const std::vector<numeric> xs = parse_range(toks[0], split_text(toks[0], ':'));
-        const std::vector<numeric> zs = parse_range(toks[1], split_text(toks[1], ':'));
+        const std::vector<numeric> xs = parse_range(toks[0], split_text(toks[0], ':'), option);
+        const std::vector<numeric> zs = parse_range(toks[1], split_text(toks[1], ':'), option);
         check_size(xs.size() * zs.size());
         for (const numeric& z : zs)
-            for (const numeric& x : xs) items.push_back({range_text(x) + ":" + range_text(z), {x, z}});
+            for (const numeric& x : xs) items.push_back({exact_text(x) + ":" + exact_text(z), {x, z}});
         return items;
     }
     for (const std::string& tok : toks) {
         const std::vector<std::string> parts = split_text(tok, ':');
         if (!pairs && parts.size() == 3) {
-            for (const numeric& v : parse_range(tok, parts)) items.push_back({range_text(v), {v}});
+            for (const numeric& v : parse_range(tok, parts, option)) items.push_back({exact_text(v), {v}});
             check_size(items.size());
             continue;
         }
         if (parts.size() != (pairs ? 2 : 1))
-            throw UsageError("bad --at item '" + tok + "': expected " +
+            throw UsageError("bad " + option + " item '" + tok + "': expected " +
                              (pairs ? "x:z (or a grid X1:X2:NX,Z1:Z2:NZ)" : "a number or a range LO:HI:N"));
         Item it{tok, {}};
         for (const std::string& p : parts) {
             const auto v = parse_exact_number(p);
-            if (!v) throw UsageError("bad --at item '" + tok + "': '" + p + "' is not a number");
+            if (!v) throw UsageError("bad " + option + " item '" + tok + "': '" + p + "' is not a number");
             it.values.push_back(*v);
         }
         items.push_back(it);
         check_size(items.size());
     }
-    if (items.empty()) throw UsageError("--at needs at least one item");
+    if (items.empty()) throw UsageError(option + " needs at least one item");
     return items;
 }
-
-}  // namespace
 
 std::string evaluate_csv(const EvalRequest& o, const std::function<void(const Profile&)>& ready) {
     const FieldSpec* spec = find_field(o.field);
@@ -112,7 +89,7 @@ std::string evaluate_csv(const EvalRequest& o, const std::function<void(const Pr
         throw UsageError("the compiled backend computes in double precision: --digits <= 17");
     if (o.digits != -1 && (o.digits < 1 || o.digits > max_digits))
         throw UsageError("--digits must be between 1 and " + std::to_string(max_digits));
-    const std::vector<Item> items = parse_items(o.at, spec->point);
+    const std::vector<Item> items = parse_items(o.at, spec->point, "--at");
 
     const Profile p = load_profile(o.file);
     if (ready) ready(p);

@@ -9,8 +9,37 @@
 #include "punchline/errors.hpp"
 #include "punchline/output.hpp"
 
+namespace punchline::cli {
+
+std::string& command_line() {
+    static std::string line;
+    return line;
+}
+
+namespace {
+
+// argv as a shell reads it back: "punchline" and each argument, single-quoted where needed.
+std::string quoted_command(int argc, char** argv) {
+    std::string line = "punchline";
+    for (int i = 1; i < argc; ++i) {
+        const std::string arg = argv[i];
+        const bool plain = !arg.empty() && arg.find_first_not_of(
+                                               "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
+                                               "0123456789_./=:,@%+-") == std::string::npos;
+        std::string q = "'";
+        for (const char c : arg) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+        line += " " + (plain ? arg : q + "'");
+    }
+    return line;
+}
+
+}  // namespace
+
+}  // namespace punchline::cli
+
 int main(int argc, char** argv) {
     using namespace punchline;
+    cli::command_line() = cli::quoted_command(argc, argv);
     // closed forms printed to be kept (derive, export): the same bytes on every run
     if (argc > 1 && (std::strcmp(argv[1], "derive") == 0 || std::strcmp(argv[1], "export") == 0))
         rerun_with_stable_term_order(argv);
@@ -27,6 +56,7 @@ int main(int argc, char** argv) {
     const auto check = cli::add_check(app);
     const auto exporter = cli::add_export(app);
     const auto plot = cli::add_plot(app);
+    const auto table = cli::add_table(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -40,7 +70,7 @@ int main(int argc, char** argv) {
         return 2;
     }
     try {
-        for (const auto& run : {derive, eval, run_scene, check, exporter, plot})
+        for (const auto& run : {derive, eval, run_scene, check, exporter, plot, table})
             if (const int rc = run(); rc >= 0) return rc;
         return 2;
     } catch (const UsageError& e) {

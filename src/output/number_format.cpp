@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <sstream>
 #include <stdexcept>
 
 #include "punchline/errors.hpp"
@@ -14,6 +15,22 @@
 namespace punchline {
 
 using namespace GiNaC;
+
+std::string exact_text(const GiNaC::numeric& v, int digits) {
+    numeric scaled = v;
+    for (int k = 0; k <= 17; ++k, scaled *= 10) {
+        if (!scaled.is_integer()) continue;
+        std::ostringstream digits;
+        digits << abs(scaled);  // an integer: its decimal digits
+        std::string d = digits.str();
+        if (k > 0) {
+            d.insert(0, std::string(std::max<int>(0, k + 1 - static_cast<int>(d.size())), '0'));
+            d.insert(d.size() - k, ".");
+        }
+        return (v < 0 ? "-" : "") + d;
+    }
+    return format_number(v, digits);
+}
 
 std::string short_number(const numeric& v) {
     const numeric r = v.is_real() ? v : v.real();

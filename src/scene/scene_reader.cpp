@@ -82,36 +82,62 @@ public:
     std::string file_;
 };
 
-Points read_points(const Reader& r, const toml::table& out, const toml::node& owner) {
-    Points p;
-    auto linspace = [&](const toml::node& n, const std::string& what) {
-        const toml::array* a = n.as_array();
-        if (!a || a->size() != 3) throw r.error(n, what + " must be [from, to, count]");
-        const numeric lo = r.number(*a->get(0), what), hi = r.number(*a->get(1), what),
-                      cnt = r.number(*a->get(2), what);
-        if (!cnt.is_integer() || cnt < 1 || cnt > 100000)
-            throw r.error(n, what + ": count must be an integer in [1, 100000]");
-        return equally_spaced(lo, hi, cnt.to_long());
-    };
-    if (const toml::node* line = out.get("line")) {
-        p.x = linspace(*line, "'line'");
-    } else if (const toml::node* grid = out.get("grid")) {
-        const toml::table& g = r.table(*grid, "'grid'");
-        r.only(g, {"x", "z"}, "'grid'");
-        if (!g.get("x") || !g.get("z"))
-            throw r.error(*grid, "'grid' needs x = [from, to, count] and z = [from, to, count]");
-        p.x = linspace(*g.get("x"), "'grid.x'");
-        p.z = linspace(*g.get("z"), "'grid.z'");
-        for (const numeric& z : p.z)
-            if (!z.is_negative()) throw r.error(*grid, "'grid.z' must lie in the body, z < 0");
-    } else if (const toml::node* pts = out.get("x")) {
-        const toml::array* a = pts->as_array();
-        if (!a || a->empty()) throw r.error(*pts, "'x' must be a non-empty list of numbers");
-        for (const toml::node& n : *a) p.x.push_back(r.number(n, "'x'"));
-    } else {
-        throw r.error(owner, "an output needs line = [from, to, count], grid = {x = [...], z = [...]} or x = [...]");
-    }
+// [from, to, count]: count equally spaced exact values.
+std::vector<numeric> read_linspace(const Reader& r, const toml::node& n, const std::string& what) {
+    const toml::array* a = n.as_array();
+    if (!a || a->size() != 3) throw r.error(n, what + " must be [from, to, count]");
+    const numeric lo = r.number(*a->get(0), what), hi = r.number(*a->get(1), what), cnt = r.number(*a->get(2), what);
+    if (!cnt.is_integer() || cnt < 1 || cnt > 100000)
+        throw r.error(n, what + ": count must be an integer in [1, 100000]");
+    return equally_spaced(lo, hi, cnt.to_long());
+}
+
+std::vector<numeric> read_list(const Reader& r, const toml::node& n, const std::string& what) {
+    const toml::array* a = n.as_array();
+    if (!a || a->empty()) throw r.error(n, what + " must be a non-empty list of numbers");
+    std::vector<numeric> v;
+    for (const toml::node& e : *a) v.push_back(r.number(e, what));
+    return v;
+}
+
+// grid = {x = [from, to, count], z = [from, to, count]}, z in the body
+Points read_grid(const Reader& r, const toml::node& grid) {
+    const toml::table& g = r.table(grid, "'grid'");
+    r.only(g, {"x", "z"}, "'grid'");
+    if (!g.get("x") || !g.get("z")) throw r.error(grid, "'grid' needs x = [from, to, count] and z = [from, to, count]");
+    Points p{read_linspace(r, *g.get("x"), "'grid.x'"), read_linspace(r, *g.get("z"), "'grid.z'")};
+    for (const numeric& z : p.z)
+        if (!z.is_negative()) throw r.error(grid, "'grid.z' must lie in the body, z < 0");
     return p;
+}
+
+Points read_points(const Reader& r, const toml::table& out, const toml::node& owner) {
+    if (const toml::node* line = out.get("line")) return {read_linspace(r, *line, "'line'"), {}};
+    if (const toml::node* grid = out.get("grid")) return read_grid(r, *grid);
+    if (const toml::node* pts = out.get("x")) return {read_list(r, *pts, "'x'"), {}};
+    throw r.error(owner, "an output needs line = [from, to, count], grid = {x = [...], z = [...]} or x = [...]");
+}
+
+// The step numbers of a 'steps' list, each in the load history.
+std::vector<int> read_steps(const Reader& r, const Scene& s, const toml::node& list) {
+    const toml::array* st = list.as_array();
+    if (!st || st->empty()) throw r.error(list, "'steps' must be a list of step numbers");
+    std::vector<int> steps;
+    for (const toml::node& n : *st) {
+        const numeric k = r.number(n, "'steps'");
+        if (!k.is_integer() || k < 1 || k > static_cast<long>(s.steps.size()))
+            throw r.error(
+                n, "no step " + short_number(k) + " in the load history (1.." + std::to_string(s.steps.size()) + ")");
+        steps.push_back(static_cast<int>(k.to_long()));
+    }
+    return steps;
+}
+
+int read_digits(const Reader& r, const toml::node& d) {
+    const numeric v = r.number(d, "'digits'");
+    if (!v.is_integer() || v < 1 || v > max_digits)
+        throw r.error(d, "'digits' must be an integer in [1, " + std::to_string(max_digits) + "]");
+    return static_cast<int>(v.to_long());
 }
 
 const std::vector<std::string> output_keys = {"field", "steps", "line", "grid", "x", "xref"};
@@ -124,20 +150,13 @@ OutputRequest read_output(const Reader& r, const Scene& s, const toml::table& t,
     const FieldSpec* spec = field ? find_field(*field) : nullptr;
     if (!spec || !spec->scene_output) throw r.error(e, "'field' must be one of " + field_names(true));
     o.field = *field;
-    const toml::array* st = t["steps"].as_array();
-    if (!st || st->empty()) throw r.error(e, "'steps' must be a list of step numbers");
-    for (const toml::node& n : *st) {
-        const numeric k = r.number(n, "'steps'");
-        if (!k.is_integer() || k < 1 || k > static_cast<long>(s.steps.size()))
-            throw r.error(
-                n, "no step " + short_number(k) + " in the load history (1.." + std::to_string(s.steps.size()) + ")");
-        const int num = static_cast<int>(k.to_long());
-        const bool tangential = s.steps[num - 1].kind == LoadStep::Kind::tangential;
-        if (o.field == "traction" && !tangential)
-            throw r.error(n,
-                          "'" + o.field + "' needs a [[tangential]] step, step " + std::to_string(num) + " is normal");
-        o.steps.push_back(num);
-    }
+    const toml::node* st = t.get("steps");
+    if (!st) throw r.error(e, "'steps' must be a list of step numbers");
+    o.steps = read_steps(r, s, *st);
+    for (size_t k = 0; k < o.steps.size(); ++k)
+        if (o.field == "traction" && s.steps[size_t(o.steps[k]) - 1].kind != LoadStep::Kind::tangential)
+            throw r.error(*st->as_array()->get(k), "'" + o.field + "' needs a [[tangential]] step, step " +
+                                                       std::to_string(o.steps[k]) + " is normal");
     o.points = read_points(r, t, e);
     if (o.points.x.size() * std::max<size_t>(1, o.points.z.size()) > max_points)
         throw r.error(e, "an output of " + std::to_string(o.points.x.size() * o.points.z.size()) + " points: at most " +
@@ -210,6 +229,39 @@ PlotRequest read_plot(const Reader& r, const Scene& s, const toml::node& e) {
     return p;
 }
 
+// [table]: surface points (x = [...] or line = [from, to, count]), points in the body
+// (points = [[x, z], ...] or grid = {x = [...], z = [...]}), steps and digits; all optional.
+TableRequest read_table(const Reader& r, const Scene& s, const toml::node& e) {
+    const toml::table& t = r.table(e, "[table]");
+    r.only(t, {"x", "line", "points", "grid", "steps", "digits"}, "[table]");
+    TableRequest q;
+    q.where = at(r.file_, e);
+    if (t.get("x") && t.get("line")) throw r.error(*t.get("line"), "give 'x' or 'line', not both");
+    if (t.get("points") && t.get("grid")) throw r.error(*t.get("grid"), "give 'points' or 'grid', not both");
+    if (const toml::node* x = t.get("x")) q.x = read_list(r, *x, "'x'");
+    if (const toml::node* line = t.get("line")) q.x = read_linspace(r, *line, "'line'");
+    if (const toml::node* g = t.get("grid")) {
+        const Points p = read_grid(r, *g);
+        for (const numeric& z : p.z)
+            for (const numeric& x : p.x) q.body.push_back({x, z});
+    }
+    if (const toml::node* pts = t.get("points")) {
+        const toml::array* a = pts->as_array();
+        if (!a || a->empty()) throw r.error(*pts, "'points' must be a list of [x, z] pairs");
+        for (const toml::node& n : *a) {
+            const toml::array* xz = n.as_array();
+            if (!xz || xz->size() != 2) throw r.error(n, "'points': each point is [x, z]");
+            const numeric x = r.number(*xz->get(0), "'points'"), z = r.number(*xz->get(1), "'points'");
+            if (!z.is_negative()) throw r.error(n, "'points' must lie in the body, z < 0");
+            q.body.push_back({x, z});
+        }
+    }
+    if (q.x.size() + q.body.size() > 100000) throw r.error(e, "a table of at most 100000 points");
+    if (const toml::node* st = t.get("steps")) q.steps = read_steps(r, s, *st);
+    if (const toml::node* d = t.get("digits")) q.digits = read_digits(r, *d);
+    return q;
+}
+
 }  // namespace
 
 Scene load_scene(const std::string& path) {
@@ -224,19 +276,16 @@ Scene load_scene(const std::string& path) {
     }
     Scene s;
     s.file = path;
-    r.only(doc, {"profile", "digits", "backend", "parameters", "material", "normal", "tangential", "output", "plot"},
-           "the scene");
+    r.only(
+        doc,
+        {"profile", "digits", "backend", "parameters", "material", "normal", "tangential", "output", "plot", "table"},
+        "the scene");
     const toml::node* prof = doc.get("profile");
     if (!prof || !prof->is_string()) throw ProfileError({path, 1, 1}, "missing 'profile = \"FILE.prof\"'");
     const std::filesystem::path ppath = std::filesystem::path(path).parent_path() / **prof->as_string();
     if (!std::filesystem::exists(ppath)) throw r.error(*prof, "profile file '" + ppath.string() + "' not found");
     s.profile = load_profile(ppath.string());
-    if (const toml::node* d = doc.get("digits")) {
-        const numeric v = r.number(*d, "'digits'");
-        if (!v.is_integer() || v < 1 || v > max_digits)
-            throw r.error(*d, "'digits' must be an integer in [1, " + std::to_string(max_digits) + "]");
-        s.digits = static_cast<int>(v.to_long());
-    }
+    if (const toml::node* d = doc.get("digits")) s.digits = read_digits(r, *d);
     if (const toml::node* be = doc.get("backend")) {
         const auto v = be->value<std::string>();
         if (v != "exact" && v != "compiled") throw r.error(*be, "'backend' must be \"exact\" or \"compiled\"");
@@ -320,6 +369,7 @@ Scene load_scene(const std::string& path) {
         if (!arr) throw r.error(*plots, "'plot' must be an array of tables [[plot]]");
         for (const toml::node& e : *arr) s.plots.push_back(read_plot(r, s, e));
     }
+    if (const toml::node* t = doc.get("table")) s.table = read_table(r, s, *t);
     for (const LoadStep& st : s.steps)
         if (st.kind == LoadStep::Kind::tangential && !s.friction.is_positive())
             throw ProfileError(st.where, "a [[tangential]] step needs friction > 0 in [material]");

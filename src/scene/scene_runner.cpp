@@ -202,52 +202,22 @@ nlohmann::json draw_plots(const Scene& scene, RunReport& report, const OutputFol
 
 }  // namespace
 
-RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) {
-    // the destination is checked (and the temporary folder made) before any work
-    OutputFolder out(out_dir, force, {scene.file, scene.profile.file});
-    RunReport report;
-    report.needed = needed_closed_forms(scene);
-    Profile profile = scene.profile;
-    const numeric A = scene.material.compliance();
-    profile.set_compliance(A);
-    const numeric beta = scene.material.dundurs_beta();
-    // The contact solution is the uncoupled one (beta = 0); its corrections are of the order of
-    // beta (Spence's, Nowell and Hills' coupled solutions), so under 1% where |beta| <= 0.01 (the
-    // paper's rigid punch on nu = 0.4999: beta = 2e-4). The displacements include the coupling.
-    if (abs(beta) > numeric(1, 100)) {
-        std::ostringstream w;
-        w << "Dundurs' beta = " << format_number(beta, 3)
-          << ": the normal and tangential problems are coupled for this material pair (by terms of the order "
-             "of beta, more than 1% here); the pressure and the generalized Coulomb law (q = f (p(a) - p(a*))) "
-             "are those of the uncoupled problem, an approximation";
-        report.warnings.push_back(w.str());
-    }
-    Derivation d(profile, scene.parameters);
-    ExactBackend b(d, scene.parameters, scene.digits);
-    ExactMechanics m(b);
-    // no 'backend': the compiled one where it exists (at most 17 digits)
-    bool compiled = scene.backend == "compiled" || (scene.backend.empty() && scene.digits <= 17);
-    const int digits = compiled ? 17 : std::max(scene.digits, 17);
-    // the kernels of the fields the outputs need, no more (nothing else is derived); where they
-    // cannot be built and the scene did not ask for them, the exact backend instead
-    std::unique_ptr<CompiledBackend> cb;
-    if (compiled && !scene_outputs(scene).empty()) {
-        std::vector<FieldKind> fields;
-        for (const OutputRequest& o : scene_outputs(scene)) {
-            const std::vector<FieldKind>& k = find_field(o.field)->closed_forms;
-            fields.insert(fields.end(), k.begin(), k.end());
-        }
-        try {
-            cb = std::make_unique<CompiledBackend>(d, scene.parameters, fields);
-        } catch (const CompileError& e) {
-            if (scene.backend == "compiled") throw;
-            report.warnings.push_back(std::string(e.what()) + "\nusing the exact backend instead");
-            compiled = false;
-        }
-    }
-    auto kernels = [&]() -> const CompiledBackend& { return *cb; };
+// The contact solution is the uncoupled one (beta = 0); its corrections are of the order of beta
+// (Spence's, Nowell and Hills' coupled solutions), so under 1% where |beta| <= 0.01 (the paper's
+// rigid punch on nu = 0.4999: beta = 2e-4). The displacements include the coupling.
+std::optional<std::string> coupling_warning(const MaterialPair& material) {
+    const numeric beta = material.dundurs_beta();
+    if (abs(beta) <= numeric(1, 100)) return std::nullopt;
+    return "Dundurs' beta = " + format_number(beta, 3) +
+           ": the normal and tangential problems are coupled for this material pair (by terms of the order "
+           "of beta, more than 1% here); the pressure and the generalized Coulomb law (q = f (p(a) - p(a*))) "
+           "are those of the uncoupled problem, an approximation";
+}
 
-    // load history
+// The load history (scene.hpp): each step's contact and stick lengths and forces, solving P(a) = P
+// and Q(a*) = Q where forces are given, every step checked for admissibility.
+std::vector<StepState> solve_history(const Scene& scene, ExactBackend& b, ExactMechanics& m) {
+    std::vector<StepState> steps;
     numeric a = 0, P = 0;
     int number = 0;
     for (const LoadStep& st : scene.steps) {
@@ -284,8 +254,48 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
             s.astar = astar;
             s.Q = m.tforce(a, {astar, scene.friction});
         }
-        report.steps.push_back(s);
+        steps.push_back(s);
     }
+
+    return steps;
+}
+
+RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) {
+    // the destination is checked (and the temporary folder made) before any work
+    OutputFolder out(out_dir, force, {scene.file, scene.profile.file});
+    RunReport report;
+    report.needed = needed_closed_forms(scene);
+    Profile profile = scene.profile;
+    const numeric A = scene.material.compliance();
+    profile.set_compliance(A);
+    const numeric beta = scene.material.dundurs_beta();
+    if (const auto w = coupling_warning(scene.material)) report.warnings.push_back(*w);
+    Derivation d(profile, scene.parameters);
+    ExactBackend b(d, scene.parameters, scene.digits);
+    ExactMechanics m(b);
+    // no 'backend': the compiled one where it exists (at most 17 digits)
+    bool compiled = scene.backend == "compiled" || (scene.backend.empty() && scene.digits <= 17);
+    const int digits = compiled ? 17 : std::max(scene.digits, 17);
+    // the kernels of the fields the outputs need, no more (nothing else is derived); where they
+    // cannot be built and the scene did not ask for them, the exact backend instead
+    std::unique_ptr<CompiledBackend> cb;
+    if (compiled && !scene_outputs(scene).empty()) {
+        std::vector<FieldKind> fields;
+        for (const OutputRequest& o : scene_outputs(scene)) {
+            const std::vector<FieldKind>& k = find_field(o.field)->closed_forms;
+            fields.insert(fields.end(), k.begin(), k.end());
+        }
+        try {
+            cb = std::make_unique<CompiledBackend>(d, scene.parameters, fields);
+        } catch (const CompileError& e) {
+            if (scene.backend == "compiled") throw;
+            report.warnings.push_back(std::string(e.what()) + "\nusing the exact backend instead");
+            compiled = false;
+        }
+    }
+    auto kernels = [&]() -> const CompiledBackend& { return *cb; };
+
+    report.steps = solve_history(scene, b, m);
 
     // one output at one step, into the file `name` of the temporary folder: its manifest record
     auto evaluate = [&](const OutputRequest& o, int n, const std::string& name) {
