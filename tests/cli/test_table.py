@@ -74,7 +74,8 @@ with tempfile.TemporaryDirectory() as tmp:
     for name, h in [("steps.csv", h_steps), ("surface.csv", h_surface), ("stress.csv", h_stress)]:
         check(f"{name}: header names the scene and profile", h.get("scene") == scene and h.get("profile") ==
               os.path.join(os.path.dirname(scene), "flat_rounded.prof"), str(h))
-        check(f"{name}: header names the parameters", h.get("parameters") == "c = 10, R = 80, E = 1000, nu = 0.4999, A = 0.00150019998",
+        check(f"{name}: header names the parameters (A as the material gives it)",
+              h.get("parameters") == "c = 10, R = 80, E = 1000, nu = 0.4999, A = 0.00150019998",
               str(h.get("parameters")))
         check(f"{name}: header names the material", "half plane E = 1000, nu = 0.4999; rigid punch; plane strain; "
               "friction f = 0.5; A = 0.00150019998" in h.get("material", ""), str(h.get("material")))
