@@ -57,6 +57,7 @@ libpunchline_sources = files(
   'src/derive/closed_forms.cpp',
   'src/derive/decompose.cpp',
   'src/derive/derivation.cpp',
+  'src/derive/readable.cpp',
   'src/backend/exact_backend.cpp',
   'src/mechanics/tanh_sinh.cpp',
   'src/mechanics/stresses.cpp',

@@ -38,6 +38,14 @@ enum class FieldKind {
 };
 const char* field_name(FieldKind k);
 
+// A gated sum as people read it (derive, the LaTeX export; kernels and the JSON export keep the
+// derived form): the terms of one gate summed, with the gate's positive factor dropped; inverse
+// trigonometric functions of exact constants as multiples of pi (acos(sqrt(2)/2) = pi/4); positive
+// constant roots moved into the square root they multiply; of each term the shortest of its form,
+// its expansion with common factors collected, and its normal form. Every step is an identity
+// (tests/derive/test_readable.cpp compares the values).
+GatedSum readable(const GatedSum& g);
+
 // A condition on parameter values that makes the profile physical (checked before evaluation).
 struct Constraint {
     GiNaC::ex value;  // must be > 0 (strict) or >= 0

@@ -15,7 +15,8 @@ struct Options {
     std::vector<std::string> sets;
 };
 
-void print_sum(std::ostream& os, const char* title, const GatedSum& g) {
+void print_sum(std::ostream& os, const char* title, const GatedSum& derived) {
+    const GatedSum g = readable(derived);
     os << title << "\n";
     if (g.empty()) os << "  0\n";
     for (const GatedTerm& t : g) {

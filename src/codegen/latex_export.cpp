@@ -232,7 +232,7 @@ std::string export_latex(Derivation& d, const std::vector<FieldKind>& fields, bo
         << "% A term marked [g > 0] contributes where g > 0.\n";
     for (const FieldKind k : fields) {
         out << "\\begin{align}\n";
-        const GatedSum& g = d.field(k);
+        const GatedSum g = readable(d.field(k));
         for (size_t i = 0; i < g.size(); ++i) {
             out << (i == 0 ? std::string(latex_title(k)) + " &= " : " &\\quad + ");
             // a long term over several lines, broken at the sums inside it; its gate on a line of
