@@ -216,12 +216,46 @@ std::string machine() {
 
 }  // namespace
 
+int benchmark(bool json, const std::string& dir, long n);
+
 int main(int argc, char** argv) {
     bool json = false;
     std::vector<std::string> pos;
-    for (int i = 1; i < argc; ++i) (std::string(argv[i]) == "--json" ? json = true : (pos.push_back(argv[i]), false));
-    const std::string dir = pos.size() > 0 ? pos[0] : "profiles";
-    const long n = pos.size() > 1 ? std::stol(pos[1]) : 1000000;
+    for (int i = 1; i < argc; ++i) {
+        const std::string arg = argv[i];
+        if (arg == "-h" || arg == "--help") {
+            std::printf(
+                "usage: punchline-benchmark [--json] [PROFILES_DIR [POINTS]]\n"
+                "  nanoseconds per point of the compiled backend next to hand-written C++ and NumPy\n"
+                "  (PROFILES_DIR: default 'profiles'; POINTS: default 1000000, at least 1000)\n");
+            return 0;
+        }
+        if (arg == "--json") json = true;
+        else pos.push_back(arg);
+    }
+    long n = 1000000;
+    if (pos.size() > 2 || (!pos.empty() && pos[0].rfind('-', 0) == 0)) {
+        std::fprintf(stderr, "punchline-benchmark: unknown arguments (try --help)\n");
+        return 2;
+    }
+    if (pos.size() > 1) {
+        char* end = nullptr;
+        n = std::strtol(pos[1].c_str(), &end, 10);
+        if (*end != '\0' || n < 1000 || n > 100000000) {
+            std::fprintf(stderr, "punchline-benchmark: POINTS must be an integer from 1000 to 1e8, not '%s'\n",
+                         pos[1].c_str());
+            return 2;
+        }
+    }
+    try {
+        return benchmark(json, pos.empty() ? "profiles" : pos[0], n);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "punchline-benchmark: %s\n", e.what());
+        return 2;
+    }
+}
+
+int benchmark(bool json, const std::string& dir, long n) {
     const std::string profile = dir + "/flat_rounded.prof";
     const std::string punchline = (fs::canonical("/proc/self/exe").parent_path() / "punchline").string();
     const unsigned cores = std::max(1u, std::thread::hardware_concurrency());

@@ -238,7 +238,7 @@ TableReport write_reference_table(const Scene& scene, const TableRequest& reques
     for (size_t i = 0; i < table.text.size(); ++i)
         if (table.text[i] != next.text[i]) open.push_back(i);
     TableReport report{
-        table.steps, {}, digits, check, static_cast<long>(table.text.size()), static_cast<long>(open.size())};
+        table.steps, {}, digits, check, static_cast<long>(table.text.size()), static_cast<long>(open.size()), {}};
     while (!open.empty()) {
         if (check - digits >= max_extra)
             throw std::runtime_error("reference table: a value did not settle with " + std::to_string(check) +

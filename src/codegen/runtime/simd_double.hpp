@@ -22,6 +22,29 @@
 #endif
 #endif
 
+// glibc's vector math library (libmvec: x86-64, glibc 2.35 or later, linked through libm.so's
+// AS_NEEDED, so no flag is needed) for the functions where it is faster than xsimd on AVX2 lanes:
+// log, log1p, exp, sin, cos, sinh and cosh about 2x, acos 1.6x, atan2 1.3x (docs/benchmark.md),
+// within 2.2 ulps of glibc's scalar functions as measured (glibc states at most 4). AVX-512 lanes
+// keep xsimd until measured on such a machine; PUNCHLINE_NO_LIBMVEC keeps it everywhere.
+#if defined(PUNCHLINE_SIMD) && defined(__x86_64__) && defined(__AVX2__) && !defined(__AVX512F__) && \
+    defined(__GLIBC__) && (__GLIBC__ > 2 || (__GLIBC__ == 2 && __GLIBC_MINOR__ >= 35)) &&           \
+    !defined(PUNCHLINE_NO_LIBMVEC)
+#define PUNCHLINE_LIBMVEC 1
+#include <immintrin.h>
+extern "C" {
+__m256d _ZGVdN4v_acos(__m256d);
+__m256d _ZGVdN4v_log(__m256d);
+__m256d _ZGVdN4v_log1p(__m256d);
+__m256d _ZGVdN4v_exp(__m256d);
+__m256d _ZGVdN4v_sin(__m256d);
+__m256d _ZGVdN4v_cos(__m256d);
+__m256d _ZGVdN4v_sinh(__m256d);
+__m256d _ZGVdN4v_cosh(__m256d);
+__m256d _ZGVdN4vv_atan2(__m256d, __m256d);
+}
+#endif
+
 namespace punchline_runtime {
 
 #ifdef PUNCHLINE_SIMD
@@ -49,11 +72,38 @@ inline bool any(bool m) { return m; }
 inline double where(bool m, double v) { return m ? v : 0.0; }
 inline double lane(double v, long) { return v; }
 
+inline double log1p(double x) { return std::log1p(x); }
+inline double atan2(double y, double x) { return std::atan2(y, x); }
+
 #ifdef PUNCHLINE_SIMD
+// clang-format off
 #define PUNCHLINE_VM_BATCH(f) \
     inline vreal f(const vreal& x) { return xsimd::f(x); }
-PUNCHLINE_VM_LIST(PUNCHLINE_VM_BATCH)
+#define PUNCHLINE_VM_XSIMD_LIST(X) X(sqrt) X(abs) X(asin) X(atan) X(tan) X(tanh) X(asinh) X(acosh) X(tgamma)
+#define PUNCHLINE_VM_MVEC_LIST(X) X(acos) X(log) X(log1p) X(exp) X(sin) X(cos) X(sinh) X(cosh)
+PUNCHLINE_VM_XSIMD_LIST(PUNCHLINE_VM_BATCH)
+// clang-format on
+#ifdef PUNCHLINE_LIBMVEC
+#define PUNCHLINE_VM_MVEC(f) \
+    inline vreal f(const vreal& x) { return vreal(_ZGVdN4v_##f(x)); }
+PUNCHLINE_VM_MVEC_LIST(PUNCHLINE_VM_MVEC)
+#undef PUNCHLINE_VM_MVEC
+inline vreal atan2(const vreal& y, const vreal& x) { return vreal(_ZGVdN4vv_atan2(y, x)); }
+// glibc's own atanh formulas on the faster log1p: 1/2 log1p(2t + 2t^2/(1 - t)) for t = |x| < 1/2,
+// else 1/2 log1p(2t/(1 - t)); the sign of x, zero's too
+inline vreal atanh(const vreal& x) {
+    const vreal t = xsimd::abs(x), d = 1.0 - t;
+    const vreal u = xsimd::select(t < 0.5, 2.0 * t + 2.0 * t * t / d, 2.0 * t / d);
+    return xsimd::copysign(0.5 * log1p(u), x);
+}
+#else
+PUNCHLINE_VM_MVEC_LIST(PUNCHLINE_VM_BATCH)
+inline vreal atan2(const vreal& y, const vreal& x) { return xsimd::atan2(y, x); }
+inline vreal atanh(const vreal& x) { return xsimd::atanh(x); }
+#endif
 #undef PUNCHLINE_VM_BATCH
+#undef PUNCHLINE_VM_XSIMD_LIST
+#undef PUNCHLINE_VM_MVEC_LIST
 inline vreal pow(const vreal& b, const vreal& e) { return xsimd::pow(b, e); }
 inline vreal pow(const vreal& b, double e) { return xsimd::pow(b, vreal(e)); }
 inline vreal pow(double b, const vreal& e) { return xsimd::pow(vreal(b), e); }
@@ -304,13 +354,13 @@ inline vcplx atanh(const vcplx& z) {
     const vreal up = 1.0 + x, down = 1.0 - x, num = i2 + up * up, den = i2 + down * down, f = num / den;
     const vmask small = f < 0.5;
     vreal r(0.0);
-    if (xsimd::any(small)) r = 0.25 * xsimd::log(f);
-    if (!xsimd::all(small)) r = xsimd::select(small, r, 0.25 * xsimd::log1p(4.0 * x / den));
+    if (xsimd::any(small)) r = 0.25 * vm::log(f);
+    if (!xsimd::all(small)) r = xsimd::select(small, r, 0.25 * vm::log1p(4.0 * x / den));
     r = xsimd::copysign(r, x);  // Re atanh z has the sign of Re z, zero's too (xsimd's log1p(-0) is +0)
     const vreal big = xsimd::max(ax, ay);
     vreal d = xsimd::select(xsimd::min(ax, ay) < 0.5 * DBL_EPSILON, (1.0 - big) * (1.0 + big), -x2y2m1(ax, ay));
     d = xsimd::select(d == 0.0, vreal(0.0), d);
-    return {r, 0.5 * xsimd::atan2(2.0 * y, d)};
+    return {r, 0.5 * vm::atan2(2.0 * y, d)};
 }
 
 // atan z = -i atanh(i z) (C's own definition of catan, its cuts on the imaginary axis)
