@@ -1,10 +1,11 @@
-"""The tracked files keep the project's layout: lines of at most 120 characters, C++ as clang-format
+"""The project's files keep its layout: lines of at most 120 characters, C++ as clang-format
 has it.
 
-Usage: check_style.py SOURCE_ROOT. Text files are every tracked file but the fuzzers' regression
-inputs (arbitrary bytes by design); a Markdown table row is exempt (it cannot be wrapped). The C++
-check runs `clang-format --dry-run -Werror` with the project's .clang-format (tools/format.sh
-applies it); without clang-format it is skipped with a message.
+Usage: check_style.py SOURCE_ROOT. Text files are every file git tracks or would (new files not
+ignored: they are checked before they are committed) but the fuzzers' regression inputs (arbitrary
+bytes by design); a Markdown table row is exempt (it cannot be wrapped). The C++ check runs
+`clang-format --dry-run -Werror` with the project's .clang-format (tools/format.sh applies it);
+without clang-format it is skipped with a message.
 """
 import os
 import shutil
@@ -14,14 +15,15 @@ import sys
 LIMIT = 120
 root = sys.argv[1]
 try:
-    files = subprocess.run(["git", "-C", root, "ls-files"], capture_output=True, text=True, check=True).stdout.split()
+    files = subprocess.run(["git", "-C", root, "ls-files", "--cached", "--others", "--exclude-standard"],
+                           capture_output=True, text=True, check=True).stdout.split()
 except (OSError, subprocess.CalledProcessError):  # not a git checkout: every file but the build folders
     files = [os.path.relpath(os.path.join(d, n), root) for d, _, ns in os.walk(root) for n in ns
              if not os.path.relpath(d, root).startswith(("build", ".git"))]
 problems = []
 for name in files:
-    if name.startswith("tests/fuzz/regressions/"):
-        continue
+    if name.startswith("tests/fuzz/regressions/") or not os.path.isfile(os.path.join(root, name)):
+        continue  # arbitrary bytes; or deleted, not yet committed
     try:
         with open(os.path.join(root, name), encoding="utf-8") as f:
             for number, line in enumerate(f, 1):
