@@ -40,6 +40,12 @@ std::string grid_data(const std::string& csv, int column);
 std::optional<std::string> draw(const std::filesystem::path& dir, const Figure& f);
 
 class OutputFolder;
+// A map of the `column` (1-based) of a grid's CSV text: its grid data NAME.dat written into `out`
+// (and added to `files`), the contact marked, equal axes at `aspect` (z span over x span), y
+// labelled z. The caller sets the title, and labels other than the defaults.
+Figure map_figure(const OutputFolder& out, std::vector<std::string>& files, const std::string& name,
+                  const std::string& csv, int column, const std::string& value_label, std::pair<double, double> contact,
+                  double aspect);
 // f's script into `out` and, unless an earlier figure `failed` (then no more attempts: the data
 // and scripts stay), its PNG; the files written are added to `files`. Returns whether it was drawn.
 bool write_figure(const OutputFolder& out, const Figure& f, std::optional<std::string>& failed,

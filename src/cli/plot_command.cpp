@@ -97,17 +97,9 @@ int run(const Options& o) {
             curves.curves.push_back({o.field + tag + ".csv", key});
             continue;
         }
-        Figure f;
-        f.kind = Figure::Kind::map;
-        f.name = o.field + tag;
-        f.value_label = split_text(spec->inputs + "," + spec->outputs, ',')[size_t(column) - 1];
-        f.title = f.value_label + ", " + stem + (key.empty() ? "" : ", " + key);
-        out->write(f.name + ".dat", grid_data(csv, column));
-        files.push_back(f.name + ".dat");
-        f.curves = {{f.name + ".dat", ""}};
-        f.contact = contact(r);
-        f.aspect = aspect;
-        f.ylabel = "z";
+        const std::string label = split_text(spec->inputs + "," + spec->outputs, ',')[size_t(column) - 1];
+        Figure f = map_figure(*out, files, o.field + tag, csv, column, label, contact(r), aspect);
+        f.title = label + ", " + stem + (key.empty() ? "" : ", " + key);
         figures.push_back(f);
     }
     if (!map) {

@@ -110,6 +110,22 @@ std::optional<std::string> draw(const std::filesystem::path& dir, const Figure& 
     return std::nullopt;
 }
 
+Figure map_figure(const OutputFolder& out, std::vector<std::string>& files, const std::string& name,
+                  const std::string& csv, int column, const std::string& value_label, std::pair<double, double> contact,
+                  double aspect) {
+    Figure f;
+    f.kind = Figure::Kind::map;
+    f.name = name;
+    f.value_label = value_label;
+    f.ylabel = "z";
+    f.contact = contact;
+    f.aspect = aspect;
+    out.write(name + ".dat", grid_data(csv, column));  // gnuplot's grid layout: a blank line between rows
+    files.push_back(name + ".dat");
+    f.curves = {{name + ".dat", ""}};
+    return f;
+}
+
 bool write_figure(const OutputFolder& out, const Figure& f, std::optional<std::string>& failed,
                   std::vector<std::string>& files) {
     out.write(f.name + ".gp", gnuplot_script(f));

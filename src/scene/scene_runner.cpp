@@ -156,21 +156,15 @@ std::vector<std::pair<Figure, std::vector<std::string>>> plot_figures(
             figures.back().second.push_back(data);
             continue;
         }
-        Figure f = base;
-        f.kind = Figure::Kind::map;
-        f.name = p.data.steps.size() > 1 ? p.name + "_" + step_name(n) : p.name;
-        f.title = p.title.empty() ? p.component + ", " + profile + ", " + step_label(s) : p.title;
-        f.ylabel = p.ylabel.empty() ? "z" : p.ylabel;
-        f.value_label = p.component;
-        f.contact = contact(s.a);
         const numeric xs = p.data.points.x.back() - p.data.points.x.front();
         const numeric zs = p.data.points.z.back() - p.data.points.z.front();
-        f.aspect = xs.is_zero() ? 1.0 : (zs / xs).to_double();
-        const std::string grid = f.name + ".dat";  // gnuplot's grid layout: a blank line between rows
-        out.write(grid, grid_data(read_text(out.path() / data), column));
-        report.files.push_back(grid);
-        f.curves = {{grid, ""}};
-        figures.push_back({f, {data, grid}});
+        const std::string name = p.data.steps.size() > 1 ? p.name + "_" + step_name(n) : p.name;
+        Figure f = map_figure(out, report.files, name, read_text(out.path() / data), column, p.component, contact(s.a),
+                              xs.is_zero() ? 1.0 : (zs / xs).to_double());
+        f.width = base.width, f.height = base.height, f.xlabel = base.xlabel;
+        f.title = p.title.empty() ? p.component + ", " + profile + ", " + step_label(s) : p.title;
+        if (!p.ylabel.empty()) f.ylabel = p.ylabel;
+        figures.push_back({f, {data, name + ".dat"}});
     }
     return figures;
 }
