@@ -31,18 +31,17 @@
     defined(__GLIBC__) && (__GLIBC__ > 2 || (__GLIBC__ == 2 && __GLIBC_MINOR__ >= 35)) &&           \
     !defined(PUNCHLINE_NO_LIBMVEC)
 #define PUNCHLINE_LIBMVEC 1
+#endif
+// the functions taken from libmvec where it is used (else from xsimd)
+#define PUNCHLINE_VM_MVEC_LIST(X) X(acos) X(log) X(log1p) X(exp) X(sin) X(cos) X(sinh) X(cosh)
+#ifdef PUNCHLINE_LIBMVEC
 #include <immintrin.h>
+#define PUNCHLINE_VM_MVEC_DECLARE(f) __m256d _ZGVdN4v_##f(__m256d);
 extern "C" {
-__m256d _ZGVdN4v_acos(__m256d);
-__m256d _ZGVdN4v_log(__m256d);
-__m256d _ZGVdN4v_log1p(__m256d);
-__m256d _ZGVdN4v_exp(__m256d);
-__m256d _ZGVdN4v_sin(__m256d);
-__m256d _ZGVdN4v_cos(__m256d);
-__m256d _ZGVdN4v_sinh(__m256d);
-__m256d _ZGVdN4v_cosh(__m256d);
+PUNCHLINE_VM_MVEC_LIST(PUNCHLINE_VM_MVEC_DECLARE)
 __m256d _ZGVdN4vv_atan2(__m256d, __m256d);
 }
+#undef PUNCHLINE_VM_MVEC_DECLARE
 #endif
 
 namespace punchline_runtime {
@@ -80,7 +79,6 @@ inline double atan2(double y, double x) { return std::atan2(y, x); }
 #define PUNCHLINE_VM_BATCH(f) \
     inline vreal f(const vreal& x) { return xsimd::f(x); }
 #define PUNCHLINE_VM_XSIMD_LIST(X) X(sqrt) X(abs) X(asin) X(atan) X(tan) X(tanh) X(asinh) X(acosh) X(tgamma)
-#define PUNCHLINE_VM_MVEC_LIST(X) X(acos) X(log) X(log1p) X(exp) X(sin) X(cos) X(sinh) X(cosh)
 PUNCHLINE_VM_XSIMD_LIST(PUNCHLINE_VM_BATCH)
 // clang-format on
 #ifdef PUNCHLINE_LIBMVEC
@@ -103,7 +101,6 @@ inline vreal atanh(const vreal& x) { return xsimd::atanh(x); }
 #endif
 #undef PUNCHLINE_VM_BATCH
 #undef PUNCHLINE_VM_XSIMD_LIST
-#undef PUNCHLINE_VM_MVEC_LIST
 inline vreal pow(const vreal& b, const vreal& e) { return xsimd::pow(b, e); }
 inline vreal pow(const vreal& b, double e) { return xsimd::pow(b, vreal(e)); }
 inline vreal pow(double b, const vreal& e) { return xsimd::pow(vreal(b), e); }
@@ -124,6 +121,7 @@ vreal lanewise(const vreal& x, F f) {
     return vreal::load_aligned(d);
 }
 #endif
+#undef PUNCHLINE_VM_MVEC_LIST
 #undef PUNCHLINE_VM_UNARY
 #undef PUNCHLINE_VM_LIST
 
