@@ -49,6 +49,7 @@ struct PlotRequest {
 // A reference table (`punchline table`): fields at fixed points of every step (or of `steps`), as
 // many digits as asked, each checked by re-evaluating the whole table with more digits. Points not
 // given: defaults chosen from the largest contact (reference_table.cpp).
+constexpr std::size_t max_table_points = 100000;  // surface and body points together
 struct TableRequest {
     std::vector<GiNaC::numeric> x;                                // on the surface: pressure, traction
     std::vector<std::pair<GiNaC::numeric, GiNaC::numeric>> body;  // (x, z), z < 0: stresses
@@ -112,8 +113,10 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force =
 struct TableReport {
     std::vector<StepState> steps;
     std::vector<std::string> files;
-    int digits, check_digits;  // printed, and those of the re-evaluation that confirmed them
-    long values, rechecked;    // values in the table; those that needed still more digits to settle
+    int digits;              // printed
+    int check_digits;        // of the re-evaluation that confirms them: digits + 20
+    int settled_digits;      // the most any value needed (check_digits, unless some needed more)
+    long values, rechecked;  // values in the table; those that needed more than check_digits
     std::vector<std::string> warnings;
 };
 

@@ -37,6 +37,10 @@ struct EvalRequest {
 // (where an output's destination is checked).
 std::string evaluate_csv(const EvalRequest& request, const std::function<void(const Profile&)>& ready = {});
 
+// The default -o of a scene's job: the scene's name without ".scene", in the current folder, with
+// `suffix` (run: ".out", table: ".table").
+std::string scene_output_folder(const std::string& scene, const std::string& suffix);
+
 // Each returns the process exit status; errors propagate as exceptions mapped in main.
 std::function<int()> add_derive(CLI::App& app);
 std::function<int()> add_eval(CLI::App& app);

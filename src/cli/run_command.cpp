@@ -15,12 +15,7 @@ struct Options {
 
 int run(const Options& o) {
     const Scene s = load_scene(o.scene);
-    std::string out = o.out;
-    if (out.empty()) {
-        out = o.scene;
-        if (const size_t dot = out.rfind(".scene"); dot != std::string::npos) out = out.substr(0, dot);
-        out = std::filesystem::path(out).filename().string() + ".out";
-    }
+    const std::string out = o.out.empty() ? scene_output_folder(o.scene, ".out") : o.out;
     const RunReport r = run_scene(s, out, o.force);
     for (const std::string& w : r.warnings) std::cerr << "punchline: warning: " << w << "\n";
     std::cout << "wrote " << r.files.size() << " files to " << out << "/\n";
@@ -37,6 +32,12 @@ int run(const Options& o) {
 }
 
 }  // namespace
+
+std::string scene_output_folder(const std::string& scene, const std::string& suffix) {
+    std::string name = scene;
+    if (const size_t dot = name.rfind(".scene"); dot != std::string::npos) name = name.substr(0, dot);
+    return std::filesystem::path(name).filename().string() + suffix;
+}
 
 std::function<int()> add_run(CLI::App& app) {
     auto o = std::make_shared<Options>();

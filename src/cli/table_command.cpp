@@ -47,24 +47,20 @@ TableRequest request(const Options& o, const Scene& s) {
             q.steps.push_back(static_cast<int>(k.to_long()));
         }
     }
-    if (q.x.size() + q.body.size() > 100000) throw UsageError("a table of at most 100000 points");
+    if (q.x.size() + q.body.size() > max_table_points)
+        throw UsageError("a table of at most " + std::to_string(max_table_points) + " points");
     return q;
 }
 
 int run(const Options& o) {
     const Scene s = load_scene(o.scene);
     const TableRequest q = request(o, s);
-    std::string out = o.out;
-    if (out.empty()) {
-        out = o.scene;
-        if (const size_t dot = out.rfind(".scene"); dot != std::string::npos) out = out.substr(0, dot);
-        out = std::filesystem::path(out).filename().string() + ".table";
-    }
+    const std::string out = o.out.empty() ? scene_output_folder(o.scene, ".table") : o.out;
     const TableReport r = write_reference_table(s, q, out, o.force, command_line());
     for (const std::string& w : r.warnings) std::cerr << "punchline: warning: " << w << "\n";
     std::cout << "wrote " << r.files.size() << " files to " << out << "/: " << r.values << " values with " << r.digits
-              << " digits, each confirmed with " << r.digits + 20;
-    if (r.rechecked) std::cout << " (" << r.rechecked << " settled only with up to " << r.check_digits << ")";
+              << " digits, each confirmed with " << r.check_digits;
+    if (r.rechecked) std::cout << " (" << r.rechecked << " settled only with up to " << r.settled_digits << ")";
     std::cout << "\n";
     return 0;
 }

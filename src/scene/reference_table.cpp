@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <sstream>
 
 #include "punchline/fields.hpp"
@@ -60,12 +61,14 @@ const std::vector<std::string> step_keys = {"a", "P", "astar", "Q"};
 const std::vector<std::string> surface_keys = {"pressure", "traction"};
 const std::vector<std::string> stress_keys = {"sigma_x", "sigma_z", "tau_xz", "von_mises"};
 
-Values evaluate(const Scene& scene, Derivation& d, const TableRequest& q, int digits, int work,
+// The table at `work` digits; `q`'s missing points are filled in from this history first.
+Values evaluate(const Scene& scene, Derivation& d, TableRequest& q, int digits, int work,
                 const std::function<void()>& tick) {
     ExactBackend b(d, scene.parameters, work);
     ExactMechanics m(b);
     Values v;
     v.steps = solve_history(scene, b, m);
+    if (q.x.empty() || q.body.empty()) q = default_points(q, v.steps, b);
     auto put = [&](const std::function<numeric()>& f) { v.text.push_back(format_value(f, digits)); };
     for (const int n : q.steps) {
         const StepState& s = v.steps[size_t(n) - 1];
@@ -115,10 +118,10 @@ json table_record(const Scene& scene, const Profile& profile, const std::string&
               {"dundurs_beta", exact_text(mat.dundurs_beta(), r.digits)}}},
             {"backend", "exact"},
             {"digits", r.digits},
-            {"check_digits", r.digits + check_extra},  // the load history re-solved with them too
+            {"check_digits", r.check_digits},  // the load history re-solved with them too
             {"values", r.values},
             {"settled_later", r.rechecked},  // values that agreed only at a higher precision
-            {"settled_by_digits", r.check_digits},
+            {"settled_by_digits", r.settled_digits},
             {"warnings", r.warnings}};
 }
 
@@ -167,34 +170,33 @@ void write_files(const OutputFolder& out, const Scene& scene, const Profile& pro
     json rows = json::array();
     record["profile_text"] = read_text(scene.profile.file);
     size_t i = 0;
+    // the next values, in evaluate's order, as the CSV row's cells and the JSON record's keys (null
+    // where the CSV cell is empty)
+    auto cells = [&](std::string& csv, json& record, const std::vector<std::string>& keys) {
+        for (const std::string& k : keys) {
+            csv += "," + v.text[i];
+            record[k] = v.text[i].empty() ? json() : json(v.text[i]);
+            ++i;
+        }
+        csv += "\n";
+    };
     for (const int n : q.steps) {
         const StepState& s = v.steps[size_t(n) - 1];
         const std::string kind = s.kind == LoadStep::Kind::normal ? "normal" : "tangential";
         json row = {{"step", n}, {"kind", kind}};
         steps += std::to_string(n) + "," + kind;
-        for (const std::string& k : step_keys) {
-            steps += "," + v.text[i];
-            row[k] = v.text[i].empty() ? json() : json(v.text[i]);
-            ++i;
-        }
-        steps += "\n";
+        cells(steps, row, step_keys);
         row["surface"] = row["body"] = json::array();
         for (const numeric& x : q.x) {
             json point = {{"x", exact_text(x)}};
             surface += std::to_string(n) + "," + exact_text(x);
-            for (const std::string& k : surface_keys) {
-                surface += "," + v.text[i];
-                point[k] = v.text[i].empty() ? json() : json(v.text[i]);
-                ++i;
-            }
-            surface += "\n";
+            cells(surface, point, surface_keys);
             row["surface"].push_back(point);
         }
         for (const auto& [x, z] : q.body) {
             json point = {{"x", exact_text(x)}, {"z", exact_text(z)}};
             stress += std::to_string(n) + "," + exact_text(x) + "," + exact_text(z);
-            for (const std::string& k : stress_keys) stress += "," + v.text[i], point[k] = v.text[i++];
-            stress += "\n";
+            cells(stress, point, stress_keys);
             row["body"].push_back(point);
         }
         rows.push_back(row);
@@ -222,13 +224,12 @@ TableReport write_reference_table(const Scene& scene, const TableRequest& reques
     if (q.steps.empty())
         for (size_t k = 1; k <= scene.steps.size(); ++k) q.steps.push_back(static_cast<int>(k));
     const int digits = q.digits;
-    Progress progress("table", static_cast<long>(2 * q.steps.size() * (q.x.size() + q.body.size() + 20)));
-    auto tick = [&] { progress.tick(); };
-    if (q.x.empty() || q.body.empty()) {
-        ExactBackend b(d, scene.parameters, digits);
-        ExactMechanics m(b);
-        q = default_points(q, solve_history(scene, b, m), b);
-    }
+    // the points: the ones given, or the defaults from the first evaluation's history
+    std::optional<Progress> progress;
+    auto tick = [&] {
+        if (!progress) progress.emplace("table", static_cast<long>(2 * q.steps.size() * (q.x.size() + q.body.size())));
+        progress->tick();
+    };
 
     // the table, then again with more digits, until every printed value has settled
     Values table = evaluate(scene, d, q, digits, digits, tick);
@@ -238,7 +239,8 @@ TableReport write_reference_table(const Scene& scene, const TableRequest& reques
     for (size_t i = 0; i < table.text.size(); ++i)
         if (table.text[i] != next.text[i]) open.push_back(i);
     TableReport report{
-        table.steps, {}, digits, check, static_cast<long>(table.text.size()), static_cast<long>(open.size()), {}};
+        table.steps, {}, digits, check, check, static_cast<long>(table.text.size()), static_cast<long>(open.size()),
+        {}};
     while (!open.empty()) {
         if (check - digits >= max_extra)
             throw std::runtime_error("reference table: a value did not settle with " + std::to_string(check) +
@@ -253,7 +255,7 @@ TableReport write_reference_table(const Scene& scene, const TableRequest& reques
         next = std::move(more);
         check += check_extra;
     }
-    report.check_digits = check;
+    report.settled_digits = check;
     if (const auto w = coupling_warning(scene.material)) report.warnings.push_back(*w);
     write_files(out, scene, profile, q, table, command, report);
     out.commit();

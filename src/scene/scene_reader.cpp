@@ -256,7 +256,8 @@ TableRequest read_table(const Reader& r, const Scene& s, const toml::node& e) {
             q.body.push_back({x, z});
         }
     }
-    if (q.x.size() + q.body.size() > 100000) throw r.error(e, "a table of at most 100000 points");
+    if (q.x.size() + q.body.size() > max_table_points)
+        throw r.error(e, "a table of at most " + std::to_string(max_table_points) + " points");
     if (const toml::node* st = t.get("steps")) q.steps = read_steps(r, s, *st);
     if (const toml::node* d = t.get("digits")) q.digits = read_digits(r, *d);
     return q;
