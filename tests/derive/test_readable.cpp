@@ -5,7 +5,8 @@
 
 #include <filesystem>
 #include <random>
-#include <set>
+#include <algorithm>
+#include <map>
 #include <sstream>
 
 #include "punchline/derivation.hpp"
@@ -18,12 +19,14 @@ using punchline::GatedSum;
 
 namespace {
 
-std::set<ex, ex_is_less> symbols_of(const GatedSum& g) {
-    std::set<ex, ex_is_less> all;
+// by name: GiNaC's own order of symbols follows hashes that change from run to run (address layout), and
+// the random values must go to the same symbols in every run
+std::map<std::string, ex> symbols_of(const GatedSum& g) {
+    std::map<std::string, ex> all;
     for (const auto& t : g)
         for (const ex& e : {t.gate, t.value})
             for (const_preorder_iterator it = e.preorder_begin(); it != e.preorder_end(); ++it)
-                if (is_a<symbol>(*it)) all.insert(*it);
+                if (is_a<symbol>(*it)) all.emplace(ex_to<symbol>(*it).get_name(), *it);
     return all;
 }
 
@@ -55,9 +58,9 @@ constexpr FieldKind all_fields[] = {FieldKind::dforce,     FieldKind::force,    
                                     FieldKind::edge_left,  FieldKind::edge_right, FieldKind::potential,
                                     FieldKind::dpotential, FieldKind::residual,   FieldKind::gap};
 
-// Every field of `p`: readable and derived forms agree to 1e-40 (relative) at 40 random points
-// (w complex, the other symbols real of either sign), at least 4 of them where the forms have
-// values; and the readable form prints no longer.
+// Every field of `p`: readable and derived forms agree to 1e-40 (relative) at 40 random points where
+// the derived form has a value (w complex, the other symbols real of either sign; of 400 drawn, at
+// least 20 must have one); and the readable form prints no longer.
 void check_profile(const punchline::Profile& p) {
     punchline::Derivation d(p, {});
     std::mt19937 random(7);
@@ -72,12 +75,11 @@ void check_profile(const punchline::Profile& p) {
         const long saved = Digits;
         Digits = 60;
         int compared = 0;
-        for (int n = 0; n < 40; ++n) {
+        for (int n = 0; n < 400 && compared < 40; ++n) {
             exmap m;
-            for (const ex& s : symbols_of(raw))
-                m[s] = ex_to<symbol>(s).get_name() == "w"
-                           ? ex(numeric(u(random)) + numeric(u(random)) * I)
-                           : ex(numeric(static_cast<long>(std::lround(u(random) * 1000)), 997));
+            for (const auto& [name, s] : symbols_of(raw))
+                m[s] = name == "w" ? ex(numeric(u(random)) + numeric(u(random)) * I)
+                                   : ex(numeric(static_cast<long>(std::lround(u(random) * 1000)), 997));
             const auto want = value(raw, m), got = value(nice, m);
             if (!want) continue;
             REQUIRE(got);
@@ -85,7 +87,7 @@ void check_profile(const punchline::Profile& p) {
             ++compared;
         }
         Digits = saved;
-        CHECK(compared >= 4);
+        CHECK(compared >= 20);
     }
 }
 
@@ -101,8 +103,11 @@ bool acos_of_constant_root(const GatedSum& g) {
 }  // namespace
 
 TEST_CASE("readable forms: every field of every shipped profile keeps its value and gets no longer") {
+    std::vector<std::filesystem::path> files;
     for (const auto& f : std::filesystem::directory_iterator(std::string(PUNCHLINE_SOURCE_DIR) + "/profiles"))
-        if (f.path().extension() == ".prof") check_profile(punchline::load_profile(f.path().string()));
+        if (f.path().extension() == ".prof") files.push_back(f.path());
+    std::sort(files.begin(), files.end());  // the same order on every file system
+    for (const auto& f : files) check_profile(punchline::load_profile(f.string()));
 }
 
 TEST_CASE("readable forms: a centred cylinder's force is pi a^2 / (8 A R), one term, no acos left") {
