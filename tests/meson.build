@@ -8,6 +8,7 @@ unit_tests = {
   'derive_composition' : files('derive/test_composition.cpp'),
   'derive_power_appendix' : files('derive/test_power_appendix.cpp'),
   'derive_readable' : files('derive/test_readable.cpp'),
+  'derive_formula' : files('derive/test_formula.cpp'),
   'language' : files('language/test_profile_parser.cpp'),
   'backend_exact' : files('backend/test_exact_precision.cpp'),
   'output' : files('output/test_number_format.cpp'),

@@ -53,9 +53,11 @@ struct Constraint {
     std::string message;  // names the parameter, e.g. "hertz(R): R must be > 0"
 };
 
-// One primitive of the gap with its coefficient, as the derivation stage sees it.
+// One primitive of the gap with its coefficient, as the derivation stage sees it. Formula terms
+// (gap terms in xi without a primitive) are recognised as pieces (polynomials) and power laws
+// (C xi^alpha) where they are one; the rest of them is one `general` component, integrated.
 struct Component {
-    enum class Kind { piece, power_hyp, sympower_hyp, flat } kind;
+    enum class Kind { piece, power_hyp, sympower_hyp, flat, general } kind;
     GiNaC::ex coeff;  // scalar multiple from the gap expression
     bool mirrored = false;
     GiNaC::ex b = 0;  // piece: slope z'(xi) = H(xi - b) q(xi) on the contact
@@ -65,7 +67,9 @@ struct Component {
     bool whole_line = false;
     GiNaC::ex alpha, C;  // power laws with non-integer exponent (Gamma / 2F1 closed forms)
     GiNaC::ex F;         // flat punch force
+    GiNaC::ex z, xi;     // general: the formula z(xi) in the profile's symbol xi (no closed form)
     std::string origin;  // the primitive as written, for messages and `derive`
+    std::string route;   // formula terms: how they are evaluated, for `derive`
 };
 
 class Derivation {
@@ -125,6 +129,9 @@ public:
 
     const Profile& profile() const { return profile_; }
     const std::vector<Component>& components() const { return components_; }
+    // The formula terms without a closed form (a `general` component), or nullptr: its fields are
+    // integrals that only the exact backend evaluates for now.
+    const Component* integrated_term() const;
     const std::vector<Constraint>& constraints() const { return constraints_; }
     const std::map<std::string, GiNaC::numeric>& fixed_parameters() const { return fixed_; }
 

@@ -91,6 +91,7 @@ private:
     GiNaC::numeric evaluate(const GiNaC::ex& e, const GiNaC::exmap& m, const char* what);
     void check_constraints(const GiNaC::exmap& m);
     void check_limit_conditions(const GiNaC::exmap& m, const GiNaC::numeric& a);
+    void check_formula_terms(const GiNaC::exmap& m, const GiNaC::numeric& a);
     GiNaC::numeric potential_field(FieldKind k, const GiNaC::numeric& a, const GiNaC::numeric& w);
 
     Derivation& d_;

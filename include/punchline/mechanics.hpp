@@ -9,6 +9,7 @@
 
 #include "punchline/errors.hpp"
 #include "punchline/exact_backend.hpp"
+#include "punchline/special.hpp"
 
 namespace punchline {
 
@@ -36,15 +37,6 @@ struct Tangential {
 };
 // Throws UsageError unless 0 <= astar <= a and f >= 0 (every back end checks through it).
 void check_tangential(const GiNaC::numeric& a, const Tangential& t);
-
-// int_lo^hi f(t) dt by double-exponential (tanh-sinh) quadrature at GiNaC's Digits; it converges
-// exponentially also for integrable end singularities (square edges), which the displacement
-// integrals have. Throws if it does not converge.
-// `tol`: relative tolerance (default: 10^-(Digits - 12)); `levels`: halvings of the step at most.
-// With `strict` false the last estimate is returned instead of throwing.
-GiNaC::numeric tanh_sinh(const std::function<GiNaC::numeric(const GiNaC::numeric&)>& f, const GiNaC::numeric& lo,
-                         const GiNaC::numeric& hi, const std::optional<GiNaC::numeric>& tol = std::nullopt,
-                         int levels = 12, bool strict = true);
 
 class ExactMechanics {
 public:

@@ -39,10 +39,14 @@ struct Profile {
     std::string file;
     std::string text;      // the file's text (identifies the profile, e.g. for the kernel cache)
     GiNaC::symbol a{"a"};  // contact length, always symbolic
+    // the local coordinate of the gap, xi = x - x0 (0 < xi < a on the contact); a gap formula in
+    // the punch-frame coordinate x is stored with x = x0 + xi
+    GiNaC::symbol xi{"xi"};
     std::vector<ParamDecl> params;
     std::vector<LetDecl> lets;
     std::optional<UnknownDecl> unknown;
-    GiNaC::ex gap;  // linear combination of the primitives of primitives.hpp, lets substituted
+    // the primitives of primitives.hpp and formula terms in xi, combined linearly; lets substituted
+    GiNaC::ex gap;
     SourceLocation gap_where;
     GiNaC::ex frame_x0 = 0;  // left contact edge in the punch frame
     Edge left = Edge::square, right = Edge::smooth;

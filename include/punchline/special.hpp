@@ -7,6 +7,9 @@
 
 #include <ginac/ginac.h>
 
+#include <functional>
+#include <optional>
+
 namespace punchline {
 
 // Gauss hypergeometric 2F1(a, b; c; z), principal branch (cut z in [1, inf)), complex z,
@@ -22,6 +25,21 @@ DECLARE_FUNCTION_4P(cauchy)
 DECLARE_FUNCTION_4P(dcauchy)
 // Principal value on the segment: Re cauchy(q, b, a, x -+ i0) for real 0 < x < a.
 DECLARE_FUNCTION_4P(cauchy_pv)
+
+// Integrals of a profile slope over the contact, for gap terms without a closed form (theory.md §2's
+// direct forms with t = a u, so that the contact is 0 < u < 1; theory.md §11):
+//     slope_abel(G)            = int_0^1 sqrt(u/(1 - u)) G(u) du
+//     slope_edge(G)            = int_0^1 G(u) / sqrt(u (1 - u)) du
+//     slope_cauchy(G, zeta, n) = int_0^1 sqrt(u/(1 - u)) G(u) / (u - zeta)^n du,   n = 1, 2, ...
+// G is an expression in slope_variable() (the slope z'(a u) of the term). For real 0 < zeta < 1
+// slope_cauchy is the principal value (n = 1) or Hadamard's finite part (n > 1), the real part of
+// the values from either side; elsewhere it is analytic in zeta off the segment [0, 1]. They are
+// evaluated by quadrature at the current Digits, and differentiate under the integral sign by any
+// symbol (GiNaC's expl_derivative), so dP/da and d phi/dw are integrals of the same kind.
+DECLARE_FUNCTION_1P(slope_abel)
+DECLARE_FUNCTION_1P(slope_edge)
+DECLARE_FUNCTION_3P(slope_cauchy)
+const GiNaC::symbol& slope_variable();
 
 // Numeric helpers shared with tests and other back ends (exact at GiNaC's Digits).
 // W_m(theta0) = int_theta0^{pi/2} sin^{2m} t dt with sin theta0 = sqrt(b/v), for m = 0..mmax.
@@ -40,5 +58,18 @@ GiNaC::numeric gamma_arb(const GiNaC::numeric& z);
 
 // evalf() that evaluates tgamma(number) with gamma_arb first.
 GiNaC::ex evalf_special(const GiNaC::ex& e);
+
+// int_lo^hi f(t) dt by double-exponential (tanh-sinh) quadrature at GiNaC's Digits; it converges
+// exponentially also for integrable end singularities (square edges), which the displacement
+// integrals have. Throws if it does not converge.
+// `tol`: relative tolerance (default: 10^-(Digits - 12)); `levels`: halvings of the step at most.
+// With `strict` false the last estimate is returned instead of throwing. `scale`: a size below
+// which the integral counts as small (the tolerance is then relative to it, for a remainder that
+// may vanish); negative: the integral of |f| (for integrands whose parts cancel, such as an odd one).
+// `magnitude`: if given, receives the estimate of the integral of |f|.
+GiNaC::numeric tanh_sinh(const std::function<GiNaC::numeric(const GiNaC::numeric&)>& f, const GiNaC::numeric& lo,
+                         const GiNaC::numeric& hi, const std::optional<GiNaC::numeric>& tol = std::nullopt,
+                         int levels = 12, bool strict = true, const GiNaC::numeric& scale = 0,
+                         GiNaC::numeric* magnitude = nullptr);
 
 }  // namespace punchline

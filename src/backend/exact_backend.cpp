@@ -415,8 +415,49 @@ numeric ExactBackend::dpotential(const numeric& x, const numeric& z) {
     return dpotential_at(contact_length(), x + ex_to<numeric>(I) * z);
 }
 
+// A formula term, its slope and its second derivative (in p'(s)) must be finite on the contact. Sampled at
+// the midpoints of 64 cells: a value that is not a finite real number (log or sqrt of a negative
+// number), or a denominator that changes sign between two samples (a pole in between; tan is
+// written sin/cos so that its poles show in cos) is an error of the profile.
+void ExactBackend::check_formula_terms(const exmap& m, const numeric& a) {
+    const int n = 64;
+    for (const Component& c : d_.components()) {
+        if (c.kind != Component::Kind::general) continue;
+        const symbol& xi = ex_to<symbol>(c.xi);
+        const ex value = c.z.subs(m), slope = value.diff(xi), curvature = slope.diff(xi);
+        auto fail = [&](const ex& f, const std::string& where) {
+            const char* what = f.is_equal(value) ? "value" : f.is_equal(slope) ? "slope" : "second derivative";
+            return ProfileError(d_.profile().gap_where, "the formula term '" + c.origin + "' has no finite real " +
+                                                            what + " " + where + " of the contact (a = " + show(a) +
+                                                            ")");
+        };
+        for (const ex& f : {value, slope, curvature}) {  // a pole of even order changes sign in one of them
+            const ex denominator = normal(f.subs(tan(wild()) == sin(wild()) / cos(wild()))).denom();
+            std::optional<bool> side;
+            numeric before = 0;
+            for (int i = 0; i < n; ++i) {
+                const numeric t = a * numeric(2 * i + 1, 2 * n);
+                auto real_at = [&](const ex& e) -> std::optional<numeric> {
+                    try {
+                        const ex v = evalf_special(e.subs(xi == t));
+                        if (is_a<numeric>(v) && ex_to<numeric>(v).is_real()) return ex_to<numeric>(v);
+                    } catch (const std::exception&) {}
+                    return std::nullopt;
+                };
+                const auto v = real_at(f), den = real_at(denominator);
+                if (!v || !den) throw fail(f, "at xi = " + show(t));
+                if (side && *side != den->is_positive())
+                    throw fail(f, "between xi = " + show(before) + " and " + show(t) + " (a pole)");
+                side = den->is_positive();
+                before = t;
+            }
+        }
+    }
+}
+
 void ExactBackend::check_admissible(const numeric& a, int samples) {
     const exmap m = at(a);
+    check_formula_terms(m, a);
     check_limit_conditions(m, a);
     std::vector<std::pair<numeric, numeric>> values;
     numeric largest = 0;

@@ -44,6 +44,8 @@ int run(const Options& o) {
     }
     for (const LetDecl& l : p.lets) os << "let " << l.name << " = " << l.value << "\n";
     os << "gap = " << p.gap << "\n";
+    for (const Component& c : d.components())
+        if (!c.route.empty()) os << "  formula term " << c.origin << ": " << c.route << "\n";
     os << "contact x0 < x < x0 + a with x0 = " << p.frame_x0 << "; local coordinate x (xi) = x_punch - x0\n";
     os << "edges " << edge_name(p.left) << " " << edge_name(p.right) << "\n";
     if (p.unknown) os << "solve " << p.unknown->name << " in (" << p.unknown->lo << ", " << p.unknown->hi << ")\n";

@@ -71,6 +71,10 @@ int run(const Options& o) {
     std::ostringstream out;
     std::vector<FieldKind> kinds;
     for (const auto& c : chosen) kinds.push_back(c.second);
+    if (const Component* c = d.integrated_term(); c && (o.to == "cpp" || o.to == "python"))
+        throw UsageError("export --to " + o.to + ": the gap's formula term '" + c->origin +
+                         "' has no closed form, and exported code has no quadrature for it yet (--to latex and "
+                         "--to json print its integrals)");
     if (o.to == "cpp") {
         out << export_cpp_header(d, values, kinds, o.name_space);
     } else if (o.to == "python") {
@@ -87,7 +91,11 @@ int run(const Options& o) {
         j["functions"] = {{"cauchy(q,b,a,z)", "int_b^a sqrt(t/(a-t)) q(t)/(t-z) dt, q(t) = sum_k q[k] t^k"},
                           {"dcauchy(q,b,a,z)", "d/dz cauchy(q,b,a,z)"},
                           {"cauchy_pv(q,b,a,x)", "principal value of cauchy on 0 < x < a"},
-                          {"hyp2f1(a,b,c,z)", "Gauss hypergeometric function, principal branch"}};
+                          {"hyp2f1(a,b,c,z)", "Gauss hypergeometric function, principal branch"},
+                          {"slope_abel(G)", "int_0^1 sqrt(u/(1-u)) G(u) du"},
+                          {"slope_edge(G)", "int_0^1 G(u)/sqrt(u (1-u)) du"},
+                          {"slope_cauchy(G,z,n)",
+                           "int_0^1 sqrt(u/(1-u)) G(u)/(u-z)^n du; on 0 < z < 1 principal value (n = 1), finite part"}};
         for (const auto& [name, k] : chosen) {
             nlohmann::json terms = nlohmann::json::array();
             for (const GatedTerm& t : d.field(k))

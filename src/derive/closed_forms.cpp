@@ -28,6 +28,15 @@ ex sympower_force(const Component& c, const LocalFrame& f) {
     return 2 * sqrt(Pi) * tgamma((c.alpha + 1) / 2) / (f.A * tgamma(c.alpha / 2)) * c.C * pow(l, c.alpha);
 }
 
+// A general component's slope on the contact of length v as G(u) = z'(v u), 0 < u < 1, the
+// integrand of the slope integrals (special.hpp)
+ex slope_on(const Component& c, const ex& v) {
+    return c.z.diff(ex_to<symbol>(c.xi)).subs(c.xi == v * slope_variable());
+}
+
+// P = (1/A) int_0^a sqrt(t/(a - t)) z'(t) dt = (a/A) slope_abel(z'(a u))  (theory.md §2, §11)
+ex general_force(const Component& c, const ex& a, const ex& A) { return a / A * slope_abel(slope_on(c, a)); }
+
 }  // namespace
 
 ex native_gate(const Component& c, const ex& v) { return c.kind == Kind::piece ? v - c.b : ex(1); }
@@ -45,6 +54,8 @@ ex native_force(const Component& c, const LocalFrame& f) {
             return sympower_force(c, f);
         case Kind::flat:
             return c.F;
+        case Kind::general:
+            return general_force(c, f.a, f.A);
     }
     return 0;
 }
@@ -68,6 +79,8 @@ ex native_edge_left(const Component& c, const LocalFrame& f) {
             return 0;
         case Kind::flat:
             return flat_edge(c.F, f);
+        case Kind::general:  // (sqrt(a)/(pi A)) int_0^a z'(t) / sqrt(t (a - t)) dt
+            return sqrt(f.a) / (Pi * f.A) * slope_edge(slope_on(c, f.a));
     }
     return 0;
 }
@@ -92,6 +105,8 @@ ex native_pressure(const Component& c, const LocalFrame& f) {
         }
         case Kind::flat:
             return flat_pressure(c.F, f);
+        case Kind::general:  // the direct form, PV int_0^a ... dt / (t - x) = PV int_0^1 ... du / (u - x/a)
+            return sqrt((f.a - x) / x) / (Pi * f.A) * slope_cauchy(slope_on(c, f.a), x / f.a, 1);
     }
     return 0;
 }
@@ -111,6 +126,8 @@ ex native_potential(const Component& c, const LocalFrame& f) {
         }
         case Kind::flat:
             return flat_potential(c.F, f);
+        case Kind::general:
+            return -I / (2 * Pi * f.A) * sqrt(w - f.a) / sqrt(w) * slope_cauchy(slope_on(c, f.a), w / f.a, 1);
     }
     return 0;
 }
@@ -134,6 +151,8 @@ std::optional<ex> native_abel(const Component& c, const LocalFrame& f) {
             return std::nullopt;
         case Kind::flat:
             return std::nullopt;
+        case Kind::general:  // J10: d/ds of the force of the contact (0, s), under the integral sign
+            return general_force(c, s, f.A).diff(f.s);
     }
     return std::nullopt;
 }
@@ -187,6 +206,8 @@ GatedTerm native_gap(const Component& c, const LocalFrame& f, const ex& xi) {
             return {1, c.C * pow(abs(xi - f.a / 2), c.alpha)};
         case Kind::flat:
             return {1, 0};
+        case Kind::general:  // the formula itself, continued beyond the edges as written
+            return {1, c.z.subs(c.xi == xi)};
     }
     return {1, 0};
 }

@@ -42,7 +42,15 @@ public:
         }
     }
 
-    Decomposition result() { return std::move(out_); }
+    Decomposition result() {
+        for (const bool mirrored : {false, true})
+            if (!formula_[mirrored].is_zero()) formula(formula_[mirrored], mirrored);
+        if (out_.components.empty())
+            throw error(
+                "the gap has no shape: use xi (or x) in a formula, or the primitives hertz, rounded, power, "
+                "sympower, flat, mirror");
+        return std::move(out_);
+    }
 
 private:
     ProfileError error(const std::string& msg) const { return ProfileError(p_.gap_where, msg); }
@@ -62,10 +70,77 @@ private:
         }
         if (prim.is_zero()) {
             if (has_primitive(t)) throw error("gap term '" + text(t) + "' is not linear in the primitives");
-            throw error("gap term '" + text(t) +
-                        "' contains no primitive (use hertz, rounded, power, sympower, flat, mirror)");
+            formula_[mirrored] += coeff * t;  // a formula term: recognised or integrated in result()
+            return;
         }
+        if (c.has(p_.xi) || coeff.has(p_.xi))
+            throw error("gap term '" + text(t) + "': a primitive's coefficient cannot depend on xi (write the " +
+                        "formula as a term of its own)");
+        if (prim.has(p_.xi) && !is_ex_the_function(prim, prim_mirror))  // mirror's argument is a gap
+            throw error("gap term '" + text(t) + "': a primitive's arguments cannot depend on xi");
         primitive(prim, coeff * c, mirrored);
+    }
+
+    // The formula terms of one orientation: polynomials in xi become a polynomial slope piece,
+    // C xi^alpha a power law, each with its closed forms; the rest one general component.
+    void formula(const ex& sum, bool mirrored) {
+        const ex e = expand(sum);
+        ex poly = 0, rest = 0;
+        for (size_t i = 0; i < (is_a<GiNaC::add>(e) ? e.nops() : 1); ++i) {
+            const ex t = is_a<GiNaC::add>(e) ? e.op(i) : e;
+            if (!t.has(p_.xi)) continue;  // a constant: a rigid shift, no shape
+            if (t.is_polynomial(p_.xi)) poly += t;
+            else if (!power_term(t, mirrored)) rest += t;
+        }
+        if (!poly.is_zero()) {
+            piece(1, mirrored, poly, 0, poly.diff(p_.xi), true);
+            out_.components.back().route = "a polynomial: the closed forms of a polynomial slope (theory.md §3)";
+            if (mirrored) out_.components.back().origin = "mirror(" + text(poly) + ")";
+        }
+        if (!rest.is_zero()) {
+            finite_at_edges(rest);
+            Component c = base(Component::Kind::general, 1, mirrored, rest);
+            c.z = rest;
+            c.xi = p_.xi;
+            c.route = "no closed form: integrated from its slope (theory.md §11)";
+            if (mirrored) c.origin = "mirror(" + c.origin + ")";
+            out_.components.push_back(c);
+        }
+    }
+
+    // A formula and its slope must be finite where the contact ends, xi = 0 and xi = a (GiNaC
+    // throws on 1/0 and log(0) even with the other symbols left free).
+    void finite_at_edges(const ex& z) {
+        for (const ex& edge : {ex(0), ex(p_.a)})
+            for (const ex& f : {z, z.diff(p_.xi)}) try {
+                    (void)f.subs(p_.xi == edge);
+                } catch (const std::exception&) {
+                    throw error("the formula term '" + text(z) + "' " +
+                                (f.is_equal(z) ? "is not finite" : "has no finite slope") +
+                                " at the contact edge xi = " + text(edge));
+                }
+    }
+
+    // C xi^alpha with C free of xi and a non-integer number alpha > 0 (a parameter is fixed): the
+    // power law's closed forms. False if t is not of that form.
+    bool power_term(const ex& t, bool mirrored) {
+        ex C = 1, alpha;
+        for (size_t i = 0; i < (is_a<mul>(t) ? t.nops() : 1); ++i) {
+            const ex f = is_a<mul>(t) ? t.op(i) : t;
+            if (!f.has(p_.xi)) C *= f;
+            else if (is_a<GiNaC::power>(f) && f.op(0).is_equal(p_.xi) && !f.op(1).has(p_.xi) && alpha.is_zero())
+                alpha = f.op(1);
+            else return false;
+        }
+        const ex v = alpha.subs(param_values_);
+        if (alpha.is_zero() || v.has(p_.a) || !is_a<numeric>(v) || !ex_to<numeric>(v).is_real() ||
+            !ex_to<numeric>(v).is_positive())
+            return false;
+        const numeric al = structural(alpha, "the exponent of '" + text(t) + "'");
+        primitive(prim_power(al, C), 1, mirrored);
+        out_.components.back().origin = mirrored ? "mirror(" + text(t) + ")" : text(t);
+        out_.components.back().route = "C xi^alpha: the power law's closed forms (theory.md §4)";
+        return true;
     }
 
     // A parameter that selects the closed form (an exponent) must have a number now.
@@ -159,8 +234,9 @@ private:
     }
 
     const Profile& p_;
-    const symbol xi_{"xi"};
+    const symbol& xi_ = p_.xi;
     exmap param_values_;
+    ex formula_[2] = {0, 0};  // formula terms, not mirrored and mirrored
     std::map<ex, std::string, ex_is_less> symbol_names_;
     Decomposition out_;
 };

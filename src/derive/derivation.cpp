@@ -54,9 +54,15 @@ Derivation::Derivation(const Profile& profile, const std::map<std::string, numer
                  !(profile_.left == Edge::square && profile_.right == Edge::smooth);
     for (const Component& c : components_) {
         moves = moves || c.mirrored || c.kind == Component::Kind::sympower_hyp || c.kind == Component::Kind::flat ||
-                c.b.has(a()) || c.q.has(a()) || c.coeff.has(a());
+                c.b.has(a()) || c.q.has(a()) || c.coeff.has(a()) || c.z.has(a());
     }
     abel_ = !moves;
+}
+
+const Component* Derivation::integrated_term() const {
+    for (const Component& c : components_)
+        if (c.kind == Component::Kind::general) return &c;
+    return nullptr;
 }
 
 namespace {

@@ -103,10 +103,10 @@ std::optional<numeric> parse_exact_number(const std::string& raw) {
 namespace {
 
 const std::set<std::string>& reserved() {
-    static const std::set<std::string> r = {"a",      "pi",    "Pi",   "I",     "param",   "let",   "gap",      "frame",
-                                            "edges",  "solve", "in",   "hertz", "rounded", "power", "sympower", "flat",
-                                            "mirror", "sqrt",  "exp",  "log",   "sin",     "cos",   "tan",      "asin",
-                                            "acos",   "atan",  "sinh", "cosh",  "tanh",    "abs",   "tgamma",   "pow"};
+    static const std::set<std::string> r = {
+        "a",       "pi",    "Pi",       "I",    "param",  "let",  "gap",  "frame", "edges",  "solve", "in",  "hertz",
+        "rounded", "power", "sympower", "flat", "mirror", "xi",   "x",    "sqrt",  "exp",    "log",   "sin", "cos",
+        "tan",     "asin",  "acos",     "atan", "sinh",   "cosh", "tanh", "abs",   "tgamma", "pow"};
     return r;
 }
 
@@ -213,6 +213,8 @@ public:
         if (!scope_.names.count("A"))
             throw ProfileError({profile_.file, last_line, 1},
                                "missing the compliance A = 2/E*: 'param A = NUMBER' or 'let A = EXPR'");
+        // x, the punch-frame coordinate, is x0 + xi (the frame may be stated after the gap)
+        profile_.gap = profile_.gap.subs(x_ == profile_.frame_x0 + profile_.xi);
         if (const auto& u = profile_.unknown; u && !profile_.gap.has(u->symbol))
             throw ProfileError(u->where, "solve '" + u->name +
                                              "': the gap does not depend on it, so no limit "
@@ -230,10 +232,14 @@ private:
         return n;
     }
 
-    ex expression(Line& line, bool primitives = false) {
+    ex expression(Line& line, bool gap = false) {
         auto [text, at] = line.rest();
         detail::ExpressionScope s = scope_;
-        s.allow_primitives = primitives;
+        s.allow_primitives = gap;
+        if (gap) {  // the coordinates exist in the gap's formula only
+            s.names["xi"] = profile_.xi;
+            s.names["x"] = x_;
+        }
         return detail::read_expression(text, at, s);
     }
 
@@ -305,6 +311,7 @@ private:
 
     Profile profile_;
     detail::ExpressionScope scope_;
+    const symbol x_{"x"};  // the punch-frame coordinate while the gap is read
     bool have_gap_ = false;
 };
 

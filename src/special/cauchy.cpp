@@ -259,6 +259,7 @@ void register_special_functions() {
     // Touching the serials forces the registration objects of this translation unit to exist.
     (void)cauchy_SERIAL::serial;
     (void)hyp2f1_SERIAL::serial;
+    (void)slope_abel_SERIAL::serial;
 }
 
 }  // namespace punchline

@@ -191,6 +191,34 @@ with tempfile.TemporaryDirectory() as tmp:
     check("not admissible in the generator", rc == 4 and err.strip() ==
           "punchline: not admissible: power(alpha,C): the edge factor is unbounded for alpha <= 1/2 (p ~ xi^(alpha-1))"
           and out == "", err)
+    # a formula as a user writes it (theory.md §11): a crowned roller centred in its frame
+    p = write("param A = 0.0015\nparam k = 0.02\nparam L = 8\nframe x0 = -a/2\nedges smooth smooth\n"
+              "gap = k*(1 - cos(x/L)) + x^2/400\n")
+    rc, out, err = run("derive", p)
+    check("derive names each formula term's route", rc == 0 and "a polynomial: the closed forms" in out and
+          "no closed form: integrated from its slope" in out and "slope_cauchy(" in out, out + err)
+    rc, out, err = run("eval", p, "--field", "pressure", "--set", "a=6", "--at", "-2.9,0,1.5")
+    head, rows = csv(out)
+    check("eval of an integrated formula: the exact backend, with a warning", rc == 0 and len(rows) == 3 and
+          "has no closed form" in err and "using the exact backend instead" in err and
+          all(float(r[1]) > 0 for r in rows), out + err)
+    # symmetric: the same pressure at mirror-image points
+    rc, out2, err = run("eval", p, "--field", "pressure", "--set", "a=6", "--at", "2.9,-1.5", "--backend", "exact")
+    _, rows2 = csv(out2)
+    check("symmetric formula, symmetric pressure", rc == 0 and len(rows2) == 2 and
+          all(abs(float(u) - float(v)) <= 1e-16 * abs(float(v)) for u, v in [(rows2[0][1], rows[0][1]),
+                                                                             (rows2[1][1], rows[2][1])]),
+          out + out2 + err)
+    rc, out, err = run("eval", p, "--field", "pressure", "--set", "a=6", "--at", "0", "--backend", "compiled")
+    check("compiled backend refuses an integrated formula", rc == 6 and out == "" and "no kernels" in err, err)
+    rc, out, err = run("export", p, "--to", "cpp")
+    check("cpp export refuses an integrated formula", rc == 2 and out == "" and "no closed form" in err, err)
+    rc, out, err = run("export", p, "--to", "latex")
+    check("latex export prints the integrals", rc == 0 and "\\int_0^1" in out, err)
+    p = write("param A = 1\ngap = log(xi)\n")
+    rc, out, err = run("eval", p, "--field", "force", "--at", "1")
+    check("formula infinite at an edge", rc == 3 and out == "" and err.strip() ==
+          f"{p}:2:7: the formula term 'log(xi)' is not finite at the contact edge xi = 0", err)
     rc, out, err = run("eval", os.path.join(tmp, "missing.prof"), "--field", "force", "--at", "1")
     check("missing file", rc == 2 and "cannot open profile" in err, err)
 

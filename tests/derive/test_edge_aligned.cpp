@@ -21,6 +21,10 @@ struct Case {
     std::function<double(double)> slope;  // z'(x), written here from the primitive's definition
     double kink;                          // where z' is not smooth (0: nowhere inside)
     std::vector<double> contact_lengths;
+    // whether the superposition integrals over p'(s) check the pressure and the potential too: not
+    // for integrated formula terms, whose p'(s) is itself a quadrature (minutes at these
+    // tolerances; test_formula.cpp compares those fields with closed forms to 25 digits instead)
+    bool superposition = true;
 };
 
 const double A = 0.7, R = 3, b = 1.2, C = 0.2;
@@ -65,6 +69,19 @@ std::vector<Case> cases() {
          [](double x) { return (x > b ? 2 * (x - b) / R : 0) + 0.5 * 2.5 * C * std::pow(x, 1.5); },
          b,
          {2.0}},
+        {"formulas recognised: a polynomial and C xi^alpha",
+         head + "gap = xi^2/(2*R) + C*xi^(5/2)",
+         A,
+         [](double x) { return x / R + 2.5 * C * std::pow(x, 1.5); },
+         0,
+         {2.0}},
+        {"formula integrated (theory.md §11) with a primitive",
+         head + "param L = 2\ngap = hertz(R)/2 + C*xi*exp(xi/L)",
+         A,
+         [](double x) { return 0.5 * x / R + C * std::exp(x / 2) * (1 + x / 2); },
+         0,
+         {2.0},
+         false},
     };
 }
 
@@ -126,15 +143,17 @@ TEST_CASE("pressure of edge-aligned profiles: closed form = superposition integr
                 CAPTURE(a);
                 CAPTURE(x);
                 const double p = e.pressure(x);
-                // route 1: p(a,x) = int_x^a p'(s) ds / (pi sqrt(x (s - x)))
-                // (at x = b, p'(s) ~ sqrt(s - b) cancels the weight: QAGS instead of QAWS there)
-                const double p1 =
-                    x == c.kink
-                        ? test::integrate([&](double s) { return e.dforce(s) / (M_PI * std::sqrt(x * (s - x))); }, x, a,
-                                          1e-12)
-                        : integrate_split([&](double s) { return e.dforce(s) / (M_PI * std::sqrt(x)); }, x, a, c.kink,
-                                          -0.5, 0);
-                CHECK(rel_diff(p, p1) < 1e-10);
+                if (c.superposition) {
+                    // route 1: p(a,x) = int_x^a p'(s) ds / (pi sqrt(x (s - x)))
+                    // (at x = b, p'(s) ~ sqrt(s - b) cancels the weight: QAGS instead of QAWS there)
+                    const double p1 =
+                        x == c.kink
+                            ? test::integrate([&](double s) { return e.dforce(s) / (M_PI * std::sqrt(x * (s - x))); },
+                                              x, a, 1e-12)
+                            : integrate_split([&](double s) { return e.dforce(s) / (M_PI * std::sqrt(x)); }, x, a,
+                                              c.kink, -0.5, 0);
+                    CHECK(rel_diff(p, p1) < 1e-10);
+                }
                 // route 2 (skipped within 1e-5 of a kink of z', where QAWC cannot resolve a kink at
                 // the PV point; route 1 covers those points):
                 if (c.kink > 0 && std::abs(x - c.kink) < 1e-5 * a) continue;
@@ -159,8 +178,37 @@ TEST_CASE("pressure of edge-aligned profiles: closed form = superposition integr
     }
 }
 
+TEST_CASE("potential of edge-aligned profiles against its direct form") {
+    // phi(a,w) = (-i/(2 pi A)) (sqrt(w - a)/sqrt(w)) int_0^a sqrt(t/(a - t)) z'(t)/(t - w) dt (theory.md §2)
+    for (const Case& c : cases()) {
+        if (!std::isfinite(c.slope(0))) continue;  // QAWS takes no singular factor beside its weight
+        const double a = c.contact_lengths.back();
+        test::Engine e(c.profile, {{"a", GiNaC::numeric(a)}});
+        for (const cd& w : {cd(3 * a, -a), cd(0.5 * a, -0.5 * a), cd(0.4 * a, -0.05 * a), cd(-0.5 * a, -0.02 * a),
+                            cd(1.3 * a, -0.02 * a), cd(50 * a, -30 * a)}) {
+            CAPTURE(std::string(c.name));
+            CAPTURE(w);
+            for (const cd& at : {w, std::conj(w)}) {
+                const auto part = [&](bool imag) {
+                    return integrate_split(
+                        [&](double t) {
+                            const cd v = c.slope(t) / (t - at);
+                            return imag ? v.imag() : v.real();
+                        },
+                        0, a, c.kink, 0.5, -0.5);
+                };
+                const cd integral(part(false), part(true));
+                const cd want = cd(0, -1) / (2 * M_PI * c.A) * std::sqrt(at - a) / std::sqrt(at) * integral;
+                CHECK(rel_diff(e.raw(punchline::FieldKind::potential, e.derivation->w, test::Engine::num(at)), want) <
+                      1e-9);
+            }
+        }
+    }
+}
+
 TEST_CASE("potential and its derivative of edge-aligned profiles against the superposition integral") {
     for (const Case& c : cases()) {
+        if (!c.superposition) continue;
         const double a = c.contact_lengths.back();
         test::Engine e(c.profile, {{"a", GiNaC::numeric(a)}});
         // phi(a,w) = (i/(2 pi)) int_0^a p'(s) ds / (sqrt(w) sqrt(w - s)),  principal roots

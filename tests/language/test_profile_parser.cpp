@@ -115,8 +115,12 @@ TEST_CASE("gap structure errors point at the gap expression") {
     const std::string product = error_of(A + "gap = hertz(2)*rounded(1, 2)\n");
     CHECK((product == "test.prof:2:7: gap term 'rounded(1,2)*hertz(2)' is not linear in the primitives" ||
            product == "test.prof:2:7: gap term 'hertz(2)*rounded(1,2)' is not linear in the primitives"));
-    CHECK(error_of(A + "gap = hertz(2) + 3\n") ==
-          "test.prof:2:7: gap term '3' contains no primitive (use hertz, rounded, power, sympower, flat, mirror)");
+    // a constant is a rigid shift (theory.md §11), but a gap of constants has no shape
+    CHECK(error_of(A + "gap = hertz(2) + 3\n") == "no error");
+    CHECK(error_of(A + "gap = 3\n") ==
+          "test.prof:2:7: the gap has no shape: use xi (or x) in a formula, or the "
+          "primitives hertz, rounded, power, sympower, flat, mirror");
+    CHECK(error_of(A + "param x = 3\ngap = hertz(x)\n") == "test.prof:2:7: 'x' is reserved and cannot be redefined");
     CHECK(error_of(A + "param C = 1\ngap = power(a, C)\n") ==
           "test.prof:3:7: power(a,C): the exponent alpha must be a number or parameter (it selects the closed form), "
           "not 'a'");

@@ -1,0 +1,194 @@
+// The slope integrals of gap terms that have no closed form (special.hpp, theory.md §11).
+//
+// With u = sin^2(theta) the weights become smooth: sqrt(u/(1-u)) du = 2 sin^2(theta) d theta and
+// du / sqrt(u (1-u)) = 2 d theta, so a smooth slope gives a smooth integrand on (0, pi/2). Near the
+// segment the Cauchy kernel 1/(u - zeta)^n is almost singular; there the Taylor polynomial T of G of
+// degree n - 1 at x0 = Re zeta is subtracted, whose integrals against the kernel are exact:
+//     int w(u) (u - x0)^k / (u - zeta)^n du = sum_j C(k, j) (zeta - x0)^(k-j) m_(n-j)(zeta),
+//     m_m(zeta) = int w(u) / (u - zeta)^m du = M^(m-1)(zeta) / (m-1)!,  M(zeta) = pi (1 - sqrt(zeta)/sqrt(zeta - 1)),
+// and on the segment m_1 = pi (M's principal value), m_m = 0 for m > 1 (derivatives of a constant).
+// What is left, (G - T)/(u - zeta)^n, is bounded; the quadrature is split at x0, so that its
+// remaining feature of width |Im zeta| sits at an end, where tanh-sinh resolves it.
+#include <cln/cln.h>
+
+#include <optional>
+#include <stdexcept>
+#include <vector>
+
+#include "punchline/special.hpp"
+
+namespace punchline {
+
+using namespace GiNaC;
+
+const symbol& slope_variable() {
+    static const symbol u("u");
+    return u;
+}
+
+namespace {
+
+const numeric& half_pi() {
+    static thread_local long digits = 0;
+    static thread_local numeric v;
+    if (digits != Digits) {
+        v = ex_to<numeric>((Pi / 2).evalf());
+        digits = Digits;
+    }
+    return v;
+}
+
+// Whether the expression has no symbol other than the integration variable.
+bool only_variable(const ex& e) {
+    for (const_preorder_iterator it = e.preorder_begin(); it != e.preorder_end(); ++it)
+        if (is_a<symbol>(*it) && !it->is_equal(slope_variable())) return false;
+    return true;
+}
+
+std::optional<numeric> number(const ex& e) {
+    const ex v = evalf_special(e);
+    if (is_a<numeric>(v)) return ex_to<numeric>(v);
+    return std::nullopt;
+}
+
+numeric at(const ex& G, const numeric& u) {
+    const auto v = number(G.subs(slope_variable() == u));
+    if (!v) throw std::domain_error("slope integral: the slope has no value at u = " + std::to_string(u.to_double()));
+    return *v;
+}
+
+// int_lo^hi F(theta) d theta over the part of (0, pi/2) given, F including the weight's Jacobian
+numeric over(const std::function<numeric(const numeric&)>& F, const numeric& lo, const numeric& hi,
+             const numeric& scale) {
+    return tanh_sinh(F, lo, hi, std::nullopt, 12, true, scale);
+}
+
+// The same over all of (0, pi/2), 0 where the integral is below what the quadrature resolves
+// (10^-(Digits - 12) of the integral of |F|): an edge factor that cancels by symmetry is then 0,
+// not rounding noise that a limit condition would have to be told apart from.
+numeric whole(const std::function<numeric(const numeric&)>& F) {
+    numeric magnitude;
+    const numeric v = tanh_sinh(F, 0, half_pi(), std::nullopt, 12, true, -1, &magnitude);
+    return abs(v) <= magnitude * numeric(10).power(-static_cast<long>(Digits) + 12) ? numeric(0) : v;
+}
+
+// m_m(zeta) for m >= 1 (see the top of the file); `on_segment`: zeta real in (0, 1)
+numeric kernel_moment(int m, const numeric& zeta, bool on_segment) {
+    if (on_segment) return m == 1 ? numeric(2) * half_pi() : numeric(0);
+    static const symbol z("z");
+    const ex M = Pi * (1 - sqrt(z) / sqrt(z - 1));
+    return *number(M.diff(z, m - 1).subs(z == zeta) / factorial(numeric(m - 1)));
+}
+
+numeric binomial_number(int k, int j) { return ex_to<numeric>(binomial(numeric(k), numeric(j))); }
+
+ex abel_evalf(const ex& G) {
+    if (!only_variable(G)) return slope_abel(G).hold();
+    auto F = [&](const numeric& th) {
+        const numeric s = sin(th), s2 = s * s;
+        return 2 * s2 * at(G, s2);
+    };
+    return whole(F);
+}
+
+ex edge_evalf(const ex& G) {
+    if (!only_variable(G)) return slope_edge(G).hold();
+    auto F = [&](const numeric& th) {
+        const numeric s = sin(th);
+        return 2 * at(G, s * s);
+    };
+    return whole(F);
+}
+
+ex cauchy_evalf(const ex& G, const ex& zeta_ex, const ex& n_ex) {
+    const auto zeta = number(zeta_ex);
+    if (!only_variable(G) || !zeta || !is_a<numeric>(n_ex) || !ex_to<numeric>(n_ex).is_pos_integer())
+        return slope_cauchy(G, zeta_ex, n_ex).hold();
+    const int n = ex_to<numeric>(n_ex).to_int();
+    const numeric z = *zeta;
+    const numeric x0 = z.real();
+    const bool on_segment = z.imag().is_zero() && x0.is_positive() && x0 < 1;
+    if (z.imag().is_zero() && (x0.is_zero() || x0 == 1)) throw pole_error("slope_cauchy: zeta at an end", 1);
+    const bool near = x0.is_positive() && x0 < 1 && abs(z.imag()) < numeric(1, 2);
+    const symbol& u = slope_variable();
+    std::vector<numeric> taylor;  // G^(k)(x0)/k!, k < n
+    numeric closed = 0;
+    if (near) {
+        ex Gk = G;
+        for (int k = 0; k < n; ++k) {
+            taylor.push_back(at(Gk, x0) / ex_to<numeric>(factorial(numeric(k))));
+            Gk = Gk.diff(u);
+            numeric I_kn = 0;  // int w (u - x0)^k / (u - zeta)^n du
+            for (int j = 0; j <= k; ++j)
+                if (j == k)  // (z - x0)^0 = 1 also where z = x0 (GiNaC has no 0^0)
+                    I_kn += kernel_moment(n - j, z, on_segment);
+                else I_kn += binomial_number(k, j) * (z - x0).power(k - j) * kernel_moment(n - j, z, on_segment);
+            closed += taylor.back() * I_kn;
+        }
+    }
+    auto F = [&](const numeric& th) {
+        const numeric s = sin(th), s2 = s * s;
+        // a node that rounds onto x0 (theta next to the split): the bounded remainder times a
+        // weight below the working precision
+        if (s2 == z) return numeric(0);
+        numeric g = at(G, s2), d = s2 - x0, dk = 1;
+        for (const numeric& t : taylor) g -= t * dk, dk *= d;
+        return 2 * s2 * g / (s2 - z).power(n);
+    };
+    // the remainder is small where the closed part carries the value, and may vanish
+    const numeric scale = near && !closed.is_zero() ? abs(closed) : numeric(-1);
+    if (!near) return whole(F);
+    const numeric split = asin(sqrt(x0));
+    return closed + over(F, 0, split, scale) + over(F, split, half_pi(), scale);
+}
+
+ex abel_eval(const ex& G) { return G.is_zero() ? ex(0) : slope_abel(G).hold(); }
+ex edge_eval(const ex& G) { return G.is_zero() ? ex(0) : slope_edge(G).hold(); }
+ex cauchy_eval(const ex& G, const ex& z, const ex& n) { return G.is_zero() ? ex(0) : slope_cauchy(G, z, n).hold(); }
+
+// d/dv under the integral sign: the weights of abel and edge do not depend on v
+ex abel_derivative(const ex& G, const symbol& v) { return slope_abel(G.diff(v)); }
+ex edge_derivative(const ex& G, const symbol& v) { return slope_edge(G.diff(v)); }
+ex cauchy_derivative(const ex& G, const ex& z, const ex& n, const symbol& v) {
+    return slope_cauchy(G.diff(v), z, n) + n * z.diff(v) * slope_cauchy(G, z, n + 1);
+}
+
+void abel_latex(const ex& G, const print_context& c) {
+    c.s << "\\int_0^1 \\sqrt{\\frac{u}{1-u}}\\,\\left(";
+    G.print(c);
+    c.s << "\\right) du";
+}
+void edge_latex(const ex& G, const print_context& c) {
+    c.s << "\\int_0^1 \\frac{";
+    G.print(c);
+    c.s << "}{\\sqrt{u (1-u)}}\\, du";
+}
+void cauchy_latex(const ex& G, const ex& z, const ex& n, const print_context& c) {
+    c.s << "\\int_0^1 \\sqrt{\\frac{u}{1-u}}\\,\\frac{";
+    G.print(c);
+    c.s << "}{(u - ";
+    z.print(c);
+    c.s << ")^{";
+    n.print(c);
+    c.s << "}}\\, du";
+}
+
+}  // namespace
+
+REGISTER_FUNCTION(slope_abel, eval_func(abel_eval)
+                                  .evalf_func(abel_evalf)
+                                  .expl_derivative_func(abel_derivative)
+                                  .do_not_evalf_params()
+                                  .print_func<print_latex>(abel_latex))
+REGISTER_FUNCTION(slope_edge, eval_func(edge_eval)
+                                  .evalf_func(edge_evalf)
+                                  .expl_derivative_func(edge_derivative)
+                                  .do_not_evalf_params()
+                                  .print_func<print_latex>(edge_latex))
+REGISTER_FUNCTION(slope_cauchy, eval_func(cauchy_eval)
+                                    .evalf_func(cauchy_evalf)
+                                    .expl_derivative_func(cauchy_derivative)
+                                    .do_not_evalf_params()
+                                    .print_func<print_latex>(cauchy_latex))
+
+}  // namespace punchline
