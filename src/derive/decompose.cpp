@@ -121,25 +121,40 @@ private:
                 }
     }
 
-    // C xi^alpha with C free of xi and a non-integer number alpha > 0 (a parameter is fixed): the
-    // power law's closed forms. False if t is not of that form.
+    // C b^alpha with C free of xi, b either xi (a power law) or |xi - a/2| (a symmetric power law),
+    // and alpha a number > 0 (a parameter is fixed): the primitive's closed forms. False if t is
+    // not of that form.
     bool power_term(const ex& t, bool mirrored) {
-        ex C = 1, alpha;
+        ex C = 1, base, alpha;
         for (size_t i = 0; i < (is_a<mul>(t) ? t.nops() : 1); ++i) {
             const ex f = is_a<mul>(t) ? t.op(i) : t;
             if (!f.has(p_.xi)) C *= f;
-            else if (is_a<GiNaC::power>(f) && f.op(0).is_equal(p_.xi) && !f.op(1).has(p_.xi) && alpha.is_zero())
-                alpha = f.op(1);
-            else return false;
+            else if (!base.is_zero() || !power_of_base(f, base, alpha)) return false;
         }
         const ex v = alpha.subs(param_values_);
-        if (alpha.is_zero() || v.has(p_.a) || !is_a<numeric>(v) || !ex_to<numeric>(v).is_real() ||
+        if (base.is_zero() || v.has(p_.a) || !is_a<numeric>(v) || !ex_to<numeric>(v).is_real() ||
             !ex_to<numeric>(v).is_positive())
             return false;
         const numeric al = structural(alpha, "the exponent of '" + text(t) + "'");
-        primitive(prim_power(al, C), 1, mirrored);
+        const bool sym = !base.is_equal(p_.xi);
+        primitive(sym ? prim_sympower(al, C) : prim_power(al, C), 1, mirrored);
         out_.components.back().origin = mirrored ? "mirror(" + text(t) + ")" : text(t);
-        out_.components.back().route = "C xi^alpha: the power law's closed forms (theory.md §4)";
+        out_.components.back().route = sym ? "C |xi - a/2|^alpha: the symmetric power law's closed forms (theory.md §4)"
+                                           : "C xi^alpha: the power law's closed forms (theory.md §4)";
+        return true;
+    }
+
+    // f = b^alpha (alpha free of xi, 1 if f is b itself) with b = xi or abs(+-(xi - a/2))
+    bool power_of_base(const ex& f, ex& base, ex& alpha) const {
+        const bool is_pow = is_a<GiNaC::power>(f);
+        const ex b = is_pow ? f.op(0) : f, e = is_pow ? f.op(1) : ex(1);
+        if (e.has(p_.xi)) return false;
+        const ex centred = p_.xi - p_.a / 2;
+        const bool symmetric = is_ex_the_function(b, abs) &&
+                               ((b.op(0) - centred).expand().is_zero() || (b.op(0) + centred).expand().is_zero());
+        if (!b.is_equal(p_.xi) && !symmetric) return false;
+        base = b;
+        alpha = e;
         return true;
     }
 

@@ -72,6 +72,14 @@ TEST_CASE("formula terms: polynomials and C xi^alpha take the primitives' closed
     CHECK(kinds(head + "gap = C*xi^(5/2)") == std::vector<Kind>{Kind::power_hyp});
     CHECK(kinds(head + "gap = C*xi^k") == std::vector<Kind>{Kind::power_hyp});  // a parameter exponent, fixed
     CHECK(kinds(head + "gap = C*(1 - cos(xi/L))") == std::vector<Kind>{Kind::general});
+    CHECK(kinds(head + "gap = C*abs(xi - a/2)^(3/2)") == std::vector<Kind>{Kind::sympower_hyp});
+    CHECK(kinds(head + "gap = C*abs(a/2 - xi)^k") == std::vector<Kind>{Kind::sympower_hyp});
+    CHECK(kinds(head + "frame x0 = -a/2\ngap = C*abs(x)^3") == std::vector<Kind>{Kind::piece, Kind::piece});
+    CHECK(kinds(head + "gap = C*abs(xi - 1)^3") == std::vector<Kind>{Kind::general});  // not centred
+    // |x|^(3/2) centred has the symmetric power law's numbers
+    test::Engine sym(head + "frame x0 = -a/2\nedges smooth smooth\ngap = C*abs(x)^(3/2)");
+    test::Engine prim(head + "frame x0 = -a/2\nedges smooth smooth\ngap = sympower(3/2, C)");
+    CHECK(sym.exact->force(3) == prim.exact->force(3));
     // one of each, and the constant dropped
     CHECK(kinds(head + "gap = 3 + xi^3 + C*xi^(3/2) + exp(xi/L)") ==
           std::vector<Kind>{Kind::power_hyp, Kind::piece, Kind::general});
