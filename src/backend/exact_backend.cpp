@@ -425,29 +425,29 @@ void ExactBackend::check_formula_terms(const exmap& m, const numeric& a) {
         if (c.kind != Component::Kind::general) continue;
         const symbol& xi = ex_to<symbol>(c.xi);
         const ex value = c.z.subs(m), slope = value.diff(xi), curvature = slope.diff(xi);
-        auto fail = [&](const ex& f, const std::string& where) {
-            const char* what = f.is_equal(value) ? "value" : f.is_equal(slope) ? "slope" : "second derivative";
-            return ProfileError(d_.profile().gap_where, "the formula term '" + c.origin + "' has no finite real " +
-                                                            what + " " + where + " of the contact (a = " + show(a) +
-                                                            ")");
+        auto real_at = [&](const ex& e, const numeric& t) -> std::optional<numeric> {
+            try {
+                const ex v = evalf_special(e.subs(xi == t));
+                if (is_a<numeric>(v) && ex_to<numeric>(v).is_real()) return ex_to<numeric>(v);
+            } catch (const std::exception&) {}
+            return std::nullopt;
         };
-        for (const ex& f : {value, slope, curvature}) {  // a pole of even order changes sign in one of them
+        // a pole of even order changes sign in one of them
+        for (const auto& [f, what] : {std::pair{value, "value"}, {slope, "slope"}, {curvature, "second derivative"}}) {
+            auto fail = [&](const std::string& where) {
+                return ProfileError(d_.profile().gap_where, "the formula term '" + c.origin + "' has no finite real " +
+                                                                what + " " + where + " of the contact (a = " + show(a) +
+                                                                ")");
+            };
             const ex denominator = normal(f.subs(tan(wild()) == sin(wild()) / cos(wild()))).denom();
             std::optional<bool> side;
             numeric before = 0;
             for (int i = 0; i < n; ++i) {
                 const numeric t = a * numeric(2 * i + 1, 2 * n);
-                auto real_at = [&](const ex& e) -> std::optional<numeric> {
-                    try {
-                        const ex v = evalf_special(e.subs(xi == t));
-                        if (is_a<numeric>(v) && ex_to<numeric>(v).is_real()) return ex_to<numeric>(v);
-                    } catch (const std::exception&) {}
-                    return std::nullopt;
-                };
-                const auto v = real_at(f), den = real_at(denominator);
-                if (!v || !den) throw fail(f, "at xi = " + show(t));
+                const auto v = real_at(f, t), den = real_at(denominator, t);
+                if (!v || !den) throw fail("at xi = " + show(t));
                 if (side && *side != den->is_positive())
-                    throw fail(f, "between xi = " + show(before) + " and " + show(t) + " (a pole)");
+                    throw fail("between xi = " + show(before) + " and " + show(t) + " (a pole)");
                 side = den->is_positive();
                 before = t;
             }

@@ -20,6 +20,16 @@ namespace punchline {
 
 using namespace GiNaC;
 
+const numeric& pi_value() {
+    static thread_local long digits = 0;
+    static thread_local numeric pi;
+    if (digits != Digits) {
+        pi = ex_to<numeric>(Pi.evalf());
+        digits = Digits;
+    }
+    return pi;
+}
+
 std::vector<numeric> wallis_tail(int mmax, const numeric& b, const numeric& v) {
     std::vector<numeric> W(static_cast<size_t>(mmax) + 1);
     const numeric s2 = b / v;
@@ -36,15 +46,6 @@ std::vector<numeric> wallis_tail(int mmax, const numeric& b, const numeric& v) {
 namespace {
 
 numeric ipow(const numeric& z, int e) { return z.power(numeric(e)); }
-const numeric& pi_value() {
-    static thread_local long digits = 0;
-    static thread_local numeric pi;
-    if (digits != Digits) {
-        pi = ex_to<numeric>(Pi.evalf());
-        digits = Digits;
-    }
-    return pi;
-}
 
 struct Piece {
     std::vector<numeric> q;  // coefficients of q(t)

@@ -28,15 +28,7 @@ const symbol& slope_variable() {
 
 namespace {
 
-const numeric& half_pi() {
-    static thread_local long digits = 0;
-    static thread_local numeric v;
-    if (digits != Digits) {
-        v = ex_to<numeric>((Pi / 2).evalf());
-        digits = Digits;
-    }
-    return v;
-}
+numeric half_pi() { return pi_value() / 2; }
 
 // Whether the expression has no symbol other than the integration variable.
 bool only_variable(const ex& e) {
@@ -74,7 +66,7 @@ numeric whole(const std::function<numeric(const numeric&)>& F) {
 
 // m_m(zeta) for m >= 1 (see the top of the file); `on_segment`: zeta real in (0, 1)
 numeric kernel_moment(int m, const numeric& zeta, bool on_segment) {
-    if (on_segment) return m == 1 ? numeric(2) * half_pi() : numeric(0);
+    if (on_segment) return m == 1 ? pi_value() : numeric(0);
     static const symbol z("z");
     const ex M = Pi * (1 - sqrt(z) / sqrt(z - 1));
     return *number(M.diff(z, m - 1).subs(z == zeta) / factorial(numeric(m - 1)));
@@ -119,10 +111,10 @@ ex cauchy_evalf(const ex& G, const ex& zeta_ex, const ex& n_ex) {
             taylor.push_back(at(Gk, x0) / ex_to<numeric>(factorial(numeric(k))));
             Gk = Gk.diff(u);
             numeric I_kn = 0;  // int w (u - x0)^k / (u - zeta)^n du
-            for (int j = 0; j <= k; ++j)
-                if (j == k)  // (z - x0)^0 = 1 also where z = x0 (GiNaC has no 0^0)
-                    I_kn += kernel_moment(n - j, z, on_segment);
-                else I_kn += binomial_number(k, j) * (z - x0).power(k - j) * kernel_moment(n - j, z, on_segment);
+            for (int j = 0; j <= k; ++j) {
+                const numeric shift = j == k ? numeric(1) : (z - x0).power(k - j);  // GiNaC has no 0^0 (z = x0)
+                I_kn += binomial_number(k, j) * shift * kernel_moment(n - j, z, on_segment);
+            }
             closed += taylor.back() * I_kn;
         }
     }

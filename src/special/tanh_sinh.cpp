@@ -42,7 +42,7 @@ numeric tanh_sinh(const std::function<numeric(const numeric&)>& f, const numeric
                   numeric* magnitude_out) {
     if (lo == hi) return 0;
     const numeric L = hi - lo;
-    const numeric half_pi = ex_to<numeric>((Pi / 2).evalf());
+    const numeric half_pi = pi_value() / 2;
     const numeric tol = tolerance ? *tolerance : numeric(10).power(numeric(-static_cast<long>(Digits) + 12));
     // Nodes are exact rationals (lo, hi are made exact too): a node 1e-60 from a square contact edge
     // stays distinct from the edge, and the closed forms see t - edge exactly.
