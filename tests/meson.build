@@ -14,6 +14,7 @@ unit_tests = {
   'output' : files('output/test_number_format.cpp'),
   'mechanics' : files('mechanics/test_mechanics.cpp', 'mechanics/test_admissibility.cpp'),
   'codegen' : files('codegen/test_compiled.cpp', 'codegen/test_export.cpp', 'codegen/test_blocks.cpp'),
+  'codegen_formula' : files('codegen/test_compiled_formula.cpp'),
 }
 
 source_dir_arg = ['-DPUNCHLINE_SOURCE_DIR="' + meson.project_source_root() + '"',

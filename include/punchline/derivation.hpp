@@ -130,7 +130,7 @@ public:
     const Profile& profile() const { return profile_; }
     const std::vector<Component>& components() const { return components_; }
     // The formula terms without a closed form (a `general` component), or nullptr: its fields are
-    // integrals that only the exact backend evaluates for now.
+    // integrals over its slope (special.hpp's slope_*), evaluated by quadrature.
     const Component* integrated_term() const;
     const std::vector<Constraint>& constraints() const { return constraints_; }
     const std::map<std::string, GiNaC::numeric>& fixed_parameters() const { return fixed_; }

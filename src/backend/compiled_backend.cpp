@@ -46,9 +46,6 @@ std::vector<FieldKind> with_dependencies(std::vector<FieldKind> f) {
 }  // namespace
 
 CompiledBackend::CompiledBackend(Derivation& d, const ValueMap& values, std::vector<FieldKind> fields) {
-    if (const Component* c = d.integrated_term())
-        throw CompileError("the gap's formula term '" + c->origin +
-                           "' has no closed form: the compiled backend has no kernels for its integrals yet");
     solve_ = d.profile().unknown.has_value();
     left_square_ = d.profile().left == Edge::square;
     right_square_ = d.profile().right == Edge::square;

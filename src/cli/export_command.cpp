@@ -71,10 +71,10 @@ int run(const Options& o) {
     std::ostringstream out;
     std::vector<FieldKind> kinds;
     for (const auto& c : chosen) kinds.push_back(c.second);
-    if (const Component* c = d.integrated_term(); c && (o.to == "cpp" || o.to == "python"))
-        throw UsageError("export --to " + o.to + ": the gap's formula term '" + c->origin +
-                         "' has no closed form, and exported code has no quadrature for it yet (--to latex and "
-                         "--to json print its integrals)");
+    if (const Component* c = d.integrated_term(); c && o.to == "python")
+        throw UsageError("export --to python: the gap's formula term '" + c->origin +
+                         "' has no closed form, and the NumPy module has no quadrature for it yet (--to cpp carries "
+                         "one; --to latex and --to json print its integrals)");
     if (o.to == "cpp") {
         out << export_cpp_header(d, values, kinds, o.name_space);
     } else if (o.to == "python") {

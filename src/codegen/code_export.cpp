@@ -327,6 +327,7 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
       << (mech.any() ? "#include <utility>\n#include <vector>\n" : "") << "\n"
       << embedded::simd_double_text << "\n"
       << embedded::cauchy_double_text << "\n";
+    if (d.integrated_term()) o << embedded::slope_double_text << "\n";  // a formula term's integrals
     if (f21) o << embedded::hyp2f1_arb_text << "\n";
     if (solve) o << embedded::limit_root_text << "\n";
     const std::optional<ex> slope = growth_slope(d, fields);

@@ -2,6 +2,8 @@
 
 #include "runtime/simd_double.hpp"
 #include "runtime/cauchy_double.hpp"
+#include "runtime/slope_double.hpp"
+#include "punchline/special.hpp"
 
 #include <algorithm>
 #include <iterator>
@@ -39,8 +41,9 @@ std::string text(const ex& e) {
 class CsePrinter {
 public:
     // `points`: the symbols that change from point to point of a block (none: a single point)
-    CsePrinter(const Dialect& d, std::map<ex, std::string, ex_is_less> names, std::vector<ex> points)
-        : d_(d), names_(std::move(names)), points_(std::move(points)) {}
+    CsePrinter(const Dialect& d, std::map<ex, std::string, ex_is_less> names, std::vector<ex> points,
+               std::string prefix = "t")
+        : d_(d), names_(std::move(names)), points_(std::move(points)), prefix_(std::move(prefix)) {}
 
     void count(const ex& e) {
         if (leaf(e)) return;
@@ -63,7 +66,7 @@ public:
         const std::string code = node(e);
         in_setup_ = was_in_setup;
         if (!hoist && uses_[e] < 2) return "(" + code + ")";
-        const std::string name = "t" + std::to_string(temps_++);
+        const std::string name = prefix_ + std::to_string(temps_++);
         (in_setup_ || hoist ? setup_ : statements_) += d_.temporary(name, code);
         names_[e] = name;
         return name;
@@ -189,11 +192,45 @@ private:
             if (fresh) ++temps_, (in_setup_ ? setup_ : statements_) += d_.temporary(it->second, shared);
             return d_.cauchy_with(f, c, z, it->second);
         }
+        if (f == "slope_abel" || f == "slope_edge" || f == "slope_cauchy") return slope(e, f);
         if (e.nops() == 1) {
             const std::string code = d_.elementary(f, arg(0));
             if (!code.empty()) return code;
         }
         throw std::invalid_argument("codegen: no code form for the function " + f);
+    }
+
+    // A slope integral (theory.md §11): the slope G(u) and its derivatives, which the runtime asks
+    // for by order, as one callable; its subexpressions free of u computed before it, once.
+    std::string slope(const ex& e, const std::string& f) {
+        const bool cauchy = f == "slope_cauchy";
+        const ex order = cauchy ? e.op(2) : ex(0);
+        if (cauchy && (!is_a<numeric>(order) || !ex_to<numeric>(order).is_pos_integer() ||
+                       ex_to<numeric>(order).to_int() > punchline_runtime::max_slope_order))
+            throw std::invalid_argument("codegen: slope_cauchy of order " + text(order) + " has no code form");
+        const int n = cauchy ? ex_to<numeric>(order).to_int() : 0;
+        const int derivatives = cauchy ? n + punchline_runtime::slope_series_terms : 1;
+        const symbol& u = slope_variable();
+        auto names = names_;
+        names[u] = "U_";
+        const std::string g = "g" + std::to_string(temps_++);
+        std::string before;
+        std::vector<std::pair<std::string, std::string>> cases;  // per order: statements, value
+        ex G = e.op(0);
+        for (int k = 0; k < derivatives; ++k, G = G.diff(u)) {
+            CsePrinter sub(d_, names, {u}, g + "_" + std::to_string(k) + "_");
+            sub.count(G);
+            const std::string v = sub(G);
+            before += sub.setup();
+            cases.emplace_back(sub.statements(), d_.real(v));
+        }
+        // where the slope's code goes: with the set-up unless it changes with the point
+        const bool fixed = in_setup_ || (!points_.empty() && !of_point(e.op(0)));
+        (fixed ? setup_ : statements_) += before + d_.slope_integrand(g, cases);
+        if (!cauchy) return d_.slope_integral(f, g, "", "", 0);
+        // zeta - 1 in its own form, (w - a)/a: where zeta is near 1 it has the digits zeta has not
+        const std::string zeta = (*this)(e.op(1)), zm1 = (*this)((e.op(1) - 1).normal());
+        return d_.slope_integral(f, g, zeta, zm1, n);
     }
 
     bool of_point(const ex& e) {
@@ -208,6 +245,7 @@ private:
     std::map<ex, std::string, ex_is_less> names_;
     std::map<ex, int, ex_is_less> uses_;
     std::vector<ex> points_;
+    std::string prefix_;  // of the temporaries' names
     std::map<ex, bool, ex_is_less> of_point_;
     std::map<std::string, std::string> pieces_;  // a set-up piece's name by its printed arguments
     std::map<std::string, std::string> shared_;  // cauchy_shared's temporary by piece and point
@@ -263,6 +301,21 @@ public:
     std::string temporary(const std::string& name, const std::string& code) const override {
         return "    const cplx " + name + " = " + code + ";\n";
     }
+    std::string slope_integrand(const std::string& name,
+                                const std::vector<std::pair<std::string, std::string>>& cases) const override {
+        std::string s = "    const auto " + name + " = [&](double u_, int k_) -> double {\n";
+        s += "        const cplx U_(u_);\n        (void)U_;\n";
+        for (size_t k = 0; k < cases.size(); ++k)
+            s += "        if (k_ == " + std::to_string(k) + ") {\n" + indented(cases[k].first, "        ") +
+                 "            return " + cases[k].second + ";\n        }\n";
+        return s + "        return NAN;\n    };\n";
+    }
+    std::string slope_integral(const std::string& f, const std::string& g, const std::string& zeta,
+                               const std::string& zm1, int n) const override {
+        if (f == "slope_cauchy")
+            return "punchline_runtime::slope_cauchy(" + g + ", " + std::to_string(n) + ", " + zeta + ", " + zm1 + ")";
+        return "cplx(punchline_runtime::" + f + "(" + g + "))";
+    }
     std::string real_array(const std::string& name, const std::vector<std::string>& items) const override {
         std::string s = "    const double " + name + "[] = {";
         for (size_t i = 0; i < items.size(); ++i) s += (i ? ", " : "") + items[i];
@@ -290,6 +343,11 @@ public:
     }
     std::string temporary(const std::string& name, const std::string& code) const override {
         return "    const auto " + name + " = " + code + ";\n";
+    }
+    // a slope integral has no form in lanes (the block kernel takes one complex point at a time)
+    std::string slope_integrand(const std::string&,
+                                const std::vector<std::pair<std::string, std::string>>&) const override {
+        throw std::invalid_argument("codegen: a slope integral has no form in SIMD lanes");
     }
 };
 
@@ -520,6 +578,15 @@ PrintedSum print_gated_sums(const std::vector<GatedSum>& sums, const std::map<ex
 PrintedSum print_gated_sum(const GatedSum& given, const std::map<ex, std::string, ex_is_less>& names,
                            const Dialect& dialect, const std::vector<std::string>& point_names) {
     return print_gated_sums({given}, names, dialect, point_names);
+}
+
+std::string indented(const std::string& statements, const std::string& by) {
+    std::string s;
+    for (size_t at = 0, next; at < statements.size(); at = next + 1) {
+        next = statements.find('\n', at);
+        s += by + statements.substr(at, next - at + 1);
+    }
+    return s;
 }
 
 bool uses_identifier(const PrintedSum& s, const std::string& id) {

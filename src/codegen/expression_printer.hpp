@@ -8,6 +8,7 @@
 #include <ginac/ginac.h>
 
 #include <map>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -49,6 +50,17 @@ public:
                                     const std::string&) const {
         return "";
     }
+    // A slope integral (slope_abel, slope_edge, slope_cauchy of order n at zeta, zm1 = zeta - 1):
+    // the statement defining the callable `name`, given per derivative order k the statements and
+    // the value of G^(k) at U_; and the integral's code. By default there is none (std::invalid_argument).
+    virtual std::string slope_integrand(const std::string&,
+                                        const std::vector<std::pair<std::string, std::string>>&) const {
+        throw std::invalid_argument("codegen: a slope integral has no form in this language");
+    }
+    virtual std::string slope_integral(const std::string& f, const std::string&, const std::string&, const std::string&,
+                                       int) const {
+        throw std::invalid_argument("codegen: " + f + " has no form in this language");
+    }
     virtual std::string real(const std::string& v) const = 0;
     virtual std::string temporary(const std::string& name, const std::string& code) const = 0;  // a statement
     virtual std::string real_array(const std::string& name, const std::vector<std::string>& items) const = 0;
@@ -86,6 +98,9 @@ PrintedSum print_gated_sum(const GatedSum& terms, const std::map<GiNaC::ex, std:
 PrintedSum print_gated_sums(const std::vector<GatedSum>& sums,
                             const std::map<GiNaC::ex, std::string, GiNaC::ex_is_less>& names, const Dialect& dialect,
                             const std::vector<std::string>& point_names = {});
+
+// Statements (one per line) each indented further by `by`.
+std::string indented(const std::string& statements, const std::string& by);
 
 // Whether `id` occurs in the printed code as a whole identifier.
 bool uses_identifier(const PrintedSum& s, const std::string& id);

@@ -43,7 +43,8 @@ std::string jit_prelude() {
                "#include <cmath>\n#include <complex>\n#include <vector>\n"
                "extern \"C\" void pl_rt_hyp2f1(double, double, double, double, double, double, double, double,"
                " double*);\n") +
-           embedded::simd_double_text + "\n" + embedded::cauchy_double_text + "\n" + cpp_runtime_wrappers(false) +
+           embedded::simd_double_text + "\n" + embedded::cauchy_double_text + "\n" + embedded::slope_double_text +
+           "\n" + cpp_runtime_wrappers(false) +
            "static inline cplx rt_hyp2f1(cplx a, cplx b, cplx c, cplx z) {\n"
            "    double o[2];\n"
            "    pl_rt_hyp2f1(a.real(), a.imag(), b.real(), b.imag(), c.real(), c.imag(), z.real(), z.imag(), o);\n"
@@ -313,11 +314,7 @@ void block_function(std::ostream& out, Derivation& d, const std::string& linkage
                 : complex_point          ? "        const cplx W_(wr[i], wi[i]);\n"
                 : b.real                 ? "        const vreal " + std::string(k.point) + " = vm::load(x, i, n);\n"
                                          : "        const " + T + " " + k.point + " = x[i];\n";
-    std::string statements;  // one level deeper, inside the loop
-    for (size_t at = 0, next; at < body.statements.size(); at = next + 1) {
-        next = body.statements.find('\n', at);
-        statements += "    " + body.statements.substr(at, next - at + 1);
-    }
+    const std::string statements = codegen::indented(body.statements, "    ");  // inside the loop
     out << linkage << " " << signature << ") {\n"
         << setup << body.setup << "    for (long i = 0; i < n; i += " << step << ") {\n"
         << point << statements;

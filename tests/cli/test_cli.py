@@ -199,20 +199,25 @@ with tempfile.TemporaryDirectory() as tmp:
           "no closed form: integrated from its slope" in out and "slope_cauchy(" in out, out + err)
     rc, out, err = run("eval", p, "--field", "pressure", "--set", "a=6", "--at", "-2.9,0,1.5")
     head, rows = csv(out)
-    check("eval of an integrated formula: the exact backend, with a warning", rc == 0 and len(rows) == 3 and
-          "has no closed form" in err and "using the exact backend instead" in err and
-          all(float(r[1]) > 0 for r in rows), out + err)
+    check("eval of an integrated formula on the compiled backend, no warning", rc == 0 and len(rows) == 3 and
+          err == "" and all(float(r[1]) > 0 for r in rows), out + err)
+    rc, out2, err = run("eval", p, "--field", "pressure", "--set", "a=6", "--at", "-2.9,0,1.5", "--backend", "exact")
+    _, exact_rows = csv(out2)
+    scale = max(abs(float(r[1])) for r in exact_rows)
+    check("compiled formula pressure equals the exact one to 1e-12", rc == 0 and len(exact_rows) == 3 and
+          all(abs(float(u[1]) - float(v[1])) <= 1e-12 * scale for u, v in zip(rows, exact_rows)), out + out2 + err)
     # symmetric: the same pressure at mirror-image points
     rc, out2, err = run("eval", p, "--field", "pressure", "--set", "a=6", "--at", "2.9,-1.5", "--backend", "exact")
     _, rows2 = csv(out2)
     check("symmetric formula, symmetric pressure", rc == 0 and len(rows2) == 2 and
-          all(abs(float(u) - float(v)) <= 1e-16 * abs(float(v)) for u, v in [(rows2[0][1], rows[0][1]),
-                                                                             (rows2[1][1], rows[2][1])]),
+          all(abs(float(u) - float(v)) <= 1e-16 * abs(float(v)) for u, v in [(rows2[0][1], exact_rows[0][1]),
+                                                                             (rows2[1][1], exact_rows[2][1])]),
           out + out2 + err)
-    rc, out, err = run("eval", p, "--field", "pressure", "--set", "a=6", "--at", "0", "--backend", "compiled")
-    check("compiled backend refuses an integrated formula", rc == 6 and out == "" and "no kernels" in err, err)
     rc, out, err = run("export", p, "--to", "cpp")
-    check("cpp export refuses an integrated formula", rc == 2 and out == "" and "no closed form" in err, err)
+    check("cpp export carries the slope integrals", rc == 0 and "slope_cauchy(" in out and
+          "PUNCHLINE_RUNTIME_SLOPE_DOUBLE" in out, err)
+    rc, out, err = run("export", p, "--to", "python")
+    check("python export refuses an integrated formula", rc == 2 and out == "" and "no closed form" in err, err)
     rc, out, err = run("export", p, "--to", "latex")
     check("latex export prints the integrals", rc == 0 and "\\int_0^1" in out, err)
     p = write("param A = 1\ngap = log(xi)\n")

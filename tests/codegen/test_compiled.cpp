@@ -10,6 +10,7 @@
 
 #include "punchline/compiled_backend.hpp"
 #include "punchline/mechanics.hpp"
+#include "support/compiled.hpp"
 #include "support/engine.hpp"
 
 using namespace GiNaC;
@@ -19,19 +20,8 @@ using cd = std::complex<double>;
 
 namespace {
 
-const std::vector<FieldKind> all = {FieldKind::force,     FieldKind::dforce,     FieldKind::pressure,
-                                    FieldKind::potential, FieldKind::dpotential, FieldKind::edge_left,
-                                    FieldKind::edge_right};
-
-struct Cache {
-    std::filesystem::path dir =
-        std::filesystem::temp_directory_path() / ("punchline-test-cache-" + std::to_string(::getpid()));
-    Cache() {
-        std::filesystem::remove_all(dir);
-        setenv("PUNCHLINE_CACHE", dir.c_str(), 1);
-    }
-    ~Cache() { std::filesystem::remove_all(dir); }
-};
+const auto& all = test::all_fields;
+using Cache = test::KernelCache;
 
 }  // namespace
 
@@ -91,20 +81,6 @@ TEST_CASE("compiled kernels equal the exact back end to 1e-12 of each field's sc
             for (const double d : {0.0, -1e-12, 1e-12, -1e-9, 1e-9, -1e-6, 1e-6})
                 if (b + d * c.a > x0 && b + d * c.a < x0 + c.a) xs.push_back(b + d * c.a);
         for (int i = 0; i < 400; ++i) xs.push_back(x0 + c.a * u(rng));
-        std::vector<std::pair<double, double>> ps;
-        double scale = 0;
-        for (const double x : xs) {
-            const double ex = e.pressure(x);
-            ps.emplace_back(k.pressure_at(c.a, x), ex);
-            scale = std::max(scale, std::abs(ex));
-        }
-        for (size_t i = 0; i < ps.size(); ++i) {
-            CAPTURE(xs[i] - x0);
-            // Bound: 1e-12 of the field's scale, down to 1e-11 a from either edge (near a smooth
-            // edge the closed form's 1/sqrt terms cancel; there the backend superposes the flat
-            // punches of the contact's growth instead)
-            CHECK(std::abs(ps[i].first - ps[i].second) <= 1e-12 * scale);
-        }
         // potentials: random points below the surface, near it, and far away
         std::vector<cd> ws = {cd(x0 + 0.3 * c.a, -1e-6 * c.a), cd(x0 - 0.2 * c.a, -1e-3), cd(1e4 * c.a, -3e3 * c.a)};
         for (double d = 1e-3; d > 1e-10; d /= 10)  // around both contact edges, inside and outside
@@ -114,30 +90,7 @@ TEST_CASE("compiled kernels equal the exact back end to 1e-12 of each field's sc
         for (int i = 0; i < 150; ++i) ws.push_back(cd(x0 + c.a * (3 * u(rng) - 1), -c.a * 2 * u(rng) - 1e-3));
         for (int i = 0; i < 50; ++i)  // close below the surface, log-uniform depth
             ws.push_back(cd(x0 + c.a * (1.4 * u(rng) - 0.2), -c.a * std::pow(10.0, -9 * u(rng))));
-        for (const FieldKind f : {FieldKind::potential, FieldKind::dpotential}) {
-            const std::string field = punchline::field_name(f);
-            CAPTURE(field);
-            std::vector<std::pair<cd, cd>> vs;
-            double s = 0;
-            for (const cd& w : ws) {
-                const cd want = f == FieldKind::potential ? e.phi(w) : e.dphi(w);
-                vs.emplace_back(f == FieldKind::potential ? k.potential_at(c.a, w) : k.dpotential_at(c.a, w), want);
-                s = std::max(s, std::abs(want));
-            }
-            for (size_t i = 0; i < vs.size(); ++i) {
-                CAPTURE(ws[i]);
-                // far field: relative to the value itself
-                const double ref = std::abs(ws[i]) > 100 * c.a ? std::abs(vs[i].second) : s;
-                CHECK(std::abs(vs[i].first - vs[i].second) <= 1e-12 * ref);
-            }
-        }
-        for (const double a : {0.5 * c.a, c.a}) {
-            CHECK(std::abs(k.force(a) - e.force(a)) <= 1e-12 * std::abs(e.force(c.a)));
-            CHECK(std::abs(k.dforce(a) - e.dforce(a)) <= 1e-12 * std::abs(e.dforce(c.a)) + 1e-300);
-            const auto ke = k.edge_factors(a);
-            const auto ee = e.edges(a);
-            CHECK(std::abs(ke.first - ee.first) <= 1e-12 * (std::abs(ee.first) + std::abs(ee.second) + 1));
-        }
+        test::check_fields(e, k, c.a, xs, ws);
     }
 }
 
@@ -279,7 +232,6 @@ TEST_CASE("compiled stresses at the extremes: near the edges, deep, nu -> 1/2, p
     Cache cache;
     const double a = 12.4;
     test::Engine e(test::shipped_profile("flat_rounded.prof"), {{"a", test::Engine::q(a)}}, 20);
-    punchline::ExactMechanics m(*e.exact);
     const CompiledBackend k(*e.derivation, e.values, {FieldKind::potential, FieldKind::dpotential});
     const std::vector<cd> points = {
         {0, -1}, {6.2 - 1e-6, -1e-6}, {-6.2 + 1e-9, -1e-9}, {6.2 + 1e-4, -1e-5}, {3, -0.01}, {0, -500}, {40, -3}};
@@ -289,31 +241,8 @@ TEST_CASE("compiled stresses at the extremes: near the edges, deep, nu -> 1/2, p
         double astar;
     };
     for (const auto& [nu, strain, astar] : {Load{0.5, true, 0}, Load{0.5, true, 10.8}, Load{0.5, true, a * (1 - 1e-9)},
-                                            Load{0.4999, true, 10.8}, Load{0.3, false, 10.8}}) {
-        std::vector<std::pair<std::array<double, 4>, std::array<double, 4>>> vs;
-        double scale = 0;
-        for (const cd& w : points) {
-            const auto t = astar > 0 ? std::optional<punchline::Tangential>({test::Engine::q(astar), numeric(1, 2)})
-                                     : std::optional<punchline::Tangential>();
-            const punchline::StressState st =
-                m.stress(test::Engine::q(a), t, test::Engine::q(w.real()), test::Engine::q(w.imag()),
-                         test::Engine::q(nu), strain ? punchline::Plane::strain : punchline::Plane::stress);
-            const std::array<double, 4> want = {st.sigma_x.to_double(), st.sigma_z.to_double(), st.tau_xz.to_double(),
-                                                st.von_mises.to_double()};
-            vs.emplace_back(k.stress_at(a, astar, astar > 0 ? 0.5 : 0, w.real(), w.imag(), nu, strain), want);
-            for (const double v : want) scale = std::max(scale, std::abs(v));
-        }
-        for (size_t i = 0; i < vs.size(); ++i) {
-            CAPTURE(points[i]);
-            CAPTURE(nu);
-            CAPTURE(astar);
-            const bool far = std::abs(points[i]) > 100;  // relative to the local value there
-            for (int c = 0; c < 4; ++c) {
-                const double ref = far ? std::abs(vs[i].second[c]) + std::abs(vs[i].second[3]) : scale;
-                CHECK(std::abs(vs[i].first[c] - vs[i].second[c]) <= 1e-12 * ref);
-            }
-        }
-    }
+                                            Load{0.4999, true, 10.8}, Load{0.3, false, 10.8}})
+        test::check_stresses(e, k, a, astar, nu, strain, points);
 }
 
 TEST_CASE("compiled surface displacements equal the exact ones: uz and ux along lines") {

@@ -474,6 +474,34 @@ for name, a, rounding_starts, growth_start in CASES:
             except ValueError as e:
                 check(f"{name} python pressure without a root raises", "empty solve interval" in str(e), str(e))
 
+# A formula term without a closed form (theory.md §11): the header carries its slope integrals
+# (runtime/slope_double.hpp) with the kernels, held to the same 1e-12 of each field's scale; the
+# NumPy module has no quadrature for it and is refused.
+with tempfile.TemporaryDirectory() as tmp:
+    prof = os.path.join(tmp, "roller.prof")
+    with open(prof, "w") as f:
+        f.write("param k = 0.02\nparam L = 6\nparam R = 200\nparam A = 1\nframe x0 = -a/2\nedges smooth smooth\n"
+                "gap = k*(1 - cos(x/L)) + x^2/(2*R)\n")
+    cpp = CppExport(prof, tmp)
+    a = 7.9
+    xs = [-a / 2 + a * t for t in (1e-9, 1e-6, 1e-3, 0.2, 0.5, 0.77, 1 - 1e-3, 1 - 1e-6, 1 - 1e-9)]
+    want = exact(prof, "pressure", a, [dec(x) for x in xs])
+    scale = max(abs(v) for v in want)
+    got = [r[0] for r in cpp([f"pressure {a!r} {x!r}" for x in xs])]
+    for x, w, c in zip(xs, want, got):
+        check(f"formula cpp pressure at {x!r}", abs(c - w) <= 1e-12 * scale, f"{c} vs {w}")
+    ws = [complex(0.3, -1e-6), complex(-a / 2 + 1e-4, -1e-4), complex(a, -2.0), complex(1e3 * a, -1e3 * a)]
+    for field in ("potential", "dpotential"):
+        want = exact(prof, field, a, [f"{dec(w.real)}:{dec(w.imag)}" for w in ws])
+        scale = max(abs(v) for v in want)
+        got = [complex(*r) for r in cpp([f"{field} {a!r} {w.real!r} {w.imag!r}" for w in ws])]
+        for w, e, c in zip(ws, want, got):
+            ref = abs(e) if abs(w) > 100 * a else scale
+            check(f"formula cpp {field} at {w}", abs(c - e) <= 1e-12 * ref, f"{c} vs {e}")
+    p = subprocess.run([exe, "export", prof, "--to", "python"], capture_output=True, text=True)
+    check("formula python export refused", p.returncode == 2 and p.stdout == "" and "no quadrature" in p.stderr,
+          p.stderr)
+
 # LaTeX: every shipped profile's closed forms compile (pdflatex from texlive-latex-base)
 pdflatex = shutil.which("pdflatex")
 check("pdflatex installed (tools/install-deps.sh)", pdflatex is not None)
