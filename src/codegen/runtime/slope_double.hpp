@@ -53,6 +53,10 @@ inline const TanhSinhNodes& tanh_sinh_nodes() {
     return n;
 }
 
+// |re| + |im|: a magnitude for the convergence test, without hypot's care
+inline double slope_norm1(double v) { return std::abs(v); }
+inline double slope_norm1(std::complex<double> v) { return std::abs(v.real()) + std::abs(v.imag()); }
+
 // int over an interval of length L of f(gap, from_end): the point `gap` from the start
 // (from_end false) or from the end. Levels are added until two agree to 1e-10 of int |f| (the
 // rule then has about twice those digits).
@@ -66,11 +70,11 @@ T tanh_sinh_interval(const F& f, double L) {
             const double gap = L * n.gap;
             const T v = f(gap, false);
             sum += n.weight * v;
-            mag += n.weight * std::abs(v);
+            mag += n.weight * slope_norm1(v);
             if (n.gap == 0.5) continue;  // t = 0: one node, in the middle
             const T w = f(gap, true);
             sum += n.weight * w;
-            mag += n.weight * std::abs(w);
+            mag += n.weight * slope_norm1(w);
         }
         const T last = estimate;
         estimate = sum * (h * L);
@@ -84,6 +88,14 @@ inline std::complex<double> slope_ipow(std::complex<double> z, int n) {
     std::complex<double> r = z;
     for (int k = 1; k < n; ++k) r *= z;
     return r;
+}
+
+// 1/z^n for a small n >= 1, z = d + i e: the general complex division (its scaling against overflow)
+// only for a |z|^2 that is not a normal double
+inline std::complex<double> slope_inverse_power(double d, double e, int n) {
+    const double m = d * d + e * e;
+    if (!(m > 1e-300 && m < 1e300)) return 1.0 / slope_ipow({d, e}, n);
+    return slope_ipow({d / m, -e / m}, n);
 }
 
 // abel(G) and edge(G): int_0^(pi/2) of 2 sin^2(theta) G and 2 G
@@ -162,26 +174,30 @@ std::complex<double> slope_cauchy(const G& g, int n, std::complex<double> zeta, 
     while (near > 1e-8 && !tail(near)) near /= 2;
     const double theta0 = x0 <= 0.5 ? std::asin(std::sqrt(x0)) : std::acos(std::sqrt(rest0));
     // the remainder at theta = base + sign gap; d = u - x0 from the nearer of theta0 and the ends
+    // (sin and cos of theta0 + sign gap and of 2 theta0 + sign gap by the addition theorems: one
+    // sin and cos of the node's gap, not three sines)
+    const double s0 = std::sin(theta0), c0 = std::cos(theta0), s2 = 2 * s0 * c0, c2 = (c0 - s0) * (c0 + s0);
     auto remainder = [&](double base, double sign, double gap) {
-        const double theta = base + sign * gap, sg = std::sin(gap);
+        const double sg = std::sin(gap);
         double u, d;
         if (base == theta0) {
-            const double s = std::sin(theta);
-            u = s * s, d = std::sin(sign * gap) * std::sin(theta + theta0);
+            const double cg = std::cos(gap), s = s0 * cg + sign * c0 * sg;
+            u = s * s, d = sign * sg * (s2 * cg + sign * c2 * sg);
         } else if (base == 0) {
             u = sg * sg, d = u - x0;
         } else {  // theta = pi/2 - gap
             u = 1 - sg * sg, d = rest0 - sg * sg;
         }
-        const cplx den(d, -y);  // u - zeta
+        const cplx inverse = slope_inverse_power(d, -y, n);  // 1/(u - zeta)^n
         if (std::abs(d) < near) {
             double sum = 0, dk = 1;
             for (int k = n; k < terms; ++k) sum += c[k] * dk, dk *= d;
-            return 2 * u * sum * slope_ipow(cplx(d) / den, n);
+            for (int k = 0; k < n; ++k) sum *= d;  // d^n/(u - zeta)^n is bounded by 1
+            return 2 * u * sum * inverse;
         }
         double rest = g(u, 0), dk = 1;
         for (int k = 0; k < n; ++k) rest -= c[k] * dk, dk *= d;
-        return 2 * u * rest / slope_ipow(den, n);
+        return 2 * u * rest * inverse;
     };
     // split at theta0: the remainder's feature of width |y| at an end, where tanh-sinh resolves it
     auto left = [&](double gap, bool from_end) { return from_end ? remainder(theta0, -1, gap) : remainder(0, 1, gap); };
