@@ -418,7 +418,43 @@ numeric ExactBackend::dpotential(const numeric& x, const numeric& z) {
 // A formula term, its slope and its second derivative (in p'(s)) must be finite on the contact. Sampled at
 // the midpoints of 64 cells: a value that is not a finite real number (log or sqrt of a negative
 // number), or a denominator that changes sign between two samples (a pole in between; tan is
-// written sin/cos so that its poles show in cos) is an error of the profile.
+// written sin/cos so that its poles show in cos) is an error of the profile. So is a kink: an abs()
+// whose argument changes sign inside the contact. Its integrals have a slope that is not smooth
+// there, where tanh-sinh quadrature does not converge (it would need the kink as a breakpoint).
+namespace {
+
+// The abs() of a formula term whose argument changes sign (or vanishes) between the samples inside
+// the contact: a ProfileError naming it.
+template <class RealAt>
+void check_kinks(const Derivation& d, const Component& c, const ex& value, const numeric& a, int n,
+                 const RealAt& real_at) {
+    for (const_preorder_iterator it = value.preorder_begin(); it != value.preorder_end(); ++it) {
+        if (!is_a<function>(*it) || ex_to<function>(*it).get_name() != "abs") continue;
+        std::optional<numeric> before;
+        numeric where = 0;
+        for (int i = 0; i < n; ++i) {
+            const numeric t = a * numeric(2 * i + 1, 2 * n);
+            const auto v = real_at(it->op(0), t);
+            if (!v) break;  // not real: the value check reports it
+            if (v->is_zero() || (before && before->is_positive() != v->is_positive())) {
+                std::ostringstream arg;
+                arg << it->op(0);
+                throw ProfileError(
+                    d.profile().gap_where,
+                    "the formula term '" + c.origin + "' has a kink inside the contact: abs(" + arg.str() +
+                        ") changes sign " +
+                        (v->is_zero() ? "at xi = " + show(t) : "between xi = " + show(where) + " and " + show(t)) +
+                        " (a = " + show(a) +
+                        "). Its integrals need a slope that is smooth on the "
+                        "contact; write the kink as a primitive (rounded, power) or smooth it");
+            }
+            before = v, where = t;
+        }
+    }
+}
+
+}  // namespace
+
 void ExactBackend::check_formula_terms(const exmap& m, const numeric& a) {
     const int n = 64;
     for (const Component& c : d_.components()) {
@@ -432,6 +468,7 @@ void ExactBackend::check_formula_terms(const exmap& m, const numeric& a) {
             } catch (const std::exception&) {}
             return std::nullopt;
         };
+        check_kinks(d_, c, value, a, n, real_at);
         // a pole of even order changes sign in one of them
         for (const auto& [f, what] : {std::pair{value, "value"}, {slope, "slope"}, {curvature, "second derivative"}}) {
             auto fail = [&](const std::string& where) {

@@ -224,6 +224,15 @@ with tempfile.TemporaryDirectory() as tmp:
     rc, out, err = run("eval", p, "--field", "force", "--at", "1")
     check("formula infinite at an edge", rc == 3 and out == "" and err.strip() ==
           f"{p}:2:7: the formula term 'log(xi)' is not finite at the contact edge xi = 0", err)
+    # a kink inside the contact (abs of an argument that changes sign): its integrals would not converge
+    p = write("param A = 1\nparam C = 0.1\ngap = xi^2 + C*abs(xi - 1)^3\n")
+    rc, out, err = run("eval", p, "--field", "pressure", "--set", "a=2", "--at", "0.5")
+    check("formula with a kink inside the contact", rc == 3 and out == "" and
+          err.startswith(f"{p}:3:7: the formula term") and "has a kink inside the contact: abs(" in err and
+          "between xi = 0.984375 and 1.01562" in err, err)
+    p = write("param A = 1\nparam C = 0.1\ngap = xi^2 + C*abs(xi + 1)^3\n")
+    rc, out, err = run("eval", p, "--field", "pressure", "--set", "a=2", "--at", "0.5", "--backend", "exact")
+    check("a kink beyond the contact is none", rc == 0 and len(csv(out)[1]) == 1, out + err)
     rc, out, err = run("eval", os.path.join(tmp, "missing.prof"), "--field", "force", "--at", "1")
     check("missing file", rc == 2 and "cannot open profile" in err, err)
 
