@@ -415,25 +415,18 @@ numeric ExactBackend::dpotential(const numeric& x, const numeric& z) {
     return dpotential_at(contact_length(), x + ex_to<numeric>(I) * z);
 }
 
-// A formula term, its slope and its second derivative (in p'(s)) must be finite on the contact. Sampled at
-// the midpoints of 64 cells: a value that is not a finite real number (log or sqrt of a negative
-// number), or a denominator that changes sign between two samples (a pole in between; tan is
-// written sin/cos so that its poles show in cos) is an error of the profile. So is a kink: an abs()
-// whose argument changes sign inside the contact. Its integrals have a slope that is not smooth
-// there, where tanh-sinh quadrature does not converge (it would need the kink as a breakpoint).
 namespace {
 
 // The abs() of a formula term whose argument changes sign (or vanishes) between the samples inside
 // the contact: a ProfileError naming it.
 template <class RealAt>
-void check_kinks(const Derivation& d, const Component& c, const ex& value, const numeric& a, int n,
-                 const RealAt& real_at) {
+void check_kinks(const Derivation& d, const Component& c, const ex& value, const numeric& a,
+                 const std::vector<numeric>& samples, const RealAt& real_at) {
     for (const_preorder_iterator it = value.preorder_begin(); it != value.preorder_end(); ++it) {
         if (!is_a<function>(*it) || ex_to<function>(*it).get_name() != "abs") continue;
         std::optional<numeric> before;
         numeric where = 0;
-        for (int i = 0; i < n; ++i) {
-            const numeric t = a * numeric(2 * i + 1, 2 * n);
+        for (const numeric& t : samples) {
             const auto v = real_at(it->op(0), t);
             if (!v) break;  // not real: the value check reports it
             if (v->is_zero() || (before && before->is_positive() != v->is_positive())) {
@@ -455,8 +448,16 @@ void check_kinks(const Derivation& d, const Component& c, const ex& value, const
 
 }  // namespace
 
+// A formula term, its slope and its second derivative (in p'(s)) must be finite on the contact. Sampled at
+// the midpoints of 64 cells: a value that is not a finite real number (log or sqrt of a negative
+// number), or a denominator that changes sign between two samples (a pole in between; tan is
+// written sin/cos so that its poles show in cos) is an error of the profile. So is a kink: an abs()
+// whose argument changes sign inside the contact. Its integrals have a slope that is not smooth
+// there, where tanh-sinh quadrature does not converge (it would need the kink as a breakpoint).
 void ExactBackend::check_formula_terms(const exmap& m, const numeric& a) {
     const int n = 64;
+    std::vector<numeric> samples;  // the cells' midpoints
+    for (int i = 0; i < n; ++i) samples.push_back(a * numeric(2 * i + 1, 2 * n));
     for (const Component& c : d_.components()) {
         if (c.kind != Component::Kind::general) continue;
         const symbol& xi = ex_to<symbol>(c.xi);
@@ -468,7 +469,7 @@ void ExactBackend::check_formula_terms(const exmap& m, const numeric& a) {
             } catch (const std::exception&) {}
             return std::nullopt;
         };
-        check_kinks(d_, c, value, a, n, real_at);
+        check_kinks(d_, c, value, a, samples, real_at);
         // a pole of even order changes sign in one of them
         for (const auto& [f, what] : {std::pair{value, "value"}, {slope, "slope"}, {curvature, "second derivative"}}) {
             auto fail = [&](const std::string& where) {
@@ -479,8 +480,7 @@ void ExactBackend::check_formula_terms(const exmap& m, const numeric& a) {
             const ex denominator = normal(f.subs(tan(wild()) == sin(wild()) / cos(wild()))).denom();
             std::optional<bool> side;
             numeric before = 0;
-            for (int i = 0; i < n; ++i) {
-                const numeric t = a * numeric(2 * i + 1, 2 * n);
+            for (const numeric& t : samples) {
                 const auto v = real_at(f, t), den = real_at(denominator, t);
                 if (!v || !den) throw fail("at xi = " + show(t));
                 if (side && *side != den->is_positive())

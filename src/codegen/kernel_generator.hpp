@@ -72,6 +72,11 @@ std::string block_functions(Derivation& d, const std::vector<FieldKind>& fields,
 // `double name(const double* P, double a)` evaluating the real part of e (parameters, a, the unknown).
 std::string scalar_kernel(Derivation& d, const std::string& name, const GiNaC::ex& e, const std::string& linkage);
 
+// What a run-time kernel library's source begins with: the runtime's text (so that block kernels
+// inline the Cauchy integrals and the slope integrals) and the rt_* wrappers, 2F1 reached in
+// libpunchline (Arb) through C linkage. Part of the compile cache's key.
+std::string kernel_prelude();
+
 // `cplx`, `ipow` and the rt_* wrappers over punchline_runtime (runtime/*.hpp, which must be
 // included or pasted before), for kernels that carry their runtime: exported headers, built-ins.
 std::string cpp_runtime_wrappers(bool hyp2f1);

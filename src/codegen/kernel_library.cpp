@@ -18,7 +18,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include "embedded_runtime.hpp"
+#include "kernel_generator.hpp"
 #include "punchline/codegen.hpp"
 #include "punchline/errors.hpp"
 #include "punchline/output.hpp"
@@ -196,10 +196,8 @@ KernelLibrary::KernelLibrary(const KernelRequest& request) {
     std::string flag_text;
     for (const std::string& f : flags) flag_text += f + " ";
     // the runtime the kernels paste in is part of what they are: a changed runtime is a new library
-    const std::string runtime =
-        std::string(embedded::simd_double_text) + embedded::cauchy_double_text + embedded::slope_double_text;
     const std::string key =
-        fnv1a(std::string(generator_version) + "\n" + cxx + "\n" + flag_text + "\n" + what + "\n" + runtime);
+        fnv1a(std::string(generator_version) + "\n" + cxx + "\n" + flag_text + "\n" + what + "\n" + kernel_prelude());
     const fs::path dir = writable_cache_dir();
     const fs::path lib = dir / ("kernels-" + key + ".so");
     path_ = lib.string();

@@ -3,11 +3,9 @@
 // as for closed forms, 1e-12 of each field's scale, at ordinary points and at the extremes.
 #include <doctest/doctest.h>
 
-#include <cstdlib>
 #include <random>
 
 #include "punchline/compiled_backend.hpp"
-#include "punchline/mechanics.hpp"
 #include "support/compiled.hpp"
 #include "support/engine.hpp"
 
