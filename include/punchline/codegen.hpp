@@ -44,6 +44,7 @@ struct KernelRequest {
     std::vector<std::string> parameters;          // declaration order (a scene may add A)
     std::map<std::string, GiNaC::numeric> fixed;  // structural parameters (exponents), exact
     std::vector<FieldKind> fields;
+    Routes routes = Routes::closed_forms;                 // quadrature: the profile gains its tolerance
     std::string text() const;                             // the record as text: also the cache key
     static KernelRequest parse(const std::string& text);  // throws std::invalid_argument
 };

@@ -22,6 +22,7 @@ namespace punchline {
 
 class CompiledBackend {
 public:
+    // `d` must outlive the backend.
     // Generates (or finds in the cache, or built in) the kernels for `fields`. For a 'solve'
     // profile the unknown is solved per contact length in double (Illinois false position on
     // K_left - K_right), and p'(s) takes the implicit derivative through it.
@@ -162,6 +163,17 @@ private:
     Block2 potential_block_ = nullptr, dpotential_block_ = nullptr, potentials_block_ = nullptr;
     std::complex<double> exact_potential(double a, std::complex<double> w, bool derivative) const;
     Complex potential_ = nullptr, dpotential_ = nullptr;
+};
+
+// The quadrature backend's set-up: the profile derived by its quadrature routes (Routes::quadrature:
+// every term but the flat punches integrated from its slope, in double precision, with breakpoints
+// where a rounding starts), its tolerance (default 1e-10) a kernel input, for a CompiledBackend
+// over `derivation` and `values`. The closed forms are not used: an independent evaluation, and
+// the speed-accuracy trade of the tolerance.
+struct QuadratureRoutes {
+    QuadratureRoutes(const Profile& p, const ValueMap& values, std::optional<double> tol);
+    Derivation derivation;
+    ValueMap values;
 };
 
 }  // namespace punchline

@@ -72,12 +72,19 @@ struct Component {
     std::string route;   // formula terms: how they are evaluated, for `derive`
 };
 
+// How the fields of the gap's components are derived: by their closed forms (formula terms that
+// have none integrated from their slope), or every component but the flat punches integrated from
+// its slope (the quadrature backend: an evaluation independent of the closed forms).
+enum class Routes { closed_forms, quadrature };
+
 class Derivation {
 public:
     // `values`: parameter values (defaults and --set overrides). Only structural parameters (the
     // exponent of a power law, which selects the closed form) are fixed from them; all others stay
     // symbolic. Throws ProfileError for a gap that is not a combination of primitives.
-    Derivation(const Profile& profile, const std::map<std::string, GiNaC::numeric>& values);
+    Derivation(const Profile& profile, const std::map<std::string, GiNaC::numeric>& values,
+               Routes routes = Routes::closed_forms);
+    Routes routes() const { return routes_; }
 
     const GatedSum& field(FieldKind k);
     bool derived(FieldKind k) const { return cache_.count(k) != 0; }
@@ -144,6 +151,7 @@ private:
     GatedSum derive(FieldKind k);
     std::optional<StartDensities> derive_from_start();
     Profile profile_;
+    Routes routes_;
     GiNaC::ex A_;
     std::vector<Component> components_;
     std::vector<Constraint> constraints_;

@@ -35,6 +35,9 @@ struct UnknownDecl {
     SourceLocation where;
 };
 
+// The parameter name of the quadrature tolerance (Profile::add_quadrature_tolerance).
+constexpr const char* quadrature_tolerance_name = "quadrature.tol";
+
 struct Profile {
     std::string file;
     std::string text;      // the file's text (identifies the profile, e.g. for the kernel cache)
@@ -55,6 +58,9 @@ struct Profile {
     GiNaC::ex compliance() const;  // A, declared as a param or a let
     // Replaces A by a parameter with this value (a scene's material decides the compliance).
     void set_compliance(const GiNaC::numeric& A);
+    // Adds the quadrature tolerance (special.hpp) as the last parameter, named `quadrature.tol` (no
+    // identifier of the language), so that the quadrature backend's kernels take it as an input.
+    void add_quadrature_tolerance();
 };
 
 // Parses profile text; `file` names it in error messages. Throws ProfileError.

@@ -70,8 +70,9 @@ struct Scene {
     std::optional<TableRequest> table;  // [table]
     int digits = 17;
     // "exact", or "compiled": every output from generated kernels in double precision, grids
-    // spread over all cores (the load history is solved on the exact backend). Empty (not
-    // given): compiled where it exists (no 'solve' unknown, digits <= 17), else exact.
+    // spread over all cores (the load history is solved on the exact backend), or "quadrature":
+    // the same from kernels that integrate every term from its slope (QuadratureRoutes, at its
+    // default tolerance). Empty (not given): compiled where it exists (digits <= 17), else exact.
     std::string backend;
 };
 

@@ -9,6 +9,7 @@
 
 #include <functional>
 #include <optional>
+#include <vector>
 
 namespace punchline {
 
@@ -40,6 +41,20 @@ DECLARE_FUNCTION_1P(slope_abel)
 DECLARE_FUNCTION_1P(slope_edge)
 DECLARE_FUNCTION_3P(slope_cauchy)
 const GiNaC::symbol& slope_variable();
+DECLARE_FUNCTION_1P(unit_step)
+
+// The unit step H(x) (1 for x > 0, 0 for x < 0, 1/2 at 0) of a slope piece that starts inside
+// the contact, when the quadrature routes take a profile's primitives as formulas (a rounding is
+// H(xi - b) (xi - b)^2/(2R)). Its derivative is taken as 0: it multiplies a function that vanishes
+// where it jumps (the decomposition refuses a slope that jumps), so no delta term is lost.
+// Where e is not smooth in v: v = -c0/c1 for each unit_step or abs of an argument c1 v + c0 linear
+// in v (symbolic in the other symbols), each once. The slope integrals split there.
+std::vector<GiNaC::ex> breakpoints(const GiNaC::ex& e, const GiNaC::symbol& v);
+inline std::vector<GiNaC::ex> slope_breakpoints(const GiNaC::ex& G) { return breakpoints(G, slope_variable()); }
+// The quadrature tolerance as a kernel input: a profile evaluated by the quadrature routes has a
+// parameter with this symbol (Profile::add_quadrature_tolerance), which the printed slope integrals
+// take as their tolerance; other kernels print the default.
+const GiNaC::symbol& quadrature_tolerance();
 
 // pi at the current Digits, computed once per precision and thread.
 const GiNaC::numeric& pi_value();

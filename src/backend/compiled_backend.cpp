@@ -45,6 +45,18 @@ std::vector<FieldKind> with_dependencies(std::vector<FieldKind> f) {
 }
 }  // namespace
 
+namespace {
+Profile with_quadrature_tolerance(Profile p) {
+    p.add_quadrature_tolerance();
+    return p;
+}
+}  // namespace
+
+QuadratureRoutes::QuadratureRoutes(const Profile& p, const ValueMap& v, std::optional<double> tol)
+    : derivation(with_quadrature_tolerance(p), v, Routes::quadrature), values(v) {
+    if (tol) values[quadrature_tolerance_name] = GiNaC::numeric(cln::rational(cln::cl_DF(*tol)));
+}
+
 CompiledBackend::CompiledBackend(Derivation& d, const ValueMap& values, std::vector<FieldKind> fields) {
     solve_ = d.profile().unknown.has_value();
     left_square_ = d.profile().left == Edge::square;

@@ -32,6 +32,7 @@ struct EvalRequest {
     std::string file, field, at, backend, plane = "strain";  // backend "": the compiled one where it exists
     std::vector<std::string> sets;
     int digits = -1;  // not given: 20 for exact, 17 for compiled
+    double tol = -1;  // the quadrature backend's tolerance; not given: its default
 };
 // eval's CSV. `ready` runs once the request is checked and the profile read, before any work
 // (where an output's destination is checked).

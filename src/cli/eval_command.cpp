@@ -25,7 +25,36 @@ namespace {
 struct Options : EvalRequest {
     std::string out;
     bool force = false;
+    bool with_error = false;
 };
+
+// The quadrature backend's error estimate: the same request at a tolerance 1000 times tighter, and
+// per output column err_NAME = |value - that value|. Where the quadrature has
+// converged the tighter value has about twice the digits, so the difference is the error of the
+// first (a bound in practice, not a proof). It is the quadrature's error: double precision's rounding
+// (about 1e-15 of the value, up to 1e-12 of the field's scale at the extremes) comes on top.
+std::string with_error_columns(const EvalRequest& o, const std::function<void(const Profile&)>& ready) {
+    if (o.backend != "quadrature") throw UsageError("--with-error is the quadrature backend's: --backend quadrature");
+    const std::string csv = evaluate_csv(o, ready);
+    EvalRequest tighter = o;
+    tighter.tol = 1e-3 * (o.tol == -1 ? 1e-10 : o.tol);
+    const std::vector<std::string> rows = split_text(csv, '\n'), ref = split_text(evaluate_csv(tighter), '\n');
+    const size_t inputs = find_field(o.field)->point ? 2 : 1;
+    std::string out;
+    for (size_t r = 0; r < rows.size() && r < ref.size(); ++r) {
+        if (rows[r].empty()) continue;
+        const std::vector<std::string> cells = split_text(rows[r], ','), other = split_text(ref[r], ',');
+        out += rows[r];
+        for (size_t c = inputs; c < cells.size(); ++c) {
+            if (r == 0) out += ",err_" + cells[c];
+            else if (cells[c] == other.at(c)) out += ",0";  // also inf next to inf
+            else                                            // three digits, rounded up (1% up, then to nearest)
+                out += "," + format_double(1.01 * std::abs(std::stod(cells[c]) - std::stod(other.at(c))), 3);
+        }
+        out += "\n";
+    }
+    return out;
+}
 
 // "LO:HI:N": N equally spaced exact values from LO to HI (N >= 2), or N = 1: LO alone.
 std::vector<numeric> parse_range(const std::string& tok, const std::vector<std::string>& parts,
@@ -83,10 +112,12 @@ std::vector<Item> parse_items(const std::string& list, bool pairs, const std::st
 std::string evaluate_csv(const EvalRequest& o, const std::function<void(const Profile&)>& ready) {
     const FieldSpec* spec = find_field(o.field);
     if (!spec) throw UsageError("unknown --field '" + o.field + "' (one of " + field_names() + ")");
-    if (!o.backend.empty() && o.backend != "exact" && o.backend != "compiled")
-        throw UsageError("unknown --backend '" + o.backend + "' (available: exact, compiled)");
-    if (o.backend == "compiled" && o.digits > 17)
-        throw UsageError("the compiled backend computes in double precision: --digits <= 17");
+    if (!o.backend.empty() && o.backend != "exact" && o.backend != "compiled" && o.backend != "quadrature")
+        throw UsageError("unknown --backend '" + o.backend + "' (available: exact, compiled, quadrature)");
+    const bool quadrature = o.backend == "quadrature";
+    if ((o.backend == "compiled" || quadrature) && o.digits > 17)
+        throw UsageError("the " + o.backend + " backend computes in double precision: --digits <= 17");
+    if (o.tol != -1 && !quadrature) throw UsageError("--tol is the quadrature backend's: --backend quadrature");
     if (o.digits != -1 && (o.digits < 1 || o.digits > max_digits))
         throw UsageError("--digits must be between 1 and " + std::to_string(max_digits));
     const std::vector<Item> items = parse_items(o.at, spec->point, "--at");
@@ -94,7 +125,7 @@ std::string evaluate_csv(const EvalRequest& o, const std::function<void(const Pr
     const Profile p = load_profile(o.file);
     if (ready) ready(p);
     // no --backend: compiled wherever it exists (at most 17 digits)
-    const bool compiled = o.backend == "compiled" || (o.backend.empty() && o.digits <= 17);
+    const bool compiled = o.backend == "compiled" || quadrature || (o.backend.empty() && o.digits <= 17);
     const int digits = o.digits > 0 ? o.digits : (compiled ? 17 : 20);
     const ValueMap values = parse_sets(p, o.sets, {"astar", "f", "xref", "nu", "beta"});
     if (o.plane != "strain" && o.plane != "stress") throw UsageError("--plane must be 'strain' or 'stress'");
@@ -142,7 +173,11 @@ std::string evaluate_csv(const EvalRequest& o, const std::function<void(const Pr
     }
 
     std::unique_ptr<CompiledBackend> cb;
-    if (compiled) try {
+    std::unique_ptr<QuadratureRoutes> qr;
+    if (quadrature) {
+        qr = std::make_unique<QuadratureRoutes>(p, values, o.tol == -1 ? std::nullopt : std::optional<double>(o.tol));
+        cb = std::make_unique<CompiledBackend>(qr->derivation, qr->values, spec->closed_forms);
+    } else if (compiled) try {
             cb = std::make_unique<CompiledBackend>(d, values, spec->closed_forms);
         } catch (const CompileError& e) {
             if (o.backend == "compiled") throw;  // asked for: the error; else the exact backend
@@ -284,9 +319,10 @@ namespace {
 
 int run(const Options& o) {
     std::optional<OutputFile> file;  // checked before any work; written whole, then renamed
-    const std::string csv = evaluate_csv(o, [&](const Profile&) {
+    auto ready = [&](const Profile&) {
         if (!o.out.empty()) file.emplace(o.out, o.force, std::vector<std::string>{o.file}, false);
-    });
+    };
+    const std::string csv = o.with_error ? with_error_columns(o, ready) : evaluate_csv(o, ready);
     if (file) {
         file->write(csv);
         file->commit();
@@ -316,8 +352,22 @@ std::function<int()> add_eval(CLI::App& app) {
         ->allow_extra_args(false);
     c->add_option("--backend", o->backend,
                   "compiled (generated C++ kernels in double precision: built in for the shipped profiles, else "
-                  "compiled once into a cache) or exact (GiNaC/CLN at any precision). Default: compiled for "
-                  "--digits <= 17, else exact");
+                  "compiled once into a cache), exact (GiNaC/CLN at any precision) or quadrature (every term "
+                  "integrated from its slope in double precision, no closed forms: a cross-check, and the "
+                  "speed-accuracy trade of --tol). Default: compiled for --digits <= 17, else exact");
+    c->add_option("--tol", o->tol,
+                  "The quadrature backend's tolerance: the levels of each integral's tanh-sinh rule are added "
+                  "until two agree to this fraction of the integral of its |integrand| (default 1e-10; from 1e-16 "
+                  "to 1e-2)")
+        ->check(CLI::Validator(
+            [](std::string& v) {
+                const double t = std::strtod(v.c_str(), nullptr);
+                return t >= 1e-16 && t <= 1e-2 ? std::string() : "must be from 1e-16 to 1e-2, not " + v;
+            },
+            "TOL"));
+    c->add_flag("--with-error", o->with_error,
+                "The quadrature backend's error estimate: a column err_NAME per value, its difference to the "
+                "values at a tolerance 1000 times tighter");
     c->add_option(
         "-o,--output", o->out,
         "Write the CSV to this file (default: standard output); an existing file is replaced only with --force");

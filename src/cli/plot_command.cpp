@@ -151,7 +151,7 @@ std::function<int()> add_plot(CLI::App& app) {
     c->add_option("--vary", o->vary, "NAME=V1,V2,...: one curve (or map) per value, e.g. a=10.8,11.6,12.4");
     c->add_option("--component", o->component, "The column a map shows (stress: default von_mises)");
     c->add_option("--plane", o->plane, "strain (default) or stress, for --field stress");
-    c->add_option("--backend", o->backend, "As for eval: compiled or exact");
+    c->add_option("--backend", o->backend, "As for eval: compiled, exact or quadrature");
     c->add_option("--digits", o->digits, "As for eval");
     c->add_option("--title", o->title, "The figure's title");
     c->add_option("--xlabel", o->xlabel, "The x axis label");

@@ -84,6 +84,7 @@ std::string kernel_profile_key(const Derivation& d) {
     std::string key = d.profile().text + "\nparameters";
     for (const ParamDecl& p : d.profile().params) key += " " + p.name;
     key += "\n";
+    if (d.routes() == Routes::quadrature) key += "routes quadrature\n";
     for (const auto& [name, v] : d.fixed_parameters()) key += "fixed " + name + "=" + format_number(v, 40) + "\n";
     return key;
 }

@@ -193,6 +193,7 @@ private:
             return d_.cauchy_with(f, c, z, it->second);
         }
         if (f == "slope_abel" || f == "slope_edge" || f == "slope_cauchy") return slope(e, f);
+        if (f == "unit_step") return d_.step(arg(0));
         if (e.nops() == 1) {
             const std::string code = d_.elementary(f, arg(0));
             if (!code.empty()) return code;
@@ -227,10 +228,30 @@ private:
         // where the slope's code goes: with the set-up unless it changes with the point
         const bool fixed = in_setup_ || (!points_.empty() && !of_point(e.op(0)));
         (fixed ? setup_ : statements_) += before + d_.slope_integrand(g, cases);
-        if (!cauchy) return d_.slope_integral(f, g, "", "", 0);
+        const std::string rest = slope_options(e.op(0), g, fixed);
+        if (!cauchy) return d_.slope_integral(f, g, "", "", 0, rest);
         // zeta - 1 in its own form, (w - a)/a: where zeta is near 1 it has the digits zeta has not
         const std::string zeta = (*this)(e.op(1)), zm1 = (*this)((e.op(1) - 1).normal());
-        return d_.slope_integral(f, g, zeta, zm1, n);
+        return d_.slope_integral(f, g, zeta, zm1, n, rest);
+    }
+
+    // The slope integral's optional arguments: the quadrature tolerance when it is a kernel input
+    // (the quadrature backend's kernels), and the breakpoints of G (an array named after g); ""
+    // when neither is needed.
+    std::string slope_options(const ex& G, const std::string& g, bool fixed) {
+        const std::vector<ex> cuts = slope_breakpoints(G);
+        const bool tolerance = names_.count(quadrature_tolerance()) != 0;
+        if (cuts.empty() && !tolerance) return "";
+        if (cuts.size() > size_t(punchline_runtime::max_slope_cuts))
+            throw std::invalid_argument("codegen: a slope with more than " +
+                                        std::to_string(punchline_runtime::max_slope_cuts) + " breakpoints");
+        const std::string tol = tolerance ? d_.real((*this)(quadrature_tolerance()))
+                                          : double_literal(punchline_runtime::slope_default_tolerance);
+        if (cuts.empty()) return ", " + tol;
+        std::vector<std::string> items;
+        for (const ex& c : cuts) items.push_back(d_.real((*this)(c)));
+        (fixed ? setup_ : statements_) += d_.real_array(g + "_cuts", items);
+        return ", " + tol + ", " + g + "_cuts, " + std::to_string(cuts.size());
     }
 
     bool of_point(const ex& e) {
@@ -311,10 +332,14 @@ public:
         return s + "        return NAN;\n    };\n";
     }
     std::string slope_integral(const std::string& f, const std::string& g, const std::string& zeta,
-                               const std::string& zm1, int n) const override {
+                               const std::string& zm1, int n, const std::string& rest) const override {
         if (f == "slope_cauchy")
-            return "punchline_runtime::slope_cauchy(" + g + ", " + std::to_string(n) + ", " + zeta + ", " + zm1 + ")";
-        return "cplx(punchline_runtime::" + f + "(" + g + "))";
+            return "punchline_runtime::slope_cauchy(" + g + ", " + std::to_string(n) + ", " + zeta + ", " + zm1 + rest +
+                   ")";
+        return "cplx(punchline_runtime::" + f + "(" + g + rest + "))";
+    }
+    std::string step(const std::string& v) const override {
+        return "cplx(punchline_runtime::slope_step(std::real(" + v + ")))";
     }
     std::string real_array(const std::string& name, const std::vector<std::string>& items) const override {
         std::string s = "    const double " + name + "[] = {";
@@ -348,6 +373,9 @@ public:
     std::string slope_integrand(const std::string&,
                                 const std::vector<std::pair<std::string, std::string>>&) const override {
         throw std::invalid_argument("codegen: a slope integral has no form in SIMD lanes");
+    }
+    std::string step(const std::string&) const override {
+        throw std::invalid_argument("codegen: the unit step has no form in SIMD lanes");
     }
 };
 

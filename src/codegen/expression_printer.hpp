@@ -57,9 +57,14 @@ public:
                                         const std::vector<std::pair<std::string, std::string>>&) const {
         throw std::invalid_argument("codegen: a slope integral has no form in this language");
     }
+    // `rest`: the optional arguments after the required ones (", tol, cuts, n"), or ""
     virtual std::string slope_integral(const std::string& f, const std::string&, const std::string&, const std::string&,
-                                       int) const {
+                                       int, const std::string&) const {
         throw std::invalid_argument("codegen: " + f + " has no form in this language");
+    }
+    // The unit step H(real part) of a slope piece (special.hpp's unit_step)
+    virtual std::string step(const std::string&) const {
+        throw std::invalid_argument("codegen: the unit step has no form in this language");
     }
     virtual std::string real(const std::string& v) const = 0;
     virtual std::string temporary(const std::string& name, const std::string& code) const = 0;  // a statement

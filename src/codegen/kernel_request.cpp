@@ -23,6 +23,7 @@ std::string KernelRequest::text() const {
     o << "\n";
     for (const auto& [name, v] : fixed) o << "fixed " << name << " " << v << "\n";  // exact: p/q
     for (const FieldKind f : fields) o << "field " << field_name(f) << "\n";
+    if (routes == Routes::quadrature) o << "routes quadrature\n";
     o << "profile\n" << profile_text;
     return o.str();
 }
@@ -44,6 +45,8 @@ KernelRequest KernelRequest::parse(const std::string& text) {
             r.fixed[name] = *v;
         } else if (kind == "field" && words >> name) {
             r.fields.push_back(field_kind(name));
+        } else if (kind == "routes" && words >> name && name == "quadrature") {
+            r.routes = Routes::quadrature;
         } else {
             throw std::invalid_argument("kernel request: bad line '" + line + "'");
         }
@@ -60,6 +63,7 @@ KernelRequest kernel_request(const Derivation& d, const std::vector<FieldKind>& 
     for (const ParamDecl& p : d.profile().params) r.parameters.push_back(p.name);
     r.fixed = d.fixed_parameters();
     r.fields = fields;
+    r.routes = d.routes();
     return r;
 }
 
@@ -68,10 +72,11 @@ std::string generate_requested_kernels(const KernelRequest& r) {
     // a scene's material turns a 'let A' into a parameter (its value is a kernel input)
     if (!p.find_param("A") && std::find(r.parameters.begin(), r.parameters.end(), "A") != r.parameters.end())
         p.set_compliance(1);
+    if (r.routes == Routes::quadrature) p.add_quadrature_tolerance();
     std::vector<std::string> names;
     for (const ParamDecl& q : p.params) names.push_back(q.name);
     if (names != r.parameters) throw std::invalid_argument("kernel request: the profile's parameters differ");
-    Derivation d(p, r.fixed);
+    Derivation d(p, r.fixed, r.routes);
     if (d.fixed_parameters() != r.fixed) throw std::invalid_argument("kernel request: the fixed parameters differ");
     return generate_kernels(d, r.fields);
 }

@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "punchline/primitives.hpp"
+#include "punchline/special.hpp"
 
 namespace punchline::detail {
 
@@ -256,12 +257,71 @@ private:
     Decomposition out_;
 };
 
+// A component's gap as a formula in xi on the contact (the primitive's own continuation beyond
+// the edges does not matter to the slope integrals, which see 0 < xi < a only).
+ex component_formula(const Component& c, const Profile& p) {
+    const ex& xi = p.xi;
+    switch (c.kind) {
+        case Component::Kind::piece: {
+            ex z = 0, jump = 0;
+            for (size_t k = 0; k < c.q.nops(); ++k) z += c.q.op(k) * (pow(xi, k + 1) - pow(c.b, k + 1)) / (k + 1);
+            if (c.whole_line || c.b.is_zero()) return z;
+            for (size_t k = c.q.nops(); k-- > 0;) jump = jump * c.b + c.q.op(k);  // Horner: no 0^0
+            if (!normal(jump).is_zero())
+                throw UsageError("the quadrature routes need a slope without jumps: '" + c.origin +
+                                 "' has a slope that jumps at xi = " + text(c.b) + " (use the closed forms)");
+            return unit_step(xi - c.b) * z;
+        }
+        case Component::Kind::power_hyp:
+            return c.C * pow(xi, c.alpha);
+        case Component::Kind::sympower_hyp: {  // |t|^alpha by sides: GiNaC's d/dt |t| is not real code
+            const ex t = xi - p.a / 2;
+            return c.C * (unit_step(t) * pow(t, c.alpha) + unit_step(-t) * pow(-t, c.alpha));
+        }
+        case Component::Kind::general:
+            return c.z;
+        case Component::Kind::flat:
+            break;
+    }
+    return 0;
+}
+
+// Every component but the flat punches as one formula per orientation (Routes::quadrature).
+void integrate_all(Decomposition& d, const Profile& p) {
+    std::vector<Component> kept;
+    ex formula[2] = {0, 0};
+    std::string origin[2];
+    for (const Component& c : d.components) {
+        if (c.kind == Component::Kind::flat) {
+            kept.push_back(c);
+            continue;
+        }
+        formula[c.mirrored] += c.coeff * component_formula(c, p);
+        origin[c.mirrored] += (origin[c.mirrored].empty() ? "" : " + ") + c.origin;
+    }
+    for (const bool mirrored : {false, true}) {
+        if (formula[mirrored].is_zero()) continue;
+        Component c;
+        c.kind = Component::Kind::general;
+        c.coeff = 1;
+        c.mirrored = mirrored;
+        c.z = formula[mirrored];
+        c.xi = p.xi;
+        c.origin = origin[mirrored];
+        c.route = "the quadrature routes: integrated from its slope (theory.md §11)";
+        kept.push_back(c);
+    }
+    d.components = std::move(kept);
+}
+
 }  // namespace
 
-Decomposition decompose_gap(const Profile& p, const std::map<std::string, numeric>& values) {
+Decomposition decompose_gap(const Profile& p, const std::map<std::string, numeric>& values, Routes routes) {
     Decomposer d(p, values);
     d.add(p.gap, 1, false);
-    return d.result();
+    Decomposition r = d.result();
+    if (routes == Routes::quadrature) integrate_all(r, p);
+    return r;
 }
 
 }  // namespace punchline::detail

@@ -14,6 +14,9 @@ struct Decomposition {
     std::map<std::string, GiNaC::numeric> fixed;  // structural parameters fixed for the closed form
 };
 
-Decomposition decompose_gap(const Profile& p, const std::map<std::string, GiNaC::numeric>& values);
+// `routes` quadrature: every component but the flat punches is taken as a formula (integrated from
+// its slope, theory.md §11): one general component per orientation.
+Decomposition decompose_gap(const Profile& p, const std::map<std::string, GiNaC::numeric>& values,
+                            Routes routes = Routes::closed_forms);
 
 }  // namespace punchline::detail

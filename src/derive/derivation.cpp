@@ -40,10 +40,11 @@ ex ungated(const GatedSum& g) {
     return r;
 }
 
-Derivation::Derivation(const Profile& profile, const std::map<std::string, numeric>& values) : profile_(profile) {
+Derivation::Derivation(const Profile& profile, const std::map<std::string, numeric>& values, Routes routes)
+    : profile_(profile), routes_(routes) {
     register_special_functions();
     A_ = profile_.compliance();
-    detail::Decomposition d = detail::decompose_gap(profile_, values);
+    detail::Decomposition d = detail::decompose_gap(profile_, values, routes);
     components_ = std::move(d.components);
     constraints_ = std::move(d.constraints);
     constraints_.insert(constraints_.begin(), Constraint{A_, true, "the compliance A must be > 0"});
@@ -224,6 +225,7 @@ std::vector<ex> Derivation::pressure_kinks() {
     for (const GatedTerm& t : field(FieldKind::gap)) {
         const ex g = t.gate.expand();
         if (g.is_polynomial(x) && g.degree(x) == 1) out.push_back(normal(-g.coeff(x, 0) / g.coeff(x, 1)).expand());
+        for (const ex& k : breakpoints(t.value, x)) out.push_back(k);  // inside formula terms
     }
     return out;
 }

@@ -7,6 +7,7 @@
 
 #include "expression_reader.hpp"
 #include "punchline/profile.hpp"
+#include "punchline/special.hpp"
 
 namespace punchline {
 
@@ -49,6 +50,11 @@ void Profile::set_compliance(const numeric& value) {
             lets.erase(lets.begin() + static_cast<long>(i));
             return;
         }
+}
+
+void Profile::add_quadrature_tolerance() {
+    if (!find_param(quadrature_tolerance_name))
+        params.push_back({quadrature_tolerance_name, quadrature_tolerance(), numeric(1, 10000000000), gap_where});
 }
 
 const ParamDecl* Profile::find_param(const std::string& name) const {

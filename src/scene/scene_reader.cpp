@@ -289,7 +289,8 @@ Scene load_scene(const std::string& path) {
     if (const toml::node* d = doc.get("digits")) s.digits = read_digits(r, *d);
     if (const toml::node* be = doc.get("backend")) {
         const auto v = be->value<std::string>();
-        if (v != "exact" && v != "compiled") throw r.error(*be, "'backend' must be \"exact\" or \"compiled\"");
+        if (v != "exact" && v != "compiled" && v != "quadrature")
+            throw r.error(*be, "'backend' must be \"exact\", \"compiled\" or \"quadrature\"");
         s.backend = *v;
     }
     if (const toml::node* params = doc.get("parameters")) {

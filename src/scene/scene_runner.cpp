@@ -268,10 +268,13 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
     ExactBackend b(d, scene.parameters, scene.digits);
     ExactMechanics m(b);
     // no 'backend': the compiled one where it exists (at most 17 digits)
-    bool compiled = scene.backend == "compiled" || (scene.backend.empty() && scene.digits <= 17);
+    const bool quadrature = scene.backend == "quadrature";
+    bool compiled = scene.backend == "compiled" || quadrature || (scene.backend.empty() && scene.digits <= 17);
+    const std::string compiled_name = quadrature ? "quadrature" : "compiled";
     const int digits = compiled ? 17 : std::max(scene.digits, 17);
     // the kernels of the fields the outputs need, no more (nothing else is derived); where they
     // cannot be built and the scene did not ask for them, the exact backend instead
+    std::unique_ptr<QuadratureRoutes> routes;  // the quadrature backend's derivation (outlives cb)
     std::unique_ptr<CompiledBackend> cb;
     if (compiled && !scene_outputs(scene).empty()) {
         std::vector<FieldKind> fields;
@@ -280,9 +283,11 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
             fields.insert(fields.end(), k.begin(), k.end());
         }
         try {
-            cb = std::make_unique<CompiledBackend>(d, scene.parameters, fields);
+            if (quadrature) routes = std::make_unique<QuadratureRoutes>(profile, scene.parameters, std::nullopt);
+            cb = quadrature ? std::make_unique<CompiledBackend>(routes->derivation, routes->values, fields)
+                            : std::make_unique<CompiledBackend>(d, scene.parameters, fields);
         } catch (const CompileError& e) {
-            if (scene.backend == "compiled") throw;
+            if (!scene.backend.empty()) throw;
             report.warnings.push_back(std::string(e.what()) + "\nusing the exact backend instead");
             compiled = false;
         }
@@ -368,7 +373,7 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
         nlohmann::json j = {{"file", name},
                             {"field", o.field},
                             {"step", n},
-                            {"backend", fast ? "compiled" : "exact"},
+                            {"backend", fast ? compiled_name : "exact"},
                             {"points", o.points.z.empty() ? o.points.x.size() : o.points.x.size() * o.points.z.size()}};
         if (o.xref) j["xref"] = o.xref->to_double();
         const FieldSpec* spec = find_field(o.field);
@@ -450,7 +455,7 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
             {"version", PUNCHLINE_VERSION},
             {"scene", scene.file},
             {"profile", scene.profile.file},
-            {"backend", compiled ? "compiled" : "exact"},
+            {"backend", compiled ? compiled_name : "exact"},
             {"digits", digits},
             {"parameters", params},
             {"material",

@@ -11,6 +11,7 @@
 // remaining feature of width |Im zeta| sits at an end, where tanh-sinh resolves it.
 #include <cln/cln.h>
 
+#include <algorithm>
 #include <optional>
 #include <stdexcept>
 #include <vector>
@@ -26,9 +27,48 @@ const symbol& slope_variable() {
     return u;
 }
 
+const symbol& quadrature_tolerance() {
+    static const symbol t("quadrature_tol");
+    return t;
+}
+
+std::vector<ex> breakpoints(const ex& e, const symbol& u) {
+    std::vector<ex> points;
+    for (const_preorder_iterator it = e.preorder_begin(); it != e.preorder_end(); ++it) {
+        if (!is_a<function>(*it)) continue;
+        const std::string name = ex_to<function>(*it).get_name();
+        if (name != "unit_step" && name != "abs") continue;
+        const ex arg = it->op(0).expand();
+        if (!arg.has(u) || !arg.is_polynomial(u) || arg.degree(u) != 1) continue;
+        const ex at = normal(-arg.coeff(u, 0) / arg.coeff(u, 1)).expand();
+        if (std::none_of(points.begin(), points.end(), [&](const ex& p) { return p.is_equal(at); }))
+            points.push_back(at);
+    }
+    return points;
+}
+
 namespace {
 
 numeric half_pi() { return pi_value() / 2; }
+
+// unit_step: a number for a real number, else held
+ex step_eval(const ex& x) {
+    if (is_exactly_a<numeric>(x) && ex_to<numeric>(x).is_real()) {
+        const numeric& v = ex_to<numeric>(x);
+        return v.is_positive() ? ex(1) : v.is_zero() ? ex(numeric(1, 2)) : ex(0);
+    }
+    return unit_step(x).hold();
+}
+ex step_evalf(const ex& x) {
+    const ex v = x.evalf();
+    return is_a<numeric>(v) ? step_eval(v) : unit_step(v).hold();
+}
+ex step_derivative(const ex&, unsigned) { return 0; }  // see special.hpp: no slope jumps
+void step_latex(const ex& x, const print_context& c) {
+    c.s << "H\\left(";
+    x.print(c);
+    c.s << "\\right)";
+}
 
 // Whether the expression has no symbol other than the integration variable.
 bool only_variable(const ex& e) {
@@ -49,18 +89,68 @@ numeric at(const ex& G, const numeric& u) {
     return *v;
 }
 
-// int_lo^hi F(theta) d theta over the part of (0, pi/2) given, F including the weight's Jacobian
-numeric over(const std::function<numeric(const numeric&)>& F, const numeric& lo, const numeric& hi,
-             const numeric& scale) {
-    return tanh_sinh(F, lo, hi, std::nullopt, 12, true, scale);
+// The angles theta = asin(sqrt(u)) in (0, pi/2) where G is not smooth (its breakpoints), sorted:
+// tanh-sinh converges exponentially on each smooth part, and only slowly across a kink.
+std::vector<numeric> theta_cuts(const ex& G) {
+    std::vector<numeric> cuts;
+    for (const ex& b : slope_breakpoints(G))
+        if (const auto v = number(b); v && v->is_real() && v->is_positive() && *v < 1) cuts.push_back(asin(sqrt(*v)));
+    std::sort(cuts.begin(), cuts.end(), [](const numeric& x, const numeric& y) { return x < y; });
+    return cuts;
+}
+
+// G on one smooth part, the one holding u: each unit_step and abs of an argument linear in u fixed
+// to its side there. Nodes next to a cut then see the part's own function, not the other side's
+// through the rounding of sin^2 (noise that a relative tolerance would never see converge).
+struct OnPart : map_function {
+    numeric u;
+    explicit OnPart(const numeric& at) : u(at) {}
+    ex operator()(const ex& e) override {
+        if (is_a<function>(e)) {
+            const std::string name = ex_to<function>(e).get_name();
+            if ((name == "unit_step" || name == "abs") && e.op(0).has(slope_variable())) {
+                const ex arg = e.op(0).map(*this);
+                const auto side = number(arg.subs(slope_variable() == u));
+                if (side && side->is_real()) {
+                    const bool positive = side->is_positive();
+                    if (name == "unit_step") return positive ? 1 : 0;
+                    return positive ? arg : -arg;
+                }
+            }
+        }
+        return e.map(*this);
+    }
+};
+
+using Integrand = std::function<numeric(const ex& G, const numeric& theta)>;
+
+// int_lo^hi F(G, theta) d theta over the part of (0, pi/2) given, F including the weight's
+// Jacobian, split at the cuts inside it, each part with its own G
+numeric over(const Integrand& F, const ex& G, const numeric& lo, const numeric& hi, const numeric& scale,
+             const std::vector<numeric>& cuts, numeric* magnitude = nullptr) {
+    numeric sum = 0, from = lo;
+    if (magnitude) *magnitude = 0;
+    auto part = [&](const numeric& to) {
+        numeric m;
+        const numeric mid = sin((from + to) / 2);
+        OnPart on(mid * mid);
+        const ex Gp = cuts.empty() ? G : G.map(on);
+        sum += tanh_sinh([&](const numeric& th) { return F(Gp, th); }, from, to, std::nullopt, 12, true, scale, &m);
+        if (magnitude) *magnitude += m;
+        from = to;
+    };
+    for (const numeric& c : cuts)
+        if (c > lo && c < hi) part(c);
+    part(hi);
+    return sum;
 }
 
 // The same over all of (0, pi/2), 0 where the integral is below what the quadrature resolves
 // (10^-(Digits - 12) of the integral of |F|): an edge factor that cancels by symmetry is then 0,
 // not rounding noise that a limit condition would have to be told apart from.
-numeric whole(const std::function<numeric(const numeric&)>& F) {
+numeric whole(const Integrand& F, const ex& G) {
     numeric magnitude;
-    const numeric v = tanh_sinh(F, 0, half_pi(), std::nullopt, 12, true, -1, &magnitude);
+    const numeric v = over(F, G, 0, half_pi(), -1, theta_cuts(G), &magnitude);
     return abs(v) <= magnitude * numeric(10).power(-static_cast<long>(Digits) + 12) ? numeric(0) : v;
 }
 
@@ -76,20 +166,20 @@ numeric binomial_number(int k, int j) { return ex_to<numeric>(binomial(numeric(k
 
 ex abel_evalf(const ex& G) {
     if (!only_variable(G)) return slope_abel(G).hold();
-    auto F = [&](const numeric& th) {
+    auto F = [&](const ex& Gp, const numeric& th) {
         const numeric s = sin(th), s2 = s * s;
-        return 2 * s2 * at(G, s2);
+        return 2 * s2 * at(Gp, s2);
     };
-    return whole(F);
+    return whole(F, G);
 }
 
 ex edge_evalf(const ex& G) {
     if (!only_variable(G)) return slope_edge(G).hold();
-    auto F = [&](const numeric& th) {
+    auto F = [&](const ex& Gp, const numeric& th) {
         const numeric s = sin(th);
-        return 2 * at(G, s * s);
+        return 2 * at(Gp, s * s);
     };
-    return whole(F);
+    return whole(F, G);
 }
 
 ex cauchy_evalf(const ex& G, const ex& zeta_ex, const ex& n_ex) {
@@ -118,20 +208,21 @@ ex cauchy_evalf(const ex& G, const ex& zeta_ex, const ex& n_ex) {
             closed += taylor.back() * I_kn;
         }
     }
-    auto F = [&](const numeric& th) {
+    auto F = [&](const ex& Gp, const numeric& th) {
         const numeric s = sin(th), s2 = s * s;
         // a node that rounds onto x0 (theta next to the split): the bounded remainder times a
         // weight below the working precision
         if (s2 == z) return numeric(0);
-        numeric g = at(G, s2), d = s2 - x0, dk = 1;
+        numeric g = at(Gp, s2), d = s2 - x0, dk = 1;
         for (const numeric& t : taylor) g -= t * dk, dk *= d;
         return 2 * s2 * g / (s2 - z).power(n);
     };
     // the remainder is small where the closed part carries the value, and may vanish
     const numeric scale = near && !closed.is_zero() ? abs(closed) : numeric(-1);
-    if (!near) return whole(F);
+    if (!near) return whole(F, G);
+    const std::vector<numeric> cuts = theta_cuts(G);
     const numeric split = asin(sqrt(x0));
-    return closed + over(F, 0, split, scale) + over(F, split, half_pi(), scale);
+    return closed + over(F, G, 0, split, scale, cuts) + over(F, G, split, half_pi(), scale, cuts);
 }
 
 ex abel_eval(const ex& G) { return G.is_zero() ? ex(0) : slope_abel(G).hold(); }
@@ -167,6 +258,9 @@ void cauchy_latex(const ex& G, const ex& z, const ex& n, const print_context& c)
 
 }  // namespace
 
+REGISTER_FUNCTION(
+    unit_step,
+    eval_func(step_eval).evalf_func(step_evalf).derivative_func(step_derivative).print_func<print_latex>(step_latex))
 REGISTER_FUNCTION(slope_abel, eval_func(abel_eval)
                                   .evalf_func(abel_evalf)
                                   .expl_derivative_func(abel_derivative)

@@ -301,6 +301,36 @@ check("compiled pressure", rc == 0 and head == ["x", "pressure"] and sig_digits(
 rc, out, err = run("eval", prof("flat_rounded.prof"), "--set", "a=12.4", "--field", "pressure", "--at", "0",
                    "--backend", "compiled", "--digits", "30")
 check("compiled digits", rc == 2 and "--digits <= 17" in err, err)
+# the quadrature backend: its tolerance, and what it refuses
+fr = ["eval", prof("flat_rounded.prof"), "--set", "a=12.4", "--field", "pressure", "--at", "0.5,3"]
+rc, out, err = run(*fr, "--backend", "quadrature", "--tol", "1e-4")
+loose = [float(r[1]) for r in csv(out)[1]] if rc == 0 else []
+rc2, out2, err2 = run(*fr, "--backend", "quadrature")
+tight = [float(r[1]) for r in csv(out2)[1]] if rc2 == 0 else []
+check("quadrature backend: --tol 1e-4 within 1e-4, the default within 1e-12 of the closed forms",
+      len(loose) == 2 and len(tight) == 2 and abs(tight[0] / 2.7916268227473540456 - 1) < 1e-12 and
+      abs(loose[0] / 2.7916268227473540456 - 1) < 1e-4, out + err + out2 + err2)
+for extra, want in [(["--backend", "compiled", "--tol", "1e-6"], "--tol is the quadrature backend's"),
+                    (["--backend", "quadrature", "--tol", "0.5"], "--tol"),
+                    (["--backend", "compiled", "--with-error"], "--with-error is the quadrature backend's"),
+                    (["--backend", "quadrature", "--digits", "20"], "--digits <= 17")]:
+    rc, out, err = run(*fr, *extra)
+    check(f"quadrature backend refuses {' '.join(extra)}", rc == 2 and want in err and out == "", out + err)
+# the error estimate: a column per value, at least the true error (the exact value) up to the rounding
+rc, out, err = run("eval", prof("flat_rounded.prof"), "--set", "a=12.4", "--field", "pressure", "--at", "-6.1",
+                   "--backend", "quadrature", "--tol", "1e-3", "--with-error")
+head, rows = csv(out) if rc == 0 else ([], [])
+ok = head == ["x", "pressure", "err_pressure"] and len(rows) == 1
+if ok:
+    got, estimate, want = float(rows[0][1]), float(rows[0][2]), 3.6335960159744574998
+    ok = abs(got - want) - 1e-15 * want <= estimate < 1e-3 * want and estimate > 1e-12 * want
+check("quadrature backend: --with-error bounds the error of --tol 1e-3", ok, out + err)
+with tempfile.TemporaryDirectory() as tmp:
+    wedge = os.path.join(tmp, "wedge.prof")
+    with open(wedge, "w") as f:
+        f.write("param A = 1\nframe x0 = -a/2\nedges smooth smooth\ngap = sympower(1, 0.3)\n")
+    rc, out, err = run("eval", wedge, "--set", "a=2", "--field", "pressure", "--at", "0.5", "--backend", "quadrature")
+    check("quadrature backend refuses a slope that jumps", rc == 2 and "slope that jumps at xi" in err, out + err)
 
 # no --backend: compiled where it exists (17 digits of a double), exact otherwise (20 digits)
 rc, out, err = run("eval", prof("flat_rounded.prof"), "--set", "a=12.4", "--field", "pressure", "--at", "0.5,3")
@@ -310,7 +340,7 @@ check("default backend: compiled for the pressure", rc == 0 and all(sig_digits(r
 rc, out, err = run("eval", prof("flat_rounded.prof"), "--set", "a=12.4", "--field", "pressure", "--at", "3",
                    "--digits", "25")
 check("default backend: exact beyond 17 digits", rc == 0 and sig_digits(csv(out)[1][0][1]) == 25, out + err)
-# every field on both backends, the same values (1e-12 of the largest): none is missing from one
+# every field on the three backends, the same values (1e-12 of the largest): none is missing from one
 every = {"dforce": ("0.5,1.5,1.9", []), "force": ("1.5,2", []), "pressure": ("0.1,1.5", []), "edge": ("2", []),
          "potential": ("1:-0.5,3:-1", []), "dpotential": ("1:-0.5,3:-1", []),
          "traction": ("0.1,1.5", ["--set", "astar=1.5", "--set", "f=0.5"]),
@@ -321,15 +351,16 @@ every = {"dforce": ("0.5,1.5,1.9", []), "force": ("1.5,2", []), "pressure": ("0.
 rc, out, err = run("eval", "--help")
 for field, (at, extra) in every.items():
     args = ["eval", prof("rounded.prof"), "--set", "a=2", *extra, "--field", field, "--at=" + at]
-    rc1, out1, err1 = run(*args, "--backend", "compiled")
     rc2, out2, err2 = run(*args, "--backend", "exact")
-    ok = rc1 == 0 and rc2 == 0
-    if ok:
-        first = 2 if field in ("potential", "dpotential", "stress") else 1
-        v1 = [float(c) for r in csv(out1)[1] for c in r[first:]]
-        v2 = [float(c) for r in csv(out2)[1] for c in r[first:]]
-        ok = len(v1) == len(v2) and max(abs(x - y) for x, y in zip(v1, v2)) <= 1e-12 * max(abs(y) for y in v2)
-    check(f"--field {field} on both backends", ok, out1 + err1 + out2 + err2)
+    for backend in ["compiled", "quadrature"]:
+        rc1, out1, err1 = run(*args, "--backend", backend)
+        ok = rc1 == 0 and rc2 == 0
+        if ok:
+            first = 2 if field in ("potential", "dpotential", "stress") else 1
+            v1 = [float(c) for r in csv(out1)[1] for c in r[first:]]
+            v2 = [float(c) for r in csv(out2)[1] for c in r[first:]]
+            ok = len(v1) == len(v2) and max(abs(x - y) for x, y in zip(v1, v2)) <= 1e-12 * max(abs(y) for y in v2)
+        check(f"--field {field} on the {backend} and exact backends", ok, out1 + err1 + out2 + err2)
 check("every field is listed in the help", all(f in out for f in every), out)
 # traction at square edges: +-inf with the sign of f (K(a) - K(a*)), or of the edge's own side
 with tempfile.TemporaryDirectory() as tmp:
@@ -338,7 +369,7 @@ with tempfile.TemporaryDirectory() as tmp:
         f.write("param A = 0.7\nparam R = 3\nparam P0 = 0.5\nedges square square\ngap = hertz(R) + flat(P0)\n")
     for name, path, at, want in [("rounded_wedge", prof("rounded_wedge.prof"), "0,1", ["inf", None]),
                                  ("square square", ss, "0,1.5,2", ["inf", "-inf", "inf"])]:
-        for backend in ["compiled", "exact"]:
+        for backend in ["compiled", "exact", "quadrature"]:
             rc, out, err = run("eval", path, "--set", "a=2", "--set", "astar=1.5", "--set", "f=0.5",
                                "--field", "traction", "--at", at, "--backend", backend)
             got = [r[1] for r in csv(out)[1]] if rc == 0 else []
@@ -559,18 +590,20 @@ steps = [2]
 x = [-6, 0, 4]
 """
     rc1, o1, e1 = run("run", scene('backend = "exact"\n' + base + grid, "e.scene"), "-o", os.path.join(tmp, "e.out"))
-    rc2, o2, e2 = run("run", scene('backend = "compiled"\n' + base + grid, "c.scene"), "-o", os.path.join(tmp, "c.out"))
-    ok = rc1 == 0 and rc2 == 0
-    if ok:
-        for f in ["stress_step2.csv", "traction_step2.csv"]:
-            ra = open(os.path.join(tmp, "e.out", f)).read().splitlines()[1:]
-            rb = open(os.path.join(tmp, "c.out", f)).read().splitlines()[1:]
-            for la, lb in zip(ra, rb):
-                for x, y in zip(la.split(","), lb.split(",")):
-                    ok = ok and abs(float(x) - float(y)) <= 1e-12 * max(1.0, abs(float(x)))
-        man = json.load(open(os.path.join(tmp, "c.out", "manifest.json")))
-        ok = ok and man["backend"] == "compiled" and all(o["backend"] == "compiled" for o in man["outputs"])
-    check("scene on the compiled backend", ok, o1 + e1 + o2 + e2)
+    for backend in ["compiled", "quadrature"]:
+        out_dir = os.path.join(tmp, backend + ".out")
+        rc2, o2, e2 = run("run", scene(f'backend = "{backend}"\n' + base + grid, backend + ".scene"), "-o", out_dir)
+        ok = rc1 == 0 and rc2 == 0
+        if ok:
+            for f in ["stress_step2.csv", "traction_step2.csv"]:
+                ra = open(os.path.join(tmp, "e.out", f)).read().splitlines()[1:]
+                rb = open(os.path.join(out_dir, f)).read().splitlines()[1:]
+                for la, lb in zip(ra, rb):
+                    for x, y in zip(la.split(","), lb.split(",")):
+                        ok = ok and abs(float(x) - float(y)) <= 1e-12 * max(1.0, abs(float(x)))
+            man = json.load(open(os.path.join(out_dir, "manifest.json")))
+            ok = ok and man["backend"] == backend and all(o["backend"] == backend for o in man["outputs"])
+        check(f"scene on the {backend} backend", ok, o1 + e1 + o2 + e2)
     # what the job needs, whatever the kernel cache holds: a fresh cache and a filled one
     listed = []
     for run_number in range(2):

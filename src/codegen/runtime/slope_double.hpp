@@ -17,6 +17,7 @@
 #ifndef PUNCHLINE_RUNTIME_SLOPE_DOUBLE
 #define PUNCHLINE_RUNTIME_SLOPE_DOUBLE
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <vector>
@@ -57,12 +58,18 @@ inline const TanhSinhNodes& tanh_sinh_nodes() {
 inline double slope_norm1(double v) { return std::abs(v); }
 inline double slope_norm1(std::complex<double> v) { return std::abs(v.real()) + std::abs(v.imag()); }
 
+constexpr double slope_default_tolerance = 1e-10;
+
+// the unit step of a slope piece that starts inside the contact (1/2 at 0, as GiNaC's unit_step)
+inline double slope_step(double v) { return v > 0 ? 1 : v < 0 ? 0 : 0.5; }
+
 // int over an interval of length L of f(gap, from_end): the point `gap` from the start
-// (from_end false) or from the end. Levels are added until two agree to 1e-10 of int |f| (the
-// rule then has about twice those digits).
+// (from_end false) or from the end. Levels are added until two agree to `tol` of int |f| (the
+// rule then has about twice those digits); at least four levels below 1e-8, two above.
 template <class T, class F>
-T tanh_sinh_interval(const F& f, double L) {
+T tanh_sinh_interval(const F& f, double L, double tol = slope_default_tolerance) {
     const TanhSinhNodes& nodes = tanh_sinh_nodes();
+    const int first = tol < 1e-8 ? 3 : 1;
     T sum = 0, estimate = 0;
     double mag = 0, h = 1;
     for (int k = 0; k < TanhSinhNodes::levels; ++k, h /= 2) {
@@ -78,9 +85,59 @@ T tanh_sinh_interval(const F& f, double L) {
         }
         const T last = estimate;
         estimate = sum * (h * L);
-        if (k >= 3 && std::abs(estimate - last) <= 1e-10 * mag * h * L) break;
+        if (k >= first && std::abs(estimate - last) <= tol * mag * h * L) break;
     }
     return estimate;
+}
+
+// The angles theta = asin(sqrt(u)) where the slope is not smooth (a rounding starts, an abs()
+// turns), at most max_slope_cuts, sorted: each part between them is integrated on its own, where
+// tanh-sinh converges exponentially (across a kink it converges slowly).
+constexpr int max_slope_cuts = 4;
+struct SlopeCuts {
+    int n = 0;
+    double theta[max_slope_cuts + 3];  // room for 0, the split at Re zeta and pi/2 (slope_cauchy)
+    void add(double t) {
+        int i = n++;
+        for (; i > 0 && theta[i - 1] > t; --i) theta[i] = theta[i - 1];
+        theta[i] = t;
+    }
+};
+inline SlopeCuts slope_cuts(const double* u, int n) {
+    SlopeCuts c;
+    for (int k = 0; k < n && k < max_slope_cuts; ++k)
+        if (u[k] > 0 && u[k] < 1) c.add(u[k] <= 0.5 ? std::asin(std::sqrt(u[k])) : std::acos(std::sqrt(1 - u[k])));
+    return c;
+}
+
+// sin and cos of theta = base + sign gap from those of base, by the addition theorem (the digits
+// of the distance to base are kept, and to 0 or pi/2 when base is one of them)
+struct SinCos {
+    double s, c;
+};
+inline SinCos slope_angle(SinCos base, double sign, double gap) {
+    const double sg = std::sin(gap), cg = std::cos(gap);
+    return {base.s * cg + sign * base.c * sg, base.c * cg - sign * base.s * sg};
+}
+
+// int_0^(pi/2) f(sin theta, cos theta) d theta, split at the cuts
+template <class T, class F>
+T slope_parts(const F& f, const SlopeCuts& cuts, double tol) {
+    const double half_pi = 1.57079632679489661923;
+    T sum = 0;
+    double lo = 0;
+    SinCos at_lo{0, 1};
+    for (int k = 0; k <= cuts.n; ++k) {
+        const double hi = k < cuts.n ? cuts.theta[k] : half_pi;
+        const SinCos at_hi = k < cuts.n ? SinCos{std::sin(hi), std::cos(hi)} : SinCos{1, 0};
+        auto part = [&](double gap, bool from_end) {
+            const SinCos a = from_end ? slope_angle(at_hi, -1, gap) : slope_angle(at_lo, 1, gap);
+            return f(a.s, a.c);
+        };
+        if (hi > lo) sum += tanh_sinh_interval<T>(part, hi - lo, tol);
+        lo = hi, at_lo = at_hi;
+    }
+    return sum;
 }
 
 // z^n for a small n >= 1 by multiplication (std::pow of a complex and an int goes through exp and log)
@@ -98,25 +155,18 @@ inline std::complex<double> slope_inverse_power(double d, double e, int n) {
     return slope_ipow({d / m, -e / m}, n);
 }
 
-// abel(G) and edge(G): int_0^(pi/2) of 2 sin^2(theta) G and 2 G
+// abel(G) and edge(G): int_0^(pi/2) of 2 sin^2(theta) G and 2 G. `cuts`: the u where G is not
+// smooth (n of them); `tol`: the quadrature's tolerance.
 template <class G>
-double slope_abel(const G& g) {
-    const double half_pi = 1.57079632679489661923;
-    auto f = [&](double gap, bool from_end) {
-        const double s = from_end ? std::cos(gap) : std::sin(gap), u = s * s;
-        return 2 * u * g(u, 0);
-    };
-    return tanh_sinh_interval<double>(f, half_pi);
+double slope_abel(const G& g, double tol = slope_default_tolerance, const double* cuts = nullptr, int n = 0) {
+    auto f = [&](double s, double) { return 2 * s * s * g(s * s, 0); };
+    return slope_parts<double>(f, slope_cuts(cuts, n), tol);
 }
 
 template <class G>
-double slope_edge(const G& g) {
-    const double half_pi = 1.57079632679489661923;
-    auto f = [&](double gap, bool from_end) {
-        const double s = from_end ? std::cos(gap) : std::sin(gap);
-        return 2 * g(s * s, 0);
-    };
-    return tanh_sinh_interval<double>(f, half_pi);
+double slope_edge(const G& g, double tol = slope_default_tolerance, const double* cuts = nullptr, int n = 0) {
+    auto f = [&](double s, double) { return 2 * g(s * s, 0); };
+    return slope_parts<double>(f, slope_cuts(cuts, n), tol);
 }
 
 // m_m(zeta) = int w(u)/(u - zeta)^m du = M^(m-1)(zeta)/(m-1)!, M = pi (1 - sqrt(zeta)/sqrt(zeta - 1));
@@ -134,18 +184,25 @@ inline std::complex<double> slope_kernel_moment(int m, std::complex<double> z, s
 
 // cauchy(G, zeta, n), zm1 = zeta - 1 computed where it has its digits (the kernels print
 // (w - a)/a for w/a - 1): every distance u - zeta is formed from the nearer end's own value.
+// `cuts` and `tol` as for slope_abel.
 template <class G>
-std::complex<double> slope_cauchy(const G& g, int n, std::complex<double> zeta, std::complex<double> zm1) {
+std::complex<double> slope_cauchy(const G& g, int n, std::complex<double> zeta, std::complex<double> zm1,
+                                  double tol = slope_default_tolerance, const double* cut_u = nullptr, int cut_n = 0) {
     using cplx = std::complex<double>;
-    const double half_pi = 1.57079632679489661923, x0 = zeta.real(), y = zeta.imag(), rest0 = -zm1.real();
+    const double x0 = zeta.real(), y = zeta.imag(), rest0 = -zm1.real();
     if (n < 1 || n > max_slope_order || (y == 0 && (x0 == 0 || rest0 == 0))) return {NAN, NAN};
+    SlopeCuts cuts = slope_cuts(cut_u, cut_n);
     if (!(x0 > 0 && rest0 > 0 && std::abs(y) < 0.5)) {  // off the segment's strip: no subtraction
-        auto f = [&](double gap, bool from_end) {
-            const double s = std::sin(gap), u = from_end ? 1 - s * s : s * s;
-            const cplx to_zeta = from_end ? -s * s - zm1 : s * s - zeta;  // u - zeta
+        // next to an end, the kernel's feature of width |zeta| (or |zeta - 1|) at that end of a
+        // part of its own, where tanh-sinh resolves it also for a slope not smooth at the end
+        if (std::abs(zeta) < 0.25) cuts.add(std::asin(std::sqrt(std::abs(zeta))));
+        if (std::abs(zm1) < 0.25) cuts.add(std::acos(std::sqrt(std::abs(zm1))));
+        auto f = [&](double s, double c) {
+            const double u = s * s;
+            const cplx to_zeta = u <= 0.5 ? u - zeta : -c * c - zm1;  // u - zeta
             return 2 * u * g(u, 0) / slope_ipow(to_zeta, n);
         };
-        return tanh_sinh_interval<cplx>(f, half_pi);
+        return slope_parts<cplx>(f, cuts, tol);
     }
     const bool on_segment = y == 0;
     const int terms = n + slope_series_terms;
@@ -164,7 +221,8 @@ std::complex<double> slope_cauchy(const G& g, int n, std::complex<double> zeta, 
         closed += c[k] * I;
     }
     // The series' reach: its last two terms below 1e-16 of its terms' sum at that distance. A
-    // slope with a singularity at distance rho from x0 has c_k ~ rho^-k: near ~ rho / 40.
+    // slope with a singularity at distance rho from x0 has c_k ~ rho^-k: near ~ rho / 40. It
+    // stops short of a cut, where the series of the part holding x0 no longer is G.
     auto tail = [&](double r) {
         double sum = 0, rk = 1;
         for (int k = n; k < terms - 2; ++k, rk *= r) sum += std::abs(c[k]) * rk;
@@ -172,21 +230,21 @@ std::complex<double> slope_cauchy(const G& g, int n, std::complex<double> zeta, 
     };
     double near = 0.05;
     while (near > 1e-8 && !tail(near)) near /= 2;
+    if (!tail(near)) near = 0;  // a singularity closer than 1e-8 (an edge's): no series beyond its radius
+    for (int k = 0; k < cut_n; ++k) near = std::min(near, 0.5 * std::abs(cut_u[k] - x0));
     const double theta0 = x0 <= 0.5 ? std::asin(std::sqrt(x0)) : std::acos(std::sqrt(rest0));
     // the remainder at theta = base + sign gap; d = u - x0 from the nearer of theta0 and the ends
     // (sin and cos of theta0 + sign gap and of 2 theta0 + sign gap by the addition theorems: one
     // sin and cos of the node's gap, not three sines)
     const double s0 = std::sin(theta0), c0 = std::cos(theta0), s2 = 2 * s0 * c0, c2 = (c0 - s0) * (c0 + s0);
-    auto remainder = [&](double base, double sign, double gap) {
-        const double sg = std::sin(gap);
+    auto remainder = [&](SinCos base, double sign, double gap) {
         double u, d;
-        if (base == theta0) {
-            const double cg = std::cos(gap), s = s0 * cg + sign * c0 * sg;
+        if (base.s == s0 && base.c == c0) {
+            const double sg = std::sin(gap), cg = std::cos(gap), s = s0 * cg + sign * c0 * sg;
             u = s * s, d = sign * sg * (s2 * cg + sign * c2 * sg);
-        } else if (base == 0) {
-            u = sg * sg, d = u - x0;
-        } else {  // theta = pi/2 - gap
-            u = 1 - sg * sg, d = rest0 - sg * sg;
+        } else {
+            const SinCos a = slope_angle(base, sign, gap);
+            u = a.s * a.s, d = u <= 0.5 ? u - x0 : rest0 - a.c * a.c;
         }
         const cplx inverse = slope_inverse_power(d, -y, n);  // 1/(u - zeta)^n
         if (std::abs(d) < near) {
@@ -199,12 +257,24 @@ std::complex<double> slope_cauchy(const G& g, int n, std::complex<double> zeta, 
         for (int k = 0; k < n; ++k) rest -= c[k] * dk, dk *= d;
         return 2 * u * rest * inverse;
     };
-    // split at theta0: the remainder's feature of width |y| at an end, where tanh-sinh resolves it
-    auto left = [&](double gap, bool from_end) { return from_end ? remainder(theta0, -1, gap) : remainder(0, 1, gap); };
-    auto right = [&](double gap, bool from_end) {
-        return from_end ? remainder(half_pi, -1, gap) : remainder(theta0, 1, gap);
-    };
-    return closed + tanh_sinh_interval<cplx>(left, theta0) + tanh_sinh_interval<cplx>(right, half_pi - theta0);
+    // split at theta0 (the remainder's feature of width |y| at an end, where tanh-sinh resolves
+    // it) and at the cuts; each part's nodes measured from its nearer end
+    cuts.add(theta0);
+    cplx sum = closed;
+    double lo = 0;
+    SinCos at_lo{0, 1};
+    for (int k = 0; k <= cuts.n; ++k) {
+        const double hi = k < cuts.n ? cuts.theta[k] : 1.57079632679489661923;
+        const SinCos at_hi = k == cuts.n    ? SinCos{1, 0}
+                             : hi == theta0 ? SinCos{s0, c0}
+                                            : SinCos{std::sin(hi), std::cos(hi)};
+        auto part = [&](double gap, bool from_end) {
+            return from_end ? remainder(at_hi, -1, gap) : remainder(at_lo, 1, gap);
+        };
+        if (hi > lo) sum += tanh_sinh_interval<cplx>(part, hi - lo, tol);
+        lo = hi, at_lo = at_hi;
+    }
+    return sum;
 }
 
 }  // namespace punchline_runtime
