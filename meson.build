@@ -170,8 +170,10 @@ punchline_exe = executable('punchline',
   dependencies : [punchline_dep, cli11, json],
   install : true)
 
-benchmark_exe = executable('punchline-benchmark', files('tools/benchmark.cpp'),
+benchmark_exe = executable('punchline-benchmark', files('tools/benchmark.cpp', 'tools/benchmark_trade.cpp'),
   dependencies : [punchline_dep, threads, json])
 benchmark('kernels', benchmark_exe, args : [meson.project_source_root() / 'profiles'], timeout : 3600)
+benchmark('trade', benchmark_exe, args : ['--trade', meson.current_build_dir() / 'trade',
+                                          meson.project_source_root() / 'profiles'], timeout : 3600)
 
 subdir('tests')

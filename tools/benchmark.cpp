@@ -23,6 +23,7 @@
 #include <sstream>
 #include <thread>
 
+#include "benchmark_support.hpp"
 #include "punchline/codegen.hpp"
 #include "punchline/compiled_backend.hpp"
 #include "punchline/grid.hpp"
@@ -37,17 +38,6 @@ namespace {
 // the paper's punch (theory.md §8): flat length c = 10, R = 80, E = 1000, nu = 0.4999, plane strain
 const double c_flat = 10, R_edge = 80, E_mod = 1000, nu_p = 0.4999, A_comp = 2 * (1 - nu_p * nu_p) / E_mod;
 const double a_len = 12.4, astar_len = 10.8, friction = 0.5;
-
-double median_seconds(const std::function<void()>& f, int runs = 5) {
-    std::vector<double> t;
-    for (int r = 0; r < runs; ++r) {
-        const auto t0 = Clock::now();
-        f();
-        t.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
-    }
-    std::sort(t.begin(), t.end());
-    return t[t.size() / 2];
-}
 
 // What a user types from theory.md §5: the symmetric flat punch with rounded edges in the style of
 // Ciavarella, Hills and Monno (1998), centred frame, x = l sin(phi).
@@ -78,8 +68,6 @@ std::string capture(const std::string& command) {
     }
     return out;
 }
-
-GiNaC::numeric exact_decimal(double v) { return GiNaC::numeric(cln::rational(cln::cl_DF(v))); }
 
 std::string quoted(const std::string& s) { return "'" + s + "'"; }
 
@@ -197,29 +185,13 @@ print("export-numpy", median(lambda: fr.pressure(a, x, fr.DEFAULT_PARAMETERS), 3
 }
 
 // the processor and the SIMD set the kernels run in (the figures depend on both)
-std::string machine() {
-    std::ifstream cpu("/proc/cpuinfo");
-    std::string line, model = "unknown";
-    while (std::getline(cpu, line))
-        if (line.rfind("model name", 0) == 0) {
-            model = line.substr(line.find(':') + 2);
-            break;
-        }
-    const std::string isa = punchline::simd_isa().name;
-    return model + " (" +
-           (isa.empty()       ? "baseline SIMD"
-            : isa == "avx512" ? "AVX-512"
-            : isa == "avx2"   ? "AVX2"
-                              : isa) +
-           ")";
-}
-
 }  // namespace
 
 int benchmark(bool json, const std::string& dir, long n);
 
 int main(int argc, char** argv) {
     bool json = false;
+    std::string trade;
     std::vector<std::string> pos;
     for (int i = 1; i < argc; ++i) {
         const std::string arg = argv[i];
@@ -227,11 +199,27 @@ int main(int argc, char** argv) {
             std::printf(
                 "usage: punchline-benchmark [--json] [PROFILES_DIR [POINTS]]\n"
                 "  nanoseconds per point of the compiled backend next to hand-written C++ and NumPy\n"
-                "  (PROFILES_DIR: default 'profiles'; POINTS: default 1000000, at least 1000)\n");
+                "  (PROFILES_DIR: default 'profiles'; POINTS: default 1000000, at least 1000)\n"
+                "       punchline-benchmark --trade DIR [--json] [PROFILES_DIR]\n"
+                "  the speed-accuracy trade of every backend and setting on three profiles: time per point\n"
+                "  and error against 80 digits, a table (or JSON) and the figure DIR/trade.png\n");
             return 0;
         }
         if (arg == "--json") json = true;
+        else if (arg == "--trade" && i + 1 < argc) trade = argv[++i];
         else pos.push_back(arg);
+    }
+    if (!trade.empty()) {
+        if (pos.size() > 1) {
+            std::fprintf(stderr, "punchline-benchmark: --trade takes one PROFILES_DIR (try --help)\n");
+            return 2;
+        }
+        try {
+            return bench::trade(pos.empty() ? "profiles" : pos[0], trade, json);
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "punchline-benchmark: %s\n", e.what());
+            return 2;
+        }
     }
     long n = 1000000;
     if (pos.size() > 2 || (!pos.empty() && pos[0].rfind('-', 0) == 0)) {
@@ -280,11 +268,11 @@ int benchmark(bool json, const std::string& dir, long n) {
     const long ne = 200;
     std::vector<double> xe, pe;
     for (long i = 0; i < ne; ++i) xe.push_back(-6.2 + 12.4 * double(i + 1) / double(ne + 2));
-    const double tpe = median_seconds(
+    const double tpe = bench::median_seconds(
         [&] {
             pe.clear();
             for (const double xv : xe)
-                pe.push_back(e.pressure_at(GiNaC::numeric(62, 5), exact_decimal(xv)).to_double());
+                pe.push_back(e.pressure_at(GiNaC::numeric(62, 5), bench::exact_double(xv)).to_double());
         },
         3);
     const double pscale = *std::max_element(pe.begin(), pe.end());
@@ -296,19 +284,19 @@ int benchmark(bool json, const std::string& dir, long n) {
     const double err_compiled = max_error([&](double xv) { return cb.pressure_at(a_len, xv); });
     const double err_hand = max_error([&](double xv) { return hand_pressure(a_len, xv); });
     rows.push_back(
-        {"pressure/compiled/1", median_seconds([&] { pressure(1, n); }) / double(n) * 1e9, n, 1, err_compiled});
-    rows.push_back({"pressure/compiled/all", median_seconds([&] { pressure(cores, n); }) / double(n) * 1e9, n, cores,
-                    err_compiled});
+        {"pressure/compiled/1", bench::median_seconds([&] { pressure(1, n); }) / double(n) * 1e9, n, 1, err_compiled});
+    rows.push_back({"pressure/compiled/all", bench::median_seconds([&] { pressure(cores, n); }) / double(n) * 1e9, n,
+                    cores, err_compiled});
     rows.push_back({"pressure/exact/1", tpe / ne * 1e9, ne, 1});
     rows.push_back({"pressure/hand-cpp/1",
-                    median_seconds([&] {
+                    bench::median_seconds([&] {
                         for (long i = 0; i < n; ++i) out[size_t(i)] = hand_pressure(a_len, x[size_t(i)]);
                     }) / double(n) *
                         1e9,
                     n, 1, err_hand});
     // traction (a* = 10.8, f = 0.5)
     rows.push_back({"traction/compiled/1",
-                    median_seconds([&] {
+                    bench::median_seconds([&] {
                         parallel_ranges(
                             n,
                             [&](Eigen::Index b, Eigen::Index en) {
@@ -326,7 +314,7 @@ int benchmark(bool json, const std::string& dir, long n) {
         const std::vector<double> inside(x.begin(), x.end());
         auto per_point = [&](const std::vector<double>& xs, double af, double f, double beta, bool tangential) {
             std::vector<double> u(xs.size());
-            return median_seconds(
+            return bench::median_seconds(
                        [&] {
                            if (tangential) cu.ux_line(a_len, af, f, beta, xs.data(), xs.size(), 0.0, u.data());
                            else cu.uz_line(a_len, af, f, beta, xs.data(), xs.size(), 0.0, u.data());
@@ -347,7 +335,7 @@ int benchmark(bool json, const std::string& dir, long n) {
     {
         const long na = 2000;
         double two[2] = {-0.1, 0.1}, o2[2];
-        const double t = median_seconds([&] {
+        const double t = bench::median_seconds([&] {
             for (long i = 0; i < na; ++i) cb.pressure_line(10.5 + 1.9 * double(i) / na, two, o2, 2);
         });
         rows.push_back({"pressure-setup/compiled/1", t / na * 1e9, na, 1});
@@ -358,7 +346,8 @@ int benchmark(bool json, const std::string& dir, long n) {
         for (long i = 0; i < k; ++i) xs[size_t(i)] = -6.2 + 1e-6 + (12.4 - 2e-6) * double(i) / double(k - 1);
         rows.push_back(
             {"pressure-scaling/compiled/1",
-             median_seconds([&] { cb.pressure_line(a_len, xs.data(), o.data(), size_t(k)); }) / double(k) * 1e9, k, 1});
+             bench::median_seconds([&] { cb.pressure_line(a_len, xs.data(), o.data(), size_t(k)); }) / double(k) * 1e9,
+             k, 1});
     }
 
     // stress on the grid x in [-10, 10], z in [-8, -0.01] (a* = 10.8, f = 0.5, plane strain)
@@ -378,7 +367,7 @@ int benchmark(bool json, const std::string& dir, long n) {
     };
     const long ns = 40;
     std::vector<double> vm_exact;
-    const double tse = median_seconds(
+    const double tse = bench::median_seconds(
         [&] {
             vm_exact.clear();
             for (long i = 0; i < ns; ++i)
@@ -394,16 +383,17 @@ int benchmark(bool json, const std::string& dir, long n) {
                           std::abs(cb.stress_at(a_len, astar_len, friction, 0.5 * double(i - 20), -3, nu_p, true)[3] -
                                    vm_exact[size_t(i)]) /
                               vm_scale);
-    rows.push_back({"stress/compiled/1", median_seconds([&] { stress(1); }, 3) / double(ng) * 1e9, ng, 1, vm_err});
     rows.push_back(
-        {"stress/compiled/all", median_seconds([&] { stress(cores); }, 3) / double(ng) * 1e9, ng, cores, vm_err});
+        {"stress/compiled/1", bench::median_seconds([&] { stress(1); }, 3) / double(ng) * 1e9, ng, 1, vm_err});
+    rows.push_back({"stress/compiled/all", bench::median_seconds([&] { stress(cores); }, 3) / double(ng) * 1e9, ng,
+                    cores, vm_err});
     rows.push_back({"stress/exact/1", tse / ns * 1e9, ns, 1});
     // the cost as the grid grows: 1e4 .. 10 ng points (the same grid, repeated)
     for (long k = 10000; k <= 10 * ng; k *= 10) {
         std::vector<double> xs(static_cast<size_t>(k)), zs(xs.size()), o(4 * xs.size());
         for (long i = 0; i < k; ++i) xs[size_t(i)] = gx[size_t(i % ng)], zs[size_t(i)] = gz[size_t(i % ng)];
         rows.push_back({"stress-scaling/compiled/1",
-                        median_seconds(
+                        bench::median_seconds(
                             [&] {
                                 cb.stress_line(a_len, astar_len, friction, xs.data(), zs.data(), size_t(k), nu_p, true,
                                                o.data());
@@ -416,7 +406,7 @@ int benchmark(bool json, const std::string& dir, long n) {
         std::vector<std::complex<double>> w(ngs), phi(ngs), dphi(ngs);
         for (long i = 0; i < ng; ++i) w[size_t(i)] = {gx[size_t(i)], gz[size_t(i)]};
         auto potentials = [&](bool value, bool derivative) {
-            return median_seconds(
+            return bench::median_seconds(
                        [&] {
                            cb.potentials_line(a_len, w.data(), value ? phi.data() : nullptr,
                                               derivative ? dphi.data() : nullptr, ngs);
@@ -435,10 +425,10 @@ int benchmark(bool json, const std::string& dir, long n) {
     std::vector<double> xn(static_cast<size_t>(nn)), on(static_cast<size_t>(nn));
     auto line_row = [&](const char* name, const CompiledBackend& k, double a, double lo, double hi, long count) {
         for (long i = 0; i < count; ++i) xn[size_t(i)] = lo + (hi - lo) * double(i) / double(count - 1);
-        rows.push_back(
-            {name,
-             median_seconds([&] { k.pressure_line(a, xn.data(), on.data(), size_t(count)); }, 3) / double(count) * 1e9,
-             count, 1});
+        rows.push_back({name,
+                        bench::median_seconds([&] { k.pressure_line(a, xn.data(), on.data(), size_t(count)); }, 3) /
+                            double(count) * 1e9,
+                        count, 1});
     };
     line_row("pressure-near-edge/compiled/1", cb, a_len, -6.2 + 1e-9, -6.2 + 1e-3 * a_len, nn);
     const double a_short = 10 * (1 + 1e-6);  // right at the growth start: every point by growth
@@ -462,9 +452,12 @@ int benchmark(bool json, const std::string& dir, long n) {
     const std::time_t now = std::time(nullptr);
     std::strftime(date, sizeof date, "%Y-%m-%d", std::gmtime(&now));
     if (json) {
-        nlohmann::json j = {
-            {"profile", "flat_rounded.prof"}, {"a", a_len}, {"machine", machine()}, {"date", date}, {"cores", cores},
-            {"rows", nlohmann::json::array()}};
+        nlohmann::json j = {{"profile", "flat_rounded.prof"},
+                            {"a", a_len},
+                            {"machine", bench::machine()},
+                            {"date", date},
+                            {"cores", cores},
+                            {"rows", nlohmann::json::array()}};
         for (const Row& r : rows) {
             nlohmann::json o = {{"name", r.name}, {"ns_per_point", r.ns}, {"points", r.points}, {"cores", r.cores}};
             if (r.max_rel_error >= 0) o["max_rel_error"] = r.max_rel_error;
@@ -473,8 +466,8 @@ int benchmark(bool json, const std::string& dir, long n) {
         std::printf("%s\n", j.dump(1).c_str());
         return 0;
     }
-    std::printf("flat_rounded.prof, a = 12.4 (a* = 10.8, f = 0.5), %s, %u cores, %s, medians\n", machine().c_str(),
-                cores, date);
+    std::printf("flat_rounded.prof, a = 12.4 (a* = 10.8, f = 0.5), %s, %u cores, %s, medians\n",
+                bench::machine().c_str(), cores, date);
     std::printf("%-38s %12s %10s %6s %14s\n", "", "ns/point", "points", "cores", "max rel error");
     for (const Row& r : rows) {
         std::printf("%-38s %12.4g %10ld %6u", r.name.c_str(), r.ns, r.points, r.cores);

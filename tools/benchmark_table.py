@@ -6,7 +6,9 @@
 
 rewrites, in each file given, the lines between '<!-- benchmark:begin -->' and '<!-- benchmark:end -->'
 (the full table) and between '<!-- trade:begin -->' and '<!-- trade:end -->' (the short table of what
-each way of evaluating costs, README's). Prints the full table when no file is given."""
+each way of evaluating costs, README's). Prints the full table when no file is given. Given the
+manifest of `punchline-benchmark --trade DIR` instead (DIR/manifest.json), it rewrites the lines
+between '<!-- speed-accuracy:begin -->' and '<!-- speed-accuracy:end -->' with its table."""
 import json
 import sys
 import textwrap
@@ -75,16 +77,31 @@ def table(bench):
     return lines
 
 
+def speed_accuracy(manifest):
+    """The rows of `punchline-benchmark --trade`: time per point and error against 80 digits."""
+    lines = textwrap.wrap(f"{manifest['machine']}, one core, {manifest['date']}; medians; error: the largest "
+                          "difference relative to the sample's largest pressure, against the exact backend at "
+                          "80 digits", 100)
+    lines += ["", "| profile | backend | setting | ns/point | max error |", "|---|---|---|---|---|"]
+    for r in manifest["rows"]:
+        err = "reference" if r["max_error"] is None else f"{r['max_error']:.1e}"
+        lines.append(f"| {r['profile']} | {r['backend']} | {r['setting']} | {r['ns_per_point']:.3g} | {err} |")
+    return lines
+
+
 def main():
     with open(sys.argv[1]) as f:
         bench = json.load(f)
+    trade_run = bool(bench["rows"]) and "setting" in bench["rows"][0]
     if len(sys.argv) < 3:
-        print("\n".join(table(bench)))
+        print("\n".join(speed_accuracy(bench) if trade_run else table(bench)))
         return
     for path in sys.argv[2:]:
         with open(path) as f:
             text = f.read().split("\n")
-        for marker, rows in [("benchmark", table(bench)), ("trade", trade(bench))]:
+        markers = [("speed-accuracy", speed_accuracy(bench))] if trade_run else [("benchmark", table(bench)),
+                                                                                 ("trade", trade(bench))]
+        for marker, rows in markers:
             if f"<!-- {marker}:begin -->" in text:
                 begin, end = text.index(f"<!-- {marker}:begin -->"), text.index(f"<!-- {marker}:end -->")
                 text = text[:begin + 1] + rows + text[end:]

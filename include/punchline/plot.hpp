@@ -14,6 +14,7 @@ namespace punchline {
 struct Curve {
     std::string file;   // relative to the figure's folder
     std::string title;  // its key entry
+    std::string style;  // gnuplot's `with` clause ("linespoints pointtype 7"); empty: lines
 };
 
 struct Figure {
@@ -26,6 +27,8 @@ struct Figure {
     int width = 900, height = 0;  // height 0: 560 for curves; a map's follows `aspect` (equal axes)
     double aspect = 1;            // a map: its z span over its x span
     int column = 2;
+    bool log_x = false, log_y = false;              // curves: logarithmic axes
+    std::string key = "bmargin center horizontal";  // curves: gnuplot's key placement (under the plot)
     std::vector<Curve> curves;
     std::optional<std::pair<double, double>> contact;  // a map: the contact, marked on z = 0
 };

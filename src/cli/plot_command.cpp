@@ -94,7 +94,7 @@ int run(const Options& o) {
         files.push_back(o.field + tag + ".csv");
         const std::string key = name.empty() ? "" : name + " = " + values[k];
         if (!map) {
-            curves.curves.push_back({o.field + tag + ".csv", key});
+            curves.curves.push_back({o.field + tag + ".csv", key, ""});
             continue;
         }
         const std::string label = split_text(spec->inputs + "," + spec->outputs, ',')[size_t(column) - 1];

@@ -45,11 +45,14 @@ std::string curves(const Figure& f) {
     s << "set datafile separator comma\n"
       << "set grid\n"
       << "set xzeroaxis\n"
-      << "set key bmargin center horizontal\n"  // under the plot: never over a curve
-      << "set bmargin 5\n"
-      << "plot ";
+      << "set key " << f.key << "\n"  // by default under the plot: never over a curve
+      << "set bmargin 5\n";
+    if (f.log_x) s << "set logscale x\nset format x \"%.0e\"\n";
+    if (f.log_y) s << "set logscale y\nset format y \"%.0e\"\n";
+    s << "plot ";
     for (size_t i = 0; i < f.curves.size(); ++i)
-        s << (i ? ", \\\n     " : "") << quoted(f.curves[i].file) << " skip 1 using 1:" << f.column << " with lines "
+        s << (i ? ", \\\n     " : "") << quoted(f.curves[i].file) << " skip 1 using 1:" << f.column << " with "
+          << (f.curves[i].style.empty() ? "lines" : f.curves[i].style) << " "
           << (f.curves[i].title.empty() ? "notitle" : "title " + quoted(f.curves[i].title));
     return s.str() + "\n";
 }
@@ -122,7 +125,7 @@ Figure map_figure(const OutputFolder& out, std::vector<std::string>& files, cons
     f.aspect = aspect;
     out.write(name + ".dat", grid_data(csv, column));  // gnuplot's grid layout: a blank line between rows
     files.push_back(name + ".dat");
-    f.curves = {{name + ".dat", ""}};
+    f.curves = {{name + ".dat", "", ""}};
     return f;
 }
 

@@ -152,7 +152,7 @@ std::vector<std::pair<Figure, std::vector<std::string>>> plot_figures(
         evaluate(p.data, n, data);
         const StepState& s = report.steps[size_t(n) - 1];
         if (p.data.field != "stress") {
-            figures.back().first.curves.push_back({data, step_label(s)});
+            figures.back().first.curves.push_back({data, step_label(s), ""});
             figures.back().second.push_back(data);
             continue;
         }

@@ -1,0 +1,57 @@
+// What the benchmark's parts share (tools/benchmark.cpp, tools/benchmark_trade.cpp): medians of
+// repeated runs (the machines are shared and noisy), the machine's name, exact doubles.
+#pragma once
+
+#include <cln/cln.h>
+#include <ginac/ginac.h>
+
+#include <algorithm>
+#include <chrono>
+#include <fstream>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "punchline/codegen.hpp"
+
+namespace bench {
+
+// the median wall time of `runs` calls of f, in seconds
+inline double median_seconds(const std::function<void()>& f, int runs = 5) {
+    using Clock = std::chrono::steady_clock;
+    std::vector<double> t;
+    for (int r = 0; r < runs; ++r) {
+        const auto t0 = Clock::now();
+        f();
+        t.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+    }
+    std::sort(t.begin(), t.end());
+    return t[t.size() / 2];
+}
+
+// the double v as an exact number: every backend evaluates the same point
+inline GiNaC::numeric exact_double(double v) { return GiNaC::numeric(cln::rational(cln::cl_DF(v))); }
+
+// the processor's model and the SIMD set the kernels run in
+inline std::string machine() {
+    std::ifstream cpu("/proc/cpuinfo");
+    std::string line, model = "unknown";
+    while (std::getline(cpu, line))
+        if (line.rfind("model name", 0) == 0) {
+            model = line.substr(line.find(':') + 2);
+            break;
+        }
+    const std::string isa = punchline::simd_isa().name;
+    return model + " (" +
+           (isa.empty()       ? "baseline SIMD"
+            : isa == "avx512" ? "AVX-512"
+            : isa == "avx2"   ? "AVX2"
+                              : isa) +
+           ")";
+}
+
+// The speed-accuracy trade (punchline-benchmark --trade): a table on stdout (or JSON), the figure
+// and its data in the folder `out`.
+int trade(const std::string& profiles_dir, const std::string& out, bool json);
+
+}  // namespace bench
