@@ -24,6 +24,19 @@ bool has_primitive(const ex& e) {
     return false;
 }
 
+// Every symbol of a profile is real (parameters, xi, a), but GiNaC's symbols are complex: it writes
+// abs(t)^2 as t conjugate(t), which expand() then spreads over the terms. conjugate(e) is e here.
+struct RealSymbols : map_function {
+    ex operator()(const ex& e) override {
+        if (is_ex_the_function(e, conjugate_function)) return e.op(0).map(*this);
+        return e.map(*this);
+    }
+};
+ex expand_real(const ex& e) {
+    RealSymbols r;
+    return expand(expand(e).map(r));
+}
+
 class Decomposer {
 public:
     Decomposer(const Profile& p, const std::map<std::string, numeric>& values) : p_(p) {
@@ -35,7 +48,7 @@ public:
     }
 
     void add(const ex& gap, const ex& coeff, bool mirrored) {
-        const ex e = expand(gap);
+        const ex e = expand_real(gap);
         if (is_a<GiNaC::add>(e)) {
             for (size_t i = 0; i < e.nops(); ++i) term(e.op(i), coeff, mirrored);
         } else {
@@ -85,7 +98,7 @@ private:
     // The formula terms of one orientation: polynomials in xi become a polynomial slope piece,
     // C xi^alpha a power law, each with its closed forms; the rest one general component.
     void formula(const ex& sum, bool mirrored) {
-        const ex e = expand(sum);
+        const ex e = expand_real(sum);
         ex poly = 0, rest = 0;
         for (size_t i = 0; i < (is_a<GiNaC::add>(e) ? e.nops() : 1); ++i) {
             const ex t = is_a<GiNaC::add>(e) ? e.op(i) : e;

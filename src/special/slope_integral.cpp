@@ -125,23 +125,36 @@ struct OnPart : map_function {
 using Integrand = std::function<numeric(const ex& G, const numeric& theta)>;
 
 // int_lo^hi F(G, theta) d theta over the part of (0, pi/2) given, F including the weight's
-// Jacobian, split at the cuts inside it, each part with its own G
+// Jacobian, split at the cuts inside it, each part with its own G. The widest part first: the
+// others are then converged relative to what it carries too, not to themselves alone. A part
+// next to a cut that is nearly at Re zeta is as narrow as their distance, and its remainder the
+// difference of terms that cancel to the value there: relative to itself it would never converge.
 numeric over(const Integrand& F, const ex& G, const numeric& lo, const numeric& hi, const numeric& scale,
              const std::vector<numeric>& cuts, numeric* magnitude = nullptr) {
-    numeric sum = 0, from = lo;
-    if (magnitude) *magnitude = 0;
-    auto part = [&](const numeric& to) {
-        numeric m;
-        const numeric mid = sin((from + to) / 2);
-        OnPart on(mid * mid);
-        const ex Gp = cuts.empty() ? G : G.map(on);
-        sum += tanh_sinh([&](const numeric& th) { return F(Gp, th); }, from, to, std::nullopt, 12, true, scale, &m);
-        if (magnitude) *magnitude += m;
-        from = to;
-    };
+    std::vector<numeric> ends = {lo};
     for (const numeric& c : cuts)
-        if (c > lo && c < hi) part(c);
-    part(hi);
+        if (c > lo && c < hi) ends.push_back(c);
+    ends.push_back(hi);
+    std::vector<size_t> order(ends.size() - 1);
+    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(),
+              [&](size_t i, size_t j) { return ends[i + 1] - ends[i] > ends[j + 1] - ends[j]; });
+    numeric sum = 0, carried = 0;  // carried: the integral of |F| over the parts done
+    const bool sided = G.has(unit_step(wild())) || G.has(abs(wild()));
+    for (const size_t i : order) {
+        numeric m;
+        const numeric mid = sin((ends[i] + ends[i + 1]) / 2);
+        // (also without a cut inside: a step that stays off on the whole part must drop its terms
+        // exactly, not leave their cancellation to rounding, which no relative tolerance resolves)
+        OnPart on(mid * mid);
+        const ex Gp = sided ? expand(G.map(on)) : G;
+        const numeric floor = std::max(scale.is_negative() ? numeric(0) : scale, carried);
+        const numeric part_scale = floor.is_zero() ? scale : floor;
+        sum += tanh_sinh([&](const numeric& th) { return F(Gp, th); }, ends[i], ends[i + 1], std::nullopt, 12, true,
+                         part_scale, &m);
+        carried += m;
+    }
+    if (magnitude) *magnitude = carried;
     return sum;
 }
 
@@ -196,7 +209,11 @@ ex cauchy_evalf(const ex& G, const ex& zeta_ex, const ex& n_ex) {
     std::vector<numeric> taylor;  // G^(k)(x0)/k!, k < n
     numeric closed = 0;
     if (near) {
-        ex Gk = G;
+        // the Taylor polynomial of the part holding x0 (at a cut: either, the slope being
+        // continuous): its terms cancel exactly where that part's G vanishes, which the remainder
+        // (G - T)/(u - zeta) needs; from the unsided G they would leave rounding, a logarithm
+        OnPart at_x0(x0);
+        ex Gk = G.has(unit_step(wild())) || G.has(abs(wild())) ? expand(G.map(at_x0)) : G;
         for (int k = 0; k < n; ++k) {
             taylor.push_back(at(Gk, x0) / ex_to<numeric>(factorial(numeric(k))));
             Gk = Gk.diff(u);

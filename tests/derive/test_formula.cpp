@@ -76,6 +76,11 @@ TEST_CASE("formula terms: polynomials and C xi^alpha take the primitives' closed
     CHECK(kinds(head + "gap = C*abs(a/2 - xi)^k") == std::vector<Kind>{Kind::sympower_hyp});
     CHECK(kinds(head + "frame x0 = -a/2\ngap = C*abs(x)^3") == std::vector<Kind>{Kind::piece, Kind::piece});
     CHECK(kinds(head + "gap = C*abs(xi - 1)^3") == std::vector<Kind>{Kind::general});  // not centred
+    // |t|^2 is t^2 (the symbols are real; GiNaC's complex symbols would give t conjugate(t))
+    CHECK(kinds(head + "gap = C*abs(xi - 1)^2 + xi^3") == std::vector<Kind>{Kind::piece});
+    test::Engine squared(head + "gap = C*abs(xi - 1)^2");
+    test::Engine plain(head + "gap = C*(xi - 1)^2");
+    CHECK(squared.exact->force(2) == plain.exact->force(2));
     // |x|^(3/2) centred has the symmetric power law's numbers
     test::Engine sym(head + "frame x0 = -a/2\nedges smooth smooth\ngap = C*abs(x)^(3/2)");
     test::Engine prim(head + "frame x0 = -a/2\nedges smooth smooth\ngap = sympower(3/2, C)");
