@@ -28,34 +28,6 @@ struct Options : EvalRequest {
     bool with_error = false;
 };
 
-// The quadrature backend's error estimate: the same request at a tolerance 1000 times tighter, and
-// per output column err_NAME = |value - that value|. Where the quadrature has
-// converged the tighter value has about twice the digits, so the difference is the error of the
-// first (a bound in practice, not a proof). It is the quadrature's error: double precision's rounding
-// (about 1e-15 of the value, up to 1e-12 of the field's scale at the extremes) comes on top.
-std::string with_error_columns(const EvalRequest& o, const std::function<void(const Profile&)>& ready) {
-    if (o.backend != "quadrature") throw UsageError("--with-error is the quadrature backend's: --backend quadrature");
-    const std::string csv = evaluate_csv(o, ready);
-    EvalRequest tighter = o;
-    tighter.tol = 1e-3 * (o.tol == -1 ? 1e-10 : o.tol);
-    const std::vector<std::string> rows = split_text(csv, '\n'), ref = split_text(evaluate_csv(tighter), '\n');
-    const size_t inputs = find_field(o.field)->point ? 2 : 1;
-    std::string out;
-    for (size_t r = 0; r < rows.size() && r < ref.size(); ++r) {
-        if (rows[r].empty()) continue;
-        const std::vector<std::string> cells = split_text(rows[r], ','), other = split_text(ref[r], ',');
-        out += rows[r];
-        for (size_t c = inputs; c < cells.size(); ++c) {
-            if (r == 0) out += ",err_" + cells[c];
-            else if (cells[c] == other.at(c)) out += ",0";  // also inf next to inf
-            else                                            // three digits, rounded up (1% up, then to nearest)
-                out += "," + format_double(1.01 * std::abs(std::stod(cells[c]) - std::stod(other.at(c))), 3);
-        }
-        out += "\n";
-    }
-    return out;
-}
-
 // "LO:HI:N": N equally spaced exact values from LO to HI (N >= 2), or N = 1: LO alone.
 std::vector<numeric> parse_range(const std::string& tok, const std::vector<std::string>& parts,
                                  const std::string& option) {
@@ -109,7 +81,9 @@ std::vector<Item> parse_items(const std::string& list, bool pairs, const std::st
     return items;
 }
 
-std::string evaluate_csv(const EvalRequest& o, const std::function<void(const Profile&)>& ready) {
+namespace {
+
+const FieldSpec& checked_field(const EvalRequest& o) {
     const FieldSpec* spec = find_field(o.field);
     if (!spec) throw UsageError("unknown --field '" + o.field + "' (one of " + field_names() + ")");
     if (!o.backend.empty() && o.backend != "exact" && o.backend != "compiled" && o.backend != "quadrature")
@@ -120,202 +94,291 @@ std::string evaluate_csv(const EvalRequest& o, const std::function<void(const Pr
     if (o.tol != -1 && !quadrature) throw UsageError("--tol is the quadrature backend's: --backend quadrature");
     if (o.digits != -1 && (o.digits < 1 || o.digits > max_digits))
         throw UsageError("--digits must be between 1 and " + std::to_string(max_digits));
-    const std::vector<Item> items = parse_items(o.at, spec->point, "--at");
-
-    const Profile p = load_profile(o.file);
-    if (ready) ready(p);
-    // no --backend: compiled wherever it exists (at most 17 digits)
-    const bool compiled = o.backend == "compiled" || quadrature || (o.backend.empty() && o.digits <= 17);
-    const int digits = o.digits > 0 ? o.digits : (compiled ? 17 : 20);
-    const ValueMap values = parse_sets(p, o.sets, {"astar", "f", "xref", "nu", "beta"});
     if (o.plane != "strain" && o.plane != "stress") throw UsageError("--plane must be 'strain' or 'stress'");
-    Derivation d(p, values);
-    ExactBackend backend(d, values, digits);
-    ExactMechanics mech(backend);
-    const int shown = std::max(digits, 17);
-    const std::string f = spec->name;
-    auto need = [&](const std::string& name) -> numeric {
-        if (auto it = values.find(name); it != values.end()) return it->second;
-        if (const ParamDecl* q = p.find_param(name)) {  // e.g. the profile's own nu
-            if (name == "nu") check_poisson(q->value, p.file + ": the parameter nu");
+    return *spec;
+}
+
+// One eval request, read and checked: its field, points, profile and values, admissible, with the
+// exact backend that checks admissibility and evaluates what a compiled backend does not. Its rows
+// can then be evaluated on several compiled backends (--with-error: two tolerances).
+class Evaluation {
+public:
+    Evaluation(const EvalRequest& o, const std::function<void(const Profile&)>& ready)
+        : o_(o),
+          spec_(checked_field(o)),
+          f_(spec_.name),
+          items_(parse_items(o.at, spec_.point, "--at")),
+          p_(loaded(o.file, ready)),
+          compiled_(o.backend == "compiled" || o.backend == "quadrature" || (o.backend.empty() && o.digits <= 17)),
+          digits_(o.digits > 0 ? o.digits : (compiled_ ? 17 : 20)),
+          shown_(std::max(digits_, 17)),
+          values_(parse_sets(p_, o.sets, {"astar", "f", "xref", "nu", "beta"})),
+          d_(p_, values_),
+          backend_(d_, values_, digits_),
+          mech_(backend_) {
+        check_admissible();
+    }
+
+    // The compiled backend of the request (quadrature: at tolerance tol, -1 its default), or null:
+    // the exact one (asked for, or no compiler where the kernels are not built in).
+    std::unique_ptr<CompiledBackend> compiled(double tol) {
+        if (o_.backend == "quadrature") {
+            routes_.push_back(
+                std::make_unique<QuadratureRoutes>(p_, values_, tol == -1 ? std::nullopt : std::optional<double>(tol)));
+            return std::make_unique<CompiledBackend>(routes_.back()->derivation, routes_.back()->values,
+                                                     spec_.closed_forms);
+        }
+        if (compiled_) try {
+                return std::make_unique<CompiledBackend>(d_, values_, spec_.closed_forms);
+            } catch (const CompileError& e) {
+                if (o_.backend == "compiled") throw;  // asked for: the error; else the exact backend
+                warn(std::string(e.what()) + "\nusing the exact backend instead");
+            }
+        return nullptr;
+    }
+
+    std::string csv(const CompiledBackend* cb) {
+        std::vector<std::string> line;  // cells of the fields evaluated a line at a time
+        if (f_ == "uz" || f_ == "ux") line = cb ? compiled_displacements(*cb) : exact_displacements();
+        if (cb && is_point_field()) line = compiled_points(*cb);
+        std::ostringstream out;
+        const auto& unknown = p_.unknown;  // the frame of a 'solve' profile comes with its unknown
+        out << spec_.inputs << "," << spec_.outputs << (f_ == "frame" && unknown ? "," + unknown->name : "") << "\n";
+        for (size_t i = 0; i < items_.size(); ++i) {
+            const std::string& t = items_[i].text;
+            out << (spec_.point ? t.substr(0, t.find(':')) + "," + t.substr(t.find(':') + 1) : t);
+            out << (!line.empty() ? line[i] : cb ? compiled_cells(*cb, items_[i].values[0]) : exact_cells(items_[i]));
+            out << "\n";
+        }
+        return out.str();
+    }
+
+private:
+    static Profile loaded(const std::string& file, const std::function<void(const Profile&)>& ready) {
+        Profile p = load_profile(file);
+        if (ready) ready(p);
+        return p;
+    }
+
+    bool is_point_field() const {
+        return f_ == "pressure" || f_ == "traction" || f_ == "stress" || f_ == "potential" || f_ == "dpotential";
+    }
+
+    numeric need(const std::string& name) const {
+        if (auto it = values_.find(name); it != values_.end()) return it->second;
+        if (const ParamDecl* q = p_.find_param(name)) {  // e.g. the profile's own nu
+            if (name == "nu") check_poisson(q->value, p_.file + ": the parameter nu");
             return q->value;
         }
-        throw UsageError("--field " + f + " needs " + name + ": --set " + name + "=VALUE");
-    };
-    auto tangential = [&] {
+        throw UsageError("--field " + f_ + " needs " + name + ": --set " + name + "=VALUE");
+    }
+    Tangential tangential() const {
         const Tangential t{need("astar"), need("f")};
-        check_tangential(backend.contact_length(), t);
+        check_tangential(backend_.contact_length(), t);
         return t;
-    };
-    auto optional_tangential = [&]() -> std::optional<Tangential> {
-        if (values.count("astar") || values.count("f")) return tangential();
+    }
+    std::optional<Tangential> optional_tangential() const {
+        if (values_.count("astar") || values_.count("f")) return tangential();
         return std::nullopt;
-    };
+    }
     // Dundurs' beta: given, or of a rigid punch on a body of Poisson's ratio nu
-    auto coupling = [&]() -> numeric {
-        if (auto it = values.find("beta"); it != values.end()) return it->second;
-        if (!values.count("nu") && !p.find_param("nu"))
-            throw UsageError("--field " + f +
+    numeric coupling() const {
+        if (auto it = values_.find("beta"); it != values_.end()) return it->second;
+        if (!values_.count("nu") && !p_.find_param("nu"))
+            throw UsageError("--field " + f_ +
                              " couples the normal and tangential problems: --set nu=VALUE (a rigid "
                              "punch on a body of Poisson's ratio nu) or --set beta=VALUE (Dundurs' beta of the pair)");
-        return MaterialPair{{1, need("nu")}, std::nullopt, o.plane == "stress" ? Plane::stress : Plane::strain}
+        return MaterialPair{{1, need("nu")}, std::nullopt, o_.plane == "stress" ? Plane::stress : Plane::strain}
             .dundurs_beta();
-    };
+    }
+    Plane plane() const { return o_.plane == "stress" ? Plane::stress : Plane::strain; }
 
     // Admissibility first (p'(s) >= 0, p >= 0, separation), so that no partial output is written.
-    if (f == "force" || f == "edge" || f == "frame") {
-        for (const Item& it : items) {
-            if (!it.values[0].is_positive()) throw UsageError(f + ": a must be > 0");
-            check_contact(backend, it.values[0], 16);
+    void check_admissible() {
+        if (f_ == "force" || f_ == "edge" || f_ == "frame") {
+            for (const Item& it : items_) {
+                if (!it.values[0].is_positive()) throw UsageError(f_ + ": a must be > 0");
+                check_contact(backend_, it.values[0], 16);
+            }
+        } else if (f_ != "dforce") {
+            check_contact(backend_, backend_.contact_length(), 16);
         }
-    } else if (f != "dforce") {
-        check_contact(backend, backend.contact_length(), 16);
     }
 
-    std::unique_ptr<CompiledBackend> cb;
-    std::unique_ptr<QuadratureRoutes> qr;
-    if (quadrature) {
-        qr = std::make_unique<QuadratureRoutes>(p, values, o.tol == -1 ? std::nullopt : std::optional<double>(o.tol));
-        cb = std::make_unique<CompiledBackend>(qr->derivation, qr->values, spec->closed_forms);
-    } else if (compiled) try {
-            cb = std::make_unique<CompiledBackend>(d, values, spec->closed_forms);
-        } catch (const CompileError& e) {
-            if (o.backend == "compiled") throw;  // asked for: the error; else the exact backend
-            warn(std::string(e.what()) + "\nusing the exact backend instead");
-        }
-    auto dbl = [](double v) { return format_double(v, 17); };
+    static std::string dbl(double v) { return format_double(v, 17); }
 
     // displacements are lines (marched out from the edges): all points in one go
-    std::vector<std::string> line;
-    if (f == "uz" || f == "ux") {
+    std::vector<std::string> compiled_displacements(const CompiledBackend& cb) const {
         const std::optional<Tangential> t = optional_tangential();
-        const numeric beta = f == "ux" || t ? coupling() : numeric(0);  // uz alone: no tangential load to couple
-        std::vector<numeric> xs;
-        for (const Item& it : items) xs.push_back(it.values[0]);
-        const numeric xref = need("xref");
-        if (cb) {
-            std::vector<double> dx;
-            for (const numeric& x : xs) dx.push_back(x.to_double());
-            const double a = cb->contact_length(), as = t ? t->astar.to_double() : 0, fr = t ? t->f.to_double() : 0;
-            for (const double v : f == "uz" ? cb->uz_line(a, as, fr, beta.to_double(), dx, xref.to_double())
-                                            : cb->ux_line(a, as, fr, beta.to_double(), dx, xref.to_double()))
-                line.push_back(dbl(v));
-        } else {
-            const numeric a = backend.contact_length();
-            for (const numeric& v : f == "uz" ? mech.uz_line(a, xs, xref, t, beta) : mech.ux_line(a, t, xs, xref, beta))
-                line.push_back(format_number(v, shown));
-        }
+        const double beta = f_ == "ux" || t ? coupling().to_double() : 0;  // uz alone: no tangential load to couple
+        std::vector<double> xs;
+        for (const Item& it : items_) xs.push_back(it.values[0].to_double());
+        const double a = cb.contact_length(), as = t ? t->astar.to_double() : 0, fr = t ? t->f.to_double() : 0;
+        const double xref = need("xref").to_double();
+        std::vector<std::string> cells;
+        for (const double v :
+             f_ == "uz" ? cb.uz_line(a, as, fr, beta, xs, xref) : cb.ux_line(a, as, fr, beta, xs, xref))
+            cells.push_back("," + dbl(v));
+        return cells;
     }
-    // the point fields of the compiled backend: all points through its block kernels, on all cores
-    const bool point_field =
-        f == "pressure" || f == "traction" || f == "stress" || f == "potential" || f == "dpotential";
-    if (cb && point_field) {
-        const size_t n = items.size();
-        const bool complex_point = f == "stress" || f == "potential" || f == "dpotential";
+    std::vector<std::string> exact_displacements() {
+        const std::optional<Tangential> t = optional_tangential();
+        const numeric beta = f_ == "ux" || t ? coupling() : numeric(0);
+        std::vector<numeric> xs;
+        for (const Item& it : items_) xs.push_back(it.values[0]);
+        const numeric a = backend_.contact_length(), xref = need("xref");
+        std::vector<std::string> cells;
+        for (const numeric& v : f_ == "uz" ? mech_.uz_line(a, xs, xref, t, beta) : mech_.ux_line(a, t, xs, xref, beta))
+            cells.push_back("," + format_number(v, shown_));
+        return cells;
+    }
+
+    // the point fields of a compiled backend: all points through its block kernels, on all cores
+    std::vector<std::string> compiled_points(const CompiledBackend& cb) const {
+        const size_t n = items_.size();
+        const bool complex_point = f_ == "stress" || f_ == "potential" || f_ == "dpotential";
         std::vector<double> x(n), z(complex_point ? n : 0);
         for (size_t i = 0; i < n; ++i) {
-            x[i] = items[i].values[0].to_double();
-            if (complex_point && !((z[i] = items[i].values[1].to_double()) < 0))
-                throw UsageError(f + ": z must be < 0 (the body is z < 0)");
+            x[i] = items_[i].values[0].to_double();
+            if (complex_point && !((z[i] = items_[i].values[1].to_double()) < 0))
+                throw UsageError(f_ + ": z must be < 0 (the body is z < 0)");
         }
-        const double a = cb->contact_length();
-        const int width = f == "stress" ? 4 : complex_point ? 2 : 1;
+        const double a = cb.contact_length();
+        const int width = f_ == "stress" ? 4 : complex_point ? 2 : 1;
         std::vector<double> v(n * size_t(width));
         std::function<void(Eigen::Index, Eigen::Index)> block;
-        if (f == "pressure") {
-            block = [&](Eigen::Index b, Eigen::Index e) { cb->pressure_line(a, &x[b], &v[b], size_t(e - b)); };
-        } else if (f == "traction") {
+        if (f_ == "pressure") {
+            block = [&](Eigen::Index b, Eigen::Index e) { cb.pressure_line(a, &x[b], &v[b], size_t(e - b)); };
+        } else if (f_ == "traction") {
             const Tangential t = tangential();
             const double as = t.astar.to_double(), fr = t.f.to_double();
             block = [&, as, fr](Eigen::Index b, Eigen::Index e) {
-                cb->traction_line(a, as, fr, &x[b], &v[b], size_t(e - b));
+                cb.traction_line(a, as, fr, &x[b], &v[b], size_t(e - b));
             };
-        } else if (f == "stress") {
-            double as = 0, fr = 0;
-            if (values.count("astar") || values.count("f")) {
-                const Tangential t = tangential();
-                as = t.astar.to_double(), fr = t.f.to_double();
-            }
+        } else if (f_ == "stress") {
+            const std::optional<Tangential> t = optional_tangential();
+            const double as = t ? t->astar.to_double() : 0, fr = t ? t->f.to_double() : 0;
             const double nu = need("nu").to_double();
-            const bool strain = o.plane != "stress";
+            const bool strain = plane() == Plane::strain;
             block = [&, as, fr, nu, strain](Eigen::Index b, Eigen::Index e) {
-                cb->stress_line(a, as, fr, &x[b], &z[b], size_t(e - b), nu, strain, &v[4 * b]);
+                cb.stress_line(a, as, fr, &x[b], &z[b], size_t(e - b), nu, strain, &v[4 * b]);
             };
         } else {
             block = [&](Eigen::Index b, Eigen::Index e) {
                 std::vector<std::complex<double>> w(size_t(e - b)), r(size_t(e - b));
                 for (Eigen::Index i = b; i < e; ++i) w[size_t(i - b)] = {x[i], z[i]};
-                cb->potential_line(a, w.data(), r.data(), w.size(), f == "dpotential");
+                cb.potential_line(a, w.data(), r.data(), w.size(), f_ == "dpotential");
                 for (Eigen::Index i = b; i < e; ++i)
                     v[2 * i] = r[size_t(i - b)].real(), v[2 * i + 1] = r[size_t(i - b)].imag();
             };
         }
-        parallel_ranges(static_cast<Eigen::Index>(n), block, 0, f);
-        for (size_t i = 0; i < n; ++i) {
-            std::string cells;
-            for (int c = 0; c < width; ++c) cells += "," + dbl(v[i * size_t(width) + size_t(c)]);
-            line.push_back(cells);
-        }
+        parallel_ranges(static_cast<Eigen::Index>(n), block, 0, f_);
+        std::vector<std::string> cells(n);
+        for (size_t i = 0; i < n; ++i)
+            for (int c = 0; c < width; ++c) cells[i] += "," + dbl(v[i * size_t(width) + size_t(c)]);
+        return cells;
     }
-    std::ostringstream out;
-    const auto& unknown = p.unknown;  // the frame of a 'solve' profile comes with its unknown
-    out << spec->inputs << "," << spec->outputs << (f == "frame" && unknown ? "," + unknown->name : "") << "\n";
-    for (const Item& it : items) {
-        out << (spec->point ? it.text.substr(0, it.text.find(':')) + "," + it.text.substr(it.text.find(':') + 1)
-                            : it.text);
+
+    // a field of the contact length (or of a* for tforce) on a compiled backend
+    std::string compiled_cells(const CompiledBackend& cb, const numeric& v0) const {
+        const double x = v0.to_double();
+        if (f_ == "dforce") return "," + dbl(cb.dforce(x));
+        if (f_ == "force") return "," + dbl(cb.force(x));
+        if (f_ == "edge") {
+            const auto k = cb.edge_factors(x);
+            return "," + dbl(k.first) + "," + dbl(k.second);
+        }
+        if (f_ == "frame") {
+            const double x0 = cb.frame_x0(x);
+            return "," + dbl(x0) + "," + dbl(x0 + x) + (p_.unknown ? "," + dbl(cb.unknown(x)) : "");
+        }
+        const Tangential t{v0, need("f")};  // tforce
+        check_tangential(cb.contact_length(), t);
+        return "," + dbl(cb.tforce(cb.contact_length(), x, t.f.to_double()));
+    }
+
+    std::string exact_cells(const Item& it) {
         const numeric& v0 = it.values[0];
-        if (cb) {
-            const double x = v0.to_double();
-            if (f == "dforce") out << "," << dbl(cb->dforce(x));
-            else if (f == "force") out << "," << dbl(cb->force(x));
-            else if (f == "edge") {
-                const auto k = cb->edge_factors(x);
-                out << "," << dbl(k.first) << "," << dbl(k.second);
-            } else if (point_field) out << line[static_cast<size_t>(&it - items.data())];
-            else if (f == "frame") {
-                const double x0 = cb->frame_x0(x);
-                out << "," << dbl(x0) << "," << dbl(x0 + x);
-                if (unknown) out << "," << dbl(cb->unknown(x));
-            } else if (f == "tforce") {
-                const Tangential t{v0, need("f")};
-                check_tangential(cb->contact_length(), t);
-                out << "," << dbl(cb->tforce(cb->contact_length(), x, t.f.to_double()));
-            } else if (f == "uz" || f == "ux") out << "," << line[static_cast<size_t>(&it - items.data())];
-        } else if (f == "dforce") out << "," << format_value([&] { return backend.dforce(v0); }, shown);
-        else if (f == "force") out << "," << format_value([&] { return backend.force(v0); }, shown);
-        else if (f == "pressure") out << "," << format_value([&] { return backend.pressure(v0); }, shown);
-        else if (f == "traction") {
+        auto number = [&](const numeric& v) { return "," + format_number(v, shown_); };
+        auto value = [&](const std::function<numeric()>& g) { return "," + format_value(g, shown_); };
+        if (f_ == "dforce") return value([&] { return backend_.dforce(v0); });
+        if (f_ == "force") return value([&] { return backend_.force(v0); });
+        if (f_ == "pressure") return value([&] { return backend_.pressure(v0); });
+        if (f_ == "traction") {
             const Tangential t = tangential();
-            out << "," << format_value([&] { return mech.traction(backend.contact_length(), t, v0); }, shown);
-        } else if (f == "tforce") {
-            out << "," << format_value([&] { return mech.tforce(backend.contact_length(), {v0, need("f")}); }, shown);
-        } else if (f == "uz" || f == "ux") {
-            out << "," << line[static_cast<size_t>(&it - items.data())];
-        } else if (f == "stress") {
-            std::optional<Tangential> t;
-            if (values.count("astar") || values.count("f")) t = tangential();
-            const StressState st = mech.stress(backend.contact_length(), t, v0, it.values[1], need("nu"),
-                                               o.plane == "stress" ? Plane::stress : Plane::strain);
-            for (const numeric& c : {st.sigma_x, st.sigma_z, st.tau_xz, st.von_mises})
-                out << "," << format_number(c, shown);
-        } else if (f == "frame") {
-            const numeric x0 = backend.frame_x0(v0);
-            out << "," << format_number(x0, shown) << "," << format_number(x0 + v0, shown);
-            if (unknown) out << "," << format_number(backend.unknown(v0), shown);
-        } else if (f == "edge") {
-            const auto k = backend.edge_factors(v0);
-            out << "," << format_number(k.first, shown) << "," << format_number(k.second, shown);
-        } else {
-            const numeric v =
-                f == "potential" ? backend.potential(v0, it.values[1]) : backend.dpotential(v0, it.values[1]);
-            out << "," << format_number(v.real(), shown) << "," << format_number(v.imag(), shown);
+            return value([&] { return mech_.traction(backend_.contact_length(), t, v0); });
         }
-        out << "\n";
+        if (f_ == "tforce") return value([&] { return mech_.tforce(backend_.contact_length(), {v0, need("f")}); });
+        if (f_ == "stress") {
+            const StressState st =
+                mech_.stress(backend_.contact_length(), optional_tangential(), v0, it.values[1], need("nu"), plane());
+            return number(st.sigma_x) + number(st.sigma_z) + number(st.tau_xz) + number(st.von_mises);
+        }
+        if (f_ == "frame") {
+            const numeric x0 = backend_.frame_x0(v0);
+            return number(x0) + number(x0 + v0) + (p_.unknown ? number(backend_.unknown(v0)) : "");
+        }
+        if (f_ == "edge") {
+            const auto k = backend_.edge_factors(v0);
+            return number(k.first) + number(k.second);
+        }
+        const numeric v =
+            f_ == "potential" ? backend_.potential(v0, it.values[1]) : backend_.dpotential(v0, it.values[1]);
+        return number(v.real()) + number(v.imag());
     }
-    return out.str();
+
+    const EvalRequest& o_;
+    const FieldSpec& spec_;
+    const std::string f_;
+    const std::vector<Item> items_;
+    const Profile p_;
+    const bool compiled_;
+    const int digits_, shown_;
+    const ValueMap values_;
+    Derivation d_;
+    ExactBackend backend_;
+    ExactMechanics mech_;
+    std::vector<std::unique_ptr<QuadratureRoutes>> routes_;  // the derivations the quadrature backends use
+};
+
+}  // namespace
+
+std::string evaluate_csv(const EvalRequest& o, const std::function<void(const Profile&)>& ready) {
+    Evaluation e(o, ready);
+    const std::unique_ptr<CompiledBackend> cb = e.compiled(o.tol);
+    return e.csv(cb.get());
 }
 
 namespace {
+
+// The quadrature backend's error estimate: the same request at a tolerance 1000 times tighter, and
+// per output column err_NAME = |value - that value|, both on one derivation and one admissibility
+// check. Where the quadrature has converged the tighter value has about twice the digits, so the difference is the
+// error of the first (a bound in practice, not a proof). It is the quadrature's error: double precision's rounding
+// (about 1e-15 of the value, up to 1e-12 of the field's scale at the extremes) comes on top.
+std::string with_error_columns(const EvalRequest& o, const std::function<void(const Profile&)>& ready) {
+    if (o.backend != "quadrature") throw UsageError("--with-error is the quadrature backend's: --backend quadrature");
+    Evaluation e(o, ready);
+    const std::unique_ptr<CompiledBackend> cb = e.compiled(o.tol),
+                                           tighter = e.compiled(1e-3 * (o.tol == -1 ? 1e-10 : o.tol));
+    const std::vector<std::string> rows = split_text(e.csv(cb.get()), '\n'),
+                                   ref = split_text(e.csv(tighter.get()), '\n');
+    const size_t inputs = find_field(o.field)->point ? 2 : 1;
+    std::string out;
+    for (size_t r = 0; r < rows.size() && r < ref.size(); ++r) {
+        if (rows[r].empty()) continue;
+        const std::vector<std::string> cells = split_text(rows[r], ','), other = split_text(ref[r], ',');
+        out += rows[r];
+        for (size_t c = inputs; c < cells.size(); ++c) {
+            if (r == 0) out += ",err_" + cells[c];
+            else if (cells[c] == other.at(c)) out += ",0";  // also inf next to inf
+            else                                            // three digits, rounded up (1% up, then to nearest)
+                out += "," + format_double(1.01 * std::abs(std::stod(cells[c]) - std::stod(other.at(c))), 3);
+        }
+        out += "\n";
+    }
+    return out;
+}
 
 int run(const Options& o) {
     std::optional<OutputFile> file;  // checked before any work; written whole, then renamed
