@@ -12,7 +12,7 @@
 
 namespace punchline {
 
-constexpr const char* generator_version = "punchline-kernels-22";
+constexpr const char* generator_version = "punchline-kernels-23";
 
 // Re-executes the program (argv as given to main) with address-space randomisation off, once,
 // before any output: GiNaC's term order follows libginac's load address, and text meant to be

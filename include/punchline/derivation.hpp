@@ -60,8 +60,10 @@ struct Component {
     enum class Kind { piece, power_hyp, sympower_hyp, flat, general } kind;
     GiNaC::ex coeff;  // scalar multiple from the gap expression
     bool mirrored = false;
-    GiNaC::ex b = 0;  // piece: slope z'(xi) = H(xi - b) q(xi) on the contact
-    GiNaC::lst q;     // piece: coefficients of q in powers of xi
+    // piece: slope z'(xi) = H(xi - b) q(xi) on the contact; general: z' = 0 for xi < b (b = 0:
+    // not known), so that its fields switch on at a = b as a piece's do, and the growth knows it
+    GiNaC::ex b = 0;
+    GiNaC::lst q;  // piece: coefficients of q in powers of xi
     // piece: whether z'(xi) = q(xi) holds on the whole line (hertz, integer powers), so that the
     // punch beyond the contact edges continues the polynomial, not H(xi - b) q(xi) (separation)
     bool whole_line = false;

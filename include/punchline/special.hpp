@@ -42,6 +42,10 @@ DECLARE_FUNCTION_1P(slope_edge)
 DECLARE_FUNCTION_3P(slope_cauchy)
 const GiNaC::symbol& slope_variable();
 DECLARE_FUNCTION_1P(unit_step)
+// A sum kept as one operand where it meets other terms, so that generated code forms it first:
+// GiNaC flattens (s - b) - s r into s - b - s r, whose double evaluation may lose the digits of
+// s - b. The value and derivative are those of its argument.
+DECLARE_FUNCTION_1P(grouped)
 
 // The unit step H(x) (1 for x > 0, 0 for x < 0, 1/2 at 0) of a slope piece that starts inside
 // the contact, when the quadrature routes take a profile's primitives as formulas (a rounding is

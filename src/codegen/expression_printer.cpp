@@ -38,6 +38,29 @@ std::string text(const ex& e) {
     return os.str();
 }
 
+// G(1 - r) in a form whose double evaluation keeps the digits of a distance to u = 1: each sum
+// polynomial in r (a unit step's argument, a piece's polynomial) as sum_k c_k r^k with each c_k
+// brought to one fraction and grouped, so that s (1 - r) - b is computed as (s - b) - s r.
+// Products and powers are kept as they are, factor by factor ((s - b - s r)^2 is not expanded).
+ex in_rest(const ex& e, const symbol& r) {
+    if (!e.has(r)) return e;
+    if (!is_a<mul>(e) && !is_a<power>(e) && e.is_polynomial(r)) {
+        const ex p = e.expand();
+        ex out = 0;
+        for (int k = p.ldegree(r); k <= p.degree(r); ++k) {
+            const ex c = normal(p.coeff(r, k));
+            out += (is_a<add>(c) ? grouped(c) : c) * pow(r, k);
+        }
+        return out;
+    }
+    struct Parts : map_function {
+        const symbol& r;
+        explicit Parts(const symbol& v) : r(v) {}
+        ex operator()(const ex& x) override { return in_rest(x, r); }
+    } parts(r);
+    return e.map(parts);
+}
+
 class CsePrinter {
 public:
     // `points`: the symbols that change from point to point of a block (none: a single point)
@@ -194,6 +217,7 @@ private:
         }
         if (f == "slope_abel" || f == "slope_edge" || f == "slope_cauchy") return slope(e, f);
         if (f == "unit_step") return d_.step(arg(0));
+        if (f == "grouped") return "(" + arg(0) + ")";
         if (e.nops() == 1) {
             const std::string code = d_.elementary(f, arg(0));
             if (!code.empty()) return code;
@@ -212,22 +236,31 @@ private:
         const int n = cauchy ? ex_to<numeric>(order).to_int() : 0;
         const int derivatives = cauchy ? n + punchline_runtime::slope_series_terms : 1;
         const symbol& u = slope_variable();
+        static const symbol r("r");  // 1 - u
         auto names = names_;
-        names[u] = "U_";
+        names[u] = "U_", names[r] = "R_";
         const std::string g = "g" + std::to_string(temps_++);
         std::string before;
-        std::vector<std::pair<std::string, std::string>> cases;  // per order: statements, value
+        Dialect::SlopeCases near, far;  // per order: statements, value
+        // a slope with breakpoints also in 1 - u, expanded: a breakpoint next to u = 1 is then
+        // as far from a node as 1 - u and the breakpoint's own 1 - u_b say, not u - u_b
+        const bool two_sided = !slope_breakpoints(e.op(0)).empty();
         ex G = e.op(0);
         for (int k = 0; k < derivatives; ++k, G = G.diff(u)) {
-            CsePrinter sub(d_, names, {u}, g + "_" + std::to_string(k) + "_");
-            sub.count(G);
-            const std::string v = sub(G);
-            before += sub.setup();
-            cases.emplace_back(sub.statements(), d_.real(v));
+            for (const bool from_one : {false, true}) {
+                if (from_one && !two_sided) continue;
+                const std::string tag = g + "_" + std::to_string(k) + (from_one ? "r_" : "_");
+                const ex Gk = from_one ? in_rest(G.subs(u == 1 - r), r) : G;
+                CsePrinter sub(d_, names, {u, r}, tag);
+                sub.count(Gk);
+                const std::string v = sub(Gk);
+                before += sub.setup();
+                (from_one ? far : near).emplace_back(sub.statements(), d_.real(v));
+            }
         }
         // where the slope's code goes: with the set-up unless it changes with the point
         const bool fixed = in_setup_ || (!points_.empty() && !of_point(e.op(0)));
-        (fixed ? setup_ : statements_) += before + d_.slope_integrand(g, cases);
+        (fixed ? setup_ : statements_) += before + d_.slope_integrand(g, near, far);
         const std::string rest = slope_options(e.op(0), g, fixed);
         if (!cauchy) return d_.slope_integral(f, g, "", "", 0, rest);
         // zeta - 1 in its own form, (w - a)/a: where zeta is near 1 it has the digits zeta has not
@@ -248,8 +281,8 @@ private:
         const std::string tol = tolerance ? d_.real((*this)(quadrature_tolerance()))
                                           : double_literal(punchline_runtime::slope_default_tolerance);
         if (cuts.empty()) return ", " + tol;
-        std::vector<std::string> items;
-        for (const ex& c : cuts) items.push_back(d_.real((*this)(c)));
+        std::vector<std::string> items;  // pairs (u_b, 1 - u_b), each with its digits
+        for (const ex& c : cuts) items.push_back(d_.real((*this)(c))), items.push_back(d_.real((*this)(normal(1 - c))));
         (fixed ? setup_ : statements_) += d_.real_array(g + "_cuts", items);
         return ", " + tol + ", " + g + "_cuts, " + std::to_string(cuts.size());
     }
@@ -322,14 +355,19 @@ public:
     std::string temporary(const std::string& name, const std::string& code) const override {
         return "    const cplx " + name + " = " + code + ";\n";
     }
-    std::string slope_integrand(const std::string& name,
-                                const std::vector<std::pair<std::string, std::string>>& cases) const override {
-        std::string s = "    const auto " + name + " = [&](double u_, int k_) -> double {\n";
-        s += "        const cplx U_(u_);\n        (void)U_;\n";
-        for (size_t k = 0; k < cases.size(); ++k)
-            s += "        if (k_ == " + std::to_string(k) + ") {\n" + indented(cases[k].first, "        ") +
-                 "            return " + cases[k].second + ";\n        }\n";
-        return s + "        return NAN;\n    };\n";
+    std::string slope_integrand(const std::string& name, const SlopeCases& near, const SlopeCases& far) const override {
+        auto orders = [](const SlopeCases& cases, const std::string& indent) {
+            std::string s;
+            for (size_t k = 0; k < cases.size(); ++k)
+                s += indent + "if (k_ == " + std::to_string(k) + ") {\n" + indented(cases[k].first, indent) + indent +
+                     "    return " + cases[k].second + ";\n" + indent + "}\n";
+            return s;
+        };
+        std::string s = "    const auto " + name + " = [&](double u_, double r_, int k_) -> double {\n";
+        s += "        const cplx U_(u_), R_(r_);\n        (void)U_, (void)R_;\n";
+        if (!far.empty())
+            s += "        if (u_ > 0.5) {\n" + orders(far, "            ") + "            return NAN;\n        }\n";
+        return s + orders(near, "        ") + "        return NAN;\n    };\n";
     }
     std::string slope_integral(const std::string& f, const std::string& g, const std::string& zeta,
                                const std::string& zm1, int n, const std::string& rest) const override {
@@ -370,8 +408,7 @@ public:
         return "    const auto " + name + " = " + code + ";\n";
     }
     // a slope integral has no form in lanes (the block kernel takes one complex point at a time)
-    std::string slope_integrand(const std::string&,
-                                const std::vector<std::pair<std::string, std::string>>&) const override {
+    std::string slope_integrand(const std::string&, const SlopeCases&, const SlopeCases&) const override {
         throw std::invalid_argument("codegen: a slope integral has no form in SIMD lanes");
     }
     std::string step(const std::string&) const override {

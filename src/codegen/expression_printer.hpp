@@ -52,9 +52,12 @@ public:
     }
     // A slope integral (slope_abel, slope_edge, slope_cauchy of order n at zeta, zm1 = zeta - 1):
     // the statement defining the callable `name`, given per derivative order k the statements and
-    // the value of G^(k) at U_; and the integral's code. By default there is none (std::invalid_argument).
-    virtual std::string slope_integrand(const std::string&,
-                                        const std::vector<std::pair<std::string, std::string>>&) const {
+    // the value of G^(k) at U_ (`near`), and, if not empty, at U_ = 1 - R_ in R_ (`far`: for u > 1/2,
+    // where R_ has digits that U_ has not); and the integral's code. By default there is none
+    // (std::invalid_argument).
+    using SlopeCases = std::vector<std::pair<std::string, std::string>>;
+    virtual std::string slope_integrand(const std::string&, const SlopeCases& /*near*/,
+                                        const SlopeCases& /*far*/) const {
         throw std::invalid_argument("codegen: a slope integral has no form in this language");
     }
     // `rest`: the optional arguments after the required ones (", tol, cuts, n"), or ""

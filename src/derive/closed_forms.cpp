@@ -13,12 +13,6 @@ using Kind = Component::Kind;
 
 int degree(const Component& c) { return static_cast<int>(c.q.nops()); }
 
-ex q_at(const Component& c, const ex& t) {
-    ex r = 0;  // Horner form: no 0^0 at t = 0
-    for (int k = degree(c); k-- > 0;) r = r * t + c.q.op(k);
-    return r;
-}
-
 // kappa = sqrt(pi) Gamma(alpha + 1/2) / (A Gamma(alpha)):  P = kappa C a^alpha  (A.5, A.6)
 ex power_kappa(const ex& alpha, const ex& A) { return sqrt(Pi) * tgamma(alpha + numeric(1, 2)) / (A * tgamma(alpha)); }
 
@@ -39,7 +33,10 @@ ex general_force(const Component& c, const ex& a, const ex& A) { return a / A * 
 
 }  // namespace
 
-ex native_gate(const Component& c, const ex& v) { return c.kind == Kind::piece ? v - c.b : ex(1); }
+ex native_gate(const Component& c, const ex& v) {
+    if (c.kind == Kind::piece) return v - c.b;
+    return c.kind == Kind::general && !c.b.is_zero() ? v - c.b : ex(1);
+}
 
 ex native_force(const Component& c, const LocalFrame& f) {
     switch (c.kind) {
@@ -141,7 +138,7 @@ std::optional<ex> native_abel(const Component& c, const LocalFrame& f) {
             ex p = 0;
             for (int k = 0; k < degree(c); ++k) p += c.q.op(k) * (k + 1) * abel_moment(k, c.b, s);
             p = p / (f.A * s);
-            const ex jump = normal(q_at(c, c.b));
+            const ex jump = normal(piece_slope(c, c.b));
             if (!jump.is_zero()) p += jump * pow(c.b, numeric(3, 2)) / (f.A * s * sqrt(s - c.b));
             return p;
         }
@@ -177,7 +174,7 @@ ex piece_growth_density(const Component& c, const LocalFrame& f, bool corrected)
             dE += (k * qk / a + dqk) * Ek;
         }
     }
-    const ex qb = normal(q_at(c, c.b));
+    const ex qb = normal(piece_slope(c, c.b));
     const ex r = c.b / a, dr = normal(r.diff(ex_to<symbol>(a)));  // dr = 0: b = 0, or b fixed at a constant ratio
     if (!qb.is_zero() && !dr.is_zero()) {
         dJ -= a * dr * sqrt(r) * qb / sqrt(1 - r);
@@ -189,14 +186,24 @@ ex piece_growth_density(const Component& c, const LocalFrame& f, bool corrected)
     return c.coeff.diff(ex_to<symbol>(a)) * P + c.coeff * dP;
 }
 
+ex piece_slope(const Component& c, const ex& t) {
+    ex r = 0;  // Horner form: no 0^0 at t = 0
+    for (int k = degree(c); k-- > 0;) r = r * t + c.q.op(k);
+    return r;
+}
+
+ex piece_gap(const Component& c, const ex& xi) {
+    ex z = 0;
+    for (int k = 0; k < degree(c); ++k) z += c.q.op(k) * (pow(xi, k + 1) - pow(c.b, k + 1)) / (k + 1);
+    return z;
+}
+
 GatedTerm native_gap(const Component& c, const LocalFrame& f, const ex& xi) {
     switch (c.kind) {
         case Kind::piece: {
             // z = int_b^xi q(t) dt: for xi > b, or on the whole line where q is the punch's slope
             // everywhere (the punch continued beyond the contact edges, for the separation check)
-            ex z = 0;
-            for (int k = 0; k < degree(c); ++k) z += c.q.op(k) * (pow(xi, k + 1) - pow(c.b, k + 1)) / (k + 1);
-            return {c.whole_line ? ex(1) : xi - c.b, z};
+            return {c.whole_line ? ex(1) : xi - c.b, piece_gap(c, xi)};
         }
         // C xi^alpha has no real value for xi < 0: continued there by its mirror image C |xi|^alpha
         // (what the polynomial is for even integer alpha)

@@ -29,6 +29,10 @@ std::optional<GiNaC::ex> native_abel(const Component& c, const LocalFrame& f);
 // this piece's square-side edge factor (its force is then part of P).
 GiNaC::ex piece_growth_density(const Component& c, const LocalFrame& f, bool corrected);
 
+// A piece's gap int_b^xi q(t) dt, and its slope q(t).
+GiNaC::ex piece_gap(const Component& c, const GiNaC::ex& xi);
+GiNaC::ex piece_slope(const Component& c, const GiNaC::ex& t);
+
 // The component's own gap z(xi) at the point xi (any real xi), gated where it is piecewise.
 GatedTerm native_gap(const Component& c, const LocalFrame& f, const GiNaC::ex& xi);
 

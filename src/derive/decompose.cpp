@@ -1,9 +1,11 @@
 #include "decompose.hpp"
 
+#include <algorithm>
 #include <sstream>
 
 #include "punchline/primitives.hpp"
 #include "punchline/special.hpp"
+#include "closed_forms.hpp"
 
 namespace punchline::detail {
 
@@ -276,11 +278,9 @@ ex component_formula(const Component& c, const Profile& p) {
     const ex& xi = p.xi;
     switch (c.kind) {
         case Component::Kind::piece: {
-            ex z = 0, jump = 0;
-            for (size_t k = 0; k < c.q.nops(); ++k) z += c.q.op(k) * (pow(xi, k + 1) - pow(c.b, k + 1)) / (k + 1);
+            const ex z = piece_gap(c, xi);
             if (c.whole_line || c.b.is_zero()) return z;
-            for (size_t k = c.q.nops(); k-- > 0;) jump = jump * c.b + c.q.op(k);  // Horner: no 0^0
-            if (!normal(jump).is_zero())
+            if (!normal(piece_slope(c, c.b)).is_zero())
                 throw UsageError("the quadrature routes need a slope without jumps: '" + c.origin +
                                  "' has a slope that jumps at xi = " + text(c.b) + " (use the closed forms)");
             return unit_step(xi - c.b) * z;
@@ -299,31 +299,35 @@ ex component_formula(const Component& c, const Profile& p) {
     return 0;
 }
 
-// Every component but the flat punches as one formula per orientation (Routes::quadrature).
+// Every component but the flat punches as one formula per orientation and start (Routes::quadrature):
+// the pieces that start at b (a rounding) keep b as their gate, the other terms start at 0, so that
+// p'(s) switches on where the closed forms' does and the growth routes know where growth starts.
 void integrate_all(Decomposition& d, const Profile& p) {
-    std::vector<Component> kept;
-    ex formula[2] = {0, 0};
-    std::string origin[2];
+    std::vector<Component> kept, integrated;
     for (const Component& c : d.components) {
         if (c.kind == Component::Kind::flat) {
             kept.push_back(c);
             continue;
         }
-        formula[c.mirrored] += c.coeff * component_formula(c, p);
-        origin[c.mirrored] += (origin[c.mirrored].empty() ? "" : " + ") + c.origin;
+        const ex b = c.kind == Component::Kind::piece && !c.whole_line ? c.b : ex(0);
+        auto same = [&](const Component& g) { return g.mirrored == c.mirrored && normal(g.b - b).is_zero(); };
+        auto it = std::find_if(integrated.begin(), integrated.end(), same);
+        if (it == integrated.end()) {
+            Component g;
+            g.kind = Component::Kind::general;
+            g.coeff = 1;
+            g.mirrored = c.mirrored;
+            g.z = 0;
+            g.xi = p.xi;
+            g.b = b;
+            g.route = "the quadrature routes: integrated from its slope (theory.md §11)";
+            it = integrated.insert(integrated.end(), g);
+        }
+        it->z += c.coeff * component_formula(c, p);
+        it->origin += (it->origin.empty() ? "" : " + ") + c.origin;
     }
-    for (const bool mirrored : {false, true}) {
-        if (formula[mirrored].is_zero()) continue;
-        Component c;
-        c.kind = Component::Kind::general;
-        c.coeff = 1;
-        c.mirrored = mirrored;
-        c.z = formula[mirrored];
-        c.xi = p.xi;
-        c.origin = origin[mirrored];
-        c.route = "the quadrature routes: integrated from its slope (theory.md §11)";
-        kept.push_back(c);
-    }
+    for (const Component& g : integrated)
+        if (!g.z.is_zero()) kept.push_back(g);
     d.components = std::move(kept);
 }
 

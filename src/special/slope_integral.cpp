@@ -70,6 +70,10 @@ void step_latex(const ex& x, const print_context& c) {
     c.s << "\\right)";
 }
 
+ex grouped_eval(const ex& x) { return is_a<numeric>(x) || is_a<symbol>(x) ? x : grouped(x).hold(); }
+ex grouped_evalf(const ex& x) { return x.evalf(); }
+ex grouped_derivative(const ex&, unsigned) { return 1; }
+
 // Whether the expression has no symbol other than the integration variable.
 bool only_variable(const ex& e) {
     for (const_preorder_iterator it = e.preorder_begin(); it != e.preorder_end(); ++it)
@@ -278,6 +282,7 @@ void cauchy_latex(const ex& G, const ex& z, const ex& n, const print_context& c)
 REGISTER_FUNCTION(
     unit_step,
     eval_func(step_eval).evalf_func(step_evalf).derivative_func(step_derivative).print_func<print_latex>(step_latex))
+REGISTER_FUNCTION(grouped, eval_func(grouped_eval).evalf_func(grouped_evalf).derivative_func(grouped_derivative))
 REGISTER_FUNCTION(slope_abel, eval_func(abel_eval)
                                   .evalf_func(abel_evalf)
                                   .expl_derivative_func(abel_derivative)

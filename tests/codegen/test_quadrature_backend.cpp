@@ -5,9 +5,11 @@
 // trades accuracy for time: looser tolerances keep their error within the tolerance.
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <random>
 
 #include "punchline/compiled_backend.hpp"
+#include "punchline/mechanics.hpp"
 #include "support/compiled.hpp"
 #include "support/engine.hpp"
 
@@ -84,6 +86,71 @@ TEST_CASE("quadrature backend: stresses after a tangential load equal the closed
     const CompiledBackend k(q.derivation, q.values, {FieldKind::potential, FieldKind::dpotential});
     const std::vector<cd> points = {{0, -1}, {h - 1e-6, -1e-6}, {-h + 1e-3, -1e-3}, {-5, -0.5}, {0, -300}};
     for (const double astar : {0.0, 0.6 * a, 0.98 * a}) test::check_stresses(e, k, a, astar, 0.3, true, points);
+}
+
+TEST_CASE("quadrature backend at the closed forms' extremes: growth starts, a* -> a, 1e-12 of the scale") {
+    // the cases of test_compiled.cpp where the closed forms need their growth routes: the contact
+    // just past where a rounding starts (the breakpoint then next to the contact's edge, fixed or
+    // moving with a), a rounding from almost the square edge, and the stick zone closing; points
+    // also just below where the rounding starts
+    test::KernelCache cache;
+    const std::string head = "param A = 0.7\nparam R = 3\nparam b = 1.2\n";
+    struct Extreme {
+        std::string profile;
+        double a;
+        std::vector<double> starts;  // punch-frame points where a rounding starts
+    };
+    const std::string paper = test::shipped_profile("flat_rounded.prof");
+    const std::vector<Extreme> extremes = {
+        {head + "gap = rounded(1e-8, R)", 2.0, {}},
+        {head + "gap = rounded(b, R)", 1.2 * (1 + 1e-3), {1.2}},
+        {head + "param b2 = 1.25\ngap = rounded(b2, R)", 1.25 * (1 + 1e-6), {1.25}},
+        {head + "param b2 = 1.25\ngap = rounded(b2, R)", 1.25 * (1 + 1e-9), {1.25}},
+        {head + "param b2 = 1.25\nparam b3 = 1.5\ngap = rounded(b2, R) + rounded(b3, 5)/2", 1.25 * (1 + 1e-6), {1.25}},
+        {paper, 10 * (1 + 1e-4), {-5, 5}},
+        {paper, 10 * (1 + 1e-6), {-5, 5}},
+        {paper, 10 * (1 + 1e-9), {-5, 5}},
+    };
+    std::mt19937 rng(7);
+    for (const Extreme& c : extremes) {
+        CAPTURE(c.profile);
+        CAPTURE(c.a);
+        test::Engine e(c.profile, {{"a", test::Engine::q(c.a)}}, 20);
+        QuadratureRoutes q(e.profile, e.values, std::nullopt);
+        const CompiledBackend k(q.derivation, q.values, test::all_fields);
+        const double x0 = e.exact->frame_x0(numeric(c.a)).to_double();
+        std::vector<double> xs = pressure_points(x0, c.a, rng);
+        for (const double b : c.starts)
+            for (const double d : {0.0, -1e-12, 1e-12, -1e-9, 1e-9, -1e-6, 1e-6})
+                if (b + d * c.a > x0 && b + d * c.a < x0 + c.a) xs.push_back(b + d * c.a);
+        std::vector<cd> ws = potential_points(x0, c.a, rng);
+        for (const double b : c.starts)  // below where the rounding starts, and between it and the edge
+            for (const double d : {1e-2, 1e-4, 1e-8})
+                for (const double off : {0.0, 0.5 * (x0 + c.a - b), -0.5 * (b - x0)}) ws.push_back(cd(b + off, -d));
+        test::check_fields(e, k, c.a, xs, ws);
+    }
+    // the stick zone closing on the paper's punch, also with the contact right at the growth start
+    for (const double a : {12.4, 10 * (1 + 1e-6)}) {
+        CAPTURE(a);
+        test::Engine e(paper, {{"a", test::Engine::q(a)}}, 20);
+        punchline::ExactMechanics m(*e.exact);
+        QuadratureRoutes q(e.profile, e.values, std::nullopt);
+        const CompiledBackend k(q.derivation, q.values, {FieldKind::pressure, FieldKind::force});
+        for (const double gap : {1e-3, 1e-7, 1e-11}) {
+            CAPTURE(gap);
+            const double astar = a * (1 - gap), f = 0.4, h = astar / 2;
+            const punchline::Tangential t{test::Engine::q(astar), test::Engine::q(f)};
+            double scale = 0, error = 0;
+            for (const double x : {0.0, h * (1 - 1e-3), h * (1 - 0.6 * gap), a / 2 * (1 - 0.5 * gap)}) {
+                const double want = m.traction(test::Engine::q(a), t, test::Engine::q(x)).to_double();
+                scale = std::max(scale, std::abs(want));
+                error = std::max(error, std::abs(k.traction_at(a, astar, f, x) - want));
+            }
+            CHECK(error <= 1e-12 * scale);
+            const double Q = m.tforce(test::Engine::q(a), t).to_double();
+            CHECK(std::abs(k.tforce(a, astar, f) - Q) <= 1e-12 * std::abs(Q));
+        }
+    }
 }
 
 TEST_CASE("quadrature backend: a looser tolerance costs accuracy within the tolerance, no more") {

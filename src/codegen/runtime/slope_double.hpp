@@ -5,7 +5,9 @@
 //     cauchy(G, zeta, n) = int_0^1 sqrt(u/(1-u)) G(u)/(u - zeta)^n du   (n <= max_slope_order),
 // with u = sin^2(theta), so that the weights are smooth, and tanh-sinh quadrature in theta.
 //
-// The slope comes as a callable g(u, k) = G^(k)(u). Near the segment the Cauchy kernel is almost
+// The slope comes as a callable g(u, r, k) = G^(k)(u), r = 1 - u given with its own digits: next to
+// u = 1 the slope is evaluated from r (a rounding that starts just short of the edge has its
+// distance to the edge there, which u - b/a has lost). Near the segment the Cauchy kernel is almost
 // singular, and the Taylor polynomial T of G of degree n - 1 at x0 = Re zeta is subtracted, its
 // integrals being exact (kernel moments, as in the exact backend). In double precision the
 // remainder (G - T)/(u - zeta)^n cannot be formed from G where u is close to x0: G(u) - T(u) keeps
@@ -92,52 +94,69 @@ T tanh_sinh_interval(const F& f, double L, double tol = slope_default_tolerance)
 
 // The angles theta = asin(sqrt(u)) where the slope is not smooth (a rounding starts, an abs()
 // turns), at most max_slope_cuts, sorted: each part between them is integrated on its own, where
-// tanh-sinh converges exponentially (across a kink it converges slowly).
+// tanh-sinh converges exponentially (across a kink it converges slowly). The cuts come as pairs
+// (u, 1 - u), each with its own digits.
 constexpr int max_slope_cuts = 4;
+struct SinCos {
+    double s, c;
+};
+struct SlopeCut {
+    double theta, co;  // theta and pi/2 - theta, each computed where it has its digits
+    SinCos at;         // sqrt(u) and sqrt(1 - u): sin and cos of theta to the last bit
+};
 struct SlopeCuts {
     int n = 0;
-    double theta[max_slope_cuts + 3];  // room for 0, the split at Re zeta and pi/2 (slope_cauchy)
-    void add(double t) {
+    SlopeCut cut[max_slope_cuts + 3];  // room for the splits of slope_cauchy
+    // a cut at u, r = 1 - u, each with its own digits (u, r > 0)
+    void add(double u, double r) {
+        const double half_pi = 1.57079632679489661923;
+        const double theta = u <= 0.5 ? std::asin(std::sqrt(u)) : half_pi - std::asin(std::sqrt(r));
+        const SlopeCut c{theta, u <= 0.5 ? half_pi - theta : std::asin(std::sqrt(r)), {std::sqrt(u), std::sqrt(r)}};
         int i = n++;
-        for (; i > 0 && theta[i - 1] > t; --i) theta[i] = theta[i - 1];
-        theta[i] = t;
+        for (; i > 0 && cut[i - 1].theta > theta; --i) cut[i] = cut[i - 1];
+        cut[i] = c;
     }
 };
+// the cuts of a slope_abel, slope_edge or slope_cauchy call: n pairs (u, 1 - u)
 inline SlopeCuts slope_cuts(const double* u, int n) {
     SlopeCuts c;
     for (int k = 0; k < n && k < max_slope_cuts; ++k)
-        if (u[k] > 0 && u[k] < 1) c.add(u[k] <= 0.5 ? std::asin(std::sqrt(u[k])) : std::acos(std::sqrt(1 - u[k])));
+        if (u[2 * k] > 0 && u[2 * k + 1] > 0) c.add(u[2 * k], u[2 * k + 1]);
     return c;
 }
 
 // sin and cos of theta = base + sign gap from those of base, by the addition theorem (the digits
 // of the distance to base are kept, and to 0 or pi/2 when base is one of them)
-struct SinCos {
-    double s, c;
-};
 inline SinCos slope_angle(SinCos base, double sign, double gap) {
     const double sg = std::sin(gap), cg = std::cos(gap);
     return {base.s * cg + sign * base.c * sg, base.c * cg - sign * base.s * sg};
 }
 
-// int_0^(pi/2) f(sin theta, cos theta) d theta, split at the cuts
+// int_0^(pi/2) of a function of theta, split at the cuts. Each part's nodes are measured from its
+// nearer end: f(base, sign, gap) is the integrand at theta = base + sign gap, base the sin and cos of
+// that end (the distance to the end keeps its digits, and so does a part's width next to pi/2).
 template <class T, class F>
 T slope_parts(const F& f, const SlopeCuts& cuts, double tol) {
     const double half_pi = 1.57079632679489661923;
     T sum = 0;
-    double lo = 0;
-    SinCos at_lo{0, 1};
+    SlopeCut lo{0, half_pi, {0, 1}};
     for (int k = 0; k <= cuts.n; ++k) {
-        const double hi = k < cuts.n ? cuts.theta[k] : half_pi;
-        const SinCos at_hi = k < cuts.n ? SinCos{std::sin(hi), std::cos(hi)} : SinCos{1, 0};
-        auto part = [&](double gap, bool from_end) {
-            const SinCos a = from_end ? slope_angle(at_hi, -1, gap) : slope_angle(at_lo, 1, gap);
-            return f(a.s, a.c);
-        };
-        if (hi > lo) sum += tanh_sinh_interval<T>(part, hi - lo, tol);
-        lo = hi, at_lo = at_hi;
+        const SlopeCut hi = k < cuts.n ? cuts.cut[k] : SlopeCut{half_pi, 0, {1, 0}};
+        const double width = lo.co <= 0.5 * half_pi ? lo.co - hi.co : hi.theta - lo.theta;
+        auto part = [&](double gap, bool from_end) { return from_end ? f(hi.at, -1.0, gap) : f(lo.at, 1.0, gap); };
+        if (width > 0) sum += tanh_sinh_interval<T>(part, width, tol);
+        lo = hi;
     }
     return sum;
+}
+
+// f(sin theta, cos theta) as slope_parts' integrand (u = sin^2, 1 - u = cos^2)
+template <class F>
+auto slope_at_angle(const F& f) {
+    return [&f](SinCos base, double sign, double gap) {
+        const SinCos a = slope_angle(base, sign, gap);
+        return f(a.s, a.c);
+    };
 }
 
 // z^n for a small n >= 1 by multiplication (std::pow of a complex and an int goes through exp and log)
@@ -155,18 +174,18 @@ inline std::complex<double> slope_inverse_power(double d, double e, int n) {
     return slope_ipow({d / m, -e / m}, n);
 }
 
-// abel(G) and edge(G): int_0^(pi/2) of 2 sin^2(theta) G and 2 G. `cuts`: the u where G is not
-// smooth (n of them); `tol`: the quadrature's tolerance.
+// abel(G) and edge(G): int_0^(pi/2) of 2 sin^2(theta) G and 2 G. `cuts`: the pairs (u, 1 - u)
+// where G is not smooth (n of them); `tol`: the quadrature's tolerance.
 template <class G>
 double slope_abel(const G& g, double tol = slope_default_tolerance, const double* cuts = nullptr, int n = 0) {
-    auto f = [&](double s, double) { return 2 * s * s * g(s * s, 0); };
-    return slope_parts<double>(f, slope_cuts(cuts, n), tol);
+    auto f = [&](double s, double c) { return 2 * s * s * g(s * s, c * c, 0); };
+    return slope_parts<double>(slope_at_angle(f), slope_cuts(cuts, n), tol);
 }
 
 template <class G>
 double slope_edge(const G& g, double tol = slope_default_tolerance, const double* cuts = nullptr, int n = 0) {
-    auto f = [&](double s, double) { return 2 * g(s * s, 0); };
-    return slope_parts<double>(f, slope_cuts(cuts, n), tol);
+    auto f = [&](double s, double c) { return 2 * g(s * s, c * c, 0); };
+    return slope_parts<double>(slope_at_angle(f), slope_cuts(cuts, n), tol);
 }
 
 // m_m(zeta) = int w(u)/(u - zeta)^m du = M^(m-1)(zeta)/(m-1)!, M = pi (1 - sqrt(zeta)/sqrt(zeta - 1));
@@ -195,20 +214,20 @@ std::complex<double> slope_cauchy(const G& g, int n, std::complex<double> zeta, 
     if (!(x0 > 0 && rest0 > 0 && std::abs(y) < 0.5)) {  // off the segment's strip: no subtraction
         // next to an end, the kernel's feature of width |zeta| (or |zeta - 1|) at that end of a
         // part of its own, where tanh-sinh resolves it also for a slope not smooth at the end
-        if (std::abs(zeta) < 0.25) cuts.add(std::asin(std::sqrt(std::abs(zeta))));
-        if (std::abs(zm1) < 0.25) cuts.add(std::acos(std::sqrt(std::abs(zm1))));
+        if (std::abs(zeta) < 0.25) cuts.add(std::abs(zeta), 1 - std::abs(zeta));
+        if (std::abs(zm1) < 0.25) cuts.add(1 - std::abs(zm1), std::abs(zm1));
         auto f = [&](double s, double c) {
             const double u = s * s;
             const cplx to_zeta = u <= 0.5 ? u - zeta : -c * c - zm1;  // u - zeta
-            return 2 * u * g(u, 0) / slope_ipow(to_zeta, n);
+            return 2 * u * g(u, c * c, 0) / slope_ipow(to_zeta, n);
         };
-        return slope_parts<cplx>(f, cuts, tol);
+        return slope_parts<cplx>(slope_at_angle(f), cuts, tol);
     }
     const bool on_segment = y == 0;
     const int terms = n + slope_series_terms;
     double c[max_slope_order + slope_series_terms];  // G^(k)(x0)/k!
     double factorial = 1;
-    for (int k = 0; k < terms; factorial *= ++k) c[k] = g(x0, k) / factorial;
+    for (int k = 0; k < terms; factorial *= ++k) c[k] = g(x0, rest0, k) / factorial;
     // the subtracted polynomial's integrals: sum_k c_k int w (u - x0)^k/(u - zeta)^n du
     cplx closed = 0;
     for (int k = 0; k < n; ++k) {
@@ -230,21 +249,22 @@ std::complex<double> slope_cauchy(const G& g, int n, std::complex<double> zeta, 
     };
     double near = 0.05;
     while (near > 1e-8 && !tail(near)) near /= 2;
-    if (!tail(near)) near = 0;  // a singularity closer than 1e-8 (an edge's): no series beyond its radius
-    for (int k = 0; k < cut_n; ++k) near = std::min(near, 0.5 * std::abs(cut_u[k] - x0));
-    const double theta0 = x0 <= 0.5 ? std::asin(std::sqrt(x0)) : std::acos(std::sqrt(rest0));
+    if (!tail(near)) near = 0;       // a singularity closer than 1e-8 (an edge's): no series beyond its radius
+    for (int k = 0; k < cut_n; ++k)  // the distance from the nearer end's value
+        near = std::min(near, 0.5 * (x0 <= 0.5 ? std::abs(cut_u[2 * k] - x0) : std::abs(rest0 - cut_u[2 * k + 1])));
     // the remainder at theta = base + sign gap; d = u - x0 from the nearer of theta0 and the ends
     // (sin and cos of theta0 + sign gap and of 2 theta0 + sign gap by the addition theorems: one
     // sin and cos of the node's gap, not three sines)
-    const double s0 = std::sin(theta0), c0 = std::cos(theta0), s2 = 2 * s0 * c0, c2 = (c0 - s0) * (c0 + s0);
+    const double s0 = std::sqrt(x0), c0 = std::sqrt(rest0), s2 = 2 * s0 * c0, c2 = (c0 - s0) * (c0 + s0);
     auto remainder = [&](SinCos base, double sign, double gap) {
-        double u, d;
+        double u, r, d;
         if (base.s == s0 && base.c == c0) {
             const double sg = std::sin(gap), cg = std::cos(gap), s = s0 * cg + sign * c0 * sg;
-            u = s * s, d = sign * sg * (s2 * cg + sign * c2 * sg);
+            const double c = c0 * cg - sign * s0 * sg;
+            u = s * s, r = c * c, d = sign * sg * (s2 * cg + sign * c2 * sg);
         } else {
             const SinCos a = slope_angle(base, sign, gap);
-            u = a.s * a.s, d = u <= 0.5 ? u - x0 : rest0 - a.c * a.c;
+            u = a.s * a.s, r = a.c * a.c, d = u <= 0.5 ? u - x0 : rest0 - r;
         }
         const cplx inverse = slope_inverse_power(d, -y, n);  // 1/(u - zeta)^n
         if (std::abs(d) < near) {
@@ -253,28 +273,15 @@ std::complex<double> slope_cauchy(const G& g, int n, std::complex<double> zeta, 
             for (int k = 0; k < n; ++k) sum *= d;  // d^n/(u - zeta)^n is bounded by 1
             return 2 * u * sum * inverse;
         }
-        double rest = g(u, 0), dk = 1;
+        double rest = g(u, r, 0), dk = 1;
         for (int k = 0; k < n; ++k) rest -= c[k] * dk, dk *= d;
         return 2 * u * rest * inverse;
     };
     // split at theta0 (the remainder's feature of width |y| at an end, where tanh-sinh resolves
-    // it) and at the cuts; each part's nodes measured from its nearer end
-    cuts.add(theta0);
-    cplx sum = closed;
-    double lo = 0;
-    SinCos at_lo{0, 1};
-    for (int k = 0; k <= cuts.n; ++k) {
-        const double hi = k < cuts.n ? cuts.theta[k] : 1.57079632679489661923;
-        const SinCos at_hi = k == cuts.n    ? SinCos{1, 0}
-                             : hi == theta0 ? SinCos{s0, c0}
-                                            : SinCos{std::sin(hi), std::cos(hi)};
-        auto part = [&](double gap, bool from_end) {
-            return from_end ? remainder(at_hi, -1, gap) : remainder(at_lo, 1, gap);
-        };
-        if (hi > lo) sum += tanh_sinh_interval<cplx>(part, hi - lo, tol);
-        lo = hi, at_lo = at_hi;
-    }
-    return sum;
+    // it) and at the cuts; the parts at theta0 get its sin and cos as s0 and c0, which `remainder`
+    // recognises
+    cuts.add(x0, rest0);
+    return closed + slope_parts<cplx>(remainder, cuts, tol);
 }
 
 }  // namespace punchline_runtime
