@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
@@ -56,6 +57,21 @@ std::string fnv1a(const std::string& s) {
     char buf[17];
     std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
     return buf;
+}
+
+// The generator executable's bytes, hashed once per process and path: its derivation and printing
+// code decide the kernels' text, also where a change forgot to bump generator_version. A file
+// that cannot be read (a generator found on PATH) is named by its path alone.
+const std::string& generator_digest(const std::string& path) {
+    static std::mutex mutex;
+    static std::map<std::string, std::string> digests;
+    const std::lock_guard<std::mutex> lock(mutex);
+    auto it = digests.find(path);
+    if (it != digests.end()) return it->second;
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream bytes;
+    if (in) bytes << in.rdbuf();
+    return digests.emplace(path, in ? fnv1a(bytes.str()) : path).first->second;
 }
 
 double timeout_seconds() {
@@ -195,9 +211,11 @@ KernelLibrary::KernelLibrary(const KernelRequest& request) {
     const std::vector<std::string> flags = punchline::flags();
     std::string flag_text;
     for (const std::string& f : flags) flag_text += f + " ";
-    // the runtime the kernels paste in is part of what they are: a changed runtime is a new library
-    const std::string key =
-        fnv1a(std::string(generator_version) + "\n" + cxx + "\n" + flag_text + "\n" + what + "\n" + kernel_prelude());
+    // the runtime the kernels paste in, and the generator that derives and prints them, are part
+    // of what they are: a changed runtime or a rebuilt generator is a new library
+    const std::string gen = generator();
+    const std::string key = fnv1a(std::string(generator_version) + "\n" + generator_digest(gen) + "\n" + cxx + "\n" +
+                                  flag_text + "\n" + what + "\n" + kernel_prelude());
     const fs::path dir = writable_cache_dir();
     const fs::path lib = dir / ("kernels-" + key + ".so");
     path_ = lib.string();
@@ -207,7 +225,6 @@ KernelLibrary::KernelLibrary(const KernelRequest& request) {
         auto file = [&](const char* ext) { return dir / ("kernels-" + key + "." + tag + ext); };
         const Temporary req(file(".request")), src(file(".cpp")), tmp(file(".so")), log(file(".log"));
         if (!(std::ofstream(req.path) << what)) throw OutputError("cannot write to the kernel cache " + dir.string());
-        const std::string gen = generator();
         if (const int rc =
                 run_child({gen, "--request", req.path.string(), src.path.string()}, log.path, "generating the kernels");
             rc != 0) {

@@ -6,6 +6,7 @@
 #include <cfloat>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <random>
 
 #include "punchline/compiled_backend.hpp"
@@ -105,7 +106,7 @@ TEST_CASE("a job asking for the force alone gets p'(s) for its short-growth rout
     CHECK(std::abs(k.force(a) - e.force(a)) <= 1e-12 * std::abs(e.force(a)));
 }
 
-TEST_CASE("the compile cache: miss, hit, invalidation by a changed profile, a broken compiler") {
+TEST_CASE("the compile cache: miss, hit, invalidation by a changed profile or generator, a broken compiler") {
     Cache cache;
     const std::string prof = "param A = 0.7\nparam R = 3\ngap = hertz(R)\n";
     test::Engine e(prof, {{"a", numeric(2)}});
@@ -128,6 +129,20 @@ TEST_CASE("the compile cache: miss, hit, invalidation by a changed profile, a br
     // no temporaries are left in the cache: libraries and their sources
     for (const auto& f : std::filesystem::directory_iterator(cache.dir))
         CHECK((f.path().extension() == ".so" || f.path().extension() == ".cpp"));
+    // the generator's bytes are part of the key: the same generator elsewhere is a hit, one with
+    // a changed byte (a rebuilt generator whose version was not bumped) a new library
+    const std::filesystem::path same = cache.dir / "generator-same", changed = cache.dir / "generator-changed";
+    std::filesystem::copy_file(punchline::KernelLibrary::generator(), same);
+    std::filesystem::copy_file(same, changed);
+    std::ofstream(changed, std::ios::app) << '\n';
+    setenv("PUNCHLINE_GENERATOR", same.c_str(), 1);
+    const CompiledBackend fifth(*e.derivation, e.values, {FieldKind::force});
+    CHECK(fifth.library().from_cache());
+    setenv("PUNCHLINE_GENERATOR", changed.c_str(), 1);
+    const CompiledBackend sixth(*e.derivation, e.values, {FieldKind::force});
+    CHECK_FALSE(sixth.library().from_cache());
+    CHECK(sixth.force(2) == first.force(2));
+    unsetenv("PUNCHLINE_GENERATOR");
     // a broken compiler is reported with its output
     setenv("PUNCHLINE_CXX", "/bin/false", 1);
     test::Engine e4("param A = 0.7\nparam R = 3\ngap = rounded(1.5, R)\n", {{"a", numeric(2)}});
