@@ -159,6 +159,23 @@ if host_machine.cpu_family() == 'x86_64'
   endforeach
 endif
 
+# The installed C++ API: these headers (README's "Use from C++" says which are meant for users), the
+# library, and punchline.pc for another project's dependency('punchline').
+install_headers(files('include/punchline/admissibility.hpp', 'include/punchline/codegen.hpp',
+                      'include/punchline/compiled_backend.hpp', 'include/punchline/derivation.hpp',
+                      'include/punchline/errors.hpp', 'include/punchline/exact_backend.hpp',
+                      'include/punchline/fields.hpp', 'include/punchline/grid.hpp',
+                      'include/punchline/material.hpp', 'include/punchline/mechanics.hpp',
+                      'include/punchline/number_format.hpp', 'include/punchline/output.hpp',
+                      'include/punchline/plot.hpp', 'include/punchline/primitives.hpp',
+                      'include/punchline/profile.hpp', 'include/punchline/scene.hpp',
+                      'include/punchline/special.hpp', 'include/punchline/vtk.hpp'),
+                subdir : 'punchline')
+import('pkgconfig').generate(libpunchline,
+  name : 'punchline',
+  description : 'Exact solutions of plane elastic contact by superposition of flat punches',
+  requires : [ginac, cln, eigen])
+
 punchline_dep = declare_dependency(link_with : libpunchline,
   include_directories : inc,
   dependencies : [ginac, cln, eigen])

@@ -121,3 +121,7 @@ foreach name : fuzz_targets
       dependencies : punchline_deps)
   endif
 endforeach
+
+# the installed library, pkg-config file and headers, used by a project outside the tree
+test('install', python3, args : [files('install/test_install.py'), meson.project_build_root(),
+                                 meson.project_source_root(), punchline_exe], timeout : 600, is_parallel : false)
