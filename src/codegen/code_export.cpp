@@ -264,6 +264,53 @@ void python_mechanics(std::ostream& o, Derivation& d, const std::vector<FieldKin
 
 }  // namespace
 
+// The NumPy module's parameters by name: every public function taking P also takes P as a dict
+// ({"R": 40}) and keywords (R=40) besides the sequence in declaration order. A keyword that is one
+// of the function's own arguments (a, x, nu, ...) is that argument: such a parameter goes in P.
+void python_parameters_by_name(std::ostream& o, Derivation& d) {
+    o << "PARAMETER_NAMES = (";
+    const auto& params = d.profile().params;
+    for (size_t i = 0; i < params.size(); ++i)
+        o << "\"" << params[i].name << "\"" << (params.size() == 1 || i + 1 < params.size() ? ", " : "");
+    o << ")\n\n\n"
+      << "def _parameters(P, named):\n"
+      << "    # P: a sequence in declaration order or a dict by name; named: keyword overrides\n"
+      << "    given = dict(P) if isinstance(P, dict) else {}\n"
+      << "    given.update(named)\n"
+      << "    unknown = sorted(set(given) - set(PARAMETER_NAMES))\n"
+      << "    if unknown:\n"
+      << "        raise ValueError(\"unknown parameter %s (the profile's: %s)\" % (\", \".join(unknown),\n"
+      << "                         \", \".join(PARAMETER_NAMES) or \"none\"))\n"
+      << "    base = DEFAULT_PARAMETERS if isinstance(P, dict) else P\n"
+      << "    if len(base) != len(PARAMETER_NAMES):\n"
+      << "        raise ValueError(\"P has %d values: the profile has %d parameters (%s)\" % (len(base),\n"
+      << "                         len(PARAMETER_NAMES), \", \".join(PARAMETER_NAMES)))\n"
+      << "    return tuple(float(given.get(n, v)) for n, v in zip(PARAMETER_NAMES, base))\n\n\n"
+      << "def _by_name(f):\n"
+      << "    signature = _inspect.signature(f)\n\n"
+      << "    @_functools.wraps(f)\n"
+      << "    def call(*args, **kw):\n"
+      << "        named = {k: kw.pop(k) for k in list(kw) if k not in signature.parameters}\n"
+      << "        bound = signature.bind(*args, **kw)\n"
+      << "        bound.apply_defaults()\n"
+      << "        bound.arguments[\"P\"] = _parameters(bound.arguments[\"P\"], named)\n"
+      << "        return f(*bound.args, **bound.kwargs)\n"
+      << "    return call\n";
+}
+
+// every public function with P=DEFAULT_PARAMETERS decorated with _by_name: one rule, applied once
+std::string by_name_decorated(const std::string& text) {
+    std::string out;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);) {
+        if (line.rfind("def ", 0) == 0 && line.size() > 4 && line[4] != '_' &&
+            line.find("P=DEFAULT_PARAMETERS") != std::string::npos)
+            out += "@_by_name\n";
+        out += line + "\n";
+    }
+    return out;
+}
+
 bool valid_code_namespace(const std::string& name) {
     static const std::regex id("[A-Za-z][A-Za-z0-9_]*");
     static const char* reserved[] = {"std",       "detail", "punchline_runtime",
@@ -519,7 +566,10 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
     o << "\"\"\"Closed forms of the profile " << d.profile().file << ", exported by punchline (" << generator_version
       << ").\n\nGenerated: do not edit. Needs NumPy and scipy (scipy.special.hyp2f1, gamma).\n\n"
       << "Parameters: the sequence P in the profile's declaration order\n"
-      << parameter_comment(d, values, "    ") << "DEFAULT_PARAMETERS holds the defaults.\n\n"
+      << parameter_comment(d, values, "    ") << "DEFAULT_PARAMETERS holds the defaults, PARAMETER_NAMES the names.\n"
+      << "P may also be a dict by name (missing ones take their defaults), and each function takes\n"
+      << "parameters as keywords: pressure(a, x, R=40). A keyword that is the function's own argument\n"
+      << "(nu of stress) is that argument.\n\n"
       << "Functions (a, s: numbers or sequences; x, w: numbers or NumPy arrays in the punch frame):\n"
       << "    frame_x0(a, P): left contact edge; the contact is frame_x0 < x < frame_x0 + a\n";
     if (solve) o << unknown_doc(d, "unknown(a, P)", "    ", "ValueError");
@@ -534,6 +584,7 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
       << "    uz(a, astar, f, beta, x, xref, P), ux(...): surface displacements relative to xref after tangential\n"
       << "        loading (beta: Dundurs' coupling of the pair); with the pressure and the potential\n"
       << "(each where exported).\n\"\"\"\n"
+      << "import functools as _functools\nimport inspect as _inspect\n\n"
       << embedded::cauchy_numpy_text << "\n";
     const bool stresses = has(fields, FieldKind::potential) && has(fields, FieldKind::dpotential);
     if (stresses) o << embedded::stresses_numpy_text << "\n";
@@ -547,7 +598,9 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
       << "DEFAULT_PARAMETERS = (";
     for (size_t i = 0; i < P.size(); ++i)
         o << codegen::double_literal(P[i]) << (P.size() == 1 || i + 1 < P.size() ? ", " : "");
-    o << ")\n\n\n"
+    o << ")\n";
+    python_parameters_by_name(o, d);
+    o << "\n\n"
       << "def _each(a, f):\n"
       << "    # a contact length (or width) is a number inside the closed forms: loop over a sequence\n"
       << "    if np.ndim(a) == 0:\n"
@@ -770,7 +823,7 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
           << "                           plane_strain)\n\n\n";
     }
     if (mech.any()) python_mechanics(o, d, fields, mech, growth, scalar, body);
-    std::string text = o.str();
+    std::string text = by_name_decorated(o.str());
     while (text.size() > 1 && text[text.size() - 2] == '\n') text.pop_back();  // one newline at the end
     return text;
 }

@@ -474,6 +474,35 @@ for name, a, rounding_starts, growth_start in CASES:
             except ValueError as e:
                 check(f"{name} python pressure without a root raises", "empty solve interval" in str(e), str(e))
 
+# The NumPy module's parameters by name: a dict, keywords, the sequence, all the same numbers, and
+# R = 40 as `eval --set R=40` has it (the exact backend at 20 digits); bad names and lengths are
+# ValueErrors naming the profile's parameters.
+with tempfile.TemporaryDirectory() as tmp:
+    prof = os.path.join(src, "profiles", "flat_rounded.prof")
+    py = load_python(prof, tmp)
+    a, xs = 12.4, [-6.1, -5.0, 0.0, 5.5]
+    seq = list(py.DEFAULT_PARAMETERS)
+    seq[list(py.PARAMETER_NAMES).index("R")] = 40.0
+    forms = {"keyword": py.pressure(a, xs, R=40), "dict": py.pressure(a, xs, {"R": 40}),
+             "P=dict": py.pressure(a, xs, P={"R": 40.0, "c": 10}), "sequence": py.pressure(a, xs, seq)}
+    for form, got in forms.items():
+        check(f"parameters by name: {form} equals the sequence", list(got) == list(forms["sequence"]))
+    want = [float(r.split(",")[1]) for r in run("eval", prof, "--field", "pressure", "--set", f"a={dec(a)}",
+                                                 "--set", "R=40", "--at=" + ",".join(dec(x) for x in xs),
+                                                 "--digits", "20").split()[1:]]
+    for x, w, g in zip(xs, want, forms["keyword"]):
+        check(f"pressure(a, x, R=40) at {x} is eval's --set R=40", abs(g - w) <= 1e-12 * max(want), f"{g} {w}")
+    check("stress: nu is its own argument, R a parameter",
+          list(py.stress(a, 10.8, 0.5, 0.0, -1.0, 0.3, R=40)) == list(py.stress(a, 10.8, 0.5, 0.0, -1.0, 0.3, P=seq)))
+    for bad, words in ((lambda: py.pressure(a, xs, Q=1), "unknown parameter Q"),
+                       (lambda: py.pressure(a, xs, {"nope": 1}), "unknown parameter nope"),
+                       (lambda: py.pressure(a, xs, (1.0, 2.0)), "P has 2 values")):
+        try:
+            bad()
+            check(f"ValueError: {words}", False, "no error")
+        except ValueError as e:
+            check(f"ValueError: {words}", words in str(e) and "c, R, E, nu" in str(e), str(e))
+
 # A formula term without a closed form (theory.md §11): the header carries its slope integrals
 # (runtime/slope_double.hpp) with the kernels, held to the same 1e-12 of each field's scale; the
 # NumPy module has no quadrature for it and is refused.
