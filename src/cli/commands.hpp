@@ -7,6 +7,7 @@
 #include <functional>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "punchline/exact_backend.hpp"
@@ -35,8 +36,10 @@ struct EvalRequest {
     double tol = -1;  // the quadrature backend's tolerance; not given: its default
 };
 // eval's CSV. `ready` runs once the request is checked and the profile read, before any work
-// (where an output's destination is checked).
-std::string evaluate_csv(const EvalRequest& request, const std::function<void(const Profile&)>& ready = {});
+// (where an output's destination is checked). `contact`, if given: set to where the contact lies
+// at the request's a (x0, x0 + a), from the same evaluation.
+std::string evaluate_csv(const EvalRequest& request, const std::function<void(const Profile&)>& ready = {},
+                         std::pair<double, double>* contact = nullptr);
 
 // The default -o of a scene's job: the scene's name without ".scene", in the current folder, with
 // `suffix` (run: ".out", table: ".table").

@@ -153,6 +153,12 @@ public:
         return out.str();
     }
 
+    // where the contact lies at the request's a: x0 < x < x0 + a
+    std::pair<double, double> contact() {
+        const numeric a = backend_.contact_length(), x0 = backend_.frame_x0(a);
+        return {x0.to_double(), (x0 + a).to_double()};
+    }
+
 private:
     static Profile loaded(const std::string& file, const std::function<void(const Profile&)>& ready) {
         Profile p = load_profile(file);
@@ -343,9 +349,11 @@ private:
 
 }  // namespace
 
-std::string evaluate_csv(const EvalRequest& o, const std::function<void(const Profile&)>& ready) {
+std::string evaluate_csv(const EvalRequest& o, const std::function<void(const Profile&)>& ready,
+                         std::pair<double, double>* contact) {
     Evaluation e(o, ready);
     const std::unique_ptr<CompiledBackend> cb = e.compiled(o.tol);
+    if (contact) *contact = e.contact();
     return e.csv(cb.get());
 }
 

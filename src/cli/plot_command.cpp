@@ -31,17 +31,6 @@ int map_column(const FieldSpec& spec, const std::string& component) {
     throw UsageError("--component '" + want + "' is not a column of " + spec.name + " (one of " + names + ")");
 }
 
-// Where the contact lies at the request's a: eval's frame field.
-std::pair<double, double> contact(const EvalRequest& o) {
-    std::string a;
-    for (const std::string& s : o.sets)
-        if (s.rfind("a=", 0) == 0) a = s.substr(2);
-    EvalRequest frame = o;
-    frame.field = "frame", frame.at = a, frame.digits = -1;
-    const std::vector<std::string> row = split_text(split_text(evaluate_csv(frame), '\n').at(1), ',');
-    return {std::stod(row.at(1)), std::stod(row.at(2))};
-}
-
 // A grid's z span over its x span (equal axes), from --at X1:X2:NX,Z1:Z2:NZ; eval checks the
 // numbers, so one that does not read here is reported there.
 double grid_aspect(const std::string& at) {
@@ -86,9 +75,13 @@ int run(const Options& o) {
     for (size_t k = 0; k < values.size(); ++k) {
         EvalRequest r = o;
         if (!name.empty()) r.sets.push_back(name + "=" + values[k]);
-        const std::string csv = evaluate_csv(r, [&](const Profile&) {
-            if (!out) out.emplace(dir, o.force, std::vector<std::string>{o.file});
-        });
+        std::pair<double, double> contact;  // where the map draws the contact
+        const std::string csv = evaluate_csv(
+            r,
+            [&](const Profile&) {
+                if (!out) out.emplace(dir, o.force, std::vector<std::string>{o.file});
+            },
+            map ? &contact : nullptr);
         const std::string tag = values.size() > 1 ? "_" + std::to_string(k + 1) : "";
         out->write(o.field + tag + ".csv", csv);
         files.push_back(o.field + tag + ".csv");
@@ -98,7 +91,7 @@ int run(const Options& o) {
             continue;
         }
         const std::string label = split_text(spec->inputs + "," + spec->outputs, ',')[size_t(column) - 1];
-        Figure f = map_figure(*out, files, o.field + tag, csv, column, label, contact(r), aspect);
+        Figure f = map_figure(*out, files, o.field + tag, csv, column, label, contact, aspect);
         f.title = label + ", " + stem + (key.empty() ? "" : ", " + key);
         figures.push_back(f);
     }
