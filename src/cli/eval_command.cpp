@@ -194,8 +194,7 @@ private:
             throw UsageError("--field " + f_ +
                              " couples the normal and tangential problems: --set nu=VALUE (a rigid "
                              "punch on a body of Poisson's ratio nu) or --set beta=VALUE (Dundurs' beta of the pair)");
-        return MaterialPair{{1, need("nu")}, std::nullopt, o_.plane == "stress" ? Plane::stress : Plane::strain}
-            .dundurs_beta();
+        return MaterialPair{{1, need("nu")}, std::nullopt, plane()}.dundurs_beta();
     }
     Plane plane() const { return o_.plane == "stress" ? Plane::stress : Plane::strain; }
 

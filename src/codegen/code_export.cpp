@@ -262,17 +262,20 @@ void python_mechanics(std::ostream& o, Derivation& d, const std::vector<FieldKin
               << (u[1] == 'x' ? "True" : "False") << ", x,\n                                     float(xref))\n\n\n";
 }
 
-}  // namespace
+// A Python tuple literal of the items (one item: "(x, )")
+std::string python_tuple(const std::vector<std::string>& items) {
+    std::string t = "(";
+    for (size_t i = 0; i < items.size(); ++i) t += items[i] + (items.size() == 1 || i + 1 < items.size() ? ", " : "");
+    return t + ")";
+}
 
 // The NumPy module's parameters by name: every public function taking P also takes P as a dict
 // ({"R": 40}) and keywords (R=40) besides the sequence in declaration order. A keyword that is one
 // of the function's own arguments (a, x, nu, ...) is that argument: such a parameter goes in P.
 void python_parameters_by_name(std::ostream& o, Derivation& d) {
-    o << "PARAMETER_NAMES = (";
-    const auto& params = d.profile().params;
-    for (size_t i = 0; i < params.size(); ++i)
-        o << "\"" << params[i].name << "\"" << (params.size() == 1 || i + 1 < params.size() ? ", " : "");
-    o << ")\n\n\n"
+    std::vector<std::string> names;
+    for (const ParamDecl& p : d.profile().params) names.push_back("\"" + p.name + "\"");
+    o << "PARAMETER_NAMES = " << python_tuple(names) << "\n\n\n"
       << "def _parameters(P, named):\n"
       << "    # P: a sequence in declaration order or a dict by name; named: keyword overrides\n"
       << "    given = dict(P) if isinstance(P, dict) else {}\n"
@@ -310,6 +313,8 @@ std::string by_name_decorated(const std::string& text) {
     }
     return out;
 }
+
+}  // namespace
 
 bool valid_code_namespace(const std::string& name) {
     static const std::regex id("[A-Za-z][A-Za-z0-9_]*");
@@ -595,10 +600,10 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
     if (growth || mech.any()) o << embedded::growth_numpy_text << "\n";
     if (mech.any()) o << embedded::mechanics_numpy_text << "\n";
     o << "\n_CHUNK = 65536  # points per pass over an array: a chunk's arrays stay in the cache\n"
-      << "DEFAULT_PARAMETERS = (";
-    for (size_t i = 0; i < P.size(); ++i)
-        o << codegen::double_literal(P[i]) << (P.size() == 1 || i + 1 < P.size() ? ", " : "");
-    o << ")\n";
+      << "DEFAULT_PARAMETERS = ";
+    std::vector<std::string> literals;
+    for (const double v : P) literals.push_back(codegen::double_literal(v));
+    o << python_tuple(literals) << "\n";
     python_parameters_by_name(o, d);
     o << "\n\n"
       << "def _each(a, f):\n"

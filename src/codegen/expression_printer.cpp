@@ -244,7 +244,8 @@ private:
         Dialect::SlopeCases near, far;  // per order: statements, value
         // a slope with breakpoints also in 1 - u, expanded: a breakpoint next to u = 1 is then
         // as far from a node as 1 - u and the breakpoint's own 1 - u_b say, not u - u_b
-        const bool two_sided = !slope_breakpoints(e.op(0)).empty();
+        const std::vector<ex> cuts = slope_breakpoints(e.op(0));
+        const bool two_sided = !cuts.empty();
         ex G = e.op(0);
         for (int k = 0; k < derivatives; ++k, G = G.diff(u)) {
             for (const bool from_one : {false, true}) {
@@ -261,7 +262,7 @@ private:
         // where the slope's code goes: with the set-up unless it changes with the point
         const bool fixed = in_setup_ || (!points_.empty() && !of_point(e.op(0)));
         (fixed ? setup_ : statements_) += before + d_.slope_integrand(g, near, far);
-        const std::string rest = slope_options(e.op(0), g, fixed);
+        const std::string rest = slope_options(cuts, g, fixed);
         if (!cauchy) return d_.slope_integral(f, g, "", "", 0, rest);
         // zeta - 1 in its own form, (w - a)/a: where zeta is near 1 it has the digits zeta has not
         const std::string zeta = (*this)(e.op(1)), zm1 = (*this)((e.op(1) - 1).normal());
@@ -269,10 +270,9 @@ private:
     }
 
     // The slope integral's optional arguments: the quadrature tolerance when it is a kernel input
-    // (the quadrature backend's kernels), and the breakpoints of G (an array named after g); ""
+    // (the quadrature backend's kernels), and the breakpoints `cuts` of G (an array named after g); ""
     // when neither is needed.
-    std::string slope_options(const ex& G, const std::string& g, bool fixed) {
-        const std::vector<ex> cuts = slope_breakpoints(G);
+    std::string slope_options(const std::vector<ex>& cuts, const std::string& g, bool fixed) {
         const bool tolerance = names_.count(quadrature_tolerance()) != 0;
         if (cuts.empty() && !tolerance) return "";
         if (cuts.size() > size_t(punchline_runtime::max_slope_cuts))
@@ -282,7 +282,10 @@ private:
                                           : double_literal(punchline_runtime::slope_default_tolerance);
         if (cuts.empty()) return ", " + tol;
         std::vector<std::string> items;  // pairs (u_b, 1 - u_b), each with its digits
-        for (const ex& c : cuts) items.push_back(d_.real((*this)(c))), items.push_back(d_.real((*this)(normal(1 - c))));
+        for (const ex& c : cuts) {
+            items.push_back(d_.real((*this)(c)));
+            items.push_back(d_.real((*this)(normal(1 - c))));
+        }
         (fixed ? setup_ : statements_) += d_.real_array(g + "_cuts", items);
         return ", " + tol + ", " + g + "_cuts, " + std::to_string(cuts.size());
     }

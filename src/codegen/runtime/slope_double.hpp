@@ -97,6 +97,7 @@ T tanh_sinh_interval(const F& f, double L, double tol = slope_default_tolerance)
 // tanh-sinh converges exponentially (across a kink it converges slowly). The cuts come as pairs
 // (u, 1 - u), each with its own digits.
 constexpr int max_slope_cuts = 4;
+constexpr double slope_half_pi = 1.57079632679489661923;
 struct SinCos {
     double s, c;
 };
@@ -109,9 +110,9 @@ struct SlopeCuts {
     SlopeCut cut[max_slope_cuts + 3];  // room for the splits of slope_cauchy
     // a cut at u, r = 1 - u, each with its own digits (u, r > 0)
     void add(double u, double r) {
-        const double half_pi = 1.57079632679489661923;
-        const double theta = u <= 0.5 ? std::asin(std::sqrt(u)) : half_pi - std::asin(std::sqrt(r));
-        const SlopeCut c{theta, u <= 0.5 ? half_pi - theta : std::asin(std::sqrt(r)), {std::sqrt(u), std::sqrt(r)}};
+        const double theta = u <= 0.5 ? std::asin(std::sqrt(u)) : slope_half_pi - std::asin(std::sqrt(r));
+        const double co = u <= 0.5 ? slope_half_pi - theta : std::asin(std::sqrt(r));
+        const SlopeCut c{theta, co, {std::sqrt(u), std::sqrt(r)}};
         int i = n++;
         for (; i > 0 && cut[i - 1].theta > theta; --i) cut[i] = cut[i - 1];
         cut[i] = c;
@@ -137,12 +138,11 @@ inline SinCos slope_angle(SinCos base, double sign, double gap) {
 // that end (the distance to the end keeps its digits, and so does a part's width next to pi/2).
 template <class T, class F>
 T slope_parts(const F& f, const SlopeCuts& cuts, double tol) {
-    const double half_pi = 1.57079632679489661923;
     T sum = 0;
-    SlopeCut lo{0, half_pi, {0, 1}};
+    SlopeCut lo{0, slope_half_pi, {0, 1}};
     for (int k = 0; k <= cuts.n; ++k) {
-        const SlopeCut hi = k < cuts.n ? cuts.cut[k] : SlopeCut{half_pi, 0, {1, 0}};
-        const double width = lo.co <= 0.5 * half_pi ? lo.co - hi.co : hi.theta - lo.theta;
+        const SlopeCut hi = k < cuts.n ? cuts.cut[k] : SlopeCut{slope_half_pi, 0, {1, 0}};
+        const double width = lo.co <= 0.5 * slope_half_pi ? lo.co - hi.co : hi.theta - lo.theta;
         auto part = [&](double gap, bool from_end) { return from_end ? f(hi.at, -1.0, gap) : f(lo.at, 1.0, gap); };
         if (width > 0) sum += tanh_sinh_interval<T>(part, width, tol);
         lo = hi;
