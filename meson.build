@@ -76,12 +76,14 @@ libpunchline_sources = files(
   'src/codegen/kernel_generator.cpp',
   'src/codegen/code_export.cpp',
   'src/codegen/latex_export.cpp',
+  'src/codegen/closed_form_export.cpp',
   'src/codegen/builtin_kernels.cpp',
   'src/codegen/kernel_request.cpp',
   'src/codegen/kernel_library.cpp',
   'src/codegen/stable_term_order.cpp',
   'src/backend/compiled_backend.cpp',
   'src/backend/grid.cpp',
+  'src/backend/evaluation.cpp',
   'src/scene/scene_reader.cpp',
   'src/scene/reference_table.cpp',
   'src/scene/scene_runner.cpp',
@@ -163,7 +165,8 @@ endif
 # library, and punchline.pc for another project's dependency('punchline').
 install_headers(files('include/punchline/admissibility.hpp', 'include/punchline/codegen.hpp',
                       'include/punchline/compiled_backend.hpp', 'include/punchline/derivation.hpp',
-                      'include/punchline/errors.hpp', 'include/punchline/exact_backend.hpp',
+                      'include/punchline/errors.hpp', 'include/punchline/evaluation.hpp',
+                      'include/punchline/exact_backend.hpp',
                       'include/punchline/fields.hpp', 'include/punchline/grid.hpp',
                       'include/punchline/material.hpp', 'include/punchline/mechanics.hpp',
                       'include/punchline/number_format.hpp', 'include/punchline/output.hpp',
@@ -181,7 +184,7 @@ punchline_dep = declare_dependency(link_with : libpunchline,
   dependencies : [ginac, cln, eigen])
 
 punchline_exe = executable('punchline',
-  files('src/cli/main.cpp', 'src/cli/parse_sets.cpp', 'src/cli/derive_command.cpp', 'src/cli/eval_command.cpp',
+  files('src/cli/main.cpp', 'src/cli/derive_command.cpp', 'src/cli/eval_command.cpp',
         'src/cli/run_command.cpp', 'src/cli/check_command.cpp', 'src/cli/export_command.cpp',
         'src/cli/plot_command.cpp', 'src/cli/table_command.cpp'),
   dependencies : [punchline_dep, cli11, json],
@@ -193,4 +196,5 @@ benchmark('kernels', benchmark_exe, args : [meson.project_source_root() / 'profi
 benchmark('trade', benchmark_exe, args : ['--trade', meson.current_build_dir() / 'trade',
                                           meson.project_source_root() / 'profiles'], timeout : 3600)
 
+subdir('python')
 subdir('tests')

@@ -122,6 +122,13 @@ foreach name : fuzz_targets
   endif
 endforeach
 
+# `import punchline` from the build folder (python/), on the interpreter it was built for
+test('python', python_module_py, args : [files('python/test_module.py'), punchline_exe, meson.project_source_root()],
+  env : {'PYTHONPATH' : meson.project_build_root() / 'python',
+         'PUNCHLINE_CACHE' : meson.current_build_dir() / 'kernel-cache'},
+  timeout : 900)
+
 # the installed library, pkg-config file and headers, used by a project outside the tree
 test('install', python3, args : [files('install/test_install.py'), meson.project_build_root(),
-                                 meson.project_source_root(), punchline_exe], timeout : 600, is_parallel : false)
+                                 meson.project_source_root(), punchline_exe, python_module_py.full_path()],
+  timeout : 600, is_parallel : false)

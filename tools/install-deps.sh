@@ -16,6 +16,7 @@ packages=(
   nlohmann-json3-dev                     # manifests (JSON)
   python3                                # meson itself, CLI tests
   python3-numpy python3-scipy python3-mpmath  # exported Python modules (and their test)
+  pybind11-dev python3-dev               # the Python module (python/, `import punchline`)
   texlive-latex-base                     # pdflatex: the exported LaTeX is compiled in the tests
   clang libclang-rt-14-dev               # libFuzzer and clang's sanitizer runtimes (tools/fuzz.sh)
   clang-format                           # the C++ layout (.clang-format, tools/format.sh, the test `style`)

@@ -121,6 +121,20 @@ std::string export_python_module(Derivation& d, const std::map<std::string, GiNa
                                  const std::vector<FieldKind>& fields);
 bool valid_code_namespace(const std::string& name);
 
+// What `punchline export` writes: `to` latex, cpp, python or json; `fields` the closed forms (and
+// fields whose closed forms) to export, none: all; the C++ namespace; LaTeX as a whole document.
+struct ExportRequest {
+    std::string to;
+    std::vector<std::string> fields;
+    std::string name_space = "punchline_export";
+    bool standalone = false;
+};
+// Checks `to` and the field names before any work; throws UsageError.
+void check_export(const ExportRequest& r);
+// The export's text, at `values` (the defaults written into code).
+std::string export_closed_forms(const Profile& p, Derivation& d, const std::map<std::string, GiNaC::numeric>& values,
+                                const ExportRequest& r);
+
 // Closed forms for papers (`punchline export --to latex`): an align block per field, long terms
 // broken over lines so that a page holds them; `standalone`: a whole document (article, amsmath).
 std::string export_latex(Derivation& d, const std::vector<FieldKind>& fields, bool standalone);

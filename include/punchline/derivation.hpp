@@ -167,4 +167,7 @@ private:
 // Sum of the values of a GatedSum with every gate taken as open (for printing and symbolic checks).
 GiNaC::ex ungated(const GatedSum& g);
 
+// `punchline derive`'s report: the profile, its parameters and every derived closed form, readable.
+std::string derivation_text(const Profile& p, Derivation& d);
+
 }  // namespace punchline

@@ -5,6 +5,7 @@
 
 #include <functional>
 #include <string>
+#include <utility>
 
 namespace punchline {
 
@@ -15,6 +16,8 @@ std::string format_number(const GiNaC::numeric& v, int digits);
 // f()'s value as format_number, or "inf" / "-inf" where it is infinite (GiNaC's pole_error, or
 // InfiniteValue with its sign): an exact field at a square edge.
 std::string format_value(const std::function<GiNaC::numeric()>& f, int digits);
+// The same with the value as a double (+-inf where infinite), for a table that keeps both.
+std::pair<double, std::string> value_and_text(const std::function<GiNaC::numeric()>& f, int digits);
 
 // A double from a compiled back end: as format_number, or "inf", "-inf", "nan".
 std::string format_double(double v, int digits);

@@ -110,6 +110,9 @@ std::optional<std::string> coupling_warning(const MaterialPair& material);
 // at the end, never replacing what punchline did not write unless `force`; a failed or
 // interrupted run leaves the destination as it was.
 RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force = false);
+// The default folder of a scene's job: the scene's name without ".scene", in the current folder,
+// with `suffix` (run: ".out", table: ".table").
+std::string scene_output_folder(const std::string& scene, const std::string& suffix);
 
 struct TableReport {
     std::vector<StepState> steps;

@@ -10,14 +10,10 @@
 #include <utility>
 #include <vector>
 
-#include "punchline/exact_backend.hpp"
+#include "punchline/evaluation.hpp"
 #include "punchline/profile.hpp"
 
 namespace punchline::cli {
-
-// --set NAME=VALUE, checked against the profile's parameters (and `a`). Throws UsageError.
-// `extra`: names the command accepts besides the profile's parameters and a.
-ValueMap parse_sets(const Profile& p, const std::vector<std::string>& sets, const std::set<std::string>& extra = {});
 
 // One item of a point list: as given (echoed in the input columns), and its exact value(s).
 struct Item {
@@ -40,10 +36,6 @@ struct EvalRequest {
 // at the request's a (x0, x0 + a), from the same evaluation.
 std::string evaluate_csv(const EvalRequest& request, const std::function<void(const Profile&)>& ready = {},
                          std::pair<double, double>* contact = nullptr);
-
-// The default -o of a scene's job: the scene's name without ".scene", in the current folder, with
-// `suffix` (run: ".out", table: ".table").
-std::string scene_output_folder(const std::string& scene, const std::string& suffix);
 
 // Each returns the process exit status; errors propagate as exceptions mapped in main.
 std::function<int()> add_derive(CLI::App& app);

@@ -8,7 +8,7 @@
 
 #include "commands.hpp"
 #include "punchline/admissibility.hpp"
-#include "punchline/compiled_backend.hpp"
+#include "punchline/evaluation.hpp"
 #include "punchline/fields.hpp"
 #include "punchline/grid.hpp"
 #include "punchline/material.hpp"
@@ -83,277 +83,63 @@ std::vector<Item> parse_items(const std::string& list, bool pairs, const std::st
 
 namespace {
 
-const FieldSpec& checked_field(const EvalRequest& o) {
-    const FieldSpec* spec = find_field(o.field);
-    if (!spec) throw UsageError("unknown --field '" + o.field + "' (one of " + field_names() + ")");
-    if (!o.backend.empty() && o.backend != "exact" && o.backend != "compiled" && o.backend != "quadrature")
-        throw UsageError("unknown --backend '" + o.backend + "' (available: exact, compiled, quadrature)");
-    const bool quadrature = o.backend == "quadrature";
-    if ((o.backend == "compiled" || quadrature) && o.digits > 17)
-        throw UsageError("the " + o.backend + " backend computes in double precision: --digits <= 17");
-    if (o.tol != -1 && !quadrature) throw UsageError("--tol is the quadrature backend's: --backend quadrature");
-    if (o.digits != -1 && (o.digits < 1 || o.digits > max_digits))
-        throw UsageError("--digits must be between 1 and " + std::to_string(max_digits));
-    if (o.plane != "strain" && o.plane != "stress") throw UsageError("--plane must be 'strain' or 'stress'");
-    return *spec;
+EvalSettings settings(const EvalRequest& o) { return {o.field, o.backend, o.plane, o.digits, o.tol}; }
+
+// An eval request read and checked: its items as typed (the CSV's input columns) and its evaluation.
+struct Request {
+    const FieldSpec& spec;
+    std::vector<Item> items;
+    std::unique_ptr<Evaluation> evaluation;
+};
+
+Request read(const EvalRequest& o, const std::function<void(const Profile&)>& ready) {
+    const EvalSettings s = settings(o);
+    Request r{check_settings(s), {}, nullptr};
+    r.items = parse_items(o.at, r.spec.point, "--at");
+    const Profile p = load_profile(o.file);
+    if (ready) ready(p);
+    const ValueMap values = parse_sets(p, o.sets, evaluation_value_names());
+    EvalPoints points;
+    for (const Item& it : r.items) {
+        points.x.push_back(it.values[0].to_double());
+        points.exact_x.push_back(it.values[0]);
+        if (!r.spec.point) continue;
+        points.z.push_back(it.values[1].to_double());
+        points.exact_z.push_back(it.values[1]);
+    }
+    r.evaluation = std::make_unique<Evaluation>(p, values, s, std::move(points));
+    return r;
 }
 
-// One eval request, read and checked: its field, points, profile and values, admissible, with the
-// exact backend that checks admissibility and evaluates what a compiled backend does not. Its rows
-// can then be evaluated on several compiled backends (--with-error: two tolerances).
-class Evaluation {
-public:
-    Evaluation(const EvalRequest& o, const std::function<void(const Profile&)>& ready)
-        : o_(o),
-          spec_(checked_field(o)),
-          f_(spec_.name),
-          items_(parse_items(o.at, spec_.point, "--at")),
-          p_(loaded(o.file, ready)),
-          compiled_(o.backend == "compiled" || o.backend == "quadrature" || (o.backend.empty() && o.digits <= 17)),
-          digits_(o.digits > 0 ? o.digits : (compiled_ ? 17 : 20)),
-          shown_(std::max(digits_, 17)),
-          values_(parse_sets(p_, o.sets, {"astar", "f", "xref", "nu", "beta"})),
-          d_(p_, values_),
-          backend_(d_, values_, digits_),
-          mech_(backend_) {
-        check_admissible();
-    }
-
-    // The compiled backend of the request (quadrature: at tolerance tol, -1 its default), or null:
-    // the exact one (asked for, or no compiler where the kernels are not built in).
-    std::unique_ptr<CompiledBackend> compiled(double tol) {
-        if (o_.backend == "quadrature") {
-            routes_.push_back(
-                std::make_unique<QuadratureRoutes>(p_, values_, tol == -1 ? std::nullopt : std::optional<double>(tol)));
-            return std::make_unique<CompiledBackend>(routes_.back()->derivation, routes_.back()->values,
-                                                     spec_.closed_forms);
+// The CSV: the items as typed, then the values (a compiled backend's doubles with 17 digits, the
+// exact backend's text)
+std::string csv(const Request& r, const EvalTable& t) {
+    std::string out = r.spec.inputs;
+    for (const std::string& c : t.columns) out += "," + c;
+    out += "\n";
+    char buf[64];
+    for (size_t i = 0; i < t.rows; ++i) {
+        const std::string& text = r.items[i].text;
+        out += r.spec.point ? text.substr(0, text.find(':')) + "," + text.substr(text.find(':') + 1) : text;
+        for (size_t c = 0; c < t.columns.size(); ++c) {
+            out += ',';
+            const size_t k = i * t.columns.size() + c;
+            if (t.text.empty()) out.append(buf, format_double_to(buf, t.values[k], 17));
+            else out += t.text[k];
         }
-        if (compiled_) try {
-                return std::make_unique<CompiledBackend>(d_, values_, spec_.closed_forms);
-            } catch (const CompileError& e) {
-                if (o_.backend == "compiled") throw;  // asked for: the error; else the exact backend
-                warn(std::string(e.what()) + "\nusing the exact backend instead");
-            }
-        return nullptr;
+        out += "\n";
     }
-
-    std::string csv(const CompiledBackend* cb) {
-        std::vector<std::string> line;  // cells of the fields evaluated a line at a time
-        if (f_ == "uz" || f_ == "ux") line = cb ? compiled_displacements(*cb) : exact_displacements();
-        if (cb && is_point_field()) line = compiled_points(*cb);
-        std::ostringstream out;
-        const auto& unknown = p_.unknown;  // the frame of a 'solve' profile comes with its unknown
-        out << spec_.inputs << "," << spec_.outputs << (f_ == "frame" && unknown ? "," + unknown->name : "") << "\n";
-        for (size_t i = 0; i < items_.size(); ++i) {
-            const std::string& t = items_[i].text;
-            out << (spec_.point ? t.substr(0, t.find(':')) + "," + t.substr(t.find(':') + 1) : t);
-            out << (!line.empty() ? line[i] : cb ? compiled_cells(*cb, items_[i].values[0]) : exact_cells(items_[i]));
-            out << "\n";
-        }
-        return out.str();
-    }
-
-    // where the contact lies at the request's a: x0 < x < x0 + a
-    std::pair<double, double> contact() {
-        const numeric a = backend_.contact_length(), x0 = backend_.frame_x0(a);
-        return {x0.to_double(), (x0 + a).to_double()};
-    }
-
-private:
-    static Profile loaded(const std::string& file, const std::function<void(const Profile&)>& ready) {
-        Profile p = load_profile(file);
-        if (ready) ready(p);
-        return p;
-    }
-
-    bool is_point_field() const {
-        return f_ == "pressure" || f_ == "traction" || f_ == "stress" || f_ == "potential" || f_ == "dpotential";
-    }
-
-    numeric need(const std::string& name) const {
-        if (auto it = values_.find(name); it != values_.end()) return it->second;
-        if (const ParamDecl* q = p_.find_param(name)) {  // e.g. the profile's own nu
-            if (name == "nu") check_poisson(q->value, p_.file + ": the parameter nu");
-            return q->value;
-        }
-        throw UsageError("--field " + f_ + " needs " + name + ": --set " + name + "=VALUE");
-    }
-    Tangential tangential() const {
-        const Tangential t{need("astar"), need("f")};
-        check_tangential(backend_.contact_length(), t);
-        return t;
-    }
-    std::optional<Tangential> optional_tangential() const {
-        if (values_.count("astar") || values_.count("f")) return tangential();
-        return std::nullopt;
-    }
-    // Dundurs' beta: given, or of a rigid punch on a body of Poisson's ratio nu
-    numeric coupling() const {
-        if (auto it = values_.find("beta"); it != values_.end()) return it->second;
-        if (!values_.count("nu") && !p_.find_param("nu"))
-            throw UsageError("--field " + f_ +
-                             " couples the normal and tangential problems: --set nu=VALUE (a rigid "
-                             "punch on a body of Poisson's ratio nu) or --set beta=VALUE (Dundurs' beta of the pair)");
-        return MaterialPair{{1, need("nu")}, std::nullopt, plane()}.dundurs_beta();
-    }
-    Plane plane() const { return o_.plane == "stress" ? Plane::stress : Plane::strain; }
-
-    // Admissibility first (p'(s) >= 0, p >= 0, separation), so that no partial output is written.
-    void check_admissible() {
-        if (f_ == "force" || f_ == "edge" || f_ == "frame") {
-            for (const Item& it : items_) {
-                if (!it.values[0].is_positive()) throw UsageError(f_ + ": a must be > 0");
-                check_contact(backend_, it.values[0], 16);
-            }
-        } else if (f_ != "dforce") {
-            check_contact(backend_, backend_.contact_length(), 16);
-        }
-    }
-
-    static std::string dbl(double v) { return format_double(v, 17); }
-
-    // displacements are lines (marched out from the edges): all points in one go
-    std::vector<std::string> compiled_displacements(const CompiledBackend& cb) const {
-        const std::optional<Tangential> t = optional_tangential();
-        const double beta = f_ == "ux" || t ? coupling().to_double() : 0;  // uz alone: no tangential load to couple
-        std::vector<double> xs;
-        for (const Item& it : items_) xs.push_back(it.values[0].to_double());
-        const double a = cb.contact_length(), as = t ? t->astar.to_double() : 0, fr = t ? t->f.to_double() : 0;
-        const double xref = need("xref").to_double();
-        std::vector<std::string> cells;
-        for (const double v :
-             f_ == "uz" ? cb.uz_line(a, as, fr, beta, xs, xref) : cb.ux_line(a, as, fr, beta, xs, xref))
-            cells.push_back("," + dbl(v));
-        return cells;
-    }
-    std::vector<std::string> exact_displacements() {
-        const std::optional<Tangential> t = optional_tangential();
-        const numeric beta = f_ == "ux" || t ? coupling() : numeric(0);
-        std::vector<numeric> xs;
-        for (const Item& it : items_) xs.push_back(it.values[0]);
-        const numeric a = backend_.contact_length(), xref = need("xref");
-        std::vector<std::string> cells;
-        for (const numeric& v : f_ == "uz" ? mech_.uz_line(a, xs, xref, t, beta) : mech_.ux_line(a, t, xs, xref, beta))
-            cells.push_back("," + format_number(v, shown_));
-        return cells;
-    }
-
-    // the point fields of a compiled backend: all points through its block kernels, on all cores
-    std::vector<std::string> compiled_points(const CompiledBackend& cb) const {
-        const size_t n = items_.size();
-        const bool complex_point = f_ == "stress" || f_ == "potential" || f_ == "dpotential";
-        std::vector<double> x(n), z(complex_point ? n : 0);
-        for (size_t i = 0; i < n; ++i) {
-            x[i] = items_[i].values[0].to_double();
-            if (complex_point && !((z[i] = items_[i].values[1].to_double()) < 0))
-                throw UsageError(f_ + ": z must be < 0 (the body is z < 0)");
-        }
-        const double a = cb.contact_length();
-        const int width = f_ == "stress" ? 4 : complex_point ? 2 : 1;
-        std::vector<double> v(n * size_t(width));
-        std::function<void(Eigen::Index, Eigen::Index)> block;
-        if (f_ == "pressure") {
-            block = [&](Eigen::Index b, Eigen::Index e) { cb.pressure_line(a, &x[b], &v[b], size_t(e - b)); };
-        } else if (f_ == "traction") {
-            const Tangential t = tangential();
-            const double as = t.astar.to_double(), fr = t.f.to_double();
-            block = [&, as, fr](Eigen::Index b, Eigen::Index e) {
-                cb.traction_line(a, as, fr, &x[b], &v[b], size_t(e - b));
-            };
-        } else if (f_ == "stress") {
-            const std::optional<Tangential> t = optional_tangential();
-            const double as = t ? t->astar.to_double() : 0, fr = t ? t->f.to_double() : 0;
-            const double nu = need("nu").to_double();
-            const bool strain = plane() == Plane::strain;
-            block = [&, as, fr, nu, strain](Eigen::Index b, Eigen::Index e) {
-                cb.stress_line(a, as, fr, &x[b], &z[b], size_t(e - b), nu, strain, &v[4 * b]);
-            };
-        } else {
-            block = [&](Eigen::Index b, Eigen::Index e) {
-                std::vector<std::complex<double>> w(size_t(e - b)), r(size_t(e - b));
-                for (Eigen::Index i = b; i < e; ++i) w[size_t(i - b)] = {x[i], z[i]};
-                cb.potential_line(a, w.data(), r.data(), w.size(), f_ == "dpotential");
-                for (Eigen::Index i = b; i < e; ++i)
-                    v[2 * i] = r[size_t(i - b)].real(), v[2 * i + 1] = r[size_t(i - b)].imag();
-            };
-        }
-        parallel_ranges(static_cast<Eigen::Index>(n), block, 0, f_);
-        std::vector<std::string> cells(n);
-        for (size_t i = 0; i < n; ++i)
-            for (int c = 0; c < width; ++c) cells[i] += "," + dbl(v[i * size_t(width) + size_t(c)]);
-        return cells;
-    }
-
-    // a field of the contact length (or of a* for tforce) on a compiled backend
-    std::string compiled_cells(const CompiledBackend& cb, const numeric& v0) const {
-        const double x = v0.to_double();
-        if (f_ == "dforce") return "," + dbl(cb.dforce(x));
-        if (f_ == "force") return "," + dbl(cb.force(x));
-        if (f_ == "edge") {
-            const auto k = cb.edge_factors(x);
-            return "," + dbl(k.first) + "," + dbl(k.second);
-        }
-        if (f_ == "frame") {
-            const double x0 = cb.frame_x0(x);
-            return "," + dbl(x0) + "," + dbl(x0 + x) + (p_.unknown ? "," + dbl(cb.unknown(x)) : "");
-        }
-        const Tangential t{v0, need("f")};  // tforce
-        check_tangential(cb.contact_length(), t);
-        return "," + dbl(cb.tforce(cb.contact_length(), x, t.f.to_double()));
-    }
-
-    std::string exact_cells(const Item& it) {
-        const numeric& v0 = it.values[0];
-        auto number = [&](const numeric& v) { return "," + format_number(v, shown_); };
-        auto value = [&](const std::function<numeric()>& g) { return "," + format_value(g, shown_); };
-        if (f_ == "dforce") return value([&] { return backend_.dforce(v0); });
-        if (f_ == "force") return value([&] { return backend_.force(v0); });
-        if (f_ == "pressure") return value([&] { return backend_.pressure(v0); });
-        if (f_ == "traction") {
-            const Tangential t = tangential();
-            return value([&] { return mech_.traction(backend_.contact_length(), t, v0); });
-        }
-        if (f_ == "tforce") return value([&] { return mech_.tforce(backend_.contact_length(), {v0, need("f")}); });
-        if (f_ == "stress") {
-            const StressState st =
-                mech_.stress(backend_.contact_length(), optional_tangential(), v0, it.values[1], need("nu"), plane());
-            return number(st.sigma_x) + number(st.sigma_z) + number(st.tau_xz) + number(st.von_mises);
-        }
-        if (f_ == "frame") {
-            const numeric x0 = backend_.frame_x0(v0);
-            return number(x0) + number(x0 + v0) + (p_.unknown ? number(backend_.unknown(v0)) : "");
-        }
-        if (f_ == "edge") {
-            const auto k = backend_.edge_factors(v0);
-            return number(k.first) + number(k.second);
-        }
-        const numeric v =
-            f_ == "potential" ? backend_.potential(v0, it.values[1]) : backend_.dpotential(v0, it.values[1]);
-        return number(v.real()) + number(v.imag());
-    }
-
-    const EvalRequest& o_;
-    const FieldSpec& spec_;
-    const std::string f_;
-    const std::vector<Item> items_;
-    const Profile p_;
-    const bool compiled_;
-    const int digits_, shown_;
-    const ValueMap values_;
-    Derivation d_;
-    ExactBackend backend_;
-    ExactMechanics mech_;
-    std::vector<std::unique_ptr<QuadratureRoutes>> routes_;  // the derivations the quadrature backends use
-};
+    return out;
+}
 
 }  // namespace
 
 std::string evaluate_csv(const EvalRequest& o, const std::function<void(const Profile&)>& ready,
                          std::pair<double, double>* contact) {
-    Evaluation e(o, ready);
-    const std::unique_ptr<CompiledBackend> cb = e.compiled(o.tol);
-    if (contact) *contact = e.contact();
-    return e.csv(cb.get());
+    const Request r = read(o, ready);
+    const std::unique_ptr<CompiledBackend> cb = r.evaluation->compiled(o.tol);
+    if (contact) *contact = r.evaluation->contact();
+    return csv(r, r.evaluation->table(cb.get()));
 }
 
 namespace {
@@ -365,11 +151,11 @@ namespace {
 // (about 1e-15 of the value, up to 1e-12 of the field's scale at the extremes) comes on top.
 std::string with_error_columns(const EvalRequest& o, const std::function<void(const Profile&)>& ready) {
     if (o.backend != "quadrature") throw UsageError("--with-error is the quadrature backend's: --backend quadrature");
-    Evaluation e(o, ready);
-    const std::unique_ptr<CompiledBackend> cb = e.compiled(o.tol),
-                                           tighter = e.compiled(1e-3 * (o.tol == -1 ? 1e-10 : o.tol));
-    const std::vector<std::string> rows = split_text(e.csv(cb.get()), '\n'),
-                                   ref = split_text(e.csv(tighter.get()), '\n');
+    const Request r = read(o, ready);
+    const std::unique_ptr<CompiledBackend> cb = r.evaluation->compiled(o.tol),
+                                           tighter = r.evaluation->compiled(1e-3 * (o.tol == -1 ? 1e-10 : o.tol));
+    const std::vector<std::string> rows = split_text(csv(r, r.evaluation->table(cb.get())), '\n'),
+                                   ref = split_text(csv(r, r.evaluation->table(tighter.get())), '\n');
     const size_t inputs = find_field(o.field)->point ? 2 : 1;
     std::string out;
     for (size_t r = 0; r < rows.size() && r < ref.size(); ++r) {

@@ -33,12 +33,6 @@ int run(const Options& o) {
 
 }  // namespace
 
-std::string scene_output_folder(const std::string& scene, const std::string& suffix) {
-    std::string name = scene;
-    if (const size_t dot = name.rfind(".scene"); dot != std::string::npos) name = name.substr(0, dot);
-    return std::filesystem::path(name).filename().string() + suffix;
-}
-
 std::function<int()> add_run(CLI::App& app) {
     auto o = std::make_shared<Options>();
     CLI::App* c =

@@ -72,14 +72,19 @@ std::string format_number(const numeric& v, int digits) {
     return out + buf;
 }
 
-std::string format_value(const std::function<GiNaC::numeric()>& f, int digits) {
+std::pair<double, std::string> value_and_text(const std::function<GiNaC::numeric()>& f, int digits) {
     try {
-        return format_number(f(), digits);
+        const GiNaC::numeric v = f();
+        return {v.to_double(), format_number(v, digits)};
     } catch (const InfiniteValue& e) {
-        return e.what();
+        return {e.sign() * HUGE_VAL, e.what()};
     } catch (const GiNaC::pole_error&) {
-        return "inf";
+        return {HUGE_VAL, "inf"};
     }
+}
+
+std::string format_value(const std::function<GiNaC::numeric()>& f, int digits) {
+    return value_and_text(f, digits).second;
 }
 
 namespace {

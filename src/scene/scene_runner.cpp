@@ -477,4 +477,10 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
     return report;
 }
 
+std::string scene_output_folder(const std::string& scene, const std::string& suffix) {
+    std::string name = scene;
+    if (const size_t dot = name.rfind(".scene"); dot != std::string::npos) name = name.substr(0, dot);
+    return std::filesystem::path(name).filename().string() + suffix;
+}
+
 }  // namespace punchline

@@ -4,7 +4,9 @@ the tree (tests/install/consumer) built against it with dependency('punchline') 
 installed punchline.pc, and run on a shipped profile. Its exact and compiled pressures must be
 what `punchline eval` prints, digit for digit; the installed headers must be the whole include/punchline folder.
 
-    test_install.py BUILD_DIR SOURCE_DIR PUNCHLINE_EXE
+The installed Python module must import from where `meson install` put it and give eval's doubles.
+
+    test_install.py BUILD_DIR SOURCE_DIR PUNCHLINE_EXE PYTHON
 """
 import os
 import re
@@ -16,6 +18,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 from checks import check, report  # noqa: E402
 
 build, src, exe = (os.path.abspath(p) for p in sys.argv[1:4])
+python = sys.argv[4]
 
 
 def run(cmd, **kw):
@@ -74,6 +77,17 @@ with tempfile.TemporaryDirectory() as tmp:
     for (x, ex, co), want_exact, want_compiled in zip(rows, cli("exact"), cli("compiled")):
         check(f"exact pressure at {x}: eval's digits", ex == want_exact, f"{ex} {want_exact}")
         check(f"compiled pressure at {x}: eval's double", co == want_compiled, f"{co} {want_compiled}")
+    module = next((os.path.join(d, f) for d, _, fs in os.walk(dest) for f in fs
+                   if f.startswith("punchline.") and f.endswith(".so")), None)
+    check("the Python module installed", module is not None and "-packages" in module, module)
+    if module:
+        code = ("import punchline; print(','.join(repr(v) for v in punchline.Profile.from_file(%r)"
+                ".eval('pressure', [%s], a=12.4)['pressure']))" % (profile, ",".join(points)))
+        r = run([python, "-c", code], env=dict(os.environ, LD_LIBRARY_PATH=libdir, PYTHONPATH=os.path.dirname(module)),
+                cwd=tmp)
+        got = r.stdout.strip().split(",")
+        check("installed module: eval's doubles", r.returncode == 0 and [float(v) for v in got] ==
+              [float(v) for v in cli("compiled")], r.stdout + r.stderr)
     # the error path: a bad profile is an exception with the file and line, not a crash
     bad = os.path.join(tmp, "bad.prof")
     with open(bad, "w", encoding="utf-8") as f:

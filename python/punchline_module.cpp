@@ -1,0 +1,329 @@
+// `import punchline`: profiles, their closed forms and their fields from Python, with NumPy arrays.
+// A thin layer over the library: every request goes through the code the CLI runs (Evaluation,
+// derivation_text, export_closed_forms, check_contact, run_scene), so the two cannot disagree.
+// The engine's symbolic side (GiNaC) is not thread-safe: one request at a time holds engine_mutex,
+// with the GIL released so that other Python threads run while it works.
+#include <pybind11/eval.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <charconv>
+#include <cmath>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "punchline/admissibility.hpp"
+#include "punchline/codegen.hpp"
+#include "punchline/derivation.hpp"
+#include "punchline/errors.hpp"
+#include "punchline/evaluation.hpp"
+#include "punchline/output.hpp"
+#include "punchline/profile.hpp"
+#include "punchline/scene.hpp"
+
+namespace py = pybind11;
+using namespace punchline;
+
+namespace {
+
+std::mutex engine_mutex;
+std::vector<std::string> pending_warnings;  // the engine's warnings, held by engine_mutex
+
+void keep_warning(const std::string& message) { pending_warnings.push_back(message); }
+
+// Runs f with the GIL released and the engine held (the C++ side touches no Python object), then
+// gives its warnings to Python's warnings module as punchline.Warning.
+template <class F>
+auto engine(F&& f) {
+    std::vector<std::string> warnings;
+    auto result = [&] {
+        py::gil_scoped_release unlocked;
+        const std::lock_guard<std::mutex> held(engine_mutex);
+        pending_warnings.clear();
+        auto r = f();
+        warnings.swap(pending_warnings);
+        return r;
+    }();
+    const py::object warn = py::module_::import("warnings").attr("warn");
+    for (const std::string& w : warnings) warn(w, py::module_::import("punchline").attr("Warning"), 2);
+    return result;
+}
+
+// A double's shortest decimal: what Python prints, and what the CLI would read for it.
+std::string shortest(double v) {
+    char buf[32];
+    return std::string(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
+}
+
+// The exception classes, written in Python so that they carry attributes and subclass the builtins.
+const char* exceptions_source = R"(
+class Error(Exception):
+    """Base class of punchline's errors; str(e) is the message the command line prints."""
+
+class UsageError(Error, ValueError):
+    """A bad request: an unknown field or parameter, a value out of range."""
+
+class ProfileError(Error):
+    """A bad profile: .file, .line and .column say where, .message what."""
+    def __init__(self, text, file, line, column, message):
+        super().__init__(text)
+        self.file, self.line, self.column, self.message = file, line, column, message
+
+class NotAdmissible(Error):
+    """A well-formed profile that is not a contact solution for the request."""
+
+class OutputError(Error, OSError):
+    """An output (or the kernel cache) could not be written."""
+
+class CompileError(Error):
+    """The run-time kernels could not be generated or compiled."""
+
+class Warning(UserWarning):
+    """What the command line prints as 'punchline: warning: ...' (a fallback taken, an approximation)."""
+)";
+
+void raise(const char* cls, const std::string& message) {
+    PyErr_SetObject(py::module_::import("punchline").attr(cls).ptr(), py::str(message).ptr());
+}
+
+void translate(std::exception_ptr p) {
+    try {
+        std::rethrow_exception(p);
+    } catch (const ProfileError& e) {
+        const py::object err =
+            py::module_::import("punchline")
+                .attr("ProfileError")(e.what(), e.where().file, e.where().line, e.where().column, e.message());
+        PyErr_SetObject(err.get_type().ptr(), err.ptr());
+    } catch (const UsageError& e) {
+        raise("UsageError", e.what());
+    } catch (const AdmissibilityError& e) {
+        raise("NotAdmissible", e.what());
+    } catch (const OutputError& e) {
+        raise("OutputError", e.what());
+    } catch (const CompileError& e) {
+        raise("CompileError", e.what());
+    }
+}
+
+// A Python value as the CLI's --set text: a float as its shortest decimal (12.4 is 62/5, as typed).
+std::string value_text(const std::string& name, const py::handle& v) {
+    if (py::isinstance<py::bool_>(v)) throw UsageError("bad value of " + name + ": a number, not a bool");
+    if (py::isinstance<py::int_>(v)) return py::str(v);
+    if (py::isinstance<py::float_>(v)) return shortest(v.cast<double>());
+    if (py::isinstance<py::str>(v)) return v.cast<std::string>();
+    throw UsageError("bad value of " + name + ": a number (int, float or decimal text)");
+}
+
+std::vector<std::string> sets_of(const py::dict& values) {
+    std::vector<std::string> sets;
+    for (const auto& [k, v] : values) {
+        const std::string name = py::str(k);
+        sets.push_back(name + "=" + value_text(name, v));
+    }
+    return sets;
+}
+
+// A profile as Python holds it: the parsed file (derivations are made per request, at its values).
+struct PyProfile {
+    Profile p;
+
+    py::dict parameters() const {
+        py::dict d;
+        for (const ParamDecl& q : p.params) d[py::str(q.name)] = q.value.to_double();
+        return d;
+    }
+
+    py::dict derive(const py::dict& values) const {
+        const std::vector<std::string> sets = sets_of(values);
+        ExportRequest latex, json;
+        latex.to = "latex", json.to = "json";
+        const auto texts = engine([&] {
+            const ValueMap v = parse_sets(p, sets);
+            Derivation d(p, v);
+            return std::array<std::string, 3>{derivation_text(p, d), export_closed_forms(p, d, v, latex),
+                                              export_closed_forms(p, d, v, json)};
+        });
+        py::dict out;
+        out["text"] = texts[0];
+        out["latex"] = texts[1];
+        out["json"] = py::module_::import("json").attr("loads")(texts[2]);
+        return out;
+    }
+
+    std::string export_text(const std::string& to, const std::vector<std::string>& fields,
+                            const std::string& name_space, bool standalone, const py::dict& values) const {
+        const ExportRequest r{to, fields, name_space, standalone};
+        const std::vector<std::string> sets = sets_of(values);
+        return engine([&] {
+            check_export(r);
+            const ValueMap v = parse_sets(p, sets);
+            Derivation d(p, v);
+            return export_closed_forms(p, d, v, r);
+        });
+    }
+
+    std::vector<std::string> check(const std::vector<double>& lengths, int samples, const py::dict& values) const {
+        if (lengths.empty()) throw UsageError("check needs at least one contact length");
+        if (samples < 4 || samples > 100000) throw UsageError("samples must be from 4 to 100000");
+        for (const double a : lengths)
+            if (!(a > 0 && std::isfinite(a)))
+                throw UsageError("check: a contact length must be > 0, not " + shortest(a));
+        const std::vector<std::string> sets = sets_of(values);
+        return engine([&] {
+            const ValueMap v = parse_sets(p, sets);
+            Derivation d(p, v);
+            ExactBackend b(d, v, 17);
+            std::vector<std::string> summaries;
+            for (const double a : lengths)
+                summaries.push_back(check_contact(b, *parse_exact_number(shortest(a)), samples).summary());
+            return summaries;
+        });
+    }
+
+    py::dict eval(const std::string& field, const py::object& at, const py::object& backend, const py::object& digits,
+                  const py::object& tol, const std::string& plane, const py::dict& values) const;
+};
+
+EvalSettings settings_of(const std::string& field, const py::object& backend, const py::object& digits,
+                         const py::object& tol, const std::string& plane) {
+    EvalSettings s{field, backend.is_none() ? "" : backend.cast<std::string>(), plane,
+                   digits.is_none() ? -1 : digits.cast<int>(), tol.is_none() ? -1 : tol.cast<double>()};
+    if (!digits.is_none() && s.digits == -1) throw UsageError("digits must be between 1 and 2000");
+    if (!tol.is_none() && s.tol == -1) throw UsageError("tol must be from 1e-16 to 1e-2");
+    check_settings(s);
+    return s;
+}
+
+// The points of `at` (any array shape): real numbers, or complex x + i z for a field in the body.
+EvalPoints points_of(const FieldSpec& spec, const py::array& any) {
+    const bool complex = any.dtype().kind() == 'c';
+    if (spec.point && !complex)
+        throw UsageError(spec.name + " is a field in the body: at = x + 1j*z, complex points with z < 0");
+    if (!spec.point && complex) throw UsageError(spec.name + " takes real points (" + spec.inputs + ")");
+    EvalPoints pts;
+    if (complex) {
+        const auto w = py::array_t<std::complex<double>, py::array::c_style | py::array::forcecast>(any);
+        const auto* d = w.data();
+        for (py::ssize_t i = 0; i < w.size(); ++i) pts.x.push_back(d[i].real()), pts.z.push_back(d[i].imag());
+    } else {
+        const auto x = py::array_t<double, py::array::c_style | py::array::forcecast>(any);
+        pts.x.assign(x.data(), x.data() + x.size());
+    }
+    return pts;
+}
+
+py::dict PyProfile::eval(const std::string& field, const py::object& at, const py::object& backend,
+                         const py::object& digits, const py::object& tol, const std::string& plane,
+                         const py::dict& values) const {
+    const EvalSettings s = settings_of(field, backend, digits, tol, plane);
+    const FieldSpec& spec = check_settings(s);
+    const py::module_ np = py::module_::import("numpy");
+    const py::array any = np.attr("asarray")(at);
+    const std::vector<py::ssize_t> shape(any.shape(), any.shape() + any.ndim());
+    EvalPoints pts = points_of(spec, any);
+    const std::vector<std::string> sets = sets_of(values);
+    EvalTable t = engine([&] {
+        Evaluation e(p, parse_sets(p, sets, evaluation_value_names()), s, std::move(pts));
+        const std::unique_ptr<CompiledBackend> cb = e.compiled(s.tol);
+        return e.table(cb.get());
+    });
+    py::dict out;
+    const std::vector<std::string> inputs = split_text(spec.inputs, ',');  // the points, as float arrays
+    out[py::str(inputs[0])] = np.attr("array")(spec.point ? any.attr("real") : any, "float64");
+    if (spec.point) out[py::str(inputs[1])] = np.attr("array")(any.attr("imag"), "float64");
+    // the values, without a copy: a column is a strided view of the table, which the arrays own
+    const size_t width = t.columns.size();
+    auto* table = new std::vector<double>(std::move(t.values));
+    const py::capsule owner(table, [](void* v) { delete static_cast<std::vector<double>*>(v); });
+    std::vector<py::ssize_t> strides(shape.size());
+    for (size_t k = shape.size(), step = width * sizeof(double); k-- > 0; step *= size_t(shape[k]))
+        strides[k] = py::ssize_t(step);
+    for (size_t c = 0; c < width; ++c) {
+        out[py::str(t.columns[c])] = py::array_t<double>(shape, strides, table->data() + c, owner);
+        if (t.text.empty()) continue;
+        py::list text;
+        for (size_t i = 0; i < t.rows; ++i) text.append(t.text[i * width + c]);
+        out[py::str(t.columns[c] + "_text")] = np.attr("array")(text).attr("reshape")(shape);
+    }
+    return out;
+}
+
+py::dict run_scene_file(const std::string& path, const py::object& out, bool force) {
+    const std::string folder = engine([&] {
+        const Scene s = load_scene(path);
+        const std::string dir = out.is_none() ? "" : out.cast<std::string>();
+        const std::string to = !dir.empty() ? dir : scene_output_folder(path, ".out");
+        for (const std::string& w : run_scene(s, to, force).warnings) warn(w);
+        return to;
+    });
+    const py::object manifest = py::module_::import("builtins").attr("open")(folder + "/manifest.json");
+    py::dict m = py::module_::import("json").attr("load")(manifest);
+    manifest.attr("close")();
+    m["folder"] = folder;
+    return m;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(punchline, m) {
+    m.doc() = "Exact solutions of plane elastic contact by superposition of flat punches (J. Jaeger 2002).";
+    m.attr("__version__") = PUNCHLINE_VERSION;
+    py::exec(exceptions_source, m.attr("__dict__"));
+    py::register_exception_translator(&translate);
+    set_warning_handler(&keep_warning);
+    std::vector<std::string> fields;
+    for (const FieldSpec& f : field_specs()) fields.push_back(f.name);
+    m.attr("fields") = fields;
+
+    py::class_<PyProfile>(m, "Profile", "A punch profile, read from a .prof file or text")
+        .def_static(
+            "from_file", [](const std::string& path) { return PyProfile{engine([&] { return load_profile(path); })}; },
+            py::arg("path"), "Reads a profile file (ProfileError with file, line and column if it is bad).")
+        .def_static(
+            "from_text",
+            [](const std::string& text, const std::string& name) {
+                return PyProfile{engine([&] { return parse_profile(text, name); })};
+            },
+            py::arg("text"), py::arg("name") = "<text>", "Parses profile text; `name` stands for the file in errors.")
+        .def_property_readonly("file", [](const PyProfile& p) { return p.p.file; })
+        .def_property_readonly("text", [](const PyProfile& p) { return p.p.text; })
+        .def_property_readonly("parameters", &PyProfile::parameters, "The parameters' defaults, by name.")
+        .def(
+            "derive", [](const PyProfile& p, const py::kwargs& v) { return p.derive(v); },
+            "The closed forms at the parameters' values (keywords override them): a dict with 'text' "
+            "(punchline derive), 'latex' and 'json' (the JSON export, parsed).")
+        .def(
+            "eval",
+            [](const PyProfile& p, const std::string& field, const py::object& at, const py::object& backend,
+               const py::object& digits, const py::object& tol, const std::string& plane,
+               const py::kwargs& v) { return p.eval(field, at, backend, digits, tol, plane, v); },
+            py::arg("field"), py::arg("at"), py::kw_only(), py::arg("backend") = py::none(),
+            py::arg("digits") = py::none(), py::arg("tol") = py::none(), py::arg("plane") = "strain",
+            "One field at the points `at` (an array of any shape: s, a or x; complex x + 1j*z for the "
+            "fields in the body), as `punchline eval`. Keywords: the --set names (a, astar, f, nu, beta, "
+            "xref, the profile's parameters). Returns a dict of arrays of at's shape keyed by the CSV's "
+            "column names; the exact backend adds NAME_text, each value with `digits` digits.")
+        .def(
+            "check",
+            [](const PyProfile& p, const std::vector<double>& a, int samples, const py::kwargs& v) {
+                return p.check(a, samples, v);
+            },
+            py::arg("a"), py::kw_only(), py::arg("samples") = 32,
+            "Checks the solution is a contact solution at each contact length (NotAdmissible if not); "
+            "the summary of each check.")
+        .def(
+            "export",
+            [](const PyProfile& p, const std::string& to, const std::vector<std::string>& fields,
+               const std::string& name_space, bool standalone,
+               const py::kwargs& v) { return p.export_text(to, fields, name_space, standalone, v); },
+            py::arg("to"), py::kw_only(), py::arg("fields") = std::vector<std::string>{},
+            py::arg("namespace") = "punchline_export", py::arg("standalone") = false,
+            "The closed forms as `punchline export --to TO` writes them: latex, cpp, python or json.")
+        .def("__repr__", [](const PyProfile& p) { return "<punchline.Profile " + p.p.file + ">"; });
+
+    m.def("run_scene", &run_scene_file, py::arg("path"), py::arg("out") = py::none(), py::arg("force") = false,
+          "Runs a scene as `punchline run` does, into `out` (default: SCENE_NAME.out here); its manifest "
+          "as a dict, with 'folder' added.");
+}
