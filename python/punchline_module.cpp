@@ -188,6 +188,12 @@ struct PyProfile {
 
 EvalSettings settings_of(const std::string& field, const py::object& backend, const py::object& digits,
                          const py::object& tol, const std::string& plane) {
+    if (!backend.is_none() && !py::isinstance<py::str>(backend))
+        throw UsageError("backend must be 'compiled', 'exact' or 'quadrature'");
+    if (!digits.is_none() && (!py::isinstance<py::int_>(digits) || py::isinstance<py::bool_>(digits)))
+        throw UsageError("digits must be an int");
+    if (!tol.is_none() && !py::isinstance<py::float_>(tol) && !py::isinstance<py::int_>(tol))
+        throw UsageError("tol must be a float");
     EvalSettings s{field, backend.is_none() ? "" : backend.cast<std::string>(), plane,
                    digits.is_none() ? -1 : digits.cast<int>(), tol.is_none() ? -1 : tol.cast<double>()};
     if (!digits.is_none() && s.digits == -1) throw UsageError("digits must be between 1 and 2000");

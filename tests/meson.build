@@ -10,7 +10,7 @@ unit_tests = {
   'derive_readable' : files('derive/test_readable.cpp'),
   'derive_formula' : files('derive/test_formula.cpp'),
   'language' : files('language/test_profile_parser.cpp'),
-  'backend_exact' : files('backend/test_exact_precision.cpp'),
+  'backend_exact' : files('backend/test_exact_precision.cpp', 'backend/test_grid.cpp'),
   'output' : files('output/test_number_format.cpp'),
   'mechanics' : files('mechanics/test_mechanics.cpp', 'mechanics/test_admissibility.cpp'),
   'codegen' : files('codegen/test_compiled.cpp', 'codegen/test_export.cpp', 'codegen/test_blocks.cpp'),

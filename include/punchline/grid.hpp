@@ -15,10 +15,17 @@ namespace punchline {
 void parallel_for(Eigen::Index n, const std::function<void(Eigen::Index)>& f, unsigned threads = 0,
                   const std::string& label = "");
 
-// f(begin, end) over consecutive ranges covering [0, n) (at most 4096 indices each), for block
-// kernels: one call per range.
+// The fewest points worth a block kernel's call: its set-up (per contact length) is then a small
+// part of the call, and the points fill its SIMD lanes. Fewer points than two such blocks are one
+// call on the calling thread: starting a thread costs more than they do.
+constexpr Eigen::Index points_per_block = 256;
+
+// f(begin, end) over consecutive ranges covering [0, n), on `threads` workers (0: all hardware
+// threads): ranges of `chunk` indices, grain <= chunk <= max(grain, 4096), the last with the
+// remainder (under 2 chunk); where there is one range, on the calling thread. For block kernels:
+// grain = points_per_block.
 void parallel_ranges(Eigen::Index n, const std::function<void(Eigen::Index, Eigen::Index)>& f, unsigned threads = 0,
-                     const std::string& label = "");
+                     const std::string& label = "", Eigen::Index grain = 1);
 
 // A progress bar on stderr for work done one step at a time on this thread (the exact backend,
 // which is not thread-safe): drawn only when stderr is a terminal, at most every 200 ms, and

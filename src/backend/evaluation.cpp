@@ -238,7 +238,7 @@ void Evaluation::compiled_points(const CompiledBackend& cb, EvalTable& t) const 
                 v[2 * i] = r[size_t(i - b)].real(), v[2 * i + 1] = r[size_t(i - b)].imag();
         };
     }
-    parallel_ranges(static_cast<Eigen::Index>(n), block, 0, f_);
+    parallel_ranges(static_cast<Eigen::Index>(n), block, 0, f_, points_per_block);
 }
 
 // a field of the contact length (or of a* for tforce) on a compiled backend

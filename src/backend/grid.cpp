@@ -23,24 +23,30 @@ void parallel_for(Eigen::Index n, const std::function<void(Eigen::Index)>& f, un
 }
 
 void parallel_ranges(Eigen::Index n, const std::function<void(Eigen::Index, Eigen::Index)>& f, unsigned threads,
-                     const std::string& label) {
-    if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+                     const std::string& label, Eigen::Index grain) {
+    if (n <= 0) return;
+    static const unsigned hardware = std::max(1u, std::thread::hardware_concurrency());  // reads /sys: once
+    if (threads == 0) threads = hardware;
+    // about 64 ranges a thread (the last ones balance the load), each at least `grain`
+    const Eigen::Index chunk = std::max<Eigen::Index>({1, grain, std::min<Eigen::Index>(4096, n / (64 * threads) + 1)});
+    const Eigen::Index ranges = std::max<Eigen::Index>(1, n / chunk);  // the last takes the remainder
+    if (ranges == 1) return f(0, n);
+    threads = static_cast<unsigned>(std::min<Eigen::Index>(threads, ranges));
     const bool bar = !label.empty() && ::isatty(STDERR_FILENO) && n >= 10000;
     std::atomic<Eigen::Index> next{0}, done{0};
     std::exception_ptr failure;
     std::mutex m;
-    const Eigen::Index chunk = std::max<Eigen::Index>(1, std::min<Eigen::Index>(4096, n / (64 * threads) + 1));
     auto work = [&] {
         try {
-            for (Eigen::Index start; (start = next.fetch_add(chunk)) < n;) {
-                const Eigen::Index end = std::min(n, start + chunk);
+            for (Eigen::Index k; (k = next++) < ranges;) {
+                const Eigen::Index start = k * chunk, end = k + 1 == ranges ? n : start + chunk;
                 f(start, end);
                 done += end - start;
             }
         } catch (...) {
             std::lock_guard<std::mutex> lock(m);
             if (!failure) failure = std::current_exception();
-            next = n;  // stop the others
+            next = ranges;  // stop the others
         }
     };
     std::vector<std::thread> pool;

@@ -335,7 +335,7 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
                     if (pressure) k.pressure_line(a, &xs[b], &v[b], size_t(e - b));
                     else k.traction_line(a, as, fr, &xs[b], &v[b], size_t(e - b));
                 },
-                0, name);
+                0, name, points_per_block);
             for (size_t i = 0; i < xs.size(); ++i)
                 csv << decimal(o.points.x[i], digits) << "," << format_double(v[i], digits) << "\n";
         } else if (o.field == "stress") {

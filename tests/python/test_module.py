@@ -170,6 +170,10 @@ check("a missing value", raises(ValueError, lambda: flat.eval("traction", [1], a
 check("real points in the body", raises(ValueError, lambda: flat.eval("stress", [1.0], a=12.4, nu=0.3), "complex"))
 check("z >= 0", raises(ValueError, lambda: flat.eval("stress", [1 + 1j], a=12.4, nu=0.3), "z must be < 0"))
 check("complex points on the surface", raises(ValueError, lambda: flat.eval("pressure", [1 - 1j], a=12.4), "real"))
+check("digits not an int", raises(ValueError, lambda: flat.eval("pressure", [1], a=12.4, digits=20.5), "an int"))
+check("backend not a name", raises(ValueError, lambda: flat.eval("pressure", [1], a=12.4, backend=3), "backend"))
+check("an exact point in the air", raises(ValueError, lambda: flat.eval("stress", [1 + 1j], a=12.4, nu=0.3,
+                                                                        backend="exact"), "z must be < 0"))
 check("no points", raises(ValueError, lambda: flat.eval("pressure", [], a=12.4), "at least one"))
 check("digits on compiled", raises(ValueError, lambda: flat.eval("pressure", [1], a=12.4, backend="compiled",
                                                                  digits=30), "--digits <= 17"))

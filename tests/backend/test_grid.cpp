@@ -1,0 +1,76 @@
+// parallel_ranges: every index once, ranges of at least the grain, one range on the calling
+// thread, a worker's exception rethrown on the caller.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <atomic>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+#include "punchline/grid.hpp"
+
+using punchline::parallel_ranges;
+
+namespace {
+
+struct Ranges {
+    std::vector<std::pair<Eigen::Index, Eigen::Index>> calls;
+    std::vector<std::thread::id> threads;
+};
+
+Ranges split(Eigen::Index n, unsigned threads, Eigen::Index grain) {
+    Ranges r;
+    std::mutex m;
+    parallel_ranges(
+        n,
+        [&](Eigen::Index b, Eigen::Index e) {
+            const std::lock_guard<std::mutex> lock(m);
+            r.calls.push_back({b, e});
+            r.threads.push_back(std::this_thread::get_id());
+        },
+        threads, "", grain);
+    std::sort(r.calls.begin(), r.calls.end());
+    return r;
+}
+
+}  // namespace
+
+TEST_CASE("parallel_ranges covers [0, n) once, in ranges of at least the grain") {
+    for (const Eigen::Index n : {1L, 7L, 255L, 256L, 511L, 512L, 1000L, 4097L, 100000L, 1234567L})
+        for (const unsigned threads : {1u, 2u, 8u})
+            for (const Eigen::Index grain : {Eigen::Index(1), punchline::points_per_block}) {
+                CAPTURE(n);
+                CAPTURE(threads);
+                CAPTURE(grain);
+                const Ranges r = split(n, threads, grain);
+                Eigen::Index next = 0;
+                for (size_t i = 0; i < r.calls.size(); ++i) {
+                    const auto [b, e] = r.calls[i];
+                    CHECK(b == next);
+                    CHECK(e > b);
+                    CHECK(e - b >= std::min(grain, n));
+                    CHECK(e - b < 2 * std::max<Eigen::Index>(grain, 4096));
+                    if (i + 1 < r.calls.size()) CHECK(e - b == r.calls[0].second);  // one size, but the last
+                    next = e;
+                }
+                CHECK(next == n);
+                if (n < 2 * grain) {  // one range: on the caller, no thread started
+                    CHECK(r.calls.size() == 1);
+                    CHECK(r.threads[0] == std::this_thread::get_id());
+                }
+            }
+    CHECK(split(0, 2, 1).calls.empty());
+}
+
+TEST_CASE("parallel_ranges rethrows a range's exception on the caller") {
+    for (const Eigen::Index n : {10L, 100000L})
+        CHECK_THROWS_AS(parallel_ranges(
+                            n,
+                            [](Eigen::Index b, Eigen::Index) {
+                                if (b == 0) throw std::runtime_error("range 0");
+                            },
+                            2, "", punchline::points_per_block),
+                        std::runtime_error);
+}
