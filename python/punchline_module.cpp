@@ -128,6 +128,7 @@ std::vector<std::string> sets_of(const py::dict& values) {
 // A profile as Python holds it: the parsed file (derivations are made per request, at its values).
 struct PyProfile {
     Profile p;
+    std::shared_ptr<AdmissibleContacts> admissible = std::make_shared<AdmissibleContacts>();  // checked once
 
     py::dict parameters() const {
         py::dict d;
@@ -231,7 +232,7 @@ py::dict PyProfile::eval(const std::string& field, const py::object& at, const p
     EvalPoints pts = points_of(spec, any);
     const std::vector<std::string> sets = sets_of(values);
     EvalTable t = engine([&] {
-        Evaluation e(p, parse_sets(p, sets, evaluation_value_names()), s, std::move(pts));
+        Evaluation e(p, parse_sets(p, sets, evaluation_value_names()), s, std::move(pts), admissible.get());
         const std::unique_ptr<CompiledBackend> cb = e.compiled(s.tol);
         return e.table(cb.get());
     });

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <memory>
+#include <mutex>
 #include <set>
 #include <string>
 #include <utility>
@@ -53,11 +54,24 @@ struct EvalTable {
     double at(size_t row, size_t column) const { return values[row * columns.size() + column]; }
 };
 
+// The contacts already found admissible: a caller that evaluates one profile many times (the
+// Python module) checks each (parameter values, a) once. The check is a pure function of them.
+class AdmissibleContacts {
+public:
+    bool contains(const std::string& key) const;
+    void add(const std::string& key);
+
+private:
+    mutable std::mutex m_;
+    std::set<std::string> keys_;
+};
+
 class Evaluation {
 public:
-    // Derives the profile at `values` (parse_sets) and checks its contact; throws UsageError,
-    // AdmissibilityError (also for points out of range: z >= 0, a* > a).
-    Evaluation(const Profile& p, const ValueMap& values, const EvalSettings& s, EvalPoints points);
+    // Derives the profile at `values` (parse_sets) and checks its contact (unless `known` has it);
+    // throws UsageError, AdmissibilityError (also for points out of range: z >= 0, a* > a).
+    Evaluation(const Profile& p, const ValueMap& values, const EvalSettings& s, EvalPoints points,
+               AdmissibleContacts* known = nullptr);
     ~Evaluation();
 
     // The compiled backend of the request (quadrature: at tolerance tol, -1 its default), or null
@@ -77,7 +91,8 @@ private:
     GiNaC::numeric coupling() const;
     Plane plane() const;
     GiNaC::numeric exact(size_t i, bool second) const;
-    void check_admissible();
+    void check_admissible(AdmissibleContacts* known);
+    std::string contact_key(const GiNaC::numeric& a) const;
     void compiled_displacements(const CompiledBackend& cb, EvalTable& t) const;
     void compiled_points(const CompiledBackend& cb, EvalTable& t) const;
     void compiled_scalars(const CompiledBackend& cb, EvalTable& t) const;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <complex>
 #include <functional>
+#include <sstream>
 
 #include "punchline/admissibility.hpp"
 #include "punchline/grid.hpp"
@@ -77,7 +78,18 @@ std::vector<std::string> output_columns(const FieldSpec& spec, const Profile& p)
 
 }  // namespace
 
-Evaluation::Evaluation(const Profile& p, const ValueMap& values, const EvalSettings& s, EvalPoints points)
+bool AdmissibleContacts::contains(const std::string& key) const {
+    const std::lock_guard<std::mutex> lock(m_);
+    return keys_.count(key) > 0;
+}
+
+void AdmissibleContacts::add(const std::string& key) {
+    const std::lock_guard<std::mutex> lock(m_);
+    keys_.insert(key);
+}
+
+Evaluation::Evaluation(const Profile& p, const ValueMap& values, const EvalSettings& s, EvalPoints points,
+                       AdmissibleContacts* known)
     : s_(s),
       spec_(check_settings(s)),
       f_(spec_.name),
@@ -96,7 +108,7 @@ Evaluation::Evaluation(const Profile& p, const ValueMap& values, const EvalSetti
                          std::to_string(max_points));
     if (spec_.point != (points_.z.size() == points_.size()))
         throw UsageError(f_ + (spec_.point ? " is a field in the body: points x:z" : " takes one number per point"));
-    check_admissible();
+    check_admissible(known);
 }
 
 Evaluation::~Evaluation() = default;
@@ -182,16 +194,33 @@ numeric Evaluation::exact(size_t i, bool second) const {
 }
 
 // Admissibility first (p'(s) >= 0, p >= 0, separation), so that no partial output is written.
-void Evaluation::check_admissible() {
+void Evaluation::check_admissible(AdmissibleContacts* known) {
+    auto check = [&](const numeric& a) {
+        const std::string key = known ? contact_key(a) : "";
+        if (known && known->contains(key)) return;
+        check_contact(backend_, a, 16);
+        if (known) known->add(key);
+    };
     if (f_ == "force" || f_ == "edge" || f_ == "frame") {
         for (size_t i = 0; i < points_.size(); ++i) {
             const numeric a = exact(i, false);
             if (!a.is_positive()) throw UsageError(f_ + ": a must be > 0");
-            check_contact(backend_, a, 16);
+            check(a);
         }
     } else if (f_ != "dforce") {
-        check_contact(backend_, backend_.contact_length(), 16);
+        check(backend_.contact_length());
     }
+}
+
+// what the check reads: the profile's parameter values and the contact length (exactly)
+std::string Evaluation::contact_key(const numeric& a) const {
+    std::ostringstream key;
+    for (const ParamDecl& q : p_.params) {
+        const auto it = values_.find(q.name);
+        key << q.name << "=" << (it != values_.end() ? it->second : q.value) << ";";
+    }
+    key << "a=" << a;
+    return key.str();
 }
 
 // displacements are lines (marched out from the edges): all points in one go

@@ -179,6 +179,14 @@ check("digits on compiled", raises(ValueError, lambda: flat.eval("pressure", [1]
                                                                  digits=30), "--digits <= 17"))
 check("NotAdmissible", raises(punchline.NotAdmissible, lambda: flat.eval("pressure", [1], a=9), ""))
 check("NotAdmissible: check", raises(punchline.NotAdmissible, lambda: flat.check([9]), ""))
+# a profile remembers the contacts it found admissible, by parameter values and a
+again = punchline.Profile.from_file(prof("flat_rounded.prof"))
+first = again.eval("pressure", sample, a=11.6)["pressure"]
+check("a contact checked once: the same values",
+      np.array_equal(again.eval("pressure", sample, a=11.6)["pressure"], first))
+check("other parameter values: checked again", raises(punchline.NotAdmissible,
+                                                      lambda: again.eval("pressure", [1], a=11.6, c=12), "a = 11.6"))
+check("not admissible: every time", raises(punchline.NotAdmissible, lambda: flat.eval("pressure", [1], a=9), ""))
 check("export --to", raises(ValueError, lambda: flat.export("pdf"), "--to must be"))
 check("errors share a base", issubclass(punchline.NotAdmissible, punchline.Error) and
       issubclass(punchline.OutputError, OSError))
