@@ -25,11 +25,9 @@ struct Item {
 std::vector<Item> parse_items(const std::string& list, bool pairs, const std::string& option);
 
 // What `eval` evaluates: a field of a profile at points, with --set values.
-struct EvalRequest {
-    std::string file, field, at, backend, plane = "strain";  // backend "": the compiled one where it exists
+struct EvalRequest : EvalSettings {
+    std::string file, at;  // the profile, and --at as typed
     std::vector<std::string> sets;
-    int digits = -1;  // not given: 20 for exact, 17 for compiled
-    double tol = -1;  // the quadrature backend's tolerance; not given: its default
 };
 // eval's CSV. `ready` runs once the request is checked and the profile read, before any work
 // (where an output's destination is checked). `contact`, if given: set to where the contact lies

@@ -83,8 +83,6 @@ std::vector<Item> parse_items(const std::string& list, bool pairs, const std::st
 
 namespace {
 
-EvalSettings settings(const EvalRequest& o) { return {o.field, o.backend, o.plane, o.digits, o.tol}; }
-
 // An eval request read and checked: its items as typed (the CSV's input columns) and its evaluation.
 struct Request {
     const FieldSpec& spec;
@@ -93,7 +91,7 @@ struct Request {
 };
 
 Request read(const EvalRequest& o, const std::function<void(const Profile&)>& ready) {
-    const EvalSettings s = settings(o);
+    const EvalSettings& s = o;
     Request r{check_settings(s), {}, nullptr};
     r.items = parse_items(o.at, r.spec.point, "--at");
     const Profile p = load_profile(o.file);
