@@ -221,6 +221,22 @@ EvalPoints points_of(const FieldSpec& spec, const py::array& any) {
     return pts;
 }
 
+// An array of `shape` over column `column` of a row-major table of `width` columns, owning it.
+py::array_t<double> owned_array(std::shared_ptr<std::vector<double>> table, const std::vector<py::ssize_t>& shape,
+                                size_t width, size_t column) {
+    std::vector<py::ssize_t> strides(shape.size());
+    for (size_t k = shape.size(), step = width * sizeof(double); k-- > 0; step *= size_t(shape[k]))
+        strides[k] = py::ssize_t(step);
+    double* data = table->data() + column;
+    auto* owner = new std::shared_ptr<std::vector<double>>(std::move(table));
+    const py::capsule keep(owner, [](void* o) { delete static_cast<std::shared_ptr<std::vector<double>>*>(o); });
+    return py::array_t<double>(shape, strides, data, keep);
+}
+py::array_t<double> owned_array(std::vector<double>&& values, const std::vector<py::ssize_t>& shape, size_t width,
+                                size_t column) {
+    return owned_array(std::make_shared<std::vector<double>>(std::move(values)), shape, width, column);
+}
+
 py::dict PyProfile::eval(const std::string& field, const py::object& at, const py::object& backend,
                          const py::object& digits, const py::object& tol, const std::string& plane,
                          const py::dict& values) const {
@@ -231,24 +247,21 @@ py::dict PyProfile::eval(const std::string& field, const py::object& at, const p
     const std::vector<py::ssize_t> shape(any.shape(), any.shape() + any.ndim());
     EvalPoints pts = points_of(spec, any);
     const std::vector<std::string> sets = sets_of(values);
-    EvalTable t = engine([&] {
+    auto [t, given] = engine([&] {
         Evaluation e(p, parse_sets(p, sets, evaluation_value_names()), s, std::move(pts), admissible.get());
         const std::unique_ptr<CompiledBackend> cb = e.compiled(s.tol);
-        return e.table(cb.get());
+        EvalTable table = e.table(cb.get());
+        return std::pair{std::move(table), e.take_points()};
     });
     py::dict out;
     const std::vector<std::string> inputs = split_text(spec.inputs, ',');  // the points, as float arrays
-    out[py::str(inputs[0])] = np.attr("array")(spec.point ? any.attr("real") : any, "float64");
-    if (spec.point) out[py::str(inputs[1])] = np.attr("array")(any.attr("imag"), "float64");
+    out[py::str(inputs[0])] = owned_array(std::move(given.x), shape, 1, 0);
+    if (spec.point) out[py::str(inputs[1])] = owned_array(std::move(given.z), shape, 1, 0);
     // the values, without a copy: a column is a strided view of the table, which the arrays own
     const size_t width = t.columns.size();
-    auto* table = new std::vector<double>(std::move(t.values));
-    const py::capsule owner(table, [](void* v) { delete static_cast<std::vector<double>*>(v); });
-    std::vector<py::ssize_t> strides(shape.size());
-    for (size_t k = shape.size(), step = width * sizeof(double); k-- > 0; step *= size_t(shape[k]))
-        strides[k] = py::ssize_t(step);
+    const auto table = std::make_shared<std::vector<double>>(std::move(t.values));
     for (size_t c = 0; c < width; ++c) {
-        out[py::str(t.columns[c])] = py::array_t<double>(shape, strides, table->data() + c, owner);
+        out[py::str(t.columns[c])] = owned_array(table, shape, width, c);
         if (t.text.empty()) continue;
         py::list text;
         for (size_t i = 0; i < t.rows; ++i) text.append(t.text[i * width + c]);

@@ -82,6 +82,9 @@ public:
     // where the contact lies at the request's a: x0 < x < x0 + a (punch frame)
     std::pair<double, double> contact();
     int digits() const { return shown_; }
+    // The points back, for a caller that returns them beside the values (without a copy); the
+    // evaluation has none after.
+    EvalPoints take_points() { return std::move(points_); }
 
 private:
     bool is_point_field() const;
@@ -101,7 +104,7 @@ private:
     const EvalSettings s_;
     const FieldSpec& spec_;
     const std::string f_;
-    const EvalPoints points_;
+    EvalPoints points_;
     const Profile p_;
     const bool compiled_;
     const int digits_, shown_;
