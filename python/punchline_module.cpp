@@ -2,16 +2,20 @@
 // A thin layer over the library: every request goes through the code the CLI runs (Evaluation,
 // derivation_text, export_closed_forms, check_contact, run_scene), so the two cannot disagree.
 // The engine's symbolic side (GiNaC) is not thread-safe: one request at a time holds engine_mutex,
-// with the GIL released so that other Python threads run while it works.
+// with the GIL released so that other Python threads run while it works, and Ctrl-C stops it.
 #include <pybind11/eval.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
 #include <charconv>
+#include <chrono>
+#include <condition_variable>
 #include <cmath>
 #include <mutex>
+#include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "punchline/admissibility.hpp"
@@ -34,21 +38,52 @@ std::vector<std::string> pending_warnings;  // the engine's warnings, held by en
 void keep_warning(const std::string& message) { pending_warnings.push_back(message); }
 
 // Runs f with the GIL released and the engine held (the C++ side touches no Python object), then
-// gives its warnings to Python's warnings module as punchline.Warning.
+// gives its warnings to Python's warnings module as punchline.Warning. f runs on a worker thread
+// while this one looks for signals every 50 ms: Ctrl-C asks the engine to stop at its next point
+// (request_interrupt) and raises KeyboardInterrupt once it has.
 template <class F>
 auto engine(F&& f) {
+    std::optional<decltype(f())> result;
+    std::exception_ptr failure;
     std::vector<std::string> warnings;
-    auto result = [&] {
+    PyObject *type = nullptr, *value = nullptr, *trace = nullptr;  // the signal handler's exception
+    {
         py::gil_scoped_release unlocked;
         const std::lock_guard<std::mutex> held(engine_mutex);
         pending_warnings.clear();
-        auto r = f();
+        request_interrupt(false);
+        std::mutex m;
+        std::condition_variable finished;
+        bool done = false;
+        std::thread worker([&] {
+            try {
+                result.emplace(f());
+            } catch (...) {
+                failure = std::current_exception();
+            }
+            const std::lock_guard<std::mutex> lock(m);
+            done = true;
+            finished.notify_one();
+        });
+        std::unique_lock<std::mutex> lock(m);
+        while (!finished.wait_for(lock, std::chrono::milliseconds(50), [&] { return done; }))
+            if (!type) {
+                const py::gil_scoped_acquire python;
+                if (PyErr_CheckSignals() != 0) PyErr_Fetch(&type, &value, &trace), request_interrupt(true);
+            }
+        lock.unlock();
+        worker.join();
+        request_interrupt(false);
         warnings.swap(pending_warnings);
-        return r;
-    }();
+    }
+    if (type) {
+        PyErr_Restore(type, value, trace);
+        throw py::error_already_set();
+    }
+    if (failure) std::rethrow_exception(failure);
     const py::object warn = py::module_::import("warnings").attr("warn");
     for (const std::string& w : warnings) warn(w, py::module_::import("punchline").attr("Warning"), 2);
-    return result;
+    return std::move(*result);
 }
 
 // A double's shortest decimal: what Python prints, and what the CLI would read for it.
@@ -104,6 +139,8 @@ void translate(std::exception_ptr p) {
         raise("OutputError", e.what());
     } catch (const CompileError& e) {
         raise("CompileError", e.what());
+    } catch (const Interrupted&) {
+        PyErr_SetNone(PyExc_KeyboardInterrupt);
     }
 }
 

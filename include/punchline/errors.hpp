@@ -68,6 +68,16 @@ private:
     int sign_;
 };
 
+// A request stopped before its end because its caller asked (Ctrl-C in Python): it returns nothing.
+class Interrupted : public std::runtime_error {
+public:
+    Interrupted() : std::runtime_error("interrupted") {}
+};
+// Asks the running request to stop (thread-safe; `false` clears the request). Long loops call
+// check_interrupt() between points, which then throws Interrupted.
+void request_interrupt(bool stop = true);
+void check_interrupt();
+
 // Warnings a user should see (a fallback taken, an approximation made): printed to stderr as
 // "punchline: warning: ..." unless a program installs its own handler.
 void warn(const std::string& message);

@@ -313,6 +313,7 @@ void Evaluation::exact_rows(EvalTable& t) {
         return;
     }
     for (size_t i = 0; i < points_.size(); ++i) {
+        check_interrupt();  // exact points take up to seconds each: a stop is taken between them
         const numeric v0 = exact(i, false);
         if (f_ == "dforce") {
             value([&] { return backend_.dforce(v0); });

@@ -8,6 +8,8 @@
 #include <exception>
 #include <mutex>
 #include <thread>
+
+#include "punchline/errors.hpp"
 #include <vector>
 
 namespace punchline {
@@ -30,7 +32,10 @@ void parallel_ranges(Eigen::Index n, const std::function<void(Eigen::Index, Eige
     // about 64 ranges a thread (the last ones balance the load), each at least `grain`
     const Eigen::Index chunk = std::max<Eigen::Index>({1, grain, std::min<Eigen::Index>(4096, n / (64 * threads) + 1)});
     const Eigen::Index ranges = std::max<Eigen::Index>(1, n / chunk);  // the last takes the remainder
-    if (ranges == 1) return f(0, n);
+    if (ranges == 1) {
+        check_interrupt();
+        return f(0, n);
+    }
     threads = static_cast<unsigned>(std::min<Eigen::Index>(threads, ranges));
     const bool bar = !label.empty() && ::isatty(STDERR_FILENO) && n >= 10000;
     std::atomic<Eigen::Index> next{0}, done{0};
@@ -40,6 +45,7 @@ void parallel_ranges(Eigen::Index n, const std::function<void(Eigen::Index, Eige
         try {
             for (Eigen::Index k; (k = next++) < ranges;) {
                 const Eigen::Index start = k * chunk, end = k + 1 == ranges ? n : start + chunk;
+                check_interrupt();
                 f(start, end);
                 done += end - start;
             }
@@ -84,6 +90,7 @@ Progress::~Progress() {
 }
 
 void Progress::tick(long steps) {
+    check_interrupt();  // a step is a point or more of exact work: where a stop can be taken
     done_ += steps;
     if (!shown_) return;
     const auto now = std::chrono::steady_clock::now();

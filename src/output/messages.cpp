@@ -1,5 +1,6 @@
-// Messages: warnings, and the nearest allowed name for "did you mean".
+// Messages: warnings, requests to stop, and the nearest allowed name for "did you mean".
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <iostream>
 #include <mutex>
@@ -18,6 +19,16 @@ std::mutex mutex;
 void warn(const std::string& message) {
     std::lock_guard<std::mutex> lock(mutex);
     handler(message);
+}
+
+namespace {
+std::atomic<bool> stop_requested{false};
+}  // namespace
+
+void request_interrupt(bool stop) { stop_requested = stop; }
+
+void check_interrupt() {
+    if (stop_requested.load(std::memory_order_relaxed)) throw Interrupted();
 }
 
 void set_warning_handler(void (*h)(const std::string&)) {

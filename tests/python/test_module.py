@@ -9,10 +9,12 @@ released while it works; and README's example, run as a doctest.
 import doctest
 import os
 import re
+import signal
 import subprocess
 import sys
 import tempfile
 import threading
+import time
 import warnings
 
 import numpy as np
@@ -104,9 +106,12 @@ r = flat.eval("pressure", x, a=12.4)
 p, scale = r["pressure"], np.max(r["pressure"])
 check("1e6 points", p.shape == x.shape and np.all(np.isfinite(p)) and np.all(p >= 0) and p[0] == 0 and p[-1] == 0)
 sample = x[::100_000]
-# (a long array runs through the SIMD lanes, a short one point by point: they may differ in the last bit)
+# a point's value does not depend on the others evaluated with it (the same SIMD lanes, bit for bit)
 check("1e6 points: the values of a short list",
-      np.max(np.abs(p[::100_000] - flat.eval("pressure", sample, a=12.4)["pressure"])) <= 1e-15 * scale)
+      np.array_equal(p[::100_000], flat.eval("pressure", sample, a=12.4)["pressure"]))
+check("1e6 points: the values one by one",
+      all(np.array_equal(p[i:i + 1], flat.eval("pressure", x[i:i + 1], a=12.4)["pressure"])
+          for i in range(0, x.size, 99_991)))
 # (within 1e-12 of the scale, the bound of the compiled backend: p has an infinite slope at the edges)
 check("symmetric punch, symmetric pressure", np.max(np.abs(p - p[::-1])) <= 1e-12 * scale)
 grid = np.linspace(-7, 7, 15)[None, :] + 1j * np.linspace(-3, -0.5, 6)[:, None]
@@ -251,6 +256,17 @@ for t in threads:
     t.join()
 alone = [flat.eval("force", [10.8 + i])["force"][0] for i in (0, 1)]
 check("two threads, one engine", [r["force"][0] for r in results] == alone)
+
+# Ctrl-C stops a long exact evaluation at its next point (2000 stress points at 30 digits: minutes)
+slow = np.linspace(-7, 7, 100)[None, :] + 1j * np.linspace(-3, -0.5, 20)[:, None]
+threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
+started = time.perf_counter()
+try:
+    flat.eval("stress", slow, a=12.4, nu=0.3, backend="exact", digits=30)
+    check("Ctrl-C", False, "not interrupted")
+except KeyboardInterrupt:
+    check("Ctrl-C: KeyboardInterrupt within seconds", time.perf_counter() - started < 30, time.perf_counter() - started)
+check("after Ctrl-C, the next request runs", flat.eval("force", [12.4])["force"][0] > 0)
 
 # README's example, as a doctest
 with open(os.path.join(src, "README.md")) as f:

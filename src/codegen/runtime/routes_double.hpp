@@ -18,14 +18,11 @@
 namespace punchline_runtime {
 
 // A real field at m local points: `block(xi, out, m)` (a real block kernel: NaN where a real
-// function left its domain), `point(xi)` (the point kernel, complex arithmetic) there and for a
-// single point, whose set-up is not separate.
+// function left its domain), `point(xi)` (the point kernel, complex arithmetic) there. A single
+// point is a block too (one padded vector of lanes): a point's value is then the same bits in a
+// block of any size and at any place in it.
 template <class Block, class Point>
 void real_block(const Block& block, const Point& point, const double* xi, double* v, size_t m) {
-    if (m == 1) {
-        v[0] = point(xi[0]);
-        return;
-    }
     block(xi, v, m);
     for (size_t j = 0; j < m; ++j)
         if (std::isnan(v[j])) v[j] = point(xi[j]);
