@@ -307,10 +307,13 @@ py::dict PyProfile::eval(const std::string& field, const py::object& at, const p
     return out;
 }
 
-py::dict run_scene_file(const std::string& path, const py::object& out, bool force) {
+// A path as Python gives it: a str or an os.PathLike (pathlib.Path).
+std::string path_text(const py::object& path) { return py::str(py::module_::import("os").attr("fspath")(path)); }
+
+py::dict run_scene_file(const py::object& scene, const py::object& out, bool force) {
+    const std::string path = path_text(scene), dir = out.is_none() ? "" : path_text(out);
     const std::string folder = engine([&] {
         const Scene s = load_scene(path);
-        const std::string dir = out.is_none() ? "" : out.cast<std::string>();
         const std::string to = !dir.empty() ? dir : scene_output_folder(path, ".out");
         for (const std::string& w : run_scene(s, to, force).warnings) warn(w);
         return to;
@@ -336,7 +339,11 @@ PYBIND11_MODULE(punchline, m) {
 
     py::class_<PyProfile>(m, "Profile", "A punch profile, read from a .prof file or text")
         .def_static(
-            "from_file", [](const std::string& path) { return PyProfile{engine([&] { return load_profile(path); })}; },
+            "from_file",
+            [](const py::object& path) {
+                const std::string file = path_text(path);
+                return PyProfile{engine([&] { return load_profile(file); })};
+            },
             py::arg("path"), "Reads a profile file (ProfileError with file, line and column if it is bad).")
         .def_static(
             "from_text",
@@ -364,8 +371,10 @@ PYBIND11_MODULE(punchline, m) {
             "column names; the exact backend adds NAME_text, each value with `digits` digits.")
         .def(
             "check",
-            [](const PyProfile& p, const std::vector<double>& a, int samples, const py::kwargs& v) {
-                return p.check(a, samples, v);
+            [](const PyProfile& p, const py::object& a, int samples, const py::kwargs& v) {
+                const py::array_t<double, py::array::c_style | py::array::forcecast> lengths(
+                    py::module_::import("numpy").attr("atleast_1d")(a));
+                return p.check(std::vector<double>(lengths.data(), lengths.data() + lengths.size()), samples, v);
             },
             py::arg("a"), py::kw_only(), py::arg("samples") = 32,
             "Checks the solution is a contact solution at each contact length (NotAdmissible if not); "

@@ -8,6 +8,7 @@ released while it works; and README's example, run as a doctest.
 """
 import doctest
 import os
+import pathlib
 import re
 import signal
 import subprocess
@@ -136,6 +137,9 @@ check("export: the NumPy module's pressure", close(namespace["pressure"](12.4, s
                                                    flat.eval("pressure", sample, a=12.4)["pressure"], 1e-13))
 check("export: C++", "namespace mine" in flat.export("cpp", namespace="mine"))
 check("check", len(flat.check([10.8, 12.4])) == 2 and "separation" in flat.check([12.4])[0])
+check("check: one length, or an array", len(flat.check(12.4)) == 1 and len(flat.check(np.array([11.6, 12.4]))) == 2)
+check("paths as pathlib.Path", punchline.Profile.from_file(pathlib.Path(prof("rounded.prof"))).parameters ==
+      rounded.parameters)
 
 # from text: the shipped profile's text finds its built-in kernels; another name in errors
 with open(prof("rounded.prof")) as f:
@@ -204,7 +208,7 @@ with tempfile.TemporaryDirectory() as tmp:
     out = os.path.join(tmp, "s.out")
     with warnings.catch_warnings(record=True) as said:
         warnings.simplefilter("always")
-        m = punchline.run_scene(scene, out)
+        m = punchline.run_scene(pathlib.Path(scene), pathlib.Path(out))
     check("run_scene: its warning", [w.category for w in said] == [punchline.Warning] and
           "Dundurs' beta" in str(said[0].message), [str(w.message) for w in said])
     check("run_scene: the manifest", m["folder"] == out and os.path.isfile(os.path.join(out, "manifest.json")), m)
