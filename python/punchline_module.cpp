@@ -8,7 +8,6 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include <charconv>
 #include <chrono>
 #include <condition_variable>
 #include <cmath>
@@ -23,6 +22,7 @@
 #include "punchline/derivation.hpp"
 #include "punchline/errors.hpp"
 #include "punchline/evaluation.hpp"
+#include "punchline/number_format.hpp"
 #include "punchline/output.hpp"
 #include "punchline/profile.hpp"
 #include "punchline/scene.hpp"
@@ -86,12 +86,6 @@ auto engine(F&& f) {
     return std::move(*result);
 }
 
-// A double's shortest decimal: what Python prints, and what the CLI would read for it.
-std::string shortest(double v) {
-    char buf[32];
-    return std::string(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
-}
-
 // The exception classes, written in Python so that they carry attributes and subclass the builtins.
 const char* exceptions_source = R"(
 class Error(Exception):
@@ -148,7 +142,7 @@ void translate(std::exception_ptr p) {
 std::string value_text(const std::string& name, const py::handle& v) {
     if (py::isinstance<py::bool_>(v)) throw UsageError("bad value of " + name + ": a number, not a bool");
     if (py::isinstance<py::int_>(v)) return py::str(v);
-    if (py::isinstance<py::float_>(v)) return shortest(v.cast<double>());
+    if (py::isinstance<py::float_>(v)) return shortest_text(v.cast<double>());
     if (py::isinstance<py::str>(v)) return v.cast<std::string>();
     throw UsageError("bad value of " + name + ": a number (int, float or decimal text)");
 }
@@ -207,15 +201,14 @@ struct PyProfile {
         if (samples < 4 || samples > 100000) throw UsageError("samples must be from 4 to 100000");
         for (const double a : lengths)
             if (!(a > 0 && std::isfinite(a)))
-                throw UsageError("check: a contact length must be > 0, not " + shortest(a));
+                throw UsageError("check: a contact length must be > 0, not " + shortest_text(a));
         const std::vector<std::string> sets = sets_of(values);
-        return engine([&] {
-            const ValueMap v = parse_sets(p, sets);
-            Derivation d(p, v);
-            ExactBackend b(d, v, 17);
+        return engine([&] {  // (GiNaC numbers too are made inside: the engine is not thread-safe)
+            std::vector<GiNaC::numeric> exact;
+            for (const double a : lengths) exact.push_back(shortest_decimal(a));
             std::vector<std::string> summaries;
-            for (const double a : lengths)
-                summaries.push_back(check_contact(b, *parse_exact_number(shortest(a)), samples).summary());
+            for (const AdmissibilityReport& r : check_lengths(p, parse_sets(p, sets), exact, samples))
+                summaries.push_back(r.summary());
             return summaries;
         });
     }

@@ -23,5 +23,8 @@ std::vector<GiNaC::numeric> separation(ExactBackend& b, const GiNaC::numeric& a,
 
 // Sampled checks; throws AdmissibilityError saying what fails and where.
 AdmissibilityReport check_contact(ExactBackend& b, const GiNaC::numeric& a, int samples = 32);
+// `punchline check`: the profile at `values`, checked at each contact length in turn (17 digits).
+std::vector<AdmissibilityReport> check_lengths(const Profile& p, const ValueMap& values,
+                                               const std::vector<GiNaC::numeric>& lengths, int samples);
 
 }  // namespace punchline

@@ -81,7 +81,6 @@ public:
     EvalTable table(const CompiledBackend* cb);
     // where the contact lies at the request's a: x0 < x < x0 + a (punch frame)
     std::pair<double, double> contact();
-    int digits() const { return shown_; }
     // The points back, for a caller that returns them beside the values (without a copy); the
     // evaluation has none after.
     EvalPoints take_points() { return std::move(points_); }

@@ -19,6 +19,11 @@ std::string format_value(const std::function<GiNaC::numeric()>& f, int digits);
 // The same with the value as a double (+-inf where infinite), for a table that keeps both.
 std::pair<double, std::string> value_and_text(const std::function<GiNaC::numeric()>& f, int digits);
 
+// A finite double's shortest decimal that reads back as it ("12.4"), and that decimal's exact value
+// (62/5): how a double a user gave (a TOML number, a Python float) is read, as if typed.
+std::string shortest_text(double v);
+GiNaC::numeric shortest_decimal(double v);
+
 // A double from a compiled back end: as format_number, or "inf", "-inf", "nan".
 std::string format_double(double v, int digits);
 // The same into buf (at least 64 chars, digits <= 40), without allocating: the end of the text.

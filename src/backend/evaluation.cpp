@@ -2,7 +2,6 @@
 // `plot` and the Python module share.
 #include "punchline/evaluation.hpp"
 
-#include <charconv>
 #include <cmath>
 #include <complex>
 #include <functional>
@@ -188,9 +187,7 @@ numeric Evaluation::exact(size_t i, bool second) const {
     if (given.size() == points_.size()) return given[i];
     const double v = (second ? points_.z : points_.x)[i];
     if (!std::isfinite(v)) throw UsageError(f_ + ": a point is not a finite number");
-    char buf[32];
-    const auto end = std::to_chars(buf, buf + sizeof buf, v).ptr;
-    return *parse_exact_number(std::string(buf, end));
+    return shortest_decimal(v);
 }
 
 // Admissibility first (p'(s) >= 0, p >= 0, separation), so that no partial output is written.

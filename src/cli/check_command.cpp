@@ -26,12 +26,9 @@ int run(const Options& o) {
         lengths.push_back(*v);
     }
     if (lengths.empty()) throw UsageError("--at needs at least one contact length");
-    Derivation d(p, values);
-    ExactBackend b(d, values, 17);
-    for (const auto& a : lengths) {
-        const AdmissibilityReport r = check_contact(b, a, o.samples);
-        std::cout << "a = " << a.to_double() << ": admissible (" << r.summary() << ")\n";
-    }
+    const std::vector<AdmissibilityReport> reports = check_lengths(p, values, lengths, o.samples);
+    for (size_t i = 0; i < lengths.size(); ++i)
+        std::cout << "a = " << lengths[i].to_double() << ": admissible (" << reports[i].summary() << ")\n";
     return 0;
 }
 

@@ -152,19 +152,17 @@ std::string with_error_columns(const EvalRequest& o, const std::function<void(co
     const Request r = read(o, ready);
     const std::unique_ptr<CompiledBackend> cb = r.evaluation->compiled(o.tol),
                                            tighter = r.evaluation->compiled(1e-3 * (o.tol == -1 ? 1e-10 : o.tol));
-    const std::vector<std::string> rows = split_text(csv(r, r.evaluation->table(cb.get())), '\n'),
-                                   ref = split_text(csv(r, r.evaluation->table(tighter.get())), '\n');
-    const size_t inputs = find_field(o.field)->point ? 2 : 1;
-    std::string out;
-    for (size_t r = 0; r < rows.size() && r < ref.size(); ++r) {
-        if (rows[r].empty()) continue;
-        const std::vector<std::string> cells = split_text(rows[r], ','), other = split_text(ref[r], ',');
-        out += rows[r];
-        for (size_t c = inputs; c < cells.size(); ++c) {
-            if (r == 0) out += ",err_" + cells[c];
-            else if (cells[c] == other.at(c)) out += ",0";  // also inf next to inf
-            else                                            // three digits, rounded up (1% up, then to nearest)
-                out += "," + format_double(1.01 * std::abs(std::stod(cells[c]) - std::stod(other.at(c))), 3);
+    const EvalTable t = r.evaluation->table(cb.get()), ref = r.evaluation->table(tighter.get());
+    const std::vector<std::string> rows = split_text(csv(r, t), '\n');
+    std::string out = rows[0];
+    for (const std::string& c : t.columns) out += ",err_" + c;
+    out += "\n";
+    for (size_t i = 0; i < t.rows; ++i) {
+        out += rows[i + 1];
+        for (size_t k = i * t.columns.size(); k < (i + 1) * t.columns.size(); ++k) {
+            const double v = t.values[k], w = ref.values[k];
+            if (v == w || (std::isnan(v) && std::isnan(w))) out += ",0";  // also inf next to inf
+            else out += "," + format_double(1.01 * std::abs(v - w), 3);   // three digits, rounded up (1% up)
         }
         out += "\n";
     }

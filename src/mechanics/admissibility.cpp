@@ -81,4 +81,13 @@ AdmissibilityReport check_contact(ExactBackend& b, const numeric& a, int samples
     return r;
 }
 
+std::vector<AdmissibilityReport> check_lengths(const Profile& p, const ValueMap& values,
+                                               const std::vector<numeric>& lengths, int samples) {
+    Derivation d(p, values);
+    ExactBackend b(d, values, 17);
+    std::vector<AdmissibilityReport> reports;
+    for (const numeric& a : lengths) reports.push_back(check_contact(b, a, samples));
+    return reports;
+}
+
 }  // namespace punchline

@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "punchline/errors.hpp"
+#include "punchline/profile.hpp"
 
 namespace punchline {
 
@@ -82,6 +83,13 @@ std::pair<double, std::string> value_and_text(const std::function<GiNaC::numeric
         return {HUGE_VAL, "inf"};
     }
 }
+
+std::string shortest_text(double v) {
+    char buf[32];
+    return std::string(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
+}
+
+GiNaC::numeric shortest_decimal(double v) { return *parse_exact_number(shortest_text(v)); }
 
 std::string format_value(const std::function<GiNaC::numeric()>& f, int digits) {
     return value_and_text(f, digits).second;

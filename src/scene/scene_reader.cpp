@@ -1,7 +1,6 @@
 // Scene files (TOML, read with toml++): see profiles/jaeger2002_fem.scene for the format.
 #include <algorithm>
 #include <cctype>
-#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <toml++/toml.h>
@@ -32,9 +31,7 @@ public:
         if (n.is_integer()) return numeric(static_cast<long>(n.as_integer()->get()));
         if (auto d = n.value<double>()) {
             if (!std::isfinite(*d)) throw error(n, what + " must be a finite number, not " + std::to_string(*d));
-            char buf[64];
-            const auto r = std::to_chars(buf, buf + sizeof buf, *d);
-            return *parse_exact_number(std::string(buf, r.ptr));
+            return shortest_decimal(*d);
         }
         throw error(n, what + " must be a number");
     }
