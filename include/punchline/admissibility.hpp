@@ -4,6 +4,7 @@
 // (uz(a,x) - uz(a,xL)) + (z(x) - z(xL)) > 0 (zero inside by the gap relation).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,15 @@ std::vector<GiNaC::numeric> separation(ExactBackend& b, const GiNaC::numeric& a,
 
 // Sampled checks; throws AdmissibilityError saying what fails and where.
 AdmissibilityReport check_contact(ExactBackend& b, const GiNaC::numeric& a, int samples = 32);
+class CompiledBackend;
+// The same sampled checks on a compiled backend in double precision, for jobs that run contacts on
+// all cores (a sweep's points: GiNaC is not thread-safe). `contact`: all of them, as check_contact;
+// else p'(s) >= 0 and P > 0 only, as at a stick length. The limit condition of 'edges smooth smooth'
+// (no unknown) holds where |K_left - K_right| <= 1e-8 P / sqrt(a) (an edge factor's natural unit);
+// a value that is not finite fails (a formula term outside its domain). Returns what fails and
+// where, or nullopt.
+std::optional<std::string> compiled_contact_problem(const CompiledBackend& b, double a, int samples, bool contact);
+
 // `punchline check`: the profile at `values`, checked at each contact length in turn (17 digits).
 std::vector<AdmissibilityReport> check_lengths(const Profile& p, const ValueMap& values,
                                                const std::vector<GiNaC::numeric>& lengths, int samples);

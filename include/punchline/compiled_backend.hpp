@@ -43,6 +43,9 @@ public:
     std::complex<double> potential_at(double a, std::complex<double> w) const;
     std::complex<double> dpotential_at(double a, std::complex<double> w) const;
     double contact_length() const;
+    // a contact of this length exists (as ExactBackend::has_contact: a 'solve' profile's interval
+    // is open there)
+    bool has_contact(double len) const;
     // the left contact edge x0(a) in the punch frame, and a 'solve' profile's unknown at a
     double frame_x0(double a) const;
     double unknown(double a) const { return solve_unknown(a); }
@@ -63,6 +66,9 @@ public:
                                 double xref) const;
     std::vector<double> ux_line(double a, double astar, double f, double beta, const std::vector<double>& xs,
                                 double xref) const;
+    // The separation beyond the contact at n points x outside it (punch frame), as admissibility.hpp's
+    // separation(): (uz(a,x) - uz(a,xL)) + (z(x) - z(xL)), > 0 where the surface stays below the punch.
+    void separation_line(double a, const double* x, size_t n, double* out) const;
     // the same at n points into out (no allocation inside the contact)
     void uz_line(double a, double astar, double f, double beta, const double* x, size_t n, double xref,
                  double* out) const;
@@ -84,6 +90,7 @@ public:
                          size_t n) const;
 
     const KernelLibrary& library() const { return *lib_; }
+    const Derivation& derivation() const { return *derivation_; }
 
 private:
     // A 'solve' profile just past the contact length where its solve interval opens (the contact
@@ -111,8 +118,6 @@ private:
         const double* get() const { return own.empty() ? fixed : own.data(); }
     };
     Inputs at(double a) const;
-    // a contact of this length exists (as ExactBackend::has_contact)
-    bool has_contact(double len) const;
     double solve_unknown(double a) const;
     bool solve_ = false;
     bool left_square_ = true, right_square_ = false;  // the profile's edges

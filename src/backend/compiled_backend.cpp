@@ -475,6 +475,11 @@ void CompiledBackend::ux_line(double a, double astar, double f, double beta, con
     rt::surface_displacements(F, a, astar, f, beta, true, x, n, xref, out);
 }
 
+void CompiledBackend::separation_line(double a, const double* x, size_t n, double* out) const {
+    MechanicsFields F{this};
+    rt::separation_line(F, a, x, n, out);
+}
+
 std::vector<double> CompiledBackend::uz_line(double a, double astar, double f, double beta,
                                              const std::vector<double>& xs, double xref) const {
     std::vector<double> out(xs.size());

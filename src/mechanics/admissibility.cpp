@@ -1,9 +1,11 @@
 #include "punchline/admissibility.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <sstream>
 
+#include "punchline/compiled_backend.hpp"
 #include "punchline/errors.hpp"
 #include "punchline/number_format.hpp"
 #include "pressure_nodes.hpp"
@@ -79,6 +81,68 @@ AdmissibilityReport check_contact(ExactBackend& b, const numeric& a, int samples
         ++r.separation_points;
     }
     return r;
+}
+
+namespace {
+std::string show_double(double v) { return std::isfinite(v) ? short_number(shortest_decimal(v)) : format_double(v, 6); }
+}  // namespace
+
+std::optional<std::string> compiled_contact_problem(const CompiledBackend& b, double a, int samples, bool contact) {
+    const auto show = show_double;
+    const std::string at = " (a = " + show(a) + ")";
+    if (!b.has_contact(a))
+        return "no contact of length a = " + show(a) + ": the interval of '" + b.derivation().profile().unknown->name +
+               "' is empty there, the punch carries no load";
+    const double P = b.force(a);
+    if (!std::isfinite(P)) return "P(a) = " + show(P) + " at a = " + show(a) + ": the fields are not finite";
+    // p'(s) at the cells' midpoints, as ExactBackend::check_admissible
+    std::vector<double> s, v;
+    for (int i = 0; i < samples; ++i)
+        if (const double si = a * (2 * i + 1) / (2.0 * samples); b.has_contact(si)) s.push_back(si);
+    double largest = 0;
+    for (const double si : s) v.push_back(b.dforce(si)), largest = std::max(largest, std::abs(v.back()));
+    for (size_t i = 0; i < s.size(); ++i) {
+        if (!std::isfinite(v[i])) return "p'(s) = " + show(v[i]) + " at s = " + show(s[i]) + at + ": not finite";
+        if (v[i] < -1e-12 * largest)
+            return "p'(s) = " + show(v[i]) + " < 0 at s = " + show(s[i]) + at +
+                   ": the flat-punch density must be >= 0, the contact assumption fails";
+    }
+    if (!(P > 0))
+        return "P(a) = " + show(P) + " at a = " + show(a) +
+               ": the punch carries no load at this contact length (no contact of this length)";
+    const Profile& prof = b.derivation().profile();
+    if (prof.left == Edge::smooth && prof.right == Edge::smooth && !prof.unknown) {
+        const auto [kl, kr] = b.edge_factors(a);
+        if (!(std::abs(kl - kr) <= 1e-8 * P / std::sqrt(a)))
+            return "'edges smooth smooth' cannot hold at a = " + show(a) + ": the edge factors differ (K_left - " +
+                   "K_right = " + show(kl - kr) + "); add a 'solve' unknown that makes them equal";
+    }
+    if (!contact) return std::nullopt;
+    const double xl = b.frame_x0(a);
+    std::vector<double> x(static_cast<size_t>(samples)), p(static_cast<size_t>(samples));
+    for (int i = 0; i < samples; ++i) x[size_t(i)] = xl + a * (2 * i + 1) / (2.0 * samples);
+    b.pressure_line(a, x.data(), p.data(), x.size());
+    double pmax = 0;
+    for (const double pi : p) pmax = std::max(pmax, std::abs(pi));
+    for (size_t i = 0; i < x.size(); ++i) {
+        if (!std::isfinite(p[i])) return "p = " + show(p[i]) + " at x = " + show(x[i]) + at + ": not finite";
+        if (p[i] < -pmax * 1e-12)
+            return "p = " + show(p[i]) + " < 0 at x = " + show(x[i]) + at + ": the contact assumption fails";
+    }
+    // separation beyond each smooth edge, at the points check_contact takes
+    const int side = std::max(4, samples / 4);
+    std::vector<double> xs;
+    for (int i = 1; i <= side; ++i) {
+        if (prof.left == Edge::smooth) xs.push_back(xl - a * i / side);
+        if (prof.right == Edge::smooth) xs.push_back(xl + a + a * i / side);
+    }
+    std::vector<double> h(xs.size());
+    b.separation_line(a, xs.data(), xs.size(), h.data());
+    for (size_t i = 0; i < xs.size(); ++i)
+        if (!(h[i] > 0))
+            return "the surface penetrates the punch at x = " + show(xs[i]) + at + ": gap " + show(h[i]) +
+                   " <= 0, the separation condition fails";
+    return std::nullopt;
 }
 
 std::vector<AdmissibilityReport> check_lengths(const Profile& p, const ValueMap& values,

@@ -8,6 +8,8 @@
 
 #include "punchline/admissibility.hpp"
 #include "punchline/errors.hpp"
+#include "punchline/compiled_backend.hpp"
+#include "support/compiled.hpp"
 #include "support/engine.hpp"
 #include "support/quadrature.hpp"
 
@@ -154,4 +156,73 @@ TEST_CASE("the separation beyond each smooth edge equals an independent quadratu
             CHECK(std::abs(got[i].to_double() - want[i]) <= 1e-9 * scale);  // 10 digits, as the check resolves
         }
     }
+}
+
+namespace {
+// what the checks read: every field, and the gap (the separation's z)
+std::vector<punchline::FieldKind> checked_fields() {
+    std::vector<punchline::FieldKind> f = test::all_fields;
+    f.push_back(punchline::FieldKind::gap);
+    return f;
+}
+}  // namespace
+
+TEST_CASE("the compiled checks (a sweep's) agree with the exact ones, separation to 10 digits") {
+    // the shipped profiles' built-in kernels; each separation against the exact backend's at points
+    // beyond every smooth edge, and compiled_contact_problem admits what check_contact admits
+    const std::vector<std::pair<std::string, double>> shipped = {
+        {"hertz_edge.prof", 2}, {"rounded.prof", 2},         {"rounded_wedge.prof", 2},       {"power.prof", 2},
+        {"sympower.prof", 2},   {"flat_rounded.prof", 12.4}, {"flat_rounded_asym.prof", 12.4}};
+    for (const auto& [name, length] : shipped) {
+        CAPTURE(name);
+        test::Engine e(test::shipped_profile(name), {}, 17);
+        const punchline::CompiledBackend b(*e.derivation, e.values, checked_fields());
+        const numeric a = test::Engine::q(length);
+        REQUIRE_NOTHROW(punchline::check_contact(*e.exact, a, 16));
+        CHECK_FALSE(punchline::compiled_contact_problem(b, length, 16, true).has_value());
+        const double xl = b.frame_x0(length), xr = xl + length;
+        std::vector<double> xs;
+        for (const double d : {0.01, 0.25, 1.0, 3.0}) {
+            if (e.profile.left == punchline::Edge::smooth) xs.push_back(xl - d * length);
+            if (e.profile.right == punchline::Edge::smooth) xs.push_back(xr + d * length);
+        }
+        std::vector<numeric> exact_x;
+        for (const double x : xs) exact_x.push_back(test::Engine::q(x));
+        const std::vector<numeric> want = punchline::separation(*e.exact, a, exact_x);
+        std::vector<double> got(xs.size());
+        b.separation_line(length, xs.data(), xs.size(), got.data());
+        double scale = 0;
+        for (const numeric& w : want) scale = std::max(scale, std::abs(w.to_double()));
+        for (size_t i = 0; i < xs.size(); ++i) {
+            CAPTURE(xs[i]);
+            CHECK(std::abs(got[i] - want[i].to_double()) <= 1e-10 * scale);
+        }
+    }
+}
+
+TEST_CASE("the compiled checks refuse what the exact ones refuse, saying what fails") {
+    test::KernelCache cache;
+    // the sharp rounding beyond the smooth edge: the separation fails
+    test::Engine e(
+        "param A = 0.7\nparam C = 0.2\nparam b = 2.05\nparam R = 0.01\ngap = power(1.5, C) - rounded(b, R)\n", {}, 17);
+    const punchline::CompiledBackend b(*e.derivation, e.values, checked_fields());
+    const auto p = punchline::compiled_contact_problem(b, 2, 16, true);
+    REQUIRE(p.has_value());
+    CHECK(p->find("the separation condition fails") != std::string::npos);
+    // a contact past where the rounding starts: the same check fails first, at the same point
+    std::string exact;
+    try {
+        punchline::check_contact(*e.exact, numeric(21, 10), 16);
+    } catch (const punchline::AdmissibilityError& x) {
+        exact = x.what();
+    }
+    const auto q = punchline::compiled_contact_problem(b, 2.1, 16, true);
+    REQUIRE(q.has_value());
+    CHECK(*q == exact);
+    // a 'solve' profile below its first contact: no load
+    test::Engine s(test::shipped_profile("flat_rounded_asym.prof"), {}, 17);
+    const punchline::CompiledBackend bs(*s.derivation, s.values, checked_fields());
+    const auto none = punchline::compiled_contact_problem(bs, 9, 16, true);
+    REQUIRE(none.has_value());
+    CHECK(none->find("no load") != std::string::npos);
 }

@@ -253,6 +253,72 @@ void cumulative_force(Fields& F, double len, const double* xs, size_t n, double*
     }
 }
 
+// Sums of several integrands over the same nodes, for graded_integral: one pressure line a panel
+// serves every point of a line.
+template <size_t N>
+struct Sums {
+    double v[N] = {};
+    Sums() = default;
+    Sums(double c) {  // NOLINT: graded_integral starts its sums from 0
+        for (double& x : v) x = c;
+    }
+    Sums& operator+=(const Sums& o) {
+        for (size_t k = 0; k < N; ++k) v[k] += o.v[k];
+        return *this;
+    }
+    friend Sums operator*(double w, Sums s) {
+        for (double& x : s.v) x *= w;
+        return s;
+    }
+    friend Sums operator*(Sums s, double w) { return w * s; }
+    friend Sums operator+(Sums s, const Sums& o) { return s += o; }
+    friend Sums operator-(Sums s, const Sums& o) { return s += -1.0 * o; }
+};
+
+// The separation beyond the contact at n points x outside it: (uz(a,x) - uz(a,xL)) + (z(x) - z(xL)),
+// > 0 where the deformed surface stays below the punch. By Flamant's kernel over the pressure at a,
+//   uz(a,x) - uz(a,xL) = -(A/pi) int_xL^xR p(a,t) ln|(x - t)/(t - xL)| dt,
+// which holds also for a punch that moves in its frame as the contact grows. In theta, with
+// t = xL + a sin^2(theta/2) (the edges' square roots become smooth), cut at the kinks and graded
+// towards both ends (ln(t - xL)); 8 points share each panel's nodes. Within 64 ulps of a square
+// edge, where the pressure line gives inf, p is its edge term K / sqrt(d): in theta those nodes
+// span ~1e-7, which would otherwise drop ~1e-6 of the integral. To about 10 digits: it serves a
+// sign test.
+template <class Fields>
+void separation_line(Fields& F, double a, const double* xs, size_t n, double* out) {
+    constexpr size_t batch = 8;
+    const double xl = F.frame_x0(a), A = F.compliance(), pi = 3.14159265358979323846;
+    auto theta = [&](double xi) { return 2 * std::asin(std::sqrt(std::clamp(xi / a, 0.0, 1.0))); };
+    // the kinks (and the centre, a sympower's apex) are (x - b) log|x - b| terms: panels down to 1e-6
+    // leave ~1e-12 there
+    std::vector<std::pair<double, double>> singular = {{theta(a / 2), 1e-6}, {0.0, 1e-7}, {pi, 1e-7}};
+    for (const double b : F.pressure_kinks(a)) singular.push_back({theta(b), 1e-6});
+    std::vector<double> local(n + 1), z(n + 1);  // the gap: the left edge first
+    for (size_t i = 0; i < n; ++i) local[i + 1] = xs[i] - xl;
+    F.gap_line(a, local.data(), z.data(), n + 1);
+    const auto edge = F.edge_factors(a);
+    const double kl = F.left_square() ? edge.first : 0, kr = F.right_square() ? edge.second : 0;
+    for (size_t first = 0; first < n; first += batch) {
+        const size_t m = std::min(batch, n - first);
+        auto g = [&](const double* th, Sums<batch>* v, size_t k) {  // a panel's nodes: one pressure line
+            double t[panel_nodes], p[panel_nodes];
+            for (size_t j = 0; j < k; ++j) {
+                const double s = std::sin(th[j] / 2);
+                t[j] = xl + a * s * s;
+            }
+            F.pressure_line(a, t, p, k);
+            for (size_t j = 0; j < k; ++j) {
+                const double s = std::sin(th[j] / 2), d = a * s * s, jac = (a / 2) * std::sin(th[j]);
+                const double pj = std::isfinite(p[j]) ? p[j] : d < a / 2 ? kl / std::sqrt(d) : kr / std::sqrt(a - d);
+                for (size_t i = 0; i < batch; ++i)
+                    v[j].v[i] = i < m && d > 0 && d < a ? pj * std::log(std::abs(xs[first + i] - t[j]) / d) * jac : 0.0;
+            }
+        };
+        const Sums<batch> total = graded_integral_over<Sums<batch>>(g, 0.0, pi, singular);
+        for (size_t i = 0; i < m; ++i) out[first + i] = -A / pi * total.v[i] + (z[first + i + 1] - z[0]);
+    }
+}
+
 // The surface displacements after tangential loading to stick length a* with friction f, at n points
 // relative to their values at xref (beta: Dundurs' coupling of normal and tangential loads):
 //   uz = u(a) + beta A f (F(a) - F(a*)),   ux = f (u(a) - u(a*)) - beta A F(a),
