@@ -87,6 +87,8 @@ libpunchline_sources = files(
   'src/scene/scene_reader.cpp',
   'src/scene/reference_table.cpp',
   'src/scene/scene_runner.cpp',
+  'src/scene/sweep.cpp',
+  'src/scene/sweep_output.cpp',
 )
 
 # the runtime's text, pasted into exported code (export --to cpp|python)
@@ -107,7 +109,7 @@ embedded_runtime = custom_target('embedded_runtime',
              'mechanics_numpy_text=@INPUT14@', 'slope_double_text=@INPUT15@'])
 
 dl = cxx.find_library('dl', required : false)
-punchline_deps = [ginac, cln, arb, flint, gmp, tomlpp, json, dl, eigen, threads, xsimd]
+punchline_deps = [ginac, cln, arb, flint, gmp, tomlpp, json, dl, eigen, threads, xsimd, gsl]
 
 # Everything but the shipped profiles' built-in kernels: the generator links it to produce them.
 punchline_core = static_library('punchline_core', libpunchline_sources, embedded_runtime,
@@ -172,7 +174,8 @@ install_headers(files('include/punchline/admissibility.hpp', 'include/punchline/
                       'include/punchline/number_format.hpp', 'include/punchline/output.hpp',
                       'include/punchline/plot.hpp', 'include/punchline/primitives.hpp',
                       'include/punchline/profile.hpp', 'include/punchline/scene.hpp',
-                      'include/punchline/special.hpp', 'include/punchline/vtk.hpp'),
+                      'include/punchline/special.hpp', 'include/punchline/sweep.hpp',
+                      'include/punchline/vtk.hpp'),
                 subdir : 'punchline')
 import('pkgconfig').generate(libpunchline,
   name : 'punchline',
@@ -183,16 +186,22 @@ punchline_dep = declare_dependency(link_with : libpunchline,
   include_directories : inc,
   dependencies : [ginac, cln, eigen])
 
+# MPI for `mpirun punchline sweep` only: the library and a run without mpirun do not use it
+mpi = dependency('mpi', language : 'cpp', required : get_option('mpi'))
 punchline_exe = executable('punchline',
   files('src/cli/main.cpp', 'src/cli/derive_command.cpp', 'src/cli/eval_command.cpp',
         'src/cli/run_command.cpp', 'src/cli/check_command.cpp', 'src/cli/export_command.cpp',
-        'src/cli/plot_command.cpp', 'src/cli/table_command.cpp'),
-  dependencies : [punchline_dep, cli11, json],
+        'src/cli/plot_command.cpp', 'src/cli/table_command.cpp',
+        'src/cli/sweep_command.cpp', 'src/cli/sweep_mpi.cpp'),
+  cpp_args : mpi.found() ? ['-DPUNCHLINE_MPI', '-DOMPI_SKIP_MPICXX'] : [],  # the C API only
+  dependencies : [punchline_dep, cli11, json, mpi],
   install : true)
 
-benchmark_exe = executable('punchline-benchmark', files('tools/benchmark.cpp', 'tools/benchmark_trade.cpp'),
+benchmark_exe = executable('punchline-benchmark', files('tools/benchmark.cpp', 'tools/benchmark_trade.cpp',
+                                                        'tools/benchmark_sweep.cpp'),
   dependencies : [punchline_dep, threads, json])
 benchmark('kernels', benchmark_exe, args : [meson.project_source_root() / 'profiles'], timeout : 3600)
+benchmark('sweep', benchmark_exe, args : ['--sweep', meson.project_source_root() / 'profiles'], timeout : 3600)
 benchmark('trade', benchmark_exe, args : ['--trade', meson.current_build_dir() / 'trade',
                                           meson.project_source_root() / 'profiles'], timeout : 3600)
 

@@ -56,6 +56,12 @@ test('cli', python3, args : [files('cli/test_cli.py'), punchline_exe, meson.proj
 test('table', python3, args : [files('cli/test_table.py'), punchline_exe, meson.project_source_root()],
   timeout : 900, env : ['PUNCHLINE_CACHE=' + meson.current_build_dir() / 'kernel-cache'])
 
+# parameter studies: each point against the scene run alone, the optimisers against dense grids
+# (with MPI: the same study under mpirun -np 2, byte for byte)
+test('sweep', python3, args : [files('cli/test_sweep.py'), punchline_exe, meson.project_source_root(),
+                               mpi.found() ? 'mpi' : 'no-mpi'],
+  timeout : 900, env : ['PUNCHLINE_CACHE=' + meson.current_build_dir() / 'kernel-cache'])
+
 # every -o keeps what punchline did not write; outputs appear whole or not at all
 test('outputs', python3, args : [files('cli/test_outputs.py'), punchline_exe, meson.project_source_root()],
   timeout : 600, env : ['PUNCHLINE_CACHE=' + meson.current_build_dir() / 'kernel-cache'])

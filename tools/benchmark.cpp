@@ -190,7 +190,7 @@ print("export-numpy", median(lambda: fr.pressure(a, x, fr.DEFAULT_PARAMETERS), 3
 int benchmark(bool json, const std::string& dir, long n);
 
 int main(int argc, char** argv) {
-    bool json = false;
+    bool json = false, sweep = false;
     std::string trade;
     std::vector<std::string> pos;
     for (int i = 1; i < argc; ++i) {
@@ -202,12 +202,31 @@ int main(int argc, char** argv) {
                 "  (PROFILES_DIR: default 'profiles'; POINTS: default 1000000, at least 1000)\n"
                 "       punchline-benchmark --trade DIR [--json] [PROFILES_DIR]\n"
                 "  the speed-accuracy trade of every backend and setting on three profiles: time per point\n"
-                "  and error against 80 digits, a table (or JSON) and the figure DIR/trade.png\n");
+                "  and error against 80 digits, a table (or JSON) and the figure DIR/trade.png\n"
+                "       punchline-benchmark --sweep [--json] [PROFILES_DIR] [POINTS]\n"
+                "  points per second of a parameter study of the paper's scene (default 10000 points) on 1 core,\n"
+                "  all cores and 2 MPI ranks (each schedule), and whether their CSVs are the same bytes\n");
             return 0;
         }
         if (arg == "--json") json = true;
         else if (arg == "--trade" && i + 1 < argc) trade = argv[++i];
+        else if (arg == "--sweep") sweep = true;
         else pos.push_back(arg);
+    }
+    if (sweep) {
+        long points = 10000;
+        if (!pos.empty() && pos.back().find_first_not_of("0123456789") == std::string::npos)
+            points = std::stol(pos.back()), pos.pop_back();
+        if (pos.size() > 1 || points < 4 || points > 10000000) {
+            std::fprintf(stderr, "punchline-benchmark: --sweep [PROFILES_DIR] [POINTS: 4 to 1e7] (try --help)\n");
+            return 2;
+        }
+        try {
+            return bench::sweep_benchmark(pos.empty() ? "profiles" : pos[0], points, json);
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "punchline-benchmark: %s\n", e.what());
+            return 2;
+        }
     }
     if (!trade.empty()) {
         if (pos.size() > 1) {

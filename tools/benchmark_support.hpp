@@ -53,5 +53,8 @@ inline std::string machine() {
 // The speed-accuracy trade (punchline-benchmark --trade): a table on stdout (or JSON), the figure
 // and its data in the folder `out`.
 int trade(const std::string& profiles_dir, const std::string& out, bool json);
+// `--sweep [POINTS]`: a parameter study of the paper's scene on 1 core, all cores and 2 MPI ranks
+// (benchmark_sweep.cpp).
+int sweep_benchmark(const std::string& profiles_dir, long points, bool json);
 
 }  // namespace bench

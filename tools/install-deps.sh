@@ -22,6 +22,7 @@ packages=(
   clang-format                           # the C++ layout (.clang-format, tools/format.sh, the test `style`)
   gnuplot-nox python3-pil                # figures (scenes' [[plot]], docs/examples/), their pixels in tests
   python3-vtk9                           # the tests read the VTK outputs back with VTK's own reader
+  libopenmpi-dev openmpi-bin             # `mpirun punchline sweep`: parameter studies over MPI ranks
 )
 
 if [ "$(id -u)" -eq 0 ]; then sudo=""; else sudo="sudo"; fi

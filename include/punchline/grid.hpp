@@ -10,6 +10,9 @@
 
 namespace punchline {
 
+// The hardware threads of this machine (read once).
+unsigned hardware_threads();
+
 // out(i) = f(i) for i in [0, n), split over `threads` workers (0: all hardware threads).
 // f must be thread-safe (compiled kernels are: they are pure functions).
 void parallel_for(Eigen::Index n, const std::function<void(Eigen::Index)>& f, unsigned threads = 0,

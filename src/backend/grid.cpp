@@ -24,11 +24,15 @@ void parallel_for(Eigen::Index n, const std::function<void(Eigen::Index)>& f, un
         threads, label);
 }
 
+unsigned hardware_threads() {
+    static const unsigned hardware = std::max(1u, std::thread::hardware_concurrency());  // reads /sys: once
+    return hardware;
+}
+
 void parallel_ranges(Eigen::Index n, const std::function<void(Eigen::Index, Eigen::Index)>& f, unsigned threads,
                      const std::string& label, Eigen::Index grain) {
     if (n <= 0) return;
-    static const unsigned hardware = std::max(1u, std::thread::hardware_concurrency());  // reads /sys: once
-    if (threads == 0) threads = hardware;
+    if (threads == 0) threads = hardware_threads();
     // about 64 ranges a thread (the last ones balance the load), each at least `grain`
     const Eigen::Index chunk = std::max<Eigen::Index>({1, grain, std::min<Eigen::Index>(4096, n / (64 * threads) + 1)});
     const Eigen::Index ranges = std::max<Eigen::Index>(1, n / chunk);  // the last takes the remainder

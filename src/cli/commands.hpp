@@ -43,6 +43,7 @@ std::function<int()> add_check(CLI::App& app);
 std::function<int()> add_export(CLI::App& app);
 std::function<int()> add_plot(CLI::App& app);
 std::function<int()> add_table(CLI::App& app);
+std::function<int()> add_sweep(CLI::App& app);
 
 // The command line as typed (shell-quoted where needed), for the records outputs keep of it.
 std::string& command_line();

@@ -57,6 +57,7 @@ int main(int argc, char** argv) {
     const auto exporter = cli::add_export(app);
     const auto plot = cli::add_plot(app);
     const auto table = cli::add_table(app);
+    const auto sweep = cli::add_sweep(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -70,7 +71,7 @@ int main(int argc, char** argv) {
         return 2;
     }
     try {
-        for (const auto& run : {derive, eval, run_scene, check, exporter, plot, table})
+        for (const auto& run : {derive, eval, run_scene, check, exporter, plot, table, sweep})
             if (const int rc = run(); rc >= 0) return rc;
         return 2;
     } catch (const UsageError& e) {
