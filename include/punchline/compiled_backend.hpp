@@ -26,7 +26,10 @@ public:
     // Generates (or finds in the cache, or built in) the kernels for `fields`. For a 'solve'
     // profile the unknown is solved per contact length in double (Illinois false position on
     // K_left - K_right), and p'(s) takes the implicit derivative through it.
-    CompiledBackend(Derivation& d, const ValueMap& values, std::vector<FieldKind> fields);
+    // `same_kernels`: a backend of the same derivation and fields whose kernels this one shares
+    // (other parameter values: a sweep's points), instead of finding them again (~0.5 ms).
+    CompiledBackend(Derivation& d, const ValueMap& values, std::vector<FieldKind> fields,
+                    const CompiledBackend* same_kernels = nullptr);
 
     double dforce(double s) const;
     double force(double a) const;
@@ -152,7 +155,7 @@ private:
     };
     std::vector<double> P_;
     std::optional<double> a_;
-    std::unique_ptr<KernelLibrary> lib_;
+    std::shared_ptr<const KernelLibrary> lib_;  // shared with the backends made `same_kernels`
     // resolved once (dlsym takes a lock: per-call look-ups would serialise the threads)
     using Point = double (*)(const double*, double, double);
     using Complex = void (*)(const double*, double, double, double, double*);

@@ -45,12 +45,12 @@ const std::vector<SweepQuantity>& sweep_quantities();
 // The maximum of von Mises stress is sought in the box x0 - a/2 <= x <= x0 + 3a/2,
 // -a <= z <= -1e-9 a below the contact [x0, x0 + a]: from the local maxima of a coarse grid (81 x 40,
 // denser towards the surface; up to three, within 5% of the best) by Nelder and Mead's simplex
-// (GSL's nmsimplex2), stopped when the simplex is smaller than about 1e-7 a. The peak pressure:
-// the best of 256 points across the contact refined by Brent's method (GSL) to 1e-7 a. A smooth
-// maximum's value is then within ~1e-14 of its own; one on a kink or the box's edge within ~1e-7.
+// (GSL's nmsimplex2), stopped when the simplex is smaller than about 1e-6 a. The peak pressure:
+// the best of 256 points across the contact refined by Brent's method (GSL) to 1e-6 a. A smooth
+// maximum's value is then within ~1e-12 of its own; one on a kink or the box's edge within ~1e-6.
 // At a square edge with a load both are infinite there.
 struct SweepTolerances {
-    double position = 1e-7;  // of the optimisers, relative to a
+    double position = 1e-6;  // of the optimisers, relative to a
     double surface = 1e-9;   // the box's top, -surface a
 };
 

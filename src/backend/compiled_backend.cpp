@@ -57,7 +57,8 @@ QuadratureRoutes::QuadratureRoutes(const Profile& p, const ValueMap& v, std::opt
     if (tol) values[quadrature_tolerance_name] = GiNaC::numeric(cln::rational(cln::cl_DF(*tol)));
 }
 
-CompiledBackend::CompiledBackend(Derivation& d, const ValueMap& values, std::vector<FieldKind> fields) {
+CompiledBackend::CompiledBackend(Derivation& d, const ValueMap& values, std::vector<FieldKind> fields,
+                                 const CompiledBackend* same_kernels) {
     solve_ = d.profile().unknown.has_value();
     left_square_ = d.profile().left == Edge::square;
     right_square_ = d.profile().right == Edge::square;
@@ -121,10 +122,12 @@ CompiledBackend::CompiledBackend(Derivation& d, const ValueMap& values, std::vec
     }
     fields = with_dependencies(std::move(fields));
     const std::string profile_key = kernel_profile_key(d);
-    if (const BuiltinKernels* b = find_builtin_kernels(profile_key)) {
-        lib_ = std::make_unique<KernelLibrary>(*b);  // a shipped profile: compiled into the library
+    if (same_kernels) {
+        lib_ = same_kernels->lib_;
+    } else if (const BuiltinKernels* b = find_builtin_kernels(profile_key)) {
+        lib_ = std::make_shared<KernelLibrary>(*b);  // a shipped profile: compiled into the library
     } else {
-        lib_ = std::make_unique<KernelLibrary>(kernel_request(d, fields));
+        lib_ = std::make_shared<KernelLibrary>(kernel_request(d, fields));
     }
     // absent symbols stay null: `need` names the missing field when one is used
     auto sym = [&](Kernel k, size_t j = 0) { return lib_->symbol(kernel_name(k, j).c_str()); };

@@ -357,6 +357,7 @@ struct Sweep::Impl {
     std::vector<FieldKind> fields;
     std::vector<std::string> structural;                             // names of the parameters the derivation fixes
     std::map<std::string, std::unique_ptr<Derivation>> derivations;  // by the structural values
+    std::map<const Derivation*, std::unique_ptr<CompiledBackend>> first;  // each's kernels, for the rest
     SweepTolerances tol;
 
     // one point, set up on the calling thread
@@ -529,7 +530,9 @@ Sweep::Impl::Case Sweep::Impl::set_up(const Sweep& sweep, std::size_t point) {
         c.d = d.get();
         // the parameters' own conditions (those free of a now, the rest after the history)
         if (const auto p = constraint_problem(c, std::nullopt)) throw AdmissibilityError(*p);
-        c.backend = std::make_unique<CompiledBackend>(*c.d, c.values, fields);
+        std::unique_ptr<CompiledBackend>& kernels = first[c.d];
+        if (!kernels) kernels = std::make_unique<CompiledBackend>(*c.d, c.values, fields);
+        c.backend = std::make_unique<CompiledBackend>(*c.d, c.values, fields, kernels.get());
     } catch (const AdmissibilityError& e) {
         c.problem = e.what();
     } catch (const ProfileError& e) {  // a structural value the closed forms do not take

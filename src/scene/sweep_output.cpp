@@ -149,11 +149,11 @@ SweepOutput::Written SweepOutput::write(const Sweep& s, const std::vector<SweepR
         {"admissible", admissible},
         {"derivations", s.derivations()},
         {"optimiser",
-         {{"peak_pressure", "256 points across the contact, then Brent's method (GSL) to 1e-7 a"},
+         {{"peak_pressure", "256 points across the contact, then Brent's method (GSL) to 1e-6 a"},
           {"max_von_mises",
            "an 81 x 40 grid over x0 - a/2 <= x <= x0 + 3a/2, -a <= z <= -1e-9 a (denser "
            "towards the surface), then Nelder-Mead (GSL nmsimplex2) from its best local maxima "
-           "(up to three, within 5% of the best), to a simplex of about 1e-7 a"}}},
+           "(up to three, within 5% of the best), to a simplex of about 1e-6 a"}}},
         {"warnings", warnings},
         {"files", {fs::path(csv_path_).filename().string(), fs::path(figures_path_).filename().string()}},
     };

@@ -280,7 +280,7 @@ struct Sums {
 //   uz(a,x) - uz(a,xL) = -(A/pi) int_xL^xR p(a,t) ln|(x - t)/(t - xL)| dt,
 // which holds also for a punch that moves in its frame as the contact grows. In theta, with
 // t = xL + a sin^2(theta/2) (the edges' square roots become smooth), cut at the kinks and graded
-// towards both ends (ln(t - xL)); 8 points share each panel's nodes. Within 64 ulps of a square
+// towards the left end (ln(t - xL)); 8 points share each panel's nodes. Within 64 ulps of a square
 // edge, where the pressure line gives inf, p is its edge term K / sqrt(d): in theta those nodes
 // span ~1e-7, which would otherwise drop ~1e-6 of the integral. To about 10 digits: it serves a
 // sign test.
@@ -291,7 +291,7 @@ void separation_line(Fields& F, double a, const double* xs, size_t n, double* ou
     auto theta = [&](double xi) { return 2 * std::asin(std::sqrt(std::clamp(xi / a, 0.0, 1.0))); };
     // the kinks (and the centre, a sympower's apex) are (x - b) log|x - b| terms: panels down to 1e-6
     // leave ~1e-12 there
-    std::vector<std::pair<double, double>> singular = {{theta(a / 2), 1e-6}, {0.0, 1e-7}, {pi, 1e-7}};
+    std::vector<std::pair<double, double>> singular = {{theta(a / 2), 1e-6}, {0.0, 1e-7}, {pi, 0.1}};
     for (const double b : F.pressure_kinks(a)) singular.push_back({theta(b), 1e-6});
     std::vector<double> local(n + 1), z(n + 1);  // the gap: the left edge first
     for (size_t i = 0; i < n; ++i) local[i + 1] = xs[i] - xl;
