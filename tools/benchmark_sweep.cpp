@@ -80,7 +80,7 @@ int sweep_benchmark(const std::string& profiles_dir, long points, bool json) {
     };
     std::vector<SweepRun> runs;
     for (const Plan& p : plans) {
-        SweepRun r{p.name, p.cores};
+        SweepRun r{p.name, p.cores, NAN, false, ""};
         r.seconds = run_sweep(p.argv, dir, dir / p.csv, r.note);
         r.same = punchline::read_text(dir / p.csv) == punchline::read_text(dir / "one.csv");
         runs.push_back(r);
