@@ -36,5 +36,7 @@ std::string exact_text(const GiNaC::numeric& v, int digits = 17);
 // A short, readable form for messages: integers exactly, others with 6 significant digits (the
 // real part of a complex value).
 std::string short_number(const GiNaC::numeric& v);
+// The same of a double read as its shortest decimal ("inf", "nan" as they are).
+std::string short_number(double v);
 
 }  // namespace punchline

@@ -50,7 +50,7 @@ AdmissibilityReport check_contact(ExactBackend& b, const numeric& a, int samples
     b.check_admissible(a, samples);
     r.dforce_points = samples;
     const numeric xl = b.frame_x0(a);
-    const auto show = short_number;
+    const auto show = [](const numeric& v) { return short_number(v); };
     numeric pmax = 0;
     std::vector<std::pair<numeric, numeric>> ps;
     for (int i = 0; i < samples; ++i) {
@@ -83,12 +83,8 @@ AdmissibilityReport check_contact(ExactBackend& b, const numeric& a, int samples
     return r;
 }
 
-namespace {
-std::string show_double(double v) { return std::isfinite(v) ? short_number(shortest_decimal(v)) : format_double(v, 6); }
-}  // namespace
-
 std::optional<std::string> compiled_contact_problem(const CompiledBackend& b, double a, int samples, bool contact) {
-    const auto show = show_double;
+    const auto show = [](double v) { return short_number(v); };
     const std::string at = " (a = " + show(a) + ")";
     if (!b.has_contact(a))
         return "no contact of length a = " + show(a) + ": the interval of '" + b.derivation().profile().unknown->name +

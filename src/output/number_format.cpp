@@ -91,6 +91,8 @@ std::string shortest_text(double v) {
 
 GiNaC::numeric shortest_decimal(double v) { return *parse_exact_number(shortest_text(v)); }
 
+std::string short_number(double v) { return std::isfinite(v) ? short_number(shortest_decimal(v)) : shortest_text(v); }
+
 std::string format_value(const std::function<GiNaC::numeric()>& f, int digits) {
     return value_and_text(f, digits).second;
 }

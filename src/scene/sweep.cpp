@@ -44,8 +44,6 @@ struct Target {
     std::size_t step = 0;   // step kinds: 0-based index into the history
 };
 
-std::string show(double v) { return std::isfinite(v) ? short_number(shortest_decimal(v)) : shortest_text(v); }
-
 // The names a scene offers for variation, for "did you mean".
 std::vector<std::string> variable_names(const Scene& s) {
     std::vector<std::string> names = {"friction", "material.E", "material.nu"};
@@ -182,10 +180,10 @@ Peak peak_pressure(const CompiledBackend& b, double a, double tol) {
     };
     f.params = &data;
     double lo = best > 0 ? x[best - 1] : x0, hi = best < n - 1 ? x[best + 1] : x0 + a;
-    if (!(f.function(lo, &data) > -peak.value && f.function(hi, &data) > -peak.value)) return peak;  // no bracket
+    const double f_lo = f.function(lo, &data), f_hi = f.function(hi, &data);
+    if (!(f_lo > -peak.value && f_hi > -peak.value)) return peak;  // no bracket
     gsl_min_fminimizer* m = gsl_min_fminimizer_alloc(gsl_min_fminimizer_brent);
-    if (gsl_min_fminimizer_set_with_values(m, &f, x[best], -peak.value, lo, f.function(lo, &data), hi,
-                                           f.function(hi, &data)) == GSL_SUCCESS)
+    if (gsl_min_fminimizer_set_with_values(m, &f, x[best], -peak.value, lo, f_lo, hi, f_hi) == GSL_SUCCESS)
         for (int i = 0; i < 100; ++i) {
             if (gsl_min_fminimizer_iterate(m) != GSL_SUCCESS) break;
             lo = gsl_min_fminimizer_x_lower(m), hi = gsl_min_fminimizer_x_upper(m);
@@ -561,13 +559,13 @@ void Sweep::Impl::evaluate(const Sweep& sweep, Case& c, SweepRow& row) const {
         s.tangential = true;
         s.f = c.friction;
         if (st.force && !(st.force->to_double() < s.f * s.P))
-            fail("Q = " + show(st.force->to_double()) + " reaches f P = " + show(s.f * s.P) +
+            fail("Q = " + short_number(st.force->to_double()) + " reaches f P = " + short_number(s.f * s.P) +
                  ": the punch slides, no stick zone holds it");
         s.astar = st.length ? st.length->to_double()
                             : s.a - solve_length([&](double v) { return b.tforce(s.a, s.a - v, s.f); },
                                                  st.force->to_double(), 0, s.a, false, where);
         if (s.astar < 0 || s.astar > s.a)
-            fail("the stick length a* = " + show(s.astar) + " must be in [0, a], a = " + show(s.a));
+            fail("the stick length a* = " + short_number(s.astar) + " must be in [0, a], a = " + short_number(s.a));
         if (b.has_contact(s.astar) && s.astar > 0)
             if (const auto p = compiled_contact_problem(b, s.astar, history_samples, false)) fail(*p);
         s.Q = b.tforce(s.a, s.astar, s.f);
@@ -601,8 +599,8 @@ std::optional<std::string> Sweep::Impl::constraint_problem(const Case& c, std::o
         if (!GiNaC::is_a<numeric>(v)) continue;
         const numeric n = GiNaC::ex_to<numeric>(v);
         if (!n.is_real() || (k.strict ? !n.is_positive() : n.is_negative()))
-            return "non-physical parameter" + (len ? " at a = " + show(*len) : std::string()) + ": " + k.message +
-                   " (it is " + short_number(n) + ")";
+            return "non-physical parameter" + (len ? " at a = " + short_number(*len) : std::string()) + ": " +
+                   k.message + " (it is " + short_number(n) + ")";
     }
     return std::nullopt;
 }
