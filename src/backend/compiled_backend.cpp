@@ -8,6 +8,7 @@
 
 #include "kernel_generator.hpp"
 #include "punchline/errors.hpp"
+#include "runtime/simd_double.hpp"
 #include "runtime/gauss_legendre.hpp"
 #include "runtime/growth_double.hpp"
 #include "runtime/limit_root.hpp"

@@ -4,7 +4,7 @@
 // int p'(s) (flat punch of width s) ds, which has no cancellation. Valid for a punch that keeps
 // its shape as the contact grows and a contact [x0(s), x0(s) + s] with x0 linear in s. Used by
 // the compiled back end and pasted into exported C++ headers, so both take the same routes.
-// Needs runtime/gauss_legendre.hpp included (or pasted) before it.
+// Needs runtime/simd_double.hpp (sqrt_c) and runtime/gauss_legendre.hpp included (or pasted) before it.
 //
 // The density is passed as p'(origin + sigma), a function of the offset sigma from the growth's
 // origin (its start, 0 without one): right at a growth start the fields scale like a power of
@@ -187,13 +187,12 @@ std::optional<double> pressure_by_growth(const Density& density, const Growth& g
     return graded_integral_over<double>(integrand, 0, 1, kinks);
 }
 
-// phi(a, w) (or phi'(a, w)) within 1e-3 a of the nearer edge, if that one is smooth and moves with
-// the growth, or at any w while the growth is short; nullopt elsewhere. `closed(a1, w)` is the
-// closed form at contact length a1; x0 the left edge at a.
+// phi(a, w) and phi'(a, w) by growth, within 1e-3 a of the nearer edge if that one is smooth and
+// moves with the growth, or at any w while the growth is short:
 //   phi(a, w) = phi(a1, w) + int_{a1}^{a} p'(s) phi_flat(s, w) ds  (the growth from a1 to a):
 // at a1 = a - 0.05 a the edges are 1e-2 a away from w and the closed form is accurate (below the
 // first width where p'(s) switches on it is 0, which it also is).
-// Whether potential_by_growth takes w: a few multiplications, no square root (every point of a
+// Whether potentials_by_growth takes w: a few multiplications, no square root (every point of a
 // line or grid asks).
 inline bool potential_takes_growth(const Growth& g, double a, double x0, std::complex<double> w) {
     if (g.short_growth(a)) return true;
@@ -201,33 +200,68 @@ inline bool potential_takes_growth(const Growth& g, double a, double x0, std::co
     return nl < nr ? nl < r * r && g.moving_left() : nr < r * r && g.moving_right();
 }
 
+// phi and phi' at one point: the growth route integrates both at once (one density and two square
+// roots a node serve both); a graded_integral sum, hence its arithmetic.
+struct PotentialPair {
+    std::complex<double> phi, dphi;
+    PotentialPair() = default;
+    PotentialPair(double c) : phi(c), dphi(c) {}  // NOLINT: graded_integral starts its sums from 0
+    PotentialPair(std::complex<double> p, std::complex<double> d) : phi(p), dphi(d) {}
+    PotentialPair& operator+=(const PotentialPair& o) {
+        phi += o.phi, dphi += o.dphi;
+        return *this;
+    }
+    friend PotentialPair operator*(double w, const PotentialPair& s) { return {w * s.phi, w * s.dphi}; }
+    friend PotentialPair operator*(const PotentialPair& s, double w) { return w * s; }
+    friend PotentialPair operator+(PotentialPair s, const PotentialPair& o) { return s += o; }
+    friend PotentialPair operator-(const PotentialPair& s, const PotentialPair& o) {
+        return {s.phi - o.phi, s.dphi - o.dphi};
+    }
+};
+
+// 1/q by its conjugate over |q|^2, away from overflow and underflow (the growth route's q: the
+// product of two distances' square roots, far from both); GCC's general division elsewhere.
+inline std::complex<double> reciprocal(std::complex<double> q) {
+    const double n = q.real() * q.real() + q.imag() * q.imag();
+    if (!(n > 1e-290 && n < 1e290)) return 1.0 / q;
+    const double r = 1 / n;
+    return {q.real() * r, -q.imag() * r};
+}
+
+// The growth route of the potentials at w: nullopt where potential_takes_growth says no. `closed(a1,
+// w, derivative)` is the closed form at contact length a1, asked only for the potentials wanted
+// (want_phi, want_dphi; the other comes back 0); x0 the left edge at a.
 template <class Density, class Closed>
-std::optional<std::complex<double>> potential_by_growth(const Density& density, const Closed& closed, const Growth& g,
-                                                        double a, double x0, std::complex<double> w, bool derivative) {
+std::optional<PotentialPair> potentials_by_growth(const Density& density, const Closed& closed, const Growth& g,
+                                                  double a, double x0, std::complex<double> w, bool want_phi,
+                                                  bool want_dphi) {
     using cd = std::complex<double>;
     if (!potential_takes_growth(g, a, x0, w)) return std::nullopt;
     const double beta = g.beta;
     const cd eps_l = w - x0, eps_r = w - (x0 + a);  // formed once: small and exact to rounding
     const bool shortg = g.short_growth(a);
     const double tau0 = shortg ? a - g.start : short_growth_fraction * a, a1 = a - tau0, span = a - g.origin();
-    const cd base = shortg ? cd(0) : closed(a1, w);  // no load at the growth's start
+    PotentialPair base(0.0);  // no load at the growth's start
+    if (!shortg) base = {want_phi ? closed(a1, w, false) : cd(0), want_dphi ? closed(a1, w, true) : cd(0)};
     // At tau = a - s: w - l(s) = eps_l + beta tau, w - r(s) = eps_r + (1 + beta) tau. Sums keep
     // the imaginary part of w as it is (its sign of zero picks the side of a cut on the real axis).
     auto shifted = [](cd e, double d) { return cd(e.real() + d, e.imag()); };
     const double pi = 3.14159265358979323846;
-    const cd i(0, 1);
+    // the flat punch of width s at w: phi = i / (2 pi rl rr), phi' = -i / (4 pi) (1 / (nl rl rr) +
+    // 1 / (rl nr rr)) = -i / (4 pi) (nl + nr) / (rl rr)^3, with rl^2 = nl, rr^2 = nr
+    auto flat = [&](double tau, double p) {
+        const cd nl = shifted(eps_l, beta * tau), nr = shifted(eps_r, (1 + beta) * tau);
+        const cd q = reciprocal(sqrt_c(nl) * sqrt_c(nr)), t = (p / (2 * pi)) * q;
+        const cd phi(-t.imag(), t.real());  // i t
+        const cd s = (nl + nr) * (q * q);
+        return PotentialPair(phi, -0.5 * (phi * s));
+    };
     // a quadrature panel's nodes at once: the density in one call (a block kernel's SIMD lanes)
-    auto integrand = [&](const double* tau, cd* out, size_t n) {
+    auto integrand = [&](const double* tau, PotentialPair* out, size_t n) {
         double sigma[panel_nodes], p[panel_nodes];                // n: graded_integral's panel
         for (size_t k = 0; k < n; ++k) sigma[k] = span - tau[k];  // width a - tau
         densities(density, sigma, p, n);
-        for (size_t k = 0; k < n; ++k) {
-            const cd nl = shifted(eps_l, beta * tau[k]), nr = shifted(eps_r, (1 + beta) * tau[k]);
-            const cd rl = std::sqrt(nl), rr = std::sqrt(nr);
-            const cd f =
-                derivative ? -i / (4 * pi) * (1.0 / (nl * rl * rr) + 1.0 / (rl * nr * rr)) : i / (2 * pi * rl * rr);
-            out[k] = p[k] * f;
-        }
+        for (size_t k = 0; k < n; ++k) out[k] = flat(tau[k], p[k]);
     };
     // the factor of each moving edge is singular at tau_s = -eps / kappa, off the real axis by
     // |Im eps| / kappa: graded towards its nearest real point from both sides
@@ -240,7 +274,10 @@ std::optional<std::complex<double>> potential_by_growth(const Density& density, 
     }
     for (const double b : g.breaks)  // p'(s) is not smooth where a term switches on (or just below a1)
         if (b < a) points.push_back({span - (b - g.origin()), std::max(a1 - b, 0.0)});
-    return base + graded_integral_over<cd>(integrand, 0, tau0, points);
+    PotentialPair sum = base + graded_integral_over<PotentialPair>(integrand, 0, tau0, points);
+    if (!want_phi) sum.phi = 0;
+    if (!want_dphi) sum.dphi = 0;
+    return sum;
 }
 
 }  // namespace punchline_runtime

@@ -143,11 +143,16 @@ struct PotentialLine {
     const Growth* growth = nullptr;
 };
 
-template <class Special, class Density>
-void potentials_line(const PotentialLine& L, const PotentialKernels& k, const Special& special, const Density& density,
-                     const std::complex<double>* ws, std::complex<double>* phi, std::complex<double>* dphi, size_t n) {
+// A line of a few points (an optimiser's, one at a time) takes buffers of this many: the larger
+// ones' complex numbers are zeroed when they come into scope, which would cost more than the point.
+constexpr size_t few_points = 8;
+
+// potentials_line in chunks of `chunk` points (56 KiB of stack at potential_chunk)
+template <size_t chunk, class Special, class Density>
+void potentials_line_in(const PotentialLine& L, const PotentialKernels& k, const Special& special,
+                        const Density& density, const std::complex<double>* ws, std::complex<double>* phi,
+                        std::complex<double>* dphi, size_t n) {
     using cd = std::complex<double>;
-    constexpr size_t chunk = potential_chunk;  // 56 KiB of stack
     double re[chunk], im[chunk];
     cd p[chunk], dp[chunk];
     size_t index[chunk], m = 0;
@@ -163,19 +168,22 @@ void potentials_line(const PotentialLine& L, const PotentialKernels& k, const Sp
     for (size_t i = 0; i < n; ++i) {
         const cd w = ws[i];
         const std::optional<cd> s0 = special(w, false);
-        if (s0 || (L.growth && potential_takes_growth(*L.growth, L.a, L.x0, w))) {
-            auto at = [&](bool derivative) {
-                if (s0) return derivative ? *special(w, true) : *s0;
-                auto closed = [&](double a1, cd v) {  // the growth's profiles keep their parameters
-                    double o[2];
-                    const cd u = v - k.frame(k.inputs, a1);
-                    (derivative ? k.derivative_point : k.value_point)(k.inputs, a1, u.real(), u.imag(), o);
-                    return cd(o[0], o[1]);
-                };
-                return *potential_by_growth(density, closed, *L.growth, L.a, L.x0, w, derivative);
+        if (s0) {
+            if (phi) phi[i] = *s0;
+            if (dphi) dphi[i] = *special(w, true);
+            continue;
+        }
+        if (L.growth && potential_takes_growth(*L.growth, L.a, L.x0, w)) {
+            auto closed = [&](double a1, cd v, bool derivative) {  // the growth's profiles keep their parameters
+                double o[2];
+                const cd u = v - k.frame(k.inputs, a1);
+                (derivative ? k.derivative_point : k.value_point)(k.inputs, a1, u.real(), u.imag(), o);
+                return cd(o[0], o[1]);
             };
-            if (phi) phi[i] = at(false);
-            if (dphi) dphi[i] = at(true);
+            const PotentialPair v =
+                *potentials_by_growth(density, closed, *L.growth, L.a, L.x0, w, phi != nullptr, dphi != nullptr);
+            if (phi) phi[i] = v.phi;
+            if (dphi) dphi[i] = v.dphi;
             continue;
         }
         re[m] = w.real() - L.x0;
@@ -186,16 +194,22 @@ void potentials_line(const PotentialLine& L, const PotentialKernels& k, const Sp
     flush();
 }
 
+template <class Special, class Density>
+void potentials_line(const PotentialLine& L, const PotentialKernels& k, const Special& special, const Density& density,
+                     const std::complex<double>* ws, std::complex<double>* phi, std::complex<double>* dphi, size_t n) {
+    if (n <= few_points) potentials_line_in<few_points>(L, k, special, density, ws, phi, dphi, n);
+    else potentials_line_in<potential_chunk>(L, k, special, density, ws, phi, dphi, n);
+}
+
 #ifdef PUNCHLINE_RUNTIME_STRESSES
 // The stresses at n points x + i z (out[4i .. 4i + 3]): phi and phi' at a and, in a stick zone
 // (`stick`), at a* from `potentials(len, w, phi, dphi, m)` (potentials_line), a chunk of points
 // at a time, then runtime/stresses.hpp's stresses_at.
-template <class Potentials>
-void stress_line(const Potentials& potentials, double a, double astar, double f, bool stick, const double* x,
-                 const double* z, size_t n, double nu, bool plane_strain, double* out) {
+template <size_t chunk, class Potentials>
+void stress_line_in(const Potentials& potentials, double a, double astar, double f, bool stick, const double* x,
+                    const double* z, size_t n, double nu, bool plane_strain, double* out) {
     using cd = std::complex<double>;
     const cd i(0, 1), zero = 0.0;
-    constexpr size_t chunk = potential_chunk;
     cd w[chunk], phi[chunk], dphi[chunk], phis[chunk], dphis[chunk];
     for (size_t start = 0; start < n; start += chunk) {
         const size_t m = std::min(chunk, n - start);
@@ -206,6 +220,13 @@ void stress_line(const Potentials& potentials, double a, double astar, double f,
             stresses_at(w[j], phi[j], dphi[j], stick ? phis[j] : zero, stick ? dphis[j] : zero, f, stick, nu,
                         plane_strain, i, out + 4 * (start + j));
     }
+}
+
+template <class Potentials>
+void stress_line(const Potentials& potentials, double a, double astar, double f, bool stick, const double* x,
+                 const double* z, size_t n, double nu, bool plane_strain, double* out) {
+    if (n <= few_points) stress_line_in<few_points>(potentials, a, astar, f, stick, x, z, n, nu, plane_strain, out);
+    else stress_line_in<potential_chunk>(potentials, a, astar, f, stick, x, z, n, nu, plane_strain, out);
 }
 #endif
 
