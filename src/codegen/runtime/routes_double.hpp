@@ -17,6 +17,19 @@
 
 namespace punchline_runtime {
 
+// A stack buffer of N values left uninitialised: an array of std::complex<double> is zeroed each
+// time it comes into scope (its default constructor), which costs more than a line of a few points
+// (an optimiser's, one at a time). Each element is assigned before it is read.
+template <class T, size_t N>
+struct Uninitialised {
+    union {
+        T v[N];
+    };
+    Uninitialised() {}   // NOLINT: no initialisation is the point
+    ~Uninitialised() {}  // T is trivially destructible
+    operator T*() { return v; }
+};
+
 // A real field at m local points: `block(xi, out, m)` (a real block kernel: NaN where a real
 // function left its domain), `point(xi)` (the point kernel, complex arithmetic) there. A single
 // point is a block too (one padded vector of lanes): a point's value is then the same bits in a
@@ -72,13 +85,13 @@ void pressure_line(const PressureLine& L, const Block& block, const Point& point
     size_t index[chunk];
     for (size_t from = 0; from < n; from += chunk) {
         const size_t len = std::min(chunk, n - from);
-        bool inside = plain_inside;
+        int outside = 0;  // bitwise, not &&: a loop without branches, which the compiler vectorises
         for (size_t j = 0; j < len; ++j) {
             const double x = xs[from + j];
             local[j] = x - x0;
-            inside &= x > lo && x < hi;
+            outside |= int(!(x > lo)) | int(!(x < hi));
         }
-        if (inside) {  // the common case: the whole chunk in one block call
+        if (plain_inside && !outside) {  // the common case: the whole chunk in one block call
             closed(local, out + from, len);
             continue;
         }
@@ -143,18 +156,14 @@ struct PotentialLine {
     const Growth* growth = nullptr;
 };
 
-// A line of a few points (an optimiser's, one at a time) takes buffers of this many: the larger
-// ones' complex numbers are zeroed when they come into scope, which would cost more than the point.
-constexpr size_t few_points = 8;
-
-// potentials_line in chunks of `chunk` points (56 KiB of stack at potential_chunk)
-template <size_t chunk, class Special, class Density>
-void potentials_line_in(const PotentialLine& L, const PotentialKernels& k, const Special& special,
-                        const Density& density, const std::complex<double>* ws, std::complex<double>* phi,
-                        std::complex<double>* dphi, size_t n) {
+template <class Special, class Density>
+void potentials_line(const PotentialLine& L, const PotentialKernels& k, const Special& special, const Density& density,
+                     const std::complex<double>* ws, std::complex<double>* phi, std::complex<double>* dphi, size_t n) {
     using cd = std::complex<double>;
+    constexpr size_t chunk = potential_chunk;  // 56 KiB of stack
     double re[chunk], im[chunk];
-    cd p[chunk], dp[chunk];
+    Uninitialised<cd, chunk> p_buffer, dp_buffer;
+    cd *const p = p_buffer, *const dp = dp_buffer;
     size_t index[chunk], m = 0;
     auto flush = [&] {
         if (m == 0) return;
@@ -194,23 +203,19 @@ void potentials_line_in(const PotentialLine& L, const PotentialKernels& k, const
     flush();
 }
 
-template <class Special, class Density>
-void potentials_line(const PotentialLine& L, const PotentialKernels& k, const Special& special, const Density& density,
-                     const std::complex<double>* ws, std::complex<double>* phi, std::complex<double>* dphi, size_t n) {
-    if (n <= few_points) potentials_line_in<few_points>(L, k, special, density, ws, phi, dphi, n);
-    else potentials_line_in<potential_chunk>(L, k, special, density, ws, phi, dphi, n);
-}
-
 #ifdef PUNCHLINE_RUNTIME_STRESSES
 // The stresses at n points x + i z (out[4i .. 4i + 3]): phi and phi' at a and, in a stick zone
 // (`stick`), at a* from `potentials(len, w, phi, dphi, m)` (potentials_line), a chunk of points
 // at a time, then runtime/stresses.hpp's stresses_at.
-template <size_t chunk, class Potentials>
-void stress_line_in(const Potentials& potentials, double a, double astar, double f, bool stick, const double* x,
-                    const double* z, size_t n, double nu, bool plane_strain, double* out) {
+template <class Potentials>
+void stress_line(const Potentials& potentials, double a, double astar, double f, bool stick, const double* x,
+                 const double* z, size_t n, double nu, bool plane_strain, double* out) {
     using cd = std::complex<double>;
     const cd i(0, 1), zero = 0.0;
-    cd w[chunk], phi[chunk], dphi[chunk], phis[chunk], dphis[chunk];
+    constexpr size_t chunk = potential_chunk;
+    Uninitialised<cd, chunk> buffers[5];
+    cd *const w = buffers[0], *const phi = buffers[1], *const dphi = buffers[2], *const phis = buffers[3],
+              *const dphis = buffers[4];
     for (size_t start = 0; start < n; start += chunk) {
         const size_t m = std::min(chunk, n - start);
         for (size_t j = 0; j < m; ++j) w[j] = cd(x[start + j], z[start + j]);
@@ -220,13 +225,6 @@ void stress_line_in(const Potentials& potentials, double a, double astar, double
             stresses_at(w[j], phi[j], dphi[j], stick ? phis[j] : zero, stick ? dphis[j] : zero, f, stick, nu,
                         plane_strain, i, out + 4 * (start + j));
     }
-}
-
-template <class Potentials>
-void stress_line(const Potentials& potentials, double a, double astar, double f, bool stick, const double* x,
-                 const double* z, size_t n, double nu, bool plane_strain, double* out) {
-    if (n <= few_points) stress_line_in<few_points>(potentials, a, astar, f, stick, x, z, n, nu, plane_strain, out);
-    else stress_line_in<potential_chunk>(potentials, a, astar, f, stick, x, z, n, nu, plane_strain, out);
 }
 #endif
 

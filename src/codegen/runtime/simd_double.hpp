@@ -23,25 +23,42 @@
 #endif
 
 // glibc's vector math library (libmvec: x86-64, glibc 2.35 or later, linked through libm.so's
-// AS_NEEDED, so no flag is needed) for the functions where it is faster than xsimd on AVX2 lanes:
-// log, log1p, exp, sin, cos, sinh and cosh about 2x, acos 1.6x, atan2 1.3x (docs/benchmark.md),
-// within 2.2 ulps of glibc's scalar functions as measured (glibc states at most 4). AVX-512 lanes
-// keep xsimd until measured on such a machine; PUNCHLINE_NO_LIBMVEC keeps it everywhere.
-#if defined(PUNCHLINE_SIMD) && defined(__x86_64__) && defined(__AVX2__) && !defined(__AVX512F__) && \
-    defined(__GLIBC__) && (__GLIBC__ > 2 || (__GLIBC__ == 2 && __GLIBC_MINOR__ >= 35)) &&           \
-    !defined(PUNCHLINE_NO_LIBMVEC)
+// AS_NEEDED, so no flag is needed) for the functions where it is faster than xsimd, measured per
+// SIMD set on this project's machines (docs/benchmark.md), within 3.5 ulps of the true value as
+// measured (glibc states at most 4):
+// - AVX2 lanes: log, log1p, exp, sin, cos, sinh and cosh about 2x, acos 1.6x, atan2 1.3x; atanh
+//   from log1p below;
+// - AVX-512 lanes: sin 1.7x, cos 1.6x, log1p 1.5x, atanh 1.5x, cosh 1.35x, acos 1.2x; xsimd's log
+//   (1.1x), exp (1.3x), sinh, atan2 (1.2x), atan and asin are the faster there.
+// PUNCHLINE_NO_LIBMVEC keeps xsimd everywhere.
+#if defined(PUNCHLINE_SIMD) && defined(__x86_64__) && defined(__AVX2__) && defined(__GLIBC__) && \
+    (__GLIBC__ > 2 || (__GLIBC__ == 2 && __GLIBC_MINOR__ >= 35)) && !defined(PUNCHLINE_NO_LIBMVEC)
 #define PUNCHLINE_LIBMVEC 1
-#endif
-// the functions taken from libmvec where it is used (else from xsimd)
-#define PUNCHLINE_VM_MVEC_LIST(X) X(acos) X(log) X(log1p) X(exp) X(sin) X(cos) X(sinh) X(cosh)
-#ifdef PUNCHLINE_LIBMVEC
 #include <immintrin.h>
-#define PUNCHLINE_VM_MVEC_DECLARE(f) __m256d _ZGVdN4v_##f(__m256d);
+#ifdef __AVX512F__
+#define PUNCHLINE_VM_MVEC_LIST(X) X(acos) X(log1p) X(sin) X(cos) X(cosh) X(atanh)
+#define PUNCHLINE_VM_MVEC_XSIMD_LIST(X) X(log) X(exp) X(sinh)  // the candidates xsimd won (and atan2)
+#define PUNCHLINE_VM_MVEC_NAME(f) _ZGVeN8v_##f
+#define PUNCHLINE_VM_MVEC_REGISTER __m512d
+#else
+#define PUNCHLINE_VM_MVEC_LIST(X) X(acos) X(log) X(log1p) X(exp) X(sin) X(cos) X(sinh) X(cosh)
+#define PUNCHLINE_VM_MVEC_XSIMD_LIST(X)
+#define PUNCHLINE_VM_MVEC_ATAN2 _ZGVdN4vv_atan2
+#define PUNCHLINE_VM_ATANH_FROM_LOG1P 1
+#define PUNCHLINE_VM_MVEC_NAME(f) _ZGVdN4v_##f
+#define PUNCHLINE_VM_MVEC_REGISTER __m256d
+#endif
+#define PUNCHLINE_VM_MVEC_DECLARE(f) PUNCHLINE_VM_MVEC_REGISTER PUNCHLINE_VM_MVEC_NAME(f)(PUNCHLINE_VM_MVEC_REGISTER);
 extern "C" {
 PUNCHLINE_VM_MVEC_LIST(PUNCHLINE_VM_MVEC_DECLARE)
-__m256d _ZGVdN4vv_atan2(__m256d, __m256d);
+#ifdef PUNCHLINE_VM_MVEC_ATAN2
+PUNCHLINE_VM_MVEC_REGISTER PUNCHLINE_VM_MVEC_ATAN2(PUNCHLINE_VM_MVEC_REGISTER, PUNCHLINE_VM_MVEC_REGISTER);
+#endif
 }
 #undef PUNCHLINE_VM_MVEC_DECLARE
+#else
+// the functions libmvec has where it is used (here: all from xsimd, and atan2)
+#define PUNCHLINE_VM_MVEC_LIST(X) X(acos) X(log) X(log1p) X(exp) X(sin) X(cos) X(sinh) X(cosh) X(atanh)
 #endif
 
 namespace punchline_runtime {
@@ -83,10 +100,19 @@ PUNCHLINE_VM_XSIMD_LIST(PUNCHLINE_VM_BATCH)
 // clang-format on
 #ifdef PUNCHLINE_LIBMVEC
 #define PUNCHLINE_VM_MVEC(f) \
-    inline vreal f(const vreal& x) { return vreal(_ZGVdN4v_##f(x)); }
+    inline vreal f(const vreal& x) { return vreal(PUNCHLINE_VM_MVEC_NAME(f)(x)); }
 PUNCHLINE_VM_MVEC_LIST(PUNCHLINE_VM_MVEC)
 #undef PUNCHLINE_VM_MVEC
-inline vreal atan2(const vreal& y, const vreal& x) { return vreal(_ZGVdN4vv_atan2(y, x)); }
+PUNCHLINE_VM_MVEC_XSIMD_LIST(PUNCHLINE_VM_BATCH)
+#else
+PUNCHLINE_VM_MVEC_LIST(PUNCHLINE_VM_BATCH)
+#endif
+#ifdef PUNCHLINE_VM_MVEC_ATAN2
+inline vreal atan2(const vreal& y, const vreal& x) { return vreal(PUNCHLINE_VM_MVEC_ATAN2(y, x)); }
+#else
+inline vreal atan2(const vreal& y, const vreal& x) { return xsimd::atan2(y, x); }
+#endif
+#ifdef PUNCHLINE_VM_ATANH_FROM_LOG1P
 // glibc's own atanh formulas on the faster log1p: 1/2 log1p(2t + 2t^2/(1 - t)) for t = |x| < 1/2,
 // else 1/2 log1p(2t/(1 - t)); the sign of x, zero's too
 inline vreal atanh(const vreal& x) {
@@ -94,10 +120,6 @@ inline vreal atanh(const vreal& x) {
     const vreal u = xsimd::select(t < 0.5, 2.0 * t + 2.0 * t * t / d, 2.0 * t / d);
     return xsimd::copysign(0.5 * log1p(u), x);
 }
-#else
-PUNCHLINE_VM_MVEC_LIST(PUNCHLINE_VM_BATCH)
-inline vreal atan2(const vreal& y, const vreal& x) { return xsimd::atan2(y, x); }
-inline vreal atanh(const vreal& x) { return xsimd::atanh(x); }
 #endif
 #undef PUNCHLINE_VM_BATCH
 #undef PUNCHLINE_VM_XSIMD_LIST
@@ -122,6 +144,11 @@ vreal lanewise(const vreal& x, F f) {
 }
 #endif
 #undef PUNCHLINE_VM_MVEC_LIST
+#undef PUNCHLINE_VM_MVEC_XSIMD_LIST
+#undef PUNCHLINE_VM_MVEC_NAME
+#undef PUNCHLINE_VM_MVEC_ATAN2
+#undef PUNCHLINE_VM_MVEC_REGISTER
+#undef PUNCHLINE_VM_ATANH_FROM_LOG1P
 #undef PUNCHLINE_VM_UNARY
 #undef PUNCHLINE_VM_LIST
 
