@@ -370,6 +370,12 @@ struct Sweep::Impl {
         State state;
     };
     Case set_up(const Sweep& sweep, std::size_t point);
+    // set_up's stages: the point's values over the scene's (the material and friction returned),
+    // what a user could not have written in the scene file, and the derivation and kernels
+    std::pair<MaterialPair, numeric> apply_values(const Sweep& sweep, std::size_t point, Case& c) const;
+    static std::optional<std::string> input_problem(const MaterialPair& material, const numeric& friction,
+                                                    const std::vector<LoadStep>& steps);
+    void attach_kernels(Case& c);
     void evaluate(const Sweep& sweep, Case& c, SweepRow& row) const;       // on any thread
     void evaluate_case(const Sweep& sweep, Case& c, SweepRow& row) const;  // the same, a failure its reason
     void finish(Case& c, SweepRow& row, std::size_t width) const;          // on the calling thread
@@ -451,9 +457,8 @@ std::vector<std::string> Sweep::derivations() const {
     return d;
 }
 
-Sweep::Impl::Case Sweep::Impl::set_up(const Sweep& sweep, std::size_t point) {
+std::pair<MaterialPair, numeric> Sweep::Impl::apply_values(const Sweep& sweep, std::size_t point, Case& c) const {
     const Scene& s = sweep.scene_;
-    Case c;
     c.values = s.parameters;
     MaterialPair material = s.material;
     numeric friction = s.friction;
@@ -490,23 +495,27 @@ Sweep::Impl::Case Sweep::Impl::set_up(const Sweep& sweep, std::size_t point) {
                 break;
         }
     }
+    return {material, friction};
+}
+
+std::optional<std::string> Sweep::Impl::input_problem(const MaterialPair& material, const numeric& friction,
+                                                      const std::vector<LoadStep>& steps) {
     try {
         material.validate();
-        if (friction.is_negative()) throw UsageError("'friction' must be >= 0");
-        for (const LoadStep& st : c.steps) {
-            if (st.kind == LoadStep::Kind::tangential && !friction.is_positive())
-                throw UsageError("a [[tangential]] step needs friction > 0");
-            if (st.force && !st.force->is_positive()) throw UsageError("a step's force must be > 0");
-            if (st.length && st.length->is_negative()) throw UsageError("a step's length must be >= 0");
-        }
     } catch (const UsageError& e) {
-        c.problem = e.what();
-        return c;
+        return std::string(e.what());
     }
-    c.values["A"] = material.compliance();
-    c.friction = friction.to_double();
-    c.nu = material.body.nu.to_double();
-    c.plane_strain = material.plane == Plane::strain;
+    if (friction.is_negative()) return "'friction' must be >= 0";
+    for (const LoadStep& st : steps) {
+        if (st.kind == LoadStep::Kind::tangential && !friction.is_positive())
+            return "a [[tangential]] step needs friction > 0";
+        if (st.force && !st.force->is_positive()) return "a step's force must be > 0";
+        if (st.length && st.length->is_negative()) return "a step's length must be >= 0";
+    }
+    return std::nullopt;
+}
+
+void Sweep::Impl::attach_kernels(Case& c) {
     // the derivation of the point's structural parameters (the first one says which they are)
     auto key_of = [&] {
         std::string key;
@@ -536,6 +545,20 @@ Sweep::Impl::Case Sweep::Impl::set_up(const Sweep& sweep, std::size_t point) {
     } catch (const ProfileError& e) {  // a structural value the closed forms do not take
         c.problem = e.message();
     }
+}
+
+Sweep::Impl::Case Sweep::Impl::set_up(const Sweep& sweep, std::size_t point) {
+    Case c;
+    const auto [material, friction] = apply_values(sweep, point, c);
+    if (const auto p = input_problem(material, friction, c.steps)) {
+        c.problem = *p;
+        return c;
+    }
+    c.values["A"] = material.compliance();
+    c.friction = friction.to_double();
+    c.nu = material.body.nu.to_double();
+    c.plane_strain = material.plane == Plane::strain;
+    attach_kernels(c);
     return c;
 }
 
