@@ -174,15 +174,20 @@ inline double cauchy_pv(const Piece& p, double x) {
 
 #ifdef PUNCHLINE_SIMD
 // cauchy_pv in every lane: the same formulas, the branch on S < r a select; where a lane sits at
-// x = b to rounding (the rare branch), every lane takes the scalar code.
+// x = b to rounding (the rare branch), every lane takes the scalar code. With y = u / v (u < v),
+// 2 atanh y = log1p(2u / (v - u)): one quotient and a log1p, which are cheaper in lanes than the
+// quotient y and atanh (libmvec's log1p against its atanh), and v - u of the rounded S and r is
+// exact near y = 1, where 1 - y would be formed from a rounded y.
 inline vreal cauchy_pv(const Piece& p, const vreal& x) {
     const vreal r = horner(p.c, p.n - 1, x, false), qx = horner(p.q, p.n, x, false);
     if (p.b == 0) return xsimd::select(qx == 0.0, r, r + qx * p.m0_const);
     const vreal S = vm::sqrt(x / (p.a - x));
-    const auto below = S < p.r;  // one quotient of the selected operands: the scalar code's value
-    const vreal y = xsimd::select(below, S, vreal(p.r)) / xsimd::select(below, vreal(p.r), S);
-    if (xsimd::any(y >= 1.0)) return vm::lanewise(x, [&](double xk) { return cauchy_pv(p, xk); });
-    return xsimd::select(qx == 0.0, r, r + qx * (p.m0_const + 2.0 * S * vm::atanh(y)));
+    const auto below = S < p.r;
+    const vreal u = xsimd::select(below, S, vreal(p.r)), v = xsimd::select(below, vreal(p.r), S), d = v - u;
+    // the scalar code's y = u / v rounds to 1 exactly where u / v >= 1 - 2^-54, i.e. where
+    // v - u <= 2^-54 v (v - u is exact there, by Sterbenz's lemma; 2^-54 v is exact)
+    if (xsimd::any(d <= 0x1p-54 * v)) return vm::lanewise(x, [&](double xk) { return cauchy_pv(p, xk); });
+    return xsimd::select(qx == 0.0, r, r + qx * (p.m0_const + S * vm::log1p(2.0 * u / d)));
 }
 
 // cauchy and dcauchy in every lane (a complex point each): the scalar formulas, their branches

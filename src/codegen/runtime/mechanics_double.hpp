@@ -16,7 +16,8 @@
 //   bool left_square(), right_square()              the profile's edges
 // The exact back end's ExactMechanics computes the same fields at any precision; the tests hold
 // the two together.
-// Needs runtime/gauss_legendre.hpp and runtime/growth_double.hpp included (or pasted) before it.
+// Needs runtime/simd_double.hpp, runtime/gauss_legendre.hpp and runtime/growth_double.hpp included (or
+// pasted) before it.
 // Include guard, not #pragma once: the text is also pasted into exported headers.
 #ifndef PUNCHLINE_RUNTIME_MECHANICS
 #define PUNCHLINE_RUNTIME_MECHANICS
@@ -100,6 +101,18 @@ void traction_line(Fields& F, double a, double astar, double f, const double* xs
         const size_t m = std::min(chunk, n - start);
         F.pressure_line(a, xs + start, p, m);
         if (stick) F.pressure_line(astar, xs + start, ps, m);
+        if (!near_a) {  // Coulomb's law in SIMD lanes; the points at square edges (p infinite) after
+            bool edge = false;
+            for (long j = 0; j < long(m); j += lanes) {
+                const vreal pa = vm::load(p, j, long(m)), pb = stick ? vm::load(ps, j, long(m)) : vreal(0.0);
+                vm::store(out + start, j, long(m), f * (pa - pb));
+                edge |= vm::any((vm::abs(pa) == HUGE_VAL) | (vm::abs(pb) == HUGE_VAL));
+            }
+            for (size_t j = 0; edge && j < m; ++j)
+                if (std::isinf(p[j]) || (stick && std::isinf(ps[j])))
+                    out[start + j] = coulomb_traction(F, a, astar, f, xs[start + j], p[j], stick ? ps[j] : 0.0);
+            continue;
+        }
         for (size_t j = 0; j < m; ++j) {
             const double x = xs[start + j], pa = p[j], pb = stick ? ps[j] : 0.0;
             if (near_a)

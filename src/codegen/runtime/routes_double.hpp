@@ -2,8 +2,8 @@
 // exported C++ headers (which paste this text): which points take the closed form (in blocks of
 // SIMD lanes), which the growth superposition, which are outside the contact, and which the
 // owner's own routes (the compiled back end's exact fallback and edge factors).
-// Needs runtime/growth_double.hpp included (or pasted) before it, and runtime/stresses.hpp for the
-// stresses' line.
+// Needs runtime/simd_double.hpp and runtime/growth_double.hpp included (or pasted) before it, and
+// runtime/stresses.hpp for the stresses' line.
 // Include guard, not #pragma once: the text is also pasted into exported headers.
 #ifndef PUNCHLINE_RUNTIME_ROUTES
 #define PUNCHLINE_RUNTIME_ROUTES
@@ -37,6 +37,12 @@ struct Uninitialised {
 template <class Block, class Point>
 void real_block(const Block& block, const Point& point, const double* xi, double* v, size_t m) {
     block(xi, v, m);
+    bool nan = false;  // looked for in SIMD lanes first: the point kernel is rare
+    for (long j = 0; j < long(m); j += lanes) {
+        const vreal u = vm::load(v, j, long(m));
+        nan |= vm::any(u != u);
+    }
+    if (!nan) return;
     for (size_t j = 0; j < m; ++j)
         if (std::isnan(v[j])) v[j] = point(xi[j]);
 }
@@ -85,11 +91,11 @@ void pressure_line(const PressureLine& L, const Block& block, const Point& point
     size_t index[chunk];
     for (size_t from = 0; from < n; from += chunk) {
         const size_t len = std::min(chunk, n - from);
-        int outside = 0;  // bitwise, not &&: a loop without branches, which the compiler vectorises
-        for (size_t j = 0; j < len; ++j) {
-            const double x = xs[from + j];
-            local[j] = x - x0;
-            outside |= int(!(x > lo)) | int(!(x < hi));
+        bool outside = false;  // in SIMD lanes (the compiler leaves this loop scalar); NaN is outside
+        for (long j = 0; j < long(len); j += lanes) {
+            const vreal x = vm::load(xs + from, j, long(len));
+            vm::store(local, j, long(len), x - x0);
+            outside |= vm::any((x <= lo) | (x >= hi) | (x != x));
         }
         if (plain_inside && !outside) {  // the common case: the whole chunk in one block call
             closed(local, out + from, len);
@@ -97,8 +103,18 @@ void pressure_line(const PressureLine& L, const Block& block, const Point& point
         }
         size_t m = 0;  // the closed-form points, gathered at the front of local (m <= j)
         for (size_t j = 0; j < len; ++j) {
-            if (const std::optional<double> v = route(xs[from + j])) out[from + j] = *v;
-            else local[m] = local[j], index[m++] = from + j;
+            const double x = xs[from + j], xi = local[j];
+            // route()'s answers where it is plain: the closed form well inside, 0 well outside
+            // (neither within tol of an edge; NaN takes route())
+            if (plain_inside && x > lo && x < hi) {
+                local[m] = xi, index[m++] = from + j;
+            } else if (xi < -tol || xi > a + tol) {
+                out[from + j] = 0;
+            } else if (const std::optional<double> v = route(x)) {
+                out[from + j] = *v;
+            } else {
+                local[m] = xi, index[m++] = from + j;
+            }
         }
         if (m == 0) continue;
         closed(local, value, m);
