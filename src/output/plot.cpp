@@ -1,6 +1,7 @@
 // Figures by gnuplot (plot.hpp): the script from the record, the grid data, the run.
 #include "punchline/plot.hpp"
 
+#include <cctype>
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -101,16 +102,22 @@ std::optional<std::string> draw(const std::filesystem::path& dir, const Figure& 
     const std::filesystem::path log = dir / (f.name + ".gnuplot.log");
     // gnuplot resolves the script's file names in its working folder: run it there
     const ChildResult r = run_child_process({gnuplot, f.name + ".gp"}, log, 120, dir);
-    const std::string script = (dir / (f.name + ".gp")).string();
-    const std::string text = read_text(log);
+    const std::string script = f.name + ".gp";
+    std::string text = read_text(log);
+    while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back()))) text.pop_back();
     std::error_code ec;
     std::filesystem::remove(log, ec);
+    const std::filesystem::path png = dir / (f.name + ".png");
+    std::optional<std::string> failed;
     if (r.state == ChildResult::not_started)
-        return "cannot run '" + gnuplot + "' (" + r.error + "; Debian: gnuplot-nox)";
-    if (r.state == ChildResult::timed_out) return gnuplot + " did not finish " + script + " within 120 s";
-    if (r.status != 0) return gnuplot + " failed on " + script + ": " + text;
-    if (!std::filesystem::exists(dir / (f.name + ".png"))) return gnuplot + " wrote no " + f.name + ".png";
-    return std::nullopt;
+        failed = "cannot run '" + gnuplot + "' (" + r.error + "; Debian: gnuplot-nox)";
+    else if (r.state == ChildResult::timed_out) failed = gnuplot + " did not finish " + script + " within 120 s";
+    else if (r.status != 0) failed = gnuplot + " failed on " + script + ": " + text;
+    else if (!std::filesystem::exists(png)) failed = gnuplot + " wrote no " + f.name + ".png";
+    // a failed run may leave the PNG it opened, empty: the folder (punchline's, being written) keeps
+    // only what its manifest lists
+    if (failed) std::filesystem::remove(png, ec);
+    return failed;
 }
 
 Figure map_figure(const OutputFolder& out, std::vector<std::string>& files, const std::string& name,

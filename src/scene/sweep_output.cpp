@@ -1,6 +1,7 @@
 // A sweep's files (sweep.hpp): the CSV, its JSON sidecar and the figures' folder.
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -95,12 +96,21 @@ SweepOutput::Written SweepOutput::write(const Sweep& s, const std::vector<SweepR
         std::optional<std::string> failed;
         const std::vector<std::string> columns = s.value_columns();
         for (const std::string& q : s.quantities()) {
+            const std::size_t column = std::size_t(std::find(columns.begin(), columns.end(), q) - columns.begin());
+            const bool finite = std::any_of(rows.begin(), rows.end(), [&](const SweepRow& r) {
+                return column < r.values.size() && std::isfinite(r.values[column]);
+            });
+            if (!finite) {  // nothing to draw (every point inf, at a loaded square edge, or not admissible)
+                w.warnings.push_back("no figure of " + q + ": no point has a finite value");
+                figures.push_back({{"quantity", q}, {"script", nullptr}, {"png", nullptr}});
+                continue;
+            }
             Figure f;
             f.name = q;
             f.title = q + " at step " + std::to_string(s.step()) + ", " + fs::path(s.scene().file).filename().string();
             f.xlabel = axes[0].name;
             f.ylabel = q;
-            f.column = 2 + static_cast<int>(std::find(columns.begin(), columns.end(), q) - columns.begin());
+            f.column = 2 + static_cast<int>(column);
             for (const CurveData& c : curves) f.curves.push_back({c.file, c.title, "linespoints pointtype 7"});
             const bool drawn = write_figure(*figures_, f, failed, figure_files);
             if (drawn) w.figures.push_back(figures_path_ + "/" + q + ".png");

@@ -214,6 +214,33 @@ for r in table(pw):
     check("a square edge: the peak pressure is infinite there", r["peak_pressure"] == "inf"
           and float(r["peak_pressure_x"]) == 0, str(r))
 
+# figures: a quantity infinite at every point (the square edge) has none, and says so; the folder
+# holds only what its manifest lists, so the same command runs again
+figures = os.path.join(work, "power.figures")
+with open(os.path.join(figures, "manifest.json")) as f:
+    manifest = json.load(f)
+entry = {e["quantity"]: e for e in manifest["figures"]}
+check("no figure of an infinite quantity", entry["peak_pressure"]["png"] is None
+      and not os.path.exists(os.path.join(figures, "peak_pressure.png")), str(entry))
+check("the others drawn", entry["force"]["png"] == "force.png"
+      and os.path.getsize(os.path.join(figures, "force.png")) > 0, str(entry))
+check("the folder holds what the manifest lists", sorted(os.listdir(figures)) == sorted(manifest["files"]),
+      f"{sorted(os.listdir(figures))} {manifest['files']}")
+out, err = sweep(power_scene, "--vary", "alpha=1.5,2.5", "--vary", "C=0.02,0.03", "-o", pw)
+check("and says why", "no figure of peak_pressure" in err, err)
+# a gnuplot that fails after opening its PNG: no PNG is left, and the next run replaces the folder
+fake = os.path.join(work, "failing-gnuplot.sh")
+with open(fake, "w") as f:
+    f.write('#!/bin/sh\n: > "$(basename "$1" .gp).png"\necho "broken gnuplot" >&2\nexit 1\n')
+os.chmod(fake, 0o755)
+for attempt in (1, 2):
+    p = subprocess.run([exe, "sweep", power_scene, "--vary", "C=0.02,0.03", "-o", pw], capture_output=True,
+                       text=True, timeout=900, cwd=work, env=dict(os.environ, PUNCHLINE_GNUPLOT=fake))
+    check(f"a failing gnuplot, run {attempt}: the sweep still writes", p.returncode == 0, p.stderr)
+    check(f"run {attempt}: says so", "broken gnuplot; their data and scripts are in" in p.stderr, p.stderr)
+    check(f"run {attempt}: no PNG left", not any(n.endswith(".png") for n in os.listdir(figures)),
+          str(os.listdir(figures)))
+
 # --- errors -------------------------------------------------------------------------------------
 for args, code, words in [
     (["--vary", "Rr=1,2"], 2, "did you mean 'R'"),
