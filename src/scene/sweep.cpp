@@ -82,6 +82,12 @@ Target resolve(const Scene& s, const Profile& compliant, const std::string& give
     using K = Target::Kind;
     if (name == "friction" || name == "material.friction") return {K::friction, "", 0};
     if (name == "material.E") return {K::body_E, "", 0};
+    // in plane stress A = 2/E1 (+ 2/E2) and the in-plane stresses are free of nu: no reported
+    // quantity would change (only Dundurs' beta, which the sweep does not report)
+    if ((name == "material.nu" || name == "material.punch.nu") && s.material.plane == Plane::stress)
+        throw UsageError("--vary: '" + given + "' does not enter " + s.file + ": in plane stress the compliance is " +
+                         "2/E and the in-plane stresses do not depend on Poisson's ratio; vary material.E, or set " +
+                         "plane = \"strain\"");
     if (name == "material.nu") return {K::body_nu, "", 0};
     if (name == "material.punch.E" || name == "material.punch.nu") {
         if (!s.material.punch) throw UsageError("--vary: '" + given + "': the punch of " + s.file + " is rigid");

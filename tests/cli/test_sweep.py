@@ -262,6 +262,14 @@ for args, code, words in [
     check(f"{args}: says {words!r}", words in e, e)
     check(f"{args}: writes nothing", not os.path.exists(os.path.join(work, "never.csv")))
 
+# Poisson's ratio in plane stress changes no reported quantity: refused, like a parameter that does
+# not enter
+plane_stress = scene_variant("plane-stress", [('plane = "strain"', 'plane = "stress"')])
+rc, _, e = run("sweep", plane_stress, "--vary", "material.nu=0.2,0.3", "-o", os.path.join(work, "never.csv"))
+check("material.nu in plane stress: exit 2", rc == 2, f"{rc} {e}")
+check("and says why", "in plane stress the compliance is 2/E" in e, e)
+check("writes nothing", not os.path.exists(os.path.join(work, "never.csv")))
+
 # an existing file punchline did not write is kept; its own output is replaced
 theirs = os.path.join(work, "theirs.csv")
 with open(theirs, "w") as f:
