@@ -189,6 +189,18 @@ print("export-numpy", median(lambda: fr.pressure(a, x, fr.DEFAULT_PARAMETERS), 3
 
 int benchmark(bool json, const std::string& dir, long n);
 
+namespace {
+// A mode's run: an exception is its message and exit status 2.
+int guarded(const std::function<int()>& run) {
+    try {
+        return run();
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "punchline-benchmark: %s\n", e.what());
+        return 2;
+    }
+}
+}  // namespace
+
 int main(int argc, char** argv) {
     bool json = false, sweep = false;
     std::string trade;
@@ -221,24 +233,14 @@ int main(int argc, char** argv) {
             std::fprintf(stderr, "punchline-benchmark: --sweep [PROFILES_DIR] [POINTS: 4 to 1e7] (try --help)\n");
             return 2;
         }
-        try {
-            return bench::sweep_benchmark(pos.empty() ? "profiles" : pos[0], points, json);
-        } catch (const std::exception& e) {
-            std::fprintf(stderr, "punchline-benchmark: %s\n", e.what());
-            return 2;
-        }
+        return guarded([&] { return bench::sweep_benchmark(pos.empty() ? "profiles" : pos[0], points, json); });
     }
     if (!trade.empty()) {
         if (pos.size() > 1) {
             std::fprintf(stderr, "punchline-benchmark: --trade takes one PROFILES_DIR (try --help)\n");
             return 2;
         }
-        try {
-            return bench::trade(pos.empty() ? "profiles" : pos[0], trade, json);
-        } catch (const std::exception& e) {
-            std::fprintf(stderr, "punchline-benchmark: %s\n", e.what());
-            return 2;
-        }
+        return guarded([&] { return bench::trade(pos.empty() ? "profiles" : pos[0], trade, json); });
     }
     long n = 1000000;
     if (pos.size() > 2 || (!pos.empty() && pos[0].rfind('-', 0) == 0)) {
@@ -254,12 +256,7 @@ int main(int argc, char** argv) {
             return 2;
         }
     }
-    try {
-        return benchmark(json, pos.empty() ? "profiles" : pos[0], n);
-    } catch (const std::exception& e) {
-        std::fprintf(stderr, "punchline-benchmark: %s\n", e.what());
-        return 2;
-    }
+    return guarded([&] { return benchmark(json, pos.empty() ? "profiles" : pos[0], n); });
 }
 
 int benchmark(bool json, const std::string& dir, long n) {

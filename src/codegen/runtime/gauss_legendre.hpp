@@ -55,6 +55,28 @@ inline const QuadratureRule& gauss_legendre24() {
     return r;
 }
 
+// Sums of several integrands over the same nodes (values of type T: double or std::complex<double>),
+// for graded_integral: one evaluation a node serves all N (a separation line's points, phi and phi').
+template <class T, size_t N>
+struct Sums {
+    T v[N] = {};
+    Sums() = default;
+    Sums(double c) {  // NOLINT: graded_integral starts its sums from 0
+        for (T& x : v) x = c;
+    }
+    Sums& operator+=(const Sums& o) {
+        for (size_t k = 0; k < N; ++k) v[k] += o.v[k];
+        return *this;
+    }
+    friend Sums operator*(double w, Sums s) {
+        for (T& x : s.v) x *= w;
+        return s;
+    }
+    friend Sums operator*(Sums s, double w) { return w * s; }
+    friend Sums operator+(Sums s, const Sums& o) { return s += o; }
+    friend Sums operator-(Sums s, const Sums& o) { return s += -1.0 * o; }
+};
+
 // int f over [from, to] (either order: the sign follows) for an f that is nearly singular at a
 // point `dist` away from `to`: composite 16-point Gauss-Legendre on intervals halving towards
 // `to` (each as long as its distance to `to`, so the singular point lies at least two

@@ -200,24 +200,9 @@ inline bool potential_takes_growth(const Growth& g, double a, double x0, std::co
     return nl < nr ? nl < r * r && g.moving_left() : nr < r * r && g.moving_right();
 }
 
-// phi and phi' at one point: the growth route integrates both at once (one density and two square
-// roots a node serve both); a graded_integral sum, hence its arithmetic.
-struct PotentialPair {
-    std::complex<double> phi, dphi;
-    PotentialPair() = default;
-    PotentialPair(double c) : phi(c), dphi(c) {}  // NOLINT: graded_integral starts its sums from 0
-    PotentialPair(std::complex<double> p, std::complex<double> d) : phi(p), dphi(d) {}
-    PotentialPair& operator+=(const PotentialPair& o) {
-        phi += o.phi, dphi += o.dphi;
-        return *this;
-    }
-    friend PotentialPair operator*(double w, const PotentialPair& s) { return {w * s.phi, w * s.dphi}; }
-    friend PotentialPair operator*(const PotentialPair& s, double w) { return w * s; }
-    friend PotentialPair operator+(PotentialPair s, const PotentialPair& o) { return s += o; }
-    friend PotentialPair operator-(const PotentialPair& s, const PotentialPair& o) {
-        return {s.phi - o.phi, s.dphi - o.dphi};
-    }
-};
+// phi (v[0]) and phi' (v[1]) at one point: the growth route integrates both at once (one density
+// and two square roots a node serve both)
+using PotentialPair = Sums<std::complex<double>, 2>;
 
 // 1/q by its conjugate over |q|^2, away from overflow and underflow (the growth route's q: the
 // product of two distances' square roots, far from both); GCC's general division elsewhere.
@@ -242,7 +227,8 @@ std::optional<PotentialPair> potentials_by_growth(const Density& density, const 
     const bool shortg = g.short_growth(a);
     const double tau0 = shortg ? a - g.start : short_growth_fraction * a, a1 = a - tau0, span = a - g.origin();
     PotentialPair base(0.0);  // no load at the growth's start
-    if (!shortg) base = {want_phi ? closed(a1, w, false) : cd(0), want_dphi ? closed(a1, w, true) : cd(0)};
+    if (!shortg && want_phi) base.v[0] = closed(a1, w, false);
+    if (!shortg && want_dphi) base.v[1] = closed(a1, w, true);
     // At tau = a - s: w - l(s) = eps_l + beta tau, w - r(s) = eps_r + (1 + beta) tau. Sums keep
     // the imaginary part of w as it is (its sign of zero picks the side of a cut on the real axis).
     auto shifted = [](cd e, double d) { return cd(e.real() + d, e.imag()); };
@@ -252,9 +238,10 @@ std::optional<PotentialPair> potentials_by_growth(const Density& density, const 
     auto flat = [&](double tau, double p) {
         const cd nl = shifted(eps_l, beta * tau), nr = shifted(eps_r, (1 + beta) * tau);
         const cd q = reciprocal(sqrt_c(nl) * sqrt_c(nr)), t = (p / (2 * pi)) * q;
-        const cd phi(-t.imag(), t.real());  // i t
-        const cd s = (nl + nr) * (q * q);
-        return PotentialPair(phi, -0.5 * (phi * s));
+        PotentialPair r;
+        r.v[0] = cd(-t.imag(), t.real());  // i t
+        r.v[1] = -0.5 * (r.v[0] * ((nl + nr) * (q * q)));
+        return r;
     };
     // a quadrature panel's nodes at once: the density in one call (a block kernel's SIMD lanes)
     auto integrand = [&](const double* tau, PotentialPair* out, size_t n) {
@@ -275,8 +262,8 @@ std::optional<PotentialPair> potentials_by_growth(const Density& density, const 
     for (const double b : g.breaks)  // p'(s) is not smooth where a term switches on (or just below a1)
         if (b < a) points.push_back({span - (b - g.origin()), std::max(a1 - b, 0.0)});
     PotentialPair sum = base + graded_integral_over<PotentialPair>(integrand, 0, tau0, points);
-    if (!want_phi) sum.phi = 0;
-    if (!want_dphi) sum.dphi = 0;
+    if (!want_phi) sum.v[0] = 0;
+    if (!want_dphi) sum.v[1] = 0;
     return sum;
 }
 

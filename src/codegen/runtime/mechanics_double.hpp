@@ -101,28 +101,20 @@ void traction_line(Fields& F, double a, double astar, double f, const double* xs
         const size_t m = std::min(chunk, n - start);
         F.pressure_line(a, xs + start, p, m);
         if (stick) F.pressure_line(astar, xs + start, ps, m);
-        if (!near_a) {  // Coulomb's law in SIMD lanes; the points at square edges (p infinite) after
-            bool edge = false;
-            for (long j = 0; j < long(m); j += lanes) {
-                const vreal pa = vm::load(p, j, long(m)), pb = stick ? vm::load(ps, j, long(m)) : vreal(0.0);
-                vm::store(out + start, j, long(m), f * (pa - pb));
-                edge |= vm::any((vm::abs(pa) == HUGE_VAL) | (vm::abs(pb) == HUGE_VAL));
-            }
-            for (size_t j = 0; edge && j < m; ++j)
-                if (std::isinf(p[j]) || (stick && std::isinf(ps[j])))
-                    out[start + j] = coulomb_traction(F, a, astar, f, xs[start + j], p[j], stick ? ps[j] : 0.0);
-            continue;
+        bool edge = false;  // Coulomb's law in SIMD lanes; square edges (p infinite) and the growth route after
+        for (long j = 0; j < long(m); j += lanes) {
+            const vreal pa = vm::load(p, j, long(m)), pb = stick ? vm::load(ps, j, long(m)) : vreal(0.0);
+            vm::store(out + start, j, long(m), f * (pa - pb));
+            edge |= vm::any((vm::abs(pa) == HUGE_VAL) | (vm::abs(pb) == HUGE_VAL));
         }
-        for (size_t j = 0; j < m; ++j) {
+        for (size_t j = 0; (edge || near_a) && j < m; ++j) {
             const double x = xs[start + j], pa = p[j], pb = stick ? ps[j] : 0.0;
             if (near_a)
                 if (const auto q = traction_by_growth(F, a, astar, f, x)) {
                     out[start + j] = *q;
                     continue;
                 }
-            // finite pressures (all but square edges): Coulomb's law inline
-            const bool edge = std::isinf(pa) || std::isinf(pb);
-            out[start + j] = edge ? coulomb_traction(F, a, astar, f, x, pa, pb) : f * (pa - pb);
+            if (std::isinf(pa) || std::isinf(pb)) out[start + j] = coulomb_traction(F, a, astar, f, x, pa, pb);
         }
     }
 }
@@ -266,28 +258,6 @@ void cumulative_force(Fields& F, double len, const double* xs, size_t n, double*
     }
 }
 
-// Sums of several integrands over the same nodes, for graded_integral: one pressure line a panel
-// serves every point of a line.
-template <size_t N>
-struct Sums {
-    double v[N] = {};
-    Sums() = default;
-    Sums(double c) {  // NOLINT: graded_integral starts its sums from 0
-        for (double& x : v) x = c;
-    }
-    Sums& operator+=(const Sums& o) {
-        for (size_t k = 0; k < N; ++k) v[k] += o.v[k];
-        return *this;
-    }
-    friend Sums operator*(double w, Sums s) {
-        for (double& x : s.v) x *= w;
-        return s;
-    }
-    friend Sums operator*(Sums s, double w) { return w * s; }
-    friend Sums operator+(Sums s, const Sums& o) { return s += o; }
-    friend Sums operator-(Sums s, const Sums& o) { return s += -1.0 * o; }
-};
-
 // The separation beyond the contact at n points x outside it: (uz(a,x) - uz(a,xL)) + (z(x) - z(xL)),
 // > 0 where the deformed surface stays below the punch. By Flamant's kernel over the pressure at a,
 //   uz(a,x) - uz(a,xL) = -(A/pi) int_xL^xR p(a,t) ln|(x - t)/(t - xL)| dt,
@@ -313,7 +283,7 @@ void separation_line(Fields& F, double a, const double* xs, size_t n, double* ou
     const double kl = F.left_square() ? edge.first : 0, kr = F.right_square() ? edge.second : 0;
     for (size_t first = 0; first < n; first += batch) {
         const size_t m = std::min(batch, n - first);
-        auto g = [&](const double* th, Sums<batch>* v, size_t k) {  // a panel's nodes: one pressure line
+        auto g = [&](const double* th, Sums<double, batch>* v, size_t k) {  // a panel's nodes: one pressure line
             double t[panel_nodes], p[panel_nodes];
             for (size_t j = 0; j < k; ++j) {
                 const double s = std::sin(th[j] / 2);
@@ -327,7 +297,7 @@ void separation_line(Fields& F, double a, const double* xs, size_t n, double* ou
                     v[j].v[i] = i < m && d > 0 && d < a ? pj * std::log(std::abs(xs[first + i] - t[j]) / d) * jac : 0.0;
             }
         };
-        const Sums<batch> total = graded_integral_over<Sums<batch>>(g, 0.0, pi, singular);
+        const Sums<double, batch> total = graded_integral_over<Sums<double, batch>>(g, 0.0, pi, singular);
         for (size_t i = 0; i < m; ++i) out[first + i] = -A / pi * total.v[i] + (z[first + i + 1] - z[0]);
     }
 }

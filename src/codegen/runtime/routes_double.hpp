@@ -207,8 +207,8 @@ void potentials_line(const PotentialLine& L, const PotentialKernels& k, const Sp
             };
             const PotentialPair v =
                 *potentials_by_growth(density, closed, *L.growth, L.a, L.x0, w, phi != nullptr, dphi != nullptr);
-            if (phi) phi[i] = v.phi;
-            if (dphi) dphi[i] = v.dphi;
+            if (phi) phi[i] = v.v[0];
+            if (dphi) dphi[i] = v.v[1];
             continue;
         }
         re[m] = w.real() - L.x0;
