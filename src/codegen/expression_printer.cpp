@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <iterator>
+#include <optional>
 #include <cctype>
 #include <cstdio>
 #include <cstdlib>
@@ -61,6 +62,40 @@ ex in_rest(const ex& e, const symbol& r) {
     return e.map(parts);
 }
 
+// Dialect::real_roots: every square root of a ratio of the point's quantities (sqrt(v/u)^n) in the
+// orientation first in GiNaC's order, the other as its reciprocal (sqrt(u/v)^-n). A numeric factor
+// under the root is negative (GiNaC takes positive ones out), as a - x = -(x - a) has it.
+class OrientedRoots : public map_function {
+public:
+    explicit OrientedRoots(std::vector<ex> points) : points_(std::move(points)) {}
+    ex operator()(const ex& e) override {
+        const ex m = e.map(*this);
+        if (!is_a<power>(m) || !is_a<numeric>(m.op(1)) || ex_to<numeric>(m.op(1)).denom() != 2) return m;
+        const ex base = m.op(0);
+        if (!ratio(base) || !std::any_of(points_.begin(), points_.end(), [&](const ex& p) { return base.has(p); }))
+            return m;
+        const ex inverse = pow(base, -1);
+        if (!ex_is_less()(inverse, base)) return m;
+        const ex r = pow(inverse, -m.op(1));
+        return is_a<power>(r) && r.op(0).is_equal(inverse) ? r : m;
+    }
+
+private:
+    // a product of powers with both signs of exponent (and a numeric factor)
+    static bool ratio(const ex& e) {
+        if (!is_a<mul>(e)) return false;
+        bool over = false, under = false;
+        for (size_t i = 0; i < e.nops(); ++i) {
+            const ex f = e.op(i);
+            if (is_a<numeric>(f)) continue;
+            const bool negative = is_a<power>(f) && is_a<numeric>(f.op(1)) && ex_to<numeric>(f.op(1)).is_negative();
+            (negative ? under : over) = true;
+        }
+        return over && under;
+    }
+    std::vector<ex> points_;
+};
+
 class CsePrinter {
 public:
     // `points`: the symbols that change from point to point of a block (none: a single point)
@@ -72,6 +107,7 @@ public:
         if (leaf(e)) return;
         if (++uses_[e] > 1) return;
         for (size_t i = 0; i < e.nops(); ++i) count(e.op(i));
+        if (const std::optional<ex> root = pv_root(e)) count(*root);
     }
 
     std::string operator()(const ex& e) {
@@ -127,7 +163,8 @@ private:
 
     // A product over the block: its factors free of the point as one set-up value (one pass over the
     // points for all of them, not one each), then the point's factors, and its negative powers of
-    // the point as one quotient (one division for all of them, not a reciprocal each).
+    // the point as one quotient (one division for all of them, not a reciprocal each), but for a
+    // reciprocal that is shared: named, it is multiplied.
     std::string product(const ex& e) {
         ex fixed = 1;
         std::vector<ex> over, under;
@@ -136,7 +173,7 @@ private:
             if (!of_point(f)) {
                 fixed *= f;
             } else if (is_a<power>(f) && is_a<numeric>(f.op(1)) && ex_to<numeric>(f.op(1)).is_negative() &&
-                       !names_.count(f)) {
+                       !names_.count(f) && uses_[f] < 2) {
                 const ex positive = pow(f.op(0), -f.op(1));
                 uses_[positive] += uses_[f];  // shared as the reciprocal was
                 under.push_back(positive);
@@ -209,6 +246,7 @@ private:
             in_setup_ = was_in_setup;
             const std::string z = arg(3);
             if (!once) return d_.cauchy(f, q, items.size(), b, a, z);
+            if (const std::optional<ex> root = pv_root(e)) return d_.cauchy_pv_given(c, z, (*this)(*root));
             const std::string shared = f == "cauchy_pv" ? "" : d_.cauchy_shared(c, z);
             if (shared.empty()) return d_.cauchy_at(f, c, z);
             auto [it, fresh] = shared_.emplace(c + "@" + z, "m" + std::to_string(temps_));
@@ -288,6 +326,17 @@ private:
         }
         (fixed ? setup_ : statements_) += d_.real_array(g + "_cuts", items);
         return ", " + tol + ", " + g + "_cuts, " + std::to_string(cuts.size());
+    }
+
+    // The root sqrt(x/(a - x)) a principal value over a set-up piece at a point x is given, oriented
+    // as the kernel's other roots (Dialect::cauchy_pv_given); none where the dialect takes none, the
+    // piece starts at b = 0 (no root needed) or the point is not the block's.
+    std::optional<ex> pv_root(const ex& e) {
+        if (!is_a<function>(e) || ex_to<function>(e).get_name() != "cauchy_pv" || points_.empty()) return std::nullopt;
+        if (d_.cauchy_pv_given("c", "x", "r").empty() || e.op(1).is_zero()) return std::nullopt;
+        if (of_point(e.op(0)) || of_point(e.op(1)) || of_point(e.op(2)) || !of_point(e.op(3))) return std::nullopt;
+        const ex x = e.op(3), a = e.op(2);
+        return OrientedRoots(points_)(pow(x / (a - x), numeric(1, 2)));
     }
 
     bool of_point(const ex& e) {
@@ -443,6 +492,11 @@ public:
         if (f != "cauchy_pv") throw std::invalid_argument("codegen: " + f + " has no real form");
         return Cpp::cauchy_at(f, piece, z);
     }
+    bool real_roots() const override { return true; }
+    std::string cauchy_pv_given(const std::string& piece, const std::string& x,
+                                const std::string& root) const override {
+        return "rt_cauchy_pv_at(" + piece + ", " + x + ", " + root + ")";
+    }
     std::string real(const std::string& v) const override { return v; }
 };
 
@@ -583,6 +637,7 @@ public:
         if (f != "cauchy_pv") throw std::invalid_argument("codegen: " + f + " has no real form");
         return "_rt_cauchy_pv_real(" + q + ", " + b + ", " + a + ", " + z + ")";
     }
+    bool real_roots() const override { return true; }
     std::string real(const std::string& v) const override { return v; }
 };
 
@@ -619,13 +674,15 @@ PrintedSum print_gated_sums(const std::vector<GatedSum>& sums, const std::map<ex
     for (const auto& [e, name] : names)
         if (name == "X_" || name == "W_") points.push_back(e);
     StableForms stable(points);
-    GatedSum terms;
-    std::vector<size_t> sum_of;
-    for (size_t k = 0; k < sums.size(); ++k)
-        for (const GatedTerm& t : sums[k]) terms.push_back({stable(t.gate), stable(t.value)}), sum_of.push_back(k);
     std::vector<ex> block_points;
     for (const auto& [e, name] : names)
         if (std::find(point_names.begin(), point_names.end(), name) != point_names.end()) block_points.push_back(e);
+    OrientedRoots oriented(block_points);
+    auto form = [&](const ex& e) { return dialect.real_roots() ? oriented(stable(e)) : stable(e); };
+    GatedSum terms;
+    std::vector<size_t> sum_of;
+    for (size_t k = 0; k < sums.size(); ++k)
+        for (const GatedTerm& t : sums[k]) terms.push_back({form(t.gate), form(t.value)}), sum_of.push_back(k);
     CsePrinter pr(dialect, names, block_points);
     for (const GatedTerm& t : terms) {
         pr.count(t.gate);

@@ -43,6 +43,14 @@ public:
         return "";
     }
     virtual std::string cauchy_at(const std::string&, const std::string&, const std::string&) const { return ""; }
+    // Real arithmetic only (both are off otherwise):
+    // - `real_roots`: sqrt(v/u) of the point printed as 1/sqrt(u/v), one orientation of each ratio
+    //   (GiNaC's order picks it), so that a kernel with both takes one square root. Equal where
+    //   u/v is positive and finite, both NaN where it is negative: the kernel's only points;
+    // - `cauchy_pv_given(piece, x, root)`: cauchy_pv at x given root = sqrt(x/(a - x)), which the
+    //   kernel shares with its factor sqrt((a - x)/x) and a mirrored piece's ("": not supported).
+    virtual bool real_roots() const { return false; }
+    virtual std::string cauchy_pv_given(const std::string&, const std::string&, const std::string&) const { return ""; }
     // The part of cauchy and dcauchy at z that both share (its code, "" if the dialect has none),
     // and either integral given it, so that a kernel with both at one point computes it once.
     virtual std::string cauchy_shared(const std::string&, const std::string&) const { return ""; }

@@ -8,7 +8,9 @@
 
 #include "../../src/codegen/runtime/simd_double.hpp"
 #include "../../src/codegen/runtime/cauchy_double.hpp"
+#include "../../src/codegen/expression_printer.hpp"
 #include "punchline/compiled_backend.hpp"
+#include "punchline/special.hpp"
 #include "support/engine.hpp"
 
 using punchline::CompiledBackend;
@@ -104,5 +106,56 @@ TEST_CASE("block kernels equal the point kernels of every shipped profile") {
         }
         CHECK(pw <= 64 * DBL_EPSILON);
         CHECK(dpw <= 64 * DBL_EPSILON);
+    }
+}
+
+namespace {
+
+// how often `call` occurs in the printed code, and how many arguments each occurrence has
+std::vector<int> calls(const punchline::codegen::PrintedSum& s, const std::string& call) {
+    std::string code = s.setup + s.statements;
+    for (const auto& [g, v] : s.terms) code += g + ";" + v + ";";
+    std::vector<int> out;
+    for (size_t at = code.find(call); at != std::string::npos; at = code.find(call, at + 1)) {
+        int depth = 1, args = 1;
+        for (size_t i = at + call.size(); i < code.size() && depth > 0; ++i) {
+            depth += code[i] == '(' ? 1 : code[i] == ')' ? -1 : 0;
+            args += depth == 1 && code[i] == ',';
+        }
+        out.push_back(args);
+    }
+    return out;
+}
+
+}  // namespace
+
+TEST_CASE("a real block takes one square root for a ratio and its reciprocal, and hands it to the principal values") {
+    using namespace GiNaC;
+    namespace codegen = punchline::codegen;
+    // both orientations of each ratio come first in GiNaC's order for one of the two orders in
+    // which the symbols are made
+    for (const bool x_first : {true, false}) {
+        CAPTURE(x_first);
+        const symbol s1("s1"), s2("s2"), b("b");
+        const symbol &x = x_first ? s1 : s2, &a = x_first ? s2 : s1;
+        const std::map<ex, std::string, ex_is_less> names = {{x, "X_"}, {a, "A_"}, {b, "B_"}};
+        // a piece's pressure at x and its mirror's at a - x, each with its factor sqrt((a - t)/t)
+        const ex q = lst{-b, 1};
+        const ex p = sqrt((a - x) / x) * punchline::cauchy_pv(q, b, a, x) +
+                     sqrt(x / (a - x)) * punchline::cauchy_pv(q, b, a, a - x);
+        const punchline::GatedSum sum = {{1, p}};
+        const codegen::PrintedSum real = codegen::print_gated_sum(sum, names, codegen::real_cpp_dialect(), {"X_"});
+        CHECK(calls(real, "vm::sqrt(").size() == 1);
+        CHECK(calls(real, "rt_cauchy_pv_at(") == std::vector<int>{3, 3});
+        // complex arithmetic keeps both roots (sqrt(1/z) is not 1/sqrt(z) on the cut), and the
+        // principal values take their own
+        const codegen::PrintedSum complex = codegen::print_gated_sum(sum, names, codegen::cpp_dialect(), {"X_"});
+        CHECK(calls(complex, "sqrt_c(").size() == 2);
+        CHECK(calls(complex, "rt_cauchy_pv_at(") == std::vector<int>{2, 2});
+        // a piece from b = 0 needs no root, and is given none
+        const ex hertz = sqrt((a - x) / x) * punchline::cauchy_pv(lst{0, 1}, 0, a, x);
+        const codegen::PrintedSum h =
+            codegen::print_gated_sum({{1, hertz}}, names, codegen::real_cpp_dialect(), {"X_"});
+        CHECK(calls(h, "rt_cauchy_pv_at(") == std::vector<int>{2});
     }
 }

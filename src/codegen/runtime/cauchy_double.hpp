@@ -152,13 +152,14 @@ inline cplx m0_excess_near(const Piece& p, cplx z) { return beyond(z, 3 * p.a) ?
 inline cplx cauchy(const Piece& p, cplx z) { return cauchy(p, z, m0_excess_near(p, z)); }
 inline cplx dcauchy(const Piece& p, cplx z) { return dcauchy(p, z, m0_excess_near(p, z)); }
 
-inline double cauchy_pv(const Piece& p, double x) {
+// S = sqrt(x/(a - x)) given: a block kernel computes it once for the piece's integral and its own
+// factor sqrt((a - x)/x) = 1/S (and, for a mirrored piece at a - x, for the other piece's S).
+inline double cauchy_pv(const Piece& p, double x, double S) {
     double r = horner(p.c, p.n - 1, x, false);
     const double qx = horner(p.q, p.n, x, false);
     if (qx == 0) return r;
     double re_m0 = p.m0_const;
     if (p.b != 0) {
-        const double S = std::sqrt(x / (p.a - x));
         const double y = S < p.r ? S / p.r : p.r / S;
         if (y >= 1) {
             // x = b to rounding: (x - b) log|x - b| -> 0 when q(b) = 0 (a smooth profile), a true
@@ -172,22 +173,28 @@ inline double cauchy_pv(const Piece& p, double x) {
     return r + qx * re_m0;
 }
 
+inline double cauchy_pv(const Piece& p, double x) { return cauchy_pv(p, x, p.b != 0 ? std::sqrt(x / (p.a - x)) : 0.0); }
+
 #ifdef PUNCHLINE_SIMD
 // cauchy_pv in every lane: the same formulas, the branch on S < r a select; where a lane sits at
 // x = b to rounding (the rare branch), every lane takes the scalar code. With y = u / v (u < v),
 // 2 atanh y = log1p(2u / (v - u)): one quotient and a log1p, which are cheaper in lanes than the
 // quotient y and atanh (libmvec's log1p against its atanh), and v - u of the rounded S and r is
 // exact near y = 1, where 1 - y would be formed from a rounded y.
-inline vreal cauchy_pv(const Piece& p, const vreal& x) {
+inline vreal cauchy_pv(const Piece& p, const vreal& x, const vreal& S) {
     const vreal r = horner(p.c, p.n - 1, x, false), qx = horner(p.q, p.n, x, false);
     if (p.b == 0) return xsimd::select(qx == 0.0, r, r + qx * p.m0_const);
-    const vreal S = vm::sqrt(x / (p.a - x));
     const auto below = S < p.r;
     const vreal u = xsimd::select(below, S, vreal(p.r)), v = xsimd::select(below, vreal(p.r), S), d = v - u;
     // the scalar code's y = u / v rounds to 1 exactly where u / v >= 1 - 2^-54, i.e. where
     // v - u <= 2^-54 v (v - u is exact there, by Sterbenz's lemma; 2^-54 v is exact)
-    if (xsimd::any(d <= 0x1p-54 * v)) return vm::lanewise(x, [&](double xk) { return cauchy_pv(p, xk); });
+    if (xsimd::any(d <= 0x1p-54 * v))
+        return vm::lanewise(x, S, [&](double xk, double sk) { return cauchy_pv(p, xk, sk); });
     return xsimd::select(qx == 0.0, r, r + qx * (p.m0_const + S * vm::log1p(2.0 * u / d)));
+}
+
+inline vreal cauchy_pv(const Piece& p, const vreal& x) {
+    return cauchy_pv(p, x, p.b != 0 ? vm::sqrt(x / (p.a - x)) : vreal(0.0));
 }
 
 // cauchy and dcauchy in every lane (a complex point each): the scalar formulas, their branches

@@ -101,12 +101,14 @@ void traction_line(Fields& F, double a, double astar, double f, const double* xs
         const size_t m = std::min(chunk, n - start);
         F.pressure_line(a, xs + start, p, m);
         if (stick) F.pressure_line(astar, xs + start, ps, m);
-        bool edge = false;  // Coulomb's law in SIMD lanes; square edges (p infinite) and the growth route after
+        // Coulomb's law in SIMD lanes; square edges (p infinite) and the growth route after
+        auto infinite = vm::none();
         for (long j = 0; j < long(m); j += lanes) {
             const vreal pa = vm::load(p, j, long(m)), pb = stick ? vm::load(ps, j, long(m)) : vreal(0.0);
             vm::store(out + start, j, long(m), f * (pa - pb));
-            edge |= vm::any((vm::abs(pa) == HUGE_VAL) | (vm::abs(pb) == HUGE_VAL));
+            infinite = infinite | (vm::abs(pa) == HUGE_VAL) | (vm::abs(pb) == HUGE_VAL);
         }
+        const bool edge = vm::any(infinite);
         for (size_t j = 0; (edge || near_a) && j < m; ++j) {
             const double x = xs[start + j], pa = p[j], pb = stick ? ps[j] : 0.0;
             if (near_a)

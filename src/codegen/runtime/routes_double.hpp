@@ -37,12 +37,12 @@ struct Uninitialised {
 template <class Block, class Point>
 void real_block(const Block& block, const Point& point, const double* xi, double* v, size_t m) {
     block(xi, v, m);
-    bool nan = false;  // looked for in SIMD lanes first: the point kernel is rare
+    auto nan = vm::none();  // looked for in SIMD lanes first: the point kernel is rare
     for (long j = 0; j < long(m); j += lanes) {
         const vreal u = vm::load(v, j, long(m));
-        nan |= vm::any(u != u);
+        nan = nan | (u != u);
     }
-    if (!nan) return;
+    if (!vm::any(nan)) return;
     for (size_t j = 0; j < m; ++j)
         if (std::isnan(v[j])) v[j] = point(xi[j]);
 }
@@ -91,13 +91,13 @@ void pressure_line(const PressureLine& L, const Block& block, const Point& point
     size_t index[chunk];
     for (size_t from = 0; from < n; from += chunk) {
         const size_t len = std::min(chunk, n - from);
-        bool outside = false;  // in SIMD lanes (the compiler leaves this loop scalar); NaN is outside
+        auto outside = vm::none();  // in SIMD lanes (the compiler leaves this loop scalar); NaN is outside
         for (long j = 0; j < long(len); j += lanes) {
             const vreal x = vm::load(xs + from, j, long(len));
             vm::store(local, j, long(len), x - x0);
-            outside |= vm::any((x <= lo) | (x >= hi) | (x != x));
+            outside = outside | (x <= lo) | (x >= hi) | (x != x);
         }
-        if (plain_inside && !outside) {  // the common case: the whole chunk in one block call
+        if (plain_inside && !vm::any(outside)) {  // the common case: the whole chunk in one block call
             closed(local, out + from, len);
             continue;
         }

@@ -85,6 +85,9 @@ PUNCHLINE_VM_LIST(PUNCHLINE_VM_UNARY)
 // clang-format on
 inline double pow(double b, double e) { return std::pow(b, e); }
 inline bool any(bool m) { return m; }
+// no lane set, in the mask type of vreal's comparisons: a loop ors its tests into it and asks
+// any() once after (a test per step costs a mask move and a branch each)
+inline auto none() { return vreal(0.0) != vreal(0.0); }
 inline double where(bool m, double v) { return m ? v : 0.0; }
 inline double lane(double v, long) { return v; }
 
@@ -142,6 +145,14 @@ vreal lanewise(const vreal& x, F f) {
     for (long k = 0; k < lanes; ++k) d[k] = f(d[k]);
     return vreal::load_aligned(d);
 }
+template <class F>
+vreal lanewise(const vreal& x, const vreal& y, F f) {
+    alignas(64) double d[lanes], e[lanes];
+    x.store_aligned(d);
+    y.store_aligned(e);
+    for (long k = 0; k < lanes; ++k) d[k] = f(d[k], e[k]);
+    return vreal::load_aligned(d);
+}
 #endif
 #undef PUNCHLINE_VM_MVEC_LIST
 #undef PUNCHLINE_VM_MVEC_XSIMD_LIST
@@ -155,6 +166,10 @@ vreal lanewise(const vreal& x, F f) {
 template <class F>
 double lanewise(double x, F f) {
     return f(x);
+}
+template <class F>
+double lanewise(double x, double y, F f) {
+    return f(x, y);
 }
 
 // Points i .. i + lanes - 1 of x[0 .. n-1]; past the end, copies of x[i] (a point the block has).
