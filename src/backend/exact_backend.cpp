@@ -9,6 +9,7 @@
 #include "punchline/errors.hpp"
 #include "punchline/number_format.hpp"
 #include "punchline/special.hpp"
+#include "runtime/limit_root.hpp"
 
 namespace punchline {
 
@@ -109,27 +110,10 @@ numeric ExactBackend::unknown(const numeric& a) {
     if ((flo > 0) == (fhi > 0))
         throw AdmissibilityError("no root of the limit condition K_left = K_right " + where() + ": it is " + show(flo) +
                                  " and " + show(fhi) + " at the ends");
-    // Illinois false position with bisection fallback: converges to the working precision.
+    // to the working precision, by the compiled back end's iteration (runtime/limit_root.hpp)
     const numeric tol = (hi - lo) * ipow10(-static_cast<int>(Digits) + 3);
-    int side = 0;
-    numeric x = lo;
-    for (int it = 0; it < 400 && hi - lo > tol; ++it) {
-        x = (it % 6 == 5) ? (lo + hi) / 2 : (lo * fhi - hi * flo) / (fhi - flo);
-        if (!(x > lo && x < hi)) x = (lo + hi) / 2;
-        const numeric fx = f(x);
-        if (fx.is_zero()) break;
-        if ((fx > 0) == (fhi > 0)) {
-            hi = x;
-            fhi = fx;
-            if (side == -1) flo /= 2;
-            side = -1;
-        } else {
-            lo = x;
-            flo = fx;
-            if (side == +1) fhi /= 2;
-            side = +1;
-        }
-    }
+    auto done = [&](const numeric& l, const numeric& h) { return h - l <= tol; };
+    const numeric x = punchline_runtime::illinois(f, lo, hi, flo, fhi, done, 400);
     // kept as the exact rational value of the float root: the contact edges x0(a), x0(a) + a are
     // then exact, and points next to them (quadrature nodes) keep their distance to them
     return roots_[key] = numeric(cln::rational(cln::the<cln::cl_R>(x.to_cl_N())));

@@ -19,24 +19,19 @@ struct LimitRoot {
     RootStatus status;
 };
 
-// Illinois false position with a bisection every sixth step (so that a flat residual cannot stall
-// it), to the last bit of u. The interval's ends are often where a rounding just starts, where the
-// closed forms divide by zero: each end steps inside until the residual is finite there.
-template <class F>
-LimitRoot limit_root(const F& residual, double lo, double hi) {
-    if (!(lo < hi)) return {lo, RootStatus::empty_interval};
-    double flo = residual(lo), fhi = residual(hi);
-    for (int k = 0; k < 8 && !std::isfinite(flo); ++k) flo = residual(lo += (hi - lo) * 1e-12 * std::pow(10.0, k));
-    for (int k = 0; k < 8 && !std::isfinite(fhi); ++k) fhi = residual(hi -= (hi - lo) * 1e-12 * std::pow(10.0, k));
-    if (flo == 0) return {lo, RootStatus::found};
-    if (fhi == 0) return {hi, RootStatus::found};
-    if (!std::isfinite(flo) || !std::isfinite(fhi) || (flo > 0) == (fhi > 0)) return {lo, RootStatus::no_sign_change};
-    double u = hi;
+// Illinois false position between lo and hi, whose residuals flo and fhi have opposite signs, with
+// a bisection every sixth step (so that a flat residual cannot stall it), until done(lo, hi), a zero
+// residual or `iterations` steps: the last iterate. Written once for every number type with
+// arithmetic and comparisons against 0: doubles here, the exact back end's numbers at its working
+// precision (exact_backend.cpp).
+template <class T, class F, class Done>
+T illinois(const F& residual, T lo, T hi, T flo, T fhi, const Done& done, int iterations) {
+    T u = hi;
     int side = 0;
-    for (int it = 0; it < 300 && hi - lo > 4 * std::numeric_limits<double>::epsilon() * std::abs(hi); ++it) {
+    for (int it = 0; it < iterations && !done(lo, hi); ++it) {
         u = (it % 6 == 5) ? (lo + hi) / 2 : (lo * fhi - hi * flo) / (fhi - flo);
         if (!(u > lo && u < hi)) u = (lo + hi) / 2;
-        const double fu = residual(u);
+        const T fu = residual(u);
         if (fu == 0) break;
         if ((fu > 0) == (fhi > 0)) {
             hi = u, fhi = fu;
@@ -48,7 +43,22 @@ LimitRoot limit_root(const F& residual, double lo, double hi) {
             side = +1;
         }
     }
-    return {u, RootStatus::found};
+    return u;
+}
+
+// The root to the last bit of u. The interval's ends are often where a rounding just starts, where
+// the closed forms divide by zero: each end steps inside until the residual is finite there.
+template <class F>
+LimitRoot limit_root(const F& residual, double lo, double hi) {
+    if (!(lo < hi)) return {lo, RootStatus::empty_interval};
+    double flo = residual(lo), fhi = residual(hi);
+    for (int k = 0; k < 8 && !std::isfinite(flo); ++k) flo = residual(lo += (hi - lo) * 1e-12 * std::pow(10.0, k));
+    for (int k = 0; k < 8 && !std::isfinite(fhi); ++k) fhi = residual(hi -= (hi - lo) * 1e-12 * std::pow(10.0, k));
+    if (flo == 0) return {lo, RootStatus::found};
+    if (fhi == 0) return {hi, RootStatus::found};
+    if (!std::isfinite(flo) || !std::isfinite(fhi) || (flo > 0) == (fhi > 0)) return {lo, RootStatus::no_sign_change};
+    auto done = [](double l, double h) { return h - l <= 4 * std::numeric_limits<double>::epsilon() * std::abs(h); };
+    return {illinois(residual, lo, hi, flo, fhi, done, 300), RootStatus::found};
 }
 
 }  // namespace punchline_runtime
