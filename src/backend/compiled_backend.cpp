@@ -12,6 +12,7 @@
 #include "runtime/gauss_legendre.hpp"
 #include "runtime/growth_double.hpp"
 #include "runtime/limit_root.hpp"
+#include "runtime/coulomb.hpp"
 #include "runtime/mechanics_double.hpp"
 #include "runtime/stresses.hpp"
 #include "runtime/routes_double.hpp"

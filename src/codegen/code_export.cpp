@@ -389,6 +389,7 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
     const bool routes = has(fields, FieldKind::pressure) || value || derivative;
     if (growth || routes || mech.any())
         o << embedded::gauss_legendre_text << "\n" << embedded::growth_double_text << "\n";
+    if (stresses || mech.any()) o << embedded::coulomb_text << "\n";
     if (stresses) o << embedded::stresses_text << "\n";
     if (routes) o << embedded::routes_double_text << "\n";
     if (mech.any()) o << embedded::mechanics_double_text << "\n";

@@ -17,6 +17,7 @@ extern const char* const limit_root_py_text;
 extern const char* const gauss_legendre_text;
 extern const char* const growth_double_text;
 extern const char* const routes_double_text;
+extern const char* const coulomb_text;
 extern const char* const stresses_text;
 extern const char* const mechanics_double_text;
 extern const char* const stresses_numpy_text;

@@ -3,6 +3,7 @@
 #include "punchline/errors.hpp"
 #include "punchline/mechanics.hpp"
 
+#include "../codegen/runtime/coulomb.hpp"
 #include "../codegen/runtime/stresses.hpp"
 #include "pressure_nodes.hpp"
 
@@ -122,11 +123,10 @@ std::vector<numeric> ExactMechanics::cumulative_force_once(const numeric& len, c
 }
 
 // The displacements along a line relative to xref, with the coupling of the normal and
-// tangential problems (Dundurs' beta; Flamant and Cerruti):
-//   uz' = -2A Im phi(x - i0) + beta A q(x),    ux' = -2A Im phi_q(x - i0) - beta A p(x),
-// q = f (p(a) - p(a*)) and phi_q = f (phi(a) - phi(a*)) by the generalized Coulomb law, so that
-//   uz = u(a) + beta A f (F(a) - F(a*)),   ux = f (u(a) - u(a*)) - beta A F(a),
-// u the normal displacement of the normal problem, F(x) = int_xL^x p dt the force left of x.
+// tangential problems (Dundurs' beta; Flamant and Cerruti): uz' = -2A Im phi(x - i0) + beta A q(x),
+// ux' = -2A Im phi_q(x - i0) - beta A p(x), which by the generalized Coulomb law are the terms of
+// coulomb.hpp's surface_terms (the compiled back end's too). Each term's scale is |c| (|v(x)| +
+// |v(xref)|): what the convergence test measures the change against.
 std::vector<numeric> ExactMechanics::relative_line(const numeric& a, const std::optional<Tangential>& t,
                                                    const numeric& beta, bool tangential_component,
                                                    const std::vector<numeric>& xs, const numeric& xref) {
@@ -134,29 +134,21 @@ std::vector<numeric> ExactMechanics::relative_line(const numeric& a, const std::
     pts.push_back(xref);
     const numeric f = t ? t->f : numeric(0);
     const bool stick = t && b_.has_contact(t->astar) && !f.is_zero();
-    const numeric bA = beta * b_.compliance();
+    punchline_runtime::SurfaceTerm<numeric> terms[4];
+    const int count = punchline_runtime::surface_terms(f, beta * b_.compliance(), tangential_component, stick, terms);
     std::vector<numeric> scale(xs.size());
     return b_.converged_all(
         [&] {
-            const size_t n = pts.size();
-            const std::vector<numeric> zero(n, numeric(0));
-            const bool need_u = !tangential_component || !f.is_zero();
-            const std::vector<numeric> u = need_u ? displacement_line_once(a, pts) : zero;
-            const std::vector<numeric> us = stick ? displacement_line_once(t->astar, pts) : zero;
-            const bool need_F = !bA.is_zero() && (tangential_component || !f.is_zero());
-            const std::vector<numeric> F = need_F ? cumulative_force_once(a, pts) : zero;
-            const std::vector<numeric> Fs = need_F && stick ? cumulative_force_once(t->astar, pts) : zero;
-            std::vector<numeric> r(xs.size());
-            for (size_t k = 0; k < xs.size(); ++k) {
-                auto rel = [&](const std::vector<numeric>& v) { return v[k] - v.back(); };
-                if (tangential_component) {
-                    r[k] = f * (rel(u) - rel(us)) - bA * rel(F);
-                    scale[k] = abs(f) * (abs(u[k]) + abs(u.back()) + abs(us[k]) + abs(us.back())) +
-                               abs(bA) * (abs(F[k]) + abs(F.back()));
-                } else {
-                    r[k] = rel(u) + bA * f * (rel(F) - rel(Fs));
-                    scale[k] = abs(u[k]) + abs(u.back()) +
-                               abs(bA * f) * (abs(F[k]) + abs(F.back()) + abs(Fs[k]) + abs(Fs.back()));
+            std::vector<numeric> r(xs.size(), numeric(0));
+            std::fill(scale.begin(), scale.end(), numeric(0));
+            for (int j = 0; j < count; ++j) {
+                const punchline_runtime::SurfaceTerm<numeric>& term = terms[j];
+                const numeric& len = term.at_stick ? t->astar : a;
+                const std::vector<numeric> v =
+                    term.force ? cumulative_force_once(len, pts) : displacement_line_once(len, pts);
+                for (size_t k = 0; k < xs.size(); ++k) {
+                    r[k] += term.c * (v[k] - v.back());
+                    scale[k] += abs(term.c) * (abs(v[k]) + abs(v.back()));
                 }
             }
             return r;

@@ -1,5 +1,6 @@
 #include "punchline/mechanics.hpp"
 
+#include "../codegen/runtime/coulomb.hpp"
 #include "../codegen/runtime/stresses.hpp"
 
 namespace punchline {

@@ -16,8 +16,8 @@
 //   bool left_square(), right_square()              the profile's edges
 // The exact back end's ExactMechanics computes the same fields at any precision; the tests hold
 // the two together.
-// Needs runtime/simd_double.hpp, runtime/gauss_legendre.hpp and runtime/growth_double.hpp included (or
-// pasted) before it.
+// Needs runtime/simd_double.hpp, runtime/gauss_legendre.hpp, runtime/growth_double.hpp and
+// runtime/coulomb.hpp included (or pasted) before it.
 // Include guard, not #pragma once: the text is also pasted into exported headers.
 #ifndef PUNCHLINE_RUNTIME_MECHANICS
 #define PUNCHLINE_RUNTIME_MECHANICS
@@ -305,39 +305,30 @@ void separation_line(Fields& F, double a, const double* xs, size_t n, double* ou
 }
 
 // The surface displacements after tangential loading to stick length a* with friction f, at n points
-// relative to their values at xref (beta: Dundurs' coupling of normal and tangential loads):
-//   uz = u(a) + beta A f (F(a) - F(a*)),   ux = f (u(a) - u(a*)) - beta A F(a),
-// each term c (v(x) - v(xref)) a line of its own: the first written into out, the others added.
+// relative to their values at xref (beta: Dundurs' coupling of normal and tangential loads): the
+// terms of coulomb.hpp's surface_terms, each a line of its own, the first written into out and the
+// others added.
 template <class Fields>
 void surface_displacements(Fields& F, double a, double astar, double f, double beta, bool tangential, const double* xs,
                            size_t n, double xref, double* out) {
-    const bool stick = F.has_contact(astar) && f != 0, need_F = beta != 0 && (tangential || f != 0);
-    const double bA = beta * F.compliance();
-    struct Term {
-        bool on, force;  // force: F(len, x), else u(len, x)
-        double len, c;
-    };
-    const Term terms[] = {{!tangential || f != 0, false, a, tangential ? f : 1.0},
-                          {tangential && stick, false, astar, -f},
-                          {need_F, true, a, tangential ? -bA : bA * f},
-                          {!tangential && need_F && stick, true, astar, -bA * f}};
+    SurfaceTerm<double> terms[4];
+    const int count = surface_terms(f, beta * F.compliance(), tangential, F.has_contact(astar) && f != 0, terms);
     std::vector<double> v;  // the second term on
-    bool first = true;
-    for (const Term& t : terms) {
-        if (!t.on) continue;
+    for (int j = 0; j < count; ++j) {
+        const SurfaceTerm<double>& t = terms[j];
+        const double len = t.at_stick ? astar : a;
         auto line = [&](const double* x, size_t m, double* o) {
-            if (t.force) cumulative_force(F, t.len, x, m, o);
-            else displacement_line(F, t.len, x, m, o);
+            if (t.force) cumulative_force(F, len, x, m, o);
+            else displacement_line(F, len, x, m, o);
         };
         double ref;
         line(&xref, 1, &ref);
-        if (!first) v.resize(n);
-        double* to = first ? out : v.data();
+        if (j > 0) v.resize(n);
+        double* to = j == 0 ? out : v.data();
         line(xs, n, to);
-        for (size_t k = 0; k < n; ++k) out[k] = (first ? 0.0 : out[k]) + t.c * (to[k] - ref);
-        first = false;
+        for (size_t k = 0; k < n; ++k) out[k] = (j == 0 ? 0.0 : out[k]) + t.c * (to[k] - ref);
     }
-    if (first) std::fill(out, out + n, 0.0);  // no term: no load that moves the surface
+    if (count == 0) std::fill(out, out + n, 0.0);  // no term: no load that moves the surface
 }
 
 }  // namespace punchline_runtime

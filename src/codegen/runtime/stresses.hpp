@@ -8,7 +8,8 @@
 //   c1 = (sx + sz)/2 = Phi + conj(Phi) = 2 Re Phi,
 //   d1 = (sz - sx)/2 + i txz = (conj(w) - w) Phi'(w) - Phibar(w) - Phi(w), conj(w) - w = -2 i Im w
 //   von Mises^2 = c1^2 + 3 |d1|^2 (plane stress), (1 - 2 nu)^2 c1^2 + 3 |d1|^2 (plane strain)
-// Under tangential load the total potential is (1 + i f) phi(a) - i f phi(a*) (J22).
+// Under tangential load Phi is the total potential (1 + i f) phi(a) - i f phi(a*) (J22).
+// Needs runtime/coulomb.hpp included (or pasted) before it: total_potential.
 // Include guard, not #pragma once: the text is also pasted into exported headers.
 #ifndef PUNCHLINE_RUNTIME_STRESSES
 #define PUNCHLINE_RUNTIME_STRESSES
@@ -30,16 +31,6 @@ inline void stresses_from_potentials(const C& w, const C& phi, const C& dphi, co
     out[1] = c1 + dr;
     out[2] = di;
     out[3] = sqrt(mean * mean + 3 * (dr * dr + di * di));
-}
-
-// The total potential (1 + i f) phi(a) - i f phi(a*) from phi at a and at a* (stick: a* > 0 has
-// a contact); the same combination for the derivatives. `i` is the number type's imaginary unit.
-template <class C, class R>
-inline C total_potential(const C& at_a, const C& at_astar, const R& f, bool stick, const C& i) {
-    if (f == 0) return at_a;
-    C r = (R(1) + i * f) * at_a;
-    if (stick) r -= i * f * at_astar;
-    return r;
 }
 
 // The stresses at w from phi and phi' at a and (in a stick zone: `stick`) at a*, friction f:
