@@ -156,6 +156,8 @@ CompiledBackend::CompiledBackend(Derivation& d, const ValueMap& values, std::vec
     edge_right_ = reinterpret_cast<Scalar>(sym(Kernel::edge_right));
     pressure_ = reinterpret_cast<Point>(sym(Kernel::pressure));
     pressure_block_ = reinterpret_cast<Block>(sym(Kernel::pressure_block));
+    shift_outside_ = reinterpret_cast<decltype(shift_outside_)>(lib_->symbol(shift_outside_entry));
+    any_nan_ = reinterpret_cast<decltype(any_nan_)>(lib_->symbol(any_nan_entry));
     gap_ = reinterpret_cast<Point>(sym(Kernel::gap));
     gap_block_ = reinterpret_cast<Block>(sym(Kernel::gap_block));
     potential_ = reinterpret_cast<Complex>(sym(Kernel::potential));
@@ -174,6 +176,15 @@ CompiledBackend::CompiledBackend(Derivation& d, const ValueMap& values, std::vec
 }
 
 namespace {
+// libpunchline's loops around the block kernels, or the kernel module's where it has them
+template <class Shift, class Nan>
+rt::LaneLoops lane_loops(Shift shift, Nan nan) {
+    rt::LaneLoops l;
+    if (shift) l.shift_outside = shift;
+    if (nan) l.any_nan = nan;
+    return l;
+}
+
 template <class F>
 F need(F f, const char* field) {
     if (!f) throw UsageError(std::string("the compiled kernels were generated without ") + field);
@@ -201,7 +212,8 @@ struct CompiledBackend::MechanicsFields {
             else std::fill(v, v + m, std::numeric_limits<double>::quiet_NaN());  // the point kernel
         };
         rt::real_block(
-            block, [&](double x) { return gap(in.get(), a, x); }, xi, out, n);
+            block, [&](double x) { return gap(in.get(), a, x); }, xi, out, n,
+            lane_loops(b->shift_outside_, b->any_nan_));
     }
     std::vector<double> pressure_kinks(double a) const { return b->pressure_kinks(a); }
     bool has_contact(double len) const { return b->has_contact(len); }
@@ -331,6 +343,7 @@ void CompiledBackend::pressure_line(double a, const double* xs, double* out, siz
     const Inputs in = at(a);
     rt::PressureLine line;
     line.a = a;
+    line.loops = lane_loops(shift_outside_, any_nan_);
     line.x0 = need(frame_, "frame_x0")(in.get(), a);
     line.growth = growth_.get();
     // within 1e-3 a of a smooth edge the closed form cancels (1/sqrt terms summing to a sqrt: a

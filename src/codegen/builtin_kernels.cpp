@@ -118,12 +118,14 @@ std::string generate_builtin_kernels(Derivation& d, const std::string& profile_n
       << "#include \"runtime/cauchy_double.hpp\"\n#include \"runtime/hyp2f1_arb.hpp\"\n\n"
       << "namespace {\n\n"
       << cpp_runtime_wrappers(true) << "\n"
+      << lane_entry_points("static") << "\n"
       << kernel_functions(d, kernel_fields, "static") << block_functions(d, kernel_fields, "static")
       << "struct Registrar {\n    Registrar() {\n        punchline::BuiltinKernels k;\n"
       << "        k.profile = " << c_literal(profile_name) << ";\n"
       << "        k.lanes = punchline_runtime::lanes;\n"
       << "        k.symbols = {";
-    const std::vector<std::string> symbols = kernel_symbols(d, kernel_fields);
+    std::vector<std::string> symbols = kernel_symbols(d, kernel_fields);
+    symbols.insert(symbols.end(), lane_entry_names().begin(), lane_entry_names().end());
     for (size_t i = 0; i < symbols.size(); ++i)
         o << (i ? ",\n                     " : "") << "{\"" << symbols[i] << "\", reinterpret_cast<void*>(&"
           << symbols[i] << ")}";

@@ -49,7 +49,20 @@ std::string kernel_prelude() {
            "    double o[2];\n"
            "    pl_rt_hyp2f1(a.real(), a.imag(), b.real(), b.imag(), c.real(), c.imag(), z.real(), z.imag(), o);\n"
            "    return {o[0], o[1]};\n}\n" +
-           real_hyp2f1_wrapper + "\n";
+           real_hyp2f1_wrapper + "\n" + lane_entry_points("extern \"C\"") + "\n";
+}
+
+const std::vector<std::string>& lane_entry_names() {
+    static const std::vector<std::string> names = {shift_outside_entry, any_nan_entry};
+    return names;
+}
+
+std::string lane_entry_points(const std::string& linkage) {
+    return linkage + " bool " + shift_outside_entry +
+           "(const double* x, double x0, double lo, double hi, double* local, long n) {\n"
+           "    return punchline_runtime::shift_outside(x, x0, lo, hi, local, n);\n}\n" +
+           linkage + " bool " + any_nan_entry +
+           "(const double* v, long n) { return punchline_runtime::any_nan(v, n); }\n";
 }
 
 std::map<ex, std::string, ex_is_less> kernel_symbol_names(Derivation& d) {

@@ -30,19 +30,22 @@ struct Uninitialised {
     operator T*() { return v; }
 };
 
+// The loops around a block kernel (simd_double.hpp): by default this code's own, or a kernel
+// module's (compiled at the kernels' SIMD set).
+struct LaneLoops {
+    bool (*shift_outside)(const double*, double, double, double, double*, long) = punchline_runtime::shift_outside;
+    bool (*any_nan)(const double*, long) = punchline_runtime::any_nan;
+};
+
 // A real field at m local points: `block(xi, out, m)` (a real block kernel: NaN where a real
 // function left its domain), `point(xi)` (the point kernel, complex arithmetic) there. A single
 // point is a block too (one padded vector of lanes): a point's value is then the same bits in a
 // block of any size and at any place in it.
 template <class Block, class Point>
-void real_block(const Block& block, const Point& point, const double* xi, double* v, size_t m) {
+void real_block(const Block& block, const Point& point, const double* xi, double* v, size_t m,
+                const LaneLoops& loops = {}) {
     block(xi, v, m);
-    auto nan = vm::none();  // looked for in SIMD lanes first: the point kernel is rare
-    for (long j = 0; j < long(m); j += lanes) {
-        const vreal u = vm::load(v, j, long(m));
-        nan = nan | (u != u);
-    }
-    if (!vm::any(nan)) return;
+    if (!loops.any_nan(v, long(m))) return;  // looked for in SIMD lanes first: the point kernel is rare
     for (size_t j = 0; j < m; ++j)
         if (std::isnan(v[j])) v[j] = point(xi[j]);
 }
@@ -53,6 +56,7 @@ struct PressureLine {
     const Growth* growth = nullptr;  // the growth route's record, if the profile has one
     // the owner's own routes are taken within these distances of the edges (0: at the edges only)
     double special_left = 0, special_right = 0;
+    LaneLoops loops;
 };
 
 // p(a, x) at n points x: positions within 64 ulps of a at an edge are put on it; outside the
@@ -85,19 +89,15 @@ void pressure_line(const PressureLine& L, const Block& block, const Point& point
             return pressure_by_growth(density, *g, a, dl, dr);
         return std::nullopt;
     };
-    auto closed = [&](const double* xi, double* v, size_t m) { real_block(block, point, xi, v, m); };
+    auto closed = [&](const double* xi, double* v, size_t m) { real_block(block, point, xi, v, m, L.loops); };
     constexpr size_t chunk = 4096;  // the block's set-up once per chunk: 96 KiB of stack
     double local[chunk], value[chunk];
     size_t index[chunk];
     for (size_t from = 0; from < n; from += chunk) {
         const size_t len = std::min(chunk, n - from);
-        auto outside = vm::none();  // in SIMD lanes (the compiler leaves this loop scalar); NaN is outside
-        for (long j = 0; j < long(len); j += lanes) {
-            const vreal x = vm::load(xs + from, j, long(len));
-            vm::store(local, j, long(len), x - x0);
-            outside = outside | (x <= lo) | (x >= hi) | (x != x);
-        }
-        if (plain_inside && !vm::any(outside)) {  // the common case: the whole chunk in one block call
+        // in SIMD lanes (the compiler leaves this loop scalar); NaN is outside
+        const bool outside = L.loops.shift_outside(xs + from, x0, lo, hi, local, long(len));
+        if (plain_inside && !outside) {  // the common case: the whole chunk in one block call
             closed(local, out + from, len);
             continue;
         }

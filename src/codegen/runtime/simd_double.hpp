@@ -432,6 +432,30 @@ inline vcplx pow(const vcplx& b, const vcplx& e) {
 #undef PUNCHLINE_VM_COMPLEX_LIST
 
 }  // namespace vm
+
+// The loops around a real block kernel, in lanes: local = x - x0 at n points and whether any point
+// is outside (lo, hi) or NaN; whether any of n values is NaN. Each kernel module also exports them
+// (kernel_generator.hpp's lane_entry_points), compiled at its SIMD set: a library built for the
+// baseline runs them at the kernels' width.
+inline bool shift_outside(const double* x, double x0, double lo, double hi, double* local, long n) {
+    auto outside = vm::none();
+    for (long j = 0; j < n; j += lanes) {
+        const vreal v = vm::load(x, j, n);
+        vm::store(local, j, n, v - x0);
+        outside = outside | (v <= lo) | (v >= hi) | (v != v);
+    }
+    return vm::any(outside);
+}
+
+inline bool any_nan(const double* v, long n) {
+    auto nan = vm::none();
+    for (long j = 0; j < n; j += lanes) {
+        const vreal u = vm::load(v, j, n);
+        nan = nan | (u != u);
+    }
+    return vm::any(nan);
+}
+
 }  // namespace punchline_runtime
 
 #endif  // PUNCHLINE_RUNTIME_SIMD
