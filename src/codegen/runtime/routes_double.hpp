@@ -95,7 +95,8 @@ void pressure_line(const PressureLine& L, const Block& block, const Point& point
     size_t index[chunk];
     for (size_t from = 0; from < n; from += chunk) {
         const size_t len = std::min(chunk, n - from);
-        // in SIMD lanes (the compiler leaves this loop scalar); NaN is outside
+        // in SIMD lanes, at the kernels' width where the owner passes a kernel module's loops; NaN
+        // is outside
         const bool outside = L.loops.shift_outside(xs + from, x0, lo, hi, local, long(len));
         if (plain_inside && !outside) {  // the common case: the whole chunk in one block call
             closed(local, out + from, len);
