@@ -168,6 +168,7 @@ private:
     // the kernel module's loops around the block kernels, at its SIMD set (null: libpunchline's own)
     bool (*shift_outside_)(const double*, double, double, double, double*, long) = nullptr;
     bool (*any_nan_)(const double*, long) = nullptr;
+    bool (*coulomb_)(const double*, const double*, double, double*, long) = nullptr;
     using DensityBlock = void (*)(const double*, const double*, double*, long);  // pl_dforce_block alike
     DensityBlock dforce_block_ = nullptr, from_start_block_ = nullptr;
     using Block2 = void (*)(const double*, double, const double*, const double*, double*, long);

@@ -158,6 +158,7 @@ CompiledBackend::CompiledBackend(Derivation& d, const ValueMap& values, std::vec
     pressure_block_ = reinterpret_cast<Block>(sym(Kernel::pressure_block));
     shift_outside_ = reinterpret_cast<decltype(shift_outside_)>(lib_->symbol(shift_outside_entry));
     any_nan_ = reinterpret_cast<decltype(any_nan_)>(lib_->symbol(any_nan_entry));
+    coulomb_ = reinterpret_cast<decltype(coulomb_)>(lib_->symbol(coulomb_entry));
     gap_ = reinterpret_cast<Point>(sym(Kernel::gap));
     gap_block_ = reinterpret_cast<Block>(sym(Kernel::gap_block));
     potential_ = reinterpret_cast<Complex>(sym(Kernel::potential));
@@ -177,11 +178,12 @@ CompiledBackend::CompiledBackend(Derivation& d, const ValueMap& values, std::vec
 
 namespace {
 // libpunchline's loops around the block kernels, or the kernel module's where it has them
-template <class Shift, class Nan>
-rt::LaneLoops lane_loops(Shift shift, Nan nan) {
+template <class Shift, class Nan, class Coulomb>
+rt::LaneLoops lane_loops(Shift shift, Nan nan, Coulomb coulomb) {
     rt::LaneLoops l;
     if (shift) l.shift_outside = shift;
     if (nan) l.any_nan = nan;
+    if (coulomb) l.coulomb_difference = coulomb;
     return l;
 }
 
@@ -213,7 +215,7 @@ struct CompiledBackend::MechanicsFields {
         };
         rt::real_block(
             block, [&](double x) { return gap(in.get(), a, x); }, xi, out, n,
-            lane_loops(b->shift_outside_, b->any_nan_));
+            lane_loops(b->shift_outside_, b->any_nan_, b->coulomb_));
     }
     std::vector<double> pressure_kinks(double a) const { return b->pressure_kinks(a); }
     bool has_contact(double len) const { return b->has_contact(len); }
@@ -343,7 +345,7 @@ void CompiledBackend::pressure_line(double a, const double* xs, double* out, siz
     const Inputs in = at(a);
     rt::PressureLine line;
     line.a = a;
-    line.loops = lane_loops(shift_outside_, any_nan_);
+    line.loops = lane_loops(shift_outside_, any_nan_, coulomb_);
     line.x0 = need(frame_, "frame_x0")(in.get(), a);
     line.growth = growth_.get();
     // within 1e-3 a of a smooth edge the closed form cancels (1/sqrt terms summing to a sqrt: a
@@ -457,7 +459,7 @@ double CompiledBackend::traction_at(double a, double astar, double f, double x) 
 
 void CompiledBackend::traction_line(double a, double astar, double f, const double* xs, double* out, size_t n) const {
     MechanicsFields F{this};
-    rt::traction_line(F, a, astar, f, xs, out, n);
+    rt::traction_line(F, a, astar, f, xs, out, n, lane_loops(shift_outside_, any_nan_, coulomb_));
 }
 
 std::vector<double> CompiledBackend::pressure_kinks(double a) const {

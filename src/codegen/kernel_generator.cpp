@@ -53,7 +53,7 @@ std::string kernel_prelude() {
 }
 
 const std::vector<std::string>& lane_entry_names() {
-    static const std::vector<std::string> names = {shift_outside_entry, any_nan_entry};
+    static const std::vector<std::string> names = {shift_outside_entry, any_nan_entry, coulomb_entry};
     return names;
 }
 
@@ -62,7 +62,10 @@ std::string lane_entry_points(const std::string& linkage) {
            "(const double* x, double x0, double lo, double hi, double* local, long n) {\n"
            "    return punchline_runtime::shift_outside(x, x0, lo, hi, local, n);\n}\n" +
            linkage + " bool " + any_nan_entry +
-           "(const double* v, long n) { return punchline_runtime::any_nan(v, n); }\n";
+           "(const double* v, long n) { return punchline_runtime::any_nan(v, n); }\n" + linkage + " bool " +
+           coulomb_entry +
+           "(const double* p, const double* ps, double f, double* out, long n) {\n"
+           "    return punchline_runtime::coulomb_difference(p, ps, f, out, n);\n}\n";
 }
 
 std::map<ex, std::string, ex_is_less> kernel_symbol_names(Derivation& d) {

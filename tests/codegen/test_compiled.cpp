@@ -11,6 +11,7 @@
 
 #include "punchline/compiled_backend.hpp"
 #include "punchline/mechanics.hpp"
+#include "../../src/codegen/kernel_generator.hpp"
 #include "support/compiled.hpp"
 #include "support/engine.hpp"
 
@@ -23,6 +24,15 @@ namespace {
 
 const auto& all = test::all_fields;
 using Cache = test::KernelCache;
+
+// every module exports the runtime's loops at its SIMD set (the back end falls back to
+// libpunchline's baseline copies, silently, where one is missing)
+void check_lane_entry_points(const punchline::KernelLibrary& lib) {
+    for (const std::string& name : punchline::lane_entry_names()) {
+        CAPTURE(name);
+        CHECK(lib.symbol(name.c_str()) != nullptr);
+    }
+}
 
 }  // namespace
 
@@ -113,6 +123,7 @@ TEST_CASE("the compile cache: miss, hit, invalidation by a changed profile or ge
     const CompiledBackend first(*e.derivation, e.values, {FieldKind::force});
     CHECK_FALSE(first.library().from_cache());
     CHECK(std::filesystem::exists(first.library().path()));
+    check_lane_entry_points(first.library());
     const CompiledBackend second(*e.derivation, e.values, {FieldKind::force});
     CHECK(second.library().from_cache());
     CHECK(second.library().path() == first.library().path());
@@ -172,6 +183,7 @@ TEST_CASE("shipped profiles use the kernels built into the library; a changed pr
         test::Engine e(test::shipped_profile(name), {{"a", test::Engine::q(a)}}, 20);
         const CompiledBackend k(*e.derivation, e.values, all);
         CHECK(k.library().builtin());
+        check_lane_entry_points(k.library());
         const double x0 = e.exact->frame_x0(test::Engine::q(a)).to_double();
         const double scale = std::abs(e.pressure(x0 + 0.5 * a));
         for (const double t : {0.1, 0.5, 0.77})

@@ -90,9 +90,11 @@ std::optional<double> traction_by_growth(Fields& F, double a, double astar, doub
 }
 
 // q(x) = f (p(a, x) - p(a*, x)) at n points by the generalized Coulomb law (f = 0 or no stick zone:
-// f p(a, x)), both pressures by the owner's lines a chunk at a time.
+// f p(a, x)), both pressures by the owner's lines a chunk at a time; the law by `loops` (a kernel
+// module's copy at its SIMD set, or this code's).
 template <class Fields>
-void traction_line(Fields& F, double a, double astar, double f, const double* xs, double* out, size_t n) {
+void traction_line(Fields& F, double a, double astar, double f, const double* xs, double* out, size_t n,
+                   const LaneLoops& loops = {}) {
     constexpr size_t chunk = 2048;
     double p[chunk], ps[chunk];
     const bool stick = F.has_contact(astar);
@@ -102,13 +104,7 @@ void traction_line(Fields& F, double a, double astar, double f, const double* xs
         F.pressure_line(a, xs + start, p, m);
         if (stick) F.pressure_line(astar, xs + start, ps, m);
         // Coulomb's law in SIMD lanes; square edges (p infinite) and the growth route after
-        auto infinite = vm::none();
-        for (long j = 0; j < long(m); j += lanes) {
-            const vreal pa = vm::load(p, j, long(m)), pb = stick ? vm::load(ps, j, long(m)) : vreal(0.0);
-            vm::store(out + start, j, long(m), f * (pa - pb));
-            infinite = infinite | (vm::abs(pa) == HUGE_VAL) | (vm::abs(pb) == HUGE_VAL);
-        }
-        const bool edge = vm::any(infinite);
+        const bool edge = loops.coulomb_difference(p, stick ? ps : nullptr, f, out + start, long(m));
         for (size_t j = 0; (edge || near_a) && j < m; ++j) {
             const double x = xs[start + j], pa = p[j], pb = stick ? ps[j] : 0.0;
             if (near_a)

@@ -30,13 +30,6 @@ struct Uninitialised {
     operator T*() { return v; }
 };
 
-// The loops around a block kernel (simd_double.hpp): by default this code's own, or a kernel
-// module's (compiled at the kernels' SIMD set).
-struct LaneLoops {
-    bool (*shift_outside)(const double*, double, double, double, double*, long) = punchline_runtime::shift_outside;
-    bool (*any_nan)(const double*, long) = punchline_runtime::any_nan;
-};
-
 // A real field at m local points: `block(xi, out, m)` (a real block kernel: NaN where a real
 // function left its domain), `point(xi)` (the point kernel, complex arithmetic) there. A single
 // point is a block too (one padded vector of lanes): a point's value is then the same bits in a

@@ -433,10 +433,10 @@ inline vcplx pow(const vcplx& b, const vcplx& e) {
 
 }  // namespace vm
 
-// The loops around a real block kernel, in lanes: local = x - x0 at n points and whether any point
-// is outside (lo, hi) or NaN; whether any of n values is NaN. Each kernel module also exports them
-// (kernel_generator.hpp's lane_entry_points), compiled at its SIMD set: a library built for the
-// baseline runs them at the kernels' width.
+// The loops around the block kernels, in lanes: local = x - x0 at n points and whether any point
+// is outside (lo, hi) or NaN; whether any of n values is NaN; Coulomb's law on two pressure lines.
+// Each kernel module also exports them (kernel_generator.hpp's lane_entry_points), compiled at its
+// SIMD set: a library built for the baseline runs them at the kernels' width.
 inline bool shift_outside(const double* x, double x0, double lo, double hi, double* local, long n) {
     auto outside = vm::none();
     for (long j = 0; j < n; j += lanes) {
@@ -455,6 +455,27 @@ inline bool any_nan(const double* v, long n) {
     }
     return vm::any(nan);
 }
+
+// Coulomb's law on two lines of pressures: f (p - ps) at n points (ps null: f p), and whether any
+// p or ps is infinite (a square edge, where the law takes the signs of the singularities instead).
+inline bool coulomb_difference(const double* p, const double* ps, double f, double* out, long n) {
+    auto infinite = vm::none();
+    for (long j = 0; j < n; j += lanes) {
+        const vreal pa = vm::load(p, j, n), pb = ps ? vm::load(ps, j, n) : vreal(0.0);
+        vm::store(out, j, n, f * (pa - pb));
+        infinite = infinite | (vm::abs(pa) == HUGE_VAL) | (vm::abs(pb) == HUGE_VAL);
+    }
+    return vm::any(infinite);
+}
+
+// The loops above as a caller takes them: by default this code's own, or a kernel module's
+// (compiled at the kernels' SIMD set).
+struct LaneLoops {
+    bool (*shift_outside)(const double*, double, double, double, double*, long) = punchline_runtime::shift_outside;
+    bool (*any_nan)(const double*, long) = punchline_runtime::any_nan;
+    bool (*coulomb_difference)(const double*, const double*, double, double*,
+                               long) = punchline_runtime::coulomb_difference;
+};
 
 }  // namespace punchline_runtime
 
