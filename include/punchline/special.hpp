@@ -63,10 +63,6 @@ const GiNaC::symbol& quadrature_tolerance();
 // pi at the current Digits, computed once per precision and thread.
 const GiNaC::numeric& pi_value();
 
-// Numeric helpers shared with tests and other back ends (exact at GiNaC's Digits).
-// W_m(theta0) = int_theta0^{pi/2} sin^{2m} t dt with sin theta0 = sqrt(b/v), for m = 0..mmax.
-std::vector<GiNaC::numeric> wallis_tail(int mmax, const GiNaC::numeric& b, const GiNaC::numeric& v);
-
 // Forces the registration of the functions above (static initialisation order across TUs).
 void register_special_functions();
 

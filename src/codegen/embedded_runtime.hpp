@@ -1,5 +1,5 @@
 // The runtime sources as text (generated at build time by tools/embed_text.py), pasted into
-// exported code: simd_double.hpp (SIMD lanes of the real block kernels), cauchy_double.hpp,
+// exported code: simd_double.hpp (SIMD lanes of the real block kernels), cauchy.hpp + cauchy_double.hpp,
 // hyp2f1_arb.hpp (closed forms with 2F1), limit_root.hpp
 // ('solve' profiles), gauss_legendre.hpp, growth_double.hpp and routes_double.hpp (the routes),
 // stresses.hpp (the stresses from the potentials), mechanics_double.hpp (traction, displacements),

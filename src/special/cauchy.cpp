@@ -4,16 +4,17 @@
 //   dcauchy(q, b, a, zeta)   = d/dzeta of the above
 //   cauchy_pv(q, b, a, x)    = principal value on the contact segment
 //
-// Near the contact the closed form M_k(zeta) = sum_{j<k} zeta^{k-1-j} N_j + zeta^k M_0(zeta) is
-// used with the polynomial collected, q(zeta) M_0(zeta), so that no cancellation between pieces
-// happens near zeta = b. Far from the contact (|zeta| > 3a) the closed form loses ~log10|zeta/a|^k
-// digits; there the asymptotic series -sum_j (sum_k q_k N_{j+k}) / zeta^{j+1} is summed instead.
+// The formulas (the polynomial part, M_0 with its one cut, the far series) are runtime/cauchy.hpp's,
+// the compiled back end's too, here at GiNaC's Digits; this file checks the arguments and registers
+// the functions.
 #include <cln/cln.h>
 
+#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <vector>
 
+#include "../codegen/runtime/cauchy.hpp"
 #include "punchline/special.hpp"
 
 namespace punchline {
@@ -30,27 +31,32 @@ const numeric& pi_value() {
     return pi;
 }
 
-std::vector<numeric> wallis_tail(int mmax, const numeric& b, const numeric& v) {
-    std::vector<numeric> W(static_cast<size_t>(mmax) + 1);
-    const numeric s2 = b / v;
-    const numeric sn = sqrt(s2), cs = sqrt(1 - s2);
-    W[0] = acos(sn);
-    numeric sp = sn;  // sin^{2m-1}(theta0)
-    for (int m = 1; m <= mmax; ++m) {
-        W[m] = numeric(2 * m - 1, 2 * m) * W[m - 1] + sp * cs / (2 * m);
-        sp *= s2;
-    }
-    return W;
-}
-
 namespace {
 
-numeric ipow(const numeric& z, int e) { return z.power(numeric(e)); }
-
-struct Piece {
-    std::vector<numeric> q;  // coefficients of q(t)
-    numeric b, a;
+// runtime/cauchy.hpp's policy for GiNaC numbers at the current Digits
+struct ExactNumbers {
+    using real = numeric;
+    using complex = numeric;
+    using list = std::vector<numeric>;
+    using scratch = std::vector<numeric>;
+    static constexpr int max_terms = std::numeric_limits<int>::max();
+    static numeric pi() { return pi_value(); }
+    static numeric sqrt(const numeric& z) { return GiNaC::sqrt(z); }
+    static bool beyond(const numeric& z, const numeric& r) { return abs(z) > r; }
+    static int series_terms(const numeric&, const numeric&) { return 8 * Digits + 40; }
+    static bool negligible(const numeric& term, const numeric& sum) {
+        static thread_local long digits = 0;
+        static thread_local numeric tol;
+        if (digits != Digits) tol = numeric(10).power(-static_cast<long>(Digits) - 4), digits = Digits;
+        return abs(term) <= tol * abs(sum);
+    }
+    template <class P>
+    static numeric at_kink(const P&, const numeric&, const numeric&, const numeric&) {
+        throw pole_error("cauchy_pv: logarithmic singularity at x = b", 1);
+    }
 };
+
+using Piece = punchline_runtime::PieceOf<ExactNumbers>;
 
 // The functions are registered with do_not_evalf_params(): exact arguments arrive exact, so that
 // a - zeta is formed before rounding (a quadrature node 1e-60 from the contact edge stays there).
@@ -70,118 +76,31 @@ bool numeric_args(const ex& q, const ex& b, const ex& a, const ex& z) {
 }
 
 Piece make_piece(const ex& q, const ex& b, const ex& a, const char* who) {
-    Piece p;
-    for (const ex& c : ex_to<lst>(q)) p.q.push_back(*number(c));
-    p.b = *number(b);
-    p.a = *number(a);
-    if (!p.a.is_real() || !p.b.is_real() || !p.a.is_positive() || p.b.is_negative() || p.b >= p.a)
+    std::vector<numeric> coefficients;
+    for (const ex& c : ex_to<lst>(q)) coefficients.push_back(*number(c));
+    const numeric nb = *number(b), na = *number(a);
+    if (!na.is_real() || !nb.is_real() || !na.is_positive() || nb.is_negative() || nb >= na)
         throw std::domain_error(std::string(who) + ": needs real 0 <= b < a");
-    return p;
+    return punchline_runtime::piece_of<ExactNumbers>(coefficients, static_cast<int>(coefficients.size()), nb, na);
 }
 
-// N_j = int_b^a t^j sqrt(t/(a-t)) dt = 2 a^{j+1} W_{j+1}, for j = 0..jmax.
-std::vector<numeric> moments(const Piece& p, int jmax) {
-    const std::vector<numeric> W = wallis_tail(jmax + 1, p.b, p.a);
-    std::vector<numeric> N(static_cast<size_t>(jmax) + 1);
-    numeric apow = p.a;
-    for (int j = 0; j <= jmax; ++j, apow *= p.a) N[j] = 2 * apow * W[j + 1];
-    return N;
+// the point, rounded where the far series takes it (exact powers of an exact point would grow
+// without bound)
+numeric point(const Piece& p, const ex& z) {
+    const numeric x = *number(z);
+    return ExactNumbers::beyond(x, 3 * p.a) ? ex_to<numeric>(x.evalf()) : x;
 }
-
-numeric poly(const std::vector<numeric>& q, const numeric& z) {
-    numeric r = 0;
-    for (size_t k = q.size(); k-- > 0;) r = r * z + q[k];
-    return r;
-}
-
-numeric dpoly(const std::vector<numeric>& q, const numeric& z) {
-    numeric r = 0;
-    for (size_t k = q.size(); k-- > 1;) r = r * z + q[k] * static_cast<int>(k);
-    return r;
-}
-
-// E(zeta) = M_0(zeta) - 2 arccos sqrt(b/a). For b = 0 this is -pi sqrt(zeta)/sqrt(zeta - a)
-// (two principal roots); for b > 0 it is 2 S artanh(S / r), S^2 = zeta/(a - zeta), r^2 = b/(a - b),
-// which is even in S, so the choice of root does not matter and the only cut is [b, a].
-numeric m0_excess(const Piece& p, const numeric& z) {
-    if (p.b.is_zero()) {
-        if (abs(z) < p.a) return -pi_value() * sqrt(z) / sqrt(z - p.a);
-        const numeric u = p.a / z;  // same function, written without the ratio of roots
-        return -pi_value() / sqrt(1 - u);
-    }
-    const numeric S = sqrt(z / (p.a - z)), r = sqrt(p.b / (p.a - p.b));
-    return 2 * S * atanh(S / r);
-}
-
-numeric m0_base(const Piece& p) { return 2 * acos(sqrt(p.b / p.a)); }
-
-// sum_k q_k sum_{j<k} zeta^{k-1-j} N_j  and its zeta-derivative
-numeric polynomial_part(const Piece& p, const std::vector<numeric>& N, const numeric& z, bool derivative) {
-    numeric r = 0;
-    for (size_t k = 1; k < p.q.size(); ++k) {
-        numeric inner = 0;
-        for (size_t j = 0; j < k; ++j) {
-            const int e = static_cast<int>(k - 1 - j);
-            if (!derivative) inner += ipow(z, e) * N[j];
-            else if (e > 0) inner += e * ipow(z, e - 1) * N[j];
-        }
-        r += p.q[k] * inner;
-    }
-    return r;
-}
-
-// -sum_j (sum_k q_k N_{j+k}) / zeta^{j+1}  (order 0) or its derivative (order 1)
-numeric far_series(const Piece& p, const numeric& z, int order) {
-    const int K = static_cast<int>(p.q.size());
-    int jmax = 8 * Digits + 40;
-    const std::vector<numeric> N = moments(p, jmax + K);
-    const numeric tol = ipow(numeric(10), -static_cast<int>(Digits) - 4);
-    numeric sum = 0, zp = ipow(z, order + 1);
-    int small_terms = 0;
-    for (int j = 0; j <= jmax; ++j, zp *= z) {
-        numeric mu = 0;
-        for (int k = 0; k < K; ++k) mu += p.q[k] * N[j + k];
-        const numeric term = (order == 0 ? -mu : numeric(j + 1) * mu) / zp;
-        sum += term;
-        if (abs(term) <= tol * abs(sum)) {
-            if (++small_terms >= 2) return sum;
-        } else {
-            small_terms = 0;
-        }
-    }
-    return sum;
-}
-
-bool far(const Piece& p, const numeric& z) { return abs(z) > 3 * p.a; }
 
 ex cauchy_evalf(const ex& q, const ex& b, const ex& a, const ex& z) {
     if (!numeric_args(q, b, a, z)) return cauchy(q, b, a, z).hold();
     const Piece p = make_piece(q, b, a, "cauchy");
-    const numeric x = *number(z);
-    if (far(p, x)) return far_series(p, ex_to<numeric>(x.evalf()), 0);
-    const std::vector<numeric> N = moments(p, static_cast<int>(p.q.size()));
-    const numeric qz = poly(p.q, x);
-    numeric r = polynomial_part(p, N, x, false);
-    if (!qz.is_zero()) r += qz * (m0_base(p) + m0_excess(p, x));
-    return r;
+    return punchline_runtime::cauchy(p, point(p, z));
 }
 
 ex dcauchy_evalf(const ex& q, const ex& b, const ex& a, const ex& z) {
     if (!numeric_args(q, b, a, z)) return dcauchy(q, b, a, z).hold();
     const Piece p = make_piece(q, b, a, "dcauchy");
-    const numeric x = *number(z);
-    if (far(p, x)) return far_series(p, ex_to<numeric>(x.evalf()), 1);
-    const std::vector<numeric> N = moments(p, static_cast<int>(p.q.size()));
-    const numeric E = m0_excess(p, x);
-    // M_0' = a E / (2 zeta (a - zeta)) + sqrt(b (a - b)) / ((a - zeta)(b - zeta))
-    numeric r = polynomial_part(p, N, x, true) + dpoly(p.q, x) * (m0_base(p) + E);
-    const numeric qz = poly(p.q, x);
-    if (!qz.is_zero()) {
-        numeric dm0 = p.a * E / (2 * x * (p.a - x));
-        if (!p.b.is_zero()) dm0 += sqrt(p.b * (p.a - p.b)) / ((p.a - x) * (p.b - x));
-        r += qz * dm0;
-    }
-    return r;
+    return punchline_runtime::dcauchy(p, point(p, z));
 }
 
 ex cauchy_pv_evalf(const ex& q, const ex& b, const ex& a, const ex& z) {
@@ -189,19 +108,8 @@ ex cauchy_pv_evalf(const ex& q, const ex& b, const ex& a, const ex& z) {
     const Piece p = make_piece(q, b, a, "cauchy_pv");
     const numeric x = *number(z);
     if (!x.is_real() || !x.is_positive() || x >= p.a) throw std::domain_error("cauchy_pv: needs real 0 < x < a");
-    const std::vector<numeric> N = moments(p, static_cast<int>(p.q.size()));
-    numeric r = polynomial_part(p, N, x, false);
-    const numeric qx = poly(p.q, x);
-    if (qx.is_zero()) return r;
-    numeric re_m0 = m0_base(p);  // for b = 0, Re E = 0 on the segment
-    if (!p.b.is_zero()) {
-        const numeric S = sqrt(x / (p.a - x)), rr = sqrt(p.b / (p.a - p.b));
-        // Re artanh(y) = artanh(1/y) for y > 1: the principal value across the cut (b, a)
-        if (S < rr) re_m0 += 2 * S * atanh(S / rr);
-        else if (S > rr) re_m0 += 2 * S * atanh(rr / S);
-        else throw pole_error("cauchy_pv: logarithmic singularity at x = b", 1);
-    }
-    return r + qx * re_m0;
+    const numeric S = p.b.is_zero() ? numeric(0) : sqrt(x / (p.a - x));
+    return punchline_runtime::cauchy_pv(p, x, S);
 }
 
 ex cauchy_eval(const ex& q, const ex& b, const ex& a, const ex& z) {

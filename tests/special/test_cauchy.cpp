@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <functional>
 
 #include "punchline/special.hpp"
 #include "support/ginac_eval.hpp"
@@ -125,5 +126,60 @@ TEST_CASE("cauchy_pv equals the principal value on the segment, and the mean of 
                 CHECK(below.imag() == doctest::Approx(-above.imag()).epsilon(1e-8));
             }
         }
+    }
+}
+
+TEST_CASE("at 50 digits cauchy, dcauchy and cauchy_pv equal their defining integrals by tanh-sinh") {
+    punchline::register_special_functions();
+    Digits = 50;
+    struct Exact {
+        numeric b, a;
+        std::vector<numeric> q;
+    };
+    const numeric i = ex_to<numeric>(I);
+    // the quadrature to 1e-48, and the functions held to 1e-45 of it
+    const auto integral = [](const std::function<numeric(const numeric&)>& g, const numeric& lo, const numeric& hi) {
+        return punchline::tanh_sinh(g, lo, hi, numeric(10).power(-48));
+    };
+    const std::vector<Exact> pieces = {{0, 2, {0, numeric(1, 3)}},
+                                       {numeric(6, 5), 2, {numeric(-2, 5), numeric(1, 3)}},
+                                       {numeric(1, 2), 3, {1, -2, numeric(1, 2), numeric(1, 4)}}};
+    for (const Exact& c : pieces) {
+        CAPTURE(c.b.to_double());
+        lst ql;
+        for (const numeric& v : c.q) ql.append(v);
+        const auto weighted = [&](const numeric& t) {
+            numeric r = 0;
+            for (size_t k = c.q.size(); k-- > 0;) r = r * t + c.q[k];
+            return sqrt(t / (c.a - t)) * r;
+        };
+        // off the segment: near it, on the real axis either side, beyond 3a (the far series)
+        for (const numeric& z : {1 + i / 2, 3 - i, numeric(-4, 5), c.a + numeric(2, 5), 25 + 7 * i}) {
+            CAPTURE(z.to_double());
+            const numeric want = integral([&](const numeric& t) { return weighted(t) / (t - z); }, c.b, c.a);
+            const numeric got = ex_to<numeric>(cauchy(ql, c.b, c.a, z).evalf());
+            CHECK(abs(got - want).to_double() <= 1e-45 * abs(want).to_double());
+            const numeric dwant =
+                integral([&](const numeric& t) { return weighted(t) / ((t - z) * (t - z)); }, c.b, c.a);
+            const numeric dgot = ex_to<numeric>(dcauchy(ql, c.b, c.a, z).evalf());
+            CHECK(abs(dgot - dwant).to_double() <= 1e-45 * abs(dwant).to_double());
+        }
+        // on it: the principal value as the two sides outside (x - d, x + d) and the symmetric
+        // difference inside, which is regular
+        for (const numeric& f : {numeric(3, 10), numeric(17, 20)}) {
+            const numeric x = c.b + (c.a - c.b) * f, d = std::min(x - c.b, c.a - x);
+            CAPTURE(x.to_double());
+            numeric want = integral([&](const numeric& u) { return (weighted(x + u) - weighted(x - u)) / u; }, 0, d);
+            if (x - d > c.b) want += integral([&](const numeric& t) { return weighted(t) / (t - x); }, c.b, x - d);
+            if (x + d < c.a) want += integral([&](const numeric& t) { return weighted(t) / (t - x); }, x + d, c.a);
+            const numeric got = ex_to<numeric>(cauchy_pv(ql, c.b, c.a, x).evalf());
+            CHECK(abs(got - want).to_double() <= 1e-45 * abs(want).to_double());
+        }
+        // at x = b > 0: finite where q(b) = 0 (a smooth profile), a logarithmic singularity where not
+        numeric qb = 0;
+        for (size_t k = c.q.size(); k-- > 0;) qb = qb * c.b + c.q[k];
+        if (c.b.is_zero()) continue;
+        if (qb.is_zero()) CHECK(is_a<numeric>(cauchy_pv(ql, c.b, c.a, c.b).evalf()));
+        else CHECK_THROWS_AS(cauchy_pv(ql, c.b, c.a, c.b).evalf(), pole_error);
     }
 }
