@@ -16,14 +16,18 @@
 
 namespace bench {
 
-// the median wall time of `runs` calls of f, in seconds
+// the median wall time of calls of f, in seconds: at least `runs` calls, and more (up to 201) until
+// a quarter of a second has passed, so that a row of a few milliseconds is the median of many runs
+// (one slow run of five, a neighbour's burst, moved such a row by 10%)
 inline double median_seconds(const std::function<void()>& f, int runs = 5) {
     using Clock = std::chrono::steady_clock;
     std::vector<double> t;
-    for (int r = 0; r < runs; ++r) {
+    double total = 0;
+    while (int(t.size()) < runs || (total < 0.25 && t.size() < 201)) {
         const auto t0 = Clock::now();
         f();
         t.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+        total += t.back();
     }
     std::sort(t.begin(), t.end());
     return t[t.size() / 2];

@@ -24,9 +24,12 @@ void parallel_for(Eigen::Index n, const std::function<void(Eigen::Index)>& f, un
 constexpr Eigen::Index points_per_block = 256;
 
 // f(begin, end) over consecutive ranges covering [0, n), on `threads` workers (0: all hardware
-// threads): ranges of `chunk` indices, grain <= chunk <= max(grain, 4096), the last with the
-// remainder (under 2 chunk); where there is one range, on the calling thread. For block kernels:
-// grain = points_per_block.
+// threads). Guided: each range is a share of what is left, (n - begin) / (2 threads), between a
+// least size (grain <= least <= max(grain, 4096)) and 64 times it, the last with the remainder
+// (under 2 least); so a worker streams through long stretches of memory (two cores taking turns
+// at 4096-point ranges ran a pressure line at 1.6x one core, these ranges at 1.8x) and the short
+// ranges at the end balance the load. Where there is one range, on the calling thread. For block
+// kernels: grain = points_per_block.
 void parallel_ranges(Eigen::Index n, const std::function<void(Eigen::Index, Eigen::Index)>& f, unsigned threads = 0,
                      const std::string& label = "", Eigen::Index grain = 1);
 

@@ -33,22 +33,32 @@ void parallel_ranges(Eigen::Index n, const std::function<void(Eigen::Index, Eige
                      const std::string& label, Eigen::Index grain) {
     if (n <= 0) return;
     if (threads == 0) threads = hardware_threads();
-    // about 64 ranges a thread (the last ones balance the load), each at least `grain`
-    const Eigen::Index chunk = std::max<Eigen::Index>({1, grain, std::min<Eigen::Index>(4096, n / (64 * threads) + 1)});
-    const Eigen::Index ranges = std::max<Eigen::Index>(1, n / chunk);  // the last takes the remainder
-    if (ranges == 1) {
+    // at least `grain`, and about 64 ranges a thread where the shares of what is left are small
+    const Eigen::Index least = std::max<Eigen::Index>({1, grain, std::min<Eigen::Index>(4096, n / (64 * threads) + 1)});
+    if (n < 2 * least) {
         check_interrupt();
         return f(0, n);
     }
-    threads = static_cast<unsigned>(std::min<Eigen::Index>(threads, ranges));
+    threads = static_cast<unsigned>(std::min<Eigen::Index>(threads, n / least));
     const bool bar = !label.empty() && ::isatty(STDERR_FILENO) && n >= 10000;
     std::atomic<Eigen::Index> next{0}, done{0};
+    // the next range [start, end): a share of what is left, the rest where less than 2 least would remain
+    auto claim = [&](Eigen::Index& start, Eigen::Index& end) {
+        Eigen::Index s = next.load();
+        do {
+            if (s >= n) return false;
+            const Eigen::Index left = n - s;
+            const Eigen::Index size = std::clamp<Eigen::Index>(left / (2 * threads), least, 64 * least);
+            end = left - size < least ? n : s + size;
+        } while (!next.compare_exchange_weak(s, end));
+        start = s;
+        return true;
+    };
     std::exception_ptr failure;
     std::mutex m;
     auto work = [&] {
         try {
-            for (Eigen::Index k; (k = next++) < ranges;) {
-                const Eigen::Index start = k * chunk, end = k + 1 == ranges ? n : start + chunk;
+            for (Eigen::Index start, end; claim(start, end);) {
                 check_interrupt();
                 f(start, end);
                 done += end - start;
@@ -56,7 +66,7 @@ void parallel_ranges(Eigen::Index n, const std::function<void(Eigen::Index, Eige
         } catch (...) {
             std::lock_guard<std::mutex> lock(m);
             if (!failure) failure = std::current_exception();
-            next = ranges;  // stop the others
+            next = n;  // stop the others
         }
     };
     std::vector<std::thread> pool;

@@ -1,5 +1,5 @@
-// parallel_ranges: every index once, ranges of at least the grain, one range on the calling
-// thread, a worker's exception rethrown on the caller.
+// parallel_ranges: every index once, guided ranges of at least the grain, one range on the
+// calling thread, a worker's exception rethrown on the caller.
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -37,7 +37,7 @@ Ranges split(Eigen::Index n, unsigned threads, Eigen::Index grain) {
 
 }  // namespace
 
-TEST_CASE("parallel_ranges covers [0, n) once, in ranges of at least the grain") {
+TEST_CASE("parallel_ranges covers [0, n) once, in guided ranges of at least the grain") {
     for (const Eigen::Index n : {1L, 7L, 255L, 256L, 511L, 512L, 1000L, 4097L, 100000L, 1234567L})
         for (const unsigned threads : {1u, 2u, 8u})
             for (const Eigen::Index grain : {Eigen::Index(1), punchline::points_per_block}) {
@@ -46,15 +46,20 @@ TEST_CASE("parallel_ranges covers [0, n) once, in ranges of at least the grain")
                 CAPTURE(grain);
                 const Ranges r = split(n, threads, grain);
                 Eigen::Index next = 0;
+                const Eigen::Index least = std::max<Eigen::Index>(grain, 4096);
                 for (size_t i = 0; i < r.calls.size(); ++i) {
                     const auto [b, e] = r.calls[i];
                     CHECK(b == next);
                     CHECK(e > b);
                     CHECK(e - b >= std::min(grain, n));
-                    CHECK(e - b < 2 * std::max<Eigen::Index>(grain, 4096));
-                    if (i + 1 < r.calls.size()) CHECK(e - b == r.calls[0].second);  // one size, but the last
+                    CHECK(e - b <= 64 * least);
+                    // shares of what is left: shrinking, the last under twice the least size
+                    if (i > 0 && i + 1 < r.calls.size()) CHECK(e - b <= r.calls[i - 1].second - r.calls[i - 1].first);
+                    if (i > 0 && i + 1 == r.calls.size()) CHECK(e - b < 2 * least);
                     next = e;
                 }
+                // long stretches first: a large n begins with ranges far above the least size
+                if (n == 1234567 && threads == 2) CHECK(r.calls[0].second >= 16 * 4096);
                 CHECK(next == n);
                 if (n < 2 * grain) {  // one range: on the caller, no thread started
                     CHECK(r.calls.size() == 1);
