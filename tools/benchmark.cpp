@@ -324,7 +324,7 @@ int benchmark(bool json, const std::string& dir, long n) {
                     n, 1});
     // surface displacements (runtime/mechanics_double.hpp): inside the contact the gap relation, or
     // with the coupling (Dundurs' beta = 0.3) the force left of each point by quadrature; outside,
-    // the march from the edges (1e3 and 1e4 points over 3 a: the cost per point and its growth)
+    // the march from the edges (1e3 to 1e5 points over 3 a: the cost per point and its growth)
     {
         const CompiledBackend cu(d, values, {FieldKind::potential, FieldKind::gap});
         const std::vector<double> inside(x.begin(), x.end());
@@ -339,9 +339,19 @@ int benchmark(bool json, const std::string& dir, long n) {
                    double(xs.size()) * 1e9;
         };
         rows.push_back({"uz/compiled/1", per_point(inside, 0, 0, 0, false), n, 1});
+        // ux with the coupling: points over the contact (stick and slip zones), and 1e3 points within
+        // 1e-3 a of its left edge (where every node of the force and of the march near a* takes a
+        // growth route)
+        for (const long k : {1000L, 100000L}) {
+            std::vector<double> spread;
+            for (long i = 0; i < k; ++i) spread.push_back(inside[size_t(i * (long(inside.size()) - 1) / (k - 1))]);
+            rows.push_back({"ux-coupled-" + std::to_string(k) + "/compiled/1",
+                            per_point(spread, astar_len, friction, 0.3, true), k, 1});
+        }
         const std::vector<double> few(inside.begin(), inside.begin() + std::min<long>(n, 1000));
-        rows.push_back({"ux-coupled/compiled/1", per_point(few, astar_len, friction, 0.3, true), long(few.size()), 1});
-        for (const long k : {1000L, 10000L}) {
+        rows.push_back(
+            {"ux-coupled-near-edge/compiled/1", per_point(few, astar_len, friction, 0.3, true), long(few.size()), 1});
+        for (const long k : {1000L, 10000L, 100000L}) {
             std::vector<double> out_x;
             for (long i = 0; i < k; ++i) out_x.push_back(6.2 + 1e-3 + 3 * a_len * double(i) / double(k));
             rows.push_back({"uz-outside-" + std::to_string(k) + "/compiled/1", per_point(out_x, 0, 0, 0, false), k, 1});

@@ -388,6 +388,38 @@ TEST_CASE("compiled displacements with the normal-tangential coupling equal the 
     }
 }
 
+TEST_CASE("a dense line's displacements equal its points one at a time") {
+    // a point's piece from the one before: between close points one 4-point panel (their nodes in
+    // shared lines), for a point alone the graded panels from the edge. uz outside the contact: the
+    // march of the potentials; ux with the coupling inside: the force left of each point
+    Cache cache;
+    const std::string head = "param A = 0.7\nparam R = 3\nparam b = 1.2\nparam C = 0.2\n";
+    const std::vector<std::pair<std::string, double>> cases = {
+        {head + "gap = rounded(b, R)", 2.5},
+        {head + "frame x0 = -a/2\nedges smooth smooth\ngap = sympower(2.5, C)", 2.0},
+        {test::shipped_profile("power.prof"), 2.0}};
+    for (const auto& [profile, a] : cases) {
+        CAPTURE(profile);
+        test::Engine e(profile, {{"a", test::Engine::q(a)}}, 20);
+        const CompiledBackend k(*e.derivation, e.values, {FieldKind::potential, FieldKind::gap});
+        const double x0 = k.frame_x0(a), xref = x0 + 3 * a, beta = 0.3;
+        std::vector<double> xs;  // a before the contact to a beyond it, the edges and kinks among the points
+        for (int i = 0; i <= 3000; ++i) xs.push_back(x0 - a + 3 * a * (i + 0.5) / 3001.0);
+        for (const bool tangential : {false, true}) {
+            CAPTURE(tangential);
+            auto line = [&](const std::vector<double>& x) {
+                return tangential ? k.ux_line(a, 0, 0, beta, x, xref) : k.uz_line(a, 0, 0, beta, x, xref);
+            };
+            const std::vector<double> dense = line(xs);
+            double scale = 0;
+            for (const double v : dense) scale = std::max(scale, std::abs(v));
+            double worst = 0;
+            for (size_t i = 0; i < xs.size(); i += 7) worst = std::max(worst, std::abs(dense[i] - line({xs[i]})[0]));
+            CHECK(worst <= 1e-13 * scale);
+        }
+    }
+}
+
 TEST_CASE("a 'solve' profile on the compiled backend: the unknown solved in double, p'(s) through it") {
     Cache cache;
     setenv("PUNCHLINE_CXX", "/bin/false", 1);  // shipped: built in

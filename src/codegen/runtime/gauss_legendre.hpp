@@ -50,6 +50,10 @@ inline const QuadratureRule& gauss_legendre16() {
     static const QuadratureRule r = gauss_legendre_rule(int(panel_nodes));
     return r;
 }
+inline const QuadratureRule& gauss_legendre4() {
+    static const QuadratureRule r = gauss_legendre_rule(4);
+    return r;
+}
 inline const QuadratureRule& gauss_legendre24() {
     static const QuadratureRule r = gauss_legendre_rule(24);
     return r;

@@ -117,6 +117,47 @@ void traction_line(Fields& F, double a, double astar, double f, const double* xs
     }
 }
 
+// Nodes a line of a marched integrand takes at most (its callers' buffers).
+constexpr size_t march_batch = 256;
+
+// A march's pieces: I[k] = int f from ends[k - 1] to ends[k] (ends[-1] = start; either direction),
+// each by `graded(from, to)`, or, where `smooth(lo, hi)` (the piece is short against its distance
+// to every singular point), by one 4-point Gauss panel, the nodes of such pieces given to
+// f(nodes, values, m) a batch at a time: a dense line costs 4 nodes a point, not two graded 16-point
+// panels, in lines of march_batch nodes, not 16.
+template <class F, class Graded, class Smooth>
+void march_pieces(const F& f, const Graded& graded, const Smooth& smooth, double start, const double* ends, size_t n,
+                  double* I) {
+    const QuadratureRule& rule = gauss_legendre4();
+    constexpr size_t per_piece = 4, batch = march_batch / per_piece;
+    double nodes[march_batch], values[march_batch];
+    size_t pending[batch], waiting = 0;
+    auto flush = [&] {
+        f(static_cast<const double*>(nodes), values, waiting * per_piece);
+        for (size_t b = 0; b < waiting; ++b) {
+            double v = 0;
+            for (size_t k = 0; k < per_piece; ++k) v += rule.weights[k] * values[b * per_piece + k];
+            I[pending[b]] *= v;  // its signed length, set when it was queued
+        }
+        waiting = 0;
+    };
+    double at = start;
+    for (size_t k = 0; k < n; at = ends[k++]) {
+        const double to = ends[k];
+        I[k] = 0;
+        if (to == at) continue;
+        if (!smooth(std::min(at, to), std::max(at, to))) {
+            I[k] = graded(at, to);
+            continue;
+        }
+        for (size_t j = 0; j < per_piece; ++j) nodes[waiting * per_piece + j] = at + (to - at) * rule.nodes[j];
+        I[k] = to - at;
+        pending[waiting++] = k;
+        if (waiting == batch) flush();
+    }
+    if (waiting) flush();
+}
+
 // The normal surface displacement u(x) of contact length a at each x, relative to the left contact
 // edge. Inside the contact it follows the profile (the gap relation u = -(gap(x) - gap(x0))); outside,
 // u' = -2A Im phi(t - i0), marched outwards from each edge through the points in order.
@@ -156,7 +197,7 @@ void displacement_line(Fields& F, double a, const double* xs, size_t n, double* 
     // puts a point on its edge) count 0: their weights are below rounding, the integrand bounded
     const double tol = 64 * std::numeric_limits<double>::epsilon() * a;
     auto regular = [&](const double* t, double* v, size_t m) {  // a panel's nodes: one potential line
-        cd w[panel_nodes], phi[panel_nodes];
+        cd w[march_batch], phi[march_batch];
         for (size_t j = 0; j < m; ++j) w[j] = cd(t[j], 0.0);
         F.potentials(a, w, phi, m);
         for (size_t j = 0; j < m; ++j) {
@@ -173,20 +214,36 @@ void displacement_line(Fields& F, double a, const double* xs, size_t n, double* 
     // down to 1e-7 a leave 16-point Gauss 1e-14 of the field there, and no closer (each of those
     // nodes takes the potentials' growth route); a square edge's regular part is graded to rounding
     const double floor_l = F.left_square() ? 0.0 : 4e-7 * a, floor_r = F.right_square() ? 0.0 : 4e-7 * a;
-    std::sort(right.begin(), right.end(), [&](size_t i, size_t j) { return xs[i] < xs[j]; });
+    // the potentials are analytic off the contact: a piece's singular point is the nearer edge
+    auto march = [&](std::vector<size_t>& side, double edge, double floor) {
+        const bool right_side = edge == xr;
+        std::sort(side.begin(), side.end(),
+                  [&](size_t i, size_t j) { return right_side ? xs[i] < xs[j] : xs[i] > xs[j]; });
+        std::vector<double> ends(side.size()), I(side.size());
+        for (size_t k = 0; k < side.size(); ++k) ends[k] = xs[side[k]];
+        auto graded = [&](double from, double to) {  // towards `from`, each piece knowing its distance
+            const std::vector<std::pair<double, double>> at = {{from, std::max(std::abs(from - edge), floor)}};
+            return right_side ? graded_integral_over<double>(regular, from, to, at)
+                              : -graded_integral_over<double>(regular, to, from, at);
+        };
+        auto smooth = [&](double lo, double hi) { return 32 * (hi - lo) <= (right_side ? lo - xr : xl - hi); };
+        march_pieces(regular, graded, smooth, edge, ends.data(), ends.size(), I.data());
+        return I;
+    };
+    const std::vector<double> Ir = march(right, xr, floor_r);
     double at = xr, value = -(gap[1] - zl);
-    for (const size_t i : right) {  // each piece knows its distance from the edge
-        value += graded_integral_over<double>(regular, at, xs[i], {{at, std::max(at - xr, floor_r)}}) -
-                 2 * A * kr * (std::sqrt(xs[i] - xr) - std::sqrt(at - xr));
+    for (size_t k = 0; k < right.size(); ++k) {  // each piece knows its distance from the edge
+        const size_t i = right[k];
+        value += Ir[k] - 2 * A * kr * (std::sqrt(xs[i] - xr) - std::sqrt(at - xr));
         at = xs[i];
         out[i] = value;
     }
-    std::sort(left.begin(), left.end(), [&](size_t i, size_t j) { return xs[i] > xs[j]; });
+    const std::vector<double> Il = march(left, xl, floor_l);
     at = xl;
     value = 0;
-    for (const size_t i : left) {
-        value -= graded_integral_over<double>(regular, xs[i], at, {{at, std::max(xl - at, floor_l)}}) +
-                 2 * A * kl * (std::sqrt(xl - xs[i]) - std::sqrt(xl - at));
+    for (size_t k = 0; k < left.size(); ++k) {
+        const size_t i = left[k];
+        value += Il[k] - 2 * A * kl * (std::sqrt(xl - xs[i]) - std::sqrt(xl - at));
         at = xs[i];
         out[i] = value;
     }
@@ -210,18 +267,21 @@ void cumulative_force(Fields& F, double len, const double* xs, size_t n, double*
     // within which the pressure puts a point on its edge)
     std::vector<std::pair<double, double>> singular = {{theta(len / 2), 0.0}, {0.0, 1e-3}, {pi, 1e-3}};
     for (const double b : F.pressure_kinks(len)) singular.push_back({theta(b), 0.0});
-    auto g = [&](const double* th, double* v, size_t m) {  // a panel's nodes: one pressure line
-        double x[panel_nodes];
-        for (size_t j = 0; j < m; ++j) {
-            const double s = std::sin(th[j] / 2);
-            x[j] = x0 + len * s * s;
+    // the integrand at m nodes theta: one pressure line (x = x0 + len sin^2(theta/2), the Jacobian
+    // len sin(theta/2) cos(theta/2)), the square edges' K / sqrt(d) taken off
+    auto g = [&](const double* th, double* v, size_t m) {
+        double x[march_batch], jac[march_batch];
+        for (long j = 0; j < long(m); j += lanes) {
+            const vreal half = 0.5 * vm::load(th, j, long(m)), s = vm::sin(half), c = vm::cos(half);
+            vm::store(x, j, long(m), x0 + len * (s * s));
+            vm::store(jac, j, long(m), len * (s * c));
         }
         F.pressure_line(len, x, v, m);
         for (size_t j = 0; j < m; ++j) {
             const double xi = x[j] - x0;  // the local position the pressure line gives its kernel
             if (kl != 0) v[j] -= kl / std::sqrt(xi);
             if (kr != 0) v[j] -= kr / std::sqrt(len - xi);
-            v[j] *= (len / 2) * std::sin(th[j]);
+            v[j] *= jac[j];
         }
     };
     auto piece = [&](double lo, double hi) {  // each singular point at its distance from [lo, hi]
@@ -231,6 +291,14 @@ void cumulative_force(Fields& F, double len, const double* xs, size_t n, double*
             points.push_back({c, std::max(d, std::abs(t - c))});
         }
         return graded_integral_over<double>(g, lo, hi, points);
+    };
+    // A piece between close points, shorter than 1/32 of its distance to every singular point (the
+    // ends at theta = 0 and pi counted where they are), is smooth on its scale: one 4-point Gauss
+    // panel leaves ~128^-8 of it (theory.md §9), and the nodes of many such pieces share one line.
+    auto smooth = [&](double lo, double hi) {
+        double dist = std::min(lo, pi - hi);
+        for (const auto& [t, d] : singular) dist = std::min(dist, std::max(d, std::abs(t - std::clamp(t, lo, hi))));
+        return 32 * (hi - lo) <= dist;
     };
     auto edges = [&](double xi) {  // int_0^xi of the square edges' K / sqrt(d)
         return 2 * kl * std::sqrt(xi) + 2 * kr * (std::sqrt(len) - std::sqrt(len - xi));
@@ -243,16 +311,16 @@ void cumulative_force(Fields& F, double len, const double* xs, size_t n, double*
         if (local[i] > 0) order.push_back(i);
     }
     std::sort(order.begin(), order.end(), [&](size_t i, size_t j) { return local[i] < local[j]; });
-    double at = 0, sum = 0, carry = 0;  // Neumaier's compensated sum of the pieces
-    for (const size_t i : order) {
-        const double to = theta(local[i]);
-        if (to > at) {
-            const double v = piece(at, to), t = sum + v;
-            carry += std::abs(sum) >= std::abs(v) ? (sum - t) + v : (v - t) + sum;
-            sum = t;
-            at = to;
-        }
-        out[i] = sum + carry + edges(local[i]);
+    // each point's piece from the one before, then their sum
+    std::vector<double> ends(order.size()), value(order.size());
+    for (size_t k = 0; k < order.size(); ++k) ends[k] = theta(local[order[k]]);
+    march_pieces(g, piece, smooth, 0.0, ends.data(), ends.size(), value.data());
+    double sum = 0, carry = 0;  // Neumaier's compensated sum of the pieces
+    for (size_t k = 0; k < order.size(); ++k) {
+        const double v = value[k], t = sum + v;
+        carry += std::abs(sum) >= std::abs(v) ? (sum - t) + v : (v - t) + sum;
+        sum = t;
+        out[order[k]] = sum + carry + edges(local[order[k]]);
     }
 }
 
