@@ -183,6 +183,10 @@ class CppExport:
         p = subprocess.run([cxx, "-std=c++17", "-O2", "-Wall", "-Wextra", "-pedantic", "-Werror", *solve, "-I", tmp,
                             driver, "-o", self.exe, *libs], capture_output=True, text=True)
         check("exported header compiles warning-free", p.returncode == 0, p.stderr[:2000])
+        # and without SIMD (the scalar forms of the runtime's lanes), as a user without xsimd builds it
+        p = subprocess.run([cxx, "-std=c++17", "-O2", "-Wall", "-Wextra", "-pedantic", "-Werror", "-DPUNCHLINE_NO_SIMD",
+                            *solve, "-I", tmp, "-c", driver, "-o", os.devnull], capture_output=True, text=True)
+        check("exported header compiles warning-free without SIMD", p.returncode == 0, p.stderr[:2000])
 
     def raw(self, lines):
         p = subprocess.run([self.exe], input="\n".join(lines) + "\n", capture_output=True, text=True, timeout=300)

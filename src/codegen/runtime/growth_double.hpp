@@ -213,6 +213,23 @@ inline std::complex<double> reciprocal(std::complex<double> q) {
     return {q.real() * r, -q.imag() * r};
 }
 
+#ifdef PUNCHLINE_SIMD
+// reciprocal in every lane; where a lane is out of its range, the scalar form in every lane
+inline vcplx reciprocal(const vcplx& q) {
+    const vreal n = q.re * q.re + q.im * q.im;
+    if (!xsimd::all((n > 1e-290) & (n < 1e290)))
+        return vm::lanewise_c(q, [](std::complex<double> v) { return reciprocal(v); });
+    const vreal r = 1.0 / n;
+    return {q.re * r, vm::neg(q.im) * r};
+}
+inline vcplx times_i(const vcplx& z) { return {vm::neg(z.im), z.re}; }
+inline vreal real_part(const vcplx& z) { return z.re; }
+inline vreal imag_part(const vcplx& z) { return z.im; }
+#endif
+inline std::complex<double> times_i(std::complex<double> z) { return {-z.imag(), z.real()}; }
+inline double real_part(std::complex<double> z) { return z.real(); }
+inline double imag_part(std::complex<double> z) { return z.imag(); }
+
 // The growth route of the potentials at w: nullopt where potential_takes_growth says no. `closed(a1,
 // w, derivative)` is the closed form at contact length a1, asked only for the potentials wanted
 // (want_phi, want_dphi; the other comes back 0); x0 the left edge at a.
@@ -231,24 +248,36 @@ std::optional<PotentialPair> potentials_by_growth(const Density& density, const 
     if (!shortg && want_dphi) base.v[1] = closed(a1, w, true);
     // At tau = a - s: w - l(s) = eps_l + beta tau, w - r(s) = eps_r + (1 + beta) tau. Sums keep
     // the imaginary part of w as it is (its sign of zero picks the side of a cut on the real axis).
-    auto shifted = [](cd e, double d) { return cd(e.real() + d, e.imag()); };
     const double pi = 3.14159265358979323846;
     // the flat punch of width s at w: phi = i / (2 pi rl rr), phi' = -i / (4 pi) (1 / (nl rl rr) +
-    // 1 / (rl nr rr)) = -i / (4 pi) (nl + nr) / (rl rr)^3, with rl^2 = nl, rr^2 = nr
-    auto flat = [&](double tau, double p) {
-        const cd nl = shifted(eps_l, beta * tau), nr = shifted(eps_r, (1 + beta) * tau);
-        const cd q = reciprocal(sqrt_c(nl) * sqrt_c(nr)), t = (p / (2 * pi)) * q;
-        PotentialPair r;
-        r.v[0] = cd(-t.imag(), t.real());  // i t
-        r.v[1] = -0.5 * (r.v[0] * ((nl + nr) * (q * q)));
-        return r;
+    // 1 / (rl nr rr)) = -i / (4 pi) (nl + nr) / (rl rr)^3, with rl^2 = nl, rr^2 = nr; the nodes of
+    // a panel in SIMD lanes (this route is most of a displacement line next to a smooth edge)
+    const double im_l = eps_l.imag(), im_r = eps_r.imag();
+    auto flat = [&](const vreal& tau, const vreal& p, vcplx& phi, vcplx& dphi) {
+        const vcplx nl(eps_l.real() + beta * tau, vreal(im_l)), nr(eps_r.real() + (1 + beta) * tau, vreal(im_r));
+        const vcplx q = reciprocal(vm::sqrt_c(nl) * vm::sqrt_c(nr));
+        const vreal c = p / (2 * pi);
+        phi = times_i(vcplx(c * real_part(q), c * imag_part(q)));
+        dphi = -0.5 * (phi * ((nl + nr) * (q * q)));
     };
     // a quadrature panel's nodes at once: the density in one call (a block kernel's SIMD lanes)
     auto integrand = [&](const double* tau, PotentialPair* out, size_t n) {
-        double sigma[panel_nodes], p[panel_nodes];                // n: graded_integral's panel
+        // n: graded_integral's panel. sigma is zeroed first: without SIMD, GCC 12 warns that it
+        // may be read unset (-Wmaybe-uninitialized, an exported header built with -Werror)
+        double sigma[panel_nodes] = {}, p[panel_nodes];
         for (size_t k = 0; k < n; ++k) sigma[k] = span - tau[k];  // width a - tau
         densities(density, sigma, p, n);
-        for (size_t k = 0; k < n; ++k) out[k] = flat(tau[k], p[k]);
+        double v[2][2 * panel_nodes];  // phi and phi', real and imaginary parts interleaved
+        for (long k = 0; k < long(n); k += lanes) {
+            vcplx phi, dphi;
+            flat(vm::load(tau, k, long(n)), vm::load(p, k, long(n)), phi, dphi);
+            vm::store_c(v[0], k, long(n), phi);
+            vm::store_c(v[1], k, long(n), dphi);
+        }
+        for (size_t k = 0; k < n; ++k) {
+            out[k].v[0] = cd(v[0][2 * k], v[0][2 * k + 1]);
+            out[k].v[1] = cd(v[1][2 * k], v[1][2 * k + 1]);
+        }
     };
     // the factor of each moving edge is singular at tau_s = -eps / kappa, off the real axis by
     // |Im eps| / kappa: graded towards its nearest real point from both sides
