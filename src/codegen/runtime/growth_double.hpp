@@ -223,12 +223,8 @@ inline vcplx reciprocal(const vcplx& q) {
     return {q.re * r, vm::neg(q.im) * r};
 }
 inline vcplx times_i(const vcplx& z) { return {vm::neg(z.im), z.re}; }
-inline vreal real_part(const vcplx& z) { return z.re; }
-inline vreal imag_part(const vcplx& z) { return z.im; }
 #endif
 inline std::complex<double> times_i(std::complex<double> z) { return {-z.imag(), z.real()}; }
-inline double real_part(std::complex<double> z) { return z.real(); }
-inline double imag_part(std::complex<double> z) { return z.imag(); }
 
 // The growth route of the potentials at w: nullopt where potential_takes_growth says no. `closed(a1,
 // w, derivative)` is the closed form at contact length a1, asked only for the potentials wanted
@@ -257,7 +253,7 @@ std::optional<PotentialPair> potentials_by_growth(const Density& density, const 
         const vcplx nl(eps_l.real() + beta * tau, vreal(im_l)), nr(eps_r.real() + (1 + beta) * tau, vreal(im_r));
         const vcplx q = reciprocal(vm::sqrt_c(nl) * vm::sqrt_c(nr));
         const vreal c = p / (2 * pi);
-        phi = times_i(vcplx(c * real_part(q), c * imag_part(q)));
+        phi = times_i(vcplx(c * vm::re(q), c * vm::im(q)));
         dphi = -0.5 * (phi * ((nl + nr) * (q * q)));
     };
     // a quadrature panel's nodes at once: the density in one call (a block kernel's SIMD lanes)

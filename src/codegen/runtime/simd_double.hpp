@@ -279,6 +279,7 @@ using vcplx = cplx;
 namespace vm {
 
 inline double re(cplx z) { return z.real(); }
+inline double im(cplx z) { return z.imag(); }
 inline cplx sqrt_c(cplx z) { return punchline_runtime::sqrt_c(z); }
 inline cplx abs_c(cplx z) { return cplx(std::abs(z)); }
 inline cplx gamma_c(double x) { return cplx(std::tgamma(x)); }
@@ -322,6 +323,7 @@ inline void store_c(double* out, long i, long n, const vcplx& v, long stride = 2
 
 #ifdef PUNCHLINE_SIMD
 inline vreal re(const vcplx& z) { return z.re; }
+inline vreal im(const vcplx& z) { return z.im; }
 inline vcplx select(const vmask& m, const vcplx& a, const vcplx& b) {
     return {xsimd::select(m, a.re, b.re), xsimd::select(m, a.im, b.im)};
 }
