@@ -39,6 +39,7 @@ struct ExactNumbers {
     using complex = numeric;
     using list = std::vector<numeric>;
     using scratch = std::vector<numeric>;
+    using series = std::vector<numeric>;
     static constexpr int max_terms = std::numeric_limits<int>::max();
     static numeric pi() { return pi_value(); }
     static numeric sqrt(const numeric& z) { return GiNaC::sqrt(z); }

@@ -10,8 +10,9 @@
 // back end and exported C++ headers (runtime/cauchy_double.hpp, pasted after this text) with
 // doubles. A policy `Num` says what differs:
 //   real, complex                 the number types
-//   list, scratch                 lists of reals (resize(n), [k]): a piece's coefficients (at most
-//                                 max_terms, clipped there), and the moments (up to the far series')
+//   list, scratch, series         lists of reals (resize(n), [k]): a piece's coefficients (at most
+//                                 max_terms, clipped there), the moments (up to the far series'),
+//                                 and the far series' coefficients
 //   pi(), sqrt(complex)           pi; the principal square root
 //   beyond(z, r)                  |z| > r
 //   series_terms(z, a), negligible(term, sum)   the far series' length and its stopping test
@@ -66,6 +67,11 @@ struct PieceOf {
     real b = real(0), a = real(0);
     real m0_const = real(0);  // Re M_0 on the flat part: 2 acos sqrt(b/a)
     real r = real(0);         // sqrt(b/(a - b)): where M_0's arctanh changes branch
+    // The far series' coefficients mu_j = sum_k q_k N_{j+k}, j < mu_count: computed at the series'
+    // first use (most lines have no far point), then shared by every far point, which would
+    // otherwise recompute ~40 moments each.
+    mutable typename Num::series mu;
+    mutable int mu_count = 0;
 };
 
 template <class Num, class Q>
@@ -116,20 +122,36 @@ typename Num::complex m0_excess(const PieceOf<Num>& p, const typename Num::compl
     return R(2) * S * atanh(S / p.r);
 }
 
-// |z| > 3a: -sum_j mu_j / z^{j+1} (order 0) or its derivative (order 1), mu_j = sum_k q_k N_{j+k}
+// The far series' coefficients mu_j = sum_k q_k N_{j+k}, j = 0..jmax, into the piece (the same
+// moments, so the same mu_j, whatever jmax was asked first)
+template <class Num>
+void far_coefficients(const PieceOf<Num>& p, int jmax) {
+    using R = typename Num::real;
+    if (p.mu_count > jmax) return;
+    typename Num::scratch N;
+    moments<Num>(p.b, p.a, jmax + p.n, N);
+    p.mu.resize(jmax + 1);
+    for (int j = 0; j <= jmax; ++j) {
+        R mu = R(0);
+        for (int k = 0; k < p.n; ++k) mu += p.q[k] * N[j + k];
+        p.mu[j] = mu;
+    }
+    p.mu_count = jmax + 1;
+}
+
+// |z| > 3a: -sum_j mu_j / z^{j+1} (order 0) or its derivative (order 1), until two terms in a row
+// are negligible
 template <class Num>
 typename Num::complex far_series(const PieceOf<Num>& p, const typename Num::complex& z, int order) {
     using R = typename Num::real;
     using C = typename Num::complex;
     const int jmax = Num::series_terms(z, p.a);
-    typename Num::scratch N;
-    moments<Num>(p.b, p.a, jmax + p.n, N);
+    far_coefficients(p, jmax);
     const C inv = R(1) / z;
     C sum = C(R(0)), zp = order == 0 ? inv : inv * inv;  // 1 / z^(j + 1 + order)
     int small = 0;
     for (int j = 0; j <= jmax; ++j, zp *= inv) {
-        R mu = R(0);
-        for (int k = 0; k < p.n; ++k) mu += p.q[k] * N[j + k];
+        const R& mu = p.mu[j];
         const C term = (order == 0 ? -mu : R(j + 1) * mu) * zp;
         sum += term;
         if (Num::negligible(term, sum)) {

@@ -52,6 +52,7 @@ struct DoubleNumbers {
     using complex = cplx;
     using list = FixedList<max_piece_terms>;
     using scratch = FixedList<max_series_terms + max_piece_terms + 2>;
+    using series = FixedList<max_series_terms + 1>;
     static constexpr int max_terms = max_piece_terms;
     static double pi() { return punchline_runtime::pi; }
     static cplx sqrt(cplx z) { return sqrt_c(z); }
@@ -100,8 +101,24 @@ inline vreal cauchy_pv(const Piece& p, const vreal& x) {
 }
 
 // cauchy and dcauchy in every lane (a complex point each): the scalar formulas, their branches
-// selects; a block with a lane beyond 3a (the far series) takes the scalar code in every lane.
+// selects; a block with every lane beyond 3a takes the far series in lanes, a block with some the
+// scalar code in every lane.
 inline vmask beyond(const vcplx& z, double r) { return z.re * z.re + z.im * z.im > r * r; }
+
+// The far series in lanes, every one beyond 3a: as many terms as the lane nearest the contact
+// needs (the scalar code's length there, without its early stop), summed from the last (Horner in
+// 1/z), the piece's mu_j shared with the scalar code.
+inline vcplx far_series(const Piece& p, const vcplx& z, int order) {
+    double r2[lanes];
+    (z.re * z.re + z.im * z.im).store_unaligned(r2);
+    const double nearest = std::sqrt(*std::min_element(r2, r2 + lanes));
+    const int jmax = DoubleNumbers::series_terms(cplx(nearest, 0.0), p.a);
+    far_coefficients(p, jmax);
+    const vcplx inv = 1.0 / z;
+    vcplx s(0.0);
+    for (int j = jmax; j >= 0; --j) s = s * inv + (order == 0 ? -p.mu[j] : (j + 1) * p.mu[j]);
+    return order == 0 ? s * inv : s * inv * inv;
+}
 
 inline vcplx m0_excess(const Piece& p, const vcplx& z) {
     if (p.b == 0) {
@@ -115,10 +132,18 @@ inline vcplx m0_excess(const Piece& p, const vcplx& z) {
     return 2.0 * S * vm::atanh(S / p.r);
 }
 
+// As the scalar m0_excess_near: a block wholly beyond 3a (the far series) needs no M_0; in a block
+// with some lanes there, theirs are not used (the block takes the scalar code).
+inline vcplx m0_excess_near(const Piece& p, const vcplx& z) {
+    return vm::all(beyond(z, 3 * p.a)) ? vcplx(0.0) : m0_excess(p, z);
+}
+
 inline vmask is_zero(const vcplx& z) { return (z.re == 0.0) & (z.im == 0.0); }
 
 inline vcplx cauchy(const Piece& p, const vcplx& z, const vcplx& E) {
-    if (xsimd::any(beyond(z, 3 * p.a))) return vm::lanewise_c(z, [&](cplx v) { return cauchy(p, v); });
+    const vmask far = beyond(z, 3 * p.a);
+    if (vm::all(far)) return far_series(p, z, 0);
+    if (xsimd::any(far)) return vm::lanewise_c(z, [&](cplx v) { return cauchy(p, v); });
     const vcplx r = horner(p.c, p.n - 1, z, false), qz = horner(p.q, p.n, z, false);
     const vmask zero = is_zero(qz);
     if (vm::all(zero)) return r;
@@ -126,7 +151,9 @@ inline vcplx cauchy(const Piece& p, const vcplx& z, const vcplx& E) {
 }
 
 inline vcplx dcauchy(const Piece& p, const vcplx& z, const vcplx& E) {
-    if (xsimd::any(beyond(z, 3 * p.a))) return vm::lanewise_c(z, [&](cplx v) { return dcauchy(p, v); });
+    const vmask far = beyond(z, 3 * p.a);
+    if (vm::all(far)) return far_series(p, z, 1);
+    if (xsimd::any(far)) return vm::lanewise_c(z, [&](cplx v) { return dcauchy(p, v); });
     const vcplx r = horner(p.c, p.n - 1, z, true) + horner(p.q, p.n, z, true) * (p.m0_const + E);
     const vcplx qz = horner(p.q, p.n, z, false);
     const vmask zero = is_zero(qz);
@@ -136,8 +163,8 @@ inline vcplx dcauchy(const Piece& p, const vcplx& z, const vcplx& E) {
     return vm::select(zero, r, r + qz * dm0);
 }
 
-inline vcplx cauchy(const Piece& p, const vcplx& z) { return cauchy(p, z, m0_excess(p, z)); }
-inline vcplx dcauchy(const Piece& p, const vcplx& z) { return dcauchy(p, z, m0_excess(p, z)); }
+inline vcplx cauchy(const Piece& p, const vcplx& z) { return cauchy(p, z, m0_excess_near(p, z)); }
+inline vcplx dcauchy(const Piece& p, const vcplx& z) { return dcauchy(p, z, m0_excess_near(p, z)); }
 #endif
 
 // The same for one call: the set-up and the point together.
