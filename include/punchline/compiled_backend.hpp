@@ -88,9 +88,10 @@ public:
     // phi(a, w) (or phi') at n points, each by its route (exact, growth, closed form in blocks)
     void potential_line(double a, const std::complex<double>* w, std::complex<double>* out, size_t n,
                         bool derivative) const;
-    // both at once (either may be null): one block kernel computes what they share
+    // both at once (either may be null): one block kernel computes what they share. `nodes`: the
+    // points are a quadrature's (runtime/routes_double.hpp's PotentialLine::nodes)
     void potentials_line(double a, const std::complex<double>* w, std::complex<double>* phi, std::complex<double>* dphi,
-                         size_t n) const;
+                         size_t n, bool nodes = false) const;
 
     const KernelLibrary& library() const { return *lib_; }
     const Derivation& derivation() const { return *derivation_; }

@@ -206,6 +206,9 @@ struct CompiledBackend::MechanicsFields {
     void potentials(double a, const std::complex<double>* w, std::complex<double>* phi, size_t n) const {
         b->potentials_line(a, w, phi, nullptr, n);
     }
+    void potential_nodes(double a, const std::complex<double>* w, std::complex<double>* phi, size_t n) const {
+        b->potentials_line(a, w, phi, nullptr, n, true);
+    }
     void gap_line(double a, const double* xi, double* out, size_t n) const {
         const Inputs in = b->at(a);
         const Point gap = need(b->gap_, "gap");
@@ -416,10 +419,11 @@ void CompiledBackend::potential_line(double a, const std::complex<double>* ws, s
 }
 
 void CompiledBackend::potentials_line(double a, const std::complex<double>* ws, std::complex<double>* phi,
-                                      std::complex<double>* dphi, size_t n) const {
+                                      std::complex<double>* dphi, size_t n, bool nodes) const {
     using cd = std::complex<double>;
     rt::PotentialLine line;
     line.a = a;
+    line.nodes = nodes;
     // right past a 'solve' profile's start every point is exact: no unknown or frame in double
     const bool all_exact = near_solve_start(a);
     line.x0 = all_exact ? 0.0 : frame_x0(a);
@@ -432,8 +436,9 @@ void CompiledBackend::potentials_line(double a, const std::complex<double>* ws, 
     if (dphi) need(dpotential_, "dpotential");
     k.both = potentials_block_, k.value = potential_block_, k.derivative = dpotential_block_;
     k.value_point = potential_, k.derivative_point = dpotential_;
+    // at a quadrature's nodes next to a smooth edge the closed forms hold (PotentialLine::nodes)
     auto special = [&](cd w, bool derivative) -> std::optional<cd> {
-        if (!potential_needs_exact(a, line.x0, w)) return std::nullopt;
+        if (nodes ? !all_exact : !potential_needs_exact(a, line.x0, w)) return std::nullopt;
         return exact_potential(a, w, derivative);
     };
     rt::potentials_line(line, k, special, Density{this}, ws, phi, dphi, n);

@@ -170,6 +170,9 @@ std::string cpp_mechanics(Derivation& d, const Mechanics& m, const std::string& 
         o << "    void potentials(double a, const std::complex<double>* w, std::complex<double>* phi,\n"
           << "                    std::size_t n) const {\n"
           << "        ::" << ns << "::potentials(P, a, w, phi, nullptr, n);\n    }\n"
+          << "    void potential_nodes(double a, const std::complex<double>* w, std::complex<double>* phi,\n"
+          << "                         std::size_t n) const {\n"
+          << "        potentials_at_nodes(P, a, w, phi, nullptr, n);\n    }\n"
           << "    void gap_line(double a, const double* xi, double* out, std::size_t n) const {\n"
           << inputs << "        for (std::size_t i = 0; i < n; ++i) out[i] = pl_gap(" << Q << ", a, xi[i]);\n    }\n"
           << "    std::vector<double> pressure_kinks(double a) const {\n";
@@ -514,20 +517,30 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
             kernels +=
                 "    k.derivative = &detail::pl_dpotential_block;\n"
                 "    k.derivative_point = &detail::pl_dpotential;\n";
-        define(
-            "void potentials(const double* P, double a, const std::complex<double>* w, std::complex<double>* phi,\n"
-            "                       std::complex<double>* dphi, std::size_t n)",
-            "a",
-            std::string("    punchline_runtime::PotentialLine line;\n    line.a = a;\n"
-                        "    line.x0 = detail::pl_frame_x0($Q, a);\n") +
-                (growth ? "    const punchline_runtime::Growth g = detail::growth(P);\n"
-                          "    line.growth = &g;\n"
-                        : "") +
-                "    punchline_runtime::PotentialKernels k;\n" + kernels +
-                "    const auto special = [](std::complex<double>, bool) {\n"
-                "        return std::optional<std::complex<double>>();\n    };\n"
-                "    punchline_runtime::potentials_line(line, k, special, " +
-                (growth ? density : std::string("[](double) { return 0.0; }")) + ", w, phi, dphi, n);\n");
+        // the public function, and for the displacement march the same at a quadrature's nodes
+        auto body = [&](bool nodes) {
+            return std::string(
+                       "    punchline_runtime::PotentialLine line;\n    line.a = a;\n"
+                       "    line.x0 = detail::pl_frame_x0($Q, a);\n") +
+                   (nodes ? "    line.nodes = true;\n" : "") +
+                   (growth ? "    const punchline_runtime::Growth g = detail::growth(P);\n"
+                             "    line.growth = &g;\n"
+                           : "") +
+                   "    punchline_runtime::PotentialKernels k;\n" + kernels +
+                   "    const auto special = [](std::complex<double>, bool) {\n"
+                   "        return std::optional<std::complex<double>>();\n    };\n"
+                   "    punchline_runtime::potentials_line(line, k, special, " +
+                   (growth ? density : std::string("[](double) { return 0.0; }")) + ", w, phi, dphi, n);\n";
+        };
+        const std::string arguments =
+            "(const double* P, double a, const std::complex<double>* w,\n"
+            "    std::complex<double>* phi, std::complex<double>* dphi, std::size_t n)";
+        define("void potentials" + arguments, "a", body(false));
+        if (mech.displacements) {
+            o << "namespace detail {\n";
+            define("void potentials_at_nodes" + arguments, "a", body(true));
+            o << "}  // namespace detail\n";
+        }
         for (const FieldKind f : {FieldKind::potential, FieldKind::dpotential}) {
             if (!has(fields, f)) continue;
             const std::string name = field_name(f), out = f == FieldKind::potential ? "out, nullptr" : "nullptr, out";

@@ -6,6 +6,8 @@
 //   double force(double a)                          P(a)
 //   std::pair<double, double> edge_factors(double a)        K0(a), Ka(a)
 //   void potentials(double a, const std::complex<double>* w, std::complex<double>* phi, size_t n)
+//   void potential_nodes(double a, const std::complex<double>* w, std::complex<double>* phi, size_t n)
+//                                                   the same at a quadrature's nodes (PotentialLine::nodes)
 //   void gap_line(double a, const double* xi, double* out, size_t n)   the gap at local positions x - x0
 //   std::vector<double> pressure_kinks(double a)    local positions in (0, a) where p has kinks
 //   bool has_contact(double len)                    a contact of this length exists
@@ -196,10 +198,18 @@ void displacement_line(Fields& F, double a, const double* xs, size_t n, double* 
     // nodes within 64 ulps of an edge (where the closed forms lose every digit, and the pressure
     // puts a point on its edge) count 0: their weights are below rounding, the integrand bounded
     const double tol = 64 * std::numeric_limits<double>::epsilon() * a;
-    auto regular = [&](const double* t, double* v, size_t m) {  // a panel's nodes: one potential line
-        cd w[march_batch], phi[march_batch];
+    // A panel's nodes: one potential line, the closed forms next to a smooth edge too (their
+    // cancellation integrates to rounding); a node where they fail outright (NaN, inf) takes the
+    // potentials' own routes (growth, or the owner's fallback).
+    auto regular = [&](const double* t, double* v, size_t m) {
+        cd w[march_batch], phi[march_batch], again[march_batch], fixed[march_batch];
+        size_t failed[march_batch], nf = 0;
         for (size_t j = 0; j < m; ++j) w[j] = cd(t[j], 0.0);
-        F.potentials(a, w, phi, m);
+        F.potential_nodes(a, w, phi, m);
+        for (size_t j = 0; j < m; ++j)
+            if (!std::isfinite(phi[j].imag())) again[nf] = w[j], failed[nf++] = j;
+        if (nf) F.potentials(a, again, fixed, nf);
+        for (size_t j = 0; j < nf; ++j) phi[failed[j]] = fixed[j];
         for (size_t j = 0; j < m; ++j) {
             const double wl = t[j] - x0;
             v[j] = 0;
@@ -211,14 +221,16 @@ void displacement_line(Fields& F, double a, const double* xs, size_t n, double* 
     };
     // march outwards from each edge; the bounded part has a square-root singularity (or one of its
     // derivative) at the edge, graded towards. Next to a smooth edge u' - u'(edge) ~ sqrt(d): panels
-    // down to 1e-7 a leave 16-point Gauss 1e-14 of the field there, and no closer (each of those
-    // nodes takes the potentials' growth route); a square edge's regular part is graded to rounding
+    // down to 1e-7 a leave 16-point Gauss 1e-14 of the field there, and no closer; a square edge's
+    // regular part is graded to rounding
     const double floor_l = F.left_square() ? 0.0 : 4e-7 * a, floor_r = F.right_square() ? 0.0 : 4e-7 * a;
     // the potentials are analytic off the contact: a piece's singular point is the nearer edge
     auto march = [&](std::vector<size_t>& side, double edge, double floor) {
         const bool right_side = edge == xr;
-        std::sort(side.begin(), side.end(),
-                  [&](size_t i, size_t j) { return right_side ? xs[i] < xs[j] : xs[i] > xs[j]; });
+        // outwards from the edge: a line in order is so on the right and reversed on the left
+        auto outwards = [&](size_t i, size_t j) { return right_side ? xs[i] < xs[j] : xs[i] > xs[j]; };
+        if (!right_side && std::is_sorted(side.rbegin(), side.rend(), outwards)) std::reverse(side.begin(), side.end());
+        if (!std::is_sorted(side.begin(), side.end(), outwards)) std::sort(side.begin(), side.end(), outwards);
         std::vector<double> ends(side.size()), I(side.size());
         for (size_t k = 0; k < side.size(); ++k) ends[k] = xs[side[k]];
         auto graded = [&](double from, double to) {  // towards `from`, each piece knowing its distance
@@ -250,23 +262,28 @@ void displacement_line(Fields& F, double a, const double* xs, size_t n, double* 
 }
 
 // F(len, x) = int_xL^x p(len, t) dt, the force left of each x, marched through the points in order
-// (compensated sums): with xi = len sin^2(theta/2) the edges' inverse square roots (and square roots)
-// become smooth in theta; each piece is graded towards the kinks, where p has (x - b) log|x - b|
-// terms, and towards both ends, where p may have x log x terms (a power law's at a square edge). At
-// a square edge with factor K the part K / sqrt(d) is integrated in closed form, taken at the very
-// distance d the pressure's kernel sees at each node, so the two cancel to rounding: near an edge a
-// node's position is known to ulp(x0)/d, which p ~ K / sqrt(d) would feel.
+// (compensated sums), a piece from each point to the next. A piece short against its distance to
+// the singular points (both ends, the kinks, the centre) is one 4-point Gauss panel in x, its nodes
+// shared with other such pieces (theory.md §9); the others are taken in theta,
+// xi = len sin^2(theta/2), where the edges' inverse square roots (and square roots) become smooth,
+// graded towards the kinks, where p has (x - b) log|x - b| terms, and towards both ends, where p
+// may have x log x terms (a power law's at a square edge). There, at a square edge with factor K,
+// the part K / sqrt(d) is integrated in closed form, taken at the very distance d the pressure's
+// kernel sees at each node, so the two cancel to rounding: near an edge a node's position is known
+// to ulp(x0)/d, which p ~ K / sqrt(d) would feel. No buffer grows with the line; a line not in
+// order is sorted (by index) first.
 template <class Fields>
 void cumulative_force(Fields& F, double len, const double* xs, size_t n, double* out) {
     const double x0 = F.frame_x0(len), pi = 3.14159265358979323846;
     const auto k = F.edge_factors(len);
     const double kl = F.left_square() ? k.first : 0, kr = F.right_square() ? k.second : 0;
+    const std::vector<double> kinks = F.pressure_kinks(len);
     auto theta = [&](double xi) { return 2 * std::asin(std::sqrt(std::clamp(xi / len, 0.0, 1.0))); };
     // the integrand's singular points in theta, each with its distance: the kinks, the centre (a
     // sympower's apex), both ends graded down to panels of 1e-3/4 (their nodes stay off the 64 ulps
     // within which the pressure puts a point on its edge)
     std::vector<std::pair<double, double>> singular = {{theta(len / 2), 0.0}, {0.0, 1e-3}, {pi, 1e-3}};
-    for (const double b : F.pressure_kinks(len)) singular.push_back({theta(b), 0.0});
+    for (const double b : kinks) singular.push_back({theta(b), 0.0});
     // the integrand at m nodes theta: one pressure line (x = x0 + len sin^2(theta/2), the Jacobian
     // len sin(theta/2) cos(theta/2)), the square edges' K / sqrt(d) taken off
     auto g = [&](const double* th, double* v, size_t m) {
@@ -284,43 +301,66 @@ void cumulative_force(Fields& F, double len, const double* xs, size_t n, double*
             v[j] *= jac[j];
         }
     };
-    auto piece = [&](double lo, double hi) {  // each singular point at its distance from [lo, hi]
+    // int_lo^hi of the square edges' K / sqrt(d) (each difference of square roots as a quotient)
+    auto edges = [&](double lo, double hi) {
+        const double l = kl == 0 ? 0 : 2 * kl * (hi - lo) / (std::sqrt(hi) + std::sqrt(lo));
+        return l + (kr == 0 ? 0 : 2 * kr * (hi - lo) / (std::sqrt(len - lo) + std::sqrt(len - hi)));
+    };
+    // a piece in theta, each singular point at its distance from it, and the edges' part
+    auto graded = [&](double from, double to) {
+        const double lo = theta(std::min(from, to)), hi = theta(std::max(from, to));
         std::vector<std::pair<double, double>> points;
         for (const auto& [t, d] : singular) {
             const double c = std::clamp(t, lo, hi);
             points.push_back({c, std::max(d, std::abs(t - c))});
         }
-        return graded_integral_over<double>(g, lo, hi, points);
+        const double v =
+            graded_integral_over<double>(g, lo, hi, points) + edges(std::min(from, to), std::max(from, to));
+        return to >= from ? v : -v;
     };
-    // A piece between close points, shorter than 1/32 of its distance to every singular point (the
-    // ends at theta = 0 and pi counted where they are), is smooth on its scale: one 4-point Gauss
-    // panel leaves ~128^-8 of it (theory.md §9), and the nodes of many such pieces share one line.
+    // p itself at m nodes in x: analytic in a disc of 64 half-lengths about a smooth piece
+    auto direct = [&](const double* xi, double* v, size_t m) {
+        double x[march_batch];
+        for (size_t j = 0; j < m; ++j) x[j] = x0 + xi[j];
+        F.pressure_line(len, x, v, m);
+    };
     auto smooth = [&](double lo, double hi) {
-        double dist = std::min(lo, pi - hi);
-        for (const auto& [t, d] : singular) dist = std::min(dist, std::max(d, std::abs(t - std::clamp(t, lo, hi))));
+        double dist = std::min(lo, len - hi);
+        for (const double b : kinks) dist = std::min(dist, std::abs(b - std::clamp(b, lo, hi)));
+        dist = std::min(dist, std::abs(len / 2 - std::clamp(len / 2, lo, hi)));
         return 32 * (hi - lo) <= dist;
     };
-    auto edges = [&](double xi) {  // int_0^xi of the square edges' K / sqrt(d)
-        return 2 * kl * std::sqrt(xi) + 2 * kr * (std::sqrt(len) - std::sqrt(len - xi));
-    };
-    std::vector<double> local(n);
+    // the points inside the contact by position: a line in order as it is (NaN never is), else sorted
+    auto local = [&](size_t i) { return std::min(xs[i] - x0, len); };
+    bool in_order = n == 0 || !std::isnan(xs[0]);
+    for (size_t i = 1; in_order && i < n; ++i) in_order = xs[i] >= xs[i - 1];
+    size_t first = 0;
     std::vector<size_t> order;
-    for (size_t i = 0; i < n; ++i) {
-        local[i] = std::min(xs[i] - x0, len);
-        out[i] = 0;
-        if (local[i] > 0) order.push_back(i);
-    }
-    std::sort(order.begin(), order.end(), [&](size_t i, size_t j) { return local[i] < local[j]; });
-    // each point's piece from the one before, then their sum
-    std::vector<double> ends(order.size()), value(order.size());
-    for (size_t k = 0; k < order.size(); ++k) ends[k] = theta(local[order[k]]);
-    march_pieces(g, piece, smooth, 0.0, ends.data(), ends.size(), value.data());
-    double sum = 0, carry = 0;  // Neumaier's compensated sum of the pieces
-    for (size_t k = 0; k < order.size(); ++k) {
-        const double v = value[k], t = sum + v;
-        carry += std::abs(sum) >= std::abs(v) ? (sum - t) + v : (v - t) + sum;
-        sum = t;
-        out[order[k]] = sum + carry + edges(local[order[k]]);
+    if (in_order)
+        while (first < n && !(local(first) > 0)) out[first++] = 0;
+    else
+        for (size_t i = 0; i < n; ++i) {
+            out[i] = 0;
+            if (local(i) > 0) order.push_back(i);
+        }
+    std::sort(order.begin(), order.end(), [&](size_t i, size_t j) { return local(i) < local(j); });
+    const size_t count = in_order ? n - first : order.size();
+    auto point = [&](size_t j) { return in_order ? first + j : order[j]; };
+    // each point's piece from the one before, a chunk of points at a time, then their sum
+    constexpr size_t chunk = 1024;
+    double ends[chunk], value[chunk];
+    double at = 0, sum = 0, carry = 0;  // Neumaier's compensated sum of the pieces
+    for (size_t c = 0; c < count; c += chunk) {
+        const size_t m = std::min(chunk, count - c);
+        for (size_t j = 0; j < m; ++j) ends[j] = local(point(c + j));
+        march_pieces(direct, graded, smooth, at, ends, m, value);
+        for (size_t j = 0; j < m; ++j) {
+            const double v = value[j], t = sum + v;
+            carry += std::abs(sum) >= std::abs(v) ? (sum - t) + v : (v - t) + sum;
+            sum = t;
+            out[point(c + j)] = sum + carry;
+        }
+        at = ends[m - 1];
     }
 }
 

@@ -164,6 +164,11 @@ inline void closed_potentials(const PotentialKernels& k, double a, const double*
 struct PotentialLine {
     double a = 0, x0 = 0;
     const Growth* growth = nullptr;
+    // The points are a quadrature's nodes (the displacement march): next to a smooth edge the
+    // closed forms too. Their cancellation there, about eps a / d of the field at a distance d,
+    // integrates to about eps a ln(a / d) of the integral; the growth route stays for a short
+    // growth, where the closed forms cancel everywhere.
+    bool nodes = false;
 };
 
 template <class Special, class Density>
@@ -192,7 +197,7 @@ void potentials_line(const PotentialLine& L, const PotentialKernels& k, const Sp
             if (dphi) dphi[i] = *special(w, true);
             continue;
         }
-        if (L.growth && potential_takes_growth(*L.growth, L.a, L.x0, w)) {
+        if (L.growth && (L.nodes ? L.growth->short_growth(L.a) : potential_takes_growth(*L.growth, L.a, L.x0, w))) {
             auto closed = [&](double a1, cd v, bool derivative) {  // the growth's profiles keep their parameters
                 double o[2];
                 const cd u = v - k.frame(k.inputs, a1);
