@@ -287,7 +287,9 @@ void cumulative_force(Fields& F, double len, const double* xs, size_t n, double*
     // the integrand at m nodes theta: one pressure line (x = x0 + len sin^2(theta/2), the Jacobian
     // len sin(theta/2) cos(theta/2)), the square edges' K / sqrt(d) taken off
     auto g = [&](const double* th, double* v, size_t m) {
-        double x[march_batch], jac[march_batch];
+        // x zeroed: GCC 12 cannot see the lane stores fill it and warns at the pressure line's call
+        // (-Wmaybe-uninitialized, an error where exported headers build with -Werror)
+        double x[march_batch] = {}, jac[march_batch];
         for (long j = 0; j < long(m); j += lanes) {
             const vreal half = 0.5 * vm::load(th, j, long(m)), s = vm::sin(half), c = vm::cos(half);
             vm::store(x, j, long(m), x0 + len * (s * s));
