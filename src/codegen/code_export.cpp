@@ -246,6 +246,8 @@ void python_mechanics(std::ostream& o, Derivation& d, const std::vector<FieldKin
     if (m.displacements)
         o << ",\n        edges=lambda a: (_edge_left(a, " << at("a") << "), _edge_right(a, " << at("a") << ")),\n"
           << "        potential=lambda a, w: potential(a, w, P),\n"
+          << "        potential_nodes=lambda a, w: " << (growth ? "_potential_nodes(a, w, P)" : "potential(a, w, P)")
+          << ",\n"
           << "        gap=lambda a, xi: _gap(a, xi, " << at("a") << "),\n"
           << "        kinks=lambda a: _kinks(a, " << at("a") << "),\n"
           << "        compliance=_compliance(0.0, P),\n"
@@ -821,6 +823,17 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
                       << (k == FieldKind::dpotential ? "True" : "False") << ")\n"
                       << "        v = flat.reshape(np.shape(v))\n"
                       << "    return v if np.ndim(v) else v[()]\n\n\n";
+                if (growth && k == FieldKind::potential)
+                    o << "def _potential_nodes(a, w, P):\n"
+                      << "    # at a quadrature's nodes (the displacement march): the closed form next to a\n"
+                      << "    # smooth edge too, its cancellation integrating to rounding; a short growth, and\n"
+                      << "    # any node where it is not finite, by the routes (PotentialLine::nodes)\n"
+                      << "    if _growth(P).short_growth(a):\n        return potential(a, w, P)\n"
+                      << "    ws = np.asarray(w, dtype=complex)\n"
+                      << "    v = np.array(" << closed << "(a, ws, P), dtype=complex) + np.zeros(np.shape(ws))\n"
+                      << "    bad = ~np.isfinite(v.imag)\n"
+                      << "    if np.any(bad):\n        v[bad] = potential(a, ws[bad], P)\n"
+                      << "    return v\n\n\n";
                 break;
             }
             default:

@@ -2,9 +2,10 @@
 # mathematics is stated there): the generalized Coulomb law, the tangential force, the surface
 # displacements. F is the module's fields at one parameter set (_RtFields, filled by the module's
 # _fields(P)): frame_x0(a), pressure(a, x), force(a), edges(a) -> (K0, Ka), potential(a, w),
-# gap(a, xi) (local positions, arrays), kinks(a), has_contact(length), growth (or None),
-# density(sigma), compliance, left_square, right_square. The exported pressure is finite (0 at the
-# edges), so Coulomb's law needs no signs of infinities here.
+# potential_nodes(a, w) (the same at a quadrature's nodes: the closed forms next to a smooth edge),
+# gap(a, xi) (local positions, arrays), kinks(a), has_contact(length), growth (or None), density(sigma),
+# compliance, left_square, right_square. The exported pressure is finite (0 at the edges), so
+# Coulomb's law needs no signs of infinities here.
 # Needs growth_numpy.py (the graded quadrature, the growth between two widths) pasted before it.
 import numpy as _np
 
@@ -81,7 +82,7 @@ def _rt_displacement_line(F, a, xs):
     def regular(t):
         wl = t - x0
         with _np.errstate(all="ignore"):
-            v = -2 * A * _np.imag(F.potential(a, t + 0j))
+            v = -2 * A * _np.imag(F.potential_nodes(a, t + 0j))
             v = v - _np.where(wl < 0, A * kl / _np.sqrt(_np.abs(wl)), 0.0)
             v = v + _np.where(wl > a, A * kr / _np.sqrt(_np.abs(wl - a)), 0.0)
         # nodes within 64 ulps of an edge count 0: their weights are below rounding
