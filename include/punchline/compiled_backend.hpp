@@ -41,8 +41,9 @@ public:
     double pressure_at(double a, double x) const;
     // The same at n points of one contact length: the set-up once, the points where the closed
     // form holds through the block kernel, those of other routes one by one (pressure_at is a
-    // block of one). Thread-safe; no allocation.
-    void pressure_line(double a, const double* x, double* out, size_t n) const;
+    // block of one). Thread-safe; no allocation. `nodes`: the points are a quadrature's
+    // (runtime/routes_double.hpp's PressureLine::nodes)
+    void pressure_line(double a, const double* x, double* out, size_t n, bool nodes = false) const;
     std::complex<double> potential_at(double a, std::complex<double> w) const;
     std::complex<double> dpotential_at(double a, std::complex<double> w) const;
     double contact_length() const;

@@ -201,6 +201,9 @@ struct CompiledBackend::MechanicsFields {
     const CompiledBackend* b;
     double frame_x0(double a) const { return b->frame_x0(a); }
     void pressure_line(double a, const double* x, double* out, size_t n) const { b->pressure_line(a, x, out, n); }
+    void pressure_nodes(double a, const double* x, double* out, size_t n) const {
+        b->pressure_line(a, x, out, n, true);
+    }
     double force(double a) const { return b->force(a); }
     std::pair<double, double> edge_factors(double a) const { return b->edge_factors(a); }
     void potentials(double a, const std::complex<double>* w, std::complex<double>* phi, size_t n) const {
@@ -337,7 +340,7 @@ double CompiledBackend::pressure_at(double a, double x) const {
     return p;
 }
 
-void CompiledBackend::pressure_line(double a, const double* xs, double* out, size_t n) const {
+void CompiledBackend::pressure_line(double a, const double* xs, double* out, size_t n, bool nodes) const {
     auto exact_at = [&](double x) {
         return exact([&](ExactBackend& e) { return e.pressure_at(exact_number(a), exact_number(x)).to_double(); });
     };
@@ -351,15 +354,17 @@ void CompiledBackend::pressure_line(double a, const double* xs, double* out, siz
     line.loops = lane_loops(shift_outside_, any_nan_, coulomb_);
     line.x0 = need(frame_, "frame_x0")(in.get(), a);
     line.growth = growth_.get();
+    line.nodes = nodes;
     // within 1e-3 a of a smooth edge the closed form cancels (1/sqrt terms summing to a sqrt: a
-    // tilted Hertz profile at 1e-9 a, 1e-11 of the scale); without a growth route: exact there
-    if (!growth_) {
+    // tilted Hertz profile at 1e-9 a, 1e-11 of the scale); without a growth route: exact there,
+    // but for a quadrature's nodes (PressureLine::nodes)
+    if (!growth_ && !nodes) {
         line.special_left = left_square_ ? 0 : rt::near_edge * a;
         line.special_right = right_square_ ? 0 : rt::near_edge * a;
     }
     std::optional<std::pair<double, double>> k;  // the edge factors, once a point is at an edge
     auto special = [&](double x, double xi) -> std::optional<double> {
-        if (near_smooth_edge_without_growth(a, line.x0, x, rt::near_edge)) return exact_at(x);
+        if (!nodes && near_smooth_edge_without_growth(a, line.x0, x, rt::near_edge)) return exact_at(x);
         if (xi != 0 && xi != a) return std::nullopt;
         // at an edge: 0 where its factor vanishes (smooth), else the square-root singularity
         if (!k) k = edge_factors(a);

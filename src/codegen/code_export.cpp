@@ -163,6 +163,10 @@ std::string cpp_mechanics(Derivation& d, const Mechanics& m, const std::string& 
     if (m.traction)
         o << "    void pressure_line(double a, const double* x, double* out, std::size_t n) const {\n"
           << "        ::" << ns << "::pressure(P, a, x, out, n);\n    }\n"
+          << (m.displacements
+                  ? "    void pressure_nodes(double a, const double* x, double* out, std::size_t n) const {\n"
+                    "        pressure_at_nodes(P, a, x, out, n);\n    }\n"
+                  : "")
           << "    std::pair<double, double> edge_factors(double a) const {\n"
           << inputs << "        return {pl_edge_left(" << Q << ", a), pl_edge_right(" << Q << ", a)};\n    }\n";
     if (m.displacements) {
@@ -496,17 +500,28 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
         define("double edge_right(const double* P, double a)", "a", "    return detail::pl_edge_right($Q, a);\n");
     if (has(fields, FieldKind::pressure)) {
         // the routes are the compiled back end's (runtime/routes_double.hpp), with 0 at the edges
-        define(
-            "void pressure(const double* P, double a, const double* x, double* out, std::size_t n)", "a",
-            std::string("    punchline_runtime::PressureLine line;\n    line.a = a;\n"
-                        "    line.x0 = detail::pl_frame_x0($Q, a);\n") +
-                (growth ? "    const punchline_runtime::Growth g = detail::growth(P);\n    line.growth = &g;\n" : "") +
-                "    const auto block = [&](const double* xi, double* v, std::size_t m) {\n"
-                "        detail::pl_pressure_block($Q, a, xi, v, long(m));\n    };\n"
-                "    const auto point = [&](double xi) { return detail::pl_pressure($Q, a, xi); };\n"
-                "    const auto edge = [](double, double) { return std::optional<double>(0.0); };\n"
-                "    punchline_runtime::pressure_line(line, block, point, edge, " +
-                (growth ? density : std::string("[](double) { return 0.0; }")) + ", x, out, n);\n");
+        // the public function, and for the force left of each point the same at a quadrature's nodes
+        auto body = [&](bool nodes) {
+            return std::string(
+                       "    punchline_runtime::PressureLine line;\n    line.a = a;\n"
+                       "    line.x0 = detail::pl_frame_x0($Q, a);\n") +
+                   (nodes ? "    line.nodes = true;\n" : "") +
+                   (growth ? "    const punchline_runtime::Growth g = detail::growth(P);\n    line.growth = &g;\n"
+                           : "") +
+                   "    const auto block = [&](const double* xi, double* v, std::size_t m) {\n"
+                   "        detail::pl_pressure_block($Q, a, xi, v, long(m));\n    };\n"
+                   "    const auto point = [&](double xi) { return detail::pl_pressure($Q, a, xi); };\n"
+                   "    const auto edge = [](double, double) { return std::optional<double>(0.0); };\n"
+                   "    punchline_runtime::pressure_line(line, block, point, edge, " +
+                   (growth ? density : std::string("[](double) { return 0.0; }")) + ", x, out, n);\n";
+        };
+        const std::string arguments = "(const double* P, double a, const double* x, double* out, std::size_t n)";
+        define("void pressure" + arguments, "a", body(false));
+        if (mech.displacements) {
+            o << "namespace detail {\n";
+            define("void pressure_at_nodes" + arguments, "a", body(true));
+            o << "}  // namespace detail\n";
+        }
         o << "inline double pressure(const double* P, double a, double x) {\n"
           << "    double p;\n    pressure(P, a, &x, &p, 1);\n    return p;\n}\n";
     }

@@ -3,6 +3,8 @@
 // paste this text). Each function takes the owner's fields as a `Fields` object with these members:
 //   double frame_x0(double a)                       the left contact edge (punch frame)
 //   void pressure_line(double a, const double* x, double* out, size_t n)   p(a, x), 0 outside
+//   void pressure_nodes(double a, const double* x, double* out, size_t n)  the same at a quadrature's
+//                                                   nodes (PressureLine::nodes)
 //   double force(double a)                          P(a)
 //   std::pair<double, double> edge_factors(double a)        K0(a), Ka(a)
 //   void potentials(double a, const std::complex<double>* w, std::complex<double>* phi, size_t n)
@@ -272,6 +274,19 @@ void displacement_line(Fields& F, double a, const double* xs, size_t n, double* 
 // kernel sees at each node, so the two cancel to rounding: near an edge a node's position is known
 // to ulp(x0)/d, which p ~ K / sqrt(d) would feel. No buffer grows with the line; a line not in
 // order is sorted (by index) first.
+// p at a quadrature's m <= march_batch nodes x: the closed form next to a smooth edge too, a node
+// where it is not finite (as at a square edge) by the pressure's own routes
+template <class Fields>
+void pressure_at_nodes(Fields& F, double len, const double* x, double* v, size_t m) {
+    F.pressure_nodes(len, x, v, m);
+    double again[march_batch], fixed[march_batch];
+    size_t failed[march_batch], nf = 0;
+    for (size_t j = 0; j < m; ++j)
+        if (!std::isfinite(v[j])) again[nf] = x[j], failed[nf++] = j;
+    if (nf) F.pressure_line(len, again, fixed, nf);
+    for (size_t j = 0; j < nf; ++j) v[failed[j]] = fixed[j];
+}
+
 template <class Fields>
 void cumulative_force(Fields& F, double len, const double* xs, size_t n, double* out) {
     const double x0 = F.frame_x0(len), pi = 3.14159265358979323846;
@@ -295,7 +310,7 @@ void cumulative_force(Fields& F, double len, const double* xs, size_t n, double*
             vm::store(x, j, long(m), x0 + len * (s * s));
             vm::store(jac, j, long(m), len * (s * c));
         }
-        F.pressure_line(len, x, v, m);
+        pressure_at_nodes(F, len, x, v, m);
         for (size_t j = 0; j < m; ++j) {
             const double xi = x[j] - x0;  // the local position the pressure line gives its kernel
             if (kl != 0) v[j] -= kl / std::sqrt(xi);
@@ -324,7 +339,7 @@ void cumulative_force(Fields& F, double len, const double* xs, size_t n, double*
     auto direct = [&](const double* xi, double* v, size_t m) {
         double x[march_batch];
         for (size_t j = 0; j < m; ++j) x[j] = x0 + xi[j];
-        F.pressure_line(len, x, v, m);
+        pressure_at_nodes(F, len, x, v, m);
     };
     auto smooth = [&](double lo, double hi) {
         double dist = std::min(lo, len - hi);

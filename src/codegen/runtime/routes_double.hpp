@@ -50,6 +50,10 @@ struct PressureLine {
     // the owner's own routes are taken within these distances of the edges (0: at the edges only)
     double special_left = 0, special_right = 0;
     LaneLoops loops;
+    // The points are a quadrature's nodes (the force left of each point): next to a smooth edge
+    // the closed form too. It loses about sqrt(a / d) of the scale's digits at a distance d, which
+    // integrates to about 2 eps a of the integral; a short growth keeps its route.
+    bool nodes = false;
 };
 
 // p(a, x) at n points x: positions within 64 ulps of a at an edge are put on it; outside the
@@ -65,8 +69,9 @@ void pressure_line(const PressureLine& L, const Block& block, const Point& point
     const Growth* g = L.growth;
     // every route but the closed form is within these of an edge (or, in a short growth, anywhere):
     // points strictly inside [lo, hi] take the closed form without further tests
-    const double margin_l = std::max({tol, L.special_left, g && g->moving_left() ? near_edge * a : 0.0});
-    const double margin_r = std::max({tol, L.special_right, g && g->moving_right() ? near_edge * a : 0.0});
+    const bool edge_growth = g && !L.nodes;  // the growth route next to a moving smooth edge
+    const double margin_l = std::max({tol, L.special_left, edge_growth && g->moving_left() ? near_edge * a : 0.0});
+    const double margin_r = std::max({tol, L.special_right, edge_growth && g->moving_right() ? near_edge * a : 0.0});
     const bool plain_inside = !(g && g->short_growth(a));
     const double lo = x0 + 2 * margin_l, hi = x0 + a - 2 * margin_r;  // 2x: the rounding of x - x0
     auto route = [&](double x) -> std::optional<double> {             // nullopt: the closed form at x - x0
@@ -78,7 +83,7 @@ void pressure_line(const PressureLine& L, const Block& block, const Point& point
             if (const std::optional<double> v = special(x, xi)) return v;
         // the distances to the edges from punch-frame positions (a - xi would round twice)
         const double dl = x - x0, dr = (x0 + a) - x;
-        if (g && (g->near_moving_edge(a, dl, dr) || g->short_growth(a)))
+        if (g && ((edge_growth && g->near_moving_edge(a, dl, dr)) || g->short_growth(a)))
             return pressure_by_growth(density, *g, a, dl, dr);
         return std::nullopt;
     };
