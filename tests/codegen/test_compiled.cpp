@@ -12,6 +12,11 @@
 #include "punchline/compiled_backend.hpp"
 #include "punchline/mechanics.hpp"
 #include "../../src/codegen/kernel_generator.hpp"
+#include "../../src/codegen/runtime/simd_double.hpp"
+#include "../../src/codegen/runtime/gauss_legendre.hpp"
+#include "../../src/codegen/runtime/growth_double.hpp"
+#include "../../src/codegen/runtime/coulomb.hpp"
+#include "../../src/codegen/runtime/mechanics_double.hpp"
 #include "support/compiled.hpp"
 #include "support/engine.hpp"
 
@@ -416,6 +421,70 @@ TEST_CASE("a dense line's displacements equal its points one at a time") {
             double worst = 0;
             for (size_t i = 0; i < xs.size(); i += 7) worst = std::max(worst, std::abs(dense[i] - line({xs[i]})[0]));
             CHECK(worst <= 1e-13 * scale);
+        }
+    }
+}
+
+// The compiled fields as the runtime's marches read them, with every third node of a quadrature
+// spoilt (NaN) where `spoil`: the closed forms a march asks at its nodes, which next to an edge may
+// fail outright. The gap is 0 and the kinks none: both lines compared see the same.
+struct SpoiltNodes {
+    const CompiledBackend* b;
+    bool spoil, left_sq, right_sq;
+    double frame_x0(double a) const { return b->frame_x0(a); }
+    void pressure_line(double a, const double* x, double* out, size_t n) const { b->pressure_line(a, x, out, n); }
+    void pressure_nodes(double a, const double* x, double* out, size_t n) const {
+        b->pressure_line(a, x, out, n, true);
+        for (size_t j = 0; spoil && j < n; j += 3) out[j] = NAN;
+    }
+    std::pair<double, double> edge_factors(double a) const { return b->edge_factors(a); }
+    void potentials(double a, const cd* w, cd* phi, size_t n) const { b->potentials_line(a, w, phi, nullptr, n); }
+    void potential_nodes(double a, const cd* w, cd* phi, size_t n) const {
+        b->potentials_line(a, w, phi, nullptr, n, true);
+        for (size_t j = 0; spoil && j < n; j += 3) phi[j] = cd(NAN, NAN);
+    }
+    void gap_line(double, const double*, double* out, size_t n) const { std::fill(out, out + n, 0.0); }
+    std::vector<double> pressure_kinks(double) const { return {}; }
+    double compliance() const { return 1.0; }
+    bool left_square() const { return left_sq; }
+    bool right_square() const { return right_sq; }
+};
+
+TEST_CASE("a march's node where the closed form fails takes the full routes") {
+    Cache cache;
+    const std::string head = "param A = 0.7\nparam R = 3\nparam b = 1.2\n";
+    struct Case {
+        std::string profile;
+        double a;
+        bool left_square, right_square;
+    };
+    const std::vector<Case> cases = {{head + "gap = rounded(b, R)", 2.5, true, false},
+                                     {test::shipped_profile("flat_rounded.prof"), 12.4, false, false}};
+    for (const Case& c : cases) {
+        CAPTURE(c.profile);
+        test::Engine e(c.profile, {{"a", test::Engine::q(c.a)}}, 20);
+        const CompiledBackend k(*e.derivation, e.values, {FieldKind::potential, FieldKind::gap});
+        const double x0 = k.frame_x0(c.a);
+        std::vector<double> xs;  // a before the contact to a beyond it
+        for (int i = 0; i <= 600; ++i) xs.push_back(x0 - c.a + 3 * c.a * (i + 0.5) / 601.0);
+        for (const bool force : {false, true}) {
+            CAPTURE(force);
+            auto line = [&](bool spoil) {
+                SpoiltNodes F{&k, spoil, c.left_square, c.right_square};
+                std::vector<double> out(xs.size());
+                if (force) punchline_runtime::cumulative_force(F, c.a, xs.data(), xs.size(), out.data());
+                else punchline_runtime::displacement_line(F, c.a, xs.data(), xs.size(), out.data());
+                return out;
+            };
+            const std::vector<double> plain = line(false), spoilt = line(true);
+            double scale = 0, worst = 0;
+            for (size_t i = 0; i < xs.size(); ++i) {
+                scale = std::max(scale, std::abs(plain[i]));
+                const double d = std::abs(spoilt[i] - plain[i]);
+                worst = std::isnan(d) ? HUGE_VAL : std::max(worst, d);  // a NaN fails the check
+            }
+            CHECK(scale > 0);
+            CHECK(worst <= 1e-14 * scale);
         }
     }
 }
