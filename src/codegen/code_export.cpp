@@ -475,6 +475,21 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
         o << "inline " << signature << " {\n"
           << (solve ? "    const auto q = detail::inputs(P, " + a + ");\n" : "") << body << "}\n";
     };
+    // a line field's function and, where the marches read it, the same at a quadrature's nodes
+    // (detail::NAME_at_nodes); body(nodes) opens with line_head(...)
+    auto define_with_nodes = [&](const std::string& name, const std::string& arguments,
+                                 const std::function<std::string(bool)>& body) {
+        define("void " + name + arguments, "a", body(false));
+        if (!mech.displacements) return;
+        o << "namespace detail {\n";
+        define("void " + name + "_at_nodes" + arguments, "a", body(true));
+        o << "}  // namespace detail\n";
+    };
+    auto line_head = [&](const std::string& record, bool nodes) {
+        return "    punchline_runtime::" + record + " line;\n    line.a = a;\n" +
+               "    line.x0 = detail::pl_frame_x0($Q, a);\n" + (nodes ? "    line.nodes = true;\n" : "") +
+               (growth ? "    const punchline_runtime::Growth g = detail::growth(P);\n    line.growth = &g;\n" : "");
+    };
     define("double frame_x0(const double* P, double a)", "a", "    return detail::pl_frame_x0($Q, a);\n");
     if (solve) o << "inline double unknown(const double* P, double a) { return detail::inputs(P, a)[" << n << "]; }\n";
     const std::string density = "detail::GrowthDensity(P, g)";
@@ -500,28 +515,18 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
         define("double edge_right(const double* P, double a)", "a", "    return detail::pl_edge_right($Q, a);\n");
     if (has(fields, FieldKind::pressure)) {
         // the routes are the compiled back end's (runtime/routes_double.hpp), with 0 at the edges
-        // the public function, and for the force left of each point the same at a quadrature's nodes
-        auto body = [&](bool nodes) {
-            return std::string(
-                       "    punchline_runtime::PressureLine line;\n    line.a = a;\n"
-                       "    line.x0 = detail::pl_frame_x0($Q, a);\n") +
-                   (nodes ? "    line.nodes = true;\n" : "") +
-                   (growth ? "    const punchline_runtime::Growth g = detail::growth(P);\n    line.growth = &g;\n"
-                           : "") +
-                   "    const auto block = [&](const double* xi, double* v, std::size_t m) {\n"
-                   "        detail::pl_pressure_block($Q, a, xi, v, long(m));\n    };\n"
-                   "    const auto point = [&](double xi) { return detail::pl_pressure($Q, a, xi); };\n"
-                   "    const auto edge = [](double, double) { return std::optional<double>(0.0); };\n"
-                   "    punchline_runtime::pressure_line(line, block, point, edge, " +
-                   (growth ? density : std::string("[](double) { return 0.0; }")) + ", x, out, n);\n";
-        };
-        const std::string arguments = "(const double* P, double a, const double* x, double* out, std::size_t n)";
-        define("void pressure" + arguments, "a", body(false));
-        if (mech.displacements) {
-            o << "namespace detail {\n";
-            define("void pressure_at_nodes" + arguments, "a", body(true));
-            o << "}  // namespace detail\n";
-        }
+        define_with_nodes("pressure", "(const double* P, double a, const double* x, double* out, std::size_t n)",
+                          [&](bool nodes) {
+                              return line_head("PressureLine", nodes) +
+                                     "    const auto block = [&](const double* xi, double* v, std::size_t m) {\n"
+                                     "        detail::pl_pressure_block($Q, a, xi, v, long(m));\n    };\n"
+                                     "    const auto point = [&](double xi) { return detail::pl_pressure($Q, a, xi); "
+                                     "};\n"
+                                     "    const auto edge = [](double, double) { return std::optional<double>(0.0); "
+                                     "};\n"
+                                     "    punchline_runtime::pressure_line(line, block, point, edge, " +
+                                     (growth ? density : std::string("[](double) { return 0.0; }")) + ", x, out, n);\n";
+                          });
         o << "inline double pressure(const double* P, double a, double x) {\n"
           << "    double p;\n    pressure(P, a, &x, &p, 1);\n    return p;\n}\n";
     }
@@ -534,30 +539,17 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
             kernels +=
                 "    k.derivative = &detail::pl_dpotential_block;\n"
                 "    k.derivative_point = &detail::pl_dpotential;\n";
-        // the public function, and for the displacement march the same at a quadrature's nodes
-        auto body = [&](bool nodes) {
-            return std::string(
-                       "    punchline_runtime::PotentialLine line;\n    line.a = a;\n"
-                       "    line.x0 = detail::pl_frame_x0($Q, a);\n") +
-                   (nodes ? "    line.nodes = true;\n" : "") +
-                   (growth ? "    const punchline_runtime::Growth g = detail::growth(P);\n"
-                             "    line.growth = &g;\n"
-                           : "") +
-                   "    punchline_runtime::PotentialKernels k;\n" + kernels +
-                   "    const auto special = [](std::complex<double>, bool) {\n"
-                   "        return std::optional<std::complex<double>>();\n    };\n"
-                   "    punchline_runtime::potentials_line(line, k, special, " +
-                   (growth ? density : std::string("[](double) { return 0.0; }")) + ", w, phi, dphi, n);\n";
-        };
-        const std::string arguments =
+        define_with_nodes(
+            "potentials",
             "(const double* P, double a, const std::complex<double>* w,\n"
-            "    std::complex<double>* phi, std::complex<double>* dphi, std::size_t n)";
-        define("void potentials" + arguments, "a", body(false));
-        if (mech.displacements) {
-            o << "namespace detail {\n";
-            define("void potentials_at_nodes" + arguments, "a", body(true));
-            o << "}  // namespace detail\n";
-        }
+            "    std::complex<double>* phi, std::complex<double>* dphi, std::size_t n)",
+            [&](bool nodes) {
+                return line_head("PotentialLine", nodes) + "    punchline_runtime::PotentialKernels k;\n" + kernels +
+                       "    const auto special = [](std::complex<double>, bool) {\n"
+                       "        return std::optional<std::complex<double>>();\n    };\n"
+                       "    punchline_runtime::potentials_line(line, k, special, " +
+                       (growth ? density : std::string("[](double) { return 0.0; }")) + ", w, phi, dphi, n);\n";
+            });
         for (const FieldKind f : {FieldKind::potential, FieldKind::dpotential}) {
             if (!has(fields, f)) continue;
             const std::string name = field_name(f), out = f == FieldKind::potential ? "out, nullptr" : "nullptr, out";

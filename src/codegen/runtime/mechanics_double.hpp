@@ -124,6 +124,22 @@ void traction_line(Fields& F, double a, double astar, double f, const double* xs
 // Nodes a line of a marched integrand takes at most (its callers' buffers).
 constexpr size_t march_batch = 256;
 
+// The values v at a quadrature's m nodes `at`, from the closed forms (the fields' *_nodes): a node
+// where `failed(v[j])` takes the field's own routes, `full(nodes, out, k)`, instead. Such nodes are
+// rare (next to an edge, where a closed form fails outright): the buffers exist only for them.
+template <class In, class Out, class Failed, class Full>
+void retake_failed_nodes(const In* at, Out* v, size_t m, const Failed& failed, const Full& full) {
+    std::vector<size_t> which;
+    for (size_t j = 0; j < m; ++j)
+        if (failed(v[j])) which.push_back(j);
+    if (which.empty()) return;
+    std::vector<In> again;
+    for (const size_t j : which) again.push_back(at[j]);
+    std::vector<Out> fixed(which.size());
+    full(again.data(), fixed.data(), which.size());
+    for (size_t k = 0; k < which.size(); ++k) v[which[k]] = fixed[k];
+}
+
 // A march's pieces: I[k] = int f from ends[k - 1] to ends[k] (ends[-1] = start; either direction),
 // each by `graded(from, to)`, or, where `smooth(lo, hi)` (the piece is short against its distance
 // to every singular point), by one 4-point Gauss panel, the nodes of such pieces given to
@@ -204,14 +220,12 @@ void displacement_line(Fields& F, double a, const double* xs, size_t n, double* 
     // cancellation integrates to rounding); a node where they fail outright (NaN, inf) takes the
     // potentials' own routes (growth, or the owner's fallback).
     auto regular = [&](const double* t, double* v, size_t m) {
-        cd w[march_batch], phi[march_batch], again[march_batch], fixed[march_batch];
-        size_t failed[march_batch], nf = 0;
+        cd w[march_batch], phi[march_batch];
         for (size_t j = 0; j < m; ++j) w[j] = cd(t[j], 0.0);
         F.potential_nodes(a, w, phi, m);
-        for (size_t j = 0; j < m; ++j)
-            if (!std::isfinite(phi[j].imag())) again[nf] = w[j], failed[nf++] = j;
-        if (nf) F.potentials(a, again, fixed, nf);
-        for (size_t j = 0; j < nf; ++j) phi[failed[j]] = fixed[j];
+        retake_failed_nodes(
+            w, phi, m, [](cd p) { return !std::isfinite(p.imag()); },
+            [&](const cd* at, cd* o, size_t k) { F.potentials(a, at, o, k); });
         for (size_t j = 0; j < m; ++j) {
             const double wl = t[j] - x0;
             v[j] = 0;
@@ -263,6 +277,16 @@ void displacement_line(Fields& F, double a, const double* xs, size_t n, double* 
     }
 }
 
+// p at a quadrature's m nodes x: the closed form next to a smooth edge too, a node where it is not
+// finite (as at a square edge) by the pressure's own routes
+template <class Fields>
+void pressure_at_nodes(Fields& F, double len, const double* x, double* v, size_t m) {
+    F.pressure_nodes(len, x, v, m);
+    retake_failed_nodes(
+        x, v, m, [](double p) { return !std::isfinite(p); },
+        [&](const double* at, double* o, size_t k) { F.pressure_line(len, at, o, k); });
+}
+
 // F(len, x) = int_xL^x p(len, t) dt, the force left of each x, marched through the points in order
 // (compensated sums), a piece from each point to the next. A piece short against its distance to
 // the singular points (both ends, the kinks, the centre) is one 4-point Gauss panel in x, its nodes
@@ -274,19 +298,6 @@ void displacement_line(Fields& F, double a, const double* xs, size_t n, double* 
 // kernel sees at each node, so the two cancel to rounding: near an edge a node's position is known
 // to ulp(x0)/d, which p ~ K / sqrt(d) would feel. No buffer grows with the line; a line not in
 // order is sorted (by index) first.
-// p at a quadrature's m <= march_batch nodes x: the closed form next to a smooth edge too, a node
-// where it is not finite (as at a square edge) by the pressure's own routes
-template <class Fields>
-void pressure_at_nodes(Fields& F, double len, const double* x, double* v, size_t m) {
-    F.pressure_nodes(len, x, v, m);
-    double again[march_batch], fixed[march_batch];
-    size_t failed[march_batch], nf = 0;
-    for (size_t j = 0; j < m; ++j)
-        if (!std::isfinite(v[j])) again[nf] = x[j], failed[nf++] = j;
-    if (nf) F.pressure_line(len, again, fixed, nf);
-    for (size_t j = 0; j < nf; ++j) v[failed[j]] = fixed[j];
-}
-
 template <class Fields>
 void cumulative_force(Fields& F, double len, const double* xs, size_t n, double* out) {
     const double x0 = F.frame_x0(len), pi = 3.14159265358979323846;
