@@ -16,6 +16,7 @@ unit_tests = {
   'codegen' : files('codegen/test_compiled.cpp', 'codegen/test_export.cpp', 'codegen/test_blocks.cpp'),
   'codegen_formula' : files('codegen/test_compiled_formula.cpp'),
   'quadrature' : files('codegen/test_quadrature_backend.cpp'),
+  'panels' : files('codegen/test_panels.cpp'),
 }
 
 source_dir_arg = ['-DPUNCHLINE_SOURCE_DIR="' + meson.project_source_root() + '"',

@@ -28,6 +28,8 @@
 #include "punchline/compiled_backend.hpp"
 #include "punchline/grid.hpp"
 #include "punchline/mechanics.hpp"
+#include "runtime/simd_double.hpp"
+#include "runtime/panels_double.hpp"
 
 using namespace punchline;
 using Clock = std::chrono::steady_clock;
@@ -342,12 +344,26 @@ int benchmark(bool json, const std::string& dir, long n) {
         // ux with the coupling: points over the contact (stick and slip zones), and 1e3 points within
         // 1e-3 a of its left edge (where every node of the force and of the march near a* takes a
         // growth route)
-        for (const long k : {1000L, 100000L}) {
+        for (const long k : {1000L, 100000L, n}) {
             std::vector<double> spread;
             for (long i = 0; i < k; ++i) spread.push_back(inside[size_t(i * (long(inside.size()) - 1) / (k - 1))]);
             rows.push_back({"ux-coupled-" + std::to_string(k) + "/compiled/1",
                             per_point(spread, astar_len, friction, 0.3, true), k, 1});
         }
+        // ux under normal load with the coupling: the force left of each point alone. A line of
+        // table_points or more takes a table of panels (runtime/panels_double.hpp): its set-up, the
+        // smallest such line's cost less its points at the longest line's cost a point
+        double at_longest = 0, smallest = 0;
+        for (const long k : {long(punchline_runtime::table_points), 100000L, n}) {
+            std::vector<double> spread;
+            for (long i = 0; i < k; ++i) spread.push_back(inside[size_t(i * (long(inside.size()) - 1) / (k - 1))]);
+            const double t = per_point(spread, 0, 0, 0.3, true);
+            rows.push_back({"ux-normal-" + std::to_string(k) + "/compiled/1", t, k, 1});
+            if (k == long(punchline_runtime::table_points)) smallest = t * double(k);
+            at_longest = t;
+        }
+        rows.push_back(
+            {"force-table-setup/compiled/1", smallest - at_longest * double(punchline_runtime::table_points), 1, 1});
         const std::vector<double> few(inside.begin(), inside.begin() + std::min<long>(n, 1000));
         rows.push_back(
             {"ux-coupled-near-edge/compiled/1", per_point(few, astar_len, friction, 0.3, true), long(few.size()), 1});

@@ -30,6 +30,12 @@ LABELS = {
     "ux-coupled-1000/compiled/1": "ux over the contact, tangential load with Dundurs' beta = 0.3 (the force "
     "left of each point; the march outside a* in the slip zones), 1e3 points",
     "ux-coupled-100000/compiled/1": "ux over the contact, the same, 1e5 points",
+    "ux-coupled-1000000/compiled/1": "ux over the contact, the same, 1e6 points",
+    "ux-normal-4096/compiled/1": "ux over the contact, normal load with beta = 0.3 (the force left of each "
+    "point alone), 4096 points (the shortest line that takes a table of panels)",
+    "ux-normal-100000/compiled/1": "ux over the contact, the same, 1e5 points",
+    "ux-normal-1000000/compiled/1": "ux over the contact, the same, 1e6 points",
+    "force-table-setup/compiled/1": "set-up of a long line's table of the force (ns per line)",
     "ux-coupled-near-edge/compiled/1": "ux, the same, 1e3 points within 1e-3 a of the left edge (growth routes)",
     "uz-outside-1000/compiled/1": "uz outside the contact, 1e3 points over 3 a (the march from the edges)",
     "uz-outside-10000/compiled/1": "uz outside the contact, 1e4 points over 3 a",

@@ -16,7 +16,8 @@
 
 namespace punchline_runtime {
 struct Growth;
-}
+struct LaneLoops;
+}  // namespace punchline_runtime
 
 namespace punchline {
 
@@ -171,6 +172,8 @@ private:
     bool (*shift_outside_)(const double*, double, double, double, double*, long) = nullptr;
     bool (*any_nan_)(const double*, long) = nullptr;
     bool (*coulomb_)(const double*, const double*, double, double*, long) = nullptr;
+    void (*chebyshev_)(const double*, long, double, double, const double*, double*, long) = nullptr;
+    punchline_runtime::LaneLoops lane_loops() const;  // these, or libpunchline's own where null
     using DensityBlock = void (*)(const double*, const double*, double*, long);  // pl_dforce_block alike
     DensityBlock dforce_block_ = nullptr, from_start_block_ = nullptr;
     using Block2 = void (*)(const double*, double, const double*, const double*, double*, long);

@@ -13,6 +13,7 @@
 #include "runtime/growth_double.hpp"
 #include "runtime/limit_root.hpp"
 #include "runtime/coulomb.hpp"
+#include "runtime/panels_double.hpp"
 #include "runtime/mechanics_double.hpp"
 #include "runtime/stresses.hpp"
 #include "runtime/routes_double.hpp"
@@ -159,6 +160,7 @@ CompiledBackend::CompiledBackend(Derivation& d, const ValueMap& values, std::vec
     shift_outside_ = reinterpret_cast<decltype(shift_outside_)>(lib_->symbol(shift_outside_entry));
     any_nan_ = reinterpret_cast<decltype(any_nan_)>(lib_->symbol(any_nan_entry));
     coulomb_ = reinterpret_cast<decltype(coulomb_)>(lib_->symbol(coulomb_entry));
+    chebyshev_ = reinterpret_cast<decltype(chebyshev_)>(lib_->symbol(chebyshev_entry));
     gap_ = reinterpret_cast<Point>(sym(Kernel::gap));
     gap_block_ = reinterpret_cast<Block>(sym(Kernel::gap_block));
     potential_ = reinterpret_cast<Complex>(sym(Kernel::potential));
@@ -176,16 +178,17 @@ CompiledBackend::CompiledBackend(Derivation& d, const ValueMap& values, std::vec
     }
 }
 
-namespace {
 // libpunchline's loops around the block kernels, or the kernel module's where it has them
-template <class Shift, class Nan, class Coulomb>
-rt::LaneLoops lane_loops(Shift shift, Nan nan, Coulomb coulomb) {
+rt::LaneLoops CompiledBackend::lane_loops() const {
     rt::LaneLoops l;
-    if (shift) l.shift_outside = shift;
-    if (nan) l.any_nan = nan;
-    if (coulomb) l.coulomb_difference = coulomb;
+    if (shift_outside_) l.shift_outside = shift_outside_;
+    if (any_nan_) l.any_nan = any_nan_;
+    if (coulomb_) l.coulomb_difference = coulomb_;
+    if (chebyshev_) l.chebyshev_series = chebyshev_;
     return l;
 }
+
+namespace {
 
 template <class F>
 F need(F f, const char* field) {
@@ -220,8 +223,7 @@ struct CompiledBackend::MechanicsFields {
             else std::fill(v, v + m, std::numeric_limits<double>::quiet_NaN());  // the point kernel
         };
         rt::real_block(
-            block, [&](double x) { return gap(in.get(), a, x); }, xi, out, n,
-            lane_loops(b->shift_outside_, b->any_nan_, b->coulomb_));
+            block, [&](double x) { return gap(in.get(), a, x); }, xi, out, n, b->lane_loops());
     }
     std::vector<double> pressure_kinks(double a) const { return b->pressure_kinks(a); }
     bool has_contact(double len) const { return b->has_contact(len); }
@@ -351,7 +353,7 @@ void CompiledBackend::pressure_line(double a, const double* xs, double* out, siz
     const Inputs in = at(a);
     rt::PressureLine line;
     line.a = a;
-    line.loops = lane_loops(shift_outside_, any_nan_, coulomb_);
+    line.loops = lane_loops();
     line.x0 = need(frame_, "frame_x0")(in.get(), a);
     line.growth = growth_.get();
     line.nodes = nodes;
@@ -469,7 +471,7 @@ double CompiledBackend::traction_at(double a, double astar, double f, double x) 
 
 void CompiledBackend::traction_line(double a, double astar, double f, const double* xs, double* out, size_t n) const {
     MechanicsFields F{this};
-    rt::traction_line(F, a, astar, f, xs, out, n, lane_loops(shift_outside_, any_nan_, coulomb_));
+    rt::traction_line(F, a, astar, f, xs, out, n, lane_loops());
 }
 
 std::vector<double> CompiledBackend::pressure_kinks(double a) const {
@@ -489,20 +491,20 @@ std::vector<double> CompiledBackend::pressure_kinks(double a) const {
 std::vector<double> CompiledBackend::cumulative_force(double len, const std::vector<double>& xs) const {
     MechanicsFields F{this};
     std::vector<double> out(xs.size());
-    rt::cumulative_force(F, len, xs.data(), xs.size(), out.data());
+    rt::cumulative_force(F, len, xs.data(), xs.size(), out.data(), lane_loops());
     return out;
 }
 
 void CompiledBackend::uz_line(double a, double astar, double f, double beta, const double* x, size_t n, double xref,
                               double* out) const {
     MechanicsFields F{this};
-    rt::surface_displacements(F, a, astar, f, beta, false, x, n, xref, out);
+    rt::surface_displacements(F, a, astar, f, beta, false, x, n, xref, out, lane_loops());
 }
 
 void CompiledBackend::ux_line(double a, double astar, double f, double beta, const double* x, size_t n, double xref,
                               double* out) const {
     MechanicsFields F{this};
-    rt::surface_displacements(F, a, astar, f, beta, true, x, n, xref, out);
+    rt::surface_displacements(F, a, astar, f, beta, true, x, n, xref, out, lane_loops());
 }
 
 void CompiledBackend::separation_line(double a, const double* x, size_t n, double* out) const {

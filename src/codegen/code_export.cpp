@@ -13,6 +13,7 @@
 #include "punchline/codegen.hpp"
 #include "punchline/errors.hpp"
 #include "punchline/exact_backend.hpp"
+#include "punchline/fields.hpp"
 #include "punchline/number_format.hpp"
 
 namespace punchline {
@@ -103,15 +104,18 @@ std::vector<int> start_densities_of_terms(Derivation& d) {
 }
 
 // The mechanics an export carries (runtime/mechanics_double.hpp and its NumPy port): each where
-// the closed forms it reads are exported (fields.cpp: traction and the displacements' coupling
-// read the pressure, the tangential force the force, the displacements the potential).
+// the closed forms it reads (fields.cpp's list; the gap comes with the displacements) are exported.
 struct Mechanics {
     bool traction = false, tforce = false, displacements = false;
     bool any() const { return traction || tforce || displacements; }
 };
 Mechanics exported_mechanics(const std::vector<FieldKind>& fields) {
-    const bool p = has(fields, FieldKind::pressure);
-    return {p, has(fields, FieldKind::force), p && has(fields, FieldKind::potential)};
+    auto carried = [&](const char* field) {
+        for (const FieldKind k : find_field(field)->closed_forms)
+            if (k != FieldKind::gap && !has(fields, k)) return false;
+        return true;
+    };
+    return {carried("traction"), carried("tforce"), carried("uz") && carried("ux")};
 }
 
 // The documentation of unknown() in an exported header or module, each line after `lead`.

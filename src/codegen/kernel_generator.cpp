@@ -53,7 +53,7 @@ std::string kernel_prelude() {
 }
 
 const std::vector<std::string>& lane_entry_names() {
-    static const std::vector<std::string> names = {shift_outside_entry, any_nan_entry, coulomb_entry};
+    static const std::vector<std::string> names = {shift_outside_entry, any_nan_entry, coulomb_entry, chebyshev_entry};
     return names;
 }
 
@@ -65,7 +65,10 @@ std::string lane_entry_points(const std::string& linkage) {
            "(const double* v, long n) { return punchline_runtime::any_nan(v, n); }\n" + linkage + " bool " +
            coulomb_entry +
            "(const double* p, const double* ps, double f, double* out, long n) {\n"
-           "    return punchline_runtime::coulomb_difference(p, ps, f, out, n);\n}\n";
+           "    return punchline_runtime::coulomb_difference(p, ps, f, out, n);\n}\n" +
+           linkage + " void " + chebyshev_entry +
+           "(const double* c, long terms, double mid, double twice, const double* x, double* out, long n) {\n"
+           "    punchline_runtime::chebyshev_series(c, terms, mid, twice, x, out, n);\n}\n";
 }
 
 std::map<ex, std::string, ex_is_less> kernel_symbol_names(Derivation& d) {

@@ -72,13 +72,14 @@ std::string block_functions(Derivation& d, const std::vector<FieldKind>& fields,
 // `double name(const double* P, double a)` evaluating the real part of e (parameters, a, the unknown).
 std::string scalar_kernel(Derivation& d, const std::string& name, const GiNaC::ex& e, const std::string& linkage);
 
-// The runtime's loops around the block kernels (runtime/simd_double.hpp's shift_outside, any_nan
-// and coulomb_difference) as entry points of a kernel module, compiled at its SIMD set: their
+// The runtime's loops around the block kernels (runtime/simd_double.hpp's shift_outside, any_nan,
+// coulomb_difference and chebyshev_series) as entry points of a kernel module, compiled at its SIMD set: their
 // names, and their definitions with `linkage`. Every module has them (they are not closed forms of
 // a profile).
 inline constexpr const char* shift_outside_entry = "pl_rt_shift_outside";
 inline constexpr const char* any_nan_entry = "pl_rt_any_nan";
 inline constexpr const char* coulomb_entry = "pl_rt_coulomb_difference";
+inline constexpr const char* chebyshev_entry = "pl_rt_chebyshev_series";
 const std::vector<std::string>& lane_entry_names();
 std::string lane_entry_points(const std::string& linkage);
 

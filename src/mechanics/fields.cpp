@@ -15,9 +15,10 @@ const std::vector<FieldSpec>& field_specs() {
         {"dpotential", true, "x,z", "re_dphi,im_dphi", {K::dpotential}, false},
         {"traction", false, "x", "traction", {K::pressure}, true},
         {"tforce", false, "astar", "tforce", {K::force}, false},
-        // the coupling terms (Dundurs' beta) take the force left of a point: the pressure
-        {"uz", false, "x", "uz", {K::potential, K::gap, K::pressure}, true},
-        {"ux", false, "x", "ux", {K::potential, K::gap, K::pressure}, true},
+        // the coupling terms (Dundurs' beta) take the force left of a point: the pressure, and P,
+        // which checks a long line's table of it (mechanics_double.hpp)
+        {"uz", false, "x", "uz", {K::potential, K::gap, K::pressure, K::force}, true},
+        {"ux", false, "x", "ux", {K::potential, K::gap, K::pressure, K::force}, true},
         {"stress", true, "x,z", "sigma_x,sigma_z,tau_xz,von_mises", {K::potential, K::dpotential}, true},
     };
     return f;

@@ -142,9 +142,12 @@ check("export: unknown field", rc == 2 and out == "" and "unknown --field 'strai
 rc, out, err = run("export", prof("rounded.prof"), "--to", "python", "--field", "traction")
 check("export --field traction", rc == 0 and "\ndef traction(" in out and "\ndef pressure(" in out and
       "\ndef potential(" not in out and "\ndef uz(" not in out and "\ndef tforce(" not in out, err)
+# ux reads the force too (P checks a long line's table of the force left of each point), so the
+# tangential force, which reads nothing else, comes with it; the stresses do not
 rc, out, err = run("export", prof("rounded.prof"), "--to", "cpp", "--field", "ux")
 check("export --field ux", rc == 0 and "inline void ux(" in out and "inline void uz(" in out and
-      "inline void traction(" in out and "inline double tforce(" not in out, err)
+      "inline void traction(" in out and "inline double force(" in out and "inline double tforce(" in out and
+      "inline void stress(" not in out, err)
 rc, out, err = run("eval", prof("rounded.prof"), "--field", "force")
 check("missing --at", rc == 2, err)
 rc, out, err = run("eval", prof("rounded.prof"), "--field", "pressure", "--at", "1")

@@ -16,6 +16,7 @@
 #include "../../src/codegen/runtime/gauss_legendre.hpp"
 #include "../../src/codegen/runtime/growth_double.hpp"
 #include "../../src/codegen/runtime/coulomb.hpp"
+#include "../../src/codegen/runtime/panels_double.hpp"
 #include "../../src/codegen/runtime/mechanics_double.hpp"
 #include "support/compiled.hpp"
 #include "support/engine.hpp"
@@ -437,6 +438,7 @@ struct SpoiltNodes {
         b->pressure_line(a, x, out, n, true);
         for (size_t j = 0; spoil && j < n; j += 3) out[j] = NAN;
     }
+    double force(double a) const { return b->force(a); }
     std::pair<double, double> edge_factors(double a) const { return b->edge_factors(a); }
     void potentials(double a, const cd* w, cd* phi, size_t n) const { b->potentials_line(a, w, phi, nullptr, n); }
     void potential_nodes(double a, const cd* w, cd* phi, size_t n) const {

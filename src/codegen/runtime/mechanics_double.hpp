@@ -20,8 +20,8 @@
 //   bool left_square(), right_square()              the profile's edges
 // The exact back end's ExactMechanics computes the same fields at any precision; the tests hold
 // the two together.
-// Needs runtime/simd_double.hpp, runtime/gauss_legendre.hpp, runtime/growth_double.hpp and
-// runtime/coulomb.hpp included (or pasted) before it.
+// Needs runtime/simd_double.hpp, runtime/gauss_legendre.hpp, runtime/growth_double.hpp,
+// runtime/panels_double.hpp and runtime/coulomb.hpp included (or pasted) before it.
 // Include guard, not #pragma once: the text is also pasted into exported headers.
 #ifndef PUNCHLINE_RUNTIME_MECHANICS
 #define PUNCHLINE_RUNTIME_MECHANICS
@@ -31,6 +31,7 @@
 #include <complex>
 #include <cstddef>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -140,6 +141,33 @@ void retake_failed_nodes(const In* at, Out* v, size_t m, const Failed& failed, c
     for (size_t k = 0; k < which.size(); ++k) v[which[k]] = fixed[k];
 }
 
+// Whether x[0 .. n-1] is in increasing order (NaN never is).
+inline bool in_order(const double* x, size_t n) {
+    bool ordered = n == 0 || !std::isnan(x[0]);
+    for (size_t i = 1; i < n; ++i) ordered &= x[i] >= x[i - 1];
+    return ordered;
+}
+
+// The table's values at the points xs[index[k]] - origin (index null: k itself), k < n, into
+// out[index[k]], a chunk at a time; the indices of the points no panel holds.
+inline std::vector<size_t> tabulated(const AntiderivativeTable& table, const double* xs, const size_t* index, size_t n,
+                                     double origin, double* out, const LaneLoops& loops) {
+    constexpr size_t chunk = 1024;
+    double x[chunk], v[chunk];
+    char held[chunk];
+    std::vector<size_t> rest;
+    for (size_t start = 0; start < n; start += chunk) {
+        const size_t m = std::min(chunk, n - start);
+        auto at = [&](size_t j) { return index ? index[start + j] : start + j; };
+        for (size_t j = 0; j < m; ++j) x[j] = xs[at(j)] - origin;
+        table.evaluate(x, m, v, held, loops);
+        for (size_t j = 0; j < m; ++j)
+            if (held[j]) out[at(j)] = v[j];
+            else rest.push_back(at(j));
+    }
+    return rest;
+}
+
 // A march's pieces: I[k] = int f from ends[k - 1] to ends[k] (ends[-1] = start; either direction),
 // each by `graded(from, to)`, or, where `smooth(lo, hi)` (the piece is short against its distance
 // to every singular point), by one 4-point Gauss panel, the nodes of such pieces given to
@@ -182,7 +210,7 @@ void march_pieces(const F& f, const Graded& graded, const Smooth& smooth, double
 // edge. Inside the contact it follows the profile (the gap relation u = -(gap(x) - gap(x0))); outside,
 // u' = -2A Im phi(t - i0), marched outwards from each edge through the points in order.
 template <class Fields>
-void displacement_line(Fields& F, double a, const double* xs, size_t n, double* out) {
+void displacement_line(Fields& F, double a, const double* xs, size_t n, double* out, const LaneLoops& loops = {}) {
     using cd = std::complex<double>;
     const double x0 = F.frame_x0(a), xl = x0, xr = x0 + a, A = F.compliance();
     double edges[2] = {xl - x0, xr - x0}, gap[2];  // the edges as the points see them
@@ -197,15 +225,32 @@ void displacement_line(Fields& F, double a, const double* xs, size_t n, double* 
         for (size_t j = 0; j < m; ++j) out[index[j]] = -(z[j] - zl);
         m = 0;
     };
-    std::vector<size_t> left, right;
-    for (size_t i = 0; i < n; ++i) {
-        if (xs[i] < xl) left.push_back(i);
-        else if (xs[i] > xr) right.push_back(i);
-        else local[m] = xs[i] - x0, index[m++] = i;
-        if (m == chunk) flush();
+    size_t count[2] = {0, 0};  // outside, left and right: how many points, the farthest one's distance
+    double reach[2] = {0, 0};
+    // a line in order (as most are) has its inside and its sides as ranges [0, i0), [i0, i1), [i1, n)
+    const bool ordered = in_order(xs, n);
+    const size_t i0 = ordered ? size_t(std::partition_point(xs, xs + n, [&](double x) { return x < xl; }) - xs) : 0;
+    const size_t i1 =
+        ordered ? size_t(std::partition_point(xs + i0, xs + n, [&](double x) { return x <= xr; }) - xs) : 0;
+    if (ordered) {
+        for (size_t start = i0; start < i1; start += chunk) {
+            const size_t k = std::min(chunk, i1 - start);
+            for (size_t j = 0; j < k; ++j) local[j] = xs[start + j] - x0;
+            F.gap_line(a, local, z, k);
+            for (size_t j = 0; j < k; ++j) out[start + j] = -(z[j] - zl);
+        }
+        count[0] = i0, count[1] = n - i1;
+        reach[0] = i0 ? xl - xs[0] : 0, reach[1] = i1 < n ? xs[n - 1] - xr : 0;
+    } else {
+        for (size_t i = 0; i < n; ++i) {
+            if (xs[i] < xl) ++count[0], reach[0] = std::max(reach[0], xl - xs[i]);
+            else if (xs[i] > xr) ++count[1], reach[1] = std::max(reach[1], xs[i] - xr);
+            else local[m] = xs[i] - x0, index[m++] = i;
+            if (m == chunk) flush();
+        }
+        if (m) flush();
     }
-    if (m) flush();
-    if (left.empty() && right.empty()) return;
+    if (count[0] + count[1] == 0) return;
     // At a square edge with factor K, u' is +A K / sqrt(d) left of the contact and -A K / sqrt(d)
     // right of it (d: the distance to the edge; the flat punch's arccosh), which is integrated in
     // closed form; the rest is bounded. The singular part is taken at the very distance the kernel
@@ -219,13 +264,17 @@ void displacement_line(Fields& F, double a, const double* xs, size_t n, double* 
     // A panel's nodes: one potential line, the closed forms next to a smooth edge too (their
     // cancellation integrates to rounding); a node where they fail outright (NaN, inf) takes the
     // potentials' own routes (growth, or the owner's fallback).
-    auto regular = [&](const double* t, double* v, size_t m) {
-        cd w[march_batch], phi[march_batch];
+    auto potentials_at = [&](const double* t, cd* phi, size_t m) {
+        cd w[march_batch];
         for (size_t j = 0; j < m; ++j) w[j] = cd(t[j], 0.0);
         F.potential_nodes(a, w, phi, m);
         retake_failed_nodes(
             w, phi, m, [](cd p) { return !std::isfinite(p.imag()); },
             [&](const cd* at, cd* o, size_t k) { F.potentials(a, at, o, k); });
+    };
+    auto regular = [&](const double* t, double* v, size_t m) {
+        cd phi[march_batch];
+        potentials_at(t, phi, m);
         for (size_t j = 0; j < m; ++j) {
             const double wl = t[j] - x0;
             v[j] = 0;
@@ -251,13 +300,57 @@ void displacement_line(Fields& F, double a, const double* xs, size_t n, double* 
         for (size_t k = 0; k < side.size(); ++k) ends[k] = xs[side[k]];
         auto graded = [&](double from, double to) {  // towards `from`, each piece knowing its distance
             const std::vector<std::pair<double, double>> at = {{from, std::max(std::abs(from - edge), floor)}};
-            return right_side ? graded_integral_over<double>(regular, from, to, at)
-                              : -graded_integral_over<double>(regular, to, from, at);
+            return right_side ? graded_integral_over<double, march_batch>(regular, from, to, at)
+                              : -graded_integral_over<double, march_batch>(regular, to, from, at);
         };
         auto smooth = [&](double lo, double hi) { return 32 * (hi - lo) <= (right_side ? lo - xr : xl - hi); };
         march_pieces(regular, graded, smooth, edge, ends.data(), ends.size(), I.data());
         return I;
     };
+    // a long side: a table of panels (u' = -2A Im phi, from the edge outwards) takes the points it
+    // holds, the march the others (left and right: the points it takes, in the line's order)
+    auto table = [&](int side, double edge, double dir) -> std::optional<AntiderivativeTable> {
+        const double hole = table_hole * a;
+        if (count[side] < table_points || !(reach[side] > 2 * hole) || !std::isfinite(reach[side])) return {};
+        const std::vector<double> ends = doubling_ends(edge + dir * hole, dir, reach[side], hole);
+        double probe[2] = {ends.front(), ends.back()}, at[2];
+        displacement_line(F, a, probe, 2, at);  // a short line: marched
+        auto slope = [&](const double* t, double* v, size_t m) {
+            cd phi[march_batch];
+            potentials_at(t, phi, m);
+            for (size_t j = 0; j < m; ++j) v[j] = -2 * A * phi[j].imag();
+        };
+        std::vector<AntiderivativePanel> panels;
+        if (!chain_panels(slope, ends, dir > 0, dir > 0 ? at[0] : at[1], panels).meets(dir > 0 ? at[1] : at[0]))
+            return {};
+        return AntiderivativeTable(std::move(panels));
+    };
+    const std::optional<AntiderivativeTable> tables[2] = {table(0, xl, -1.0), table(1, xr, 1.0)};
+    std::vector<size_t> left, right;
+    auto side_range = [&](int side, size_t from, size_t to, std::vector<size_t>& into) {
+        if (!tables[side])
+            for (size_t i = from; i < to; ++i) into.push_back(i);
+        else
+            for (const size_t k : tabulated(*tables[side], xs + from, nullptr, to - from, 0.0, out + from, loops))
+                into.push_back(from + k);
+    };
+    if (ordered) side_range(0, 0, i0, left), side_range(1, i1, n, right);
+    for (size_t start = 0; !ordered && start < n; start += chunk) {
+        size_t held[2][chunk], count_held[2] = {0, 0};
+        for (size_t i = start; i < std::min(n, start + chunk); ++i) {
+            const int side = xs[i] < xl ? 0 : xs[i] > xr ? 1 : -1;
+            if (side < 0) continue;
+            if (tables[side]) held[side][count_held[side]++] = i;
+            else (side ? right : left).push_back(i);
+        }
+        for (int side = 0; side < 2; ++side) {
+            if (!count_held[side]) continue;
+            const std::vector<size_t> rest =
+                tabulated(*tables[side], xs, held[side], count_held[side], 0.0, out, loops);
+            std::vector<size_t>& to = side ? right : left;
+            to.insert(to.end(), rest.begin(), rest.end());
+        }
+    }
     const std::vector<double> Ir = march(right, xr, floor_r);
     double at = xr, value = -(gap[1] - zl);
     for (size_t k = 0; k < right.size(); ++k) {  // each piece knows its distance from the edge
@@ -288,7 +381,8 @@ void pressure_at_nodes(Fields& F, double len, const double* x, double* v, size_t
 }
 
 // F(len, x) = int_xL^x p(len, t) dt, the force left of each x, marched through the points in order
-// (compensated sums), a piece from each point to the next. A piece short against its distance to
+// (compensated sums), a piece from each point to the next (from the local position `from` on:
+// then the force between it and x, 0 for x left of it). A piece short against its distance to
 // the singular points (both ends, the kinks, the centre) is one 4-point Gauss panel in x, its nodes
 // shared with other such pieces (theory.md §9); the others are taken in theta,
 // xi = len sin^2(theta/2), where the edges' inverse square roots (and square roots) become smooth,
@@ -299,7 +393,7 @@ void pressure_at_nodes(Fields& F, double len, const double* x, double* v, size_t
 // to ulp(x0)/d, which p ~ K / sqrt(d) would feel. No buffer grows with the line; a line not in
 // order is sorted (by index) first.
 template <class Fields>
-void cumulative_force(Fields& F, double len, const double* xs, size_t n, double* out) {
+void force_march(Fields& F, double len, const double* xs, size_t n, double* out, double from = 0) {
     const double x0 = F.frame_x0(len), pi = 3.14159265358979323846;
     const auto k = F.edge_factors(len);
     const double kl = F.left_square() ? k.first : 0, kr = F.right_square() ? k.second : 0;
@@ -342,8 +436,8 @@ void cumulative_force(Fields& F, double len, const double* xs, size_t n, double*
             const double c = std::clamp(t, lo, hi);
             points.push_back({c, std::max(d, std::abs(t - c))});
         }
-        const double v =
-            graded_integral_over<double>(g, lo, hi, points) + edges(std::min(from, to), std::max(from, to));
+        const double v = graded_integral_over<double, march_batch>(g, lo, hi, points) +
+                         edges(std::min(from, to), std::max(from, to));
         return to >= from ? v : -v;
     };
     // p itself at m nodes in x: analytic in a disc of 64 half-lengths about a smooth piece
@@ -360,24 +454,23 @@ void cumulative_force(Fields& F, double len, const double* xs, size_t n, double*
     };
     // the points inside the contact by position: a line in order as it is (NaN never is), else sorted
     auto local = [&](size_t i) { return std::min(xs[i] - x0, len); };
-    bool in_order = n == 0 || !std::isnan(xs[0]);
-    for (size_t i = 1; in_order && i < n; ++i) in_order = xs[i] >= xs[i - 1];
+    const bool ordered = in_order(xs, n);
     size_t first = 0;
     std::vector<size_t> order;
-    if (in_order)
-        while (first < n && !(local(first) > 0)) out[first++] = 0;
+    if (ordered)
+        while (first < n && !(local(first) > from)) out[first++] = 0;
     else
         for (size_t i = 0; i < n; ++i) {
             out[i] = 0;
-            if (local(i) > 0) order.push_back(i);
+            if (local(i) > from) order.push_back(i);
         }
     std::sort(order.begin(), order.end(), [&](size_t i, size_t j) { return local(i) < local(j); });
-    const size_t count = in_order ? n - first : order.size();
-    auto point = [&](size_t j) { return in_order ? first + j : order[j]; };
+    const size_t count = ordered ? n - first : order.size();
+    auto point = [&](size_t j) { return ordered ? first + j : order[j]; };
     // each point's piece from the one before, a chunk of points at a time, then their sum
     constexpr size_t chunk = 1024;
     double ends[chunk], value[chunk];
-    double at = 0, sum = 0, carry = 0;  // Neumaier's compensated sum of the pieces
+    double at = from, sum = 0, carry = 0;  // Neumaier's compensated sum of the pieces
     for (size_t c = 0; c < count; c += chunk) {
         const size_t m = std::min(chunk, count - c);
         for (size_t j = 0; j < m; ++j) ends[j] = local(point(c + j));
@@ -389,6 +482,69 @@ void cumulative_force(Fields& F, double len, const double* xs, size_t n, double*
             out[point(c + j)] = sum + carry;
         }
         at = ends[m - 1];
+    }
+}
+
+// The force left of each x (force_march's), a long line's points from a table of panels between
+// the pressure's singular points (both ends, the centre, the kinks) and, within table_hole of
+// one, by the march from the hole's start. Across a hole inside the contact p is integrated in x
+// itself, graded towards its point (p is bounded there, or has a log at a profile's corner); the
+// hole at an end is the march's. The total against the closed-form P(len) checks the whole.
+template <class Fields>
+void cumulative_force(Fields& F, double len, const double* xs, size_t n, double* out, const LaneLoops& loops = {}) {
+    if (n < table_points) return force_march(F, len, xs, n, out);
+    const double x0 = F.frame_x0(len), hole = table_hole * len;
+    std::vector<double> s = {0.0, len / 2, len};  // local positions
+    for (const double b : F.pressure_kinks(len))
+        if (b > 0 && b < len) s.push_back(b);
+    std::sort(s.begin(), s.end());
+    s.erase(std::unique(s.begin(), s.end()), s.end());
+    auto pressure = [&](const double* xi, double* v, size_t m) {
+        double x[march_batch];
+        for (size_t j = 0; j < m; ++j) x[j] = x0 + xi[j];
+        pressure_at_nodes(F, len, x, v, m);
+    };
+    auto march_from = [&](double from, double to) {
+        double x = x0 + to, v;
+        force_march(F, len, &x, 1, &v, from);
+        return v;
+    };
+    // the holes: where each starts, F there; chains of panels from each hole's end to the next start
+    std::vector<double> start = {0.0}, at_start = {0.0};
+    std::vector<AntiderivativePanel> panels;
+    double size = 0;
+    for (size_t i = 0; i + 1 < s.size(); ++i) {
+        const std::vector<double> e = halving_ends(s[i] + hole, s[i + 1] - hole, hole);
+        if (e.empty()) continue;
+        // from the hole's start: the march from the left end, or graded towards every point inside
+        std::vector<std::pair<double, double>> inside;
+        for (const double b : s)
+            if (b > start.back() && b < e.front()) inside.push_back({b, 0.0});
+        const double across =
+            start.size() == 1 ? march_from(0, e.front())
+                              : graded_integral_over<double, march_batch>(pressure, start.back(), e.front(), inside);
+        const ChainEnd end = chain_panels(pressure, e, true, at_start.back() + across, panels);
+        start.push_back(e.back()), at_start.push_back(end.value), size = std::max(size, end.size);
+    }
+    // P's closed form is itself good to some tens of ulps (27 for flat_rounded at a = 12.4); a
+    // table gone wrong is off by far more (each panel's own error is bounded by its tail)
+    if (!ChainEnd{at_start.back() + march_from(start.back(), len), size}.meets(F.force(len), 512)) {
+        panels.clear();
+        start = {0.0}, at_start = {0.0};
+    }
+    const std::vector<size_t> rest = tabulated(AntiderivativeTable(std::move(panels)), xs, nullptr, n, x0, out, loops);
+    // the other points by the march from their hole's start, a hole at a time
+    std::vector<std::vector<size_t>> in_hole(start.size());
+    for (const size_t i : rest) {
+        const double xi = xs[i] - x0;
+        const size_t h = xi >= 0 ? size_t(std::upper_bound(start.begin(), start.end(), xi) - start.begin()) - 1 : 0;
+        in_hole[h].push_back(i);
+    }
+    for (size_t h = 0; h < start.size(); ++h) {
+        std::vector<double> x(in_hole[h].size()), v(in_hole[h].size());
+        for (size_t k = 0; k < x.size(); ++k) x[k] = xs[in_hole[h][k]];
+        force_march(F, len, x.data(), x.size(), v.data(), start[h]);
+        for (size_t k = 0; k < x.size(); ++k) out[in_hole[h][k]] = at_start[h] + v[k];
     }
 }
 
@@ -418,7 +574,8 @@ void separation_line(Fields& F, double a, const double* xs, size_t n, double* ou
     for (size_t first = 0; first < n; first += batch) {
         const size_t m = std::min(batch, n - first);
         auto g = [&](const double* th, Sums<double, batch>* v, size_t k) {  // a panel's nodes: one pressure line
-            double t[panel_nodes], p[panel_nodes];
+            // t zeroed: as force_march's x (GCC 12)
+            double t[panel_nodes] = {}, p[panel_nodes];
             for (size_t j = 0; j < k; ++j) {
                 const double s = std::sin(th[j] / 2);
                 t[j] = xl + a * s * s;
@@ -442,23 +599,27 @@ void separation_line(Fields& F, double a, const double* xs, size_t n, double* ou
 // others added.
 template <class Fields>
 void surface_displacements(Fields& F, double a, double astar, double f, double beta, bool tangential, const double* xs,
-                           size_t n, double xref, double* out) {
+                           size_t n, double xref, double* out, const LaneLoops& loops = {}) {
     SurfaceTerm<double> terms[4];
     const int count = surface_terms(f, beta * F.compliance(), tangential, F.has_contact(astar) && f != 0, terms);
-    std::vector<double> v;  // the second term on
+    std::unique_ptr<double[]> v;  // the second term on (not zeroed: every value is written)
     for (int j = 0; j < count; ++j) {
         const SurfaceTerm<double>& t = terms[j];
         const double len = t.at_stick ? astar : a;
         auto line = [&](const double* x, size_t m, double* o) {
-            if (t.force) cumulative_force(F, len, x, m, o);
-            else displacement_line(F, len, x, m, o);
+            if (t.force) cumulative_force(F, len, x, m, o, loops);
+            else displacement_line(F, len, x, m, o, loops);
         };
         double ref;
         line(&xref, 1, &ref);
-        if (j > 0) v.resize(n);
-        double* to = j == 0 ? out : v.data();
-        line(xs, n, to);
-        for (size_t k = 0; k < n; ++k) out[k] = (j == 0 ? 0.0 : out[k]) + t.c * (to[k] - ref);
+        if (j == 0) {
+            line(xs, n, out);
+            for (size_t k = 0; k < n; ++k) out[k] = t.c * (out[k] - ref);
+            continue;
+        }
+        if (!v) v.reset(new double[n]);
+        line(xs, n, v.get());
+        for (size_t k = 0; k < n; ++k) out[k] += t.c * (v[k] - ref);
     }
     if (count == 0) std::fill(out, out + n, 0.0);  // no term: no load that moves the surface
 }

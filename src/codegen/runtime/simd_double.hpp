@@ -436,7 +436,8 @@ inline vcplx pow(const vcplx& b, const vcplx& e) {
 }  // namespace vm
 
 // The loops around the block kernels, in lanes: local = x - x0 at n points and whether any point
-// is outside (lo, hi) or NaN; whether any of n values is NaN; Coulomb's law on two pressure lines.
+// is outside (lo, hi) or NaN; whether any of n values is NaN; Coulomb's law on two pressure lines;
+// a Chebyshev series at n points.
 // Each kernel module also exports them (kernel_generator.hpp's lane_entry_points), compiled at its
 // SIMD set: a library built for the baseline runs them at the kernels' width.
 inline bool shift_outside(const double* x, double x0, double lo, double hi, double* local, long n) {
@@ -470,6 +471,30 @@ inline bool coulomb_difference(const double* p, const double* ps, double f, doub
     return vm::any(infinite);
 }
 
+// sum_k c[k] T_k(t) at t = (x - mid) twice / 2 for n points x (the panels of panels_double.hpp),
+// four SIMD vectors at a time: Clenshaw's recurrence is a chain of dependent operations, four of
+// them interleaved (in named registers: arrays would live in memory) run at the units' throughput,
+// not at their latency.
+inline void chebyshev_series(const double* c, long terms, double mid, double twice, const double* x, double* out,
+                             long n) {
+    auto step = [](const vreal& t2, vreal& b1, vreal& b2, double ck) {
+        const vreal b0 = t2 * b1 - b2 + ck;
+        b2 = b1, b1 = b0;
+    };
+    auto t = [&](long i) { return (vm::load(x, std::min(i, n - 1), n) - mid) * twice; };  // none past x[n-1]
+    for (long j = 0; j < n; j += 4 * lanes) {
+        const vreal t0 = t(j), t1 = t(j + lanes), t2 = t(j + 2 * lanes), t3 = t(j + 3 * lanes);
+        vreal a0(0.0), b0(0.0), a1(0.0), b1(0.0), a2(0.0), b2(0.0), a3(0.0), b3(0.0);
+        for (long k = terms - 1; k >= 1; --k) {
+            step(t0, a0, b0, c[k]), step(t1, a1, b1, c[k]);
+            step(t2, a2, b2, c[k]), step(t3, a3, b3, c[k]);
+        }
+        const vreal v[4] = {0.5 * t0 * a0 - b0 + c[0], 0.5 * t1 * a1 - b1 + c[0], 0.5 * t2 * a2 - b2 + c[0],
+                            0.5 * t3 * a3 - b3 + c[0]};
+        for (long g = 0; g < 4 && j + g * lanes < n; ++g) vm::store(out, j + g * lanes, n, v[g]);
+    }
+}
+
 // The loops above as a caller takes them: by default this code's own, or a kernel module's
 // (compiled at the kernels' SIMD set).
 struct LaneLoops {
@@ -477,6 +502,8 @@ struct LaneLoops {
     bool (*any_nan)(const double*, long) = punchline_runtime::any_nan;
     bool (*coulomb_difference)(const double*, const double*, double, double*,
                                long) = punchline_runtime::coulomb_difference;
+    void (*chebyshev_series)(const double*, long, double, double, const double*, double*,
+                             long) = punchline_runtime::chebyshev_series;
 };
 
 }  // namespace punchline_runtime
