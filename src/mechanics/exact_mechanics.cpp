@@ -111,13 +111,20 @@ std::vector<numeric> ExactMechanics::cumulative_force_once(const numeric& len, c
         const std::optional<numeric> p = nodes(t);
         return p ? *p - k_left / sqrt(t - xl) - k_right / sqrt(xr - t) : numeric(0);
     };
+    // Each piece's tolerance is relative to the whole force P at least: a piece from a cut to a
+    // point just past it (x within ~1e-16 of the centre, say) is tiny, and the nodes next to the
+    // cut that PressureNodes leaves out are a sizeable share of it, but not of F.
+    const numeric scale = abs(b_.force_once(len));
+    auto piece = [&](const numeric& lo, const numeric& hi) {
+        return tanh_sinh(rest, lo, hi, std::nullopt, 12, true, scale);
+    };
     std::vector<numeric> out;
     for (const numeric& x : xs) {
         const numeric to = std::min(std::max(x, xl), xr);
         numeric total = 2 * k_left * sqrt(to - xl) + 2 * k_right * (sqrt(len) - sqrt(xr - to)), from = xl;
         for (const numeric& c : nodes.cuts())
-            if (c > from && c < to) total += tanh_sinh(rest, from, c), from = c;
-        out.push_back(total + tanh_sinh(rest, from, to));
+            if (c > from && c < to) total += piece(from, c), from = c;
+        out.push_back(total + piece(from, to));
     }
     return out;
 }

@@ -296,3 +296,27 @@ TEST_CASE("under a normal load alone, ux outside the contact is the classical (1
     CHECK(ux[0].to_double() == doctest::Approx(2 * classical).epsilon(1e-15));     // left: +, datum right: -
     CHECK(std::abs(ux[1].to_double()) < 1e-20);
 }
+
+TEST_CASE("the force left of a point just past a cut: continuous there, not a quadrature that fails") {
+    // The force's quadrature cuts the contact at its centre and kinks and leaves out the nodes within
+    // ~10^-(Digits-6) len of a cut. A point 1e-16 past one made a tiny last piece of which those nodes
+    // were a sizeable share: it did not converge (flat_rounded_asym, ux under normal load with the
+    // coupling at the double nearest its centre). Its tolerance is now relative to the whole force.
+    const numeric a(62, 5);
+    test::Engine e(test::shipped_profile("flat_rounded_asym.prof"), {{"a", a}}, 20);
+    ExactMechanics m(*e.exact);
+    const numeric x0 = e.exact->frame_x0(a), beta(3, 10);
+    std::vector<numeric> cuts = {x0 + a / 2};
+    for (const numeric& k : e.exact->pressure_kinks(a)) cuts.push_back(k);
+    std::vector<numeric> xs;
+    for (const numeric& c : cuts)
+        for (const numeric& off : {numeric(0), numeric(1, 10).power(16), -numeric(1, 10).power(16)})
+            xs.push_back(c + off);
+    const std::vector<numeric> ux = m.ux_line(a, std::nullopt, xs, x0, beta);             // -beta A F(x): F(x0) = 0
+    const double scale = std::abs(d(m.ux_line(a, std::nullopt, {x0 + a}, x0, beta)[0]));  // -beta A P
+    for (size_t k = 0; k < xs.size(); k += 3) {
+        CAPTURE(d(xs[k]));
+        CHECK(std::abs(d(ux[k + 1] - ux[k])) <= 1e-15 * scale);  // p ~ P / a: 1e-16 moves F by ~1e-16 P / a
+        CHECK(std::abs(d(ux[k + 2] - ux[k])) <= 1e-15 * scale);
+    }
+}
