@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <exception>
 #include <filesystem>
 #include <functional>
 #include <set>
@@ -35,7 +36,7 @@ struct EvalRequest : EvalSettings {
 std::string evaluate_csv(const EvalRequest& request, const std::function<void(const Profile&)>& ready = {},
                          std::pair<double, double>* contact = nullptr);
 
-// Each returns the process exit status; errors propagate as exceptions mapped in main.
+// Each returns the process exit status; errors propagate as exceptions mapped by report_error.
 std::function<int()> add_derive(CLI::App& app);
 std::function<int()> add_eval(CLI::App& app);
 std::function<int()> add_run(CLI::App& app);
@@ -44,6 +45,9 @@ std::function<int()> add_export(CLI::App& app);
 std::function<int()> add_plot(CLI::App& app);
 std::function<int()> add_table(CLI::App& app);
 std::function<int()> add_sweep(CLI::App& app);
+
+// Prints what a user needs of an error on stderr and returns its exit status (main.cpp's header).
+int report_error(const std::exception_ptr& error);
 
 // The command line as typed (shell-quoted where needed), for the records outputs keep of it.
 std::string& command_line();

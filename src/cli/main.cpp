@@ -16,6 +16,33 @@ std::string& command_line() {
     return line;
 }
 
+int report_error(const std::exception_ptr& error) {
+    try {
+        std::rethrow_exception(error);
+    } catch (const UsageError& e) {
+        std::cerr << "punchline: " << e.what() << "\n";
+        return 2;
+    } catch (const ProfileError& e) {
+        std::cerr << e.what() << "\n";
+        return 3;
+    } catch (const AdmissibilityError& e) {
+        std::cerr << "punchline: not admissible: " << e.what() << "\n";
+        return 4;
+    } catch (const OutputError& e) {
+        std::cerr << "punchline: " << e.what() << "\n";
+        return 5;
+    } catch (const CompileError& e) {
+        std::cerr << "punchline: " << e.what() << "\n";
+        return 6;
+    } catch (const std::exception& e) {
+        std::cerr << "punchline: internal error: " << e.what() << "\n";
+        return 1;
+    } catch (...) {
+        std::cerr << "punchline: internal error: an exception of unknown type\n";
+        return 1;
+    }
+}
+
 namespace {
 
 // argv as a shell reads it back: "punchline" and each argument, single-quoted where needed.
@@ -74,23 +101,7 @@ int main(int argc, char** argv) {
         for (const auto& run : {derive, eval, run_scene, check, exporter, plot, table, sweep})
             if (const int rc = run(); rc >= 0) return rc;
         return 2;
-    } catch (const UsageError& e) {
-        std::cerr << "punchline: " << e.what() << "\n";
-        return 2;
-    } catch (const ProfileError& e) {
-        std::cerr << e.what() << "\n";
-        return 3;
-    } catch (const AdmissibilityError& e) {
-        std::cerr << "punchline: not admissible: " << e.what() << "\n";
-        return 4;
-    } catch (const OutputError& e) {
-        std::cerr << "punchline: " << e.what() << "\n";
-        return 5;
-    } catch (const CompileError& e) {
-        std::cerr << "punchline: " << e.what() << "\n";
-        return 6;
-    } catch (const std::exception& e) {
-        std::cerr << "punchline: internal error: " << e.what() << "\n";
-        return 1;
+    } catch (...) {
+        return cli::report_error(std::current_exception());
     }
 }

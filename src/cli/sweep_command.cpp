@@ -22,44 +22,62 @@ struct Options {
     bool force = false;
 };
 
+// What a sweep needs before its first point; the destination is checked on the writer only.
+struct Prepared {
+    Prepared(const Options& o, const MpiSession* mpi, bool writer)
+        : schedule(parse_schedule(o.schedule)), sweep(load_scene(o.scene), request(o, mpi)) {
+        const std::string out = o.out.empty() ? scene_output_folder(o.scene, ".sweep.csv") : o.out;
+        if (writer) output = std::make_unique<SweepOutput>(sweep, out, o.force);
+    }
+    static SweepRequest request(const Options& o, const MpiSession* mpi) {
+        SweepRequest q;
+        for (const std::string& v : o.vary) q.axes.push_back(parse_vary(v));
+        if (!o.report.empty())
+            for (const std::string& r : split_text(o.report, ',')) q.report.push_back(r);
+        q.step = o.step;
+        // under MPI the cores of a machine are shared by its ranks
+        q.threads = o.threads || !mpi ? o.threads : std::max(1u, hardware_threads() / unsigned(mpi->local_size()));
+        return q;
+    }
+    Schedule schedule;
+    Sweep sweep;
+    std::unique_ptr<SweepOutput> output;  // the writer's, checked before any work
+};
+
 // Under mpirun every rank runs this: each builds the sweep (so each finds the same errors), rank 0
-// alone checks the destination, prints and writes; the others are silent.
+// alone checks the destination, prints and writes; the others are silent. A set-up error is reported
+// while MPI is up, then rank 0's status broadcast. Only rank 0 exits with it: mpirun kills the job at
+// the first rank that exits non-zero, which could cut rank 0 off before it said why.
 int run(const Options& o) {
     std::unique_ptr<MpiSession> mpi;
     if (launched_by_mpi()) mpi = std::make_unique<MpiSession>();
     const bool writer = !mpi || mpi->rank() == 0;
     if (!writer) std::freopen("/dev/null", "w", stdout), std::freopen("/dev/null", "w", stderr);
-    const Schedule schedule = parse_schedule(o.schedule);
-    const Scene scene = load_scene(o.scene);
-    SweepRequest q;
-    for (const std::string& v : o.vary) q.axes.push_back(parse_vary(v));
-    if (!o.report.empty())
-        for (const std::string& r : split_text(o.report, ',')) q.report.push_back(r);
-    q.step = o.step;
-    // under MPI the cores of a machine are shared by its ranks
-    q.threads = o.threads || !mpi ? o.threads : std::max(1u, hardware_threads() / unsigned(mpi->local_size()));
-    Sweep sweep(scene, q);
-    const std::string out = o.out.empty() ? scene_output_folder(o.scene, ".sweep.csv") : o.out;
-    std::unique_ptr<SweepOutput> output;  // the destinations checked before any work
-    std::exception_ptr refused;
-    if (writer) try {
-            output = std::make_unique<SweepOutput>(sweep, out, o.force);
-        } catch (...) {
-            refused = std::current_exception();
-        }
-    if (mpi && !mpi->all(!refused) && !writer) return 2;  // rank 0 says why
-    if (refused) std::rethrow_exception(refused);
+    std::unique_ptr<Prepared> ready;
+    int failed = 0;
+    try {
+        ready = std::make_unique<Prepared>(o, mpi.get(), writer);
+    } catch (...) {
+        if (!mpi) throw;
+        failed = report_error(std::current_exception());
+    }
+    if (mpi) {  // rank 0's status is the job's: the others exit 0 unless they alone failed
+        const int status = mpi->from_rank0(failed);
+        if (status) return writer ? status : 0;
+        if (failed) return failed;
+    }
+    Sweep& sweep = ready->sweep;
     const auto start = std::chrono::steady_clock::now();
     std::vector<SweepRow> rows;
     if (mpi) {
-        rows = mpi->run(sweep, schedule);
+        rows = mpi->run(sweep, ready->schedule);
     } else {
         Progress bar("sweep", static_cast<long>(sweep.size()));
         rows = sweep.run(0, sweep.size(), &bar);
     }
     if (!writer) return 0;
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const SweepOutput::Written w = output->write(sweep, rows, command_line());
+    const SweepOutput::Written w = ready->output->write(sweep, rows, command_line());
     for (const std::string& m : w.warnings) std::cerr << "punchline: warning: " << m << "\n";
     std::size_t admissible = 0;
     for (const SweepRow& r : rows) admissible += r.admissible == "yes";

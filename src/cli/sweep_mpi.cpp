@@ -24,7 +24,7 @@ Schedule parse_schedule(const std::string& text) {
 bool launched_by_mpi() { return false; }
 MpiSession::MpiSession() { throw UsageError("this punchline was built without MPI (meson option mpi)"); }
 MpiSession::~MpiSession() = default;
-bool MpiSession::all(bool ok) const { return ok; }
+int MpiSession::from_rank0(int value) const { return value; }
 std::vector<SweepRow> MpiSession::run(Sweep&, Schedule) const { return {}; }
 
 #else
@@ -112,10 +112,9 @@ MpiSession::MpiSession() {
 
 MpiSession::~MpiSession() { MPI_Finalize(); }
 
-bool MpiSession::all(bool ok) const {
-    int flag = ok ? 1 : 0;
-    MPI_Bcast(&flag, 1, MPI_INT, 0, MPI_COMM_WORLD);
-    return flag != 0;
+int MpiSession::from_rank0(int value) const {
+    MPI_Bcast(&value, 1, MPI_INT, 0, MPI_COMM_WORLD);
+    return value;
 }
 
 std::vector<SweepRow> MpiSession::run(Sweep& sweep, Schedule schedule) const {

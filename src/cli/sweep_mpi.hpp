@@ -29,7 +29,7 @@ public:
     int rank() const { return rank_; }
     int size() const { return size_; }
     int local_size() const { return local_size_; }  // ranks on this machine
-    bool all(bool ok) const;                        // rank 0's `ok`, on every rank
+    int from_rank0(int value) const;                // rank 0's `value`, on every rank (a broadcast)
 
     // Every point of `sweep` over the ranks: rank 0 gets every row in order, the others none.
     std::vector<SweepRow> run(Sweep& sweep, Schedule schedule) const;

@@ -194,6 +194,14 @@ if with_mpi:
                        text=True, timeout=900, cwd=work)
     check("mpirun: a refused destination, exit 2", p.returncode == 2, p.stdout + p.stderr)
     check("mpirun: said once", p.stderr.count("--force") == 1, p.stderr)
+    # an error every rank finds: rank 0 says it before any rank exits (mpirun ends the job at the first)
+    bad = os.path.join(work, "bad.scene")
+    with open(bad, "w") as f:
+        f.write('profile = "no-such.prof"\n')
+    p = subprocess.run(mpirun + [exe, "sweep", bad, "--vary", "R=60,80", "-o", os.path.join(work, "bad.csv")],
+                       capture_output=True, text=True, timeout=900, cwd=work)
+    check("mpirun: a scene error, exit 3", p.returncode == 3, p.stdout + p.stderr)
+    check("mpirun: the scene error said once", p.stderr.count("no-such.prof' not found") == 1, p.stderr)
     with open(kept) as f:
         check("mpirun: the file kept", f.read() == "mine\n")
 power_scene = scene_variant("power", [('profile = "flat_rounded.prof"', 'profile = "power.prof"'),
