@@ -51,11 +51,14 @@ std::string format_number(const numeric& v, int digits) {
     // Work on the exact rational value of the (float or rational) number, so rounding is exact.
     const cln::cl_RA x = cln::rational(cln::the<cln::cl_R>(v.to_cl_N()));
     const cln::cl_RA ax = cln::abs(x);
-    // decimal exponent e with 10^e <= |x| < 10^(e+1)
-    long e = static_cast<long>(std::floor(std::log10(cln::double_approx(ax))));
+    // decimal exponent e with 10^e <= |x| < 10^(e+1), first from the binary lengths (2^(bits - 1) <
+    // |x| < 2^(bits + 1)): a double would under- or overflow, as a far potential's 1e-600 does
+    const long bits = static_cast<long>(cln::integer_length(cln::numerator(ax))) -
+                      static_cast<long>(cln::integer_length(cln::denominator(ax)));
+    long e = static_cast<long>(std::floor(static_cast<double>(bits - 1) * 0.30102999566398120));
     auto p10 = [](long k) { return cln::expt(cln::cl_RA(10), k); };
-    if (ax < p10(e)) --e;
-    if (ax >= p10(e + 1)) ++e;
+    while (ax < p10(e)) --e;
+    while (ax >= p10(e + 1)) ++e;
     // mantissa = round(|x| * 10^(digits-1-e)), half away from zero
     cln::cl_I m = cln::floor1(ax * p10(digits - 1 - e) + cln::cl_RA(1) / 2);
     if (m >= cln::expt_pos(cln::cl_I(10), digits)) {

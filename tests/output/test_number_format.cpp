@@ -36,3 +36,13 @@ TEST_CASE("format_double agrees with the exact formatter, ties included") {
     CHECK(format_double(HUGE_VAL, 3) == "inf");
     CHECK(format_double(NAN, 3) == "nan");
 }
+
+TEST_CASE("format_number beyond the doubles' range: a far potential's 1e-600, and 1e+400") {
+    const GiNaC::numeric tiny = GiNaC::numeric(-15, 10) / GiNaC::numeric(10).power(600);
+    CHECK(format_number(tiny, 3) == "-1.50e-600");
+    CHECK(format_number(GiNaC::numeric(10).power(400) * 7, 2) == "7.0e+400");
+    CHECK(format_number(GiNaC::numeric(1) / GiNaC::numeric(2).power(1074), 3) == "4.94e-324");
+    CHECK(format_number(GiNaC::numeric(999999, 1000000), 3) == "1.00e+00");  // rounds up a decade
+    // a float of GiNaC's, as the exact back end returns them
+    CHECK(format_number(GiNaC::exp(GiNaC::numeric(-1400)), 4) == "9.721e-609");
+}
