@@ -815,8 +815,10 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
                 o << "def " << closed << "(a, w, P" << (growth ? "" : "=DEFAULT_PARAMETERS") << "):\n"
                   << (solve ? "    P = _inputs(a, P)\n" : "")
                   << body(d.field(k),
-                          "        A_ = complex(a)\n        W_ = np.asarray(w, dtype=complex) - _frame_x0(a, P)\n")
-                  << "    return acc + np.zeros(np.shape(w))\n\n\n";
+                          "        A_ = complex(a)\n        W_, far_ = _rt_far_scaled(np.asarray(w, "
+                          "dtype=complex) - _frame_x0(a, P), a)\n")
+                  << "    return acc * far_" << (k == FieldKind::dpotential ? " * far_" : "")
+                  << " + np.zeros(np.shape(w))\n\n\n";
                 if (growth)
                     o << "def " << n << "(a, w, P=DEFAULT_PARAMETERS):\n"
                       << "    v = np.array(" << closed << "(a, w, P), dtype=complex)\n"

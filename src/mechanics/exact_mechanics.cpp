@@ -76,12 +76,32 @@ std::vector<numeric> ExactMechanics::displacement_line_once(const numeric& a, co
     std::vector<size_t> order(xs.size());
     for (size_t i = 0; i < order.size(); ++i) order[i] = i;
     std::sort(order.begin(), order.end(), [&](size_t i, size_t j) { return xs[i] < xs[j]; });
+    // int slope over [lo, hi] off the contact. Beyond a from the edge the slope decays as 1/d over as
+    // many decades as the point is away (1e300 a: one tanh-sinh piece in t never converges), so there
+    // it is integrated in u = ln d, where slope(edge +- e^u) e^u is smooth and nearly constant
+    auto outside = [&](const numeric& lo, const numeric& hi, const numeric& edge) {
+        const bool right = lo >= edge;
+        const numeric near = right ? edge + a : edge - a;  // where the distance is a
+        numeric total = 0;
+        const numeric nlo = right ? lo : std::max(lo, near), nhi = right ? std::min(hi, near) : hi;
+        if (nlo < nhi) total += tanh_sinh(slope, nlo, nhi);
+        const numeric flo = right ? std::max(lo, near) : lo, fhi = right ? hi : std::min(hi, near);
+        if (flo < fhi) {
+            auto in_log = [&](const numeric& u) {
+                const numeric d = exp(u);
+                return slope(right ? edge + d : edge - d) * d;
+            };
+            const numeric u0 = log(right ? flo - edge : edge - fhi), u1 = log(right ? fhi - edge : edge - flo);
+            total += tanh_sinh(in_log, u0, u1);  // u0: the nearer end, on either side
+        }
+        return total;
+    };
     std::vector<numeric> out(xs.size());
     // right of the contact: march outwards from the right edge
     numeric at = xr, value = -(b_.gap_once(a, xr) - zl);
     for (size_t k : order) {
         if (xs[k] <= xr) continue;
-        value += tanh_sinh(slope, at, xs[k]);
+        value += outside(at, xs[k], xr);
         at = xs[k];
         out[k] = value;
     }
@@ -91,7 +111,7 @@ std::vector<numeric> ExactMechanics::displacement_line_once(const numeric& a, co
     for (auto it = order.rbegin(); it != order.rend(); ++it) {
         const size_t k = *it;
         if (xs[k] >= xl) continue;
-        value -= tanh_sinh(slope, xs[k], at);
+        value -= outside(xs[k], at, xl);
         at = xs[k];
         out[k] = value;
     }

@@ -59,6 +59,10 @@ TEST_CASE("compiled kernels equal the exact back end to 1e-12 of each field's sc
         {head + "frame x0 = -a/2\nedges smooth smooth\ngap = sympower(2.5, C)", 2.0},
         {head + "frame x0 = -a/2\nedges smooth smooth\ngap = sympower(3, C)", 2.0},
         {test::shipped_profile("flat_rounded.prof"), 12.4},
+        // a 'solve' profile: its unknown solved in double; far out a product of its closed form
+        // underflowed (1e-210 * 1e-105 before a 1e105) from 1e210 a on (a = 24: the force is also
+        // checked at a / 2, which must be past the flat length 10)
+        {test::shipped_profile("flat_rounded_asym.prof"), 24},
         // the extremes of where a rounding starts: b -> 0, b -> a (the contact just past it; the
         // fields come from the growth there, whose p'(s) kernel is printed in stable forms; for
         // flat_rounded p'(s) is the growth density from the master integrals' derivatives). Right
@@ -107,6 +111,10 @@ TEST_CASE("compiled kernels equal the exact back end to 1e-12 of each field's sc
         for (int i = 0; i < 150; ++i) ws.push_back(cd(x0 + c.a * (3 * u(rng) - 1), -c.a * 2 * u(rng) - 1e-3));
         for (int i = 0; i < 50; ++i)  // close below the surface, log-uniform depth
             ws.push_back(cd(x0 + c.a * (1.4 * u(rng) - 0.2), -c.a * std::pow(10.0, -9 * u(rng))));
+        // far out, where the closed forms' products of powers of w under- or overflow (phi' at 1e300 a
+        // is 1e-600: 0 in double; the check is then that the compiled value is 0 too)
+        for (const double d : {1e10, 1e29, 1e31, 1e100, 1e160, 1e220, 1e300})
+            for (const cd dir : {cd(1, -1e-9), cd(-0.6, -0.8), cd(0, -1)}) ws.push_back(x0 + c.a * d * dir);
         test::check_fields(e, k, c.a, xs, ws);
     }
 }

@@ -273,6 +273,8 @@ for name, a, rounding_starts, growth_start in CASES:
         ws = [complex(x0 + 0.3 * a, -1e-9 * a), complex(x0 + 0.7 * a, -1e-3 * a), complex(x0 - 0.2 * a, -1e-3),
               complex(x0 + 1.5 * a, -0.01 * a), complex(x0 + 0.5 * a, -3 * a), complex(1e3 * a, -1e3 * a)]
         ws += [complex(x0 + a * (3 * rng.random() - 1), -a * 2 * rng.random() - 1e-3) for _ in range(20)]
+        # far out, where products of powers of w under- and overflow (phi' is 0 in double at 1e200 a)
+        ws += [complex(x0 + 1e150 * a, -1e141 * a), complex(x0 - 6e199 * a, -8e199 * a), complex(x0, -1e300 * a)]
         for field in ("potential", "dpotential"):
             want = exact(prof, field, a, [f"{dec(w.real)}:{dec(w.imag)}" for w in ws])
             scale = max(abs(v) for v in want)
@@ -383,6 +385,17 @@ for name, a, rounding_starts, growth_start in CASES:
             for x, w, c, p in zip(uxs, want, got_cpp, got_py):
                 for tag, v in (("cpp", c), ("python", p)):
                     check(f"{name} {tag} {field} at {x}", abs(v - w) <= 1e-12 * scale, f"{v} vs {w}")
+        # uz far out under normal load, each point relative to its own value (it grows like ln d): the
+        # march's pieces span decades, a square edge's K / sqrt(d) stops at d = a
+        far = [x0 - 1e50 * a, x0 - 1e3 * a, x0 + a + 1e10 * a, x0 + a + 1e300 * a]
+        rows = run("eval", prof, "--field", "uz", "--set", f"a={dec(a)}", "--set", f"xref={dec(x0 + 0.3 * a)}",
+                   "--digits", "20", "--at=" + ",".join(dec(x) for x in far)).split("\n")[1:]
+        want = [float(r.split(",")[-1]) for r in rows if r]
+        got_cpp = cpp([f"uz {a!r} 0.0 0.0 0.0 {x0 + 0.3 * a!r} {len(far)} " + " ".join(repr(x) for x in far)])[0]
+        got_py = py.uz(a, 0.0, 0.0, 0.0, np.array(far), x0 + 0.3 * a)
+        for x, w, c, p in zip(far, want, got_cpp, got_py):
+            for tag, v in (("cpp", c), ("python", p)):
+                check(f"{name} {tag} uz far out at {x}", abs(v - w) <= 1e-12 * abs(w), f"{v} vs {w}")
 
         # potentials within 1e-3 a of both edges, inside and outside, by the growth route. (Not
         # held: a 'solve' profile, which has no growth route in exported code: its closed forms

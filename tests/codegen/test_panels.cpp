@@ -1,6 +1,7 @@
 // The tables of panels of long lines (runtime/panels_double.hpp): their series against known
 // antiderivatives, their refusal where an integrand is not smooth on a panel, and the compiled
-// back end's long lines (which take them) against the same points marched a short line at a time.
+// back end's long lines (which take them) against the same points marched a short line at a time,
+// and the marches far out.
 #include <doctest/doctest.h>
 
 #include <cfloat>
@@ -194,6 +195,36 @@ TEST_CASE("a long line (a table of panels) equals its points marched a short lin
             double off = 0;
             for (size_t k = 0; k < at.size(); ++k) off = std::max(off, std::abs(table[at[k]] - exact[k].to_double()));
             CHECK(off <= 1e-12 * scale);
+        }
+    }
+}
+
+TEST_CASE("uz far from the contact, to 1e300 a on either side: the march and the exact back end agree") {
+    // a piece spanning decades: the march's panels were floored at 1e-15 of the piece, its square
+    // edge's K / sqrt(d) was taken off (and added back) all the way out, the asymmetric profile's
+    // potential underflowed from 1e210 a on, and the exact tanh-sinh did not converge over 300 decades
+    struct Case {
+        const char* name;
+        double a;
+    };
+    for (const Case c :
+         {Case{"rounded.prof", 2.5}, Case{"flat_rounded.prof", 12.4}, Case{"flat_rounded_asym.prof", 12.4}}) {
+        CAPTURE(c.name);
+        test::Engine e(test::shipped_profile(c.name), {{"a", test::Engine::q(c.a)}}, 20);
+        const CompiledBackend k(*e.derivation, e.values, {FieldKind::potential, FieldKind::gap, FieldKind::force});
+        const double x0 = k.frame_x0(c.a), xref = x0 + c.a / 3;
+        std::vector<double> xs;
+        for (const double d : {1e3, 1e10, 1e50, 1e300}) xs.push_back(x0 - d * c.a), xs.push_back(x0 + c.a + d * c.a);
+        punchline::ExactMechanics m(*e.exact);
+        std::vector<GiNaC::numeric> qx;
+        for (const double x : xs) qx.push_back(test::Engine::q(x));
+        const std::vector<GiNaC::numeric> exact = m.uz_line(test::Engine::q(c.a), qx, test::Engine::q(xref));
+        const std::vector<double> line = k.uz_line(c.a, 0, 0, 0, xs, xref);  // pieces from point to point
+        for (size_t i = 0; i < xs.size(); ++i) {
+            CAPTURE(xs[i]);
+            const double want = exact[i].to_double(), one = k.uz_line(c.a, 0, 0, 0, {xs[i]}, xref)[0];
+            CHECK(std::abs(one - want) <= 1e-12 * std::abs(want));  // alone: one piece from the edge
+            CHECK(std::abs(line[i] - want) <= 1e-12 * std::abs(want));
         }
     }
 }

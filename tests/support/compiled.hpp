@@ -10,6 +10,7 @@
 #include <complex>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -41,7 +42,8 @@ struct KernelCache {
 
 // The compiled fields against the exact ones at contact length a: the pressure at the punch-frame
 // points xs, phi and phi' at the points ws, within 1e-12 of each field's scale (the largest exact
-// value; in the far field, beyond 100 a, of the value itself); force, p'(s) and the edge factors at
+// value; in the far field, beyond 100 a, of the value itself, or of its rounding where that is
+// below the smallest normal double); force, p'(s) and the edge factors at
 // a/2 and a, within 1e-12 of their values at a.
 inline void check_fields(Engine& e, const punchline::CompiledBackend& k, double a, const std::vector<double>& xs,
                          const std::vector<std::complex<double>>& ws) {
@@ -71,7 +73,9 @@ inline void check_fields(Engine& e, const punchline::CompiledBackend& k, double 
         for (size_t i = 0; i < vs.size(); ++i) {
             CAPTURE(ws[i]);
             const double ref = std::abs(ws[i]) > 100 * a ? std::abs(vs[i].second) : s;
-            CHECK(std::abs(vs[i].first - vs[i].second) <= 1e-12 * ref);
+            // (a value below the smallest normal double, phi' some 1e160 a out, is held to its rounding)
+            const double tiny = 4 * std::numeric_limits<double>::denorm_min();
+            CHECK(std::abs(vs[i].first - vs[i].second) <= 1e-12 * ref + tiny);
         }
     }
     for (const double len : {0.5 * a, a}) {

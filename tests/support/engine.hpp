@@ -1,6 +1,7 @@
 // A profile text taken through the whole pipeline (parse, derive, exact backend) for tests.
 #pragma once
 
+#include <cmath>
 #include <complex>
 #include <cln/cln.h>
 
@@ -68,7 +69,13 @@ struct Engine {
         const auto k = exact->edge_factors(q(a));
         return {k.first.to_double(), k.second.to_double()};
     }
-    static std::complex<double> c(const GiNaC::numeric& v) { return {v.real().to_double(), v.imag().to_double()}; }
+    // the nearest double, subnormal ones too (CLN's to_double gives 0 below the smallest normal
+    // double, 2^-1022: taken 2^600 larger and scaled back, one rounding)
+    static double d(const GiNaC::numeric& v) {
+        if (abs(v) >= GiNaC::numeric(cln::cl_DF(0x1p-1000))) return v.to_double();
+        return std::ldexp((v * GiNaC::numeric(cln::expt(cln::cl_I(2), 600))).to_double(), -600);
+    }
+    static std::complex<double> c(const GiNaC::numeric& v) { return {d(v.real()), d(v.imag())}; }
     std::complex<double> phi(std::complex<double> w) { return c(exact->potential(q(w.real()), q(w.imag()))); }
     std::complex<double> dphi(std::complex<double> w) { return c(exact->dpotential(q(w.real()), q(w.imag()))); }
 };

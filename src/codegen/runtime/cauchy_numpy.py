@@ -38,6 +38,15 @@ def _rt_real_first(real, complex_, x):
     return v
 
 
+def _rt_far_scaled(u, a):
+    # far_field (growth_double.hpp): a local point u beyond 1e30 a taken that far out in its
+    # direction, and the factor |u1 / u| its potential is scaled by (its derivative by the square)
+    u = np.asarray(u, dtype=complex)
+    r = np.abs(u)
+    s = np.where(r > 1e30 * a, 1e30 * a / np.where(r > 0, r, 1.0), 1.0)
+    return u * s, s
+
+
 def _rt_horner(q, x):
     # sum_k q[k] x^k for numbers q: a number if q has one item (or none), no pass for it
     r = 0.0
@@ -73,15 +82,17 @@ def _rt_m0_excess(b, a, z):
 
 
 def _rt_far_series(q, b, a, z, order):
-    # |z| > 3a: -sum_j mu_j / z^(j+1) (order 0) or its derivative (order 1)
+    # |z| > 3a: -sum_j mu_j / z^(j+1) (order 0) or its derivative (order 1), in powers of 1/z as
+    # cauchy.hpp has it: they underflow to 0 far out, where powers of z would overflow to NaN
     jmax = 200
     N = _rt_moments(b, a, jmax + len(q))
     total = np.zeros_like(z)
-    zp = z ** (order + 1)
+    inv = 1.0 / z
+    zp = inv ** (order + 1)
     small = 0
     for j in range(jmax + 1):
         mu = sum(q[k] * N[j + k] for k in range(len(q)))
-        term = (-mu if order == 0 else (j + 1) * mu) / zp
+        term = (-mu if order == 0 else (j + 1) * mu) * zp
         total = total + term
         if np.all(np.abs(term) <= 1e-18 * np.abs(total)):
             small += 1
@@ -89,7 +100,7 @@ def _rt_far_series(q, b, a, z, order):
                 break
         else:
             small = 0
-        zp = zp * z
+        zp = zp * inv
     return total
 
 

@@ -149,8 +149,11 @@ T graded_integral(const F& f, double from, double to, double dist) {
 // to f together (`batch`: as graded_integral's).
 template <class T, size_t batch = panel_nodes, class F>
 T graded_integral_over(const F& f, double lo, double hi, std::vector<std::pair<double, double>> points) {
+    // a singular point on the axis (dist 0) is graded to 1e-15 of the interval; one off it to its
+    // own distance, however small against the interval (a far piece of a march outside the
+    // contact spans decades: floored, its panels would stop decades short of its near end)
     const double floor = 1e-15 * (hi - lo);
-    for (auto& p : points) p = {std::clamp(p.first, lo, hi), std::max(p.second, floor)};
+    for (auto& p : points) p = {std::clamp(p.first, lo, hi), p.second > 0 ? p.second : floor};
     points.push_back({lo, HUGE_VAL});
     points.push_back({hi, HUGE_VAL});
     std::sort(points.begin(), points.end());

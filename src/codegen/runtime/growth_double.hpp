@@ -30,6 +30,10 @@ namespace punchline_runtime {
 // compiled_backend.cpp); written once here for the compiled back end and the exported headers.
 constexpr double near_edge = 1e-3;              // pressure and potentials, next to a smooth edge
 constexpr double short_growth_fraction = 0.05;  // a contact this little past its growth start
+// Beyond this many a from the contact the potentials' closed forms can under- or overflow in their
+// products of powers of w (a 1/sqrt(w) taken before the sqrt(w - a) that cancels it): they are taken
+// this far out in the same direction and scaled (routes_double.hpp's potentials_line)
+constexpr double far_field = 1e30;
 
 struct Growth {
     double beta = 0;             // x0(s) = x0(a) - beta (a - s)

@@ -33,8 +33,9 @@ def _rt_graded_integral(f, start, to, dist):
 
 def _rt_graded_integral_over(f, lo, hi, points):
     # int f over [lo, hi], nearly singular at points (t, dist): split there and half way between
+    # (a point on the axis, dist 0, graded to 1e-15 of the interval; one off it to its own distance)
     floor = 1e-15 * (hi - lo)
-    pts = sorted([(min(max(t, lo), hi), max(d, floor)) for t, d in points] + [(lo, _np.inf), (hi, _np.inf)])
+    pts = sorted([(min(max(t, lo), hi), d if d > 0 else floor) for t, d in points] + [(lo, _np.inf), (hi, _np.inf)])
     merged = []
     for t, d in pts:
         if merged and merged[-1][0] == t:

@@ -256,6 +256,8 @@ void displacement_line(Fields& F, double a, const double* xs, size_t n, double* 
     // closed form; the rest is bounded. The singular part is taken at the very distance the kernel
     // sees (the local coordinate t - x0 as the potential kernels get it), so the two cancel to
     // rounding and the quadrature is free of the ~ulp(edge)/d error of a distance formed twice.
+    // Only within d < a: farther out u' ~ 1/d, and K / sqrt(d) taken off and added back would
+    // cancel to nothing (the march a 1e50 a away lost every digit).
     const auto k = F.edge_factors(a);
     const double kl = F.left_square() ? k.first : 0, kr = F.right_square() ? k.second : 0;
     // nodes within 64 ulps of an edge (where the closed forms lose every digit, and the pressure
@@ -280,30 +282,37 @@ void displacement_line(Fields& F, double a, const double* xs, size_t n, double* 
             v[j] = 0;
             if (std::abs(wl) <= tol || std::abs(wl - a) <= tol) continue;
             v[j] = -2 * A * phi[j].imag();
-            if (wl < 0) v[j] -= A * kl / std::sqrt(-wl);
-            if (wl > a) v[j] += A * kr / std::sqrt(wl - a);
+            if (wl < 0 && -wl < a) v[j] -= A * kl / std::sqrt(-wl);
+            if (wl > a && wl - a < a) v[j] += A * kr / std::sqrt(wl - a);
         }
     };
     // march outwards from each edge; the bounded part has a square-root singularity (or one of its
     // derivative) at the edge, graded towards. Next to a smooth edge u' - u'(edge) ~ sqrt(d): panels
     // down to 1e-7 a leave 16-point Gauss 1e-14 of the field there, and no closer; a square edge's
-    // regular part is graded to rounding
-    const double floor_l = F.left_square() ? 0.0 : 4e-7 * a, floor_r = F.right_square() ? 0.0 : 4e-7 * a;
+    // regular part is graded to rounding, 1e-15 a (not 1e-15 of a piece, which may span decades)
+    const double square = 1e-15 * a, smooth_floor = 4e-7 * a;
+    const double floor_l = F.left_square() ? square : smooth_floor, floor_r = F.right_square() ? square : smooth_floor;
     // the potentials are analytic off the contact: a piece's singular point is the nearer edge
-    auto march = [&](std::vector<size_t>& side, double edge, double floor) {
-        const bool right_side = edge == xr;
+    auto march = [&](std::vector<size_t>& side, bool right_side) {
+        const double edge = right_side ? xr : xl, floor = right_side ? floor_r : floor_l;
         // outwards from the edge: a line in order is so on the right and reversed on the left
         auto outwards = [&](size_t i, size_t j) { return right_side ? xs[i] < xs[j] : xs[i] > xs[j]; };
         if (!right_side && std::is_sorted(side.rbegin(), side.rend(), outwards)) std::reverse(side.begin(), side.end());
         if (!std::is_sorted(side.begin(), side.end(), outwards)) std::sort(side.begin(), side.end(), outwards);
         std::vector<double> ends(side.size()), I(side.size());
         for (size_t k = 0; k < side.size(); ++k) ends[k] = xs[side[k]];
+        // (cut where the edge's K / sqrt(d) stops being taken off, d = a: split there, each side
+        // graded towards it as towards a point a away from the edge's branch point)
+        const double cut = right_side ? xr + a : xl - a;
         auto graded = [&](double from, double to) {  // towards `from`, each piece knowing its distance
-            const std::vector<std::pair<double, double>> at = {{from, std::max(std::abs(from - edge), floor)}};
+            const std::vector<std::pair<double, double>> at = {{from, std::max(std::abs(from - edge), floor)},
+                                                               {cut, a}};
             return right_side ? graded_integral_over<double, march_batch>(regular, from, to, at)
                               : -graded_integral_over<double, march_batch>(regular, to, from, at);
         };
-        auto smooth = [&](double lo, double hi) { return 32 * (hi - lo) <= (right_side ? lo - xr : xl - hi); };
+        auto smooth = [&](double lo, double hi) {
+            return 32 * (hi - lo) <= (right_side ? lo - xr : xl - hi) && !(lo < cut && cut < hi);
+        };
         march_pieces(regular, graded, smooth, edge, ends.data(), ends.size(), I.data());
         return I;
     };
@@ -351,20 +360,20 @@ void displacement_line(Fields& F, double a, const double* xs, size_t n, double* 
             to.insert(to.end(), rest.begin(), rest.end());
         }
     }
-    const std::vector<double> Ir = march(right, xr, floor_r);
+    const std::vector<double> Ir = march(right, true);
     double at = xr, value = -(gap[1] - zl);
     for (size_t k = 0; k < right.size(); ++k) {  // each piece knows its distance from the edge
         const size_t i = right[k];
-        value += Ir[k] - 2 * A * kr * (std::sqrt(xs[i] - xr) - std::sqrt(at - xr));
+        value += Ir[k] - 2 * A * kr * (std::sqrt(std::min(xs[i] - xr, a)) - std::sqrt(std::min(at - xr, a)));
         at = xs[i];
         out[i] = value;
     }
-    const std::vector<double> Il = march(left, xl, floor_l);
+    const std::vector<double> Il = march(left, false);
     at = xl;
     value = 0;
     for (size_t k = 0; k < left.size(); ++k) {
         const size_t i = left[k];
-        value += Il[k] - 2 * A * kl * (std::sqrt(xl - xs[i]) - std::sqrt(xl - at));
+        value += Il[k] - 2 * A * kl * (std::sqrt(std::min(xl - xs[i], a)) - std::sqrt(std::min(xl - at, a)));
         at = xs[i];
         out[i] = value;
     }

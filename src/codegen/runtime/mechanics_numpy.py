@@ -83,24 +83,28 @@ def _rt_displacement_line(F, a, xs):
         wl = t - x0
         with _np.errstate(all="ignore"):
             v = -2 * A * _np.imag(F.potential_nodes(a, t + 0j))
-            v = v - _np.where(wl < 0, A * kl / _np.sqrt(_np.abs(wl)), 0.0)
-            v = v + _np.where(wl > a, A * kr / _np.sqrt(_np.abs(wl - a)), 0.0)
+            # K / sqrt(d) only within d < a (farther out it would cancel u' ~ 1/d away)
+            v = v - _np.where((wl < 0) & (wl > -a), A * kl / _np.sqrt(_np.abs(wl)), 0.0)
+            v = v + _np.where((wl > a) & (wl < 2 * a), A * kr / _np.sqrt(_np.abs(wl - a)), 0.0)
         # nodes within 64 ulps of an edge count 0: their weights are below rounding
         tol = 64 * _np.finfo(float).eps * a
         return _np.where((_np.abs(wl) <= tol) | (_np.abs(wl - a) <= tol), 0.0, v)
 
-    # next to a smooth edge u' - u'(edge) ~ sqrt(d): panels down to 1e-7 a (as mechanics_double.hpp)
-    floor_l, floor_r = (0.0 if F.left_square else 4e-7 * a), (0.0 if F.right_square else 4e-7 * a)
+    # next to a smooth edge u' - u'(edge) ~ sqrt(d): panels down to 1e-7 a; a square edge's regular
+    # part to 1e-15 a; each piece also graded towards d = a, where K / sqrt(d) stops (as
+    # mechanics_double.hpp)
+    square, smooth = 1e-15 * a, 4e-7 * a
+    floor_l, floor_r = (square if F.left_square else smooth), (square if F.right_square else smooth)
     at, value = xr, -(gap[1] - zl)
     for i in right[_np.argsort(xs[right], kind="stable")]:
-        value += _rt_graded_integral_over(regular, at, xs[i], [(at, max(at - xr, floor_r))]) - \
-            2 * A * kr * (_np.sqrt(xs[i] - xr) - _np.sqrt(at - xr))
+        value += _rt_graded_integral_over(regular, at, xs[i], [(at, max(at - xr, floor_r)), (xr + a, a)]) - \
+            2 * A * kr * (_np.sqrt(min(xs[i] - xr, a)) - _np.sqrt(min(at - xr, a)))
         at = xs[i]
         out[i] = value
     at, value = xl, 0.0
     for i in left[_np.argsort(-xs[left], kind="stable")]:
-        value -= _rt_graded_integral_over(regular, xs[i], at, [(at, max(xl - at, floor_l))]) + \
-            2 * A * kl * (_np.sqrt(xl - xs[i]) - _np.sqrt(xl - at))
+        value -= _rt_graded_integral_over(regular, xs[i], at, [(at, max(xl - at, floor_l)), (xl - a, a)]) + \
+            2 * A * kl * (_np.sqrt(min(xl - xs[i], a)) - _np.sqrt(min(xl - at, a)))
         at = xs[i]
         out[i] = value
     return out

@@ -180,17 +180,19 @@ template <class Special, class Density>
 void potentials_line(const PotentialLine& L, const PotentialKernels& k, const Special& special, const Density& density,
                      const std::complex<double>* ws, std::complex<double>* phi, std::complex<double>* dphi, size_t n) {
     using cd = std::complex<double>;
-    constexpr size_t chunk = potential_chunk;  // 56 KiB of stack
+    constexpr size_t chunk = potential_chunk;  // 64 KiB of stack
     double re[chunk], im[chunk];
     Uninitialised<cd, chunk> p_buffer, dp_buffer;
     cd *const p = p_buffer, *const dp = dp_buffer;
     size_t index[chunk], m = 0;
+    double scale[chunk];  // |u1 / u| of a point taken far_field a out instead (1 elsewhere: exact)
+    const double far = far_field * L.a;
     auto flush = [&] {
         if (m == 0) return;
         closed_potentials(k, L.a, re, im, m, phi ? p : nullptr, dphi ? dp : nullptr);
         for (size_t j = 0; j < m; ++j) {
-            if (phi) phi[index[j]] = p[j];
-            if (dphi) dphi[index[j]] = dp[j];
+            if (phi) phi[index[j]] = p[j] * scale[j];
+            if (dphi) dphi[index[j]] = dp[j] * scale[j] * scale[j];
         }
         m = 0;
     };
@@ -215,8 +217,13 @@ void potentials_line(const PotentialLine& L, const PotentialKernels& k, const Sp
             if (dphi) dphi[i] = v.v[1];
             continue;
         }
-        re[m] = w.real() - L.x0;
-        im[m] = w.imag();
+        // far out phi = C / u (1 + O(a / u)) with u = w - x0: phi(u1) u1 / u at u1 = u far / |u| leaves
+        // a relative error of about 1 / far_field, phi' likewise with the square (a norm that overflows
+        // is far)
+        const cd u(w.real() - L.x0, w.imag());
+        scale[m] = std::norm(u) > far * far ? far / std::abs(u) : 1.0;
+        re[m] = u.real() * scale[m];
+        im[m] = u.imag() * scale[m];
         index[m++] = i;
         if (m == chunk) flush();
     }
