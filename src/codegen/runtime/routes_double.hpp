@@ -185,16 +185,21 @@ void potentials_line(const PotentialLine& L, const PotentialKernels& k, const Sp
     Uninitialised<cd, chunk> p_buffer, dp_buffer;
     cd *const p = p_buffer, *const dp = dp_buffer;
     size_t index[chunk], m = 0;
-    double scale[chunk];  // |u1 / u| of a point taken far_field a out instead (1 elsewhere: exact)
+    double scale[chunk];      // |u1 / u| of a point taken far_field a out instead (1 elsewhere)
+    bool far_points = false;  // whether this chunk has any
     const double far = far_field * L.a;
     auto flush = [&] {
         if (m == 0) return;
         closed_potentials(k, L.a, re, im, m, phi ? p : nullptr, dphi ? dp : nullptr);
-        for (size_t j = 0; j < m; ++j) {
-            if (phi) phi[index[j]] = p[j] * scale[j];
-            if (dphi) dphi[index[j]] = dp[j] * scale[j] * scale[j];
+        for (size_t j = 0; far_points && j < m; ++j) {
+            if (phi) p[j] *= scale[j];
+            if (dphi) dp[j] *= scale[j] * scale[j];
         }
-        m = 0;
+        for (size_t j = 0; j < m; ++j) {
+            if (phi) phi[index[j]] = p[j];
+            if (dphi) dphi[index[j]] = dp[j];
+        }
+        m = 0, far_points = false;
     };
     for (size_t i = 0; i < n; ++i) {
         const cd w = ws[i];
@@ -221,7 +226,8 @@ void potentials_line(const PotentialLine& L, const PotentialKernels& k, const Sp
         // a relative error of about 1 / far_field, phi' likewise with the square (a norm that overflows
         // is far)
         const cd u(w.real() - L.x0, w.imag());
-        scale[m] = std::norm(u) > far * far ? far / std::abs(u) : 1.0;
+        scale[m] = 1;
+        if (std::norm(u) > far * far) scale[m] = far / std::abs(u), far_points = true;
         re[m] = u.real() * scale[m];
         im[m] = u.imag() * scale[m];
         index[m++] = i;
