@@ -29,7 +29,9 @@ constexpr Eigen::Index points_per_block = 256;
 // (under 2 least); so a worker streams through long stretches of memory (two cores taking turns
 // at 4096-point ranges ran a pressure line at 1.6x one core, these ranges at 1.8x) and the short
 // ranges at the end balance the load. Where there is one range, on the calling thread. For block
-// kernels: grain = points_per_block.
+// kernels: grain = points_per_block. The workers are kept from call to call (a 1e5-point pressure
+// line was slower on two cores than on one while each call started a thread: 1.7x now); a call
+// nested in a range, or made while another thread's call holds them, starts threads of its own.
 void parallel_ranges(Eigen::Index n, const std::function<void(Eigen::Index, Eigen::Index)>& f, unsigned threads = 0,
                      const std::string& label = "", Eigen::Index grain = 1);
 

@@ -4,15 +4,89 @@
 
 #include <algorithm>
 #include <atomic>
+#include <condition_variable>
+#include <cstdint>
 #include <cstdio>
 #include <exception>
 #include <mutex>
 #include <thread>
-
-#include "punchline/errors.hpp"
 #include <vector>
 
+#include "punchline/errors.hpp"
+
 namespace punchline {
+
+namespace {
+
+// Worker threads kept from one parallel_ranges call to the next. A new thread first touches its
+// stack, where the routes keep their chunks (about 100 KiB): on this project's 2-core VM 24 page
+// faults and the clone cost 290 us a call, a tenth of a 1e6-point pressure line on two cores, and
+// made a 1e5-point line slower on two cores than on one.
+class Pool {
+public:
+    ~Pool() {
+        {
+            const std::lock_guard<std::mutex> lock(m_);
+            stop_ = true;
+        }
+        wake_.notify_all();
+        for (std::thread& t : workers_) t.join();
+    }
+    // job() on `extra` workers and on the calling thread; returns once all are done. False, and
+    // nothing run, where the pool is taken (a call from a worker, or from another thread meanwhile):
+    // the caller then starts threads of its own. `job` must not throw.
+    bool run(unsigned extra, const std::function<void()>& job) {
+        if (in_worker() || busy_.exchange(true)) return false;
+        {
+            std::unique_lock<std::mutex> lock(m_);
+            while (workers_.size() < extra) workers_.emplace_back([this] { loop(); });
+            job_ = &job, wanted_ = extra, taken_ = 0, running_ = extra, ++generation_;
+        }
+        wake_.notify_all();
+        job();
+        std::unique_lock<std::mutex> lock(m_);
+        done_.wait(lock, [&] { return running_ == 0; });
+        job_ = nullptr;
+        busy_ = false;
+        return true;
+    }
+
+private:
+    static bool& in_worker() {
+        thread_local bool worker = false;
+        return worker;
+    }
+    void loop() {
+        in_worker() = true;
+        std::uint64_t seen = 0;
+        std::unique_lock<std::mutex> lock(m_);
+        for (;;) {
+            wake_.wait(lock, [&] { return stop_ || (generation_ != seen && taken_ < wanted_); });
+            if (stop_) return;
+            seen = generation_, ++taken_;
+            const std::function<void()>* job = job_;
+            lock.unlock();
+            (*job)();
+            lock.lock();
+            if (--running_ == 0) done_.notify_all();
+        }
+    }
+    std::mutex m_;
+    std::condition_variable wake_, done_;
+    std::vector<std::thread> workers_;
+    const std::function<void()>* job_ = nullptr;
+    unsigned wanted_ = 0, taken_ = 0, running_ = 0;
+    std::uint64_t generation_ = 0;
+    bool stop_ = false;
+    std::atomic<bool> busy_{false};
+};
+
+Pool& pool() {
+    static Pool p;
+    return p;
+}
+
+}  // namespace
 
 void parallel_for(Eigen::Index n, const std::function<void(Eigen::Index)>& f, unsigned threads,
                   const std::string& label) {
@@ -69,8 +143,14 @@ void parallel_ranges(Eigen::Index n, const std::function<void(Eigen::Index, Eige
             next = n;  // stop the others
         }
     };
-    std::vector<std::thread> pool;
-    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
+    const std::function<void()> job = work;
+    auto all = [&] {  // the pool's workers, or threads of this call's own where it is taken
+        if (pool().run(threads - 1, job)) return;
+        std::vector<std::thread> own;
+        for (unsigned t = 1; t < threads; ++t) own.emplace_back(work);
+        work();
+        for (auto& t : own) t.join();
+    };
     if (bar) {
         std::thread progress([&] {
             while (done < n && !failure) {
@@ -80,12 +160,10 @@ void parallel_ranges(Eigen::Index n, const std::function<void(Eigen::Index, Eige
             }
             std::fprintf(stderr, "\r%s [%-50s] 100%%\n", label.c_str(), std::string(50, '#').c_str());
         });
-        work();
-        for (auto& t : pool) t.join();
+        all();
         progress.join();
     } else {
-        work();
-        for (auto& t : pool) t.join();
+        all();
     }
     if (failure) std::rethrow_exception(failure);
 }

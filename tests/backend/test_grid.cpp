@@ -1,9 +1,11 @@
 // parallel_ranges: every index once, guided ranges of at least the grain, one range on the
-// calling thread, a worker's exception rethrown on the caller.
+// calling thread, a worker's exception rethrown on the caller; its kept workers reused from call to
+// call, and calls nested in a range or made from two threads at once still right.
 #include <doctest/doctest.h>
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
@@ -78,4 +80,39 @@ TEST_CASE("parallel_ranges rethrows a range's exception on the caller") {
                             },
                             2, "", punchline::points_per_block),
                         std::runtime_error);
+}
+
+TEST_CASE("parallel_ranges keeps its workers between calls; nested and concurrent calls start their own") {
+    const std::thread::id caller = std::this_thread::get_id();
+    // a thread's own record of the call it last ran a range of: a thread started for one call
+    // has none from an earlier one (a thread id alone could be reused by the system)
+    static thread_local int last_call = -1;
+    std::atomic<int> reused{0};
+    for (int call = 0; call < 20; ++call)
+        parallel_ranges(
+            1000000,
+            [&](Eigen::Index, Eigen::Index) {
+                std::this_thread::sleep_for(std::chrono::microseconds(200));  // long enough for both to take some
+                if (std::this_thread::get_id() != caller && last_call >= 0 && last_call < call) ++reused;
+                last_call = call;
+            },
+            2, "", 1);
+    CHECK(reused > 0);
+    // a call inside a range (on a worker, or on the caller while the pool runs it) and two callers
+    // at once: each point summed once
+    std::atomic<long> total{0};
+    auto nested = [&] {
+        parallel_ranges(
+            64,
+            [&](Eigen::Index b, Eigen::Index e) {
+                for (Eigen::Index i = b; i < e; ++i)
+                    parallel_ranges(
+                        20000, [&](Eigen::Index c, Eigen::Index d) { total += d - c; }, 2, "", 1);
+            },
+            2, "", 1);
+    };
+    std::thread other(nested);
+    nested();
+    other.join();
+    CHECK(total == 2 * 64 * 20000L);
 }
