@@ -276,6 +276,11 @@ TEST_CASE("compiled stresses at the extremes: near the edges, deep, nu -> 1/2, p
     const CompiledBackend k(*e.derivation, e.values, {FieldKind::potential, FieldKind::dpotential});
     const std::vector<cd> points = {
         {0, -1}, {6.2 - 1e-6, -1e-6}, {-6.2 + 1e-9, -1e-9}, {6.2 + 1e-4, -1e-5}, {3, -0.01}, {0, -500}, {40, -3}};
+    // just below the surface beside the contact, where |phi| is 1e6 times the stresses (its
+    // imaginary part, the surface slope): Phibar + Phi must cancel before the small terms join.
+    // (Not held with a* -> a: there phi(a) - phi(a*) cancels too, 1e-8 of these local values.)
+    std::vector<cd> beside = points;
+    for (const cd w : {cd(1e3, -1e-4), cd(-300, -1e-6), cd(20, -1e-7), cd(1e5, -1e-5)}) beside.push_back(w);
     struct Load {
         double nu;
         bool strain;
@@ -283,7 +288,7 @@ TEST_CASE("compiled stresses at the extremes: near the edges, deep, nu -> 1/2, p
     };
     for (const auto& [nu, strain, astar] : {Load{0.5, true, 0}, Load{0.5, true, 10.8}, Load{0.5, true, a * (1 - 1e-9)},
                                             Load{0.4999, true, 10.8}, Load{0.3, false, 10.8}})
-        test::check_stresses(e, k, a, astar, nu, strain, points);
+        test::check_stresses(e, k, a, astar, nu, strain, astar < a * (1 - 1e-6) ? beside : points);
 }
 
 TEST_CASE("compiled surface displacements equal the exact ones: uz and ux along lines") {

@@ -341,6 +341,20 @@ for name, a, rounding_starts, growth_start in CASES:
                   len(line) == len(flat) and all(abs(u - v) <= 1e-12 * scale for u, v in zip(line, flat)),
                   f"{line[:4]} vs {flat[:4]}")
 
+        # just below the surface beside the contact, normal load: |phi| is 1e6 times the stresses
+        # there, and Phibar + Phi must cancel before the small terms join; of each point's own values
+        nws = [(x0 + 80 * a, -1e-5 * a), (x0 - 30 * a, -1e-7 * a)]
+        rows = run("eval", prof, "--field", "stress", "--set", f"a={dec(a)}", "--set", f"nu={dec(nu_p)}", "--digits",
+                   "20", "--at=" + ",".join(f"{dec(x)}:{dec(z)}" for x, z in nws)).split("\n")[1:]
+        want = [[float(v) for v in r.split(",")[2:]] for r in rows if r]
+        got = cpp([f"stress {a!r} 0.0 0.0 {x!r} {z!r} {nu_p!r} 1" for x, z in nws])
+        got_py = py.stress(a, 0.0, 0.0, np.array([x for x, _ in nws]), np.array([z for _, z in nws]), nu_p, True)
+        for (x, z), e, c, p in zip(nws, want, got, got_py):
+            local = max(abs(v) for v in e)
+            for tag, v in (("cpp", c), ("python", p)):
+                check(f"{name} {tag} stress beside the contact at {x}:{z}",
+                      all(abs(u - w) <= 1e-12 * local for u, w in zip(v, e)), f"{list(v)} vs {e}")
+
         # mechanics (runtime/mechanics_double.hpp and its NumPy port on the exported fields): the
         # traction by Coulomb's law and the tangential force at a stick zone of 0.87 a and, where the
         # growth route holds, of a (1 - 1e-3) (p(a) - p(a*) cancels: the growth between them); the

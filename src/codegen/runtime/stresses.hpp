@@ -24,7 +24,10 @@ inline void stresses_from_potentials(const C& w, const C& phi, const C& dphi, co
                                      bool plane_strain, const C& i, R* out) {
     using std::sqrt;
     const R c1 = 2 * real(phi);
-    const C d1 = -2 * imag(w) * i * dphi - phibar - phi;
+    // Phibar + Phi first: they nearly cancel (0 under normal load), and just below the surface beside
+    // the contact |Phi| can be 1e6 times the stresses; added one at a time to the small first
+    // term, its digits were rounded away (tau_xz 1e-3 wrong at 80 a, z = -1e-4)
+    const C d1 = -2 * imag(w) * i * dphi - (phibar + phi);
     const R dr = real(d1), di = imag(d1);
     const R mean = plane_strain ? (1 - 2 * nu) * c1 : c1;
     out[0] = c1 - dr;

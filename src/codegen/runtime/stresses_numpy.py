@@ -16,7 +16,7 @@ def _rt_stresses_at(w, phi, dphi, phis, dphis, f, stick, nu, plane_strain):
     dp = _rt_total_potential(dphi, dphis, f, stick)
     pbar = _rt_total_potential(-phi, -phis, -f, stick)
     c1 = 2 * np.real(p)
-    d1 = -2 * np.imag(w) * 1j * dp - pbar - p
+    d1 = -2 * np.imag(w) * 1j * dp - (pbar + p)  # Phibar + Phi first: they nearly cancel (stresses.hpp)
     dr, di = np.real(d1), np.imag(d1)
     mean = (1 - 2 * nu) * c1 if plane_strain else c1
     return np.stack([c1 - dr, c1 + dr, di, np.sqrt(mean * mean + 3 * (dr * dr + di * di))], axis=-1)
