@@ -145,7 +145,7 @@ void parallel_ranges(Eigen::Index n, const std::function<void(Eigen::Index, Eige
     };
     const std::function<void()> job = work;
     auto all = [&] {  // the pool's workers, or threads of this call's own where it is taken
-        if (pool().run(threads - 1, job)) return;
+        if (threads > 1 && pool().run(threads - 1, job)) return;  // (one thread: no need to hold it)
         std::vector<std::thread> own;
         for (unsigned t = 1; t < threads; ++t) own.emplace_back(work);
         work();

@@ -25,9 +25,15 @@ struct Options {
 // What a sweep needs before its first point; the destination is checked on the writer only.
 struct Prepared {
     Prepared(const Options& o, const MpiSession* mpi, bool writer)
-        : schedule(parse_schedule(o.schedule)), sweep(load_scene(o.scene), request(o, mpi)) {
+        : schedule(parse_schedule(o.schedule)), sweep(make_sweep(o, mpi)) {
         const std::string out = o.out.empty() ? scene_output_folder(o.scene, ".sweep.csv") : o.out;
         if (writer) output = std::make_unique<SweepOutput>(sweep, out, o.force);
+    }
+    // the scene read before --vary is parsed: a bad scene is the error reported, whatever else is
+    // wrong (as constructor arguments the two would be taken in an unspecified order)
+    static Sweep make_sweep(const Options& o, const MpiSession* mpi) {
+        const Scene scene = load_scene(o.scene);
+        return Sweep(scene, request(o, mpi));
     }
     static SweepRequest request(const Options& o, const MpiSession* mpi) {
         SweepRequest q;

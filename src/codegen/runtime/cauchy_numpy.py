@@ -38,12 +38,15 @@ def _rt_real_first(real, complex_, x):
     return v
 
 
+_RT_FAR_FIELD = 1e30  # growth_double.hpp's far_field: beyond this many a the potentials are scaled
+
+
 def _rt_far_scaled(u, a):
-    # far_field (growth_double.hpp): a local point u beyond 1e30 a taken that far out in its
-    # direction, and the factor |u1 / u| its potential is scaled by (its derivative by the square)
+    # a local point u beyond _RT_FAR_FIELD a taken that far out in its direction, and the factor
+    # |u1 / u| its potential is scaled by (its derivative by the square)
     u = np.asarray(u, dtype=complex)
-    r = np.abs(u)
-    s = np.where(r > 1e30 * a, 1e30 * a / np.where(r > 0, r, 1.0), 1.0)
+    r, far = np.abs(u), _RT_FAR_FIELD * a
+    s = np.where(r > far, far / np.where(r > 0, r, 1.0), 1.0)
     return u * s, s
 
 
