@@ -17,6 +17,7 @@ unit_tests = {
   'codegen_formula' : files('codegen/test_compiled_formula.cpp'),
   'quadrature' : files('codegen/test_quadrature_backend.cpp'),
   'panels' : files('codegen/test_panels.cpp'),
+  'march' : files('codegen/test_march.cpp'),
 }
 
 source_dir_arg = ['-DPUNCHLINE_SOURCE_DIR="' + meson.project_source_root() + '"',

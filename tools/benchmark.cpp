@@ -30,6 +30,7 @@
 #include "punchline/mechanics.hpp"
 #include "runtime/simd_double.hpp"
 #include "runtime/panels_double.hpp"
+#include "runtime/march.hpp"
 
 using namespace punchline;
 using Clock = std::chrono::steady_clock;

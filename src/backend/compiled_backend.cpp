@@ -14,6 +14,7 @@
 #include "runtime/limit_root.hpp"
 #include "runtime/coulomb.hpp"
 #include "runtime/panels_double.hpp"
+#include "runtime/march.hpp"
 #include "runtime/mechanics_double.hpp"
 #include "runtime/stresses.hpp"
 #include "runtime/routes_double.hpp"

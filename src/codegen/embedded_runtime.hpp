@@ -2,9 +2,10 @@
 // exported code: simd_double.hpp (SIMD lanes of the real block kernels), cauchy.hpp + cauchy_double.hpp,
 // hyp2f1_arb.hpp (closed forms with 2F1), limit_root.hpp
 // ('solve' profiles), gauss_legendre.hpp, growth_double.hpp and routes_double.hpp (the routes),
-// stresses.hpp (the stresses from the potentials), mechanics_double.hpp (traction, displacements),
-// slope_double.hpp (the slope integrals of formula terms) into C++ headers; cauchy_numpy.py, limit_root.py,
-// growth_numpy.py, stresses_numpy.py and mechanics_numpy.py into Python modules.
+// stresses.hpp (the stresses from the potentials), panels_double.hpp + march.hpp + mechanics_double.hpp
+// (traction, displacements), slope_double.hpp (the slope integrals of formula terms) into C++ headers;
+// cauchy_numpy.py, limit_root.py, growth_numpy.py, stresses_numpy.py and mechanics_numpy.py into Python
+// modules.
 #pragma once
 
 namespace punchline::embedded {

@@ -4,12 +4,15 @@
 #include "punchline/mechanics.hpp"
 
 #include "../codegen/runtime/coulomb.hpp"
+#include "../codegen/runtime/march.hpp"
 #include "../codegen/runtime/stresses.hpp"
 #include "pressure_nodes.hpp"
 
 namespace punchline {
 
 using namespace GiNaC;
+
+namespace rt = punchline_runtime;
 
 namespace {
 const numeric i_unit = ex_to<numeric>(I);
@@ -73,9 +76,6 @@ std::vector<numeric> ExactMechanics::displacement_line_once(const numeric& a, co
     const numeric A = b_.compliance();
     const numeric zl = b_.gap_once(a, xl);
     auto slope = [&](const numeric& t) { return -2 * A * b_.potential_once(a, t).imag(); };
-    std::vector<size_t> order(xs.size());
-    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::sort(order.begin(), order.end(), [&](size_t i, size_t j) { return xs[i] < xs[j]; });
     // int slope over [lo, hi] off the contact. Beyond a from the edge the slope decays as 1/d over as
     // many decades as the point is away (1e300 a: one tanh-sinh piece in t never converges), so there
     // it is integrated in u = ln d, where slope(edge +- e^u) e^u is smooth and nearly constant
@@ -96,27 +96,25 @@ std::vector<numeric> ExactMechanics::displacement_line_once(const numeric& a, co
         }
         return total;
     };
+    // march.hpp's shape, as the double back end's: the gap relation inside (gap_once takes the
+    // position itself: local positions from the origin 0), each side marched outwards from its edge
     std::vector<numeric> out(xs.size());
-    // right of the contact: march outwards from the right edge
-    numeric at = xr, value = -(b_.gap_once(a, xr) - zl);
-    for (size_t k : order) {
-        if (xs[k] <= xr) continue;
-        value += outside(at, xs[k], xr);
-        at = xs[k];
-        out[k] = value;
-    }
-    // left of the contact: march outwards from the left edge
-    at = xl;
-    value = 0;
-    for (auto it = order.rbegin(); it != order.rend(); ++it) {
-        const size_t k = *it;
-        if (xs[k] >= xl) continue;
-        value -= outside(xs[k], at, xl);
-        at = xs[k];
-        out[k] = value;
-    }
-    for (size_t k = 0; k < xs.size(); ++k)
-        if (xs[k] >= xl && xs[k] <= xr) out[k] = -(b_.gap_once(a, xs[k]) - zl);  // the gap relation (J7)
+    const rt::LineSides<numeric> sides = rt::split_line(xs.data(), xs.size(), xl, xr);
+    auto gap = [&](const numeric* x, numeric* z, size_t m) {
+        for (size_t j = 0; j < m; ++j) z[j] = b_.gap_once(a, x[j]);
+    };
+    rt::gap_relation(xs.data(), xs.size(), sides, xl, xr, numeric(0), zl, gap, out.data());
+    std::vector<size_t> side[2];
+    for (size_t i = 0; i < xs.size(); ++i)
+        if (xs[i] < xl) side[0].push_back(i);
+        else if (xr < xs[i]) side[1].push_back(i);
+    auto pieces = [&](const numeric& edge) {
+        return rt::piece_by_piece([&, edge](const numeric& from, const numeric& to) {
+            return from < to ? outside(from, to, edge) : -outside(to, from, edge);
+        });
+    };
+    rt::march_side(xs.data(), side[1], true, xr, numeric(-(b_.gap_once(a, xr) - zl)), pieces(xr), out.data());
+    rt::march_side(xs.data(), side[0], false, xl, numeric(0), pieces(xl), out.data());
     return out;
 }
 
@@ -138,14 +136,21 @@ std::vector<numeric> ExactMechanics::cumulative_force_once(const numeric& len, c
     auto piece = [&](const numeric& lo, const numeric& hi) {
         return tanh_sinh(rest, lo, hi, std::nullopt, 12, true, scale);
     };
-    std::vector<numeric> out;
-    for (const numeric& x : xs) {
-        const numeric to = std::min(std::max(x, xl), xr);
-        numeric total = 2 * k_left * sqrt(to - xl) + 2 * k_right * (sqrt(len) - sqrt(xr - to)), from = xl;
+    // march.hpp's march through the points by position, as the double back end's: a piece from each
+    // point to the next, the edges' part in closed form, the rest cut at the kinks
+    auto between = [&](const numeric& from, const numeric& to) {
+        if (!(from < to)) return numeric(0);
+        numeric total =
+            2 * k_left * (sqrt(to - xl) - sqrt(from - xl)) + 2 * k_right * (sqrt(xr - from) - sqrt(xr - to));
+        numeric at = from;
         for (const numeric& c : nodes.cuts())
-            if (c > from && c < to) total += piece(from, c), from = c;
-        out.push_back(total + piece(from, to));
-    }
+            if (c > at && c < to) total += piece(at, c), at = c;
+        return numeric(total + piece(at, to));
+    };
+    auto position = [&](size_t i) { return std::min(std::max(xs[i], xl), xr); };
+    std::vector<numeric> out(xs.size());
+    rt::march_through(xs.size(), rt::in_order(xs.data(), xs.size()), position, xl, rt::piece_by_piece(between),
+                      out.data());
     return out;
 }
 

@@ -17,6 +17,7 @@
 #include "../../src/codegen/runtime/growth_double.hpp"
 #include "../../src/codegen/runtime/coulomb.hpp"
 #include "../../src/codegen/runtime/panels_double.hpp"
+#include "../../src/codegen/runtime/march.hpp"
 #include "../../src/codegen/runtime/mechanics_double.hpp"
 #include "support/compiled.hpp"
 #include "support/engine.hpp"

@@ -11,6 +11,7 @@
 
 #include "../../src/codegen/runtime/simd_double.hpp"
 #include "../../src/codegen/runtime/panels_double.hpp"
+#include "../../src/codegen/runtime/march.hpp"
 #include "punchline/compiled_backend.hpp"
 #include "punchline/mechanics.hpp"
 #include "support/engine.hpp"

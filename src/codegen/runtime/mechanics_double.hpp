@@ -21,7 +21,7 @@
 // The exact back end's ExactMechanics computes the same fields at any precision; the tests hold
 // the two together.
 // Needs runtime/simd_double.hpp, runtime/gauss_legendre.hpp, runtime/growth_double.hpp,
-// runtime/panels_double.hpp and runtime/coulomb.hpp included (or pasted) before it.
+// runtime/panels_double.hpp, runtime/march.hpp and runtime/coulomb.hpp included (or pasted) before it.
 // Include guard, not #pragma once: the text is also pasted into exported headers.
 #ifndef PUNCHLINE_RUNTIME_MECHANICS
 #define PUNCHLINE_RUNTIME_MECHANICS
@@ -141,13 +141,6 @@ void retake_failed_nodes(const In* at, Out* v, size_t m, const Failed& failed, c
     for (size_t k = 0; k < which.size(); ++k) v[which[k]] = fixed[k];
 }
 
-// Whether x[0 .. n-1] is in increasing order (NaN never is).
-inline bool in_order(const double* x, size_t n) {
-    bool ordered = n == 0 || !std::isnan(x[0]);
-    for (size_t i = 1; i < n; ++i) ordered &= x[i] >= x[i - 1];
-    return ordered;
-}
-
 // The table's values at the points xs[index[k]] - origin (index null: k itself), k < n, into
 // out[index[k]], a chunk at a time; the indices of the points no panel holds.
 inline std::vector<size_t> tabulated(const AntiderivativeTable& table, const double* xs, const size_t* index, size_t n,
@@ -216,41 +209,15 @@ void displacement_line(Fields& F, double a, const double* xs, size_t n, double* 
     double edges[2] = {xl - x0, xr - x0}, gap[2];  // the edges as the points see them
     F.gap_line(a, edges, gap, 2);
     const double zl = gap[0];
-    // inside: the gap relation, a chunk of points at a time (no allocation); outside: gathered
-    constexpr size_t chunk = 1024;
-    double local[chunk], z[chunk];
-    size_t index[chunk], m = 0;
-    auto flush = [&] {
-        F.gap_line(a, local, z, m);
-        for (size_t j = 0; j < m; ++j) out[index[j]] = -(z[j] - zl);
-        m = 0;
-    };
-    size_t count[2] = {0, 0};  // outside, left and right: how many points, the farthest one's distance
-    double reach[2] = {0, 0};
-    // a line in order (as most are) has its inside and its sides as ranges [0, i0), [i0, i1), [i1, n)
-    const bool ordered = in_order(xs, n);
-    const size_t i0 = ordered ? size_t(std::partition_point(xs, xs + n, [&](double x) { return x < xl; }) - xs) : 0;
-    const size_t i1 =
-        ordered ? size_t(std::partition_point(xs + i0, xs + n, [&](double x) { return x <= xr; }) - xs) : 0;
-    if (ordered) {
-        for (size_t start = i0; start < i1; start += chunk) {
-            const size_t k = std::min(chunk, i1 - start);
-            for (size_t j = 0; j < k; ++j) local[j] = xs[start + j] - x0;
-            F.gap_line(a, local, z, k);
-            for (size_t j = 0; j < k; ++j) out[start + j] = -(z[j] - zl);
-        }
-        count[0] = i0, count[1] = n - i1;
-        reach[0] = i0 ? xl - xs[0] : 0, reach[1] = i1 < n ? xs[n - 1] - xr : 0;
-    } else {
-        for (size_t i = 0; i < n; ++i) {
-            if (xs[i] < xl) ++count[0], reach[0] = std::max(reach[0], xl - xs[i]);
-            else if (xs[i] > xr) ++count[1], reach[1] = std::max(reach[1], xs[i] - xr);
-            else local[m] = xs[i] - x0, index[m++] = i;
-            if (m == chunk) flush();
-        }
-        if (m) flush();
-    }
+    // inside: the gap relation; outside: marched (march.hpp's split, shared with the exact back end)
+    const LineSides<double> sides = split_line(xs, n, xl, xr);
+    gap_relation(
+        xs, n, sides, xl, xr, x0, zl, [&](const double* t, double* o, size_t m) { F.gap_line(a, t, o, m); }, out);
+    const bool ordered = sides.ordered;
+    const size_t i0 = sides.i0, i1 = sides.i1, *count = sides.count;
+    const double* reach = sides.reach;
     if (count[0] + count[1] == 0) return;
+    constexpr size_t chunk = march_chunk<double>;
     // At a square edge with factor K, u' is +A K / sqrt(d) left of the contact and -A K / sqrt(d)
     // right of it (d: the distance to the edge; the flat punch's arccosh), which is integrated in
     // closed form; the rest is bounded. The singular part is taken at the very distance the kernel
@@ -293,28 +260,28 @@ void displacement_line(Fields& F, double a, const double* xs, size_t n, double* 
     const double square = 1e-15 * a, smooth_floor = 4e-7 * a;
     const double floor_l = F.left_square() ? square : smooth_floor, floor_r = F.right_square() ? square : smooth_floor;
     // the potentials are analytic off the contact: a piece's singular point is the nearer edge
-    auto march = [&](std::vector<size_t>& side, bool right_side) {
+    // a side's pieces (march.hpp's march_side): the bounded part by march_pieces, the edge's
+    // K / sqrt(d) within d < a in closed form
+    auto pieces = [&](bool right_side) {
         const double edge = right_side ? xr : xl, floor = right_side ? floor_r : floor_l;
-        // outwards from the edge: a line in order is so on the right and reversed on the left
-        auto outwards = [&](size_t i, size_t j) { return right_side ? xs[i] < xs[j] : xs[i] > xs[j]; };
-        if (!right_side && std::is_sorted(side.rbegin(), side.rend(), outwards)) std::reverse(side.begin(), side.end());
-        if (!std::is_sorted(side.begin(), side.end(), outwards)) std::sort(side.begin(), side.end(), outwards);
-        std::vector<double> ends(side.size()), I(side.size());
-        for (size_t k = 0; k < side.size(); ++k) ends[k] = xs[side[k]];
+        const double K = right_side ? kr : kl;
         // (cut where the edge's K / sqrt(d) stops being taken off, d = a: split there, each side
         // graded towards it as towards a point a away from the edge's branch point)
         const double cut = right_side ? xr + a : xl - a;
-        auto graded = [&](double from, double to) {  // towards `from`, each piece knowing its distance
-            const std::vector<std::pair<double, double>> at = {{from, std::max(std::abs(from - edge), floor)},
-                                                               {cut, a}};
-            return right_side ? graded_integral_over<double, march_batch>(regular, from, to, at)
-                              : -graded_integral_over<double, march_batch>(regular, to, from, at);
+        return [&, right_side, edge, floor, K, cut](double start, const double* ends, size_t m, double* I) {
+            auto graded = [&](double from, double to) {  // towards `from`, each piece knowing its distance
+                const std::vector<std::pair<double, double>> at = {{from, std::max(std::abs(from - edge), floor)},
+                                                                   {cut, a}};
+                return right_side ? graded_integral_over<double, march_batch>(regular, from, to, at)
+                                  : -graded_integral_over<double, march_batch>(regular, to, from, at);
+            };
+            auto smooth = [&](double lo, double hi) {
+                return 32 * (hi - lo) <= (right_side ? lo - xr : xl - hi) && !(lo < cut && cut < hi);
+            };
+            march_pieces(regular, graded, smooth, start, ends, m, I);
+            auto root = [&](double x) { return std::sqrt(std::min(right_side ? x - xr : xl - x, a)); };
+            for (size_t k = 0; k < m; start = ends[k++]) I[k] -= 2 * A * K * (root(ends[k]) - root(start));
         };
-        auto smooth = [&](double lo, double hi) {
-            return 32 * (hi - lo) <= (right_side ? lo - xr : xl - hi) && !(lo < cut && cut < hi);
-        };
-        march_pieces(regular, graded, smooth, edge, ends.data(), ends.size(), I.data());
-        return I;
     };
     // a long side: a table of panels (u' = -2A Im phi, from the edge outwards) takes the points it
     // holds, the march the others (left and right: the points it takes, in the line's order)
@@ -360,23 +327,8 @@ void displacement_line(Fields& F, double a, const double* xs, size_t n, double* 
             to.insert(to.end(), rest.begin(), rest.end());
         }
     }
-    const std::vector<double> Ir = march(right, true);
-    double at = xr, value = -(gap[1] - zl);
-    for (size_t k = 0; k < right.size(); ++k) {  // each piece knows its distance from the edge
-        const size_t i = right[k];
-        value += Ir[k] - 2 * A * kr * (std::sqrt(std::min(xs[i] - xr, a)) - std::sqrt(std::min(at - xr, a)));
-        at = xs[i];
-        out[i] = value;
-    }
-    const std::vector<double> Il = march(left, false);
-    at = xl;
-    value = 0;
-    for (size_t k = 0; k < left.size(); ++k) {
-        const size_t i = left[k];
-        value += Il[k] - 2 * A * kl * (std::sqrt(std::min(xl - xs[i], a)) - std::sqrt(std::min(xl - at, a)));
-        at = xs[i];
-        out[i] = value;
-    }
+    march_side(xs, right, true, xr, -(gap[1] - zl), pieces(true), out);
+    march_side(xs, left, false, xl, 0.0, pieces(false), out);
 }
 
 // p at a quadrature's m nodes x: the closed form next to a smooth edge too, a node where it is not
@@ -461,37 +413,15 @@ void force_march(Fields& F, double len, const double* xs, size_t n, double* out,
         dist = std::min(dist, std::abs(len / 2 - std::clamp(len / 2, lo, hi)));
         return 32 * (hi - lo) <= dist;
     };
-    // the points inside the contact by position: a line in order as it is (NaN never is), else sorted
+    // the points by position in the contact, each one's piece from the one before (march.hpp's
+    // march_through, shared with the exact back end), the pieces a batch at a time
     auto local = [&](size_t i) { return std::min(xs[i] - x0, len); };
-    const bool ordered = in_order(xs, n);
-    size_t first = 0;
-    std::vector<size_t> order;
-    if (ordered)
-        while (first < n && !(local(first) > from)) out[first++] = 0;
-    else
-        for (size_t i = 0; i < n; ++i) {
-            out[i] = 0;
-            if (local(i) > from) order.push_back(i);
-        }
-    std::sort(order.begin(), order.end(), [&](size_t i, size_t j) { return local(i) < local(j); });
-    const size_t count = ordered ? n - first : order.size();
-    auto point = [&](size_t j) { return ordered ? first + j : order[j]; };
-    // each point's piece from the one before, a chunk of points at a time, then their sum
-    constexpr size_t chunk = 1024;
-    double ends[chunk], value[chunk];
-    double at = from, sum = 0, carry = 0;  // Neumaier's compensated sum of the pieces
-    for (size_t c = 0; c < count; c += chunk) {
-        const size_t m = std::min(chunk, count - c);
-        for (size_t j = 0; j < m; ++j) ends[j] = local(point(c + j));
-        march_pieces(direct, graded, smooth, at, ends, m, value);
-        for (size_t j = 0; j < m; ++j) {
-            const double v = value[j], t = sum + v;
-            carry += std::abs(sum) >= std::abs(v) ? (sum - t) + v : (v - t) + sum;
-            sum = t;
-            out[point(c + j)] = sum + carry;
-        }
-        at = ends[m - 1];
-    }
+    march_through(
+        n, in_order(xs, n), local, from,
+        [&](double start, const double* ends, size_t m, double* I) {
+            march_pieces(direct, graded, smooth, start, ends, m, I);
+        },
+        out);
 }
 
 // The force left of each x (force_march's), a long line's points from a table of panels between
