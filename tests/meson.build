@@ -65,6 +65,9 @@ test('sweep', python3, args : [files('cli/test_sweep.py'), punchline_exe, meson.
   timeout : 900, env : ['PUNCHLINE_CACHE=' + meson.current_build_dir() / 'kernel-cache'])
 
 # every -o keeps what punchline did not write; outputs appear whole or not at all
+# punchline-benchmark's errors: missing inputs, bad POINTS, unknown arguments
+test('benchmark_cli', python3, args : [files('cli/test_benchmark_cli.py'), benchmark_exe, meson.project_source_root()])
+
 test('outputs', python3, args : [files('cli/test_outputs.py'), punchline_exe, meson.project_source_root()],
   timeout : 600, env : ['PUNCHLINE_CACHE=' + meson.current_build_dir() / 'kernel-cache'])
 

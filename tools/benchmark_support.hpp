@@ -7,8 +7,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <fstream>
 #include <functional>
+#include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -31,6 +34,19 @@ inline double median_seconds(const std::function<void()>& f, int runs = 5) {
     }
     std::sort(t.begin(), t.end());
     return t[t.size() / 2];
+}
+
+// The text of DIR/NAME, an input from PROFILES_DIR (`what`: "profile", "scene"); an error naming the
+// path when it cannot be read, before anything is measured or written
+inline std::string input_text(const std::string& dir, const std::string& name, const std::string& what) {
+    const std::filesystem::path path = std::filesystem::path(dir) / name;
+    std::error_code ec;
+    std::ifstream in(path);
+    if (!in || std::filesystem::is_directory(path, ec))
+        throw std::runtime_error("cannot open " + what + " '" + path.string() + "'");
+    std::ostringstream text;
+    text << in.rdbuf();
+    return text.str();
 }
 
 // the double v as an exact number: every backend evaluates the same point

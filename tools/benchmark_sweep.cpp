@@ -48,6 +48,7 @@ double run_sweep(const std::vector<std::string>& argv, const fs::path& dir, cons
 int sweep_benchmark(const std::string& profiles_dir, long points, bool json) {
     const std::string punchline = (fs::canonical("/proc/self/exe").parent_path() / "punchline").string();
     const std::string scene = fs::absolute(fs::path(profiles_dir) / "jaeger2002_fem.scene").string();
+    input_text(profiles_dir, "jaeger2002_fem.scene", "scene");  // a missing scene: one error, not four rows
     const fs::path dir = fs::temp_directory_path() / ("punchline-benchmark-sweep-" + std::to_string(::getpid()));
     fs::create_directories(dir);
     const long side = std::max(2L, std::lround(std::sqrt(double(points))));

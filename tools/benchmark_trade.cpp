@@ -144,8 +144,8 @@ std::vector<TradeRow> profile_rows(const TradeCase& c) {
 
 std::vector<TradeCase> trade_cases(const std::string& dir) {
     return {
-        {"flat_rounded.prof", read_text(dir + "/flat_rounded.prof"), 12.4},
-        {"power.prof", read_text(dir + "/power.prof"), 2.0},
+        {"flat_rounded.prof", input_text(dir, "flat_rounded.prof", "profile"), 12.4},
+        {"power.prof", input_text(dir, "power.prof", "profile"), 2.0},
         {"1 - cos (formula)",
          "param k = 0.02\nparam L = 6\nparam A = 1\nframe x0 = -a/2\nedges smooth smooth\ngap = k*(1 - cos(x/L))\n",
          7.9},
@@ -184,9 +184,10 @@ Figure trade_figure(const OutputFolder& out, const std::vector<TradeRow>& rows, 
 }  // namespace
 
 int trade(const std::string& dir, const std::string& out_dir, bool json) {
+    const std::vector<TradeCase> cases = trade_cases(dir);  // the inputs first: no output for a bad one
     OutputFolder out(out_dir, false);
     std::vector<TradeRow> rows;
-    for (const TradeCase& c : trade_cases(dir)) {
+    for (const TradeCase& c : cases) {
         std::fprintf(stderr, "punchline-benchmark: %s ...\n", c.name.c_str());
         for (const TradeRow& r : profile_rows(c)) rows.push_back(r);
     }
