@@ -8,7 +8,10 @@
 #include <cstdint>
 #include <cstdio>
 #include <exception>
+#include <functional>
 #include <mutex>
+#include <new>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -17,6 +20,16 @@
 namespace punchline {
 
 namespace {
+
+// Starts threads until `count` exist or the system refuses one (std::system_error: no memory for
+// its stack, a limit on processes). The ranges are claimed as they go, so any number is right.
+void start_threads(std::vector<std::thread>& threads, size_t count, const std::function<std::thread()>& start) {
+    try {
+        threads.reserve(count);  // push_back cannot throw after a thread has started
+        while (threads.size() < count) threads.push_back(start());
+    } catch (const std::system_error&) {
+    } catch (const std::bad_alloc&) {}
+}
 
 // Worker threads kept from one parallel_ranges call to the next. A new thread first touches its
 // stack, where the routes keep their chunks (about 100 KiB): on this project's 2-core VM 24 page
@@ -32,15 +45,16 @@ public:
         wake_.notify_all();
         for (std::thread& t : workers_) t.join();
     }
-    // job() on `extra` workers and on the calling thread; returns once all are done. False, and
+    // job() on `extra` workers (as many as start) and on the caller; returns once all are done. False, and
     // nothing run, where the pool is taken (a call from a worker, or from another thread meanwhile):
     // the caller then starts threads of its own. `job` must not throw.
     bool run(unsigned extra, const std::function<void()>& job) {
         if (in_worker() || busy_.exchange(true)) return false;
         {
             std::unique_lock<std::mutex> lock(m_);
-            while (workers_.size() < extra) workers_.emplace_back([this] { loop(); });
-            job_ = &job, wanted_ = extra, taken_ = 0, running_ = extra, ++generation_;
+            start_threads(workers_, extra, [this] { return std::thread([this] { loop(); }); });
+            const unsigned usable = std::min<unsigned>(extra, unsigned(workers_.size()));
+            job_ = &job, wanted_ = usable, taken_ = 0, running_ = usable, ++generation_;
         }
         wake_.notify_all();
         job();
@@ -147,7 +161,7 @@ void parallel_ranges(Eigen::Index n, const std::function<void(Eigen::Index, Eige
     auto all = [&] {  // the pool's workers, or threads of this call's own where it is taken
         if (threads > 1 && pool().run(threads - 1, job)) return;  // (one thread: no need to hold it)
         std::vector<std::thread> own;
-        for (unsigned t = 1; t < threads; ++t) own.emplace_back(work);
+        start_threads(own, threads - 1, [&] { return std::thread(work); });
         work();
         for (auto& t : own) t.join();
     };

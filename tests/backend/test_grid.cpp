@@ -1,13 +1,22 @@
 // parallel_ranges: every index once, guided ranges of at least the grain, one range on the
 // calling thread, a worker's exception rethrown on the caller; its kept workers reused from call to
-// call, and calls nested in a range or made from two threads at once still right.
+// call, and calls nested in a range or made from two threads at once still right; threads the
+// system refuses to start leave the ranges to those there are.
 #include <doctest/doctest.h>
+#include <spawn.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdlib>
+#include <fstream>
 #include <mutex>
+#include <set>
 #include <stdexcept>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -115,4 +124,50 @@ TEST_CASE("parallel_ranges keeps its workers between calls; nested and concurren
     nested();
     other.join();
     CHECK(total == 2 * 64 * 20000L);
+}
+
+// The child half of the next case, in a process of its own (PUNCHLINE_GRID_CHILD set; elsewhere it
+// does nothing). Its address space is limited to what it maps plus 20 MiB, so that at most two
+// more threads (8 MiB stacks) start. Calls from the pool's owner, from a worker and from the
+// caller while the pool is taken then run on the threads there are, each index once.
+TEST_CASE("parallel_ranges child: threads the system refuses") {
+    if (!std::getenv("PUNCHLINE_GRID_CHILD")) return;
+    long pages = 0;
+    std::ifstream("/proc/self/statm") >> pages;
+    const rlim_t limit = rlim_t(pages) * rlim_t(::sysconf(_SC_PAGESIZE)) + (rlim_t(20) << 20);
+    const rlimit as{limit, limit};
+    REQUIRE(::setrlimit(RLIMIT_AS, &as) == 0);
+    const Eigen::Index n = 200000;
+    std::mutex m;
+    std::set<std::thread::id> ids;
+    std::vector<std::atomic<int>> seen(static_cast<size_t>(n));
+    auto mark = [&](Eigen::Index b, Eigen::Index e) {
+        for (Eigen::Index i = b; i < e; ++i) ++seen[static_cast<size_t>(i)];
+        const std::lock_guard<std::mutex> lock(m);
+        ids.insert(std::this_thread::get_id());
+    };
+    parallel_ranges(n, mark, 8, "", 1);  // the pool: starts what it can
+    parallel_ranges(n, mark, 8, "", 1);  // and again: its workers, and no more
+    std::atomic<int> inner{0};
+    parallel_ranges(  // from a worker and from the caller while the pool is taken: own threads
+        64, [&](Eigen::Index, Eigen::Index) { ++inner, parallel_ranges(n, mark, 8, "", 1); }, 8, "", 1);
+    for (const std::atomic<int>& k : seen) REQUIRE(k == 2 + inner);
+    CHECK(ids.size() < 8);  // the limit held: threads were refused
+    CHECK(inner > 0);
+}
+
+TEST_CASE("parallel_ranges runs on the threads there are when the system refuses more") {
+    if (std::getenv("PUNCHLINE_GRID_CHILD")) return;
+    char* argv[] = {const_cast<char*>("test"), const_cast<char*>("-tc=parallel_ranges child*"), nullptr};
+    std::vector<std::string> env = {"PUNCHLINE_GRID_CHILD=1"};
+    for (char** e = environ; *e; ++e) env.push_back(*e);
+    std::vector<char*> envp;
+    for (std::string& e : env) envp.push_back(e.data());
+    envp.push_back(nullptr);
+    pid_t pid = 0;
+    REQUIRE(::posix_spawn(&pid, "/proc/self/exe", nullptr, nullptr, argv, envp.data()) == 0);
+    int status = 0;
+    REQUIRE(::waitpid(pid, &status, 0) == pid);
+    CHECK(WIFEXITED(status));
+    CHECK(WEXITSTATUS(status) == 0);
 }
