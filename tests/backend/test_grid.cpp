@@ -14,7 +14,6 @@
 #include <cstdlib>
 #include <fstream>
 #include <mutex>
-#include <set>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -127,24 +126,29 @@ TEST_CASE("parallel_ranges keeps its workers between calls; nested and concurren
 }
 
 // The child half of the next case, in a process of its own (PUNCHLINE_GRID_CHILD set; elsewhere it
-// does nothing). Its address space is limited to what it maps plus 20 MiB, so that at most two
-// more threads (8 MiB stacks) start. Calls from the pool's owner, from a worker and from the
-// caller while the pool is taken then run on the threads there are, each index once.
+// does nothing). Its address space is limited to what it maps plus two and a half thread stacks
+// (glibc's default stack is RLIMIT_STACK's size; taken as 2 MiB where that is unlimited, so that
+// a larger default starts fewer), so that at most two more threads start. Calls from the pool's
+// owner, from a worker and from the caller while the pool is taken then run on the threads there
+// are, each index once.
 TEST_CASE("parallel_ranges child: threads the system refuses") {
     if (!std::getenv("PUNCHLINE_GRID_CHILD")) return;
+    rlimit st{};
+    REQUIRE(::getrlimit(RLIMIT_STACK, &st) == 0);
+    const rlim_t stack = st.rlim_cur == RLIM_INFINITY ? rlim_t(2) << 20 : st.rlim_cur;
     long pages = 0;
     std::ifstream("/proc/self/statm") >> pages;
-    const rlim_t limit = rlim_t(pages) * rlim_t(::sysconf(_SC_PAGESIZE)) + (rlim_t(20) << 20);
+    const rlim_t limit = rlim_t(pages) * rlim_t(::sysconf(_SC_PAGESIZE)) + 2 * stack + stack / 2;
     const rlimit as{limit, limit};
     REQUIRE(::setrlimit(RLIMIT_AS, &as) == 0);
     const Eigen::Index n = 200000;
-    std::mutex m;
-    std::set<std::thread::id> ids;
     std::vector<std::atomic<int>> seen(static_cast<size_t>(n));
+    std::atomic<int> active{0}, most{0};  // threads in a range at once: the caller and two more at most
     auto mark = [&](Eigen::Index b, Eigen::Index e) {
+        const int now = ++active;
+        for (int m = most; now > m && !most.compare_exchange_weak(m, now);) {}
         for (Eigen::Index i = b; i < e; ++i) ++seen[static_cast<size_t>(i)];
-        const std::lock_guard<std::mutex> lock(m);
-        ids.insert(std::this_thread::get_id());
+        --active;
     };
     parallel_ranges(n, mark, 8, "", 1);  // the pool: starts what it can
     parallel_ranges(n, mark, 8, "", 1);  // and again: its workers, and no more
@@ -152,7 +156,7 @@ TEST_CASE("parallel_ranges child: threads the system refuses") {
     parallel_ranges(  // from a worker and from the caller while the pool is taken: own threads
         64, [&](Eigen::Index, Eigen::Index) { ++inner, parallel_ranges(n, mark, 8, "", 1); }, 8, "", 1);
     for (const std::atomic<int>& k : seen) REQUIRE(k == 2 + inner);
-    CHECK(ids.size() < 8);  // the limit held: threads were refused
+    CHECK(most <= 3);  // the limit held
     CHECK(inner > 0);
 }
 
