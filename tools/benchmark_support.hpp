@@ -10,12 +10,12 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "punchline/codegen.hpp"
+#include "punchline/output.hpp"
 
 namespace bench {
 
@@ -41,12 +41,9 @@ inline double median_seconds(const std::function<void()>& f, int runs = 5) {
 inline std::string input_text(const std::string& dir, const std::string& name, const std::string& what) {
     const std::filesystem::path path = std::filesystem::path(dir) / name;
     std::error_code ec;
-    std::ifstream in(path);
-    if (!in || std::filesystem::is_directory(path, ec))
+    if (!std::ifstream(path) || std::filesystem::is_directory(path, ec))
         throw std::runtime_error("cannot open " + what + " '" + path.string() + "'");
-    std::ostringstream text;
-    text << in.rdbuf();
-    return text.str();
+    return punchline::read_text(path);
 }
 
 // the double v as an exact number: every backend evaluates the same point

@@ -213,10 +213,7 @@ void displacement_line(Fields& F, double a, const double* xs, size_t n, double* 
     const LineSides<double> sides = split_line(xs, n, xl, xr);
     gap_relation(
         xs, n, sides, xl, xr, x0, zl, [&](const double* t, double* o, size_t m) { F.gap_line(a, t, o, m); }, out);
-    const bool ordered = sides.ordered;
-    const size_t i0 = sides.i0, i1 = sides.i1, *count = sides.count;
-    const double* reach = sides.reach;
-    if (count[0] + count[1] == 0) return;
+    if (sides.count[0] + sides.count[1] == 0) return;
     constexpr size_t chunk = march_chunk<double>;
     // At a square edge with factor K, u' is +A K / sqrt(d) left of the contact and -A K / sqrt(d)
     // right of it (d: the distance to the edge; the flat punch's arccosh), which is integrated in
@@ -287,8 +284,9 @@ void displacement_line(Fields& F, double a, const double* xs, size_t n, double* 
     // holds, the march the others (left and right: the points it takes, in the line's order)
     auto table = [&](int side, double edge, double dir) -> std::optional<AntiderivativeTable> {
         const double hole = table_hole * a;
-        if (count[side] < table_points || !(reach[side] > 2 * hole) || !std::isfinite(reach[side])) return {};
-        const std::vector<double> ends = doubling_ends(edge + dir * hole, dir, reach[side], hole);
+        const double reach = sides.reach[side];
+        if (sides.count[side] < table_points || !(reach > 2 * hole) || !std::isfinite(reach)) return {};
+        const std::vector<double> ends = doubling_ends(edge + dir * hole, dir, reach, hole);
         double probe[2] = {ends.front(), ends.back()}, at[2];
         displacement_line(F, a, probe, 2, at);  // a short line: marched
         auto slope = [&](const double* t, double* v, size_t m) {
@@ -310,8 +308,8 @@ void displacement_line(Fields& F, double a, const double* xs, size_t n, double* 
             for (const size_t k : tabulated(*tables[side], xs + from, nullptr, to - from, 0.0, out + from, loops))
                 into.push_back(from + k);
     };
-    if (ordered) side_range(0, 0, i0, left), side_range(1, i1, n, right);
-    for (size_t start = 0; !ordered && start < n; start += chunk) {
+    if (sides.ordered) side_range(0, 0, sides.i0, left), side_range(1, sides.i1, n, right);
+    for (size_t start = 0; !sides.ordered && start < n; start += chunk) {
         size_t held[2][chunk], count_held[2] = {0, 0};
         for (size_t i = start; i < std::min(n, start + chunk); ++i) {
             const int side = xs[i] < xl ? 0 : xs[i] > xr ? 1 : -1;
