@@ -35,6 +35,14 @@ struct Figure {
 
 std::string gnuplot_script(const Figure& f);
 
+// `text` as a gnuplot string that gnuplot reads back verbatim, whatever it holds: double-quoted,
+// with each backquote, double quote and backslash as an octal escape (\140, \042, \134), so that
+// the script's text holds no backquote (gnuplot runs `...` as a shell command, even inside double
+// quotes) and no quote or backslash that could end the string; @macros are not expanded inside
+// quotes. A line break or another control character would end the command: each is a space. Every
+// text of a script (titles, labels, keys, file names) goes through it; user text reaches no other part.
+std::string gnuplot_literal(const std::string& text);
+
 // The `column` (1-based) of CSV rows "x,z,..." (z outer, x inner) as gnuplot's grid data.
 std::string grid_data(const std::string& csv, int column);
 

@@ -11,17 +11,23 @@
 
 namespace punchline {
 
-namespace {
-
-// A gnuplot string literal: double quotes, backslashes and quotes escaped, no newlines.
-std::string quoted(const std::string& text) {
+std::string gnuplot_literal(const std::string& text) {
     std::string q = "\"";
     for (const char c : text) {
-        if (c == '"' || c == '\\') q += '\\';
-        q += c == '\n' ? ' ' : c;
+        const auto u = static_cast<unsigned char>(c);
+        if (c == '`') q += "\\140";  // never a backquote in the script's text: it would be expanded first
+        else if (c == '"') q += "\\042";
+        else if (c == '\\') q += "\\134";
+        else q += u < 0x20 || u == 0x7f ? ' ' : c;
     }
     return q + "\"";
 }
+
+namespace {
+
+// A file in the figure's folder, as gnuplot reads a file name: "./" first, because gnuplot runs
+// '<cmd' and '|cmd' as pipes and takes '-', '+', '++' and '' for inline data, not for files.
+std::string file_literal(const std::string& name) { return gnuplot_literal("./" + name); }
 
 // Equal axes leave room for the title and labels only: the height follows the map's shape.
 int height(const Figure& f) {
@@ -32,12 +38,14 @@ int height(const Figure& f) {
 
 std::string header(const Figure& f) {
     std::ostringstream s;
-    s << "# punchline: `gnuplot " << f.name << ".gp` in this folder redraws " << f.name << ".png\n"
+    const std::string quoted_name = gnuplot_literal(f.name);  // even a comment must stay on its line
+    const std::string name = quoted_name.substr(1, quoted_name.size() - 2);
+    s << "# punchline: `gnuplot " << name << ".gp` in this folder redraws " << name << ".png\n"
       << "set terminal pngcairo size " << f.width << "," << height(f) << " font \"Sans,11\" linewidth 1.5 noenhanced\n"
-      << "set output " << quoted(f.name + ".png") << "\n"
-      << "set title " << quoted(f.title) << "\n"
-      << "set xlabel " << quoted(f.xlabel) << "\n"
-      << "set ylabel " << quoted(f.ylabel) << "\n";
+      << "set output " << file_literal(f.name + ".png") << "\n"
+      << "set title " << gnuplot_literal(f.title) << "\n"
+      << "set xlabel " << gnuplot_literal(f.xlabel) << "\n"
+      << "set ylabel " << gnuplot_literal(f.ylabel) << "\n";
     return s.str();
 }
 
@@ -52,16 +60,16 @@ std::string curves(const Figure& f) {
     if (f.log_y) s << "set logscale y\nset format y \"%.0e\"\n";
     s << "plot ";
     for (size_t i = 0; i < f.curves.size(); ++i)
-        s << (i ? ", \\\n     " : "") << quoted(f.curves[i].file) << " skip 1 using 1:" << f.column << " with "
+        s << (i ? ", \\\n     " : "") << file_literal(f.curves[i].file) << " skip 1 using 1:" << f.column << " with "
           << (f.curves[i].style.empty() ? "lines" : f.curves[i].style) << " "
-          << (f.curves[i].title.empty() ? "notitle" : "title " + quoted(f.curves[i].title));
+          << (f.curves[i].title.empty() ? "notitle" : "title " + gnuplot_literal(f.curves[i].title));
     return s.str() + "\n";
 }
 
 std::string map(const Figure& f) {
     std::ostringstream s;
     s.precision(17);
-    s << "set cblabel " << quoted(f.value_label) << "\n"
+    s << "set cblabel " << gnuplot_literal(f.value_label) << "\n"
       << "set view map\n"
       << "set size ratio -1\n"
       << "set palette rgbformulae 33,13,10\n"
@@ -72,7 +80,7 @@ std::string map(const Figure& f) {
     if (f.contact)
         s << "set arrow 1 from " << f.contact->first << ",0,0 to " << f.contact->second
           << ",0,0 nohead linewidth 4 linecolor \"black\" front  # the contact\n";
-    const std::string data = quoted(f.curves.at(0).file);
+    const std::string data = file_literal(f.curves.at(0).file);
     s << "splot " << data << " using 1:2:3 with pm3d, \\\n      " << data
       << " using 1:2:3 with lines linecolor \"black\" nosurface\n";
     return s.str();
@@ -101,7 +109,7 @@ std::optional<std::string> draw(const std::filesystem::path& dir, const Figure& 
     const std::string gnuplot = env && *env ? env : "gnuplot";
     const std::filesystem::path log = dir / (f.name + ".gnuplot.log");
     // gnuplot resolves the script's file names in its working folder: run it there
-    const ChildResult r = run_child_process({gnuplot, f.name + ".gp"}, log, 120, dir);
+    const ChildResult r = run_child_process({gnuplot, "./" + f.name + ".gp"}, log, 120, dir);
     const std::string script = f.name + ".gp";
     std::string text = read_text(log);
     while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back()))) text.pop_back();

@@ -89,7 +89,7 @@ with tempfile.TemporaryDirectory() as tmp:
             check(f"{fig['name']}: a PNG file", f.read(8) == b"\x89PNG\r\n\x1a\n")
         size, inner = pixels(png)
         script = open(os.path.join(out, fig["script"])).read()
-        check(f"{fig['name']}: its script draws it", f'set output "{fig["png"]}"' in script and
+        check(f"{fig['name']}: its script draws it", f'set output "./{fig["png"]}"' in script and
               all(d in script for d in fig["data"] if d.endswith(".dat") or fig["field"] != "stress"), script)
         check(f"{fig['name']}: data files exist", all(os.path.exists(os.path.join(out, d)) for d in fig["data"]))
         if fig["field"] == "stress":
@@ -151,6 +151,91 @@ with tempfile.TemporaryDirectory() as tmp:
     rc, stdout, err = run("run", scene(tmp, '[[plot]]\nname = "a"\nfield = "pressure"\nsteps = [1]\nx = [0]\n' * 2,
                                        "twice.scene"), "-o", os.path.join(tmp, "twice.out"))
     check("two plots of one name", rc == 3 and "twice.scene:19:8: another [[plot]] is named 'a'" in err, err)
+
+# Text from a scene, a command line or a file name is data to gnuplot, never code: every text that
+# the scripts hold, tried with each construct gnuplot interprets (backquotes run a shell command in
+# double quotes and bare text; system(), @macros, ';' and '!' act outside strings; a line break would
+# end the string; a quote could close it; a pipe or '<' as a file name is a command). Each attack
+# would touch a canary file; none may exist after, and gnuplot must read each text back as it was.
+HOSTILE = [
+    "Fig `touch {c}/backquote` done",
+    "a ' . system('touch {c}/quote') . ' b",
+    'a " . system("touch {c}/dquote") . " b',
+    "line one\nsystem('touch {c}/newline')\n! touch {c}/bang",
+    "m = \"system('touch {c}/macro')\"; set title @m",
+    "tab\there, cr\rthere, bell\x07 and backslash at the end \\",
+    "'' ; `touch {c}/doubled` ''",
+]
+
+
+def literals_read_back(script, prefixes):
+    """Each line of `script` that starts with one of `prefixes`, its string printed by gnuplot itself."""
+    lines = [ln for ln in script.split("\n") if ln.startswith(prefixes)]
+    program = "\n".join("print " + ln.split(" ", 2)[2] for ln in lines) + "\n"
+    p = subprocess.run(["gnuplot"], input=program, capture_output=True, text=True, timeout=60)
+    return p.stderr.split("\n")[:len(lines)]  # gnuplot prints to stderr
+
+
+def flat(text):
+    return "".join(" " if ord(ch) < 0x20 or ord(ch) == 0x7f else ch for ch in text)
+
+
+def toml_string(text):
+    return json.dumps(text)  # a JSON string is a TOML basic string for these characters
+
+
+with tempfile.TemporaryDirectory() as tmp:
+    canary = os.path.join(tmp, "canary")
+    os.mkdir(canary)
+    texts = [h.format(c=canary) for h in HOSTILE]
+    plots = ""
+    for k, t in enumerate(texts):
+        plots += (f'[[plot]]\nname = "h{k}"\nfield = "pressure"\nsteps = [2]\nx = [-6, 0, 6]\n'
+                  f"title = {toml_string(t)}\nxlabel = {toml_string(t[::-1])}\nylabel = {toml_string(t + 'y')}\n")
+    out = os.path.join(tmp, "out")
+    rc, stdout, err = run("run", scene(tmp, plots), "-o", out)
+    check("hostile titles: the scene runs, every figure drawn", rc == 0 and all(
+        os.path.exists(os.path.join(out, f"h{k}.png")) for k in range(len(texts))), err)
+    for k, t in enumerate(texts):
+        script = open(os.path.join(out, f"h{k}.gp")).read() if rc == 0 else ""
+        back = literals_read_back(script, ("set title ", "set xlabel ", "set ylabel "))
+        check(f"hostile title {k}: gnuplot reads title and labels back verbatim",
+              back == [flat(t), flat(t[::-1]), flat(t + "y")], repr(back))
+    for k, t in enumerate(texts):
+        rc, stdout, err = run("plot", profile, "--field", "pressure", "--set", "a=12.4", "--at=-6:6:5",
+                              "--title", t, "--xlabel", t, "--ylabel", t, "-o", os.path.join(tmp, f"p{k}"))
+        check(f"plot --title hostile {k}: drawn", rc == 0 and os.path.exists(os.path.join(tmp, f"p{k}",
+                                                                                        "pressure.png")), err)
+    # file names that reach titles: a scene's (sweep) and a profile's (plot); and a plot's own name
+    odd = os.path.join(tmp, "q`touch odd_bq`$(touch odd_dollar)'.x")
+    os.mkdir(odd)
+    prof = os.path.join(odd, "p`touch prof_bq`'q.prof")
+    shutil.copy(profile, prof)
+    rc, stdout, err = subprocess.run([exe, "plot", prof, "--field", "pressure", "--vary", "a=11.6,12.4",
+                                      "--at=-6:6:5", "-o", "fig"], cwd=odd, capture_output=True, text=True,
+                                     timeout=600).returncode, "", ""
+    check("plot of a profile with backquotes in its name: drawn", rc == 0 and os.path.exists(
+        os.path.join(odd, "fig", "pressure.png")))
+    sc = os.path.join(odd, "s`touch scene_bq`'.scene")
+    shutil.copy(os.path.join(src, "profiles", "jaeger2002_fem.scene"), sc)
+    with open(sc) as f:
+        text = f.read().replace('profile = "flat_rounded.prof"', f"profile = {toml_string(profile)}")
+    with open(sc, "w") as f:
+        f.write(text)
+    p = subprocess.run([exe, "sweep", sc, "--vary", "R=60,80", "--report", "force", "-o", "study.csv"], cwd=odd,
+                       capture_output=True, text=True, timeout=600)
+    figs = os.path.join(odd, "study.figures")
+    check("sweep of a scene with backquotes in its name: figures drawn", p.returncode == 0 and os.path.isdir(figs)
+          and any(n.endswith(".png") for n in os.listdir(figs)), p.stderr)
+    if p.returncode == 0:
+        script = open(os.path.join(figs, sorted(n for n in os.listdir(figs) if n.endswith(".gp"))[0])).read()
+        back = literals_read_back(script, ("set title ",))
+        check("sweep: the scene's file name read back verbatim in the title",
+              len(back) == 1 and back[0].endswith(os.path.basename(sc)), repr(back))
+    # gnuplot runs in the figures' folders: a command from a file name would touch its file there
+    made = [n for d in [os.getcwd()] + [w[0] for w in os.walk(tmp)] for n in os.listdir(d)]
+    ran = sorted(os.listdir(canary)) + sorted(n for n in made if n.startswith(("odd_", "prof_", "scene_")))
+    check("no text of a scene, an option or a file name ran as a command", ran == [], str(ran))
 
 # the main job draws the paper's figures
 with tempfile.TemporaryDirectory() as tmp:
