@@ -80,6 +80,7 @@ libpunchline_sources = files(
   'src/codegen/builtin_kernels.cpp',
   'src/codegen/kernel_request.cpp',
   'src/codegen/kernel_library.cpp',
+  'src/codegen/kernel_cache.cpp',
   'src/codegen/stable_term_order.cpp',
   'src/backend/compiled_backend.cpp',
   'src/backend/grid.cpp',

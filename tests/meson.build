@@ -105,6 +105,11 @@ test('docs_examples', py_numeric,
   args : [files('docs/check_examples.py'), punchline_exe, meson.project_source_root()],
   timeout : 600, env : ['PUNCHLINE_CACHE=' + meson.current_build_dir() / 'kernel-cache'])
 
+# the kernel cache loads only the user's own code: planted libraries in folders another user could
+# write are refused and never run; damaged libraries are rebuilt, dead builds' folders removed
+test('kernel_cache', python3, args : [files('codegen/test_kernel_cache.py'), punchline_exe,
+  meson.project_source_root()], timeout : 600, is_parallel : false)
+
 # generated text is reproducible: the same kernels, exports and derivations from every run
 test('reproducible_text', python3, args : [files('codegen/test_reproducible.py'), generator_exe, punchline_exe,
   meson.project_source_root()], timeout : 600)

@@ -7,6 +7,7 @@
 //                                                    run by the kernel cache on a miss
 // Exit status 4 (the message alone on stderr): the profile is not admissible at the request's
 // parameters; 1: any other failure.
+#include <cerrno>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -19,9 +20,19 @@
 
 namespace {
 
+// The output renamed into place whole; a failed write (a full disk) leaves no temporary behind.
 void write_whole(const std::string& path, const std::string& text) {
     const std::string tmp = path + ".tmp";
-    if (!(std::ofstream(tmp) << text)) throw std::runtime_error("cannot write " + tmp);
+    std::ofstream out(tmp, std::ios::binary);
+    if (out) out << text;
+    if (out) out.flush();
+    if (!out) {
+        const std::string why = std::strerror(errno);
+        std::error_code ec;
+        std::filesystem::remove(tmp, ec);
+        throw std::runtime_error("cannot write " + tmp + ": " + why);
+    }
+    out.close();
     std::filesystem::rename(tmp, path);
 }
 

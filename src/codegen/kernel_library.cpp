@@ -19,6 +19,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "kernel_cache.hpp"
 #include "kernel_generator.hpp"
 #include "punchline/codegen.hpp"
 #include "punchline/errors.hpp"
@@ -93,52 +94,6 @@ int run_child(const std::vector<std::string>& argv, const fs::path& log, const s
     return r.status;
 }
 
-// A file of ours in the cache, removed unless kept (and by the signal cleanup).
-struct Temporary {
-    fs::path path;
-    explicit Temporary(fs::path p) : path(std::move(p)) { register_temporary(path); }
-    ~Temporary() {
-        std::error_code ec;
-        fs::remove(path, ec);
-        unregister_temporary(path);
-    }
-};
-
-// The cache folder if it can be written, else a temporary one for this process (warned once).
-fs::path writable_cache_dir() {
-    const fs::path dir = KernelLibrary::cache_dir();
-    std::error_code ec;
-    fs::create_directories(dir, ec);
-    const fs::path probe = dir / (".probe-" + std::to_string(::getpid()));
-    const int fd = ec ? -1 : ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0644);
-    if (fd >= 0) {
-        ::close(fd);
-        fs::remove(probe, ec);
-        return dir;
-    }
-    // removed when the process ends (a loaded library may be unlinked), or by the signal cleanup
-    struct Fallback {
-        fs::path path;
-        ~Fallback() {
-            std::error_code e;
-            if (!path.empty()) fs::remove_all(path, e);
-        }
-    };
-    static std::once_flag once;
-    static Fallback fallback;
-    std::call_once(once, [&] {
-        std::string templ = (fs::temp_directory_path() / "punchline-cache-XXXXXX").string();
-        if (!::mkdtemp(templ.data()))
-            throw OutputError("the kernel cache " + dir.string() + " cannot be written, nor a temporary one");
-        fallback.path = templ;
-        register_temporary(fallback.path);
-        warn("the kernel cache " + dir.string() + " cannot be written (" +
-             (ec ? ec.message() : std::string(std::strerror(errno))) + "): using " + fallback.path.string() +
-             " for this run ($PUNCHLINE_CACHE sets the cache)");
-    });
-    return fallback.path;
-}
-
 // Whether this processor has what a compiler flag -mFEATURE of a SIMD set asks for.
 // __builtin_cpu_supports takes literals only: the features meson.build's simd_isas name; any other
 // flag counts as missing (its set is then not used)
@@ -188,7 +143,8 @@ std::string KernelLibrary::cache_dir() {
     if (const char* c = std::getenv("PUNCHLINE_CACHE"); c && *c) return c;
     if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x) return std::string(x) + "/punchline";
     if (const char* h = std::getenv("HOME"); h && *h) return std::string(h) + "/.cache/punchline";
-    return (fs::temp_directory_path() / "punchline-cache").string();
+    // no home: a name of this user's own, so that another user's folder is not even a candidate
+    return (fs::temp_directory_path() / ("punchline-cache-" + std::to_string(::geteuid()))).string();
 }
 
 std::string KernelLibrary::compiler() {
@@ -206,56 +162,86 @@ std::string KernelLibrary::generator() {
     return PUNCHLINE_INSTALLED_GENERATOR;
 }
 
+namespace {
+
+// Writes `text` into `file` whole, or throws OutputError with the reason.
+void write_file(const fs::path& file, const std::string& text) {
+    std::ofstream out(file, std::ios::binary);
+    if (out) out << text;
+    if (out) out.flush();
+    if (!out) throw OutputError("cannot write " + file.string() + ": " + std::strerror(errno) + disk_room_note(file));
+}
+
+// Generates and compiles the library `key` of the request in a build folder of its own, then moves
+// its source (to read, and to compare: the same bytes from every process) and the library into
+// the cache, each renamed whole, so that concurrent processes see complete files only.
+void build_library(const KernelRequest& request, const std::string& key, const fs::path& cache) {
+    const std::string cxx = KernelLibrary::compiler(), gen = KernelLibrary::generator();
+    const BuildFolder build(cache);
+    const fs::path request_file = build / "request", source = build / "kernels.cpp", library = build / "kernels.so",
+                   log = build / "log";
+    write_file(request_file, request.text());
+    if (const int rc =
+            run_child({gen, "--request", request_file.string(), source.string()}, log, "generating the kernels");
+        rc != 0) {
+        std::string message = read_text(log);
+        if (rc == 4) {  // not admissible: the generator's message, as if derived here
+            while (!message.empty() && message.back() == '\n') message.pop_back();
+            throw AdmissibilityError(message);
+        }
+        throw CompileError("generating the kernels failed (" + gen + ", exit status " + std::to_string(rc) + ")" +
+                           disk_room_note(cache) + ":\n" + message);
+    }
+    std::vector<std::string> command = {cxx};
+    for (const std::string& f : flags()) command.push_back(f);
+    command.insert(command.end(), {"-o", library.string(), source.string()});
+    const int rc = run_child(command, log, "compiling the generated kernels");
+    if (rc != 0 || !fs::exists(library)) {
+        const std::string out = read_text(log);
+        throw CompileError("compiling the generated kernels failed (" + cxx + ", exit status " + std::to_string(rc) +
+                           ")" + disk_room_note(cache) + (out.empty() ? std::string() : ":\n" + out));
+    }
+    for (const auto& [from, to] : {std::pair{source, "kernels-" + key + ".cpp"}, {library, "kernels-" + key + ".so"}})
+        if (::rename(from.c_str(), (cache / to).c_str()) != 0)
+            throw OutputError("cannot write to the kernel cache " + cache.string() + ": " + std::strerror(errno));
+}
+
+// dlopen of a library in the cache once the file itself keeps the rule; nullptr and `why` if not.
+void* load_library(const fs::path& lib, std::string& why) {
+    if (auto bad = untrusted_file(lib); bad || (bad = damaged_library(lib))) {
+        why = *bad;
+        return nullptr;
+    }
+    void* handle = ::dlopen(lib.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (!handle) why = ::dlerror();
+    return handle;
+}
+
+}  // namespace
+
 KernelLibrary::KernelLibrary(const KernelRequest& request) {
-    const std::string cxx = compiler(), what = request.text();
-    const std::vector<std::string> flags = punchline::flags();
     std::string flag_text;
-    for (const std::string& f : flags) flag_text += f + " ";
+    for (const std::string& f : flags()) flag_text += f + " ";
     // the runtime the kernels paste in, and the generator that derives and prints them, are part
     // of what they are: a changed runtime or a rebuilt generator is a new library
-    const std::string gen = generator();
-    const std::string key = fnv1a(std::string(generator_version) + "\n" + generator_digest(gen) + "\n" + cxx + "\n" +
-                                  flag_text + "\n" + what + "\n" + kernel_prelude());
-    const fs::path dir = writable_cache_dir();
-    const fs::path lib = dir / ("kernels-" + key + ".so");
+    const std::string key = fnv1a(std::string(generator_version) + "\n" + generator_digest(generator()) + "\n" +
+                                  compiler() + "\n" + flag_text + "\n" + request.text() + "\n" + kernel_prelude());
+    // looked up only in a folder that keeps the rule of kernel_cache.hpp
+    const fs::path cache = kernel_cache_folder();
+    const fs::path lib = cache / ("kernels-" + key + ".so");
     path_ = lib.string();
-    from_cache_ = fs::exists(lib);
-    if (!from_cache_) {
-        const std::string tag = std::to_string(::getpid()) + "-" + std::to_string(std::rand());
-        auto file = [&](const char* ext) { return dir / ("kernels-" + key + "." + tag + ext); };
-        const Temporary req(file(".request")), src(file(".cpp")), tmp(file(".so")), log(file(".log"));
-        if (!(std::ofstream(req.path) << what)) throw OutputError("cannot write to the kernel cache " + dir.string());
-        if (const int rc =
-                run_child({gen, "--request", req.path.string(), src.path.string()}, log.path, "generating the kernels");
-            rc != 0) {
-            std::string message = read_text(log.path);
-            if (rc == 4) {  // not admissible: the generator's message, as if derived here
-                while (!message.empty() && message.back() == '\n') message.pop_back();
-                throw AdmissibilityError(message);
-            }
-            throw CompileError("generating the kernels failed (" + gen + ", exit status " + std::to_string(rc) +
-                               "):\n" + message);
-        }
-        // the source is kept beside the library (to read, and to compare: it is the same bytes
-        // from every process), renamed into place whole
-        const fs::path source = dir / ("kernels-" + key + ".cpp");
+    from_cache_ = fs::exists(fs::symlink_status(lib));
+    if (!from_cache_) build_library(request, key, cache);
+    std::string why;
+    handle_ = load_library(lib, why);
+    if (!handle_ && from_cache_) {  // a damaged library (a disk that filled up, an edit): built again, once
+        warn("the cached kernels " + lib.string() + " did not load (" + why + "): building them again");
         std::error_code ec;
-        fs::rename(src.path, source, ec);
-        if (ec) throw OutputError("cannot write to the kernel cache " + dir.string() + ": " + ec.message());
-        std::vector<std::string> command = {cxx};
-        command.insert(command.end(), flags.begin(), flags.end());
-        command.insert(command.end(), {"-o", tmp.path.string(), source.string()});
-        const int rc = run_child(command, log.path, "compiling the generated kernels");
-        if (rc != 0 || !fs::exists(tmp.path)) {
-            const std::string out = read_text(log.path);
-            throw CompileError("compiling the generated kernels failed (" + cxx + ", exit status " +
-                               std::to_string(rc) + ")" + (out.empty() ? std::string() : ":\n" + out));
-        }
-        fs::rename(tmp.path, lib, ec);
-        if (ec) throw OutputError("cannot write to the kernel cache " + dir.string() + ": " + ec.message());
+        fs::remove(lib, ec);
+        build_library(request, key, cache);
+        handle_ = load_library(lib, why);
     }
-    handle_ = ::dlopen(path_.c_str(), RTLD_NOW | RTLD_LOCAL);
-    if (!handle_) throw CompileError(std::string("loading the generated kernels failed: ") + ::dlerror());
+    if (!handle_) throw CompileError("loading the generated kernels failed: " + why);
 }
 
 KernelLibrary::~KernelLibrary() {
