@@ -80,8 +80,10 @@ std::string read_text(const std::filesystem::path& p);
 std::vector<std::string> split_text(const std::string& text, char by);
 
 // SIGINT, SIGTERM and SIGHUP remove the pending temporaries (outputs, kernel-cache files) and
-// stop the running compiler before the process dies of the signal. Call once, first thing in
-// main, before any thread starts (it blocks those signals and waits for them in its own thread).
+// stop the running compiler before the process dies of the signal; one the process ignored when it
+// started (nohup, a background job of a script) stays ignored, in its children too. Call once,
+// first thing in main, before any thread starts (it blocks those signals and waits for them in its
+// own thread).
 void install_signal_cleanup();
 
 // Temporaries and child processes the signal cleanup takes care of (used by the classes above

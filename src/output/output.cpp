@@ -46,10 +46,16 @@ std::set<int>& children() {
     return c;
 }
 
+// SIGINT, SIGTERM and SIGHUP, but those this process ignores: a signal ignored when it started (nohup,
+// a background job of a script) stays ignored, here and in its children.
 sigset_t cleanup_signals() {
     sigset_t s;
     sigemptyset(&s);
-    for (const int sig : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&s, sig);
+    for (const int sig : {SIGINT, SIGTERM, SIGHUP}) {
+        struct sigaction now {};
+        if (::sigaction(sig, nullptr, &now) == 0 && now.sa_handler == SIG_IGN) continue;
+        sigaddset(&s, sig);
+    }
     return s;
 }
 
@@ -380,6 +386,7 @@ void install_signal_cleanup() {
     static std::once_flag once;
     std::call_once(once, [] {
         const sigset_t set = cleanup_signals();
+        if (sigisemptyset(&set)) return;            // every one ignored: nothing to clean up after
         pthread_sigmask(SIG_BLOCK, &set, nullptr);  // inherited by every thread started later
         std::thread([set] {
             int sig = 0;
@@ -409,10 +416,9 @@ ChildResult run_child_process(const std::vector<std::string>& argv, const fs::pa
     posix_spawn_file_actions_adddup2(&files, 1, 2);
     posix_spawnattr_t attr;
     posix_spawnattr_init(&attr);
-    sigset_t none, defaults;
+    sigset_t none;
     sigemptyset(&none);
-    sigemptyset(&defaults);
-    for (const int s : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&defaults, s);
+    sigset_t defaults = cleanup_signals();  // the signals this process takes (not those it ignores)
     posix_spawnattr_setsigmask(&attr, &none);
     posix_spawnattr_setsigdefault(&attr, &defaults);
     posix_spawnattr_setpgroup(&attr, 0);  // a group of its own: a timeout stops the child's children too

@@ -10,6 +10,7 @@ Run by meson: test_outputs.py PUNCHLINE_EXE SOURCE_DIR. Prints 'N passed, N fail
 import hashlib
 import json
 import os
+import shutil
 import signal
 import stat
 import subprocess
@@ -184,5 +185,37 @@ with tempfile.TemporaryDirectory() as tmp:
         check(f"{signal.Signals(sig).name}: dies of the signal", p.returncode == -sig, str(p.returncode))
         check(f"{signal.Signals(sig).name}: earlier output intact", digest(out_dir) == before)
         check(f"{signal.Signals(sig).name}: no temporary left", leftovers(tmp) == [], str(os.listdir(tmp)))
+
+    # a signal ignored when punchline started (nohup, a background job of a script) stays ignored:
+    # the run goes on through it, and a later signal that is not ignored still cleans up
+    for sig in (signal.SIGHUP, signal.SIGINT):
+        name = signal.Signals(sig).name
+        p = subprocess.Popen([exe, "run", slow, "-o", out_dir], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                             preexec_fn=lambda s=sig: signal.signal(s, signal.SIG_IGN))
+        deadline = time.time() + 60
+        while not leftovers(tmp) and time.time() < deadline and p.poll() is None:
+            time.sleep(0.05)
+        p.send_signal(sig)
+        time.sleep(1.5)
+        check(f"{name} ignored at start: the run goes on", p.poll() is None, str(p.returncode))
+        p.send_signal(signal.SIGTERM)
+        p.communicate(timeout=60)
+        check(f"{name} ignored at start: SIGTERM still stops it, cleaned up", p.returncode == -signal.SIGTERM and
+              leftovers(tmp) == [] and digest(out_dir) == before, str(p.returncode) + str(os.listdir(tmp)))
+    # and in the children: a compiler started under nohup ignores SIGHUP too
+    probe = os.path.join(tmp, "probe-cxx")
+    seen = os.path.join(tmp, "sigign.txt")
+    with open(probe, "w") as f:
+        f.write(f"#!/bin/sh\ngrep SigIgn /proc/$$/status > '{seen}'\nexit 1\n")
+    os.chmod(probe, 0o755)
+    edited = os.path.join(tmp, "edited.prof")
+    with open(profile) as f, open(edited, "w") as g:
+        g.write(f.read() + "# edited: compiled at run time\n")
+    env = dict(os.environ, PUNCHLINE_CXX=probe, PUNCHLINE_CACHE=os.path.join(tmp, "probe-cache"))
+    subprocess.run([exe, "eval", edited, "--set", "a=12.4", "--field", "pressure", "--at", "0"], env=env,
+                   capture_output=True, preexec_fn=lambda: signal.signal(signal.SIGHUP, signal.SIG_IGN))
+    mask = int(open(seen).read().split()[1], 16) if os.path.exists(seen) else 0
+    check("SIGHUP ignored at start: ignored by the compiler too", mask & (1 << (signal.SIGHUP - 1)) != 0, hex(mask))
+    shutil.rmtree(os.path.join(tmp, "probe-cache"), ignore_errors=True)
 
 report()
