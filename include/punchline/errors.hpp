@@ -43,8 +43,9 @@ public:
     using std::runtime_error::runtime_error;
 };
 
-// An output, or the kernel cache, could not be written: a full disk, a folder without write
-// permission (exit status 5). The message names the path and the system's reason.
+// A file or folder could not be read or written: an output or the kernel cache (a full disk, a
+// folder without write permission), an input the system will not let us read (exit status 5).
+// The message names the path and the system's reason.
 class OutputError : public std::runtime_error {
 public:
     using std::runtime_error::runtime_error;

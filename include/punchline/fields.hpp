@@ -10,8 +10,12 @@
 
 namespace punchline {
 
-// Resource limits, checked before any work: points of one output or --at list, and digits.
+// Resource limits, checked before any work: points of one evaluation (NumPy arrays from Python hold
+// about 40 bytes a point), points that the command line and scenes list (each an exact number until
+// it is printed: about 350 bytes a point on a line and 650 on a grid, so 3.5-6.5 GB at the limit),
+// and digits.
 constexpr std::size_t max_points = 100000000;
+constexpr std::size_t max_listed_points = 10000000;
 constexpr int max_digits = 2000;
 
 // `count` equally spaced exact values from lo to hi (the points of a line: eval's LO:HI:N, a

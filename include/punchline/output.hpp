@@ -76,6 +76,14 @@ constexpr const char* output_generator = "punchline";
 
 // A file's whole text ("" when it cannot be read): a child's log, an output read back.
 std::string read_text(const std::filesystem::path& p);
+
+// The whole text of an input the user named (a profile, a scene), `what` in messages: a regular
+// file only (a folder, a device such as /dev/zero or a pipe is refused before it is read) of at
+// most `limit` bytes. A missing, irregular or too large file is a UsageError (exit 2); one the
+// system will not let us read (no permission, an I/O error) an OutputError (exit 5); each names
+// the path.
+constexpr std::size_t max_input_bytes = 4u << 20;  // 4 MiB: a profile is a few lines, a scene some pages
+std::string read_input_file(const std::string& path, const std::string& what, std::size_t limit = max_input_bytes);
 // text split at each `by`, empty parts kept ("a,,b," is "a", "", "b", ""): CSV rows, --at lists.
 std::vector<std::string> split_text(const std::string& text, char by);
 

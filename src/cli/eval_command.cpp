@@ -28,17 +28,22 @@ struct Options : EvalRequest {
     bool with_error = false;
 };
 
+// The N of "LO:HI:N", checked: an integer from 1 to the points the command line takes.
+long range_count(const std::string& tok, const std::vector<std::string>& parts, const std::string& option) {
+    const auto n = parse_exact_number(parts[2]);
+    if (!n || !n->is_pos_integer() || *n > numeric(static_cast<long>(max_listed_points)))
+        throw UsageError("bad " + option + " range '" + tok + "': the count '" + parts[2] +
+                         "' must be an integer from 1 to " + std::to_string(max_listed_points));
+    return n->to_long();
+}
+
 // "LO:HI:N": N equally spaced exact values from LO to HI (N >= 2), or N = 1: LO alone.
 std::vector<numeric> parse_range(const std::string& tok, const std::vector<std::string>& parts,
                                  const std::string& option) {
     const auto lo = parse_exact_number(parts[0]), hi = parse_exact_number(parts[1]);
-    const auto n = parse_exact_number(parts[2]);
     for (const auto& [value, text] : {std::pair{lo, parts[0]}, std::pair{hi, parts[1]}})
         if (!value) throw UsageError("bad " + option + " range '" + tok + "': '" + text + "' is not a number");
-    if (!n || !n->is_pos_integer() || *n > numeric(static_cast<long>(max_points)))
-        throw UsageError("bad " + option + " range '" + tok + "': the count '" + parts[2] +
-                         "' must be an integer from 1 to " + std::to_string(max_points));
-    return equally_spaced(*lo, *hi, n->to_long());
+    return equally_spaced(*lo, *hi, range_count(tok, parts, option));
 }
 
 }  // namespace
@@ -47,10 +52,14 @@ std::vector<Item> parse_items(const std::string& list, bool pairs, const std::st
     std::vector<Item> items;
     const std::vector<std::string> toks = split_text(list, ',');
     auto check_size = [&](size_t n) {
-        if (n > max_points)
-            throw UsageError(option + " has " + std::to_string(n) + " items: at most " + std::to_string(max_points));
+        if (n > max_listed_points)
+            throw UsageError(option + " has " + std::to_string(n) + " items: at most " +
+                             std::to_string(max_listed_points));
     };
     if (pairs && toks.size() == 2 && split_text(toks[0], ':').size() == 3 && split_text(toks[1], ':').size() == 3) {
+        // the grid's size checked before a point is made
+        check_size(size_t(range_count(toks[0], split_text(toks[0], ':'), option)) *
+                   size_t(range_count(toks[1], split_text(toks[1], ':'), option)));
         const std::vector<numeric> xs = parse_range(toks[0], split_text(toks[0], ':'), option);
         const std::vector<numeric> zs = parse_range(toks[1], split_text(toks[1], ':'), option);
         check_size(xs.size() * zs.size());
@@ -61,6 +70,7 @@ std::vector<Item> parse_items(const std::string& list, bool pairs, const std::st
     for (const std::string& tok : toks) {
         const std::vector<std::string> parts = split_text(tok, ':');
         if (!pairs && parts.size() == 3) {
+            check_size(items.size() + size_t(range_count(tok, parts, option)));
             for (const numeric& v : parse_range(tok, parts, option)) items.push_back({exact_text(v), {v}});
             check_size(items.size());
             continue;

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "expression_reader.hpp"
+#include "punchline/output.hpp"
 #include "punchline/profile.hpp"
 #include "punchline/special.hpp"
 
@@ -323,7 +324,10 @@ private:
 
 }  // namespace
 
-Profile parse_profile(const std::string& text, const std::string& file) {
+Profile parse_profile(const std::string& given, const std::string& file) {
+    // a byte-order mark (some Windows editors write one) is no part of the text, as in a scene
+    const std::string bom = "\xEF\xBB\xBF";
+    const std::string text = given.compare(0, bom.size(), bom) == 0 ? given.substr(bom.size()) : given;
     ProfileParser parser(file);
     std::istringstream in(text);
     std::string raw;
@@ -341,14 +345,6 @@ Profile parse_profile(const std::string& text, const std::string& file) {
     return p;
 }
 
-Profile load_profile(const std::string& path) {
-    std::error_code ec;
-    if (std::filesystem::is_directory(path, ec)) throw UsageError("'" + path + "' is a folder, not a profile file");
-    std::ifstream in(path);
-    if (!in) throw UsageError("cannot open profile '" + path + "'");
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return parse_profile(ss.str(), path);
-}
+Profile load_profile(const std::string& path) { return parse_profile(read_input_file(path, "profile"), path); }
 
 }  // namespace punchline

@@ -457,6 +457,39 @@ std::string read_text(const fs::path& p) {
     return text.str();
 }
 
+std::string read_input_file(const std::string& path, const std::string& what, std::size_t limit) {
+    const std::string named = what + " '" + path + "'";
+    // O_NONBLOCK: opening a pipe does not wait for a writer; a regular file ignores it
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK | O_NOCTTY);
+    if (fd < 0) {
+        if (errno == ENOENT || errno == ENOTDIR) throw UsageError("cannot open " + named + ": no such file");
+        throw OutputError("cannot open " + named + ": " + system_reason());
+    }
+    struct Closer {
+        int fd;
+        ~Closer() { ::close(fd); }
+    } closer{fd};
+    struct stat st {};
+    if (::fstat(fd, &st) != 0) throw OutputError("cannot read " + named + ": " + system_reason());
+    if (S_ISDIR(st.st_mode)) throw UsageError(named + " is a folder, not a file");
+    if (!S_ISREG(st.st_mode)) throw UsageError(named + " is not a regular file (a device, a pipe or a socket)");
+    const auto too_large = [&] {
+        return UsageError(named + " is larger than " + std::to_string(limit >> 20) + " MiB, the limit for an input");
+    };
+    if (static_cast<std::uintmax_t>(st.st_size) > limit) throw too_large();
+    std::string text;
+    char buf[65536];
+    for (;;) {  // to the end, which may not be where fstat said (a file still being written)
+        const ssize_t got = ::read(fd, buf, sizeof buf);
+        if (got < 0 && errno == EINTR) continue;
+        if (got < 0) throw OutputError("cannot read " + named + ": " + system_reason());
+        if (got == 0) break;
+        text.append(buf, static_cast<std::size_t>(got));
+        if (text.size() > limit) throw too_large();
+    }
+    return text;
+}
+
 std::vector<std::string> split_text(const std::string& text, char by) {
     std::vector<std::string> parts;
     std::stringstream ss(text);

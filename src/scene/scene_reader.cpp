@@ -7,6 +7,7 @@
 
 #include "punchline/fields.hpp"
 #include "punchline/number_format.hpp"
+#include "punchline/output.hpp"
 #include "punchline/scene.hpp"
 
 namespace punchline {
@@ -155,9 +156,9 @@ OutputRequest read_output(const Reader& r, const Scene& s, const toml::table& t,
             throw r.error(*st->as_array()->get(k), "'" + o.field + "' needs a [[tangential]] step, step " +
                                                        std::to_string(o.steps[k]) + " is normal");
     o.points = read_points(r, t, e);
-    if (o.points.x.size() * std::max<size_t>(1, o.points.z.size()) > max_points)
+    if (o.points.x.size() * std::max<size_t>(1, o.points.z.size()) > max_listed_points)
         throw r.error(e, "an output of " + std::to_string(o.points.x.size() * o.points.z.size()) + " points: at most " +
-                             std::to_string(max_points));
+                             std::to_string(max_listed_points));
     if (o.field == "stress" && o.points.z.empty()) throw r.error(e, "'stress' needs grid = {x = [...], z = [...]}");
     if (o.field != "stress" && !o.points.z.empty())
         throw r.error(e, "'" + o.field + "' is a surface field: use line or x");
@@ -265,10 +266,10 @@ TableRequest read_table(const Reader& r, const Scene& s, const toml::node& e) {
 Scene load_scene(const std::string& path) {
     Reader r(path);
     toml::table doc;
+    const std::string text = read_input_file(path, "scene");
     try {
-        doc = toml::parse_file(path);
+        doc = toml::parse(text, path);
     } catch (const toml::parse_error& e) {
-        if (!std::filesystem::exists(path)) throw UsageError("cannot open scene '" + path + "'");
         throw ProfileError({path, static_cast<int>(e.source().begin.line), static_cast<int>(e.source().begin.column)},
                            std::string(e.description()));
     }
@@ -282,7 +283,11 @@ Scene load_scene(const std::string& path) {
     if (!prof || !prof->is_string()) throw ProfileError({path, 1, 1}, "missing 'profile = \"FILE.prof\"'");
     const std::filesystem::path ppath = std::filesystem::path(path).parent_path() / **prof->as_string();
     if (!std::filesystem::exists(ppath)) throw r.error(*prof, "profile file '" + ppath.string() + "' not found");
-    s.profile = load_profile(ppath.string());
+    try {
+        s.profile = load_profile(ppath.string());
+    } catch (const UsageError& e) {  // not a regular file, too large: the scene's line that names it
+        throw r.error(*prof, e.what());
+    }
     if (const toml::node* d = doc.get("digits")) s.digits = read_digits(r, *d);
     if (const toml::node* be = doc.get("backend")) {
         const auto v = be->value<std::string>();

@@ -77,11 +77,19 @@ check("--at grid", rc == 0 and [r[:2] for r in rows] == [[x, z] for z in ["-2", 
 rc, out2, err = run("eval", prof("flat_rounded.prof"), "--set", "a=12.4", "--field", "potential",
                     "--at=-8:-2,0:-2,8:-2,-8:-1,0:-1,8:-1")
 check("--at grid = its points", rc == 0 and out2 == out, out2 + err)
+# the points of --at are exact numbers until printed (about 350 bytes each): 1e7 at most, each range
+# and grid bounded before a point is made
 for at, says in [("0:1:0", "the count '0' must be an integer from 1"), ("0:1:2.5", "the count '2.5'"),
                  ("0:x:3", "'x' is not a number"), ("1:2", "expected a number or a range LO:HI:N"),
-                 ("1,,2", "bad --at item ''"), ("0:1:200000000", "must be an integer from 1 to 100000000")]:
+                 ("1,,2", "bad --at item ''"), ("0:1:200000000", "must be an integer from 1 to 10000000"),
+                 ("0:1:6000000,2:3:6000000", "has 12000000 items: at most 10000000")]:
     rc, out, err = run("eval", prof("flat_rounded.prof"), "--set", "a=12.4", "--field", "pressure", "--at", at)
     check(f"--at {at}: usage error", rc == 2 and out == "" and says in err, err)
+t0 = time.time()
+rc, out, err = run("eval", prof("flat_rounded.prof"), "--set", "a=12.4", "--field", "stress", "--at",
+                   "0:1:9000000,-2:-1:9000000")
+check("--at grid of 8.1e13 points: refused at once", rc == 2 and "has 81000000000000 items: at most 10000000" in err
+      and time.time() - t0 < 20, err)
 rc, out, err = run("eval", prof("flat_rounded.prof"), "--set", "a=12.4", "--field", "stress", "--at", "1:2:3")
 check("--at x:z expected", rc == 2 and "expected x:z (or a grid X1:X2:NX,Z1:Z2:NZ)" in err, err)
 rc, out, err = run("eval", prof("flat_rounded.prof"), "--set", "a=12.4", "--field", "potential",
@@ -129,7 +137,7 @@ rc, out, err = run("eval", prof("flat_rounded.prof"), "--set", "a=12.4", "--set"
                    "--at", "0:-1")
 check("refused: a profile's own nu beyond 1/2", rc == 2 and "nu must be in [0, 1/2]" in err, out + err)
 rc, out, err = run("eval", os.path.join(src, "profiles"), "--field", "force", "--at", "1")
-check("a folder as the profile", rc == 2 and "is a folder, not a profile file" in err, err)
+check("a folder as the profile", rc == 2 and "is a folder, not a file" in err, err)
 rc, out, err = run("eval", prof("rounded.prof"), "--set", "R", "--field", "force", "--at", "1")
 check("bad --set", rc == 2 and err.strip() == "punchline: bad --set 'R': expected NAME=VALUE", err)
 rc, out, err = run("eval", prof("rounded.prof"), "--set", "R=x", "--field", "force", "--at", "1")
@@ -238,6 +246,34 @@ with tempfile.TemporaryDirectory() as tmp:
     check("a kink beyond the contact is none", rc == 0 and len(csv(out)[1]) == 1, out + err)
     rc, out, err = run("eval", os.path.join(tmp, "missing.prof"), "--field", "force", "--at", "1")
     check("missing file", rc == 2 and "cannot open profile" in err, err)
+    # inputs are regular files of at most 4 MiB, refused before they are read: /dev/zero grew the
+    # process by 200 MB/s until it ran out of memory; a pipe would wait for a writer for ever
+    fifo = os.path.join(tmp, "pipe.prof")
+    os.mkfifo(fifo)
+    big = write("param A = 1\ngap = hertz(1)\n" + "# padding\n" * 500000)
+    for what, path, says in [("/dev/zero", "/dev/zero", "profile '/dev/zero' is not a regular file"),
+                             ("a pipe", fifo, f"profile '{fifo}' is not a regular file"),
+                             ("5 MB", big, f"profile '{big}' is larger than 4 MiB, the limit for an input")]:
+        t0 = time.time()
+        rc, out, err = run("eval", path, "--set", "a=1", "--field", "pressure", "--at", "0.5")
+        check(f"a profile that is {what}: refused at once", rc == 2 and says in err and out == "" and
+              time.time() - t0 < 20, err)
+    zero_scene = os.path.join(tmp, "zero.scene")
+    with open(zero_scene, "w") as f:
+        f.write('profile = "/dev/zero"\n[[normal]]\ncontact = 1\n')
+    rc, out, err = run("run", zero_scene, "-o", os.path.join(tmp, "zero.out"))
+    check("a scene whose profile is /dev/zero: its line and column", rc == 3 and
+          f"{zero_scene}:1:11: profile '/dev/zero' is not a regular file" in err, err)
+    rc, out, err = run("run", "/dev/zero", "-o", os.path.join(tmp, "zero.out"))
+    check("/dev/zero as the scene", rc == 2 and "scene '/dev/zero' is not a regular file" in err, err)
+    bom_scene = os.path.join(tmp, "bom.scene")
+    with open(bom_scene, "w") as f:
+        f.write(f'\ufeffprofile = "{prof("flat_rounded.prof")}"\n[material]\nE = 1000\nnu = 0.3\nrigid_punch = true\n'
+                '[[normal]]\ncontact = 12.4\n')
+    bom_prof = write("\ufeffparam A = 1\ngap = hertz(1)\n")
+    rc, out, err = run("eval", bom_prof, "--set", "a=1", "--field", "pressure", "--at", "0.5")
+    rc2, out2, err2 = run("run", bom_scene, "-o", os.path.join(tmp, "bom.out"))
+    check("a byte-order mark is skipped in a profile and in a scene alike", rc == 0 and rc2 == 0, err + err2)
 
     # not admissible: exit 4, no output
     p = write("param A = 0.7\nparam R = 3\ngap = mirror(hertz(R))\n")
