@@ -1,6 +1,8 @@
 #include "decompose.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <optional>
 #include <sstream>
 
 #include "punchline/primitives.hpp"
@@ -39,6 +41,44 @@ ex expand_real(const ex& e) {
     return expand(expand(e).map(r));
 }
 
+// Bounds that keep a derivation to seconds, checked before the work: the closed forms of a
+// polynomial slope of degree n cost about n^2 terms (xi^1000 took 15 s, xi^1000000 never ended),
+// a power law's 2F1 forms lose their accuracy far beyond, and expand() of a large power makes all
+// its terms first ((1 + xi)^1000000).
+constexpr int max_degree = 100;             // of a polynomial in xi, and |alpha| of a power law
+constexpr double max_expanded_terms = 1e5;  // what expand() of the gap may make
+
+// An upper bound on the terms expand(e) makes, saturating above `cap`: a sum adds its terms, a
+// product multiplies them, a power n of m terms has C(n + m - 1, n); a function's argument is
+// expanded on its own.
+double expanded_terms(const ex& e, double cap) {
+    if (is_a<GiNaC::add>(e) || is_a<mul>(e)) {
+        double n = is_a<mul>(e) ? 1 : 0;
+        for (size_t i = 0; i < e.nops() && n <= cap; ++i) {
+            const double t = expanded_terms(e.op(i), cap);
+            n = is_a<mul>(e) ? n * t : n + t;
+        }
+        return n;
+    }
+    if (is_a<GiNaC::power>(e) && is_a<numeric>(e.op(1)) && ex_to<numeric>(e.op(1)).is_pos_integer()) {
+        const double m = expanded_terms(e.op(0), cap), n = ex_to<numeric>(e.op(1)).to_double();
+        if (m > cap) return m;
+        return m <= 1 ? 1 : std::exp(std::lgamma(n + m) - std::lgamma(n + 1) - std::lgamma(m));
+    }
+    for (size_t i = 0; i < e.nops(); ++i)
+        if (const double t = expanded_terms(e.op(i), cap); t > cap) return t;
+    return 1;
+}
+
+// A power of a term in xi whose exponent is a number beyond max_degree, or nullopt.
+std::optional<ex> too_high_power(const ex& e, const symbol& xi) {
+    if (is_a<GiNaC::power>(e) && e.op(0).has(xi) && is_a<numeric>(e.op(1)) && abs(ex_to<numeric>(e.op(1))) > max_degree)
+        return e;
+    for (size_t i = 0; i < e.nops(); ++i)
+        if (auto p = too_high_power(e.op(i), xi)) return p;
+    return std::nullopt;
+}
+
 class Decomposer {
 public:
     Decomposer(const Profile& p, const std::map<std::string, numeric>& values) : p_(p) {
@@ -50,6 +90,7 @@ public:
     }
 
     void add(const ex& gap, const ex& coeff, bool mirrored) {
+        bounded(gap);
         const ex e = expand_real(gap);
         if (is_a<GiNaC::add>(e)) {
             for (size_t i = 0; i < e.nops(); ++i) term(e.op(i), coeff, mirrored);
@@ -70,6 +111,16 @@ public:
 
 private:
     ProfileError error(const std::string& msg) const { return ProfileError(p_.gap_where, msg); }
+
+    // The size bounds above, on the gap as written (before expand() could take hours).
+    void bounded(const ex& gap) const {
+        if (const auto p = too_high_power(gap, xi_))
+            throw error("'" + text(*p) + "': a power above " + std::to_string(max_degree) +
+                        " of a term in xi (the limit, which keeps a derivation to seconds)");
+        if (expanded_terms(gap, max_expanded_terms) > max_expanded_terms)
+            throw error("the gap expands to more than " + std::to_string(static_cast<long>(max_expanded_terms)) +
+                        " terms (a power of a sum, or a product of them): write it with fewer");
+    }
 
     void term(const ex& t, const ex& coeff, bool mirrored) {
         ex prim;
@@ -205,6 +256,11 @@ private:
         c.whole_line = whole_line;
         const ex poly = expand(slope);
         const int deg = poly.degree(xi_);
+        if (deg + 1 > max_degree) {
+            const std::string shown = text(origin).size() > 60 ? "the polynomial terms" : "'" + text(origin) + "'";
+            throw error(shown + ": a polynomial in xi of degree " + std::to_string(deg + 1) + ", above the limit of " +
+                        std::to_string(max_degree));
+        }
         for (int k = 0; k <= deg; ++k) c.q.append(poly.coeff(xi_, k));
         out_.components.push_back(c);
     }
@@ -238,6 +294,9 @@ private:
         const ex alpha = f.op(0), C = f.op(1);
         const numeric al = structural(alpha, name + ": the exponent alpha");
         if (!al.is_positive()) throw error(name + ": the exponent alpha must be > 0, not " + text(al));
+        if (al > max_degree)
+            throw error(name + ": the exponent alpha must be at most " + std::to_string(max_degree) + ", not " +
+                        text(al));
         if (!sym) {
             if (al.is_integer()) {
                 piece(coeff, mirrored, f, 0, al * C * pow(xi_, al - 1), true);

@@ -1,9 +1,12 @@
 #include "expression_reader.hpp"
 
 #include <cctype>
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <optional>
+#include <unordered_map>
 #include <vector>
 
 #include "punchline/primitives.hpp"
@@ -59,6 +62,22 @@ prototype_table make_reader(bool with_primitives) {
     return table;
 }
 
+// The character at text[i] for a message: a whole UTF-8 sequence ('µ'), a control character or a
+// byte that starts no UTF-8 sequence by its code (one raw byte would garble the terminal).
+std::string character_at(const std::string& text, size_t i) {
+    const auto byte = [&](size_t k) { return k < text.size() ? static_cast<unsigned char>(text[k]) : 0u; };
+    const unsigned lead = byte(i);
+    char code[8];
+    std::snprintf(code, sizeof code, "0x%02X", lead);
+    if (lead < 0x20 || lead == 0x7f) return std::string("control character ") + code;
+    if (lead < 0x80) return "character '" + std::string(1, text[i]) + "'";
+    const size_t length = lead >= 0xF0 && lead < 0xF5 ? 4 : lead >= 0xE0 ? 3 : lead >= 0xC2 ? 2 : 0;
+    bool whole = length > 0 && lead < 0xF5;
+    for (size_t k = 1; whole && k < length; ++k) whole = (byte(i + k) & 0xC0) == 0x80;
+    if (!whole) return std::string("byte ") + code + " (the file is not UTF-8 text)";
+    return "character '" + text.substr(i, length) + "'";
+}
+
 bool ident_start(char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_'; }
 bool ident_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
 
@@ -106,6 +125,63 @@ private:
     std::function<void()> too_large_;
 };
 
+// GiNaC's reader, and every walk of the expression after it, recurse once per level: nesting is
+// bounded before they see the text, far above what a profile needs, far below the stack's reach.
+// A level is an open parenthesis or function call, or a unary sign still waiting for its operand
+// (- - (x) is three levels deep at x).
+constexpr size_t max_nesting = 200;
+// The same bound once lets are put in (each let's expression inside the next), and on the size of
+// the whole tree, which shared lets can make exponential in the text's length.
+constexpr size_t max_depth_with_lets = 400;
+constexpr size_t max_tree_size = 100000;
+
+// What a read expression holds once its lets are put in (GiNaC shares them: a let used twice in
+// each of forty lets is a tree of 2^40 nodes that every walk visits): its depth and its size as a
+// tree, the size saturating at `cap`. Without recursion, and in at most `cap` visits: a node met
+// again is looked up (some operands are made anew on each op(), and are visited again instead).
+struct Extent {
+    size_t depth = 0, size = 0;
+};
+
+Extent extent(const ex& e, size_t cap) {
+    struct Frame {
+        ex node;
+        std::vector<ex> children;  // taken once: op() may make a new object at each call
+        bool expanded = false;
+    };
+    std::unordered_map<const basic*, Extent> known;
+    auto key = [](const ex& x) { return &ex_to<basic>(x); };
+    std::vector<Frame> stack;
+    stack.push_back({e, {}, false});
+    size_t visits = 0;
+    while (!stack.empty()) {
+        if (known.count(key(stack.back().node))) {
+            stack.pop_back();
+            continue;
+        }
+        if (!stack.back().expanded) {
+            if (++visits > cap) return {0, cap};  // as large as the cap at least: no need to go on
+            Frame& f = stack.back();
+            f.expanded = true;
+            for (size_t k = 0; k < f.node.nops(); ++k) f.children.push_back(f.node.op(k));
+            const std::vector<ex> children = f.children;  // the push below may move f
+            for (const ex& c : children)
+                if (!known.count(key(c))) stack.push_back({c, {}, false});
+            continue;
+        }
+        const Frame& f = stack.back();
+        Extent x{1, 1};
+        for (const ex& c : f.children) {
+            const Extent& ce = known.at(key(c));
+            x.depth = std::max(x.depth, ce.depth + 1);
+            x.size = std::min(cap, x.size + ce.size);
+        }
+        known[key(f.node)] = x;
+        stack.pop_back();
+    }
+    return known.at(key(e));
+}
+
 struct Call {
     std::string name;
     int column;
@@ -129,6 +205,19 @@ ex read_expression(const std::string& text, const SourceLocation& where, const E
     size_t i = 0;
     const size_t n = text.size();
     size_t first = std::string::npos;
+    size_t signs_in_row = 0, open_signs = 0;  // unary signs before the next operand; before open parentheses
+    std::vector<size_t> signs_before;         // per open parenthesis
+    auto too_deep = [&](size_t pos) {
+        if (parens.size() + open_signs + signs_in_row >= max_nesting)
+            throw fail(pos, "the expression nests more than " + std::to_string(max_nesting) +
+                                " deep (parentheses, function calls and signs)");
+    };
+    auto open_paren = [&](size_t pos) {
+        too_deep(pos);
+        signs_before.push_back(signs_in_row);
+        open_signs += signs_in_row;
+        signs_in_row = 0;
+    };
     while (i < n) {
         const char c = text[i];
         if (std::isspace(static_cast<unsigned char>(c))) {
@@ -152,6 +241,7 @@ ex read_expression(const std::string& text, const SourceLocation& where, const E
                     arity = p->second;
                 }
                 if (!arity) throw fail(i, "unknown function '" + name + "'");
+                open_paren(i);
                 if (!parens.empty() && parens.back()) parens.back()->any_token = true;
                 parens.push_back(Call{name, static_cast<int>(i), 1, false, *arity});
                 rewritten += name + "(";
@@ -163,6 +253,7 @@ ex read_expression(const std::string& text, const SourceLocation& where, const E
             rewritten += name;
             i = j;
             expect_operand = false;
+            signs_in_row = 0;
             if (!parens.empty() && parens.back()) parens.back()->any_token = true;
             continue;
         }
@@ -189,12 +280,17 @@ ex read_expression(const std::string& text, const SourceLocation& where, const E
             rewritten += name;
             i = j;
             expect_operand = false;
+            signs_in_row = 0;
             if (!parens.empty() && parens.back()) parens.back()->any_token = true;
             continue;
         }
         switch (c) {
             case '+':
             case '-':
+                if (expect_operand) {
+                    too_deep(i);
+                    ++signs_in_row;
+                }
                 if (!parens.empty() && parens.back()) parens.back()->any_token = true;
                 rewritten += c;
                 expect_operand = true;
@@ -208,6 +304,7 @@ ex read_expression(const std::string& text, const SourceLocation& where, const E
                 break;
             case '(':
                 if (!expect_operand) throw fail(i, "expected an operator before '('");
+                open_paren(i);
                 if (!parens.empty() && parens.back()) parens.back()->any_token = true;
                 parens.push_back(std::nullopt);
                 rewritten += c;
@@ -230,6 +327,8 @@ ex read_expression(const std::string& text, const SourceLocation& where, const E
                     throw fail(i, "expected an operand before ')'");
                 }
                 parens.pop_back();
+                open_signs -= signs_before.back();
+                signs_before.pop_back();
                 rewritten += c;
                 expect_operand = false;
                 break;
@@ -242,7 +341,7 @@ ex read_expression(const std::string& text, const SourceLocation& where, const E
                 expect_operand = true;
                 break;
             default:
-                throw fail(i, std::string("unexpected character '") + c + "'");
+                throw fail(i, "unexpected " + character_at(text, i));
         }
         ++i;
     }
@@ -259,6 +358,14 @@ ex read_expression(const std::string& text, const SourceLocation& where, const E
         }
         parser reader(names, true, make_reader(scope.allow_primitives));
         const ex read = reader(rewritten);
+        const Extent x = extent(read, max_tree_size + 1);
+        if (x.depth > max_depth_with_lets)
+            throw fail(first, "the expression nests " + std::to_string(x.depth) +
+                                  " deep with its lets put in (at most " + std::to_string(max_depth_with_lets) + ")");
+        if (x.size > max_tree_size)
+            throw fail(first,
+                       "the expression has more than " + std::to_string(max_tree_size) +
+                           " terms and factors with its lets put in (a let used several times in each of many lets)");
         CheckedValue value(numbers, [&] {
             throw fail(first, "a power in the expression is too large to compute exactly (over 100000 digits)");
         });

@@ -127,6 +127,64 @@ TEST_CASE("gap structure errors point at the gap expression") {
     CHECK(error_of(A + "gap = power(-1, 2)\n") == "test.prof:2:7: power(-1,2): the exponent alpha must be > 0, not -1");
 }
 
+TEST_CASE("characters a file may hold: UTF-8 named whole, other bytes by their code, a BOM skipped") {
+    CHECK(error_of(A + "gap = hertz(2) \u00b5 2\n") == "test.prof:2:16: unexpected character '\u00b5'");
+    CHECK(error_of(A + "gap = hertz(2) \xb5 2\n") ==
+          "test.prof:2:16: unexpected byte 0xB5 (the file is not UTF-8 text)");
+    CHECK(error_of(A + "gap = hertz(2) \x07 2\n") == "test.prof:2:16: unexpected control character 0x07");
+    CHECK(error_of("\xEF\xBB\xBF" + A + "gap = hertz(2)\n") == "no error");
+    CHECK(error_of("\xEF\xBB\xBF" + A + "gap = hertz(Q)\n") == "test.prof:2:13: unknown name 'Q'");
+}
+
+// GiNaC's reader and every walk after it recurse once per level: deep input was a stack overflow
+// (SIGSEGV); sizes that grow with a power or shared lets were hours of work. Each is refused first.
+TEST_CASE("nesting and sizes are bounded before the work, with the place") {
+    const auto repeat = [](const std::string& s, int n) {
+        std::string r;
+        for (int k = 0; k < n; ++k) r += s;
+        return r;
+    };
+    const std::string deep = "the expression nests more than 200 deep (parentheses, function calls and signs)";
+    CHECK(error_of(A + "gap = hertz(" + repeat("(", 10000) + "10" + repeat(")", 10000) + ")\n") ==
+          "test.prof:2:212: " + deep);
+    CHECK(error_of(A + "gap = " + repeat("-", 100000) + "hertz(1)\n") == "test.prof:2:207: " + deep);
+    CHECK(error_of(A + "gap = " + repeat("mirror(", 20000) + "hertz(1)" + repeat(")", 20000) + "\n") ==
+          "test.prof:2:1407: " + deep);
+    CHECK(error_of(A + "gap = hertz(1) + " + repeat("-(", 150) + "1" + repeat(")", 150) + "*xi^2\n") ==
+          "test.prof:2:218: " + deep);
+    // 200 levels are fine (the 201st is refused: column 212 above); so are long sums, which do not nest
+    CHECK(error_of(A + "gap = hertz(" + repeat("(", 199) + "10" + repeat(")", 199) + ")\n") == "no error");
+    CHECK(error_of(A + "gap = hertz(1)" + repeat(" + 1e-9*xi", 20000) + "\n") == "no error");
+    std::string lets = "let m0 = a\n";
+    for (int k = 0; k < 1000; ++k)
+        lets += "let m" + std::to_string(k + 1) + " = sqrt(m" + std::to_string(k) + " + 1)\n";
+    CHECK(error_of(A + lets + "gap = hertz(m1000)\n") ==
+          "test.prof:202:12: the expression nests 401 deep with its lets put in (at most 400)");
+    std::string doubling = "let l0 = a\n";
+    for (int k = 0; k < 60; ++k)
+        doubling +=
+            "let l" + std::to_string(k + 1) + " = sin(l" + std::to_string(k) + ") + cos(l" + std::to_string(k) + ")\n";
+    CHECK(error_of(A + doubling + "gap = hertz(1)\n") ==
+          "test.prof:17:11: the expression has more than 100000 terms and factors with its lets put in (a let used "
+          "several times in each of many lets)");
+    CHECK(error_of(A + "gap = xi^1000000\n") ==
+          "test.prof:2:7: 'xi^1000000': a power above 100 of a term in xi (the limit, which keeps a derivation to "
+          "seconds)");
+    CHECK(error_of(A + "gap = (1 + xi)^1000000\n") ==
+          "test.prof:2:7: '(1+xi)^1000000': a power above 100 of a term in xi (the limit, which keeps a derivation "
+          "to seconds)");
+    CHECK(error_of(A + "gap = (sin(xi) + cos(xi) + 1)^90*(sin(xi) + 2)^90\n") ==
+          "test.prof:2:7: the gap expands to more than 100000 terms (a power of a sum, or a product of them): write "
+          "it with fewer");
+    CHECK(error_of(A + "gap = power(1e6, 1)\n") ==
+          "test.prof:2:7: power(1000000,1): the exponent alpha must be at most 100, not 1000000");
+    CHECK(error_of(A + "gap = power(2000.5, 1)\n") ==
+          "test.prof:2:7: power(4001/2,1): the exponent alpha must be at most 100, not 4001/2");
+    CHECK(error_of(A + "gap = (1 + xi)^60*(2 + xi)^60\n") ==
+          "test.prof:2:7: the polynomial terms: a polynomial in xi of degree 120, above the limit of 100");
+    CHECK(error_of(A + "gap = xi^100 + power(99.5, 1)\n") == "no error");
+}
+
 TEST_CASE("structural parameters are fixed, and recorded, at derivation") {
     const Profile p = parse_profile(A + "param alpha = 1.5\nparam C = 1\ngap = power(alpha, C)\n", "t");
     Derivation d(p, {{"alpha", numeric(5, 2)}});
