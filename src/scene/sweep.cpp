@@ -326,15 +326,18 @@ SweepAxis parse_vary(const std::string& spec) {
         if (n.empty() || n.size() > 8 || n.find_first_not_of("0123456789") != std::string::npos || std::stol(n) < 2)
             throw bad("the number of points N must be an integer >= 2");
         const long count = std::stol(n);
+        if (count > static_cast<long>(max_sweep_points))  // bounded before any value is made
+            throw bad("N = " + n + " is more than the " + std::to_string(max_sweep_points) + " points a sweep takes");
+        if (lo == hi) throw bad("the value " + exact_text(lo) + " twice");
         for (long i = 0; i < count; ++i) axis.values.push_back(lo + (hi - lo) * numeric(i, count - 1));
-    } else if (range.size() == 1) {
-        for (const std::string& t : split_text(values, ',')) axis.values.push_back(number(t));
-    } else {
-        throw bad("a range has three parts");
+        return axis;  // distinct: lo != hi
     }
-    for (std::size_t i = 0; i < axis.values.size(); ++i)
-        for (std::size_t j = 0; j < i; ++j)
-            if (axis.values[i] == axis.values[j]) throw bad("the value " + exact_text(axis.values[i]) + " twice");
+    if (range.size() != 1) throw bad("a range has three parts");
+    for (const std::string& t : split_text(values, ',')) axis.values.push_back(number(t));
+    std::vector<numeric> sorted = axis.values;  // a value twice, found in N log N
+    std::sort(sorted.begin(), sorted.end(), [](const numeric& x, const numeric& y) { return x < y; });
+    const auto twice = std::adjacent_find(sorted.begin(), sorted.end());
+    if (twice != sorted.end()) throw bad("the value " + exact_text(*twice) + " twice");
     return axis;
 }
 

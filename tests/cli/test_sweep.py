@@ -22,6 +22,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
 from checks import check, report  # noqa: E402
@@ -257,6 +258,10 @@ for args, code, words in [
     (["--vary", "R=1:2:1"], 2, ">= 2"),
     (["--vary", "R=1,x"], 2, "'x' is not a number"),
     (["--vary", "R=1,1"], 2, "twice"),
+    (["--vary", "R=1,2,3,2"], 2, "the value 2 twice"),
+    (["--vary", "R=5:5:3"], 2, "the value 5 twice"),
+    # bounded before any value is made (an O(N^2) check of 2e7 values hung here)
+    (["--vary", "R=40:120:20000001"], 2, "N = 20000001 is more than the 10000000 points a sweep takes"),
     (["--vary", "R=1,2", "--vary", "parameters.R=3"], 2, "varied twice"),
     (["--vary", "R=1,2", "--step", "9"], 2, "has 6 steps"),
     (["--vary", "R=1,2", "--step", "3", "--report", "tforce"], 2, "needs a [[tangential]]"),
@@ -265,8 +270,9 @@ for args, code, words in [
     (["--vary", "normal.4.force=1,2"], 2, "has 3 [[normal]] steps"),
     (["--vary", "material.punch.E=1,2"], 2, "is rigid"),
 ]:
+    t0 = time.time()
     rc, _, e = run("sweep", scene, *args, "-o", os.path.join(work, "never.csv"))
-    check(f"{args}: exit {code}", rc == code, f"{rc} {e}")
+    check(f"{args}: exit {code}, at once", rc == code and time.time() - t0 < 30, f"{rc} {e}")
     check(f"{args}: says {words!r}", words in e, e)
     check(f"{args}: writes nothing", not os.path.exists(os.path.join(work, "never.csv")))
 
