@@ -50,6 +50,9 @@ endif
 test('docs_citations', python3, args : [files('docs/check_citations.py'), meson.project_source_root()])
 # lines <= 120 characters everywhere, C++ formatted by .clang-format (tools/format.sh)
 test('style', python3, args : [files('docs/check_style.py'), meson.project_source_root()])
+# every source compiles with clang++ too (the fuzz and sanitizer builds' compiler): -fsyntax-only
+test('clang', python3, args : [files('build/check_clang.py'), meson.project_build_root(),
+                               meson.project_source_root()], timeout : 600)
 
 test('cli', python3, args : [files('cli/test_cli.py'), punchline_exe, meson.project_source_root()], timeout : 900,
   env : ['PUNCHLINE_CACHE=' + meson.current_build_dir() / 'kernel-cache'])

@@ -3,8 +3,9 @@
 # built with clang, AddressSanitizer and UndefinedBehaviorSanitizer in build-fuzz:
 #   bash tools/fuzz.sh [SECONDS_PER_TARGET]     (default 60: the short run before each release)
 # Seeds: the shipped profiles and scenes, their gap expressions, and every input that once was a
-# finding (tests/fuzz/regressions/, replayed by `meson test` in every build). A finding is written
-# to build-fuzz/findings/TARGET/ and fails the run: add it to tests/fuzz/regressions/TARGET/.
+# finding (tests/fuzz/regressions/, replayed by `meson test` in every build). Inputs reach 256 KiB
+# (-max_len): the deep nestings and long expressions that once overflowed the stack. A finding is
+# written to build-fuzz/findings/TARGET/ and fails the run: add it to tests/fuzz/regressions/TARGET/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
@@ -27,7 +28,7 @@ for target in expression profile scene; do
   esac
   echo "== fuzz_$target: $seconds s"
   if ! build-fuzz/tests/fuzz_$target "$corpus" "tests/fuzz/regressions/$target" -max_total_time="$seconds" \
-       -timeout=20 -rss_limit_mb=4096 -artifact_prefix="$findings/" -print_final_stats=1 2>&1 |
+       -timeout=20 -rss_limit_mb=4096 -max_len=262144 -artifact_prefix="$findings/" -print_final_stats=1 2>&1 |
        tee "build-fuzz/fuzz_$target.log" |
        grep -E '^(#[0-9]+ +DONE|stat::number_of_executed_units|==[0-9]+==ERROR|SUMMARY)'; then
     :

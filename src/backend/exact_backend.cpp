@@ -455,7 +455,8 @@ void ExactBackend::check_formula_terms(const exmap& m, const numeric& a) {
         };
         check_kinks(d_, c, value, a, samples, real_at);
         // a pole of even order changes sign in one of them
-        for (const auto& [f, what] : {std::pair{value, "value"}, {slope, "slope"}, {curvature, "second derivative"}}) {
+        for (const auto& [f, name] : {std::pair{value, "value"}, {slope, "slope"}, {curvature, "second derivative"}}) {
+            const std::string what = name;  // a lambda may not capture a structured binding in C++17 (clang says so)
             auto fail = [&](const std::string& where) {
                 return ProfileError(d_.profile().gap_where, "the formula term '" + c.origin + "' has no finite real " +
                                                                 what + " " + where + " of the contact (a = " + show(a) +

@@ -7,6 +7,7 @@
 
 #include "../../src/language/expression_reader.hpp"
 #include "punchline/primitives.hpp"
+#include "punchline/output.hpp"
 #include "punchline/special.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -15,7 +16,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         return true;
     }();
     (void)ready;
-    if (size > 4096) return 0;  // expressions are lines
+    if (size > punchline::max_input_bytes) return 0;  // what punchline reads of an input file at most
     static const GiNaC::symbol R("R"), C("C"), b("b"), a("a");
     punchline::detail::ExpressionScope scope;
     scope.names = {{"R", R}, {"C", C}, {"b", b}, {"a", a}, {"pi", GiNaC::Pi}};

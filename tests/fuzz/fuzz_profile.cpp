@@ -7,6 +7,7 @@
 #include <string>
 
 #include "punchline/derivation.hpp"
+#include "punchline/output.hpp"
 #include "punchline/special.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -15,7 +16,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         return true;
     }();
     (void)ready;
-    if (size > 8192) return 0;
+    if (size > punchline::max_input_bytes) return 0;  // what punchline reads of an input file at most
     try {
         const punchline::Profile p =
             punchline::parse_profile(std::string(reinterpret_cast<const char*>(data), size), "fuzz");
