@@ -99,6 +99,7 @@ private:
     void compiled_points(const CompiledBackend& cb, EvalTable& t) const;
     void compiled_scalars(const CompiledBackend& cb, EvalTable& t) const;
     void exact_rows(EvalTable& t);
+    void retake_non_finite(EvalTable& t);
 
     const EvalSettings s_;
     const FieldSpec& spec_;

@@ -2,6 +2,7 @@
 // `plot` and the Python module share.
 #include "punchline/evaluation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <functional>
@@ -137,7 +138,65 @@ EvalTable Evaluation::table(const CompiledBackend* cb) {
     else if (f_ == "uz" || f_ == "ux") compiled_displacements(*cb, t);
     else if (is_point_field()) compiled_points(*cb, t);
     else compiled_scalars(*cb, t);
+    if (cb) retake_non_finite(t);
     return t;
+}
+
+// A double route that overflows gives inf or NaN where the field is finite (the pressure of
+// flat_rounded.prof at a = 1e154 was -inf, at 1e308 NaN, exit status 0): every row with a value
+// that is not finite is evaluated again on the exact backend, which also says where the field is
+// infinite indeed (at a square edge). Beyond max_retaken rows that would take minutes: refused.
+void Evaluation::retake_non_finite(EvalTable& t) {
+    constexpr size_t max_retaken = 1000;
+    const size_t width = t.columns.size();
+    std::vector<size_t> rows;
+    for (size_t r = 0; r < t.rows; ++r)
+        if (!std::all_of(&t.values[r * width], &t.values[r * width] + width, [](double v) { return std::isfinite(v); }))
+            rows.push_back(r);
+    if (rows.empty()) return;
+    if (rows.size() > max_retaken)
+        throw UsageError("--field " + f_ + ": the compiled backend's doubles overflow at " +
+                         std::to_string(rows.size()) + " of the " + std::to_string(t.rows) +
+                         " points (a value or an intermediate beyond 1e308 at these parameters): --backend exact "
+                         "evaluates them");
+    EvalPoints some;
+    for (const size_t r : rows) {
+        some.x.push_back(points_.x[r]);
+        if (!points_.z.empty()) some.z.push_back(points_.z[r]);
+        if (!points_.exact_x.empty()) some.exact_x.push_back(points_.exact_x[r]);
+        if (!points_.exact_z.empty()) some.exact_z.push_back(points_.exact_z[r]);
+    }
+    EvalTable exact;
+    exact.columns = t.columns;
+    exact.rows = rows.size();
+    exact.values.resize(rows.size() * width);
+    std::swap(points_, some);  // exact_rows reads the points of the request
+    try {
+        exact_rows(exact);
+    } catch (...) {
+        std::swap(points_, some);
+        throw;
+    }
+    std::swap(points_, some);
+    size_t finite = 0;
+    for (size_t k = 0; k < rows.size(); ++k) {
+        bool now_finite = true;
+        for (size_t c = 0; c < width; ++c) {
+            const double v = exact.values[k * width + c];
+            const std::string& text = exact.text[k * width + c];
+            if (!std::isfinite(v) && text != "inf" && text != "-inf")  // finite, but no double holds it
+                throw UsageError("--field " + f_ + ": " + t.columns[c] + " = " + text + " at point " +
+                                 std::to_string(rows[k] + 1) +
+                                 " is beyond the range of doubles: --backend exact prints it");
+            t.values[rows[k] * width + c] = v;
+            now_finite = now_finite && std::isfinite(v);
+        }
+        finite += now_finite;
+    }
+    if (finite > 0)
+        warn("--field " + f_ + ": the compiled backend's doubles overflowed at " + std::to_string(finite) +
+             (finite == 1 ? " point" : " points") + " (an intermediate beyond 1e308 at these parameters); " +
+             (finite == 1 ? "it was" : "they were") + " evaluated on the exact backend");
 }
 
 std::pair<double, double> Evaluation::contact() {

@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "punchline/number_format.hpp"
 #include "punchline/scene.hpp"
 
 namespace punchline::cli {
@@ -21,8 +22,8 @@ int run(const Options& o) {
     std::cout << "wrote " << r.files.size() << " files to " << out << "/\n";
     for (const StepState& st : r.steps) {
         std::cout << "  step " << st.number << (st.kind == LoadStep::Kind::normal ? " normal:     " : " tangential: ")
-                  << "a = " << st.a.to_double() << ", P = " << st.P.to_double();
-        if (st.astar) std::cout << ", a* = " << st.astar->to_double() << ", Q = " << st.Q->to_double();
+                  << "a = " << short_number(st.a) << ", P = " << short_number(st.P);
+        if (st.astar) std::cout << ", a* = " << short_number(*st.astar) << ", Q = " << short_number(*st.Q);
         std::cout << "\n";
     }
     std::cout << "  closed forms: ";

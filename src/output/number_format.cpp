@@ -35,12 +35,19 @@ std::string exact_text(const GiNaC::numeric& v, int digits) {
 
 std::string short_number(const numeric& v) {
     const numeric r = v.is_real() ? v : v.real();
+    static const numeric big = numeric(10).power(300), small = numeric(10).power(-300),
+                         integers = numeric(10).power(17);
     std::ostringstream os;
-    if (r.is_integer()) {
+    if (r.is_integer() && abs(r) < integers) {
         os << r;
-    } else {
+    } else if (abs(r) < big && (r.is_zero() || abs(r) > small)) {
         os.precision(6);
         os << r.to_double();
+    } else {  // beyond what a double holds (a force of 3.27e+616 is no inf): six digits, exactly rounded
+        std::string t = format_number(r, 6);
+        const size_t e = t.find('e'), last = t.find_last_not_of('0', e - 1);
+        t.erase(t[last] == '.' ? last : last + 1, e - (t[last] == '.' ? last : last + 1));
+        os << t;
     }
     return os.str();
 }

@@ -493,6 +493,34 @@ for field, at, extra in [("traction", "0,3", ["--set", "astar=10.8", "--set", "f
                 ok = ok and abs(float(v1) - float(v2)) <= 1e-12 * max(1.0, abs(float(v1)))
     check("compiled " + field + " = exact", ok, out1 + err1 + out2 + err2)
 
+# a double route that overflows (the pressure at a = 1e154 was -inf, at 1e308 NaN, exit 0): its points
+# evaluated on the exact backend with a warning; a value no double holds refused; an infinite value
+# where the field is infinite (a square edge) kept, without a warning
+fr = prof("flat_rounded.prof")
+rc, exact_out, err = run("eval", fr, "--set", "a=1e154", "--field", "pressure", "--at", "0.5,6", "--backend", "exact")
+rc2, out, err2 = run("eval", fr, "--set", "a=1e154", "--field", "pressure", "--at", "0.5,6")
+ok = rc == 0 and rc2 == 0
+if ok:
+    ok = all(abs(float(x[1]) / float(y[1]) - 1) < 1e-15 for x, y in zip(csv(out)[1], csv(exact_out)[1]))
+check("a = 1e154: the exact backend's values", ok and "overflowed at 2 points" in err2 and
+      "evaluated on the exact backend" in err2, out + err2)
+for args, says in [(["--field", "pressure", "--at", "0.5"], "pressure = 4.1661112407160544e+308 at point 1 is beyond"),
+                   (["--field", "force", "--at", "1e308"], "force = 3.2720561169678538e+616 at point 1 is beyond"),
+                   (["--field", "pressure", "--at=-7:7:2001"], "overflow at 2001 of the 2001 points")]:
+    rc, out, err = run("eval", fr, "--set", "a=1e308", *args)
+    check(f"a = 1e308, {args[1]} at {args[-1]}: refused", rc == 2 and out == "" and says in err, out + err)
+rc, out, err = run("eval", prof("hertz_edge.prof"), "--set", "a=1", "--field", "pressure", "--at", "0,0.5")
+check("a square edge's inf is kept, without a warning", rc == 0 and csv(out)[1][0][1] == "inf" and err == "",
+      out + err)
+with tempfile.TemporaryDirectory() as tmp:
+    big = os.path.join(tmp, "big.scene")
+    with open(big, "w") as f:
+        f.write(f'profile = "{fr}"\n[material]\nE = 1000\nnu = 0.4999\nrigid_punch = true\n[[normal]]\n'
+                'contact = 1e308\n')
+    rc, out, err = run("run", big, "-o", os.path.join(tmp, "big.out"))
+    check("run prints a force beyond the doubles as the manifest has it", rc == 0 and "P = 3.27206e+616" in out,
+          out + err)
+
 # mechanics fields (issue: friction, displacements, stresses)
 fr = prof("flat_rounded.prof")
 rc, out, err = run("eval", fr, "--set", "a=12.4", "--set", "astar=11.6", "--set", "f=0.5", "--field", "traction",

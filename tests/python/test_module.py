@@ -197,6 +197,17 @@ check("other parameter values: checked again", raises(punchline.NotAdmissible,
                                                       lambda: again.eval("pressure", [1], a=11.6, c=12), "a = 11.6"))
 check("not admissible: every time", raises(punchline.NotAdmissible, lambda: flat.eval("pressure", [1], a=9), ""))
 check("export --to", raises(ValueError, lambda: flat.export("pdf"), "--to must be"))
+# a double route that overflows is never a silent NaN or inf: those points are evaluated exactly
+# (with a warning), and a value beyond the doubles' range is refused
+exact_big = float(flat.eval("pressure", [0.5], a=1e154, backend="exact")["pressure"][0])
+with warnings.catch_warnings(record=True) as said:
+    warnings.simplefilter("always")
+    big = flat.eval("pressure", [0.5, 6], a=1e154)["pressure"]
+check("a = 1e154: the exact backend's values, with a warning", close(big, [exact_big, exact_big], 1e-15) and
+      any("overflowed at 2 points" in str(w.message) for w in said), f"{big} {[str(w.message) for w in said]}")
+for a in (1e308, 10**400):
+    check(f"a = {a!s:.6}: refused, not NaN", raises(punchline.UsageError, lambda: flat.eval("pressure", [0.5], a=a),
+                                                   "beyond the range of doubles"))
 check("errors share a base", issubclass(punchline.NotAdmissible, punchline.Error) and
       issubclass(punchline.OutputError, OSError))
 
