@@ -133,6 +133,8 @@ void translate(std::exception_ptr p) {
         raise("OutputError", e.what());
     } catch (const CompileError& e) {
         raise("CompileError", e.what());
+    } catch (const std::filesystem::filesystem_error& e) {
+        raise("OutputError", filesystem_message(e));
     } catch (const Interrupted&) {
         PyErr_SetNone(PyExc_KeyboardInterrupt);
     }

@@ -1,6 +1,7 @@
 // Errors a user can cause, each mapped by the CLI to its own exit status.
 #pragma once
 
+#include <filesystem>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -50,6 +51,15 @@ class OutputError : public std::runtime_error {
 public:
     using std::runtime_error::runtime_error;
 };
+
+// A std::filesystem error that reached the caller (a name too long, a folder that cannot be
+// entered) as a user reads it: the path and the system's reason, without the library's internals.
+// The CLI and the Python module report it as an OutputError (exit status 5).
+inline std::string filesystem_message(const std::filesystem::filesystem_error& e) {
+    std::string where = e.path1().empty() ? std::string() : "'" + e.path1().string() + "'";
+    if (!e.path2().empty()) where += " and '" + e.path2().string() + "'";
+    return "cannot use " + (where.empty() ? std::string("a file") : where) + ": " + e.code().message();
+}
 
 // Generating or compiling run-time kernels failed or timed out (exit status 6). Without an
 // explicit `--backend compiled` the CLI falls back to the exact backend with a warning instead.

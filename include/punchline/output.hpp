@@ -22,6 +22,28 @@
 
 namespace punchline {
 
+// A temporary's life: an flock held on it while the process that made it lives (the lock dies with
+// the process, whatever kills it). A temporary of punchline's whose lock can be taken and that is a
+// minute old (the lock is taken a moment after it is made) belongs to a process that died: the next
+// process that writes beside it removes it (outputs' temporaries, kernel builds' folders).
+class LiveLock {
+public:
+    LiveLock() = default;
+    explicit LiveLock(const std::filesystem::path& temporary);
+    ~LiveLock();
+    LiveLock(const LiveLock&) = delete;
+    LiveLock& operator=(const LiveLock&) = delete;
+    LiveLock(LiveLock&& other) noexcept : fd_(other.fd_) { other.fd_ = -1; }
+    LiveLock& operator=(LiveLock&& other) noexcept;
+
+private:
+    int fd_ = -1;
+};
+// Whether `temporary` (a file or folder of this user's) is a dead process's, by the rule above.
+bool abandoned(const std::filesystem::path& temporary);
+// The entries of `folder` whose names start with `prefix` and that are abandoned(), removed.
+void remove_abandoned(const std::filesystem::path& folder, const std::string& prefix);
+
 // A temporary folder that becomes `destination` at commit().
 class OutputFolder {
 public:
@@ -41,6 +63,7 @@ private:
     std::filesystem::path destination_, tmp_;
     bool force_, committed_ = false;
     std::vector<std::string> inputs_;
+    LiveLock alive_;
 };
 
 // A temporary file that becomes `destination` at commit().
@@ -62,17 +85,27 @@ private:
     std::filesystem::path destination_, tmp_;
     bool force_, marked_, committed_ = false;
     std::vector<std::string> inputs_;
+    LiveLock alive_;
 };
 
 // Whether `folder` is a previous punchline output: manifest.json written by punchline, and no
 // entry but manifest.json and the files it lists.
 bool is_punchline_output_folder(const std::filesystem::path& folder);
-// Whether the regular file `file` was written by punchline (first line, or JSON "generator").
+// Whether the regular file `file` was written by punchline and is as it wrote it (its mark).
 bool is_punchline_output_file(const std::filesystem::path& file);
 
-// The first line of every text file punchline writes for `export` names punchline; this is the
-// JSON manifest's and JSON export's "generator" value.
+// The JSON manifests' and JSON export's "generator" value.
 constexpr const char* output_generator = "punchline";
+
+// 64-bit FNV-1a of `bytes` as 16 hex digits: kernel cache keys, and the mark of punchline's files.
+std::string content_hash(const std::string& bytes);
+// A file that punchline writes to be recognised (exports, a sweep's sidecar) carries its mark in its
+// first line: "punchline-output:HASH", HASH the content_hash of everything after that line. A file
+// of the user's that mentions punchline, a JSON of theirs with "generator": "punchline", or an export
+// edited since it was written, has no such mark and is replaced only with --force. marked_text()
+// appends the mark to the first line of `text` (`json`: `text` is an object, and the mark becomes
+// its first member, "punchline_output").
+std::string marked_text(const std::string& text, bool json = false);
 
 // A file's whole text ("" when it cannot be read): a child's log, an output read back.
 std::string read_text(const std::filesystem::path& p);

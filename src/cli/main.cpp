@@ -1,6 +1,7 @@
 // punchline: exact solutions of plane elastic contact by superposition of flat punches.
-// Exit status: 0 success, 2 usage error, 3 profile-file error, 4 profile not admissible, 5 output
-// or cache not writable, 6 run-time kernels could not be generated or compiled, 1 internal.
+// Exit status: 0 success, 2 usage error, 3 profile-file error, 4 profile not admissible, 5 a file
+// or folder that cannot be read or written, 6 run-time kernels could not be generated or compiled,
+// 1 internal.
 #include <cstring>
 #include <iostream>
 
@@ -34,6 +35,9 @@ int report_error(const std::exception_ptr& error) {
     } catch (const CompileError& e) {
         std::cerr << "punchline: " << e.what() << "\n";
         return 6;
+    } catch (const std::filesystem::filesystem_error& e) {  // a file system's refusal, not punchline's fault
+        std::cerr << "punchline: " << filesystem_message(e) << "\n";
+        return 5;
     } catch (const std::exception& e) {
         std::cerr << "punchline: internal error: " << e.what() << "\n";
         return 1;

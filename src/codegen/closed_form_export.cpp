@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "punchline/codegen.hpp"
+#include "punchline/output.hpp"
 #include "punchline/errors.hpp"
 #include "punchline/exact_backend.hpp"
 #include "punchline/fields.hpp"
@@ -100,10 +101,11 @@ std::string export_closed_forms(const Profile& p, Derivation& d, const std::map<
         throw UsageError("export --to python: the gap's formula term '" + c->origin +
                          "' has no closed form, and the NumPy module has no quadrature for it yet (--to cpp carries "
                          "one; --to latex and --to json print its integrals)");
-    if (r.to == "cpp") return export_cpp_header(d, values, kinds, r.name_space);
-    if (r.to == "python") return export_python_module(d, values, kinds);
-    if (r.to == "json") return json_export(p, d, values, chosen);
-    return export_latex(d, kinds, r.standalone);
+    // each carries punchline's mark in its first line, so that `export -o` recognises its own files
+    if (r.to == "cpp") return marked_text(export_cpp_header(d, values, kinds, r.name_space));
+    if (r.to == "python") return marked_text(export_python_module(d, values, kinds));
+    if (r.to == "json") return marked_text(json_export(p, d, values, chosen), true);
+    return marked_text(export_latex(d, kinds, r.standalone));
 }
 
 }  // namespace punchline

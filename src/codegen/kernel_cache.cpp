@@ -6,7 +6,6 @@
 #include <fcntl.h>
 #include <pwd.h>
 #include <signal.h>
-#include <sys/file.h>
 #include <sys/stat.h>
 #include <sys/statvfs.h>
 #include <unistd.h>
@@ -17,6 +16,8 @@
 #include <cstring>
 #include <ctime>
 #include <fstream>
+#include <map>
+#include <mutex>
 #include <random>
 #include <vector>
 
@@ -30,9 +31,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// A build folder untouched this long whose lock is free is a dead process's: the lock is taken a
-// moment after the folder is made, so a younger one may be a live build that has not locked yet.
-constexpr std::time_t stale_build_seconds = 60;
 // Temporaries of earlier versions (kernels-KEY.PID-N.EXT beside the cache's files) had no lock:
 // theirs are removed once their process is gone and they are an hour old.
 constexpr std::time_t stale_legacy_seconds = 3600;
@@ -95,17 +93,6 @@ bool process_gone(const std::string& pid_text) {
     return end && *end == '\0' && pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
 }
 
-// A build folder of a process that died (its lock free, the folder older than a minute).
-bool dead_build(const fs::path& folder) {
-    const int fd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
-    if (fd < 0) return false;
-    struct stat st {};
-    const bool dead =
-        ::fstat(fd, &st) == 0 && age_seconds(st) > stale_build_seconds && ::flock(fd, LOCK_EX | LOCK_NB) == 0;
-    ::close(fd);  // releases the lock taken for the test
-    return dead;
-}
-
 // An earlier version's temporary, kernels-KEY.PID-N.EXT or kernels-KEY.cpp.tmp, of a process gone.
 bool dead_legacy_temporary(const fs::path& file, const std::string& name) {
     struct stat st {};
@@ -121,39 +108,39 @@ void remove_dead_builds(const fs::path& cache) {
     for (fs::directory_iterator it(cache, ec), end; !ec && it != end; it.increment(ec)) {
         const std::string name = it->path().filename().string();
         const bool build = name.rfind("build-", 0) == 0, legacy = name.rfind("kernels-", 0) == 0;
-        if ((build && dead_build(it->path())) || (legacy && dead_legacy_temporary(it->path(), name)))
+        if ((build && abandoned(it->path())) || (legacy && dead_legacy_temporary(it->path(), name)))
             dead.push_back(it->path());
     }
     for (const fs::path& p : dead) fs::remove_all(p, ec);
 }
 
-// The process's private cache: made by mkdtemp (this user's, mode 0700), removed at exit.
-struct PrivateCache {
-    fs::path path;
-    ~PrivateCache() {
+// The process's private caches: made by mkdtemp (this user's, mode 0700), removed at exit.
+struct PrivateCaches {
+    std::vector<fs::path> paths;
+    ~PrivateCaches() {
         std::error_code e;
-        if (!path.empty()) fs::remove_all(path, e);
+        for (const fs::path& p : paths) fs::remove_all(p, e);
     }
 };
 
 fs::path private_cache(const fs::path& refused, const std::string& why) {
-    static PrivateCache cache;
+    static PrivateCaches made;
     std::string templ = (fs::temp_directory_path() / "punchline-cache-XXXXXX").string();
     if (!::mkdtemp(templ.data()))
         throw OutputError("the kernel cache " + refused.string() + " " + why + ", and no temporary one can be made (" +
                           std::strerror(errno) + ")");
-    cache.path = fs::canonical(templ);
-    register_temporary(cache.path);
-    if (const auto bad = untrusted_folder(cache.path))
+    const fs::path path = fs::canonical(templ);
+    made.paths.push_back(path);
+    register_temporary(path);
+    if (const auto bad = untrusted_folder(path))
         throw OutputError("the kernel cache " + refused.string() + " " + why + ", and the temporary one " +
-                          cache.path.string() + " is refused too: " + *bad);
-    warn("the kernel cache " + refused.string() + " " + why + ": using " + cache.path.string() +
+                          path.string() + " is refused too: " + *bad);
+    warn("the kernel cache " + refused.string() + " " + why + ": using " + path.string() +
          " for this run ($PUNCHLINE_CACHE sets the cache)");
-    return cache.path;
+    return path;
 }
 
-fs::path choose_cache_folder() {
-    const fs::path dir = KernelLibrary::cache_dir();
+fs::path choose_cache_folder(const fs::path& dir) {
     if (std::string why = make_private_folders(dir); !why.empty())
         return private_cache(dir, "cannot be written (" + why + ")");
     if (const auto bad = untrusted_folder(dir))
@@ -220,9 +207,15 @@ std::optional<std::string> damaged_library(const fs::path& file) {
     return std::nullopt;
 }
 
-const fs::path& kernel_cache_folder() {
-    static const fs::path folder = choose_cache_folder();
-    return folder;
+fs::path kernel_cache_folder() {
+    static std::mutex mutex;
+    static std::map<std::string, fs::path> chosen;  // by the folder asked for ($PUNCHLINE_CACHE may change)
+    const std::lock_guard<std::mutex> lock(mutex);
+    const std::string asked = KernelLibrary::cache_dir();
+    const auto it = chosen.find(asked);
+    std::error_code ec;
+    if (it != chosen.end() && fs::is_directory(fs::symlink_status(it->second, ec))) return it->second;
+    return chosen[asked] = choose_cache_folder(asked);  // first use, or the folder was removed since
 }
 
 BuildFolder::BuildFolder(const fs::path& cache) {
@@ -234,15 +227,13 @@ BuildFolder::BuildFolder(const fs::path& cache) {
         throw OutputError("cannot write to the kernel cache " + cache.string() + ": " + std::strerror(errno) +
                           disk_room_note(cache));
     register_temporary(path_);
-    lock_ = ::open(path_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);  // not inherited: the lock dies with us
-    if (lock_ >= 0) ::flock(lock_, LOCK_EX);
+    alive_ = LiveLock(path_);
 }
 
 BuildFolder::~BuildFolder() {
     std::error_code ec;
     fs::remove_all(path_, ec);
     unregister_temporary(path_);
-    if (lock_ >= 0) ::close(lock_);
 }
 
 std::string disk_room_note(const fs::path& dir) {

@@ -14,6 +14,8 @@
 #include <optional>
 #include <string>
 
+#include "punchline/output.hpp"
+
 namespace punchline {
 
 // Why the folder `dir` may not hold code this process loads (the rule above), or nullopt.
@@ -27,15 +29,16 @@ std::optional<std::string> untrusted_file(const std::filesystem::path& file);
 // complaint, and the first touch of its missing pages is a SIGBUS.
 std::optional<std::string> damaged_library(const std::filesystem::path& file);
 
-// The cache folder of this process, chosen on first use: KernelLibrary::cache_dir(), created
-// (mode 0700) where missing, when it keeps the rule and can be written; else a private temporary
-// folder, removed at exit, with a warning that says why. Leftovers of processes that died in a
-// build are removed from it then. Throws OutputError when no folder can be had.
-const std::filesystem::path& kernel_cache_folder();
+// The cache folder, chosen on first use of each KernelLibrary::cache_dir() (a program or test may
+// change $PUNCHLINE_CACHE), and again when it was removed since: that folder, created (mode 0700)
+// where missing, when it keeps the rule and can be written; else a private temporary folder,
+// removed at exit, with a warning that says why. Leftovers of processes that died in a build are
+// removed from it then. Throws OutputError when no folder can be had.
+std::filesystem::path kernel_cache_folder();
 
 // A folder of one build's files (request, source, library, log) inside the cache, locked while it
-// lives: a folder whose lock can be taken belongs to a process that died, and the next process
-// removes it. Removed with its contents on destruction and by the signal cleanup.
+// lives (output.hpp's LiveLock): one that is abandoned() belongs to a process that died, and the
+// next process removes it. Removed with its contents on destruction and by the signal cleanup.
 class BuildFolder {
 public:
     explicit BuildFolder(const std::filesystem::path& cache);
@@ -46,7 +49,7 @@ public:
 
 private:
     std::filesystem::path path_;
-    int lock_ = -1;
+    LiveLock alive_;
 };
 
 // How much room the folder's disk has, as text for a message when it is short ("" when ample).

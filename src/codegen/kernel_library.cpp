@@ -49,17 +49,6 @@ std::vector<std::string> flags() {
     return f;
 }
 
-std::string fnv1a(const std::string& s) {
-    std::uint64_t h = 1469598103934665603ULL;
-    for (const unsigned char c : s) {
-        h ^= c;
-        h *= 1099511628211ULL;
-    }
-    char buf[17];
-    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-    return buf;
-}
-
 // The generator executable's bytes, hashed once per process and path: its derivation and printing
 // code decide the kernels' text, also where a change forgot to bump generator_version. A file
 // that cannot be read (a generator found on PATH) is named by its path alone.
@@ -72,7 +61,7 @@ const std::string& generator_digest(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     std::ostringstream bytes;
     if (in) bytes << in.rdbuf();
-    return digests.emplace(path, in ? fnv1a(bytes.str()) : path).first->second;
+    return digests.emplace(path, in ? content_hash(bytes.str()) : path).first->second;
 }
 
 double timeout_seconds() {
@@ -224,8 +213,9 @@ KernelLibrary::KernelLibrary(const KernelRequest& request) {
     for (const std::string& f : flags()) flag_text += f + " ";
     // the runtime the kernels paste in, and the generator that derives and prints them, are part
     // of what they are: a changed runtime or a rebuilt generator is a new library
-    const std::string key = fnv1a(std::string(generator_version) + "\n" + generator_digest(generator()) + "\n" +
-                                  compiler() + "\n" + flag_text + "\n" + request.text() + "\n" + kernel_prelude());
+    const std::string key =
+        content_hash(std::string(generator_version) + "\n" + generator_digest(generator()) + "\n" + compiler() + "\n" +
+                     flag_text + "\n" + request.text() + "\n" + kernel_prelude());
     // looked up only in a folder that keeps the rule of kernel_cache.hpp
     const fs::path cache = kernel_cache_folder();
     const fs::path lib = cache / ("kernels-" + key + ".so");

@@ -4,15 +4,19 @@
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <fstream>
 #include <mutex>
 #include <random>
@@ -139,7 +143,21 @@ std::string random_tag() {
     return buf;
 }
 
-mode_t default_mode(mode_t full) {
+// The name of a temporary beside `name`: PREFIX NAME SUFFIX, the name cut (at a UTF-8 character's
+// start) so that the whole fits a file name's 255 bytes: a 240-character destination was refused
+// because its temporary's name was too long.
+std::string temporary_name(const std::string& prefix, const std::string& name, const std::string& suffix) {
+    constexpr size_t name_max = 255;
+    size_t keep = std::min(name.size(), name_max - prefix.size() - suffix.size());
+    while (keep > 0 && keep < name.size() && (static_cast<unsigned char>(name[keep]) & 0xC0) == 0x80) --keep;
+    return prefix + name.substr(0, keep) + suffix;
+}
+
+// The mode a replacement gets: the mode of what it replaces (a 600 file stays 600), else the
+// default of a new file or folder under the umask.
+mode_t mode_for(const fs::path& destination, mode_t full) {
+    struct stat st {};
+    if (::lstat(destination.c_str(), &st) == 0) return st.st_mode & 07777;
     const mode_t mask = ::umask(0);
     ::umask(mask);
     return full & ~mask;
@@ -250,23 +268,44 @@ bool is_punchline_output_folder(const fs::path& folder) {
     return fs::symlink_status(folder).type() == fs::file_type::directory && unaccounted_entries(folder).empty();
 }
 
-bool is_punchline_output_file(const fs::path& file) {
-    std::error_code ec;
-    if (fs::symlink_status(file, ec).type() != fs::file_type::regular) return false;
-    std::ifstream in(file, std::ios::binary);
-    std::string first;
-    std::getline(in, first);
-    if (first.find("by punchline") != std::string::npos) return true;
-    if (first.find_first_not_of(" \t\r") == std::string::npos || first[first.find_first_not_of(" \t\r")] != '{')
-        return false;
-    try {
-        in.clear();
-        in.seekg(0);
-        const nlohmann::json j = nlohmann::json::parse(in);
-        return j.is_object() && j.contains("generator") && j["generator"] == output_generator;
-    } catch (const std::exception&) {
-        return false;
+std::string content_hash(const std::string& bytes) {
+    std::uint64_t h = 1469598103934665603ULL;
+    for (const unsigned char c : bytes) {
+        h ^= c;
+        h *= 1099511628211ULL;
     }
+    char buf[17];
+    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+    return buf;
+}
+
+namespace {
+const std::string mark_token = "punchline-output:";
+}
+
+std::string marked_text(const std::string& text, bool json) {
+    const size_t end = text.find('\n');
+    const std::string first = text.substr(0, end), rest = end == std::string::npos ? "" : text.substr(end + 1);
+    const std::string mark = mark_token + content_hash(rest);
+    if (json) {  // "{" alone on the first line: the mark its first member
+        if (first != "{" || rest.empty() || rest[0] == '}')
+            throw std::logic_error("marked_text: not a JSON object of several lines");
+        return "{\"punchline_output\": \"" + mark + "\",\n" + rest;
+    }
+    return first + " [" + mark + "]\n" + rest;
+}
+
+bool is_punchline_output_file(const fs::path& file) {
+    constexpr std::uintmax_t largest = 1u << 30;  // an export of punchline's is some megabytes
+    std::error_code ec;
+    if (fs::symlink_status(file, ec).type() != fs::file_type::regular || fs::file_size(file, ec) > largest || ec)
+        return false;
+    const std::string text = read_text(file);
+    const size_t end = text.find('\n');
+    if (end == std::string::npos) return false;
+    const size_t at = text.rfind(mark_token, end);
+    if (at == std::string::npos || at + mark_token.size() + 16 > end) return false;
+    return text.compare(at + mark_token.size(), 16, content_hash(text.substr(end + 1))) == 0;
 }
 
 // --- OutputFolder ----------------------------------------------------------------------------------
@@ -278,12 +317,15 @@ OutputFolder::OutputFolder(const std::string& destination, bool force, const std
     fs::create_directories(destination_.parent_path(), ec);
     if (ec)
         throw OutputError("cannot create the folder " + in_quotes(destination_.parent_path()) + ": " + ec.message());
-    std::string templ = (destination_.parent_path() / (destination_.filename().string() + ".tmp-XXXXXX")).string();
+    const std::string prefix = temporary_name("", destination_.filename().string(), ".tmp-XXXXXX");
+    remove_abandoned(destination_.parent_path(), prefix.substr(0, prefix.size() - 6));
+    std::string templ = (destination_.parent_path() / prefix).string();
     std::lock_guard<std::mutex> lock(registry_mutex());
     if (!::mkdtemp(templ.data()))
         throw OutputError("cannot write to the folder " + in_quotes(destination_.parent_path()) + ": " +
                           system_reason());
     tmp_ = templ;
+    alive_ = LiveLock(tmp_);
     temporaries().insert(tmp_.string());
 }
 
@@ -306,7 +348,7 @@ void OutputFolder::commit() {
     std::lock_guard<std::mutex> lock(registry_mutex());
     // the destination may have changed while the job ran: the same rule, again
     const bool replace = check_folder_destination(destination_, given_, force_, inputs_);
-    if (::chmod(tmp_.c_str(), default_mode(0777)) != 0)
+    if (::chmod(tmp_.c_str(), mode_for(destination_, 0777)) != 0)
         throw OutputError("cannot set the permissions of " + in_quotes(tmp_) + ": " + system_reason());
     rename_into_place(tmp_, destination_, replace, in_quotes(destination_));
     if (replace) remove_quietly(tmp_);  // now the previous output
@@ -326,8 +368,10 @@ OutputFile::OutputFile(const std::string& destination, bool force, const std::ve
     const fs::path dir = destination_.parent_path();
     if (fs::symlink_status(dir).type() != fs::file_type::directory)
         throw OutputError("cannot write " + in_quotes(destination_) + ": no folder " + in_quotes(dir));
+    const std::string prefix = temporary_name(".", destination_.filename().string(), ".tmp-" + random_tag());
+    remove_abandoned(dir, prefix.substr(0, prefix.size() - 16));
     std::lock_guard<std::mutex> lock(registry_mutex());
-    tmp_ = dir / ("." + destination_.filename().string() + ".tmp-" + random_tag());
+    tmp_ = dir / prefix;
     const int fd = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (fd < 0) {
         const std::string why = system_reason();
@@ -335,6 +379,7 @@ OutputFile::OutputFile(const std::string& destination, bool force, const std::ve
         throw OutputError("cannot write to the folder " + in_quotes(dir) + ": " + why);
     }
     ::close(fd);
+    alive_ = LiveLock(tmp_);
     temporaries().insert(tmp_.string());
 }
 
@@ -350,6 +395,8 @@ void OutputFile::write(const std::string& text) { write_text(tmp_, text, in_quot
 void OutputFile::commit() {
     std::lock_guard<std::mutex> lock(registry_mutex());
     const bool replace = check_file_destination(destination_, given_, force_, inputs_, marked_);
+    if (::chmod(tmp_.c_str(), mode_for(destination_, 0666)) != 0)
+        throw OutputError("cannot set the permissions of " + in_quotes(tmp_) + ": " + system_reason());
     if (replace) {  // a plain rename replaces a regular file atomically
         if (::rename(tmp_.c_str(), destination_.c_str()) != 0)
             throw OutputError("cannot rename into " + in_quotes(destination_) + ": " + system_reason());
@@ -358,6 +405,45 @@ void OutputFile::commit() {
     }
     temporaries().erase(tmp_.string());
     committed_ = true;
+}
+
+// --- temporaries' lives --------------------------------------------------------------------------
+
+LiveLock::LiveLock(const fs::path& temporary)
+    : fd_(::open(temporary.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC)) {  // not inherited by children
+    if (fd_ >= 0) ::flock(fd_, LOCK_EX);
+}
+
+LiveLock::~LiveLock() {
+    if (fd_ >= 0) ::close(fd_);
+}
+
+LiveLock& LiveLock::operator=(LiveLock&& other) noexcept {
+    if (this != &other) {
+        if (fd_ >= 0) ::close(fd_);
+        fd_ = other.fd_;
+        other.fd_ = -1;
+    }
+    return *this;
+}
+
+bool abandoned(const fs::path& temporary) {
+    constexpr std::time_t minute = 60;
+    const int fd = ::open(temporary.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC | O_NONBLOCK);
+    if (fd < 0) return false;
+    struct stat st {};
+    const bool dead = ::fstat(fd, &st) == 0 && st.st_uid == ::geteuid() && std::time(nullptr) - st.st_mtime > minute &&
+                      ::flock(fd, LOCK_EX | LOCK_NB) == 0;
+    ::close(fd);  // and the lock taken for the test with it
+    return dead;
+}
+
+void remove_abandoned(const fs::path& folder, const std::string& prefix) {
+    std::error_code ec;
+    std::vector<fs::path> dead;
+    for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec))
+        if (it->path().filename().string().rfind(prefix, 0) == 0 && abandoned(it->path())) dead.push_back(it->path());
+    for (const fs::path& p : dead) remove_quietly(p);
 }
 
 // --- signals ---------------------------------------------------------------------------------------

@@ -23,13 +23,15 @@ std::string stem_of(const std::string& csv) {
     return (p.parent_path() / p.stem()).string();
 }
 
-// Whether `csv` is a sweep's CSV that punchline wrote: its sidecar is punchline's and lists it.
+// Whether `csv` is a sweep's CSV that punchline wrote, as it wrote it: its sidecar is punchline's,
+// lists it and has its content's hash.
 bool written_by_sweep(const std::string& csv, const std::string& json) {
-    if (!fs::is_regular_file(csv) || !is_punchline_output_file(json)) return false;
+    if (fs::symlink_status(csv).type() != fs::file_type::regular || !is_punchline_output_file(json)) return false;
     try {
         const nlohmann::json j = nlohmann::json::parse(read_text(json));
         const auto& files = j.at("files");
-        return std::find(files.begin(), files.end(), fs::path(csv).filename().string()) != files.end();
+        return std::find(files.begin(), files.end(), fs::path(csv).filename().string()) != files.end() &&
+               j.value("csv_content_hash", std::string()) == content_hash(read_text(csv));
     } catch (const std::exception&) {
         return false;
     }
@@ -73,8 +75,19 @@ SweepOutput::SweepOutput(const Sweep& sweep, const std::string& csv_path, bool f
     const std::vector<std::string> inputs = {sweep.scene().file, sweep.scene().profile.file};
     const bool ours = written_by_sweep(csv_path_, json_path_);
     csv_ = std::make_unique<OutputFile>(csv_path_, force || ours, inputs, false);
-    json_ = std::make_unique<OutputFile>(json_path_, force, inputs);
-    figures_ = std::make_unique<OutputFolder>(figures_path_, force, inputs);
+    // --force replaces what the user named, the CSV: its sidecar and figures only when punchline wrote them
+    const auto theirs = [&](const std::string& path, bool folder) {
+        const auto t = fs::symlink_status(path).type();
+        if (t == fs::file_type::not_found) return;
+        if (folder ? is_punchline_output_folder(path) : is_punchline_output_file(path)) return;
+        throw UsageError("'" + path + "' exists and was not written by punchline: a sweep writes its " +
+                         (folder ? "figures" : "sidecar") + " there, beside " + csv_path_ +
+                         ", and --force applies to " + csv_path_ + " only; move it, or give -o another name");
+    };
+    theirs(json_path_, false);
+    theirs(figures_path_, true);
+    json_ = std::make_unique<OutputFile>(json_path_, false, inputs);
+    figures_ = std::make_unique<OutputFolder>(figures_path_, false, inputs);
 }
 
 SweepOutput::~SweepOutput() = default;
@@ -142,6 +155,7 @@ SweepOutput::Written SweepOutput::write(const Sweep& s, const std::vector<SweepR
         all.insert(all.end(), w.warnings.begin(), w.warnings.end());
         return all;
     }();
+    const std::string csv = s.csv(rows);
     const nlohmann::json sidecar = {
         {"generator", output_generator},
         {"version", PUNCHLINE_VERSION},
@@ -166,9 +180,10 @@ SweepOutput::Written SweepOutput::write(const Sweep& s, const std::vector<SweepR
            "(up to three, within 5% of the best), to a simplex of about 1e-6 a"}}},
         {"warnings", warnings},
         {"files", {fs::path(csv_path_).filename().string(), fs::path(figures_path_).filename().string()}},
+        {"csv_content_hash", content_hash(csv)},  // the CSV is replaced without --force while it is as written
     };
-    csv_->write(s.csv(rows));
-    json_->write(sidecar.dump(2) + "\n");
+    csv_->write(csv);
+    json_->write(marked_text(sidecar.dump(2) + "\n", true));
     figures_->commit();
     csv_->commit();
     json_->commit();

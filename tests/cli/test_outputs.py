@@ -165,6 +165,139 @@ with tempfile.TemporaryDirectory() as tmp:
     check("export -o its own input: refused", rc == 2 and "is the input" in err and digest(copy) == before, err)
     check("file outputs leave no temporaries", [n for n in os.listdir(tmp) if ".tmp-" in n] == [], str(os.listdir(tmp)))
 
+    # punchline's own files are told by an exact mark (the hash of what follows the first line): a
+    # user's file that mentions punchline, a JSON of theirs with "generator": "punchline", or an
+    # export edited since, is refused without --force; an export as written is replaced
+    target = os.path.join(tmp, "mark.hpp")
+    rc, _, err = run("export", profile, "--to", "cpp", "-o", target)
+    first = open(target).readline() if rc == 0 else ""
+    check("an export's first line carries the mark", rc == 0 and "[punchline-output:" in first, first)
+    for what, text in [("a first line that names punchline", "// notes about punchline, by punchline users\n"),
+                       ("a JSON with generator punchline", '{"generator": "punchline", "mine": true}\n'),
+                       ("an export edited after", first + "// my edit\n"),
+                       ("a copied mark over other text", first + "int mine;\n")]:
+        victim = os.path.join(tmp, "victim.out")
+        with open(victim, "w") as f:
+            f.write(text)
+        before = digest(victim)
+        rc, _, err = run("export", profile, "--to", "cpp", "-o", victim)
+        check(f"export -o {what}: refused", rc == 2 and "not written by punchline" in err and
+              digest(victim) == before, err)
+    rc, _, err = run("export", profile, "--to", "cpp", "-o", target)
+    check("export -o its own unedited file: replaced", rc == 0, err)
+    for to in ["json", "python", "latex"]:
+        t = os.path.join(tmp, "mark." + to)
+        rc1, _, err1 = run("export", profile, "--to", to, "-o", t)
+        rc2, _, err2 = run("export", profile, "--to", to, "-o", t)
+        check(f"export --to {to}: marked, replaced", rc1 == 0 and rc2 == 0, err1 + err2)
+    check("the marked JSON export is JSON", json.load(open(os.path.join(tmp, "mark.json")))["punchline_output"]
+          .startswith("punchline-output:"))
+
+    # a replaced file or folder keeps its mode
+    for mode in (0o600, 0o640):
+        os.chmod(target, mode)
+        rc, _, err = run("export", profile, "--to", "cpp", "-o", target)
+        check(f"a replaced file of mode {mode:o} keeps it", rc == 0 and stat.S_IMODE(os.stat(target).st_mode) == mode,
+              err + oct(os.stat(target).st_mode))
+    os.chmod(out_dir, 0o700)
+    rc, _, err = run("run", scene, "-o", out_dir)
+    check("a replaced folder of mode 700 keeps it", rc == 0 and stat.S_IMODE(os.stat(out_dir).st_mode) == 0o700,
+          err + oct(os.stat(out_dir).st_mode))
+
+    # long names: a destination of up to 255 bytes is written (its temporary's name is cut to fit);
+    # a longer one is exit 5 with the path, not an internal error
+    for n in (234, 250, 255):
+        name = os.path.join(tmp, "n" * (n - 4) + ".csv")
+        rc, _, err = run("eval", profile, "--set", "a=12.4", "--field", "pressure", "--at", "0", "-o", name)
+        check(f"a {n}-character file name: written", rc == 0 and os.path.isfile(name), err)
+        os.remove(name)
+    folder = os.path.join(tmp, "d" * 250)
+    rc, _, err = run("run", scene, "-o", folder)
+    check("a 250-character folder name: written", rc == 0 and os.path.isfile(os.path.join(folder, "manifest.json")),
+          err)
+    shutil.rmtree(folder, ignore_errors=True)
+    for cmd in (["eval", profile, "--set", "a=12.4", "--field", "pressure", "--at", "0", "-o"],
+                ["export", profile, "--to", "cpp", "-o"], ["run", scene, "-o"]):
+        long_name = os.path.join(tmp, "x" * 300)
+        rc, _, err = run(*cmd, long_name)
+        check(f"{cmd[0]} -o a 300-character name: exit 5 naming it", rc == 5 and "File name too long" in err and
+              "x" * 300 in err and "internal error" not in err, err)
+
+    # the temporaries of a process that was killed (SIGKILL leaves them) are removed by the next
+    # write beside them once a minute old; a young one, or one a live process holds, stays
+    dead_folder = os.path.join(tmp, "p.out.tmp-AbCdEf")
+    dead_file = os.path.join(tmp, ".f.csv.tmp-0123456789abcdef")
+    young = os.path.join(tmp, "p.out.tmp-YoUnG1")
+    held = os.path.join(tmp, "p.out.tmp-HeLd01")
+    for d in (dead_folder, young, held):
+        os.mkdir(d)
+        open(os.path.join(d, "pressure_step1.csv"), "w").write("x\n")
+    open(dead_file, "w").write("half a CSV\n")
+    for old in (dead_folder, dead_file, held):
+        os.utime(old, (time.time() - 120, time.time() - 120))
+    import fcntl
+    lock = os.open(held, os.O_RDONLY)
+    fcntl.flock(lock, fcntl.LOCK_EX)
+    rc1, _, err1 = run("run", scene, "-o", out_dir)
+    rc2, _, err2 = run("eval", profile, "--field", "force", "--at", "12", "-o", csv, "--force")
+    check("a dead process's temporaries are removed", rc1 == 0 and rc2 == 0 and not os.path.exists(dead_folder) and
+          not os.path.exists(dead_file), err1 + err2 + str(os.listdir(tmp)))
+    check("a young temporary and a held one stay", os.path.isdir(young) and os.path.isdir(held))
+    os.close(lock)
+    shutil.rmtree(young)
+    shutil.rmtree(held)
+
+    # sweep --force replaces the CSV it names, never a sidecar or figures folder of the user's
+    fem = os.path.join(src, "profiles", "jaeger2002_fem.scene")
+    study = os.path.join(tmp, "study.csv")
+    open(study, "w").write("the user's table\n")
+    sidecar = os.path.join(tmp, "study.json")
+    open(sidecar, "w").write('{"generator": "punchline", "notes": "mine"}\n')
+    before = digest(sidecar)
+    rc, _, err = run("sweep", fem, "--vary", "R=60,80", "--report", "force", "-o", study, "--force")
+    check("sweep -o --force: a sidecar of the user's is refused", rc == 2 and "--force applies to" in err and
+          digest(sidecar) == before and open(study).read() == "the user's table\n", err)
+    os.remove(sidecar)
+    rc, _, err = run("sweep", fem, "--vary", "R=60,80", "--report", "force", "-o", study, "--force")
+    rc2, _, err2 = run("sweep", fem, "--vary", "R=60,80", "--report", "force", "-o", study)
+    check("sweep: its own CSV, sidecar and figures replaced without --force", rc == 0 and rc2 == 0, err + err2)
+    with open(study, "a") as f:
+        f.write("1,2,3\n")  # the user added a row: no longer as punchline wrote it
+    rc, _, err = run("sweep", fem, "--vary", "R=60,80", "--report", "force", "-o", study)
+    check("sweep: a CSV edited since is refused without --force", rc == 2 and "--force" in err, err)
+
+    # files the system will not let the user read or write: exit 5 naming the path, for every command
+    # (as root every permission is granted: the commands run as nobody, by setpriv)
+    if os.geteuid() == 0 and shutil.which("setpriv"):
+        closed = os.path.join(tmp, "closed")
+        os.mkdir(closed, 0o700)
+        shutil.copy(profile, os.path.join(closed, "p.prof"))
+        shutil.copy(scene, os.path.join(closed, "s.scene"))
+        table_scene = os.path.join(closed, "t.scene")
+        open(table_scene, "w").write(SCENE + '[[table]]\nfield = "pressure"\nsteps = [1]\nx = [0]\n')
+        os.chmod(tmp, 0o755)
+        nobody = ["setpriv", "--reuid=65534", "--regid=65534", "--clear-groups", exe]
+        hidden_prof, hidden_scene = os.path.join(closed, "p.prof"), os.path.join(closed, "s.scene")
+        for cmd in (["derive", hidden_prof], ["check", hidden_prof, "--at", "12.4"],
+                    ["eval", hidden_prof, "--set", "a=12.4", "--field", "pressure", "--at", "0"],
+                    ["export", hidden_prof, "--to", "cpp"],
+                    ["plot", hidden_prof, "--set", "a=12.4", "--field", "pressure", "--at=0:1:3", "-o", "/tmp/np"],
+                    ["run", hidden_scene, "-o", "/tmp/nobody.out"],
+                    ["sweep", hidden_scene, "--vary", "normal.1.contact=12,12.4", "-o", "/tmp/nobody.csv"],
+                    ["table", table_scene, "-o", "/tmp/nobody.table"]):
+            p = subprocess.run(nobody + cmd, capture_output=True, text=True, timeout=600, cwd="/")
+            check(f"{cmd[0]} of a file nobody may read: exit 5 naming it", p.returncode == 5 and
+                  "Permission denied" in p.stderr and closed in p.stderr and "internal" not in p.stderr,
+                  str(p.returncode) + p.stderr)
+        p = subprocess.run(nobody + ["eval", profile, "--set", "a=12.4", "--field", "pressure", "--at", "0", "-o",
+                                     os.path.join(closed, "sub", "out.csv")], capture_output=True, text=True,
+                           timeout=600, cwd="/")
+        check("-o inside a folder nobody may enter: exit 5 naming it", p.returncode == 5 and
+              "Permission denied" in p.stderr and closed in p.stderr, str(p.returncode) + p.stderr)
+        shutil.rmtree(closed)
+    else:
+        print("SKIP unreadable inputs and outputs: needs root and setpriv to act as another user")
+
     # a run stopped by a signal: the earlier output intact, no temporary left
     slow = os.path.join(tmp, "slow.scene")
     with open(slow, "w") as f:

@@ -185,9 +185,11 @@ if with_mpi:
             check(f"mpirun ({schedule}): the same bytes as one process", f.read() == want)
         with open(os.path.join(work, f"mpi_{schedule}.json")) as f:
             got = json.load(f)
-        same = {k: v for k, v in json.loads(want_side).items() if k not in ("command", "files")}
+        # (and its mark, the hash of the rest, which holds the command)
+        differ = ("command", "files", "punchline_output")
+        same = {k: v for k, v in json.loads(want_side).items() if k not in differ}
         check(f"mpirun ({schedule}): the same sidecar but the command and names",
-              {k: v for k, v in got.items() if k not in ("command", "files")} == same)
+              {k: v for k, v in got.items() if k not in differ} == same)
     kept = os.path.join(work, "kept.csv")
     with open(kept, "w") as f:
         f.write("mine\n")
