@@ -5,6 +5,7 @@
 
 #include <exception>
 #include <filesystem>
+#include <cstdlib>
 #include <functional>
 #include <set>
 #include <string>
@@ -37,6 +38,19 @@ std::string evaluate_csv(const EvalRequest& request, const std::function<void(co
                          std::pair<double, double>* contact = nullptr);
 
 // Each returns the process exit status; errors propagate as exceptions mapped by report_error.
+// The check of every --digits: an integer from 1 to max_digits, said as the library says it (-1 is
+// the default's mark inside, never a value a user may give).
+inline CLI::Validator digits_check() {
+    return CLI::Validator(
+        [](std::string& v) {
+            char* end = nullptr;
+            const long d = std::strtol(v.c_str(), &end, 10);
+            const bool ok = !v.empty() && end && *end == '\0' && d >= 1 && d <= max_digits;
+            return ok ? std::string() : "must be between 1 and " + std::to_string(max_digits) + ", not " + v;
+        },
+        "1.." + std::to_string(max_digits));
+}
+
 std::function<int()> add_derive(CLI::App& app);
 std::function<int()> add_eval(CLI::App& app);
 std::function<int()> add_run(CLI::App& app);

@@ -235,7 +235,8 @@ std::function<int()> add_eval(CLI::App& app) {
         "Write the CSV to this file (default: standard output); an existing file is replaced only with --force");
     c->add_flag("--force", o->force, "Replace an existing output file");
     c->add_option("--digits", o->digits,
-                  "Significant digits (exact: default 20, at least 17 are printed; compiled: 17)");
+                  "Significant digits (exact: default 20, at least 17 are printed; compiled: 17)")
+        ->check(digits_check());
     return [o, c]() { return c->parsed() ? run(*o) : -1; };
 }
 

@@ -145,7 +145,7 @@ std::function<int()> add_plot(CLI::App& app) {
     c->add_option("--component", o->component, "The column a map shows (stress: default von_mises)");
     c->add_option("--plane", o->plane, "strain (default) or stress, for --field stress");
     c->add_option("--backend", o->backend, "As for eval: compiled, exact or quadrature");
-    c->add_option("--digits", o->digits, "As for eval");
+    c->add_option("--digits", o->digits, "As for eval")->check(digits_check());
     c->add_option("--title", o->title, "The figure's title");
     c->add_option("--xlabel", o->xlabel, "The x axis label");
     c->add_option("--ylabel", o->ylabel, "The y axis label");

@@ -81,7 +81,8 @@ std::function<int()> add_table(CLI::App& app) {
     c->add_option("-o,--output", o->out,
                   "Output folder (default: SCENE_NAME.table in the current folder). An existing folder is replaced "
                   "only when it is a previous punchline output holding nothing else");
-    c->add_option("--digits", o->digits, "Significant digits of every value (default: [table] digits, else 20)");
+    c->add_option("--digits", o->digits, "Significant digits of every value (default: [table] digits, else 20)")
+        ->check(digits_check());
     c->add_option("--x", o->x, "Surface points: x values or LO:HI:N ranges, comma-separated (use --x=LIST for '-')");
     c->add_option("--points", o->points, "Points in the body: x:z pairs, or a grid X1:X2:NX,Z1:Z2:NZ; z < 0");
     c->add_option("--steps", o->steps, "Steps of the load history, comma-separated (default: every step)");

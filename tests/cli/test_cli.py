@@ -85,6 +85,13 @@ for at, says in [("0:1:0", "the count '0' must be an integer from 1"), ("0:1:2.5
                  ("0:1:6000000,2:3:6000000", "has 12000000 items: at most 10000000")]:
     rc, out, err = run("eval", prof("flat_rounded.prof"), "--set", "a=12.4", "--field", "pressure", "--at", at)
     check(f"--at {at}: usage error", rc == 2 and out == "" and says in err, err)
+# --digits is from 1 to 2000 on every command (-1 was taken: it is the default's mark inside)
+for cmd in (["eval", prof("flat_rounded.prof"), "--set", "a=12.4", "--field", "pressure", "--at", "0"],
+            ["plot", prof("flat_rounded.prof"), "--set", "a=12.4", "--field", "pressure", "--at", "0:1:3"]):
+    for d in ("-1", "0", "2001"):
+        rc, out, err = run(*cmd, "--digits", d)
+        check(f"{cmd[0]} --digits {d}: usage error", rc == 2 and "--digits: must be between 1 and 2000" in err,
+              err)
 t0 = time.time()
 rc, out, err = run("eval", prof("flat_rounded.prof"), "--set", "a=12.4", "--field", "stress", "--at",
                    "0:1:9000000,-2:-1:9000000")
@@ -127,8 +134,8 @@ check("unknown --set", rc == 2 and out == "" and
 for args, says in [(["--set", "a=-1", "--field", "pressure", "--at", "1"], "the contact length a must be > 0"),
                    (["--set", "a=2", "--set", "nu=5", "--field", "stress", "--at", "1:-1"], "nu must be in [0, 1/2]"),
                    (["--set", "a=2", "--set", "nu=-3", "--field", "stress", "--at", "1:-1"], "nu must be in [0, 1/2]"),
-                   (["--field", "force", "--at", "2", "--digits", "0"], "--digits must be between 1 and 2000"),
-                   (["--field", "force", "--at", "2", "--digits", "2001"], "--digits must be between 1 and 2000"),
+                   (["--field", "force", "--at", "2", "--digits", "0"], "must be between 1 and 2000"),
+                   (["--field", "force", "--at", "2", "--digits", "2001"], "must be between 1 and 2000"),
                    (["--set", "a=2", "--set", "astar=-1", "--set", "f=0.5", "--field", "traction", "--at", "1"],
                     "astar must be >= 0")]:
     rc, out, err = run("eval", prof("rounded.prof"), *args)
