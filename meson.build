@@ -81,6 +81,7 @@ libpunchline_sources = files(
   'src/codegen/kernel_request.cpp',
   'src/codegen/kernel_library.cpp',
   'src/codegen/kernel_cache.cpp',
+  'src/codegen/text_request.cpp',
   'src/codegen/stable_term_order.cpp',
   'src/backend/compiled_backend.cpp',
   'src/backend/grid.cpp',

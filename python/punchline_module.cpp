@@ -169,15 +169,21 @@ struct PyProfile {
         return d;
     }
 
+    // derive's and export's text comes from a fresh generator process (kept_text): the same bytes
+    // on every call, where this process's GiNaC orders terms by the symbols made before
+    TextRequest text_request(TextRequest::Kind kind, const std::vector<std::string>& sets) const {
+        TextRequest r;
+        r.kind = kind, r.sets = sets, r.file = p.file, r.profile_text = p.text;
+        return r;
+    }
+
     py::dict derive(const py::dict& values) const {
         const std::vector<std::string> sets = sets_of(values);
-        ExportRequest latex, json;
-        latex.to = "latex", json.to = "json";
+        TextRequest text = text_request(TextRequest::Kind::derive, sets),
+                    latex = text_request(TextRequest::Kind::export_, sets), json = latex;
+        latex.exported.to = "latex", json.exported.to = "json";
         const auto texts = engine([&] {
-            const ValueMap v = parse_sets(p, sets);
-            Derivation d(p, v);
-            return std::array<std::string, 3>{derivation_text(p, d), export_closed_forms(p, d, v, latex),
-                                              export_closed_forms(p, d, v, json)};
+            return std::array<std::string, 3>{kept_text(text), kept_text(latex), kept_text(json)};
         });
         py::dict out;
         out["text"] = texts[0];
@@ -188,14 +194,9 @@ struct PyProfile {
 
     std::string export_text(const std::string& to, const std::vector<std::string>& fields,
                             const std::string& name_space, bool standalone, const py::dict& values) const {
-        const ExportRequest r{to, fields, name_space, standalone};
-        const std::vector<std::string> sets = sets_of(values);
-        return engine([&] {
-            check_export(r);
-            const ValueMap v = parse_sets(p, sets);
-            Derivation d(p, v);
-            return export_closed_forms(p, d, v, r);
-        });
+        TextRequest r = text_request(TextRequest::Kind::export_, sets_of(values));
+        r.exported = {to, fields, name_space, standalone};
+        return engine([&] { return kept_text(r); });
     }
 
     std::vector<std::string> check(const std::vector<double>& lengths, int samples, const py::dict& values) const {

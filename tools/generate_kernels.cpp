@@ -5,8 +5,10 @@
 //                                                    step: meson compiles the output into libpunchline)
 //   punchline-generate --request REQUEST OUTPUT.cpp  run-time kernels of a KernelRequest (codegen.hpp),
 //                                                    run by the kernel cache on a miss
+//   punchline-generate --text REQUEST OUTPUT         derive's or an export's text of a TextRequest
+//                                                    (codegen.hpp), run by kept_text()
 // Exit status 4 (the message alone on stderr): the profile is not admissible at the request's
-// parameters; 1: any other failure.
+// parameters; for --text also 2 (a usage error) and 3 (FILE:LINE:COL: message); 1: any other failure.
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -48,16 +50,28 @@ std::string read(const std::string& path) {
 
 int main(int argc, char** argv) {
     const bool request = argc == 4 && std::strcmp(argv[1], "--request") == 0;
-    if (argc != 3 && !request) {
+    const bool text = argc == 4 && std::strcmp(argv[1], "--text") == 0;
+    if (argc != 3 && !request && !text) {
         std::cerr << "usage: punchline-generate PROFILE.prof OUTPUT.cpp\n"
-                     "       punchline-generate --request REQUEST OUTPUT.cpp\n";
+                     "       punchline-generate --request REQUEST OUTPUT.cpp\n"
+                     "       punchline-generate --text REQUEST OUTPUT\n";
         return 2;
     }
     punchline::rerun_with_stable_term_order(argv);  // the same text from every run
-    const std::string input = argv[request ? 2 : 1], output = argv[request ? 3 : 2];
+    const std::string input = argv[request || text ? 2 : 1], output = argv[request || text ? 3 : 2];
     try {
         punchline::register_special_functions();
-        if (request) {
+        if (text) {
+            try {
+                write_whole(output, punchline::produce_text(punchline::TextRequest::parse(read(input))));
+            } catch (const punchline::ProfileError& e) {  // the caller rethrows each as it was
+                std::cerr << e.what() << "\n";
+                return 3;
+            } catch (const punchline::UsageError& e) {
+                std::cerr << e.what() << "\n";
+                return 2;
+            }
+        } else if (request) {
             write_whole(output, punchline::generate_requested_kernels(punchline::KernelRequest::parse(read(input))));
         } else {
             const punchline::Profile p = punchline::load_profile(input);

@@ -138,6 +138,24 @@ void check_export(const ExportRequest& r);
 std::string export_closed_forms(const Profile& p, Derivation& d, const std::map<std::string, GiNaC::numeric>& values,
                                 const ExportRequest& r);
 
+// Text meant to be kept: derive's (derivation_text) or an export's. GiNaC orders terms by hashes of
+// symbol serials and load addresses, so a process that has read other profiles before (a Python
+// session) printed other bytes for the same request. kept_text() has it printed by a fresh
+// punchline-generate process with address randomisation off: the same bytes on every call, from
+// the command line and Python alike. The request is checked in this process first (the profile,
+// the values, the export's options, the decomposition), so that its errors are this process's;
+// where the generator cannot be run, the text is this process's, with a warning.
+struct TextRequest {
+    enum class Kind { derive, export_ } kind = Kind::derive;
+    ExportRequest exported;          // Kind::export_: to, fields, namespace, standalone
+    std::vector<std::string> sets;   // NAME=VALUE, as --set
+    std::string file, profile_text;  // the profile as read (its file name appears in the text)
+    std::string text() const;        // the record the generator reads
+    static TextRequest parse(const std::string& text);
+};
+std::string kept_text(const TextRequest& r);
+std::string produce_text(const TextRequest& r);  // the generator's side: in this process
+
 // Closed forms for papers (`punchline export --to latex`): an align block per field, long terms
 // broken over lines so that a page holds them; `standalone`: a whole document (article, amsmath).
 std::string export_latex(Derivation& d, const std::vector<FieldKind>& fields, bool standalone);

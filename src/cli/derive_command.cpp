@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "punchline/codegen.hpp"
 #include "punchline/derivation.hpp"
 
 namespace punchline::cli {
@@ -17,9 +18,9 @@ struct Options {
 
 int run(const Options& o) {
     const Profile p = load_profile(o.file);
-    const ValueMap values = parse_sets(p, o.sets);
-    Derivation d(p, values);
-    std::cout << derivation_text(p, d);
+    TextRequest r;
+    r.sets = o.sets, r.file = o.file, r.profile_text = p.text;
+    std::cout << kept_text(r);  // the same bytes on every run, and as Python's derive() has them
     return 0;
 }
 

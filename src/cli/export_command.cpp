@@ -22,11 +22,12 @@ struct Options : ExportRequest {
 int run(const Options& o) {
     check_export(o);
     const Profile p = load_profile(o.file);
-    const ValueMap values = parse_sets(p, o.sets);
+    (void)parse_sets(p, o.sets);     // the values checked before the output is made
     std::optional<OutputFile> file;  // checked before the derivation; written whole, then renamed
     if (!o.out.empty()) file.emplace(o.out, o.force, std::vector<std::string>{o.file});
-    Derivation d(p, values);
-    const std::string out = export_closed_forms(p, d, values, o);
+    TextRequest r;
+    r.kind = TextRequest::Kind::export_, r.exported = o, r.sets = o.sets, r.file = o.file, r.profile_text = p.text;
+    const std::string out = kept_text(r);  // the same bytes on every run, and as Python's export() has them
     if (file) {
         file->write(out);
         file->commit();

@@ -2,7 +2,6 @@
 // Exit status: 0 success, 2 usage error, 3 profile-file error, 4 profile not admissible, 5 a file
 // or folder that cannot be read or written, 6 run-time kernels could not be generated or compiled,
 // 1 internal.
-#include <cstring>
 #include <iostream>
 
 #include "commands.hpp"
@@ -71,16 +70,13 @@ std::string quoted_command(int argc, char** argv) {
 int main(int argc, char** argv) {
     using namespace punchline;
     cli::command_line() = cli::quoted_command(argc, argv);
-    // closed forms printed to be kept (derive, export): the same bytes on every run
-    if (argc > 1 && (std::strcmp(argv[1], "derive") == 0 || std::strcmp(argv[1], "export") == 0))
-        rerun_with_stable_term_order(argv);
     install_signal_cleanup();  // before any thread: a signal removes the temporaries of unfinished outputs
     CLI::App app{"punchline: exact plane contact solutions by superposition of flat punches"};
     app.set_version_flag("--version", std::string("punchline ") + PUNCHLINE_VERSION + " (" + generator_version + ")");
     app.require_subcommand(1);
     app.footer(
         "Each command's --help ends with an example. Exit status: 0 success, 2 usage error, 3 profile-file\n"
-        "error, 4 not admissible, 5 output or cache not writable, 6 kernels not compiled, 1 internal.");
+        "error, 4 not admissible, 5 a file not readable or writable, 6 kernels not compiled, 1 internal.");
     const auto derive = cli::add_derive(app);
     const auto eval = cli::add_eval(app);
     const auto run_scene = cli::add_run(app);

@@ -1,9 +1,10 @@
 // GiNaC orders the operands of sums and products by hashes seeded with the addresses of their
 // types' names, so with address-space randomisation the text it prints (term order, the
 // numbering of temporaries, the last bits of generated sums) changes from one run to the next
-// with libginac's load address. A program whose output is text meant to be kept (the build's
-// kernel generator, `derive`, `export`) runs once more with randomisation off: then the same
-// input gives the same bytes every time with the same libraries.
+// with libginac's load address. The program whose output is text meant to be kept, the kernel
+// generator (the build's kernels, run-time kernels, and derive's and export's text through
+// kept_text), runs once more with randomisation off: then the same input gives the same bytes
+// every time with the same libraries.
 #include "punchline/codegen.hpp"
 
 #ifdef __linux__

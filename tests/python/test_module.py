@@ -136,6 +136,17 @@ exec(compile(code, "flat_rounded_export.py", "exec"), namespace)
 check("export: the NumPy module's pressure", close(namespace["pressure"](12.4, sample - 0),
                                                    flat.eval("pressure", sample, a=12.4)["pressure"], 1e-13))
 check("export: C++", "namespace mine" in flat.export("cpp", namespace="mine"))
+# derive's and export's text: the same bytes from call to call in one process (other profiles read
+# in between made GiNaC order the terms otherwise) and as the command line prints them
+texts = []
+for k in range(3):
+    punchline.Profile.from_text(open(prof("rounded.prof")).read() + f"# copy {k}\n", f"copy{k}.prof").derive()
+    texts.append((flat.export("cpp"), flat.export("json"), flat.derive()["text"]))
+cli_text = [subprocess.run([exe, *args], capture_output=True, text=True).stdout for args in (
+    ["export", prof("flat_rounded.prof"), "--to", "cpp"], ["export", prof("flat_rounded.prof"), "--to", "json"],
+    ["derive", prof("flat_rounded.prof")])]
+check("export() and derive(): the same bytes on every call", texts[0] == texts[1] == texts[2])
+check("export() and derive(): the command line's bytes", list(texts[0]) == cli_text)
 check("check", len(flat.check([10.8, 12.4])) == 2 and "separation" in flat.check([12.4])[0])
 check("check: one length, or an array", len(flat.check(12.4)) == 1 and len(flat.check(np.array([11.6, 12.4]))) == 2)
 check("paths as pathlib.Path", punchline.Profile.from_file(pathlib.Path(prof("rounded.prof"))).parameters ==
