@@ -104,6 +104,8 @@ public:
     static std::string cache_dir();
     // $PUNCHLINE_CXX, else c++
     static std::string compiler();
+    // $PUNCHLINE_COMPILE_TIMEOUT, else 600: how long a generator or compiler child may take
+    static double timeout_seconds();
     // $PUNCHLINE_GENERATOR, else punchline-generate next to libpunchline (a build tree), else
     // the installed one (libexecdir)
     static std::string generator();

@@ -64,22 +64,14 @@ const std::string& generator_digest(const std::string& path) {
     return digests.emplace(path, in ? content_hash(bytes.str()) : path).first->second;
 }
 
-double timeout_seconds() {
-    if (const char* t = std::getenv("PUNCHLINE_COMPILE_TIMEOUT"); t && *t) {
-        char* end = nullptr;
-        const double v = std::strtod(t, &end);
-        if (end && *end == '\0' && v > 0) return v;
-    }
-    return 600;
-}
-
 // The generator or the compiler, as a child with the timeout: its exit status, or CompileError.
 int run_child(const std::vector<std::string>& argv, const fs::path& log, const std::string& what) {
-    const ChildResult r = run_child_process(argv, log, timeout_seconds());
+    const ChildResult r = run_child_process(argv, log, KernelLibrary::timeout_seconds());
     if (r.state == ChildResult::not_started) throw CompileError(what + ": cannot run '" + argv[0] + "': " + r.error);
     if (r.state == ChildResult::timed_out)
-        throw CompileError(what + " did not finish within " + std::to_string(static_cast<long>(timeout_seconds())) +
-                           " s (" + argv[0] + "; $PUNCHLINE_COMPILE_TIMEOUT sets the limit)");
+        throw CompileError(what + " did not finish within " +
+                           std::to_string(static_cast<long>(KernelLibrary::timeout_seconds())) + " s (" + argv[0] +
+                           "; $PUNCHLINE_COMPILE_TIMEOUT sets the limit)");
     return r.status;
 }
 
@@ -134,6 +126,15 @@ std::string KernelLibrary::cache_dir() {
     if (const char* h = std::getenv("HOME"); h && *h) return std::string(h) + "/.cache/punchline";
     // no home: a name of this user's own, so that another user's folder is not even a candidate
     return (fs::temp_directory_path() / ("punchline-cache-" + std::to_string(::geteuid()))).string();
+}
+
+double KernelLibrary::timeout_seconds() {
+    if (const char* t = std::getenv("PUNCHLINE_COMPILE_TIMEOUT"); t && *t) {
+        char* end = nullptr;
+        const double v = std::strtod(t, &end);
+        if (end && *end == '\0' && v > 0) return v;
+    }
+    return 600;
 }
 
 std::string KernelLibrary::compiler() {

@@ -39,15 +39,6 @@ bool take(std::istream& in, std::string& key, std::string& value) {
     return true;
 }
 
-double text_timeout() {
-    if (const char* t = std::getenv("PUNCHLINE_COMPILE_TIMEOUT"); t && *t) {
-        char* end = nullptr;
-        const double v = std::strtod(t, &end);
-        if (end && *end == '\0' && v > 0) return v;
-    }
-    return 600;
-}
-
 // The child's message back as the exception it was there: exit status 2, 3 (FILE:LINE:COL:
 // message, FILE the request's), 4; anything else is this program's failure.
 [[noreturn]] void rethrow_child(const TextRequest& r, int status, std::string message) {
@@ -136,7 +127,8 @@ std::string kept_text(const TextRequest& r) {
         if (!f.flush()) return produce_text(r);
     }
     const std::string gen = KernelLibrary::generator();
-    const ChildResult c = run_child_process({gen, "--text", request.string(), out.string()}, log, text_timeout());
+    const ChildResult c =
+        run_child_process({gen, "--text", request.string(), out.string()}, log, KernelLibrary::timeout_seconds());
     if (c.state == ChildResult::not_started) {
         warn("cannot run the generator '" + gen + "' (" + c.error +
              "): the text comes from this process, whose term order may differ from call to call");
@@ -144,7 +136,7 @@ std::string kept_text(const TextRequest& r) {
     }
     if (c.state == ChildResult::timed_out)
         throw CompileError("the generator did not finish the text within " +
-                           std::to_string(static_cast<long>(text_timeout())) +
+                           std::to_string(static_cast<long>(KernelLibrary::timeout_seconds())) +
                            " s ($PUNCHLINE_COMPILE_TIMEOUT sets the limit)");
     if (c.status != 0) rethrow_child(r, c.status, read_text(log));
     return read_text(out);

@@ -268,7 +268,10 @@ with tempfile.TemporaryDirectory() as tmp:
 
     # files the system will not let the user read or write: exit 5 naming the path, for every command
     # (as root every permission is granted: the commands run as nobody, by setpriv)
-    if os.geteuid() == 0 and shutil.which("setpriv"):
+    nobody = ["setpriv", "--reuid=65534", "--regid=65534", "--clear-groups", exe]
+    as_nobody = os.geteuid() == 0 and shutil.which("setpriv") and subprocess.run(
+        nobody + ["--version"], capture_output=True, cwd="/").returncode == 0  # the build may be out of its reach
+    if as_nobody:
         closed = os.path.join(tmp, "closed")
         os.mkdir(closed, 0o700)
         shutil.copy(profile, os.path.join(closed, "p.prof"))
@@ -276,7 +279,6 @@ with tempfile.TemporaryDirectory() as tmp:
         table_scene = os.path.join(closed, "t.scene")
         open(table_scene, "w").write(SCENE + '[[table]]\nfield = "pressure"\nsteps = [1]\nx = [0]\n')
         os.chmod(tmp, 0o755)
-        nobody = ["setpriv", "--reuid=65534", "--regid=65534", "--clear-groups", exe]
         hidden_prof, hidden_scene = os.path.join(closed, "p.prof"), os.path.join(closed, "s.scene")
         for cmd in (["derive", hidden_prof], ["check", hidden_prof, "--at", "12.4"],
                     ["eval", hidden_prof, "--set", "a=12.4", "--field", "pressure", "--at", "0"],
@@ -296,7 +298,7 @@ with tempfile.TemporaryDirectory() as tmp:
               "Permission denied" in p.stderr and closed in p.stderr, str(p.returncode) + p.stderr)
         shutil.rmtree(closed)
     else:
-        print("SKIP unreadable inputs and outputs: needs root and setpriv to act as another user")
+        print("SKIP unreadable inputs and outputs: needs root, setpriv, and a build that user nobody can run")
 
     # a run stopped by a signal: the earlier output intact, no temporary left
     slow = os.path.join(tmp, "slow.scene")
