@@ -2,6 +2,9 @@
 // outputs, written atomically with a manifest of what was computed.
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <array>
+#include <optional>
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -54,6 +57,43 @@ numeric solve_length(const std::function<numeric(const numeric&)>& value, const 
 
 std::string step_name(int n) { return "step" + std::to_string(n); }
 
+// A double route that overflows gives inf or NaN where the field is finite (a pressure at
+// contact = 1e154 was -inf, exit status 0): the outputs of the compiled back end take each such
+// point again on the exact one (which also says where the field is infinite indeed, at a square
+// edge), as Evaluation does for eval and Python. Counts the values retaken and refuses beyond
+// max_retaken, which would take minutes.
+struct Retakes {
+    static constexpr size_t max_retaken = 1000;
+    std::string output;  // its file, for messages
+    size_t taken = 0, finite = 0;
+    // v[i] for each i where it is not finite: exact(i), a value or +-inf
+    void take(std::vector<double>& v, const std::function<double(size_t)>& exact) {
+        for (size_t i = 0; i < v.size(); ++i)
+            if (!std::isfinite(v[i])) {
+                if (++taken > max_retaken)
+                    throw UsageError(output + ": the compiled backend's doubles overflow at more than " +
+                                     std::to_string(max_retaken) +
+                                     " values (an intermediate beyond 1e308): backend = \"exact\" evaluates them");
+                v[i] = exact(i);
+                finite += std::isfinite(v[i]);
+            }
+    }
+    std::optional<std::string> warning() const {
+        if (finite == 0) return std::nullopt;
+        return output + ": the compiled backend's doubles overflowed at " + std::to_string(finite) +
+               (finite == 1 ? " value" : " values") + " (an intermediate beyond 1e308); evaluated on the exact backend";
+    }
+};
+
+// An exact value as a double, +-inf where the field is infinite, refused where no double holds it.
+double exact_double(const std::function<numeric()>& f, const std::string& output) {
+    const auto [v, text] = value_and_text(f, 17);
+    if (!std::isfinite(v) && text != "inf" && text != "-inf")
+        throw UsageError(output + ": a value, " + text +
+                         ", beyond the range of doubles: backend = \"exact\" prints it");
+    return v;
+}
+
 // One stress state of a compiled back end: contact and stick lengths, friction, material.
 struct StressCase {
     double a, astar, f, nu;
@@ -63,8 +103,11 @@ struct StressCase {
 // A grid of stresses from the compiled back end as CSV, x fastest: rows of points evaluated and
 // printed on every core, a block of them at a time appended to the file (memory stays bounded
 // whatever the grid's size), with one progress bar for the whole grid.
+// `exact(ix, iz)`: the four stresses at a point on the exact back end, for the points whose compiled
+// values are not finite (taken on this thread after each block).
 void write_stress_grid(const OutputFolder& out, const std::string& name, const CompiledBackend& k, const Points& points,
-                       int digits, const StressCase& c) {
+                       int digits, const StressCase& c, Retakes& retakes,
+                       const std::function<std::array<double, 4>(size_t, size_t)>& exact) {
     // plain doubles and text for the threads: GiNaC/CLN numbers are reference counted without
     // atomics, so even reading them from several threads corrupts them
     std::vector<double> gx, gz;
@@ -75,27 +118,49 @@ void write_stress_grid(const OutputFolder& out, const std::string& name, const C
     const size_t nx = gx.size(), total = nx * gz.size(), piece = 4096, block = 64 * piece;
     Progress progress(name, static_cast<long>(total));
     std::vector<std::string> text((block + piece - 1) / piece);  // reused: no fresh pages per block
+    std::vector<char> overflowed(text.size());                   // a piece with a value that is not finite
     std::string all;
+    // one piece's stresses and text; `retake`: its points that are not finite taken exactly (this thread only)
+    auto piece_text = [&](size_t first, size_t m, std::string& t, bool retake) {
+        std::vector<double> px(m), pz(m), st(4 * m);
+        char buf[64];
+        for (size_t j = 0; j < m; ++j) px[j] = gx[(first + j) % nx], pz[j] = gz[(first + j) / nx];
+        k.stress_line(c.a, c.astar, c.f, px.data(), pz.data(), m, c.nu, c.plane_strain, st.data());
+        bool finite = true;
+        for (size_t j = 0; j < m; ++j) {
+            std::vector<double> four(st.begin() + std::ptrdiff_t(4 * j), st.begin() + std::ptrdiff_t(4 * j + 4));
+            std::optional<std::array<double, 4>> taken;  // the exact point, once for its four values
+            if (retake)
+                retakes.take(four, [&, j](size_t v) {
+                    if (!taken) taken = exact((first + j) % nx, (first + j) / nx);
+                    return (*taken)[v];
+                });
+            for (const double v : four) finite = finite && std::isfinite(v);
+            std::copy(four.begin(), four.end(), st.begin() + std::ptrdiff_t(4 * j));
+        }
+        t.clear();
+        for (size_t j = 0; j < m; ++j) {
+            t += sx[(first + j) % nx];
+            t += sz[(first + j) / nx];
+            for (int v = 0; v < 4; ++v) t += ',', t.append(buf, format_double_to(buf, st[4 * j + size_t(v)], digits));
+            t += '\n';
+        }
+        return finite;
+    };
     for (size_t start = 0; start < total; start += block) {
         const size_t count = std::min(block, total - start), pieces = (count + piece - 1) / piece;
         parallel_ranges(static_cast<Eigen::Index>(pieces), [&](Eigen::Index from, Eigen::Index to) {
-            std::vector<double> px(piece), pz(piece), st(4 * piece);
-            char buf[64];
             for (Eigen::Index p = from; p < to; ++p) {
-                const size_t first = start + size_t(p) * piece, m = std::min(piece, start + count - first);
-                for (size_t j = 0; j < m; ++j) px[j] = gx[(first + j) % nx], pz[j] = gz[(first + j) / nx];
-                k.stress_line(c.a, c.astar, c.f, px.data(), pz.data(), m, c.nu, c.plane_strain, st.data());
-                std::string& t = text[size_t(p)];
-                t.clear();
-                for (size_t j = 0; j < m; ++j) {
-                    t += sx[(first + j) % nx];
-                    t += sz[(first + j) / nx];
-                    for (int v = 0; v < 4; ++v)
-                        t += ',', t.append(buf, format_double_to(buf, st[4 * j + size_t(v)], digits));
-                    t += '\n';
-                }
+                const size_t first = start + size_t(p) * piece;
+                overflowed[size_t(p)] =
+                    !piece_text(first, std::min(piece, start + count - first), text[size_t(p)], false);
             }
         });
+        for (size_t p = 0; p < pieces; ++p)
+            if (overflowed[p]) {
+                const size_t first = start + p * piece;
+                piece_text(first, std::min(piece, start + count - first), text[p], true);
+            }
         all.clear();
         for (size_t p = 0; p < pieces; ++p) all += text[p];
         out.append(name, all);
@@ -303,21 +368,37 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
         if (s.astar) t = Tangential{*s.astar, scene.friction};
         std::ostringstream csv;
         const bool fast = compiled;
+        Retakes retakes{name};
         if (fast && o.field == "stress") {
             const double as = s.astar ? s.astar->to_double() : 0.0;
             const double f = s.astar ? scene.friction.to_double() : 0.0;
+            auto exact = [&](size_t ix, size_t iz) {
+                const StressState st =
+                    m.stress(s.a, t, o.points.x[ix], o.points.z[iz], scene.material.body.nu, scene.material.plane);
+                std::array<double, 4> v{};
+                const numeric parts[4] = {st.sigma_x, st.sigma_z, st.tau_xz, st.von_mises};
+                for (size_t c = 0; c < 4; ++c) v[c] = exact_double([&] { return parts[c]; }, name);
+                return v;
+            };
             write_stress_grid(
                 out, name, kernels(), o.points, digits,
-                {s.a.to_double(), as, f, scene.material.body.nu.to_double(), scene.material.plane == Plane::strain});
+                {s.a.to_double(), as, f, scene.material.body.nu.to_double(), scene.material.plane == Plane::strain},
+                retakes, exact);
         } else if (fast && (o.field == "uz" || o.field == "ux")) {
             csv << "x," << o.field << "\n";
             const CompiledBackend& k = kernels();
             std::vector<double> xs;
             for (const numeric& x : o.points.x) xs.push_back(x.to_double());
             const double as = t ? t->astar.to_double() : 0, fr = t ? t->f.to_double() : 0;
-            const std::vector<double> v =
-                o.field == "uz" ? k.uz_line(s.a.to_double(), as, fr, beta.to_double(), xs, o.xref->to_double())
-                                : k.ux_line(s.a.to_double(), as, fr, beta.to_double(), xs, o.xref->to_double());
+            std::vector<double> v = o.field == "uz"
+                                        ? k.uz_line(s.a.to_double(), as, fr, beta.to_double(), xs, o.xref->to_double())
+                                        : k.ux_line(s.a.to_double(), as, fr, beta.to_double(), xs, o.xref->to_double());
+            if (!std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); })) {
+                // a displacement line is marched from the edges: taken again whole
+                std::vector<numeric> exact = o.field == "uz" ? m.uz_line(s.a, o.points.x, *o.xref, t, beta)
+                                                             : m.ux_line(s.a, t, o.points.x, *o.xref, beta);
+                retakes.take(v, [&](size_t i) { return exact_double([&] { return exact[i]; }, name); });
+            }
             for (size_t i = 0; i < xs.size(); ++i)
                 csv << decimal(o.points.x[i], digits) << "," << format_double(v[i], digits) << "\n";
         } else if (fast) {
@@ -336,6 +417,10 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
                     else k.traction_line(a, as, fr, &xs[b], &v[b], size_t(e - b));
                 },
                 0, name, points_per_block);
+            retakes.take(v, [&](size_t i) {
+                const numeric& x = o.points.x[i];
+                return exact_double([&] { return pressure ? b.pressure_at(s.a, x) : m.traction(s.a, *t, x); }, name);
+            });
             for (size_t i = 0; i < xs.size(); ++i)
                 csv << decimal(o.points.x[i], digits) << "," << format_double(v[i], digits) << "\n";
         } else if (o.field == "stress") {
@@ -368,6 +453,7 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
             for (size_t k = 0; k < values.size(); ++k)
                 csv << decimal(o.points.x[k], digits) << "," << values[k] << "\n";
         }
+        if (const auto w = retakes.warning()) report.warnings.push_back(*w);
         out.append(name, csv.str());
         report.files.push_back(name);
         nlohmann::json j = {{"file", name},

@@ -527,6 +527,31 @@ with tempfile.TemporaryDirectory() as tmp:
     rc, out, err = run("run", big, "-o", os.path.join(tmp, "big.out"))
     check("run prints a force beyond the doubles as the manifest has it", rc == 0 and "P = 3.27206e+616" in out,
           out + err)
+    # a scene's compiled outputs (pressure and traction lines, a stress grid, a displacement line) at
+    # a contact where the doubles overflow: the exact backend's values, each output warned about
+    body = (f'profile = "{fr}"\nBACKEND\n[material]\nE = 1000\nnu = 0.4999\nrigid_punch = true\nfriction = 0.5\n'
+            '[[normal]]\ncontact = 1e154\n[[tangential]]\nstick = 9e153\n'
+            '[[output]]\nfield = "pressure"\nsteps = [1]\nx = [0, 3e153]\n'
+            '[[output]]\nfield = "traction"\nsteps = [2]\nx = [0, 1e153]\n'
+            '[[output]]\nfield = "stress"\nsteps = [2]\ngrid = { x = [-1e153, 1e153, 3], z = [-1e153, -1e152, 2] }\n'
+            '[[output]]\nfield = "uz"\nsteps = [1]\nx = [0, 1e153]\nxref = 1e155\n')
+    results = {}
+    for backend in ("compiled", "exact"):
+        path = os.path.join(tmp, f"{backend}.scene")
+        with open(path, "w") as f:
+            f.write(body.replace("BACKEND", f'backend = "{backend}"'))
+        rc, out, err = run("run", path, "-o", os.path.join(tmp, f"{backend}.out"))
+        results[backend] = (rc, err, {n: csv(open(os.path.join(tmp, f"{backend}.out", n)).read())[1]
+                                      for n in ("pressure_step1.csv", "traction_step2.csv", "stress_step2.csv",
+                                                "uz_step1.csv")} if rc == 0 else {})
+    (rc1, err1, got), (rc2, err2, want) = results["compiled"], results["exact"]
+    ok = rc1 == 0 and rc2 == 0 and all(
+        abs(float(x) / float(y) - 1) < 1e-15 for n in want for r1, r2 in zip(got[n], want[n]) for x, y in zip(r1, r2)
+        if float(y) != 0)
+    check("a scene at contact = 1e154 on the compiled backend: the exact values", ok, err1 + err2)
+    check("a scene at contact = 1e154: each output that overflowed is named", all(
+        f"{n}: the compiled backend's doubles overflowed" in err1 for n in ("pressure_step1.csv", "traction_step2.csv",
+                                                                          "stress_step2.csv", "uz_step1.csv")), err1)
 
 # mechanics fields (issue: friction, displacements, stresses)
 fr = prof("flat_rounded.prof")
