@@ -22,5 +22,19 @@ else
   meson configure build-asan -Dcpp_args="$args"
 fi
 meson compile -C build-asan
-# CLN's exact arithmetic is several times slower under the sanitizers
-meson test -C build-asan --print-errorlogs --timeout-multiplier 8 "$@"
+# CLN's exact arithmetic is several times slower under the sanitizers. The Python module loads into
+# an uninstrumented interpreter: the sanitizers' runtimes are preloaded for it (they must come first),
+# and LeakSanitizer is off there (CPython does not free its own allocations at exit by design).
+tests=("$@")
+[ ${#tests[@]} -gt 0 ] ||
+  mapfile -t tests < <(meson test -C build-asan --list 2>/dev/null | grep -E "^[A-Za-z0-9_.-]+$")
+others=() python=0
+for t in "${tests[@]}"; do if [ "$t" = python ]; then python=1; else others+=("$t"); fi; done
+status=0
+[ ${#others[@]} -eq 0 ] || meson test -C build-asan --print-errorlogs --timeout-multiplier 8 "${others[@]}" || status=1
+if [ $python = 1 ]; then
+  LD_PRELOAD="$(gcc -print-file-name=libasan.so) $(gcc -print-file-name=libubsan.so)" \
+    ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0" \
+    meson test -C build-asan --print-errorlogs --timeout-multiplier 8 python || status=1
+fi
+exit $status

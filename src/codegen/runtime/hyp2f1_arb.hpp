@@ -13,8 +13,17 @@
 
 namespace punchline_runtime {
 
+// FLINT and Arb keep caches per thread (constants at the precisions asked for), which only
+// flint_cleanup() on that thread frees: a thread that evaluates 2F1 frees them when it ends (the
+// threads a nested parallel call starts come and go; LeakSanitizer found 33 KB lost with each).
+struct FlintThreadCaches {
+    ~FlintThreadCaches() { flint_cleanup(); }
+};
+
 inline std::complex<double> hyp2f1(std::complex<double> a, std::complex<double> b, std::complex<double> c,
                                    std::complex<double> z) {
+    thread_local FlintThreadCaches caches;
+    (void)caches;
     acb_t A, B, C, Z, R;
     acb_init(A);
     acb_init(B);
