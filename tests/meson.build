@@ -13,6 +13,7 @@ unit_tests = {
   'backend_exact' : files('backend/test_exact_precision.cpp', 'backend/test_grid.cpp'),
   'output' : files('output/test_number_format.cpp'),
   'mechanics' : files('mechanics/test_mechanics.cpp', 'mechanics/test_admissibility.cpp'),
+  'history' : files('mechanics/test_history.cpp'),
   'codegen' : files('codegen/test_compiled.cpp', 'codegen/test_export.cpp', 'codegen/test_blocks.cpp'),
   'codegen_formula' : files('codegen/test_compiled_formula.cpp'),
   'quadrature' : files('codegen/test_quadrature_backend.cpp'),
@@ -56,6 +57,11 @@ test('clang', python3, args : [files('build/check_clang.py'), meson.project_buil
 
 test('cli', python3, args : [files('cli/test_cli.py'), punchline_exe, meson.project_source_root()], timeout : 900,
   env : ['PUNCHLINE_CACHE=' + meson.current_build_dir() / 'kernel-cache'])
+
+# load histories of [[step]] entries: Mindlin-Deresiewicz in closed form, the memory's pressures, both
+# backends, refused histories
+test('history_cli', python3, args : [files('cli/test_history.py'), punchline_exe, meson.project_source_root()],
+  timeout : 900, env : ['PUNCHLINE_CACHE=' + meson.current_build_dir() / 'kernel-cache'])
 
 # reference tables: every value against eval --backend exact with 20 more digits; errors; output safety
 test('table', python3, args : [files('cli/test_table.py'), punchline_exe, meson.project_source_root()],

@@ -13,6 +13,7 @@
 
 #include "punchline/codegen.hpp"
 #include "punchline/exact_backend.hpp"
+#include "punchline/friction.hpp"
 
 namespace punchline_runtime {
 struct Growth;
@@ -63,6 +64,15 @@ public:
     void traction_line(double a, double astar, double f, const double* x, double* out, size_t n) const;
     // Q = f (P(a) - P(a*)); within 5% of a* = a the growth from a* to a, integrated directly
     double tforce(double a, double astar, double f) const;
+    // The same under any load history's memory (friction.hpp): the sums of its pieces
+    void traction_line(const FrictionMemory<double>& m, const double* x, double* out, size_t n) const;
+    double tforce(const FrictionMemory<double>& m) const;
+    void uz_line(double a, const FrictionMemory<double>& m, double beta, const double* x, size_t n, double xref,
+                 double* out) const;
+    void ux_line(double a, const FrictionMemory<double>& m, double beta, const double* x, size_t n, double xref,
+                 double* out) const;
+    void stress_line(double a, const FrictionMemory<double>& m, const double* x, const double* z, size_t n, double nu,
+                     bool plane_strain, double* out) const;
     // Surface displacements along a line relative to xref, as ExactMechanics::uz_line / ux_line:
     // uz = u(a) + beta A f (F(a) - F(a*)), ux = f (u(a) - u(a*)) - beta A F(a) (f = 0: no
     // tangential load; beta: Dundurs' coupling). Inside the contact u follows the profile (the

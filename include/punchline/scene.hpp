@@ -16,11 +16,15 @@
 
 namespace punchline {
 
+// A step of the load history. [[normal]] and [[tangential]] steps (a normal loading, then a
+// monotonic tangential one at its final contact) or [[step]] entries (`general`: any history, each
+// setting the normal load, the tangential force, or both, along a straight line in (P, Q)).
 struct LoadStep {
-    enum class Kind { normal, tangential } kind;
-    std::optional<GiNaC::numeric> length;  // contact length a, or stick length a*
-    std::optional<GiNaC::numeric> force;   // P, or Q
+    enum class Kind { normal, tangential, general } kind;
+    std::optional<GiNaC::numeric> length;  // contact length a, or stick length a* (tangential)
+    std::optional<GiNaC::numeric> force;   // P, or Q (tangential)
     SourceLocation where;
+    std::optional<GiNaC::numeric> tangential;  // general: the tangential force Q, signed
 };
 
 struct Points {
@@ -80,11 +84,20 @@ struct Scene {
 // (FILE:LINE:COL) for a bad scene or profile, UsageError for a missing file.
 Scene load_scene(const std::string& path);
 
+// Where a step ended slipping: the widths in (width, a] moved with the coefficient sign * f, so the
+// slip zones are the contact outside the stick zone of length `width`.
+struct SlipState {
+    GiNaC::numeric width;
+    int sign;
+};
+
 struct StepState {
     int number;
     LoadStep::Kind kind;
     GiNaC::numeric a, P;
-    std::optional<GiNaC::numeric> astar, Q;
+    std::optional<GiNaC::numeric> astar, Q;  // astar: a [[tangential]] step's stick length
+    FrictionMemory<GiNaC::numeric> memory;   // the state of friction every field reads (friction.hpp)
+    std::optional<SlipState> slip;           // general steps: the slip zone at the step's end, if any
 };
 
 struct RunReport {

@@ -534,6 +534,37 @@ std::array<double, 4> CompiledBackend::stress_at(double a, double astar, double 
     return out;
 }
 
+void CompiledBackend::traction_line(const FrictionMemory<double>& m, const double* xs, double* out, size_t n) const {
+    MechanicsFields F{this};
+    rt::traction_line(F, rt::memory_of(m.width, m.g), xs, out, n, lane_loops());
+}
+
+double CompiledBackend::tforce(const FrictionMemory<double>& m) const {
+    MechanicsFields F{this};
+    return rt::tforce(F, rt::memory_of(m.width, m.g));
+}
+
+void CompiledBackend::uz_line(double a, const FrictionMemory<double>& m, double beta, const double* x, size_t n,
+                              double xref, double* out) const {
+    MechanicsFields F{this};
+    rt::surface_displacements(F, a, rt::memory_of(m.width, m.g), beta, false, x, n, xref, out, lane_loops());
+}
+
+void CompiledBackend::ux_line(double a, const FrictionMemory<double>& m, double beta, const double* x, size_t n,
+                              double xref, double* out) const {
+    MechanicsFields F{this};
+    rt::surface_displacements(F, a, rt::memory_of(m.width, m.g), beta, true, x, n, xref, out, lane_loops());
+}
+
+void CompiledBackend::stress_line(double a, const FrictionMemory<double>& m, const double* x, const double* z, size_t n,
+                                  double nu, bool plane_strain, double* out) const {
+    auto potentials = [&](double len, const std::complex<double>* w, std::complex<double>* phi,
+                          std::complex<double>* dphi, size_t k) { potentials_line(len, w, phi, dphi, k); };
+    rt::stress_line(
+        potentials, [&](double len) { return has_contact(len); }, a, rt::memory_of(m.width, m.g), x, z, n, nu,
+        plane_strain, out);
+}
+
 void CompiledBackend::stress_line(double a, double astar, double f, const double* x, const double* z, size_t n,
                                   double nu, bool plane_strain, double* out) const {
     const bool stick = f != 0 && has_contact(astar);

@@ -21,9 +21,19 @@ int run(const Options& o) {
     for (const std::string& w : r.warnings) std::cerr << "punchline: warning: " << w << "\n";
     std::cout << "wrote " << r.files.size() << " files to " << out << "/\n";
     for (const StepState& st : r.steps) {
-        std::cout << "  step " << st.number << (st.kind == LoadStep::Kind::normal ? " normal:     " : " tangential: ")
-                  << "a = " << short_number(st.a) << ", P = " << short_number(st.P);
+        const char* kind = st.kind == LoadStep::Kind::normal       ? " normal:     "
+                           : st.kind == LoadStep::Kind::tangential ? " tangential: "
+                                                                   : ":            ";
+        std::cout << "  step " << st.number << kind << "a = " << short_number(st.a) << ", P = " << short_number(st.P);
         if (st.astar) std::cout << ", a* = " << short_number(*st.astar) << ", Q = " << short_number(*st.Q);
+        if (st.kind == LoadStep::Kind::general) {
+            std::cout << ", Q = " << short_number(*st.Q);
+            // the stick zone's width, and the direction of the slip outside it
+            if (st.slip)
+                std::cout << ", slip " << (st.slip->sign > 0 ? "+" : "-") << " outside the stick width "
+                          << short_number(st.slip->width);
+            else std::cout << ", all stick";
+        }
         std::cout << "\n";
     }
     std::cout << "  closed forms: ";

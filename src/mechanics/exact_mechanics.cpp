@@ -36,38 +36,47 @@ bool singular_pressure(ExactBackend& b, const numeric& len, const numeric& x) {
 }
 }  // namespace
 
-numeric ExactMechanics::traction(const numeric& a, const Tangential& t, const numeric& x) {
+FrictionMemory<numeric> monotonic_memory(const numeric& a, const Tangential& t) {
     check_tangential(a, t);
-    const bool at_edge = singular_pressure(b_, a, x),
-               at_stick_edge = b_.has_contact(t.astar) && singular_pressure(b_, t.astar, x);
-    if (at_edge || at_stick_edge) {
-        // a square edge: q ~ f (K(a) - K(a*)) / sqrt(distance) where both contacts have it (an
-        // edge-aligned stick zone), else f p(a) = +inf or -f p(a*) = -inf
-        if (t.f.is_zero()) return 0;
-        numeric dk = at_edge ? 1 : -1;
-        if (at_edge && at_stick_edge) {
-            const bool left = x == b_.frame_x0(a);
-            auto k = [&](const numeric& len) {
-                const auto e = b_.edge_factors(len);
-                return left ? e.first : e.second;
-            };
-            dk = k(a) - k(t.astar);
-        }
-        if (dk.is_zero()) throw std::domain_error("traction: the square edge factors of a and a* are equal");
-        throw InfiniteValue(dk.is_positive() ? 1 : -1);
+    return FrictionMemory<numeric>::monotonic(a, t.astar, t.f);
+}
+
+namespace {
+rt::Memory<numeric> view(const FrictionMemory<numeric>& m) { return rt::memory_of(m.width, m.g); }
+}  // namespace
+
+numeric ExactMechanics::traction(const FrictionMemory<numeric>& m, const numeric& x) {
+    const rt::Memory<numeric> mem = view(m);
+    if (!mem.loaded()) return 0;
+    // a square edge of a width at x: q ~ (sum_j omega_j K_j) / sqrt(distance) over the widths with an
+    // edge there (an edge-aligned memory's widths share theirs), +-inf by its sign
+    std::optional<numeric> dk;
+    for (size_t j = 0; j <= mem.pieces; ++j) {
+        const numeric& len = mem.width[j];
+        if (!b_.has_contact(len) || !singular_pressure(b_, len, x)) continue;
+        const auto e = b_.edge_factors(len);
+        dk = dk.value_or(0) + mem.weight(j) * (x == b_.frame_x0(len) ? e.first : e.second);
     }
-    // q = f (p(a,x) - p(a*,x)); converged as a difference (a* -> a cancels)
+    if (dk) {
+        if (dk->is_zero()) throw std::domain_error("traction: the square edge factors of the memory's widths cancel");
+        throw InfiniteValue(dk->is_positive() ? 1 : -1);
+    }
+    // q = sum_k g_k (p(w_k+1, x) - p(w_k, x)); converged as a difference (w_k -> w_k+1 cancels)
     return b_.converged([&] {
-        const numeric pstar = b_.has_contact(t.astar) ? b_.pressure_once(t.astar, x) : numeric(0);
-        return t.f * (b_.pressure_once(a, x) - pstar);
+        auto p = [&](const numeric& len) { return b_.has_contact(len) ? b_.pressure_once(len, x) : numeric(0); };
+        numeric q = 0;
+        for (size_t k = mem.pieces; k-- > 0;) q += mem.g[k] * (p(mem.width[k + 1]) - p(mem.width[k]));
+        return q;
     });
 }
 
-numeric ExactMechanics::tforce(const numeric& a, const Tangential& t) {
-    check_tangential(a, t);
+numeric ExactMechanics::tforce(const FrictionMemory<numeric>& m) {
+    const rt::Memory<numeric> mem = view(m);
     return b_.converged([&] {
-        const numeric Pstar = b_.has_contact(t.astar) ? b_.force_once(t.astar) : numeric(0);
-        return t.f * (b_.force_once(a) - Pstar);
+        auto P = [&](const numeric& len) { return b_.has_contact(len) ? b_.force_once(len) : numeric(0); };
+        numeric q = 0;
+        for (size_t k = mem.pieces; k-- > 0;) q += mem.g[k] * (P(mem.width[k + 1]) - P(mem.width[k]));
+        return q;
     });
 }
 
@@ -159,25 +168,22 @@ std::vector<numeric> ExactMechanics::cumulative_force_once(const numeric& len, c
 // ux' = -2A Im phi_q(x - i0) - beta A p(x), which by the generalized Coulomb law are the terms of
 // coulomb.hpp's surface_terms (the compiled back end's too). Each term's scale is |c| (|v(x)| +
 // |v(xref)|): what the convergence test measures the change against.
-std::vector<numeric> ExactMechanics::relative_line(const numeric& a, const std::optional<Tangential>& t,
+std::vector<numeric> ExactMechanics::relative_line(const numeric& a, const FrictionMemory<numeric>& m,
                                                    const numeric& beta, bool tangential_component,
                                                    const std::vector<numeric>& xs, const numeric& xref) {
     std::vector<numeric> pts = xs;
     pts.push_back(xref);
-    const numeric f = t ? t->f : numeric(0);
-    const bool stick = t && b_.has_contact(t->astar) && !f.is_zero();
-    punchline_runtime::SurfaceTerm<numeric> terms[4];
-    const int count = punchline_runtime::surface_terms(f, beta * b_.compliance(), tangential_component, stick, terms);
+    const std::vector<rt::SurfaceTerm<numeric>> terms =
+        rt::surface_terms(a, view(m), numeric(beta * b_.compliance()), tangential_component,
+                          [&](const numeric& len) { return b_.has_contact(len); });
     std::vector<numeric> scale(xs.size());
     return b_.converged_all(
         [&] {
             std::vector<numeric> r(xs.size(), numeric(0));
             std::fill(scale.begin(), scale.end(), numeric(0));
-            for (int j = 0; j < count; ++j) {
-                const punchline_runtime::SurfaceTerm<numeric>& term = terms[j];
-                const numeric& len = term.at_stick ? t->astar : a;
+            for (const rt::SurfaceTerm<numeric>& term : terms) {
                 const std::vector<numeric> v =
-                    term.force ? cumulative_force_once(len, pts) : displacement_line_once(len, pts);
+                    term.force ? cumulative_force_once(term.len, pts) : displacement_line_once(term.len, pts);
                 for (size_t k = 0; k < xs.size(); ++k) {
                     r[k] += term.c * (v[k] - v.back());
                     scale[k] += abs(term.c) * (abs(v[k]) + abs(v.back()));
@@ -188,42 +194,30 @@ std::vector<numeric> ExactMechanics::relative_line(const numeric& a, const std::
         &scale);
 }
 
-std::vector<numeric> ExactMechanics::uz_line(const numeric& a, const std::vector<numeric>& xs, const numeric& xref,
-                                             const std::optional<Tangential>& t, const numeric& beta) {
-    if (t) check_tangential(a, *t);
-    return relative_line(a, t, beta, false, xs, xref);
-}
-
-std::vector<numeric> ExactMechanics::ux_line(const numeric& a, const std::optional<Tangential>& t,
+std::vector<numeric> ExactMechanics::uz_line(const numeric& a, const FrictionMemory<numeric>& m,
                                              const std::vector<numeric>& xs, const numeric& xref, const numeric& beta) {
-    if (t) check_tangential(a, *t);
-    return relative_line(a, t, beta, true, xs, xref);
+    return relative_line(a, m, beta, false, xs, xref);
 }
 
-numeric ExactMechanics::uz(const numeric& a, const numeric& x, const numeric& xref, const std::optional<Tangential>& t,
-                           const numeric& beta) {
-    return uz_line(a, {x}, xref, t, beta)[0];
+std::vector<numeric> ExactMechanics::ux_line(const numeric& a, const FrictionMemory<numeric>& m,
+                                             const std::vector<numeric>& xs, const numeric& xref, const numeric& beta) {
+    return relative_line(a, m, beta, true, xs, xref);
 }
 
-numeric ExactMechanics::ux(const numeric& a, const std::optional<Tangential>& t, const numeric& x, const numeric& xref,
-                           const numeric& beta) {
-    return ux_line(a, t, {x}, xref, beta)[0];
-}
-
-StressState ExactMechanics::stress(const numeric& a, const std::optional<Tangential>& t, const numeric& x,
+StressState ExactMechanics::stress(const numeric& a, const FrictionMemory<numeric>& m, const numeric& x,
                                    const numeric& z, const numeric& nu, Plane plane) {
     if (!z.is_real() || !z.is_negative()) throw UsageError("stress: z must be < 0 (the body is z < 0)");
-    if (t) check_tangential(a, *t);
     const numeric w = x + i_unit * z, wbar = conj(w);
+    const rt::Memory<numeric> mem = view(m);
     const std::vector<numeric> v = b_.converged_all([&] {
-        // the total potential (1 + i f) phi(a) - i f phi(a*) and its derivative (J22)
+        // the total potential phi(a) + i sum_j omega_j phi(w_j) and its derivative (J22)
         auto total = [&](bool derivative, const numeric& at) {
             auto one = [&](const numeric& len) {
                 return derivative ? b_.dpotential_once(len, at) : b_.potential_once(len, at);
             };
-            if (!t || t->f.is_zero()) return one(a);
-            const bool stick = b_.has_contact(t->astar);
-            return punchline_runtime::total_potential(one(a), stick ? one(t->astar) : numeric(0), t->f, stick, i_unit);
+            return rt::total_potential(
+                one(a), a, mem, [&](size_t j) { return one(mem.width[j]); },
+                [&](size_t j) { return b_.has_contact(mem.width[j]); }, i_unit);
         };
         const StressState s =
             stresses_from_potential(w, total(false, w), total(true, w), conj(total(false, wbar)), nu, plane);

@@ -72,18 +72,17 @@ Values evaluate(const Scene& scene, Derivation& d, TableRequest& q, int digits, 
     auto put = [&](const std::function<numeric()>& f) { v.text.push_back(format_value(f, digits)); };
     for (const int n : q.steps) {
         const StepState& s = v.steps[size_t(n) - 1];
-        std::optional<Tangential> t;
-        if (s.astar) t = Tangential{*s.astar, scene.friction};
+        const bool t = s.kind != LoadStep::Kind::normal;  // a tangential load (its state: s.memory)
         for (const std::optional<numeric>& x : {std::optional(s.a), std::optional(s.P), s.astar, s.Q})
             v.text.push_back(x ? format_number(*x, digits) : "");
         for (const numeric& x : q.x) {
             put([&] { return b.pressure_at(s.a, x); });
-            if (t) put([&] { return m.traction(s.a, *t, x); });
+            if (t) put([&] { return m.traction(s.memory, x); });
             else v.text.push_back("");  // no tangential load
             tick();
         }
         for (const auto& [x, z] : q.body) {
-            const StressState st = m.stress(s.a, t, x, z, scene.material.body.nu, scene.material.plane);
+            const StressState st = m.stress(s.a, s.memory, x, z, scene.material.body.nu, scene.material.plane);
             for (const numeric& c : {st.sigma_x, st.sigma_z, st.tau_xz, st.von_mises})
                 v.text.push_back(format_number(c, digits));
             tick();
@@ -182,7 +181,9 @@ void write_files(const OutputFolder& out, const Scene& scene, const Profile& pro
     };
     for (const int n : q.steps) {
         const StepState& s = v.steps[size_t(n) - 1];
-        const std::string kind = s.kind == LoadStep::Kind::normal ? "normal" : "tangential";
+        const std::string kind = s.kind == LoadStep::Kind::normal       ? "normal"
+                                 : s.kind == LoadStep::Kind::tangential ? "tangential"
+                                                                        : "step";
         json row = {{"step", n}, {"kind", kind}};
         steps += std::to_string(n) + "," + kind;
         cells(steps, row, step_keys);

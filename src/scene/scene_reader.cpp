@@ -116,6 +116,27 @@ Points read_points(const Reader& r, const toml::table& out, const toml::node& ow
     throw r.error(owner, "an output needs line = [from, to, count], grid = {x = [...], z = [...]} or x = [...]");
 }
 
+// [[step]] entries (scene.hpp's LoadStep::Kind::general): each sets the normal load (contact or
+// force), the tangential force, or both; what it omits stays as it was.
+void read_general_steps(const Reader& r, Scene& s, const toml::node& n) {
+    const toml::array* arr = n.as_array();
+    if (!arr) throw r.error(n, "'step' must be an array of tables [[step]]");
+    for (const toml::node& e : *arr) {
+        const toml::table& t = r.table(e, "[[step]]");
+        r.only(t, {"contact", "force", "tangential"}, "[[step]]");
+        LoadStep st{LoadStep::Kind::general, r.optional_number(t, "contact"), r.optional_number(t, "force"),
+                    at(r.file_, e), r.optional_number(t, "tangential")};
+        if (st.length && st.force) throw r.error(e, "give at most one of 'contact' and 'force'");
+        if (!st.length && !st.force && !st.tangential)
+            throw r.error(e, "a [[step]] sets 'contact' or 'force', 'tangential', or both");
+        if (st.length) r.positive(*t.get("contact"), "'contact'");
+        if (st.force) r.positive(*t.get("force"), "'force'");
+        if (s.steps.empty() && !st.length && !st.force)
+            throw r.error(e, "the first [[step]] needs a normal load: 'contact' or 'force'");
+        s.steps.push_back(st);
+    }
+}
+
 // The step numbers of a 'steps' list, each in the load history.
 std::vector<int> read_steps(const Reader& r, const Scene& s, const toml::node& list) {
     const toml::array* st = list.as_array();
@@ -152,7 +173,7 @@ OutputRequest read_output(const Reader& r, const Scene& s, const toml::table& t,
     if (!st) throw r.error(e, "'steps' must be a list of step numbers");
     o.steps = read_steps(r, s, *st);
     for (size_t k = 0; k < o.steps.size(); ++k)
-        if (o.field == "traction" && s.steps[size_t(o.steps[k]) - 1].kind != LoadStep::Kind::tangential)
+        if (o.field == "traction" && s.steps[size_t(o.steps[k]) - 1].kind == LoadStep::Kind::normal)
             throw r.error(*st->as_array()->get(k), "'" + o.field + "' needs a [[tangential]] step, step " +
                                                        std::to_string(o.steps[k]) + " is normal");
     o.points = read_points(r, t, e);
@@ -275,10 +296,10 @@ Scene load_scene(const std::string& path) {
     }
     Scene s;
     s.file = path;
-    r.only(
-        doc,
-        {"profile", "digits", "backend", "parameters", "material", "normal", "tangential", "output", "plot", "table"},
-        "the scene");
+    r.only(doc,
+           {"profile", "digits", "backend", "parameters", "material", "normal", "tangential", "step", "output", "plot",
+            "table"},
+           "the scene");
     const toml::node* prof = doc.get("profile");
     if (!prof || !prof->is_string()) throw ProfileError({path, 1, 1}, "missing 'profile = \"FILE.prof\"'");
     const std::filesystem::path ppath = std::filesystem::path(path).parent_path() / **prof->as_string();
@@ -343,7 +364,7 @@ Scene load_scene(const std::string& path) {
         for (const toml::node& e : *arr) {
             const toml::table& t = r.table(e, std::string("[[") + key + "]]");
             r.only(t, {length, force}, std::string("[[") + key + "]]");
-            LoadStep st{kind, r.optional_number(t, length), r.optional_number(t, force), at(path, e)};
+            LoadStep st{kind, r.optional_number(t, length), r.optional_number(t, force), at(path, e), std::nullopt};
             if (st.length.has_value() == st.force.has_value())
                 throw r.error(e, std::string("give exactly one of '") + length + "' and '" + force + "'");
             // a contact or a force must be > 0; a stick length may be 0 (full slip)
@@ -357,8 +378,15 @@ Scene load_scene(const std::string& path) {
     };
     steps("normal", LoadStep::Kind::normal, "contact", "force");
     steps("tangential", LoadStep::Kind::tangential, "stick", "force");
-    if (s.steps.empty() || s.steps[0].kind != LoadStep::Kind::normal)
-        throw ProfileError({path, 1, 1}, "the load history needs at least one [[normal]] step");
+    if (const toml::node* n = doc.get("step")) {
+        if (!s.steps.empty())
+            throw r.error(*n,
+                          "a scene gives its load history as [[step]] entries or as [[normal]] and "
+                          "[[tangential]] ones, not both");
+        read_general_steps(r, s, *n);
+    } else if (s.steps.empty() || s.steps[0].kind != LoadStep::Kind::normal) {
+        throw ProfileError({path, 1, 1}, "the load history needs at least one [[normal]] step (or [[step]] entries)");
+    }
     if (const toml::node* outs = doc.get("output")) {
         const toml::array* arr = outs->as_array();
         if (!arr) throw r.error(*outs, "'output' must be an array of tables [[output]]");
@@ -377,6 +405,8 @@ Scene load_scene(const std::string& path) {
     for (const LoadStep& st : s.steps)
         if (st.kind == LoadStep::Kind::tangential && !s.friction.is_positive())
             throw ProfileError(st.where, "a [[tangential]] step needs friction > 0 in [material]");
+        else if (st.tangential && !st.tangential->is_zero() && !s.friction.is_positive())
+            throw ProfileError(st.where, "a tangential force needs friction > 0 in [material]");
     return s;
 }
 

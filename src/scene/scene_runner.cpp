@@ -24,10 +24,13 @@
 #include "punchline/vtk.hpp"
 #include "punchline/scene.hpp"
 
+#include "../codegen/runtime/history.hpp"
+
 namespace punchline {
 
 using namespace GiNaC;
 namespace fs = std::filesystem;
+namespace rt = punchline_runtime;
 
 namespace {
 
@@ -94,11 +97,20 @@ double exact_double(const std::function<numeric()>& f, const std::string& output
     return v;
 }
 
-// One stress state of a compiled back end: contact and stick lengths, friction, material.
+// One stress state of a compiled back end: contact length, the state of friction, material.
 struct StressCase {
-    double a, astar, f, nu;
+    double a;
+    FrictionMemory<double> memory;
+    double nu;
     bool plane_strain;
 };
+
+FrictionMemory<double> in_doubles(const FrictionMemory<numeric>& m) {
+    FrictionMemory<double> d;
+    for (const numeric& w : m.width) d.width.push_back(w.to_double());
+    for (const numeric& g : m.g) d.g.push_back(g.to_double());
+    return d;
+}
 
 // A grid of stresses from the compiled back end as CSV, x fastest: rows of points evaluated and
 // printed on every core, a block of them at a time appended to the file (memory stays bounded
@@ -125,7 +137,7 @@ void write_stress_grid(const OutputFolder& out, const std::string& name, const C
         std::vector<double> px(m), pz(m), st(4 * m);
         char buf[64];
         for (size_t j = 0; j < m; ++j) px[j] = gx[(first + j) % nx], pz[j] = gz[(first + j) / nx];
-        k.stress_line(c.a, c.astar, c.f, px.data(), pz.data(), m, c.nu, c.plane_strain, st.data());
+        k.stress_line(c.a, c.memory, px.data(), pz.data(), m, c.nu, c.plane_strain, st.data());
         bool finite = true;
         for (size_t j = 0; j < m; ++j) {
             std::vector<double> four(st.begin() + std::ptrdiff_t(4 * j), st.begin() + std::ptrdiff_t(4 * j + 4));
@@ -190,7 +202,9 @@ using Evaluate = std::function<nlohmann::json(const OutputRequest&, int, const s
 
 std::string step_label(const StepState& s) {
     return "step " + std::to_string(s.number) + ": " +
-           (s.astar ? "a* = " + short_number(*s.astar) : "a = " + short_number(s.a));
+           (s.kind == LoadStep::Kind::general ? "P = " + short_number(s.P) + ", Q = " + short_number(*s.Q)
+            : s.astar                         ? "a* = " + short_number(*s.astar)
+                                              : "a = " + short_number(s.a));
 }
 
 // The figures of one [[plot]] (plot.hpp): its data evaluated as an output's, then one figure of
@@ -234,6 +248,29 @@ std::vector<std::pair<Figure, std::vector<std::string>>> plot_figures(
     return figures;
 }
 
+// The stick and slip zones at the end of a general step: the stick zone is the flat punch of the
+// slip zone's inner width (the whole contact when the step ended sticking), the slip zones the
+// rest of the contact, each with the direction of its slip (the sign of the traction there).
+nlohmann::json zones_record(ExactBackend& b, const StepState& s, int digits) {
+    nlohmann::json zones = nlohmann::json::array();
+    auto zone = [&](const std::string& kind, const numeric& from, const numeric& to, int sign) {
+        if (!(from < to)) return;
+        nlohmann::json z = {{"kind", kind}, {"x_left", decimal(from, digits)}, {"x_right", decimal(to, digits)}};
+        if (sign != 0) z["direction"] = sign;
+        zones.push_back(z);
+    };
+    const numeric x0 = b.frame_x0(s.a), x1 = x0 + s.a;
+    if (!s.slip || !b.has_contact(s.slip->width)) {
+        zone(s.slip ? "slip" : "stick", x0, x1, s.slip ? s.slip->sign : 0);
+        return zones;
+    }
+    const numeric c0 = b.frame_x0(s.slip->width), c1 = c0 + s.slip->width;
+    zone("slip", x0, c0, s.slip->sign);
+    zone("stick", c0, c1, 0);
+    zone("slip", c1, x1, s.slip->sign);
+    return zones;
+}
+
 // Every [[plot]]: data, script and (where gnuplot runs) the PNG; their manifest records. Without
 // gnuplot, or when it fails, one warning and no more attempts: the data and scripts stay.
 nlohmann::json draw_plots(const Scene& scene, RunReport& report, const OutputFolder& out, const Evaluate& evaluate,
@@ -273,49 +310,100 @@ std::optional<std::string> coupling_warning(const MaterialPair& material) {
            "are those of the uncoupled problem, an approximation";
 }
 
-// The load history (scene.hpp): each step's contact and stick lengths and forces, solving P(a) = P
-// and Q(a*) = Q where forces are given, every step checked for admissibility.
+namespace {
+
+// The normal problem as the history solver reads it (runtime/history.hpp), on the exact back end:
+// force differences as the tangential force of one piece, and the width below `upper` at a given
+// difference by the bisection a monotonic tangential step always took.
+struct ExactNormal {
+    ExactMechanics& m;
+    std::string where;
+    numeric between(const numeric& upper, const numeric& lower, const numeric& c) const {
+        return m.tforce(FrictionMemory<numeric>{{lower, upper}, {c}});
+    }
+    numeric width_below(const numeric& upper, const numeric& c, const numeric& target) const {
+        auto slip = [&](const numeric& v) { return m.tforce(FrictionMemory<numeric>{{upper - v, upper}, {c}}); };
+        if (c.is_negative())
+            return upper - solve_length([&](const numeric& v) { return -slip(v); }, -target, 0, upper, false, where);
+        return upper - solve_length(slip, target, 0, upper, false, where);
+    }
+};
+
+std::string slides(const numeric& Q, const numeric& fP, const numeric& f) {
+    return "Q = " + short_number(Q) + " reaches f P = " + short_number(fP) + " (friction " + short_number(f) +
+           "): the punch slides, no stick zone holds it";
+}
+
+}  // namespace
+
+// The load history (scene.hpp): each step's contact length and forces, solving P(a) = P where a
+// force is given, and the state of friction by runtime/history.hpp's rules; every step is checked
+// for admissibility.
 std::vector<StepState> solve_history(const Scene& scene, ExactBackend& b, ExactMechanics& m) {
     std::vector<StepState> steps;
-    numeric a = 0, P = 0;
+    const numeric f = scene.friction;
+    ExactNormal normal{m, ""};
+    rt::History<numeric, ExactNormal> history(normal, f, numeric(10).power(numeric(-static_cast<long>(Digits) + 5)));
+    numeric a = 0, P = 0, Q = 0;
     int number = 0;
     for (const LoadStep& st : scene.steps) {
-        StepState s{++number, st.kind, 0, 0, std::nullopt, std::nullopt};
+        StepState s{++number, st.kind, 0, 0, std::nullopt, std::nullopt, {}, std::nullopt};
         const std::string where = scene.file + ":" + std::to_string(st.where.line) + ": step " + std::to_string(number);
-        if (st.kind == LoadStep::Kind::normal) {
+        normal.where = where;
+        if (st.kind == LoadStep::Kind::normal || (st.kind == LoadStep::Kind::general && (st.length || st.force))) {
             // no contact of length v (below where a 'solve' profile's contacts begin): no force
-            a = st.length ? *st.length
+            const numeric a1 =
+                st.length ? *st.length
                           : solve_length([&](const numeric& v) { return b.has_contact(v) ? b.force(v) : numeric(0); },
                                          *st.force, 0, 1, true, where);
-            if (!a.is_positive()) throw AdmissibilityError(where + ": the contact length must be > 0");
-            check_contact(b, a, 16);
+            if (!a1.is_positive()) throw AdmissibilityError(where + ": the contact length must be > 0");
+            if (st.kind == LoadStep::Kind::normal || a1 != a) check_contact(b, a1, 16);
+            a = a1;
             P = b.force(a);
-            s.a = a;
-            s.P = P;
-        } else {
-            // Q grows with the slip length a - a*, up to f P(a) (full slip); a* < the first contact
-            // length carries no P(a*): the solve stays within the widths the contact grew through
-            if (st.force && !(*st.force < scene.friction * P))
-                throw AdmissibilityError(where + ": Q = " + short_number(*st.force) +
-                                         " reaches f P = " + short_number(scene.friction * P) + " (friction " +
-                                         short_number(scene.friction) + "): the punch slides, no stick zone holds it");
-            const numeric astar = st.length ? *st.length
-                                            : a - solve_length(
-                                                      [&](const numeric& v) {
-                                                          return m.tforce(a, {a - v, scene.friction});
-                                                      },
-                                                      *st.force, 0, a, false, where);
-            if (astar.is_negative() || astar > a)
-                throw AdmissibilityError(where + ": the stick length must be in [0, a]");
-            if (b.has_contact(astar)) b.check_admissible(astar);
-            s.a = a;
-            s.P = P;
-            s.astar = astar;
-            s.Q = m.tforce(a, {astar, scene.friction});
         }
+        try {
+            if (st.kind == LoadStep::Kind::tangential) {
+                // Q grows with the slip length a - a*, up to f P(a) (full slip); a* < the first contact
+                // length carries no P(a*). A rising Q is solved from the top, as from no tangential load
+                // (the same stick length as the monotonic solution); a falling one by the history's rules.
+                if (st.force && !(*st.force < f * P))
+                    throw AdmissibilityError(where + ": " + slides(*st.force, f * P, f));
+                if (st.length && (st.length->is_negative() || *st.length > a))
+                    throw AdmissibilityError(where + ": the stick length must be in [0, a]");
+                const FrictionMemory<numeric>& now = steps.empty() ? FrictionMemory<numeric>{} : steps.back().memory;
+                const bool monotonic = now.empty() || (now.pieces() == 1 && now.g[0] == f && now.width.back() == a);
+                if (st.length || (monotonic && !(*st.force < Q))) {
+                    const numeric astar = st.length ? *st.length : normal.width_below(a, f, *st.force);
+                    history.slip_to(astar);
+                    s.astar = astar;
+                } else {
+                    history.step(a, P, *st.force);
+                }
+            } else {
+                const numeric Q1 = st.tangential ? *st.tangential : Q;
+                if (!(abs(Q1) < f * P) && !(Q1.is_zero() && f.is_zero()))
+                    throw AdmissibilityError(where + ": " + slides(Q1, f * P, f));
+                history.step(a, P, Q1);
+                s.Q = Q1;  // as given: the memory holds it to the working precision
+            }
+        } catch (const rt::HistoryRefusal& e) {
+            throw AdmissibilityError(where + ": " + e.what());
+        }
+        history.state().memory(s.memory.width, s.memory.g);
+        if (st.kind == LoadStep::Kind::tangential && !s.astar)  // unloading: the stick zone of the reverse slip
+            s.astar = history.state().slipping ? history.state().slip.width : a;
+        if (s.astar && b.has_contact(*s.astar)) b.check_admissible(*s.astar);
+        if (st.kind == LoadStep::Kind::general && history.state().slipping) {
+            const numeric c = history.state().slip.width;
+            if (b.has_contact(c)) b.check_admissible(c);
+            s.slip = SlipState{c, history.state().slip.sign};
+        }
+        s.a = a;
+        s.P = P;
+        if (st.kind == LoadStep::Kind::tangential) s.Q = m.tforce(s.memory);
+        Q = s.Q.value_or(0);
         steps.push_back(s);
     }
-
     return steps;
 }
 
@@ -364,14 +452,12 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
     // one output at one step, into the file `name` of the temporary folder: its manifest record
     auto evaluate = [&](const OutputRequest& o, int n, const std::string& name) {
         const StepState& s = report.steps[n - 1];
-        std::optional<Tangential> t;
-        if (s.astar) t = Tangential{*s.astar, scene.friction};
+        const FrictionMemory<numeric>& t = s.memory;  // the state of friction every field reads
+        const FrictionMemory<double> td = in_doubles(t);
         std::ostringstream csv;
         const bool fast = compiled;
         Retakes retakes{name};
         if (fast && o.field == "stress") {
-            const double as = s.astar ? s.astar->to_double() : 0.0;
-            const double f = s.astar ? scene.friction.to_double() : 0.0;
             auto exact = [&](size_t ix, size_t iz) {
                 const StressState st =
                     m.stress(s.a, t, o.points.x[ix], o.points.z[iz], scene.material.body.nu, scene.material.plane);
@@ -382,20 +468,20 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
             };
             write_stress_grid(
                 out, name, kernels(), o.points, digits,
-                {s.a.to_double(), as, f, scene.material.body.nu.to_double(), scene.material.plane == Plane::strain},
+                {s.a.to_double(), td, scene.material.body.nu.to_double(), scene.material.plane == Plane::strain},
                 retakes, exact);
         } else if (fast && (o.field == "uz" || o.field == "ux")) {
             csv << "x," << o.field << "\n";
             const CompiledBackend& k = kernels();
             std::vector<double> xs;
             for (const numeric& x : o.points.x) xs.push_back(x.to_double());
-            const double as = t ? t->astar.to_double() : 0, fr = t ? t->f.to_double() : 0;
-            std::vector<double> v = o.field == "uz"
-                                        ? k.uz_line(s.a.to_double(), as, fr, beta.to_double(), xs, o.xref->to_double())
-                                        : k.ux_line(s.a.to_double(), as, fr, beta.to_double(), xs, o.xref->to_double());
+            std::vector<double> v(xs.size());
+            if (o.field == "uz")
+                k.uz_line(s.a.to_double(), td, beta.to_double(), xs.data(), xs.size(), o.xref->to_double(), v.data());
+            else k.ux_line(s.a.to_double(), td, beta.to_double(), xs.data(), xs.size(), o.xref->to_double(), v.data());
             if (!std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); })) {
                 // a displacement line is marched from the edges: taken again whole
-                std::vector<numeric> exact = o.field == "uz" ? m.uz_line(s.a, o.points.x, *o.xref, t, beta)
+                std::vector<numeric> exact = o.field == "uz" ? m.uz_line(s.a, t, o.points.x, *o.xref, beta)
                                                              : m.ux_line(s.a, t, o.points.x, *o.xref, beta);
                 retakes.take(v, [&](size_t i) { return exact_double([&] { return exact[i]; }, name); });
             }
@@ -409,17 +495,16 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
             for (const numeric& x : o.points.x) xs.push_back(x.to_double());
             // doubles for the threads (CLN's reference counts are not atomic)
             const bool pressure = o.field == "pressure";
-            const double as = pressure ? 0.0 : s.astar->to_double(), fr = scene.friction.to_double();
             parallel_ranges(
                 static_cast<Eigen::Index>(xs.size()),
                 [&](Eigen::Index b, Eigen::Index e) {
                     if (pressure) k.pressure_line(a, &xs[b], &v[b], size_t(e - b));
-                    else k.traction_line(a, as, fr, &xs[b], &v[b], size_t(e - b));
+                    else k.traction_line(td, &xs[b], &v[b], size_t(e - b));
                 },
                 0, name, points_per_block);
             retakes.take(v, [&](size_t i) {
                 const numeric& x = o.points.x[i];
-                return exact_double([&] { return pressure ? b.pressure_at(s.a, x) : m.traction(s.a, *t, x); }, name);
+                return exact_double([&] { return pressure ? b.pressure_at(s.a, x) : m.traction(t, x); }, name);
             });
             for (size_t i = 0; i < xs.size(); ++i)
                 csv << decimal(o.points.x[i], digits) << "," << format_double(v[i], digits) << "\n";
@@ -439,7 +524,7 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
             csv << "x," << o.field << "\n";
             std::vector<std::string> values;
             if (o.field == "uz" || o.field == "ux") {
-                for (const numeric& v : o.field == "uz" ? m.uz_line(s.a, o.points.x, *o.xref, t, beta)
+                for (const numeric& v : o.field == "uz" ? m.uz_line(s.a, t, o.points.x, *o.xref, beta)
                                                         : m.ux_line(s.a, t, o.points.x, *o.xref, beta))
                     values.push_back(decimal(v, digits));
             } else {
@@ -447,8 +532,7 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
                 for (const numeric& x : o.points.x)
                     progress.tick(),
                         values.push_back(format_value(
-                            [&] { return o.field == "pressure" ? b.pressure_at(s.a, x) : m.traction(s.a, *t, x); },
-                            digits));
+                            [&] { return o.field == "pressure" ? b.pressure_at(s.a, x) : m.traction(t, x); }, digits));
             }
             for (size_t k = 0; k < values.size(); ++k)
                 csv << decimal(o.points.x[k], digits) << "," << values[k] << "\n";
@@ -519,6 +603,15 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
                                 {"x_left", decimal(x0, digits)},
                                 {"x_right", decimal(x0 + s.a, digits)}};
             if (const auto& u = profile.unknown) j["unknown"] = {{u->name, decimal(b.unknown(s.a), digits)}};
+            if (s.kind == LoadStep::Kind::general) {
+                j["kind"] = "step";
+                j["Q"] = decimal(*s.Q, digits);
+                j["zones"] = zones_record(b, s, digits);
+                nlohmann::json w = nlohmann::json::array(), g = nlohmann::json::array();
+                for (const numeric& v : s.memory.width) w.push_back(decimal(v, digits));
+                for (const numeric& v : s.memory.g) g.push_back(decimal(v, digits));
+                j["memory"] = {{"widths", w}, {"coefficients", g}};
+            }
             if (s.astar) {
                 j["astar"] = decimal(*s.astar, digits);
                 j["Q"] = decimal(*s.Q, digits);

@@ -396,6 +396,11 @@ struct Sweep::Impl {
 Sweep::Sweep(const Scene& scene, SweepRequest request)
     : scene_(scene), request_(std::move(request)), impl_(std::make_unique<Impl>()) {
     if (request_.axes.empty()) throw UsageError("sweep: give at least one --vary NAME=VALUES");
+    for (const LoadStep& st : scene_.steps)
+        if (st.kind == LoadStep::Kind::general)
+            throw UsageError("sweep: " + scene_.file + ":" + std::to_string(st.where.line) +
+                             ": a [[step]] history is run by 'punchline run'; sweeps vary [[normal]] and "
+                             "[[tangential]] histories (sweeps over [[step]] histories are not built yet)");
     const int steps = static_cast<int>(scene_.steps.size());
     step_ = request_.step == 0 ? steps : request_.step;
     if (step_ < 1 || step_ > steps)

@@ -55,6 +55,14 @@ double tforce(Fields& F, double a, double astar, double f) {
     return f * (F.force(a) - (F.has_contact(astar) ? F.force(astar) : 0.0));
 }
 
+// Q = sum_k g_k (P(w_k+1) - P(w_k)) under a memory (coulomb.hpp), each piece as above.
+template <class Fields>
+double tforce(Fields& F, const Memory<double>& m) {
+    double q = 0;
+    for (size_t k = m.pieces; k-- > 0;) q += tforce(F, m.width[k + 1], m.width[k], m.g[k]);
+    return q;
+}
+
 // q = f (p(a) - p(a*)) from both pressures at x, with the signs of the square-root singularities at
 // square edges: both infinite, the sign of f (K(a) - K(a*)) at the nearer edge.
 template <class Fields>
@@ -119,6 +127,43 @@ void traction_line(Fields& F, double a, double astar, double f, const double* xs
                 }
             if (std::isinf(pa) || std::isinf(pb)) out[start + j] = coulomb_traction(F, a, astar, f, x, pa, pb);
         }
+    }
+}
+
+// q under a memory (coulomb.hpp) at n points: its pieces' tractions g_k (p(w_k+1) - p(w_k)), each
+// as above (a piece within near_stick by the growth between its widths), summed. Where square edges
+// make pieces infinite, the sign of sum_j omega_j K_j over the widths with an edge at the point.
+template <class Fields>
+void traction_line(Fields& F, const Memory<double>& mem, const double* xs, double* out, size_t n,
+                   const LaneLoops& loops = {}) {
+    if (mem.pieces == 0) {
+        std::fill(out, out + n, 0.0);
+        return;
+    }
+    size_t k = mem.pieces - 1;
+    traction_line(F, mem.width[k + 1], mem.width[k], mem.g[k], xs, out, n, loops);
+    if (k == 0) return;
+    std::vector<double> piece(n);
+    std::vector<char> infinite(n);
+    for (size_t j = 0; j < n; ++j) infinite[j] = std::isinf(out[j]);
+    while (k-- > 0) {
+        traction_line(F, mem.width[k + 1], mem.width[k], mem.g[k], xs, piece.data(), n, loops);
+        for (size_t j = 0; j < n; ++j) out[j] += piece[j], infinite[j] |= std::isinf(piece[j]);
+    }
+    for (size_t j = 0; j < n; ++j) {
+        if (!infinite[j]) continue;
+        double dk = 0;  // sum_j omega_j K_j at the edge of each width that is singular at x
+        double p;
+        for (size_t w = 0; w <= mem.pieces; ++w) {
+            const double len = mem.width[w];
+            if (!F.has_contact(len)) continue;
+            F.pressure_line(len, xs + j, &p, 1);
+            if (!std::isinf(p)) continue;
+            const double x0 = F.frame_x0(len);
+            const auto kf = F.edge_factors(len);
+            dk += mem.weight(w) * (std::abs(xs[j] - x0) < std::abs(xs[j] - (x0 + len)) ? kf.first : kf.second);
+        }
+        out[j] = dk > 0 ? HUGE_VAL : dk < 0 ? -HUGE_VAL : NAN;
     }
 }
 
@@ -530,22 +575,20 @@ void separation_line(Fields& F, double a, const double* xs, size_t n, double* ou
     }
 }
 
-// The surface displacements after tangential loading to stick length a* with friction f, at n points
-// relative to their values at xref (beta: Dundurs' coupling of normal and tangential loads): the
-// terms of coulomb.hpp's surface_terms, each a line of its own, the first written into out and the
-// others added.
+// The surface displacements under a memory (coulomb.hpp) at n points relative to their values at
+// xref (beta: Dundurs' coupling of normal and tangential loads): the terms of coulomb.hpp's
+// surface_terms, each a line of its own, the first written into out and the others added.
 template <class Fields>
-void surface_displacements(Fields& F, double a, double astar, double f, double beta, bool tangential, const double* xs,
-                           size_t n, double xref, double* out, const LaneLoops& loops = {}) {
-    SurfaceTerm<double> terms[4];
-    const int count = surface_terms(f, beta * F.compliance(), tangential, F.has_contact(astar) && f != 0, terms);
+void surface_displacements(Fields& F, double a, const Memory<double>& mem, double beta, bool tangential,
+                           const double* xs, size_t n, double xref, double* out, const LaneLoops& loops = {}) {
+    const std::vector<SurfaceTerm<double>> terms =
+        surface_terms(a, mem, beta * F.compliance(), tangential, [&](double len) { return F.has_contact(len); });
     std::unique_ptr<double[]> v;  // the second term on (not zeroed: every value is written)
-    for (int j = 0; j < count; ++j) {
+    for (size_t j = 0; j < terms.size(); ++j) {
         const SurfaceTerm<double>& t = terms[j];
-        const double len = t.at_stick ? astar : a;
         auto line = [&](const double* x, size_t m, double* o) {
-            if (t.force) cumulative_force(F, len, x, m, o, loops);
-            else displacement_line(F, len, x, m, o, loops);
+            if (t.force) cumulative_force(F, t.len, x, m, o, loops);
+            else displacement_line(F, t.len, x, m, o, loops);
         };
         double ref;
         line(&xref, 1, &ref);
@@ -558,7 +601,15 @@ void surface_displacements(Fields& F, double a, double astar, double f, double b
         line(xs, n, v.get());
         for (size_t k = 0; k < n; ++k) out[k] += t.c * (v[k] - ref);
     }
-    if (count == 0) std::fill(out, out + n, 0.0);  // no term: no load that moves the surface
+    if (terms.empty()) std::fill(out, out + n, 0.0);  // no term: no load that moves the surface
+}
+
+// The same after monotonic loading to stick length a* with friction f.
+template <class Fields>
+void surface_displacements(Fields& F, double a, double astar, double f, double beta, bool tangential, const double* xs,
+                           size_t n, double xref, double* out, const LaneLoops& loops = {}) {
+    const double width[2] = {astar, a}, g[1] = {f};
+    surface_displacements(F, a, Memory<double>{width, g, 1}, beta, tangential, xs, n, xref, out, loops);
 }
 
 }  // namespace punchline_runtime

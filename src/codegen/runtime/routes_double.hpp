@@ -237,27 +237,53 @@ void potentials_line(const PotentialLine& L, const PotentialKernels& k, const Sp
 }
 
 #ifdef PUNCHLINE_RUNTIME_STRESSES
-// The stresses at n points x + i z (out[4i .. 4i + 3]): phi and phi' at a and, in a stick zone
-// (`stick`), at a* from `potentials(len, w, phi, dphi, m)` (potentials_line), a chunk of points
-// at a time, then runtime/stresses.hpp's stresses_at.
-template <class Potentials>
-void stress_line(const Potentials& potentials, double a, double astar, double f, bool stick, const double* x,
-                 const double* z, size_t n, double nu, bool plane_strain, double* out) {
+// The stresses at n points x + i z (out[4i .. 4i + 3]) under a memory (coulomb.hpp): phi and phi' at
+// a and at each of the memory's widths with a contact from `potentials(len, w, phi, dphi, m)`, a
+// chunk of points at a time, combined into the total potential as runtime/coulomb.hpp's
+// total_potential, then stresses_from_potentials. `contact(len)`: a contact of that length exists.
+template <class Potentials, class Contact>
+void stress_line(const Potentials& potentials, const Contact& contact, double a, const Memory<double>& mem,
+                 const double* x, const double* z, size_t n, double nu, bool plane_strain, double* out) {
     using cd = std::complex<double>;
-    const cd i(0, 1), zero = 0.0;
+    const cd i(0, 1);
     constexpr size_t chunk = potential_chunk;
-    Uninitialised<cd, chunk> buffers[5];
-    cd *const w = buffers[0], *const phi = buffers[1], *const dphi = buffers[2], *const phis = buffers[3],
-              *const dphis = buffers[4];
+    const size_t widths = mem.pieces + 1;
+    Uninitialised<cd, chunk> buffers[3];
+    Uninitialised<cd, 4 * chunk> two;
+    cd *const w = buffers[0], *const phi = buffers[1], *const dphi = buffers[2];
+    // phi, phi' at width j: at[(2 j) chunk ..], at[(2 j + 1) chunk ..]; the buffers hold two widths
+    // (monotonic loading: no allocation for a point's stresses), a longer memory allocates
+    std::vector<cd> more(widths > 2 ? 2 * widths * chunk : 0);
+    cd* const at = widths > 2 ? more.data() : static_cast<cd*>(two);
+    std::vector<char> has(widths);
+    for (size_t j = 0; j < widths; ++j)  // the widest folded into phi(a)'s factor when it is a
+        has[j] = mem.loaded() && !(j == mem.pieces && mem.width[j] == a) && contact(mem.width[j]);
     for (size_t start = 0; start < n; start += chunk) {
         const size_t m = std::min(chunk, n - start);
         for (size_t j = 0; j < m; ++j) w[j] = cd(x[start + j], z[start + j]);
         potentials(a, static_cast<const cd*>(w), phi, dphi, m);
-        if (stick) potentials(astar, static_cast<const cd*>(w), phis, dphis, m);
-        for (size_t j = 0; j < m; ++j)
-            stresses_at(w[j], phi[j], dphi[j], stick ? phis[j] : zero, stick ? dphis[j] : zero, f, stick, nu,
-                        plane_strain, i, out + 4 * (start + j));
+        for (size_t j = 0; j < widths; ++j)
+            if (has[j])
+                potentials(mem.width[j], static_cast<const cd*>(w), &at[2 * j * chunk], &at[(2 * j + 1) * chunk], m);
+        for (size_t k = 0; k < m; ++k) {
+            auto one = [&](size_t d) { return [&, d](size_t j) { return at[(2 * j + d) * chunk + k]; }; };
+            auto with = [&](size_t j) { return bool(has[j]); };
+            const cd p = total_potential(phi[k], a, mem, one(0), with, i);
+            const cd dp = total_potential(dphi[k], a, mem, one(1), with, i);
+            const cd pbar = total_potential(phi[k], a, mem, one(0), with, i, -1);
+            stresses_from_potentials(w[k], p, dp, pbar, nu, plane_strain, i, out + 4 * (start + k));
+        }
     }
+}
+
+// The same after monotonic loading to stick length a* (`stick`: a* has a contact) with friction f.
+template <class Potentials>
+void stress_line(const Potentials& potentials, double a, double astar, double f, bool stick, const double* x,
+                 const double* z, size_t n, double nu, bool plane_strain, double* out) {
+    const double width[2] = {astar, a}, g[1] = {f};
+    stress_line(
+        potentials, [&](double len) { return len == a || stick; }, a, Memory<double>{width, g, 1}, x, z, n, nu,
+        plane_strain, out);
 }
 #endif
 

@@ -1,0 +1,215 @@
+#!/usr/bin/env python3
+"""Load histories of [[step]] entries (theory.md §12): unloading, fretting cycles, normal loads under a
+tangential one, against references computed without the history solver.
+
+Run by meson: test_history.py PUNCHLINE_EXE SOURCE_DIR. References: the Hertz cylinder's tractions in
+closed form (Mindlin and Deresiewicz), and for the paper's punch the memory's combination of normal
+pressures, p(a) and p(c) from `punchline eval --field pressure`, at the widths where `eval --field
+force` gives the forces the rules ask for.
+"""
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from checks import check, report  # noqa: E402
+
+exe, src = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
+tmp = tempfile.mkdtemp(prefix="punchline-history-test-")
+
+
+def run(*args):
+    p = subprocess.run([exe, *args], capture_output=True, text=True, timeout=900, cwd=tmp)
+    return p.returncode, p.stdout, p.stderr
+
+
+def columns(path):
+    rows = [line.strip().split(",") for line in open(path) if line[:1] in "-0123456789"]
+    return [[float(v) for v in r] for r in rows]
+
+
+def write(name, text):
+    with open(os.path.join(tmp, name), "w") as f:
+        f.write(text)
+    return name
+
+
+MATERIAL = """[material]
+E = 1000
+nu = 0.4999
+rigid_punch = true
+plane = "strain"
+friction = 0.5
+"""
+f = 0.5
+A = 2 * (1 - 0.4999 ** 2) / 1000
+
+
+def scene(profile, steps, outputs, backend=""):
+    head = f'profile = "{profile}"\n' + (f'backend = "{backend}"\n' if backend else "")
+    body = "".join("[[step]]\n" + "".join(f"{k} = {v}\n" for k, v in s.items()) for s in steps)
+    return head + MATERIAL + body + outputs
+
+
+def manifest(folder):
+    return json.load(open(os.path.join(tmp, folder, "manifest.json")))
+
+
+# --- the Hertz cylinder: Mindlin and Deresiewicz in closed form --------------------------------------
+R = 40.0
+write("hertz.prof", f"let A = {A!r}\nparam R = {R}\nframe x0 = -a/2\nedges smooth smooth\n"
+                    "gap = sympower(2, 1/(2*R))\n")
+
+
+def hertz_p(s, x):  # p(s, x) = sqrt(s^2/4 - x^2)/(A R): P(s) = pi s^2 / (8 A R)
+    return math.sqrt(max(s * s / 4 - x * x, 0.0)) / (A * R)
+
+
+def hertz_P(s):
+    return math.pi * s * s / (8 * A * R)
+
+
+def hertz_width(P):
+    return math.sqrt(8 * A * R * P / math.pi)
+
+
+a = 4.0
+P = hertz_P(a)
+Q1 = 0.7 * f * P
+history = [{"contact": a}, {"tangential": Q1}, {"tangential": 0.2 * f * P}, {"tangential": -Q1},
+           {"tangential": Q1}, {"tangential": -0.3 * f * P}]
+xs = "line = [-2.2, 2.2, 89]"
+outputs = "".join(f'[[output]]\nfield = "{fld}"\nsteps = [2, 3, 4, 5, 6]\n{xs}\n' for fld in ("traction",))
+for backend, bound in (("exact", 1e-12), ("", 1e-11)):
+    folder = "hertz_" + (backend or "compiled")
+    name = write(folder + ".scene", scene("hertz.prof", history, outputs, backend))
+    rc, out, err = run("run", name, "-o", folder)
+    check(rc == 0, f"a fretting history of the Hertz cylinder runs ({backend or 'compiled'})", err)
+    if rc != 0:
+        continue
+    m = manifest(folder)
+    # the reference: q after each step from the turning points, Mindlin and Deresiewicz
+    # loading to Q1: c1 = a sqrt(1 - Q1/(f P)); unloading by dQ from a turning point Qt: the widths above
+    # c = width(P - |Qt - Q|/(2f)) change by 2f in the direction of the change
+    c1 = hertz_width(P - Q1 / f)
+    turning = {2: [(c1, 1)],
+               3: [(c1, 1), (hertz_width(P - (Q1 - 0.2 * f * P) / (2 * f)), -2)],
+               4: [(c1, 1), (hertz_width(P - (2 * Q1) / (2 * f)), -2)],  # the turning point at c1 erased
+               5: [(c1, 1)],
+               6: [(c1, 1), (hertz_width(P - (Q1 + 0.3 * f * P) / (2 * f)), -2)]}
+    scale = f * hertz_p(a, 0)
+    for n, terms in turning.items():
+        rows = columns(os.path.join(tmp, folder, f"traction_step{n}.csv"))
+        err_max = 0.0
+        for x, q in rows:
+            ref = sum(k * f * (hertz_p(a, x) - hertz_p(c, x)) for c, k in terms)
+            err_max = max(err_max, abs(q - ref) / scale)
+        check(err_max < bound, f"{folder} step {n}: traction = Mindlin-Deresiewicz to {bound:g} of f p0",
+              f"{err_max:.3g}")
+        # Coulomb: |q| <= f p everywhere; q = -f p in the reverse slip zone of an unloading
+        check(all(abs(q) <= f * hertz_p(a, x) * (1 + 1e-9) + 1e-9 * scale for x, q in rows),
+              f"{folder} step {n}: |q| <= f p")
+    zones = m["steps"][2]["zones"]
+    check([z["kind"] for z in zones] == ["slip", "stick", "slip"] and zones[0]["direction"] == -1,
+          f"{folder}: the unloading's zones are reverse slip, stick, reverse slip", zones)
+    c2 = hertz_width(P - (Q1 - 0.2 * f * P) / (2 * f))
+    check(abs(float(zones[1]["x_right"]) - c2 / 2) < 1e-12 * a, f"{folder}: the stick zone ends at c2/2",
+          zones[1])
+    check(abs(float(m["steps"][2]["Q"]) - 0.2 * f * P) < 1e-12 * P, f"{folder}: Q of step 3 as given")
+
+# --- the paper's punch: the issue's unloading, against pressures at the memory's widths ---------------
+shutil_prof = os.path.join(src, "profiles", "flat_rounded.prof")
+write("flat_rounded.prof", open(shutil_prof).read())
+steps = [{"contact": 12.4}, {"tangential": 20}, {"tangential": 10}, {"tangential": 5}, {"contact": 11.6},
+         {"force": 40, "tangential": 12}]
+out_lines = "".join(f'[[output]]\nfield = "{fld}"\nsteps = [1, 2, 3, 4, 5, 6]\nline = [-7, 7, 57]\n'
+                    for fld in ("pressure", "traction"))
+out_lines += '[[output]]\nfield = "ux"\nsteps = [3, 5, 6]\nline = [-20, 20, 41]\nxref = 20\n'
+out_lines += '[[output]]\nfield = "uz"\nsteps = [3, 6]\nline = [-20, 20, 41]\nxref = 20\n'
+out_lines += '[[output]]\nfield = "stress"\nsteps = [3, 6]\ngrid = { x = [-8, 8, 9], z = [-6, -0.5, 4] }\n'
+results = {}
+for backend in ("exact", ""):
+    folder = "paper_" + (backend or "compiled")
+    name = write(folder + ".scene", scene("flat_rounded.prof", steps, out_lines, backend))
+    rc, out, err = run("run", name, "-o", folder)
+    check(rc == 0, f"the paper's punch: load, unload, recede, load again ({backend or 'compiled'})", err)
+    results[folder] = rc == 0
+if all(results.values()):
+    m = manifest("paper_exact")
+    # the independent reference of step 3: q = f (p(a) - p(c1)) - 2 f (p(a) - p(c2)), where
+    # P(a) - P(c1) = Q1/f and P(a) - P(c2) = (Q1 - Q)/(2 f): the widths from the manifest's memory,
+    # their forces and pressures from eval
+    mem = m["steps"][2]["memory"]
+    widths = [float(w) for w in mem["widths"]]
+    coeffs = [float(g) for g in mem["coefficients"]]
+    check(len(widths) == 3 and coeffs == [0.5, -0.5] and widths[2] == 12.4,
+          "step 3's memory: +f on (c1, c2], -f on (c2, a]", mem)
+    rc, out, err = run("eval", "flat_rounded.prof", "--field", "force", "--backend", "exact",
+                       f"--at={widths[0]!r},{widths[1]!r},12.4")
+    Pc1, Pc2, Pa = [float(r.split(",")[1]) for r in out.strip().splitlines()[1:]]
+    check(abs((Pa - Pc1) - 20 / f) < 1e-12 * Pa, "P(a) - P(c1) = Q1/f", (Pa - Pc1))
+    check(abs((Pa - Pc2) - (20 - 10) / (2 * f)) < 1e-12 * Pa, "P(a) - P(c2) = (Q1 - Q)/(2f)", (Pa - Pc2))
+    xs = [r[0] for r in columns(os.path.join(tmp, "paper_exact", "traction_step3.csv"))]
+    at = "--at=" + ",".join(repr(x) for x in xs)
+    p = {}
+    for w in (widths[0], widths[1], 12.4):
+        rc, out, err = run("eval", "flat_rounded.prof", "--set", f"a={w!r}", "--field", "pressure",
+                           "--backend", "exact", at)
+        p[w] = [float(r.split(",")[1]) for r in out.strip().splitlines()[1:]]
+    pa, p1, p2 = p[12.4], p[widths[0]], p[widths[1]]
+    scale = max(pa)
+    for folder, bound in (("paper_exact", 1e-12), ("paper_compiled", 1e-11)):
+        rows = columns(os.path.join(tmp, folder, "traction_step3.csv"))
+        err_max = max(abs(q - (f * (pa[i] - p1[i]) - 2 * f * (pa[i] - p2[i]))) / (f * scale)
+                      for i, (x, q) in enumerate(rows))
+        check(err_max < bound, f"{folder}: the unloading's traction, the reference to {bound:g}", err_max)
+        q6 = {round(x, 9): q for x, q in rows}
+        check(q6[6.0] < 0 and q6[-6.0] < 0, f"{folder}: at x = +-6 the unloading's traction is negative",
+              (q6[6.0], q6[-6.0]))
+    # every field at every step: compiled against exact, 1e-11 of each output's scale
+    worst = (0.0, "")
+    for fname in sorted(os.listdir(os.path.join(tmp, "paper_exact"))):
+        if not fname.endswith(".csv"):
+            continue
+        E = columns(os.path.join(tmp, "paper_exact", fname))
+        C = columns(os.path.join(tmp, "paper_compiled", fname))
+        for c in range(1, len(E[0])):
+            sc = max(abs(r[c]) for r in E) or 1
+            d = max(abs(e[c] - k[c]) for e, k in zip(E, C)) / sc
+            worst = max(worst, (d, f"{fname} column {c}"))
+    check(worst[0] < 1e-11, "every field of the history: compiled = exact to 1e-11", worst)
+    # the receding step: Q unchanged, P falls; the stick zone shrinks, the memory keeps Q
+    s5 = m["steps"][4]
+    check(abs(float(s5["Q"]) - 5) < 1e-12 and float(s5["a"]) == 11.6, "step 5: the contact recedes at Q = 5",
+          s5)
+    s6 = m["steps"][5]
+    check(abs(float(s6["P"]) - 40) < 1e-12 * 40 and abs(float(s6["Q"]) - 12) < 1e-12, "step 6: P = 40, Q = 12",
+          s6)
+
+# --- errors: their place, their reason, exit 4 for a sliding punch ------------------------------------
+name = write("mixed.scene", scene("flat_rounded.prof", [{"contact": 12}], "") + "[[normal]]\ncontact = 12\n")
+rc, out, err = run("run", name, "-o", "mixed")
+check(rc == 3 and "not both" in err and "mixed.scene:" in err, "[[step]] beside [[normal]]: refused with its place",
+      err)
+name = write("slides.scene", scene("flat_rounded.prof", [{"contact": 12.4}, {"tangential": -30}], ""))
+rc, out, err = run("run", name, "-o", "slides")
+check(rc == 4 and "step 2" in err and "slides" in err, "|Q| >= f P: refused naming the step (exit 4)", err)
+check(not os.path.exists(os.path.join(tmp, "slides")), "a refused history writes nothing")
+name = write("recede.scene", scene("flat_rounded.prof", [{"contact": 12.4}, {"tangential": 20},
+                                                         {"contact": 10.8}], ""))
+rc, out, err = run("run", name, "-o", "recede")
+check(rc == 4 and "step 3" in err, "a receding contact that cannot hold Q: refused at its step", err)
+name = write("empty.scene", scene("flat_rounded.prof", [{"contact": 12.4}], "") + "[[step]]\n")
+rc, out, err = run("run", name, "-o", "empty")
+check(rc == 3 and "sets 'contact' or 'force'" in err, "an empty [[step]]: refused", err)
+name = write("first.scene", scene("flat_rounded.prof", [{"tangential": 3}], ""))
+rc, out, err = run("run", name, "-o", "first")
+check(rc == 3 and "first [[step]] needs a normal load" in err, "a first step without a normal load: refused", err)
+rc, out, err = run("sweep", write("sw.scene", scene("flat_rounded.prof", [{"contact": 12.4}, {"tangential": 3}],
+                                                   "")), "--vary", "friction=0.4,0.5", "-o", "sw.csv")
+check(rc == 2 and "[[step]]" in err, "sweep: a [[step]] history is refused with the reason", err)
+
+sys.exit(report())
