@@ -72,6 +72,9 @@ struct Scene {
     std::vector<OutputRequest> outputs;
     std::vector<PlotRequest> plots;
     std::optional<TableRequest> table;  // [table]
+    // [history] xref: the datum of the punch's tangential displacement in history.csv ([[step]]
+    // scenes); absent: 10 contact lengths right of the largest contact's right edge
+    std::optional<GiNaC::numeric> history_xref;
     int digits = 17;
     // "exact", or "compiled": every output from generated kernels in double precision, grids
     // spread over all cores (the load history is solved on the exact backend), or "quadrature":

@@ -402,6 +402,13 @@ Scene load_scene(const std::string& path) {
         for (const toml::node& e : *arr) s.plots.push_back(read_plot(r, s, e));
     }
     if (const toml::node* t = doc.get("table")) s.table = read_table(r, s, *t);
+    if (const toml::node* h = doc.get("history")) {
+        const toml::table& t = r.table(*h, "[history]");
+        r.only(t, {"xref"}, "[history]");
+        if (s.steps.empty() || s.steps[0].kind != LoadStep::Kind::general)
+            throw r.error(*h, "[history] belongs to a history of [[step]] entries");
+        s.history_xref = r.optional_number(t, "xref");
+    }
     for (const LoadStep& st : s.steps)
         if (st.kind == LoadStep::Kind::tangential && !s.friction.is_positive())
             throw ProfileError(st.where, "a [[tangential]] step needs friction > 0 in [material]");

@@ -189,10 +189,24 @@ std::vector<OutputRequest> scene_outputs(const Scene& scene) {
 
 // The closed forms a scene needs: the admissibility checks' (every step is checked) and its
 // outputs' fields', in the order of FieldKind.
+// Whether the scene's history is of [[step]] entries: it writes history.csv, whose punch
+// displacement is the field ux.
+bool general_history(const Scene& scene) {
+    return !scene.steps.empty() && scene.steps[0].kind == LoadStep::Kind::general;
+}
+
+// The fields the scene evaluates: its outputs' and plots', and ux for history.csv.
+std::vector<std::string> evaluated_fields(const Scene& scene) {
+    std::vector<std::string> all;
+    for (const OutputRequest& o : scene_outputs(scene)) all.push_back(o.field);
+    if (general_history(scene)) all.push_back("ux");
+    return all;
+}
+
 std::vector<std::string> needed_closed_forms(const Scene& scene) {
     std::set<FieldKind> k(admissibility_closed_forms().begin(), admissibility_closed_forms().end());
-    for (const OutputRequest& o : scene_outputs(scene))
-        for (const FieldKind f : find_field(o.field)->closed_forms) k.insert(f);
+    for (const std::string& field : evaluated_fields(scene))
+        for (const FieldKind f : find_field(field)->closed_forms) k.insert(f);
     std::vector<std::string> names;
     for (const FieldKind f : k) names.push_back(field_name(f));
     return names;
@@ -294,6 +308,41 @@ nlohmann::json draw_plots(const Scene& scene, RunReport& report, const OutputFol
         report.warnings.push_back("figures not drawn: " + *failed +
                                   "; their data and gnuplot scripts are in the output folder");
     return records;
+}
+
+// history.csv of a [[step]] scene: each step's loads, contact, stick zone, slip direction and the
+// punch's tangential displacement relative to the datum xref (the Q-delta loop): ux at a point of
+// the region that never slipped, inside the memory's narrowest width, which moves with the punch.
+// After full slip (stick length 0) no point is left that did not slip: the column is empty.
+// `ux(a, memory, x, xref)`: the value on the scene's backend, as printed. The manifest's record.
+nlohmann::json write_history(const Scene& scene, RunReport& report, const OutputFolder& out, ExactBackend& b,
+                             int digits,
+                             const std::function<std::string(const numeric&, const FrictionMemory<numeric>&,
+                                                             const numeric&, const numeric&)>& ux) {
+    numeric widest = 0;
+    for (const StepState& s : report.steps) widest = std::max(widest, s.a);
+    const numeric xref = scene.history_xref ? *scene.history_xref : b.frame_x0(widest) + 11 * widest;
+    std::string csv = "step,a,P,Q,x_left,x_right,stick_left,stick_right,slip,delta\n";
+    for (const StepState& s : report.steps) {
+        const numeric x0 = b.frame_x0(s.a);
+        const numeric stick = s.slip ? s.slip->width : s.a;
+        const bool held = b.has_contact(stick) && stick.is_positive();
+        const numeric s0 = held ? b.frame_x0(stick) : x0;
+        std::optional<numeric> inside;  // a point that never slipped
+        if (s.memory.empty()) inside = x0 + s.a / 2;
+        else if (const numeric& w = s.memory.width.front(); w.is_positive() && b.has_contact(w))
+            inside = b.frame_x0(w) + w / 2;
+        csv += std::to_string(s.number) + "," + decimal(s.a, digits) + "," + decimal(s.P, digits) + "," +
+               decimal(s.Q.value_or(0), digits) + "," + decimal(x0, digits) + "," + decimal(x0 + s.a, digits) + "," +
+               (held ? decimal(s0, digits) + "," + decimal(s0 + stick, digits) : std::string(",")) + "," +
+               std::to_string(s.slip ? s.slip->sign : 0) + "," + (inside ? ux(s.a, s.memory, *inside, xref) : "") +
+               "\n";
+    }
+    out.write("history.csv", csv);
+    report.files.push_back("history.csv");
+    return {{"file", "history.csv"},
+            {"xref", decimal(xref, digits)},
+            {"columns", "step,a,P,Q,x_left,x_right,stick_left,stick_right,slip,delta"}};
 }
 
 }  // namespace
@@ -429,10 +478,10 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
     // cannot be built and the scene did not ask for them, the exact backend instead
     std::unique_ptr<QuadratureRoutes> routes;  // the quadrature backend's derivation (outlives cb)
     std::unique_ptr<CompiledBackend> cb;
-    if (compiled && !scene_outputs(scene).empty()) {
+    if (compiled && !evaluated_fields(scene).empty()) {
         std::vector<FieldKind> fields;
-        for (const OutputRequest& o : scene_outputs(scene)) {
-            const std::vector<FieldKind>& k = find_field(o.field)->closed_forms;
+        for (const std::string& field : evaluated_fields(scene)) {
+            const std::vector<FieldKind>& k = find_field(field)->closed_forms;
             fields.insert(fields.end(), k.begin(), k.end());
         }
         try {
@@ -586,6 +635,19 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
             const numeric x0 = b.frame_x0(a);
             return std::pair{x0.to_double(), (x0 + a).to_double()};
         });
+        nlohmann::json history;  // null but for [[step]] scenes
+        if (general_history(scene))
+            history = write_history(
+                scene, report, out, b, digits,
+                [&](const numeric& a, const FrictionMemory<numeric>& mem, const numeric& x, const numeric& xref) {
+                    if (!compiled) return decimal(m.ux_line(a, mem, {x}, xref, beta)[0], digits);
+                    double v = 0;
+                    const double xd = x.to_double();
+                    kernels().ux_line(a.to_double(), in_doubles(mem), beta.to_double(), &xd, 1, xref.to_double(), &v);
+                    if (!std::isfinite(v))
+                        v = exact_double([&] { return m.ux_line(a, mem, {x}, xref, beta)[0]; }, "history.csv");
+                    return format_double(v, digits);
+                });
         for (int k = 0; k <= static_cast<int>(FieldKind::gap); ++k)
             if (d.derived(static_cast<FieldKind>(k))) report.derived.push_back(field_name(static_cast<FieldKind>(k)));
         std::vector<std::string> fields;  // the outputs' fields, each once
@@ -629,7 +691,7 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
             params[p.name] = decimal(it != scene.parameters.end() ? it->second : p.value, digits);
         }
         report.files.push_back("manifest.json");
-        const nlohmann::json manifest = {
+        nlohmann::json manifest = {
             {"generator", output_generator},
             {"version", PUNCHLINE_VERSION},
             {"scene", scene.file},
@@ -650,6 +712,7 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
             {"warnings", report.warnings},
             {"files", report.files},  // everything in the folder: what a later run may replace
         };
+        if (!history.is_null()) manifest["history"] = history;
         out.write("manifest.json", manifest.dump(2) + "\n");
     }
     out.commit();

@@ -119,6 +119,27 @@ for backend, bound in (("exact", 1e-12), ("", 1e-11)):
     check(abs(float(zones[1]["x_right"]) - c2 / 2) < 1e-12 * a, f"{folder}: the stick zone ends at c2/2",
           zones[1])
     check(abs(float(m["steps"][2]["Q"]) - 0.2 * f * P) < 1e-12 * P, f"{folder}: Q of step 3 as given")
+    # history.csv: the punch's displacement delta (the Q-delta loop). The memory is linear in it: the
+    # cycle closes (step 5 = step 2), -Q1 mirrors +Q1 about the unloaded state, and unloading follows
+    # Masing's rule, delta(Q) - delta(0) = (delta(Q1) - delta(0)) - 2 delta_load((Q1 - Q)/2), with
+    # delta_load from a loading alone to (Q1 - Q)/2
+    h = [line.strip().split(",") for line in open(os.path.join(tmp, folder, "history.csv"))][1:]
+    delta = {int(r[0]): float(r[9]) for r in h}
+    scale = abs(delta[2] - delta[1])
+    check(m["history"]["file"] == "history.csv" and len(h) == 6, f"{folder}: history.csv, a row per step",
+          m.get("history"))
+    check(abs(delta[5] - delta[2]) < 1e-12 * scale, f"{folder}: the loop closes", (delta[5], delta[2]))
+    check(abs(delta[2] + delta[4] - 2 * delta[1]) < 1e-12 * scale, f"{folder}: -Q1 mirrors +Q1",
+          (delta[1], delta[2], delta[4]))
+    check(delta[3] < delta[2] and delta[2] > delta[1] and delta[4] < delta[1], f"{folder}: delta follows Q",
+          delta)
+    load = write(folder + "_load.scene",
+                 scene("hertz.prof", [{"contact": a}, {"tangential": (Q1 - 0.2 * f * P) / 2}], "", backend))
+    rc, out, err = run("run", load, "-o", folder + "_load")
+    hl = [line.strip().split(",") for line in open(os.path.join(tmp, folder + "_load", "history.csv"))][1:]
+    dl = float(hl[1][9]) - float(hl[0][9])
+    check(abs((delta[3] - delta[1]) - ((delta[2] - delta[1]) - 2 * dl)) < 1e-11 * scale,
+          f"{folder}: unloading follows Masing's rule", (delta[3] - delta[1], delta[2] - delta[1], dl))
 
 # --- the paper's punch: the issue's unloading, against pressures at the memory's widths ---------------
 shutil_prof = os.path.join(src, "profiles", "flat_rounded.prof")
