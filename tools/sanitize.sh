@@ -22,19 +22,22 @@ else
   meson configure build-asan -Dcpp_args="$args"
 fi
 meson compile -C build-asan
-# CLN's exact arithmetic is several times slower under the sanitizers. The Python module loads into
-# an uninstrumented interpreter: the sanitizers' runtimes are preloaded for it (they must come first),
-# and LeakSanitizer is off there (CPython does not free its own allocations at exit by design).
+# CLN's exact arithmetic is several times slower under the sanitizers. The Python module test and
+# the install test load the instrumented library into uninstrumented programs (CPython, a consumer
+# built against the installed headers): the sanitizers' runtimes are preloaded for them (they must
+# come first), LeakSanitizer off there (CPython does not free its own allocations at exit).
 tests=("$@")
 [ ${#tests[@]} -gt 0 ] ||
   mapfile -t tests < <(meson test -C build-asan --list 2>/dev/null | grep -E "^[A-Za-z0-9_.-]+$")
-others=() python=0
-for t in "${tests[@]}"; do if [ "$t" = python ]; then python=1; else others+=("$t"); fi; done
+others=() preloaded=()
+for t in "${tests[@]}"; do
+  case $t in python | install) preloaded+=("$t") ;; *) others+=("$t") ;; esac
+done
 status=0
 [ ${#others[@]} -eq 0 ] || meson test -C build-asan --print-errorlogs --timeout-multiplier 8 "${others[@]}" || status=1
-if [ $python = 1 ]; then
+if [ ${#preloaded[@]} -gt 0 ]; then
   LD_PRELOAD="$(gcc -print-file-name=libasan.so) $(gcc -print-file-name=libubsan.so)" \
     ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0" \
-    meson test -C build-asan --print-errorlogs --timeout-multiplier 8 python || status=1
+    meson test -C build-asan --print-errorlogs --timeout-multiplier 8 "${preloaded[@]}" || status=1
 fi
 exit $status

@@ -170,6 +170,12 @@ with open(one, "rb") as f1, open(two, "rb") as f2:
     check("1 thread and 2 threads: the same bytes", f1.read() == f2.read())
 if with_mpi:
     mpirun = ["mpirun", "--oversubscribe", "-np", "2"] + (["--allow-run-as-root"] if os.geteuid() == 0 else [])
+    # OpenMPI does not free what MPI_Init allocates (its plugins' tables, some in plugins unloaded at
+    # exit): under tools/sanitize.sh the ranks run without LeakSanitizer (ASan and UBSan stay on); the
+    # same study runs with it in one process above
+    mpi_env = dict(os.environ)
+    if "detect_leaks=1" in mpi_env.get("ASAN_OPTIONS", ""):
+        mpi_env["ASAN_OPTIONS"] += ":detect_leaks=0"
     with open(one, "rb") as f:
         want = f.read()
     with open(os.path.join(work, "one.json")) as f:
@@ -178,7 +184,7 @@ if with_mpi:
         path = os.path.join(work, f"mpi_{schedule}.csv")
         p = subprocess.run(mpirun + [exe, "sweep", scene, "--vary", "R=40:120:9", "--vary", "friction=0.2:0.6:3",
                                      "--threads", "1", "--schedule", schedule, "-o", path],
-                           capture_output=True, text=True, timeout=900, cwd=work)
+                           capture_output=True, text=True, timeout=900, cwd=work, env=mpi_env)
         check(f"mpirun -np 2 ({schedule}) runs", p.returncode == 0, p.stdout + p.stderr)
         check(f"mpirun ({schedule}): 2 ranks", "on 2 ranks" in p.stdout and p.stdout.count("swept") == 1, p.stdout)
         with open(path, "rb") as f:
@@ -194,7 +200,7 @@ if with_mpi:
     with open(kept, "w") as f:
         f.write("mine\n")
     p = subprocess.run(mpirun + [exe, "sweep", scene, "--vary", "R=60,80", "-o", kept], capture_output=True,
-                       text=True, timeout=900, cwd=work)
+                       text=True, timeout=900, cwd=work, env=mpi_env)
     check("mpirun: a refused destination, exit 2", p.returncode == 2, p.stdout + p.stderr)
     check("mpirun: said once", p.stderr.count("--force") == 1, p.stderr)
     # an error every rank finds: rank 0 says it before any rank exits (mpirun ends the job at the first)
@@ -202,7 +208,7 @@ if with_mpi:
     with open(bad, "w") as f:
         f.write('profile = "no-such.prof"\n')
     p = subprocess.run(mpirun + [exe, "sweep", bad, "--vary", "R=60,80", "-o", os.path.join(work, "bad.csv")],
-                       capture_output=True, text=True, timeout=900, cwd=work)
+                       capture_output=True, text=True, timeout=900, cwd=work, env=mpi_env)
     check("mpirun: a scene error, exit 3", p.returncode == 3, p.stdout + p.stderr)
     check("mpirun: the scene error said once", p.stderr.count("no-such.prof' not found") == 1, p.stderr)
     with open(kept) as f:
