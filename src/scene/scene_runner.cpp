@@ -262,8 +262,16 @@ std::vector<std::pair<Figure, std::vector<std::string>>> plot_figures(
     return figures;
 }
 
-// The stick and slip zones at the end of a general step: the stick zone is the flat punch of the
-// slip zone's inner width (the whole contact when the step ended sticking), the slip zones the
+// The stick zone's ends at the end of a general step: the flat punch of the slip zone's inner width,
+// the whole contact when the step ended sticking; none after full slip (no contact of that width).
+std::optional<std::pair<numeric, numeric>> stick_zone(ExactBackend& b, const StepState& s) {
+    const numeric width = s.slip ? s.slip->width : s.a;
+    if (!width.is_positive() || !b.has_contact(width)) return std::nullopt;
+    const numeric x0 = b.frame_x0(width);
+    return std::pair{x0, numeric(x0 + width)};
+}
+
+// The stick and slip zones at the end of a general step: the stick zone, and the slip zones the
 // rest of the contact, each with the direction of its slip (the sign of the traction there).
 nlohmann::json zones_record(ExactBackend& b, const StepState& s, int digits) {
     nlohmann::json zones = nlohmann::json::array();
@@ -274,14 +282,15 @@ nlohmann::json zones_record(ExactBackend& b, const StepState& s, int digits) {
         zones.push_back(z);
     };
     const numeric x0 = b.frame_x0(s.a), x1 = x0 + s.a;
-    if (!s.slip || !b.has_contact(s.slip->width)) {
-        zone(s.slip ? "slip" : "stick", x0, x1, s.slip ? s.slip->sign : 0);
+    const int sign = s.slip ? s.slip->sign : 0;
+    const auto stick = stick_zone(b, s);
+    if (!stick) {
+        zone("slip", x0, x1, sign);
         return zones;
     }
-    const numeric c0 = b.frame_x0(s.slip->width), c1 = c0 + s.slip->width;
-    zone("slip", x0, c0, s.slip->sign);
-    zone("stick", c0, c1, 0);
-    zone("slip", c1, x1, s.slip->sign);
+    zone("slip", x0, stick->first, sign);
+    zone("stick", stick->first, stick->second, 0);
+    zone("slip", stick->second, x1, sign);
     return zones;
 }
 
@@ -322,27 +331,24 @@ nlohmann::json write_history(const Scene& scene, RunReport& report, const Output
     numeric widest = 0;
     for (const StepState& s : report.steps) widest = std::max(widest, s.a);
     const numeric xref = scene.history_xref ? *scene.history_xref : b.frame_x0(widest) + 11 * widest;
-    std::string csv = "step,a,P,Q,x_left,x_right,stick_left,stick_right,slip,delta\n";
+    const std::string columns = "step,a,P,Q,x_left,x_right,stick_left,stick_right,slip,delta";
+    std::string csv = columns + "\n";
     for (const StepState& s : report.steps) {
         const numeric x0 = b.frame_x0(s.a);
-        const numeric stick = s.slip ? s.slip->width : s.a;
-        const bool held = b.has_contact(stick) && stick.is_positive();
-        const numeric s0 = held ? b.frame_x0(stick) : x0;
+        const auto stick = stick_zone(b, s);
         std::optional<numeric> inside;  // a point that never slipped
         if (s.memory.empty()) inside = x0 + s.a / 2;
         else if (const numeric& w = s.memory.width.front(); w.is_positive() && b.has_contact(w))
             inside = b.frame_x0(w) + w / 2;
         csv += std::to_string(s.number) + "," + decimal(s.a, digits) + "," + decimal(s.P, digits) + "," +
                decimal(s.Q.value_or(0), digits) + "," + decimal(x0, digits) + "," + decimal(x0 + s.a, digits) + "," +
-               (held ? decimal(s0, digits) + "," + decimal(s0 + stick, digits) : std::string(",")) + "," +
+               (stick ? decimal(stick->first, digits) + "," + decimal(stick->second, digits) : std::string(",")) + "," +
                std::to_string(s.slip ? s.slip->sign : 0) + "," + (inside ? ux(s.a, s.memory, *inside, xref) : "") +
                "\n";
     }
     out.write("history.csv", csv);
     report.files.push_back("history.csv");
-    return {{"file", "history.csv"},
-            {"xref", decimal(xref, digits)},
-            {"columns", "step,a,P,Q,x_left,x_right,stick_left,stick_right,slip,delta"}};
+    return {{"file", "history.csv"}, {"xref", decimal(xref, digits)}, {"columns", columns}};
 }
 
 }  // namespace
@@ -440,12 +446,11 @@ std::vector<StepState> solve_history(const Scene& scene, ExactBackend& b, ExactM
         }
         history.state().memory(s.memory.width, s.memory.g);
         if (st.kind == LoadStep::Kind::tangential && !s.astar)  // unloading: the stick zone of the reverse slip
-            s.astar = history.state().slipping ? history.state().slip.width : a;
+            s.astar = history.state().slip ? history.state().slip->width : a;
         if (s.astar && b.has_contact(*s.astar)) b.check_admissible(*s.astar);
-        if (st.kind == LoadStep::Kind::general && history.state().slipping) {
-            const numeric c = history.state().slip.width;
-            if (b.has_contact(c)) b.check_admissible(c);
-            s.slip = SlipState{c, history.state().slip.sign};
+        if (const auto& slip = history.state().slip; st.kind == LoadStep::Kind::general && slip) {
+            if (b.has_contact(slip->width)) b.check_admissible(slip->width);
+            s.slip = SlipState{slip->width, slip->sign};
         }
         s.a = a;
         s.P = P;

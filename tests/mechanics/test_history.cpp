@@ -108,7 +108,7 @@ TEST_CASE("tangential loading and unloading at constant P: Mindlin and Deresiewi
     to(h, n, a, Q1);
     // loading: c1/a = sqrt(1 - Q1/(f P))
     CHECK(boundary(h.state(), f) == doctest::Approx(a * std::sqrt(1 - Q1 / (f * P))).epsilon(1e-12));
-    CHECK(h.state().slipping);
+    CHECK(h.state().slip);
     for (const double Q : {0.4 * f * P, 0.0, -0.3 * f * P}) {
         History u = h;
         to(u, n, a, Q);
@@ -119,7 +119,7 @@ TEST_CASE("tangential loading and unloading at constant P: Mindlin and Deresiewi
         CHECK(coefficient(u.state(), 0.99 * c2) == f);
         CHECK(coefficient(u.state(), 0.5 * boundary(h.state(), f)) == 0);
         CHECK(tangential_force(u.state(), n, f) == doctest::Approx(Q).epsilon(1e-12).scale(P));
-        CHECK(u.state().slip.sign == -1);
+        CHECK(u.state().slip->sign == -1);
     }
 }
 
@@ -155,7 +155,7 @@ TEST_CASE("proportional loading: below f every width sticks with Q/P, above f th
     for (const double a : {0.5, 1.0, 2.0}) to(below, n, a, 0.3 * n.P(a));
     CHECK(below.state().pieces.size() == 1);
     CHECK(below.state().pieces[0].g == doctest::Approx(0.3));
-    CHECK_FALSE(below.state().slipping);
+    CHECK_FALSE(below.state().slip);
     // above f after a normal preload P0: Q = k (P - P0) with k > f; the slip zone (c, a] at f,
     // f (P - P(c)) = Q
     History above(n, f, 1e-13);
@@ -163,13 +163,13 @@ TEST_CASE("proportional loading: below f every width sticks with Q/P, above f th
     const double P0 = n.P(1.0), k = 0.6, a = 1.4, P = n.P(a), Q = k * (P - P0);
     to(above, n, a, Q);
     CHECK(boundary(above.state(), f) == doctest::Approx(n.width_at(P - Q / f)).epsilon(1e-12));
-    CHECK(above.state().slipping);
+    CHECK(above.state().slip);
     CHECK(tangential_force(above.state(), n, f) == doctest::Approx(Q).epsilon(1e-12));
     // a normal increase at constant Q: the new widths carry nothing, nothing slips
     History more = above;
     to(more, n, 1.8, Q);
     CHECK(coefficient(more.state(), 1.6) == 0);
-    CHECK_FALSE(more.state().slipping);
+    CHECK_FALSE(more.state().slip);
     CHECK(tangential_force(more.state(), n, f) == doctest::Approx(Q).epsilon(1e-12));
 }
 

@@ -34,11 +34,6 @@ struct Memory {
             if (g[k] != 0) return true;
         return false;
     }
-    // -omega_j = g_j - g_j-1, each difference formed once (g_0 itself at the narrowest width)
-    R rise(std::size_t j) const {
-        if (j == pieces) return R(-g[j - 1]);
-        return j == 0 ? g[0] : R(g[j] - g[j - 1]);
-    }
     R weight(std::size_t j) const { return j == pieces ? g[j - 1] : j == 0 ? R(-g[0]) : R(g[j - 1] - g[j]); }
 };
 
@@ -55,26 +50,19 @@ inline Memory<typename V::value_type> memory_of(const V& width, const V& g) {
 template <class C, class R, class At, class Contact>
 inline C total_potential(const C& at_a, const R& a, const Memory<R>& m, const At& at, const Contact& contact,
                          const C& i, int sign = 1) {
-    if (!m.loaded()) return sign > 0 ? at_a : C(-at_a);
+    auto value = [&](const C& v) { return sign > 0 ? v : C(-v); };
+    if (!m.loaded()) return value(at_a);
     std::size_t top = m.pieces;  // the widest width, folded into phi(a)'s factor when it is a
     const bool at_contact = m.width[top] == a;
     const R g_top = sign > 0 ? m.g[top - 1] : R(-m.g[top - 1]);
-    C r = at_contact ? C((R(1) + i * g_top) * (sign > 0 ? at_a : C(-at_a))) : (sign > 0 ? at_a : C(-at_a));
+    C r = at_contact ? C((R(1) + i * g_top) * value(at_a)) : value(at_a);
+    // r -= i (-omega_j) phi(w_j): the negation is exact, so each difference is the one written
     for (std::size_t j = at_contact ? top : top + 1; j-- > 0;) {
         if (!contact(j)) continue;
-        const R rise = sign > 0 ? m.rise(j) : R(-m.rise(j));
-        r -= i * rise * (sign > 0 ? at(j) : C(-at(j)));
+        const R w = m.weight(j), rise = sign > 0 ? R(-w) : w;
+        r -= i * rise * value(at(j));
     }
     return r;
-}
-
-// The same for monotonic loading to stick length a* (`stick`: a* has a contact), phi(a*) given.
-template <class C, class R>
-inline C total_potential(const C& at_a, const C& at_astar, const R& f, bool stick, const C& i) {
-    const R width[2] = {R(0), R(1)}, g[1] = {f};
-    const Memory<R> m{width, g, 1};
-    return total_potential(
-        at_a, R(1), m, [&](std::size_t) { return at_astar; }, [&](std::size_t j) { return j == 1 || stick; }, i);
 }
 
 // One term of a surface displacement: c (v(len, x) - v(len, xref)), v = F (`force`) or u.

@@ -25,6 +25,7 @@
 #define PUNCHLINE_RUNTIME_HISTORY
 
 #include <cstddef>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -52,8 +53,7 @@ template <class R>
 struct HistoryState {
     R a = R(0), P = R(0), Q = R(0);
     std::vector<HistoryPiece<R>> pieces;  // narrowest first
-    bool slipping = false;                // the last step ended with a slip zone
-    SlipZone<R> slip{R(0), 0};
+    std::optional<SlipZone<R>> slip;      // where the last step ended slipping, if it did
     // the memory the fields read (friction.hpp): widths and coefficients, zero pieces at either
     // end left out
     void memory(std::vector<R>& width, std::vector<R>& g) const {
@@ -84,7 +84,7 @@ public:
     void step(const R& a1, const R& P1, const R& Q1) {
         if (history_abs(Q1) > f_ * P1 + scale() * tol_)
             throw HistoryRefusal("|Q| exceeds f P: the punch slides, no stick zone holds it");
-        s_.slipping = false;
+        s_.slip.reset();
         if (a1 == s_.a) slip_by(Q1 - s_.Q);
         else if (s_.a < a1) advance(a1, Q1);
         else recede(a1, Q1);
@@ -95,7 +95,7 @@ public:
     // Monotonic loading at constant P to stick length c: every width above c slips to +f (the
     // form `stick = a*`, which says where the stick zone ends, not which force it carries).
     void slip_to(const R& c) {
-        s_.slipping = false;
+        s_.slip.reset();
         size_t k = piece_of(c);
         if (k == s_.pieces.size()) return;
         if (stick_end() < c)
@@ -104,7 +104,7 @@ public:
                 "tangential force instead");
         split_at(k, c);
         for (size_t j = k + (c == lower(k) ? 0 : 1); j < s_.pieces.size(); ++j) s_.pieces[j].g = f_;
-        s_.slipping = c < s_.a, s_.slip = {c, 1};
+        if (c < s_.a) s_.slip = SlipZone<R>{c, 1};
         merge();
     }
 
@@ -115,7 +115,6 @@ private:
 
     R scale() const { return f_ * s_.P + history_abs(s_.Q); }
     R lower(size_t k) const { return k == 0 ? R(0) : s_.pieces[k - 1].upper; }
-    bool close(const R& x, const R& y) const { return history_abs(x - y) <= tol_ * (f_ + history_abs(y)); }
 
     // the piece whose widths hold c (pieces.size() if c is the contact or beyond)
     size_t piece_of(const R& c) const {
@@ -156,7 +155,7 @@ private:
         for (size_t k = s_.pieces.size(); k-- > 0;) {
             HistoryPiece<R>& p = s_.pieces[k];
             if (history_abs(left) <= close_enough) {  // a turning point reached: erased, no sliver left
-                if (k + 1 < s_.pieces.size()) s_.slipping = true, s_.slip = {p.upper, sign};
+                if (k + 1 < s_.pieces.size()) s_.slip = SlipZone<R>{p.upper, sign};
                 return;
             }
             const R room = (limit - p.g) * p.force;  // what the whole piece can still take
@@ -164,7 +163,7 @@ private:
                 const R c = n_.width_below(p.upper, R(limit - p.g), left);
                 split_at(k, c);
                 set_above(c, limit);
-                s_.slipping = true, s_.slip = {c, sign};
+                s_.slip = SlipZone<R>{c, sign};
                 return;
             }
             left -= room;
@@ -172,7 +171,7 @@ private:
         }
         if (history_abs(left) > close_enough)
             throw HistoryRefusal("|Q| reaches f P: the punch slides, no stick zone holds it");
-        s_.slipping = true, s_.slip = {R(0), sign};  // the limit, full slip (stick = 0)
+        s_.slip = SlipZone<R>{R(0), sign};  // the limit, full slip (stick = 0)
     }
     void set_above(const R& c, const R& limit) {
         for (HistoryPiece<R>& p : s_.pieces)
@@ -190,7 +189,7 @@ private:
         const R limit = k > 0 ? f_ : R(-f_);
         s_.pieces.push_back({a1, e, limit});
         slip_by(Q1 - (s_.Q + limit * e));
-        if (!s_.slipping) s_.slipping = true, s_.slip = {s_.a, k > 0 ? 1 : -1};
+        if (!s_.slip) s_.slip = SlipZone<R>{s_.a, k > 0 ? 1 : -1};
     }
 
     // Falling P from a to a1: the event-driven receding step (see the top of this file). The slip
@@ -238,8 +237,7 @@ private:
             remove_top(d, last ? &a1 : nullptr);
         }
         s_.pieces.back().upper = a1;
-        if (sign != 0 && s_.pieces.back().g == R(sign) * f_)
-            s_.slipping = true, s_.slip = {lower(s_.pieces.size() - 1), sign};
+        if (sign != 0 && s_.pieces.back().g == R(sign) * f_) s_.slip = SlipZone<R>{lower(s_.pieces.size() - 1), sign};
     }
     // the top `amount` of piece j's force to the slip zone's coefficient (the zone on top: merged in)
     void convert(size_t j, const R& amount, const R& limit) {

@@ -240,7 +240,10 @@ void potentials_line(const PotentialLine& L, const PotentialKernels& k, const Sp
 // The stresses at n points x + i z (out[4i .. 4i + 3]) under a memory (coulomb.hpp): phi and phi' at
 // a and at each of the memory's widths with a contact from `potentials(len, w, phi, dphi, m)`, a
 // chunk of points at a time, combined into the total potential as runtime/coulomb.hpp's
-// total_potential, then stresses_from_potentials. `contact(len)`: a contact of that length exists.
+// total_potential, then stresses_from_potentials. Phibar comes from the symmetry of real densities,
+// phi(conj w) = -conj(phi(w)), which makes it the total potential of -phi with the coefficients
+// negated (no evaluation at conj w; the exact mechanics evaluate it there, a check of the symmetry).
+// `contact(len)`: a contact of that length exists.
 template <class Potentials, class Contact>
 void stress_line(const Potentials& potentials, const Contact& contact, double a, const Memory<double>& mem,
                  const double* x, const double* z, size_t n, double nu, bool plane_strain, double* out) {

@@ -8,8 +8,7 @@
 //   c1 = (sx + sz)/2 = Phi + conj(Phi) = 2 Re Phi,
 //   d1 = (sz - sx)/2 + i txz = (conj(w) - w) Phi'(w) - Phibar(w) - Phi(w), conj(w) - w = -2 i Im w
 //   von Mises^2 = c1^2 + 3 |d1|^2 (plane stress), (1 - 2 nu)^2 c1^2 + 3 |d1|^2 (plane strain)
-// Under tangential load Phi is the total potential (1 + i f) phi(a) - i f phi(a*) (J22).
-// Needs runtime/coulomb.hpp included (or pasted) before it: total_potential.
+// Under tangential load Phi is the total potential of runtime/coulomb.hpp (J22).
 // Include guard, not #pragma once: the text is also pasted into exported headers.
 #ifndef PUNCHLINE_RUNTIME_STRESSES
 #define PUNCHLINE_RUNTIME_STRESSES
@@ -34,18 +33,6 @@ inline void stresses_from_potentials(const C& w, const C& phi, const C& dphi, co
     out[1] = c1 + dr;
     out[2] = di;
     out[3] = sqrt(mean * mean + 3 * (dr * dr + di * di));
-}
-
-// The stresses at w from phi and phi' at a and (in a stick zone: `stick`) at a*, friction f:
-// Phibar from the symmetry of real densities, phi(conj w) = -conj(phi(w)), which makes it the
-// total potential of -phi with -f (no evaluation at conj w). The compiled back end and exported
-// headers call this; the exact mechanics evaluate Phibar at conj w instead (a check of the symmetry).
-template <class C, class R>
-inline void stresses_at(const C& w, const C& phi, const C& dphi, const C& phis, const C& dphis, const R& f, bool stick,
-                        const R& nu, bool plane_strain, const C& i, R* out) {
-    const C p = total_potential(phi, phis, f, stick, i), dp = total_potential(dphi, dphis, f, stick, i);
-    const C pbar = total_potential(C(-phi), C(-phis), R(-f), stick, i);
-    stresses_from_potentials(w, p, dp, pbar, nu, plane_strain, i, out);
 }
 
 }  // namespace punchline_runtime
