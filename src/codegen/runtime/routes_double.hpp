@@ -258,7 +258,9 @@ void stress_line(const Potentials& potentials, const Contact& contact, double a,
     // (monotonic loading: no allocation for a point's stresses), a longer memory allocates
     std::vector<cd> more(widths > 2 ? 2 * widths * chunk : 0);
     cd* const at = widths > 2 ? more.data() : static_cast<cd*>(two);
-    std::vector<char> has(widths);
+    char has_two[2];  // whether width j's potentials are needed: on the stack for two widths, too
+    std::vector<char> has_more(widths > 2 ? widths : 0);
+    char* const has = widths > 2 ? has_more.data() : has_two;
     for (size_t j = 0; j < widths; ++j)  // the widest folded into phi(a)'s factor when it is a
         has[j] = mem.loaded() && !(j == mem.pieces && mem.width[j] == a) && contact(mem.width[j]);
     for (size_t start = 0; start < n; start += chunk) {
