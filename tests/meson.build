@@ -58,11 +58,6 @@ test('clang', python3, args : [files('build/check_clang.py'), meson.project_buil
 test('cli', python3, args : [files('cli/test_cli.py'), punchline_exe, meson.project_source_root()], timeout : 900,
   env : ['PUNCHLINE_CACHE=' + meson.current_build_dir() / 'kernel-cache'])
 
-# load histories of [[step]] entries: Mindlin-Deresiewicz in closed form, the memory's pressures, both
-# backends, refused histories
-test('history_cli', python3, args : [files('cli/test_history.py'), punchline_exe, meson.project_source_root()],
-  timeout : 900, env : ['PUNCHLINE_CACHE=' + meson.current_build_dir() / 'kernel-cache'])
-
 # reference tables: every value against eval --backend exact with 20 more digits; errors; output safety
 test('table', python3, args : [files('cli/test_table.py'), punchline_exe, meson.project_source_root()],
   timeout : 900, env : ['PUNCHLINE_CACHE=' + meson.current_build_dir() / 'kernel-cache'])
@@ -88,6 +83,13 @@ py_numeric = pymod.find_installation('python3', modules : numeric_modules, requi
 if not py_numeric.found()
   py_numeric = pymod.find_installation('/usr/bin/python3', modules : numeric_modules)
 endif
+# load histories of [[step]] entries: Mindlin-Deresiewicz in closed form, the memory's pressures, both
+# backends, the energy per cycle (traction times slip, the loop's area), refused histories
+test('history_cli', py_numeric, args : [files('cli/test_history.py'), punchline_exe, meson.project_source_root()],
+  timeout : 900, env : ['PUNCHLINE_CACHE=' + meson.current_build_dir() / 'kernel-cache'])
+# load histories against an independent boundary-element solver (tests/support/bem_friction.py)
+test('history_bem', py_numeric, args : [files('cli/test_history_bem.py'), punchline_exe, meson.project_source_root()],
+  timeout : 300, env : ['PUNCHLINE_CACHE=' + meson.current_build_dir() / 'kernel-cache'])
 test('export_code', py_numeric,
   args : [files('codegen/test_export_code.py'), punchline_exe, meson.project_source_root()],
   timeout : 900, env : ['PUNCHLINE_CACHE=' + meson.current_build_dir() / 'kernel-cache'])

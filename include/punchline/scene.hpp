@@ -101,6 +101,11 @@ struct StepState {
     std::optional<GiNaC::numeric> astar, Q;  // astar: a [[tangential]] step's stick length
     FrictionMemory<GiNaC::numeric> memory;   // the state of friction every field reads (friction.hpp)
     std::optional<SlipState> slip;           // general steps: the slip zone at the step's end, if any
+    // general steps: int Q d(delta) / (A/pi) along the history so far (runtime/history.hpp's work);
+    // where the step returns to an earlier step's state, that step (`cycle_from`) and the energy
+    // dissipated over the cycle between them
+    std::optional<GiNaC::numeric> work, energy;
+    std::optional<int> cycle_from;
 };
 
 struct RunReport {

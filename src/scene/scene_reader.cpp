@@ -298,7 +298,7 @@ Scene load_scene(const std::string& path) {
     s.file = path;
     r.only(doc,
            {"profile", "digits", "backend", "parameters", "material", "normal", "tangential", "step", "output", "plot",
-            "table"},
+            "table", "history"},
            "the scene");
     const toml::node* prof = doc.get("profile");
     if (!prof || !prof->is_string()) throw ProfileError({path, 1, 1}, "missing 'profile = \"FILE.prof\"'");

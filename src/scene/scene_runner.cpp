@@ -23,6 +23,7 @@
 #include "punchline/plot.hpp"
 #include "punchline/vtk.hpp"
 #include "punchline/scene.hpp"
+#include "punchline/special.hpp"
 
 #include "../codegen/runtime/history.hpp"
 
@@ -331,7 +332,7 @@ nlohmann::json write_history(const Scene& scene, RunReport& report, const Output
     numeric widest = 0;
     for (const StepState& s : report.steps) widest = std::max(widest, s.a);
     const numeric xref = scene.history_xref ? *scene.history_xref : b.frame_x0(widest) + 11 * widest;
-    const std::string columns = "step,a,P,Q,x_left,x_right,stick_left,stick_right,slip,delta";
+    const std::string columns = "step,a,P,Q,x_left,x_right,stick_left,stick_right,slip,delta,cycle_from,energy";
     std::string csv = columns + "\n";
     for (const StepState& s : report.steps) {
         const numeric x0 = b.frame_x0(s.a);
@@ -340,11 +341,12 @@ nlohmann::json write_history(const Scene& scene, RunReport& report, const Output
         if (s.memory.empty()) inside = x0 + s.a / 2;
         else if (const numeric& w = s.memory.width.front(); w.is_positive() && b.has_contact(w))
             inside = b.frame_x0(w) + w / 2;
-        csv += std::to_string(s.number) + "," + decimal(s.a, digits) + "," + decimal(s.P, digits) + "," +
-               decimal(s.Q.value_or(0), digits) + "," + decimal(x0, digits) + "," + decimal(x0 + s.a, digits) + "," +
-               (stick ? decimal(stick->first, digits) + "," + decimal(stick->second, digits) : std::string(",")) + "," +
-               std::to_string(s.slip ? s.slip->sign : 0) + "," + (inside ? ux(s.a, s.memory, *inside, xref) : "") +
-               "\n";
+        csv +=
+            std::to_string(s.number) + "," + decimal(s.a, digits) + "," + decimal(s.P, digits) + "," +
+            decimal(s.Q.value_or(0), digits) + "," + decimal(x0, digits) + "," + decimal(x0 + s.a, digits) + "," +
+            (stick ? decimal(stick->first, digits) + "," + decimal(stick->second, digits) : std::string(",")) + "," +
+            std::to_string(s.slip ? s.slip->sign : 0) + "," + (inside ? ux(s.a, s.memory, *inside, xref) : "") + "," +
+            (s.cycle_from ? std::to_string(*s.cycle_from) + "," + decimal(*s.energy, digits) : std::string(",")) + "\n";
     }
     out.write("history.csv", csv);
     report.files.push_back("history.csv");
@@ -368,9 +370,11 @@ std::optional<std::string> coupling_warning(const MaterialPair& material) {
 namespace {
 
 // The normal problem as the history solver reads it (runtime/history.hpp), on the exact back end:
-// force differences as the tangential force of one piece, and the width below `upper` at a given
-// difference by the bisection a monotonic tangential step always took.
+// force differences as the tangential force of one piece, the width below `upper` at a given
+// difference by the bisection a monotonic tangential step always took, and the work's integral by
+// parts (below) with tanh-sinh, split where p'(s) has kinks.
 struct ExactNormal {
+    ExactBackend& b;
     ExactMechanics& m;
     std::string where;
     numeric between(const numeric& upper, const numeric& lower, const numeric& c) const {
@@ -382,7 +386,57 @@ struct ExactNormal {
             return upper - solve_length([&](const numeric& v) { return -slip(v); }, -target, 0, upper, false, where);
         return upper - solve_length(slip, target, 0, upper, false, where);
     }
+    // int_from^to (q0 + k u) ln v du, u = P(v) - P(from): with G(v) = F(u(v)) - F(u(lo)),
+    // F(u) = q0 u + k u^2 / 2 and lo the lower end, it is +-(G(hi) ln hi - int_lo^hi G(v) / v dv),
+    // whose integrand is bounded at lo even where lo = 0 (a front that slipped the whole contact)
+    numeric log_work(const numeric& from, const numeric& to, const numeric& q0, const numeric& k) const {
+        const numeric lo = std::min(from, to), hi = std::max(from, to);
+        auto u = [&](const numeric& v) {
+            return v == from ? numeric(0) : v > from ? between(v, from, 1) : -between(from, v, 1);
+        };
+        auto F = [&](const numeric& x) { return q0 * x + k * x * x / 2; };
+        const numeric base = F(u(lo));
+        auto G = [&](const numeric& v) { return F(u(v)) - base; };
+        std::vector<numeric> cuts = {lo};
+        for (const numeric& c : b.dforce_breakpoints(hi))
+            if (lo < c) cuts.push_back(c);
+        cuts.push_back(hi);
+        numeric inner = 0;
+        for (size_t i = 1; i < cuts.size(); ++i)
+            inner += tanh_sinh([&](const numeric& v) { return G(v) / v; }, cuts[i - 1], cuts[i]);
+        const numeric value = G(hi) * log(hi) - inner;
+        return from < to ? value : numeric(-value);
+    }
 };
+
+// Whether two steps end in the same state: contact, forces and memory, to the working precision
+// (Masing's erasure restores the earlier widths themselves, so only rounding tells them apart).
+bool same_state(const StepState& x, const StepState& y, const numeric& f) {
+    const numeric tol = numeric(10).power(numeric(-static_cast<long>(Digits) + 10));
+    const numeric force = tol * (f * y.P + abs(*y.Q)), width = tol * y.a, unit = tol * f;
+    auto near = [](const numeric& u, const numeric& v, const numeric& by) { return !(abs(u - v) > by); };
+    if (!near(x.a, y.a, width) || !near(x.P, y.P, force) || !near(*x.Q, *y.Q, force)) return false;
+    if (x.memory.width.size() != y.memory.width.size()) return false;
+    for (size_t k = 0; k < x.memory.width.size(); ++k)
+        if (!near(x.memory.width[k], y.memory.width[k], width)) return false;
+    for (size_t k = 0; k < x.memory.g.size(); ++k)
+        if (!near(x.memory.g[k], y.memory.g[k], unit)) return false;
+    return true;
+}
+
+// The closed cycles of a general history: each step that returns to the state of an earlier one
+// (the latest such) closes a cycle, whose dissipated energy is A/pi times the change of the work.
+void close_cycles(std::vector<StepState>& steps, const numeric& f, const numeric& A) {
+    for (size_t j = 1; j < steps.size(); ++j) {
+        if (!steps[j].work) continue;
+        for (size_t i = j; i-- > 0;)
+            if (steps[i].work && same_state(steps[i], steps[j], f)) {
+                steps[j].cycle_from = steps[i].number;
+                steps[j].energy = A / GiNaC::ex_to<numeric>(GiNaC::Pi.evalf()) * (*steps[j].work - *steps[i].work);
+                break;
+            }
+    }
+}
 
 std::string slides(const numeric& Q, const numeric& fP, const numeric& f) {
     return "Q = " + short_number(Q) + " reaches f P = " + short_number(fP) + " (friction " + short_number(f) +
@@ -397,8 +451,11 @@ std::string slides(const numeric& Q, const numeric& fP, const numeric& f) {
 std::vector<StepState> solve_history(const Scene& scene, ExactBackend& b, ExactMechanics& m) {
     std::vector<StepState> steps;
     const numeric f = scene.friction;
-    ExactNormal normal{m, ""};
-    rt::History<numeric, ExactNormal> history(normal, f, numeric(10).power(numeric(-static_cast<long>(Digits) + 5)));
+    ExactNormal normal{b, m, ""};
+    // the comparisons three orders above the widths' bisection (solve_length): a turning point
+    // reached through many steps' rounding is still recognised, and erased
+    rt::History<numeric, ExactNormal> history(normal, f, numeric(10).power(numeric(-static_cast<long>(Digits) + 8)),
+                                              general_history(scene));
     numeric a = 0, P = 0, Q = 0;
     int number = 0;
     for (const LoadStep& st : scene.steps) {
@@ -454,10 +511,12 @@ std::vector<StepState> solve_history(const Scene& scene, ExactBackend& b, ExactM
         }
         s.a = a;
         s.P = P;
+        if (st.kind == LoadStep::Kind::general) s.work = history.state().work;
         if (st.kind == LoadStep::Kind::tangential) s.Q = m.tforce(s.memory);
         Q = s.Q.value_or(0);
         steps.push_back(s);
     }
+    close_cycles(steps, f, scene.material.compliance());
     return steps;
 }
 
@@ -678,6 +737,7 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
                 for (const numeric& v : s.memory.width) w.push_back(decimal(v, digits));
                 for (const numeric& v : s.memory.g) g.push_back(decimal(v, digits));
                 j["memory"] = {{"widths", w}, {"coefficients", g}};
+                if (s.cycle_from) j["cycle"] = {{"from_step", *s.cycle_from}, {"energy", decimal(*s.energy, digits)}};
             }
             if (s.astar) {
                 j["astar"] = decimal(*s.astar, digits);

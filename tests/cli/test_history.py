@@ -16,6 +16,7 @@ import tempfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
 from checks import check, report  # noqa: E402
+from fretting_reference import hertz_cycle_energy, loop_area  # noqa: E402
 
 exe, src = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
 tmp = tempfile.mkdtemp(prefix="punchline-history-test-")
@@ -48,8 +49,9 @@ f = 0.5
 A = 2 * (1 - 0.4999 ** 2) / 1000
 
 
-def scene(profile, steps, outputs, backend=""):
+def scene(profile, steps, outputs, backend="", xref=None):
     head = f'profile = "{profile}"\n' + (f'backend = "{backend}"\n' if backend else "")
+    head += f"[history]\nxref = {xref!r}\n" if xref is not None else ""
     body = "".join("[[step]]\n" + "".join(f"{k} = {v}\n" for k, v in s.items()) for s in steps)
     return head + MATERIAL + body + outputs
 
@@ -87,7 +89,7 @@ for backend, bound in (("exact", 1e-12), ("", 1e-11)):
     folder = "hertz_" + (backend or "compiled")
     name = write(folder + ".scene", scene("hertz.prof", history, outputs, backend))
     rc, out, err = run("run", name, "-o", folder)
-    check(rc == 0, f"a fretting history of the Hertz cylinder runs ({backend or 'compiled'})", err)
+    check(f"a fretting history of the Hertz cylinder runs ({backend or 'compiled'})", rc == 0, err)
     if rc != 0:
         continue
     m = manifest(folder)
@@ -107,18 +109,18 @@ for backend, bound in (("exact", 1e-12), ("", 1e-11)):
         for x, q in rows:
             ref = sum(k * f * (hertz_p(a, x) - hertz_p(c, x)) for c, k in terms)
             err_max = max(err_max, abs(q - ref) / scale)
-        check(err_max < bound, f"{folder} step {n}: traction = Mindlin-Deresiewicz to {bound:g} of f p0",
+        check(f"{folder} step {n}: traction = Mindlin-Deresiewicz to {bound:g} of f p0", err_max < bound,
               f"{err_max:.3g}")
         # Coulomb: |q| <= f p everywhere; q = -f p in the reverse slip zone of an unloading
-        check(all(abs(q) <= f * hertz_p(a, x) * (1 + 1e-9) + 1e-9 * scale for x, q in rows),
-              f"{folder} step {n}: |q| <= f p")
+        check(f"{folder} step {n}: |q| <= f p",
+              all(abs(q) <= f * hertz_p(a, x) * (1 + 1e-9) + 1e-9 * scale for x, q in rows))
     zones = m["steps"][2]["zones"]
-    check([z["kind"] for z in zones] == ["slip", "stick", "slip"] and zones[0]["direction"] == -1,
-          f"{folder}: the unloading's zones are reverse slip, stick, reverse slip", zones)
+    check(f"{folder}: the unloading's zones are reverse slip, stick, reverse slip",
+          [z["kind"] for z in zones] == ["slip", "stick", "slip"] and zones[0]["direction"] == -1, zones)
     c2 = hertz_width(P - (Q1 - 0.2 * f * P) / (2 * f))
-    check(abs(float(zones[1]["x_right"]) - c2 / 2) < 1e-12 * a, f"{folder}: the stick zone ends at c2/2",
+    check(f"{folder}: the stick zone ends at c2/2", abs(float(zones[1]["x_right"]) - c2 / 2) < 1e-12 * a,
           zones[1])
-    check(abs(float(m["steps"][2]["Q"]) - 0.2 * f * P) < 1e-12 * P, f"{folder}: Q of step 3 as given")
+    check(f"{folder}: Q of step 3 as given", abs(float(m["steps"][2]["Q"]) - 0.2 * f * P) < 1e-12 * P)
     # history.csv: the punch's displacement delta (the Q-delta loop). The memory is linear in it: the
     # cycle closes (step 5 = step 2), -Q1 mirrors +Q1 about the unloaded state, and unloading follows
     # Masing's rule, delta(Q) - delta(0) = (delta(Q1) - delta(0)) - 2 delta_load((Q1 - Q)/2), with
@@ -126,20 +128,53 @@ for backend, bound in (("exact", 1e-12), ("", 1e-11)):
     h = [line.strip().split(",") for line in open(os.path.join(tmp, folder, "history.csv"))][1:]
     delta = {int(r[0]): float(r[9]) for r in h}
     scale = abs(delta[2] - delta[1])
-    check(m["history"]["file"] == "history.csv" and len(h) == 6, f"{folder}: history.csv, a row per step",
+    check(f"{folder}: history.csv, a row per step", m["history"]["file"] == "history.csv" and len(h) == 6,
           m.get("history"))
-    check(abs(delta[5] - delta[2]) < 1e-12 * scale, f"{folder}: the loop closes", (delta[5], delta[2]))
-    check(abs(delta[2] + delta[4] - 2 * delta[1]) < 1e-12 * scale, f"{folder}: -Q1 mirrors +Q1",
+    check(f"{folder}: the loop closes", abs(delta[5] - delta[2]) < 1e-12 * scale, (delta[5], delta[2]))
+    check(f"{folder}: -Q1 mirrors +Q1", abs(delta[2] + delta[4] - 2 * delta[1]) < 1e-12 * scale,
           (delta[1], delta[2], delta[4]))
-    check(delta[3] < delta[2] and delta[2] > delta[1] and delta[4] < delta[1], f"{folder}: delta follows Q",
+    check(f"{folder}: delta follows Q", delta[3] < delta[2] and delta[2] > delta[1] and delta[4] < delta[1],
           delta)
+    # the energy of the closed cycle Q1 -> 0.2 f P -> -Q1 -> Q1 (steps 2 to 5): the integral of traction
+    # times slip in closed form (tests/support/fretting_reference.py), free of the datum
+    W = hertz_cycle_energy(A, R, a / 2, f, Q1)
+    cyc = m["steps"][4].get("cycle", {})
+    check(f"{folder}: step 5 closes the cycle from step 2; its energy = int q ds to 1e-12",
+          cyc.get("from_step") == 2 and abs(float(cyc["energy"]) - W) < 1e-12 * W, (cyc, W))
+    check(f"{folder}: history.csv's cycle_from and energy, on the closing step only",
+          h[4][10] == "2" and float(h[4][11]) == float(cyc["energy"]) and all(r[10] == "" for r in h[:4]),
+          [r[10:] for r in h])
     load = write(folder + "_load.scene",
                  scene("hertz.prof", [{"contact": a}, {"tangential": (Q1 - 0.2 * f * P) / 2}], "", backend))
     rc, out, err = run("run", load, "-o", folder + "_load")
     hl = [line.strip().split(",") for line in open(os.path.join(tmp, folder + "_load", "history.csv"))][1:]
     dl = float(hl[1][9]) - float(hl[0][9])
-    check(abs((delta[3] - delta[1]) - ((delta[2] - delta[1]) - 2 * dl)) < 1e-11 * scale,
-          f"{folder}: unloading follows Masing's rule", (delta[3] - delta[1], delta[2] - delta[1], dl))
+    check(f"{folder}: unloading follows Masing's rule",
+          abs((delta[3] - delta[1]) - ((delta[2] - delta[1]) - 2 * dl)) < 1e-11 * scale,
+          (delta[3] - delta[1], delta[2] - delta[1], dl))
+
+# --- the energy as the loop's area: int Q d(delta) over the cycle in n parts (trapezoids, Richardson's
+# extrapolation of n and 2n), the datum far away ([history] xref: its part of delta is a multiple of Q
+# as the datum recedes, and adds nothing over a closed loop) --------------------------------------------
+def cycle_by_area(profile, contact, Q1, n, backend=""):
+    down = [{"tangential": Q1 - 2 * Q1 * i / n} for i in range(1, n + 1)]
+    up = [{"tangential": -Q1 + 2 * Q1 * i / n} for i in range(1, n + 1)]
+    name = write(f"area_{n}.scene", scene(profile, [{"contact": contact}, {"tangential": Q1}] + down + up, "",
+                                          backend, xref=1e7))
+    rc, out, err = run("run", name, "-o", f"area_{n}", "--force")
+    check(f"a cycle in {n} parts a branch runs", rc == 0, err)
+    rows = [line.strip().split(",") for line in open(os.path.join(tmp, f"area_{n}", "history.csv"))][2:]
+    return loop_area([float(r[3]) for r in rows], [float(r[9]) for r in rows]), float(rows[-1][11])
+
+
+for profile, contact, Q1c in (("hertz.prof", a, Q1), ("flat_rounded.prof", 12.4, 20.0)):
+    if profile == "flat_rounded.prof":
+        write("flat_rounded.prof", open(os.path.join(src, "profiles", "flat_rounded.prof")).read())
+    (coarse, W), (fine, W2) = cycle_by_area(profile, contact, Q1c, 8), cycle_by_area(profile, contact, Q1c, 16)
+    area = fine + (fine - coarse) / 3
+    # measured: the trapezoids' error falls by 4 with each halving; Richardson's leaves about 1e-6
+    check(f"{profile}: the cycle's energy = the Q-delta loop's area",
+          W == W2 and abs(area - W) < 2e-5 * W and abs(area - W) < abs(fine - W) / 10, (W, area, fine))
 
 # --- the paper's punch: the issue's unloading, against pressures at the memory's widths ---------------
 shutil_prof = os.path.join(src, "profiles", "flat_rounded.prof")
@@ -156,7 +191,7 @@ for backend in ("exact", ""):
     folder = "paper_" + (backend or "compiled")
     name = write(folder + ".scene", scene("flat_rounded.prof", steps, out_lines, backend))
     rc, out, err = run("run", name, "-o", folder)
-    check(rc == 0, f"the paper's punch: load, unload, recede, load again ({backend or 'compiled'})", err)
+    check(f"the paper's punch: load, unload, recede, load again ({backend or 'compiled'})", rc == 0, err)
     results[folder] = rc == 0
 if all(results.values()):
     m = manifest("paper_exact")
@@ -166,13 +201,13 @@ if all(results.values()):
     mem = m["steps"][2]["memory"]
     widths = [float(w) for w in mem["widths"]]
     coeffs = [float(g) for g in mem["coefficients"]]
-    check(len(widths) == 3 and coeffs == [0.5, -0.5] and widths[2] == 12.4,
-          "step 3's memory: +f on (c1, c2], -f on (c2, a]", mem)
+    check("step 3's memory: +f on (c1, c2], -f on (c2, a]",
+          len(widths) == 3 and coeffs == [0.5, -0.5] and widths[2] == 12.4, mem)
     rc, out, err = run("eval", "flat_rounded.prof", "--field", "force", "--backend", "exact",
                        f"--at={widths[0]!r},{widths[1]!r},12.4")
     Pc1, Pc2, Pa = [float(r.split(",")[1]) for r in out.strip().splitlines()[1:]]
-    check(abs((Pa - Pc1) - 20 / f) < 1e-12 * Pa, "P(a) - P(c1) = Q1/f", (Pa - Pc1))
-    check(abs((Pa - Pc2) - (20 - 10) / (2 * f)) < 1e-12 * Pa, "P(a) - P(c2) = (Q1 - Q)/(2f)", (Pa - Pc2))
+    check("P(a) - P(c1) = Q1/f", abs((Pa - Pc1) - 20 / f) < 1e-12 * Pa, (Pa - Pc1))
+    check("P(a) - P(c2) = (Q1 - Q)/(2f)", abs((Pa - Pc2) - (20 - 10) / (2 * f)) < 1e-12 * Pa, (Pa - Pc2))
     xs = [r[0] for r in columns(os.path.join(tmp, "paper_exact", "traction_step3.csv"))]
     at = "--at=" + ",".join(repr(x) for x in xs)
     p = {}
@@ -186,14 +221,14 @@ if all(results.values()):
         rows = columns(os.path.join(tmp, folder, "traction_step3.csv"))
         err_max = max(abs(q - (f * (pa[i] - p1[i]) - 2 * f * (pa[i] - p2[i]))) / (f * scale)
                       for i, (x, q) in enumerate(rows))
-        check(err_max < bound, f"{folder}: the unloading's traction, the reference to {bound:g}", err_max)
+        check(f"{folder}: the unloading's traction, the reference to {bound:g}", err_max < bound, err_max)
         q6 = {round(x, 9): q for x, q in rows}
-        check(q6[6.0] < 0 and q6[-6.0] < 0, f"{folder}: at x = +-6 the unloading's traction is negative",
+        check(f"{folder}: at x = +-6 the unloading's traction is negative", q6[6.0] < 0 and q6[-6.0] < 0,
               (q6[6.0], q6[-6.0]))
     # every field at every step: compiled against exact, 1e-11 of each output's scale
     worst = (0.0, "")
     for fname in sorted(os.listdir(os.path.join(tmp, "paper_exact"))):
-        if not fname.endswith(".csv"):
+        if not fname.endswith(".csv") or fname == "history.csv":
             continue
         E = columns(os.path.join(tmp, "paper_exact", fname))
         C = columns(os.path.join(tmp, "paper_compiled", fname))
@@ -201,36 +236,49 @@ if all(results.values()):
             sc = max(abs(r[c]) for r in E) or 1
             d = max(abs(e[c] - k[c]) for e, k in zip(E, C)) / sc
             worst = max(worst, (d, f"{fname} column {c}"))
-    check(worst[0] < 1e-11, "every field of the history: compiled = exact to 1e-11", worst)
+    check("every field of the history: compiled = exact to 1e-11", worst[0] < 1e-11, worst)
     # the receding step: Q unchanged, P falls; the stick zone shrinks, the memory keeps Q
     s5 = m["steps"][4]
-    check(abs(float(s5["Q"]) - 5) < 1e-12 and float(s5["a"]) == 11.6, "step 5: the contact recedes at Q = 5",
+    check("step 5: the contact recedes at Q = 5", abs(float(s5["Q"]) - 5) < 1e-12 and float(s5["a"]) == 11.6,
           s5)
     s6 = m["steps"][5]
-    check(abs(float(s6["P"]) - 40) < 1e-12 * 40 and abs(float(s6["Q"]) - 12) < 1e-12, "step 6: P = 40, Q = 12",
+    check("step 6: P = 40, Q = 12", abs(float(s6["P"]) - 40) < 1e-12 * 40 and abs(float(s6["Q"]) - 12) < 1e-12,
           s6)
+
+# --- the old form: a falling [[tangential]] force after a rising one unloads from the rising one's Q ------
+old = 'profile = "flat_rounded.prof"\n' + MATERIAL + "[[normal]]\ncontact = 12.4\n[[tangential]]\nforce = 20\n" \
+      "[[tangential]]\nforce = 10\n" + '[[output]]\nfield = "traction"\nsteps = [3]\nline = [-7, 7, 29]\n'
+new = scene("flat_rounded.prof", [{"contact": 12.4}, {"tangential": 20}, {"tangential": 10}],
+            '[[output]]\nfield = "traction"\nsteps = [3]\nline = [-7, 7, 29]\n')
+for label, text in (("old", old), ("new", new)):
+    rc, out, err = run("run", write(f"form_{label}.scene", text), "-o", f"form_{label}")
+    check(f"rising then falling Q, the {label} form, runs", rc == 0, err)
+if all(os.path.exists(os.path.join(tmp, f"form_{k}", "traction_step3.csv")) for k in ("old", "new")):
+    qo, qn = (columns(os.path.join(tmp, f"form_{k}", "traction_step3.csv")) for k in ("old", "new"))
+    d = max(abs(u[1] - v[1]) for u, v in zip(qo, qn))
+    check("[[tangential]] 20 then 10 = [[step]] 20 then 10 (the unloading, not a loading from 0)", d < 1e-12, d)
 
 # --- errors: their place, their reason, exit 4 for a sliding punch ------------------------------------
 name = write("mixed.scene", scene("flat_rounded.prof", [{"contact": 12}], "") + "[[normal]]\ncontact = 12\n")
 rc, out, err = run("run", name, "-o", "mixed")
-check(rc == 3 and "not both" in err and "mixed.scene:" in err, "[[step]] beside [[normal]]: refused with its place",
+check("[[step]] beside [[normal]]: refused with its place", rc == 3 and "not both" in err and "mixed.scene:" in err,
       err)
 name = write("slides.scene", scene("flat_rounded.prof", [{"contact": 12.4}, {"tangential": -30}], ""))
 rc, out, err = run("run", name, "-o", "slides")
-check(rc == 4 and "step 2" in err and "slides" in err, "|Q| >= f P: refused naming the step (exit 4)", err)
-check(not os.path.exists(os.path.join(tmp, "slides")), "a refused history writes nothing")
+check("|Q| >= f P: refused naming the step (exit 4)", rc == 4 and "step 2" in err and "slides" in err, err)
+check("a refused history writes nothing", not os.path.exists(os.path.join(tmp, "slides")))
 name = write("recede.scene", scene("flat_rounded.prof", [{"contact": 12.4}, {"tangential": 20},
                                                          {"contact": 10.8}], ""))
 rc, out, err = run("run", name, "-o", "recede")
-check(rc == 4 and "step 3" in err, "a receding contact that cannot hold Q: refused at its step", err)
+check("a receding contact that cannot hold Q: refused at its step", rc == 4 and "step 3" in err, err)
 name = write("empty.scene", scene("flat_rounded.prof", [{"contact": 12.4}], "") + "[[step]]\n")
 rc, out, err = run("run", name, "-o", "empty")
-check(rc == 3 and "sets 'contact' or 'force'" in err, "an empty [[step]]: refused", err)
+check("an empty [[step]]: refused", rc == 3 and "sets 'contact' or 'force'" in err, err)
 name = write("first.scene", scene("flat_rounded.prof", [{"tangential": 3}], ""))
 rc, out, err = run("run", name, "-o", "first")
-check(rc == 3 and "first [[step]] needs a normal load" in err, "a first step without a normal load: refused", err)
+check("a first step without a normal load: refused", rc == 3 and "first [[step]] needs a normal load" in err, err)
 rc, out, err = run("sweep", write("sw.scene", scene("flat_rounded.prof", [{"contact": 12.4}, {"tangential": 3}],
                                                    "")), "--vary", "friction=0.4,0.5", "-o", "sw.csv")
-check(rc == 2 and "[[step]]" in err, "sweep: a [[step]] history is refused with the reason", err)
+check("sweep: a [[step]] history is refused with the reason", rc == 2 and "[[step]]" in err, err)
 
 sys.exit(report())

@@ -30,6 +30,18 @@ struct Polynomial {
         }
         return (lo + hi) / 2;
     }
+    // int ln v dP and int P ln v dP from 0 (closed forms): the work's integrals
+    double L(double v) const {
+        return v > 0 ? v * v * std::log(v) - v * v / 2 + k3 * (v * v * v * std::log(v) / 3 - v * v * v / 9) : 0;
+    }
+    double M(double v) const {
+        if (!(v > 0)) return 0;
+        return P(v) * P(v) * std::log(v) / 2 -
+               (std::pow(v, 4) / 8 + k3 * std::pow(v, 5) / 15 + k3 * k3 * std::pow(v, 6) / 108);
+    }
+    double log_work(double from, double to, double q0, double k) const {
+        return (q0 - k * P(from)) * (L(to) - L(from)) + k * (M(to) - M(from));
+    }
     double width_at(double force) const {
         double lo = 0, hi = 1;
         while (P(hi) < force) hi *= 2;
@@ -98,7 +110,69 @@ double boundary(const rt::HistoryState<double>& s, double g_above) {
     return s.a;
 }
 
+// The punch's displacement relative to a datum at infinity, in units of A/pi, without its multiple
+// of Q: -int ln w dT(w) over the memory
+double delta(const rt::HistoryState<double>& s, const Polynomial& n) {
+    double d = 0, lower = 0;
+    for (const auto& p : s.pieces) d -= p.g * (n.L(p.upper) - n.L(lower)), lower = p.upper;
+    return d;
+}
+
+// int Q d(delta) along the straight step from h's state to (a1, Q1), independently of the fronts:
+// the step's prefixes (each solved from h), in m parts by the trapezoidal rule, and Richardson's
+// extrapolation of m and 2m; `error` gets the estimate of its error
+double path_work(const History& h, const Polynomial& n, double a1, double Q1, int m, double& error) {
+    auto trapezoid = [&](int parts) {
+        const double P0 = h.state().P, Q0 = h.state().Q;
+        double w = 0, q = Q0, d = delta(h.state(), n);
+        for (int i = 1; i <= parts; ++i) {
+            const double t = double(i) / parts, P = P0 + (n.P(a1) - P0) * t, Q = Q0 + (Q1 - Q0) * t;
+            History part = h;
+            part.step(i == parts ? a1 : n.width_at(P), i == parts ? n.P(a1) : P, Q);
+            const double d1 = delta(part.state(), n);
+            w += (q + Q) / 2 * (d1 - d), q = Q, d = d1;
+        }
+        return w;
+    };
+    const double coarse = trapezoid(m), fine = trapezoid(2 * m);
+    error = std::abs(fine - coarse) / 3 + 1e-12;
+    return fine + (fine - coarse) / 3;
+}
+
 }  // namespace
+
+TEST_CASE("the work of every kind of step: the fronts against the path's prefixes") {
+    // int Q d(delta) by the fronts (History's `work`, exact for the model) against the trapezoidal
+    // rule over the step's prefixes: slip at constant P with Masing's erasure, advances below and
+    // above f, receding steps with and without slip, from memories with turning points
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(0, 1);
+    const double f = 0.5;
+    for (int trial = 0; trial < 12; ++trial) {
+        CAPTURE(trial);
+        const Polynomial n{u(rng)};
+        History h(n, f, 1e-13, true);
+        to(h, n, 1.4, 0);
+        std::vector<std::pair<double, double>> path = {
+            {1.4, 0.7 * f * n.P(1.4)},
+            {1.4, -0.4 * f * n.P(1.4)},
+            {1.8, (2 * u(rng) - 1) * 0.3 * f * n.P(1.8)},
+            {2.0, 0.2 * f * n.P(2.0) + 0.8 * (n.P(2.0) - n.P(1.8))},  // the slope k > f: both fronts
+            {2.0, (2 * u(rng) - 1) * 0.8 * f * n.P(2.0)},
+            {0.8 + 0.9 * u(rng), 0}};  // receding
+        path.back().second = (2 * u(rng) - 1) * 0.8 * f * n.P(path.back().first);
+        for (const auto& [a1, Q1] : path) {
+            if (std::abs(Q1) >= f * n.P(a1)) continue;
+            double error = 0;
+            const double expected = path_work(h, n, a1, Q1, 64, error);
+            const double before = h.state().work;
+            to(h, n, a1, Q1);
+            CAPTURE(a1);
+            CHECK(std::abs(h.state().work - before - expected) <= 4 * error);
+            CHECK(error < 1e-5 * f * n.P(2.0) * n.P(2.0));  // the reference is a fine one
+        }
+    }
+}
 
 TEST_CASE("tangential loading and unloading at constant P: Mindlin and Deresiewicz") {
     const Polynomial n;
@@ -241,6 +315,10 @@ TEST_CASE("refused: a force beyond f P, a stick length that would need unloading
     CHECK_THROWS_AS(to(h, n, 1, 0.51), rt::HistoryRefusal);
     h.slip_to(0.6);
     CHECK(boundary(h.state(), 0.5) == 0.6);
+    CHECK(h.state().Q == doctest::Approx(0.5 * (n.P(1) - n.P(0.6))));  // then unloading starts from it
+    to(h, n, 1, 0.1);
+    CHECK(boundary(h.state(), -0.5) == doctest::Approx(n.width_at(n.P(1) - (0.5 * (n.P(1) - n.P(0.6)) - 0.1) / 1.0)));
+    to(h, n, 1, 0.5 * (n.P(1) - n.P(0.6)));
     CHECK_THROWS_AS(h.slip_to(0.8), rt::HistoryRefusal);
     h.slip_to(0.3);
     CHECK(boundary(h.state(), 0.5) == 0.3);

@@ -6,6 +6,8 @@ counts = {"passed": 0, "failed": 0}
 
 
 def check(name, cond, detail=""):
+    if not isinstance(name, str):  # check(cond, name) would pass whatever cond is
+        raise TypeError(f"check(name, cond, detail): the name comes first, not {name!r}")
     if cond:
         counts["passed"] += 1
     else:

@@ -15,10 +15,18 @@
 //     grows through the pieces below at the rate (s f - k)/(s f - g_j) and vanishes when the
 //     contact's edge overtakes it.
 // Every equation is linear in the forces; lengths come from the normal problem only through
-// `Normal`'s two functions, which the caller evaluates in its own precision:
+// `Normal`'s functions, which the caller evaluates in its own precision:
 //   R between(const R& upper, const R& lower, const R& c)      c (P(upper) - P(lower))
 //   R width_below(const R& upper, const R& c, const R& target)  the width w <= upper where
 //                                                               c (P(upper) - P(w)) = target
+//   R log_work(const R& from, const R& to, const R& q0, const R& k)
+//       int_from^to (q0 + k (P(v) - P(from))) ln v dP(v)      (only when the work is tracked)
+// The work: every change of the memory is a front at width v moving through the widths while the
+// tangential force there changes by gamma dP(v) and Q is affine in P(v) along the path. The punch's
+// displacement relative to a datum at infinity is delta = -(A/pi) int ln w dT(w) + (a multiple of
+// Q), T the memory's tangential force over the widths (theory.md §12), so each front adds
+// -gamma int Q ln v dP(v) to int Q d(delta) / (A/pi): `work`. Over a closed cycle (the same state
+// again) its change times A/pi is the energy dissipated, free of the datum and of the unit of length.
 // Standard C++ only; R needs +, -, *, /, comparisons and construction from int.
 // Include guard, not #pragma once: the style of the runtime's texts.
 #ifndef PUNCHLINE_RUNTIME_HISTORY
@@ -54,6 +62,7 @@ struct HistoryState {
     R a = R(0), P = R(0), Q = R(0);
     std::vector<HistoryPiece<R>> pieces;  // narrowest first
     std::optional<SlipZone<R>> slip;      // where the last step ended slipping, if it did
+    R work = R(0);                        // int Q d(delta) / (A/pi) so far, where tracked (above)
     // the memory the fields read (friction.hpp): widths and coefficients, zero pieces at either
     // end left out
     void memory(std::vector<R>& width, std::vector<R>& g) const {
@@ -76,8 +85,10 @@ template <class R, class Normal>
 class History {
 public:
     // f: the friction coefficient; tol: the relative tolerance of the comparisons (a few units in
-    // the last place of R at its working precision)
-    History(const Normal& normal, R f, R tol) : n_(normal), f_(f), tol_(tol) {}
+    // the last place of R at its working precision); track_work: accumulate `work` (Normal's
+    // log_work, a quadrature per front)
+    History(const Normal& normal, R f, R tol, bool track_work = false)
+        : n_(normal), f_(f), tol_(tol), track_(track_work) {}
     const HistoryState<R>& state() const { return s_; }
 
     // To contact a1 (normal force P1 = P(a1)) and tangential force Q1 along a straight line.
@@ -103,7 +114,14 @@ public:
                 "the stick zone would grow: 'stick' describes monotonic loading only; give the "
                 "tangential force instead");
         split_at(k, c);
-        for (size_t j = k + (c == lower(k) ? 0 : 1); j < s_.pieces.size(); ++j) s_.pieces[j].g = f_;
+        const size_t first = k + (c == lower(k) ? 0 : 1);
+        for (size_t j = s_.pieces.size(); j-- > first;) {  // the front moves down from the top
+            HistoryPiece<R>& p = s_.pieces[j];
+            const R gamma = p.g - f_;
+            moved(p.upper, lower(j), s_.Q, gamma, gamma);
+            s_.Q -= gamma * p.force;
+            p.g = f_;
+        }
         if (c < s_.a) s_.slip = SlipZone<R>{c, 1};
         merge();
     }
@@ -111,7 +129,14 @@ public:
 private:
     const Normal& n_;
     R f_, tol_;
+    bool track_;
     HistoryState<R> s_;
+
+    // A front moved from width `from` to `to`: the tangential force there changed by gamma dP(v)
+    // while Q = q0 + k (P(v) - P(from)) (see the top of this file).
+    void moved(const R& from, const R& to, const R& q0, const R& gamma, const R& k) {
+        if (track_ && !(from == to) && !(gamma == 0)) s_.work -= gamma * n_.log_work(from, to, q0, k);
+    }
 
     R scale() const { return f_ * s_.P + history_abs(s_.Q); }
     R lower(size_t k) const { return k == 0 ? R(0) : s_.pieces[k - 1].upper; }
@@ -145,12 +170,13 @@ private:
         s_.pieces.swap(out);
     }
 
-    // Constant P: dQ by slip of the widest pieces (Mindlin-Deresiewicz).
-    void slip_by(const R& dq) {
+    // dQ by slip of the widest pieces (Mindlin-Deresiewicz), at constant P (rho = 1) or beside an
+    // advancing edge: then Q = q0 + rho (the slip's tangential force so far) along the path.
+    void slip_by(const R& dq, const R& rho = R(1), const std::optional<R>& q0 = std::nullopt) {
         if (dq == 0) return;
         const int sign = dq > 0 ? 1 : -1;
         const R limit = R(sign) * f_;
-        R left = dq;
+        R left = dq, q = q0 ? *q0 : s_.Q;
         const R close_enough = tol_ * scale();
         for (size_t k = s_.pieces.size(); k-- > 0;) {
             HistoryPiece<R>& p = s_.pieces[k];
@@ -159,14 +185,17 @@ private:
                 return;
             }
             const R room = (limit - p.g) * p.force;  // what the whole piece can still take
+            const R gamma = p.g - limit;             // per unit of P(v) - P(upper), v falling
             if (history_abs(left) < history_abs(room) - close_enough) {
                 const R c = n_.width_below(p.upper, R(limit - p.g), left);
+                moved(p.upper, c, q, gamma, rho * gamma);
                 split_at(k, c);
                 set_above(c, limit);
                 s_.slip = SlipZone<R>{c, sign};
                 return;
             }
-            left -= room;
+            moved(p.upper, lower(k), q, gamma, rho * gamma);
+            left -= room, q += rho * room;
             p.g = limit;
         }
         if (history_abs(left) > close_enough)
@@ -183,12 +212,16 @@ private:
         const R e = n_.between(a1, s_.a, R(1));
         const R k = (Q1 - s_.Q) / e;
         if (history_abs(k) <= f_ + tol_ * f_) {
-            s_.pieces.push_back({a1, e, history_abs(k) <= f_ ? k : R(k > 0 ? f_ : R(-f_))});
+            const R g = history_abs(k) <= f_ ? k : R(k > 0 ? f_ : R(-f_));
+            moved(s_.a, a1, s_.Q, g, k);
+            s_.pieces.push_back({a1, e, g});
             return;
         }
+        // two fronts at once: the edge at the limit, and the slip of the rest, (k - limit) dP(a)
         const R limit = k > 0 ? f_ : R(-f_);
+        moved(s_.a, a1, s_.Q, limit, k);
         s_.pieces.push_back({a1, e, limit});
-        slip_by(Q1 - (s_.Q + limit * e));
+        slip_by(Q1 - (s_.Q + limit * e), k / (k - limit), s_.Q);
         if (!s_.slip) s_.slip = SlipZone<R>{s_.a, k > 0 ? 1 : -1};
     }
 
@@ -197,18 +230,21 @@ private:
     void recede(const R& a1, const R& Q1) {
         const R total = n_.between(s_.a, a1, R(1));
         const R k = (s_.Q - Q1) / total;  // Q falls by k for each unit of force removed
-        R left = total;                   // force still to remove
+        R left = total, q = s_.Q;         // force still to remove; Q on the path
         int sign = 0;
         for (int guard = 0; left > tol_ * total; ++guard) {
             if (guard > 100000) throw HistoryRefusal("the receding step did not settle");
+            const R edge = s_.pieces.back().upper;
             if (sign == 0) {
                 const HistoryPiece<R>& top = s_.pieces.back();
                 // the widths leave with the path's own ratio: no slip (compared in force: k is a
                 // difference of forces over `total`, as accurate as they are)
                 if (history_abs(top.g - k) * total <= tol_ * scale()) {
-                    const R d = left < top.force ? left : top.force;
+                    const R d = left < top.force ? left : top.force, g = top.g;
                     left -= d;
                     remove_top(d, left <= tol_ * total ? &a1 : nullptr);
+                    moved(edge, s_.pieces.back().upper, q, g, k);
+                    q -= k * d;
                     continue;
                 }
                 sign = top.g > k ? 1 : -1;
@@ -219,12 +255,14 @@ private:
                 throw HistoryRefusal("|Q| reaches f P while the contact recedes: the punch slides");
             const size_t j = zone ? s_.pieces.size() - 2 : s_.pieces.size() - 1;
             const R room = s_.pieces[j].force, z = zone ? s_.pieces.back().force : R(0);
-            const R rate = (limit - k) / (limit - s_.pieces[j].g);  // > 0: conversion per unit removed
+            const R g = s_.pieces[j].g, top_j = s_.pieces[j].upper;
+            const R rate = (limit - k) / (limit - g);  // > 0: conversion per unit removed
             R d = left;
             bool consumed = false;
             if (room / rate < d) d = room / rate, consumed = true;
             if (rate < 1 && z / (R(1) - rate) < d) d = z / (R(1) - rate), consumed = false;  // the zone vanishes
-            convert(j, consumed ? room : R(rate * d), limit);
+            // two fronts: the zone's inner end converting piece j, the edge leaving at the limit
+            moved(top_j, convert(j, consumed ? room : R(rate * d), limit), q, R(g - limit), R(k / rate));
             left -= d;
             const bool last = left <= tol_ * total;
             // the zone after the removal (a piece below already at the limit has joined it)
@@ -232,24 +270,29 @@ private:
                 s_.pieces.pop_back();
                 if (last) s_.pieces.back().upper = a1;
                 sign = 0;
-                continue;
+            } else {
+                remove_top(d, last ? &a1 : nullptr);
             }
-            remove_top(d, last ? &a1 : nullptr);
+            moved(edge, s_.pieces.back().upper, q, limit, k);
+            q -= k * d;
         }
         s_.pieces.back().upper = a1;
         if (sign != 0 && s_.pieces.back().g == R(sign) * f_) s_.slip = SlipZone<R>{lower(s_.pieces.size() - 1), sign};
     }
-    // the top `amount` of piece j's force to the slip zone's coefficient (the zone on top: merged in)
-    void convert(size_t j, const R& amount, const R& limit) {
+    // the top `amount` of piece j's force to the slip zone's coefficient (the zone on top: merged
+    // in); returns the width where the conversion ends
+    R convert(size_t j, const R& amount, const R& limit) {
         HistoryPiece<R>& p = s_.pieces[j];
+        R c = lower(j);
         if (!(amount < p.force)) {
             p.g = limit;
         } else {
-            const R c = n_.width_below(p.upper, R(1), amount);
+            c = n_.width_below(p.upper, R(1), amount);
             split_at(j, c);
             s_.pieces[j + 1].g = limit;
         }
         merge();
+        return c;
     }
     // the top `amount` of force removed: the contact recedes (to *exactly, at the step's end)
     void remove_top(const R& amount, const R* exactly) {
