@@ -409,35 +409,6 @@ struct ExactNormal {
     }
 };
 
-// Whether two steps end in the same state: contact, forces and memory, to the working precision
-// (Masing's erasure restores the earlier widths themselves, so only rounding tells them apart).
-bool same_state(const StepState& x, const StepState& y, const numeric& f) {
-    const numeric tol = numeric(10).power(numeric(-static_cast<long>(Digits) + 10));
-    const numeric force = tol * (f * y.P + abs(*y.Q)), width = tol * y.a, unit = tol * f;
-    auto near = [](const numeric& u, const numeric& v, const numeric& by) { return !(abs(u - v) > by); };
-    if (!near(x.a, y.a, width) || !near(x.P, y.P, force) || !near(*x.Q, *y.Q, force)) return false;
-    if (x.memory.width.size() != y.memory.width.size()) return false;
-    for (size_t k = 0; k < x.memory.width.size(); ++k)
-        if (!near(x.memory.width[k], y.memory.width[k], width)) return false;
-    for (size_t k = 0; k < x.memory.g.size(); ++k)
-        if (!near(x.memory.g[k], y.memory.g[k], unit)) return false;
-    return true;
-}
-
-// The closed cycles of a general history: each step that returns to the state of an earlier one
-// (the latest such) closes a cycle, whose dissipated energy is A/pi times the change of the work.
-void close_cycles(std::vector<StepState>& steps, const numeric& f, const numeric& A) {
-    for (size_t j = 1; j < steps.size(); ++j) {
-        if (!steps[j].work) continue;
-        for (size_t i = j; i-- > 0;)
-            if (steps[i].work && same_state(steps[i], steps[j], f)) {
-                steps[j].cycle_from = steps[i].number;
-                steps[j].energy = A / GiNaC::ex_to<numeric>(GiNaC::Pi.evalf()) * (*steps[j].work - *steps[i].work);
-                break;
-            }
-    }
-}
-
 std::string slides(const numeric& Q, const numeric& fP, const numeric& f) {
     return "Q = " + short_number(Q) + " reaches f P = " + short_number(fP) + " (friction " + short_number(f) +
            "): the punch slides, no stick zone holds it";
@@ -458,6 +429,7 @@ std::vector<StepState> solve_history(const Scene& scene, ExactBackend& b, ExactM
                                               general_history(scene));
     numeric a = 0, P = 0, Q = 0;
     int number = 0;
+    std::vector<rt::HistoryState<numeric>> states;  // after each step, for the closed cycles
     for (const LoadStep& st : scene.steps) {
         StepState s{++number, st.kind, 0, 0, std::nullopt, std::nullopt, {}, std::nullopt};
         const std::string where = scene.file + ":" + std::to_string(st.where.line) + ": step " + std::to_string(number);
@@ -512,11 +484,20 @@ std::vector<StepState> solve_history(const Scene& scene, ExactBackend& b, ExactM
         s.a = a;
         s.P = P;
         if (st.kind == LoadStep::Kind::general) s.work = history.state().work;
+        states.push_back(history.state());
         if (st.kind == LoadStep::Kind::tangential) s.Q = m.tforce(s.memory);
         Q = s.Q.value_or(0);
         steps.push_back(s);
     }
-    close_cycles(steps, f, scene.material.compliance());
+    if (general_history(scene)) {  // each closed cycle's energy: A/pi times the change of the work
+        const numeric A_pi = scene.material.compliance() / GiNaC::ex_to<numeric>(GiNaC::Pi.evalf());
+        const auto from = rt::closed_cycles(states, f, numeric(10).power(numeric(-static_cast<long>(Digits) + 10)));
+        for (size_t j = 0; j < steps.size(); ++j)
+            if (from[j]) {
+                steps[j].cycle_from = steps[*from[j]].number;
+                steps[j].energy = A_pi * (*steps[j].work - *steps[*from[j]].work);
+            }
+    }
     return steps;
 }
 

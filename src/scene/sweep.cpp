@@ -22,6 +22,7 @@
 #include "punchline/compiled_backend.hpp"
 #include "punchline/fields.hpp"
 #include "punchline/grid.hpp"
+#include "punchline/load_history.hpp"
 #include "punchline/output.hpp"
 #include "punchline/number_format.hpp"
 
@@ -39,7 +40,18 @@ constexpr int history_samples = 16;  // as a scene's load history checks each co
 
 // Where a varied value goes.
 struct Target {
-    enum class Kind { parameter, friction, body_E, body_nu, punch_E, punch_nu, step_length, step_force } kind;
+    enum class Kind {
+        parameter,
+        friction,
+        body_E,
+        body_nu,
+        punch_E,
+        punch_nu,
+        step_length,
+        step_force,
+        step_tangential,
+        tangential_scale
+    } kind;
     std::string parameter;  // kind parameter
     std::size_t step = 0;   // step kinds: 0-based index into the history
 };
@@ -50,8 +62,14 @@ std::vector<std::string> variable_names(const Scene& s) {
     if (s.material.punch) names.insert(names.end(), {"material.punch.E", "material.punch.nu"});
     for (const ParamDecl& p : s.profile.params)
         if (p.name != "A") names.push_back(p.name);
-    int normal = 0, tangential = 0;
+    int normal = 0, tangential = 0, general = 0;
     for (const LoadStep& st : s.steps) {
+        if (st.kind == LoadStep::Kind::general) {
+            if (general == 0) names.push_back("history.tangential_scale");
+            const std::string base = "step." + std::to_string(++general);
+            names.insert(names.end(), {base + ".contact", base + ".force", base + ".tangential"});
+            continue;
+        }
         const bool n = st.kind == LoadStep::Kind::normal;
         const std::string base =
             n ? "normal." + std::to_string(++normal) : "tangential." + std::to_string(++tangential);
@@ -69,6 +87,31 @@ bool enters(const Profile& p, const GiNaC::symbol& s) {
     return false;
 }
 
+// `step.K.ENTRY` of a [[step]] history: ENTRY is contact, force or tangential of the K-th step
+template <class Unknown>
+Target resolve_step(const Scene& s, const std::string& given, const std::string& rest, int last_step,
+                    const Unknown& unknown) {
+    using K = Target::Kind;
+    const std::size_t dot = rest.find('.');
+    const std::string number = rest.substr(0, dot), entry = dot == std::string::npos ? "" : rest.substr(dot + 1);
+    if (number.empty() || number.size() > 8 || number.find_first_not_of("0123456789") != std::string::npos)
+        throw unknown();
+    const long k = std::stol(number);
+    if (s.steps.empty() || s.steps[0].kind != LoadStep::Kind::general)
+        throw UsageError("--vary: '" + given + "': " + s.file + " has no [[step]] history (its steps are [[normal]] " +
+                         "and [[tangential]] tables: normal.K.*, tangential.K.*)");
+    if (k < 1 || k > static_cast<long>(s.steps.size()))
+        throw UsageError("--vary: '" + given + "': " + s.file + " has " + std::to_string(s.steps.size()) +
+                         " [[step]] entries");
+    if (entry != "contact" && entry != "force" && entry != "tangential") throw unknown();
+    if (k > last_step)
+        throw UsageError("--vary: '" + given + "' is step " + std::to_string(k) +
+                         " of the history, after the reported step " + std::to_string(last_step) +
+                         ": it changes nothing reported");
+    const K kind = entry == "contact" ? K::step_length : entry == "force" ? K::step_force : K::step_tangential;
+    return {kind, "", std::size_t(k - 1)};
+}
+
 Target resolve(const Scene& s, const Profile& compliant, const std::string& given, int last_step) {
     const std::string name = given.rfind("parameters.", 0) == 0 ? given.substr(11) : given;
     auto unknown = [&] {
@@ -77,7 +120,8 @@ Target resolve(const Scene& s, const Profile& compliant, const std::string& give
                           (near.empty() ? "" : " (did you mean '" + near + "'?)") +
                           "; it takes profile parameters, friction, material.E, material.nu, material.punch.E, "
                           "material.punch.nu, normal.K.contact, normal.K.force, tangential.K.stick, "
-                          "tangential.K.force");
+                          "tangential.K.force, step.K.contact, step.K.force, step.K.tangential, "
+                          "history.tangential_scale");
     };
     using K = Target::Kind;
     if (name == "friction" || name == "material.friction") return {K::friction, "", 0};
@@ -92,6 +136,12 @@ Target resolve(const Scene& s, const Profile& compliant, const std::string& give
     if (name == "material.punch.E" || name == "material.punch.nu") {
         if (!s.material.punch) throw UsageError("--vary: '" + given + "': the punch of " + s.file + " is rigid");
         return {name == "material.punch.E" ? K::punch_E : K::punch_nu, "", 0};
+    }
+    if (name.rfind("step.", 0) == 0) return resolve_step(s, given, name.substr(5), last_step, unknown);
+    if (name == "history.tangential_scale") {  // every [[step]]'s tangential force times the value
+        if (s.steps.empty() || s.steps[0].kind != LoadStep::Kind::general)
+            throw UsageError("--vary: '" + given + "': " + s.file + " has no [[step]] history");
+        return {Target::Kind::tangential_scale, "", 0};
     }
     for (const char* kind : {"normal.", "tangential."}) {
         if (name.rfind(kind, 0) != 0) continue;
@@ -130,6 +180,9 @@ struct State {
     double a = 0, P = 0;
     bool tangential = false;
     double astar = 0, Q = 0, f = 0;
+    FrictionMemory<double> memory;  // the state of friction the fields read
+    std::optional<double> energy;   // a [[step]] history: the last closed cycle's, at or before the step
+    double cycle_from = 0;          // and the step (1-based) it began at
 };
 
 // The length where an increasing function reaches `target`: bracketed (doubling from `hi` when
@@ -203,7 +256,7 @@ Peak peak_pressure(const CompiledBackend& b, double a, double tol) {
 
 // Von Mises' maximum in the box below the contact (sweep.hpp's SweepTolerances).
 Peak max_von_mises(const CompiledBackend& b, const State& s, double nu, bool plane_strain, const SweepTolerances& tol) {
-    const double a = s.a, x0 = b.frame_x0(a), astar = s.tangential ? s.astar : 0, f = s.tangential ? s.f : 0;
+    const double a = s.a, x0 = b.frame_x0(a);
     for (const double edge : {x0, x0 + a})
         if (const double p = b.pressure_at(a, edge); std::isinf(p)) return {HUGE_VAL, edge, 0};
     // the box as x = xc + hx sin(u), z = zc + hz sin(v): the simplex moves freely, the points stay in
@@ -216,7 +269,7 @@ Peak max_von_mises(const CompiledBackend& b, const State& s, double nu, bool pla
             gx[size_t(j * nx + i)] = xc + hx * (2.0 * i / (nx - 1) - 1);
             gz[size_t(j * nx + i)] = ztop - (a + ztop) * r * r;  // denser towards the surface
         }
-    b.stress_line(a, astar, f, gx.data(), gz.data(), gx.size(), nu, plane_strain, st.data());
+    b.stress_line(a, s.memory, gx.data(), gz.data(), gx.size(), nu, plane_strain, st.data());
     auto vm = [&](int i, int j) {
         const double v = st[4 * size_t(j * nx + i) + 3];
         return std::isfinite(v) ? v : -HUGE_VAL;
@@ -238,18 +291,19 @@ Peak max_von_mises(const CompiledBackend& b, const State& s, double nu, bool pla
     struct Data {
         const CompiledBackend* b;
         const State* s;
-        double astar, f, nu, xc, hx, zc, hz;
+        double nu, xc, hx, zc, hz;
         bool plane_strain;
         double x(const gsl_vector* v) const { return xc + hx * std::sin(gsl_vector_get(v, 0)); }
         double z(const gsl_vector* v) const { return zc + hz * std::sin(gsl_vector_get(v, 1)); }
-    } data{&b, &s, astar, f, nu, xc, hx, zc, hz, plane_strain};
+    } data{&b, &s, nu, xc, hx, zc, hz, plane_strain};
     gsl_multimin_function fn;
     fn.n = 2;
     fn.params = &data;
     fn.f = [](const gsl_vector* v, void* p) {
         const auto* d = static_cast<const Data*>(p);
         const double x = d->x(v), z = d->z(v);
-        const auto r = d->b->stress_at(d->s->a, d->astar, d->f, x, z, d->nu, d->plane_strain);
+        double r[4];
+        d->b->stress_line(d->s->a, d->s->memory, &x, &z, 1, d->nu, d->plane_strain, r);
         return std::isfinite(r[3]) ? -r[3] : 0.0;
     };
     gsl_vector* start = gsl_vector_alloc(2);
@@ -277,11 +331,13 @@ Peak max_von_mises(const CompiledBackend& b, const State& s, double nu, bool pla
 }
 
 // The quantities asked for, checked against the step (empty: all that apply to it).
-std::vector<std::string> chosen_quantities(const std::vector<std::string>& asked, bool tangential, int step) {
+std::vector<std::string> chosen_quantities(const std::vector<std::string>& asked, bool tangential, bool general,
+                                           int step) {
     std::vector<std::string> chosen, all;
     for (const SweepQuantity& q : sweep_quantities()) {
         all.push_back(q.name);
-        if (asked.empty() && (tangential || !q.tangential)) chosen.push_back(q.name);
+        // the energy only when asked: a point whose history closes no cycle has none
+        if (asked.empty() && (tangential || !q.tangential) && q.name != "energy") chosen.push_back(q.name);
     }
     for (const std::string& r : asked) {
         const auto q = std::find_if(sweep_quantities().begin(), sweep_quantities().end(),
@@ -296,6 +352,8 @@ std::vector<std::string> chosen_quantities(const std::vector<std::string>& asked
         if (q->tangential && !tangential)
             throw UsageError("--report " + r + ": step " + std::to_string(step) + " is a [[normal]] step; " + r +
                              " needs a [[tangential]] one (--step)");
+        if (r == "energy" && !general)
+            throw UsageError("--report energy: the energy per cycle needs a history of [[step]] entries");
         if (std::find(chosen.begin(), chosen.end(), r) != chosen.end()) throw UsageError("--report: '" + r + "' twice");
         chosen.push_back(r);
     }
@@ -352,6 +410,10 @@ const std::vector<SweepQuantity>& sweep_quantities() {
          {"max_von_mises", "max_von_mises_x", "max_von_mises_z"},
          false,
          "the largest von Mises stress in the body, and where (x, z)"},
+        {"energy",
+         {"energy", "cycle_from"},
+         true,
+         "the energy dissipated over the last cycle closed at or before the step, and the step it began at"},
     };
     return q;
 }
@@ -372,7 +434,7 @@ struct Sweep::Impl {
         Derivation* d = nullptr;
         std::unique_ptr<CompiledBackend> backend;
         ValueMap values;
-        double friction = 0, nu = 0;
+        double friction = 0, nu = 0, compliance = 0;
         bool plane_strain = true;
         std::vector<LoadStep> steps;
         std::string problem;  // set: not admissible before any evaluation
@@ -396,17 +458,13 @@ struct Sweep::Impl {
 Sweep::Sweep(const Scene& scene, SweepRequest request)
     : scene_(scene), request_(std::move(request)), impl_(std::make_unique<Impl>()) {
     if (request_.axes.empty()) throw UsageError("sweep: give at least one --vary NAME=VALUES");
-    for (const LoadStep& st : scene_.steps)
-        if (st.kind == LoadStep::Kind::general)
-            throw UsageError("sweep: " + scene_.file + ":" + std::to_string(st.where.line) +
-                             ": a [[step]] history is run by 'punchline run'; sweeps vary [[normal]] and "
-                             "[[tangential]] histories (sweeps over [[step]] histories are not built yet)");
     const int steps = static_cast<int>(scene_.steps.size());
     step_ = request_.step == 0 ? steps : request_.step;
     if (step_ < 1 || step_ > steps)
         throw UsageError("--step " + std::to_string(request_.step) + ": " + scene_.file + " has " +
                          std::to_string(steps) + " steps");
-    const bool tangential = scene_.steps[size_t(step_) - 1].kind == LoadStep::Kind::tangential;
+    const bool general = scene_.steps[0].kind == LoadStep::Kind::general;
+    const bool tangential = general || scene_.steps[size_t(step_) - 1].kind == LoadStep::Kind::tangential;
     if (scene_.backend == "exact" || scene_.backend == "quadrature" || scene_.digits > 17)
         throw UsageError("sweep: " + scene_.file + " asks for the " +
                          (scene_.backend.empty() ? "exact backend (digits > 17)" : scene_.backend + " backend") +
@@ -418,15 +476,18 @@ Sweep::Sweep(const Scene& scene, SweepRequest request)
         if (ax.values.empty()) throw UsageError("--vary " + ax.name + ": no values");
         impl_->targets.push_back(resolve(scene_, impl_->profile, ax.name, step_));
         const Target& t = impl_->targets.back();
-        const std::string key = t.kind == Target::Kind::parameter     ? "p:" + t.parameter
-                                : t.kind >= Target::Kind::step_length ? "s:" + std::to_string(t.step)
-                                                                      : "m:" + std::to_string(static_cast<int>(t.kind));
+        using K = Target::Kind;
+        const std::string key = t.kind == K::parameter          ? "p:" + t.parameter
+                                : t.kind == K::tangential_scale ? std::string("h:scale")
+                                : t.kind == K::step_tangential  ? "t:" + std::to_string(t.step)
+                                : t.kind >= K::step_length      ? "s:" + std::to_string(t.step)
+                                                                : "m:" + std::to_string(static_cast<int>(t.kind));
         if (!names.insert(key).second) throw UsageError("--vary " + ax.name + ": varied twice");
         if (size_ > max_sweep_points / ax.values.size())
             throw UsageError("sweep: more than " + std::to_string(max_sweep_points) + " points");
         size_ *= ax.values.size();
     }
-    report_ = chosen_quantities(request_.report, tangential, step_);
+    report_ = chosen_quantities(request_.report, tangential, general, step_);
     // the closed forms: the admissibility checks' (separation reads the potentials), the
     // tangential force's, and the stresses' where they are reported
     std::set<FieldKind> k(admissibility_closed_forms().begin(), admissibility_closed_forms().end());
@@ -478,6 +539,7 @@ std::pair<MaterialPair, numeric> Sweep::Impl::apply_values(const Sweep& sweep, s
     numeric friction = s.friction;
     c.steps.assign(s.steps.begin(), s.steps.begin() + sweep.step_);
     const std::vector<std::size_t> ix = sweep.index(point);
+    std::optional<numeric> scale;
     using K = Target::Kind;
     for (std::size_t k = 0; k < targets.size(); ++k) {
         const numeric& v = sweep.request_.axes[k].values[ix[k]];
@@ -507,8 +569,17 @@ std::pair<MaterialPair, numeric> Sweep::Impl::apply_values(const Sweep& sweep, s
             case K::step_force:
                 c.steps[t.step].force = v, c.steps[t.step].length.reset();
                 break;
+            case K::step_tangential:
+                c.steps[t.step].tangential = v;
+                break;
+            case K::tangential_scale:
+                scale = v;
+                break;
         }
     }
+    if (scale)  // after the steps' own values, which it scales too
+        for (LoadStep& st : c.steps)
+            if (st.tangential) st.tangential = *st.tangential * *scale;
     return {material, friction};
 }
 
@@ -523,6 +594,8 @@ std::optional<std::string> Sweep::Impl::input_problem(const MaterialPair& materi
     for (const LoadStep& st : steps) {
         if (st.kind == LoadStep::Kind::tangential && !friction.is_positive())
             return "a [[tangential]] step needs friction > 0";
+        if (st.tangential && !st.tangential->is_zero() && !friction.is_positive())
+            return "a tangential force needs friction > 0";
         if (st.force && !st.force->is_positive()) return "a step's force must be > 0";
         if (st.length && st.length->is_negative()) return "a step's length must be >= 0";
     }
@@ -569,6 +642,7 @@ Sweep::Impl::Case Sweep::Impl::set_up(const Sweep& sweep, std::size_t point) {
         return c;
     }
     c.values["A"] = material.compliance();
+    c.compliance = material.compliance().to_double();
     c.friction = friction.to_double();
     c.nu = material.body.nu.to_double();
     c.plane_strain = material.plane == Plane::strain;
@@ -576,11 +650,35 @@ Sweep::Impl::Case Sweep::Impl::set_up(const Sweep& sweep, std::size_t point) {
     return c;
 }
 
+// A [[step]] history: load_history.hpp's solver, the one the scenes run in exact numbers
+State general_state(const CompiledBackend& b, const Sweep::Impl::Case& c, bool energy) {
+    std::vector<HistoryInput> in;
+    for (const LoadStep& st : c.steps) {
+        HistoryInput h;
+        if (st.length) h.contact = st.length->to_double();
+        if (st.force) h.force = st.force->to_double();
+        if (st.tangential) h.tangential = st.tangential->to_double();
+        in.push_back(h);
+    }
+    const std::vector<HistoryOutcome> out = solve_history(b, c.friction, c.compliance, in, energy);
+    const HistoryOutcome& o = out.back();
+    State s{o.a, o.P, true, o.stick, o.Q, c.friction, o.memory, std::nullopt};
+    for (std::size_t j = out.size(); j-- > 0;)
+        if (out[j].cycle) {
+            s.energy = out[j].energy, s.cycle_from = double(*out[j].cycle + 1);
+            break;
+        }
+    return s;
+}
+
 void Sweep::Impl::evaluate(const Sweep& sweep, Case& c, SweepRow& row) const {
     const CompiledBackend& b = *c.backend;
+    const bool energy = std::find(sweep.report_.begin(), sweep.report_.end(), "energy") != sweep.report_.end();
     State s;
+    if (c.steps[0].kind == LoadStep::Kind::general) s = general_state(b, c, energy);
     int number = 0;
     for (const LoadStep& st : c.steps) {
+        if (st.kind == LoadStep::Kind::general) break;
         const std::string where = "step " + std::to_string(++number);
         auto fail = [&](const std::string& why) { throw AdmissibilityError(where + ": " + why); };
         if (st.kind == LoadStep::Kind::normal) {
@@ -591,6 +689,7 @@ void Sweep::Impl::evaluate(const Sweep& sweep, Case& c, SweepRow& row) const {
             if (!(s.a > 0)) fail("the contact length must be > 0");
             if (const auto p = compiled_contact_problem(b, s.a, history_samples, true)) fail(*p);
             s.P = b.force(s.a);
+            s.memory = {};
             continue;
         }
         s.tangential = true;
@@ -606,6 +705,7 @@ void Sweep::Impl::evaluate(const Sweep& sweep, Case& c, SweepRow& row) const {
         if (b.has_contact(s.astar) && s.astar > 0)
             if (const auto p = compiled_contact_problem(b, s.astar, history_samples, false)) fail(*p);
         s.Q = b.tforce(s.a, s.astar, s.f);
+        s.memory = FrictionMemory<double>::monotonic(s.a, s.astar, s.f);
     }
     c.state = s;
     for (const std::string& r : sweep.report_) {
@@ -620,6 +720,11 @@ void Sweep::Impl::evaluate(const Sweep& sweep, Case& c, SweepRow& row) const {
         } else if (r == "max_von_mises") {
             const Peak p = max_von_mises(b, s, c.nu, c.plane_strain, tol);
             put({p.value, p.x, p.z});
+        } else if (r == "energy") {
+            if (!s.energy)
+                throw AdmissibilityError("no cycle closes by step " + std::to_string(c.steps.size()) +
+                                         " (a step that returns to an earlier step's state): no energy per cycle");
+            put({*s.energy, s.cycle_from});
         }
     }
 }

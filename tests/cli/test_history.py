@@ -277,8 +277,42 @@ check("an empty [[step]]: refused", rc == 3 and "sets 'contact' or 'force'" in e
 name = write("first.scene", scene("flat_rounded.prof", [{"tangential": 3}], ""))
 rc, out, err = run("run", name, "-o", "first")
 check("a first step without a normal load: refused", rc == 3 and "first [[step]] needs a normal load" in err, err)
-rc, out, err = run("sweep", write("sw.scene", scene("flat_rounded.prof", [{"contact": 12.4}, {"tangential": 3}],
-                                                   "")), "--vary", "friction=0.4,0.5", "-o", "sw.csv")
-check("sweep: a [[step]] history is refused with the reason", rc == 2 and "[[step]]" in err, err)
+
+# --- sweeps over a [[step]] history: the one solver in double precision against `run`'s exact one ------
+cycle = [{"contact": 12.4}, {"tangential": 1}, {"tangential": -1}, {"tangential": 1}]
+name = write("sw.scene", scene("flat_rounded.prof", cycle, ""))
+rc, out, err = run("sweep", name, "--vary", "history.tangential_scale=5,15", "--vary", "step.1.contact=12,12.4",
+                   "--report", "energy,stick,tforce,contact", "-o", "sw.csv")
+check("sweep over a [[step]] history runs", rc == 0, err)
+rows = [r.split(",") for r in open(os.path.join(tmp, "sw.csv")).read().splitlines()[1:]] if rc == 0 else []
+check("sweep: a row per point, all admissible", len(rows) == 4 and all(r[-1] == "yes" for r in rows), rows)
+for r in rows:
+    scale, contact = float(r[0]), float(r[1])
+    steps = [{"contact": contact}] + [{"tangential": scale * s["tangential"]} for s in cycle[1:]]
+    folder = f"sw_run_{scale:g}_{contact:g}"
+    rc, out, err = run("run", write(folder + ".scene", scene("flat_rounded.prof", steps, "")), "-o", folder)
+    last = [line.strip().split(",") for line in open(os.path.join(tmp, folder, "history.csv"))][-1]
+    W, stick = float(last[11]), float(last[7]) - float(last[6])
+    check(f"sweep at Q1 = {scale:g}, a = {contact:g}: the cycle's energy = run's to 1e-11 (from step 2)",
+          abs(float(r[2]) - W) < 1e-11 * W and r[3] == "2" and last[10] == "2", (r, W))
+    check(f"sweep at Q1 = {scale:g}, a = {contact:g}: stick, Q and a = run's",
+          abs(float(r[4]) - stick) < 1e-11 * contact and abs(float(r[5]) - scale) < 1e-12 * scale and
+          float(r[6]) == contact, (r, stick))
+rc, out, err = run("sweep", name, "--vary", "step.2.tangential=3,4", "--step", "3", "--report", "energy,tforce",
+                   "-o", "sw3.csv")
+rows = [r for r in open(os.path.join(tmp, "sw3.csv")).read().splitlines()[1:]] if rc == 0 else []
+check("sweep: a step that closes no cycle has no energy, and says so", rc == 0 and len(rows) == 2 and
+      all("no cycle closes by step 3" in r for r in rows), (rows, err))
+for args, says, why in ((["--vary", "step.7.tangential=1,2"], "has 4 [[step]] entries", "a step beyond the history"),
+                        (["--vary", "step.2.tangentail=1,2"], "did you mean 'step.2.tangential'", "a misspelt entry"),
+                        (["--vary", "step.4.tangential=1,2", "--step", "3"], "after the reported step 3",
+                         "a step after the reported one")):
+    rc, out, err = run("sweep", name, *args, "-o", "bad.csv")
+    check(f"sweep: {why} is a usage error", rc == 2 and says in err, err)
+fem = os.path.join(src, "profiles", "jaeger2002_fem.scene")
+rc, out, err = run("sweep", fem, "--vary", "friction=0.4,0.5", "--report", "energy", "-o", "bad.csv")
+check("sweep: the energy of a [[normal]]/[[tangential]] history is refused", rc == 2 and "[[step]]" in err, err)
+rc, out, err = run("sweep", fem, "--vary", "step.1.contact=12,13", "-o", "bad.csv")
+check("sweep: step.K of a [[normal]]/[[tangential]] history is refused", rc == 2 and "no [[step]]" in err, err)
 
 sys.exit(report())

@@ -81,6 +81,38 @@ R history_abs(const R& v) {
     return v < 0 ? R(-v) : v;
 }
 
+// Whether `now` is the state `before` again (a closed cycle): the same contact, forces and memory,
+// to `tol` of the forces' scale (Masing's erasure restores the earlier widths themselves, so only
+// rounding tells them apart).
+template <class R>
+bool same_state(const HistoryState<R>& before, const HistoryState<R>& now, const R& f, const R& tol) {
+    const R force = tol * (f * now.P + history_abs(now.Q)), width = tol * now.a, unit = tol * f;
+    auto near = [](const R& u, const R& v, const R& by) { return !(history_abs(R(u - v)) > by); };
+    if (!near(before.a, now.a, width) || !near(before.P, now.P, force) || !near(before.Q, now.Q, force)) return false;
+    std::vector<R> w0, g0, w1, g1;
+    before.memory(w0, g0), now.memory(w1, g1);
+    if (w0.size() != w1.size()) return false;
+    for (size_t k = 0; k < w0.size(); ++k)
+        if (!near(w0[k], w1[k], width)) return false;
+    for (size_t k = 0; k < g0.size(); ++k)
+        if (!near(g0[k], g1[k], unit)) return false;
+    return true;
+}
+
+// The closed cycles of a history's states after each step: for each state that is an earlier one
+// again (the latest such), that state's index; nothing where it is not.
+template <class R>
+std::vector<std::optional<size_t>> closed_cycles(const std::vector<HistoryState<R>>& states, const R& f, const R& tol) {
+    std::vector<std::optional<size_t>> from(states.size());
+    for (size_t j = 1; j < states.size(); ++j)
+        for (size_t i = j; i-- > 0;)
+            if (same_state(states[i], states[j], f, tol)) {
+                from[j] = i;
+                break;
+            }
+    return from;
+}
+
 template <class R, class Normal>
 class History {
 public:

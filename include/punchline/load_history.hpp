@@ -1,0 +1,38 @@
+// A load history of straight segments in (P, Q) solved on the compiled kernels in double precision:
+// runtime/history.hpp's rules (theory.md §12), the one solver the scenes run with GiNaC numbers, here
+// with the compiled normal problem. Sweeps and the Python module read it.
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <vector>
+
+#include "punchline/friction.hpp"
+
+namespace punchline {
+
+class CompiledBackend;
+
+// One step: the normal load (a contact length or a force), the tangential force, or both; omitted
+// means unchanged. The first step needs a normal load.
+struct HistoryInput {
+    std::optional<double> contact, force, tangential;
+};
+
+// The state after a step.
+struct HistoryOutcome {
+    double a = 0, P = 0, Q = 0;
+    FrictionMemory<double> memory;
+    double stick = 0;                  // the stick zone's width (the whole contact where nothing slipped)
+    int slip = 0;                      // the last slip's direction, 0: the step ended without slip
+    std::optional<std::size_t> cycle;  // the earlier step (0-based) whose state this one is again
+    double energy = 0;                 // with `cycle`: the energy dissipated over the cycle (theory.md §12)
+};
+
+// The history's steps in order; throws AdmissibilityError naming the step (1-based) where a step is
+// refused (|Q| >= f P, a receding contact the theory does not cover) or a contact is not admissible.
+// `energy`: track the work for the cycles' energies (a quadrature per front).
+std::vector<HistoryOutcome> solve_history(const CompiledBackend& b, double friction, double compliance,
+                                          const std::vector<HistoryInput>& steps, bool energy);
+
+}  // namespace punchline
