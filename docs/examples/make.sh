@@ -49,4 +49,10 @@ gnuplot -e "data='data'" jaeger2002_fem.gp
 "$pl" eval "$fr" --set a=12.4 --set astar=10.8 --set f=0.5 --set nu=0.4999 --field stress \
   --at=-10:10:401,-8:-0.02:400 -o "$data/von_mises.csv" --force
 gnuplot -e "data='data/von_mises.csv'" von_mises.gp
+
+# README's fretting cycle: the scene's own figures (its traction curves and its Q-delta loop)
+rm -rf "$data/fretting"
+"$pl" run "$root/profiles/fretting_cycle.scene" -o "$data/fretting" > /dev/null
+cp "$data/fretting/traction_cycle.png" fretting_traction.png
+cp "$data/fretting/loop.png" fretting_loop.png
 echo "figures written to $here"

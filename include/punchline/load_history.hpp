@@ -35,4 +35,9 @@ struct HistoryOutcome {
 std::vector<HistoryOutcome> solve_history(const CompiledBackend& b, double friction, double compliance,
                                           const std::vector<HistoryInput>& steps, bool energy);
 
+// The same path sampled: `samples` states along each step's straight segment (the last its end),
+// each the solution of that part of the segment (for drawing the Q-delta loop).
+std::vector<HistoryOutcome> trace_history(const CompiledBackend& b, double friction,
+                                          const std::vector<HistoryInput>& steps, int samples);
+
 }  // namespace punchline

@@ -27,6 +27,7 @@ struct Figure {
     int width = 900, height = 0;  // height 0: 560 for curves; a map's follows `aspect` (equal axes)
     double aspect = 1;            // a map: its z span over its x span
     int column = 2;
+    int x_column = 1;                               // curves: the column of x
     bool log_x = false, log_y = false;              // curves: logarithmic axes
     std::string key = "bmargin center horizontal";  // curves: gnuplot's key placement (under the plot)
     std::vector<Curve> curves;

@@ -48,6 +48,7 @@ struct PlotRequest {
     std::string component;              // stress: sigma_x, sigma_z, tau_xz or von_mises (the default)
     std::string title, xlabel, ylabel;  // empty: a default
     int width = 900, height = 0;        // height 0: 560 for curves, a map's from its grid (equal axes)
+    bool loop = false;                  // kind = "loop": Q against delta from history.csv, no `data`
 };
 
 // A reference table (`punchline table`): fields at fixed points of every step (or of `steps`), as

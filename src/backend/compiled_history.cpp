@@ -85,49 +85,64 @@ double contact_at(const CompiledBackend& b, double P) {
     return (lo + hi) / 2;
 }
 
+using Solver = rt::History<double, CompiledNormal>;
+
+// Step n of the history: its end's contact, forces, checked (throws AdmissibilityError naming it);
+// `part` in (0, 1]: only that part of its straight segment in (P, Q).
+void take_step(Solver& h, const CompiledBackend& b, double friction, const HistoryInput& st, std::size_t n,
+               double part = 1) {
+    const std::string where = "step " + std::to_string(n + 1);
+    try {
+        const double a0 = h.state().a;
+        if (n == 0 && !st.contact && !st.force) throw AdmissibilityError("the first step needs a normal load");
+        double a1 = st.contact ? *st.contact : st.force ? contact_at(b, *st.force) : a0;
+        if (!(a1 > 0)) throw AdmissibilityError("the contact length must be > 0");
+        if (a1 != a0 && part == 1)
+            if (const auto p = compiled_contact_problem(b, a1, 16, true)) throw AdmissibilityError(*p);
+        double P1 = b.force(a1), Q1 = st.tangential ? *st.tangential : h.state().Q;
+        if (part < 1) {  // a point of the segment: P and Q on the line, a where P(a) = P
+            P1 = h.state().P + part * (P1 - h.state().P), Q1 = h.state().Q + part * (Q1 - h.state().Q);
+            if (a1 != a0) a1 = contact_at(b, P1), P1 = b.force(a1);
+        }
+        if (!(std::abs(Q1) < friction * P1) && !(Q1 == 0 && friction == 0))
+            throw AdmissibilityError("Q = " + short_number(Q1) + " reaches f P = " + short_number(friction * P1) +
+                                     " (friction " + short_number(friction) +
+                                     "): the punch slides, no stick zone holds it");
+        h.step(a1, P1, Q1);
+    } catch (const rt::HistoryRefusal& e) {
+        throw AdmissibilityError(where + ": " + e.what());
+    } catch (const AdmissibilityError& e) {
+        throw AdmissibilityError(where + ": " + e.what());
+    }
+}
+
+HistoryOutcome outcome(const rt::HistoryState<double>& s) {
+    HistoryOutcome o;
+    o.a = s.a, o.P = s.P, o.Q = s.Q;
+    s.memory(o.memory.width, o.memory.g);
+    o.stick = s.slip ? s.slip->width : s.a;
+    o.slip = s.slip ? s.slip->sign : 0;
+    return o;
+}
+
 }  // namespace
 
 std::vector<HistoryOutcome> solve_history(const CompiledBackend& b, double friction, double compliance,
                                           const std::vector<HistoryInput>& steps, bool energy) {
-    const CompiledNormal normal{b};
     // comparisons some thousand ulps of the forces' scale: above the widths' bisection and the
     // rounding of many steps, so that a turning point reached again is erased
-    rt::History<double, CompiledNormal> history(normal, friction, 1e-12, energy);
+    const CompiledNormal normal{b};
+    Solver history(normal, friction, 1e-12, energy);
     std::vector<HistoryOutcome> out;
     std::vector<rt::HistoryState<double>> states;
-    double a = 0;
     for (std::size_t n = 0; n < steps.size(); ++n) {
-        const HistoryInput& st = steps[n];
-        const std::string where = "step " + std::to_string(n + 1);
-        try {
-            if (n == 0 && !st.contact && !st.force) throw AdmissibilityError("the first step needs a normal load");
-            const double a1 = st.contact ? *st.contact : st.force ? contact_at(b, *st.force) : a;
-            if (!(a1 > 0)) throw AdmissibilityError("the contact length must be > 0");
-            if (a1 != a)
-                if (const auto p = compiled_contact_problem(b, a1, 16, true)) throw AdmissibilityError(*p);
-            const double P1 = b.force(a1), Q1 = st.tangential ? *st.tangential : history.state().Q;
-            if (!(std::abs(Q1) < friction * P1) && !(Q1 == 0 && friction == 0))
-                throw AdmissibilityError("Q = " + short_number(Q1) + " reaches f P = " + short_number(friction * P1) +
-                                         " (friction " + short_number(friction) +
-                                         "): the punch slides, no stick zone holds it");
-            history.step(a1, P1, Q1);
-            a = a1;
-        } catch (const rt::HistoryRefusal& e) {
-            throw AdmissibilityError(where + ": " + e.what());
-        } catch (const AdmissibilityError& e) {
-            throw AdmissibilityError(where + ": " + e.what());
-        }
-        const rt::HistoryState<double>& s = history.state();
-        HistoryOutcome o;
-        o.a = s.a, o.P = s.P, o.Q = s.Q;
-        s.memory(o.memory.width, o.memory.g);
-        o.stick = s.slip ? s.slip->width : s.a;
-        o.slip = s.slip ? s.slip->sign : 0;
-        if (o.stick > 0 && o.stick < s.a && b.has_contact(o.stick))
+        take_step(history, b, friction, steps[n], n);
+        const HistoryOutcome o = outcome(history.state());
+        if (o.stick > 0 && o.stick < o.a && b.has_contact(o.stick))
             if (const auto p = compiled_contact_problem(b, o.stick, 16, false))
-                throw AdmissibilityError(where + ": " + *p);
+                throw AdmissibilityError("step " + std::to_string(n + 1) + ": " + *p);
         out.push_back(o);
-        states.push_back(s);
+        states.push_back(history.state());
     }
     const auto from = rt::closed_cycles(states, friction, 1e-9);
     for (std::size_t j = 0; j < out.size(); ++j)
@@ -135,6 +150,23 @@ std::vector<HistoryOutcome> solve_history(const CompiledBackend& b, double frict
             out[j].cycle = *from[j];
             out[j].energy = compliance / M_PI * (states[j].work - states[*from[j]].work);
         }
+    return out;
+}
+
+std::vector<HistoryOutcome> trace_history(const CompiledBackend& b, double friction,
+                                          const std::vector<HistoryInput>& steps, int samples) {
+    const CompiledNormal normal{b};
+    Solver history(normal, friction, 1e-12);
+    std::vector<HistoryOutcome> out;
+    for (std::size_t n = 0; n < steps.size(); ++n) {
+        for (int k = 1; n > 0 && k < samples; ++k) {  // each part from the step's start
+            Solver part = history;
+            take_step(part, b, friction, steps[n], n, double(k) / samples);
+            out.push_back(outcome(part.state()));
+        }
+        take_step(history, b, friction, steps[n], n);
+        out.push_back(outcome(history.state()));
+    }
     return out;
 }
 

@@ -60,8 +60,8 @@ std::string curves(const Figure& f) {
     if (f.log_y) s << "set logscale y\nset format y \"%.0e\"\n";
     s << "plot ";
     for (size_t i = 0; i < f.curves.size(); ++i)
-        s << (i ? ", \\\n     " : "") << file_literal(f.curves[i].file) << " skip 1 using 1:" << f.column << " with "
-          << (f.curves[i].style.empty() ? "lines" : f.curves[i].style) << " "
+        s << (i ? ", \\\n     " : "") << file_literal(f.curves[i].file) << " skip 1 using " << f.x_column << ":"
+          << f.column << " with " << (f.curves[i].style.empty() ? "lines" : f.curves[i].style) << " "
           << (f.curves[i].title.empty() ? "notitle" : "title " + gnuplot_literal(f.curves[i].title));
     return s.str() + "\n";
 }

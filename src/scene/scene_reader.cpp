@@ -202,11 +202,20 @@ std::string optional_text(const Reader& r, const toml::table& t, const std::stri
 // data NAME_stepN.csv, so NAME is a plain file name, and no two plots share one.
 PlotRequest read_plot(const Reader& r, const Scene& s, const toml::node& e) {
     const toml::table& t = r.table(e, "[[plot]]");
-    std::vector<std::string> keys = output_keys;
-    for (const char* k : {"name", "component", "title", "xlabel", "ylabel", "size"}) keys.push_back(k);
-    r.only(t, keys, "[[plot]]");
     PlotRequest p;
-    p.data = read_output(r, s, t, e);
+    if (const toml::node* kind = t.get("kind")) {  // the Q-delta loop: history.csv's, no fields of its own
+        if (optional_text(r, t, "kind") != "loop") throw r.error(*kind, "'kind' must be \"loop\" (the Q-delta loop)");
+        r.only(t, {"kind", "name", "title", "xlabel", "ylabel", "size"}, "[[plot]] of kind \"loop\"");
+        if (s.steps.empty() || s.steps[0].kind != LoadStep::Kind::general)
+            throw r.error(*kind, "a loop plot draws history.csv, which a history of [[step]] entries writes");
+        p.loop = true;
+        p.data.field = "loop";
+    } else {
+        std::vector<std::string> keys = output_keys;
+        for (const char* k : {"name", "component", "title", "xlabel", "ylabel", "size"}) keys.push_back(k);
+        r.only(t, keys, "[[plot]]");
+        p.data = read_output(r, s, t, e);
+    }
     p.component = optional_text(r, t, "component");
     const std::vector<std::string> components = {"sigma_x", "sigma_z", "tau_xz", "von_mises"};
     if (p.data.field != "stress" && !p.component.empty())

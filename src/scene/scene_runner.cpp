@@ -17,6 +17,7 @@
 #include "punchline/compiled_backend.hpp"
 #include "punchline/fields.hpp"
 #include "punchline/grid.hpp"
+#include "punchline/load_history.hpp"
 #include "punchline/mechanics.hpp"
 #include "punchline/number_format.hpp"
 #include "punchline/output.hpp"
@@ -184,7 +185,8 @@ void write_stress_grid(const OutputFolder& out, const std::string& name, const C
 // What the scene evaluates: its outputs and its plots' data.
 std::vector<OutputRequest> scene_outputs(const Scene& scene) {
     std::vector<OutputRequest> all = scene.outputs;
-    for (const PlotRequest& p : scene.plots) all.push_back(p.data);
+    for (const PlotRequest& p : scene.plots)
+        if (!p.loop) all.push_back(p.data);
     return all;
 }
 
@@ -201,6 +203,8 @@ std::vector<std::string> evaluated_fields(const Scene& scene) {
     std::vector<std::string> all;
     for (const OutputRequest& o : scene_outputs(scene)) all.push_back(o.field);
     if (general_history(scene)) all.push_back("ux");
+    for (const PlotRequest& p : scene.plots)  // a loop traced on the kernels solves the history there
+        if (p.loop) all.push_back("tforce");
     return all;
 }
 
@@ -224,12 +228,27 @@ std::string step_label(const StepState& s) {
 
 // The figures of one [[plot]] (plot.hpp): its data evaluated as an output's, then one figure of
 // curves over the steps, or one map per step (a stress component, the contact marked).
+// `traced`: the loops' data were traced on the kernels (traced_loop), with the column delta_slip.
 std::vector<std::pair<Figure, std::vector<std::string>>> plot_figures(
     const Scene& scene, const PlotRequest& p, RunReport& report, const OutputFolder& out, const Evaluate& evaluate,
-    const std::function<std::pair<double, double>(const numeric&)>& contact) {
+    const std::function<std::pair<double, double>(const numeric&)>& contact, bool traced) {
     const std::string profile = fs::path(scene.profile.file).filename().string();
     Figure base;
     base.width = p.width, base.height = p.height;
+    if (p.loop) {  // its data file NAME.csv (delta, Q) is history.csv's, written with it
+        base.name = p.name;
+        base.title = p.title.empty() ? "tangential force against the punch's displacement, " + profile : p.title;
+        // traced on the kernels: against delta - Q C(a), the slip's part (in 2D the elastic part,
+        // C(a) Q, is most of delta and hides the loop); from the steps' ends: against delta
+        base.xlabel = !p.xlabel.empty() ? p.xlabel
+                      : traced          ? "delta - C(a) Q (C(a): the all-stick compliance)"
+                                        : "delta (relative to xref)";
+        base.ylabel = p.ylabel.empty() ? "Q" : p.ylabel;
+        base.key = "off";
+        base.curves.push_back({p.name + ".csv", "Q-delta", "linespoints pointtype 7 pointsize 0.6"});
+        if (traced) base.x_column = 3;
+        return {{base, {p.name + ".csv"}}};
+    }
     base.xlabel = p.xlabel.empty() ? "x" : p.xlabel;
     std::vector<std::pair<Figure, std::vector<std::string>>> figures;  // each with its data files
     if (p.data.field != "stress") {
@@ -298,21 +317,23 @@ nlohmann::json zones_record(ExactBackend& b, const StepState& s, int digits) {
 // Every [[plot]]: data, script and (where gnuplot runs) the PNG; their manifest records. Without
 // gnuplot, or when it fails, one warning and no more attempts: the data and scripts stay.
 nlohmann::json draw_plots(const Scene& scene, RunReport& report, const OutputFolder& out, const Evaluate& evaluate,
-                          const std::function<std::pair<double, double>(const numeric&)>& contact) {
+                          const std::function<std::pair<double, double>(const numeric&)>& contact, bool traced) {
     nlohmann::json records = nlohmann::json::array();
     std::optional<std::string> failed;
     for (const PlotRequest& p : scene.plots)
-        for (const auto& [f, files] : plot_figures(scene, p, report, out, evaluate, contact)) {
+        for (const auto& [f, files] : plot_figures(scene, p, report, out, evaluate, contact, traced)) {
             const bool drawn = write_figure(out, f, failed, report.files);
             if (drawn) report.figures.push_back(f.name + ".png");
             nlohmann::json data = nlohmann::json::array();
             for (const std::string& file : files) data.push_back(file);
-            records.push_back({{"name", f.name},
-                               {"field", p.data.field},
-                               {"steps", p.data.steps},
-                               {"script", f.name + ".gp"},
-                               {"png", drawn ? nlohmann::json(f.name + ".png") : nlohmann::json()},
-                               {"data", data}});
+            nlohmann::json record = {{"name", f.name},
+                                     {"field", p.data.field},
+                                     {"steps", p.data.steps},
+                                     {"script", f.name + ".gp"},
+                                     {"png", drawn ? nlohmann::json(f.name + ".png") : nlohmann::json()},
+                                     {"data", data}};
+            if (p.loop) record["kind"] = "loop", record.erase("field"), record.erase("steps");
+            records.push_back(record);
         }
     if (failed)
         report.warnings.push_back("figures not drawn: " + *failed +
@@ -325,15 +346,18 @@ nlohmann::json draw_plots(const Scene& scene, RunReport& report, const OutputFol
 // the region that never slipped, inside the memory's narrowest width, which moves with the punch.
 // After full slip (stick length 0) no point is left that did not slip: the column is empty.
 // `ux(a, memory, x, xref)`: the value on the scene's backend, as printed. The manifest's record.
+// `traced`: where the kernels drew each step's path, the loop plots' data (traced_loop); else they
+// take the steps' ends.
 nlohmann::json write_history(const Scene& scene, RunReport& report, const OutputFolder& out, ExactBackend& b,
                              int digits,
                              const std::function<std::string(const numeric&, const FrictionMemory<numeric>&,
-                                                             const numeric&, const numeric&)>& ux) {
+                                                             const numeric&, const numeric&)>& ux,
+                             const std::function<std::string(double)>& traced) {
     numeric widest = 0;
     for (const StepState& s : report.steps) widest = std::max(widest, s.a);
     const numeric xref = scene.history_xref ? *scene.history_xref : b.frame_x0(widest) + 11 * widest;
     const std::string columns = "step,a,P,Q,x_left,x_right,stick_left,stick_right,slip,delta,cycle_from,energy";
-    std::string csv = columns + "\n";
+    std::string csv = columns + "\n", loop = "delta,Q\n";  // loop: the [[plot]]s of kind "loop"
     for (const StepState& s : report.steps) {
         const numeric x0 = b.frame_x0(s.a);
         const auto stick = stick_zone(b, s);
@@ -341,16 +365,45 @@ nlohmann::json write_history(const Scene& scene, RunReport& report, const Output
         if (s.memory.empty()) inside = x0 + s.a / 2;
         else if (const numeric& w = s.memory.width.front(); w.is_positive() && b.has_contact(w))
             inside = b.frame_x0(w) + w / 2;
-        csv +=
-            std::to_string(s.number) + "," + decimal(s.a, digits) + "," + decimal(s.P, digits) + "," +
-            decimal(s.Q.value_or(0), digits) + "," + decimal(x0, digits) + "," + decimal(x0 + s.a, digits) + "," +
-            (stick ? decimal(stick->first, digits) + "," + decimal(stick->second, digits) : std::string(",")) + "," +
-            std::to_string(s.slip ? s.slip->sign : 0) + "," + (inside ? ux(s.a, s.memory, *inside, xref) : "") + "," +
-            (s.cycle_from ? std::to_string(*s.cycle_from) + "," + decimal(*s.energy, digits) : std::string(",")) + "\n";
+        const std::string delta = inside ? ux(s.a, s.memory, *inside, xref) : "";
+        if (!delta.empty()) loop += delta + "," + decimal(s.Q.value_or(0), digits) + "\n";
+        csv += std::to_string(s.number) + "," + decimal(s.a, digits) + "," + decimal(s.P, digits) + "," +
+               decimal(s.Q.value_or(0), digits) + "," + decimal(x0, digits) + "," + decimal(x0 + s.a, digits) + "," +
+               (stick ? decimal(stick->first, digits) + "," + decimal(stick->second, digits) : std::string(",")) + "," +
+               std::to_string(s.slip ? s.slip->sign : 0) + "," + delta + "," +
+               (s.cycle_from ? std::to_string(*s.cycle_from) + "," + decimal(*s.energy, digits) : std::string(",")) +
+               "\n";
     }
     out.write("history.csv", csv);
     report.files.push_back("history.csv");
+    if (traced) loop = traced(xref.to_double());
+    for (const PlotRequest& p : scene.plots)
+        if (p.loop) out.write(p.name + ".csv", loop), report.files.push_back(p.name + ".csv");
     return {{"file", "history.csv"}, {"xref", decimal(xref, digits)}, {"columns", columns}};
+}
+
+// The Q-delta loop drawn along each step's path: `samples` states a step by the history's rules on the
+// kernels in double precision (load_history.hpp's trace_history, through the contacts the scene's
+// history reached), delta where the surface never slipped, as history.csv's.
+std::string traced_loop(const CompiledBackend& k, const Scene& scene, const std::vector<StepState>& steps, double beta,
+                        double xref, int samples) {
+    const double compliance = scene.material.compliance().to_double();
+    std::vector<HistoryInput> in;
+    for (const StepState& s : steps) in.push_back({s.a.to_double(), std::nullopt, s.Q.value_or(0).to_double()});
+    std::string csv = "delta,Q,delta_slip\n";
+    for (const HistoryOutcome& o : trace_history(k, scene.friction.to_double(), in, samples)) {
+        const double w = o.memory.empty() ? o.a : o.memory.width.front();
+        if (!(w > 0) || !k.has_contact(w)) continue;  // after full slip: no point that never slipped
+        const double x = k.frame_x0(w) + w / 2;
+        double delta = 0;
+        k.ux_line(o.a, o.memory, beta, &x, 1, xref, &delta);
+        // C(a): the compliance of a rigid flat punch of the contact's width, (A/pi) arccosh(d/(a/2))
+        // at a datum d from its centre (theory.md §12): the loop's tangent where slip starts
+        const double d = std::abs(xref - (k.frame_x0(o.a) + o.a / 2));
+        const double C = compliance / M_PI * std::acosh(std::max(1.0, d / (o.a / 2)));
+        csv += shortest_text(delta) + "," + shortest_text(o.Q) + "," + shortest_text(delta - C * o.Q) + "\n";
+    }
+    return csv;
 }
 
 }  // namespace
@@ -676,10 +729,6 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
             }
             for (nlohmann::json& r : records) outputs.push_back(std::move(r));
         }
-        const nlohmann::json figures = draw_plots(scene, report, out, evaluate, [&](const numeric& a) {
-            const numeric x0 = b.frame_x0(a);
-            return std::pair{x0.to_double(), (x0 + a).to_double()};
-        });
         nlohmann::json history;  // null but for [[step]] scenes
         if (general_history(scene))
             history = write_history(
@@ -692,7 +741,23 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
                     if (!std::isfinite(v))
                         v = exact_double([&] { return m.ux_line(a, mem, {x}, xref, beta)[0]; }, "history.csv");
                     return format_double(v, digits);
-                });
+                },
+                [&]() -> std::function<std::string(double)> {
+                    const bool loops = std::any_of(scene.plots.begin(), scene.plots.end(),
+                                                   [](const PlotRequest& p) { return p.loop; });
+                    if (!compiled || !loops) return {};
+                    return [&](double xref) {
+                        return traced_loop(kernels(), scene, report.steps, beta.to_double(), xref, 16);
+                    };
+                }());
+        // after history.csv: a loop plot draws its data
+        const nlohmann::json figures = draw_plots(
+            scene, report, out, evaluate,
+            [&](const numeric& a) {
+                const numeric x0 = b.frame_x0(a);
+                return std::pair{x0.to_double(), (x0 + a).to_double()};
+            },
+            compiled);
         for (int k = 0; k <= static_cast<int>(FieldKind::gap); ++k)
             if (d.derived(static_cast<FieldKind>(k))) report.derived.push_back(field_name(static_cast<FieldKind>(k)));
         std::vector<std::string> fields;  // the outputs' fields, each once

@@ -245,6 +245,34 @@ if all(results.values()):
     check("step 6: P = 40, Q = 12", abs(float(s6["P"]) - 40) < 1e-12 * 40 and abs(float(s6["Q"]) - 12) < 1e-12,
           s6)
 
+# --- the loop plot: each step's path traced on the kernels, its ends history.csv's --------------------
+rc, out, err = run("run", os.path.join(src, "profiles", "fretting_cycle.scene"), "-o", "fretting")
+check("fretting_cycle.scene runs", rc == 0, err)
+if rc == 0:
+    lp = [r.split(",") for r in open(os.path.join(tmp, "fretting", "loop.csv")).read().splitlines()]
+    hist = [r.split(",") for r in open(os.path.join(tmp, "fretting", "history.csv")).read().splitlines()[1:]]
+    check("loop.csv: delta,Q,delta_slip, 16 states for each step after the first", lp[0] == ["delta", "Q", "delta_slip"]
+          and len(lp) == 1 + 1 + 16 * 4, (lp[0], len(lp)))
+    ends = [lp[1]] + [lp[1 + 16 * k] for k in range(1, 5)]
+    dscale = max(abs(float(r[9])) for r in hist)
+    check("loop.csv: its steps' ends are history.csv's delta and Q (1e-11)",
+          all(abs(float(e[0]) - float(h[9])) < 1e-11 * dscale and abs(float(e[1]) - float(h[3])) < 1e-12 * 20
+              for e, h in zip(ends, hist)), (ends, [h[9] for h in hist]))
+    d, q, ds = ([float(r[k]) for r in lp[1:]] for k in range(3))
+    # at constant contact the elastic part C(a) Q adds no area: the trapezoids telescope
+    check("loop: delta_slip encloses the area delta does", abs(loop_area(q[16:], d[16:]) - loop_area(q[16:], ds[16:]))
+          < 1e-9 * abs(loop_area(q[16:], d[16:])), (loop_area(q[16:], d[16:]), loop_area(q[16:], ds[16:])))
+    fig = [f for f in manifest("fretting")["figures"] if f["name"] == "loop"]
+    check("the manifest records the loop figure", len(fig) == 1 and fig[0]["kind"] == "loop" and
+          fig[0]["data"] == ["loop.csv"], fig)
+for text, says, why in (('[[plot]]\nkind = "loop"\nfield = "traction"\n', "'field'", "a loop with an output's key"),
+                        ('[[plot]]\nkind = "loops"\n', "must be \"loop\"", "an unknown kind")):
+    rc, out, err = run("run", write("badloop.scene", scene("flat_rounded.prof", [{"contact": 12.4}], text)), "-o", "bl")
+    check(f"[[plot]]: {why} is refused with its place", rc == 3 and says in err and "badloop.scene:" in err, err)
+rc, out, err = run("run", write("oldloop.scene", 'profile = "flat_rounded.prof"\n' + MATERIAL +
+                                "[[normal]]\ncontact = 12\n[[plot]]\nkind = \"loop\"\n"), "-o", "ol")
+check("[[plot]] loop: refused without a [[step]] history", rc == 3 and "[[step]]" in err, err)
+
 # --- the old form: a falling [[tangential]] force after a rising one unloads from the rising one's Q ------
 old = 'profile = "flat_rounded.prof"\n' + MATERIAL + "[[normal]]\ncontact = 12.4\n[[tangential]]\nforce = 20\n" \
       "[[tangential]]\nforce = 10\n" + '[[output]]\nfield = "traction"\nsteps = [3]\nline = [-7, 7, 29]\n'
