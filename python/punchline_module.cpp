@@ -22,6 +22,8 @@
 #include "punchline/derivation.hpp"
 #include "punchline/errors.hpp"
 #include "punchline/evaluation.hpp"
+#include "punchline/fields.hpp"
+#include "punchline/load_history.hpp"
 #include "punchline/number_format.hpp"
 #include "punchline/output.hpp"
 #include "punchline/profile.hpp"
@@ -220,6 +222,9 @@ struct PyProfile {
                   const py::object& tol, const std::string& plane, const py::dict& values) const;
 };
 
+py::dict evaluate(const PyProfile& prof, const py::object& at, const EvalSettings& s,
+                  const std::vector<std::string>& sets, const std::optional<FrictionMemory<double>>& memory);
+
 EvalSettings settings_of(const std::string& field, const py::object& backend, const py::object& digits,
                          const py::object& tol, const std::string& plane) {
     if (!backend.is_none() && !py::isinstance<py::str>(backend))
@@ -273,15 +278,27 @@ py::array_t<double> owned_array(std::vector<double>&& values, const std::vector<
 py::dict PyProfile::eval(const std::string& field, const py::object& at, const py::object& backend,
                          const py::object& digits, const py::object& tol, const std::string& plane,
                          const py::dict& values) const {
-    const EvalSettings s = settings_of(field, backend, digits, tol, plane);
+    return evaluate(*this, at, settings_of(field, backend, digits, tol, plane), sets_of(values), std::nullopt);
+}
+
+// One field at `at` as `punchline eval` (the --set texts `sets`), under a load history's memory where
+// one is given (widths and coefficients as doubles: exact at their shortest decimals).
+py::dict evaluate(const PyProfile& prof, const py::object& at, const EvalSettings& s,
+                  const std::vector<std::string>& sets, const std::optional<FrictionMemory<double>>& memory) {
+    const Profile& p = prof.p;
     const FieldSpec& spec = check_settings(s);
     const py::module_ np = py::module_::import("numpy");
     const py::array any = np.attr("asarray")(at);
     const std::vector<py::ssize_t> shape(any.shape(), any.shape() + any.ndim());
     EvalPoints pts = points_of(spec, any);
-    const std::vector<std::string> sets = sets_of(values);
     auto [t, given] = engine([&] {
-        Evaluation e(p, parse_sets(p, sets, evaluation_value_names()), s, std::move(pts), admissible.get());
+        std::optional<FrictionMemory<GiNaC::numeric>> m;
+        if (memory) {
+            m.emplace();
+            for (const double w : memory->width) m->width.push_back(shortest_decimal(w));
+            for (const double g : memory->g) m->g.push_back(shortest_decimal(g));
+        }
+        Evaluation e(p, parse_sets(p, sets, evaluation_value_names()), s, std::move(pts), prof.admissible.get(), m);
         const std::unique_ptr<CompiledBackend> cb = e.compiled(s.tol);
         EvalTable table = e.table(cb.get());
         return std::pair{std::move(table), e.take_points()};
@@ -302,6 +319,142 @@ py::dict PyProfile::eval(const std::string& field, const py::object& at, const p
     }
     return out;
 }
+
+// A load history of a profile (Profile.history): load_history.hpp's solver on the compiled kernels,
+// the same rules as a scene's [[step]] entries; each step's state, and its fields through eval.
+struct PyHistory {
+    PyProfile profile;
+    std::vector<std::string> sets;  // the profile's values, as --set texts
+    double friction = 0;
+    std::vector<HistoryOutcome> steps;
+    std::vector<std::pair<double, double>> stick;  // each step's stick zone (x_left, x_right); NaN: none
+    std::vector<double> x0;                        // each step's left contact edge
+
+    static PyHistory solve(const PyProfile& prof, const py::list& steps, double friction, const py::dict& values) {
+        if (!(friction >= 0) || !std::isfinite(friction)) throw UsageError("friction must be a number >= 0");
+        if (steps.empty()) throw UsageError("history: give at least one step");
+        std::vector<HistoryInput> in;
+        for (size_t k = 0; k < steps.size(); ++k) {
+            const std::string where = "history: step " + std::to_string(k + 1);
+            if (!py::isinstance<py::dict>(steps[k]))
+                throw UsageError(where + " must be a dict (contact, force, tangential)");
+            HistoryInput h;
+            for (const auto& [key, v] : steps[k].cast<py::dict>()) {
+                const std::string name = py::str(key);
+                const std::optional<GiNaC::numeric> n = parse_exact_number(value_text(name, v));
+                if (!n || !n->is_real()) throw UsageError(where + ": " + name + " must be a number");
+                const double d = n->to_double();
+                if (name == "contact") h.contact = d;
+                else if (name == "force") h.force = d;
+                else if (name == "tangential") h.tangential = d;
+                else throw UsageError(where + ": no entry '" + name + "' (contact, force, tangential)");
+            }
+            if (h.contact && h.force) throw UsageError(where + ": contact or force, not both");
+            if (!h.contact && !h.force && !h.tangential) throw UsageError(where + " sets nothing");
+            in.push_back(h);
+        }
+        PyHistory h{prof, sets_of(values), friction, {}, {}, {}};
+        engine([&] {
+            const ValueMap v = parse_sets(prof.p, h.sets);
+            Derivation d(prof.p, v);
+            std::vector<FieldKind> forms = admissibility_closed_forms();
+            for (const FieldKind k : find_field("traction")->closed_forms) forms.push_back(k);
+            const CompiledBackend cb(d, v, forms);
+            GiNaC::exmap at;  // A, a param or a let, at the values
+            for (const ParamDecl& q : prof.p.params) at[q.symbol] = v.count(q.name) ? v.at(q.name) : q.value;
+            const GiNaC::ex A = prof.p.compliance().subs(at).evalf();
+            if (!GiNaC::is_a<GiNaC::numeric>(A)) throw UsageError("history: the compliance A has no value");
+            const double compliance = GiNaC::ex_to<GiNaC::numeric>(A).to_double();
+            h.steps = solve_history(cb, friction, compliance, in, true);
+            for (const HistoryOutcome& o : h.steps) {
+                h.x0.push_back(cb.frame_x0(o.a));
+                const bool some = o.stick > 0 && cb.has_contact(o.stick);
+                const double xs = some ? cb.frame_x0(o.stick) : NAN;
+                h.stick.push_back({xs, xs + o.stick});
+            }
+            return 0;
+        });
+        return h;
+    }
+
+    const HistoryOutcome& at_step(int step) const {
+        if (step < 1 || step > static_cast<int>(steps.size()))
+            throw UsageError("step " + std::to_string(step) + ": the history has " + std::to_string(steps.size()) +
+                             " steps (numbered from 1)");
+        return steps[size_t(step) - 1];
+    }
+
+    py::dict eval(const std::string& field, const py::object& at, int step, const py::object& backend,
+                  const py::object& digits, const py::object& tol, const std::string& plane,
+                  const py::dict& values) const {
+        const HistoryOutcome& o = at_step(step);
+        std::vector<std::string> s = sets;
+        for (const std::string& e : sets_of(values)) {
+            const std::string name = e.substr(0, e.find('='));
+            if (name == "a" || name == "astar" || name == "f")
+                throw UsageError("history.eval: '" + name + "' is the history's (its step's contact and memory)");
+            s.push_back(e);
+        }
+        s.push_back("a=" + shortest_text(o.a));
+        return evaluate(profile, at, settings_of(field, backend, digits, tol, plane), s,
+                        o.memory.empty() ? std::nullopt : std::optional<FrictionMemory<double>>(o.memory));
+    }
+
+    py::list zones() const {  // per step: the stick zone and the slip zones, as a scene's manifest
+        py::list all;
+        for (size_t k = 0; k < steps.size(); ++k) {
+            const HistoryOutcome& o = steps[k];
+            py::list z;
+            auto zone = [&](const char* kind, double from, double to, int sign) {
+                if (!(from < to)) return;
+                py::dict d;
+                d["kind"] = kind, d["x_left"] = from, d["x_right"] = to;
+                if (sign) d["direction"] = sign;
+                z.append(d);
+            };
+            const double l = x0[k], r = x0[k] + o.a;
+            if (std::isnan(stick[k].first)) {
+                zone("slip", l, r, o.slip);
+            } else {
+                zone("slip", l, stick[k].first, o.slip);
+                zone("stick", stick[k].first, stick[k].second, 0);
+                zone("slip", stick[k].second, r, o.slip);
+            }
+            all.append(z);
+        }
+        return all;
+    }
+
+    py::dict forces() const {
+        std::vector<double> a, P, Q;
+        for (const HistoryOutcome& o : steps) a.push_back(o.a), P.push_back(o.P), Q.push_back(o.Q);
+        py::dict d;
+        const py::module_ np = py::module_::import("numpy");
+        d["a"] = np.attr("array")(a), d["P"] = np.attr("array")(P), d["Q"] = np.attr("array")(Q);
+        return d;
+    }
+
+    py::list energy() const {  // the closed cycles: each step that returns to an earlier step's state
+        py::list out;
+        for (size_t k = 0; k < steps.size(); ++k)
+            if (steps[k].cycle) {
+                py::dict d;
+                d["from_step"] = *steps[k].cycle + 1, d["to_step"] = k + 1, d["energy"] = steps[k].energy;
+                out.append(d);
+            }
+        return out;
+    }
+
+    py::list memory() const {
+        py::list out;
+        for (const HistoryOutcome& o : steps) {
+            py::dict d;
+            d["widths"] = o.memory.width, d["coefficients"] = o.memory.g;
+            out.append(d);
+        }
+        return out;
+    }
+};
 
 // A path as Python gives it: a str or an os.PathLike (pathlib.Path).
 std::string path_text(const py::object& path) { return py::str(py::module_::import("os").attr("fspath")(path)); }
@@ -383,7 +536,34 @@ PYBIND11_MODULE(punchline, m) {
             py::arg("to"), py::kw_only(), py::arg("fields") = std::vector<std::string>{},
             py::arg("namespace") = "punchline_export", py::arg("standalone") = false,
             "The closed forms as `punchline export --to TO` writes them: latex, cpp, python or json.")
+        .def(
+            "history",
+            [](const PyProfile& p, const py::list& steps, double friction, const py::kwargs& v) {
+                return PyHistory::solve(p, steps, friction, v);
+            },
+            py::arg("steps"), py::kw_only(), py::arg("friction"),
+            "A load history, as a scene's [[step]] entries: `steps` a list of dicts with 'contact' or "
+            "'force' (the normal load) and 'tangential' (Q, signed); omitted: unchanged. Solved on the "
+            "compiled kernels (theory.md §12; NotAdmissible naming the step where |Q| >= f P or the "
+            "theory does not cover a step). Keywords: the profile's parameters.")
         .def("__repr__", [](const PyProfile& p) { return "<punchline.Profile " + p.p.file + ">"; });
+
+    py::class_<PyHistory>(m, "History", "A load history of a profile: its steps' states and fields")
+        .def(
+            "eval",
+            [](const PyHistory& h, const std::string& field, const py::object& at, int step, const py::object& backend,
+               const py::object& digits, const py::object& tol, const std::string& plane,
+               const py::kwargs& v) { return h.eval(field, at, step, backend, digits, tol, plane, v); },
+            py::arg("field"), py::arg("at"), py::kw_only(), py::arg("step"), py::arg("backend") = py::none(),
+            py::arg("digits") = py::none(), py::arg("tol") = py::none(), py::arg("plane") = "strain",
+            "A field at step `step` (from 1), as Profile.eval with the step's contact and memory; "
+            "keywords: nu, beta, xref.")
+        .def_property_readonly("zones", &PyHistory::zones, "Per step, its stick and slip zones (as a manifest's).")
+        .def_property_readonly("forces", &PyHistory::forces, "Arrays a, P and Q, one entry per step.")
+        .def_property_readonly("energy", &PyHistory::energy,
+                               "The closed cycles: from_step, to_step and the energy dissipated over each.")
+        .def_property_readonly("memory", &PyHistory::memory, "Per step, the memory's widths and coefficients.")
+        .def("__len__", [](const PyHistory& h) { return h.steps.size(); });
 
     m.def("run_scene", &run_scene_file, py::arg("path"), py::arg("out") = py::none(), py::arg("force") = false,
           "Runs a scene as `punchline run` does, into `out` (default: SCENE_NAME.out here); its manifest "

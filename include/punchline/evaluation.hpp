@@ -70,8 +70,10 @@ class Evaluation {
 public:
     // Derives the profile at `values` (parse_sets) and checks its contact (unless `known` has it);
     // throws UsageError, AdmissibilityError (also for points out of range: z >= 0, a* > a).
+    // `memory`: the state of friction of a load history (friction.hpp), in place of astar and f.
     Evaluation(const Profile& p, const ValueMap& values, const EvalSettings& s, EvalPoints points,
-               AdmissibleContacts* known = nullptr);
+               AdmissibleContacts* known = nullptr,
+               std::optional<FrictionMemory<GiNaC::numeric>> memory = std::nullopt);
     ~Evaluation();
 
     // The compiled backend of the request (quadrature: at tolerance tol, -1 its default), or null
@@ -89,7 +91,9 @@ private:
     bool is_point_field() const;
     GiNaC::numeric need(const std::string& name) const;
     Tangential tangential() const;
-    std::optional<Tangential> optional_tangential() const;
+    // the memory the fields read: the one given, else monotonic loading to astar with f (`required`:
+    // for a field that needs a tangential load), else none
+    FrictionMemory<GiNaC::numeric> friction_state(bool required) const;
     GiNaC::numeric coupling() const;
     Plane plane() const;
     GiNaC::numeric exact(size_t i, bool second) const;
@@ -113,6 +117,7 @@ private:
     ExactBackend backend_;
     ExactMechanics mech_;
     std::vector<std::unique_ptr<QuadratureRoutes>> routes_;  // the derivations the quadrature backends use
+    std::optional<FrictionMemory<GiNaC::numeric>> memory_;
 };
 
 }  // namespace punchline

@@ -89,7 +89,7 @@ void AdmissibleContacts::add(const std::string& key) {
 }
 
 Evaluation::Evaluation(const Profile& p, const ValueMap& values, const EvalSettings& s, EvalPoints points,
-                       AdmissibleContacts* known)
+                       AdmissibleContacts* known, std::optional<FrictionMemory<numeric>> memory)
     : s_(s),
       spec_(check_settings(s)),
       f_(spec_.name),
@@ -101,7 +101,18 @@ Evaluation::Evaluation(const Profile& p, const ValueMap& values, const EvalSetti
       values_(values),
       d_(p_, values_),
       backend_(d_, values_, digits_),
-      mech_(backend_) {
+      mech_(backend_),
+      memory_(std::move(memory)) {
+    if (memory_) {  // a load history's state (as load_history.hpp gives it): checked as a user's input
+        if (values_.count("astar") || values_.count("f"))
+            throw UsageError(f_ + ": a load history's memory or astar and f, not both");
+        if (f_ == "tforce") throw UsageError("tforce: a load history gives Q at each step itself");
+        const std::vector<numeric>& w = memory_->width;
+        bool ordered = memory_->g.size() + 1 == w.size() || (w.empty() && memory_->g.empty());
+        for (size_t k = 0; ordered && k < w.size(); ++k)
+            ordered = !w[k].is_negative() && (k == 0 || w[k - 1] < w[k]) && !(w[k] > backend_.contact_length());
+        if (!ordered) throw UsageError(f_ + ": the memory's widths must increase within [0, a], one coefficient fewer");
+    }
     if (points_.size() == 0) throw UsageError("--at needs at least one item");
     if (points_.size() > max_points)
         throw UsageError("--at has " + std::to_string(points_.size()) + " items: at most " +
@@ -223,10 +234,21 @@ Tangential Evaluation::tangential() const {
     return t;
 }
 
-std::optional<Tangential> Evaluation::optional_tangential() const {
-    if (values_.count("astar") || values_.count("f")) return tangential();
-    return std::nullopt;
+FrictionMemory<numeric> Evaluation::friction_state(bool required) const {
+    if (memory_) return *memory_;
+    if (required || values_.count("astar") || values_.count("f"))
+        return monotonic_memory(backend_.contact_length(), tangential());
+    return {};
 }
+
+namespace {
+FrictionMemory<double> in_doubles(const FrictionMemory<numeric>& m) {
+    FrictionMemory<double> d;
+    for (const numeric& w : m.width) d.width.push_back(w.to_double());
+    for (const numeric& g : m.g) d.g.push_back(g.to_double());
+    return d;
+}
+}  // namespace
 
 // Dundurs' beta: given, or of a rigid punch on a body of Poisson's ratio nu
 numeric Evaluation::coupling() const {
@@ -281,11 +303,13 @@ std::string Evaluation::contact_key(const numeric& a) const {
 
 // displacements are lines (marched out from the edges): all points in one go
 void Evaluation::compiled_displacements(const CompiledBackend& cb, EvalTable& t) const {
-    const std::optional<Tangential> tg = optional_tangential();
-    const double beta = f_ == "ux" || tg ? coupling().to_double() : 0;  // uz alone: no tangential load to couple
-    const double a = cb.contact_length(), as = tg ? tg->astar.to_double() : 0, fr = tg ? tg->f.to_double() : 0;
-    const double xref = need("xref").to_double();
-    t.values = f_ == "uz" ? cb.uz_line(a, as, fr, beta, points_.x, xref) : cb.ux_line(a, as, fr, beta, points_.x, xref);
+    const FrictionMemory<double> m = in_doubles(friction_state(false));
+    const double beta =
+        f_ == "ux" || !m.empty() ? coupling().to_double() : 0;  // uz alone: no tangential load to couple
+    const double a = cb.contact_length(), xref = need("xref").to_double();
+    t.values.assign(points_.size(), 0);
+    if (f_ == "uz") cb.uz_line(a, m, beta, points_.x.data(), points_.size(), xref, t.values.data());
+    else cb.ux_line(a, m, beta, points_.x.data(), points_.size(), xref, t.values.data());
 }
 
 // the point fields of a compiled backend: all points through its block kernels, on all cores
@@ -301,18 +325,14 @@ void Evaluation::compiled_points(const CompiledBackend& cb, EvalTable& t) const 
     if (f_ == "pressure") {
         block = [&](Eigen::Index b, Eigen::Index e) { cb.pressure_line(a, &x[b], &v[b], size_t(e - b)); };
     } else if (f_ == "traction") {
-        const Tangential tg = tangential();
-        const double as = tg.astar.to_double(), fr = tg.f.to_double();
-        block = [&, as, fr](Eigen::Index b, Eigen::Index e) {
-            cb.traction_line(a, as, fr, &x[b], &v[b], size_t(e - b));
-        };
+        const FrictionMemory<double> m = in_doubles(friction_state(true));
+        block = [&, m](Eigen::Index b, Eigen::Index e) { cb.traction_line(m, &x[b], &v[b], size_t(e - b)); };
     } else if (f_ == "stress") {
-        const std::optional<Tangential> tg = optional_tangential();
-        const double as = tg ? tg->astar.to_double() : 0, fr = tg ? tg->f.to_double() : 0;
+        const FrictionMemory<double> m = in_doubles(friction_state(false));
         const double nu = need("nu").to_double();
         const bool strain = plane() == Plane::strain;
-        block = [&, as, fr, nu, strain](Eigen::Index b, Eigen::Index e) {
-            cb.stress_line(a, as, fr, &x[b], &z[b], size_t(e - b), nu, strain, &v[4 * b]);
+        block = [&, m, nu, strain](Eigen::Index b, Eigen::Index e) {
+            cb.stress_line(a, m, &x[b], &z[b], size_t(e - b), nu, strain, &v[4 * b]);
         };
     } else {
         block = [&](Eigen::Index b, Eigen::Index e) {
@@ -358,13 +378,12 @@ void Evaluation::exact_rows(EvalTable& t) {
     };
     auto number = [&](const numeric& v) { value([&] { return v; }); };
     if (f_ == "uz" || f_ == "ux") {  // a line, marched out from the edges
-        const std::optional<Tangential> tg = optional_tangential();
-        const numeric beta = f_ == "ux" || tg ? coupling() : numeric(0);
+        const FrictionMemory<numeric> m = friction_state(false);
+        const numeric beta = f_ == "ux" || !m.empty() ? coupling() : numeric(0);
         std::vector<numeric> xs;
         for (size_t i = 0; i < points_.size(); ++i) xs.push_back(exact(i, false));
         const numeric a = backend_.contact_length(), xref = need("xref");
-        for (const numeric& v :
-             f_ == "uz" ? mech_.uz_line(a, xs, xref, tg, beta) : mech_.ux_line(a, tg, xs, xref, beta))
+        for (const numeric& v : f_ == "uz" ? mech_.uz_line(a, m, xs, xref, beta) : mech_.ux_line(a, m, xs, xref, beta))
             number(v);
         return;
     }
@@ -378,13 +397,13 @@ void Evaluation::exact_rows(EvalTable& t) {
         } else if (f_ == "pressure") {
             value([&] { return backend_.pressure(v0); });
         } else if (f_ == "traction") {
-            const Tangential tg = tangential();
-            value([&] { return mech_.traction(backend_.contact_length(), tg, v0); });
+            const FrictionMemory<numeric> m = friction_state(true);
+            value([&] { return mech_.traction(m, v0); });
         } else if (f_ == "tforce") {
             value([&] { return mech_.tforce(backend_.contact_length(), {v0, need("f")}); });
         } else if (f_ == "stress") {
             const StressState st =
-                mech_.stress(backend_.contact_length(), optional_tangential(), v0, exact(i, true), need("nu"), plane());
+                mech_.stress(backend_.contact_length(), friction_state(false), v0, exact(i, true), need("nu"), plane());
             for (const numeric& c : {st.sigma_x, st.sigma_z, st.tau_xz, st.von_mises}) number(c);
         } else if (f_ == "frame") {
             const numeric x0 = backend_.frame_x0(v0);

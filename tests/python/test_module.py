@@ -24,6 +24,7 @@ import punchline
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
 from checks import check, report  # noqa: E402
+from fretting_reference import hertz_cycle_energy  # noqa: E402
 
 exe, src = sys.argv[1], sys.argv[2]
 
@@ -293,6 +294,58 @@ try:
 except KeyboardInterrupt:
     check("Ctrl-C: KeyboardInterrupt within seconds", time.perf_counter() - started < 30, time.perf_counter() - started)
 check("after Ctrl-C, the next request runs", flat.eval("force", [12.4])["force"][0] > 0)
+
+# Profile.history: a fretting cycle of a Hertz cylinder written as text (not a shipped profile), against
+# Mindlin and Deresiewicz in closed form and the energy as traction times slip (fretting_reference.py)
+A, R, a, f = 2 * (1 - 0.4999 ** 2) / 1000, 40.0, 4.0, 0.5
+hertz = punchline.Profile.from_text(f"param A = {A!r}\nparam R = 40\nframe x0 = -a/2\nedges smooth smooth\n"
+                                    "gap = sympower(2, 1/(2*R))\n", "hertz.prof")
+P = np.pi * a * a / (8 * A * R)
+Q1 = 0.7 * f * P
+h = hertz.history([{"contact": a}, {"tangential": Q1}, {"tangential": 0.2 * f * P}, {"tangential": -Q1},
+                   {"tangential": Q1}], friction=f)
+check("history: a step each, forces as given", len(h) == 5 and close(h.forces["Q"], [0, Q1, 0.2 * f * P, -Q1, Q1],
+                                                                       1e-12), h.forces)
+
+
+def hertz_p(s, x):
+    return np.sqrt(np.maximum(s * s / 4 - x * x, 0)) / (A * R)
+
+
+def hertz_width(force):
+    return np.sqrt(8 * A * R * force / np.pi)
+
+
+c1, c2 = hertz_width(P - Q1 / f), hertz_width(P - (Q1 - 0.2 * f * P) / (2 * f))
+x = np.linspace(-2.1, 2.1, 85)
+ref = f * (hertz_p(a, x) - hertz_p(c1, x)) - 2 * f * (hertz_p(a, x) - hertz_p(c2, x))
+for backend, bound in (("compiled", 1e-11), ("exact", 1e-11)):
+    q = h.eval("traction", x, step=3, backend=backend)["traction"]
+    check(f"history.eval traction, step 3 ({backend}): Mindlin-Deresiewicz to {bound:g} of f p0",
+          np.max(np.abs(q - ref)) < bound * f * hertz_p(a, 0), np.max(np.abs(q - ref)))
+z = h.zones[2]
+check("history.zones: reverse slip, stick to c2/2, reverse slip", [k["kind"] for k in z] == ["slip", "stick", "slip"]
+      and z[0]["direction"] == -1 and abs(z[1]["x_right"] - c2 / 2) < 1e-12 * a, z)
+W = hertz_cycle_energy(A, R, a / 2, f, Q1)
+e = h.energy
+check("history.energy: step 5 closes the cycle from step 2, int q ds to 1e-11",
+      len(e) == 1 and e[0]["from_step"] == 2 and e[0]["to_step"] == 5 and abs(e[0]["energy"] - W) < 1e-11 * W, (e, W))
+w = 1.5 - 0.6j + np.array([[0, 0.3], [-0.2j, -0.2 - 0.1j]])
+sc = h.eval("stress", w, step=4, nu=0.4999)
+se = h.eval("stress", w, step=4, nu=0.4999, backend="exact")
+check("history.eval stress (any shape): compiled = exact to 1e-11", sc["von_mises"].shape == (2, 2) and
+      all(np.max(np.abs(sc[k] - se[k])) < 1e-11 * np.max(np.abs(se["von_mises"])) for k in
+          ("sigma_x", "sigma_z", "tau_xz", "von_mises")), (sc, se))
+check("history.memory: step 3 has +f then -f", h.memory[2]["coefficients"] == [f, -f], h.memory[2])
+check("history: |Q| >= f P is NotAdmissible naming the step",
+      raises(punchline.NotAdmissible, lambda: hertz.history([{"contact": a}, {"tangential": 1.1 * f * P}], friction=f),
+             "step 2"))
+check("history: a step's unknown key", raises(punchline.UsageError, lambda: hertz.history([{"contakt": a}], friction=f),
+                                               "no entry 'contakt'"))
+check("history.eval: astar is the history's", raises(punchline.UsageError, lambda: h.eval("traction", [0], step=2,
+                                                                                          astar=1), "history's"))
+check("history.eval: a step beyond", raises(punchline.UsageError, lambda: h.eval("traction", [0], step=9),
+                                            "5 steps"))
 
 # README's example, as a doctest
 with open(os.path.join(src, "README.md")) as f:
