@@ -351,6 +351,7 @@ struct PyHistory {
             }
             if (h.contact && h.force) throw UsageError(where + ": contact or force, not both");
             if (!h.contact && !h.force && !h.tangential) throw UsageError(where + " sets nothing");
+            if (k == 0 && !h.contact && !h.force) throw UsageError(where + " needs a normal load (contact or force)");
             in.push_back(h);
         }
         PyHistory h{prof, sets_of(values), friction, {}, {}, {}};

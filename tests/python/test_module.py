@@ -342,6 +342,8 @@ check("history: |Q| >= f P is NotAdmissible naming the step",
              "step 2"))
 check("history: a step's unknown key", raises(punchline.UsageError, lambda: hertz.history([{"contakt": a}], friction=f),
                                                "no entry 'contakt'"))
+check("history: a first step without a normal load", raises(punchline.UsageError, lambda: hertz.history(
+    [{"tangential": 1}], friction=f), "needs a normal load"))
 check("history.eval: astar is the history's", raises(punchline.UsageError, lambda: h.eval("traction", [0], step=2,
                                                                                           astar=1), "history's"))
 check("history.eval: a step beyond", raises(punchline.UsageError, lambda: h.eval("traction", [0], step=9),
