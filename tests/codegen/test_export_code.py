@@ -516,15 +516,21 @@ with tempfile.TemporaryDirectory() as tmp:
     seq[list(py.PARAMETER_NAMES).index("R")] = 40.0
     forms = {"keyword": py.pressure(a, xs, R=40), "dict": py.pressure(a, xs, {"R": 40}),
              "P=dict": py.pressure(a, xs, P={"R": 40.0, "c": 10}), "sequence": py.pressure(a, xs, seq)}
+    # the same numbers to 4 ulps, not bit for bit: NumPy's SIMD loops round the last bit by the
+    # arrays' alignment (measured: the stress below differs by 1-2 ulps with the environment's size)
+    def same(u, v):
+        u, v = np.asarray(u, dtype=float), np.asarray(v, dtype=float)
+        return bool(np.all(np.abs(u - v) <= 4 * np.finfo(float).eps * np.max(np.abs(v))))
+
     for form, got in forms.items():
-        check(f"parameters by name: {form} equals the sequence", list(got) == list(forms["sequence"]))
+        check(f"parameters by name: {form} equals the sequence", same(got, forms["sequence"]))
     want = [float(r.split(",")[1]) for r in run("eval", prof, "--field", "pressure", "--set", f"a={dec(a)}",
                                                  "--set", "R=40", "--at=" + ",".join(dec(x) for x in xs),
                                                  "--digits", "20").split()[1:]]
     for x, w, g in zip(xs, want, forms["keyword"]):
         check(f"pressure(a, x, R=40) at {x} is eval's --set R=40", abs(g - w) <= 1e-12 * max(want), f"{g} {w}")
     check("stress: nu is its own argument, R a parameter",
-          list(py.stress(a, 10.8, 0.5, 0.0, -1.0, 0.3, R=40)) == list(py.stress(a, 10.8, 0.5, 0.0, -1.0, 0.3, P=seq)))
+          same(py.stress(a, 10.8, 0.5, 0.0, -1.0, 0.3, R=40), py.stress(a, 10.8, 0.5, 0.0, -1.0, 0.3, P=seq)))
     for bad, words in ((lambda: py.pressure(a, xs, Q=1), "unknown parameter Q"),
                        (lambda: py.pressure(a, xs, {"nope": 1}), "unknown parameter nope"),
                        (lambda: py.pressure(a, xs, (1.0, 2.0)), "P has 2 values")):
