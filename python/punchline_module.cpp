@@ -327,8 +327,6 @@ struct PyHistory {
     std::vector<std::string> sets;  // the profile's values, as --set texts
     double friction = 0;
     std::vector<HistoryOutcome> steps;
-    std::vector<std::pair<double, double>> stick;  // each step's stick zone (x_left, x_right); NaN: none
-    std::vector<double> x0;                        // each step's left contact edge
 
     static PyHistory solve(const PyProfile& prof, const py::list& steps, double friction, const py::dict& values) {
         if (!(friction >= 0) || !std::isfinite(friction)) throw UsageError("friction must be a number >= 0");
@@ -354,7 +352,7 @@ struct PyHistory {
             if (k == 0 && !h.contact && !h.force) throw UsageError(where + " needs a normal load (contact or force)");
             in.push_back(h);
         }
-        PyHistory h{prof, sets_of(values), friction, {}, {}, {}};
+        PyHistory h{prof, sets_of(values), friction, {}};
         engine([&] {
             const ValueMap v = parse_sets(prof.p, h.sets);
             Derivation d(prof.p, v);
@@ -367,12 +365,6 @@ struct PyHistory {
             if (!GiNaC::is_a<GiNaC::numeric>(A)) throw UsageError("history: the compliance A has no value");
             const double compliance = GiNaC::ex_to<GiNaC::numeric>(A).to_double();
             h.steps = solve_history(cb, friction, compliance, in, true);
-            for (const HistoryOutcome& o : h.steps) {
-                h.x0.push_back(cb.frame_x0(o.a));
-                const bool some = o.stick > 0 && cb.has_contact(o.stick);
-                const double xs = some ? cb.frame_x0(o.stick) : NAN;
-                h.stick.push_back({xs, xs + o.stick});
-            }
             return 0;
         });
         return h;
@@ -403,23 +395,13 @@ struct PyHistory {
 
     py::list zones() const {  // per step: the stick zone and the slip zones, as a scene's manifest
         py::list all;
-        for (size_t k = 0; k < steps.size(); ++k) {
-            const HistoryOutcome& o = steps[k];
+        for (const HistoryOutcome& o : steps) {
             py::list z;
-            auto zone = [&](const char* kind, double from, double to, int sign) {
-                if (!(from < to)) return;
+            for (const HistoryZone& zone : o.zones) {
                 py::dict d;
-                d["kind"] = kind, d["x_left"] = from, d["x_right"] = to;
-                if (sign) d["direction"] = sign;
+                d["kind"] = zone.stick ? "stick" : "slip", d["x_left"] = zone.x_left, d["x_right"] = zone.x_right;
+                if (zone.direction) d["direction"] = zone.direction;
                 z.append(d);
-            };
-            const double l = x0[k], r = x0[k] + o.a;
-            if (std::isnan(stick[k].first)) {
-                zone("slip", l, r, o.slip);
-            } else {
-                zone("slip", l, stick[k].first, o.slip);
-                zone("stick", stick[k].first, stick[k].second, 0);
-                zone("slip", stick[k].second, r, o.slip);
             }
             all.append(z);
         }

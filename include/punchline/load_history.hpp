@@ -19,12 +19,20 @@ struct HistoryInput {
     std::optional<double> contact, force, tangential;
 };
 
+// A zone of the contact at a step's end: stick, or slip in `direction` (the sign of q there).
+struct HistoryZone {
+    bool stick;
+    double x_left, x_right;
+    int direction;
+};
+
 // The state after a step.
 struct HistoryOutcome {
     double a = 0, P = 0, Q = 0;
     FrictionMemory<double> memory;
     double stick = 0;                  // the stick zone's width (the whole contact where nothing slipped)
     int slip = 0;                      // the last slip's direction, 0: the step ended without slip
+    std::vector<HistoryZone> zones;    // the stick zone and the slip zones, left to right
     std::optional<std::size_t> cycle;  // the earlier step (0-based) whose state this one is again
     double energy = 0;                 // with `cycle`: the energy dissipated over the cycle (theory.md §12)
 };

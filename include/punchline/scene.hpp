@@ -82,6 +82,8 @@ struct Scene {
     // the same from kernels that integrate every term from its slope (QuadratureRoutes, at its
     // default tolerance). Empty (not given): compiled where it exists (digits <= 17), else exact.
     std::string backend;
+    // whether the history is of [[step]] entries (a scene has those or [[normal]]/[[tangential]] ones)
+    bool general_history() const { return !steps.empty() && steps[0].kind == LoadStep::Kind::general; }
 };
 
 // Reads a TOML scene; the profile path is relative to the scene file. Throws ProfileError

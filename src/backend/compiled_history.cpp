@@ -116,12 +116,16 @@ void take_step(Solver& h, const CompiledBackend& b, double friction, const Histo
     }
 }
 
-HistoryOutcome outcome(const rt::HistoryState<double>& s) {
+HistoryOutcome outcome(const rt::HistoryState<double>& s, const CompiledBackend& b) {
     HistoryOutcome o;
     o.a = s.a, o.P = s.P, o.Q = s.Q;
     s.memory(o.memory.width, o.memory.g);
     o.stick = s.slip ? s.slip->width : s.a;
     o.slip = s.slip ? s.slip->sign : 0;
+    std::optional<std::pair<double, double>> stick;  // none after full slip (no contact of that width)
+    if (o.stick > 0 && b.has_contact(o.stick)) stick = std::pair{b.frame_x0(o.stick), b.frame_x0(o.stick) + o.stick};
+    for (const auto& z : rt::contact_zones(b.frame_x0(o.a), o.a, stick, o.slip))
+        o.zones.push_back({z.stick, z.left, z.right, z.direction});
     return o;
 }
 
@@ -137,7 +141,7 @@ std::vector<HistoryOutcome> solve_history(const CompiledBackend& b, double frict
     std::vector<rt::HistoryState<double>> states;
     for (std::size_t n = 0; n < steps.size(); ++n) {
         take_step(history, b, friction, steps[n], n);
-        const HistoryOutcome o = outcome(history.state());
+        const HistoryOutcome o = outcome(history.state(), b);
         if (o.stick > 0 && o.stick < o.a && b.has_contact(o.stick))
             if (const auto p = compiled_contact_problem(b, o.stick, 16, false))
                 throw AdmissibilityError("step " + std::to_string(n + 1) + ": " + *p);
@@ -162,10 +166,10 @@ std::vector<HistoryOutcome> trace_history(const CompiledBackend& b, double frict
         for (int k = 1; n > 0 && k < samples; ++k) {  // each part from the step's start
             Solver part = history;
             take_step(part, b, friction, steps[n], n, double(k) / samples);
-            out.push_back(outcome(part.state()));
+            out.push_back(outcome(part.state(), b));
         }
         take_step(history, b, friction, steps[n], n);
-        out.push_back(outcome(history.state()));
+        out.push_back(outcome(history.state(), b));
     }
     return out;
 }

@@ -206,7 +206,7 @@ PlotRequest read_plot(const Reader& r, const Scene& s, const toml::node& e) {
     if (const toml::node* kind = t.get("kind")) {  // the Q-delta loop: history.csv's, no fields of its own
         if (optional_text(r, t, "kind") != "loop") throw r.error(*kind, "'kind' must be \"loop\" (the Q-delta loop)");
         r.only(t, {"kind", "name", "title", "xlabel", "ylabel", "size"}, "[[plot]] of kind \"loop\"");
-        if (s.steps.empty() || s.steps[0].kind != LoadStep::Kind::general)
+        if (!s.general_history())
             throw r.error(*kind, "a loop plot draws history.csv, which a history of [[step]] entries writes");
         p.loop = true;
         p.data.field = "loop";
@@ -414,8 +414,7 @@ Scene load_scene(const std::string& path) {
     if (const toml::node* h = doc.get("history")) {
         const toml::table& t = r.table(*h, "[history]");
         r.only(t, {"xref"}, "[history]");
-        if (s.steps.empty() || s.steps[0].kind != LoadStep::Kind::general)
-            throw r.error(*h, "[history] belongs to a history of [[step]] entries");
+        if (!s.general_history()) throw r.error(*h, "[history] belongs to a history of [[step]] entries");
         s.history_xref = r.optional_number(t, "xref");
     }
     for (const LoadStep& st : s.steps)

@@ -190,24 +190,19 @@ std::vector<OutputRequest> scene_outputs(const Scene& scene) {
     return all;
 }
 
-// The closed forms a scene needs: the admissibility checks' (every step is checked) and its
-// outputs' fields', in the order of FieldKind.
-// Whether the scene's history is of [[step]] entries: it writes history.csv, whose punch
-// displacement is the field ux.
-bool general_history(const Scene& scene) {
-    return !scene.steps.empty() && scene.steps[0].kind == LoadStep::Kind::general;
-}
-
-// The fields the scene evaluates: its outputs' and plots', and ux for history.csv.
+// The fields the scene evaluates: its outputs' and plots', ux for history.csv (a [[step]]
+// history's punch displacement), and tforce where a loop is traced on the kernels.
 std::vector<std::string> evaluated_fields(const Scene& scene) {
     std::vector<std::string> all;
     for (const OutputRequest& o : scene_outputs(scene)) all.push_back(o.field);
-    if (general_history(scene)) all.push_back("ux");
-    for (const PlotRequest& p : scene.plots)  // a loop traced on the kernels solves the history there
+    if (scene.general_history()) all.push_back("ux");
+    for (const PlotRequest& p : scene.plots)
         if (p.loop) all.push_back("tforce");
     return all;
 }
 
+// The closed forms a scene needs: the admissibility checks' (every step is checked) and its
+// outputs' fields', in the order of FieldKind.
 std::vector<std::string> needed_closed_forms(const Scene& scene) {
     std::set<FieldKind> k(admissibility_closed_forms().begin(), admissibility_closed_forms().end());
     for (const std::string& field : evaluated_fields(scene))
@@ -241,7 +236,7 @@ std::vector<std::pair<Figure, std::vector<std::string>>> plot_figures(
         // traced on the kernels: against delta - Q C(a), the slip's part (in 2D the elastic part,
         // C(a) Q, is most of delta and hides the loop); from the steps' ends: against delta
         base.xlabel = !p.xlabel.empty() ? p.xlabel
-                      : traced          ? "delta - C(a) Q (C(a): the all-stick compliance)"
+                      : traced          ? "delta - C(a) Q (C(a): a flat punch's compliance, the slip's part)"
                                         : "delta (relative to xref)";
         base.ylabel = p.ylabel.empty() ? "Q" : p.ylabel;
         base.key = "off";
@@ -295,22 +290,13 @@ std::optional<std::pair<numeric, numeric>> stick_zone(ExactBackend& b, const Ste
 // rest of the contact, each with the direction of its slip (the sign of the traction there).
 nlohmann::json zones_record(ExactBackend& b, const StepState& s, int digits) {
     nlohmann::json zones = nlohmann::json::array();
-    auto zone = [&](const std::string& kind, const numeric& from, const numeric& to, int sign) {
-        if (!(from < to)) return;
-        nlohmann::json z = {{"kind", kind}, {"x_left", decimal(from, digits)}, {"x_right", decimal(to, digits)}};
-        if (sign != 0) z["direction"] = sign;
-        zones.push_back(z);
-    };
-    const numeric x0 = b.frame_x0(s.a), x1 = x0 + s.a;
-    const int sign = s.slip ? s.slip->sign : 0;
-    const auto stick = stick_zone(b, s);
-    if (!stick) {
-        zone("slip", x0, x1, sign);
-        return zones;
+    for (const auto& z : rt::contact_zones(b.frame_x0(s.a), s.a, stick_zone(b, s), s.slip ? s.slip->sign : 0)) {
+        nlohmann::json j = {{"kind", z.stick ? "stick" : "slip"},
+                            {"x_left", decimal(z.left, digits)},
+                            {"x_right", decimal(z.right, digits)}};
+        if (z.direction != 0) j["direction"] = z.direction;
+        zones.push_back(j);
     }
-    zone("slip", x0, stick->first, sign);
-    zone("stick", stick->first, stick->second, 0);
-    zone("slip", stick->second, x1, sign);
     return zones;
 }
 
@@ -479,12 +465,13 @@ std::vector<StepState> solve_history(const Scene& scene, ExactBackend& b, ExactM
     // the comparisons three orders above the widths' bisection (solve_length): a turning point
     // reached through many steps' rounding is still recognised, and erased
     rt::History<numeric, ExactNormal> history(normal, f, numeric(10).power(numeric(-static_cast<long>(Digits) + 8)),
-                                              general_history(scene));
+                                              scene.general_history());
     numeric a = 0, P = 0, Q = 0;
     int number = 0;
     std::vector<rt::HistoryState<numeric>> states;  // after each step, for the closed cycles
     for (const LoadStep& st : scene.steps) {
-        StepState s{++number, st.kind, 0, 0, std::nullopt, std::nullopt, {}, std::nullopt};
+        StepState s{};
+        s.number = ++number, s.kind = st.kind;
         const std::string where = scene.file + ":" + std::to_string(st.where.line) + ": step " + std::to_string(number);
         normal.where = where;
         if (st.kind == LoadStep::Kind::normal || (st.kind == LoadStep::Kind::general && (st.length || st.force))) {
@@ -542,7 +529,7 @@ std::vector<StepState> solve_history(const Scene& scene, ExactBackend& b, ExactM
         Q = s.Q.value_or(0);
         steps.push_back(s);
     }
-    if (general_history(scene)) {  // each closed cycle's energy: A/pi times the change of the work
+    if (scene.general_history()) {  // each closed cycle's energy: A/pi times the change of the work
         const numeric A_pi = scene.material.compliance() / GiNaC::ex_to<numeric>(GiNaC::Pi.evalf());
         const auto from = rt::closed_cycles(states, f, numeric(10).power(numeric(-static_cast<long>(Digits) + 10)));
         for (size_t j = 0; j < steps.size(); ++j)
@@ -730,7 +717,7 @@ RunReport run_scene(const Scene& scene, const std::string& out_dir, bool force) 
             for (nlohmann::json& r : records) outputs.push_back(std::move(r));
         }
         nlohmann::json history;  // null but for [[step]] scenes
-        if (general_history(scene))
+        if (scene.general_history())
             history = write_history(
                 scene, report, out, b, digits,
                 [&](const numeric& a, const FrictionMemory<numeric>& mem, const numeric& x, const numeric& xref) {

@@ -97,7 +97,7 @@ Target resolve_step(const Scene& s, const std::string& given, const std::string&
     if (number.empty() || number.size() > 8 || number.find_first_not_of("0123456789") != std::string::npos)
         throw unknown();
     const long k = std::stol(number);
-    if (s.steps.empty() || s.steps[0].kind != LoadStep::Kind::general)
+    if (!s.general_history())
         throw UsageError("--vary: '" + given + "': " + s.file + " has no [[step]] history (its steps are [[normal]] " +
                          "and [[tangential]] tables: normal.K.*, tangential.K.*)");
     if (k < 1 || k > static_cast<long>(s.steps.size()))
@@ -139,8 +139,7 @@ Target resolve(const Scene& s, const Profile& compliant, const std::string& give
     }
     if (name.rfind("step.", 0) == 0) return resolve_step(s, given, name.substr(5), last_step, unknown);
     if (name == "history.tangential_scale") {  // every [[step]]'s tangential force times the value
-        if (s.steps.empty() || s.steps[0].kind != LoadStep::Kind::general)
-            throw UsageError("--vary: '" + given + "': " + s.file + " has no [[step]] history");
+        if (!s.general_history()) throw UsageError("--vary: '" + given + "': " + s.file + " has no [[step]] history");
         return {Target::Kind::tangential_scale, "", 0};
     }
     for (const char* kind : {"normal.", "tangential."}) {
@@ -463,7 +462,7 @@ Sweep::Sweep(const Scene& scene, SweepRequest request)
     if (step_ < 1 || step_ > steps)
         throw UsageError("--step " + std::to_string(request_.step) + ": " + scene_.file + " has " +
                          std::to_string(steps) + " steps");
-    const bool general = scene_.steps[0].kind == LoadStep::Kind::general;
+    const bool general = scene_.general_history();
     const bool tangential = general || scene_.steps[size_t(step_) - 1].kind == LoadStep::Kind::tangential;
     if (scene_.backend == "exact" || scene_.backend == "quadrature" || scene_.digits > 17)
         throw UsageError("sweep: " + scene_.file + " asks for the " +

@@ -36,6 +36,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace punchline_runtime {
@@ -79,6 +80,33 @@ struct HistoryState {
 template <class R>
 R history_abs(const R& v) {
     return v < 0 ? R(-v) : v;
+}
+
+// A zone of the contact at a step's end: stick, or slip in `direction` (the sign of q there).
+template <class R>
+struct ContactZone {
+    bool stick;
+    R left, right;
+    int direction;
+};
+
+// The zones of the contact from x0 to x0 + a whose stick zone is `stick` (none after full slip):
+// slip on either side of it in `direction`, empty zones left out.
+template <class R>
+std::vector<ContactZone<R>> contact_zones(const R& x0, const R& a, const std::optional<std::pair<R, R>>& stick,
+                                          int direction) {
+    std::vector<ContactZone<R>> zones;
+    auto zone = [&](bool s, const R& from, const R& to) {
+        if (from < to) zones.push_back({s, from, to, s ? 0 : direction});
+    };
+    if (!stick) {
+        zone(false, x0, R(x0 + a));
+        return zones;
+    }
+    zone(false, x0, stick->first);
+    zone(true, stick->first, stick->second);
+    zone(false, stick->second, R(x0 + a));
+    return zones;
 }
 
 // Whether `now` is the state `before` again (a closed cycle): the same contact, forces and memory,
