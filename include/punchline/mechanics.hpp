@@ -41,6 +41,8 @@ void check_tangential(const GiNaC::numeric& a, const Tangential& t);
 
 // The memory of monotonic loading (check_tangential first).
 FrictionMemory<GiNaC::numeric> monotonic_memory(const GiNaC::numeric& a, const Tangential& t);
+// The same memory in doubles, for the compiled back end.
+FrictionMemory<double> in_doubles(const FrictionMemory<GiNaC::numeric>& m);
 
 class ExactMechanics {
 public:

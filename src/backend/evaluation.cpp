@@ -241,15 +241,6 @@ FrictionMemory<numeric> Evaluation::friction_state(bool required) const {
     return {};
 }
 
-namespace {
-FrictionMemory<double> in_doubles(const FrictionMemory<numeric>& m) {
-    FrictionMemory<double> d;
-    for (const numeric& w : m.width) d.width.push_back(w.to_double());
-    for (const numeric& g : m.g) d.g.push_back(g.to_double());
-    return d;
-}
-}  // namespace
-
 // Dundurs' beta: given, or of a rigid punch on a body of Poisson's ratio nu
 numeric Evaluation::coupling() const {
     if (auto it = values_.find("beta"); it != values_.end()) return it->second;

@@ -41,6 +41,13 @@ FrictionMemory<numeric> monotonic_memory(const numeric& a, const Tangential& t) 
     return FrictionMemory<numeric>::monotonic(a, t.astar, t.f);
 }
 
+FrictionMemory<double> in_doubles(const FrictionMemory<numeric>& m) {
+    FrictionMemory<double> d;
+    for (const numeric& w : m.width) d.width.push_back(w.to_double());
+    for (const numeric& g : m.g) d.g.push_back(g.to_double());
+    return d;
+}
+
 namespace {
 rt::Memory<numeric> view(const FrictionMemory<numeric>& m) { return rt::memory_of(m.width, m.g); }
 }  // namespace

@@ -107,13 +107,6 @@ struct StressCase {
     bool plane_strain;
 };
 
-FrictionMemory<double> in_doubles(const FrictionMemory<numeric>& m) {
-    FrictionMemory<double> d;
-    for (const numeric& w : m.width) d.width.push_back(w.to_double());
-    for (const numeric& g : m.g) d.g.push_back(g.to_double());
-    return d;
-}
-
 // A grid of stresses from the compiled back end as CSV, x fastest: rows of points evaluated and
 // printed on every core, a block of them at a time appended to the file (memory stays bounded
 // whatever the grid's size), with one progress bar for the whole grid.
