@@ -87,6 +87,11 @@ endif
 # backends, the energy per cycle (traction times slip, the loop's area), refused histories
 test('history_cli', py_numeric, args : [files('cli/test_history.py'), punchline_exe, meson.project_source_root()],
   timeout : 900, env : ['PUNCHLINE_CACHE=' + meson.current_build_dir() / 'kernel-cache'])
+# the paper's punch through [[step]] histories on 30 digits and compiled, against a reference by quadrature in
+# mpmath that never runs punchline (support/paper_punch_reference.py); about 30 s
+test('history_exact', py_numeric,
+  args : [files('cli/test_history_exact.py'), punchline_exe, meson.project_source_root()],
+  timeout : 300, env : ['PUNCHLINE_CACHE=' + meson.current_build_dir() / 'kernel-cache'])
 # load histories against an independent boundary-element solver (tests/support/bem_friction.py)
 test('history_bem', py_numeric, args : [files('cli/test_history_bem.py'), punchline_exe, meson.project_source_root()],
   timeout : 300, env : ['PUNCHLINE_CACHE=' + meson.current_build_dir() / 'kernel-cache'])
