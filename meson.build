@@ -105,14 +105,15 @@ embedded_runtime = custom_target('embedded_runtime',
                 runtime_dir + 'stresses_numpy.py', runtime_dir + 'mechanics_double.hpp',
                 runtime_dir + 'mechanics_numpy.py', runtime_dir + 'slope_double.hpp', runtime_dir + 'coulomb.hpp',
                 runtime_dir + 'cauchy.hpp', runtime_dir + 'panels_double.hpp',
-                runtime_dir + 'march.hpp'),
+                runtime_dir + 'march.hpp', runtime_dir + 'coulomb_numpy.py'),
   command : [find_program('python3'), '@INPUT0@', '@OUTPUT@', 'cauchy_double_text=@INPUT17@+@INPUT1@',
              'hyp2f1_arb_text=@INPUT2@', 'cauchy_numpy_text=@INPUT3@', 'limit_root_text=@INPUT4@',
              'limit_root_py_text=@INPUT5@', 'gauss_legendre_text=@INPUT6@', 'growth_double_text=@INPUT7@',
              'growth_numpy_text=@INPUT8@', 'simd_double_text=@INPUT9@', 'routes_double_text=@INPUT10@',
              'stresses_text=@INPUT11@', 'stresses_numpy_text=@INPUT12@',
              'mechanics_double_text=@INPUT18@+@INPUT19@+@INPUT13@',
-             'mechanics_numpy_text=@INPUT14@', 'slope_double_text=@INPUT15@', 'coulomb_text=@INPUT16@'])
+             'mechanics_numpy_text=@INPUT14@', 'slope_double_text=@INPUT15@', 'coulomb_text=@INPUT16@',
+             'coulomb_numpy_text=@INPUT20@'])
 
 dl = cxx.find_library('dl', required : false)
 punchline_deps = [ginac, cln, arb, flint, gmp, tomlpp, json, dl, eigen, threads, xsimd, gsl]

@@ -219,7 +219,8 @@ struct PyProfile {
     }
 
     py::dict eval(const std::string& field, const py::object& at, const py::object& backend, const py::object& digits,
-                  const py::object& tol, const std::string& plane, const py::dict& values) const;
+                  const py::object& tol, const std::string& plane, const py::object& memory,
+                  const py::dict& values) const;
 };
 
 py::dict evaluate(const PyProfile& prof, const py::object& at, const EvalSettings& s,
@@ -275,10 +276,31 @@ py::array_t<double> owned_array(std::vector<double>&& values, const std::vector<
     return owned_array(std::make_shared<std::vector<double>>(std::move(values)), shape, width, column);
 }
 
+// A memory given to Profile.eval: None, or a dict of 'widths' and 'coefficients' (History.memory's
+// entries), each a sequence of real numbers.
+std::optional<FrictionMemory<double>> memory_from(const py::object& m) {
+    if (m.is_none()) return std::nullopt;
+    const char* form = "memory must be a dict of 'widths' and 'coefficients' (as History.memory gives)";
+    if (!py::isinstance<py::dict>(m)) throw UsageError(form);
+    const py::dict d = m.cast<py::dict>();
+    if (d.size() != 2 || !d.contains("widths") || !d.contains("coefficients")) throw UsageError(form);
+    FrictionMemory<double> r;
+    for (const auto& [key, into] : {std::pair{"widths", &r.width}, std::pair{"coefficients", &r.g}}) {
+        const py::array_t<double, py::array::c_style | py::array::forcecast> v(
+            py::module_::import("numpy").attr("atleast_1d")(d[key]));
+        if (v.ndim() != 1) throw UsageError(std::string("memory: '") + key + "' must be a sequence of numbers");
+        for (py::ssize_t k = 0; k < v.size(); ++k) {
+            if (!std::isfinite(v.data()[k])) throw UsageError(std::string("memory: '") + key + "' must be finite");
+            into->push_back(v.data()[k]);
+        }
+    }
+    return r;
+}
+
 py::dict PyProfile::eval(const std::string& field, const py::object& at, const py::object& backend,
                          const py::object& digits, const py::object& tol, const std::string& plane,
-                         const py::dict& values) const {
-    return evaluate(*this, at, settings_of(field, backend, digits, tol, plane), sets_of(values), std::nullopt);
+                         const py::object& memory, const py::dict& values) const {
+    return evaluate(*this, at, settings_of(field, backend, digits, tol, plane), sets_of(values), memory_from(memory));
 }
 
 // One field at `at` as `punchline eval` (the --set texts `sets`), under a load history's memory where
@@ -493,14 +515,17 @@ PYBIND11_MODULE(punchline, m) {
         .def(
             "eval",
             [](const PyProfile& p, const std::string& field, const py::object& at, const py::object& backend,
-               const py::object& digits, const py::object& tol, const std::string& plane,
-               const py::kwargs& v) { return p.eval(field, at, backend, digits, tol, plane, v); },
+               const py::object& digits, const py::object& tol, const std::string& plane, const py::object& memory,
+               const py::kwargs& v) { return p.eval(field, at, backend, digits, tol, plane, memory, v); },
             py::arg("field"), py::arg("at"), py::kw_only(), py::arg("backend") = py::none(),
             py::arg("digits") = py::none(), py::arg("tol") = py::none(), py::arg("plane") = "strain",
+            py::arg("memory") = py::none(),
             "One field at the points `at` (an array of any shape: s, a or x; complex x + 1j*z for the "
             "fields in the body), as `punchline eval`. Keywords: the --set names (a, astar, f, nu, beta, "
-            "xref, the profile's parameters). Returns a dict of arrays of at's shape keyed by the CSV's "
-            "column names; the exact backend adds NAME_text, each value with `digits` digits.")
+            "xref, the profile's parameters), and `memory` (a dict of 'widths' and 'coefficients', as "
+            "History.memory's entries, in place of astar and f: eval --memory). Returns a dict of arrays "
+            "of at's shape keyed by the CSV's column names; the exact backend adds NAME_text, each value "
+            "with `digits` digits.")
         .def(
             "check",
             [](const PyProfile& p, const py::object& a, int samples, const py::kwargs& v) {

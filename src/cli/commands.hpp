@@ -30,6 +30,7 @@ std::vector<Item> parse_items(const std::string& list, bool pairs, const std::st
 struct EvalRequest : EvalSettings {
     std::string file, at;  // the profile, and --at as typed
     std::vector<std::string> sets;
+    std::string memory;  // --memory as typed: a load history's state of friction, "" none
 };
 // eval's CSV. `ready` runs once the request is checked and the profile read, before any work
 // (where an output's destination is checked). `contact`, if given: set to where the contact lies

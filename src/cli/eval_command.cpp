@@ -93,6 +93,32 @@ std::vector<Item> parse_items(const std::string& list, bool pairs, const std::st
 
 namespace {
 
+// --memory "W0:G0,W1:G1,...,Wn": the flat punches of widths (W_k, W_k+1] carry the tangential
+// coefficient G_k (friction.hpp), as a manifest's or Python's memory gives them. The order and the
+// bounds are the Evaluation's to check (against a); here only the form.
+FrictionMemory<numeric> parse_memory(const std::string& text) {
+    FrictionMemory<numeric> m;
+    const std::vector<std::string> items = split_text(text, ',');
+    if (items.size() < 2 || items.size() > max_listed_points)
+        throw UsageError("bad --memory '" + text +
+                         "': expected W0:G0,W1:G1,...,Wn (widths and coefficients), "
+                         "at least one piece");
+    for (size_t k = 0; k < items.size(); ++k) {
+        const std::vector<std::string> parts = split_text(items[k], ':');
+        const bool last = k + 1 == items.size();
+        if (parts.size() != (last ? 1u : 2u))
+            throw UsageError("bad --memory item " + std::to_string(k + 1) + " '" + items[k] + "': expected " +
+                             (last ? "the last width alone" : "WIDTH:COEFFICIENT"));
+        for (size_t j = 0; j < parts.size(); ++j) {
+            const auto v = parse_exact_number(parts[j]);
+            if (!v)
+                throw UsageError("bad --memory item " + std::to_string(k + 1) + ": '" + parts[j] + "' is not a number");
+            (j == 0 ? m.width : m.g).push_back(*v);
+        }
+    }
+    return m;
+}
+
 // An eval request read and checked: its items as typed (the CSV's input columns) and its evaluation.
 struct Request {
     const FieldSpec& spec;
@@ -115,7 +141,9 @@ Request read(const EvalRequest& o, const std::function<void(const Profile&)>& re
         points.z.push_back(it.values[1].to_double());
         points.exact_z.push_back(it.values[1]);
     }
-    r.evaluation = std::make_unique<Evaluation>(p, values, s, std::move(points));
+    std::optional<FrictionMemory<numeric>> memory;
+    if (!o.memory.empty()) memory = parse_memory(o.memory);
+    r.evaluation = std::make_unique<Evaluation>(p, values, s, std::move(points), nullptr, std::move(memory));
     return r;
 }
 
@@ -205,6 +233,10 @@ std::function<int()> add_eval(CLI::App& app) {
                   "Override a parameter: NAME=VALUE (repeatable); also a (contact length), astar (stick length), "
                   "f (friction coefficient), xref (displacement datum), nu (Poisson's ratio)");
     c->add_option("--field", o->field, field_names())->required();
+    c->add_option("--memory", o->memory,
+                  "A load history's state of friction in place of astar and f: W0:G0,W1:G1,...,Wn, the flat "
+                  "punches of widths (Wk, Wk+1] carrying the tangential coefficient Gk (|Gk| <= f), widths "
+                  "increasing up to a, as a scene's manifest lists them (traction, ux, uz, stress)");
     c->add_option("--plane", o->plane, "strain (default) or stress, for --field stress");
     c->add_option("--at", o->at,
                   "Comma-separated points: s, a or x (punch frame) values or LO:HI:N ranges (N equally spaced "

@@ -56,6 +56,24 @@ std::vector<std::pair<std::string, FieldKind>> chosen_fields(const std::vector<s
     return chosen;
 }
 
+// The generalized Coulomb law after any load history (theory.md §6, §12), stated in the fields'
+// names: what a program reading the closed forms combines for the tangential fields. The exported
+// C++ and Python code implement it (their Memory, memory arguments).
+nlohmann::json tangential_rules() {
+    return {{"memory",
+             "widths w_0 < ... < w_n (w_n <= a) and coefficients g_0 .. g_n-1, |g_k| <= f: the flat "
+             "punches of widths in (w_k, w_k+1] carry g_k; a width without a contact carries nothing; "
+             "monotonic loading to stick length astar with friction f: widths (astar, a), coefficient f"},
+            {"weights", "omega_j = g_j-1 - g_j with g_-1 = g_n = 0"},
+            {"traction", "q(x) = sum_k g_k (pressure(w_k+1, x) - pressure(w_k, x)) = sum_j omega_j pressure(w_j, x)"},
+            {"tforce", "Q = sum_j omega_j force(w_j)"},
+            {"potential", "Phi(w) = potential(a, w) + i sum_j omega_j potential(w_j, w); the stresses from Phi"},
+            {"uz",
+             "uz = u(a) + beta A sum_j omega_j F(w_j), u the normal surface displacement, F(x) the force "
+             "left of x, beta Dundurs' coupling, A the compliance"},
+            {"ux", "ux = sum_j omega_j u(w_j) - beta A F(a)"}};
+}
+
 std::string json_export(const Profile& p, Derivation& d, const ValueMap& values,
                         const std::vector<std::pair<std::string, FieldKind>>& chosen) {
     nlohmann::json j;
@@ -80,6 +98,7 @@ std::string json_export(const Profile& p, Derivation& d, const ValueMap& values,
             terms.push_back({{"where_positive", text(t.gate)}, {"value", text(t.value)}});
         j["fields"][name] = terms;
     }
+    j["tangential"] = tangential_rules();
     return j.dump(2) + "\n";
 }
 

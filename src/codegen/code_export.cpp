@@ -202,10 +202,16 @@ std::string cpp_mechanics(Derivation& d, const Mechanics& m, const std::string& 
           << "                     std::size_t n) {\n"
           << F << "    punchline_runtime::traction_line(F, a, astar, f, x, out, n);\n}\n"
           << "inline double traction(const double* P, double a, double astar, double f, double x) {\n"
-          << "    double q;\n    traction(P, a, astar, f, &x, &q, 1);\n    return q;\n}\n";
+          << "    double q;\n    traction(P, a, astar, f, &x, &q, 1);\n    return q;\n}\n"
+          << "inline void traction(const double* P, const Memory& m, const double* x, double* out, std::size_t n) {\n"
+          << F << "    punchline_runtime::traction_line(F, m, x, out, n);\n}\n"
+          << "inline double traction(const double* P, const Memory& m, double x) {\n"
+          << "    double q;\n    traction(P, m, &x, &q, 1);\n    return q;\n}\n";
     if (m.tforce)
         o << "inline double tforce(const double* P, double a, double astar, double f) {\n"
-          << F << "    return punchline_runtime::tforce(F, a, astar, f);\n}\n";
+          << F << "    return punchline_runtime::tforce(F, a, astar, f);\n}\n"
+          << "inline double tforce(const double* P, const Memory& m) {\n"
+          << F << "    return punchline_runtime::tforce(F, m);\n}\n";
     if (m.displacements)
         for (const char* u : {"uz", "ux"})
             o << "inline void " << u << "(const double* P, double a, double astar, double f, double beta,\n"
@@ -214,7 +220,14 @@ std::string cpp_mechanics(Derivation& d, const Mechanics& m, const std::string& 
               << (u[1] == 'x' ? "true" : "false") << ", x, n, xref, out);\n}\n"
               << "inline double " << u << "(const double* P, double a, double astar, double f, double beta, double x,\n"
               << "                 double xref) {\n"
-              << "    double v;\n    " << u << "(P, a, astar, f, beta, &x, 1, xref, &v);\n    return v;\n}\n";
+              << "    double v;\n    " << u << "(P, a, astar, f, beta, &x, 1, xref, &v);\n    return v;\n}\n"
+              << "inline void " << u << "(const double* P, double a, const Memory& m, double beta, const double* x,\n"
+              << "               std::size_t n, double xref, double* out) {\n"
+              << F << "    punchline_runtime::surface_displacements(F, a, m, beta, " << (u[1] == 'x' ? "true" : "false")
+              << ", x, n, xref, out);\n}\n"
+              << "inline double " << u << "(const double* P, double a, const Memory& m, double beta, double x, "
+              << "double xref) {\n"
+              << "    double v;\n    " << u << "(P, a, m, beta, &x, 1, xref, &v);\n    return v;\n}\n";
     return o.str();
 }
 
@@ -264,15 +277,23 @@ void python_mechanics(std::ostream& o, Derivation& d, const std::vector<FieldKin
     o << ")\n\n\n";
     if (m.traction)
         o << "def traction(a, astar, f, x, P=DEFAULT_PARAMETERS):\n"
-          << "    return _rt_traction(_fields(P), float(a), float(astar), float(f), x)\n\n\n";
+          << "    return _rt_traction(_fields(P), float(a), float(astar), float(f), x)\n\n\n"
+          << "def traction_memory(memory, x, P=DEFAULT_PARAMETERS):\n"
+          << "    return _rt_traction_memory(_fields(P), memory, x)\n\n\n";
     if (m.tforce)
         o << "def tforce(a, astar, f, P=DEFAULT_PARAMETERS):\n    F = _fields(P)\n"
-          << "    return _each(astar, lambda v: _rt_tforce(F, float(a), v, float(f)))\n\n\n";
+          << "    return _each(astar, lambda v: _rt_tforce(F, float(a), v, float(f)))\n\n\n"
+          << "def tforce_memory(memory, P=DEFAULT_PARAMETERS):\n"
+          << "    return _rt_tforce_memory(_fields(P), memory)\n\n\n";
     if (m.displacements)
         for (const char* u : {"uz", "ux"})
             o << "def " << u << "(a, astar, f, beta, x, xref, P=DEFAULT_PARAMETERS):\n"
               << "    return _rt_surface_displacements(_fields(P), float(a), float(astar), float(f), float(beta), "
-              << (u[1] == 'x' ? "True" : "False") << ", x,\n                                     float(xref))\n\n\n";
+              << (u[1] == 'x' ? "True" : "False") << ", x,\n                                     float(xref))\n\n\n"
+              << "def " << u << "_memory(a, memory, beta, x, xref, P=DEFAULT_PARAMETERS):\n"
+              << "    return _rt_surface_displacements_memory(_fields(P), float(a), memory, float(beta), "
+              << (u[1] == 'x' ? "True" : "False") << ",\n"
+              << "                                            x, float(xref))\n\n\n";
 }
 
 // A Python tuple literal of the items (one item: "(x, )")
@@ -376,16 +397,22 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
     if (stresses)
         o << "//   stress(P, a, astar, f, x, z, nu, plane_strain, out): sigma_x, sigma_z, tau_xz, von Mises at\n"
           << "//     x + i z (z < 0) into out[0..3], after tangential loading to stick length astar with friction f\n"
-          << "//     (f = 0: normal load only); stress(P, a, astar, f, x, z, n, nu, plane_strain, out) at n points\n";
+          << "//     (f = 0: normal load only); stress(P, a, astar, f, x, z, n, nu, plane_strain, out) at n points\n"
+          << "//   stress(P, a, m, x, z, nu, plane_strain, out), stress(P, a, m, x, z, n, ...): the same after any\n"
+          << "//     load history, its state of friction the Memory m (below)\n";
     const Mechanics mech = exported_mechanics(fields);
     if (mech.traction)
         o << "//   traction(P, a, astar, f, x): q(x) = f (p(a, x) - p(astar, x)), the generalized Coulomb law\n"
-          << "//     (astar <= 0: no stick zone); traction(P, a, astar, f, x, out, n) at n points\n";
-    if (mech.tforce) o << "//   tforce(P, a, astar, f): Q = f (P(a) - P(astar))\n";
+          << "//     (astar <= 0: no stick zone); traction(P, a, astar, f, x, out, n) at n points\n"
+          << "//   traction(P, m, x), traction(P, m, x, out, n): q = sum_k g_k (p(w_k+1, x) - p(w_k, x)) under the\n"
+          << "//     Memory m of any load history: Memory{widths, coefficients, pieces}, pieces + 1 widths\n";
+    if (mech.tforce)
+        o << "//   tforce(P, a, astar, f): Q = f (P(a) - P(astar)); tforce(P, m): Q = sum_k g_k (P(w_k+1) - P(w_k))\n";
     if (mech.displacements)
         o << "//   uz(P, a, astar, f, beta, x, xref), ux(...): surface displacements at x relative to xref after\n"
           << "//     tangential loading (f = 0: normal load only; beta: Dundurs' coupling of the pair);\n"
-          << "//     uz(P, a, astar, f, beta, x, n, xref, out) at n points\n";
+          << "//     uz(P, a, astar, f, beta, x, n, xref, out) at n points\n"
+          << "//     uz(P, a, m, beta, x, xref), uz(P, a, m, beta, x, n, xref, out), ux(...): under a Memory m\n";
     o << "#ifndef PUNCHLINE_EXPORT_" << ns << "\n#define PUNCHLINE_EXPORT_" << ns << "\n\n"
       << "#include <array>\n#include <complex>\n"
       << (solve ? "#include <stdexcept>\n#include <string>\n" : "")
@@ -411,7 +438,12 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
     // displacements' singular parts) and the gap (the displacements inside the contact)
     for (const FieldKind k : {FieldKind::edge_left, FieldKind::edge_right, FieldKind::gap})
         if ((k == FieldKind::gap ? mech.displacements : mech.traction) && !has(kernels, k)) kernels.push_back(k);
-    o << "namespace " << ns << " {\nnamespace detail {\n\n" << cpp_runtime_wrappers(f21);
+    o << "namespace " << ns << " {\n";
+    if (stresses || mech.any())
+        o << "// A load history's state of friction (runtime/coulomb.hpp): widths w_0 < ... < w_n and coefficients\n"
+          << "// g_0 .. g_n-1, the flat punches of widths in (w_k, w_k+1] carrying g_k; the arrays are not owned.\n"
+          << "using Memory = punchline_runtime::Memory<double>;\n\n";
+    o << "namespace detail {\n\n" << cpp_runtime_wrappers(f21);
     o << "\n" << kernel_functions(d, kernels, "inline");
     std::vector<FieldKind> blocks;
     for (const FieldKind k : {FieldKind::pressure, FieldKind::potential, FieldKind::dpotential})
@@ -584,7 +616,17 @@ std::string export_cpp_header(Derivation& d, const ValueMap& values, const std::
           << "    punchline_runtime::stress_line(both, a, astar, f, stick, x, z, n, nu, plane_strain, out);\n}\n"
           << "inline void stress(const double* P, double a, double astar, double f, double x, double z, double nu,\n"
           << "                   bool plane_strain, double* out) {\n"
-          << "    stress(P, a, astar, f, &x, &z, 1, nu, plane_strain, out);\n}\n";
+          << "    stress(P, a, astar, f, &x, &z, 1, nu, plane_strain, out);\n}\n"
+          << "inline void stress(const double* P, double a, const Memory& m, const double* x, const double* z,\n"
+          << "                   std::size_t n, double nu, bool plane_strain, double* out) {\n"
+          << "    const auto both = [&](double len, const std::complex<double>* w, std::complex<double>* phi,\n"
+          << "                          std::complex<double>* dphi, std::size_t k) {\n"
+          << "        potentials(P, len, w, phi, dphi, k);\n    };\n"
+          << "    const auto contact = [&](double len) { return len == a || detail::has_contact(P, len); };\n"
+          << "    punchline_runtime::stress_line(both, contact, a, m, x, z, n, nu, plane_strain, out);\n}\n"
+          << "inline void stress(const double* P, double a, const Memory& m, double x, double z, double nu,\n"
+          << "                   bool plane_strain, double* out) {\n"
+          << "    stress(P, a, m, &x, &z, 1, nu, plane_strain, out);\n}\n";
     o << cpp_mechanics(d, mech, ns, growth);
     o << "\n}  // namespace " << ns << "\n\n#endif  // PUNCHLINE_EXPORT_" << ns << "\n";
     return o.str();
@@ -615,15 +657,21 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
       << "    tforce(a, astar, f, P): f (P(a) - P(astar)); with the force\n"
       << "    uz(a, astar, f, beta, x, xref, P), ux(...): surface displacements relative to xref after tangential\n"
       << "        loading (beta: Dundurs' coupling of the pair); with the pressure and the potential\n"
+      << "    stress_memory(a, memory, x, z, nu, plane_strain, P), traction_memory(memory, x, P),\n"
+      << "    tforce_memory(memory, P), uz_memory(a, memory, beta, x, xref, P), ux_memory(...): the same after\n"
+      << "        any load history, its state of friction `memory` a dict of 'widths' w_0 < ... < w_n and\n"
+      << "        'coefficients' g_0 .. g_n-1 (the flat punches of widths in (w_k, w_k+1] carry g_k, as\n"
+      << "        punchline's History.memory and a scene's manifest give it) or a pair (widths, coefficients)\n"
       << "(each where exported).\n\"\"\"\n"
       << "import functools as _functools\nimport inspect as _inspect\n\n"
       << embedded::cauchy_numpy_text << "\n";
     const bool stresses = has(fields, FieldKind::potential) && has(fields, FieldKind::dpotential);
+    const Mechanics mech = exported_mechanics(fields);
+    if (stresses || mech.any()) o << embedded::coulomb_numpy_text << "\n";
     if (stresses) o << embedded::stresses_numpy_text << "\n";
     if (solve) o << embedded::limit_root_py_text << "\n";
     const std::optional<ex> slope = growth_slope(d, fields);
     const bool growth = slope.has_value();
-    const Mechanics mech = exported_mechanics(fields);
     if (growth || mech.any()) o << embedded::growth_numpy_text << "\n";
     if (mech.any()) o << embedded::mechanics_numpy_text << "\n";
     o << "\n_CHUNK = 65536  # points per pass over an array: a chunk's arrays stay in the cache\n"
@@ -865,7 +913,12 @@ std::string export_python_module(Derivation& d, const ValueMap& values, const st
           << "    stick = f != 0 and _has_contact(astar, P)\n"
           << "    phis, dphis = (potential(astar, w, P), dpotential(astar, w, P)) if stick else (0j, 0j)\n"
           << "    return _rt_stresses_at(w, potential(a, w, P), dpotential(a, w, P), phis, dphis, f, stick, nu,\n"
-          << "                           plane_strain)\n\n\n";
+          << "                           plane_strain)\n\n\n"
+          << "def stress_memory(a, memory, x, z, nu, plane_strain=True, P=DEFAULT_PARAMETERS):\n"
+          << "    w = np.asarray(x, dtype=float) + 1j * np.asarray(z, dtype=float)\n"
+          << "    return _rt_stresses_memory(w, float(a), memory, lambda s, v: potential(s, v, P),\n"
+          << "                               lambda s, v: dpotential(s, v, P), lambda s: _has_contact(s, P), nu,\n"
+          << "                               plane_strain)\n\n\n";
     }
     if (mech.any()) python_mechanics(o, d, fields, mech, growth, scalar, body);
     std::string text = by_name_decorated(o.str());

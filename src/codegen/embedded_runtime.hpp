@@ -4,8 +4,8 @@
 // ('solve' profiles), gauss_legendre.hpp, growth_double.hpp and routes_double.hpp (the routes),
 // stresses.hpp (the stresses from the potentials), panels_double.hpp + march.hpp + mechanics_double.hpp
 // (traction, displacements), slope_double.hpp (the slope integrals of formula terms) into C++ headers;
-// cauchy_numpy.py, limit_root.py, growth_numpy.py, stresses_numpy.py and mechanics_numpy.py into Python
-// modules.
+// cauchy_numpy.py, limit_root.py, growth_numpy.py, coulomb_numpy.py, stresses_numpy.py and
+// mechanics_numpy.py into Python modules.
 #pragma once
 
 namespace punchline::embedded {
@@ -19,6 +19,7 @@ extern const char* const gauss_legendre_text;
 extern const char* const growth_double_text;
 extern const char* const routes_double_text;
 extern const char* const coulomb_text;
+extern const char* const coulomb_numpy_text;
 extern const char* const stresses_text;
 extern const char* const mechanics_double_text;
 extern const char* const stresses_numpy_text;

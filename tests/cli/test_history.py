@@ -237,6 +237,29 @@ if all(results.values()):
             d = max(abs(e[c] - k[c]) for e, k in zip(E, C)) / sc
             worst = max(worst, (d, f"{fname} column {c}"))
     check("every field of the history: compiled = exact to 1e-11", worst[0] < 1e-11, worst)
+    # eval --memory: a step's memory as the manifest prints it (17 digits: the doubles themselves)
+    # gives that step's fields at any points, on both backends
+    memory = "--memory=" + ",".join(f"{w}:{g}" for w, g in zip(mem["widths"], mem["coefficients"])) + \
+        "," + mem["widths"][-1]
+    for backend, folder, bound in (("exact", "paper_exact", 1e-12), ("compiled", "paper_compiled", 1e-11)):
+        for fld, fname, points in (("traction", "traction_step3.csv", at),
+                                   ("stress", "stress_step3.csv", None)):
+            rows = columns(os.path.join(tmp, folder, fname))
+            pts = points or "--at=" + ",".join(f"{r[0]!r}:{r[1]!r}" for r in rows)
+            rc, out, err = run("eval", "flat_rounded.prof", "--set", "a=12.4", "--field", fld, memory,
+                               "--backend", backend, pts)
+            got = [[float(v) for v in r.split(",")] for r in out.strip().splitlines()[1:]] if rc == 0 else []
+            sc = max(abs(v) for r in rows for v in r[2 if fld == "stress" else 1:])
+            d = max((abs(u - v) for g, r in zip(got, rows) for u, v in zip(g, r)), default=1.0) / sc
+            check(f"eval --memory ({backend}) = run's step 3 {fld} to {bound:g}",
+                  rc == 0 and len(got) == len(rows) and d < bound, (d, err))
+    for bad, says in (("--memory=12.4", "at least one piece"), ("--memory=11:0.5,10:0.1,12.4", "must increase"),
+                      ("--memory=11:0.5,13", "within [0, a]"), ("--memory=11:x,12.4", "'x' is not a number")):
+        rc, out, err = run("eval", "flat_rounded.prof", "--set", "a=12.4", "--field", "traction", bad, "--at=0")
+        check(f"eval {bad}: a usage error that says why", rc == 2 and says in err and out == "", err)
+    rc, out, err = run("eval", "flat_rounded.prof", "--set", "a=12.4", "--set", "f=0.5", "--field", "traction",
+                       memory, "--at=0")
+    check("eval --memory with f: refused (the memory or astar and f)", rc == 2 and "not both" in err, err)
     # the receding step: Q unchanged, P falls; the stick zone shrinks, the memory keeps Q
     s5 = m["steps"][4]
     check("step 5: the contact recedes at Q = 5", abs(float(s5["Q"]) - 5) < 1e-12 and float(s5["a"]) == 11.6,

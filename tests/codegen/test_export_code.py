@@ -72,11 +72,59 @@ DRIVER = r"""
 // 'dforce s' | 'edge a' | the array forms 'pressures ..', 'potentials ..', 'stresses ..' (see below)
 // | 'traction a astar f x' | 'tforce a astar f' | 'tractions ..', 'uz ..', 'ux ..' (lines, see below)
 // | 'unknown a' (a 'solve' profile, -DSOLVE)
+// | 'memory k w0 .. wk g0 .. gk-1' (a load history's state, for the m* lines after it: 'mtractions n x1 .. xn',
+// 'mtforce', 'muz a beta xref n x1 .. xn', 'mux ..', 'mstresses a nu strain n x1 z1 .. xn zn')
 int main() {
     const double* P = exported::default_parameters.data();
     std::string f;
+    std::vector<double> width, g;
+    auto mem = [&] { return exported::Memory{width.data(), g.data(), g.size()}; };
+    auto line = [](const std::vector<double>& v) {
+        for (const double u : v) std::printf("%.17g ", u);
+        std::printf("\n");
+    };
+    auto points = [](long n) {
+        std::vector<double> v(static_cast<size_t>(n));
+        for (double& u : v) std::cin >> u;
+        return v;
+    };
     while (std::cin >> f) {
         double a, x, z;
+        if (f == "memory") {
+            long k;
+            std::cin >> k;
+            width = points(k + 1), g = points(k);
+        }
+        else if (f == "mtractions") {
+            long n;
+            std::cin >> n;
+            const std::vector<double> xs = points(n);
+            std::vector<double> out(xs.size());
+            exported::traction(P, mem(), xs.data(), out.data(), xs.size());
+            line(out);
+        }
+        else if (f == "mtforce") std::printf("%.17g\n", exported::tforce(P, mem()));
+        else if (f == "muz" || f == "mux") {
+            double beta, xref;
+            long n;
+            std::cin >> a >> beta >> xref >> n;
+            const std::vector<double> xs = points(n);
+            std::vector<double> out(xs.size());
+            if (f == "muz") exported::uz(P, a, mem(), beta, xs.data(), xs.size(), xref, out.data());
+            else exported::ux(P, a, mem(), beta, xs.data(), xs.size(), xref, out.data());
+            line(out);
+        }
+        else if (f == "mstresses") {
+            double nu;
+            int strain;
+            long n;
+            std::cin >> a >> nu >> strain >> n;
+            const std::vector<double> xz = points(2 * n);
+            std::vector<double> xs, zs, out(4 * static_cast<size_t>(n));
+            for (long k = 0; k < n; ++k) xs.push_back(xz[2 * size_t(k)]), zs.push_back(xz[2 * size_t(k) + 1]);
+            exported::stress(P, a, mem(), xs.data(), zs.data(), xs.size(), nu, strain != 0, out.data());
+            line(out);
+        }
         if (f == "pressure") { std::cin >> a >> x; std::printf("%.17g\n", exported::pressure(P, a, x)); }
         else if (f == "pressures") {  // the array form: 'pressures a n x1 .. xn', one line of n values
             long n;
@@ -399,6 +447,54 @@ for name, a, rounding_starts, growth_start in CASES:
             for x, w, c, p in zip(uxs, want, got_cpp, got_py):
                 for tag, v in (("cpp", c), ("python", p)):
                     check(f"{name} {tag} {field} at {x}", abs(v - w) <= 1e-12 * scale, f"{v} vs {w}")
+        # under a load history's memory (the exports' Memory, a dict in Python) against eval --memory:
+        # three pieces of alternating sign, the widest ending at a, as a fretting cycle leaves them
+        widths, coeffs = [0.82 * a, 0.9 * a, 0.96 * a, a], [0.5, -0.5, 0.5]
+        if all(py._has_contact(w, py.DEFAULT_PARAMETERS) for w in widths):
+            mem_py = {"widths": widths, "coefficients": coeffs}
+            memory = "--memory=" + ",".join(f"{dec(w)}:{dec(c)}" for w, c in zip(widths, coeffs)) + "," + dec(a)
+            head = f"memory {len(coeffs)} " + " ".join(repr(v) for v in widths + coeffs)
+            mxs = [x0 + t * a for t in (0.02, 0.2, 0.47, 0.93, 0.99)]  # not a centred apex (above)
+            want = [float(r.split(",")[-1]) for r in run("eval", prof, "--field", "traction", "--set", f"a={dec(a)}",
+                                                         memory, "--digits", "20", "--at=" + ",".join(
+                                                             dec(x) for x in mxs)).split("\n")[1:] if r]
+            scale = max(abs(v) for v in want)
+            got_cpp = cpp([head, f"mtractions {len(mxs)} " + " ".join(repr(x) for x in mxs)])[0]
+            for x, w, c, p in zip(mxs, want, got_cpp, py.traction_memory(mem_py, np.array(mxs))):
+                for tag, v in (("cpp", c), ("python", p)):
+                    check(f"{name} {tag} traction under a memory at {x}", abs(v - w) <= 1e-12 * scale, f"{v} vs {w}")
+            qw = sum(c * (exact_scalar(prof, "force", [w1])[0][0] - exact_scalar(prof, "force", [w0])[0][0])
+                     for w0, w1, c in zip(widths, widths[1:], coeffs))
+            (qc,), = cpp([head, "mtforce"])
+            for tag, v in (("cpp", qc), ("python", py.tforce_memory((widths, coeffs)))):
+                check(f"{name} {tag} tforce under a memory", abs(v - qw) <= 1e-12 * abs(qw), f"{v} vs {qw}")
+            for field in ("uz", "ux"):
+                want = [float(r.split(",")[-1]) for r in run(
+                    "eval", prof, "--field", field, "--set", f"a={dec(a)}", memory, "--set", f"beta={dec(beta)}",
+                    "--set", f"xref={dec(xref)}", "--digits", "20",
+                    "--at=" + ",".join(dec(x) for x in uxs)).split("\n")[1:] if r]
+                scale = max(abs(v) for v in want)
+                got_cpp = cpp([head, f"m{field} {a!r} {beta!r} {xref!r} {len(uxs)} " +
+                               " ".join(repr(x) for x in uxs)])[0]
+                got_py = getattr(py, field + "_memory")(a, mem_py, beta, np.array(uxs), xref)
+                for x, w, c, p in zip(uxs, want, got_cpp, got_py):
+                    for tag, v in (("cpp", c), ("python", p)):
+                        check(f"{name} {tag} {field} under a memory at {x}", abs(v - w) <= 1e-12 * scale, f"{v} vs {w}")
+            if hasattr(py, "stress_memory"):
+                rows = run("eval", prof, "--field", "stress", "--set", f"a={dec(a)}", "--set", f"nu={dec(nu_p)}",
+                           memory, "--digits", "20", "--at=" + ",".join(f"{dec(x)}:{dec(z)}" for x, z in sws))
+                want = [[float(v) for v in r.split(",")[2:]] for r in rows.split("\n")[1:] if r]
+                scale = max(abs(v) for r in want for v in r)
+                line = cpp([head, f"mstresses {a!r} {nu_p!r} 1 {len(sws)} " +
+                            " ".join(f"{x!r} {z!r}" for x, z in sws)])[0]
+                got_py = py.stress_memory(a, mem_py, np.array([x for x, _ in sws]), np.array([z for _, z in sws]),
+                                          nu_p, True)
+                for k, ((x, z), e, p) in enumerate(zip(sws, want, got_py)):
+                    check(f"{name} cpp stress under a memory at {x}:{z}",
+                          all(abs(u - v) <= 1e-12 * scale for u, v in zip(line[4 * k:4 * k + 4], e)),
+                          f"{line[4 * k:4 * k + 4]} vs {e}")
+                    check(f"{name} python stress under a memory at {x}:{z}",
+                          all(abs(u - v) <= py_bound * scale for u, v in zip(p, e)), f"{list(p)} vs {e}")
         # uz far out under normal load, each point relative to its own value (it grows like ln d): the
         # march's pieces span decades, a square edge's K / sqrt(d) stops at d = a
         far = [x0 - 1e50 * a, x0 - 1e3 * a, x0 + a + 1e10 * a, x0 + a + 1e300 * a]

@@ -130,6 +130,8 @@ d = flat.derive()
 check("derive: text", "p'(s)" in d["text"] and d["text"].startswith("profile "), d["text"][:200])
 check("derive: latex", "\\begin{align" in d["latex"], d["latex"][:200])
 check("derive: json", set(d["json"]["fields"]) >= {"pressure", "force", "potential"}, list(d["json"]))
+check("derive: json states the tangential fields after any history (the memory's rule)",
+      "sum_j omega_j pressure(w_j, x)" in d["json"].get("tangential", {}).get("traction", ""), d["json"].keys())
 check("derive at other values", flat.derive(R=40)["json"]["parameters"]["R"] == "40")
 code = flat.export("python", fields=["pressure"])
 namespace = {}
@@ -348,6 +350,16 @@ check("history.eval: astar is the history's", raises(punchline.UsageError, lambd
                                                                                           astar=1), "history's"))
 check("history.eval: a step beyond", raises(punchline.UsageError, lambda: h.eval("traction", [0], step=9),
                                             "5 steps"))
+# Profile.eval(memory=...): a memory written by hand (Mindlin-Deresiewicz's step 3), on both backends
+for backend in ("compiled", "exact"):
+    q = hertz.eval("traction", x, a=a, memory={"widths": [c1, c2, a], "coefficients": [f, -f]},
+                   backend=backend)["traction"]
+    check(f"Profile.eval(memory=) traction ({backend}): Mindlin-Deresiewicz to 1e-11 of f p0",
+          np.max(np.abs(q - ref)) < 1e-11 * f * hertz_p(a, 0), np.max(np.abs(q - ref)))
+for bad, says in (([c1, a], "dict of 'widths'"), ({"widths": [c2, c1, a], "coefficients": [f, -f]}, "must increase"),
+                  ({"widths": [c1, np.inf], "coefficients": [f]}, "finite")):
+    check(f"Profile.eval(memory={bad!r}): a UsageError",
+          raises(punchline.UsageError, lambda: hertz.eval("traction", x, a=a, memory=bad), says))
 
 # README's example, as a doctest
 with open(os.path.join(src, "README.md")) as f:

@@ -169,3 +169,41 @@ def _rt_surface_displacements(F, a, astar, f, beta, tangential, x, xref):
         if on:
             r = r + c * (line(F, length, xs) - line(F, length, _np.array([float(xref)]))[0])
     return r.reshape(_np.shape(x)) if _np.ndim(x) else float(r[0])
+
+
+def _rt_traction_memory(F, m, x):
+    # q = sum_k g_k (p(w_k+1) - p(w_k)), each piece as _rt_traction
+    w, g = _rt_memory(m)
+    q = _np.zeros(_np.shape(_np.asarray(x, dtype=float)))
+    for k in range(len(g)):
+        q = q + _rt_traction(F, w[k + 1], w[k], g[k], x)
+    return q
+
+
+def _rt_tforce_memory(F, m):
+    w, g = _rt_memory(m)
+    return sum(_rt_tforce(F, w[k + 1], w[k], g[k]) for k in range(len(g)))
+
+
+def _rt_surface_displacements_memory(F, a, m, beta, tangential, x, xref):
+    # coulomb.hpp's surface_terms: uz = u(a) + beta A sum_j omega_j F(w_j), ux = sum_j omega_j u(w_j)
+    # - beta A F(a), each term c (v(x) - v(xref))
+    w, g = _rt_memory(m)
+    xs = _np.ravel(_np.asarray(x, dtype=float))
+    loaded, ba = any(v != 0 for v in g), beta * F.compliance
+    with_f = ba != 0 and (tangential or loaded)
+    terms = [] if tangential else [(_rt_displacement_line, a, 1.0)]
+    for j in (reversed(range(len(w))) if loaded else ()):
+        om = _rt_weight(g, j)
+        if om == 0 or not F.has_contact(w[j]):
+            continue
+        if tangential:
+            terms.append((_rt_displacement_line, w[j], om))
+        elif with_f:
+            terms.append((_rt_cumulative_force, w[j], ba * om))
+    if tangential and with_f:
+        terms.append((_rt_cumulative_force, a, -ba))
+    r = _np.zeros(len(xs))
+    for line, length, c in terms:
+        r = r + c * (line(F, length, xs) - line(F, length, _np.array([float(xref)]))[0])
+    return r.reshape(_np.shape(x)) if _np.ndim(x) else float(r[0])
