@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "punchline/friction.hpp"
@@ -17,7 +18,15 @@ class CompiledBackend;
 // means unchanged. The first step needs a normal load.
 struct HistoryInput {
     std::optional<double> contact, force, tangential;
+    // A [[tangential]] step of the older scene form (scene.hpp) instead: `stick` (monotonic loading to
+    // stick length a*) or `tangential`, which rising from monotonic loading is the monotonic solution
+    // (its stick length solved from the top, as before the history) and otherwise follows the rules.
+    bool tangential_step = false;
+    std::optional<double> stick;
 };
+
+// The refusal of a tangential force the contact cannot hold, |Q| >= f P, the numbers as printed.
+std::string slides_message(const std::string& Q, const std::string& fP, const std::string& friction);
 
 // A zone of the contact at a step's end: stick, or slip in `direction` (the sign of q there).
 struct HistoryZone {

@@ -39,6 +39,7 @@ struct SweepQuantity {
     std::vector<std::string> columns;  // its columns in the CSV
     bool tangential;                   // needs a [[tangential]] step
     std::string meaning;
+    bool per_cycle = false;  // of a closed cycle of a [[step]] history: reported only when asked
 };
 const std::vector<SweepQuantity>& sweep_quantities();
 

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <string>
@@ -87,12 +88,33 @@ double contact_at(const CompiledBackend& b, double P) {
 
 using Solver = rt::History<double, CompiledNormal>;
 
+// The length where an increasing function reaches `target` in [lo, hi], bisected to rounding.
+double bisect(const std::function<double(double)>& value, double target, double lo, double hi) {
+    if (value(hi) < target || value(lo) > target)
+        throw AdmissibilityError("the given force is out of range for this contact");
+    for (int i = 0; i < 200 && hi - lo > 4 * eps * hi; ++i) (value((lo + hi) / 2) < target ? lo : hi) = (lo + hi) / 2;
+    return (lo + hi) / 2;
+}
+
+// A [[tangential]] step of the older form (load_history.hpp's HistoryInput): runtime/history.hpp's
+// rule, a rising force from monotonic loading solved from the top as before, its slip length a - a*
+// bisected on Q = f (P(a) - P(a*)).
+void tangential_step(Solver& h, const CompiledBackend& b, double f, const HistoryInput& st) {
+    const double a = h.state().a, P = h.state().P;
+    if (st.tangential && !(*st.tangential < f * P))
+        throw AdmissibilityError(slides_message(short_number(*st.tangential), short_number(f * P), short_number(f)));
+    rt::older_tangential_step(h, st.stick, st.tangential, [&](double Q) {
+        return a - bisect([&](double v) { return b.tforce(a, a - v, f); }, Q, 0, a);
+    });
+}
+
 // Step n of the history: its end's contact, forces, checked (throws AdmissibilityError naming it);
 // `part` in (0, 1]: only that part of its straight segment in (P, Q).
 void take_step(Solver& h, const CompiledBackend& b, double friction, const HistoryInput& st, std::size_t n,
                double part = 1) {
     const std::string where = "step " + std::to_string(n + 1);
     try {
+        if (st.tangential_step) return tangential_step(h, b, friction, st);
         const double a0 = h.state().a;
         if (n == 0 && !st.contact && !st.force) throw AdmissibilityError("the first step needs a normal load");
         double a1 = st.contact ? *st.contact : st.force ? contact_at(b, *st.force) : a0;
@@ -105,9 +127,8 @@ void take_step(Solver& h, const CompiledBackend& b, double friction, const Histo
             if (a1 != a0) a1 = contact_at(b, P1), P1 = b.force(a1);
         }
         if (!(std::abs(Q1) < friction * P1) && !(Q1 == 0 && friction == 0))
-            throw AdmissibilityError("Q = " + short_number(Q1) + " reaches f P = " + short_number(friction * P1) +
-                                     " (friction " + short_number(friction) +
-                                     "): the punch slides, no stick zone holds it");
+            throw AdmissibilityError(
+                slides_message(short_number(Q1), short_number(friction * P1), short_number(friction)));
         h.step(a1, P1, Q1);
     } catch (const rt::HistoryRefusal& e) {
         throw AdmissibilityError(where + ": " + e.what());
@@ -131,6 +152,11 @@ HistoryOutcome outcome(const rt::HistoryState<double>& s, const CompiledBackend&
 
 }  // namespace
 
+std::string slides_message(const std::string& Q, const std::string& fP, const std::string& friction) {
+    return "Q = " + Q + " reaches f P = " + fP + " (friction " + friction +
+           "): the punch slides, no stick zone holds it";
+}
+
 std::vector<HistoryOutcome> solve_history(const CompiledBackend& b, double friction, double compliance,
                                           const std::vector<HistoryInput>& steps, bool energy) {
     // comparisons some thousand ulps of the forces' scale: above the widths' bisection and the
@@ -141,7 +167,8 @@ std::vector<HistoryOutcome> solve_history(const CompiledBackend& b, double frict
     std::vector<rt::HistoryState<double>> states;
     for (std::size_t n = 0; n < steps.size(); ++n) {
         take_step(history, b, friction, steps[n], n);
-        const HistoryOutcome o = outcome(history.state(), b);
+        HistoryOutcome o = outcome(history.state(), b);
+        if (steps[n].tangential_step) o.Q = b.tforce(o.memory);  // as the exact runner's, from the memory
         if (o.stick > 0 && o.stick < o.a && b.has_contact(o.stick))
             if (const auto p = compiled_contact_problem(b, o.stick, 16, false))
                 throw AdmissibilityError("step " + std::to_string(n + 1) + ": " + *p);

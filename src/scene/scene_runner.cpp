@@ -368,7 +368,11 @@ std::string traced_loop(const CompiledBackend& k, const Scene& scene, const std:
                         double xref, int samples) {
     const double compliance = scene.material.compliance().to_double();
     std::vector<HistoryInput> in;
-    for (const StepState& s : steps) in.push_back({s.a.to_double(), std::nullopt, s.Q.value_or(0).to_double()});
+    for (const StepState& s : steps) {
+        HistoryInput h;
+        h.contact = s.a.to_double(), h.tangential = s.Q.value_or(0).to_double();
+        in.push_back(h);
+    }
     std::string csv = "delta,Q,delta_slip\n";
     for (const HistoryOutcome& o : trace_history(k, scene.friction.to_double(), in, samples)) {
         const double w = o.memory.empty() ? o.a : o.memory.width.front();
@@ -442,8 +446,7 @@ struct ExactNormal {
 };
 
 std::string slides(const numeric& Q, const numeric& fP, const numeric& f) {
-    return "Q = " + short_number(Q) + " reaches f P = " + short_number(fP) + " (friction " + short_number(f) +
-           "): the punch slides, no stick zone holds it";
+    return slides_message(short_number(Q), short_number(fP), short_number(f));
 }
 
 }  // namespace
@@ -485,17 +488,8 @@ std::vector<StepState> solve_history(const Scene& scene, ExactBackend& b, ExactM
                 // (the same stick length as the monotonic solution); a falling one by the history's rules.
                 if (st.force && !(*st.force < f * P))
                     throw AdmissibilityError(where + ": " + slides(*st.force, f * P, f));
-                if (st.length && (st.length->is_negative() || *st.length > a))
-                    throw AdmissibilityError(where + ": the stick length must be in [0, a]");
-                const FrictionMemory<numeric>& now = steps.empty() ? FrictionMemory<numeric>{} : steps.back().memory;
-                const bool monotonic = now.empty() || (now.pieces() == 1 && now.g[0] == f && now.width.back() == a);
-                if (st.length || (monotonic && !(*st.force < Q))) {
-                    const numeric astar = st.length ? *st.length : normal.width_below(a, f, *st.force);
-                    history.slip_to(astar);
-                    s.astar = astar;
-                } else {
-                    history.step(a, P, *st.force);
-                }
+                rt::older_tangential_step(history, st.length, st.force,
+                                          [&](const numeric& Q1) { return normal.width_below(a, f, Q1); });
             } else {
                 const numeric Q1 = st.tangential ? *st.tangential : Q;
                 if (!(abs(Q1) < f * P) && !(Q1.is_zero() && f.is_zero()))

@@ -34,7 +34,6 @@ namespace {
 
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 constexpr std::size_t max_sweep_points = 10000000;
-constexpr int history_samples = 16;  // as a scene's load history checks each contact (scene_runner.cpp)
 
 // --- the varied names ----------------------------------------------------------------------
 
@@ -182,26 +181,9 @@ struct State {
     FrictionMemory<double> memory;  // the state of friction the fields read
     std::optional<double> energy;   // a [[step]] history: the last closed cycle's, at or before the step
     double cycle_from = 0;          // and the step (1-based) it began at
+    // that cycle's extremes: the states of its steps with the largest and the smallest Q
+    std::vector<State> extremes;
 };
-
-// The length where an increasing function reaches `target`: bracketed (doubling from `hi` when
-// `grow`), then bisected to rounding.
-double solve_length(const std::function<double(double)>& value, double target, double lo, double hi, bool grow,
-                    const std::string& what) {
-    if (grow) {
-        for (int k = 0; value(hi) < target; ++k) {
-            if (k > 200) throw AdmissibilityError(what + ": no contact length reaches the given force");
-            lo = hi, hi *= 2;
-        }
-    } else if (value(hi) < target || value(lo) > target) {
-        throw AdmissibilityError(what + ": the given force is out of range for this contact");
-    }
-    for (int i = 0; i < 200 && hi - lo > 4 * std::numeric_limits<double>::epsilon() * hi; ++i) {
-        const double mid = (lo + hi) / 2;
-        (value(mid) < target ? lo : hi) = mid;
-    }
-    return (lo + hi) / 2;
-}
 
 // GSL reports through a global handler, which by default aborts: off while a sweep runs (every
 // status is checked), restored after.
@@ -336,7 +318,7 @@ std::vector<std::string> chosen_quantities(const std::vector<std::string>& asked
     for (const SweepQuantity& q : sweep_quantities()) {
         all.push_back(q.name);
         // the energy only when asked: a point whose history closes no cycle has none
-        if (asked.empty() && (tangential || !q.tangential) && q.name != "energy") chosen.push_back(q.name);
+        if (asked.empty() && (tangential || !q.tangential) && !q.per_cycle) chosen.push_back(q.name);
     }
     for (const std::string& r : asked) {
         const auto q = std::find_if(sweep_quantities().begin(), sweep_quantities().end(),
@@ -351,8 +333,8 @@ std::vector<std::string> chosen_quantities(const std::vector<std::string>& asked
         if (q->tangential && !tangential)
             throw UsageError("--report " + r + ": step " + std::to_string(step) + " is a [[normal]] step; " + r +
                              " needs a [[tangential]] one (--step)");
-        if (r == "energy" && !general)
-            throw UsageError("--report energy: the energy per cycle needs a history of [[step]] entries");
+        if (q->per_cycle && !general)
+            throw UsageError("--report " + r + ": a cycle's quantities need a history of [[step]] entries");
         if (std::find(chosen.begin(), chosen.end(), r) != chosen.end()) throw UsageError("--report: '" + r + "' twice");
         chosen.push_back(r);
     }
@@ -412,7 +394,14 @@ const std::vector<SweepQuantity>& sweep_quantities() {
         {"energy",
          {"energy", "cycle_from"},
          true,
-         "the energy dissipated over the last cycle closed at or before the step, and the step it began at"},
+         "the energy dissipated over the last cycle closed at or before the step, and the step it began at",
+         true},
+        {"cycle_von_mises",
+         {"von_mises_at_qmax", "x_at_qmax", "z_at_qmax", "von_mises_at_qmin", "x_at_qmin", "z_at_qmin"},
+         true,
+         "the largest von Mises stress in the body at each extreme of that cycle (its steps of the largest and "
+         "the smallest Q), and where (x, z)",
+         true},
     };
     return q;
 }
@@ -487,11 +476,12 @@ Sweep::Sweep(const Scene& scene, SweepRequest request)
         size_ *= ax.values.size();
     }
     report_ = chosen_quantities(request_.report, tangential, general, step_);
+    auto reports = [&](const char* q) { return std::find(report_.begin(), report_.end(), q) != report_.end(); };
     // the closed forms: the admissibility checks' (separation reads the potentials), the
     // tangential force's, and the stresses' where they are reported
     std::set<FieldKind> k(admissibility_closed_forms().begin(), admissibility_closed_forms().end());
     for (const char* f : {"traction", "uz", "stress"})
-        if (std::string(f) != "stress" || std::find(report_.begin(), report_.end(), "max_von_mises") != report_.end())
+        if (std::string(f) != "stress" || reports("max_von_mises") || reports("cycle_von_mises"))
             for (const FieldKind c : find_field(f)->closed_forms) k.insert(c);
     impl_->fields.assign(k.begin(), k.end());
     if (const auto w = coupling_warning(scene_.material)) warnings_.push_back(*w);
@@ -649,22 +639,45 @@ Sweep::Impl::Case Sweep::Impl::set_up(const Sweep& sweep, std::size_t point) {
     return c;
 }
 
-// A [[step]] history: load_history.hpp's solver, the one the scenes run in exact numbers
-State general_state(const CompiledBackend& b, const Sweep::Impl::Case& c, bool energy) {
+// The steps as load_history.hpp's inputs: a [[step]] history as it is, the older form's
+// [[normal]] steps as normal loads and its [[tangential]] ones as such (monotonic loading where it
+// is, HistoryInput says how)
+std::vector<HistoryInput> history_inputs(const std::vector<LoadStep>& steps) {
     std::vector<HistoryInput> in;
-    for (const LoadStep& st : c.steps) {
+    for (const LoadStep& st : steps) {
         HistoryInput h;
-        if (st.length) h.contact = st.length->to_double();
-        if (st.force) h.force = st.force->to_double();
-        if (st.tangential) h.tangential = st.tangential->to_double();
+        auto value = [](const std::optional<numeric>& v) {
+            return v ? std::optional<double>(v->to_double()) : std::nullopt;
+        };
+        if (st.kind == LoadStep::Kind::tangential) {
+            h.tangential_step = true, h.stick = value(st.length), h.tangential = value(st.force);
+        } else {
+            h.contact = value(st.length), h.force = value(st.force), h.tangential = value(st.tangential);
+        }
         in.push_back(h);
     }
-    const std::vector<HistoryOutcome> out = solve_history(b, c.friction, c.compliance, in, energy);
+    return in;
+}
+
+// The state at the reported step: load_history.hpp's solver, the one the scenes run in exact
+// numbers. After an older [[normal]] step there is no tangential load (its steps come first).
+State history_state(const CompiledBackend& b, const Sweep::Impl::Case& c, bool energy) {
+    const std::vector<HistoryOutcome> out = solve_history(b, c.friction, c.compliance, history_inputs(c.steps), energy);
     const HistoryOutcome& o = out.back();
-    State s{o.a, o.P, true, o.stick, o.Q, c.friction, o.memory, std::nullopt};
+    if (c.steps.back().kind == LoadStep::Kind::normal) return State{o.a, o.P, false, 0, 0, c.friction, {}, {}, 0, {}};
+    auto state = [&](const HistoryOutcome& h) {
+        return State{h.a, h.P, true, h.stick, h.Q, c.friction, h.memory, std::nullopt, 0, {}};
+    };
+    State s = state(o);
     for (std::size_t j = out.size(); j-- > 0;)
         if (out[j].cycle) {
             s.energy = out[j].energy, s.cycle_from = double(*out[j].cycle + 1);
+            std::size_t high = *out[j].cycle, low = high;  // the cycle's steps: from its start to j
+            for (std::size_t k = high; k <= j; ++k) {
+                if (out[k].Q > out[high].Q) high = k;
+                if (out[k].Q < out[low].Q) low = k;
+            }
+            s.extremes = {state(out[high]), state(out[low])};
             break;
         }
     return s;
@@ -672,40 +685,14 @@ State general_state(const CompiledBackend& b, const Sweep::Impl::Case& c, bool e
 
 void Sweep::Impl::evaluate(const Sweep& sweep, Case& c, SweepRow& row) const {
     const CompiledBackend& b = *c.backend;
-    const bool energy = std::find(sweep.report_.begin(), sweep.report_.end(), "energy") != sweep.report_.end();
-    State s;
-    if (c.steps[0].kind == LoadStep::Kind::general) s = general_state(b, c, energy);
-    int number = 0;
-    for (const LoadStep& st : c.steps) {
-        if (st.kind == LoadStep::Kind::general) break;
-        const std::string where = "step " + std::to_string(++number);
-        auto fail = [&](const std::string& why) { throw AdmissibilityError(where + ": " + why); };
-        if (st.kind == LoadStep::Kind::normal) {
-            s.tangential = false;
-            s.a = st.length ? st.length->to_double()
-                            : solve_length([&](double v) { return b.has_contact(v) ? b.force(v) : 0.0; },
-                                           st.force->to_double(), 0, 1, true, where);
-            if (!(s.a > 0)) fail("the contact length must be > 0");
-            if (const auto p = compiled_contact_problem(b, s.a, history_samples, true)) fail(*p);
-            s.P = b.force(s.a);
-            s.memory = {};
-            continue;
-        }
-        s.tangential = true;
-        s.f = c.friction;
-        if (st.force && !(st.force->to_double() < s.f * s.P))
-            fail("Q = " + short_number(st.force->to_double()) + " reaches f P = " + short_number(s.f * s.P) +
-                 ": the punch slides, no stick zone holds it");
-        s.astar = st.length ? st.length->to_double()
-                            : s.a - solve_length([&](double v) { return b.tforce(s.a, s.a - v, s.f); },
-                                                 st.force->to_double(), 0, s.a, false, where);
-        if (s.astar < 0 || s.astar > s.a)
-            fail("the stick length a* = " + short_number(s.astar) + " must be in [0, a], a = " + short_number(s.a));
-        if (b.has_contact(s.astar) && s.astar > 0)
-            if (const auto p = compiled_contact_problem(b, s.astar, history_samples, false)) fail(*p);
-        s.Q = b.tforce(s.a, s.astar, s.f);
-        s.memory = FrictionMemory<double>::monotonic(s.a, s.astar, s.f);
-    }
+    auto reports = [&](const char* q) {
+        return std::find(sweep.report_.begin(), sweep.report_.end(), q) != sweep.report_.end();
+    };
+    const State s = history_state(b, c, reports("energy") || reports("cycle_von_mises"));
+    auto no_cycle = [&] {
+        return AdmissibilityError("no cycle closes by step " + std::to_string(c.steps.size()) +
+                                  " (a step that returns to an earlier step's state): no energy per cycle");
+    };
     c.state = s;
     for (const std::string& r : sweep.report_) {
         auto put = [&](std::initializer_list<double> v) { row.values.insert(row.values.end(), v); };
@@ -720,10 +707,14 @@ void Sweep::Impl::evaluate(const Sweep& sweep, Case& c, SweepRow& row) const {
             const Peak p = max_von_mises(b, s, c.nu, c.plane_strain, tol);
             put({p.value, p.x, p.z});
         } else if (r == "energy") {
-            if (!s.energy)
-                throw AdmissibilityError("no cycle closes by step " + std::to_string(c.steps.size()) +
-                                         " (a step that returns to an earlier step's state): no energy per cycle");
+            if (!s.energy) throw no_cycle();
             put({*s.energy, s.cycle_from});
+        } else if (r == "cycle_von_mises") {
+            if (!s.energy) throw no_cycle();
+            for (const State& e : s.extremes) {
+                const Peak p = max_von_mises(b, e, c.nu, c.plane_strain, tol);
+                put({p.value, p.x, p.z});
+            }
         }
     }
 }

@@ -109,7 +109,10 @@ SweepOutput::Written SweepOutput::write(const Sweep& s, const std::vector<SweepR
         std::optional<std::string> failed;
         const std::vector<std::string> columns = s.value_columns();
         for (const std::string& q : s.quantities()) {
-            const std::size_t column = std::size_t(std::find(columns.begin(), columns.end(), q) - columns.begin());
+            const auto spec = std::find_if(sweep_quantities().begin(), sweep_quantities().end(),
+                                           [&](const SweepQuantity& k) { return k.name == q; });
+            const std::string& first = spec->columns.front();  // the quantity's first column, drawn
+            const std::size_t column = std::size_t(std::find(columns.begin(), columns.end(), first) - columns.begin());
             const bool finite = std::any_of(rows.begin(), rows.end(), [&](const SweepRow& r) {
                 return column < r.values.size() && std::isfinite(r.values[column]);
             });
@@ -177,7 +180,8 @@ SweepOutput::Written SweepOutput::write(const Sweep& s, const std::vector<SweepR
           {"max_von_mises",
            "an 81 x 40 grid over x0 - a/2 <= x <= x0 + 3a/2, -a <= z <= -1e-9 a (denser "
            "towards the surface), then Nelder-Mead (GSL nmsimplex2) from its best local maxima "
-           "(up to three, within 5% of the best), to a simplex of about 1e-6 a"}}},
+           "(up to three, within 5% of the best), to a simplex of about 1e-6 a"},
+          {"cycle_von_mises", "as max_von_mises, at each of the cycle's two extreme steps"}}},
         {"warnings", warnings},
         {"files", {fs::path(csv_path_).filename().string(), fs::path(figures_path_).filename().string()}},
         {"csv_content_hash", content_hash(csv)},  // the CSV is replaced without --force while it is as written

@@ -349,6 +349,38 @@ for r in rows:
     check(f"sweep at Q1 = {scale:g}, a = {contact:g}: stick, Q and a = run's",
           abs(float(r[4]) - stick) < 1e-11 * contact and abs(float(r[5]) - scale) < 1e-12 * scale and
           float(r[6]) == contact, (r, stick))
+# the largest von Mises stress at the cycle's extremes (steps 2 and 4: Q1, step 3: -Q1): max_von_mises of the
+# history stopped at each extreme step, and at the place reported the stress that run computes there
+rc, out, err = run("sweep", name, "--vary", "history.tangential_scale=15,20", "--report", "cycle_von_mises",
+                   "-o", "swc.csv")
+cyc = [[float(v) for v in r.split(",")[:-1]] for r in open(os.path.join(tmp, "swc.csv")).read().splitlines()[1:]] \
+    if rc == 0 else []
+check("sweep --report cycle_von_mises: a row per point, both extremes", len(cyc) == 2 and all(len(r) == 7 for r in cyc),
+      (cyc, err))
+for k, step in ((1, 2), (4, 3)):
+    rc, out, err = run("sweep", name, "--vary", "history.tangential_scale=15,20", "--step", str(step), "--report",
+                       "max_von_mises", "-o", f"swm{step}.csv")
+    per = [[float(v) for v in r.split(",")[:-1]] for r in
+           open(os.path.join(tmp, f"swm{step}.csv")).read().splitlines()[1:]] if rc == 0 else []
+    check(f"cycle_von_mises at {'Q max' if k == 1 else 'Q min'} = max_von_mises of step {step}",
+          len(per) == len(cyc) == 2 and all(c[k:k + 3] == p[1:4] for c, p in zip(cyc, per)), (cyc, per))
+for r in cyc[:1]:
+    steps = [{"contact": 12.4}] + [{"tangential": r[0] * s["tangential"]} for s in cycle[1:]]
+    pts = [(r[2], r[3]), (r[5], r[6])]
+    outs = "".join(f'[[output]]\nfield = "stress"\nsteps = [{n}]\n'
+                   f'grid = {{ x = [{x!r}, {x!r}, 1], z = [{z!r}, {z!r}, 1] }}\n'
+                   for n, (x, z) in ((2, pts[0]), (3, pts[1])))
+    rc, out, err = run("run", write("swc_run.scene", scene("flat_rounded.prof", steps, outs)), "-o", "swc_run")
+    vm = [columns(os.path.join(tmp, "swc_run", name))[0][5] if rc == 0 else 0
+          for name in ("stress_step2.csv", "stress_2_step3.csv")]  # the second output of a field: stress_2
+    check("cycle_von_mises: run's von Mises at the places reported (1e-11)",
+          rc == 0 and abs(vm[0] - r[1]) < 1e-11 * r[1] and abs(vm[1] - r[4]) < 1e-11 * r[4], (vm, r, err))
+    # (the optimiser's own precision, about 1e-6 a in position: the peak is at the surface by an edge, steep)
+    check("cycle_von_mises: Q1 and -Q1 mirror the stresses (the same largest value)", abs(r[1] - r[4]) < 1e-7 * r[1]
+          and abs(r[2] + r[5]) < 1e-5 * 12.4, r)
+rc, out, err = run("sweep", os.path.join(src, "profiles", "jaeger2002_fem.scene"), "--vary", "friction=0.4,0.5",
+                   "--report", "cycle_von_mises", "-o", "bad.csv")
+check("sweep: cycle_von_mises of a [[normal]]/[[tangential]] history is refused", rc == 2 and "[[step]]" in err, err)
 rc, out, err = run("sweep", name, "--vary", "step.2.tangential=3,4", "--step", "3", "--report", "energy,tforce",
                    "-o", "sw3.csv")
 rows = [r for r in open(os.path.join(tmp, "sw3.csv")).read().splitlines()[1:]] if rc == 0 else []
@@ -365,5 +397,16 @@ rc, out, err = run("sweep", fem, "--vary", "friction=0.4,0.5", "--report", "ener
 check("sweep: the energy of a [[normal]]/[[tangential]] history is refused", rc == 2 and "[[step]]" in err, err)
 rc, out, err = run("sweep", fem, "--vary", "step.1.contact=12,13", "-o", "bad.csv")
 check("sweep: step.K of a [[normal]]/[[tangential]] history is refused", rc == 2 and "no [[step]]" in err, err)
+# the older form in a sweep: the same solver as run's, so a falling [[tangential]] force unloads (not a
+# loading from 0, whose stick zone would be shorter), and a sliding punch has the same message
+rc, out, err = run("sweep", write("form_old_sweep.scene", old), "--vary", "friction=0.5,0.3", "--report",
+                   "stick,tforce", "-o", "sw_old.csv")
+rows = [r.split(",") for r in open(os.path.join(tmp, "sw_old.csv")).read().splitlines()[1:]] if rc == 0 else []
+s3 = manifest("form_old")["steps"][2] if os.path.exists(os.path.join(tmp, "form_old", "manifest.json")) else {}
+check("sweep of the older form: a falling Q's stick zone and Q are run's (1e-11)", len(rows) == 2 and "astar" in s3
+      and abs(float(rows[0][1]) - float(s3["astar"])) < 1e-11 * 12.4 and abs(float(rows[0][2]) - 10) < 1e-11 * 10,
+      (rows, s3))
+check("sweep of the older form: Q = 20 at f = 0.3 slides, said as run says it", len(rows) == 2 and
+      "reaches f P" in ",".join(rows[1]) and "(friction 0.3)" in ",".join(rows[1]), rows)
 
 sys.exit(report())

@@ -150,6 +150,7 @@ public:
     History(const Normal& normal, R f, R tol, bool track_work = false)
         : n_(normal), f_(f), tol_(tol), track_(track_work) {}
     const HistoryState<R>& state() const { return s_; }
+    const R& friction() const { return f_; }
 
     // To contact a1 (normal force P1 = P(a1)) and tangential force Q1 along a straight line.
     void step(const R& a1, const R& P1, const R& Q1) {
@@ -367,6 +368,22 @@ private:
         p.force -= amount;
     }
 };
+
+// A [[tangential]] step of the older scene form at the state's contact (scene.hpp): `stick`, monotonic
+// loading to that stick length, or a force Q. A Q rising from monotonic loading (or from none) is the
+// monotonic solution, its stick length `from_top(Q)` solved as it was before histories existed (so
+// those scenes keep their bytes); any other Q follows the rules. The caller refuses |Q| >= f P.
+template <class R, class Normal, class FromTop>
+void older_tangential_step(History<R, Normal>& h, const std::optional<R>& stick, const std::optional<R>& force,
+                           const FromTop& from_top) {
+    const HistoryState<R>& s = h.state();
+    if (stick && (*stick < R(0) || s.a < *stick)) throw HistoryRefusal("the stick length must be in [0, a]");
+    std::vector<R> w, g;
+    s.memory(w, g);
+    const bool monotonic = g.empty() || (g.size() == 1 && g[0] == h.friction() && w.back() == s.a);
+    if (stick || (monotonic && !(*force < s.Q))) h.slip_to(stick ? *stick : R(from_top(*force)));
+    else h.step(s.a, s.P, *force);
+}
 
 }  // namespace punchline_runtime
 
