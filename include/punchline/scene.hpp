@@ -125,6 +125,15 @@ struct RunReport {
 // the backend's precision where forces are given; every step is checked for admissibility.
 std::vector<StepState> solve_history(const Scene& scene, ExactBackend& b, ExactMechanics& m);
 
+// A zone of the contact at the end of a [[step]] (general) step: stick, or slip in `direction` (the
+// sign of the traction there); a step's zones run left to right over the contact.
+struct StepZone {
+    bool stick;
+    GiNaC::numeric left, right;
+    int direction;
+};
+std::vector<StepZone> step_zones(ExactBackend& b, const StepState& s);
+
 // The warning for a material pair whose normal and tangential problems are coupled by more than
 // 1% (|Dundurs' beta| > 0.01): the contact solution is the uncoupled one.
 std::optional<std::string> coupling_warning(const MaterialPair& material);

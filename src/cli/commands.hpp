@@ -31,6 +31,7 @@ struct EvalRequest : EvalSettings {
     std::string file, at;  // the profile, and --at as typed
     std::vector<std::string> sets;
     std::string memory;  // --memory as typed: a load history's state of friction, "" none
+    int step = 0;        // --step K: `file` is a scene, evaluated at the end of its K-th step (0: a profile)
 };
 // eval's CSV. `ready` runs once the request is checked and the profile read, before any work
 // (where an output's destination is checked). `contact`, if given: set to where the contact lies

@@ -15,6 +15,7 @@
 #include "punchline/mechanics.hpp"
 #include "punchline/number_format.hpp"
 #include "punchline/output.hpp"
+#include "punchline/scene.hpp"
 
 namespace punchline::cli {
 
@@ -126,13 +127,56 @@ struct Request {
     std::unique_ptr<Evaluation> evaluation;
 };
 
-Request read(const EvalRequest& o, const std::function<void(const Profile&)>& ready) {
-    const EvalSettings& s = o;
-    Request r{check_settings(s), {}, nullptr};
-    r.items = parse_items(o.at, r.spec.point, "--at");
-    const Profile p = load_profile(o.file);
+// A step of a scene's load history as eval reads it: the profile with the scene's compliance, the
+// values (the scene's parameters with --set's, the step's contact, the material's nu and beta), the
+// step's memory from the history solved as `run` solves it, and the step's forces and zones.
+struct SceneStep {
+    Profile profile;
+    ValueMap values;
+    FrictionMemory<numeric> memory;
+    EvalSettings settings;
+    std::string note;
+};
+
+SceneStep scene_step(const EvalRequest& o, const std::function<void(const Profile&)>& ready) {
+    Scene sc = load_scene(o.file);
+    if (o.step > static_cast<int>(sc.steps.size()))
+        throw UsageError("--step " + std::to_string(o.step) + ": " + o.file + " has " +
+                         std::to_string(sc.steps.size()) + " steps (numbered from 1)");
+    if (!o.memory.empty()) throw UsageError("--memory or --step, not both: a step's memory is its history's");
+    Profile p = sc.profile;
+    p.set_compliance(sc.material.compliance());
     if (ready) ready(p);
-    const ValueMap values = parse_sets(p, o.sets, evaluation_value_names());
+    ValueMap sets = parse_sets(p, o.sets, {"xref"});
+    if (sets.count("a")) throw UsageError("--set a: with --step the contact is the step's");
+    for (const auto& [name, v] : sets)
+        if (name != "xref") sc.parameters[name] = v;
+    Derivation d(p, sc.parameters);
+    ExactBackend b(d, sc.parameters, std::max(sc.digits, 17));
+    ExactMechanics m(b);
+    const std::vector<StepState> steps = solve_history(sc, b, m);
+    const StepState& st = steps[size_t(o.step) - 1];
+    SceneStep r{p, sc.parameters, st.memory, o, ""};
+    r.values["a"] = st.a, r.values["nu"] = sc.material.body.nu, r.values["beta"] = sc.material.dundurs_beta();
+    if (sets.count("xref")) r.values["xref"] = sets.at("xref");
+    r.settings.plane = sc.material.plane == Plane::strain ? "strain" : "stress";
+    r.note = "step " + std::to_string(o.step) + " of " + o.file + ": a = " + short_number(st.a) +
+             ", P = " + short_number(st.P) + ", Q = " + short_number(st.Q.value_or(0));
+    if (sc.general_history()) {
+        std::string zones;
+        for (const StepZone& z : step_zones(b, st))
+            zones += std::string(zones.empty() ? "" : ", ") + (z.stick ? "stick" : "slip") + " [" +
+                     short_number(z.left) + ", " + short_number(z.right) + "]" +
+                     (z.direction ? std::string(z.direction > 0 ? " (+)" : " (-)") : "");
+        r.note += "; zones: " + zones;
+    } else if (st.astar) {
+        r.note += ", stick length a* = " + short_number(*st.astar);
+    }
+    return r;
+}
+
+// The points of the request, the exact values as typed
+EvalPoints points_of(const Request& r) {
     EvalPoints points;
     for (const Item& it : r.items) {
         points.x.push_back(it.values[0].to_double());
@@ -141,9 +185,26 @@ Request read(const EvalRequest& o, const std::function<void(const Profile&)>& re
         points.z.push_back(it.values[1].to_double());
         points.exact_z.push_back(it.values[1]);
     }
+    return points;
+}
+
+Request read(const EvalRequest& o, const std::function<void(const Profile&)>& ready) {
+    const EvalSettings& s = o;
+    Request r{check_settings(s), {}, nullptr};
+    r.items = parse_items(o.at, r.spec.point, "--at");
+    if (o.step) {
+        SceneStep st = scene_step(o, ready);
+        std::cerr << "punchline: " << st.note << "\n";  // the step's state beside its fields
+        r.evaluation = std::make_unique<Evaluation>(st.profile, st.values, st.settings, points_of(r), nullptr,
+                                                    std::move(st.memory));
+        return r;
+    }
+    const Profile p = load_profile(o.file);
+    if (ready) ready(p);
+    const ValueMap values = parse_sets(p, o.sets, evaluation_value_names());
     std::optional<FrictionMemory<numeric>> memory;
     if (!o.memory.empty()) memory = parse_memory(o.memory);
-    r.evaluation = std::make_unique<Evaluation>(p, values, s, std::move(points), nullptr, std::move(memory));
+    r.evaluation = std::make_unique<Evaluation>(p, values, s, points_of(r), nullptr, std::move(memory));
     return r;
 }
 
@@ -233,6 +294,11 @@ std::function<int()> add_eval(CLI::App& app) {
                   "Override a parameter: NAME=VALUE (repeatable); also a (contact length), astar (stick length), "
                   "f (friction coefficient), xref (displacement datum), nu (Poisson's ratio)");
     c->add_option("--field", o->field, field_names())->required();
+    c->add_option("--step", o->step,
+                  "FILE is a scene: evaluate at the end of this step of its load history (from 1), as `run` "
+                  "solves it (the step's contact and memory, the scene's material); standard error gives the "
+                  "step's forces and stick and slip zones. --set then changes the scene's parameters (and xref)")
+        ->check(CLI::PositiveNumber);
     c->add_option("--memory", o->memory,
                   "A load history's state of friction in place of astar and f: W0:G0,W1:G1,...,Wn, the flat "
                   "punches of widths (Wk, Wk+1] carrying the tangential coefficient Gk (|Gk| <= f), widths "

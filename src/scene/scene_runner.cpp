@@ -279,11 +279,10 @@ std::optional<std::pair<numeric, numeric>> stick_zone(ExactBackend& b, const Ste
     return std::pair{x0, numeric(x0 + width)};
 }
 
-// The stick and slip zones at the end of a general step: the stick zone, and the slip zones the
-// rest of the contact, each with the direction of its slip (the sign of the traction there).
+// The zones of a general step in the manifest's record.
 nlohmann::json zones_record(ExactBackend& b, const StepState& s, int digits) {
     nlohmann::json zones = nlohmann::json::array();
-    for (const auto& z : rt::contact_zones(b.frame_x0(s.a), s.a, stick_zone(b, s), s.slip ? s.slip->sign : 0)) {
+    for (const StepZone& z : step_zones(b, s)) {
         nlohmann::json j = {{"kind", z.stick ? "stick" : "slip"},
                             {"x_left", decimal(z.left, digits)},
                             {"x_right", decimal(z.right, digits)}};
@@ -292,6 +291,19 @@ nlohmann::json zones_record(ExactBackend& b, const StepState& s, int digits) {
     }
     return zones;
 }
+
+}  // namespace
+
+// The stick and slip zones at the end of a general step: the stick zone, and the slip zones the
+// rest of the contact, each with the direction of its slip (the sign of the traction there).
+std::vector<StepZone> step_zones(ExactBackend& b, const StepState& s) {
+    std::vector<StepZone> zones;
+    for (const auto& z : rt::contact_zones(b.frame_x0(s.a), s.a, stick_zone(b, s), s.slip ? s.slip->sign : 0))
+        zones.push_back({z.stick, z.left, z.right, z.direction});
+    return zones;
+}
+
+namespace {
 
 // Every [[plot]]: data, script and (where gnuplot runs) the PNG; their manifest records. Without
 // gnuplot, or when it fails, one warning and no more attempts: the data and scripts stay.

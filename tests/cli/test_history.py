@@ -10,6 +10,7 @@ force` gives the forces the rules ask for.
 import json
 import math
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -257,6 +258,26 @@ if all(results.values()):
                       ("--memory=11:0.5,13", "within [0, a]"), ("--memory=11:x,12.4", "'x' is not a number")):
         rc, out, err = run("eval", "flat_rounded.prof", "--set", "a=12.4", "--field", "traction", bad, "--at=0")
         check(f"eval {bad}: a usage error that says why", rc == 2 and says in err and out == "", err)
+    # eval SCENE --step K: the step's fields as run computes them, its forces and zones on standard error
+    for backend, folder, bound in (("exact", "paper_exact", 1e-12), ("compiled", "paper_compiled", 1e-11)):
+        rows = columns(os.path.join(tmp, folder, "traction_step3.csv"))
+        rc, out, err = run("eval", folder + ".scene", "--step", "3", "--field", "traction", "--backend", backend, at)
+        got = [[float(v) for v in r.split(",")] for r in out.strip().splitlines()[1:]] if rc == 0 else []
+        d = max((abs(g[1] - r[1]) for g, r in zip(got, rows)), default=1.0) / max(abs(r[1]) for r in rows)
+        check(f"eval --step 3 ({backend}) = run's step 3 traction to {bound:g}", rc == 0 and len(got) == len(rows)
+              and d < bound, (d, err))
+        z = m["steps"][2]["zones"]
+        said = re.findall(r"(stick|slip) \[([-0-9.e]+), ([-0-9.e]+)\]( \([+-]\))?", err)
+        check(f"eval --step 3 ({backend}): standard error gives Q and the manifest's zones (6 digits)",
+              "Q = 10;" in err and len(said) == len(z) and
+              all(k == r["kind"] and abs(float(lo) - float(r["x_left"])) < 1e-5 * 12.4 and
+                  abs(float(hi) - float(r["x_right"])) < 1e-5 * 12.4 and
+                  d == ("" if "direction" not in r else " (+)" if r["direction"] > 0 else " (-)")
+                  for (k, lo, hi, d), r in zip(said, z)), (err, z))
+    for args, says in ((["--step", "7"], "has 6 steps"), (["--step", "2", "--set", "a=12"], "the step's"),
+                       (["--step", "2", memory], "not both")):
+        rc, out, err = run("eval", "paper_exact.scene", *args, "--field", "traction", "--at=0")
+        check(f"eval SCENE {' '.join(args)}: a usage error", rc == 2 and says in err and out == "", err)
     rc, out, err = run("eval", "flat_rounded.prof", "--set", "a=12.4", "--set", "f=0.5", "--field", "traction",
                        memory, "--at=0")
     check("eval --memory with f: refused (the memory or astar and f)", rc == 2 and "not both" in err, err)
