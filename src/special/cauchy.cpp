@@ -9,6 +9,7 @@
 // the functions.
 #include <cln/cln.h>
 
+#include <cmath>
 #include <limits>
 #include <optional>
 #include <stdexcept>
@@ -44,7 +45,11 @@ struct ExactNumbers {
     static numeric pi() { return pi_value(); }
     static numeric sqrt(const numeric& z) { return GiNaC::sqrt(z); }
     static bool beyond(const numeric& z, const numeric& r) { return abs(z) > r; }
-    static int series_terms(const numeric&, const numeric&) { return 8 * Digits + 40; }
+    // the terms for 10^-(Digits + 4) of the sum: the series falls as (a/|z|)^j, |z| > 3a
+    static int series_terms(const numeric& z, const numeric& a) {
+        const double ratio = GiNaC::log(abs(z) / a).to_double();
+        return static_cast<int>(std::ceil((Digits + 4) * std::log(10.0) / ratio)) + 4;
+    }
     static bool negligible(const numeric& term, const numeric& sum) {
         static thread_local long digits = 0;
         static thread_local numeric tol;
@@ -76,37 +81,41 @@ bool numeric_args(const ex& q, const ex& b, const ex& a, const ex& z) {
     return true;
 }
 
-Piece make_piece(const ex& q, const ex& b, const ex& a, const char* who) {
+numeric rounded(const numeric& x) { return ex_to<numeric>(x.evalf()); }
+
+// `far`: the point is where the far series takes it (|z| > 3a), which cancels nothing, so a, b and
+// the point are rounded to the working precision: exact powers of exact numbers (the moments'
+// a^j, the series' z^-j) would grow without bound
+Piece make_piece(const ex& q, const ex& b, const ex& a, const ex& z, const char* who) {
     std::vector<numeric> coefficients;
     for (const ex& c : ex_to<lst>(q)) coefficients.push_back(*number(c));
-    const numeric nb = *number(b), na = *number(a);
+    numeric nb = *number(b), na = *number(a);
     if (!na.is_real() || !nb.is_real() || !na.is_positive() || nb.is_negative() || nb >= na)
         throw std::domain_error(std::string(who) + ": needs real 0 <= b < a");
+    if (ExactNumbers::beyond(*number(z), 3 * na)) nb = rounded(nb), na = rounded(na);
     return punchline_runtime::piece_of<ExactNumbers>(coefficients, static_cast<int>(coefficients.size()), nb, na);
 }
 
-// the point, rounded where the far series takes it (exact powers of an exact point would grow
-// without bound)
 numeric point(const Piece& p, const ex& z) {
     const numeric x = *number(z);
-    return ExactNumbers::beyond(x, 3 * p.a) ? ex_to<numeric>(x.evalf()) : x;
+    return ExactNumbers::beyond(x, 3 * p.a) ? rounded(x) : x;
 }
 
 ex cauchy_evalf(const ex& q, const ex& b, const ex& a, const ex& z) {
     if (!numeric_args(q, b, a, z)) return cauchy(q, b, a, z).hold();
-    const Piece p = make_piece(q, b, a, "cauchy");
+    const Piece p = make_piece(q, b, a, z, "cauchy");
     return punchline_runtime::cauchy(p, point(p, z));
 }
 
 ex dcauchy_evalf(const ex& q, const ex& b, const ex& a, const ex& z) {
     if (!numeric_args(q, b, a, z)) return dcauchy(q, b, a, z).hold();
-    const Piece p = make_piece(q, b, a, "dcauchy");
+    const Piece p = make_piece(q, b, a, z, "dcauchy");
     return punchline_runtime::dcauchy(p, point(p, z));
 }
 
 ex cauchy_pv_evalf(const ex& q, const ex& b, const ex& a, const ex& z) {
     if (!numeric_args(q, b, a, z)) return cauchy_pv(q, b, a, z).hold();
-    const Piece p = make_piece(q, b, a, "cauchy_pv");
+    const Piece p = make_piece(q, b, a, z, "cauchy_pv");
     const numeric x = *number(z);
     if (!x.is_real() || !x.is_positive() || x >= p.a) throw std::domain_error("cauchy_pv: needs real 0 < x < a");
     const numeric S = p.b.is_zero() ? numeric(0) : sqrt(x / (p.a - x));
