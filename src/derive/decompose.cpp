@@ -103,9 +103,7 @@ public:
         for (const bool mirrored : {false, true})
             if (!formula_[mirrored].is_zero()) formula(formula_[mirrored], mirrored);
         if (out_.components.empty())
-            throw error(
-                "the gap has no shape: use xi (or x) in a formula, or the primitives hertz, rounded, power, "
-                "sympower, flat, mirror");
+            throw error("the gap has no shape: use xi (or x) in a formula, or the primitives " + primitive_names());
         return std::move(out_);
     }
 

@@ -33,32 +33,22 @@ const std::map<std::string, Arity>& math_functions() {
 }
 
 const std::map<std::string, Arity>& primitive_functions() {
-    static const std::map<std::string, Arity> f = {
-        {"hertz", {1, 1}},    {"rounded", {2, 2}}, {"power", {2, 2}},
-        {"sympower", {2, 2}}, {"flat", {0, 1}},    {"mirror", {1, 1}},
-    };
+    static const std::map<std::string, Arity> f = [] {
+        std::map<std::string, Arity> m;
+        for (const PrimitiveSpec& p : primitives()) m[p.name] = {p.min_args, p.max_args};
+        return m;
+    }();
     return f;
 }
-
-ex read_hertz(const exvector& v) { return prim_hertz(v[0]); }
-ex read_rounded(const exvector& v) { return prim_rounded(v[0], v[1]); }
-ex read_power(const exvector& v) { return prim_power(v[0], v[1]); }
-ex read_sympower(const exvector& v) { return prim_sympower(v[0], v[1]); }
-ex read_flat(const exvector& v) { return prim_flat(v.empty() ? ex(0) : v[0]); }
-ex read_mirror(const exvector& v) { return prim_mirror(v[0]); }
 
 prototype_table make_reader(bool with_primitives) {
     prototype_table table;
     for (const auto& [proto, fn] : get_builtin_reader())
         if (math_functions().count(proto.first)) table[proto] = fn;
-    if (with_primitives) {
-        table[{"hertz", 1}] = read_hertz;
-        table[{"rounded", 2}] = read_rounded;
-        table[{"power", 2}] = read_power;
-        table[{"sympower", 2}] = read_sympower;
-        table[{"flat", 0}] = read_flat;  // 0 = any number of arguments (checked before parsing)
-        table[{"mirror", 1}] = read_mirror;
-    }
+    // GiNaC's prototype of a fixed arity, or 0 = any number of arguments (checked before parsing)
+    if (with_primitives)
+        for (const PrimitiveSpec& p : primitives())
+            table[{p.name, p.min_args == p.max_args ? p.min_args : 0}] = p.build;
     return table;
 }
 
@@ -191,6 +181,13 @@ struct Call {
 };
 
 }  // namespace
+
+std::vector<std::string> function_names() {
+    std::vector<std::string> names;
+    for (const auto& [name, arity] : math_functions()) names.push_back(name);
+    for (const PrimitiveSpec& p : primitives()) names.push_back(p.name);
+    return names;
+}
 
 ex read_expression(const std::string& text, const SourceLocation& where, const ExpressionScope& scope) {
     auto fail = [&](size_t pos, const std::string& msg) -> ProfileError {

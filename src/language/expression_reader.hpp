@@ -6,6 +6,7 @@
 
 #include <map>
 #include <string>
+#include <vector>
 
 #include "punchline/errors.hpp"
 
@@ -15,6 +16,9 @@ struct ExpressionScope {
     GiNaC::symtab names;  // params, a, lets, the unknown, pi
     bool allow_primitives = false;
 };
+
+// The names of the functions an expression may call: the mathematical ones and the primitives.
+std::vector<std::string> function_names();
 
 // `text` starts at column `where.column` of line `where.line`.
 GiNaC::ex read_expression(const std::string& text, const SourceLocation& where, const ExpressionScope& scope);

@@ -18,10 +18,35 @@ REGISTER_FUNCTION(prim_sympower, eval_func(prim_sympower_eval).set_name("sympowe
 REGISTER_FUNCTION(prim_flat, eval_func(prim_flat_eval).set_name("flat"))
 REGISTER_FUNCTION(prim_mirror, eval_func(prim_mirror_eval).set_name("mirror"))
 
+const std::vector<PrimitiveSpec>& primitives() {
+    using A = const exvector&;
+    static const std::vector<PrimitiveSpec> p = {
+        {"hertz", 1, 1, [](A v) -> ex { return prim_hertz(v[0]); }, prim_hertz_SERIAL::serial,
+         "xi^2 / (2 R), square edge at xi = 0"},
+        {"rounded", 2, 2, [](A v) -> ex { return prim_rounded(v[0], v[1]); }, prim_rounded_SERIAL::serial,
+         "H(xi - b) (xi - b)^2 / (2 R)"},
+        {"power", 2, 2, [](A v) -> ex { return prim_power(v[0], v[1]); }, prim_power_SERIAL::serial, "C xi^alpha"},
+        {"sympower", 2, 2, [](A v) -> ex { return prim_sympower(v[0], v[1]); }, prim_sympower_SERIAL::serial,
+         "C |xi - a/2|^alpha"},
+        {"flat", 0, 1, [](A v) -> ex { return prim_flat(v.empty() ? ex(0) : v[0]); }, prim_flat_SERIAL::serial,
+         "zero gap; a flat punch with two square edges carrying force P (flat(): P = 0)"},
+        {"mirror", 1, 1, [](A v) -> ex { return prim_mirror(v[0]); }, prim_mirror_SERIAL::serial, "G(a - xi)"},
+    };
+    return p;
+}
+
 bool is_primitive(const ex& e) {
-    return is_ex_the_function(e, prim_hertz) || is_ex_the_function(e, prim_rounded) ||
-           is_ex_the_function(e, prim_power) || is_ex_the_function(e, prim_sympower) ||
-           is_ex_the_function(e, prim_flat) || is_ex_the_function(e, prim_mirror);
+    if (!is_a<function>(e)) return false;
+    const unsigned serial = ex_to<function>(e).get_serial();
+    for (const PrimitiveSpec& p : primitives())
+        if (p.serial == serial) return true;
+    return false;
+}
+
+std::string primitive_names() {
+    std::string names;
+    for (const PrimitiveSpec& p : primitives()) names += (names.empty() ? "" : ", ") + std::string(p.name);
+    return names;
 }
 
 }  // namespace punchline

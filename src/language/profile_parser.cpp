@@ -109,11 +109,14 @@ std::optional<numeric> parse_exact_number(const std::string& raw) {
 
 namespace {
 
+// The language's keywords and constants, and every function name (expression_reader's list)
 const std::set<std::string>& reserved() {
-    static const std::set<std::string> r = {
-        "a",       "pi",    "Pi",       "I",    "param",  "let",  "gap",  "frame", "edges",  "solve", "in",  "hertz",
-        "rounded", "power", "sympower", "flat", "mirror", "xi",   "x",    "sqrt",  "exp",    "log",   "sin", "cos",
-        "tan",     "asin",  "acos",     "atan", "sinh",   "cosh", "tanh", "abs",   "tgamma", "pow"};
+    static const std::set<std::string> r = [] {
+        std::set<std::string> names = {"a",     "pi",    "Pi",    "I",  "param", "let", "gap",
+                                       "frame", "edges", "solve", "in", "xi",    "x"};
+        for (const std::string& f : detail::function_names()) names.insert(f);
+        return names;
+    }();
     return r;
 }
 

@@ -203,3 +203,31 @@ TEST_CASE("fields are derived only when asked for") {
     CHECK_FALSE(d.derived(FieldKind::potential));
     CHECK_FALSE(d.derived(FieldKind::dpotential));
 }
+
+TEST_CASE("every primitive of the table is read, reserved, recognised and named in messages") {
+    for (const PrimitiveSpec& row : primitives()) {
+        CAPTURE(row.name);
+        const std::string name = row.name;
+        CHECK(error_of(A + "param " + name + " = 1\n") ==
+              "test.prof:2:7: '" + name + "' is reserved and cannot be redefined");
+        // too many arguments: the row's arity, said as the reader says it
+        std::string args;
+        for (int k = 0; k <= row.max_args; ++k) args += (k ? ", " : "") + std::to_string(k + 1);
+        const std::string takes = row.min_args == row.max_args
+                                      ? std::to_string(row.max_args)
+                                      : std::to_string(row.min_args) + " or " + std::to_string(row.max_args);
+        CHECK(error_of(A + "gap = " + name + "(" + args + ")\n") ==
+              "test.prof:2:7: function '" + name + "' takes " + takes + " argument" +
+                  (row.min_args == 1 && row.max_args == 1 ? "" : "s") + ", not " + std::to_string(row.max_args + 1));
+        // outside the gap a primitive is refused; what the row builds is a primitive of that name
+        CHECK(error_of(A + "let q = " + name + "(1)\ngap = hertz(1)\n").find("only allowed in the gap") !=
+              std::string::npos);
+        GiNaC::exvector v;
+        for (int k = 0; k < row.min_args; ++k) v.push_back(k + 2);
+        const GiNaC::ex call = row.build(v);
+        CHECK(is_primitive(call));
+        CHECK(GiNaC::ex_to<GiNaC::function>(call).get_name() == name);
+        CHECK(primitive_names().find(name) != std::string::npos);
+    }
+    CHECK(!is_primitive(GiNaC::sin(GiNaC::symbol("t"))));
+}
