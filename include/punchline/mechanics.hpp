@@ -73,22 +73,23 @@ public:
         return traction(monotonic_memory(a, t), x);
     }
     GiNaC::numeric tforce(const GiNaC::numeric& a, const Tangential& t) { return tforce(monotonic_memory(a, t)); }
-    std::vector<GiNaC::numeric> uz_line(const GiNaC::numeric& a, const std::vector<GiNaC::numeric>& xs,
-                                        const GiNaC::numeric& xref, const std::optional<Tangential>& t = std::nullopt,
+    // (uz and ux alike: the contact, the tangential state, the points, the datum, the coupling)
+    std::vector<GiNaC::numeric> uz_line(const GiNaC::numeric& a, const std::optional<Tangential>& t,
+                                        const std::vector<GiNaC::numeric>& xs, const GiNaC::numeric& xref,
                                         const GiNaC::numeric& beta = 0) {
         return uz_line(a, memory(a, t), xs, xref, beta);
     }
     std::vector<GiNaC::numeric> ux_line(const GiNaC::numeric& a, const std::optional<Tangential>& t,
                                         const std::vector<GiNaC::numeric>& xs, const GiNaC::numeric& xref,
-                                        const GiNaC::numeric& beta) {
+                                        const GiNaC::numeric& beta = 0) {
         return ux_line(a, memory(a, t), xs, xref, beta);
     }
-    GiNaC::numeric uz(const GiNaC::numeric& a, const GiNaC::numeric& x, const GiNaC::numeric& xref,
-                      const std::optional<Tangential>& t = std::nullopt, const GiNaC::numeric& beta = 0) {
-        return uz_line(a, {x}, xref, t, beta)[0];
+    GiNaC::numeric uz(const GiNaC::numeric& a, const std::optional<Tangential>& t, const GiNaC::numeric& x,
+                      const GiNaC::numeric& xref, const GiNaC::numeric& beta = 0) {
+        return uz_line(a, t, {x}, xref, beta)[0];
     }
     GiNaC::numeric ux(const GiNaC::numeric& a, const std::optional<Tangential>& t, const GiNaC::numeric& x,
-                      const GiNaC::numeric& xref, const GiNaC::numeric& beta) {
+                      const GiNaC::numeric& xref, const GiNaC::numeric& beta = 0) {
         return ux_line(a, t, {x}, xref, beta)[0];
     }
     StressState stress(const GiNaC::numeric& a, const std::optional<Tangential>& t, const GiNaC::numeric& x,

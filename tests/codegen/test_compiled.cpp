@@ -333,7 +333,7 @@ TEST_CASE("compiled surface displacements equal the exact ones: uz and ux along 
         for (const double x : datums)
             qx.push_back(x == x0 ? e.exact->frame_x0(test::Engine::q(c.a)) : test::Engine::q(x));
         // exact lines once, against the first datum; another datum is a difference of them
-        const std::vector<numeric> uz0 = m.uz_line(test::Engine::q(c.a), qx, qx[xs.size()]);
+        const std::vector<numeric> uz0 = m.uz_line(test::Engine::q(c.a), std::nullopt, qx, qx[xs.size()]);
         const std::vector<numeric> ux0 = m.ux_line(
             test::Engine::q(c.a), punchline::Tangential{test::Engine::q(c.astar), numeric(1, 2)}, qx, qx[xs.size()], 0);
         for (size_t j = 0; j < datums.size(); ++j) {
@@ -389,7 +389,7 @@ TEST_CASE("compiled displacements with the normal-tangential coupling equal the 
         for (const double x : xs) qx.push_back(test::Engine::q(x));
         const punchline::Tangential t{test::Engine::q(c.astar), test::Engine::q(f)};
         const numeric beta = test::Engine::q(c.beta), a = test::Engine::q(c.a), ref = test::Engine::q(xref);
-        const std::vector<numeric> uz = m.uz_line(a, qx, ref, t, beta), ux = m.ux_line(a, t, qx, ref, beta);
+        const std::vector<numeric> uz = m.uz_line(a, t, qx, ref, beta), ux = m.ux_line(a, t, qx, ref, beta);
         const std::vector<numeric> ux0 = m.ux_line(a, std::nullopt, qx, ref, beta);
         const std::vector<double> kz = k.uz_line(c.a, c.astar, f, c.beta, xs, xref);
         const std::vector<double> kx = k.ux_line(c.a, c.astar, f, c.beta, xs, xref);

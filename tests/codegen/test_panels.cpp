@@ -192,7 +192,7 @@ TEST_CASE("a long line (a table of panels) equals its points marched a short lin
             punchline::ExactMechanics m(*e.exact);
             const GiNaC::numeric qa = test::Engine::q(a), qref = test::Engine::q(xref), qb = test::Engine::q(beta);
             const std::vector<GiNaC::numeric> exact =
-                name[1] == 'z' ? m.uz_line(qa, qx, qref, std::nullopt, qb) : m.ux_line(qa, std::nullopt, qx, qref, qb);
+                name[1] == 'z' ? m.uz_line(qa, std::nullopt, qx, qref, qb) : m.ux_line(qa, std::nullopt, qx, qref, qb);
             double off = 0;
             for (size_t k = 0; k < at.size(); ++k) off = std::max(off, std::abs(table[at[k]] - exact[k].to_double()));
             CHECK(off <= 1e-12 * scale);
@@ -219,7 +219,8 @@ TEST_CASE("uz far from the contact, to 1e300 a on either side: the march and the
         punchline::ExactMechanics m(*e.exact);
         std::vector<GiNaC::numeric> qx;
         for (const double x : xs) qx.push_back(test::Engine::q(x));
-        const std::vector<GiNaC::numeric> exact = m.uz_line(test::Engine::q(c.a), qx, test::Engine::q(xref));
+        const std::vector<GiNaC::numeric> exact =
+            m.uz_line(test::Engine::q(c.a), std::nullopt, qx, test::Engine::q(xref));
         const std::vector<double> line = k.uz_line(c.a, 0, 0, 0, xs, xref);  // pieces from point to point
         for (size_t i = 0; i < xs.size(); ++i) {
             CAPTURE(xs[i]);

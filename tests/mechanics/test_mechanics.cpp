@@ -136,7 +136,7 @@ TEST_CASE("uz: the gap relation in the contact, the displacement integral J20 ou
     const double A = 0.7, R = 3, b = 1.2;
     for (const double& x : {0.3, 1.5, 1.99}) {
         const double z = x > b ? (x - b) * (x - b) / (2 * R) : 0;
-        CHECK(d(m.uz(a, numeric(x), 0)) == doctest::Approx(-z).epsilon(1e-15));
+        CHECK(d(m.uz(a, std::nullopt, numeric(x), 0)) == doctest::Approx(-z).epsilon(1e-15));
     }
     // J20: uz(a,x) - uz(a,0) = -(A/pi) int_0^{min(x,a)} p'(s) arccosh((2x - s)/s) ds   (x > 0)
     //                        = -(A/pi) int_0^a p'(s) arccosh((s - 2x)/s) ds           (x < 0)
@@ -147,7 +147,7 @@ TEST_CASE("uz: the gap relation in the contact, the displacement integral J20 ou
             return e.dforce(s) * std::acosh(arg);
         };
         const double J20 = -A / M_PI * (test::integrate(g, b, d(a), 1e-12));  // p'(s) = 0 for s < b
-        CHECK(rel_diff(d(m.uz(a, numeric(x), 0)), J20) < 1e-10);
+        CHECK(rel_diff(d(m.uz(a, std::nullopt, numeric(x), 0)), J20) < 1e-10);
     }
 }
 
@@ -158,14 +158,14 @@ TEST_CASE("uz of a flat punch (theory.md §1) and ux") {
     for (const double& x : {-3.0, 2.5, 40.0}) {
         CAPTURE(x);
         const double want = -0.7 * 3 / M_PI * std::acosh(std::abs(2 * x - 2) / 2);
-        CHECK(rel_diff(d(m.uz(a, numeric(x), 1)), want) < 1e-15);
+        CHECK(rel_diff(d(m.uz(a, std::nullopt, numeric(x), 1)), want) < 1e-15);
     }
     // ux = f (uz(a) - uz(a*)), with the same datum
     test::Engine h("param A = 0.7\nparam R = 3\ngap = hertz(R)\n", {{"a", a}}, 20);
     ExactMechanics mh(*h.exact);
     const Tangential t{numeric(1), numeric(3, 10)};
     const numeric x = 5, xref = 9;
-    const numeric want = numeric(3, 10) * (mh.uz(a, x, xref) - mh.uz(numeric(1), x, xref));
+    const numeric want = numeric(3, 10) * (mh.uz(a, std::nullopt, x, xref) - mh.uz(numeric(1), std::nullopt, x, xref));
     CHECK(abs(mh.ux(a, t, x, xref, 0) - want).to_double() < 1e-18 * abs(want).to_double());
 }
 
@@ -175,10 +175,10 @@ TEST_CASE("displacements along a line equal the point-by-point values, zeros by 
     ExactMechanics m(*e.exact);
     const std::vector<numeric> xs = {numeric(-50), numeric(-7), numeric(0), numeric(31, 5), numeric(9), numeric(50)};
     const Tangential t{numeric(116, 10), numeric(1, 2)};
-    const std::vector<numeric> uz = m.uz_line(a, xs, 50), ux = m.ux_line(a, t, xs, 50, 0);
+    const std::vector<numeric> uz = m.uz_line(a, std::nullopt, xs, 50), ux = m.ux_line(a, t, xs, 50, 0);
     for (size_t k = 0; k < xs.size(); ++k) {
         CAPTURE(xs[k]);
-        const numeric pu = m.uz(a, xs[k], 50), px = m.ux(a, t, xs[k], 50, 0);
+        const numeric pu = m.uz(a, std::nullopt, xs[k], 50), px = m.ux(a, t, xs[k], 50, 0);
         CHECK(abs(uz[k] - pu).to_double() <= 1e-19 * abs(pu).to_double());
         CHECK(abs(ux[k] - px).to_double() <= 1e-19 * abs(px).to_double());
     }
@@ -258,7 +258,7 @@ TEST_CASE("surface displacements with the normal-tangential coupling equal Flama
         for (const double x : xs) qx.push_back(test::Engine::q(x));
         const Tangential t{test::Engine::q(c.astar), test::Engine::q(f)};
         const numeric beta = test::Engine::q(c.beta);
-        const std::vector<numeric> uz = m.uz_line(test::Engine::q(c.a), qx, test::Engine::q(xref), t, beta);
+        const std::vector<numeric> uz = m.uz_line(test::Engine::q(c.a), t, qx, test::Engine::q(xref), beta);
         const std::vector<numeric> ux = m.ux_line(test::Engine::q(c.a), t, qx, test::Engine::q(xref), beta);
         const std::vector<numeric> ux_normal =
             m.ux_line(test::Engine::q(c.a), std::nullopt, qx, test::Engine::q(xref), beta);  // no tangential load
