@@ -139,6 +139,9 @@ struct SceneStep {
 };
 
 SceneStep scene_step(const EvalRequest& o, const std::function<void(const Profile&)>& ready) {
+    if (o.file.size() >= 5 && o.file.compare(o.file.size() - 5, 5, ".prof") == 0)
+        throw UsageError("--step takes a scene (.scene) and evaluates a step of its load history; '" + o.file +
+                         "' is a profile (for a state of friction of your own: --memory)");
     Scene sc = load_scene(o.file);
     if (o.step > static_cast<int>(sc.steps.size()))
         throw UsageError("--step " + std::to_string(o.step) + ": " + o.file + " has " +
@@ -298,7 +301,13 @@ std::function<int()> add_eval(CLI::App& app) {
                   "FILE is a scene: evaluate at the end of this step of its load history (from 1), as `run` "
                   "solves it (the step's contact and memory, the scene's material); standard error gives the "
                   "step's forces and stick and slip zones. --set then changes the scene's parameters (and xref)")
-        ->check(CLI::PositiveNumber);
+        ->check(CLI::Validator(
+            [](std::string& v) {
+                const auto n = parse_exact_number(v);
+                return n && n->is_pos_integer() && *n <= numeric(1000000) ? std::string()
+                                                                          : "must be a step number from 1, not " + v;
+            },
+            "K"));
     c->add_option("--memory", o->memory,
                   "A load history's state of friction in place of astar and f: W0:G0,W1:G1,...,Wn, the flat "
                   "punches of widths (Wk, Wk+1] carrying the tangential coefficient Gk (|Gk| <= f), widths "

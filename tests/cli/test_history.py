@@ -274,10 +274,13 @@ if all(results.values()):
                   abs(float(hi) - float(r["x_right"])) < 1e-5 * 12.4 and
                   d == ("" if "direction" not in r else " (+)" if r["direction"] > 0 else " (-)")
                   for (k, lo, hi, d), r in zip(said, z)), (err, z))
-    for args, says in ((["--step", "7"], "has 6 steps"), (["--step", "2", "--set", "a=12"], "the step's"),
-                       (["--step", "2", memory], "not both")):
-        rc, out, err = run("eval", "paper_exact.scene", *args, "--field", "traction", "--at=0")
-        check(f"eval SCENE {' '.join(args)}: a usage error", rc == 2 and says in err and out == "", err)
+    for file, args, says in (("paper_exact.scene", ["--step", "7"], "has 6 steps"),
+                             ("paper_exact.scene", ["--step", "0"], "a step number from 1"),
+                             ("paper_exact.scene", ["--step", "2", "--set", "a=12"], "the step's"),
+                             ("paper_exact.scene", ["--step", "2", memory], "not both"),
+                             ("flat_rounded.prof", ["--step", "2"], "is a profile")):
+        rc, out, err = run("eval", file, *args, "--field", "traction", "--at=0")
+        check(f"eval {file} {' '.join(args)}: a usage error", rc == 2 and says in err and out == "", err)
     rc, out, err = run("eval", "flat_rounded.prof", "--set", "a=12.4", "--set", "f=0.5", "--field", "traction",
                        memory, "--at=0")
     check("eval --memory with f: refused (the memory or astar and f)", rc == 2 and "not both" in err, err)
