@@ -94,6 +94,18 @@ int main(int argc, char** argv) {
     } catch (const CLI::CallForVersion& e) {
         return app.exit(e);
     } catch (const CLI::ParseError& e) {
+        // a first word that is no command: say which it is nearest (CLI11 says only that one is needed)
+        if (app.get_subcommands().empty() && argc > 1 && argv[1][0] != '-') {
+            std::vector<std::string> names;
+            for (const CLI::App* c : app.get_subcommands({})) names.push_back(c->get_name());
+            std::string list;
+            for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+            const std::string near = nearest_name(argv[1], names);
+            std::cerr << "punchline: no command '" << argv[1] << "'"
+                      << (near.empty() ? "" : " (did you mean '" + near + "'?)") << "; the commands are " << list
+                      << "\n";
+            return 2;
+        }
         app.exit(e);
         return 2;
     }

@@ -170,7 +170,10 @@ check("pressure needs a", rc == 2 and "--set a=VALUE" in err, err)
 rc, out, err = run("eval", prof("rounded.prof"), "--set", "a=2", "--field", "potential", "--at", "1:0.5")
 check("potential z < 0", rc == 2 and "z must be < 0" in err, err)
 rc, out, err = run("frobnicate")
-check("unknown subcommand", rc == 2, err)
+check("unknown subcommand: exit 2, the commands listed", rc == 2 and
+      "no command 'frobnicate'; the commands are derive, eval, run" in err and "did you mean" not in err, err)
+rc, out, err = run("evl", prof("rounded.prof"))
+check("a mistyped subcommand: the nearest named", rc == 2 and "no command 'evl' (did you mean 'eval'?)" in err, err)
 for sub in ["derive", "eval"]:
     rc, out, err = run(sub, "--help")
     check(sub + " --help", rc == 0 and "--set" in out, out + err)
