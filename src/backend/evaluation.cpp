@@ -42,6 +42,10 @@ ValueMap parse_sets(const Profile& p, const std::vector<std::string>& sets, cons
         if (name == "beta" && (*v < numeric(-1, 2) || *v > numeric(1, 2)))
             throw UsageError("bad --set '" + s + "': Dundurs' beta lies in [-1/2, 1/2]");
         if (name == "nu") check_poisson(*v, "bad --set '" + s + "'");  // also a profile's own nu (the stresses use it)
+        // given twice: neither silently wins
+        if (const auto it = values.find(name); it != values.end())
+            throw UsageError("bad --set '" + s + "': " + name + " is already set (to " + exact_text(it->second) +
+                             "); give each name once");
         values[name] = *v;
     }
     return values;

@@ -169,6 +169,9 @@ rc, out, err = run("eval", prof("rounded.prof"), "--field", "pressure", "--at", 
 check("pressure needs a", rc == 2 and "--set a=VALUE" in err, err)
 rc, out, err = run("eval", prof("rounded.prof"), "--set", "a=2", "--field", "potential", "--at", "1:0.5")
 check("potential z < 0", rc == 2 and "z must be < 0" in err, err)
+rc, out, err = run("eval", prof("rounded.prof"), "--set", "a=2", "--set", "a=3", "--field", "pressure", "--at", "1")
+check("--set of one name twice: refused, not the last one taken", rc == 2 and out == "" and
+      "a is already set (to 2); give each name once" in err, err)
 rc, out, err = run("frobnicate")
 check("unknown subcommand: exit 2, the commands listed", rc == 2 and
       "no command 'frobnicate'; the commands are derive, eval, run" in err and "did you mean" not in err, err)

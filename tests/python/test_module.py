@@ -350,6 +350,9 @@ check("history.eval: astar is the history's", raises(punchline.UsageError, lambd
                                                                                           astar=1), "history's"))
 check("history.eval: a step beyond", raises(punchline.UsageError, lambda: h.eval("traction", [0], step=9),
                                             "5 steps"))
+hR = hertz.history([{"contact": a}, {"tangential": Q1}], friction=f, R=40)
+check("history.eval: a parameter the history was solved at cannot be given again",
+      raises(punchline.UsageError, lambda: hR.eval("traction", [0], step=2, R=41), "R is already set (to 40)"))
 # Profile.eval(memory=...): a memory written by hand (Mindlin-Deresiewicz's step 3), on both backends
 for backend in ("compiled", "exact"):
     q = hertz.eval("traction", x, a=a, memory={"widths": [c1, c2, a], "coefficients": [f, -f]},
